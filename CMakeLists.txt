@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.25)
+project(hstcad VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Design dossiers for hydrostatic transmissions")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HSTCAD_BUILD_TESTS "Build the test suite" ON)
+option(HSTCAD_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+option(HSTCAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(fmt 9 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(tomlplusplus 3.3 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(HSTCAD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The tool version and the directories a fresh checkout uses by default.
+set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
+
+# One library per module; dependencies point one way:
+# core -> units -> catalogue, casefile -> design -> losses -> app.
+add_library(hstcad_core src/core/error.cpp src/core/strings.cpp)
+add_library(hstcad::core ALIAS hstcad_core)
+target_include_directories(hstcad_core PUBLIC src)
+target_link_libraries(hstcad_core PUBLIC fmt::fmt)
+
+add_library(hstcad_units src/units/units.cpp)
+add_library(hstcad::units ALIAS hstcad_units)
+target_link_libraries(hstcad_units PUBLIC hstcad::core)
+
+add_library(hstcad_catalogue src/catalogue/kinds.cpp src/catalogue/csv.cpp src/catalogue/catalogue.cpp)
+add_library(hstcad::catalogue ALIAS hstcad_catalogue)
+target_link_libraries(hstcad_catalogue PUBLIC hstcad::units)
+
+add_library(hstcad_casefile src/casefile/case_file.cpp)
+add_library(hstcad::casefile ALIAS hstcad_casefile)
+target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue PRIVATE tomlplusplus::tomlplusplus)
+
+add_library(hstcad_design src/design/select.cpp)
+add_library(hstcad::design ALIAS hstcad_design)
+target_link_libraries(hstcad_design PUBLIC hstcad::catalogue hstcad::casefile)
+
+add_library(hstcad_losses src/losses/losses.cpp)
+add_library(hstcad::losses ALIAS hstcad_losses)
+target_link_libraries(hstcad_losses PUBLIC hstcad::design)
+
+add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp)
+add_library(hstcad::app ALIAS hstcad_app)
+target_link_libraries(hstcad_app PUBLIC hstcad::losses nlohmann_json::nlohmann_json)
+target_compile_definitions(hstcad_app PUBLIC
+  HSTCAD_VERSION="${PROJECT_VERSION}"
+  HSTCAD_SOURCE_CATALOGUES="${HSTCAD_SOURCE_CATALOGUES}")
+
+add_executable(hstcad src/app/main.cpp)
+target_link_libraries(hstcad PRIVATE hstcad::app CLI11::CLI11)
+
+if(HSTCAD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HSTCAD_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

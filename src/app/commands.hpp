@@ -1,0 +1,42 @@
+// The commands of the hstcad executable as functions: read the inputs at the edge, run the
+// stages, write the outputs. main.cpp only parses the command line and maps errors to exit codes.
+#pragma once
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "casefile/case_file.hpp"
+#include "catalogue/catalogue.hpp"
+#include "design/select.hpp"
+#include "losses/losses.hpp"
+
+namespace hstcad::app {
+
+/// Everything `hstcad design` computes for one case.
+struct design_run {
+  case_file input;
+  catalogue::library lib;
+  design::design d;
+  losses::loss_table losses;
+  std::vector<losses::loss_table> sweep;  ///< empty unless a viscosity sweep was asked for
+};
+
+struct design_options {
+  std::string case_path;
+  std::string catalogues;               ///< catalogue directory
+  std::string out = "out";              ///< output root; results go to <out>/<case>/
+  std::optional<std::string> sweep;     ///< --viscosity-sweep "FROM:TO:N", overrides the case's
+};
+
+/// The default catalogue directory: $HSTCAD_CATALOGUES, else the source tree's catalogues/.
+std::string default_catalogues();
+
+/// Reads, selects and tabulates; no output is written.
+design_run compute_design(const design_options& o);
+
+/// `hstcad design`: compute, print the summary to `out`, write results.json and losses.csv.
+void run_design(const design_options& o, std::ostream& out);
+
+}  // namespace hstcad::app

@@ -1,0 +1,61 @@
+// hstcad: from a hydraulic drive's requirements to a reviewable design dossier.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+
+namespace {
+
+constexpr const char* exit_codes_help =
+    "Exit codes: 0 ok, 1 bad input (case, catalogue or option), 2 no feasible design,\n"
+    "3 output error, 4 internal error.";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using hstcad::exit_code;
+  CLI::App app{"hstcad " HSTCAD_VERSION
+               " — computer-aided design of hydrostatic transmissions and hydraulic circuits"};
+  app.footer(exit_codes_help);
+  app.set_version_flag("--version", "hstcad " HSTCAD_VERSION);
+  app.require_subcommand(1);
+
+  hstcad::app::design_options dopt;
+  dopt.catalogues = hstcad::app::default_catalogues();
+  std::string sweep;
+  auto* design = app.add_subcommand("design", "select the components and tabulate the pressure losses of a case");
+  design->add_option("case", dopt.case_path, "case file (TOML)")->required();
+  design->add_option("--catalogues", dopt.catalogues, "catalogue directory")->capture_default_str();
+  design->add_option("--out", dopt.out, "output root; results go to OUT/<case>/")->capture_default_str();
+  design->add_option("--viscosity-sweep", sweep, "sweep the oil viscosity, e.g. \"20 cSt:100 cSt:9\"");
+  design->footer(exit_codes_help);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : static_cast<int>(exit_code::bad_input);
+  }
+
+  try {
+    if (*design) {
+      if (!sweep.empty()) dopt.sweep = sweep;
+      hstcad::app::run_design(dopt, std::cout);
+    }
+    return 0;
+  } catch (const hstcad::input_error& e) {
+    std::cerr << e.what() << '\n';
+    return static_cast<int>(exit_code::bad_input);
+  } catch (const hstcad::infeasible_error& e) {
+    std::cerr << "hstcad: no feasible design: " << e.what() << '\n';
+    return static_cast<int>(exit_code::infeasible);
+  } catch (const hstcad::output_error& e) {
+    std::cerr << "hstcad: " << e.what() << '\n';
+    return static_cast<int>(exit_code::output);
+  } catch (const std::exception& e) {
+    std::cerr << "hstcad: internal error: " << e.what() << '\n';
+    return static_cast<int>(exit_code::internal);
+  }
+}

@@ -1,0 +1,21 @@
+// Writing results without ever leaving a half-written file: every file of a run is first written
+// beside its target under a temporary name, and only when all are complete are they renamed into
+// place. A failure removes the temporaries and leaves the previous results as they were.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hstcad::app {
+
+struct output_file {
+  std::string name;     ///< file name inside the case folder, e.g. "results.json"
+  std::string content;  ///< the bytes to write
+};
+
+/// Writes `files` into `dir` (created if missing). Throws output_error naming the path and the
+/// system's reason; on failure nothing in `dir` has changed.
+void write_atomically(const std::string& dir, const std::vector<output_file>& files);
+
+}  // namespace hstcad::app

@@ -1,0 +1,261 @@
+#include "app/results.hpp"
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace hstcad::app {
+
+namespace {
+
+/// A number for JSON: null when not finite (JSON has no NaN).
+json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json origin(const catalogue::row_origin& o) {
+  return {{"file", o.file}, {"line", o.line}, {"source", o.source}};
+}
+
+json pipe_json(const catalogue::pipe& p, double Q) {
+  const double A = std::numbers::pi / 4 * p.ID * p.ID;
+  return {{"id", p.id},
+          {"dn_mm", p.dn},
+          {"inner_diameter_m", p.ID},
+          {"outer_diameter_m", p.OD},
+          {"wall_thickness_m", p.t()},
+          {"max_pressure_pa", p.p_max},
+          {"elastic_modulus_pa", p.E},
+          {"velocity_m_s", num(Q / A)},
+          {"catalogue", origin(p.origin)}};
+}
+
+json checks_json(const design::candidate& c) {
+  json a = json::array();
+  for (const auto& r : c.checks)
+    a.push_back({{"rule", r.rule},
+                 {"actual", num(r.actual)},
+                 {"limit", num(r.limit)},
+                 {"comparison", r.at_least ? ">=" : "<="},
+                 {"unit", si_unit_of_display(r.unit)},
+                 {"margin", num(r.margin())},
+                 {"ok", r.ok()}});
+  return a;
+}
+
+/// The family key of a selection role ("delivery_pipe" -> "pipes").
+std::string family_of(const std::string& role) {
+  static const std::map<std::string, std::string> m = {
+      {"cylinder", "cylinders"},          {"motor", "motors"},           {"pump", "pumps"},
+      {"suction_pipe", "pipes"},          {"delivery_pipe", "pipes"},    {"return_pipe", "pipes"},
+      {"directional_valve", "directional_valves"}, {"relief_valve", "relief_valves"}, {"filter", "filters"}};
+  return m.at(role);
+}
+
+json loss_item_json(const losses::loss_item& it) {
+  json j = {{"id", it.id},
+            {"label", it.label},
+            {"return_side", it.return_side},
+            {"flow_m3_s", num(it.Q)},
+            {"dp_pa", num(it.dp)},
+            {"coefficient_pa_s2_m6", num(it.coefficient)}};
+  if (it.pipe) {
+    j["length_m"] = it.L;
+    j["t_joints"] = it.n_T;
+    j["l_joints"] = it.n_L;
+    j["inner_diameter_m"] = it.d;
+    j["velocity_m_s"] = num(it.v);
+    j["reynolds"] = num(it.Re);
+    j["regime"] = losses::to_string(it.flow_regime);
+    j["friction_factor"] = num(it.f);
+    j["k_pipe"] = num(it.K_pipe);
+    j["k_joints"] = num(it.K_joints);
+    j["k_contraction"] = num(it.K_contraction);
+    j["k_expansion"] = num(it.K_expansion);
+  }
+  return j;
+}
+
+json losses_json(const losses::loss_table& t) {
+  json items = json::array();
+  for (const auto& it : t.items) items.push_back(loss_item_json(it));
+  return {{"viscosity_m2_s", t.nu},
+          {"items", items},
+          {"total_pa", num(t.total)},
+          {"total_coefficient_pa_s2_m6", num(t.total_coefficient)},
+          {"return_correction", num(t.return_correction)},
+          {"delivery_side_pa", num(t.delivery_side)},
+          {"return_side_pa", num(t.return_side)},
+          {"pump_inlet_pressure_pa", num(t.inlet_pressure)},
+          {"pump_pressure_pa", num(t.pump_pressure)},
+          {"relief_setting_pa", num(t.relief_setting)},
+          {"hydraulic_power_w", num(t.hydraulic_power)},
+          {"shaft_power_w", num(t.shaft_power)}};
+}
+
+}  // namespace
+
+std::string si_unit_of_display(const std::string& display) {
+  static const std::map<std::string, std::string> m = {
+      {"bar", "Pa"}, {"L/min", "m3/s"}, {"rpm", "rad/s"}, {"mm", "m"}, {"cm3/rev", "m3/rad"},
+      {"um", "m"},   {"m/s", "m/s"},    {"", "-"}};
+  const auto it = m.find(display);
+  return it == m.end() ? display : it->second;
+}
+
+json results_json(const design_run& r) {
+  const auto& c = r.input;
+  const auto& d = r.d;
+  json j;
+  j["tool"] = {{"name", "hstcad"}, {"version", HSTCAD_VERSION}};
+  j["case"] = {{"name", c.name},
+               {"path", c.path},
+               {"title", c.title},
+               {"job", c.job},
+               {"circuit", to_string(c.circuit)},
+               {"actuator", to_string(c.actuator)},
+               {"catalogues", r.lib.dir}};
+
+  json des;
+  des["rated_pressure_pa"] = d.p_s;
+  json act;
+  if (d.cyl) {
+    const auto& y = *d.cyl;
+    act = {{"kind", "cylinder"},
+           {"id", y.id},
+           {"type", to_string(y.type)},
+           {"piston_diameter_m", y.D_p},
+           {"rod_diameter_m", y.D_r},
+           {"piston_area_m2", d.A_p},
+           {"annulus_area_m2", d.A_ann},
+           {"max_stroke_m", y.stroke_max},
+           {"max_pressure_pa", y.p_max},
+           {"design_force_n", c.cyl->F * c.cyl->friction_factor},
+           {"catalogue", origin(y.origin)}};
+  } else {
+    const auto& m = *d.mot;
+    act = {{"kind", "motor"},
+           {"id", m.id},
+           {"type", to_string(m.type)},
+           {"displacement_m3_rad", m.D_m},
+           {"max_speed_rad_s", m.n_max},
+           {"max_pressure_pa", m.p_max},
+           {"inertia_kg_m2", m.J_m},
+           {"mechanical_efficiency", m.eta_m},
+           {"volumetric_efficiency", m.eta_v},
+           {"catalogue", origin(m.origin)}};
+    const auto& s = *d.shifted;
+    des["shifted_load"] = {{"gear_ratio", s.N},
+                           {"inertia_kg_m2", s.J},
+                           {"viscous_friction_n_m_s_rad", s.B},
+                           {"torque_n_m", s.M},
+                           {"motor_speed_rad_s", s.Omega_m},
+                           {"motor_torque_n_m", s.M_m}};
+  }
+  des["actuator"] = act;
+  des["load_pressure_pa"] = d.p_load;
+  des["required_flow_m3_s"] = d.Q_req;
+  const auto& p = d.pump;
+  json pj = {{"id", p.id},
+             {"type", to_string(p.type)},
+             {"control", to_string(p.control)},
+             {"construction", to_string(p.construction)},
+             {"displacement_m3_rad", p.D_p},
+             {"max_speed_rad_s", p.n_max},
+             {"max_pressure_pa", p.p_max},
+             {"volumetric_efficiency", p.eta_v},
+             {"mechanical_efficiency", p.eta_m},
+             {"speed_rad_s", c.pump.n},
+             {"theoretical_flow_m3_s", d.Q_th},
+             {"actual_flow_m3_s", d.Q_p}};
+  if (p.ctrl)
+    pj["control_data"] = {{"max_swivel_angle_rad", p.ctrl->phi_max},
+                          {"control_current_min_a", p.ctrl->I_0},
+                          {"control_current_max_a", p.ctrl->I_max},
+                          {"min_swivel_time_s", p.ctrl->T_swivel}};
+  pj["catalogue"] = origin(p.origin);
+  des["pump"] = pj;
+  des["return_flow_m3_s"] = d.Q_ret;
+  if (d.cyl) {
+    des["velocity_forward_m_s"] = d.v_forward;
+    des["velocity_backward_m_s"] = d.v_backward;
+  } else {
+    des["motor_speed_rad_s"] = d.Omega_m;
+  }
+  des["pipes"] = {{"suction", pipe_json(d.suction, d.Q_p)},
+                  {"delivery", pipe_json(d.delivery, d.Q_p)},
+                  {"return", pipe_json(d.ret, d.Q_p)}};
+  if (d.dv)
+    des["directional_valve"] = {{"id", d.dv->id},
+                                {"ng", d.dv->ng},
+                                {"max_pressure_pa", d.dv->p_max},
+                                {"max_flow_m3_s", d.dv->Q_max},
+                                {"catalogue", origin(d.dv->origin)}};
+  else
+    des["directional_valve"] = nullptr;
+  des["relief_valve"] = {{"id", d.rv.id},
+                         {"ng", d.rv.ng},
+                         {"max_pressure_pa", d.rv.p_max},
+                         {"max_flow_m3_s", d.rv.Q_max},
+                         {"catalogue", origin(d.rv.origin)}};
+  des["filter"] = {{"id", d.filter.id},
+                   {"max_flow_m3_s", d.filter.Q_max},
+                   {"filtration_m", d.filter.filtration},
+                   {"loss_coefficient_pa_s2_m6", d.filter.K_f},
+                   {"max_pressure_pa", d.filter.p_max},
+                   {"catalogue", origin(d.filter.origin)}};
+  json cands = json::object();
+  for (const auto& fam : d.candidates) {
+    const std::string key = family_of(fam.role);
+    if (!cands.contains(key)) cands[key] = json::array();
+    for (const auto& e : fam.entries)
+      cands[key].push_back({{"id", e.id},
+                            {"role", fam.role},
+                            {"chosen", e.chosen},
+                            {"feasible", e.feasible()},
+                            {"checks", checks_json(e)}});
+  }
+  des["candidates"] = cands;
+  const auto& R = c.rules;
+  des["rules"] = {{"suction_velocity_max_m_s", R.v_suction_max},
+                  {"delivery_velocity_max_m_s", R.v_delivery_max},
+                  {"pump_margin_hst", R.pump_margin_hst},
+                  {"relief_factor", R.relief_factor},
+                  {"filtration_max_m", R.filtration_max},
+                  {"directional_valve_size_ratio", R.dv_size_ratio},
+                  {"relief_valve_size_ratio", R.rv_size_ratio},
+                  {"t_joint_coefficient", R.K_T},
+                  {"l_joint_coefficient", R.K_L},
+                  {"contraction_coefficient", R.K_contraction},
+                  {"expansion_coefficient", R.K_expansion},
+                  {"transition_reynolds", R.Re_transition},
+                  {"ambient_pressure_pa", R.p_atm},
+                  {"gravity_m_s2", R.g}};
+  j["design"] = des;
+  j["losses"] = losses_json(r.losses);
+  if (!r.sweep.empty()) {
+    json s = json::array();
+    for (const auto& t : r.sweep) s.push_back(losses_json(t));
+    j["viscosity_sweep"] = s;
+  }
+  return j;
+}
+
+std::string losses_csv(const design_run& r) {
+  std::string out =
+      "id,label,flow_m3_s,length_m,t_joints,l_joints,inner_diameter_m,velocity_m_s,reynolds,regime,"
+      "friction_factor,k_pipe,k_joints,k_contraction,k_expansion,coefficient_pa_s2_m6,dp_pa,return_side\n";
+  for (const auto& it : r.losses.items) {
+    if (it.pipe)
+      out += fmt::format("{},{},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
+                         it.id, it.label, it.Q, it.L, it.n_T, it.n_L, it.d, it.v, it.Re,
+                         losses::to_string(it.flow_regime), it.f, it.K_pipe, it.K_joints, it.K_contraction,
+                         it.K_expansion, it.coefficient, it.dp, it.return_side ? 1 : 0);
+    else
+      out += fmt::format("{},{},{:.9g},,,,,,,,,,,,,{:.9g},{:.9g},{}\n", it.id, it.label, it.Q, it.coefficient,
+                         it.dp, it.return_side ? 1 : 0);
+  }
+  return out;
+}
+
+}  // namespace hstcad::app

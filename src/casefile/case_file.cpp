@@ -1,0 +1,515 @@
+#include "casefile/case_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "core/strings.hpp"
+#include "units/units.hpp"
+
+namespace hstcad {
+
+std::string to_string(line_id id) {
+  switch (id) {
+    case line_id::suction: return "suction";
+    case line_id::delivery: return "delivery";
+    case line_id::line_a: return "line_a";
+    case line_id::line_b: return "line_b";
+    case line_id::ret: return "return";
+  }
+  return "?";
+}
+
+namespace {
+
+namespace dim = units::dim;
+
+/// An allowed interval of SI values, with the words used when a value falls outside it.
+struct range {
+  double lo = -INFINITY, hi = INFINITY;
+  bool lo_open = false, hi_open = false;
+  std::string unit;  ///< unit in which the bounds are printed ("" for SI)
+  double scale = 1;  ///< SI per printed unit
+};
+
+range positive_up_to(double hi, std::string unit = "", double scale = 1) {
+  return {0, hi, true, false, std::move(unit), scale};
+}
+range closed(double lo, double hi, std::string unit = "", double scale = 1) {
+  return {lo, hi, false, false, std::move(unit), scale};
+}
+
+std::string describe(const range& r) {
+  const auto b = [&](double x) {
+    return short_number(x / r.scale) + (r.unit.empty() ? "" : " " + r.unit);
+  };
+  if (std::isinf(r.hi)) return fmt::format("must be {} {}", r.lo_open ? "greater than" : "at least", b(r.lo));
+  return fmt::format("must lie in {}{}, {}{}", r.lo_open ? "(" : "[", b(r.lo), b(r.hi), r.hi_open ? ")" : "]");
+}
+
+bool inside(const range& r, double x) {
+  if (r.lo_open ? !(x > r.lo) : !(x >= r.lo)) return false;
+  if (r.hi_open ? !(x < r.hi) : !(x <= r.hi)) return false;
+  return true;
+}
+
+location loc(const std::string& file, const toml::source_region& s) {
+  return {file, static_cast<int>(s.begin.line), static_cast<int>(s.begin.column)};
+}
+
+/// Reads the keys of one TOML table, remembering which were asked for, so that the rest can
+/// be reported as unknown (with the closest known key as a hint).
+class reader {
+ public:
+  reader(const toml::table& t, std::string prefix, case_file& c, problem_list& p)
+      : t_(t), prefix_(std::move(prefix)), c_(c), p_(p) {}
+
+  std::string field(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  location where() const { return loc(c_.path, t_.source()); }
+  location where(const std::string& key) const {
+    if (const auto* n = t_.get(key)) return loc(c_.path, n->source());
+    return where();
+  }
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return t_.contains(key);
+  }
+
+  /// A quantity with a unit; nullopt (and a problem) if missing or bad.
+  std::optional<double> quantity(const std::string& key, const units::dimension& d, const range& r,
+                                 bool required = true) {
+    known_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) missing(key, fmt::format("a {} such as \"{}\"", units::name_of(d), example(d)));
+      return std::nullopt;
+    }
+    const auto at = loc(c_.path, n->source());
+    if (n->is_number()) {
+      const double v = n->value<double>().value_or(0);
+      p_.add(at, field(key), short_number(v),
+             fmt::format("a bare number needs a unit of {}, e.g. \"{}\" (accepted: {})", units::name_of(d),
+                         example(d), units::examples_for(d)));
+      return std::nullopt;
+    }
+    if (!n->is_string()) {
+      p_.add(at, field(key), type_name(*n), fmt::format("expected a {} as a string such as \"{}\"",
+                                                        units::name_of(d), example(d)));
+      return std::nullopt;
+    }
+    const std::string text = n->value<std::string>().value_or("");
+    try {
+      const auto q = units::parse_quantity(text, d);
+      if (!inside(r, q.si)) {
+        p_.add(at, field(key), quote(text), describe(r));
+        return std::nullopt;
+      }
+      c_.given.push_back({field(key), text, q.si, units::si_unit_of(d)});
+      return q.si;
+    } catch (const units::parse_error& e) {
+      p_.add(at, field(key), quote(text), e.what());
+      return std::nullopt;
+    }
+  }
+
+  /// A plain (dimensionless) number.
+  std::optional<double> number(const std::string& key, const range& r, bool required = true) {
+    known_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) missing(key, "a plain number");
+      return std::nullopt;
+    }
+    const auto at = loc(c_.path, n->source());
+    if (!n->is_number()) {
+      p_.add(at, field(key), n->is_string() ? quote(n->value<std::string>().value_or("")) : type_name(*n),
+             "expected a plain number without a unit (this value is dimensionless)");
+      return std::nullopt;
+    }
+    const double v = n->value<double>().value_or(NAN);
+    if (!std::isfinite(v)) {
+      p_.add(at, field(key), short_number(v), "value is not a finite number");
+      return std::nullopt;
+    }
+    if (!inside(r, v)) {
+      p_.add(at, field(key), short_number(v), describe(r));
+      return std::nullopt;
+    }
+    c_.given.push_back({field(key), short_number(v), v, "-"});
+    return v;
+  }
+
+  /// A whole number (joint counts).
+  std::optional<int> count(const std::string& key, int lo, int hi, bool required = true) {
+    known_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) missing(key, "a whole number");
+      return std::nullopt;
+    }
+    const auto at = loc(c_.path, n->source());
+    if (!n->is_integer()) {
+      const std::string v = n->is_floating_point() ? short_number(n->value<double>().value_or(0))
+                            : n->is_string()        ? quote(n->value<std::string>().value_or(""))
+                                                    : type_name(*n);
+      p_.add(at, field(key), v, "expected a whole number");
+      return std::nullopt;
+    }
+    const auto v = n->value<int64_t>().value_or(0);
+    if (v < lo || v > hi) {
+      p_.add(at, field(key), std::to_string(v), fmt::format("must lie in [{}, {}]", lo, hi));
+      return std::nullopt;
+    }
+    c_.given.push_back({field(key), std::to_string(v), static_cast<double>(v), "-"});
+    return static_cast<int>(v);
+  }
+
+  /// A string, optionally restricted to a list of words.
+  std::optional<std::string> text(const std::string& key, const std::vector<std::string>& words = {},
+                                   bool required = true) {
+    known_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required)
+        missing(key, words.empty() ? std::string("a string") : "one of " + quoted_list(words));
+      return std::nullopt;
+    }
+    const auto at = loc(c_.path, n->source());
+    if (!n->is_string()) {
+      p_.add(at, field(key), type_name(*n), "expected a string");
+      return std::nullopt;
+    }
+    std::string v = n->value<std::string>().value_or("");
+    if (!words.empty()) {
+      bool ok = false;
+      for (const auto& w : words) ok = ok || w == v;
+      if (!ok) {
+        const auto hint = closest_match(v, words);
+        p_.add(at, field(key), quote(v),
+               fmt::format("unknown word; accepted: {}{}", quoted_list(words),
+                           hint.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", hint)));
+        return std::nullopt;
+      }
+    }
+    c_.given.push_back({field(key), v, 0, ""});
+    return v;
+  }
+
+  /// A sub-table; nullptr (and a problem when required) if missing or not a table.
+  const toml::table* table(const std::string& key, bool required = true) {
+    known_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) missing(key, "a table [" + field(key) + "]");
+      return nullptr;
+    }
+    if (!n->is_table()) {
+      p_.add(loc(c_.path, n->source()), field(key), type_name(*n), "expected a table [" + field(key) + "]");
+      return nullptr;
+    }
+    return n->as_table();
+  }
+
+  /// Reports a key that is given but must not be (e.g. a reductor key on a cylinder case).
+  void forbid(const std::string& key, const std::string& why) {
+    known_.insert(key);
+    if (t_.contains(key)) p_.add(where(key), field(key), "", why);
+  }
+
+  /// Reports every key that was never asked for.
+  void finish() {
+    std::vector<std::string> known(known_.begin(), known_.end());
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (known_.count(key)) continue;
+      const auto hint = closest_match(key, known);
+      p_.add(loc(c_.path, k.source()), field(key), "",
+             hint.empty() ? fmt::format("unknown key (known here: {})", quoted_list(known))
+                          : fmt::format("unknown key; did you mean \"{}\"?", hint));
+    }
+  }
+
+ private:
+  void missing(const std::string& key, const std::string& what) {
+    p_.add(where(), field(key), "", "missing key; expected " + what);
+  }
+  static std::string quote(const std::string& s) { return "\"" + s + "\""; }
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a number";
+      case toml::node_type::boolean: return "a boolean";
+      default: return "a date or time";
+    }
+  }
+  static std::string example(const units::dimension& d) {
+    if (d == dim::pressure) return "100 bar";
+    if (d == dim::velocity) return "0.15 m/s";
+    if (d == dim::rotational_speed) return "1450 rpm";
+    if (d == dim::force) return "60000 N";
+    if (d == dim::length) return "1200 mm";
+    if (d == dim::torque) return "81.2 N*m";
+    if (d == dim::kinematic_viscosity) return "40 cSt";
+    if (d == dim::density) return "858.2 kg/m3";
+    if (d == dim::inertia) return "7.9 kg*m2";
+    if (d == dim::viscous_friction) return "20 N*m*s/rad";
+    return "1 " + units::si_unit_of(d);
+  }
+
+  const toml::table& t_;
+  std::string prefix_;
+  case_file& c_;
+  problem_list& p_;
+  std::set<std::string> known_;
+};
+
+constexpr double bar = 1e5;
+constexpr double rpm = 2 * 3.14159265358979323846 / 60;
+
+void read_cylinder(reader& load, reader& actuator, case_file& c) {
+  cylinder_load cl;
+  if (auto t = actuator.text("type", words_cylinder_type())) cl.type = *parse_cylinder_type(*t);
+  auto F = load.quantity("force", dim::force, positive_up_to(1e8, "N"));
+  auto k = load.number("friction_factor", closed(1, 3));
+  auto v = load.quantity("velocity", dim::velocity, positive_up_to(10, "m/s"));
+  auto s = load.quantity("stroke", dim::length, positive_up_to(20, "m"));
+  for (const char* key : {"torque", "speed", "inertia", "viscous_friction", "dry_friction"})
+    load.forbid(key, "a cylinder load has force, friction_factor, velocity and stroke; this key is for a motor");
+  if (F && k && v && s) {
+    cl.F = *F;
+    cl.friction_factor = *k;
+    cl.v = *v;
+    cl.stroke = *s;
+    c.cyl = cl;
+  }
+}
+
+void read_motor(reader& load, reader& actuator, reader& top, case_file& c, problem_list& p) {
+  rotational_load rl;
+  if (auto t = actuator.text("type", words_motor_type())) rl.type = *parse_motor_type(*t);
+  auto M = load.quantity("torque", dim::torque, closed(0, 1e7, "N*m"));
+  auto n = load.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, "rpm", rpm));
+  auto J = load.quantity("inertia", dim::inertia, closed(0, 1e6, "kg*m2"));
+  auto B = load.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
+  auto Mf = load.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
+  for (const char* key : {"force", "friction_factor", "velocity", "stroke"})
+    load.forbid(key, "a motor load has torque, speed, inertia, viscous_friction and dry_friction; this key is for a cylinder");
+  if (const auto* rt = top.table("reductor", false)) {
+    reader r(*rt, "reductor", c, p);
+    reductor red;
+    auto N = r.number("ratio", positive_up_to(1000));
+    auto J1 = r.quantity("inertia_load_side", dim::inertia, closed(0, 1e6, "kg*m2"));
+    auto J2 = r.quantity("inertia_motor_side", dim::inertia, closed(0, 1e6, "kg*m2"));
+    auto Br = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
+    auto Mfr = r.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
+    r.finish();
+    if (N && J1 && J2 && Br && Mfr) red = {*N, *J1, *J2, *Br, *Mfr};
+    rl.red = red;
+  }
+  if (M && n && J && B && Mf) {
+    rl.M_l = *M;
+    rl.Omega_l = *n;
+    rl.J_l = *J;
+    rl.B_l = *B;
+    rl.M_fl = *Mf;
+    if (rl.M_l + rl.M_fl <= 0 && rl.B_l <= 0)
+      p.add(load.where("torque"), load.field("torque"), "0 N*m",
+            "the load has no torque, dry friction nor viscous friction: nothing to design for");
+    c.rot = rl;
+  }
+}
+
+void read_line(reader& layout, const std::string& key, line_id id, bool wanted, case_file& c,
+               problem_list& p) {
+  if (!wanted) {
+    layout.forbid(key, c.circuit == circuit_kind::closed
+                           ? "a closed circuit has no directional valve and so no line A or B (Fig. 3.2)"
+                           : "not used in this circuit");
+    return;
+  }
+  const toml::table* t = layout.table(key);
+  if (!t) return;
+  reader r(*t, layout.field(key), c, p);
+  auto L = r.quantity("length", dim::length, positive_up_to(1000, "m"));
+  auto nT = r.count("t_joints", 0, 100);
+  auto nL = r.count("l_joints", 0, 100);
+  r.finish();
+  if (L && nT && nL) c.lines[static_cast<int>(id)] = {true, *L, *nT, *nL};
+}
+
+void read_rules(reader& rules, design_rules& d) {
+  const auto set = [](double& into, std::optional<double> v) {
+    if (v) into = *v;
+  };
+  set(d.v_suction_max, rules.quantity("suction_velocity_max", dim::velocity, positive_up_to(20, "m/s"), false));
+  set(d.v_delivery_max, rules.quantity("delivery_velocity_max", dim::velocity, positive_up_to(30, "m/s"), false));
+  set(d.pump_margin_hst, rules.number("pump_margin_hst", closed(1, 2), false));
+  set(d.relief_factor, rules.number("relief_factor", closed(1, 2), false));
+  set(d.filtration_max, rules.quantity("filtration_max", dim::length, positive_up_to(1e-3, "um", 1e-6), false));
+  set(d.dv_size_ratio, rules.number("directional_valve_size_ratio", positive_up_to(2), false));
+  set(d.rv_size_ratio, rules.number("relief_valve_size_ratio", positive_up_to(2), false));
+  set(d.K_T, rules.number("t_joint_coefficient", closed(0, 10), false));
+  set(d.K_L, rules.number("l_joint_coefficient", closed(0, 10), false));
+  set(d.K_contraction, rules.number("contraction_coefficient", closed(0, 10), false));
+  set(d.K_expansion, rules.number("expansion_coefficient", closed(0, 10), false));
+  set(d.Re_transition, rules.number("transition_reynolds", closed(1000, 5000), false));
+  set(d.p_atm, rules.quantity("ambient_pressure", dim::pressure, closed(0.5e5, 1.1e5, "bar", 1e5), false));
+  set(d.g, rules.quantity("gravity", units::dimension{{1, 0, -2, 0, 0}}, closed(9, 10.5, "m/s2"), false));
+  rules.finish();
+}
+
+}  // namespace
+
+viscosity_sweep parse_viscosity_sweep(const std::string& text, const location& where,
+                                      const std::string& field) {
+  const auto fail = [&](const std::string& rule) {
+    throw_input(where, field, "\"" + text + "\"", rule);
+  };
+  const auto a = text.find(':');
+  const auto b = a == std::string::npos ? a : text.find(':', a + 1);
+  if (a == std::string::npos || b == std::string::npos)
+    fail("expected \"FROM:TO:COUNT\", e.g. \"20 cSt:100 cSt:9\"");
+  viscosity_sweep s;
+  try {
+    s.from = units::parse_quantity(text.substr(0, a), dim::kinematic_viscosity).si;
+    s.to = units::parse_quantity(text.substr(a + 1, b - a - 1), dim::kinematic_viscosity).si;
+  } catch (const units::parse_error& e) {
+    fail(e.what());
+  }
+  const std::string n(trim(text.substr(b + 1)));
+  char* end = nullptr;
+  const long v = std::strtol(n.c_str(), &end, 10);
+  if (n.empty() || *end != '\0' || v < 2 || v > 1000) fail("the count must be a whole number in [2, 1000]");
+  s.n = static_cast<int>(v);
+  const range r = closed(1e-6, 1e-2, "cSt", 1e-6);
+  if (!inside(r, s.from) || !inside(r, s.to)) fail("viscosities " + describe(r));
+  if (!(s.to > s.from)) fail("TO must be greater than FROM");
+  return s;
+}
+
+case_file parse_case(const std::string& text, const std::string& path) {
+  case_file c;
+  c.path = path;
+  c.name = std::filesystem::path(path).stem().string();
+  c.text = text;
+  if (text.find('\0') != std::string::npos)
+    throw_input({path, 0, 0}, "", "", "the file contains NUL bytes; expected a TOML case file");
+  toml::table doc;
+  try {
+    doc = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw_input(loc(path, e.source()), "", "", std::string("malformed TOML: ") + std::string(e.description()));
+  }
+  problem_list p;
+  reader top(doc, "", c, p);
+
+  if (const auto* t = top.table("case")) {
+    reader r(*t, "case", c, p);
+    c.title = r.text("title", {}, false).value_or("");
+    c.job = r.text("job", {}, false).value_or("");
+    if (auto v = r.text("circuit", words_circuit_kind())) c.circuit = *parse_circuit_kind(*v);
+    if (auto v = r.quantity("system_pressure", dim::pressure, positive_up_to(1000 * bar, "bar", bar)))
+      c.p_s = *v;
+    r.finish();
+  }
+
+  const toml::table* at = top.table("actuator");
+  const toml::table* lt = top.table("load");
+  if (at && lt) {
+    reader actuator(*at, "actuator", c, p);
+    reader load(*lt, "load", c, p);
+    if (auto k = actuator.text("kind", words_actuator_kind())) {
+      c.actuator = *parse_actuator_kind(*k);
+      if (c.actuator == actuator_kind::cylinder) {
+        read_cylinder(load, actuator, c);
+        top.forbid("reductor", "a reductor drives a rotational load; this case has a cylinder");
+        if (c.circuit == circuit_kind::closed)
+          p.add(actuator.where("kind"), "actuator.kind", "\"cylinder\"",
+                "a closed HST circuit drives a motor (§2.2.4); use circuit = \"open\" for a cylinder");
+      } else {
+        read_motor(load, actuator, top, c, p);
+      }
+    }
+    actuator.finish();
+    load.finish();
+  }
+
+  if (const auto* t = top.table("pump")) {
+    reader r(*t, "pump", c, p);
+    if (auto v = r.text("type", words_pump_type())) c.pump.type = *parse_pump_type(*v);
+    if (auto v = r.text("control", words_pump_control())) c.pump.control = *parse_pump_control(*v);
+    if (c.pump.type == pump_type::axial_piston) {
+      if (auto v = r.text("construction", {"swash_plate", "bent_axis"}))
+        c.pump.construction = *parse_pump_construction(*v);
+    } else {
+      r.forbid("construction", "only an axial piston pump has a construction (swash_plate or bent_axis)");
+    }
+    if (c.pump.type == pump_type::gear && c.pump.control == pump_control::variable)
+      p.add(r.where("control"), "pump.control", "\"variable\"", "gear pumps are fixed-displacement (§2.3.3)");
+    if (auto v = r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, "rpm", rpm))) c.pump.n = *v;
+    r.finish();
+  }
+
+  if (const auto* t = top.table("oil")) {
+    reader r(*t, "oil", c, p);
+    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, "cSt", 1e-6))) c.oil.nu = *v;
+    if (auto v = r.quantity("density", dim::density, closed(500, 2000, "kg/m3"))) c.oil.rho = *v;
+    if (auto v = r.text("viscosity_sweep", {}, false)) {
+      try {
+        c.sweep = parse_viscosity_sweep(*v, r.where("viscosity_sweep"), "oil.viscosity_sweep");
+      } catch (const input_error& e) {
+        for (const auto& q : e.problems()) p.add(q.where, q.field, q.value, q.rule);
+      }
+    }
+    r.finish();
+  }
+
+  if (const auto* t = top.table("layout")) {
+    reader r(*t, "layout", c, p);
+    if (auto v = r.quantity("tank_height", dim::length, closed(-50, 50, "m"))) c.h_tank = *v;
+    const bool open = c.circuit == circuit_kind::open;
+    read_line(r, "suction", line_id::suction, true, c, p);
+    read_line(r, "delivery", line_id::delivery, true, c, p);
+    read_line(r, "line_a", line_id::line_a, open, c, p);
+    read_line(r, "line_b", line_id::line_b, open, c, p);
+    read_line(r, "return", line_id::ret, true, c, p);
+    r.finish();
+  }
+
+  if (const auto* t = top.table("rules", false)) {
+    reader r(*t, "rules", c, p);
+    read_rules(r, c.rules);
+  }
+  top.finish();
+  p.throw_if_any();
+  return c;
+}
+
+case_file read_case(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw_input({path, 0, 0}, "", "", "no such case file");
+  if (fs::is_directory(path, ec)) throw_input({path, 0, 0}, "", "", "is a directory, expected a case file");
+  constexpr std::uintmax_t max_size = 1 << 20;  // 1 MiB: a case is a page of text
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > max_size)
+    throw_input({path, 0, 0}, "", "", fmt::format("the file has {} bytes; a case file is at most {} bytes", size, max_size));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_input({path, 0, 0}, "", "", "cannot open the case file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (trim(text).empty()) throw_input({path, 0, 0}, "", "", "the case file is empty");
+  return parse_case(text, path);
+}
+
+}  // namespace hstcad

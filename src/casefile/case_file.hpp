@@ -1,0 +1,136 @@
+// A design case: what the engineer asks for, read from a TOML case file and converted to SI.
+//
+// The file describes the circuit (open with a directional valve, Fig. 3.1, or closed HST,
+// Fig. 3.2), the actuator and its load (a cylinder: eq. 2.9–2.11; a motor with an optional
+// reductor: eq. 2.1–2.8), the rated system pressure, the pump and its prime mover, the oil,
+// and the five lines of the layout. Quantities are strings with units ("100 bar"); plain
+// numbers are dimensionless. Reading collects every problem of the file and throws them as
+// one input_error, each as `file:line:column: field: value: rule`. docs/case-format.md is the
+// reference of every key.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "catalogue/kinds.hpp"
+#include "core/error.hpp"
+
+namespace hstcad {
+
+/// A quantity as the user wrote it and in SI, kept for the dossier's requirements page.
+struct given_value {
+  std::string field;    ///< dotted key, e.g. "load.force"
+  std::string written;  ///< as written, e.g. "60000 N" or "1.15"
+  double si = 0;        ///< value in SI
+  std::string si_unit;  ///< e.g. "N"
+};
+
+/// Translational load on a differential cylinder (§2.3.1.1, §2.3.2.1).
+struct cylinder_load {
+  double F = 0;                ///< load force [N]
+  double friction_factor = 1;  ///< cylinder friction: the design force is F·factor (§5.1) [-]
+  double v = 0;                ///< maximum forward velocity [m/s]
+  double stroke = 0;           ///< stroke [m]
+  cylinder_type type = cylinder_type::ab;
+};
+
+/// The reductor between motor and load (Fig. 2.6); absent means N = 1 and no losses.
+struct reductor {
+  double N = 1;      ///< gear ratio, motor speed / load speed (eq. 2.6) [-]
+  double J_r1 = 0;   ///< inertia on the load side [kg*m2]
+  double J_r2 = 0;   ///< inertia on the motor side [kg*m2]
+  double B_r = 0;    ///< viscous friction [N*m*s/rad]
+  double M_fr = 0;   ///< dry friction torque [N*m]
+};
+
+/// Rotational load driven by a hydraulic motor (§2.3.1.2).
+struct rotational_load {
+  double M_l = 0;      ///< load torque [N*m]
+  double Omega_l = 0;  ///< maximum load speed [rad/s]
+  double J_l = 0;      ///< load inertia [kg*m2]
+  double B_l = 0;      ///< load viscous friction [N*m*s/rad]
+  double M_fl = 0;     ///< load dry friction torque [N*m]
+  motor_type type = motor_type::axial_piston;
+  std::optional<reductor> red;
+};
+
+struct pump_request {
+  pump_type type{};
+  pump_control control{};
+  pump_construction construction = pump_construction::none;
+  double n = 0;  ///< prime mover speed [rad/s]
+};
+
+struct oil {
+  double nu = 0;   ///< kinematic viscosity [m2/s]
+  double rho = 0;  ///< density [kg/m3]
+};
+
+/// The five lines of Fig. 3.1/3.2, in the thesis's order LN1..LN5.
+enum class line_id { suction = 0, delivery = 1, line_a = 2, line_b = 3, ret = 4 };
+std::string to_string(line_id id);
+
+struct line_layout {
+  bool present = false;
+  double L = 0;  ///< pipe length [m]
+  int n_T = 0;   ///< number of T joints [-]
+  int n_L = 0;   ///< number of L joints (elbows) [-]
+};
+
+/// The thesis's design constants (§2.3), each overridable in `[rules]`; results list them.
+struct design_rules {
+  double v_suction_max = 1.5;    ///< §2.3.4 i: suction (and return) line velocity limit [m/s]
+  double v_delivery_max = 4.5;   ///< §2.3.4 ii: delivery line velocity limit [m/s]
+  double pump_margin_hst = 1.1;  ///< §2.3.3: pump capacity over the largest demand in HST circuits [-]
+  double relief_factor = 1.1;    ///< relief setting over pump pressure (CADHST, Appendix E) [-]
+  double filtration_max = 10e-6;  ///< §2.3.6: return filter rating [m]
+  double dv_size_ratio = 0.5;    ///< eq. 2.19: NG_dv >= ratio·DN_delivery [-]
+  double rv_size_ratio = 0.4;    ///< eq. 2.21: NG_rv >= DN_delivery/2.5 [-]
+  double K_T = 0.1;              ///< §2.3.7: loss coefficient of a T joint [-]
+  double K_L = 1.3;              ///< §2.3.7: loss coefficient of an L joint [-]
+  double K_contraction = 0.5;    ///< §2.3.7: entry from tank or cylinder into a pipe [-]
+  double K_expansion = 1.0;      ///< §2.3.7: exit from a pipe into tank or cylinder [-]
+  double Re_transition = 2500;   ///< eq. 2.24/2.25: laminar below, turbulent above [-]
+  double p_atm = 1e5;            ///< ambient pressure at the tank surface (CADHST: 1 bar) [Pa]
+  double g = 9.81;               ///< gravity (CADHST) [m/s2]
+};
+
+/// A sweep of the oil viscosity (§5.1): `n` values from `from` to `to`, inclusive [m2/s].
+struct viscosity_sweep {
+  double from = 0, to = 0;
+  int n = 0;
+};
+
+struct case_file {
+  std::string path;       ///< the file as given on the command line
+  std::string name;       ///< case name: the file stem, e.g. "ex1-cylinder"
+  std::string title;      ///< free text from [case]
+  std::string job;        ///< the thesis's job number or a project reference
+  circuit_kind circuit = circuit_kind::open;
+  actuator_kind actuator = actuator_kind::cylinder;
+  double p_s = 0;  ///< rated system pressure [Pa]
+  std::optional<cylinder_load> cyl;
+  std::optional<rotational_load> rot;
+  pump_request pump;
+  struct oil oil;
+  std::array<line_layout, 5> lines{};
+  double h_tank = 0;  ///< height of the tank above the pump (negative: pump above) [m]
+  design_rules rules;
+  std::optional<viscosity_sweep> sweep;
+  std::vector<given_value> given;  ///< every value read, in file order
+  std::string text;                ///< the file as read, for the dossier's appendix
+};
+
+/// Reads a case file. Throws input_error listing every problem found.
+case_file read_case(const std::string& path);
+
+/// Parses case text; `path` is used for messages and the case name.
+case_file parse_case(const std::string& text, const std::string& path);
+
+/// Parses a sweep "20 cSt:100 cSt:9"; throws input_error naming `where` and `field`.
+viscosity_sweep parse_viscosity_sweep(const std::string& text, const location& where,
+                                      const std::string& field);
+
+}  // namespace hstcad

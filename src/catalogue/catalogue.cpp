@@ -1,0 +1,340 @@
+#include "catalogue/catalogue.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "catalogue/csv.hpp"
+#include "core/error.hpp"
+#include "core/strings.hpp"
+#include "units/units.hpp"
+
+namespace hstcad::catalogue {
+
+namespace {
+
+namespace dim = units::dim;
+
+enum class col_kind { text, number, optional_number, word };
+enum class col_rule { none, positive, efficiency, nonnegative };
+
+/// One column of a family's schema. Numbers are converted to SI with `unit` (e.g. "cm3/rev").
+struct column {
+  std::string name;
+  col_kind kind = col_kind::number;
+  std::string unit;                 ///< unit of the cell values, for number columns
+  units::dimension dims{};          ///< dimension of that unit
+  col_rule rule = col_rule::positive;
+  std::vector<std::string> words{};  ///< accepted words, for word columns
+};
+
+column text(std::string name) { return {std::move(name), col_kind::text, "", {}, col_rule::none, {}}; }
+column word(std::string name, std::vector<std::string> words) {
+  return {std::move(name), col_kind::word, "", {}, col_rule::none, std::move(words)};
+}
+column num(std::string name, std::string unit, units::dimension d, col_rule r = col_rule::positive) {
+  return {std::move(name), col_kind::number, std::move(unit), d, r, {}};
+}
+column opt(std::string name, std::string unit, units::dimension d, col_rule r = col_rule::positive) {
+  return {std::move(name), col_kind::optional_number, std::move(unit), d, r, {}};
+}
+column eff(std::string name) { return {std::move(name), col_kind::number, "", dim::none, col_rule::efficiency, {}}; }
+
+// Δp coefficient dimensions: Pa/(m3/s)^k.
+constexpr units::dimension dp_per_q1{{-4, 1, -1, 0, 0}};
+constexpr units::dimension dp_per_q2{{-7, 1, 0, 0, 0}};
+constexpr units::dimension dp_per_q3{{-10, 1, 1, 0, 0}};
+
+const std::map<std::string, std::vector<column>>& schemas() {
+  static const std::map<std::string, std::vector<column>> s = {
+      {"cylinders",
+       {text("id"), word("type", words_cylinder_type()), num("piston_diameter_mm", "mm", dim::length),
+        num("rod_diameter_mm", "mm", dim::length), num("max_stroke_mm", "mm", dim::length),
+        num("max_pressure_bar", "bar", dim::pressure), text("source")}},
+      {"motors",
+       {text("id"), word("type", words_motor_type()),
+        num("displacement_cm3_rev", "cm3/rev", dim::displacement),
+        num("max_speed_rpm", "rpm", dim::rotational_speed), num("max_pressure_bar", "bar", dim::pressure),
+        num("inertia_kg_m2", "kg*m2", dim::inertia), eff("mechanical_efficiency"),
+        eff("volumetric_efficiency"), text("source")}},
+      {"pumps",
+       {text("id"), word("type", words_pump_type()), word("control", words_pump_control()),
+        word("construction", words_pump_construction()),
+        num("displacement_cm3_rev", "cm3/rev", dim::displacement),
+        num("max_speed_rpm", "rpm", dim::rotational_speed), num("max_pressure_bar", "bar", dim::pressure),
+        eff("volumetric_efficiency"), eff("mechanical_efficiency"),
+        opt("max_swivel_angle_deg", "deg", dim::angle),
+        opt("control_current_min_a", "A", dim::current, col_rule::nonnegative),
+        opt("control_current_max_a", "A", dim::current), opt("min_swivel_time_s", "s", dim::time),
+        text("source")}},
+      {"directional_valves",
+       {text("id"), num("ng", "", dim::none), num("max_pressure_bar", "bar", dim::pressure),
+        num("max_flow_l_min", "L/min", dim::volume_flow),
+        num("pa_c1_bar_per_l_min", "bar/(L/min)", dp_per_q1, col_rule::nonnegative),
+        num("pa_c2_bar_per_l_min2", "bar/(L/min)2", dp_per_q2, col_rule::nonnegative),
+        num("pa_c3_bar_per_l_min3", "bar/(L/min)3", dp_per_q3, col_rule::nonnegative),
+        num("bt_c1_bar_per_l_min", "bar/(L/min)", dp_per_q1, col_rule::nonnegative),
+        num("bt_c2_bar_per_l_min2", "bar/(L/min)2", dp_per_q2, col_rule::nonnegative),
+        num("bt_c3_bar_per_l_min3", "bar/(L/min)3", dp_per_q3, col_rule::nonnegative), text("source")}},
+      {"relief_valves",
+       {text("id"), num("ng", "", dim::none), num("max_pressure_bar", "bar", dim::pressure),
+        num("max_flow_l_min", "L/min", dim::volume_flow), text("source")}},
+      {"filters",
+       {text("id"), num("max_flow_l_min", "L/min", dim::volume_flow),
+        num("filtration_um", "um", dim::length),
+        num("loss_coefficient_bar_s2_m6", "bar/(m3/s)2", dim::loss_coefficient),
+        num("max_pressure_bar", "bar", dim::pressure), text("source")}},
+      {"pipes",
+       {text("id"), num("dn_mm", "", dim::none), num("outer_diameter_mm", "mm", dim::length),
+        num("inner_diameter_mm", "mm", dim::length), num("max_pressure_bar", "bar", dim::pressure),
+        num("elastic_modulus_gpa", "GPa", dim::pressure), text("source")}},
+  };
+  return s;
+}
+
+/// The cells of one row, validated against the schema, with SI values for numbers.
+struct checked_row {
+  int line = 0;
+  std::map<std::string, std::string> text;
+  std::map<std::string, std::optional<double>> si;
+  std::string get(const std::string& c) const { return text.at(c); }
+  double num(const std::string& c) const { return si.at(c).value_or(0.0); }
+  std::optional<double> maybe(const std::string& c) const { return si.at(c); }
+};
+
+std::optional<double> parse_number(const std::string& s) {
+  double v = 0;
+  const auto* first = s.data();
+  const auto* last = s.data() + s.size();
+  if (first != last && *first == '+') ++first;
+  auto [p, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc() || p != last || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::vector<checked_row> check_table(const csv_table& t, const std::vector<column>& schema,
+                                     problem_list& problems) {
+  std::vector<std::string> names;
+  for (const auto& c : schema) names.push_back(c.name);
+  // Header: every column known, none missing, none twice.
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < t.header.cells.size(); ++i) {
+    const auto& h = t.header.cells[i];
+    bool known = false;
+    for (const auto& n : names) known = known || n == h;
+    if (!known) {
+      const auto hint = closest_match(h, names);
+      problems.add({t.path, t.header.line, 0}, h, "",
+                   hint.empty() ? "unknown column" : fmt::format("unknown column; did you mean \"{}\"?", hint));
+    } else if (index.count(h)) {
+      problems.add({t.path, t.header.line, 0}, h, "", "column appears twice");
+    } else {
+      index[h] = i;
+    }
+  }
+  for (const auto& n : names)
+    if (!index.count(n)) problems.add({t.path, t.header.line, 0}, n, "", "missing column");
+  if (!problems.empty()) return {};
+  if (t.rows.empty()) problems.add({t.path, t.header.line, 0}, "", "", "the family has no rows");
+
+  std::vector<checked_row> out;
+  std::set<std::string> ids;
+  for (const auto& r : t.rows) {
+    checked_row row;
+    row.line = r.line;
+    if (r.cells.size() != t.header.cells.size()) {
+      problems.add({t.path, r.line, 0}, "", "",
+                   fmt::format("row has {} cells, the header has {}", r.cells.size(), t.header.cells.size()));
+      continue;
+    }
+    bool ok = true;
+    for (const auto& c : schema) {
+      const std::string& cell = r.cells[index.at(c.name)];
+      row.text[c.name] = cell;
+      const auto bad = [&](const std::string& rule) {
+        problems.add({t.path, r.line, 0}, c.name, cell.empty() ? "\"\"" : cell, rule);
+        ok = false;
+      };
+      switch (c.kind) {
+        case col_kind::text:
+          if (cell.empty()) bad("must not be empty");
+          break;
+        case col_kind::word: {
+          bool known = false;
+          for (const auto& w : c.words) known = known || w == cell;
+          if (!known) {
+            const auto hint = closest_match(cell, c.words);
+            bad(fmt::format("unknown word; accepted: {}{}", quoted_list(c.words),
+                            hint.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", hint)));
+          }
+          break;
+        }
+        case col_kind::number:
+        case col_kind::optional_number: {
+          if (cell.empty()) {
+            if (c.kind == col_kind::number) bad("must be a number");
+            row.si[c.name] = std::nullopt;
+            break;
+          }
+          const auto v = parse_number(cell);
+          if (!v) {
+            bad("not a number");
+            break;
+          }
+          if (c.rule == col_rule::positive && !(*v > 0)) bad("must be greater than zero");
+          if (c.rule == col_rule::nonnegative && *v < 0) bad("must not be negative");
+          if (c.rule == col_rule::efficiency && !(*v > 0 && *v <= 1))
+            bad("an efficiency must lie in (0, 1]");
+          row.si[c.name] = c.unit.empty() ? *v : units::to_si(*v, c.unit, c.dims);
+          break;
+        }
+      }
+    }
+    if (ok && !ids.insert(row.get("id")).second) {
+      problems.add({t.path, r.line, 0}, "id", row.get("id"), "duplicate id");
+      ok = false;
+    }
+    if (ok) out.push_back(std::move(row));
+  }
+  return out;
+}
+
+row_origin origin_of(const csv_table& t, const checked_row& r) { return {t.path, r.line, r.get("source")}; }
+
+void fill(const std::string& family, const csv_table& t, const std::vector<checked_row>& rows,
+          library& lib, problem_list& problems) {
+  for (const auto& r : rows) {
+    const auto at = [&](const std::string&) { return location{t.path, r.line, 0}; };
+    if (family == "cylinders") {
+      cylinder c{r.get("id"), *parse_cylinder_type(r.get("type")), r.num("piston_diameter_mm"),
+                 r.num("rod_diameter_mm"), r.num("max_stroke_mm"), r.num("max_pressure_bar"),
+                 origin_of(t, r)};
+      if (c.D_r >= c.D_p)
+        problems.add(at("rod_diameter_mm"), "rod_diameter_mm", r.get("rod_diameter_mm"),
+                     "the rod must be thinner than the piston (" + r.get("piston_diameter_mm") + " mm)");
+      lib.cylinders.push_back(std::move(c));
+    } else if (family == "motors") {
+      lib.motors.push_back({r.get("id"), *parse_motor_type(r.get("type")), r.num("displacement_cm3_rev"),
+                            r.num("max_speed_rpm"), r.num("max_pressure_bar"), r.num("inertia_kg_m2"),
+                            r.num("mechanical_efficiency"), r.num("volumetric_efficiency"),
+                            origin_of(t, r)});
+    } else if (family == "pumps") {
+      pump p{r.get("id"),
+             *parse_pump_type(r.get("type")),
+             *parse_pump_control(r.get("control")),
+             *parse_pump_construction(r.get("construction")),
+             r.num("displacement_cm3_rev"),
+             r.num("max_speed_rpm"),
+             r.num("max_pressure_bar"),
+             r.num("volumetric_efficiency"),
+             r.num("mechanical_efficiency"),
+             std::nullopt,
+             origin_of(t, r)};
+      const std::vector<std::string> ctrl_cols = {"max_swivel_angle_deg", "control_current_min_a",
+                                                  "control_current_max_a", "min_swivel_time_s"};
+      if (p.control == pump_control::variable) {
+        bool all = true;
+        for (const auto& c : ctrl_cols)
+          if (!r.maybe(c)) {
+            problems.add(at(c), c, "\"\"", "a variable pump needs this value (Appendix B)");
+            all = false;
+          }
+        if (all) {
+          p.ctrl = pump_control_data{r.num("max_swivel_angle_deg"), r.num("control_current_min_a"),
+                                     r.num("control_current_max_a"), r.num("min_swivel_time_s")};
+          if (p.ctrl->I_max <= p.ctrl->I_0)
+            problems.add(at("control_current_max_a"), "control_current_max_a", r.get("control_current_max_a"),
+                         "must exceed control_current_min_a (" + r.get("control_current_min_a") + " A)");
+          if (p.ctrl->phi_max >= 3.14159265358979 / 2)
+            problems.add(at("max_swivel_angle_deg"), "max_swivel_angle_deg", r.get("max_swivel_angle_deg"),
+                         "a swivel angle must be below 90 deg");
+        }
+      } else {
+        for (const auto& c : ctrl_cols)
+          if (r.maybe(c))
+            problems.add(at(c), c, r.get(c), "must be empty for a fixed pump");
+      }
+      const bool axial = p.type == pump_type::axial_piston;
+      if (axial && p.construction == pump_construction::none)
+        problems.add(at("construction"), "construction", r.get("construction"),
+                     "an axial piston pump is \"swash_plate\" or \"bent_axis\"");
+      if (!axial && p.construction != pump_construction::none)
+        problems.add(at("construction"), "construction", r.get("construction"),
+                     "only axial piston pumps have a construction; use \"none\"");
+      if (p.type == pump_type::gear && p.control == pump_control::variable)
+        problems.add(at("control"), "control", r.get("control"), "gear pumps are fixed-displacement (§2.3.3)");
+      lib.pumps.push_back(std::move(p));
+    } else if (family == "directional_valves") {
+      lib.directional_valves.push_back(
+          {r.get("id"), r.num("ng"), r.num("max_pressure_bar"), r.num("max_flow_l_min"),
+           cubic_fit{r.num("pa_c1_bar_per_l_min"), r.num("pa_c2_bar_per_l_min2"), r.num("pa_c3_bar_per_l_min3")},
+           cubic_fit{r.num("bt_c1_bar_per_l_min"), r.num("bt_c2_bar_per_l_min2"), r.num("bt_c3_bar_per_l_min3")},
+           origin_of(t, r)});
+    } else if (family == "relief_valves") {
+      lib.relief_valves.push_back(
+          {r.get("id"), r.num("ng"), r.num("max_pressure_bar"), r.num("max_flow_l_min"), origin_of(t, r)});
+    } else if (family == "filters") {
+      lib.filters.push_back({r.get("id"), r.num("max_flow_l_min"), r.num("filtration_um"),
+                             r.num("loss_coefficient_bar_s2_m6"), r.num("max_pressure_bar"), origin_of(t, r)});
+    } else if (family == "pipes") {
+      pipe p{r.get("id"),          r.num("dn_mm"),          r.num("outer_diameter_mm"), r.num("inner_diameter_mm"),
+             r.num("max_pressure_bar"), r.num("elastic_modulus_gpa"), origin_of(t, r)};
+      if (p.ID >= p.OD)
+        problems.add(at("inner_diameter_mm"), "inner_diameter_mm", r.get("inner_diameter_mm"),
+                     "must be smaller than outer_diameter_mm (" + r.get("outer_diameter_mm") + ")");
+      lib.pipes.push_back(std::move(p));
+    }
+  }
+}
+
+void load_table(const std::string& family, const csv_table& t, library& lib, problem_list& problems) {
+  const auto& schema = schemas().at(family);
+  const auto rows = check_table(t, schema, problems);
+  fill(family, t, rows, lib, problems);
+}
+
+}  // namespace
+
+const std::vector<std::string>& family_names() {
+  static const std::vector<std::string> names = {"cylinders",      "motors",  "pumps", "directional_valves",
+                                                  "relief_valves", "filters", "pipes"};
+  return names;
+}
+
+void load_family(const std::string& family, const std::string& text, const std::string& path,
+                 library& into) {
+  HSTCAD_CHECK(schemas().count(family) == 1, "unknown family " + family);
+  problem_list problems;
+  load_table(family, parse_csv(text, path), into, problems);
+  problems.throw_if_any();
+}
+
+library load_library(const std::string& dir) {
+  namespace fs = std::filesystem;
+  library lib;
+  lib.dir = dir;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw_input({dir, 0, 0}, "", "", "the catalogue directory does not exist");
+  problem_list problems;
+  for (const auto& family : family_names()) {
+    const std::string path = (fs::path(dir) / (family + ".csv")).string();
+    lib.files.push_back(path);
+    try {
+      load_table(family, read_csv(path), lib, problems);
+    } catch (const input_error& e) {
+      for (const auto& p : e.problems()) problems.add(p.where, p.field, p.value, p.rule);
+    }
+  }
+  problems.throw_if_any();
+  return lib;
+}
+
+}  // namespace hstcad::catalogue

@@ -1,0 +1,140 @@
+// The component catalogues: one CSV file per family (cylinders, motors, pumps, directional
+// valves, relief valves, filters, pipes), read and validated strictly, converted to SI once.
+//
+// A header names each column with its unit (`displacement_cm3_rev`); every row has an `id`
+// and a `source` saying where the data come from (docs/catalogues.md). Loading checks every
+// cell of a file and reports all problems together as `file:line: column: value: rule`.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "catalogue/kinds.hpp"
+
+namespace hstcad::catalogue {
+
+/// Where a row stands in its file, for messages and the dossier's appendix.
+struct row_origin {
+  std::string file;
+  int line = 0;
+  std::string source;  ///< the row's `source` cell
+};
+
+struct cylinder {
+  std::string id;
+  cylinder_type type{};
+  double D_p = 0;         ///< piston diameter [m]
+  double D_r = 0;         ///< rod diameter [m]
+  double stroke_max = 0;  ///< maximum stroke [m]
+  double p_max = 0;       ///< maximum pressure [Pa]
+  row_origin origin;
+};
+
+struct motor {
+  std::string id;
+  motor_type type{};
+  double D_m = 0;      ///< displacement [m3/rad]
+  double n_max = 0;    ///< maximum speed [rad/s]
+  double p_max = 0;    ///< maximum pressure [Pa]
+  double J_m = 0;      ///< rotor inertia [kg*m2]
+  double eta_m = 0;    ///< mechanical efficiency [-]
+  double eta_v = 0;    ///< volumetric efficiency [-]
+  row_origin origin;
+};
+
+/// The control data of a variable pump (Appendix B): maximum swivel angle, the control current
+/// range of Fig. B.1 (U_max = I_max - I_0, eq. B.1) and the minimum swivel time (eq. B.8).
+struct pump_control_data {
+  double phi_max = 0;     ///< maximum swivel angle [rad]
+  double I_0 = 0;         ///< control current at zero displacement [A]
+  double I_max = 0;       ///< control current at full displacement [A]
+  double T_swivel = 0;    ///< minimum swivel time [s]
+};
+
+struct pump {
+  std::string id;
+  pump_type type{};
+  pump_control control{};
+  pump_construction construction{};
+  double D_p = 0;    ///< (maximum) displacement [m3/rad]
+  double n_max = 0;  ///< maximum speed [rad/s]
+  double p_max = 0;  ///< maximum pressure [Pa]
+  double eta_v = 0;  ///< volumetric efficiency [-]
+  double eta_m = 0;  ///< mechanical efficiency [-]
+  std::optional<pump_control_data> ctrl;  ///< present exactly for variable pumps
+  row_origin origin;
+};
+
+/// Δp = c1·Q + c2·Q² + c3·Q³ (eq. 2.20), Q in m3/s, Δp in Pa.
+struct cubic_fit {
+  double c1 = 0;  ///< [Pa*s/m3]
+  double c2 = 0;  ///< [Pa*s2/m6]
+  double c3 = 0;  ///< [Pa*s3/m9]
+  double operator()(double Q) const { return Q * (c1 + Q * (c2 + Q * c3)); }
+};
+
+struct directional_valve {
+  std::string id;
+  double ng = 0;     ///< nominal size NG [mm]
+  double p_max = 0;  ///< [Pa]
+  double Q_max = 0;  ///< rated flow [m3/s]
+  cubic_fit pa;      ///< path P→A (and P→B)
+  cubic_fit bt;      ///< path B→T (and A→T)
+  row_origin origin;
+};
+
+struct relief_valve {
+  std::string id;
+  double ng = 0;     ///< nominal size NG [mm]
+  double p_max = 0;  ///< [Pa]
+  double Q_max = 0;  ///< [m3/s]
+  row_origin origin;
+};
+
+struct filter {
+  std::string id;
+  double Q_max = 0;       ///< rated flow [m3/s]
+  double filtration = 0;  ///< filtration rating [m]
+  double K_f = 0;         ///< loss coefficient, Δp = K_f·Q² (eq. 2.22) [Pa*s2/m6]
+  double p_max = 0;       ///< [Pa]
+  row_origin origin;
+};
+
+struct pipe {
+  std::string id;
+  double dn = 0;     ///< nominal diameter DN [mm]
+  double OD = 0;     ///< outer diameter [m]
+  double ID = 0;     ///< inner diameter [m]
+  double p_max = 0;  ///< allowed pressure [Pa]
+  double E = 0;      ///< modulus of elasticity of the wall [Pa]
+  double t() const { return (OD - ID) / 2; }  ///< wall thickness [m]
+  row_origin origin;
+};
+
+/// Every family, as loaded from one directory.
+struct library {
+  std::string dir;
+  std::vector<cylinder> cylinders;
+  std::vector<motor> motors;
+  std::vector<pump> pumps;
+  std::vector<directional_valve> directional_valves;
+  std::vector<relief_valve> relief_valves;
+  std::vector<filter> filters;
+  std::vector<pipe> pipes;
+  std::vector<std::string> files;  ///< the files read, in family order
+};
+
+/// The family names, which are also the file stems: "cylinders", "motors", ...
+const std::vector<std::string>& family_names();
+
+/// Loads and validates all seven files of `dir`. Throws input_error listing every problem of
+/// every file (unknown or missing column, non-numeric cell, size <= 0, duplicate id,
+/// efficiency outside (0, 1], unknown word in a kind column, an empty family).
+library load_library(const std::string& dir);
+
+/// Loads one family from CSV text (for tests and `catalogue check`); fills that family only.
+void load_family(const std::string& family, const std::string& text, const std::string& path,
+                 library& into);
+
+}  // namespace hstcad::catalogue

@@ -1,0 +1,121 @@
+#include "catalogue/csv.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/strings.hpp"
+
+namespace hstcad::catalogue {
+
+namespace {
+
+/// Index of the first byte that is not part of valid UTF-8, or npos.
+std::size_t first_invalid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    if (c < 0x80) n = 0;
+    else if ((c >> 5) == 0x6) n = 1;
+    else if ((c >> 4) == 0xE) n = 2;
+    else if ((c >> 3) == 0x1E) n = 3;
+    else return i;
+    if (n > 0 && i + n >= s.size()) return i;
+    for (std::size_t k = 1; k <= n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return i;
+    i += n + 1;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+csv_table parse_csv(const std::string& input, const std::string& path) {
+  std::string text = input;
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
+  if (const auto bad = first_invalid_utf8(text); bad != std::string::npos) {
+    int line = 1;
+    for (std::size_t i = 0; i < bad; ++i) line += text[i] == '\n';
+    throw_input({path, line, 0}, "", "",
+                fmt::format("the file is not UTF-8 text (byte 0x{:02X})", static_cast<unsigned char>(text[bad])));
+  }
+  if (text.find('\0') != std::string::npos)
+    throw_input({path, 0, 0}, "", "", "the file contains NUL bytes; expected CSV text");
+
+  csv_table table;
+  table.path = path;
+  std::vector<csv_row> all;
+  csv_row row;
+  std::string cell;
+  bool in_quotes = false, row_has_content = false;
+  int line = 1, row_line = 1, quote_line = 0;
+  const auto end_cell = [&] {
+    row.cells.emplace_back(trim(cell));
+    cell.clear();
+  };
+  const auto end_row = [&] {
+    end_cell();
+    row.line = row_line;
+    bool blank = true;
+    for (const auto& c : row.cells) blank = blank && c.empty();
+    if (!blank || row_has_content) all.push_back(std::move(row));
+    row = csv_row{};
+    row_has_content = false;
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_quotes) {
+      if (c == '"') {
+        if (i + 1 < text.size() && text[i + 1] == '"') {
+          cell += '"';
+          ++i;
+        } else {
+          in_quotes = false;
+        }
+      } else {
+        if (c == '\n') ++line;
+        cell += c;
+      }
+      continue;
+    }
+    switch (c) {
+      case '"':
+        in_quotes = true;
+        quote_line = line;
+        row_has_content = true;
+        break;
+      case ',':
+        end_cell();
+        row_has_content = true;
+        break;
+      case '\r':
+        break;  // CRLF is accepted
+      case '\n':
+        end_row();
+        ++line;
+        row_line = line;
+        break;
+      default:
+        cell += c;
+    }
+  }
+  if (in_quotes) throw_input({path, quote_line, 0}, "", "", "unterminated quoted cell");
+  if (!cell.empty() || !row.cells.empty()) end_row();
+  if (all.empty()) throw_input({path, 1, 0}, "", "", "the file is empty; expected a header row");
+  table.header = std::move(all.front());
+  table.rows.assign(std::make_move_iterator(all.begin() + 1), std::make_move_iterator(all.end()));
+  return table;
+}
+
+csv_table read_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_input({path, 0, 0}, "", "", "cannot open the catalogue file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_csv(ss.str(), path);
+}
+
+}  // namespace hstcad::catalogue

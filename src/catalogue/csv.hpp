@@ -1,0 +1,29 @@
+// A strict reader of the catalogue CSV files: RFC 4180 fields (quotes allowed), LF or CRLF line
+// endings, an optional UTF-8 byte-order mark. Every row remembers its line so a loader can point
+// the user at the cell that broke a rule.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hstcad::catalogue {
+
+struct csv_row {
+  int line = 0;                    ///< 1-based line number in the file
+  std::vector<std::string> cells;  ///< trimmed cell texts
+};
+
+struct csv_table {
+  std::string path;
+  csv_row header;
+  std::vector<csv_row> rows;  ///< data rows; blank lines are skipped
+};
+
+/// Parses CSV text. Throws input_error (naming path and line) for an unterminated quote or
+/// bytes that are not UTF-8.
+csv_table parse_csv(const std::string& text, const std::string& path);
+
+/// Reads and parses a file; a missing or unreadable file is an input_error.
+csv_table read_csv(const std::string& path);
+
+}  // namespace hstcad::catalogue

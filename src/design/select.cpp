@@ -1,0 +1,290 @@
+#include "design/select.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/strings.hpp"
+
+namespace hstcad::design {
+
+namespace {
+
+using std::numbers::pi;
+constexpr double bar = 1e5;
+constexpr double lpm = 1e-3 / 60;  // m3/s per L/min
+constexpr double rpm = 2 * pi / 60;
+constexpr double cm3_rev = 1e-6 / (2 * pi);
+constexpr double mm = 1e-3;
+
+rule_check at_least(std::string rule, double actual, double limit, std::string unit, double scale) {
+  return {std::move(rule), actual, limit, true, std::move(unit), scale};
+}
+rule_check at_most(std::string rule, double actual, double limit, std::string unit, double scale) {
+  return {std::move(rule), actual, limit, false, std::move(unit), scale};
+}
+
+std::string show(const rule_check& r) {
+  return fmt::format("{}: {} {} (needs {} {} {})", r.rule, short_number(r.actual / r.scale), r.unit,
+                     r.at_least ? ">=" : "<=", short_number(r.limit / r.scale), r.unit);
+}
+
+/// Picks the first entry of `rows` (already in size order) that passes every rule, records
+/// all of them as candidates of `role`, and throws infeasible_error if none passes.
+template <class T>
+const T& choose(const std::string& role, const std::string& what, const std::string& file,
+                const std::vector<const T*>& rows, const std::function<std::vector<rule_check>(const T&)>& rules,
+                design& d) {
+  if (rows.empty()) throw infeasible_error(fmt::format("no {} in {}", what, file));
+  family_candidates fam{role, {}};
+  const T* chosen = nullptr;
+  for (const T* row : rows) {
+    candidate c{row->id, false, rules(*row)};
+    if (!chosen && c.feasible()) {
+      chosen = row;
+      c.chosen = true;
+    }
+    fam.entries.push_back(std::move(c));
+  }
+  if (!chosen) {
+    // The closest entry: fewest failed rules; among equals, the largest.
+    std::size_t best = 0, best_fail = SIZE_MAX;
+    for (std::size_t i = 0; i < fam.entries.size(); ++i) {
+      std::size_t fails = 0;
+      for (const auto& r : fam.entries[i].checks) fails += !r.ok();
+      if (fails <= best_fail) {
+        best_fail = fails;
+        best = i;
+      }
+    }
+    std::string why;
+    for (const auto& r : fam.entries[best].checks)
+      if (!r.ok()) why += (why.empty() ? "" : "; ") + show(r);
+    throw infeasible_error(fmt::format("no {} in {} satisfies every rule; closest: {}, which fails {}", what,
+                                       file, fam.entries[best].id, why));
+  }
+  d.candidates.push_back(std::move(fam));
+  return *chosen;
+}
+
+template <class T, class Pred, class Key>
+std::vector<const T*> sorted(const std::vector<T>& all, Pred keep, Key key) {
+  std::vector<const T*> out;
+  for (const auto& x : all)
+    if (keep(x)) out.push_back(&x);
+  std::stable_sort(out.begin(), out.end(), [&](const T* a, const T* b) { return key(*a) < key(*b); });
+  return out;
+}
+
+std::string file_of(const catalogue::library& lib, const std::string& family) {
+  const auto& names = catalogue::family_names();
+  for (std::size_t i = 0; i < names.size() && i < lib.files.size(); ++i)
+    if (names[i] == family) return lib.files[i];
+  return family + ".csv";
+}
+
+double area(double d) { return pi / 4 * d * d; }
+
+std::string pump_words(const pump_request& p) {
+  std::string s = to_string(p.control) + " " + to_string(p.type);
+  if (p.construction != pump_construction::none) s += " (" + to_string(p.construction) + ")";
+  std::replace(s.begin(), s.end(), '_', ' ');
+  return s + " pump";
+}
+
+}  // namespace
+
+shifted_load shift_load(const rotational_load& l, double J_m) {
+  const reductor r = l.red.value_or(reductor{});
+  shifted_load s;
+  s.N = r.N;
+  s.J = (l.J_l + r.J_r1) / (r.N * r.N) + (J_m + r.J_r2);  // eq. 2.3
+  s.B = l.B_l / (r.N * r.N) + r.B_r;                      // eq. 2.4
+  s.M = (l.M_l + l.M_fl) / r.N + r.M_fr;                  // eq. 2.5
+  s.Omega_m = r.N * l.Omega_l;                            // eq. 2.7
+  s.M_m = s.M + s.B * s.Omega_m;                          // eq. 2.8
+  return s;
+}
+
+design select(const case_file& c, const catalogue::library& lib) {
+  design d;
+  d.circuit = c.circuit;
+  d.actuator = c.actuator;
+  d.p_s = c.p_s;
+  const bool closed = c.circuit == circuit_kind::closed;
+
+  // Steps 1–3: the actuator, its flow demand and its return flow.
+  if (c.actuator == actuator_kind::cylinder) {
+    const auto& L = *c.cyl;
+    const double F = L.F * L.friction_factor;  // §5.1: friction as a factor on the load
+    const auto rows = sorted(
+        lib.cylinders, [&](const catalogue::cylinder& x) { return x.type == L.type; },
+        [](const catalogue::cylinder& x) { return std::pair(x.D_p, x.D_r); });
+    d.cyl = choose<catalogue::cylinder>(
+        "cylinder", "cylinder of type " + to_string(L.type), file_of(lib, "cylinders"), rows,
+        [&](const catalogue::cylinder& x) {
+          return std::vector<rule_check>{
+              at_most("load pressure F/A_p (eq. 2.10)", F / area(x.D_p), c.p_s, "bar", bar),
+              at_least("maximum stroke", x.stroke_max, L.stroke, "mm", mm),
+              at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+        },
+        d);
+    d.A_p = area(d.cyl->D_p);
+    d.A_ann = d.A_p - area(d.cyl->D_r);
+    d.p_load = F / d.A_p;   // eq. 2.10
+    d.Q_req = d.A_p * L.v;  // eq. 2.11
+  } else {
+    const auto& L = *c.rot;
+    const shifted_load s0 = shift_load(L, 0.0);
+    const auto rows = sorted(
+        lib.motors, [&](const catalogue::motor& x) { return x.type == L.type; },
+        [](const catalogue::motor& x) { return x.D_m; });
+    std::string what = to_string(L.type) + " motor";
+    std::replace(what.begin(), what.end(), '_', ' ');
+    d.mot = choose<catalogue::motor>(
+        "motor", what, file_of(lib, "motors"), rows,
+        [&](const catalogue::motor& x) {
+          return std::vector<rule_check>{
+              // eq. 2.13: M_m = Δp·D_m·η_m at the rated pressure
+              at_least("displacement for M_m at the rated pressure (eq. 2.13)", x.D_m,
+                       s0.M_m / (c.p_s * x.eta_m), "cm3/rev", cm3_rev),
+              at_least("speed rating", x.n_max, s0.Omega_m, "rpm", rpm),
+              at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+        },
+        d);
+    d.shifted = shift_load(L, d.mot->J_m);
+    d.p_load = d.shifted->M_m / (d.mot->D_m * d.mot->eta_m);  // eq. 2.13
+    d.Q_req = d.mot->D_m * d.shifted->Omega_m / d.mot->eta_v;  // eq. 4.11 (CADHST: D·n/η_v)
+  }
+
+  // Step 4: the pump. A fixed pump's net flow must cover the demand; a variable pump delivers
+  // the demand, and its geometric capacity must cover it. §2.3.3: 10 % more in HST circuits.
+  {
+    const auto& P = c.pump;
+    const double margin = closed ? c.rules.pump_margin_hst : 1.0;
+    const auto rows = sorted(
+        lib.pumps,
+        [&](const catalogue::pump& x) {
+          return x.type == P.type && x.control == P.control &&
+                 (P.type != pump_type::axial_piston || x.construction == P.construction);
+        },
+        [](const catalogue::pump& x) { return x.D_p; });
+    d.pump = choose<catalogue::pump>(
+        "pump", pump_words(P), file_of(lib, "pumps"), rows,
+        [&](const catalogue::pump& x) {
+          const bool fixed = x.control == pump_control::fixed;
+          const double q = fixed ? x.D_p * P.n * x.eta_v : x.D_p * P.n;  // eq. 2.16 / 2.15
+          const std::string rule =
+              fixed ? fmt::format("net flow D_p·n·η_v at {} rpm (eq. 2.16){}", short_number(P.n / rpm),
+                                  margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "")
+                    : fmt::format("geometric flow D_p·n at {} rpm (eq. 2.15){}", short_number(P.n / rpm),
+                                  margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "");
+          return std::vector<rule_check>{at_least(rule, q, margin * d.Q_req, "L/min", lpm),
+                                         at_least("speed rating", x.n_max, P.n, "rpm", rpm),
+                                         at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+        },
+        d);
+    d.Q_th = d.pump.D_p * P.n;  // eq. 2.15
+    d.Q_p = d.pump.control == pump_control::fixed ? d.Q_th * d.pump.eta_v : d.Q_req;  // eq. 2.16
+  }
+
+  // Updated speeds and the return flow.
+  if (d.cyl) {
+    d.v_forward = d.Q_p / d.A_p;
+    d.v_backward = d.Q_p / d.A_ann;
+    d.Q_ret = d.Q_p * d.A_ann / d.A_p;
+  } else {
+    d.Omega_m = d.Q_p * d.mot->eta_v / d.mot->D_m;
+    d.Q_ret = d.Q_p * d.mot->eta_v;
+  }
+
+  // Step 5: pipes, by the velocity rules of §2.3.4 at the updated flow.
+  const std::string pipes_file = file_of(lib, "pipes");
+  const auto pipe_rows = sorted(
+      lib.pipes, [](const catalogue::pipe&) { return true; }, [](const catalogue::pipe& x) { return x.ID; });
+  const auto velocity = [&](const catalogue::pipe& x) { return d.Q_p / area(x.ID); };
+  d.delivery = choose<catalogue::pipe>(
+      "delivery_pipe", "delivery pipe", pipes_file, pipe_rows,
+      [&](const catalogue::pipe& x) {
+        return std::vector<rule_check>{
+            at_most("delivery velocity (§2.3.4 ii)", velocity(x), c.rules.v_delivery_max, "m/s", 1),
+            at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+      },
+      d);
+  d.suction = choose<catalogue::pipe>(
+      "suction_pipe", "suction pipe", pipes_file, pipe_rows,
+      [&](const catalogue::pipe& x) {
+        return std::vector<rule_check>{
+            at_most("suction velocity (§2.3.4 i)", velocity(x), c.rules.v_suction_max, "m/s", 1)};
+      },
+      d);
+  d.ret = choose<catalogue::pipe>(
+      "return_pipe", "return pipe", pipes_file, pipe_rows,
+      [&](const catalogue::pipe& x) {
+        std::vector<rule_check> r{
+            at_most("return velocity, sized as the suction line (CADHST)", velocity(x), c.rules.v_suction_max,
+                    "m/s", 1),
+            at_least("bore not below the delivery line (§2.3.4 iii)", x.ID, d.delivery.ID, "mm", mm)};
+        // §2.3.4: in the closed circuit both main lines are delivery lines.
+        if (closed) r.push_back(at_least("pressure rating, a main line of the closed circuit (§2.3.4)", x.p_max,
+                                         c.p_s, "bar", bar));
+        return r;
+      },
+      d);
+
+  // Step 6: valves, by the delivery line's nominal size (eq. 2.19, 2.21).
+  const double DN = d.delivery.dn;
+  if (!closed) {
+    const auto rows = sorted(
+        lib.directional_valves, [](const catalogue::directional_valve&) { return true; },
+        [](const catalogue::directional_valve& x) { return x.ng; });
+    d.dv = choose<catalogue::directional_valve>(
+        "directional_valve", "directional valve", file_of(lib, "directional_valves"), rows,
+        [&](const catalogue::directional_valve& x) {
+          return std::vector<rule_check>{
+              at_least(fmt::format("nominal size NG >= {}·DN{} (eq. 2.19)", short_number(c.rules.dv_size_ratio),
+                                   short_number(DN)),
+                       x.ng, c.rules.dv_size_ratio * DN, "", 1),
+              at_least("pressure rating", x.p_max, c.p_s, "bar", bar),
+              at_least("rated flow", x.Q_max, d.Q_p, "L/min", lpm)};
+        },
+        d);
+  }
+  {
+    const auto rows = sorted(
+        lib.relief_valves, [](const catalogue::relief_valve&) { return true; },
+        [](const catalogue::relief_valve& x) { return x.ng; });
+    d.rv = choose<catalogue::relief_valve>(
+        "relief_valve", "relief valve", file_of(lib, "relief_valves"), rows,
+        [&](const catalogue::relief_valve& x) {
+          return std::vector<rule_check>{
+              at_least(fmt::format("nominal size NG >= DN{}/{} (eq. 2.21)", short_number(DN),
+                                   short_number(1 / c.rules.rv_size_ratio)),
+                       x.ng, c.rules.rv_size_ratio * DN, "", 1),
+              at_least("pressure rating", x.p_max, c.p_s, "bar", bar),
+              at_least("rated flow", x.Q_max, d.Q_p, "L/min", lpm)};
+        },
+        d);
+  }
+
+  // Step 7: the return filter, by the maximum flow and its rating (§2.3.6).
+  {
+    const auto rows = sorted(
+        lib.filters, [](const catalogue::filter&) { return true; },
+        [](const catalogue::filter& x) { return std::pair(x.Q_max, -x.filtration); });
+    d.filter = choose<catalogue::filter>(
+        "filter", "return filter", file_of(lib, "filters"), rows,
+        [&](const catalogue::filter& x) {
+          return std::vector<rule_check>{
+              at_least("rated flow at the maximum flow rate (§3.2 step 7)", x.Q_max, d.Q_p, "L/min", lpm),
+              at_most("filtration rating (§2.3.6)", x.filtration, c.rules.filtration_max, "um", 1e-6)};
+        },
+        d);
+  }
+  return d;
+}
+
+}  // namespace hstcad::design

@@ -1,0 +1,97 @@
+// Component selection: the thesis's design algorithm, §3.2 steps 1–8, with the models of §2.3.
+//
+// Each family's choice is the smallest catalogue entry (cylinder by piston area, motor and pump
+// by displacement, pipe by bore, valves by nominal size, filter by rated flow) that satisfies
+// every rule; every entry of the requested kind is kept as a candidate with the margin by which
+// it meets or misses each rule (the thesis's "see all possible solutions together", §VI iii).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "casefile/case_file.hpp"
+#include "catalogue/catalogue.hpp"
+
+namespace hstcad::design {
+
+/// One design rule applied to one catalogue entry: actual >= limit (at_least) or <= limit.
+struct rule_check {
+  std::string rule;      ///< what the rule says, with its thesis reference
+  double actual = 0;     ///< the entry's value [SI]
+  double limit = 0;      ///< the requirement [SI]
+  bool at_least = true;  ///< true: actual must be >= limit; false: <= limit
+  std::string unit;      ///< display unit, e.g. "L/min" (values are still SI here)
+  double scale = 1;      ///< SI per display unit, e.g. 1e5 for bar
+
+  bool ok() const { return at_least ? actual >= limit : actual <= limit; }
+  /// Relative margin: (actual − limit)/limit for ">=", (limit − actual)/limit for "<=".
+  double margin() const { return at_least ? (actual - limit) / limit : (limit - actual) / limit; }
+};
+
+/// A catalogue entry considered for one role, with every rule checked.
+struct candidate {
+  std::string id;
+  bool chosen = false;
+  std::vector<rule_check> checks;
+  bool feasible() const {
+    for (const auto& c : checks)
+      if (!c.ok()) return false;
+    return true;
+  }
+};
+
+/// The candidates of one role ("pump", "delivery_pipe", ...), in size order.
+struct family_candidates {
+  std::string role;
+  std::vector<candidate> entries;
+};
+
+/// A rotational load shifted to the motor shaft (eq. 2.3–2.8). J includes the chosen motor.
+struct shifted_load {
+  double N = 1;        ///< gear ratio [-]
+  double J = 0;        ///< eq. 2.3 [kg*m2]
+  double B = 0;        ///< eq. 2.4 [N*m*s/rad]
+  double M = 0;        ///< eq. 2.5 [N*m]
+  double Omega_m = 0;  ///< eq. 2.7 motor speed [rad/s]
+  double M_m = 0;      ///< eq. 2.8 torque the motor must give, M + B·Ω_m [N*m]
+};
+
+struct design {
+  circuit_kind circuit = circuit_kind::open;
+  actuator_kind actuator = actuator_kind::cylinder;
+  double p_s = 0;  ///< rated system pressure [Pa]
+
+  std::optional<catalogue::cylinder> cyl;
+  double A_p = 0;    ///< piston area [m2]
+  double A_ann = 0;  ///< annulus (rod side) area [m2]
+  std::optional<catalogue::motor> mot;
+  std::optional<shifted_load> shifted;
+
+  double p_load = 0;  ///< pressure the load needs at the actuator (eq. 2.10 / 2.13) [Pa]
+  double Q_req = 0;   ///< flow the actuator needs at full speed (eq. 2.11 / 2.14) [m3/s]
+
+  catalogue::pump pump;
+  double Q_th = 0;  ///< theoretical pump flow D_p·Ω_p (eq. 2.15) [m3/s]
+  double Q_p = 0;   ///< actual pump flow: D_p·Ω_p·η_v (eq. 2.16, fixed) or Q_req (variable) [m3/s]
+  double Q_ret = 0;  ///< return flow: Q_p·A_ann/A_p (cylinder) or Q_p·η_v (motor) [m3/s]
+  double v_forward = 0;   ///< updated cylinder speed, extending [m/s]
+  double v_backward = 0;  ///< updated cylinder speed, retracting [m/s]
+  double Omega_m = 0;     ///< updated motor speed [rad/s]
+
+  catalogue::pipe suction, delivery, ret;
+  std::optional<catalogue::directional_valve> dv;
+  catalogue::relief_valve rv;
+  catalogue::filter filter;
+
+  std::vector<family_candidates> candidates;
+};
+
+/// Shifted load parameters (eq. 2.3–2.8) for a motor of inertia J_m.
+shifted_load shift_load(const rotational_load& load, double J_m);
+
+/// Runs §3.2 steps 1–8. Throws infeasible_error naming the family, the requirement and the
+/// closest entry when no catalogue entry satisfies every rule.
+design select(const case_file& c, const catalogue::library& lib);
+
+}  // namespace hstcad::design

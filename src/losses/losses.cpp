@@ -1,0 +1,135 @@
+#include "losses/losses.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace hstcad::losses {
+
+std::string to_string(regime r) {
+  switch (r) {
+    case regime::laminar: return "laminar";
+    case regime::turbulent: return "turbulent";
+    case regime::none: return "-";
+  }
+  return "?";
+}
+
+loss_item pipe_loss(std::string id, std::string label, const line_layout& layout, double d, double Q, double nu,
+                    double rho, double K_c, double K_e, const design_rules& rules) {
+  using std::numbers::pi;
+  loss_item it;
+  it.id = std::move(id);
+  it.label = std::move(label);
+  it.pipe = true;
+  it.Q = Q;
+  it.L = layout.L;
+  it.n_T = layout.n_T;
+  it.n_L = layout.n_L;
+  it.d = d;
+  const double A = pi / 4 * d * d;
+  it.v = Q / A;
+  it.Re = it.v * d / nu;  // eq. 2.26
+  if (Q <= 0) return it;  // a line without flow has no loss (§3.4)
+  if (it.Re < rules.Re_transition) {
+    it.flow_regime = regime::laminar;
+    it.f = 64 / it.Re;  // eq. 2.24
+  } else {
+    it.flow_regime = regime::turbulent;
+    it.f = 0.332 / std::pow(it.Re, 0.25);  // eq. 2.25
+  }
+  it.K_pipe = it.f * layout.L / d;
+  it.K_joints = rules.K_T * layout.n_T + rules.K_L * layout.n_L;
+  it.K_contraction = K_c;
+  it.K_expansion = K_e;
+  // eq. 2.23: Δp = (K/K_1)·Q² with K_1 = 2A²/ρ
+  it.coefficient = (it.K_pipe + it.K_joints + K_c + K_e) * rho / (2 * A * A);
+  it.dp = it.coefficient * Q * Q;
+  return it;
+}
+
+loss_table tabulate(const case_file& c, const design::design& d, double nu) {
+  loss_table t;
+  t.nu = nu;
+  const auto& R = c.rules;
+  const double rho = c.oil.rho;
+  const auto layout = [&](line_id id) { return c.lines[static_cast<int>(id)]; };
+  // Appendix A: contraction FKC1 = FKC4 = 0.5 (out of tank, out of cylinder), expansion
+  // FKE3 = FKE5 = 1.0 (into cylinder, into tank); L1 and L5 have the suction/return bore.
+  auto suction = pipe_loss("suction", "L1 suction line", layout(line_id::suction), d.suction.ID, d.Q_p, nu, rho,
+                           R.K_contraction, 0, R);
+  auto delivery = pipe_loss("delivery", "L2 delivery line", layout(line_id::delivery), d.delivery.ID, d.Q_p, nu,
+                            rho, 0, 0, R);
+  t.items.push_back(suction);
+  t.items.push_back(delivery);
+  if (d.dv) {
+    loss_item pa;
+    pa.id = "valve_p_a";
+    pa.label = "directional valve P→A";
+    pa.Q = d.Q_p;
+    pa.dp = d.dv->pa(pa.Q);             // eq. 2.20
+    pa.coefficient = pa.dp / (pa.Q * pa.Q);  // its parabolic equivalent (§3.4)
+    t.items.push_back(pa);
+    t.items.push_back(pipe_loss("line_a", "L3 line A", layout(line_id::line_a), d.delivery.ID, d.Q_p, nu, rho, 0,
+                                R.K_expansion, R));
+    auto lb = pipe_loss("line_b", "L4 line B", layout(line_id::line_b), d.delivery.ID, d.Q_ret, nu, rho,
+                        R.K_contraction, 0, R);
+    lb.return_side = true;
+    t.items.push_back(lb);
+    loss_item bt;
+    bt.id = "valve_b_t";
+    bt.label = "directional valve B→T";
+    bt.return_side = true;
+    bt.Q = d.Q_ret;
+    bt.dp = d.dv->bt(bt.Q);
+    bt.coefficient = bt.dp / (bt.Q * bt.Q);
+    t.items.push_back(bt);
+  }
+  auto ret = pipe_loss("return", "L5 return line", layout(line_id::ret), d.ret.ID, d.Q_ret, nu, rho, 0,
+                       R.K_expansion, R);
+  ret.return_side = true;
+  t.items.push_back(ret);
+  loss_item fi;
+  fi.id = "filter";
+  fi.label = "return filter";
+  fi.return_side = true;
+  fi.Q = d.Q_ret;
+  fi.coefficient = d.filter.K_f;
+  fi.dp = fi.coefficient * fi.Q * fi.Q;  // eq. 2.22
+  t.items.push_back(fi);
+
+  // eq. 3.2: return-side coefficients scaled to the pump flow. A cylinder: C = (A_ann/A_p)²
+  // = (1 − D_r²/D_p²)². A motor: the thesis says "multiplied by η_v"; Q_ret = η_v·Q_p makes
+  // the exact factor η_v², which keeps ΔP_t = K_t·Q_p² (eq. 3.1) equal to the tabulated total.
+  const double ratio = d.cyl ? d.A_ann / d.A_p : d.mot->eta_v;
+  t.return_correction = ratio * ratio;
+  double K_delivery = 0, K_return = 0;
+  for (const auto& it : t.items) {
+    if (it.id == "suction") continue;  // the suction loss acts before the pump (inlet pressure)
+    t.total += it.dp;
+    (it.return_side ? t.return_side : t.delivery_side) += it.dp;
+    (it.return_side ? K_return : K_delivery) += it.coefficient;
+  }
+  t.total_coefficient = K_delivery + t.return_correction * K_return;  // eq. 3.1/3.2
+
+  // Pump inlet (absolute): ambient + head of the tank above the pump − suction loss.
+  t.inlet_pressure = R.p_atm + rho * R.g * c.h_tank - suction.dp;
+  // eq. 2.28: ΔP_p = ΔP_l + ΔP_t, the return-side losses acting through the area ratio of the
+  // cylinder (back pressure on the annulus) or directly as the motor's outlet pressure.
+  const double back = d.cyl ? d.A_ann / d.A_p : 1.0;
+  t.pump_pressure = d.p_load + t.delivery_side + back * t.return_side;
+  t.relief_setting = R.relief_factor * t.pump_pressure;
+  t.hydraulic_power = t.pump_pressure * d.Q_p;                                  // eq. 2.27
+  t.shaft_power = t.hydraulic_power / (d.pump.eta_v * d.pump.eta_m);          // eq. 2.17, η_t by eq. 2.18
+  return t;
+}
+
+std::vector<loss_table> sweep(const case_file& c, const design::design& d, const viscosity_sweep& s) {
+  std::vector<loss_table> out;
+  for (int i = 0; i < s.n; ++i) {
+    const double nu = s.from + (s.to - s.from) * i / (s.n - 1);
+    out.push_back(tabulate(c, d, nu));
+  }
+  return out;
+}
+
+}  // namespace hstcad::losses

@@ -1,0 +1,27 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(hstcad_test_main OBJECT main.cpp)
+target_link_libraries(hstcad_test_main PUBLIC Catch2::Catch2)
+
+# hstcad_add_test(NAME SOURCES... LIBS ...): one executable per module, discovered by ctest.
+function(hstcad_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:hstcad_test_main>)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} Catch2::Catch2)
+  target_compile_definitions(${name} PRIVATE
+    HSTCAD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+    HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues"
+    HSTCAD_BINARY="$<TARGET_FILE:hstcad>")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+hstcad_add_test(units_test SOURCES units_test.cpp LIBS hstcad::units)
+hstcad_add_test(casefile_test SOURCES casefile_test.cpp LIBS hstcad::casefile)
+hstcad_add_test(catalogue_test SOURCES catalogue_test.cpp LIBS hstcad::catalogue)
+hstcad_add_test(design_test SOURCES design_test.cpp LIBS hstcad::design)
+hstcad_add_test(losses_test SOURCES losses_test.cpp LIBS hstcad::losses)
+hstcad_add_test(thesis_test SOURCES thesis_test.cpp LIBS hstcad::app)
+hstcad_add_test(cli_test SOURCES cli_test.cpp LIBS hstcad::app)
+add_dependencies(cli_test hstcad)
