@@ -269,7 +269,7 @@ TEST_CASE("A unit of the wrong dimension names both dimensions", "[units]") {
                       Equals("unit \"rad\" is an angle, expected an inertia "
                              "(accepted: kg*m2, kg*cm2, g*cm2)"));
   REQUIRE_THROWS_WITH(parse_quantity("5 kg/m", dim::pressure),
-                      Contains("unit \"kg/m\" is in m^-1*kg, expected a pressure"));
+                      Contains("unit \"kg/m\" is in kg/m, expected a pressure"));
   REQUIRE_THROWS_WITH(parse_quantity("5 bar", dim::none),
                       Contains("expected a dimensionless number"));
   // A volume is not a displacement: the radian is a dimension of its own.
@@ -355,9 +355,9 @@ TEST_CASE("Named dimensions have readable names", "[units]") {
 
 TEST_CASE("An unnamed dimension is named by its SI expression", "[units]") {
   const dimension odd{{-1, 1, 0, 0, 0}};
-  CHECK(name_of(odd) == "m^-1*kg");
-  CHECK(si_unit_of(odd) == "m^-1*kg");
-  CHECK(si_unit_of(dimension{{-1, 1, -2, 1, 0}}) == "m^-1*kg*s^-2*A");
+  CHECK(name_of(odd) == "kg/m");
+  CHECK(si_unit_of(odd) == "kg/m");
+  CHECK(si_unit_of(dimension{{-1, 1, -2, 1, 0}}) == "kg*A/(m*s2)");
 }
 
 TEST_CASE("SI unit strings are written per named dimension", "[units]") {

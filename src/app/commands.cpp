@@ -18,7 +18,7 @@ std::string default_catalogues() {
 design_run compute_design(const design_options& o) {
   design_run r;
   r.input = read_case(o.case_path);
-  if (o.sweep) r.input.sweep = parse_viscosity_sweep(*o.sweep, {"--viscosity-sweep", 0, 0}, "--viscosity-sweep");
+  if (o.sweep) r.input.sweep = parse_viscosity_sweep(*o.sweep, {"command line", 0, 0}, "--viscosity-sweep");
   r.lib = catalogue::load_library(o.catalogues);
   r.d = design::select(r.input, r.lib);
   r.losses = losses::tabulate(r.input, r.d, r.input.oil.nu);

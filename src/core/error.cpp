@@ -1,6 +1,5 @@
 #include "core/error.hpp"
 
-#include <cstdio>
 #include <cstdlib>
 
 #include <fmt/format.h>
@@ -50,9 +49,7 @@ void throw_input(location where, std::string field, std::string value, std::stri
 }
 
 void check_failed(const char* expr, const char* file, int line, const std::string& msg) {
-  std::fprintf(stderr, "hstcad: internal error: %s:%d: check '%s' failed: %s\n", file, line, expr,
-               msg.c_str());
-  std::abort();
+  throw internal_error(fmt::format("{}:{}: check '{}' failed: {}", file, line, expr, msg));
 }
 
 }  // namespace hstcad

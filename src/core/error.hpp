@@ -5,7 +5,7 @@
 // field, value and the rule it broke, so a user fixes them in one go. A design task that no
 // catalogue entry can satisfy is an `infeasible_error` (exit 2). A result that cannot be
 // written is an `output_error` (exit 3). Programmer errors are not these: they are checked
-// with HSTCAD_CHECK and abort with a message.
+// with HSTCAD_CHECK, which throws an internal_error (exit 4).
 #pragma once
 
 #include <stdexcept>
@@ -64,6 +64,12 @@ class infeasible_error : public std::runtime_error {
 class output_error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// A programmer's assumption that did not hold (HSTCAD_CHECK): exit code 4.
+class internal_error : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
 };
 
 /// Exit codes of the hstcad executable.

@@ -420,24 +420,32 @@ const dimension_info* find_dimension(const dimension& d) {
   return nullptr;
 }
 
-/// The generic SI expression, e.g. "m^-1*kg*s^-2", for a dimension without a name.
+/// The generic SI expression for a dimension without a name, e.g. "kg/(m*s2)" or "m/s2":
+/// written in the grammar parse_unit reads, so a user can copy it into a case file.
 std::string generic_si(const dimension& d) {
   static constexpr std::array<std::string_view, 5> base = {"m", "kg", "s", "A", "rad"};
-  std::string out;
+  std::string num, den;
+  int n_den = 0;
   for (std::size_t i = 0; i < base.size(); ++i) {
-    if (d.e[i] == 0) continue;
-    if (!out.empty()) out += '*';
-    out += base[i];
-    if (d.e[i] != 1) out += "^" + std::to_string(d.e[i]);
+    const int e = d.e[i];
+    if (e == 0) continue;
+    std::string& part = e > 0 ? num : den;
+    if (!part.empty()) part += '*';
+    part += base[i];
+    const int a = e > 0 ? e : -e;
+    if (a != 1) part += std::to_string(a);
+    n_den += e < 0;
   }
-  return out.empty() ? "1" : out;
+  if (num.empty() && den.empty()) return "1";
+  if (den.empty()) return num;
+  return (num.empty() ? std::string("1") : num) + "/" + (n_den > 1 ? "(" + den + ")" : den);
 }
 
 bool starts_with_vowel(std::string_view s) {
   return !s.empty() && std::string_view("aeiou").find(s.front()) != std::string_view::npos;
 }
 
-/// "a pressure", "an angle", "dimensionless" or "in m^-1*kg": what follows "is" in a message.
+/// "a pressure", "an angle", "dimensionless" or "in kg/m": what follows "is" in a message.
 std::string describe(const dimension& d) {
   if (d == dim::none) return "dimensionless";
   const dimension_info* info = find_dimension(d);

@@ -1,0 +1,6 @@
+# Benchmarks (Google Benchmark). Run: build/<dir>/bench/design_bench --benchmark_repetitions=10
+add_executable(design_bench design_bench.cpp)
+target_link_libraries(design_bench PRIVATE hstcad::app benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(design_bench PRIVATE
+  HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues")

@@ -1,0 +1,193 @@
+// The hstcad executable as a user runs it: exit codes, messages, and what it writes (or does not).
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct result {
+  int code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+result run(const std::string& args) {
+  const std::string cmd = std::string(HSTCAD_BINARY) + " " + args + " 2>&1";
+  result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// A fresh, empty directory under the system's temp dir, removed at scope end.
+struct temp_dir {
+  fs::path path;
+  temp_dir() {
+    path = fs::temp_directory_path() / ("hstcad-cli-test-" + std::to_string(::getpid()) + "-" +
+                                        std::to_string(counter()++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~temp_dir() { fs::remove_all(path); }
+  static int& counter() {
+    static int c = 0;
+    return c;
+  }
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+
+std::string example(const std::string& name) { return std::string(HSTCAD_EXAMPLES) + "/" + name; }
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+}  // namespace
+
+TEST_CASE("the version flag prints the tool version and the help flag the commands and exit codes") {
+  const auto v = run("--version");
+  CHECK(v.code == 0);
+  CHECK_THAT(v.output, Catch::Matchers::Contains("hstcad " HSTCAD_VERSION));
+  const auto h = run("--help");
+  CHECK(h.code == 0);
+  CHECK_THAT(h.output, Catch::Matchers::Contains("design"));
+  CHECK_THAT(h.output, Catch::Matchers::Contains("2 no feasible design"));
+}
+
+TEST_CASE("design writes results.json with the documented keys and losses.csv") {
+  temp_dir out;
+  const auto r = run("design " + example("ex1-cylinder.toml") + " --out " + q(out.path));
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("pump pressure"));
+  CHECK_THAT(r.output, Catch::Matchers::Contains("CYL-AB-100-70"));
+  const auto dir = out.path / "ex1-cylinder";
+  const auto j = nlohmann::json::parse(read(dir / "results.json"));
+  for (const char* ptr :
+       {"/design/actuator/id", "/design/actuator/piston_diameter_m", "/design/actuator/rod_diameter_m",
+        "/design/load_pressure_pa", "/design/required_flow_m3_s", "/design/pump/id",
+        "/design/pump/displacement_m3_rad", "/design/pump/actual_flow_m3_s", "/design/return_flow_m3_s",
+        "/design/velocity_forward_m_s", "/design/velocity_backward_m_s", "/design/pipes/suction/dn_mm",
+        "/design/pipes/delivery/inner_diameter_m", "/design/pipes/return/dn_mm", "/design/directional_valve/ng",
+        "/design/relief_valve/ng", "/design/filter/id", "/design/candidates/pumps", "/losses/items",
+        "/losses/total_pa", "/losses/total_coefficient_pa_s2_m6", "/losses/pump_inlet_pressure_pa",
+        "/losses/pump_pressure_pa", "/losses/relief_setting_pa", "/losses/hydraulic_power_w",
+        "/losses/shaft_power_w", "/viscosity_sweep"}) {
+    INFO(ptr);
+    CHECK(j.contains(nlohmann::json::json_pointer(ptr)));
+  }
+  CHECK(j["/losses/items"_json_pointer].size() == 8);
+  CHECK(j["/design/pipes/delivery/dn_mm"_json_pointer] == 20);
+  CHECK(j["/losses/pump_pressure_pa"_json_pointer].get<double>() == Approx(96.84238e5).epsilon(1e-4));
+  // Every candidate list marks exactly one chosen entry per role.
+  for (const auto& [family, entries] : j["design"]["candidates"].items()) {
+    std::map<std::string, int> chosen;
+    for (const auto& e : entries) chosen[e["role"]] += e["chosen"].get<bool>();
+    for (const auto& [role, n] : chosen) {
+      INFO(family << " " << role);
+      CHECK(n == 1);
+    }
+  }
+  const std::string csv = read(dir / "losses.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 9);
+  CHECK(csv.rfind("id,label,flow_m3_s,", 0) == 0);
+}
+
+TEST_CASE("a motor case writes the motor's displacement and no directional valve") {
+  temp_dir out;
+  const auto r = run("design " + example("hst-design2.toml") + " --out " + q(out.path));
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(read(out.path / "hst-design2" / "results.json"));
+  CHECK(j["/design/actuator/displacement_m3_rad"_json_pointer].get<double>() ==
+        Approx(22.7e-6 / (2 * 3.141592653589793)));
+  CHECK(j["/design/directional_valve"_json_pointer].is_null());
+  CHECK(j["/losses/items"_json_pointer].size() == 4);
+}
+
+TEST_CASE("a bad case file exits 1 with file, line and column and writes nothing") {
+  temp_dir out;
+  std::string text = read(example("ex1-cylinder.toml"));
+  text.replace(text.find("\"100 bar\""), 9, "100");
+  const auto bad = out.path / "bad.toml";
+  write(bad, text);
+  const auto r = run("design " + q(bad) + " --out " + q(out.path / "o"));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains(bad.string() + ":8:19: case.system_pressure: 100: a bare number"));
+  CHECK_FALSE(fs::exists(out.path / "o"));
+}
+
+TEST_CASE("an infeasible design exits 2 naming the family and writes nothing") {
+  temp_dir out;
+  std::string text = read(example("ex1-cylinder.toml"));
+  text.replace(text.find("\"60000 N\""), 9, "\"6000000 N\"");
+  const auto big = out.path / "big.toml";
+  write(big, text);
+  const auto r = run("design " + q(big) + " --out " + q(out.path / "o"));
+  CHECK(r.code == 2);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("no cylinder of type AB"));
+  CHECK_FALSE(fs::exists(out.path / "o"));
+}
+
+TEST_CASE("a missing catalogue directory exits 1") {
+  temp_dir out;
+  const auto r = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(out.path / "none") +
+                     " --out " + q(out.path));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("the catalogue directory does not exist"));
+}
+
+TEST_CASE("an output path that is a file exits 3 and a failed run leaves earlier results intact") {
+  temp_dir out;
+  write(out.path / "file", "x");
+  const auto r = run("design " + example("ex1-cylinder.toml") + " --out " + q(out.path / "file"));
+  CHECK(r.code == 3);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("cannot"));
+
+  // A good run, then a failing one into the same folder: the first results stay as they were.
+  REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(out.path)).code == 0);
+  const std::string before = read(out.path / "ex1-cylinder" / "results.json");
+  const auto bad = out.path / "ex1-cylinder.toml";
+  std::string text = read(example("ex1-cylinder.toml"));
+  text.replace(text.find("\"0.15 m/s\""), 10, "\"0.15 N\"");
+  write(bad, text);
+  CHECK(run("design " + q(bad) + " --out " + q(out.path)).code == 1);
+  CHECK(read(out.path / "ex1-cylinder" / "results.json") == before);
+  for (const auto& e : fs::directory_iterator(out.path / "ex1-cylinder"))
+    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+}
+
+TEST_CASE("a viscosity sweep on the command line overrides the case's and bad syntax exits 1") {
+  temp_dir out;
+  const auto r = run("design " + example("hst-design1.toml") + " --out " + q(out.path) +
+                     " --viscosity-sweep '10 cSt:50 cSt:5'");
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(read(out.path / "hst-design1" / "results.json"));
+  REQUIRE(j["viscosity_sweep"].size() == 5);
+  CHECK(j["viscosity_sweep"][0]["viscosity_m2_s"].get<double>() == Approx(10e-6));
+  CHECK(j["viscosity_sweep"][4]["viscosity_m2_s"].get<double>() == Approx(50e-6));
+  const auto b = run("design " + example("hst-design1.toml") + " --out " + q(out.path) +
+                     " --viscosity-sweep '10 cSt:50'");
+  CHECK(b.code == 1);
+  CHECK_THAT(b.output, Catch::Matchers::Contains("--viscosity-sweep"));
+}
