@@ -29,7 +29,7 @@ endif()
 set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 
 # One library per module; dependencies point one way:
-# core -> units -> catalogue, casefile -> design -> losses -> app.
+# core -> units -> catalogue -> casefile -> design -> losses -> review -> app.
 add_library(hstcad_core src/core/error.cpp src/core/strings.cpp)
 add_library(hstcad::core ALIAS hstcad_core)
 target_include_directories(hstcad_core PUBLIC src)
@@ -55,9 +55,13 @@ add_library(hstcad_losses src/losses/losses.cpp)
 add_library(hstcad::losses ALIAS hstcad_losses)
 target_link_libraries(hstcad_losses PUBLIC hstcad::design)
 
+add_library(hstcad_review src/review/review.cpp)
+add_library(hstcad::review ALIAS hstcad_review)
+target_link_libraries(hstcad_review PUBLIC hstcad::losses)
+
 add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
-target_link_libraries(hstcad_app PUBLIC hstcad::losses nlohmann_json::nlohmann_json)
+target_link_libraries(hstcad_app PUBLIC hstcad::review nlohmann_json::nlohmann_json)
 target_compile_definitions(hstcad_app PUBLIC
   HSTCAD_VERSION="${PROJECT_VERSION}"
   HSTCAD_SOURCE_CATALOGUES="${HSTCAD_SOURCE_CATALOGUES}")

@@ -545,17 +545,18 @@ TEST_CASE("a broken catalogue file does not stop the rows of later files from be
   auto motors = read_text((dir / "motors.csv").string());
   motors.replace(motors.find(",0.85,0.9,"), 10, ",1.2,0.9,");
   write_file(dir / "motors.csv", motors);
+  std::vector<problem> ps;
   try {
     load_library(dir.string());
-    FAIL("load_library accepted broken files");
   } catch (const input_error& e) {
-    INFO(e.what());
-    REQUIRE(e.problems().size() == 2);
-    CHECK(e.problems()[0].where.file == (dir / "motors.csv").string());
-    CHECK(e.problems()[0].where.line == 2);
-    CHECK(e.problems()[0].field == "mechanical_efficiency");
-    CHECK(e.problems()[1].where.file == (dir / "relief_valves.csv").string());
-    CHECK(e.problems()[1].field == "max_flow_l_min");
+    ps = e.problems();
   }
   fs::remove_all(dir);
+  INFO(input_error(ps).what());
+  REQUIRE(ps.size() == 2);
+  CHECK(ps[0].where.file == (dir / "motors.csv").string());
+  CHECK(ps[0].where.line == 2);
+  CHECK(ps[0].field == "mechanical_efficiency");
+  CHECK(ps[1].where.file == (dir / "relief_valves.csv").string());
+  CHECK(ps[1].field == "max_flow_l_min");
 }

@@ -61,7 +61,12 @@ void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
 std::string example(const std::string& name) { return std::string(HSTCAD_EXAMPLES) + "/" + name; }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) {
+  std::string s = "'";
+  s += p.string();
+  s += '\'';
+  return s;
+}
 
 }  // namespace
 

@@ -23,6 +23,7 @@ design_run compute_design(const design_options& o) {
   r.d = design::select(r.input, r.lib);
   r.losses = losses::tabulate(r.input, r.d, r.input.oil.nu);
   if (r.input.sweep) r.sweep = losses::sweep(r.input, r.d, *r.input.sweep);
+  r.findings = review::review(r.input, r.d, r.losses);
   return r;
 }
 

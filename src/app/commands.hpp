@@ -11,6 +11,7 @@
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
 #include "losses/losses.hpp"
+#include "review/review.hpp"
 
 namespace hstcad::app {
 
@@ -21,6 +22,7 @@ struct design_run {
   design::design d;
   losses::loss_table losses;
   std::vector<losses::loss_table> sweep;  ///< empty unless a viscosity sweep was asked for
+  std::vector<review::finding> findings;
 };
 
 struct design_options {

@@ -233,6 +233,10 @@ json results_json(const design_run& r) {
                   {"gravity_m_s2", R.g}};
   j["design"] = des;
   j["losses"] = losses_json(r.losses);
+  json f = json::array();
+  for (const auto& x : r.findings)
+    f.push_back({{"severity", review::to_string(x.level)}, {"code", x.code}, {"subject", x.subject}, {"message", x.message}});
+  j["findings"] = f;
   if (!r.sweep.empty()) {
     json s = json::array();
     for (const auto& t : r.sweep) s.push_back(losses_json(t));

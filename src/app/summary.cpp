@@ -93,6 +93,11 @@ std::string design_summary(const design_run& r) {
   add(s, "  hydraulic power             {:>12.5f} kW (eq. 2.27)", t.hydraulic_power / 1e3);
   add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f})", t.shaft_power / 1e3,
        d.pump.eta_v * d.pump.eta_m);
+  if (!r.findings.empty()) {
+    add(s, "");
+    add(s, "Findings");
+    for (const auto& f : r.findings) add(s, "  {:<8} {}", review::to_string(f.level), f.message);
+  }
   if (!r.sweep.empty()) {
     add(s, "");
     add(s, "Viscosity sweep (§5.1)");

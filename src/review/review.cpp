@@ -1,0 +1,112 @@
+#include "review/review.hpp"
+
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace hstcad::review {
+
+std::string to_string(severity s) { return s == severity::warning ? "warning" : "info"; }
+
+namespace {
+using std::numbers::pi;
+constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60;
+double area(double d) { return pi / 4 * d * d; }
+}  // namespace
+
+std::vector<finding> review(const case_file& c, const design::design& d, const losses::loss_table& t,
+                            const review_options& o) {
+  std::vector<finding> out;
+  const auto add = [&](severity s, std::string code, std::string subject, std::string msg) {
+    out.push_back({s, std::move(code), std::move(subject), std::move(msg)});
+  };
+  const auto& R = c.rules;
+
+  // Line velocities against §2.3.4.
+  const auto velocity = [&](const char* role, const catalogue::pipe& p, double limit) {
+    const double v = d.Q_p / area(p.ID);
+    if (v > o.near_limit * limit)
+      add(severity::warning, "velocity-near-limit", fmt::format("{} pipe {}", role, p.id),
+          fmt::format("The {} line runs at {:.2f} m/s, {:.0f} % of its {:.1f} m/s limit (§2.3.4).", role, v,
+                      100 * v / limit, limit));
+  };
+  velocity("suction", d.suction, R.v_suction_max);
+  velocity("delivery", d.delivery, R.v_delivery_max);
+  velocity("return", d.ret, R.v_suction_max);
+
+  // Pump ratings at the operating point.
+  const auto& p = d.pump;
+  if (c.pump.n > o.near_limit * p.n_max)
+    add(severity::warning, "pump-speed-near-rating", "pump " + p.id,
+        fmt::format("The pump turns at {:.0f} rpm, {:.0f} % of its {:.0f} rpm rating.", c.pump.n / rpm,
+                    100 * c.pump.n / p.n_max, p.n_max / rpm));
+  if (t.pump_pressure > p.p_max)
+    add(severity::warning, "pump-pressure-over-rating", "pump " + p.id,
+        fmt::format("The pump pressure {:.2f} bar exceeds the pump's {:.0f} bar rating.", t.pump_pressure / bar,
+                    p.p_max / bar));
+  else if (t.pump_pressure > o.near_limit * p.p_max)
+    add(severity::warning, "pump-pressure-near-rating", "pump " + p.id,
+        fmt::format("The pump pressure {:.2f} bar is {:.0f} % of the pump's {:.0f} bar rating.",
+                    t.pump_pressure / bar, 100 * t.pump_pressure / p.p_max, p.p_max / bar));
+  if (t.pump_pressure > d.p_s)
+    add(severity::warning, "pump-pressure-over-system-pressure", "circuit",
+        fmt::format("The pump pressure {:.2f} bar exceeds the rated system pressure {:.0f} bar: the load "
+                    "pressure {:.2f} bar leaves {:.2f} bar for the losses, which take {:.2f} bar.",
+                    t.pump_pressure / bar, d.p_s / bar, d.p_load / bar, (d.p_s - d.p_load) / bar,
+                    (t.pump_pressure - d.p_load) / bar));
+
+  // The relief setting against every rating on the delivery side.
+  const auto setting_over = [&](const std::string& what, double rating) {
+    if (t.relief_setting > rating)
+      add(severity::warning, "relief-setting-over-rating", what,
+          fmt::format("The relief setting {:.2f} bar exceeds the {:.0f} bar rating of the {}.",
+                      t.relief_setting / bar, rating / bar, what));
+  };
+  setting_over("pump " + p.id, p.p_max);
+  setting_over("relief valve " + d.rv.id, d.rv.p_max);
+  setting_over("delivery pipe " + d.delivery.id, d.delivery.p_max);
+  if (d.dv) setting_over("directional valve " + d.dv->id, d.dv->p_max);
+  if (d.cyl) setting_over("cylinder " + d.cyl->id, d.cyl->p_max);
+  if (d.mot) setting_over("motor " + d.mot->id, d.mot->p_max);
+  if (d.circuit == circuit_kind::closed) setting_over("return pipe " + d.ret.id, d.ret.p_max);
+
+  // Cavitation at the pump inlet.
+  if (t.inlet_pressure < o.p_inlet_min)
+    add(severity::warning, "inlet-pressure-low", "pump " + p.id,
+        fmt::format("The pressure at the pump inlet is {:.3f} bar absolute, below {:.2f} bar: risk of "
+                    "cavitation; raise the tank or enlarge the suction line.",
+                    t.inlet_pressure / bar, o.p_inlet_min / bar));
+
+  // The retract stroke of a differential cylinder returns Q_p·A_p/A_ann through the return side,
+  // which the thesis's method (sized at Q_p) does not check.
+  if (d.cyl) {
+    const double Q_back = d.Q_p * d.A_p / d.A_ann;
+    std::vector<std::string> over;
+    if (Q_back > d.filter.Q_max)
+      over.push_back(fmt::format("the filter's {:.0f} L/min rating", d.filter.Q_max / lpm));
+    if (d.dv && Q_back > d.dv->Q_max)
+      over.push_back(fmt::format("the directional valve's {:.0f} L/min rating", d.dv->Q_max / lpm));
+    const double v_back = Q_back / area(d.ret.ID);
+    if (v_back > R.v_suction_max)
+      over.push_back(fmt::format("the return line's {:.1f} m/s limit ({:.2f} m/s)", R.v_suction_max, v_back));
+    if (!over.empty()) {
+      std::string list;
+      for (std::size_t i = 0; i < over.size(); ++i)
+        list += (i == 0 ? "" : (i + 1 == over.size() ? " and " : ", ")) + over[i];
+      add(severity::warning, "retract-return-flow", "cylinder " + d.cyl->id,
+          fmt::format("Retracting, the piston side returns {:.1f} L/min (Q_p·A_p/A_ann), above {}; the "
+                      "thesis sizes the return side at the pump flow only.",
+                      Q_back / lpm, list));
+    }
+  }
+
+  // Turbulent lines: the loss grows with Q^1.75 there, not Q (information for the reviewer).
+  for (const auto& it : t.items)
+    if (it.pipe && it.flow_regime == losses::regime::turbulent)
+      add(severity::info, "turbulent-line", it.label,
+          fmt::format("{} is turbulent (Re {:.0f}); its loss was computed with f = 0.332·Re^-0.25 (eq. 2.25).",
+                      it.label, it.Re));
+  return out;
+}
+
+}  // namespace hstcad::review
