@@ -426,7 +426,7 @@ TEST_CASE("an unknown pump type is named with the accepted words and the word pr
 
 // An unknown word must not make the reader guess a default and then report what follows from
 // that guess: the user made one mistake.
-TEST_CASE("a misspelt axial piston pump type is the only problem reported", "[!shouldfail]") {
+TEST_CASE("a misspelt axial piston pump type is the only problem reported") {
   const auto text = edit(hst2(), "type = \"axial_piston\"\ncontrol", "type = \"axial_pistn\"\ncontrol");
   const auto ps = problems_of(text);
   INFO(input_error(ps).what());
@@ -434,7 +434,7 @@ TEST_CASE("a misspelt axial piston pump type is the only problem reported", "[!s
   CHECK(problem_for(ps, "pump.type").value == "\"axial_pistn\"");
 }
 
-TEST_CASE("a misspelt actuator kind is the only problem reported", "[!shouldfail]") {
+TEST_CASE("a misspelt actuator kind is the only problem reported") {
   const auto text = edit(ex1(), "kind = \"cylinder\"", "kind = \"cylindr\"");
   const auto ps = problems_of(text);
   INFO(input_error(ps).what());
@@ -442,7 +442,7 @@ TEST_CASE("a misspelt actuator kind is the only problem reported", "[!shouldfail
   CHECK_THAT(problem_for(ps, "actuator.kind").rule, Contains("did you mean \"cylinder\""));
 }
 
-TEST_CASE("a misspelt closed circuit is the only problem reported", "[!shouldfail]") {
+TEST_CASE("a misspelt closed circuit is the only problem reported") {
   const auto text = edit(hst2(), "circuit = \"closed\"", "circuit = \"closd\"");
   const auto ps = problems_of(text);
   INFO(input_error(ps).what());

@@ -280,7 +280,7 @@ TEST_CASE("a duplicate id is reported at its second row") {
 
 // check_table records an id only for rows without problems, so a later row with the same id
 // is not reported until the first row is repaired.
-TEST_CASE("a duplicate of an id whose first row has another problem is reported too", "[!shouldfail]") {
+TEST_CASE("a duplicate of an id whose first row has another problem is reported too") {
   const auto ps = problems_of("relief_valves", relief_header + "RV-1,6,630,0,a\nRV-1,6,630,60,b\n", "rv.csv");
   INFO(input_error(ps).what());
   REQUIRE(ps.size() == 2);
@@ -539,7 +539,7 @@ TEST_CASE("header problems in several catalogue files are all reported together"
 // load_library shares one problem list between the files, and check_table stops before the
 // rows when that list is not empty (catalogue.cpp: `if (!problems.empty()) return {};`), so
 // after the first broken file the rows of every later file go unchecked.
-TEST_CASE("a broken catalogue file does not stop the rows of later files from being checked", "[!shouldfail]") {
+TEST_CASE("a broken catalogue file does not stop the rows of later files from being checked") {
   const auto dir = catalogue_copy("several");
   write_file(dir / "relief_valves.csv", relief_header + "RV-1,6,630,sixty,a\n");
   auto motors = read_text((dir / "motors.csv").string());

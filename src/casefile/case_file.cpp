@@ -206,7 +206,11 @@ class reader {
     known_.insert(key);
     const toml::node* n = t_.get(key);
     if (!n) {
-      if (required) missing(key, "a table [" + field(key) + "]");
+      if (required) {
+        // A missing top-level table has no place in the file; a nested one is placed at its parent.
+        const location at = prefix_.empty() ? location{c_.path, 0, 0} : where();
+        p_.add(at, field(key), "", "missing table [" + field(key) + "]");
+      }
       return nullptr;
     }
     if (!n->is_table()) {
@@ -219,7 +223,13 @@ class reader {
   /// Reports a key that is given but must not be (e.g. a reductor key on a cylinder case).
   void forbid(const std::string& key, const std::string& why) {
     known_.insert(key);
-    if (t_.contains(key)) p_.add(where(key), field(key), "", why);
+    if (const toml::node* n = t_.get(key)) p_.add(where(key), field(key), show(*n), why);
+  }
+
+  /// Marks every key as known: used when a problem already reported (an unknown kind) makes
+  /// the rest of the table unreadable, so the user is not told about keys that are fine.
+  void ignore_rest() {
+    for (auto&& [k, v] : t_) known_.insert(std::string(k.str()));
   }
 
   /// Reports every key that was never asked for.
@@ -229,9 +239,11 @@ class reader {
       const std::string key(k.str());
       if (known_.count(key)) continue;
       const auto hint = closest_match(key, known);
+      const std::string what = v.is_table() ? "unknown table" : "unknown key";
       p_.add(loc(c_.path, k.source()), field(key), "",
-             hint.empty() ? fmt::format("unknown key (known here: {})", quoted_list(known))
-                          : fmt::format("unknown key; did you mean \"{}\"?", hint));
+             !hint.empty()    ? fmt::format("{}; did you mean \"{}\"?", what, hint)
+             : known.empty() ? what
+                             : fmt::format("{} (known here: {})", what, quoted_list(known)));
     }
   }
 
@@ -240,6 +252,11 @@ class reader {
     p_.add(where(), field(key), "", "missing key; expected " + what);
   }
   static std::string quote(const std::string& s) { return "\"" + s + "\""; }
+  static std::string show(const toml::node& n) {
+    if (n.is_string()) return quote(n.value<std::string>().value_or(""));
+    if (n.is_number()) return short_number(n.value<double>().value_or(0));
+    return type_name(n);
+  }
   static std::string type_name(const toml::node& n) {
     switch (n.type()) {
       case toml::node_type::table: return "a table";
@@ -328,15 +345,18 @@ void read_motor(reader& load, reader& actuator, reader& top, case_file& c, probl
   }
 }
 
-void read_line(reader& layout, const std::string& key, line_id id, bool wanted, case_file& c,
+/// Whether a line must, must not, or may be given (when the circuit word was not understood).
+enum class want { yes, no, maybe };
+
+void read_line(reader& layout, const std::string& key, line_id id, want wanted, case_file& c,
                problem_list& p) {
-  if (!wanted) {
+  if (wanted == want::no) {
     layout.forbid(key, c.circuit == circuit_kind::closed
                            ? "a closed circuit has no directional valve and so no line A or B (Fig. 3.2)"
                            : "not used in this circuit");
     return;
   }
-  const toml::table* t = layout.table(key);
+  const toml::table* t = layout.table(key, wanted == want::yes);
   if (!t) return;
   reader r(*t, layout.field(key), c, p);
   auto L = r.quantity("length", dim::length, positive_up_to(1000, "m"));
@@ -411,12 +431,16 @@ case_file parse_case(const std::string& text, const std::string& path) {
   }
   problem_list p;
   reader top(doc, "", c, p);
+  bool circuit_known = false;  // an unknown circuit word makes the line set unknown too
 
   if (const auto* t = top.table("case")) {
     reader r(*t, "case", c, p);
     c.title = r.text("title", {}, false).value_or("");
     c.job = r.text("job", {}, false).value_or("");
-    if (auto v = r.text("circuit", words_circuit_kind())) c.circuit = *parse_circuit_kind(*v);
+    if (auto v = r.text("circuit", words_circuit_kind())) {
+      c.circuit = *parse_circuit_kind(*v);
+      circuit_known = true;
+    }
     if (auto v = r.quantity("system_pressure", dim::pressure, positive_up_to(1000 * bar, "bar", bar)))
       c.p_s = *v;
     r.finish();
@@ -427,7 +451,12 @@ case_file parse_case(const std::string& text, const std::string& path) {
   if (at && lt) {
     reader actuator(*at, "actuator", c, p);
     reader load(*lt, "load", c, p);
-    if (auto k = actuator.text("kind", words_actuator_kind())) {
+    const auto k = actuator.text("kind", words_actuator_kind());
+    if (!k) {
+      actuator.ignore_rest();
+      load.ignore_rest();
+      top.has("reductor");
+    } else {
       c.actuator = *parse_actuator_kind(*k);
       if (c.actuator == actuator_kind::cylinder) {
         read_cylinder(load, actuator, c);
@@ -445,15 +474,18 @@ case_file parse_case(const std::string& text, const std::string& path) {
 
   if (const auto* t = top.table("pump")) {
     reader r(*t, "pump", c, p);
-    if (auto v = r.text("type", words_pump_type())) c.pump.type = *parse_pump_type(*v);
+    const auto type = r.text("type", words_pump_type());
+    if (type) c.pump.type = *parse_pump_type(*type);
     if (auto v = r.text("control", words_pump_control())) c.pump.control = *parse_pump_control(*v);
-    if (c.pump.type == pump_type::axial_piston) {
+    if (!type) {
+      r.has("construction");  // cannot tell whether it belongs; the type is the problem
+    } else if (c.pump.type == pump_type::axial_piston) {
       if (auto v = r.text("construction", {"swash_plate", "bent_axis"}))
         c.pump.construction = *parse_pump_construction(*v);
     } else {
       r.forbid("construction", "only an axial piston pump has a construction (swash_plate or bent_axis)");
     }
-    if (c.pump.type == pump_type::gear && c.pump.control == pump_control::variable)
+    if (type && c.pump.type == pump_type::gear && c.pump.control == pump_control::variable)
       p.add(r.where("control"), "pump.control", "\"variable\"", "gear pumps are fixed-displacement (§2.3.3)");
     if (auto v = r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, "rpm", rpm))) c.pump.n = *v;
     r.finish();
@@ -476,12 +508,12 @@ case_file parse_case(const std::string& text, const std::string& path) {
   if (const auto* t = top.table("layout")) {
     reader r(*t, "layout", c, p);
     if (auto v = r.quantity("tank_height", dim::length, closed(-50, 50, "m"))) c.h_tank = *v;
-    const bool open = c.circuit == circuit_kind::open;
-    read_line(r, "suction", line_id::suction, true, c, p);
-    read_line(r, "delivery", line_id::delivery, true, c, p);
-    read_line(r, "line_a", line_id::line_a, open, c, p);
-    read_line(r, "line_b", line_id::line_b, open, c, p);
-    read_line(r, "return", line_id::ret, true, c, p);
+    const want ab = !circuit_known ? want::maybe : c.circuit == circuit_kind::open ? want::yes : want::no;
+    read_line(r, "suction", line_id::suction, want::yes, c, p);
+    read_line(r, "delivery", line_id::delivery, want::yes, c, p);
+    read_line(r, "line_a", line_id::line_a, ab, c, p);
+    read_line(r, "line_b", line_id::line_b, ab, c, p);
+    read_line(r, "return", line_id::ret, want::yes, c, p);
     r.finish();
   }
 

@@ -125,8 +125,14 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
   for (const auto& c : schema) names.push_back(c.name);
   // Header: every column known, none missing, none twice.
   std::map<std::string, std::size_t> index;
+  const std::size_t before = problems.size();
   for (std::size_t i = 0; i < t.header.cells.size(); ++i) {
     const auto& h = t.header.cells[i];
+    if (h.empty()) {
+      problems.add({t.path, t.header.line, 0}, fmt::format("column {}", i + 1), "\"\"",
+                   "empty column name (a stray comma in the header?)");
+      continue;
+    }
     bool known = false;
     for (const auto& n : names) known = known || n == h;
     if (!known) {
@@ -141,7 +147,7 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
   }
   for (const auto& n : names)
     if (!index.count(n)) problems.add({t.path, t.header.line, 0}, n, "", "missing column");
-  if (!problems.empty()) return {};
+  if (problems.size() != before) return {};  // without a sound header no cell can be read
   if (t.rows.empty()) problems.add({t.path, t.header.line, 0}, "", "", "the family has no rows");
 
   std::vector<checked_row> out;
@@ -197,7 +203,7 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
         }
       }
     }
-    if (ok && !ids.insert(row.get("id")).second) {
+    if (!row.get("id").empty() && !ids.insert(row.get("id")).second) {
       problems.add({t.path, r.line, 0}, "id", row.get("id"), "duplicate id");
       ok = false;
     }

@@ -1,6 +1,8 @@
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -38,7 +40,12 @@ void problem_list::add(location where, std::string field, std::string value, std
 }
 
 void problem_list::throw_if_any() const {
-  if (!problems_.empty()) throw input_error(problems_);
+  if (problems_.empty()) return;
+  auto sorted = problems_;
+  std::stable_sort(sorted.begin(), sorted.end(), [](const problem& a, const problem& b) {
+    return std::tie(a.where.file, a.where.line, a.where.column) < std::tie(b.where.file, b.where.line, b.where.column);
+  });
+  throw input_error(std::move(sorted));
 }
 
 void throw_input(location where, std::string field, std::string value, std::string rule) {

@@ -47,7 +47,8 @@ class problem_list {
  public:
   void add(location where, std::string field, std::string value, std::string rule);
   bool empty() const { return problems_.empty(); }
-  /// Throws input_error if any problem was added.
+  std::size_t size() const { return problems_.size(); }
+  /// Throws input_error if any problem was added, the problems ordered by file, line and column.
   void throw_if_any() const;
 
  private:
