@@ -18,6 +18,7 @@ find_package(fmt 9 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HSTCAD_SANITIZE)
@@ -29,7 +30,7 @@ endif()
 set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 
 # One library per module; dependencies point one way:
-# core -> units -> catalogue -> casefile -> design -> losses -> review -> app.
+# core -> units -> catalogue -> casefile -> design -> losses -> review, dynamics -> app.
 add_library(hstcad_core src/core/error.cpp src/core/strings.cpp)
 add_library(hstcad::core ALIAS hstcad_core)
 target_include_directories(hstcad_core PUBLIC src)
@@ -59,9 +60,14 @@ add_library(hstcad_review src/review/review.cpp)
 add_library(hstcad::review ALIAS hstcad_review)
 target_link_libraries(hstcad_review PUBLIC hstcad::losses)
 
+add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
+  src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp)
+add_library(hstcad::dynamics ALIAS hstcad_dynamics)
+target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen)
+
 add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
-target_link_libraries(hstcad_app PUBLIC hstcad::review nlohmann_json::nlohmann_json)
+target_link_libraries(hstcad_app PUBLIC hstcad::review hstcad::dynamics nlohmann_json::nlohmann_json)
 target_compile_definitions(hstcad_app PUBLIC
   HSTCAD_VERSION="${PROJECT_VERSION}"
   HSTCAD_SOURCE_CATALOGUES="${HSTCAD_SOURCE_CATALOGUES}")

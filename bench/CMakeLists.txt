@@ -4,3 +4,6 @@ target_link_libraries(design_bench PRIVATE hstcad::app benchmark::benchmark benc
 target_compile_definitions(design_bench PRIVATE
   HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
   HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues")
+
+add_executable(dynamics_bench dynamics_bench.cpp)
+target_link_libraries(dynamics_bench PRIVATE hstcad::dynamics benchmark::benchmark benchmark::benchmark_main)

@@ -23,6 +23,8 @@ hstcad_add_test(catalogue_test SOURCES catalogue_test.cpp LIBS hstcad::catalogue
 hstcad_add_test(design_test SOURCES design_test.cpp LIBS hstcad::design)
 hstcad_add_test(losses_test SOURCES losses_test.cpp LIBS hstcad::losses)
 hstcad_add_test(review_test SOURCES review_test.cpp LIBS hstcad::review)
+hstcad_add_test(dynamics_numerics_test SOURCES dynamics_numerics_test.cpp LIBS hstcad::dynamics)
+hstcad_add_test(dynamics_test SOURCES dynamics_test.cpp LIBS hstcad::app)
 hstcad_add_test(thesis_test SOURCES thesis_test.cpp LIBS hstcad::app)
 hstcad_add_test(cli_test SOURCES cli_test.cpp LIBS hstcad::app)
 add_dependencies(cli_test hstcad)

@@ -10,6 +10,7 @@
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
+#include "dynamics/runs.hpp"
 #include "losses/losses.hpp"
 #include "review/review.hpp"
 
@@ -32,6 +33,16 @@ struct design_options {
   std::optional<std::string> sweep;     ///< --viscosity-sweep "FROM:TO:N", overrides the case's
 };
 
+/// Everything `hstcad simulate` computes: the design and the dynamics of its HST.
+struct simulate_run {
+  design_run design;
+  dynamics::dynamics_result dyn;
+};
+
+struct simulate_options : design_options {
+  std::optional<std::string> step;  ///< --step, e.g. "1ms"; overrides the case's
+};
+
 /// The default catalogue directory: $HSTCAD_CATALOGUES, else the source tree's catalogues/.
 std::string default_catalogues();
 
@@ -40,5 +51,12 @@ design_run compute_design(const design_options& o);
 
 /// `hstcad design`: compute, print the summary to `out`, write results.json and losses.csv.
 void run_design(const design_options& o, std::ostream& out);
+
+/// Design, then the dynamic model and its step runs; no output is written.
+simulate_run compute_simulation(const simulate_options& o);
+
+/// `hstcad simulate`: compute, print the parameter table, poles and metrics, and write
+/// results.json (with /dynamics), losses.csv and transients.csv.
+void run_simulate(const simulate_options& o, std::ostream& out);
 
 }  // namespace hstcad::app

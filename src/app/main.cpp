@@ -32,6 +32,17 @@ int main(int argc, char** argv) {
   design->add_option("--viscosity-sweep", sweep, "sweep the oil viscosity, e.g. \"20 cSt:100 cSt:9\"");
   design->footer(exit_codes_help);
 
+  hstcad::app::simulate_options sopt;
+  sopt.catalogues = hstcad::app::default_catalogues();
+  std::string step;
+  auto* simulate = app.add_subcommand(
+      "simulate", "design the case, then simulate its HST's step responses with and without pressure compensation");
+  simulate->add_option("case", sopt.case_path, "case file (TOML) of a closed-circuit HST")->required();
+  simulate->add_option("--catalogues", sopt.catalogues, "catalogue directory")->capture_default_str();
+  simulate->add_option("--out", sopt.out, "output root; results go to OUT/<case>/")->capture_default_str();
+  simulate->add_option("--step", step, "step size T, e.g. \"1ms\" (default: the case's, else 1 ms)");
+  simulate->footer(exit_codes_help);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,6 +54,9 @@ int main(int argc, char** argv) {
     if (*design) {
       if (!sweep.empty()) dopt.sweep = sweep;
       hstcad::app::run_design(dopt, std::cout);
+    } else if (*simulate) {
+      if (!step.empty()) sopt.step = step;
+      hstcad::app::run_simulate(sopt, std::cout);
     }
     return 0;
   } catch (const hstcad::input_error& e) {

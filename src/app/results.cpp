@@ -245,6 +245,117 @@ json results_json(const design_run& r) {
   return j;
 }
 
+namespace {
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(num(m(i, k)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json opt(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
+
+json model_json(const dynamics::model_analysis& m) {
+  json re = json::array(), im = json::array();
+  for (const auto& e : m.eigenvalues) {
+    re.push_back(num(e.real()));
+    im.push_back(num(e.imag()));
+  }
+  return {{"a", matrix_json(m.lm.A)},
+          {"b", matrix_json(m.lm.B)},
+          {"c", matrix_json(m.lm.C)},
+          {"eigenvalues_re", re},
+          {"eigenvalues_im", im},
+          {"oscillatory", m.oscillatory},
+          {"natural_frequency_rad_s", opt(m.omega_n)},
+          {"damping_ratio", opt(m.zeta)},
+          {"appendix_b", {{"natural_frequency_rad_s", num(m.estimate.omega_0)}, {"damping_ratio", num(m.estimate.zeta)}}},
+          {"discrete", {{"step_size_s", m.dm.T}, {"g", matrix_json(m.dm.G)}, {"h", matrix_json(m.dm.H)},
+                        {"q", matrix_json(m.dm.Q)}}}};
+}
+
+json metrics_json(const dynamics::signal_metrics& m) {
+  return {{"peak", num(m.peak)},
+          {"peak_time_s", num(m.peak_time)},
+          {"final", num(m.final)},
+          {"steady_state", num(m.steady_state)},
+          {"overshoot_pct", opt(m.overshoot_pct)},
+          {"rise_time_s", opt(m.rise_time)},
+          {"settled", m.settled},
+          {"settling_time_s", opt(m.settling_time)}};
+}
+
+}  // namespace
+
+json dynamics_json(const dynamics::dynamics_result& r) {
+  const auto& s = r.setup;
+  json params = json::object(), table = json::array();
+  for (const auto& row : s.table) {
+    params[row.key] = num(row.si);
+    table.push_back({{"key", row.key}, {"symbol", row.symbol}, {"label", row.label}, {"value", num(row.si)},
+                     {"unit", row.unit}, {"given", row.given}, {"source", row.source}});
+  }
+  json runs = json::array();
+  for (const auto& run : r.runs)
+    runs.push_back({{"name", run.name},
+                    {"model", run.model},
+                    {"step_current_a", num(run.du)},
+                    {"step_torque_n_m", num(run.dm)},
+                    {"duration_s", num(run.duration)},
+                    {"step_size_s", num(run.tr.T)},
+                    {"relief_energy_j", num(run.tr.relief_energy)},
+                    {"relief_open_time_s", num(run.tr.relief_open_time)},
+                    {"metrics", {{"speed", metrics_json(run.speed)},
+                                 {"pressure", metrics_json(run.pressure)},
+                                 {"flow", metrics_json(run.flow)}}}});
+  json bulk = {{"oil_pa", num(s.beta_o)}, {"pipe_pa", num(s.beta_p)}, {"air_pa", num(s.beta_a)},
+               {"air_fraction", num(s.air_fraction)}};
+  return {{"parameters", params},
+          {"parameter_table", table},
+          {"bulk_modulus_parts", bulk},
+          {"pump_control", {{"max_flow_m3_s", num(s.Q_pmax)}, {"max_swivel_angle_rad", num(s.phi_max)},
+                            {"current_range_a", num(s.U_max)}}},
+          {"kp_tuned", s.K_p_tuned},
+          {"target_damping", s.K_p_tuned ? num(s.target_damping) : json(nullptr)},
+          {"operating_point", {{"speed_rad_s", num(s.op.Omega_0)}, {"pressure_pa", num(s.op.P_0)},
+                               {"current_a", num(s.op.U_0)}, {"current_compensated_a", num(s.op.U_0c)}}},
+          {"models", {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
+          {"runs", runs}};
+}
+
+std::string transients_csv(const dynamics::dynamics_result& r) {
+  // Column names from run names: keep them CSV-safe.
+  const auto safe = [](std::string x) {
+    for (auto& ch : x)
+      if (ch == ',' || ch == '"' || ch == '\n') ch = ' ';
+    return x;
+  };
+  std::string out = "t_s";
+  std::size_t n = 0;
+  double T = r.setup.T;
+  for (const auto& run : r.runs) {
+    const std::string base = safe(run.name) + " / " + run.model;
+    out += fmt::format(",{0}: speed_rad_s,{0}: pressure_pa,{0}: flow_m3_s", base);
+    n = std::max(n, run.tr.w.size());
+  }
+  out += '\n';
+  for (std::size_t k = 0; k < n; ++k) {
+    out += fmt::format("{:.6g}", static_cast<double>(k) * T);
+    for (const auto& run : r.runs) {
+      if (k < run.tr.w.size())
+        out += fmt::format(",{:.9g},{:.9g},{:.9g}", run.tr.w[k], run.tr.p[k], run.tr.q[k]);
+      else
+        out += ",,,";
+    }
+    out += '\n';
+  }
+  return out;
+}
+
 std::string losses_csv(const design_run& r) {
   std::string out =
       "id,label,flow_m3_s,length_m,t_joints,l_joints,inner_diameter_m,velocity_m_s,reynolds,regime,"

@@ -15,6 +15,12 @@ using json = nlohmann::ordered_json;
 /// The /case, /design and /losses parts of results.json.
 json results_json(const design_run& r);
 
+/// The /dynamics part of results.json.
+json dynamics_json(const dynamics::dynamics_result& r);
+
+/// transients.csv: t and the three deviations of every run, SI, one column per run and state.
+std::string transients_csv(const dynamics::dynamics_result& r);
+
 /// losses.csv: one row per loss item, SI units in the header.
 std::string losses_csv(const design_run& r);
 

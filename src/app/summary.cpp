@@ -1,5 +1,6 @@
 #include "app/summary.hpp"
 
+#include <complex>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -104,6 +105,64 @@ std::string design_summary(const design_run& r) {
     add(s, "  {:>10} {:>14} {:>16}", "nu [cSt]", "losses [bar]", "pump p [bar]");
     for (const auto& w : r.sweep)
       add(s, "  {:>10.4g} {:>14.5f} {:>16.5f}", w.nu / 1e-6, w.total / bar, w.pump_pressure / bar);
+  }
+  return s;
+}
+
+namespace {
+
+std::string opt_num(const std::optional<double>& v, const char* fmtspec) {
+  return v ? fmt::format(fmt::runtime(fmtspec), *v) : std::string("-");
+}
+
+std::string pole(const std::complex<double>& e) {
+  if (e.imag() == 0) return fmt::format("{:.4g}", e.real());
+  return fmt::format("{:.4g} {} {:.4g}j", e.real(), e.imag() < 0 ? "-" : "+", std::abs(e.imag()));
+}
+
+}  // namespace
+
+std::string dynamics_summary(const dynamics::dynamics_result& r) {
+  std::string s;
+  const auto& st = r.setup;
+  add(s, "Dynamic model parameters (Table 5.1 layout)");
+  add(s, "  {:<7} {:<42} {:>13} {:<11} {}", "symbol", "parameter", "value", "unit", "derived / given");
+  for (const auto& row : st.table)
+    add(s, "  {:<7} {:<42} {:>13.5g} {:<11} {}", row.symbol, row.label, row.si, row.unit,
+        row.given ? "given" : "derived: " + row.source);
+  add(s, "  operating point: Omega_0 {:.4g} rad/s, P_0 {:.3f} bar, U_0 {:.4f} A (compensated {:.4f} A)",
+      st.op.Omega_0, st.op.P_0 / bar, st.op.U_0, st.op.U_0c);
+  add(s, "");
+  add(s, "Poles and damping");
+  for (const auto* m : {&r.uncompensated, &r.compensated}) {
+    add(s, "  {:<14} poles {}, {}, {} 1/s", m->name, pole(m->eigenvalues[0]), pole(m->eigenvalues[1]),
+        pole(m->eigenvalues[2]));
+    if (m->oscillatory)
+      add(s, "  {:<14} dominant pair: omega_n {:.4g} rad/s, zeta {:.4f}; Appendix B estimate omega_0 {:.4g} rad/s, "
+          "zeta {:.4f}",
+          "", *m->omega_n, *m->zeta, m->estimate.omega_0, m->estimate.zeta);
+    else
+      add(s, "  {:<14} overdamped (no complex pair); Appendix B estimate omega_0 {:.4g} rad/s, zeta {:.4f}", "",
+          m->estimate.omega_0, m->estimate.zeta);
+  }
+  for (const auto& run : r.runs) {
+    add(s, "");
+    add(s, "Run \"{}\" on the {} model: du {:.4g} A, dm {:.4g} N*m, {:.3g} s in steps of {:.3g} s", run.name,
+        run.model, run.du, run.dm, run.duration, run.tr.T);
+    add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>10}", "state", "peak", "t_peak", "final",
+        "steady", "overshoot", "rise", "settling");
+    const auto line = [&](const char* name, const dynamics::signal_metrics& m, double scale, const char* unit) {
+      add(s, "  {:<8} {:>12.5g} {:>7.3f}s {:>12.5g} {:>12.5g} {:>10} {:>9} {:>10}  [{}]", name, m.peak / scale,
+          m.peak_time, m.final / scale, m.steady_state / scale, opt_num(m.overshoot_pct, "{:.1f}%"),
+          opt_num(m.rise_time, "{:.3f}s"), m.settled ? fmt::format("{:.3f}s", *m.settling_time) : "not settled",
+          unit);
+    };
+    line("speed", run.speed, 1, "rad/s");
+    line("pressure", run.pressure, bar, "bar");
+    line("flow", run.flow, lpm, "L/min");
+    if (run.tr.relief_open_time > 0)
+      add(s, "  relief valve open {:.3f} s, energy dissipated {:.4g} J", run.tr.relief_open_time,
+          run.tr.relief_energy);
   }
   return s;
 }

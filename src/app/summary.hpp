@@ -11,4 +11,7 @@ namespace hstcad::app {
 
 std::string design_summary(const design_run& r);
 
+/// The parameter table, the poles and damping of both models and a metrics table per run.
+std::string dynamics_summary(const dynamics::dynamics_result& r);
+
 }  // namespace hstcad::app

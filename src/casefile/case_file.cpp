@@ -387,7 +387,117 @@ void read_rules(reader& rules, design_rules& d) {
   rules.finish();
 }
 
+/// "10 %" (a share of a basis) or an absolute quantity of dimension `d`.
+std::optional<step_amount> read_step(reader& r, const std::string& key, const units::dimension& d,
+                                     problem_list& p) {
+  if (!r.has(key)) return std::nullopt;
+  const location at = r.where(key);
+  const auto text = r.text(key);
+  if (!text) return std::nullopt;
+  const std::string t(trim(*text));
+  if (!t.empty() && t.back() == '%') {
+    const std::string num(trim(t.substr(0, t.size() - 1)));
+    char* end = nullptr;
+    const double v = std::strtod(num.c_str(), &end);
+    if (num.empty() || *end != '\0' || !std::isfinite(v) || std::abs(v) > 1000) {
+      p.add(at, r.field(key), "\"" + t + "\"", "a percentage must be a number in [-1000, 1000] followed by %");
+      return std::nullopt;
+    }
+    return step_amount{true, v};
+  }
+  try {
+    const auto q = units::parse_quantity(t, d);
+    return step_amount{false, q.si};
+  } catch (const units::parse_error& e) {
+    p.add(at, r.field(key), "\"" + t + "\"",
+          std::string(e.what()) + "; or a percentage such as \"20 %\"");
+    return std::nullopt;
+  }
+}
+
+void read_dynamics(reader& top, case_file& c, problem_list& p) {
+  const toml::table* t = top.table("dynamics", false);
+  if (!t) return;
+  auto& D = c.dynamics;
+  D.present = true;
+  reader r(*t, "dynamics", c, p);
+  D.where = r.where();
+  D.operating_speed = r.quantity("operating_speed", dim::rotational_speed, positive_up_to(20000 * rpm, "rpm", rpm), false);
+  D.oil_bulk_modulus = r.quantity("oil_bulk_modulus", dim::pressure, closed(1e8, 1e10, "Pa"), false);
+  D.air_fraction = r.number("air_fraction", closed(0, 0.5), false);
+  if (auto v = r.text("air_process", {"isothermal", "adiabatic"}, false))
+    D.air = *v == "isothermal" ? air_process::isothermal : air_process::adiabatic;
+  D.air_pressure = r.quantity("air_pressure", dim::pressure, positive_up_to(1000 * bar, "bar", bar), false);
+  D.added_volume = r.quantity("added_volume", dim::volume, closed(0, 10, "m3"), false).value_or(0);
+  D.basis_current = r.quantity("basis_current", dim::current, positive_up_to(100, "A"), false);
+  D.target_damping = r.number("target_damping", positive_up_to(2), false);
+  D.step = r.quantity("step", dim::time, positive_up_to(1, "s"), false);
+  D.J = r.quantity("inertia", dim::inertia, positive_up_to(1e6, "kg*m2"), false);
+  D.B = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"), false);
+  D.M = r.quantity("load_torque", dim::torque, closed(0, 1e7, "N*m"), false);
+  D.D_m = r.quantity("displacement", dim::displacement, positive_up_to(1e-2, "m3/rad"), false);
+  D.eta_m = r.number("mechanical_efficiency", positive_up_to(1), false);
+  D.eta_v = r.number("volumetric_efficiency", positive_up_to(1), false);
+  D.beta_e = r.quantity("bulk_modulus", dim::pressure, positive_up_to(1e11, "Pa"), false);
+  D.V = r.quantity("volume", dim::volume, positive_up_to(10, "m3"), false);
+  D.K_q = r.quantity("kq", dim::flow_gain, positive_up_to(1, "m3/(rad*s)"), false);
+  D.K_s = r.quantity("ks", dim::angle_per_current, positive_up_to(1e3, "rad/A"), false);
+  D.tau_p = r.quantity("tau_p", dim::time, positive_up_to(100, "s"), false);
+  D.K_p = r.quantity("kp", dim::angle_per_pressure, closed(0, 1e-3, "rad/Pa"), false);
+  D.relief_setting = r.quantity("relief_setting", dim::pressure, positive_up_to(1000 * bar, "bar", bar), false);
+  if (D.target_damping && D.K_p)
+    p.add(r.where("target_damping"), "dynamics.target_damping", short_number(*D.target_damping),
+          "give either kp or target_damping, not both");
+
+  r.has("scenario");
+  if (const toml::node* n = t->get("scenario")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) {
+      p.add(loc(c.path, n->source()), "dynamics.scenario", "",
+            "expected an array of tables [[dynamics.scenario]]");
+    } else {
+      std::size_t i = 0;
+      for (const auto& e : *arr) {
+        const toml::table& st = *e.as_table();
+        reader sr(st, fmt::format("dynamics.scenario[{}]", i++), c, p);
+        scenario_request s;
+        s.where = sr.where();
+        s.name = sr.text("name").value_or("");
+        s.current = read_step(sr, "current", dim::current, p);
+        s.torque = read_step(sr, "torque", dim::torque, p);
+        s.duration = sr.quantity("duration", dim::time, positive_up_to(3600, "s"), false);
+        if (!sr.has("current") && !sr.has("torque"))
+          p.add(s.where, sr.field("current"), "", "a scenario needs a step in current, torque or both");
+        if (sr.has("models")) {
+          const toml::node* m = st.get("models");
+          const toml::array* ma = m->as_array();
+          s.uncompensated = s.compensated = false;
+          bool ok = ma != nullptr && !ma->empty();
+          if (ma)
+            for (const auto& w : *ma) {
+              const auto word = w.value<std::string>();
+              if (word == "uncompensated") s.uncompensated = true;
+              else if (word == "compensated") s.compensated = true;
+              else ok = false;
+            }
+          if (!ok)
+            p.add(loc(c.path, m->source()), sr.field("models"), "",
+                  "expected a non-empty array of \"uncompensated\" and \"compensated\"");
+        }
+        sr.finish();
+        for (const auto& other : D.scenarios)
+          if (other.name == s.name && !s.name.empty())
+            p.add(s.where, sr.field("name"), "\"" + s.name + "\"", "another scenario has this name");
+        D.scenarios.push_back(std::move(s));
+      }
+    }
+  }
+  r.finish();
+}
+
 }  // namespace
+
+std::string to_string(air_process a) { return a == air_process::isothermal ? "isothermal" : "adiabatic"; }
 
 viscosity_sweep parse_viscosity_sweep(const std::string& text, const location& where,
                                       const std::string& field) {
@@ -516,6 +626,10 @@ case_file parse_case(const std::string& text, const std::string& path) {
     read_line(r, "return", line_id::ret, want::yes, c, p);
     r.finish();
   }
+
+  read_dynamics(top, c, p);
+  if (c.dynamics.present && c.actuator == actuator_kind::cylinder)
+    p.add(c.dynamics.where, "dynamics", "", "the dynamic model is of an HST with a motor (ch. IV); a cylinder case has none");
 
   if (const auto* t = top.table("rules", false)) {
     reader r(*t, "rules", c, p);

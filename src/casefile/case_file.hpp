@@ -103,6 +103,46 @@ struct viscosity_sweep {
   int n = 0;
 };
 
+/// A step size given either absolutely or as a percentage of a basis (U_m for the current,
+/// the shifted load torque M for the torque).
+struct step_amount {
+  bool percent = false;
+  double value = 0;  ///< [A] or [N*m] when absolute; the percentage when percent
+};
+
+/// One step scenario of the simulation (§4.3.1): steps in u and m at t = 0, alone or together.
+struct scenario_request {
+  std::string name;
+  std::optional<step_amount> current;  ///< step in the pump control current
+  std::optional<step_amount> torque;   ///< step in the load torque
+  std::optional<double> duration;      ///< [s]; default 3 s if τ_p >= 0.2 s, else 1 s
+  bool uncompensated = true, compensated = true;  ///< which models to run
+  location where;
+};
+
+/// Air in the oil: isothermal (β_a = P) or adiabatic (β_a = γ·P, γ = 1.4), eq. 4.9.
+enum class air_process { isothermal, adiabatic };
+
+/// The [dynamics] table: the inputs of the dynamic model (thesis ch. IV, Appendix B). Every
+/// model parameter may be given outright; those not given are derived from the design.
+struct dynamics_request {
+  bool present = false;
+  location where;
+  // Inputs of the derivations.
+  std::optional<double> operating_speed;    ///< load speed Ω_l at the operating point [rad/s]
+  std::optional<double> oil_bulk_modulus;   ///< β_o [Pa]
+  std::optional<double> air_fraction;       ///< s, volumetric share of air [-]
+  air_process air = air_process::adiabatic;
+  std::optional<double> air_pressure;       ///< P of eq. 4.9 [Pa]; default: rated system pressure
+  double added_volume = 0;                  ///< oil volume added to the delivery pipe's [m3]
+  std::optional<double> basis_current;      ///< U_m, the basis of % current steps [A]
+  std::optional<double> target_damping;     ///< ζ to tune K_p for (eq. B.9/B.10) [-]
+  std::optional<double> step;               ///< step size T [s]; default 1 ms
+  // Parameters given outright (override the derivation).
+  std::optional<double> J, B, M, D_m, eta_m, eta_v, beta_e, V, K_q, K_s, tau_p, K_p, relief_setting;
+  std::vector<scenario_request> scenarios;  ///< empty: the default scenarios
+};
+
 struct case_file {
   std::string path;       ///< the file as given on the command line
   std::string name;       ///< case name: the file stem, e.g. "ex1-cylinder"
@@ -119,6 +159,7 @@ struct case_file {
   double h_tank = 0;  ///< height of the tank above the pump (negative: pump above) [m]
   design_rules rules;
   std::optional<viscosity_sweep> sweep;
+  dynamics_request dynamics;
   std::vector<given_value> given;  ///< every value read, in file order
   std::string text;                ///< the file as read, for the dossier's appendix
 };
@@ -128,6 +169,8 @@ case_file read_case(const std::string& path);
 
 /// Parses case text; `path` is used for messages and the case name.
 case_file parse_case(const std::string& text, const std::string& path);
+
+std::string to_string(air_process a);
 
 /// Parses a sweep "20 cSt:100 cSt:9"; throws input_error naming `where` and `field`.
 viscosity_sweep parse_viscosity_sweep(const std::string& text, const location& where,

@@ -32,4 +32,9 @@ struct trajectory {
 trajectory simulate(const discrete_model& dm, double u, double m, std::size_t steps,
                     const std::optional<relief_valve>& rv);
 
+/// The same into `out`, reusing its vectors' storage: for repeated runs (sweeps, long runs)
+/// where allocating and first touching fresh memory would cost more than the recurrence.
+void simulate(const discrete_model& dm, double u, double m, std::size_t steps,
+              const std::optional<relief_valve>& rv, trajectory& out);
+
 }  // namespace hstcad::dynamics
