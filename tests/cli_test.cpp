@@ -196,3 +196,52 @@ TEST_CASE("a viscosity sweep on the command line overrides the case's and bad sy
   CHECK(b.code == 1);
   CHECK_THAT(b.output, Catch::Matchers::Contains("--viscosity-sweep"));
 }
+
+TEST_CASE("simulate writes transients.csv and the dynamics part of results.json") {
+  temp_dir out;
+  const auto r = run("simulate " + example("hst-design2.toml") + " --out " + q(out.path));
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("Poles and damping"));
+  const auto dir = out.path / "hst-design2";
+  const auto j = nlohmann::json::parse(read(dir / "results.json"));
+  for (const char* ptr :
+       {"/dynamics/parameters/inertia_kg_m2", "/dynamics/parameters/viscous_friction_n_m_s_rad",
+        "/dynamics/parameters/load_torque_n_m", "/dynamics/parameters/bulk_modulus_pa",
+        "/dynamics/parameters/volume_m3", "/dynamics/parameters/kq_m3_rad_s", "/dynamics/parameters/ks_rad_a",
+        "/dynamics/parameters/tau_p_s", "/dynamics/parameters/kp_rad_pa", "/dynamics/parameters/displacement_m3_rad",
+        "/dynamics/parameters/mechanical_efficiency", "/dynamics/parameters/volumetric_efficiency",
+        "/dynamics/parameters/relief_setting_pa", "/dynamics/operating_point/speed_rad_s",
+        "/dynamics/operating_point/pressure_pa", "/dynamics/operating_point/current_a",
+        "/dynamics/models/uncompensated/a", "/dynamics/models/compensated/eigenvalues_re",
+        "/dynamics/models/compensated/eigenvalues_im", "/dynamics/models/compensated/natural_frequency_rad_s",
+        "/dynamics/models/uncompensated/damping_ratio", "/dynamics/runs/0/metrics/speed/settling_time_s",
+        "/dynamics/runs/0/relief_energy_j", "/dynamics/runs/0/step_current_a", "/design/pump/id",
+        "/losses/pump_pressure_pa"}) {
+    INFO(ptr);
+    CHECK(j.contains(nlohmann::json::json_pointer(ptr)));
+  }
+  // The default scenarios: 3 current and 2 torque steps on both models.
+  CHECK(j["dynamics"]["runs"].size() == 10);
+  CHECK(j["/dynamics/parameters/relief_setting_pa"_json_pointer].get<double>() == Approx(270e5));
+  const std::string csv = read(dir / "transients.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  CHECK(std::count(header.begin(), header.end(), ',') == 30);
+  CHECK(header.rfind("t_s,u +10 % U_m / uncompensated: speed_rad_s,", 0) == 0);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 1001);  // 1 s at 1 ms, both ends
+}
+
+TEST_CASE("simulate refuses a cylinder case and a bad step size") {
+  temp_dir out;
+  const auto c = run("simulate " + example("ex1-cylinder.toml") + " --out " + q(out.path));
+  CHECK(c.code == 1);
+  CHECK_THAT(c.output, Catch::Matchers::Contains("closed-circuit HST with a motor"));
+  const auto s = run("simulate " + example("hst-design1.toml") + " --out " + q(out.path) + " --step 5kg");
+  CHECK(s.code == 1);
+  CHECK_THAT(s.output, Catch::Matchers::Contains("command line: --step: \"5kg\""));
+  const auto big = run("simulate " + example("hst-design1.toml") + " --out " + q(out.path) + " --step 100ms");
+  CHECK(big.code == 1);
+  CHECK_THAT(big.output, Catch::Matchers::Contains("below the fastest time constant"));
+  CHECK_FALSE(fs::exists(out.path / "hst-design1"));
+  CHECK_FALSE(fs::exists(out.path / "ex1-cylinder"));
+}
