@@ -19,6 +19,10 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16 cairo-pdf cairo-svg cairo-png pangocairo>=1.50 libpng16)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HSTCAD_SANITIZE)
@@ -30,11 +34,11 @@ endif()
 set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 
 # One library per module; dependencies point one way:
-# core -> units -> catalogue -> casefile -> design -> losses -> review, dynamics -> app.
-add_library(hstcad_core src/core/error.cpp src/core/strings.cpp)
+# core -> units -> catalogue -> casefile -> design -> losses -> review, dynamics -> report -> render -> app.
+add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp)
 add_library(hstcad::core ALIAS hstcad_core)
 target_include_directories(hstcad_core PUBLIC src)
-target_link_libraries(hstcad_core PUBLIC fmt::fmt)
+target_link_libraries(hstcad_core PUBLIC fmt::fmt PRIVATE PkgConfig::NETTLE)
 
 add_library(hstcad_units src/units/units.cpp)
 add_library(hstcad::units ALIAS hstcad_units)
@@ -46,7 +50,7 @@ target_link_libraries(hstcad_catalogue PUBLIC hstcad::units)
 
 add_library(hstcad_casefile src/casefile/case_file.cpp)
 add_library(hstcad::casefile ALIAS hstcad_casefile)
-target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue tomlplusplus::tomlplusplus)
 
 add_library(hstcad_design src/design/select.cpp)
 add_library(hstcad::design ALIAS hstcad_design)
@@ -65,12 +69,22 @@ add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp s
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen)
 
+add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
+  src/report/assemble.cpp)
+add_library(hstcad::report ALIAS hstcad_report)
+target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::dynamics)
+
+add_library(hstcad_render src/render/text.cpp src/render/plot.cpp src/render/render.cpp)
+add_library(hstcad::render ALIAS hstcad_render)
+target_link_libraries(hstcad_render PUBLIC hstcad::report PRIVATE PkgConfig::CAIRO)
+
 add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
-target_link_libraries(hstcad_app PUBLIC hstcad::review hstcad::dynamics nlohmann_json::nlohmann_json)
+target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hstcad_app PUBLIC
   HSTCAD_VERSION="${PROJECT_VERSION}"
-  HSTCAD_SOURCE_CATALOGUES="${HSTCAD_SOURCE_CATALOGUES}")
+  HSTCAD_SOURCE_CATALOGUES="${HSTCAD_SOURCE_CATALOGUES}"
+  HSTCAD_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates")
 
 add_executable(hstcad src/app/main.cpp)
 target_link_libraries(hstcad PRIVATE hstcad::app CLI11::CLI11)

@@ -13,6 +13,7 @@ function(hstcad_add_test name)
     HSTCAD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
     HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues"
+    HSTCAD_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
     HSTCAD_BINARY="$<TARGET_FILE:hstcad>")
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
@@ -25,6 +26,9 @@ hstcad_add_test(losses_test SOURCES losses_test.cpp LIBS hstcad::losses)
 hstcad_add_test(review_test SOURCES review_test.cpp LIBS hstcad::review)
 hstcad_add_test(dynamics_numerics_test SOURCES dynamics_numerics_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(dynamics_test SOURCES dynamics_test.cpp LIBS hstcad::app)
+hstcad_add_test(plot_layout_test SOURCES plot_layout_test.cpp LIBS hstcad::report)
+hstcad_add_test(layout_test SOURCES layout_test.cpp LIBS hstcad::report)
+hstcad_add_test(render_test SOURCES render_test.cpp LIBS hstcad::render)
 hstcad_add_test(thesis_test SOURCES thesis_test.cpp LIBS hstcad::app)
 hstcad_add_test(cli_test SOURCES cli_test.cpp LIBS hstcad::app)
 add_dependencies(cli_test hstcad)

@@ -138,7 +138,7 @@ TEST_CASE("a bad case file exits 1 with file, line and column and writes nothing
   write(bad, text);
   const auto r = run("design " + q(bad) + " --out " + q(out.path / "o"));
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Catch::Matchers::Contains(bad.string() + ":8:19: case.system_pressure: 100: a bare number"));
+  CHECK_THAT(r.output, Catch::Matchers::Contains(bad.string() + ":9:19: case.system_pressure: 100: a bare number"));
   CHECK_FALSE(fs::exists(out.path / "o"));
 }
 
@@ -244,4 +244,119 @@ TEST_CASE("simulate refuses a cylinder case and a bad step size") {
   CHECK_THAT(big.output, Catch::Matchers::Contains("below the fastest time constant"));
   CHECK_FALSE(fs::exists(out.path / "hst-design1"));
   CHECK_FALSE(fs::exists(out.path / "ex1-cylinder"));
+}
+
+TEST_CASE("a broken catalogue exits 1 naming file, line, column and rule, and writes nothing") {
+  temp_dir out;
+  const auto cat = out.path / "cat";
+  fs::create_directories(cat);
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy_file(e.path(), cat / e.path().filename());
+  // Row 2 of pumps.csv: make its volumetric efficiency 1.5.
+  std::string pumps = read(cat / "pumps.csv");
+  const auto line2 = pumps.find('\n') + 1;
+  std::string row = pumps.substr(line2, pumps.find('\n', line2) - line2);
+  std::vector<std::string> cells;
+  for (std::size_t a = 0, b; a <= row.size(); a = b + 1) {
+    b = row.find(',', a);
+    if (b == std::string::npos) b = row.size();
+    cells.push_back(row.substr(a, b - a));
+  }
+  cells[7] = "1.5";  // volumetric_efficiency
+  std::string fixed;
+  for (std::size_t i = 0; i < cells.size(); ++i) fixed += (i ? "," : "") + cells[i];
+  pumps.replace(line2, row.size(), fixed);
+  write(cat / "pumps.csv", pumps);
+  const auto r = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(out.path / "o"));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains((cat / "pumps.csv").string() +
+                                                 ":2: volumetric_efficiency: 1.5: an efficiency must lie in (0, 1]"));
+  CHECK_FALSE(fs::exists(out.path / "o"));
+}
+
+namespace {
+/// Runs a shell command, returns its stdout and sets `code`.
+std::string shell(const std::string& cmd, int& code) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+std::map<std::string, std::string> all_files(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) m[fs::relative(e.path(), dir).string()] = read(e.path());
+  return m;
+}
+}  // namespace
+
+TEST_CASE("dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG figures, the same bytes twice") {
+  temp_dir out;
+  const auto r = run("dossier " + example("hst-design2.toml") + " --out " + q(out.path));
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const auto dir = out.path / "hst-design2";
+  int code = -1;
+  shell("qpdf --check " + q(dir / "dossier.pdf"), code);
+  CHECK(code == 0);
+  const std::string info = shell("pdfinfo " + q(dir / "dossier.pdf"), code);
+  REQUIRE(code == 0);
+  std::size_t pngs = 0, svgs = 0;
+  for (const auto& e : fs::directory_iterator(dir)) pngs += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(dir / "figures")) svgs += e.path().extension() == ".svg";
+  CHECK_THAT(info, Catch::Matchers::Contains("Pages:           " + std::to_string(pngs)));
+  CHECK_THAT(info, Catch::Matchers::Contains("Title:           Design dossier"));
+  CHECK(pngs >= 10);
+  CHECK(svgs == 16);  // losses vs flow + 5 scenarios × 3 states
+  for (const char* f : {"results.json", "losses.csv", "transients.csv", "page-01.png"}) CHECK(fs::exists(dir / f));
+  // The key figures, as results.json has them, are in the PDF's text.
+  const auto j = nlohmann::json::parse(read(dir / "results.json"));
+  const std::string text = shell("pdftotext -layout " + q(dir / "dossier.pdf") + " -", code);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.5f bar", j["losses"]["pump_pressure_pa"].get<double>() / 1e5);
+  CHECK_THAT(text, Catch::Matchers::Contains(buf));
+  std::snprintf(buf, sizeof buf, "%.5f bar", j["losses"]["relief_setting_pa"].get<double>() / 1e5);
+  CHECK_THAT(text, Catch::Matchers::Contains(buf));
+  std::snprintf(buf, sizeof buf, "%.5g", j["dynamics"]["models"]["compensated"]["eigenvalues_re"][0].get<double>());
+  CHECK_THAT(text, Catch::Matchers::Contains(buf));
+  CHECK_THAT(text, Catch::Matchers::Contains("Poles and damping"));
+  // Reproducible: a second run gives the same bytes in every file.
+  const auto first = all_files(dir);
+  REQUIRE(run("dossier " + example("hst-design2.toml") + " --out " + q(out.path)).code == 0);
+  CHECK(all_files(dir) == first);
+}
+
+TEST_CASE("a cylinder dossier has no dynamics pages and a failed run leaves the previous dossier whole") {
+  temp_dir out;
+  REQUIRE(run("dossier " + example("ex1-cylinder.toml") + " --out " + q(out.path)).code == 0);
+  const auto dir = out.path / "ex1-cylinder";
+  int code = -1;
+  const std::string text = shell("pdftotext " + q(dir / "dossier.pdf") + " -", code);
+  CHECK_THAT(text, !Catch::Matchers::Contains("Dynamic model"));
+  CHECK_THAT(text, Catch::Matchers::Contains("96.8425"));  // pump pressure, bar
+  CHECK_FALSE(fs::exists(dir / "transients.csv"));
+  const auto before = all_files(dir);
+  // The same case name with a broken template: exit 1, nothing changed, no staging left behind.
+  write(out.path / "bad.toml", "[page]\npapr = \"A4\"\n");
+  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --template " + q(out.path / "bad.toml") +
+                     " --out " + q(out.path));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("page.papr: unknown key; did you mean \"paper\"?"));
+  CHECK(all_files(dir) == before);
+  for (const auto& e : fs::directory_iterator(out.path))
+    CHECK(e.path().filename().string().find("staging") == std::string::npos);
+}
+
+TEST_CASE("dossier goes on after a failing case and exits with its code") {
+  temp_dir out;
+  write(out.path / "broken.toml", "[case]\ncircuit = 3\n");
+  const auto r = run("dossier " + q(out.path / "broken.toml") + " " + example("ex1-cylinder.toml") + " --out " +
+                     q(out.path / "o") + " --png-dpi 40");
+  CHECK(r.code == 1);
+  CHECK(fs::exists(out.path / "o" / "ex1-cylinder" / "dossier.pdf"));
+  CHECK_FALSE(fs::exists(out.path / "o" / "broken"));
 }

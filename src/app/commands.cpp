@@ -4,7 +4,20 @@
 #include <filesystem>
 #include <ostream>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <functional>
+#include <thread>
+#include <ctime>
+
+#include <fmt/format.h>
+
 #include "app/output.hpp"
+#include "core/sha256.hpp"
+#include "render/render.hpp"
+#include "report/assemble.hpp"
 #include "app/results.hpp"
 #include "app/summary.hpp"
 #include "units/units.hpp"
@@ -14,6 +27,124 @@ namespace hstcad::app {
 std::string default_catalogues() {
   if (const char* env = std::getenv("HSTCAD_CATALOGUES"); env && *env) return env;
   return HSTCAD_SOURCE_CATALOGUES;
+}
+
+std::string default_templates() {
+  if (const char* env = std::getenv("HSTCAD_TEMPLATES"); env && *env) return env;
+  return HSTCAD_SOURCE_TEMPLATES;
+}
+
+namespace {
+
+/// The dossier's date, reproducibly: the case's, the template's, SOURCE_DATE_EPOCH, the clock
+/// only when asked, else "undated".
+std::string dossier_date(const case_file& c, const report::dossier_template& t, bool today) {
+  if (!c.date.empty()) return c.date;
+  if (!t.title.date.empty()) return t.title.date;
+  std::optional<std::time_t> when;
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e) {
+    char* end = nullptr;
+    const long long v = std::strtoll(e, &end, 10);
+    if (*end != '\0' || v < 0)
+      throw_input({"environment", 0, 0}, "SOURCE_DATE_EPOCH", e, "expected a whole number of seconds since 1970");
+    when = static_cast<std::time_t>(v);
+  } else if (today) {
+    when = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  }
+  if (!when) return "undated";
+  std::tm tm{};
+  gmtime_r(&*when, &tm);
+  return fmt::format("{:04d}-{:02d}-{:02d}", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday);
+}
+
+}  // namespace
+
+dossier_files compute_dossier(const dossier_options& o) {
+  const design_run r = compute_design(o);
+  const auto& c = r.input;
+  std::optional<dynamics::dynamics_result> dyn;
+  if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed)
+    dyn = dynamics::run_dynamics(c, r.d, r.losses);
+  auto tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
+  if (o.png_dpi) tpl.png_dpi = *o.png_dpi;
+
+  report::dossier_input in;
+  in.input = &c;
+  in.lib = &r.lib;
+  in.d = &r.d;
+  in.losses = &r.losses;
+  in.sweep = &r.sweep;
+  in.findings = &r.findings;
+  in.dyn = dyn ? &*dyn : nullptr;
+  in.tool_version = HSTCAD_VERSION;
+  in.date = dossier_date(c, tpl, o.date_today);
+  in.case_sha256 = sha256_hex(c.text);
+  for (const auto& f : r.lib.files) in.catalogue_sha256.emplace_back(f, sha256_file(f));
+  if (!o.template_path.empty()) in.template_sha256 = sha256_file(o.template_path);
+
+  const report::document doc = report::assemble(in, tpl);
+  const render::pango_measurer m(tpl.style);
+  const report::laid_out lo = report::lay_out(doc, tpl.page, tpl.style, m);
+
+  dossier_files out;
+  out.case_name = c.name;
+  out.pages = lo.pages.size();
+  json j = results_json(r);
+  if (dyn) j["dynamics"] = dynamics_json(*dyn);
+  out.files.emplace_back("results.json", j.dump(2) + "\n");
+  out.files.emplace_back("losses.csv", losses_csv(r));
+  if (dyn) out.files.emplace_back("transients.csv", transients_csv(*dyn));
+  // Rendering is the cost (shaping text, rasterising and compressing PNG pages): the PDF, each
+  // PNG page and each SVG figure is an independent task, run on the machine's cores. Each worker
+  // has its own Pango measurer (Pango's font map is per thread); the output order is fixed, so the
+  // files do not depend on the scheduling.
+  using task = std::function<std::string(const render::pango_measurer&)>;
+  std::vector<std::pair<std::string, task>> tasks;
+  tasks.emplace_back("dossier.pdf", [&](const render::pango_measurer&) {
+    return render::pdf(lo, doc.meta, tpl.style, HSTCAD_VERSION);
+  });
+  for (std::size_t i = 0; i < lo.pages.size(); ++i)
+    tasks.emplace_back(fmt::format("page-{:02d}.png", i + 1), [&, i](const render::pango_measurer&) {
+      return render::png(lo, i, tpl.png_dpi, tpl.style);
+    });
+  for (const auto& sec : doc.sections)
+    for (const auto& b : sec.blocks)
+      if (const auto* fig = std::get_if<report::figure>(&b))
+        tasks.emplace_back("figures/" + fig->svg_name + ".svg", [&, fig](const render::pango_measurer& wm) {
+          return render::svg(*fig, tpl.svg_w_mm, tpl.svg_h_mm, tpl.style, wm);
+        });
+  std::vector<std::string> results(tasks.size());
+  std::vector<std::exception_ptr> errors(tasks.size());
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    const render::pango_measurer wm(tpl.style);
+    for (std::size_t k; (k = next++) < tasks.size();) {
+      try {
+        results[k] = tasks[k].second(wm);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  const unsigned n_threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < n_threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t k = 0; k < tasks.size(); ++k) out.files.emplace_back(tasks[k].first, std::move(results[k]));
+  return out;
+}
+
+void run_dossier(const dossier_options& o, std::ostream& out) {
+  const dossier_files d = compute_dossier(o);
+  const std::string dir = (std::filesystem::path(o.out) / d.case_name).string();
+  std::vector<output_file> files;
+  for (const auto& [name, bytes] : d.files) files.push_back({name, bytes});
+  replace_directory(dir, files);
+  out << "wrote " << dir << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "
+      << files.size() - d.pages - 1 << " more files\n";
 }
 
 design_run compute_design(const design_options& o) {

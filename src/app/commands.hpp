@@ -43,6 +43,29 @@ struct simulate_options : design_options {
   std::optional<std::string> step;  ///< --step, e.g. "1ms"; overrides the case's
 };
 
+struct dossier_options : design_options {
+  std::string template_path;            ///< --template FILE; empty: the default template only
+  std::optional<double> png_dpi;        ///< --png-dpi, overrides the template's
+  std::string templates_dir;            ///< where templates/default.toml is
+  bool date_today = false;              ///< --date-today: date the dossier by the clock
+};
+
+/// Everything a dossier holds, rendered, ready to be written.
+struct dossier_files {
+  std::string case_name;
+  std::vector<std::pair<std::string, std::string>> files;  ///< (name in the case folder, bytes)
+  std::size_t pages = 0;
+};
+
+/// Design, dynamics (when the case has them), assembly, layout and rendering; nothing written.
+dossier_files compute_dossier(const dossier_options& o);
+
+/// `hstcad dossier`: computes and replaces out/<case>/ as a whole.
+void run_dossier(const dossier_options& o, std::ostream& out);
+
+/// The default template directory: $HSTCAD_TEMPLATES, else the source tree's templates/.
+std::string default_templates();
+
 /// The default catalogue directory: $HSTCAD_CATALOGUES, else the source tree's catalogues/.
 std::string default_catalogues();
 

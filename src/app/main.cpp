@@ -1,5 +1,8 @@
 // hstcad: from a hydraulic drive's requirements to a reviewable design dossier.
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -32,6 +35,23 @@ int main(int argc, char** argv) {
   design->add_option("--viscosity-sweep", sweep, "sweep the oil viscosity, e.g. \"20 cSt:100 cSt:9\"");
   design->footer(exit_codes_help);
 
+  hstcad::app::dossier_options xopt;
+  xopt.catalogues = hstcad::app::default_catalogues();
+  xopt.templates_dir = hstcad::app::default_templates();
+  std::vector<std::string> dossier_cases;
+  double png_dpi = 0;
+  auto* dossier = app.add_subcommand(
+      "dossier", "write the design dossier of each case: PDF, PNG pages, SVG figures and the results files");
+  dossier->add_option("cases", dossier_cases, "case files (TOML)")->required();
+  dossier->add_option("--catalogues", xopt.catalogues, "catalogue directory")->capture_default_str();
+  dossier->add_option("--out", xopt.out, "output root; each dossier goes to OUT/<case>/")->capture_default_str();
+  dossier->add_option("--template", xopt.template_path, "template over templates/default.toml");
+  dossier->add_option("--png-dpi", png_dpi, "resolution of the PNG pages (default: the template's, 150)")
+      ->check(CLI::Range(30.0, 600.0));
+  dossier->add_flag("--date-today", xopt.date_today,
+                    "date the dossier by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
+  dossier->footer(exit_codes_help);
+
   hstcad::app::simulate_options sopt;
   sopt.catalogues = hstcad::app::default_catalogues();
   std::string step;
@@ -54,6 +74,26 @@ int main(int argc, char** argv) {
     if (*design) {
       if (!sweep.empty()) dopt.sweep = sweep;
       hstcad::app::run_design(dopt, std::cout);
+    } else if (*dossier) {
+      if (png_dpi > 0) xopt.png_dpi = png_dpi;
+      // Every case is attempted; the exit code is the worst of them.
+      int worst = 0;
+      for (const auto& c : dossier_cases) {
+        xopt.case_path = c;
+        try {
+          hstcad::app::run_dossier(xopt, std::cout);
+        } catch (const hstcad::input_error& e) {
+          std::cerr << e.what() << '\n';
+          worst = std::max(worst, static_cast<int>(exit_code::bad_input));
+        } catch (const hstcad::infeasible_error& e) {
+          std::cerr << "hstcad: " << c << ": no feasible design: " << e.what() << '\n';
+          worst = std::max(worst, static_cast<int>(exit_code::infeasible));
+        } catch (const hstcad::output_error& e) {
+          std::cerr << "hstcad: " << e.what() << '\n';
+          worst = std::max(worst, static_cast<int>(exit_code::output));
+        }
+      }
+      return worst;
     } else if (*simulate) {
       if (!step.empty()) sopt.step = step;
       hstcad::app::run_simulate(sopt, std::cout);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <fcntl.h>
+#include <stdio.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -16,6 +17,8 @@ namespace hstcad::app {
 
 namespace {
 
+/// Writes a file completely or throws. No fsync: atomicity against an interrupted or failing run
+/// comes from the renames; surviving a power cut is left to the file system.
 void write_whole(const std::string& path, const std::string& content) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw output_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
@@ -30,7 +33,7 @@ void write_whole(const std::string& path, const std::string& content) {
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
+  if (::close(fd) != 0)
     throw output_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
 }
 
@@ -63,6 +66,51 @@ void write_atomically(const std::string& dir, const std::vector<output_file>& fi
       for (std::size_t k = i; k < temps.size(); ++k) fs::remove(temps[k], ec);
       throw output_error(fmt::format("cannot write {}: {}", target, std::strerror(e)));
     }
+  }
+}
+
+void replace_directory(const std::string& dir, const std::vector<output_file>& files) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path target = fs::absolute(dir, ec);
+  if (fs::exists(target, ec) && !fs::is_directory(target, ec))
+    throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", dir));
+  const fs::path parent = target.parent_path();
+  fs::create_directories(parent, ec);
+  if (ec) throw output_error(fmt::format("cannot create the output directory {}: {}", parent.string(), ec.message()));
+  const fs::path staging = parent / fmt::format(".{}.staging-{}", target.filename().string(), ::getpid());
+  fs::remove_all(staging, ec);
+  const auto cleanup = [&] {
+    std::error_code e2;
+    fs::remove_all(staging, e2);
+  };
+  try {
+    fs::create_directories(staging, ec);
+    if (ec) throw output_error(fmt::format("cannot create {}: {}", staging.string(), ec.message()));
+    for (const auto& f : files) {
+      const fs::path p = staging / f.name;
+      if (p.has_parent_path() && p.parent_path() != staging) {
+        fs::create_directories(p.parent_path(), ec);
+        if (ec) throw output_error(fmt::format("cannot create {}: {}", p.parent_path().string(), ec.message()));
+      }
+      write_whole(p.string(), f.content);
+    }
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  if (fs::exists(target, ec)) {
+    // Swap in one step, then remove what was there before.
+    if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+      const int e = errno;
+      cleanup();
+      throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
+    }
+    cleanup();  // staging now holds the previous contents
+  } else if (std::rename(staging.c_str(), target.c_str()) != 0) {
+    const int e = errno;
+    cleanup();
+    throw output_error(fmt::format("cannot write {}: {}", target.string(), std::strerror(e)));
   }
 }
 

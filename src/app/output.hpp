@@ -18,4 +18,10 @@ struct output_file {
 /// system's reason; on failure nothing in `dir` has changed.
 void write_atomically(const std::string& dir, const std::vector<output_file>& files);
 
+/// Replaces the directory `dir` as a whole by one holding exactly `files` (names may contain one
+/// level of subdirectory, "figures/x.svg"): everything is written into a staging directory beside
+/// `dir`, which is then exchanged with `dir` in one step (renameat2 RENAME_EXCHANGE) and the old
+/// contents removed. A failure at any point leaves `dir` as it was and no staging directory.
+void replace_directory(const std::string& dir, const std::vector<output_file>& files);
+
 }  // namespace hstcad::app

@@ -148,6 +148,7 @@ struct case_file {
   std::string name;       ///< case name: the file stem, e.g. "ex1-cylinder"
   std::string title;      ///< free text from [case]
   std::string job;        ///< the thesis's job number or a project reference
+  std::string date;       ///< ISO date of the design, for the dossier; empty if not given
   circuit_kind circuit = circuit_kind::open;
   actuator_kind actuator = actuator_kind::cylinder;
   double p_s = 0;  ///< rated system pressure [Pa]

@@ -20,6 +20,7 @@ struct scenario {
   double du = 0, dm = 0, duration = 0;
   bool unc = true, comp = true;
   location where;
+  std::string field;  ///< the case key that set the duration, for messages
 };
 
 double amount(const std::optional<step_amount>& a, double basis) {
@@ -33,15 +34,17 @@ std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s) {
   if (c.dynamics.scenarios.empty()) {
     for (double pct : {10.0, 20.0, 50.0})
       out.push_back({fmt::format("u +{:.0f} % U_m", pct), pct / 100 * s.U_m, 0, default_duration, true, true,
-                     c.dynamics.where});
+                     c.dynamics.where, "dynamics"});
     for (double pct : {10.0, 50.0})
       out.push_back({fmt::format("m +{:.0f} % M", pct), 0, pct / 100 * s.p.M, default_duration, true, true,
-                     c.dynamics.where});
+                     c.dynamics.where, "dynamics"});
     return out;
   }
-  for (const auto& r : c.dynamics.scenarios)
+  for (std::size_t i = 0; i < c.dynamics.scenarios.size(); ++i) {
+    const auto& r = c.dynamics.scenarios[i];
     out.push_back({r.name, amount(r.current, s.U_m), amount(r.torque, s.p.M), r.duration.value_or(default_duration),
-                   r.uncompensated, r.compensated, r.where});
+                   r.uncompensated, r.compensated, r.where, fmt::format("dynamics.scenario[{}].duration", i)});
+  }
   return out;
 }
 
@@ -109,7 +112,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   for (const auto& sc : scenarios(c, s)) {
     const double n = std::round(sc.duration / s.T);
     if (n > static_cast<double>(max_steps))
-      throw_input(sc.where, "duration", fmt::format("{} s", short_number(sc.duration)),
+      throw_input(sc.where, sc.field, fmt::format("{} s", short_number(sc.duration)),
                   fmt::format("the run \"{}\" would take {} steps of {} s; at most {} are allowed", sc.name,
                               short_number(n), short_number(s.T), max_steps));
     const auto steps = static_cast<std::size_t>(std::max(1.0, n));

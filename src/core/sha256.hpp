@@ -1,0 +1,16 @@
+// SHA-256 of bytes, as lowercase hex, for the dossier's title block and the batch index. Backed by
+// Nettle (Debian's nettle-dev), a small well-kept library, rather than a hand-written digest.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace hstcad {
+
+/// Lowercase hex SHA-256 of `bytes`.
+std::string sha256_hex(std::string_view bytes);
+
+/// Lowercase hex SHA-256 of a file's bytes; throws input_error when the file cannot be read.
+std::string sha256_file(const std::string& path);
+
+}  // namespace hstcad

@@ -1,0 +1,377 @@
+// Drawing a plot from its geometry, the text metrics its lay-out needs, and the standalone SVG.
+#include <cairo-svg.h>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <string_view>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "render/detail.hpp"
+#include "render/render.hpp"
+
+namespace hstcad::render {
+namespace detail {
+
+namespace {
+
+// Okabe & Ito (2008), colour-blind safe; the order puts the most distinct colours first.
+constexpr std::array<unsigned, 8> palette{0x0072B2, 0xD55E00, 0x009E73, 0xCC79A7,
+                                          0xE69F00, 0x56B4E9, 0x000000, 0xF0E442};
+
+constexpr double tick_gap_mm = 1.0;     // between the axis and its tick labels
+constexpr double title_gap_mm = 0.8;    // between tick labels and the axis title
+constexpr double tick_len_mm = 1.0;     // inward tick marks
+constexpr double marker_d_mm = 1.1;     // marker circle diameter
+using report::legend_gap_mm;  // the legend's sizes are shared with report::plot_metrics
+using report::legend_pad_mm;
+constexpr double swatch_mm = report::legend_swatch_mm;
+
+void set_dash(cairo_t* cr, report::line_style st) {
+  auto pt = [](double v) { return v * mm_per_pt; };
+  switch (st) {
+    case report::line_style::solid:
+      cairo_set_dash(cr, nullptr, 0, 0);
+      break;
+    case report::line_style::dashed: {
+      const double d[] = {pt(4), pt(2)};
+      cairo_set_dash(cr, d, 2, 0);
+      break;
+    }
+    case report::line_style::dotted: {
+      const double d[] = {pt(1), pt(1.5)};
+      cairo_set_dash(cr, d, 2, 0);
+      break;
+    }
+    case report::line_style::dash_dot: {
+      const double d[] = {pt(4), pt(1.5), pt(1), pt(1.5)};
+      cairo_set_dash(cr, d, 4, 0);
+      break;
+    }
+  }
+}
+
+// Liang–Barsky: clips the segment (x0,y0)-(x1,y1) to box b; false if nothing is left.
+bool clip_segment(const report::box& b, double& x0, double& y0, double& x1, double& y1) {
+  const double dx = x1 - x0, dy = y1 - y0;
+  double t0 = 0, t1 = 1;
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {x0 - b.x, b.x + b.w - x0, y0 - b.y, b.y + b.h - y0};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0) {
+      if (q[i] < 0) return false;
+      continue;
+    }
+    const double t = q[i] / p[i];
+    if (p[i] < 0) {
+      if (t > t1) return false;
+      t0 = std::max(t0, t);
+    } else {
+      if (t < t0) return false;
+      t1 = std::min(t1, t);
+    }
+  }
+  const double ax = x0 + t0 * dx, ay = y0 + t0 * dy, bx = x0 + t1 * dx, by = y0 + t1 * dy;
+  x0 = ax, y0 = ay, x1 = bx, y1 = by;
+  return true;
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+// The series as a path, clipped (with a margin) to `clip_box`, broken at non-finite points, each
+// finite run simplified to within 0.01 mm (report::simplify_polyline).
+void series_path(cairo_t* cr, const report::series& sr, const report::mapping& m, const report::box& clip_box) {
+  const std::size_t n = std::min(sr.x.size(), sr.y.size());
+  std::vector<report::point> run;
+  const auto flush = [&] {
+    const auto idx = report::simplify_polyline(run, 0.01);
+    bool pen_at_prev = false;
+    for (std::size_t k = 1; k < idx.size(); ++k) {
+      const auto& p0 = run[idx[k - 1]];
+      const auto& p1 = run[idx[k]];
+      double x0 = p0.x, y0 = p0.y, x1 = p1.x, y1 = p1.y;
+      if (clip_segment(clip_box, x0, y0, x1, y1)) {
+        const bool start_moved = x0 != p0.x || y0 != p0.y;
+        if (!pen_at_prev || start_moved) cairo_move_to(cr, x0, y0);
+        cairo_line_to(cr, x1, y1);
+        pen_at_prev = x1 == p1.x && y1 == p1.y;
+      } else {
+        pen_at_prev = false;
+      }
+    }
+    run.clear();
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = finite(sr.x[i]) ? m.px(sr.x[i]) : NAN, y = finite(sr.y[i]) ? m.py(sr.y[i]) : NAN;
+    if (!finite(x) || !finite(y)) {
+      flush();
+      continue;
+    }
+    run.push_back({x, y});
+  }
+  flush();
+}
+
+std::vector<const report::series*> legend_entries(const report::plot& p) {
+  std::vector<const report::series*> r;
+  for (const auto& sr : p.lines)
+    if (!sr.label.empty()) r.push_back(&sr);
+  return r;
+}
+
+void grey(cairo_t* cr, double g) { cairo_set_source_rgb(cr, g, g, g); }
+
+}  // namespace
+
+void set_palette_colour(cairo_t* cr, int i) {
+  const int n = static_cast<int>(palette.size());
+  const unsigned c = palette[static_cast<std::size_t>(((i % n) + n) % n)];
+  cairo_set_source_rgb(cr, ((c >> 16) & 0xFF) / 255.0, ((c >> 8) & 0xFF) / 255.0, (c & 0xFF) / 255.0);
+}
+
+void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report::plot_geometry& g,
+               const report::styles& s) {
+  const report::font& small = s.small;
+  report::font title_font = s.small;
+  title_font.bold = true;
+  const double th = te.line_height_mm(small);
+  const report::box& a = g.area;
+  const report::mapping& m = g.map;
+  if (!(a.w > 0) || !(a.h > 0)) return;
+  const double right = a.x + a.w, bottom = a.y + a.h;
+  const double eps = 1e-6 * std::max(a.w, a.h);
+  auto in_x = [&](double X) { return X >= a.x - eps && X <= right + eps; };
+  auto in_y = [&](double Y) { return Y >= a.y - eps && Y <= bottom + eps; };
+
+  cairo_save(cr);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+
+  // Grid.
+  grey(cr, 0.86);
+  cairo_set_line_width(cr, 0.3 * mm_per_pt);
+  for (double v : m.x.values) {
+    const double X = m.px(v);
+    if (!in_x(X)) continue;
+    cairo_move_to(cr, X, a.y);
+    cairo_line_to(cr, X, bottom);
+  }
+  for (double v : m.y.values) {
+    const double Y = m.py(v);
+    if (!in_y(Y)) continue;
+    cairo_move_to(cr, a.x, Y);
+    cairo_line_to(cr, right, Y);
+  }
+  cairo_stroke(cr);
+
+  if (p) {
+    // Data, clipped to the area.
+    cairo_save(cr);
+    cairo_rectangle(cr, a.x, a.y, a.w, a.h);
+    cairo_clip(cr);
+    const report::box margin{a.x - 2, a.y - 2, a.w + 4, a.h + 4};
+    for (const auto& sr : p->lines) {
+      series_path(cr, sr, m, margin);
+      set_palette_colour(cr, sr.color);
+      set_dash(cr, sr.style);
+      cairo_set_line_width(cr, std::max(sr.width_pt, 0.1) * mm_per_pt);
+      cairo_stroke(cr);
+    }
+    cairo_set_dash(cr, nullptr, 0, 0);
+    // Limit lines: dashed dark red across the area.
+    cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
+    set_dash(cr, report::line_style::dashed);
+    cairo_set_line_width(cr, 0.8 * mm_per_pt);
+    for (const auto& lim : p->limits) {
+      const double Y = m.py(lim.y);
+      if (!finite(Y) || !in_y(Y)) continue;
+      cairo_move_to(cr, a.x, Y);
+      cairo_line_to(cr, right, Y);
+      cairo_stroke(cr);
+    }
+    cairo_set_dash(cr, nullptr, 0, 0);
+    // Markers.
+    for (const auto& mk : p->markers) {
+      const double X = m.px(mk.x), Y = m.py(mk.y);
+      if (!finite(X) || !finite(Y) || !in_x(X) || !in_y(Y)) continue;
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, X, Y, marker_d_mm / 2, 0, 2 * std::numbers::pi);
+      set_palette_colour(cr, mk.color);
+      cairo_fill(cr);
+    }
+    cairo_restore(cr);
+  }
+
+  // Frame and inward tick marks.
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 0.6 * mm_per_pt);
+  cairo_rectangle(cr, a.x, a.y, a.w, a.h);
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 0.5 * mm_per_pt);
+  for (double v : m.x.values) {
+    const double X = m.px(v);
+    if (!in_x(X)) continue;
+    cairo_move_to(cr, X, bottom);
+    cairo_line_to(cr, X, bottom - tick_len_mm);
+  }
+  for (double v : m.y.values) {
+    const double Y = m.py(v);
+    if (!in_y(Y)) continue;
+    cairo_move_to(cr, a.x, Y);
+    cairo_line_to(cr, a.x + tick_len_mm, Y);
+  }
+  cairo_stroke(cr);
+
+  // Tick labels.
+  for (std::size_t i = 0; i < m.x.values.size() && i < m.x.labels.size(); ++i) {
+    const double X = m.px(m.x.values[i]);
+    if (!in_x(X)) continue;
+    const double w = te.width_mm(m.x.labels[i], small);
+    te.draw(cr, X - w / 2, bottom + tick_gap_mm, m.x.labels[i], small);
+  }
+  double widest_y = 0;
+  for (std::size_t i = 0; i < m.y.values.size() && i < m.y.labels.size(); ++i) {
+    const double Y = m.py(m.y.values[i]);
+    if (!in_y(Y)) continue;
+    const double w = te.width_mm(m.y.labels[i], small);
+    widest_y = std::max(widest_y, w);
+    te.draw(cr, a.x - tick_gap_mm - w, Y - th / 2, m.y.labels[i], small);
+  }
+
+  if (p) {
+    // Axis titles: x centred under its tick labels, y rotated left of its tick labels.
+    const std::string xt = report::axis_title(p->x, m.x);
+    if (!xt.empty()) {
+      const double w = te.width_mm(xt, small);
+      te.draw(cr, a.x + (a.w - w) / 2, bottom + tick_gap_mm + th + title_gap_mm, xt, small);
+    }
+    const std::string yt = report::axis_title(p->y, m.y);
+    if (!yt.empty()) {
+      const double w = te.width_mm(yt, small);
+      const double left = std::max(g.frame.x, a.x - tick_gap_mm - widest_y - title_gap_mm - th);
+      cairo_save(cr);
+      cairo_translate(cr, left, a.y + a.h / 2);
+      cairo_rotate(cr, -std::numbers::pi / 2);
+      te.draw(cr, -w / 2, 0, yt, small);
+      cairo_restore(cr);
+    }
+    // Title above the area.
+    if (!p->title.empty()) {
+      const double w = te.width_mm(p->title, title_font);
+      const double top = std::max(g.frame.y, a.y - title_gap_mm - te.line_height_mm(title_font));
+      te.draw(cr, a.x + (a.w - w) / 2, top, p->title, title_font);
+    }
+    // Limit labels, right-aligned at the line.
+    cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
+    for (const auto& lim : p->limits) {
+      const double Y = m.py(lim.y);
+      if (lim.label.empty() || !finite(Y) || !in_y(Y)) continue;
+      const double w = te.width_mm(lim.label, small);
+      // Just above the line; below it when the area's top edge is too close.
+      const double above = Y - 0.3 - th;
+      te.draw(cr, right - 1.0 - w, above >= a.y + 0.3 ? above : Y + 0.3, lim.label, small);
+    }
+    // Legend.
+    const auto entries = legend_entries(*p);
+    if (!entries.empty() && g.legend.w > 0 && g.legend.h > 0) {
+      const report::box& L = g.legend;
+      cairo_rectangle(cr, L.x, L.y, L.w, L.h);
+      cairo_set_source_rgb(cr, 1, 1, 1);
+      cairo_fill_preserve(cr);
+      grey(cr, 0.6);
+      cairo_set_line_width(cr, 0.4 * mm_per_pt);
+      cairo_stroke(cr);
+      const double entry_h = th * 1.15;
+      const std::size_t n = entries.size();
+      const std::size_t rows = std::clamp<std::size_t>(static_cast<std::size_t>((L.h + 1e-6) / entry_h), 1, n);
+      const std::size_t cols = (n + rows - 1) / rows;
+      const double col_w = L.w / static_cast<double>(cols);
+      const double top = L.y + (L.h - static_cast<double>(rows) * entry_h) / 2;
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& sr = *entries[i];
+        const double x0 = L.x + static_cast<double>(i / rows) * col_w + legend_pad_mm;
+        const double yc = top + (static_cast<double>(i % rows) + 0.5) * entry_h;
+        cairo_move_to(cr, x0, yc);
+        cairo_line_to(cr, x0 + swatch_mm, yc);
+        set_palette_colour(cr, sr.color);
+        set_dash(cr, sr.style);
+        cairo_set_line_width(cr, std::max(sr.width_pt, 0.1) * mm_per_pt);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        te.draw(cr, x0 + swatch_mm + legend_gap_mm, yc - th / 2, sr.label, small);
+      }
+    }
+    // Marker labels where the lay-out put them.
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    for (const auto& ml : g.marker_labels) te.draw(cr, ml.x, ml.y, ml.text, small);
+  }
+  cairo_restore(cr);
+}
+
+std::string canonical_surface_ids(const std::string& svg) {
+  // Cairo 1.16 numbers the SVG surfaces ("surface1", "surface6", ...) with a counter that lives
+  // across documents, so the same figure drawn twice in one process differs. Renumber them in
+  // order of first appearance; only ids and references ("#surfaceN") are touched.
+  static constexpr std::string_view word = "surface";
+  std::map<std::string, std::string> ids;
+  std::string out;
+  out.reserve(svg.size());
+  std::size_t i = 0;
+  while (i < svg.size()) {
+    const std::size_t at = svg.find(word, i);
+    if (at == std::string::npos) break;
+    std::size_t end = at + word.size();
+    while (end < svg.size() && std::isdigit(static_cast<unsigned char>(svg[end]))) ++end;
+    const bool is_id = at >= 4 && svg.compare(at - 4, 4, "id=\"") == 0;
+    const bool is_ref = at >= 1 && svg[at - 1] == '#';
+    out.append(svg, i, at - i);
+    if (end > at + word.size() && (is_id || is_ref)) {
+      const std::string old = svg.substr(at, end - at);
+      auto it = ids.find(old);
+      if (it == ids.end()) it = ids.emplace(old, std::string(word) + std::to_string(ids.size() + 1)).first;
+      out += it->second;
+    } else {
+      out.append(svg, at, end - at);
+    }
+    i = end;
+  }
+  out.append(svg, i, std::string::npos);
+  return out;
+}
+
+}  // namespace detail
+
+std::string svg(const report::figure& f, double w_mm, double h_mm, const report::styles& s,
+                const report::text_measurer& m) {
+  if (!(w_mm > 0) || !(h_mm > 0)) throw std::invalid_argument("svg: figure size must be positive");
+  const report::box frame{0, 0, w_mm, h_mm};
+  const report::plot_geometry g = report::lay_out_plot(f.p, frame, report::plot_metrics(f.p, s, m, frame));
+  std::string out;
+  cairo_surface_t* surf =
+      cairo_svg_surface_create_for_stream(detail::append_to_string, &out, w_mm * detail::pt_per_mm, h_mm * detail::pt_per_mm);
+  cairo_svg_surface_restrict_to_version(surf, CAIRO_SVG_VERSION_1_1);
+  cairo_svg_surface_set_document_unit(surf, CAIRO_SVG_UNIT_PT);
+  cairo_t* cr = cairo_create(surf);
+  try {
+    detail::text_engine te(s.mono.family);
+    cairo_scale(cr, detail::pt_per_mm, detail::pt_per_mm);
+    detail::draw_plot(cr, te, &f.p, g, s);
+    detail::check(cr, "svg");
+  } catch (...) {
+    cairo_destroy(cr);
+    cairo_surface_destroy(surf);
+    throw;
+  }
+  cairo_destroy(cr);
+  cairo_surface_finish(surf);
+  const cairo_status_t st = cairo_surface_status(surf);
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("svg: ") + cairo_status_to_string(st));
+  return detail::canonical_surface_ids(out);
+}
+
+}  // namespace hstcad::render

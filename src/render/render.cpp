@@ -1,0 +1,214 @@
+// Pages to PDF and PNG.
+#include <png.h>
+#include <zlib.h>
+#include <cairo-pdf.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "render/detail.hpp"
+#include "render/render.hpp"
+
+namespace hstcad::render {
+
+namespace {
+
+using namespace detail;
+
+void draw_page(cairo_t* cr, text_engine& te, const report::page& pg, const report::styles& s) {
+  for (const auto& it : pg.items) {
+    std::visit(
+        [&](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, report::placed_text>) {
+            cairo_set_source_rgb(cr, 0, 0, 0);
+            te.draw(cr, x.x, x.y, x.text, x.f);
+          } else if constexpr (std::is_same_v<T, report::placed_rect>) {
+            cairo_rectangle(cr, x.x, x.y, x.w, x.h);
+            if (x.grey >= 0) {
+              const double g = std::min(x.grey, 1.0);
+              cairo_set_source_rgb(cr, g, g, g);
+              cairo_fill_preserve(cr);
+            }
+            if (x.stroke_pt > 0) {
+              cairo_set_source_rgb(cr, 0, 0, 0);
+              cairo_set_line_width(cr, x.stroke_pt * mm_per_pt);
+              cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+              cairo_stroke(cr);
+            }
+            cairo_new_path(cr);
+          } else if constexpr (std::is_same_v<T, report::placed_line>) {
+            const double g = std::clamp(x.grey, 0.0, 1.0);
+            cairo_set_source_rgb(cr, g, g, g);
+            cairo_set_line_width(cr, x.width_pt * mm_per_pt);
+            cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+            cairo_move_to(cr, x.x1, x.y1);
+            cairo_line_to(cr, x.x2, x.y2);
+            cairo_stroke(cr);
+          } else if constexpr (std::is_same_v<T, report::placed_figure>) {
+            draw_plot(cr, te, x.fig ? &x.fig->p : nullptr, x.geo, s);
+          }
+        },
+        it);
+  }
+}
+
+/// "YYYY-MM-DDT00:00:00Z" from an ISO date (anything after the date is ignored); the epoch if
+/// `date` does not start with one. Never the clock: Cairo would otherwise stamp the current time.
+std::string pdf_date(const std::string& date) {
+  bool ok = date.size() >= 10 && date[4] == '-' && date[7] == '-';
+  for (std::size_t i : {0, 1, 2, 3, 5, 6, 8, 9})
+    ok = ok && std::isdigit(static_cast<unsigned char>(date[i]));
+  return (ok ? date.substr(0, 10) : std::string("1970-01-01")) + "T00:00:00Z";
+}
+
+}  // namespace
+
+std::string pdf(const report::laid_out& l, const report::metadata& meta, const report::styles& s,
+                const std::string& creator) {
+  const auto& g = l.geometry;
+  std::string out;
+  cairo_surface_t* surf = cairo_pdf_surface_create_for_stream(append_to_string, &out, g.width_mm * pt_per_mm,
+                                                              g.height_mm * pt_per_mm);
+  cairo_t* cr = cairo_create(surf);
+  try {
+    check(surf, "pdf");
+    const std::string date = pdf_date(meta.date);
+    const std::string who = creator.rfind("hstcad", 0) == 0 ? creator : "hstcad " + creator;
+    cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_TITLE, meta.title.c_str());
+    cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_AUTHOR, meta.author.c_str());
+    cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_SUBJECT, meta.subject.c_str());
+    cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_KEYWORDS, meta.keywords.c_str());
+    cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATOR, who.c_str());
+    cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+    cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
+
+    text_engine te(s.mono.family);
+    for (const auto& pg : l.pages) {
+      cairo_save(cr);
+      cairo_scale(cr, pt_per_mm, pt_per_mm);
+      draw_page(cr, te, pg, s);
+      cairo_restore(cr);
+      cairo_show_page(cr);
+      check(cr, "pdf");
+    }
+
+    // Outline: level-1 entries at the root, deeper ones under the last entry one level up.
+    std::vector<int> parents;  // parents[k] = id of the last entry at level k + 1
+    const int n_pages = std::max<int>(1, static_cast<int>(l.pages.size()));
+    for (const auto& e : l.outline) {
+      const int level = std::max(1, e.level);
+      const int depth = std::min<int>(level - 1, static_cast<int>(parents.size()));
+      const int parent = depth == 0 ? CAIRO_PDF_OUTLINE_ROOT : parents[static_cast<std::size_t>(depth - 1)];
+      const std::string dest = fmt::format("page={} pos=[0 {:.2f}]", std::clamp(e.page, 1, n_pages),
+                                           std::max(0.0, e.y_mm) * pt_per_mm);
+      const int id = cairo_pdf_surface_add_outline(surf, parent, e.title.c_str(), dest.c_str(),
+                                                   level == 1 ? CAIRO_PDF_OUTLINE_FLAG_OPEN
+                                                              : static_cast<cairo_pdf_outline_flags_t>(0));
+      parents.resize(static_cast<std::size_t>(depth));
+      parents.push_back(id);
+    }
+    check(cr, "pdf");
+  } catch (...) {
+    cairo_destroy(cr);
+    cairo_surface_destroy(surf);
+    throw;
+  }
+  cairo_destroy(cr);
+  cairo_surface_finish(surf);
+  const cairo_status_t st = cairo_surface_status(surf);
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("pdf: ") + cairo_status_to_string(st));
+  return out;
+}
+
+namespace {
+
+void png_append(png_structp p, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
+}
+void png_flush(png_structp) {}
+[[noreturn]] void png_fail(png_structp, png_const_charp msg) { throw std::runtime_error(std::string("png: ") + msg); }
+void png_warn(png_structp, png_const_charp) {}
+
+/// Encodes an RGB24 image surface as an 8-bit RGB PNG. libpng directly rather than
+/// cairo_surface_write_to_png: a document page is mostly white, and zlib's run-length strategy
+/// with the "up" filter encodes it several times faster than the default, for slightly larger files.
+std::string encode_png(cairo_surface_t* surf) {
+  const int w = cairo_image_surface_get_width(surf), h = cairo_image_surface_get_height(surf);
+  const int stride = cairo_image_surface_get_stride(surf);
+  const unsigned char* data = cairo_image_surface_get_data(surf);
+  std::string out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_fail, png_warn);
+  if (!png) throw std::runtime_error("png: cannot create the encoder");
+  png_infop info = png_create_info_struct(png);
+  std::vector<unsigned char> row(static_cast<std::size_t>(w) * 3);
+  try {
+    if (!info) throw std::runtime_error("png: cannot create the encoder");
+    png_set_write_fn(png, &out, png_append, png_flush);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 1);
+    png_set_compression_strategy(png, Z_RLE);  // runs of white: RLE is as small as deflate and faster
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_write_info(png, info);
+    for (int y = 0; y < h; ++y) {
+      // RGB24 pixels are native-endian 32-bit words 0x00RRGGBB.
+      const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+      for (int x = 0; x < w; ++x) {
+        row[3 * x] = static_cast<unsigned char>(px[x] >> 16);
+        row[3 * x + 1] = static_cast<unsigned char>(px[x] >> 8);
+        row[3 * x + 2] = static_cast<unsigned char>(px[x]);
+      }
+      png_write_row(png, row.data());
+    }
+    png_write_end(png, nullptr);
+  } catch (...) {
+    png_destroy_write_struct(&png, &info);
+    throw;
+  }
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+}  // namespace
+
+std::string png(const report::laid_out& l, std::size_t page_index, double dpi, const report::styles& s) {
+  if (page_index >= l.pages.size())
+    throw std::out_of_range(fmt::format("png: page {} of {} does not exist", page_index + 1, l.pages.size()));
+  if (!(dpi > 0) || !std::isfinite(dpi)) throw std::invalid_argument("png: dpi must be positive");
+  const double px_per_mm = dpi / 25.4;
+  const int w = static_cast<int>(std::lround(l.geometry.width_mm * px_per_mm));
+  const int h = static_cast<int>(std::lround(l.geometry.height_mm * px_per_mm));
+  if (w <= 0 || h <= 0 || w > 32767 || h > 32767) throw std::invalid_argument("png: page size out of range");
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  cairo_t* cr = cairo_create(surf);
+  std::string out;
+  try {
+    check(surf, "png");
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_set_antialias(cr, CAIRO_ANTIALIAS_GRAY);
+    cairo_scale(cr, px_per_mm, px_per_mm);
+    text_engine te(s.mono.family);
+    draw_page(cr, te, l.pages[page_index], s);
+    check(cr, "png");
+    cairo_surface_flush(surf);
+    out = encode_png(surf);
+  } catch (...) {
+    cairo_destroy(cr);
+    cairo_surface_destroy(surf);
+    throw;
+  }
+  cairo_destroy(cr);
+  cairo_surface_destroy(surf);
+  return out;
+}
+
+}  // namespace hstcad::render

@@ -1,0 +1,540 @@
+#include "report/assemble.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/strings.hpp"
+
+namespace hstcad::report {
+
+namespace {
+
+using std::numbers::pi;
+constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi), mm = 1e-3;
+constexpr double coef_bar = 1e5;
+
+std::string f(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
+std::string g(double v, int digits = 4) { return fmt::format("{:.{}g}", v, digits); }
+/// Scientific notation for matrix entries and SI parameters: "4.743e-05".
+std::string e(double v) { return fmt::format("{:.4e}", v); }
+std::string pct(double v) { return fmt::format("{:+.1f} %", 100 * v); }
+
+std::string margin_text(const design::rule_check& r) {
+  return fmt::format("{} {} {} {} ({})", short_number(r.actual / r.scale), r.at_least ? ">=" : "<=",
+                     short_number(r.limit / r.scale), r.unit, pct(r.margin()));
+}
+
+/// Shortens a rule to its name for a column header: "delivery velocity (§2.3.4 ii)" → as is.
+std::string rule_header(const std::string& rule) {
+  const auto colon = rule.find(" at ");
+  return colon == std::string::npos ? rule : rule.substr(0, colon);
+}
+
+section title_section(const dossier_input& in, const dossier_template& t) {
+  const auto& c = *in.input;
+  section s{"title", "Title page", {}};
+  s.blocks.push_back(heading{0, "Design dossier"});
+  s.blocks.push_back(heading{2, c.title.empty() ? c.name : c.title});
+  kv_table tb;
+  tb.title = "Title block";
+  tb.rows = {{"project", t.title.project},
+             {"case", c.name + (c.job.empty() ? "" : " (" + c.job + ")")},
+             {"designer", t.title.designer},
+             {"checker", t.title.checker},
+             {"revision", t.title.revision},
+             {"date", in.date},
+             {"tool", "hstcad " + in.tool_version},
+             {"case file", std::filesystem::path(c.path).filename().string()}};
+  s.blocks.push_back(tb);
+  kv_table fp;
+  fp.title = "Input fingerprints (SHA-256)";
+  fp.mono_values = true;
+  fp.rows.push_back({std::filesystem::path(c.path).filename().string(), in.case_sha256});
+  for (const auto& [file, hash] : in.catalogue_sha256)
+    fp.rows.push_back({std::filesystem::path(file).filename().string(), hash});
+  if (!in.template_sha256.empty()) fp.rows.push_back({"template", in.template_sha256});
+  s.blocks.push_back(fp);
+  s.blocks.push_back(contents{});
+  s.blocks.push_back(paragraph{"Signed off — designer: ____________________   checker: ____________________", false,
+                               false});
+  return s;
+}
+
+section requirements_section(const dossier_input& in) {
+  const auto& c = *in.input;
+  section s{"requirements", "Requirements", {}};
+  s.blocks.push_back(heading{1, "Requirements"});
+  s.blocks.push_back(paragraph{fmt::format("The case file {} as read: every value in the user's units and in SI. "
+                                           "Circuit: {}; actuator: {}; rated system pressure {} bar.",
+                                           std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
+                                           to_string(c.actuator), short_number(c.p_s / bar)),
+                               false, false});
+  data_table tab;
+  tab.columns = {{"field", "", align::left, 2.2}, {"as given", "", align::left, 1.4},
+                 {"SI value", "", align::decimal, 1.2}, {"SI unit", "", align::left, 0.9}};
+  for (const auto& gv : c.given) {
+    const bool text = gv.si_unit.empty();
+    tab.rows.push_back({gv.field, gv.written, text ? "" : g(gv.si, 6), text ? "" : gv.si_unit});
+  }
+  s.blocks.push_back(tab);
+  kv_table rules;
+  rules.title = "Design rules applied (thesis defaults unless the case overrides them)";
+  const auto& R = c.rules;
+  rules.rows = {{"suction / return line velocity", f(R.v_suction_max, 2) + " m/s (§2.3.4 i)"},
+                {"delivery line velocity", f(R.v_delivery_max, 2) + " m/s (§2.3.4 ii)"},
+                {"pump capacity margin in HST circuits", f(R.pump_margin_hst, 2) + " × demand (§2.3.3)"},
+                {"relief setting", f(R.relief_factor, 2) + " × pump pressure (CADHST)"},
+                {"return filter rating", f(R.filtration_max / 1e-6, 0) + " µm (§2.3.6)"},
+                {"valve sizes", fmt::format("NG_dv >= {}·DN (eq. 2.19), NG_rv >= {}·DN (eq. 2.21)",
+                                            short_number(R.dv_size_ratio), short_number(R.rv_size_ratio))},
+                {"joint coefficients", fmt::format("T {}, L {}, contraction {}, expansion {} (§2.3.7)",
+                                                   short_number(R.K_T), short_number(R.K_L),
+                                                   short_number(R.K_contraction), short_number(R.K_expansion))},
+                {"laminar / turbulent", fmt::format("Re {} (eq. 2.24/2.25)", short_number(R.Re_transition))},
+                {"ambient pressure, gravity", fmt::format("{} bar, {} m/s²", short_number(R.p_atm / bar),
+                                                          short_number(R.g))}};
+  s.blocks.push_back(rules);
+  return s;
+}
+
+void component_checks(section& s, const design::design& d, const std::string& role, const std::string& title,
+                      std::vector<std::pair<std::string, std::string>> ratings) {
+  kv_table kv;
+  kv.title = title;
+  kv.rows = std::move(ratings);
+  for (const auto& fam : d.candidates)
+    if (fam.role == role)
+      for (const auto& e : fam.entries)
+        if (e.chosen)
+          for (const auto& r : e.checks) kv.rows.push_back({"rule: " + r.rule, margin_text(r)});
+  s.blocks.push_back(kv);
+}
+
+section components_section(const dossier_input& in) {
+  const auto& d = *in.d;
+  section s{"components", "Selected components", {}};
+  s.blocks.push_back(heading{1, "Selected components"});
+  s.blocks.push_back(paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
+                               "1–8). Margins are relative to the rule's limit.",
+                               false, false});
+  if (d.cyl) {
+    component_checks(s, d, "cylinder", "Cylinder " + d.cyl->id,
+                     {{"piston / rod diameter", f(d.cyl->D_p / mm, 1) + " / " + f(d.cyl->D_r / mm, 1) + " mm"},
+                      {"maximum stroke", f(d.cyl->stroke_max / mm, 0) + " mm"},
+                      {"pressure rating", f(d.cyl->p_max / bar, 0) + " bar"},
+                      {"necessary flow (eq. 2.11)", f(d.Q_req / lpm, 3) + " L/min"},
+                      {"load pressure (eq. 2.10)", f(d.p_load / bar, 3) + " bar"}});
+  } else {
+    const auto& m = *d.mot;
+    component_checks(s, d, "motor", "Motor " + m.id,
+                     {{"displacement", f(m.D_m / cm3_rev, 2) + " cm³/rev (" + e(m.D_m) + " m³/rad)"},
+                      {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + f(m.p_max / bar, 0) + " bar"},
+                      {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
+                      {"rotor inertia", g(m.J_m) + " kg·m²"},
+                      {"torque at the motor M + B·Ω (eq. 2.8)", f(d.shifted->M_m, 3) + " N·m"},
+                      {"necessary flow", f(d.Q_req / lpm, 3) + " L/min"},
+                      {"load pressure (eq. 2.13)", f(d.p_load / bar, 3) + " bar"}});
+  }
+  const auto& p = d.pump;
+  component_checks(s, d, "pump", "Pump " + p.id,
+                   {{"kind", to_string(p.control) + " " + to_string(p.type) +
+                                 (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
+                    {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
+                    {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
+                    {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)},
+                    {"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}});
+  const auto pipe_rows = [&](const catalogue::pipe& x) {
+    return std::vector<std::pair<std::string, std::string>>{
+        {"DN, inner / outer diameter", fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
+        {"pressure rating", f(x.p_max / bar, 0) + " bar"},
+        {"velocity at the pump flow", f(d.Q_p / (pi / 4 * x.ID * x.ID), 3) + " m/s"}};
+  };
+  component_checks(s, d, "suction_pipe", "Suction pipe " + d.suction.id, pipe_rows(d.suction));
+  component_checks(s, d, "delivery_pipe", "Delivery pipe " + d.delivery.id, pipe_rows(d.delivery));
+  component_checks(s, d, "return_pipe", "Return pipe " + d.ret.id, pipe_rows(d.ret));
+  if (d.dv)
+    component_checks(s, d, "directional_valve", "Directional valve " + d.dv->id,
+                     {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(d.dv->ng),
+                                                           f(d.dv->p_max / bar, 0), f(d.dv->Q_max / lpm, 0))}});
+  component_checks(s, d, "relief_valve", "Relief valve " + d.rv.id,
+                   {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(d.rv.ng),
+                                                         f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))}});
+  component_checks(s, d, "filter", "Return filter " + d.filter.id,
+                   {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / 1e-6, 0))},
+                    {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}});
+  kv_table up;
+  up.title = "Updated speeds and flows";
+  if (d.cyl)
+    up.rows = {{"forward / backward velocity", f(d.v_forward, 3) + " / " + f(d.v_backward, 3) + " m/s"},
+               {"return flow", f(d.Q_ret / lpm, 3) + " L/min"}};
+  else
+    up.rows = {{"motor speed", f(d.Omega_m / rpm, 1) + " rpm (" + f(d.Omega_m, 2) + " rad/s)"},
+               {"return flow", f(d.Q_ret / lpm, 3) + " L/min"}};
+  s.blocks.push_back(up);
+
+  s.blocks.push_back(heading{2, "Alternatives: every candidate per role"});
+  s.blocks.push_back(paragraph{"The chosen entry is in bold and marked ✓. Each rule column gives the margin by which the "
+                               "entry meets (+) or misses (−) the rule.",
+                               true, false});
+  for (const auto& fam : d.candidates) {
+    if (fam.entries.empty()) continue;
+    data_table t;
+    t.title = fam.role;
+    std::replace(t.title.begin(), t.title.end(), '_', ' ');
+    t.title[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(t.title[0])));
+    t.columns.push_back({"candidate", "", align::left, 1.6});
+    t.columns.push_back({"", "", align::left, 0.3});
+    for (const auto& r : fam.entries.front().checks) t.columns.push_back({rule_header(r.rule), "%", align::decimal, 1});
+    for (const auto& en : fam.entries) {
+      std::vector<std::string> row{en.id, en.chosen ? "✓" : (en.feasible() ? "" : "✗")};
+      for (const auto& r : en.checks) row.push_back(fmt::format("{:+.1f}", 100 * r.margin()));
+      t.rows.push_back(row);
+      t.emphasised.push_back(en.chosen);
+    }
+    s.blocks.push_back(t);
+  }
+  return s;
+}
+
+figure loss_vs_flow(const dossier_input& in, double height) {
+  const auto& t = *in.losses;
+  const double Q = in.d->Q_p;
+  figure fig;
+  fig.svg_name = "losses-vs-flow";
+  fig.height_mm = height;
+  fig.caption = fmt::format("Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) with K_t = {} bar/(m³/s)², evaluated at "
+                            "the operating point; the marker is the pump flow.",
+                            f(t.total_coefficient / coef_bar, 0));
+  fig.p.title = "Total pressure loss vs flow";
+  fig.p.x = {"flow", "L/min", 0.0, std::nullopt};
+  fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
+  series s{"ΔP_t = K_t·Q²", {}, {}, 0, line_style::solid, 1.4};
+  for (int i = 0; i <= 60; ++i) {
+    const double q = 1.5 * Q * i / 60;
+    s.x.push_back(q / lpm);
+    s.y.push_back(t.total_coefficient * q * q / bar);
+  }
+  fig.p.lines.push_back(s);
+  fig.p.markers.push_back({Q / lpm, t.total / bar, fmt::format("Q_p {} L/min, {} bar", f(Q / lpm, 1), f(t.total / bar, 2)), 1});
+  return fig;
+}
+
+figure loss_vs_viscosity(const dossier_input& in, double height) {
+  figure fig;
+  fig.svg_name = "losses-vs-viscosity";
+  fig.height_mm = height;
+  fig.caption = "Total pressure loss and pump pressure over the oil viscosity sweep (§5.1). A step marks a line "
+                "turning turbulent (Re > 2500).";
+  fig.p.title = "Pressure losses vs viscosity";
+  fig.p.x = {"viscosity", "cSt", std::nullopt, std::nullopt};
+  fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
+  series s{"total loss", {}, {}, 0, line_style::solid, 1.4};
+  for (const auto& w : *in.sweep) {
+    s.x.push_back(w.nu / 1e-6);
+    s.y.push_back(w.total / bar);
+  }
+  fig.p.lines.push_back(s);
+  return fig;
+}
+
+section losses_section(const dossier_input& in, const dossier_template& tpl) {
+  const auto& t = *in.losses;
+  const auto& d = *in.d;
+  section s{"losses", "Pressure losses", {}};
+  s.blocks.push_back(heading{1, "Pressure losses"});
+  s.blocks.push_back(paragraph{fmt::format("Per line and component at ν = {} cSt and ρ = {} kg/m³ (§2.3.5–2.3.8, "
+                                           "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
+                                           "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
+                                           short_number(t.nu / 1e-6), short_number(in.input->oil.rho)),
+                               false, false});
+  data_table tab;
+  tab.columns = {{"item", "", align::left, 2.0},     {"L", "m", align::decimal, 0.7},
+                 {"T/L joints", "", align::right, 0.7}, {"d", "mm", align::decimal, 0.7},
+                 {"Q", "L/min", align::decimal, 0.9}, {"v", "m/s", align::decimal, 0.8},
+                 {"Re", "", align::decimal, 0.8},      {"regime", "", align::left, 0.9},
+                 {"f", "", align::decimal, 0.8},       {"Δp", "bar", align::decimal, 0.9},
+                 {"K", "bar/(m³/s)²", align::decimal, 1.2}};
+  for (const auto& it : t.items) {
+    if (it.pipe)
+      tab.rows.push_back({it.label, f(it.L, 2), fmt::format("{}/{}", it.n_T, it.n_L), f(it.d / mm, 1), f(it.Q / lpm, 3),
+                          f(it.v, 3), f(it.Re, 0), losses::to_string(it.flow_regime), f(it.f, 4), f(it.dp / bar, 5),
+                          f(it.coefficient / coef_bar, 0)});
+    else
+      tab.rows.push_back({it.label, "", "", "", f(it.Q / lpm, 3), "", "", "", "", f(it.dp / bar, 5),
+                          f(it.coefficient / coef_bar, 0)});
+  }
+  s.blocks.push_back(tab);
+  kv_table tot;
+  tot.title = "Totals";
+  tot.rows = {{"total pressure losses (all but the suction line)", f(t.total / bar, 5) + " bar"},
+              {"total loss coefficient K_t (eq. 3.1, 3.2)",
+               f(t.total_coefficient / coef_bar, 0) + " bar/(m³/s)², return side × " + f(t.return_correction, 4)},
+              {"pressure at the pump inlet", f(t.inlet_pressure / bar, 5) + " bar absolute"},
+              {"pump pressure (eq. 2.28)", f(t.pump_pressure / bar, 5) + " bar"},
+              {"relief valve setting", f(t.relief_setting / bar, 5) + " bar"},
+              {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / 1e3, 4) + " kW"},
+              {"shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)",
+               f(t.shaft_power / 1e3, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
+  s.blocks.push_back(tot);
+  s.blocks.push_back(loss_vs_flow(in, tpl.plot_height_mm));
+  if (in.sweep && !in.sweep->empty()) s.blocks.push_back(loss_vs_viscosity(in, tpl.plot_height_mm));
+  return s;
+}
+
+data_table matrix_table(const std::string& title, const dynamics::linear_model& lm) {
+  data_table t;
+  t.title = title;
+  t.columns = {{"row", "", align::left, 0.8}, {"ω_m", "", align::right, 1}, {"p_i", "", align::right, 1},
+               {"q_p", "", align::right, 1},  {"B (u)", "", align::right, 1}, {"C (m)", "", align::right, 1}};
+  const char* names[3] = {"dω_m/dt", "dp_i/dt", "dq_p/dt"};
+  for (int i = 0; i < 3; ++i)
+    t.rows.push_back({names[i], e(lm.A(i, 0)), e(lm.A(i, 1)), e(lm.A(i, 2)), e(lm.B(i)), e(lm.C(i))});
+  return t;
+}
+
+std::string pole_text(const std::complex<double>& z) {
+  if (std::abs(z.imag()) < 1e-12) return g(z.real(), 5);
+  return fmt::format("{} {} {}j", g(z.real(), 5), z.imag() < 0 ? "−" : "+", g(std::abs(z.imag()), 5));
+}
+
+section dynamics_section(const dossier_input& in) {
+  const auto& r = *in.dyn;
+  const auto& st = r.setup;
+  section s{"dynamics", "Dynamic model", {}};
+  s.blocks.push_back(heading{1, "Dynamic model"});
+  s.blocks.push_back(paragraph{"Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
+                               "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
+                               "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
+                               "ERRATA.md; zero-order-hold discretisation eq. 4.33–4.36.",
+                               false, false});
+  data_table t;
+  t.title = "Parameters (Table 5.1 layout)";
+  t.columns = {{"symbol", "", align::left, 0.6}, {"parameter", "", align::left, 2.2}, {"value", "", align::right, 1.0},
+               {"unit", "", align::left, 0.9},   {"derived / given", "", align::left, 2.0}};
+  for (const auto& row : st.table)
+    t.rows.push_back({row.symbol, row.label, g(row.si, 5), row.unit, row.given ? "given" : "derived: " + row.source});
+  s.blocks.push_back(t);
+  kv_table op;
+  op.title = "Operating point (§5.2)";
+  op.rows = {{"motor speed Ω_0", g(st.op.Omega_0, 5) + " rad/s"},
+             {"inlet pressure P_0 = (M + B·Ω_0)/(D_m·η_m)", f(st.op.P_0 / bar, 3) + " bar"},
+             {"current holding Ω_0, uncompensated / compensated", f(st.op.U_0, 4) + " / " + f(st.op.U_0c, 4) + " A"},
+             {"relief setting (limit of the deviations: " + f((st.relief_setting - st.op.P_0) / bar, 3) + " bar)",
+              f(st.relief_setting / bar, 3) + " bar"}};
+  if (st.K_p_tuned)
+    op.rows.push_back({"K_p tuned for ζ = " + short_number(st.target_damping) + " (eq. B.9/B.10)", e(st.p.K_p) + " rad/Pa"});
+  s.blocks.push_back(op);
+  s.blocks.push_back(matrix_table("A, B and C without pressure compensation (eq. 4.22)", r.uncompensated.lm));
+  s.blocks.push_back(matrix_table("A, B and C with pressure compensation (eq. 4.27)", r.compensated.lm));
+  data_table poles;
+  poles.title = "Poles and damping";
+  poles.columns = {{"model", "", align::left, 1.2},         {"poles", "1/s", align::left, 2.8},
+                   {"ω_n", "rad/s", align::decimal, 0.8},   {"ζ", "", align::decimal, 0.7},
+                   {"ω_0 (B.9)", "rad/s", align::decimal, 0.8}, {"ζ (B.10)", "", align::decimal, 0.7}};
+  for (const auto* m : {&r.uncompensated, &r.compensated})
+    poles.rows.push_back({m->name,
+                          pole_text(m->eigenvalues[0]) + ", " + pole_text(m->eigenvalues[1]) + ", " + pole_text(m->eigenvalues[2]),
+                          m->omega_n ? f(*m->omega_n, 3) : "overdamped", m->zeta ? f(*m->zeta, 4) : "-",
+                          f(m->estimate.omega_0, 3), f(m->estimate.zeta, 4)});
+  s.blocks.push_back(poles);
+  s.blocks.push_back(note{"Appendix B's estimates (τ_p neglected) coincide with the dominant pair: with eq. 4.25 as "
+                          "corrected, q_p + K_p·K_q·p_i follows the pump's first-order lag alone, so the pole −1/τ_p "
+                          "separates exactly from the (ω_m, p_i) pair of eq. B.9/B.10.",
+                          false});
+  return s;
+}
+
+std::string metric_cell(const std::optional<double>& v, int decimals, const char* unit = "") {
+  return v ? f(*v, decimals) + unit : "-";
+}
+
+section transients_section(const dossier_input& in, const dossier_template& tpl) {
+  const auto& r = *in.dyn;
+  const auto& st = r.setup;
+  section s{"transients", "Transients", {}};
+  s.blocks.push_back(heading{1, "Transients"});
+  s.blocks.push_back(paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
+                                           "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
+                                           "at the relief setting {} bar where it would exceed it (§4.3.4); as a "
+                                           "deviation from P_0 = {} bar that is the dashed line at {} bar.",
+                                           short_number(st.T), f(st.relief_setting / bar, 1), f(st.op.P_0 / bar, 1),
+                                           f((st.relief_setting - st.op.P_0) / bar, 1)),
+                               false, false});
+  // Group runs by scenario, in order.
+  std::vector<std::string> names;
+  for (const auto& run : r.runs)
+    if (std::find(names.begin(), names.end(), run.name) == names.end()) names.push_back(run.name);
+  int scenario_no = 0;
+  for (const auto& name : names) {
+    ++scenario_no;
+    std::vector<const dynamics::run_result*> runs;
+    for (const auto& run : r.runs)
+      if (run.name == name) runs.push_back(&run);
+    if (scenario_no > 1) s.blocks.push_back(page_break{});
+    const auto* r0 = runs.front();
+    s.blocks.push_back(heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} N·m", name, g(r0->du, 4), g(r0->dm, 4))});
+    struct state {
+      const char* id;
+      const char* label;
+      const char* unit;
+      double scale;
+    };
+    const state states[3] = {{"speed", "motor speed deviation", "rad/s", 1.0},
+                             {"pressure", "inlet pressure deviation", "bar", bar},
+                             {"flow", "pump flow deviation", "L/min", lpm}};
+    for (int k = 0; k < 3; ++k) {
+      figure fig;
+      fig.height_mm = tpl.plot_height_mm * 0.75;
+      fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, states[k].id);
+      fig.p.title = fmt::format("{} — {}", states[k].label, name);
+      fig.p.x = {"time", "s", 0.0, std::nullopt};
+      fig.p.y = {states[k].label, states[k].unit, std::nullopt, std::nullopt};
+      for (const auto* run : runs) {
+        const auto& y = k == 0 ? run->tr.w : k == 1 ? run->tr.p : run->tr.q;
+        const auto& met = k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
+        series sr{run->model, {}, {}, run->model == "compensated" ? 1 : 0,
+                  run->model == "compensated" ? line_style::solid : line_style::dashed, 1.3};
+        sr.x.reserve(y.size());
+        sr.y.reserve(y.size());
+        for (std::size_t i = 0; i < y.size(); ++i) {
+          sr.x.push_back(static_cast<double>(i) * run->tr.T);
+          sr.y.push_back(y[i] / states[k].scale);
+        }
+        fig.p.lines.push_back(std::move(sr));
+        // A peak at the last sample is only the end of a monotone rise: not worth a marker.
+        if (std::abs(met.peak) > 0 && met.peak_time < run->duration - 1.5 * run->tr.T)
+          fig.p.markers.push_back({met.peak_time, met.peak / states[k].scale, "peak", run->model == "compensated" ? 1 : 0});
+        if (met.settled && met.settling_time && *met.settling_time > 0) {
+          const std::size_t i = std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
+          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].scale, "t_s", run->model == "compensated" ? 1 : 0});
+        }
+      }
+      if (k == 1) fig.p.limits.push_back({(st.relief_setting - st.op.P_0) / bar, "relief setting"});
+      fig.caption = "";
+      s.blocks.push_back(std::move(fig));
+    }
+    data_table m;
+    m.title = "Metrics";
+    m.columns = {{"model", "", align::left, 1.1},      {"state", "", align::left, 0.8},
+                 {"peak", "", align::decimal, 0.9},    {"t_peak", "s", align::decimal, 0.7},
+                 {"final", "", align::decimal, 0.9},   {"steady state", "", align::decimal, 0.9},
+                 {"overshoot", "%", align::decimal, 0.8}, {"rise", "s", align::decimal, 0.7},
+                 {"settling", "s", align::decimal, 0.9}};
+    for (const auto* run : runs)
+      for (int k = 0; k < 3; ++k) {
+        const auto& met = k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
+        const double sc = states[k].scale;
+        m.rows.push_back({run->model, std::string(states[k].id) + " [" + states[k].unit + "]", g(met.peak / sc, 5),
+                          f(met.peak_time, 3), g(met.final / sc, 5), g(met.steady_state / sc, 5),
+                          metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
+                          met.settled ? f(*met.settling_time, 3) : "not settled"});
+      }
+    s.blocks.push_back(m);
+    std::string relief;
+    for (const auto* run : runs)
+      relief += fmt::format("{}{}: relief valve open {} s, energy dissipated {} J", relief.empty() ? "" : "; ",
+                            run->model, f(run->tr.relief_open_time, 3), g(run->tr.relief_energy, 4));
+    s.blocks.push_back(paragraph{relief + " (eq. 4.39–4.40).", true, false});
+  }
+  return s;
+}
+
+section findings_section(const dossier_input& in) {
+  const auto& d = *in.d;
+  section s{"findings", "Findings", {}};
+  s.blocks.push_back(heading{1, "Findings"});
+  std::vector<std::string> warnings;
+  for (const auto& x : *in.findings)
+    s.blocks.push_back(note{(x.level == review::severity::warning ? "Warning: " : "Note: ") + x.message,
+                            x.level == review::severity::warning});
+  if (in.dyn) {
+    const auto& r = *in.dyn;
+    if (r.uncompensated.zeta && *r.uncompensated.zeta < 0.3)
+      s.blocks.push_back(note{fmt::format("Warning: the uncompensated response is oscillatory: dominant pair ω_n = {} "
+                                          "rad/s, ζ = {} (thesis conclusion i); pressure compensation gives ζ = {}.",
+                                          f(*r.uncompensated.omega_n, 2), f(*r.uncompensated.zeta, 3),
+                                          r.compensated.zeta ? f(*r.compensated.zeta, 3) : std::string("overdamped")),
+                              true});
+    for (const auto& run : r.runs)
+      if (run.tr.relief_open_time > 0)
+        s.blocks.push_back(note{fmt::format("Warning: in scenario “{}” ({} model) the relief valve opens for {} s and "
+                                            "dissipates {} J.",
+                                            run.name, run.model, f(run.tr.relief_open_time, 3), g(run.tr.relief_energy, 4)),
+                                true});
+  }
+  if (in.findings->empty() && !in.dyn) s.blocks.push_back(paragraph{"No warnings.", false, false});
+  data_table t;
+  t.title = "Every design rule of the chosen components";
+  t.columns = {{"component", "", align::left, 1.2}, {"rule", "", align::left, 2.6},
+               {"value vs limit", "", align::left, 1.8}, {"margin", "%", align::decimal, 0.7}};
+  for (const auto& fam : d.candidates)
+    for (const auto& e : fam.entries)
+      if (e.chosen)
+        for (const auto& r : e.checks) {
+          t.rows.push_back({e.id, r.rule,
+                            fmt::format("{} {} {} {}", short_number(r.actual / r.scale), r.at_least ? ">=" : "<=",
+                                        short_number(r.limit / r.scale), r.unit),
+                            fmt::format("{:+.1f}", 100 * r.margin())});
+          t.emphasised.push_back(r.margin() < 0.1);
+        }
+  s.blocks.push_back(t);
+  s.blocks.push_back(paragraph{"Rules met with less than 10 % margin are in bold.", true, false});
+  return s;
+}
+
+section appendix_section(const dossier_input& in) {
+  const auto& d = *in.d;
+  section s{"appendix", "Appendix", {}};
+  s.blocks.push_back(heading{1, "Appendix"});
+  data_table t;
+  t.title = "Catalogue rows used";
+  t.columns = {{"id", "", align::left, 1.0}, {"file:line", "", align::left, 1.2}, {"source", "", align::left, 3.0}};
+  const auto add = [&](const std::string& id, const catalogue::row_origin& o) {
+    t.rows.push_back({id, fmt::format("{}:{}", std::filesystem::path(o.file).filename().string(), o.line), o.source});
+  };
+  if (d.cyl) add(d.cyl->id, d.cyl->origin);
+  if (d.mot) add(d.mot->id, d.mot->origin);
+  add(d.pump.id, d.pump.origin);
+  add(d.suction.id, d.suction.origin);
+  if (d.delivery.id != d.suction.id) add(d.delivery.id, d.delivery.origin);
+  if (d.ret.id != d.suction.id && d.ret.id != d.delivery.id) add(d.ret.id, d.ret.origin);
+  if (d.dv) add(d.dv->id, d.dv->origin);
+  add(d.rv.id, d.rv.origin);
+  add(d.filter.id, d.filter.origin);
+  s.blocks.push_back(t);
+  s.blocks.push_back(heading{2, "The case file as given: " + std::filesystem::path(in.input->path).filename().string()});
+  s.blocks.push_back(paragraph{in.input->text, false, true});
+  return s;
+}
+
+}  // namespace
+
+document assemble(const dossier_input& in, const dossier_template& t) {
+  document doc;
+  const auto& c = *in.input;
+  doc.meta.title = "Design dossier: " + (c.title.empty() ? c.name : c.title);
+  doc.meta.author = t.title.designer;
+  doc.meta.subject = fmt::format("hstcad {} design of {} ({} circuit, {})", in.tool_version, c.name,
+                                 to_string(c.circuit), to_string(c.actuator));
+  doc.meta.keywords = "hydrostatic transmission, hydraulic circuit, design dossier, " + c.name;
+  doc.meta.case_name = c.name;
+  doc.meta.revision = t.title.revision;
+  doc.meta.date = in.date;
+  for (const auto& id : t.sections) {
+    if (id == "title") doc.sections.push_back(title_section(in, t));
+    else if (id == "requirements") doc.sections.push_back(requirements_section(in));
+    else if (id == "components") doc.sections.push_back(components_section(in));
+    else if (id == "losses") doc.sections.push_back(losses_section(in, t));
+    else if (id == "dynamics" && in.dyn) doc.sections.push_back(dynamics_section(in));
+    else if (id == "transients" && in.dyn) doc.sections.push_back(transients_section(in, t));
+    else if (id == "findings") doc.sections.push_back(findings_section(in));
+    else if (id == "appendix") doc.sections.push_back(appendix_section(in));
+  }
+  return doc;
+}
+
+}  // namespace hstcad::report

@@ -1,0 +1,36 @@
+// The assembly of a case's results into the dossier's document, section by section, in the
+// order the template names: title page with title block and contents, requirements, selected
+// components and alternatives, pressure losses, the dynamic model, the transients, the findings
+// and the appendix. A cylinder case has no dynamics or transients sections.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dynamics/runs.hpp"
+#include "report/document.hpp"
+#include "report/template.hpp"
+#include "review/review.hpp"
+
+namespace hstcad::report {
+
+/// Everything the dossier shows, computed by the stages before it.
+struct dossier_input {
+  const case_file* input = nullptr;
+  const catalogue::library* lib = nullptr;
+  const design::design* d = nullptr;
+  const losses::loss_table* losses = nullptr;
+  const std::vector<losses::loss_table>* sweep = nullptr;  ///< may be empty
+  const std::vector<review::finding>* findings = nullptr;
+  const dynamics::dynamics_result* dyn = nullptr;          ///< null for a case without dynamics
+  std::string tool_version;
+  std::string date;                                        ///< ISO date for the title block
+  std::string case_sha256;
+  std::vector<std::pair<std::string, std::string>> catalogue_sha256;  ///< (file, hash)
+  std::string template_sha256;
+};
+
+document assemble(const dossier_input& in, const dossier_template& t);
+
+}  // namespace hstcad::report

@@ -1,0 +1,519 @@
+#include "report/layout.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace hstcad::report {
+
+namespace {
+
+/// Byte length of the UTF-8 sequence starting with `c`.
+std::size_t utf8_len(unsigned char c) {
+  if (c < 0x80) return 1;
+  if ((c >> 5) == 0x6) return 2;
+  if ((c >> 4) == 0xE) return 3;
+  if ((c >> 3) == 0x1E) return 4;
+  return 1;
+}
+
+/// Breaks one word that is wider than `w` into pieces that fit (at code point boundaries).
+void break_word(std::string_view word, const font& f, double w, const text_measurer& m,
+                std::vector<std::string>& out) {
+  std::string piece;
+  for (std::size_t i = 0; i < word.size();) {
+    const std::size_t n = std::min(utf8_len(static_cast<unsigned char>(word[i])), word.size() - i);
+    std::string next = piece + std::string(word.substr(i, n));
+    if (!piece.empty() && m.width_mm(next, f) > w) {
+      out.push_back(piece);
+      piece = std::string(word.substr(i, n));
+    } else {
+      piece = std::move(next);
+    }
+    i += n;
+  }
+  out.push_back(piece);
+}
+
+}  // namespace
+
+std::vector<std::string> wrap(std::string_view text, const font& f, double width_mm, const text_measurer& m) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t nl = text.find('\n', start);
+    const std::string_view para = text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
+    if (f.monospace) {
+      out.emplace_back(para);  // preformatted: never wrapped
+    } else {
+      std::string line;
+      std::size_t i = 0;
+      bool any = false;
+      while (i < para.size()) {
+        while (i < para.size() && para[i] == ' ') ++i;
+        if (i >= para.size()) break;
+        std::size_t j = para.find(' ', i);
+        if (j == std::string_view::npos) j = para.size();
+        const std::string_view word = para.substr(i, j - i);
+        const std::string candidate = line.empty() ? std::string(word) : line + " " + std::string(word);
+        if (m.width_mm(candidate, f) <= width_mm) {
+          line = candidate;
+        } else {
+          if (!line.empty()) out.push_back(line);
+          line.clear();
+          if (m.width_mm(word, f) <= width_mm) {
+            line = std::string(word);
+          } else {
+            std::vector<std::string> pieces;
+            break_word(word, f, width_mm, m, pieces);
+            for (std::size_t k = 0; k + 1 < pieces.size(); ++k) out.push_back(pieces[k]);
+            line = pieces.back();
+          }
+        }
+        any = true;
+        i = j;
+      }
+      if (!line.empty() || !any) out.push_back(line);
+    }
+    if (nl == std::string_view::npos) break;
+    start = nl + 1;
+  }
+  return out;
+}
+
+std::string_view fractional_part(std::string_view t) {
+  // A number: optional sign, digits, optional point and digits, optional exponent or unit suffix.
+  std::size_t i = 0;
+  if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+  const std::size_t digits = i;
+  while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
+  if (i == digits) return {};
+  return t.substr(i);  // ".50", ".5e-3", "" or a suffix such as " %"
+}
+
+double aligned_x(std::string_view text, align a, double w, double pad, double frac_w, const font& f,
+                 const text_measurer& m) {
+  switch (a) {
+    case align::left: return pad;
+    case align::right: return w - pad - m.width_mm(text, f);
+    case align::decimal: {
+      const std::string_view frac = fractional_part(text);
+      const bool number = !text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) ||
+                                            ((text[0] == '-' || text[0] == '+') && text.size() > 1 &&
+                                             std::isdigit(static_cast<unsigned char>(text[1]))));
+      if (!number) return w - pad - m.width_mm(text, f);
+      const std::string_view int_part = text.substr(0, text.size() - frac.size());
+      return w - pad - frac_w - m.width_mm(int_part, f);
+    }
+  }
+  return pad;
+}
+
+plot_text_metrics plot_metrics(const plot& p, const styles& s, const text_measurer& m, const box& frame) {
+  plot_text_metrics tm;
+  tm.text_h = m.line_height_mm(s.small);
+  tm.legend_entry_h = tm.text_h * 1.15;
+  double w = 0;
+  bool any = false;
+  for (const auto& sr : p.lines) {
+    if (sr.label.empty()) continue;
+    any = true;
+    w = std::max(w, m.width_mm(sr.label, s.small));
+  }
+  tm.legend_w = any ? w + legend_swatch_mm + 2 * legend_pad_mm + legend_gap_mm : 0;
+  for (const auto& mk : p.markers) tm.marker_label_w.push_back(m.width_mm(mk.label, s.small));
+  const auto widest = [&](const plot_geometry& g) {
+    double r = 0;
+    for (const auto& l : g.map.y.labels) r = std::max(r, m.width_mm(l, s.small));
+    return r;
+  };
+  tm.tick_label_w = m.width_mm("-0.000", s.small);
+  const double w1 = widest(lay_out_plot(p, frame, tm));
+  tm.tick_label_w = w1;
+  const double w2 = widest(lay_out_plot(p, frame, tm));
+  tm.tick_label_w = std::max(w1, w2);
+  return tm;
+}
+
+namespace {
+
+/// The state of the page being filled.
+class pager {
+ public:
+  pager(const page_geometry& g, const styles& s, const text_measurer& m, laid_out& out)
+      : g_(g), s_(s), m_(m), out_(out) {}
+
+  void new_page(const std::string& section) {
+    out_.pages.push_back({static_cast<int>(out_.pages.size()) + 1, section, {}});
+    y_ = g_.margin_top;
+  }
+  page& cur() { return out_.pages.back(); }
+  double y() const { return y_; }
+  double left() const { return g_.margin_left; }
+  double width() const { return g_.text_w(); }
+  double bottom() const { return g_.margin_top + g_.text_h(); }
+  double room() const { return bottom() - y_; }
+  bool at_top() const { return y_ <= g_.margin_top + 1e-9; }
+  void advance(double dy) { y_ += dy; }
+  /// Starts a new page unless `h` fits (or the page is still empty).
+  void need(double h, const std::string& section) {
+    if (h > room() && !at_top()) new_page(section);
+  }
+  void text(double x, double y, double w, std::string t, const font& f) {
+    cur().items.push_back(placed_text{x, y, w, std::move(t), f});
+  }
+  const text_measurer& m() const { return m_; }
+  const styles& s() const { return s_; }
+
+ private:
+  const page_geometry& g_;
+  const styles& s_;
+  const text_measurer& m_;
+  laid_out& out_;
+  double y_ = 0;
+};
+
+struct contents_slot {
+  int page = 0;  ///< 1-based
+  double y = 0;
+};
+
+void lay_paragraph(pager& P, const std::string& id, const std::string& text, const font& f) {
+  const double lh = P.m().line_height_mm(f);
+  for (const auto& line : wrap(text, f, P.width(), P.m())) {
+    P.need(lh, id);
+    P.text(P.left(), P.y(), P.width(), line, f);
+    P.advance(lh);
+  }
+}
+
+void lay_note(pager& P, const std::string& id, const note& n) {
+  const font& f = P.s().small;
+  const double pad = 1.8, lh = P.m().line_height_mm(f);
+  const auto lines = wrap(n.text, f, P.width() - 2 * pad - 1.2, P.m());
+  const double h = static_cast<double>(lines.size()) * lh + 2 * pad;
+  P.need(std::min(h, P.room() + 1), id);
+  const double top = P.y();
+  P.cur().items.push_back(placed_rect{P.left(), top, P.width(), h, n.warning ? 0.90 : 0.95, 0.4});
+  if (n.warning) P.cur().items.push_back(placed_rect{P.left(), top, 1.2, h, 0.35, 0});
+  double y = top + pad;
+  for (const auto& l : lines) {
+    P.text(P.left() + pad + 1.2, y, P.width() - 2 * pad - 1.2, l, f);
+    y += lh;
+  }
+  P.advance(h);
+}
+
+/// Column widths: natural widths, then scaled to the text width by the columns' weights.
+std::vector<double> column_widths(const data_table& t, const styles& s, const text_measurer& m, double total) {
+  const std::size_t n = t.columns.size();
+  std::vector<double> nat(n, 0.0);
+  for (std::size_t c = 0; c < n; ++c) {
+    nat[c] = std::max(m.width_mm(t.columns[c].header, s.table_header), m.width_mm(t.columns[c].unit, s.small));
+    for (const auto& row : t.rows)
+      if (c < row.size()) nat[c] = std::max(nat[c], m.width_mm(row[c], s.table));
+    nat[c] += 2 * s.cell_pad_mm;
+  }
+  double sum = 0, wsum = 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    sum += nat[c];
+    wsum += t.columns[c].weight;
+  }
+  std::vector<double> w = nat;
+  if (sum <= total) {
+    // Share the spare width by weight.
+    for (std::size_t c = 0; c < n; ++c) w[c] += (total - sum) * t.columns[c].weight / wsum;
+  } else {
+    // Too wide: each column keeps at least its longest word (numbers are never broken), and the
+    // rest of the width is shared by what each column would still like to have.
+    const auto longest_word = [&](std::string_view text, const font& f) {
+      double longest = 0;
+      for (std::size_t a = 0; a <= text.size();) {
+        std::size_t b = text.find(' ', a);
+        if (b == std::string_view::npos) b = text.size();
+        longest = std::max(longest, m.width_mm(text.substr(a, b - a), f));
+        a = b + 1;
+      }
+      return longest;
+    };
+    std::vector<double> min_w(n);
+    double min_sum = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+      double need = std::max(longest_word(t.columns[c].header, s.table_header),
+                             m.width_mm(t.columns[c].unit.empty() ? "" : "[" + t.columns[c].unit + "]", s.small));
+      for (const auto& row : t.rows) {
+        if (c >= row.size()) continue;
+        need = std::max(need, t.columns[c].how == align::left ? longest_word(row[c], s.table)
+                                                              : m.width_mm(row[c], s.table));
+      }
+      min_w[c] = std::min(nat[c], need + 2 * s.cell_pad_mm);
+      min_sum += min_w[c];
+    }
+    if (min_sum >= total) {
+      for (std::size_t c = 0; c < n; ++c) w[c] = min_w[c] * total / min_sum;
+    } else {
+      const double spare = total - min_sum, extra_sum = sum - min_sum;
+      for (std::size_t c = 0; c < n; ++c)
+        w[c] = min_w[c] + (extra_sum > 0 ? spare * (nat[c] - min_w[c]) / extra_sum : 0);
+    }
+  }
+  return w;
+}
+
+void lay_data_table(pager& P, const std::string& id, const data_table& t) {
+  const auto& s = P.s();
+  const auto& m = P.m();
+  const std::size_t n = t.columns.size();
+  if (n == 0) return;
+  const auto w = column_widths(t, s, m, P.width());
+  std::vector<double> frac(n, 0.0);
+  for (std::size_t c = 0; c < n; ++c)
+    if (t.columns[c].how == align::decimal)
+      for (const auto& row : t.rows)
+        if (c < row.size()) frac[c] = std::max(frac[c], m.width_mm(fractional_part(row[c]), s.table));
+  const double lh = m.line_height_mm(s.table), lh_small = m.line_height_mm(s.small);
+
+  // The header: wrapped header texts and, below, the units.
+  std::vector<std::vector<std::string>> head(n);
+  bool any_unit = false;
+  std::size_t head_lines = 1;
+  for (std::size_t c = 0; c < n; ++c) {
+    head[c] = wrap(t.columns[c].header, s.table_header, w[c] - 2 * s.cell_pad_mm, m);
+    head_lines = std::max(head_lines, head[c].size());
+    any_unit = any_unit || !t.columns[c].unit.empty();
+  }
+  const double head_h = static_cast<double>(head_lines) * lh + (any_unit ? lh_small : 0) + 2 * s.row_pad_mm;
+  const auto draw_header = [&](bool continued) {
+    if (!t.title.empty()) {
+      const double th = m.line_height_mm(s.h2) * 0.9;
+      P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title,
+             font{s.table_header.family, s.table_header.size_pt + 0.5, true});
+      P.advance(th);
+    }
+    const double top = P.y();
+    P.cur().items.push_back(placed_rect{P.left(), top, P.width(), head_h, 0.88, 0});
+    double x = P.left();
+    for (std::size_t c = 0; c < n; ++c) {
+      double y = top + s.row_pad_mm;
+      for (const auto& l : head[c]) {
+        const double dx = t.columns[c].how == align::left ? s.cell_pad_mm
+                                                          : w[c] - s.cell_pad_mm - m.width_mm(l, s.table_header);
+        P.text(x + dx, y, w[c] - 2 * s.cell_pad_mm, l, s.table_header);
+        y += lh;
+      }
+      if (!t.columns[c].unit.empty()) {
+        const std::string u = "[" + t.columns[c].unit + "]";
+        const double uy = top + s.row_pad_mm + static_cast<double>(head_lines) * lh;
+        const double dx = t.columns[c].how == align::left ? s.cell_pad_mm : w[c] - s.cell_pad_mm - m.width_mm(u, s.small);
+        P.text(x + dx, uy, w[c] - 2 * s.cell_pad_mm, u, s.small);
+      }
+      x += w[c];
+    }
+    P.advance(head_h);
+    P.cur().items.push_back(placed_line{P.left(), P.y(), P.left() + P.width(), P.y(), 0.6, 0});
+  };
+
+  const double title_h = t.title.empty() ? 0 : m.line_height_mm(s.h2) * 0.9;
+  // Keep the header with at least the first row.
+  std::vector<std::vector<std::string>> first_cells(n);
+  std::size_t first_lines = 1;
+  if (!t.rows.empty())
+    for (std::size_t c = 0; c < n && c < t.rows[0].size(); ++c) {
+      first_cells[c] = wrap(t.rows[0][c], s.table, w[c] - 2 * s.cell_pad_mm, m);
+      first_lines = std::max(first_lines, first_cells[c].size());
+    }
+  P.need(title_h + head_h + static_cast<double>(first_lines) * lh + 2 * s.row_pad_mm, id);
+  draw_header(false);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& row = t.rows[r];
+    std::vector<std::vector<std::string>> cells(n);
+    std::size_t lines = 1;
+    for (std::size_t c = 0; c < n; ++c) {
+      // Numbers in right/decimal columns are not wrapped: they were sized to fit.
+      const std::string& txt = c < row.size() ? row[c] : std::string();
+      cells[c] = t.columns[c].how == align::left ? wrap(txt, s.table, w[c] - 2 * s.cell_pad_mm, m)
+                                                 : std::vector<std::string>{txt};
+      lines = std::max(lines, cells[c].size());
+    }
+    const double h = static_cast<double>(lines) * lh + 2 * s.row_pad_mm;
+    if (h > P.room()) {
+      P.new_page(id);
+      draw_header(true);
+    }
+    const double top = P.y();
+    const bool emph = r < t.emphasised.size() && t.emphasised[r];
+    if (emph) P.cur().items.push_back(placed_rect{P.left(), top, P.width(), h, 0.92, 0});
+    double x = P.left();
+    for (std::size_t c = 0; c < n; ++c) {
+      double y = top + s.row_pad_mm;
+      font f = s.table;
+      f.bold = emph;
+      for (const auto& l : cells[c]) {
+        const double dx = aligned_x(l, t.columns[c].how, w[c], s.cell_pad_mm, frac[c], f, m);
+        P.text(x + dx, y, w[c] - 2 * s.cell_pad_mm, l, f);
+        y += lh;
+      }
+      x += w[c];
+    }
+    P.advance(h);
+    P.cur().items.push_back(placed_line{P.left(), P.y(), P.left() + P.width(), P.y(), 0.2, 0.75});
+  }
+}
+
+void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
+  // A key–value table has no header row: names in bold on the left, values wrapped on the right.
+  const auto& s = P.s();
+  const auto& m = P.m();
+  double kw = 0;
+  for (const auto& [k, v] : t.rows) kw = std::max(kw, m.width_mm(k, s.table_header));
+  kw = std::min(kw + 2 * s.cell_pad_mm, 0.45 * P.width());
+  const double vw = P.width() - kw;
+  const double lh = m.line_height_mm(s.table);
+  if (!t.title.empty()) {
+    P.need(m.line_height_mm(s.h2) + 2 * lh, id);
+    P.text(P.left(), P.y(), P.width(), t.title, font{s.table_header.family, s.table_header.size_pt + 0.5, true});
+    P.advance(m.line_height_mm(s.h2) * 0.9);
+  }
+  for (const auto& [k, v] : t.rows) {
+    const auto kl = wrap(k, s.table_header, kw - 2 * s.cell_pad_mm, m);
+    const font& vf = t.mono_values ? s.mono : s.table;
+    const auto vl = wrap(v, vf, vw - 2 * s.cell_pad_mm, m);
+    const double h = static_cast<double>(std::max(kl.size(), vl.size())) * lh + 2 * s.row_pad_mm;
+    P.need(h, id);
+    const double top = P.y();
+    double y = top + s.row_pad_mm;
+    for (const auto& l : kl) {
+      P.text(P.left() + s.cell_pad_mm, y, kw - 2 * s.cell_pad_mm, l, s.table_header);
+      y += lh;
+    }
+    y = top + s.row_pad_mm;
+    for (const auto& l : vl) {
+      P.text(P.left() + kw + s.cell_pad_mm, y, vw - 2 * s.cell_pad_mm, l, vf);
+      y += lh;
+    }
+    P.advance(h);
+    P.cur().items.push_back(placed_line{P.left(), P.y(), P.left() + P.width(), P.y(), 0.2, 0.8});
+  }
+}
+
+void lay_figure(pager& P, const std::string& id, const figure& f) {
+  const auto& s = P.s();
+  const auto& m = P.m();
+  const auto caption = wrap(f.caption, s.small, P.width(), m);
+  const double ch = static_cast<double>(caption.size()) * m.line_height_mm(s.small);
+  const double h = f.height_mm;
+  P.need(h + ch + 1.5, id);
+  const box frame{P.left(), P.y(), P.width(), std::min(h, P.room() - ch - 1.5)};
+  P.cur().items.push_back(placed_figure{frame, &f, lay_out_plot(f.p, frame, plot_metrics(f.p, s, m, frame))});
+  P.advance(frame.h + 1.5);
+  for (const auto& l : caption) {
+    P.text(P.left(), P.y(), P.width(), l, s.small);
+    P.advance(m.line_height_mm(s.small));
+  }
+}
+
+}  // namespace
+
+laid_out lay_out(const document& d, const page_geometry& g, const styles& s, const text_measurer& m) {
+  laid_out out;
+  out.geometry = g;
+  pager P(g, s, m, out);
+  std::vector<contents_slot> slots;
+  std::vector<std::pair<std::string, int>> section_pages;  // (title, first page) of every section
+
+  for (std::size_t si = 0; si < d.sections.size(); ++si) {
+    const auto& sec = d.sections[si];
+    P.new_page(sec.id);
+    section_pages.emplace_back(sec.title, static_cast<int>(out.pages.size()));
+    out.outline.push_back({sec.title, static_cast<int>(out.pages.size()), 1, P.y()});
+    bool first_block = true;
+    for (const auto& b : sec.blocks) {
+      if (!first_block && !std::holds_alternative<page_break>(b)) P.advance(s.block_gap_mm);
+      first_block = false;
+      if (const auto* h = std::get_if<heading>(&b)) {
+        const font& f = h->level == 0 ? s.title : h->level == 1 ? s.h1 : s.h2;
+        const double lh = m.line_height_mm(f);
+        // Keep a heading with some of what follows it.
+        P.need(lh * 1.3 + 18, sec.id);
+        if (h->level >= 2) out.outline.push_back({h->text, static_cast<int>(out.pages.size()), 2, P.y()});
+        for (const auto& l : wrap(h->text, f, P.width(), m)) {
+          const double x = h->level == 0 ? P.left() + (P.width() - m.width_mm(l, f)) / 2 : P.left();
+          P.text(x, P.y(), P.width(), l, f);
+          P.advance(lh);
+        }
+        if (h->level == 1) {
+          P.cur().items.push_back(placed_line{P.left(), P.y() + 0.6, P.left() + P.width(), P.y() + 0.6, 0.8, 0.3});
+          P.advance(1.5);
+        }
+      } else if (const auto* p = std::get_if<paragraph>(&b)) {
+        font f = p->monospace ? s.mono : p->small ? s.small : s.body;
+        lay_paragraph(P, sec.id, p->text, f);
+      } else if (const auto* n = std::get_if<note>(&b)) {
+        lay_note(P, sec.id, *n);
+      } else if (const auto* kv = std::get_if<kv_table>(&b)) {
+        lay_kv_table(P, sec.id, *kv);
+      } else if (const auto* t = std::get_if<data_table>(&b)) {
+        lay_data_table(P, sec.id, *t);
+      } else if (const auto* f = std::get_if<figure>(&b)) {
+        lay_figure(P, sec.id, *f);
+      } else if (std::holds_alternative<page_break>(b)) {
+        if (!P.at_top()) P.new_page(sec.id);
+      } else if (std::holds_alternative<contents>(b)) {
+        const double lh = m.line_height_mm(s.body);
+        const std::size_t n = d.sections.size() - 1;
+        P.need(lh * static_cast<double>(n + 1), sec.id);
+        P.text(P.left(), P.y(), P.width(), "Contents", s.h2);
+        P.advance(m.line_height_mm(s.h2));
+        slots.push_back({static_cast<int>(out.pages.size()), P.y()});
+        P.advance(lh * static_cast<double>(n));
+      }
+    }
+  }
+
+  // The contents lines, now that every section's page is known.
+  for (const auto& slot : slots) {
+    auto& pg = out.pages[static_cast<std::size_t>(slot.page - 1)];
+    const double lh = m.line_height_mm(s.body);
+    double y = slot.y;
+    for (std::size_t i = 1; i < section_pages.size(); ++i) {
+      const std::string num = std::to_string(section_pages[i].second);
+      const double nw = m.width_mm(num, s.body);
+      pg.items.push_back(placed_text{g.margin_left, y, g.text_w() - nw - 4, section_pages[i].first, s.body});
+      pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, y, nw, num, s.body});
+      const double tw = m.width_mm(section_pages[i].first, s.body);
+      pg.items.push_back(placed_line{g.margin_left + tw + 2, y + lh * 0.75, g.margin_left + g.text_w() - nw - 2,
+                                     y + lh * 0.75, 0.3, 0.6});
+      y += lh;
+    }
+  }
+
+  // Running header and footer.
+  const int total = static_cast<int>(out.pages.size());
+  const double hy = g.margin_top - g.header_gap - m.line_height_mm(s.small);
+  const double fy = g.margin_top + g.text_h() + g.footer_gap - m.line_height_mm(s.small);
+  for (auto& pg : out.pages) {
+    const std::string left = d.meta.case_name + (d.meta.title.empty() ? "" : " — " + d.meta.title);
+    const std::string right = "revision " + d.meta.revision;
+    const double rw = m.width_mm(right, s.small);
+    std::string shown = left;
+    const double lw_max = g.text_w() - rw - 6;
+    if (m.width_mm(shown, s.small) > lw_max) {
+      const auto parts = wrap(shown, s.small, lw_max - m.width_mm("…", s.small), m);
+      shown = parts.empty() ? "" : parts.front() + "…";
+    }
+    pg.items.push_back(placed_text{g.margin_left, hy, lw_max, shown, s.small});
+    pg.items.push_back(placed_text{g.margin_left + g.text_w() - rw, hy, rw, right, s.small});
+    pg.items.push_back(placed_line{g.margin_left, hy + m.line_height_mm(s.small) + 0.8, g.margin_left + g.text_w(),
+                                   hy + m.line_height_mm(s.small) + 0.8, 0.4, 0.4});
+    const std::string num = fmt::format("page {} of {}", pg.number, total);
+    const double nw = m.width_mm(num, s.small);
+    pg.items.push_back(placed_line{g.margin_left, fy - 1.2, g.margin_left + g.text_w(), fy - 1.2, 0.4, 0.4});
+    pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, fy, nw, num, s.small});
+    pg.items.push_back(placed_text{g.margin_left, fy, g.text_w() - nw - 6, "hstcad design dossier · " + d.meta.date,
+                                   s.small});
+  }
+  return out;
+}
+
+}  // namespace hstcad::report

@@ -1,0 +1,484 @@
+// Plot geometry: nice ticks, engineering prefixes, the data area and where the legend and the
+// marker labels go. Pure geometry: no drawing, no I/O.
+#include "report/plot_layout.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string_view>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace hstcad::report {
+
+namespace {
+
+/// Relative slack when deciding whether min/step is a whole number.
+constexpr double whole_eps = 1e-9;
+/// Distance between samples along a line (limit lines, long series segments) [mm].
+constexpr double sample_mm = 2.0;
+/// At most this many samples along one series segment.
+constexpr int max_segment_samples = 500;
+
+double pow10i(int k) { return std::pow(10.0, static_cast<double>(k)); }
+
+/// idx × mant × 10^k as exactly as doubles allow (an integer divided by an exact power of ten
+/// rounds once, where idx × 0.1 would round twice); never -0.
+double tick_value(double idx, int mant, int k) {
+  const double n = idx * mant;
+  const double v = k >= 0 ? n * pow10i(k) : n / pow10i(-k);
+  return v == 0 ? 0.0 : v;
+}
+
+/// Ticks without labels, and the exponent k of step = mant × 10^k.
+struct raw_ticks {
+  ticks t;
+  int k = 0;
+};
+
+std::optional<raw_ticks> try_ticks(double min, double max, int max_ticks) {
+  const double range = max - min;
+  if (!(range > 0) || !std::isfinite(range)) return std::nullopt;
+  const double target = range / (max_ticks - 1);
+  if (!(target > 0) || !std::isfinite(target)) return std::nullopt;
+  const double lg = std::floor(std::log10(target));
+  if (!std::isfinite(lg)) return std::nullopt;
+  // One decade below the average spacing: the first candidate always gives too many ticks.
+  int k = static_cast<int>(std::clamp(lg, -330.0, 310.0)) - 1;
+  constexpr std::array<int, 3> mants{1, 2, 5};
+  for (int decade = 0; decade < 40; ++decade, ++k) {
+    for (int mant : mants) {
+      const double step = k >= 0 ? mant * pow10i(k) : mant / pow10i(-k);
+      if (!(step > 0) || !std::isfinite(step)) continue;
+      const double lo_i = std::floor(min / step + whole_eps);
+      double hi_i = std::ceil(max / step - whole_eps);
+      if (!std::isfinite(lo_i) || !std::isfinite(hi_i)) continue;
+      if (hi_i < lo_i + 1) hi_i = lo_i + 1;
+      const double n = hi_i - lo_i + 1;
+      if (n > max_ticks) continue;
+      raw_ticks r;
+      r.k = k;
+      r.t.step = step;
+      const int count = static_cast<int>(n);
+      r.t.values.reserve(static_cast<std::size_t>(count));
+      for (int i = 0; i < count; ++i) {
+        const double v = tick_value(lo_i + i, mant, k);
+        if (!std::isfinite(v)) return std::nullopt;
+        r.t.values.push_back(v);
+      }
+      r.t.lo = r.t.values.front();
+      r.t.hi = r.t.values.back();
+      if (!(r.t.hi > r.t.lo)) return std::nullopt;
+      return r;
+    }
+  }
+  return std::nullopt;
+}
+
+/// "1.500" → "1.5", "2.0" → "2", "-0" → "0".
+std::string tidy_number(std::string s) {
+  if (s.find('.') != std::string::npos && s.find_first_of("eE") == std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  if (s.size() > 1 && s.front() == '-' && s.find_first_not_of("0.", 1) == std::string::npos)
+    s.erase(0, 1);
+  return s;
+}
+
+std::string_view prefix_name(int e3) {
+  switch (e3) {
+    case -4: return "p";
+    case -3: return "n";
+    case -2: return "\u00b5";
+    case -1: return "m";
+    case 1: return "k";
+    case 2: return "M";
+    case 3: return "G";
+    default: return "";
+  }
+}
+
+/// Chooses the prefix and writes the labels.
+void label(raw_ticks& r, const std::string& unit) {
+  ticks& t = r.t;
+  int e3 = 0;
+  const double largest = std::max(std::abs(t.lo), std::abs(t.hi));
+  if (takes_prefix(unit) && largest > 0 && std::isfinite(largest)) {
+    e3 = static_cast<int>(std::clamp(std::floor(std::log10(largest) / 3), -4.0, 3.0));
+    // log10 of a value like 0.001 may land just beside the integer: settle on [1, 1000).
+    while (e3 < 3 && largest / pow10i(3 * e3) >= 1000 * (1 - 1e-12)) ++e3;
+    while (e3 > -4 && largest / pow10i(3 * e3) < 1 - 1e-12) --e3;
+  }
+  t.scale = pow10i(3 * e3);
+  t.prefix = std::string(prefix_name(e3));
+
+  std::vector<double> shown;
+  shown.reserve(t.values.size());
+  bool long_labels = false;
+  double shown_max = 0;
+  for (double v : t.values) {
+    double s = e3 >= 0 ? v / t.scale : v * pow10i(-3 * e3);
+    if (s == 0) s = 0.0;
+    const double a = std::abs(s);
+    if (a != 0 && (a >= 1e6 || a < 1e-3)) long_labels = true;
+    shown_max = std::max(shown_max, a);
+    shown.push_back(s);
+  }
+
+  t.labels.clear();
+  t.labels.reserve(shown.size());
+  const int step_exp = r.k - 3 * e3;  // the shown step is mant × 10^step_exp
+  if (long_labels) {
+    const int msd = shown_max > 0 ? static_cast<int>(std::floor(std::log10(shown_max))) : 0;
+    const int precision = std::clamp(msd - step_exp + 1, 1, 17);
+    for (double s : shown) t.labels.push_back(tidy_number(fmt::format("{:.{}g}", s, precision)));
+  } else {
+    const int decimals = std::clamp(-step_exp, 0, 20);
+    for (double s : shown) t.labels.push_back(tidy_number(fmt::format("{:.{}f}", s, decimals)));
+  }
+}
+
+/// The data extent along one axis, finite values only.
+struct extent {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool empty() const { return lo > hi; }
+};
+
+std::optional<double> finite_or_none(const std::optional<double>& v) {
+  if (v && std::isfinite(*v)) return v;
+  return std::nullopt;
+}
+
+/// The range to tick on one axis: the data extent, overridden by the forced ends, padded by
+/// `pad` of its width on the ends that are not forced (padding does not cross zero).
+std::pair<double, double> axis_range(const extent& e, const axis& a, double pad) {
+  double lo = e.empty() ? 0.0 : e.lo;
+  double hi = e.empty() ? 1.0 : e.hi;
+  const auto fmin = finite_or_none(a.min);
+  const auto fmax = finite_or_none(a.max);
+  if (fmin) lo = *fmin;
+  if (fmax) hi = *fmax;
+  if (lo > hi) {
+    if (fmin && !fmax) hi = lo;
+    else if (fmax && !fmin) lo = hi;
+    else std::swap(lo, hi);
+  }
+  const double width = hi - lo;
+  if (pad > 0 && width > 0 && std::isfinite(width)) {
+    if (!fmin) lo = (lo >= 0 && lo - pad * width < 0) ? 0.0 : lo - pad * width;
+    if (!fmax) hi = (hi <= 0 && hi + pad * width > 0) ? 0.0 : hi + pad * width;
+  }
+  return {lo, hi};
+}
+
+int max_ticks_for(double length_mm, double spacing_mm) {
+  const double n = length_mm / spacing_mm;
+  if (!(n >= 3)) return 3;
+  return static_cast<int>(std::min(n, 1000.0));
+}
+
+bool finite_point(double x, double y) { return std::isfinite(x) && std::isfinite(y); }
+
+/// Everything the legend must not cover, in page mm: the series points, samples along long
+/// segments between them, samples along the limit lines, and the markers.
+std::vector<std::pair<double, double>> obstacles(const plot& p, const mapping& m) {
+  std::vector<std::pair<double, double>> out;
+  for (const series& s : p.lines) {
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    out.reserve(out.size() + n);
+    bool have_prev = false;
+    double px0 = 0, py0 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!finite_point(s.x[i], s.y[i])) {
+        have_prev = false;
+        continue;
+      }
+      const double px = m.px(s.x[i]), py = m.py(s.y[i]);
+      if (have_prev) {
+        const double d = std::hypot(px - px0, py - py0);
+        if (d > sample_mm && std::isfinite(d)) {
+          const int steps = std::min(max_segment_samples, static_cast<int>(std::ceil(d / sample_mm)));
+          for (int j = 1; j < steps; ++j) {
+            const double f = static_cast<double>(j) / steps;
+            out.emplace_back(px0 + f * (px - px0), py0 + f * (py - py0));
+          }
+        }
+      }
+      out.emplace_back(px, py);
+      px0 = px;
+      py0 = py;
+      have_prev = true;
+    }
+  }
+  const box& a = m.area;
+  for (const limit_line& l : p.limits) {
+    if (!std::isfinite(l.y)) continue;
+    const double py = m.py(l.y);
+    if (py < a.y || py > a.y + a.h) continue;
+    const int n = std::max(2, static_cast<int>(std::ceil(a.w / sample_mm)) + 1);
+    for (int j = 0; j < n; ++j) out.emplace_back(a.x + a.w * j / (n - 1), py);
+  }
+  for (const marker& mk : p.markers)
+    if (finite_point(mk.x, mk.y)) out.emplace_back(m.px(mk.x), m.py(mk.y));
+  return out;
+}
+
+std::size_t count_inside(const std::vector<std::pair<double, double>>& pts, const box& b) {
+  return static_cast<std::size_t>(
+      std::count_if(pts.begin(), pts.end(), [&](const auto& q) { return b.contains(q.first, q.second); }));
+}
+
+bool within(const box& outer, const box& b) {
+  constexpr double tol = 1e-9;
+  return b.x >= outer.x - tol && b.y >= outer.y - tol && b.x + b.w <= outer.x + outer.w + tol &&
+         b.y + b.h <= outer.y + outer.h + tol;
+}
+
+box clamp_into(const box& outer, box b) {
+  b.x = b.w >= outer.w ? outer.x : std::clamp(b.x, outer.x, outer.x + outer.w - b.w);
+  b.y = b.h >= outer.h ? outer.y : std::clamp(b.y, outer.y, outer.y + outer.h - b.h);
+  return b;
+}
+
+/// Rough width of a label when the renderer did not measure it.
+double estimated_width(const std::string& text, double text_h) {
+  std::size_t code_points = 0;
+  for (unsigned char c : text)
+    if ((c & 0xC0) != 0x80) ++code_points;
+  return 0.55 * text_h * static_cast<double>(code_points);
+}
+
+void place_marker_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
+  const box& area = g.area;
+  const bool has_legend = g.legend.w > 0 && g.legend.h > 0;
+  const double h = tm.text_h;
+  const double gap = 1.2;
+  std::vector<box> placed;
+  g.marker_labels.clear();
+  g.marker_labels.reserve(p.markers.size());
+  for (std::size_t i = 0; i < p.markers.size(); ++i) {
+    const marker& mk = p.markers[i];
+    const double w = i < tm.marker_label_w.size() && std::isfinite(tm.marker_label_w[i])
+                         ? std::max(0.0, tm.marker_label_w[i])
+                         : estimated_width(mk.label, h);
+    double mx = finite_point(mk.x, mk.y) ? g.map.px(mk.x) : area.x;
+    double my = finite_point(mk.x, mk.y) ? g.map.py(mk.y) : area.y + area.h;
+    if (!std::isfinite(mx) || !std::isfinite(my)) {
+      mx = area.x;
+      my = area.y + area.h;
+    }
+
+    // Right-above, left-above, right-below, left-below; then the same pushed into the area;
+    // then those moved clear of the legend.
+    const std::array<box, 4> raw{box{mx + gap, my - gap - h, w, h}, box{mx - gap - w, my - gap - h, w, h},
+                                 box{mx + gap, my + gap, w, h}, box{mx - gap - w, my + gap, w, h}};
+    std::vector<box> cands(raw.begin(), raw.end());
+    for (const box& b : raw) cands.push_back(clamp_into(area, b));
+    if (has_legend) {
+      const box& L = g.legend;
+      for (const box& b : raw) {
+        box c = clamp_into(area, b);
+        for (box v : {box{c.x, L.y + L.h + 0.5, w, h}, box{c.x, L.y - h - 0.5, w, h},
+                      box{L.x - w - 0.5, c.y, w, h}, box{L.x + L.w + 0.5, c.y, w, h}})
+          cands.push_back(clamp_into(area, v));
+      }
+    }
+    auto fits = [&](const box& b, bool mind_labels) {
+      if (!within(area, b)) return false;
+      if (has_legend && b.overlaps(g.legend)) return false;
+      if (mind_labels)
+        for (const box& o : placed)
+          if (b.overlaps(o)) return false;
+      return true;
+    };
+    std::optional<box> chosen;
+    for (bool mind_labels : {true, false}) {
+      for (const box& b : cands)
+        if (fits(b, mind_labels)) {
+          chosen = b;
+          break;
+        }
+      if (chosen) break;
+    }
+    const box b = chosen ? *chosen : clamp_into(area, raw[0]);
+    placed.push_back(b);
+    g.marker_labels.push_back({b.x, b.y, mk.label});
+  }
+}
+
+}  // namespace
+
+bool takes_prefix(const std::string& unit) {
+  static constexpr std::array<std::string_view, 10> prefixable{"s", "m", "Pa", "N", "N*m",
+                                                              "W", "J", "A", "m3/s", "m/s"};
+  return std::find(prefixable.begin(), prefixable.end(), unit) != prefixable.end();
+}
+
+ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit) {
+  // At least 2; at most a number a renderer could use (and memory could hold).
+  max_ticks = std::clamp(max_ticks, 2, 10000);
+  if (!std::isfinite(min) || !std::isfinite(max)) {
+    min = 0;
+    max = 1;
+  }
+  if (min > max) std::swap(min, max);
+  // A range too narrow for doubles to tick (or empty) is widened around its centre.
+  if (max - min <= 1e-12 * std::max(std::abs(min), std::abs(max))) {
+    const double c = min / 2 + max / 2;
+    if (c == 0) {
+      min = 0;
+      max = 1;
+    } else {
+      const double mag = pow10i(static_cast<int>(std::floor(std::log10(std::abs(c)))));
+      min = c - mag;
+      max = c + mag;
+    }
+  }
+  std::optional<raw_ticks> r = try_ticks(min, max, max_ticks);
+  if (!r) r = try_ticks(0, 1, max_ticks);
+  label(*r, unit);
+  return r->t;
+}
+
+std::string axis_title(const axis& a, const ticks& t) {
+  if (a.unit.empty() || a.unit == "-") return a.label;
+  const std::string u = "[" + t.prefix + a.unit + "]";
+  return a.label.empty() ? u : a.label + " " + u;
+}
+
+std::size_t points_inside(const plot& p, const mapping& m, const box& b) {
+  std::size_t n = 0;
+  for (const series& s : p.lines) {
+    const std::size_t k = std::min(s.x.size(), s.y.size());
+    for (std::size_t i = 0; i < k; ++i)
+      if (finite_point(s.x[i], s.y[i]) && b.contains(m.px(s.x[i]), m.py(s.y[i]))) ++n;
+  }
+  return n;
+}
+
+plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metrics& tm) {
+  plot_geometry g;
+  g.frame = frame;
+  const double th = tm.text_h;
+
+  // Without a title, half a line on top keeps the topmost y tick label inside the frame.
+  const double top = frame.y + (p.title.empty() ? th / 2 : th + 1.5);
+  const double left = frame.x + tm.tick_label_w + 2 + th + 1.5;
+  const double bottom = frame.y + frame.h - (2 * th + 3);
+  const double right = frame.x + frame.w - 3;
+  g.area = box{left, top, std::max(1.0, right - left), std::max(1.0, bottom - top)};
+
+  extent ex, ey;
+  for (const series& s : p.lines) {
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!finite_point(s.x[i], s.y[i])) continue;
+      ex.add(s.x[i]);
+      ey.add(s.y[i]);
+    }
+  }
+  for (const limit_line& l : p.limits) ey.add(l.y);
+  for (const marker& mk : p.markers) {
+    if (!finite_point(mk.x, mk.y)) continue;
+    ex.add(mk.x);
+    ey.add(mk.y);
+  }
+  const auto [xlo, xhi] = axis_range(ex, p.x, 0.0);
+  const auto [ylo, yhi] = axis_range(ey, p.y, 0.05);
+
+  auto remap = [&] {
+    g.map.area = g.area;
+    g.map.x = nice_ticks(xlo, xhi, max_ticks_for(g.area.w, 18), p.x.unit);
+    g.map.y = nice_ticks(ylo, yhi, max_ticks_for(g.area.h, 12), p.y.unit);
+  };
+  remap();
+
+  const auto entries = std::count_if(p.lines.begin(), p.lines.end(), [](const series& s) { return !s.label.empty(); });
+  if (entries > 0) {
+    const double lw = tm.legend_w;
+    const double lh = static_cast<double>(entries) * tm.legend_entry_h + 2;
+    const box& a = g.area;
+    const double inset = 2;
+    const double lx = a.x + inset, rx = a.x + a.w - inset - lw, cx = a.x + (a.w - lw) / 2;
+    const double ty = a.y + inset, by = a.y + a.h - inset - lh;
+    const std::array<box, 6> cands{box{rx, ty, lw, lh}, box{lx, ty, lw, lh}, box{rx, by, lw, lh},
+                                   box{lx, by, lw, lh}, box{cx, ty, lw, lh}, box{cx, by, lw, lh}};
+    const auto pts = obstacles(p, g.map);
+    std::size_t best_n = std::numeric_limits<std::size_t>::max();
+    for (const box& c : cands) {
+      const std::size_t n = count_inside(pts, c);
+      if (n < best_n) {
+        best_n = n;
+        g.legend = c;
+      }
+    }
+    if (best_n > 0) {
+      g.legend_outside = true;
+      g.area.h = std::max(1.0, g.area.h - (lh + 2));
+      remap();
+      const double legend_x = std::max(frame.x, g.area.x + (g.area.w - lw) / 2);
+      g.legend = box{legend_x, g.area.y + g.area.h + 2 * th + 3 + 2, lw, lh};
+    }
+  }
+
+  place_marker_labels(p, tm, g);
+  return g;
+}
+
+std::vector<std::size_t> simplify_polyline(const std::vector<point>& pts, double tol) {
+  const std::size_t n = pts.size();
+  if (n <= 2) {
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i) all[i] = i;
+    return all;
+  }
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[n - 1] = 1;
+  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, n - 1}};
+  const double tol2 = tol * tol;
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    if (b <= a + 1) continue;
+    const double dx = pts[b].x - pts[a].x, dy = pts[b].y - pts[a].y, len2 = dx * dx + dy * dy;
+    double worst = -1;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const double ex = pts[i].x - pts[a].x, ey = pts[i].y - pts[a].y;
+      // Squared distance to the segment a–b (to the end point where the foot falls outside).
+      double d2;
+      if (len2 == 0) {
+        d2 = ex * ex + ey * ey;
+      } else {
+        const double t = std::clamp((ex * dx + ey * dy) / len2, 0.0, 1.0);
+        const double fx = ex - t * dx, fy = ey - t * dy;
+        d2 = fx * fx + fy * fy;
+      }
+      if (d2 > worst) {
+        worst = d2;
+        at = i;
+      }
+    }
+    if (worst > tol2) {
+      keep[at] = 1;
+      stack.emplace_back(a, at);
+      stack.emplace_back(at, b);
+    }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i]) out.push_back(i);
+  return out;
+}
+
+}  // namespace hstcad::report

@@ -1,0 +1,94 @@
+// The geometry of a plot, without drawing it: "nice" axis ticks in 1-2-5 steps with an
+// engineering prefix for the unit, the data range, the mapping from data to the plot box, and
+// where the legend and the marker labels go so that they do not cover the data.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "report/document.hpp"
+
+namespace hstcad::report {
+
+/// A rectangle in mm, y downwards from the top-left corner of the page.
+struct box {
+  double x = 0, y = 0, w = 0, h = 0;
+  bool contains(double px, double py) const { return px >= x && px <= x + w && py >= y && py <= y + h; }
+  bool overlaps(const box& o) const { return x < o.x + o.w && o.x < x + w && y < o.y + o.h && o.y < y + h; }
+};
+
+/// Ticks of one axis.
+struct ticks {
+  double lo = 0, hi = 1;       ///< the axis range, a whole number of steps wide
+  double step = 1;             ///< 1, 2 or 5 × 10^k
+  std::vector<double> values;  ///< tick positions in data units, lo..hi
+  std::vector<std::string> labels;  ///< tick labels, already divided by `scale`
+  double scale = 1;            ///< labels show value/scale
+  std::string prefix;          ///< engineering prefix of the unit for `scale` ("m", "k", "M", "" ...)
+};
+
+/// Nice ticks covering [min, max] with at most `max_ticks` ticks (at least 2). A degenerate
+/// range (min == max) is widened around the value; a range that includes 0 keeps 0 a tick. The
+/// prefix is chosen so that tick labels lie within [0.1, 1000) where possible: 0.002 s shows as
+/// "2" with prefix "m". Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
+/// keep scale 1.
+ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit);
+
+/// Whether an engineering prefix may be put in front of `unit` ("s", "Pa", "m", "N*m", "W", "J"
+/// do; "bar", "rpm", "L/min", "rad/s", "%", "-" and "" do not).
+bool takes_prefix(const std::string& unit);
+
+/// Axis title text, e.g. "time [ms]" or "pressure deviation [bar]".
+std::string axis_title(const axis& a, const ticks& t);
+
+/// Maps data coordinates into a plot box (y upwards in data, downwards on the page).
+struct mapping {
+  box area;
+  ticks x, y;
+  double px(double xv) const { return area.x + (xv - x.lo) / (x.hi - x.lo) * area.w; }
+  double py(double yv) const { return area.y + area.h - (yv - y.lo) / (y.hi - y.lo) * area.h; }
+};
+
+/// Where each part of a laid-out plot goes, all in mm on the page.
+struct plot_geometry {
+  box frame;    ///< the whole figure
+  box area;     ///< the data area inside the axes
+  mapping map;
+  box legend;   ///< the legend box (w = h = 0 when there is no legend)
+  bool legend_outside = false;  ///< no inside corner was free: the legend sits below the area
+  struct label_at {
+    double x = 0, y = 0;  ///< top-left of the label text
+    std::string text;
+  };
+  std::vector<label_at> marker_labels;
+};
+
+/// Sizes the renderer's text needs, so that the layout can reserve room for it.
+struct plot_text_metrics {
+  double tick_label_w = 10;  ///< widest y tick label [mm]
+  double text_h = 3.2;       ///< height of one line of small text [mm]
+  double legend_w = 30;      ///< width of the legend box (widest entry + swatch) [mm]
+  double legend_entry_h = 3.6;  ///< height of one legend entry [mm]
+  /// Width of a marker label; the renderer fills this in from its measurer.
+  std::vector<double> marker_label_w;
+};
+
+/// Lays out a plot in `frame`: axes, data area, ticks, and a legend placed in the inside corner
+/// that covers the fewest data points (none, if any corner is free), else below the area.
+plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metrics& tm);
+
+/// Number of series points (after mapping) that fall inside `b`; used by lay_out_plot and tests.
+std::size_t points_inside(const plot& p, const mapping& m, const box& b);
+
+/// A point on the page [mm].
+struct point {
+  double x = 0, y = 0;
+};
+
+/// Ramer–Douglas–Peucker: the indices of the points of `pts` to keep so that no dropped point
+/// lies farther than `tol` [mm] from the kept polyline. The first and last points are kept. A
+/// 3000-sample transient over a 170 mm plot keeps a few hundred points at 0.01 mm, which no
+/// printer or screen can tell from the original, and the PDF and SVG files shrink accordingly.
+std::vector<std::size_t> simplify_polyline(const std::vector<point>& pts, double tol);
+
+}  // namespace hstcad::report

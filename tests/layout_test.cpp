@@ -1,0 +1,234 @@
+// Page layout without rendering: a fixed-advance measurer stands in for Pango, so that every
+// position can be checked by hand. Also the dossier templates.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "core/error.hpp"
+#include "report/layout.hpp"
+#include "report/template.hpp"
+
+using namespace hstcad::report;
+
+namespace {
+
+/// Every code point advances 0.5 em; lines are 1.2 em apart (1 pt = 25.4/72 mm).
+class fixed_measurer : public text_measurer {
+ public:
+  double width_mm(std::string_view text, const font& f) const override {
+    std::size_t n = 0;
+    for (unsigned char c : text) n += (c & 0xC0) != 0x80;
+    return static_cast<double>(n) * 0.5 * f.size_pt * 25.4 / 72;
+  }
+  double line_height_mm(const font& f) const override { return 1.2 * f.size_pt * 25.4 / 72; }
+};
+
+const fixed_measurer M;
+
+std::vector<const placed_text*> texts(const page& p) {
+  std::vector<const placed_text*> out;
+  for (const auto& it : p.items)
+    if (const auto* t = std::get_if<placed_text>(&it)) out.push_back(t);
+  return out;
+}
+
+bool has_text(const page& p, const std::string& s) {
+  for (const auto* t : texts(p))
+    if (t->text == s) return true;
+  return false;
+}
+
+document one_section(std::vector<block> blocks) {
+  document d;
+  d.meta.case_name = "case";
+  d.meta.revision = "A";
+  d.meta.date = "2026-12-14";
+  d.sections.push_back({"s", "Section", std::move(blocks)});
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("wrapped lines never exceed the width and keep every word") {
+  const font f{"x", 10};  // 0.5 em = 1.7639 mm per character
+  const std::string text = "the quick brown fox jumps over the lazy dog again and again";
+  const auto lines = wrap(text, f, 20, M);  // 20 mm: at most 11 characters a line
+  std::string joined;
+  for (const auto& l : lines) {
+    CHECK(M.width_mm(l, f) <= 20 + 1e-9);
+    joined += (joined.empty() ? "" : " ") + l;
+  }
+  CHECK(joined == text);
+  CHECK(lines.size() == 6);  // "the quick", "brown fox", "jumps over", "the lazy", "dog again", "and again"
+}
+
+TEST_CASE("a word longer than the width is broken and newlines are kept") {
+  const font f{"x", 10};
+  const auto lines = wrap("abcdefghijklmnopqrstuvwxyz\nend", f, 10, M);  // 5 characters a line
+  REQUIRE(lines.size() == 7);
+  CHECK(lines[0] == "abcde");
+  CHECK(lines[5] == "z");
+  CHECK(lines[6] == "end");
+  font mono = f;
+  mono.monospace = true;
+  CHECK(wrap("a b c d e f g h i j k l m n o p", mono, 5, M).size() == 1);  // preformatted
+}
+
+TEST_CASE("decimal points of a column line up") {
+  const font f{"x", 10};
+  const double frac = M.width_mm(".25", f);
+  const double w = 30, pad = 1;
+  // The point sits at w − pad − frac for every number.
+  for (const std::string v : {"1.5", "12.25", "-100.0", "7"}) {
+    INFO(v);
+    const double x = aligned_x(v, align::decimal, w, pad, frac, f, M);
+    const auto int_len = v.find('.') == std::string::npos ? v.size() : v.find('.');
+    CHECK(x + M.width_mm(v.substr(0, int_len), f) == Approx(w - pad - frac));
+  }
+  // A text that is not a number is right-aligned.
+  CHECK(aligned_x("n/a", align::decimal, w, pad, frac, f, M) == Approx(w - pad - M.width_mm("n/a", f)));
+  CHECK(fractional_part("12.50") == ".50");
+  CHECK(fractional_part("7") == "");
+  CHECK(fractional_part("-3.2e-5") == ".2e-5");
+  CHECK(fractional_part("abc") == "");
+}
+
+TEST_CASE("a table split across pages repeats its header and every cell's text fits its cell") {
+  data_table t;
+  t.title = "Numbers";
+  t.columns = {{"name", "", align::left, 2}, {"value", "bar", align::decimal, 1}, {"note", "", align::left, 3}};
+  for (int i = 0; i < 150; ++i)
+    t.rows.push_back({"row " + std::to_string(i), std::to_string(i) + "." + std::to_string(i % 10),
+                      "a fairly long remark that has to wrap inside its narrow column number " + std::to_string(i)});
+  const auto lo = lay_out(one_section({heading{1, "Section"}, t}), page_geometry{}, styles{}, M);
+  REQUIRE(lo.pages.size() >= 3);
+  const styles s;
+  int pages_with_rows = 0;
+  for (const auto& p : lo.pages) {
+    bool rows = false;
+    for (const auto* x : texts(p)) rows = rows || x->text.rfind("row ", 0) == 0;
+    if (!rows) continue;
+    ++pages_with_rows;
+    INFO("page " << p.number);
+    CHECK(has_text(p, "name"));
+    CHECK(has_text(p, "value"));
+    CHECK(has_text(p, "[bar]"));
+    CHECK((has_text(p, "Numbers") || has_text(p, "Numbers (continued)")));
+    for (const auto* x : texts(p)) {
+      CHECK(M.width_mm(x->text, x->f) <= x->width + 1e-6);
+      // Inside the page's text area, and not below its bottom margin.
+      CHECK(x->x >= lo.geometry.margin_left - 1e-6);
+      CHECK(x->x + M.width_mm(x->text, x->f) <= lo.geometry.width_mm - lo.geometry.margin_right + 1e-6);
+    }
+  }
+  CHECK(pages_with_rows == static_cast<int>(lo.pages.size()));
+  CHECK(has_text(lo.pages[1], "Numbers (continued)"));
+  // Every row appears exactly once.
+  std::set<std::string> seen;
+  for (const auto& p : lo.pages)
+    for (const auto* x : texts(p))
+      if (x->text.rfind("row ", 0) == 0) CHECK(seen.insert(x->text).second);
+  CHECK(seen.size() == 150);
+}
+
+TEST_CASE("nothing is placed below the bottom margin") {
+  std::vector<block> blocks{heading{1, "Section"}};
+  for (int i = 0; i < 40; ++i) blocks.push_back(paragraph{std::string(300, 'x') + " end", false, false});
+  const auto lo = lay_out(one_section(blocks), page_geometry{}, styles{}, M);
+  const page_geometry g;
+  for (const auto& p : lo.pages)
+    for (const auto& it : p.items)
+      if (const auto* t = std::get_if<placed_text>(&it)) {
+        if (t->text.rfind("page ", 0) == 0 || t->text.rfind("hstcad design dossier", 0) == 0) continue;  // footer
+        CHECK(t->y + M.line_height_mm(t->f) <= g.margin_top + g.text_h() + 1e-6);
+      }
+}
+
+TEST_CASE("figures are kept whole and their legend covers none of their points") {
+  figure fig;
+  fig.height_mm = 80;
+  fig.p.title = "t";
+  fig.p.x = {"time", "s", std::nullopt, std::nullopt};
+  fig.p.y = {"p", "bar", std::nullopt, std::nullopt};
+  series a{"rising", {}, {}, 0, line_style::solid, 1};
+  series b{"falling", {}, {}, 1, line_style::dashed, 1};
+  for (int i = 0; i <= 100; ++i) {
+    a.x.push_back(i / 100.0);
+    a.y.push_back(i / 100.0);
+    b.x.push_back(i / 100.0);
+    b.y.push_back(1 - i / 100.0);
+  }
+  fig.p.lines = {a, b};
+  std::vector<block> blocks{heading{1, "Section"}};
+  for (int i = 0; i < 5; ++i) blocks.push_back(fig);
+  const auto lo = lay_out(one_section(blocks), page_geometry{}, styles{}, M);
+  int figures = 0;
+  for (const auto& p : lo.pages)
+    for (const auto& it : p.items)
+      if (const auto* f = std::get_if<placed_figure>(&it)) {
+        ++figures;
+        CHECK(f->frame.h == Approx(80));
+        CHECK(f->frame.y + f->frame.h <= page_geometry{}.margin_top + page_geometry{}.text_h() + 1e-6);
+        REQUIRE(f->geo.legend.w > 0);
+        CHECK(points_inside(f->fig->p, f->geo.map, f->geo.legend) == 0);
+      }
+  CHECK(figures == 5);
+  CHECK(lo.pages.size() >= 2);  // three 80 mm figures do not fit a 259 mm text height with the heading
+}
+
+TEST_CASE("the contents list gives each section's first page and every page says page N of M") {
+  document d;
+  d.meta = {"T", "a", "s", "k", "case", "B", "2026-12-14"};
+  d.sections.push_back({"title", "Title page", {heading{0, "Title"}, contents{}}});
+  d.sections.push_back({"one", "First", {heading{1, "First"}, paragraph{std::string(9000, 'y'), false, false}}});
+  d.sections.push_back({"two", "Second", {heading{1, "Second"}}});
+  const auto lo = lay_out(d, page_geometry{}, styles{}, M);
+  // "First" is on page 2; its 9000 characters at 9.5 pt need several pages; "Second" follows.
+  int second = 0;
+  for (const auto& p : lo.pages)
+    if (p.section_id == "two" && second == 0) second = p.number;
+  REQUIRE(second > 2);
+  CHECK(has_text(lo.pages[0], "First"));
+  CHECK(has_text(lo.pages[0], "2"));
+  CHECK(has_text(lo.pages[0], std::to_string(second)));
+  for (const auto& p : lo.pages) CHECK(has_text(p, "page " + std::to_string(p.number) + " of " + std::to_string(lo.pages.size())));
+  REQUIRE(lo.outline.size() == 3);
+  CHECK(lo.outline[1].title == "First");
+  CHECK(lo.outline[1].page == 2);
+  CHECK(lo.outline[2].page == second);
+}
+
+TEST_CASE("a user template changes only what it names") {
+  dossier_template t;
+  t.sections = known_sections();
+  apply_template("[page]\npaper = \"Letter\"\norientation = \"landscape\"\n[output]\npng_dpi = 300\n", "user.toml", t);
+  CHECK(t.page.width_mm == Approx(279.4));
+  CHECK(t.page.height_mm == Approx(215.9));
+  CHECK(t.png_dpi == 300);
+  CHECK(t.page.margin_top == Approx(page_geometry{}.margin_top));  // untouched
+  CHECK(t.sections == known_sections());
+}
+
+TEST_CASE("the default template reads without problems") {
+  const auto t = read_template(std::string(HSTCAD_TEMPLATES) + "/default.toml");
+  CHECK(t.page.width_mm == Approx(210));
+  CHECK(t.sections.size() == 8);
+  CHECK(t.png_dpi == 150);
+  CHECK(t.style.body.family == "DejaVu Sans");
+}
+
+TEST_CASE("unknown template keys and sections are errors with a suggestion") {
+  dossier_template t;
+  REQUIRE_THROWS_WITH(apply_template("[page]\npapr = \"A4\"\n", "u.toml", t),
+                      Catch::Matchers::Contains("u.toml:2:1: page.papr: unknown key; did you mean \"paper\"?"));
+  REQUIRE_THROWS_WITH(apply_template("[sections]\norder = [\"title\", \"lossses\"]\n", "u.toml", t),
+                      Catch::Matchers::Contains("unknown section") && Catch::Matchers::Contains("did you mean \"losses\"?"));
+  REQUIRE_THROWS_WITH(apply_template("[plots]\nheight = 60\n", "u.toml", t),
+                      Catch::Matchers::Contains("plots.height: 60: a bare number needs a unit of length"));
+  REQUIRE_THROWS_WITH(apply_template("[colours]\nx = 1\n", "u.toml", t),
+                      Catch::Matchers::Contains("colours: unknown table"));
+  REQUIRE_THROWS_WITH(apply_template("[page]\npaper = \"A3\"\n", "u.toml", t),
+                      Catch::Matchers::Contains("accepted: \"A4\" or \"Letter\""));
+}

@@ -1,0 +1,454 @@
+// Tests of the plot geometry: nice ticks, prefixes, the data area, legend and marker labels.
+// Expected values are worked out by hand in the comments next to them.
+#include "report/plot_layout.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+using namespace hstcad::report;
+using Catch::Matchers::Equals;
+
+namespace {
+
+using strings = std::vector<std::string>;
+
+/// Checks the invariants every tick set has: a 1-2-5 step, lo/hi multiples of it covering
+/// [min, max], evenly spaced values from lo to hi, one label per value, no "-0".
+void check_invariants(const ticks& t, double min, double max, int max_ticks) {
+  REQUIRE(t.values.size() >= 2);
+  REQUIRE(t.values.size() <= static_cast<std::size_t>(max_ticks));
+  REQUIRE(t.labels.size() == t.values.size());
+  CHECK(t.values.front() == t.lo);
+  CHECK(t.values.back() == t.hi);
+  const double slack = 1e-9 * t.step;
+  CHECK(t.lo <= min + slack);
+  CHECK(t.hi >= max - slack);
+  const double e = std::floor(std::log10(t.step) + 1e-9);
+  const double mant = t.step / std::pow(10.0, e);
+  CHECK((std::abs(mant - 1) < 1e-9 || std::abs(mant - 2) < 1e-9 || std::abs(mant - 5) < 1e-9));
+  for (std::size_t i = 1; i < t.values.size(); ++i)
+    CHECK(t.values[i] - t.values[i - 1] == Approx(t.step).epsilon(1e-9));
+  CHECK(std::abs(std::remainder(t.lo, t.step)) <= 1e-9 * t.step);
+  for (const std::string& l : t.labels) {
+    CHECK(l != "-0");
+    CHECK((l.rfind("-0", 0) != 0 || l.find_first_not_of("-0.") != std::string::npos));
+  }
+}
+
+/// The 160 mm × 80 mm frame with default metrics: no title, so the area starts half a line
+/// (1.6 mm) down; left = 10 + 2 + 3.2 + 1.5 = 16.7; bottom = 80 − (2·3.2 + 3) = 70.6;
+/// right = 160 − 3 = 157. Area: x 16.7, y 1.6, w 140.3, h 69.
+const box frame160{0, 0, 160, 80};
+
+series line(std::string label, std::vector<double> x, std::vector<double> y) {
+  series s;
+  s.label = std::move(label);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  return s;
+}
+
+/// A grid of points from (x0, y0) to (x1, y1) in steps of d, as one series.
+series grid(std::string label, double x0, double x1, double y0, double y1, double d) {
+  series s;
+  s.label = std::move(label);
+  for (double y = y0; y <= y1 + 1e-9; y += d)
+    for (double x = x0; x <= x1 + 1e-9; x += d) {
+      s.x.push_back(x);
+      s.y.push_back(y);
+    }
+  return s;
+}
+
+/// A plot over x in [0, 10] with the y axis forced to [0, 10], so that the mapping is known:
+/// x ticks at most 140.3/18 = 7 → step 2, [0, 10]; y forced [0, 10], at most 69/12 = 5 ticks →
+/// step 5, [0, 10].
+plot square_plot() {
+  plot p;
+  p.x = {"time", "s", {}, {}};
+  p.y = {"pressure", "bar", 0.0, 10.0};
+  return p;
+}
+
+bool within(const box& outer, const box& b) {
+  return b.x >= outer.x - 1e-9 && b.y >= outer.y - 1e-9 && b.x + b.w <= outer.x + outer.w + 1e-9 &&
+         b.y + b.h <= outer.y + outer.h + 1e-9;
+}
+
+}  // namespace
+
+TEST_CASE("Ticks for [0, 1] with at most 6 ticks step by 0.2, the 1-2-5 step that fits") {
+  // 0.1 would give 11 ticks; 0.2 gives 0, 0.2, …, 1: six.
+  const ticks t = nice_ticks(0, 1, 6, "");
+  check_invariants(t, 0, 1, 6);
+  CHECK(t.step == Approx(0.2));
+  CHECK(t.lo == 0);
+  CHECK(t.hi == 1);
+  CHECK_THAT(t.labels, Equals(strings{"0", "0.2", "0.4", "0.6", "0.8", "1"}));
+}
+
+TEST_CASE("Ticks for [0, 3] s with at most 7 ticks step by 0.5 with no prefix") {
+  // 0.2 would give 16 ticks; 0.5 gives 7. Largest tick 3 lies in [1, 1000): no prefix.
+  const ticks t = nice_ticks(0, 3, 7, "s");
+  check_invariants(t, 0, 3, 7);
+  CHECK(t.step == Approx(0.5));
+  CHECK(t.scale == 1);
+  CHECK(t.prefix.empty());
+  CHECK_THAT(t.labels, Equals(strings{"0", "0.5", "1", "1.5", "2", "2.5", "3"}));
+}
+
+TEST_CASE("Ticks for [-0.03, 0.12] take the smallest step that fits the tick budget") {
+  // Step 0.02: lo = floor(-1.5)·0.02 = -0.04, hi = 0.12 → 9 ticks.
+  const ticks nine = nice_ticks(-0.03, 0.12, 9, "");
+  check_invariants(nine, -0.03, 0.12, 9);
+  CHECK(nine.step == Approx(0.02));
+  CHECK(nine.lo == Approx(-0.04));
+  CHECK(nine.hi == Approx(0.12));
+  CHECK_THAT(nine.labels,
+             Equals(strings{"-0.04", "-0.02", "0", "0.02", "0.04", "0.06", "0.08", "0.1", "0.12"}));
+  // With 8 allowed, 0.02 is one too many: step 0.05, [-0.05, 0.15], 5 ticks.
+  const ticks eight = nice_ticks(-0.03, 0.12, 8, "");
+  check_invariants(eight, -0.03, 0.12, 8);
+  CHECK(eight.step == Approx(0.05));
+  CHECK(eight.lo == Approx(-0.05));
+  CHECK(eight.hi == Approx(0.15));
+  CHECK_THAT(eight.labels, Equals(strings{"-0.05", "0", "0.05", "0.1", "0.15"}));
+}
+
+TEST_CASE("Ticks for [0, 0.003] s show as 0 to 3 with the prefix m") {
+  // At most 4 ticks: 0.0005 gives 7, 0.001 gives 4. Largest 0.003 / 1e-3 = 3 ∈ [1, 1000).
+  const ticks t = nice_ticks(0, 0.003, 4, "s");
+  check_invariants(t, 0, 0.003, 4);
+  CHECK(t.step == Approx(0.001));
+  CHECK(t.prefix == "m");
+  CHECK(t.scale == Approx(1e-3));
+  CHECK_THAT(t.labels, Equals(strings{"0", "1", "2", "3"}));
+}
+
+TEST_CASE("Ticks for [0, 2.5e7] Pa show as 0 to 25 with the prefix M") {
+  // At most 6 ticks: 2e6 gives 14, 5e6 gives 6. Largest 2.5e7 / 1e6 = 25.
+  const ticks t = nice_ticks(0, 2.5e7, 6, "Pa");
+  check_invariants(t, 0, 2.5e7, 6);
+  CHECK(t.step == Approx(5e6));
+  CHECK(t.prefix == "M");
+  CHECK(t.scale == Approx(1e6));
+  CHECK_THAT(t.labels, Equals(strings{"0", "5", "10", "15", "20", "25"}));
+}
+
+TEST_CASE("Ticks of a prefixed unit with negative values use the largest magnitude for the prefix") {
+  // [-0.03, 0.12] m, 9 ticks: step 0.02 as above; largest |tick| 0.12 → mm, labels ×1000.
+  const ticks t = nice_ticks(-0.03, 0.12, 9, "m");
+  CHECK(t.prefix == "m");
+  CHECK_THAT(t.labels, Equals(strings{"-40", "-20", "0", "20", "40", "60", "80", "100", "120"}));
+}
+
+TEST_CASE("Ticks in bar keep scale 1 whatever the magnitude") {
+  // [0, 350] bar, 8 ticks: 20 gives 19, 50 gives 8.
+  const ticks big = nice_ticks(0, 350, 8, "bar");
+  check_invariants(big, 0, 350, 8);
+  CHECK(big.scale == 1);
+  CHECK(big.prefix.empty());
+  CHECK_THAT(big.labels, Equals(strings{"0", "50", "100", "150", "200", "250", "300", "350"}));
+  // [0, 0.003] bar, 4 ticks: step 0.001, no prefix, three decimals.
+  const ticks small = nice_ticks(0, 0.003, 4, "bar");
+  CHECK(small.scale == 1);
+  CHECK(small.prefix.empty());
+  CHECK_THAT(small.labels, Equals(strings{"0", "0.001", "0.002", "0.003"}));
+}
+
+TEST_CASE("Ticks of an unprefixed unit with huge values use compact labels") {
+  // [0, 3e6] rpm, 4 ticks: step 1e6; |value| ≥ 1e6 → %g with one significant digit.
+  const ticks t = nice_ticks(0, 3e6, 4, "rpm");
+  check_invariants(t, 0, 3e6, 4);
+  CHECK(t.scale == 1);
+  CHECK_THAT(t.labels, Equals(strings{"0", "1e+06", "2e+06", "3e+06"}));
+}
+
+TEST_CASE("A degenerate range is widened around its value") {
+  // [5, 5] → [4, 6] (±1, the value's magnitude); 6 ticks: 0.2 gives 11, 0.5 gives 5.
+  const ticks five = nice_ticks(5, 5, 6, "bar");
+  check_invariants(five, 4, 6, 6);
+  CHECK(five.lo == 4);
+  CHECK(five.hi == 6);
+  CHECK_THAT(five.labels, Equals(strings{"4", "4.5", "5", "5.5", "6"}));
+  // [0, 0] → [0, 1], as for [0, 1].
+  const ticks zero = nice_ticks(0, 0, 6, "s");
+  check_invariants(zero, 0, 1, 6);
+  CHECK(zero.lo == 0);
+  CHECK(zero.hi == 1);
+  // [-0.003, -0.003] → [-0.004, -0.002].
+  const ticks neg = nice_ticks(-0.003, -0.003, 6, "");
+  CHECK(neg.lo <= -0.004 + 1e-12);
+  CHECK(neg.hi >= -0.002 - 1e-12);
+}
+
+TEST_CASE("NaN and infinite limits give the safe default [0, 1]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{{nan, 1}, {0, nan}, {-inf, inf}, {nan, nan}}) {
+    const ticks t = nice_ticks(lo, hi, 6, "s");
+    check_invariants(t, 0, 1, 6);
+    CHECK(t.lo == 0);
+    CHECK(t.hi == 1);
+  }
+  // Ranges too wide for a double fall back to [0, 1] as well rather than crash.
+  const ticks huge = nice_ticks(-1.7e308, 1.7e308, 6, "Pa");
+  CHECK(std::isfinite(huge.lo));
+  CHECK(std::isfinite(huge.hi));
+  CHECK(huge.labels.size() == huge.values.size());
+  // A max_ticks below 2 is taken as 2.
+  const ticks two = nice_ticks(0, 3, 0, "");
+  check_invariants(two, 0, 3, 2);
+}
+
+TEST_CASE("A negative range ticks downwards from zero without -0") {
+  // [-7.3, -2.1], 7 ticks: 0.5 → [-7.5, -2] is 12 ticks; 1 → [-8, -2], 7 ticks.
+  const ticks t = nice_ticks(-7.3, -2.1, 7, "bar");
+  check_invariants(t, -7.3, -2.1, 7);
+  CHECK(t.step == 1);
+  CHECK_THAT(t.labels, Equals(strings{"-8", "-7", "-6", "-5", "-4", "-3", "-2"}));
+  // Reversed limits are the same range.
+  const ticks r = nice_ticks(-2.1, -7.3, 7, "bar");
+  CHECK_THAT(r.labels, Equals(t.labels));
+}
+
+TEST_CASE("Zero stays a tick when the range straddles it, labelled 0 and not -0") {
+  // [-0.7, 1.3], 6 ticks: 0.2 gives 12; 0.5 → [-1, 1.5], 6 ticks.
+  const ticks t = nice_ticks(-0.7, 1.3, 6, "");
+  check_invariants(t, -0.7, 1.3, 6);
+  CHECK(t.step == Approx(0.5));
+  CHECK_THAT(t.labels, Equals(strings{"-1", "-0.5", "0", "0.5", "1", "1.5"}));
+  REQUIRE(t.values.size() == 6);
+  CHECK(t.values[2] == 0.0);
+  CHECK_FALSE(std::signbit(t.values[2]));
+  // The same with a prefix: [-0.0007, 0.0013] s → -1 … 1.5 ms.
+  const ticks ms = nice_ticks(-0.0007, 0.0013, 6, "s");
+  CHECK(ms.prefix == "m");
+  CHECK_THAT(ms.labels, Equals(strings{"-1", "-0.5", "0", "0.5", "1", "1.5"}));
+}
+
+TEST_CASE("Labels never read -0, whichever side the range starts") {
+  for (double lo : {-1.0, -0.3, -0.02, -1e-5, -250.0})
+    for (const char* unit : {"", "s", "bar", "Pa"}) {
+      const ticks t = nice_ticks(lo, -lo * 3, 7, unit);
+      check_invariants(t, lo, -lo * 3, 7);
+      for (const std::string& l : t.labels) CHECK(l != "-0");
+    }
+}
+
+TEST_CASE("Only SI units take an engineering prefix") {
+  for (const char* u : {"s", "m", "Pa", "N", "N*m", "W", "J", "A", "m3/s", "m/s"}) CHECK(takes_prefix(u));
+  for (const char* u : {"bar", "rpm", "L/min", "rad/s", "%", "-", "", "deg", "cSt", "furlong"})
+    CHECK_FALSE(takes_prefix(u));
+}
+
+TEST_CASE("Axis titles carry the prefixed unit in brackets, or no brackets without a unit") {
+  const ticks ms = nice_ticks(0, 0.003, 4, "s");
+  CHECK(axis_title(axis{"time", "s", {}, {}}, ms) == "time [ms]");
+  CHECK(axis_title(axis{"pressure deviation", "bar", {}, {}}, nice_ticks(0, 3, 4, "bar")) ==
+        "pressure deviation [bar]");
+  CHECK(axis_title(axis{"ratio", "-", {}, {}}, ticks{}) == "ratio");
+  CHECK(axis_title(axis{"ratio", "", {}, {}}, ticks{}) == "ratio");
+}
+
+TEST_CASE("The data area leaves room for the title, the tick labels and the axis titles") {
+  plot p = square_plot();
+  p.lines.push_back(line("", {0, 10}, {0, 10}));
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  CHECK(g.area.x == Approx(16.7));
+  CHECK(g.area.y == Approx(1.6));
+  CHECK(g.area.w == Approx(140.3));
+  CHECK(g.area.h == Approx(69.0));
+  CHECK(g.legend.w == 0);  // no labelled series, no legend
+  CHECK_FALSE(g.legend_outside);
+  // With a title the top strip is 3.2 + 1.5 = 4.7 mm.
+  p.title = "Pressure";
+  const plot_geometry t = lay_out_plot(p, frame160, {});
+  CHECK(t.area.y == Approx(4.7));
+  CHECK(t.area.h == Approx(65.9));
+}
+
+TEST_CASE("The mapping takes the data range to the area, x unpadded and y padded by 5 %") {
+  plot p;
+  p.x = {"time", "s", {}, {}};
+  p.y = {"pressure", "bar", {}, {}};
+  // x [0, 10], 7 ticks → step 2, [0, 10]. y [20, 40] padded by 1 → [19, 41]; at most 5 ticks:
+  // 5 → [15, 45] is 7, 10 → [10, 50] is 5.
+  p.lines.push_back(line("", {0, 10}, {20, 40}));
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  CHECK(g.map.x.lo == 0);
+  CHECK(g.map.x.hi == 10);
+  CHECK(g.map.y.lo == 10);
+  CHECK(g.map.y.hi == 50);
+  CHECK(g.map.px(0) == Approx(16.7));
+  CHECK(g.map.px(10) == Approx(157.0));
+  CHECK(g.map.py(10) == Approx(70.6));
+  CHECK(g.map.py(50) == Approx(1.6));
+  // Padding does not push a non-negative range below zero: [0, 10] → [0, 10.5] → [0, 15].
+  plot q;
+  q.lines.push_back(line("", {0, 10}, {0, 10}));
+  const plot_geometry h = lay_out_plot(q, frame160, {});
+  CHECK(h.map.y.lo == 0);
+  CHECK(h.map.y.hi == 15);
+  // Limit lines and markers widen the range: a limit at 60 → [19, 61+…] covers 60.
+  p.limits.push_back({60, "relief"});
+  p.markers.push_back({12, 30, "peak", 0});
+  const plot_geometry k = lay_out_plot(p, frame160, {});
+  CHECK(k.map.y.hi >= 60);
+  CHECK(k.map.x.hi >= 12);
+}
+
+TEST_CASE("points_inside counts every mapped series point in the box, thousands included") {
+  plot p = square_plot();
+  series s;
+  for (int i = 0; i <= 3000; ++i) {  // x = 0 … 10 in 1/300 steps, y = 5
+    s.x.push_back(i / 300.0);
+    s.y.push_back(5);
+  }
+  p.lines.push_back(s);
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  CHECK(points_inside(p, g.map, g.area) == 3001);
+  // The left half of the area holds x ≤ 5: i = 0 … 1500.
+  const box left_half{g.area.x, g.area.y, g.area.w / 2, g.area.h};
+  CHECK(points_inside(p, g.map, left_half) == 1501);
+  // The box above y = 5 holds none.
+  CHECK(points_inside(p, g.map, box{g.area.x, g.area.y, g.area.w, 10}) == 0);
+}
+
+TEST_CASE("A free top-right corner gets the legend") {
+  plot p = square_plot();
+  p.lines.push_back(line("flow", {0, 10}, {5, 5}));  // a horizontal line through the middle
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  // Top-right: x = 16.7 + 140.3 − 2 − 30 = 125, y = 1.6 + 2 = 3.6; h = 1·3.6 + 2 = 5.6.
+  CHECK(g.legend.x == Approx(125.0));
+  CHECK(g.legend.y == Approx(3.6));
+  CHECK(g.legend.w == Approx(30));
+  CHECK(g.legend.h == Approx(5.6));
+  CHECK_FALSE(g.legend_outside);
+}
+
+TEST_CASE("A series filling the top-right corner sends the legend to the free top-left corner") {
+  plot p = square_plot();
+  p.lines.push_back(grid("pressure", 6, 10, 6, 10, 0.1));
+  p.lines.push_back(line("", {0}, {0}));  // pins the x range to [0, 10]
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  // The top-right box spans x 7.7 … 9.9, y 8.9 … 9.7 in data: inside the grid. Top-left
+  // (x 0.1 … 2.3) is empty, so the legend sits at 16.7 + 2, 1.6 + 2.
+  CHECK_FALSE(g.legend_outside);
+  CHECK(g.legend.x == Approx(18.7));
+  CHECK(g.legend.y == Approx(3.6));
+  const box top_right{125.0, 3.6, 30, 5.6};
+  CHECK(points_inside(p, g.map, top_right) > 0);
+  CHECK(points_inside(p, g.map, g.legend) == 0);
+}
+
+TEST_CASE("Data in every corner puts the legend below the area, where it covers no point") {
+  plot p = square_plot();
+  p.lines.push_back(grid("pressure", 0, 10, 0, 10, 0.25));
+  p.lines.push_back(line("flow", {0, 10}, {10, 0}));
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  REQUIRE(g.legend_outside);
+  // Two entries: h = 2·3.6 + 2 = 9.2; the area shrinks by 11.2 to 57.8 and the legend sits
+  // 2 mm below the x title strip: 1.6 + 57.8 + 9.4 + 2 = 70.8, ending at the frame's bottom (80).
+  CHECK(g.area.h == Approx(57.8));
+  CHECK(g.map.area.h == Approx(57.8));
+  CHECK(g.legend.h == Approx(9.2));
+  CHECK(g.legend.y == Approx(70.8));
+  CHECK(g.legend.y + g.legend.h == Approx(80.0));
+  CHECK(g.legend.x == Approx(16.7 + (140.3 - 30) / 2));
+  CHECK(g.legend.y > g.area.y + g.area.h);
+  CHECK(points_inside(p, g.map, g.legend) == 0);
+  // The mapping follows the smaller area.
+  CHECK(g.map.py(0) == Approx(1.6 + 57.8));
+  CHECK(g.map.py(10) == Approx(1.6));
+}
+
+TEST_CASE("A limit line through the top corners sends the legend to the bottom-right") {
+  plot p = square_plot();
+  p.lines.push_back(line("flow", {0, 10}, {5, 5}));
+  // y = 9.5 maps to 1.6 + 69·0.05 = 5.05 mm: inside the top boxes (3.6 … 9.2).
+  p.limits.push_back({9.5, "relief"});
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  CHECK_FALSE(g.legend_outside);
+  // Bottom-right: x 125, y = 1.6 + 69 − 2 − 5.6 = 63.
+  CHECK(g.legend.x == Approx(125.0));
+  CHECK(g.legend.y == Approx(63.0));
+  const double ly = g.map.py(9.5);
+  CHECK_FALSE((ly >= g.legend.y && ly <= g.legend.y + g.legend.h));
+}
+
+TEST_CASE("A marker label sits right-above its marker when there is room") {
+  plot p = square_plot();
+  p.lines.push_back(line("flow", {0, 10}, {2, 2}));
+  p.markers.push_back({5, 5, "peak", 0});
+  plot_text_metrics tm;
+  tm.marker_label_w = {12};
+  const plot_geometry g = lay_out_plot(p, frame160, tm);
+  REQUIRE(g.marker_labels.size() == 1);
+  // Marker at (16.7 + 70.15, 1.6 + 34.5) = (86.85, 36.1): label at (88.05, 36.1 − 1.2 − 3.2).
+  CHECK(g.marker_labels[0].x == Approx(88.05));
+  CHECK(g.marker_labels[0].y == Approx(31.7));
+  CHECK(g.marker_labels[0].text == "peak");
+}
+
+TEST_CASE("A marker label that would cover the legend moves to the left of its marker") {
+  plot p = square_plot();
+  p.lines.push_back(line("flow", {0, 10}, {2, 2}));  // legend top-right: 125 … 155, 3.6 … 9.2
+  // Marker (7.5, 9) → (121.925, 8.5). Right-above is x 123.125 … 135.125, y 4.1 … 7.3: on the
+  // legend. Left-above, x 108.725 … 120.725, is clear.
+  p.markers.push_back({7.5, 9, "max", 0});
+  plot_text_metrics tm;
+  tm.marker_label_w = {12};
+  const plot_geometry g = lay_out_plot(p, frame160, tm);
+  CHECK(g.legend.x == Approx(125.0));
+  REQUIRE(g.marker_labels.size() == 1);
+  CHECK(g.marker_labels[0].x == Approx(108.725));
+  CHECK(g.marker_labels[0].y == Approx(4.1));
+}
+
+TEST_CASE("Marker labels stay inside the area and off the legend, even at the area's corners") {
+  plot p = square_plot();
+  p.lines.push_back(line("flow", {0, 10}, {2, 2}));
+  // Corners and edges: every right/left/above/below choice leaves the area for some of them,
+  // and the top-right one's only in-area spot (left-below) lies on the legend.
+  p.markers = {{10, 10, "a", 0}, {0, 10, "b", 0}, {0, 0, "c", 0}, {10, 0, "d", 0},
+               {5, 10, "e", 0},  {10, 5, "f", 0}};
+  plot_text_metrics tm;
+  tm.marker_label_w.assign(p.markers.size(), 12);
+  const plot_geometry g = lay_out_plot(p, frame160, tm);
+  REQUIRE(g.marker_labels.size() == p.markers.size());
+  REQUIRE(g.legend.w > 0);
+  REQUIRE_FALSE(g.legend_outside);
+  for (std::size_t i = 0; i < g.marker_labels.size(); ++i) {
+    const box b{g.marker_labels[i].x, g.marker_labels[i].y, 12, tm.text_h};
+    INFO("marker " << g.marker_labels[i].text);
+    CHECK(within(g.area, b));
+    CHECK_FALSE(b.overlaps(g.legend));
+    CHECK(g.marker_labels[i].text == p.markers[i].label);
+  }
+}
+
+TEST_CASE("A plot without data or with NaNs still lays out a finite geometry") {
+  plot p;
+  p.title = "empty";
+  p.lines.push_back(line("nothing", {}, {}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  p.lines.push_back(line("bad", {nan, 1, 2}, {3, nan, 4}));
+  p.markers.push_back({nan, 1, "lost", 0});
+  p.limits.push_back({nan, "none"});
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  CHECK(std::isfinite(g.map.x.lo));
+  CHECK(std::isfinite(g.map.y.hi));
+  CHECK(g.map.x.hi > g.map.x.lo);
+  CHECK(g.map.y.hi > g.map.y.lo);
+  REQUIRE(g.marker_labels.size() == 1);
+  CHECK(std::isfinite(g.marker_labels[0].x));
+  // A frame too small for the margins still gives a positive area.
+  const plot_geometry tiny = lay_out_plot(p, box{0, 0, 5, 5}, {});
+  CHECK(tiny.area.w > 0);
+  CHECK(tiny.area.h > 0);
+}
