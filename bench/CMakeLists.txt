@@ -7,3 +7,10 @@ target_compile_definitions(design_bench PRIVATE
 
 add_executable(dynamics_bench dynamics_bench.cpp)
 target_link_libraries(dynamics_bench PRIVATE hstcad::dynamics benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(dossier_bench dossier_bench.cpp)
+target_link_libraries(dossier_bench PRIVATE hstcad::app benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(dossier_bench PRIVATE
+  HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues"
+  HSTCAD_TEMPLATES="${PROJECT_SOURCE_DIR}/templates")

@@ -276,14 +276,7 @@ case_file parse_case(const std::string& text, const std::string& path) {
   c.path = path;
   c.name = std::filesystem::path(path).stem().string();
   c.text = text;
-  if (text.find('\0') != std::string::npos)
-    throw_input({path, 0, 0}, "", "", "the file contains NUL bytes; expected a TOML case file");
-  toml::table doc;
-  try {
-    doc = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw_input(loc(path, e.source()), "", "", std::string("malformed TOML: ") + std::string(e.description()));
-  }
+  const toml::table doc = parse_toml(text, path, "a TOML case file");
   problem_list p;
   reader top(doc, "", c, p);
   bool circuit_known = false;  // an unknown circuit word makes the line set unknown too

@@ -55,6 +55,17 @@ inline location loc(const std::string& file, const toml::source_region& s) {
   return {file, static_cast<int>(s.begin.line), static_cast<int>(s.begin.column)};
 }
 
+/// Parses TOML text; a syntax error, or NUL bytes, are an input_error at their line and column.
+inline toml::table parse_toml(const std::string& text, const std::string& path, const std::string& what) {
+  if (text.find('\0') != std::string::npos)
+    throw_input({path, 0, 0}, "", "", "the file contains NUL bytes; expected " + what);
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw_input(loc(path, e.source()), "", "", std::string("malformed TOML: ") + std::string(e.description()));
+  }
+}
+
 /// Reads the keys of one TOML table, remembering which were asked for, so that the rest can
 /// be reported as unknown (with the closest known key as a hint).
 class reader {

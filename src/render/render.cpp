@@ -137,9 +137,9 @@ void png_flush(png_structp) {}
 [[noreturn]] void png_fail(png_structp, png_const_charp msg) { throw std::runtime_error(std::string("png: ") + msg); }
 void png_warn(png_structp, png_const_charp) {}
 
-/// Encodes an RGB24 image surface as an 8-bit RGB PNG. libpng directly rather than
+/// Encodes an RGB24 image surface as an 8-bit RGB (or, without colour, grey) PNG. libpng directly rather than
 /// cairo_surface_write_to_png: a document page is mostly white, and zlib's run-length strategy
-/// with the "up" filter encodes it several times faster than the default, for slightly larger files.
+/// without row filters encodes it several times faster than the default, for somewhat larger files.
 std::string encode_png(cairo_surface_t* surf) {
   const int w = cairo_image_surface_get_width(surf), h = cairo_image_surface_get_height(surf);
   const int stride = cairo_image_surface_get_stride(surf);
@@ -152,19 +152,37 @@ std::string encode_png(cairo_surface_t* surf) {
   try {
     if (!info) throw std::runtime_error("png: cannot create the encoder");
     png_set_write_fn(png, &out, png_append, png_flush);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    // A page without colour (text and tables; only plots have colour) is written as 8-bit grey:
+    // a third of the bytes to compress, and the same picture.
+    bool grey = true;
+    for (int y = 0; y < h && grey; ++y) {
+      const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+      for (int x = 0; x < w; ++x) {
+        const uint32_t r = (px[x] >> 16) & 0xFF, g = (px[x] >> 8) & 0xFF, b = px[x] & 0xFF;
+        if (r != g || g != b) {
+          grey = false;
+          break;
+        }
+      }
+    }
+    png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
+                 grey ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, 1);
     png_set_compression_strategy(png, Z_RLE);  // runs of white: RLE is as small as deflate and faster
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     png_write_info(png, info);
     for (int y = 0; y < h; ++y) {
       // RGB24 pixels are native-endian 32-bit words 0x00RRGGBB.
       const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-      for (int x = 0; x < w; ++x) {
-        row[3 * x] = static_cast<unsigned char>(px[x] >> 16);
-        row[3 * x + 1] = static_cast<unsigned char>(px[x] >> 8);
-        row[3 * x + 2] = static_cast<unsigned char>(px[x]);
+      if (grey) {
+        for (int x = 0; x < w; ++x) row[x] = static_cast<unsigned char>(px[x]);
+      } else {
+        for (int x = 0; x < w; ++x) {
+          row[3 * x] = static_cast<unsigned char>(px[x] >> 16);
+          row[3 * x + 1] = static_cast<unsigned char>(px[x] >> 8);
+          row[3 * x + 2] = static_cast<unsigned char>(px[x]);
+        }
       }
       png_write_row(png, row.data());
     }
@@ -187,7 +205,20 @@ std::string png(const report::laid_out& l, std::size_t page_index, double dpi, c
   const int w = static_cast<int>(std::lround(l.geometry.width_mm * px_per_mm));
   const int h = static_cast<int>(std::lround(l.geometry.height_mm * px_per_mm));
   if (w <= 0 || h <= 0 || w > 32767 || h > 32767) throw std::invalid_argument("png: page size out of range");
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  // One raster per thread, reused from page to page: a fresh 9 MB surface per page costs more in
+  // page faults than drawing the page does.
+  struct raster {
+    cairo_surface_t* surf = nullptr;
+    ~raster() {
+      if (surf) cairo_surface_destroy(surf);
+    }
+  };
+  thread_local raster cache;
+  if (!cache.surf || cairo_image_surface_get_width(cache.surf) != w || cairo_image_surface_get_height(cache.surf) != h) {
+    if (cache.surf) cairo_surface_destroy(cache.surf);
+    cache.surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  }
+  cairo_surface_t* surf = cairo_surface_reference(cache.surf);
   cairo_t* cr = cairo_create(surf);
   std::string out;
   try {

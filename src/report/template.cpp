@@ -18,12 +18,7 @@ const std::vector<std::string>& known_sections() {
 }
 
 void apply_template(const std::string& text, const std::string& path, dossier_template& t) {
-  toml::table doc;
-  try {
-    doc = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw_input(loc(path, e.source()), "", "", std::string("malformed TOML: ") + std::string(e.description()));
-  }
+  const toml::table doc = parse_toml(text, path, "a TOML template");
   problem_list p;
   reader top(doc, "", path, p);
   const auto mm = [](double si) { return si * 1e3; };
