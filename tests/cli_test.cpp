@@ -360,3 +360,25 @@ TEST_CASE("dossier goes on after a failing case and exits with its code") {
   CHECK(fs::exists(out.path / "o" / "ex1-cylinder" / "dossier.pdf"));
   CHECK_FALSE(fs::exists(out.path / "o" / "broken"));
 }
+
+TEST_CASE("a template naming a font fontconfig lacks is bad input and the next case still runs") {
+  temp_dir out;
+  write(out.path / "font.toml", "[fonts]\nfamily = \"No Such Font Family\"\n");
+  const auto r = run("dossier " + example("ex1-cylinder.toml") + " " + example("hst-design1.toml") + " --template " +
+                     q(out.path / "font.toml") + " --out " + q(out.path / "o") + " --png-dpi 40");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("fonts: font family \"No Such Font Family\""));
+  CHECK_FALSE(fs::exists(out.path / "o" / "ex1-cylinder"));
+  CHECK_FALSE(fs::exists(out.path / "o" / "hst-design1"));  // same template, same problem, reported twice
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') >= 2);
+}
+
+TEST_CASE("an impossible case date is refused") {
+  temp_dir out;
+  std::string text = read(example("ex1-cylinder.toml"));
+  text.replace(text.find("2026-12-14"), 10, "2026-02-30");
+  write(out.path / "d.toml", text);
+  const auto r = run("design " + q(out.path / "d.toml") + " --out " + q(out.path));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("case.date: \"2026-02-30\": expected an ISO date"));
+}

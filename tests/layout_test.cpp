@@ -102,7 +102,8 @@ TEST_CASE("a table split across pages repeats its header and every cell's text f
   for (int i = 0; i < 150; ++i)
     t.rows.push_back({"row " + std::to_string(i), std::to_string(i) + "." + std::to_string(i % 10),
                       "a fairly long remark that has to wrap inside its narrow column number " + std::to_string(i)});
-  const auto lo = lay_out(one_section({heading{1, "Section"}, t}), page_geometry{}, styles{}, M);
+  const document doc = one_section({heading{1, "Section"}, t});
+  const auto lo = lay_out(doc, page_geometry{}, styles{}, M);
   REQUIRE(lo.pages.size() >= 3);
   const styles s;
   int pages_with_rows = 0;
@@ -136,7 +137,8 @@ TEST_CASE("a table split across pages repeats its header and every cell's text f
 TEST_CASE("nothing is placed below the bottom margin") {
   std::vector<block> blocks{heading{1, "Section"}};
   for (int i = 0; i < 40; ++i) blocks.push_back(paragraph{std::string(300, 'x') + " end", false, false});
-  const auto lo = lay_out(one_section(blocks), page_geometry{}, styles{}, M);
+  const document doc = one_section(blocks);
+  const auto lo = lay_out(doc, page_geometry{}, styles{}, M);
   const page_geometry g;
   for (const auto& p : lo.pages)
     for (const auto& it : p.items)
@@ -163,7 +165,8 @@ TEST_CASE("figures are kept whole and their legend covers none of their points")
   fig.p.lines = {a, b};
   std::vector<block> blocks{heading{1, "Section"}};
   for (int i = 0; i < 5; ++i) blocks.push_back(fig);
-  const auto lo = lay_out(one_section(blocks), page_geometry{}, styles{}, M);
+  const document doc = one_section(blocks);  // the layout points into it: it must outlive `lo`
+  const auto lo = lay_out(doc, page_geometry{}, styles{}, M);
   int figures = 0;
   for (const auto& p : lo.pages)
     for (const auto& it : p.items)

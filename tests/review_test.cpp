@@ -53,7 +53,8 @@ TEST_CASE("EX1's retract stroke returns more than the filter and the valve are r
 TEST_CASE("a velocity above 90 percent of its limit is reported") {
   run r("ex1-cylinder.toml");
   r.c.rules.v_delivery_max = 4.0;  // 3.772 m/s is 94 % of 4.0
-  const auto* x = find(r.findings(), "velocity-near-limit", "delivery");
+  const auto f = r.findings();
+  const auto* x = find(f, "velocity-near-limit", "delivery");
   REQUIRE(x);
   CHECK_THAT(x->message, Catch::Matchers::Contains("3.77 m/s, 94 % of its 4.0 m/s limit"));
 }
@@ -62,7 +63,8 @@ TEST_CASE("a pump inlet below 0.8 bar absolute is a cavitation risk") {
   run r("ex1-cylinder.toml");
   r.c.h_tank = -5;  // p = 1 bar − 858.2·9.81·5 Pa − 0.08103 bar = 0.49802 bar
   r.t = losses::tabulate(r.c, r.d, r.c.oil.nu);
-  const auto* x = find(r.findings(), "inlet-pressure-low");
+  const auto f = r.findings();
+  const auto* x = find(f, "inlet-pressure-low");
   REQUIRE(x);
   CHECK_THAT(x->message, Catch::Matchers::Contains("0.498 bar absolute"));
 }
@@ -71,7 +73,8 @@ TEST_CASE("design 2's relief setting exceeds the rating of its DN25 return line"
   // Closed circuit: the return main line is pressurised on reversal (§2.3.4). Relief setting
   // 1.1 × pump pressure ≈ 263.4 bar; the Schedule 40 DN25 line is rated 244 bar.
   const run r("hst-design2.toml");
-  const auto* x = find(r.findings(), "relief-setting-over-rating", "return pipe");
+  const auto f = r.findings();
+  const auto* x = find(f, "relief-setting-over-rating", "return pipe");
   REQUIRE(x);
   CHECK_THAT(x->message, Catch::Matchers::Contains("244 bar"));
   CHECK(r.t.relief_setting > 244e5);
@@ -80,7 +83,8 @@ TEST_CASE("design 2's relief setting exceeds the rating of its DN25 return line"
 TEST_CASE("a pump pressure above the rated system pressure is reported with the loss budget") {
   run r("hst-design2.toml");
   r.d.p_s = 239e5;  // load pressure 238.88 bar leaves 0.12 bar for 0.60 bar of losses
-  const auto* x = find(r.findings(), "pump-pressure-over-system-pressure");
+  const auto f = r.findings();
+  const auto* x = find(f, "pump-pressure-over-system-pressure");
   REQUIRE(x);
   CHECK_THAT(x->message, Catch::Matchers::Contains("exceeds the rated system pressure 239 bar"));
 }

@@ -83,7 +83,14 @@ dossier_files compute_dossier(const dossier_options& o) {
   if (!o.template_path.empty()) in.template_sha256 = sha256_file(o.template_path);
 
   const report::document doc = report::assemble(in, tpl);
-  const render::pango_measurer m(tpl.style);
+  // A font fontconfig does not have is a template problem, reported as such.
+  std::optional<render::pango_measurer> m_holder;
+  try {
+    m_holder.emplace(tpl.style);
+  } catch (const std::runtime_error& e) {
+    throw_input({tpl.files.back(), 0, 0}, "fonts", "", e.what());
+  }
+  const render::pango_measurer& m = *m_holder;
   const report::laid_out lo = report::lay_out(doc, tpl.page, tpl.style, m);
 
   dossier_files out;

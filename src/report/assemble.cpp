@@ -227,8 +227,8 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
   figure fig;
   fig.svg_name = "losses-vs-viscosity";
   fig.height_mm = height;
-  fig.caption = "Total pressure loss and pump pressure over the oil viscosity sweep (§5.1). A step marks a line "
-                "turning turbulent (Re > 2500).";
+  fig.caption = "Total pressure loss over the oil viscosity sweep (§5.1). A jump marks a line changing between "
+                "laminar and turbulent flow (Re 2500, eq. 2.24/2.25).";
   fig.p.title = "Pressure losses vs viscosity";
   fig.p.x = {"viscosity", "cSt", std::nullopt, std::nullopt};
   fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
@@ -419,7 +419,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     }
     data_table m;
     m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.1},      {"state", "", align::left, 0.8},
+    m.columns = {{"model", "", align::left, 1.1},      {"state", "", align::left, 0.7},
+                 {"unit", "", align::left, 0.5},
                  {"peak", "", align::decimal, 0.9},    {"t_peak", "s", align::decimal, 0.7},
                  {"final", "", align::decimal, 0.9},   {"steady state", "", align::decimal, 0.9},
                  {"overshoot", "%", align::decimal, 0.8}, {"rise", "s", align::decimal, 0.7},
@@ -428,7 +429,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       for (int k = 0; k < 3; ++k) {
         const auto& met = k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
         const double sc = states[k].scale;
-        m.rows.push_back({run->model, std::string(states[k].id) + " [" + states[k].unit + "]", g(met.peak / sc, 5),
+        m.rows.push_back({run->model, states[k].id, states[k].unit, g(met.peak / sc, 5),
                           f(met.peak_time, 3), g(met.final / sc, 5), g(met.steady_state / sc, 5),
                           metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
                           met.settled ? f(*met.settling_time, 3) : "not settled"});

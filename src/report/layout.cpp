@@ -39,6 +39,8 @@ void break_word(std::string_view word, const font& f, double w, const text_measu
 }  // namespace
 
 std::vector<std::string> wrap(std::string_view text, const font& f, double width_mm, const text_measurer& m) {
+  // A column sized to its longest word must hold that word: allow for rounding in the sums.
+  width_mm += 1e-6;
   std::vector<std::string> out;
   std::size_t start = 0;
   while (start <= text.size()) {
@@ -205,14 +207,23 @@ void lay_note(pager& P, const std::string& id, const note& n) {
   P.advance(h);
 }
 
+/// The font of a table cell: bold in an emphasised row.
+font cell_font(const data_table& t, std::size_t row, const styles& s) {
+  font f = s.table;
+  f.bold = row < t.emphasised.size() && t.emphasised[row];
+  return f;
+}
+
 /// Column widths: natural widths, then scaled to the text width by the columns' weights.
-std::vector<double> column_widths(const data_table& t, const styles& s, const text_measurer& m, double total) {
+/// `min_sum`, when not null, receives the width the columns need without breaking a word.
+std::vector<double> column_widths(const data_table& t, const styles& s, const text_measurer& m, double total,
+                                  double* min_sum_out = nullptr) {
   const std::size_t n = t.columns.size();
   std::vector<double> nat(n, 0.0);
   for (std::size_t c = 0; c < n; ++c) {
     nat[c] = std::max(m.width_mm(t.columns[c].header, s.table_header), m.width_mm(t.columns[c].unit, s.small));
-    for (const auto& row : t.rows)
-      if (c < row.size()) nat[c] = std::max(nat[c], m.width_mm(row[c], s.table));
+    for (std::size_t r = 0; r < t.rows.size(); ++r)
+      if (c < t.rows[r].size()) nat[c] = std::max(nat[c], m.width_mm(t.rows[r][c], cell_font(t, r, s)));
     nat[c] += 2 * s.cell_pad_mm;
   }
   double sum = 0, wsum = 0;
@@ -242,14 +253,16 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
     for (std::size_t c = 0; c < n; ++c) {
       double need = std::max(longest_word(t.columns[c].header, s.table_header),
                              m.width_mm(t.columns[c].unit.empty() ? "" : "[" + t.columns[c].unit + "]", s.small));
-      for (const auto& row : t.rows) {
-        if (c >= row.size()) continue;
-        need = std::max(need, t.columns[c].how == align::left ? longest_word(row[c], s.table)
-                                                              : m.width_mm(row[c], s.table));
+      for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        if (c >= t.rows[r].size()) continue;
+        const font f = cell_font(t, r, s);
+        need = std::max(need, t.columns[c].how == align::left ? longest_word(t.rows[r][c], f)
+                                                              : m.width_mm(t.rows[r][c], f));
       }
       min_w[c] = std::min(nat[c], need + 2 * s.cell_pad_mm);
       min_sum += min_w[c];
     }
+    if (min_sum_out) *min_sum_out = min_sum;
     if (min_sum >= total) {
       for (std::size_t c = 0; c < n; ++c) w[c] = min_w[c] * total / min_sum;
     } else {
@@ -262,16 +275,27 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
 }
 
 void lay_data_table(pager& P, const std::string& id, const data_table& t) {
-  const auto& s = P.s();
+  styles s = P.s();
   const auto& m = P.m();
   const std::size_t n = t.columns.size();
   if (n == 0) return;
-  const auto w = column_widths(t, s, m, P.width());
+  // A table whose words cannot all stay whole at the template's size is set a little smaller
+  // (down to 80 %) rather than breaking its words or numbers.
+  double min_sum = 0;
+  auto w = column_widths(t, s, m, P.width(), &min_sum);
+  if (min_sum > P.width()) {
+    // Only the text shrinks with the font; the cell padding stays.
+    const double pads = 2 * s.cell_pad_mm * static_cast<double>(n);
+    const double k = std::max(0.8, (P.width() - pads) / (min_sum - pads) * 0.995);
+    for (font* f : {&s.table, &s.table_header, &s.small}) f->size_pt *= k;
+    w = column_widths(t, s, m, P.width());
+  }
   std::vector<double> frac(n, 0.0);
   for (std::size_t c = 0; c < n; ++c)
     if (t.columns[c].how == align::decimal)
-      for (const auto& row : t.rows)
-        if (c < row.size()) frac[c] = std::max(frac[c], m.width_mm(fractional_part(row[c]), s.table));
+      for (std::size_t r = 0; r < t.rows.size(); ++r)
+        if (c < t.rows[r].size())
+          frac[c] = std::max(frac[c], m.width_mm(fractional_part(t.rows[r][c]), cell_font(t, r, s)));
   const double lh = m.line_height_mm(s.table), lh_small = m.line_height_mm(s.small);
 
   // The header: wrapped header texts and, below, the units.
@@ -329,10 +353,11 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
     const auto& row = t.rows[r];
     std::vector<std::vector<std::string>> cells(n);
     std::size_t lines = 1;
+    const font rf = cell_font(t, r, s);
     for (std::size_t c = 0; c < n; ++c) {
       // Numbers in right/decimal columns are not wrapped: they were sized to fit.
       const std::string& txt = c < row.size() ? row[c] : std::string();
-      cells[c] = t.columns[c].how == align::left ? wrap(txt, s.table, w[c] - 2 * s.cell_pad_mm, m)
+      cells[c] = t.columns[c].how == align::left ? wrap(txt, rf, w[c] - 2 * s.cell_pad_mm, m)
                                                  : std::vector<std::string>{txt};
       lines = std::max(lines, cells[c].size());
     }
@@ -347,8 +372,7 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
     double x = P.left();
     for (std::size_t c = 0; c < n; ++c) {
       double y = top + s.row_pad_mm;
-      font f = s.table;
-      f.bold = emph;
+      const font& f = rf;
       for (const auto& l : cells[c]) {
         const double dx = aligned_x(l, t.columns[c].how, w[c], s.cell_pad_mm, frac[c], f, m);
         P.text(x + dx, y, w[c] - 2 * s.cell_pad_mm, l, f);

@@ -44,7 +44,7 @@ struct styles {
   font mono{"DejaVu Sans Mono", 7.5, false, false, true};
   font title{"DejaVu Sans", 22, true};
   double block_gap_mm = 3.5;   ///< space between blocks
-  double cell_pad_mm = 1.8;    ///< horizontal padding inside table cells
+  double cell_pad_mm = 1.6;    ///< horizontal padding inside table cells
   double row_pad_mm = 0.6;     ///< vertical padding inside table rows
 };
 
