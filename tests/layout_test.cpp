@@ -2,6 +2,7 @@
 // position can be checked by hand. Also the dossier templates.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -234,4 +235,25 @@ TEST_CASE("unknown template keys and sections are errors with a suggestion") {
                       Catch::Matchers::Contains("colours: unknown table"));
   REQUIRE_THROWS_WITH(apply_template("[page]\npaper = \"A3\"\n", "u.toml", t),
                       Catch::Matchers::Contains("accepted: \"A4\" or \"Letter\""));
+}
+
+TEST_CASE("a simplified polyline keeps its ends and no dropped point is farther than the tolerance") {
+  // Collinear points reduce to their ends.
+  std::vector<point> line;
+  for (int i = 0; i <= 1000; ++i) line.push_back({i * 0.1, 2 + i * 0.05});
+  CHECK(simplify_polyline(line, 0.01) == std::vector<std::size_t>{0, 1000});
+  // A sine over 170 mm: every dropped point lies within 0.01 mm of the kept polyline.
+  std::vector<point> wave;
+  for (int i = 0; i <= 3000; ++i) wave.push_back({i * 170.0 / 3000, 20 + 15 * std::sin(i * 0.01)});
+  const auto keep = simplify_polyline(wave, 0.01);
+  CHECK(keep.front() == 0);
+  CHECK(keep.back() == 3000);
+  CHECK(keep.size() < 600);
+  const auto dist = [](const point& p, const point& a, const point& b) {
+    const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+    const double t = std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0);
+    return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
+  };
+  for (std::size_t k = 1; k < keep.size(); ++k)
+    for (std::size_t i = keep[k - 1] + 1; i < keep[k]; ++i) CHECK(dist(wave[i], wave[keep[k - 1]], wave[keep[k]]) <= 0.01 + 1e-12);
 }
