@@ -78,7 +78,8 @@ add_library(hstcad_render src/render/text.cpp src/render/plot.cpp src/render/ren
 add_library(hstcad::render ALIAS hstcad_render)
 target_link_libraries(hstcad_render PUBLIC hstcad::report PRIVATE PkgConfig::CAIRO)
 
-add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp)
+add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp
+  src/app/catalogue_cmd.cpp src/app/batch.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
 target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hstcad_app PUBLIC
@@ -98,4 +99,10 @@ if(HSTCAD_BUILD_BENCH)
   if(benchmark_FOUND)
     add_subdirectory(bench)
   endif()
+endif()
+
+# libFuzzer targets (clang only); scripts/fuzz builds and runs them.
+option(HSTCAD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(HSTCAD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

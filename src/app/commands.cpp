@@ -133,7 +133,8 @@ dossier_files compute_dossier(const dossier_options& o) {
       }
     }
   };
-  const unsigned n_threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  const unsigned n_threads =
+      o.render_threads > 0 ? o.render_threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < n_threads; ++t) pool.emplace_back(worker);
   worker();

@@ -48,6 +48,7 @@ struct dossier_options : design_options {
   std::optional<double> png_dpi;        ///< --png-dpi, overrides the template's
   std::string templates_dir;            ///< where templates/default.toml is
   bool date_today = false;              ///< --date-today: date the dossier by the clock
+  unsigned render_threads = 0;          ///< threads rendering one dossier; 0: every core
 };
 
 /// Everything a dossier holds, rendered, ready to be written.

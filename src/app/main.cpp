@@ -1,11 +1,15 @@
 // hstcad: from a hydraulic drive's requirements to a reviewable design dossier.
 #include <algorithm>
 #include <iostream>
+
+#include <unistd.h>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "app/batch.hpp"
+#include "app/catalogue_cmd.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
 
@@ -63,6 +67,46 @@ int main(int argc, char** argv) {
   simulate->add_option("--step", step, "step size T, e.g. \"1ms\" (default: the case's, else 1 ms)");
   simulate->footer(exit_codes_help);
 
+  hstcad::app::batch_options bopt;
+  bopt.dossier.catalogues = hstcad::app::default_catalogues();
+  bopt.dossier.templates_dir = hstcad::app::default_templates();
+  double batch_dpi = 0;
+  auto* batch = app.add_subcommand(
+      "batch", "write the dossier of every case of directories or files, in parallel, with an archive index");
+  batch->add_option("inputs", bopt.inputs, "case files or directories of them (*.toml)")->required();
+  batch->add_option("--out", bopt.dossier.out, "output root: OUT/<case>/, OUT/index.csv, OUT/index.pdf")
+      ->capture_default_str();
+  batch->add_option("--catalogues", bopt.dossier.catalogues, "catalogue directory")->capture_default_str();
+  batch->add_option("--template", bopt.dossier.template_path, "template over templates/default.toml");
+  batch->add_option("--png-dpi", batch_dpi, "resolution of the PNG pages")->check(CLI::Range(30.0, 600.0));
+  batch->add_option("-j,--jobs", bopt.jobs, "cases in parallel (default: the cores)")->check(CLI::Range(1u, 256u));
+  batch->add_flag("--force", bopt.force, "render every case, also those whose inputs did not change");
+  batch->footer(exit_codes_help);
+
+  auto* catalogue = app.add_subcommand("catalogue", "check the catalogue files or list a family as a table");
+  catalogue->require_subcommand(1);
+  catalogue->footer(exit_codes_help);
+  hstcad::app::catalogue_check_options copt;
+  copt.dir = hstcad::app::default_catalogues();
+  auto* catalogue_check = catalogue->add_subcommand(
+      "check", "validate the seven catalogue files of DIR and report every problem of every file at once");
+  catalogue_check->add_option("dir", copt.dir, "catalogue directory")->capture_default_str();
+  catalogue_check->footer(exit_codes_help);
+  hstcad::app::catalogue_list_options lopt;
+  lopt.catalogues = hstcad::app::default_catalogues();
+  auto* catalogue_list = catalogue->add_subcommand("list", "print a catalogue family as a table");
+  catalogue_list->add_option("family", lopt.family,
+                             "cylinders, motors, pumps, directional_valves, relief_valves, filters or pipes")
+      ->required();
+  catalogue_list->add_option("--catalogues", lopt.catalogues, "catalogue directory")->capture_default_str();
+  catalogue_list
+      ->add_option("--where", lopt.where,
+                   "keep the rows where COLUMN OP VALUE holds, e.g. \"pressure>=250 bar\", "
+                   "\"type==vane\"; OP: >=, <=, >, <, ==, !=; COLUMN: a header name or a word of "
+                   "one; repeat to combine (and)")
+      ->allow_extra_args(false);
+  catalogue_list->footer(exit_codes_help);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -94,9 +138,25 @@ int main(int argc, char** argv) {
         }
       }
       return worst;
+    } else if (*batch) {
+      if (batch_dpi > 0) bopt.dossier.png_dpi = batch_dpi;
+      const bool tty = ::isatty(STDERR_FILENO) == 1;
+      const auto entries = hstcad::app::run_batch(bopt, tty ? std::cerr : std::cout, tty);
+      int worst = 0, failed = 0;
+      for (const auto& e : entries) {
+        worst = std::max(worst, e.code);
+        failed += e.status == "failed";
+      }
+      std::cout << entries.size() << " cases, " << failed << " failed; index: " << bopt.dossier.out << "/index.csv, "
+                << bopt.dossier.out << "/index.pdf\n";
+      return worst;
     } else if (*simulate) {
       if (!step.empty()) sopt.step = step;
       hstcad::app::run_simulate(sopt, std::cout);
+    } else if (*catalogue_check) {
+      hstcad::app::run_catalogue_check(copt, std::cout);
+    } else if (*catalogue_list) {
+      hstcad::app::run_catalogue_list(lopt, std::cout);
     }
     return 0;
   } catch (const hstcad::input_error& e) {

@@ -286,8 +286,9 @@ case_file parse_case(const std::string& text, const std::string& path) {
     c.title = r.text("title", {}, false).value_or("");
     if (auto d = r.text("date", {}, false)) {
       // An ISO date (YYYY-MM-DD) for the dossier's title block: documents are dated by their inputs.
-      bool iso = d->size() == 10 && (*d)[4] == '-' && (*d)[7] == '-' &&
-                 std::all_of(d->begin(), d->end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)) || ch == '-'; });
+      bool iso = d->size() == 10;
+      for (std::size_t i = 0; iso && i < d->size(); ++i)
+        iso = i == 4 || i == 7 ? (*d)[i] == '-' : std::isdigit(static_cast<unsigned char>((*d)[i])) != 0;
       if (iso) {
         const int y = std::stoi(d->substr(0, 4)), mo = std::stoi(d->substr(5, 2)), da = std::stoi(d->substr(8, 2));
         const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;

@@ -233,6 +233,8 @@ class unit_parser {
  private:
   // Deep enough for any real unit, shallow enough that hostile input cannot blow the stack.
   static constexpr int max_depth = 16;
+  // The largest exponent of a base unit; checked after every step, so none can overflow.
+  static constexpr int max_power = 99;
 
   std::string_view text_;
   std::size_t pos_ = 0;
@@ -252,6 +254,14 @@ class unit_parser {
     return (static_cast<unsigned char>(c) & 0xC0) == 0x80;
   }
 
+  /// `d` if every exponent stays within max_power: nested powers ("((m99)99)99") multiply.
+  dimension checked(const dimension& d) const {
+    for (const int e : d.e) {
+      if (e > max_power || e < -max_power) fail("power is too large");
+    }
+    return d;
+  }
+
   [[noreturn]] void fail_unexpected() const {
     if (at_end()) fail("it ends too early");
     // Quote a whole UTF-8 sequence, not a lone lead byte.
@@ -269,7 +279,7 @@ class unit_parser {
       ++pos_;
       const unit divisor = parse_product(depth);
       result.scale /= divisor.scale;
-      result.dims = add(result.dims, divisor.dims, -1);
+      result.dims = checked(add(result.dims, divisor.dims, -1));
     }
   }
 
@@ -291,7 +301,7 @@ class unit_parser {
     while (take_multiply()) {
       const unit f = parse_factor(depth);
       result.scale *= f.scale;
-      result.dims = add(result.dims, f.dims, +1);
+      result.dims = checked(add(result.dims, f.dims, +1));
     }
     return result;
   }
@@ -315,7 +325,7 @@ class unit_parser {
       base = parse_symbol();
     }
     const int power = parse_power();
-    return unit{int_pow(base.scale, power), scaled(base.dims, power)};
+    return unit{int_pow(base.scale, power), checked(scaled(base.dims, power))};
   }
 
   bool is_digit_at(std::size_t i) const {
@@ -555,6 +565,7 @@ quantity parse_quantity(std::string_view text, const dimension& expected) {
   const unit u = parse_unit(unit_text);
   check_dimension(u, unit_text, expected);
   q.si = value * u.scale;
+  if (!std::isfinite(q.si)) throw parse_error("value " + std::string(trimmed) + " is out of range");
   q.dims = u.dims;
   return q;
 }

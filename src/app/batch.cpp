@@ -1,0 +1,251 @@
+#include "app/batch.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/output.hpp"
+#include "core/error.hpp"
+#include "core/sha256.hpp"
+#include "render/render.hpp"
+#include "report/layout.hpp"
+
+namespace hstcad::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+constexpr const char* hash_file = "inputs.sha256";
+
+}  // namespace
+
+std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
+  std::vector<std::string> out;
+  problem_list p;
+  for (const auto& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::directory_iterator(in, ec))
+        if (e.is_regular_file() && e.path().extension() == ".toml") found.push_back(e.path().string());
+      std::sort(found.begin(), found.end());
+      if (found.empty()) p.add({in, 0, 0}, "", "", "the directory holds no case files (*.toml)");
+      out.insert(out.end(), found.begin(), found.end());
+    } else if (fs::exists(in, ec)) {
+      out.push_back(in);
+    } else {
+      p.add({in, 0, 0}, "", "", "no such case file or directory");
+    }
+  }
+  std::map<std::string, std::string> names;
+  for (const auto& c : out) {
+    const std::string stem = fs::path(c).stem().string();
+    if (auto [it, fresh] = names.emplace(stem, c); !fresh)
+      p.add({c, 0, 0}, "", "", fmt::format("two cases named \"{}\" ({} too): out/{}/ cannot hold both", stem, it->second, stem));
+  }
+  p.throw_if_any();
+  return out;
+}
+
+std::string inputs_hash(const std::string& case_path, const dossier_options& o) {
+  std::string all = "hstcad " HSTCAD_VERSION "\n";
+  const auto add = [&](const std::string& path) {
+    all += "== " + fs::path(path).filename().string() + "\n" + slurp(path) + "\n";
+  };
+  add(case_path);
+  for (const auto& family : catalogue::family_names()) add((fs::path(o.catalogues) / (family + ".csv")).string());
+  add(o.templates_dir + "/default.toml");
+  if (!o.template_path.empty()) add(o.template_path);
+  all += fmt::format("png_dpi {}\n", o.png_dpi ? *o.png_dpi : 0.0);
+  return sha256_hex(all);
+}
+
+namespace {
+
+/// The index row of one case, read back from its results.json (written now or by an earlier run).
+std::vector<std::string> index_row(const batch_entry& e, const std::string& out_dir) {
+  std::vector<std::string> row{e.name, e.status};
+  const fs::path results = fs::path(out_dir) / e.name / "results.json";
+  nlohmann::json j;
+  if (e.status != "failed") {
+    try {
+      j = nlohmann::json::parse(slurp(results.string()));
+    } catch (const std::exception&) {
+      j = nullptr;
+    }
+  }
+  const auto num = [&](const char* ptr, double scale, int decimals) -> std::string {
+    if (!j.is_object()) return "";
+    const auto p = nlohmann::json::json_pointer(ptr);
+    if (!j.contains(p) || !j[p].is_number()) return "";
+    return fmt::format("{:.{}f}", j[p].get<double>() / scale, decimals);
+  };
+  const auto text = [&](const char* ptr) -> std::string {
+    if (!j.is_object()) return "";
+    const auto p = nlohmann::json::json_pointer(ptr);
+    return j.contains(p) && j[p].is_string() ? j[p].get<std::string>() : "";
+  };
+  row.push_back(text("/case/circuit"));
+  row.push_back(text("/design/actuator/id"));
+  row.push_back(text("/design/pump/id"));
+  row.push_back(num("/losses/pump_pressure_pa", 1e5, 2));
+  row.push_back(num("/losses/relief_setting_pa", 1e5, 2));
+  row.push_back(num("/losses/shaft_power_w", 1e3, 2));
+  row.push_back(num("/dynamics/models/uncompensated/damping_ratio", 1, 3));
+  row.push_back(num("/dynamics/models/compensated/damping_ratio", 1, 3));
+  std::string worst, energy;
+  if (j.is_object() && j.contains("dynamics")) {
+    double w = 0, en = 0;
+    for (const auto& run : j["dynamics"]["runs"]) {
+      const auto& o = run["metrics"]["speed"]["overshoot_pct"];
+      if (o.is_number()) w = std::max(w, o.get<double>());
+      if (run["relief_energy_j"].is_number()) en = std::max(en, run["relief_energy_j"].get<double>());
+    }
+    worst = fmt::format("{:.1f}", w);
+    energy = fmt::format("{:.4g}", en);
+  }
+  row.push_back(worst);
+  row.push_back(energy);
+  // A failed case: the first problem of its message (the console has them all).
+  row.push_back(e.status == "failed" ? e.message.substr(0, std::min<std::size_t>(e.message.find('\n'), 160))
+                                     : e.name + "/dossier.pdf");
+  return row;
+}
+
+const std::vector<report::column>& index_columns() {
+  using report::align;
+  static const std::vector<report::column> c = {
+      {"case", "", align::left, 1.6},          {"status", "", align::left, 0.9},
+      {"circuit", "", align::left, 0.7},       {"actuator", "", align::left, 1.4},
+      {"pump", "", align::left, 1.4},          {"pump pressure", "bar", align::decimal, 0.9},
+      {"relief setting", "bar", align::decimal, 0.9}, {"shaft power", "kW", align::decimal, 0.8},
+      {"ζ uncomp.", "", align::decimal, 0.7},  {"ζ comp.", "", align::decimal, 0.7},
+      {"worst overshoot", "%", align::decimal, 0.8}, {"max relief energy", "J", align::decimal, 0.9},
+      {"dossier / message", "", align::left, 2.4}};
+  return c;
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progress, bool terminal) {
+  const auto cases = collect_cases(o.inputs);
+  std::vector<batch_entry> entries(cases.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex out_mutex;
+  const auto report_progress = [&](const batch_entry& e) {
+    const std::lock_guard<std::mutex> lock(out_mutex);
+    const std::size_t n = ++done;
+    if (terminal) {
+      const int width = 30, filled = static_cast<int>(width * n / cases.size());
+      progress << fmt::format("\r[{}{}] {}/{} {:<30}", std::string(filled, '#'), std::string(width - filled, '.'), n,
+                              cases.size(), e.name.substr(0, 30))
+               << std::flush;
+      if (e.status == "failed") progress << "\n" << e.case_path << ": " << e.message << "\n";
+    } else {
+      progress << fmt::format("[{}/{}] {}: {}{}\n", n, cases.size(), e.name, e.status,
+                              e.status == "failed" ? " — " + e.message : "");
+    }
+  };
+  const auto work = [&] {
+    for (std::size_t k; (k = next++) < cases.size();) {
+      batch_entry e;
+      e.case_path = cases[k];
+      e.name = fs::path(cases[k]).stem().string();
+      try {
+        dossier_options d = o.dossier;
+        d.case_path = cases[k];
+        d.render_threads = 1;  // the cases are the parallel work
+        const std::string hash = inputs_hash(cases[k], d);
+        const fs::path dir = fs::path(d.out) / e.name;
+        std::error_code ec;
+        if (!o.force && fs::exists(dir / "dossier.pdf", ec) && slurp((dir / hash_file).string()) == hash + "\n") {
+          e.status = "unchanged";
+        } else {
+          const dossier_files f = compute_dossier(d);
+          std::vector<output_file> files;
+          for (const auto& [name, bytes] : f.files) files.push_back({name, bytes});
+          files.push_back({hash_file, hash + "\n"});
+          replace_directory(dir.string(), files);
+          e.status = "written";
+        }
+      } catch (const input_error& x) {
+        e = {e.case_path, e.name, "failed", x.what(), static_cast<int>(exit_code::bad_input)};
+      } catch (const infeasible_error& x) {
+        e = {e.case_path, e.name, "failed", std::string("no feasible design: ") + x.what(),
+             static_cast<int>(exit_code::infeasible)};
+      } catch (const output_error& x) {
+        e = {e.case_path, e.name, "failed", x.what(), static_cast<int>(exit_code::output)};
+      } catch (const std::exception& x) {
+        e = {e.case_path, e.name, "failed", std::string("internal error: ") + x.what(),
+             static_cast<int>(exit_code::internal)};
+      }
+      entries[k] = e;
+      report_progress(entries[k]);
+    }
+  };
+  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs ? o.jobs : std::thread::hardware_concurrency(),
+                                                        static_cast<unsigned>(cases.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (terminal) progress << "\n";
+
+  // The archive index.
+  report::data_table table;
+  table.columns = index_columns();
+  std::string csv = "case,status,circuit,actuator,pump,pump_pressure_bar,relief_setting_bar,shaft_power_kw,"
+                    "damping_uncompensated,damping_compensated,worst_overshoot_pct,max_relief_energy_j,dossier_or_message\n";
+  for (const auto& e : entries) {
+    const auto row = index_row(e, o.dossier.out);
+    for (std::size_t i = 0; i < row.size(); ++i) csv += (i ? "," : "") + csv_cell(row[i]);
+    csv += "\n";
+    table.rows.push_back(row);
+    table.emphasised.push_back(e.status == "failed");
+  }
+  report::document doc;
+  doc.meta = {"hstcad archive index", "hstcad", fmt::format("{} cases", entries.size()), "hstcad, index", "index", "-",
+              ""};
+  doc.sections.push_back({"index", "Archive index",
+                          {report::heading{1, "Archive index"},
+                           report::paragraph{fmt::format("{} cases; failed rows in bold. Each dossier is at "
+                                                         "<case>/dossier.pdf beside this index.",
+                                                         entries.size()),
+                                             false, false},
+                           table}});
+  report::page_geometry g;
+  std::swap(g.width_mm, g.height_mm);  // landscape: the index is wide
+  report::styles st;
+  const render::pango_measurer m(st);
+  const auto lo = report::lay_out(doc, g, st, m);
+  std::error_code ec;
+  fs::create_directories(o.dossier.out, ec);
+  write_atomically(o.dossier.out, {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
+  return entries;
+}
+
+}  // namespace hstcad::app

@@ -1,0 +1,122 @@
+// hstcad batch as a user runs it: every case into out/<case>/, a failing case reported without
+// stopping the others, the archive index, and unchanged cases skipped on a second run.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct result {
+  int code = -1;
+  std::string output;
+};
+
+result sh(const std::string& cmd) {
+  result r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct temp_dir {
+  fs::path path;
+  temp_dir() {
+    static int n = 0;
+    path = fs::temp_directory_path() / ("hstcad-batch-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~temp_dir() { fs::remove_all(path); }
+};
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+}  // namespace
+
+TEST_CASE("batch writes every dossier and an index, reports a broken case, and skips unchanged cases") {
+  temp_dir t;
+  const auto cases = t.path / "cases";
+  fs::create_directories(cases);
+  for (const char* ex : {"ex1-cylinder.toml", "hst-design1.toml", "hst-design2.toml"})
+    fs::copy_file(fs::path(HSTCAD_EXAMPLES) / ex, cases / ex);
+  std::ofstream(cases / "broken.toml") << "[case]\ncircuit = \"closd\"\n";
+  const auto out = t.path / "out";
+  const std::string cmd = std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 2 --png-dpi 40";
+
+  const auto first = sh(cmd);
+  INFO(first.output);
+  CHECK(first.code == 1);  // one case failed
+  CHECK_THAT(first.output, Catch::Matchers::Contains("broken: failed"));
+  CHECK_THAT(first.output, Catch::Matchers::Contains("case.circuit: \"closd\": unknown word"));
+  for (const char* c : {"ex1-cylinder", "hst-design1", "hst-design2"}) {
+    INFO(c);
+    CHECK(fs::exists(out / c / "dossier.pdf"));
+    CHECK(fs::exists(out / c / "inputs.sha256"));
+    CHECK_THAT(first.output, Catch::Matchers::Contains(std::string(c) + ": written"));
+  }
+  CHECK_FALSE(fs::exists(out / "broken"));
+  const std::string index = read(out / "index.csv");
+  CHECK(std::count(index.begin(), index.end(), '\n') == 5);  // header + 4 cases
+  CHECK_THAT(index, Catch::Matchers::Contains("\nbroken,failed,"));
+  CHECK_THAT(index, Catch::Matchers::Contains("\nhst-design2,written,closed,MA-22.7,PV-AX-BA-28.1,"));
+  CHECK_THAT(index, Catch::Matchers::Contains("hst-design2/dossier.pdf"));
+  CHECK(sh("qpdf --check " + q(out / "index.pdf")).code == 0);
+
+  // A second run: nothing changed, nothing is rendered again.
+  const auto pdf_before = read(out / "hst-design1" / "dossier.pdf");
+  const auto mtime = fs::last_write_time(out / "hst-design1" / "dossier.pdf");
+  const auto second = sh(cmd);
+  CHECK_THAT(second.output, Catch::Matchers::Contains("hst-design1: unchanged"));
+  CHECK_THAT(second.output, Catch::Matchers::Contains("ex1-cylinder: unchanged"));
+  CHECK(fs::last_write_time(out / "hst-design1" / "dossier.pdf") == mtime);
+  CHECK_THAT(read(out / "index.csv"), Catch::Matchers::Contains("\nhst-design1,unchanged,closed,"));
+
+  // A changed case is rendered again; --force renders them all.
+  std::ofstream(cases / "hst-design1.toml", std::ios::app) << "\n# a comment changes the inputs' hash\n";
+  const auto mtime2 = fs::last_write_time(out / "hst-design2" / "dossier.pdf");
+  const auto third = sh(cmd);
+  CHECK(fs::last_write_time(out / "hst-design2" / "dossier.pdf") == mtime2);
+  CHECK_THAT(third.output, Catch::Matchers::Contains("hst-design1: written"));
+  CHECK_THAT(third.output, Catch::Matchers::Contains("hst-design2: unchanged"));
+  // The comment is in the dossier's appendix and fingerprint, so that dossier changed; the other did not.
+  CHECK(read(out / "hst-design1" / "dossier.pdf") != pdf_before);
+  const auto forced = sh(cmd + " --force");
+  CHECK_THAT(forced.output, Catch::Matchers::Contains("hst-design2: written"));
+}
+
+TEST_CASE("batch refuses a missing path and two cases of the same name") {
+  temp_dir t;
+  fs::create_directories(t.path / "a");
+  fs::create_directories(t.path / "b");
+  fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "ex1-cylinder.toml", t.path / "a" / "x.toml");
+  fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "ex1-cylinder.toml", t.path / "b" / "x.toml");
+  const auto dup = sh(std::string(HSTCAD_BINARY) + " batch " + q(t.path / "a") + " " + q(t.path / "b") + " --out " +
+                      q(t.path / "out"));
+  CHECK(dup.code == 1);
+  CHECK_THAT(dup.output, Catch::Matchers::Contains("two cases named \"x\""));
+  const auto missing = sh(std::string(HSTCAD_BINARY) + " batch " + q(t.path / "nope") + " --out " + q(t.path / "out"));
+  CHECK(missing.code == 1);
+  CHECK_THAT(missing.output, Catch::Matchers::Contains("no such case file or directory"));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
