@@ -120,3 +120,31 @@ TEST_CASE("batch refuses a missing path and two cases of the same name") {
   CHECK_THAT(missing.output, Catch::Matchers::Contains("no such case file or directory"));
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
+
+TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging directory behind") {
+  temp_dir t;
+  const auto cases = t.path / "cases";
+  fs::create_directories(cases);
+  for (int k = 0; k < 8; ++k)
+    fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "hst-design2.toml", cases / ("c" + std::to_string(k) + ".toml"));
+  const auto out = t.path / "out";
+  const std::string base = std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 1";
+  REQUIRE(sh(base + " --png-dpi 40").code == 0);
+  const std::string before = read(out / "c7" / "dossier.pdf");  // the last case: not reached in 0.5 s
+  // Again with --force at 150 dpi (slower), interrupted with SIGINT after half a second.
+  const auto r = sh(base + " --force & pid=$!; sleep 0.5; kill -INT $pid; wait $pid; echo \"exit=$?\"");
+  INFO(r.output);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("exit=130"));
+  for (const auto& e : fs::directory_iterator(out))
+    CHECK(e.path().filename().string().find("staging") == std::string::npos);
+  // Each case folder holds a whole dossier: the old one or, if it finished in time, a new one.
+  for (int k = 0; k < 8; ++k) {
+    const auto d = out / ("c" + std::to_string(k));
+    INFO(d);
+    CHECK(fs::exists(d / "dossier.pdf"));
+    CHECK(fs::exists(d / "inputs.sha256"));
+    for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+  }
+  CHECK(read(out / "c7" / "dossier.pdf") == before);
+  CHECK(sh("qpdf --check " + q(out / "c7" / "dossier.pdf")).code == 0);
+}

@@ -2,7 +2,15 @@
 #include <algorithm>
 #include <iostream>
 
+#include <csignal>
+#include <cstdlib>
+#include <thread>
+
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
+
+#include "app/output.hpp"
 #include <string>
 #include <vector>
 
@@ -21,8 +29,31 @@ constexpr const char* exit_codes_help =
 
 }  // namespace
 
+namespace {
+
+/// SIGINT and SIGTERM are blocked in every thread and taken by one thread with sigwait, which
+/// removes the staging directories of writes in progress and exits with 128 + the signal: an
+/// interrupted run leaves the previous outputs as they were and no temporary behind.
+void handle_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int sig = 0;
+    if (sigwait(&set, &sig) == 0) {
+      hstcad::app::remove_staging();
+      std::_Exit(128 + sig);
+    }
+  }).detach();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using hstcad::exit_code;
+  handle_signals();
   CLI::App app{"hstcad " HSTCAD_VERSION
                " — computer-aided design of hydrostatic transmissions and hydraulic circuits"};
   app.footer(exit_codes_help);

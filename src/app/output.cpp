@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -16,6 +18,21 @@
 namespace hstcad::app {
 
 namespace {
+
+/// Staging directories and temporary files of writes in progress (see remove_staging).
+std::mutex staging_mutex;
+std::set<std::string>& staging() {
+  static std::set<std::string> s;
+  return s;
+}
+void track(const std::string& p) {
+  const std::lock_guard<std::mutex> lock(staging_mutex);
+  staging().insert(p);
+}
+void untrack(const std::string& p) {
+  const std::lock_guard<std::mutex> lock(staging_mutex);
+  staging().erase(p);
+}
 
 /// Writes a file completely or throws. No fsync: atomicity against an interrupted or failing run
 /// comes from the renames; surviving a power cut is left to the file system.
@@ -53,19 +70,27 @@ void write_atomically(const std::string& dir, const std::vector<output_file>& fi
     for (const auto& f : files) {
       const std::string tmp = (fs::path(dir) / ("." + f.name + tag)).string();
       temps.push_back(tmp);
+      track(tmp);
       write_whole(tmp, f.content);
     }
   } catch (...) {
-    for (const auto& t : temps) fs::remove(t, ec);
+    for (const auto& t : temps) {
+      fs::remove(t, ec);
+      untrack(t);
+    }
     throw;
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string target = (fs::path(dir) / files[i].name).string();
     if (std::rename(temps[i].c_str(), target.c_str()) != 0) {
       const int e = errno;
-      for (std::size_t k = i; k < temps.size(); ++k) fs::remove(temps[k], ec);
+      for (std::size_t k = i; k < temps.size(); ++k) {
+        fs::remove(temps[k], ec);
+        untrack(temps[k]);
+      }
       throw output_error(fmt::format("cannot write {}: {}", target, std::strerror(e)));
     }
+    untrack(temps[i]);
   }
 }
 
@@ -80,9 +105,11 @@ void replace_directory(const std::string& dir, const std::vector<output_file>& f
   if (ec) throw output_error(fmt::format("cannot create the output directory {}: {}", parent.string(), ec.message()));
   const fs::path staging = parent / fmt::format(".{}.staging-{}", target.filename().string(), ::getpid());
   fs::remove_all(staging, ec);
+  track(staging.string());
   const auto cleanup = [&] {
     std::error_code e2;
     fs::remove_all(staging, e2);
+    untrack(staging.string());
   };
   try {
     fs::create_directories(staging, ec);
@@ -112,6 +139,13 @@ void replace_directory(const std::string& dir, const std::vector<output_file>& f
     cleanup();
     throw output_error(fmt::format("cannot write {}: {}", target.string(), std::strerror(e)));
   }
+}
+
+void remove_staging() {
+  const std::lock_guard<std::mutex> lock(staging_mutex);
+  std::error_code ec;
+  for (const auto& p : staging()) std::filesystem::remove_all(p, ec);
+  staging().clear();
 }
 
 }  // namespace hstcad::app

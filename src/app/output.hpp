@@ -24,4 +24,9 @@ void write_atomically(const std::string& dir, const std::vector<output_file>& fi
 /// contents removed. A failure at any point leaves `dir` as it was and no staging directory.
 void replace_directory(const std::string& dir, const std::vector<output_file>& files);
 
+/// Removes every staging directory and temporary file a write in progress has made. Called by
+/// the signal-handling thread of main() on SIGINT or SIGTERM, before the process exits: what was
+/// there before the interrupted run stays as it was, and no temporary is left behind.
+void remove_staging();
+
 }  // namespace hstcad::app

@@ -576,10 +576,10 @@ double to_si(double value, std::string_view unit_text, const dimension& expected
   return value * u.scale;
 }
 
-double from_si(double si_value, std::string_view unit_text, const dimension& expected) {
+double from_si(double value_si, std::string_view unit_text, const dimension& expected) {
   const unit u = parse_unit(unit_text);
   check_dimension(u, trim(unit_text), expected);
-  return si_value / u.scale;
+  return value_si / u.scale;
 }
 
 }  // namespace hstcad::units

@@ -100,6 +100,6 @@ std::string examples_for(const dimension& d);
 double to_si(double value, std::string_view unit_text, const dimension& expected);
 
 /// Value in `unit_text` of an SI value (inverse of to_si), for printing.
-double from_si(double si_value, std::string_view unit_text, const dimension& expected);
+double from_si(double value_si, std::string_view unit_text, const dimension& expected);
 
 }  // namespace hstcad::units
