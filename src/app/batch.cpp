@@ -1,6 +1,7 @@
 #include "app/batch.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,9 @@ std::string inputs_hash(const std::string& case_path, const dossier_options& o) 
   add(o.templates_dir + "/default.toml");
   if (!o.template_path.empty()) add(o.template_path);
   all += fmt::format("png_dpi {}\n", o.png_dpi ? *o.png_dpi : 0.0);
+  // The dossier's date may come from the environment or the clock (dossier_date).
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  all += fmt::format("SOURCE_DATE_EPOCH {}\ndate_today {}\n", epoch ? epoch : "", o.date_today);
   return sha256_hex(all);
 }
 

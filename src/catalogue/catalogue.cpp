@@ -198,7 +198,9 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
           if (c.rule == col_rule::nonnegative && *v < 0) bad("must not be negative");
           if (c.rule == col_rule::efficiency && !(*v > 0 && *v <= 1))
             bad("an efficiency must lie in (0, 1]");
-          row.si[c.name] = c.unit.empty() ? *v : units::to_si(*v, c.unit, c.dims);
+          const double si = c.unit.empty() ? *v : units::to_si(*v, c.unit, c.dims);
+          if (!std::isfinite(si)) bad("out of range once converted to SI");
+          row.si[c.name] = si;
           break;
         }
       }
