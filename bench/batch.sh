@@ -18,7 +18,7 @@ for ex in "$root"/examples/*.toml; do
   done
 done
 echo "cases: $(ls "$work/cases" | wc -l)"
-hyperfine -w 1 -r 3 -N --export-markdown "$work/batch.md" \
+hyperfine -w 0 -r "${RUNS:-3}" -N --export-markdown "$work/batch.md" \
   "$bin batch $work/cases --out $work/out1 -j 1 --force" \
   "$bin batch $work/cases --out $work/out2 -j 2 --force"
 cat "$work/batch.md"

@@ -1,6 +1,6 @@
-// Inputs the fuzzers of fuzz/ found (or that showed what they would find), each rejected now
-// with a clean input_error or parse_error instead of a crash, undefined behaviour or a value
-// that is not a number. scripts/fuzz runs the fuzzers; docs of each finding are in the test.
+// Inputs the fuzzers of fuzz/ (run by scripts/fuzz) found, each now rejected with a clean
+// input_error or parse_error instead of a crash, undefined behaviour or an infinite value; each
+// test says what the input did before.
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "casefile/case_file.hpp"
-#include "catalogue/catalogue.hpp"
 #include "core/error.hpp"
 #include "units/units.hpp"
 
