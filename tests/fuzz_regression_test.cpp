@@ -67,15 +67,6 @@ problem only_problem(const std::string& text) {
   return ps.front();
 }
 
-/// The problem about `field`; fails if there is none.
-problem problem_for(const std::vector<problem>& ps, const std::string& field) {
-  for (const auto& p : ps)
-    if (p.field == field) return p;
-  INFO(input_error(ps).what());
-  FAIL("no problem reported for " + field);
-  return {};
-}
-
 /// The what() of the parse_error parse_quantity throws; fails if it throws none.
 std::string quantity_error(const std::string& text, const units::dimension& d) {
   try {
@@ -138,7 +129,7 @@ TEST_CASE("non-ASCII characters outside strings are malformed TOML", "[fuzz]") {
   // toml++ 3.3.0 reaches TOML_UNREACHABLE for these code points (marzer/tomlplusplus#190,
   // #295) and assumes a bare key after "[" in parse_key(); Debian's compiled library reports
   // a parse error for each. These pin that down for the day toml++ changes.
-  for (const std::string text : {std::string("\xcc\xaa"), std::string("a = \xc2\xa7\n"), std::string("[!]\n"),
+  for (const std::string& text : {std::string("\xcc\xaa"), std::string("a = \xc2\xa7\n"), std::string("[!]\n"),
                                  std::string("[\xc2\xa7]\n"), std::string("[[\xc3\xa9]]\n"),
                                  std::string("a = [1, \xc2\xb0]\n"), std::string("a = 1\xc2\xb5\n")}) {
     INFO(text);
