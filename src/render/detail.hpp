@@ -72,6 +72,10 @@ std::string canonical_surface_ids(const std::string& svg);
 /// cairo_write_func_t appending to the std::string passed as closure.
 cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length);
 
+/// Destroys `cr`, finishes and destroys the stream surface `surf`, and throws (naming `what`) if
+/// the surface failed: the end of every vector output (PDF, SVG).
+void finish_stream(cairo_t* cr, cairo_surface_t* surf, const char* what);
+
 /// Throws std::runtime_error if the surface or context is in an error state.
 void check(cairo_surface_t* surf, const char* what);
 void check(cairo_t* cr, const char* what);

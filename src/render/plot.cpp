@@ -366,11 +366,7 @@ std::string svg(const report::figure& f, double w_mm, double h_mm, const report:
     cairo_surface_destroy(surf);
     throw;
   }
-  cairo_destroy(cr);
-  cairo_surface_finish(surf);
-  const cairo_status_t st = cairo_surface_status(surf);
-  cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("svg: ") + cairo_status_to_string(st));
+  detail::finish_stream(cr, surf, "svg");
   return detail::canonical_surface_ids(out);
 }
 

@@ -120,11 +120,7 @@ std::string pdf(const report::laid_out& l, const report::metadata& meta, const r
     cairo_surface_destroy(surf);
     throw;
   }
-  cairo_destroy(cr);
-  cairo_surface_finish(surf);
-  const cairo_status_t st = cairo_surface_status(surf);
-  cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("pdf: ") + cairo_status_to_string(st));
+  finish_stream(cr, surf, "pdf");
   return out;
 }
 

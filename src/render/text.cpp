@@ -143,6 +143,14 @@ void text_engine::draw(cairo_t* cr, double x_mm, double y_mm, std::string_view t
   cairo_restore(cr);
 }
 
+void finish_stream(cairo_t* cr, cairo_surface_t* surf, const char* what) {
+  cairo_destroy(cr);
+  cairo_surface_finish(surf);
+  const cairo_status_t st = cairo_surface_status(surf);
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(st));
+}
+
 cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
