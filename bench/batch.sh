@@ -18,7 +18,11 @@ for ex in "$root"/examples/*.toml; do
   done
 done
 echo "cases: $(ls "$work/cases" | wc -l)"
-hyperfine -w 0 -r "${RUNS:-3}" -N --export-markdown "$work/batch.md" \
+hyperfine -w 0 -r "${RUNS:-3}" -N --export-markdown "$work/batch.md" --export-json "$work/batch.json" \
   "$bin batch $work/cases --out $work/out1 -j 1 --force" \
   "$bin batch $work/cases --out $work/out2 -j 2 --force"
 cat "$work/batch.md"
+# Medians and their ratio: the machine is shared, the mean is pulled by the slowest run.
+grep -o '"median": *[0-9.eE+-]*' "$work/batch.json" | awk -F': *' '
+  { m[NR] = $2 }
+  END { printf "median -j 1: %.2f s, -j 2: %.2f s, ratio -j 2 / -j 1: %.3f (target <= 0.6)\n", m[1], m[2], m[2] / m[1] }'
