@@ -12,63 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-namespace fs = std::filesystem;
+#include "support.hpp"
 
-namespace {
-
-struct result {
-  int code = -1;
-  std::string output;  ///< stdout and stderr together
-};
-
-result run(const std::string& args) {
-  const std::string cmd = std::string(HSTCAD_BINARY) + " " + args + " 2>&1";
-  result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-/// A fresh, empty directory under the system's temp dir, removed at scope end.
-struct temp_dir {
-  fs::path path;
-  temp_dir() {
-    path = fs::temp_directory_path() / ("hstcad-cli-test-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(counter()++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~temp_dir() { fs::remove_all(path); }
-  static int& counter() {
-    static int c = 0;
-    return c;
-  }
-};
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
-
-std::string example(const std::string& name) { return std::string(HSTCAD_EXAMPLES) + "/" + name; }
-
-std::string q(const fs::path& p) {
-  std::string s = "'";
-  s += p.string();
-  s += '\'';
-  return s;
-}
-
-}  // namespace
+using namespace hstcad::test;
 
 TEST_CASE("the version flag prints the tool version and the help flag the commands and exit codes") {
   const auto v = run("--version");

@@ -367,6 +367,27 @@ TEST_CASE("Data in every corner puts the legend below the area, where it covers 
   CHECK(g.map.py(10) == Approx(1.6));
 }
 
+TEST_CASE("A tall legend on a short plot goes beside the area, which keeps its height") {
+  plot p = square_plot();
+  p.lines.push_back(grid("A uncompensated", 0, 10, 0, 10, 0.25));
+  p.lines.push_back(line("A compensated", {0, 10}, {10, 0}));
+  p.lines.push_back(line("B uncompensated", {0, 10}, {0, 10}));
+  p.lines.push_back(line("B compensated", {0, 10}, {5, 5}));
+  const box short_frame{0, 0, 160, 40};
+  const plot_geometry g = lay_out_plot(p, short_frame, {});
+  REQUIRE(g.legend_outside);
+  // Four entries: h = 4·3.6 + 2 = 16.4 mm, more than a quarter of the 29 mm area (1.6 mm on top,
+  // 9.4 mm of x ticks and title below): the legend sits right of the area, 3 mm from it, at its
+  // top, and the area is 30 + 3 mm narrower than it would be.
+  CHECK(g.legend.h == Approx(16.4));
+  CHECK(g.area.h == Approx(40 - 1.6 - 9.4));
+  CHECK(g.legend.x == Approx(g.area.x + g.area.w + 3));
+  CHECK(g.legend.y == Approx(g.area.y));
+  CHECK(g.legend.x + g.legend.w <= short_frame.x + short_frame.w);
+  CHECK(g.map.px(10) == Approx(g.area.x + g.area.w));
+  CHECK(points_inside(p, g.map, g.legend) == 0);
+}
+
 TEST_CASE("A limit line through the top corners sends the legend to the bottom-right") {
   plot p = square_plot();
   p.lines.push_back(line("flow", {0, 10}, {5, 5}));

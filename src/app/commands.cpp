@@ -59,30 +59,40 @@ std::string dossier_date(const case_file& c, const report::dossier_template& t, 
 
 }  // namespace
 
-dossier_files compute_dossier(const dossier_options& o) {
-  const design_run r = compute_design(o);
-  const auto& c = r.input;
-  std::optional<dynamics::dynamics_result> dyn;
+dossier_case compute_case(const dossier_options& o) {
+  dossier_case k;
+  k.r = compute_design(o);
+  const auto& c = k.r.input;
   if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed)
-    dyn = dynamics::run_dynamics(c, r.d, r.losses);
-  auto tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
-  if (o.png_dpi) tpl.png_dpi = *o.png_dpi;
+    k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
+  k.tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
+  if (o.png_dpi) k.tpl.png_dpi = *o.png_dpi;
+  k.date = dossier_date(c, k.tpl, o.date_today);
+  k.case_sha256 = sha256_hex(c.text);
+  for (const auto& f : k.r.lib.files) k.catalogue_sha256.emplace_back(f, sha256_file(f));
+  if (!o.template_path.empty()) k.template_sha256 = sha256_file(o.template_path);
+  return k;
+}
 
+report::dossier_input input_of(const dossier_case& k) {
   report::dossier_input in;
-  in.input = &c;
-  in.lib = &r.lib;
-  in.d = &r.d;
-  in.losses = &r.losses;
-  in.sweep = &r.sweep;
-  in.findings = &r.findings;
-  in.dyn = dyn ? &*dyn : nullptr;
+  in.input = &k.r.input;
+  in.lib = &k.r.lib;
+  in.d = &k.r.d;
+  in.losses = &k.r.losses;
+  in.sweep = &k.r.sweep;
+  in.findings = &k.r.findings;
+  in.dyn = k.dyn ? &*k.dyn : nullptr;
   in.tool_version = HSTCAD_VERSION;
-  in.date = dossier_date(c, tpl, o.date_today);
-  in.case_sha256 = sha256_hex(c.text);
-  for (const auto& f : r.lib.files) in.catalogue_sha256.emplace_back(f, sha256_file(f));
-  if (!o.template_path.empty()) in.template_sha256 = sha256_file(o.template_path);
+  in.date = k.date;
+  in.case_sha256 = k.case_sha256;
+  in.catalogue_sha256 = k.catalogue_sha256;
+  in.template_sha256 = k.template_sha256;
+  return in;
+}
 
-  const report::document doc = report::assemble(in, tpl);
+std::size_t render_document(const report::document& doc, const report::dossier_template& tpl, unsigned threads,
+                            std::vector<std::pair<std::string, std::string>>& files) {
   // A font fontconfig does not have is a template problem, reported as such.
   std::optional<render::pango_measurer> m_holder;
   try {
@@ -92,15 +102,6 @@ dossier_files compute_dossier(const dossier_options& o) {
   }
   const render::pango_measurer& m = *m_holder;
   const report::laid_out lo = report::lay_out(doc, tpl.page, tpl.style, m);
-
-  dossier_files out;
-  out.case_name = c.name;
-  out.pages = lo.pages.size();
-  json j = results_json(r);
-  if (dyn) j["dynamics"] = dynamics_json(*dyn);
-  out.files.emplace_back("results.json", j.dump(2) + "\n");
-  out.files.emplace_back("losses.csv", losses_csv(r));
-  if (dyn) out.files.emplace_back("transients.csv", transients_csv(*dyn));
   // Rendering is the cost (shaping text, rasterising and compressing PNG pages): the PDF, each
   // PNG page and each SVG figure is an independent task, run on the machine's cores. Each worker
   // has its own Pango measurer (Pango's font map is per thread); the output order is fixed, so the
@@ -133,27 +134,41 @@ dossier_files compute_dossier(const dossier_options& o) {
       }
     }
   };
-  const unsigned n_threads =
-      o.render_threads > 0 ? o.render_threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  const unsigned n_threads = threads > 0 ? threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < n_threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
-  for (std::size_t k = 0; k < tasks.size(); ++k) out.files.emplace_back(tasks[k].first, std::move(results[k]));
+  for (std::size_t k = 0; k < tasks.size(); ++k) files.emplace_back(tasks[k].first, std::move(results[k]));
+  return lo.pages.size();
+}
+
+dossier_files compute_dossier(const dossier_options& o) {
+  const dossier_case k = compute_case(o);
+  const report::document doc = report::assemble(input_of(k), k.tpl);
+  dossier_files out;
+  out.case_name = k.r.input.name;
+  json j = results_json(k.r);
+  if (k.dyn) j["dynamics"] = dynamics_json(*k.dyn);
+  out.files.emplace_back("results.json", j.dump(2) + "\n");
+  out.files.emplace_back("losses.csv", losses_csv(k.r));
+  if (k.dyn) out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
+  out.pages = render_document(doc, k.tpl, o.render_threads, out.files);
   return out;
 }
 
-void run_dossier(const dossier_options& o, std::ostream& out) {
-  const dossier_files d = compute_dossier(o);
-  const std::string dir = (std::filesystem::path(o.out) / d.case_name).string();
+void write_dossier(const std::string& out_root, const dossier_files& d, std::ostream& out) {
+  const std::string dir = (std::filesystem::path(out_root) / d.case_name).string();
   std::vector<output_file> files;
   for (const auto& [name, bytes] : d.files) files.push_back({name, bytes});
   replace_directory(dir, files);
   out << "wrote " << dir << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "
       << files.size() - d.pages - 1 << " more files\n";
 }
+
+void run_dossier(const dossier_options& o, std::ostream& out) { write_dossier(o.out, compute_dossier(o), out); }
 
 design_run compute_design(const design_options& o) {
   design_run r;

@@ -12,6 +12,8 @@
 #include "design/select.hpp"
 #include "dynamics/runs.hpp"
 #include "losses/losses.hpp"
+#include "report/assemble.hpp"
+#include "report/template.hpp"
 #include "review/review.hpp"
 
 namespace hstcad::app {
@@ -49,6 +51,7 @@ struct dossier_options : design_options {
   std::string templates_dir;            ///< where templates/default.toml is
   bool date_today = false;              ///< --date-today: date the dossier by the clock
   unsigned render_threads = 0;          ///< threads rendering one dossier; 0: every core
+  std::optional<double> default_duration;  ///< length of runs whose scenario gives none [s]; compare sets it
 };
 
 /// Everything a dossier holds, rendered, ready to be written.
@@ -58,8 +61,33 @@ struct dossier_files {
   std::size_t pages = 0;
 };
 
+/// One case computed for a dossier: design, dynamics (a closed-circuit motor case with
+/// [dynamics]), the template, the date and the input fingerprints. Nothing written.
+struct dossier_case {
+  design_run r;
+  std::optional<dynamics::dynamics_result> dyn;
+  report::dossier_template tpl;
+  std::string date;
+  std::string case_sha256;
+  std::vector<std::pair<std::string, std::string>> catalogue_sha256;  ///< (file, hash)
+  std::string template_sha256;
+};
+
+dossier_case compute_case(const dossier_options& o);
+
+/// The assembly's view of a computed case; points into `k`, which must outlive it.
+report::dossier_input input_of(const dossier_case& k);
+
+/// Lays out and renders a document: dossier.pdf, page-NN.png and figures/*.svg appended to
+/// `files` in a fixed order, on `threads` threads (0: every core). Returns the page count.
+std::size_t render_document(const report::document& doc, const report::dossier_template& tpl, unsigned threads,
+                            std::vector<std::pair<std::string, std::string>>& files);
+
 /// Design, dynamics (when the case has them), assembly, layout and rendering; nothing written.
 dossier_files compute_dossier(const dossier_options& o);
+
+/// Replaces OUT/<d.case_name>/ by the files of `d` as a whole and says so on `out`.
+void write_dossier(const std::string& out_root, const dossier_files& d, std::ostream& out);
 
 /// `hstcad dossier`: computes and replaces out/<case>/ as a whole.
 void run_dossier(const dossier_options& o, std::ostream& out);

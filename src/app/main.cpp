@@ -18,6 +18,7 @@
 
 #include "app/batch.hpp"
 #include "app/catalogue_cmd.hpp"
+#include "app/compare_cmd.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
 
@@ -25,7 +26,8 @@ namespace {
 
 constexpr const char* exit_codes_help =
     "Exit codes: 0 ok, 1 bad input (case, catalogue or option), 2 no feasible design,\n"
-    "3 output error, 4 internal error.";
+    "3 output error, 4 internal error; 130 or 143 when stopped by SIGINT or SIGTERM\n"
+    "(previous outputs intact, no temporary files left).";
 
 }  // namespace
 
@@ -114,6 +116,24 @@ int main(int argc, char** argv) {
   batch->add_flag("--force", bopt.force, "render every case, also those whose inputs did not change");
   batch->footer(exit_codes_help);
 
+  hstcad::app::compare_options popt;
+  popt.common.catalogues = hstcad::app::default_catalogues();
+  popt.common.templates_dir = hstcad::app::default_templates();
+  double compare_dpi = 0;
+  auto* compare = app.add_subcommand(
+      "compare", "write one dossier setting two designs of the same task side by side (cf. thesis Table 5.1)");
+  compare->add_option("case_a", popt.case_a, "case file of design A (TOML)")->required();
+  compare->add_option("case_b", popt.case_b, "case file of design B (TOML)")->required();
+  compare->add_option("--out", popt.common.out, "output root; the comparison goes to OUT/<a>-vs-<b>/")
+      ->capture_default_str();
+  compare->add_option("--name", popt.name, "folder under OUT instead of <a>-vs-<b>");
+  compare->add_option("--catalogues", popt.common.catalogues, "catalogue directory")->capture_default_str();
+  compare->add_option("--template", popt.common.template_path, "template over templates/default.toml");
+  compare->add_option("--png-dpi", compare_dpi, "resolution of the PNG pages")->check(CLI::Range(30.0, 600.0));
+  compare->add_flag("--date-today", popt.common.date_today,
+                    "date the comparison by the clock when neither case, the template nor SOURCE_DATE_EPOCH does");
+  compare->footer(exit_codes_help);
+
   auto* catalogue = app.add_subcommand("catalogue", "check the catalogue files or list a family as a table");
   catalogue->require_subcommand(1);
   catalogue->footer(exit_codes_help);
@@ -181,6 +201,9 @@ int main(int argc, char** argv) {
       std::cout << entries.size() << " cases, " << failed << " failed; index: " << bopt.dossier.out << "/index.csv, "
                 << bopt.dossier.out << "/index.pdf\n";
       return worst;
+    } else if (*compare) {
+      if (compare_dpi > 0) popt.common.png_dpi = compare_dpi;
+      hstcad::app::run_compare(popt, std::cout);
     } else if (*simulate) {
       if (!step.empty()) sopt.step = step;
       hstcad::app::run_simulate(sopt, std::cout);

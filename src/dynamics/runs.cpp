@@ -28,8 +28,8 @@ double amount(const std::optional<step_amount>& a, double basis) {
   return a->percent ? a->value / 100 * basis : a->value;
 }
 
-std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s) {
-  const double default_duration = s.p.tau_p >= 0.2 ? 3.0 : 1.0;  // the thesis's figures
+std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s, std::optional<double> duration) {
+  const double default_duration = duration.value_or(dynamics::default_duration(s.p));
   std::vector<scenario> out;
   if (c.dynamics.scenarios.empty()) {
     for (double pct : {10.0, 20.0, 50.0})
@@ -49,6 +49,8 @@ std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s) {
 }
 
 }  // namespace
+
+double default_duration(const hst_parameters& p) { return p.tau_p >= 0.2 ? 3.0 : 1.0; }
 
 model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T) {
   model_analysis a;
@@ -78,7 +80,7 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
 }
 
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
-                             std::optional<double> step) {
+                             std::optional<double> step, std::optional<double> duration) {
   dynamics_result r;
   r.setup = derive(c, d, t);
   auto& s = r.setup;
@@ -109,7 +111,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     throw_input(c.dynamics.where, "dynamics.relief_setting", fmt::format("{} bar", short_number(s.relief_setting / 1e5)),
                 fmt::format("the relief setting must lie above the operating pressure P_0 = {} bar",
                             short_number(s.op.P_0 / 1e5)));
-  for (const auto& sc : scenarios(c, s)) {
+  for (const auto& sc : scenarios(c, s, duration)) {
     const double n = std::round(sc.duration / s.T);
     if (n > static_cast<double>(max_steps))
       throw_input(sc.where, sc.field, fmt::format("{} s", short_number(sc.duration)),

@@ -47,9 +47,15 @@ struct dynamics_result {
 model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T);
 
 /// Derives the parameters, builds and discretises both models and runs every scenario of the case
-/// (or the default ones). `step` overrides the case's step size. Throws input_error for a step
+/// (or the default ones). `step` overrides the case's step size; `duration` the length of the runs
+/// whose scenario gives none (default_duration otherwise). Throws input_error for a step
 /// size not below the fastest time constant or a run longer than 1e7 steps.
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
-                             std::optional<double> step = std::nullopt);
+                             std::optional<double> step = std::nullopt,
+                             std::optional<double> duration = std::nullopt);
+
+/// The length of a run whose scenario gives none: 3 s for a slow pump control (τ_p ≥ 0.2 s),
+/// else 1 s, the time spans of the thesis's Fig. 5.2–5.18 [s].
+double default_duration(const hst_parameters& p);
 
 }  // namespace hstcad::dynamics

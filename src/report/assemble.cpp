@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/strings.hpp"
+#include "report/cells.hpp"
 
 namespace hstcad::report {
 
@@ -17,11 +18,7 @@ using std::numbers::pi;
 constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi), mm = 1e-3;
 constexpr double coef_bar = 1e5;
 
-std::string f(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
-std::string g(double v, int digits = 4) { return fmt::format("{:.{}g}", v, digits); }
-/// Scientific notation for matrix entries and SI parameters: "4.743e-05".
-std::string e(double v) { return fmt::format("{:.4e}", v); }
-std::string pct(double v) { return fmt::format("{:+.1f} %", 100 * v); }
+using namespace cells;
 
 std::string margin_text(const design::rule_check& r) {
   return fmt::format("{} {} {} {} ({})", short_number(r.actual / r.scale), r.at_least ? ">=" : "<=",
@@ -296,11 +293,6 @@ data_table matrix_table(const std::string& title, const dynamics::linear_model& 
   return t;
 }
 
-std::string pole_text(const std::complex<double>& z) {
-  if (std::abs(z.imag()) < 1e-12) return g(z.real(), 5);
-  return fmt::format("{} {} {}j", g(z.real(), 5), z.imag() < 0 ? "−" : "+", g(std::abs(z.imag()), 5));
-}
-
 section dynamics_section(const dossier_input& in) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
@@ -346,10 +338,6 @@ section dynamics_section(const dossier_input& in) {
                           "separates exactly from the (ω_m, p_i) pair of eq. B.9/B.10.",
                           false});
   return s;
-}
-
-std::string metric_cell(const std::optional<double>& v, int decimals, const char* unit = "") {
-  return v ? f(*v, decimals) + unit : "-";
 }
 
 section transients_section(const dossier_input& in, const dossier_template& tpl) {

@@ -424,10 +424,18 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
     }
     if (best_n > 0) {
       g.legend_outside = true;
-      g.area.h = std::max(1.0, g.area.h - (lh + 2));
-      remap();
-      const double legend_x = std::max(frame.x, g.area.x + (g.area.w - lw) / 2);
-      g.legend = box{legend_x, g.area.y + g.area.h + 2 * th + 3 + 2, lw, lh};
+      if (lh + 2 > 0.25 * g.area.h) {
+        // A tall legend below a short plot would take most of its height: beside it, the area
+        // gives up width instead.
+        g.area.w = std::max(1.0, g.area.w - (lw + 3));
+        remap();
+        g.legend = box{g.area.x + g.area.w + 3, g.area.y, lw, lh};
+      } else {
+        g.area.h = std::max(1.0, g.area.h - (lh + 2));
+        remap();
+        const double legend_x = std::max(frame.x, g.area.x + (g.area.w - lw) / 2);
+        g.legend = box{legend_x, g.area.y + g.area.h + 2 * th + 3 + 2, lw, lh};
+      }
     }
   }
 

@@ -55,7 +55,8 @@ struct plot_geometry {
   box area;     ///< the data area inside the axes
   mapping map;
   box legend;   ///< the legend box (w = h = 0 when there is no legend)
-  bool legend_outside = false;  ///< no inside corner was free: the legend sits below the area
+  bool legend_outside = false;  ///< no inside corner was free: the legend sits below the area, or
+                                ///< right of it when below it would take over a quarter of its height
   struct label_at {
     double x = 0, y = 0;  ///< top-left of the label text
     std::string text;

@@ -1,0 +1,106 @@
+#include "app/compare_cmd.hpp"
+
+#include <cmath>
+#include <ostream>
+
+#include <fmt/format.h>
+
+#include "app/results.hpp"
+#include "report/compare.hpp"
+
+namespace hstcad::app {
+
+namespace {
+
+/// A design's figures in comparison.json: the value, or null where the design has none.
+json value_or_null(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
+
+json case_json(const dossier_case& k) {
+  json j;
+  j["case"] = k.r.input.name;
+  j["file"] = k.r.input.path;
+  j["sha256"] = k.case_sha256;
+  json r = results_json(k.r);
+  if (k.dyn) r["dynamics"] = dynamics_json(*k.dyn);
+  j["results"] = std::move(r);
+  return j;
+}
+
+/// Computes one case; a case with no feasible design names its file, as `dossier` does.
+dossier_case compute_one(const compare_options& o, const std::string& path, std::optional<double> duration = {}) {
+  dossier_options d = o.common;
+  d.case_path = path;
+  d.default_duration = duration;
+  try {
+    return compute_case(d);
+  } catch (const infeasible_error& e) {
+    throw infeasible_error(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+/// The later of two ISO dates; a date beats "undated".
+std::string later_date(const std::string& a, const std::string& b) {
+  if (a == "undated") return b;
+  if (b == "undated") return a;
+  return std::max(a, b);
+}
+
+}  // namespace
+
+dossier_files compute_comparison(const compare_options& o) {
+  dossier_case ka = compute_one(o, o.case_a);
+  dossier_case kb = compute_one(o, o.case_b);
+  // The overlaid transients need the same time span: runs whose scenario gives no duration take
+  // the longer of the two defaults (3 s for a slow pump control, else 1 s) in both designs.
+  if (ka.dyn && kb.dyn) {
+    const double da = dynamics::default_duration(ka.dyn->setup.p), db = dynamics::default_duration(kb.dyn->setup.p);
+    if (da < db) ka = compute_one(o, o.case_a, db);
+    if (db < da) kb = compute_one(o, o.case_b, da);
+  }
+  report::dossier_input a = input_of(ka), b = input_of(kb);
+  // One date for the comparison: the later of the two cases' dates (the comparison cannot be
+  // older than either design).
+  a.date = b.date = later_date(ka.date, kb.date);
+  const report::document doc = report::assemble_comparison(a, b, ka.tpl);
+
+  dossier_files out;
+  out.case_name = o.name.empty() ? ka.r.input.name + "-vs-" + kb.r.input.name : o.name;
+  json j;
+  j["tool_version"] = HSTCAD_VERSION;
+  j["date"] = a.date;
+  j["a"] = case_json(ka);
+  j["b"] = case_json(kb);
+  const auto diff = report::task_differences(ka.r.input, kb.r.input);
+  j["same_task"] = diff.empty();
+  j["task_differences"] = diff;
+  json figures = json::array();
+  for (const auto& k : report::key_figures(a, b))
+    figures.push_back({{"key", k.key}, {"label", k.label}, {"unit", k.unit}, {"a", value_or_null(k.a)},
+                       {"b", value_or_null(k.b)}});
+  j["key_figures"] = std::move(figures);
+  json metrics = json::array();
+  for (const auto& m : report::compared_metrics(a, b))
+    metrics.push_back({{"scenario", m.scenario},
+                       {"model", m.model},
+                       {"state", m.state},
+                       {"unit", m.unit},
+                       {"peak_a", value_or_null(m.peak_a)},
+                       {"peak_b", value_or_null(m.peak_b)},
+                       {"overshoot_pct_a", value_or_null(m.overshoot_a)},
+                       {"overshoot_pct_b", value_or_null(m.overshoot_b)},
+                       {"settling_time_s_a", value_or_null(m.settling_a)},
+                       {"settling_time_s_b", value_or_null(m.settling_b)}});
+  j["transient_metrics"] = std::move(metrics);
+  out.files.emplace_back("comparison.json", j.dump(2) + "\n");
+  out.pages = render_document(doc, ka.tpl, o.common.render_threads, out.files);
+  return out;
+}
+
+void run_compare(const compare_options& o, std::ostream& out) {
+  if (!o.name.empty() && (o.name.find('/') != std::string::npos || o.name.front() == '.'))
+    throw_input({"command line", 0, 0}, "--name", fmt::format("\"{}\"", o.name),
+                "a folder name under --out: no \"/\" and not starting with \".\"");
+  write_dossier(o.common.out, compute_comparison(o), out);
+}
+
+}  // namespace hstcad::app
