@@ -204,10 +204,15 @@ section components_section(const dossier_input& a, const dossier_input& b) {
   tab.title = "Selected components";
   tab.columns = {{"role", "", align::left, 1.0}, {name_a, "", align::left, 2.4}, {name_b, "", align::left, 2.4}};
   const auto la = component_lines(*a.d), lb = component_lines(*b.d);
+  // Every role either design has, in the order of the circuit (§3.2 steps 1–8).
   std::vector<std::string> roles;
-  for (const auto* l : {&la, &lb})
-    for (const auto& [role, text] : *l)
-      if (std::find(roles.begin(), roles.end(), role) == roles.end()) roles.push_back(role);
+  for (const char* role : {"cylinder", "motor", "pump", "suction pipe", "delivery pipe", "return pipe",
+                           "directional valve", "relief valve", "return filter"}) {
+    const auto has = [&](const auto& l) {
+      return std::any_of(l.begin(), l.end(), [&](const auto& e) { return e.first == role; });
+    };
+    if (has(la) || has(lb)) roles.push_back(role);
+  }
   const auto find = [](const auto& l, const std::string& role) -> std::string {
     for (const auto& [r, text] : l)
       if (r == role) return text;
@@ -528,6 +533,14 @@ std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input&
   };
   for (const auto& x : fa) add(x);
   for (const auto& x : fb) add(x);
+  // One order whatever the kinds of A and B: the actuator's figures first.
+  static const char* const order[] = {"motor_displacement", "motor_speed", "gear_ratio", "motor_torque",
+                                      "piston_diameter", "rod_diameter"};
+  const auto rank = [](const std::string& key) {
+    const auto it = std::find(std::begin(order), std::end(order), key);
+    return it == std::end(order) ? std::size(order) : static_cast<std::size_t>(it - std::begin(order));
+  };
+  std::stable_sort(out.begin(), out.end(), [&](const key_figure& x, const key_figure& y) { return rank(x.key) < rank(y.key); });
   for (auto& k : out) {
     for (const auto& x : fa)
       if (x.key == k.key) k.a = x.value;
