@@ -36,6 +36,7 @@ hstcad_add_test(catalogue_cmd_test SOURCES catalogue_cmd_test.cpp LIBS hstcad::a
 add_dependencies(catalogue_cmd_test hstcad)
 hstcad_add_test(batch_test SOURCES batch_test.cpp LIBS hstcad::app)
 add_dependencies(batch_test hstcad)
+hstcad_add_test(files_test SOURCES files_test.cpp LIBS hstcad::report)
 hstcad_add_test(compare_test SOURCES compare_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(compare_test hstcad)
 hstcad_add_test(fuzz_regression_test SOURCES fuzz_regression_test.cpp LIBS hstcad::casefile)

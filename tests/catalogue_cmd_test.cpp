@@ -174,7 +174,7 @@ TEST_CASE("catalogue check reports the problems of every broken file at once and
   const auto p = run("catalogue check " + q(dir.path.string()));
   CHECK(p.code == 1);
   CHECK_THAT(p.err, Catch::Matchers::Contains((dir.path / "pipes.csv").string() +
-                                              ": cannot open the catalogue file"));
+                                              ": no such catalogue file"));
   CHECK_THAT(p.err, Catch::Matchers::Contains("abc: not a number"));
   CHECK_THAT(p.out, Catch::Matchers::Contains("pipes: not readable, "));
   CHECK_THAT(p.out, Catch::Matchers::Contains("3 problems in 3 of 7 files"));
@@ -319,7 +319,7 @@ TEST_CASE("catalogue list validates the family's file first") {
   CHECK_THAT(r.err, Catch::Matchers::Contains(
                         "relief_valves.csv:3: max_pressure_bar: -5: must be greater than zero"));
   // Another family's file is not needed.
-  expect_error("pumps --catalogues " + q(dir.path.string()), {"pumps.csv: cannot open the catalogue file"});
+  expect_error("pumps --catalogues " + q(dir.path.string()), {"pumps.csv: no such catalogue file"});
 }
 
 TEST_CASE("every column of the bundled catalogues is described and each word resolves") {

@@ -1,5 +1,7 @@
 #include "app/catalogue_cmd.hpp"
 
+#include "core/files.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -176,14 +178,6 @@ bool nearly_equal(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input({path, 0, 0}, "", "", "cannot open the catalogue file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string family_path(const std::string& dir, const std::string& family) {
   return (fs::path(dir) / (family + ".csv")).string();
 }
@@ -357,7 +351,7 @@ void run_catalogue_list(const catalogue_list_options& o, std::ostream& out) {
   }
   check_directory(o.catalogues);
   const std::string path = family_path(o.catalogues, o.family);
-  const std::string text = read_text(path);
+  const std::string text = read_input_file(path, "catalogue file", catalogue::max_catalogue_bytes);
   {
     catalogue::library lib;
     catalogue::load_family(o.family, text, path, lib);  // every rule, all problems at once

@@ -1,5 +1,7 @@
 #include "casefile/case_file.hpp"
 
+#include "core/files.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -393,19 +395,8 @@ case_file parse_case(const std::string& text, const std::string& path) {
 }
 
 case_file read_case(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw_input({path, 0, 0}, "", "", "no such case file");
-  if (fs::is_directory(path, ec)) throw_input({path, 0, 0}, "", "", "is a directory, expected a case file");
   constexpr std::uintmax_t max_size = 1 << 20;  // 1 MiB: a case is a page of text
-  const auto size = fs::file_size(path, ec);
-  if (!ec && size > max_size)
-    throw_input({path, 0, 0}, "", "", fmt::format("the file has {} bytes; a case file is at most {} bytes", size, max_size));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input({path, 0, 0}, "", "", "cannot open the case file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = read_input_file(path, "case file", max_size);
   if (trim(text).empty()) throw_input({path, 0, 0}, "", "", "the case file is empty");
   return parse_case(text, path);
 }

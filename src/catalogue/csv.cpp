@@ -1,5 +1,7 @@
 #include "catalogue/csv.hpp"
 
+#include "core/files.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -111,11 +113,7 @@ csv_table parse_csv(const std::string& input, const std::string& path) {
 }
 
 csv_table read_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input({path, 0, 0}, "", "", "cannot open the catalogue file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_csv(ss.str(), path);
+  return parse_csv(read_input_file(path, "catalogue file", max_catalogue_bytes), path);
 }
 
 }  // namespace hstcad::catalogue

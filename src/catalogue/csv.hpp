@@ -3,6 +3,7 @@
 // the user at the cell that broke a rule.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct csv_table {
 csv_table parse_csv(const std::string& text, const std::string& path);
 
 /// Reads and parses a file; a missing or unreadable file is an input_error.
+/// The largest catalogue file read: 32 MiB, some 200 000 rows, far beyond a manufacturer's range
+/// (loading them takes seconds) [bytes].
+inline constexpr std::uintmax_t max_catalogue_bytes = std::uintmax_t{32} << 20;
+
 csv_table read_csv(const std::string& path);
 
 }  // namespace hstcad::catalogue

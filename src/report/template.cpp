@@ -1,5 +1,7 @@
 #include "report/template.hpp"
 
+#include "core/files.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -113,13 +115,8 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
 }
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input({path, 0, 0}, "", "", "cannot open the template file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+/// A template is a page of settings; 1 MiB, as for a case file.
+std::string slurp(const std::string& path) { return read_input_file(path, "template file", 1 << 20); }
 }  // namespace
 
 dossier_template read_template(const std::string& default_path, const std::string& user_path) {

@@ -1,0 +1,90 @@
+// Input files are read whole, with a limit on their size: a file over it, /dev/zero or a pipe that
+// does not end is refused, naming the file, after at most the limit + 1 bytes.
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <functional>
+#include <thread>
+
+#include <sys/stat.h>
+
+#include "casefile/case_file.hpp"
+#include "catalogue/catalogue.hpp"
+#include "catalogue/csv.hpp"
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "report/template.hpp"
+#include "support.hpp"
+
+using namespace hstcad;
+using namespace hstcad::test;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const input_error& e) {
+    return e.what();
+  }
+  return "(no input_error)";
+}
+
+/// A sparse file of `bytes` bytes: no disk space, no time.
+void sparse(const fs::path& p, std::uintmax_t bytes) {
+  write(p, "");
+  fs::resize_file(p, bytes);
+}
+
+}  // namespace
+
+TEST_CASE("a file of exactly the limit is read and one byte more is refused with both sizes") {
+  temp_dir t;
+  write(t.path / "a.toml", std::string(1000, '#'));
+  CHECK(read_input_file((t.path / "a.toml").string(), "case file", 1000).size() == 1000);
+  write(t.path / "b.toml", std::string(1001, '#'));
+  CHECK(message_of([&] { read_input_file((t.path / "b.toml").string(), "case file", 1000); }) ==
+        (t.path / "b.toml").string() + ": the file has 1001 bytes; a case file is at most 1000 bytes");
+}
+
+TEST_CASE("a 100 MB case file is refused by its size, /dev/zero and an endless pipe after the limit") {
+  temp_dir t;
+  sparse(t.path / "huge.toml", 100'000'000);
+  CHECK_THAT(message_of([&] { read_case((t.path / "huge.toml").string()); }),
+             Contains("huge.toml: the file has 100000000 bytes; a case file is at most 1048576 bytes"));
+  CHECK_THAT(message_of([] { read_case("/dev/zero"); }),
+             Contains("/dev/zero: the file has more than 1048576 bytes; a case file is at most 1048576 bytes"));
+  const auto fifo = t.path / "pipe.toml";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  // The writer offers 3 MB; the reader stops after 1 MiB + 1 and the writer then sees EPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
+  std::thread writer([&] {
+    std::ofstream out(fifo, std::ios::binary);
+    const std::string block(65536, '#');
+    for (int i = 0; i < 48 && out; ++i) out << block;
+  });
+  CHECK_THAT(message_of([&] { read_case(fifo.string()); }), Contains("pipe.toml: the file has more than 1048576 bytes"));
+  writer.join();
+}
+
+TEST_CASE("missing files and directories are named as the kind of file expected") {
+  temp_dir t;
+  CHECK(message_of([&] { read_input_file((t.path / "none.csv").string(), "catalogue file", 10); }) ==
+        (t.path / "none.csv").string() + ": no such catalogue file");
+  CHECK(message_of([&] { read_input_file(t.path.string(), "template file", 10); }) ==
+        t.path.string() + ": is a directory, expected a template file");
+}
+
+TEST_CASE("a template over 1 MiB and a catalogue over 32 MiB are refused naming the file") {
+  temp_dir t;
+  sparse(t.path / "big-template.toml", (1u << 20) + 1);
+  CHECK_THAT(message_of([&] {
+               report::read_template(std::string(HSTCAD_TEMPLATES) + "/default.toml", (t.path / "big-template.toml").string());
+             }),
+             Contains("big-template.toml: the file has 1048577 bytes; a template file is at most 1048576 bytes"));
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy(e.path(), t.path / e.path().filename());
+  sparse(t.path / "pipes.csv", catalogue::max_catalogue_bytes + 1);
+  CHECK_THAT(message_of([&] { catalogue::load_library(t.path.string()); }),
+             Contains("pipes.csv: the file has 33554433 bytes; a catalogue file is at most 33554432 bytes"));
+}
