@@ -3,6 +3,8 @@
 // chapter VI — each against numbers computed by hand or printed in the thesis.
 #include <catch2/catch.hpp>
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -307,6 +309,16 @@ TEST_CASE("a run longer than ten million steps is refused before it starts") {
   text += "\n[[dynamics.scenario]]\nname = \"long\"\ncurrent = \"1 %\"\nduration = \"1200 s\"\n";
   REQUIRE_THROWS_WITH(sim(text), Catch::Matchers::Contains("the run \"long\" would take 1.2e+07 steps of 0.0001 s; "
                                                            "at most 10000000 are allowed"));
+}
+
+TEST_CASE("runs of twenty million steps in all are refused before any starts, each run being allowed") {
+  // Three scenarios of 4e6 steps on both models: 2.4e7 steps, each run under its own 1e7 limit.
+  std::string text = with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"0.1 ms\"");
+  for (int i = 0; i < 3; ++i)
+    text += fmt::format("\n[[dynamics.scenario]]\nname = \"long {}\"\ncurrent = \"1 %\"\nduration = \"400 s\"\n", i);
+  REQUIRE_THROWS_WITH(sim(text), Catch::Matchers::Contains("dynamics.scenario: 3 scenarios: the runs would take "
+                                                           "2.4e+07 steps of 0.0001 s in all; at most 20000000 are "
+                                                           "allowed"));
 }
 
 TEST_CASE("a case without a dynamics table cannot be simulated and says what is missing") {

@@ -14,6 +14,9 @@ namespace hstcad::dynamics {
 namespace {
 
 constexpr std::size_t max_steps = 10'000'000;
+/// All runs of a case together: 2e7 samples of three doubles and a flag, about 500 MB, the most
+/// a dossier should hold in memory (and twice for a comparison).
+constexpr std::size_t max_total_steps = 20'000'000;
 
 struct scenario {
   std::string name;
@@ -111,7 +114,14 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     throw_input(c.dynamics.where, "dynamics.relief_setting", fmt::format("{} bar", short_number(s.relief_setting / 1e5)),
                 fmt::format("the relief setting must lie above the operating pressure P_0 = {} bar",
                             short_number(s.op.P_0 / 1e5)));
-  for (const auto& sc : scenarios(c, s, duration)) {
+  const auto runs = scenarios(c, s, duration);
+  double total = 0;
+  for (const auto& sc : runs) total += std::round(sc.duration / s.T) * ((sc.unc ? 1 : 0) + (sc.comp ? 1 : 0));
+  if (total > static_cast<double>(max_total_steps))
+    throw_input(c.dynamics.where, "dynamics.scenario", fmt::format("{} scenarios", runs.size()),
+                fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed", short_number(total),
+                            short_number(s.T), max_total_steps));
+  for (const auto& sc : runs) {
     const double n = std::round(sc.duration / s.T);
     if (n > static_cast<double>(max_steps))
       throw_input(sc.where, sc.field, fmt::format("{} s", short_number(sc.duration)),
