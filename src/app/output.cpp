@@ -34,11 +34,14 @@ void untrack(const std::string& p) {
   staging().erase(p);
 }
 
-/// Writes a file completely or throws. No fsync: atomicity against an interrupted or failing run
-/// comes from the renames; surviving a power cut is left to the file system.
-void write_whole(const std::string& path, const std::string& content) {
+/// Writes a file completely or throws, retrying short writes and EINTR. The message names `shown`,
+/// the path the file is written for: `path` is a temporary that is gone when the user reads it.
+/// No fsync: atomicity against an interrupted or failing run comes from the renames; surviving a
+/// power cut is left to the file system.
+void write_whole(const std::string& path, const std::string& content, const std::string& shown) {
+  const auto fail = [&](int e) { return output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e))); };
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw output_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
+  if (fd < 0) throw fail(errno);
   std::size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
@@ -46,12 +49,11 @@ void write_whole(const std::string& path, const std::string& content) {
       if (errno == EINTR) continue;
       const int e = errno;
       ::close(fd);
-      throw output_error(fmt::format("cannot write {}: {}", path, std::strerror(e)));
+      throw fail(e);
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::close(fd) != 0)
-    throw output_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
+  if (::close(fd) != 0) throw fail(errno);
 }
 
 }  // namespace
@@ -71,7 +73,7 @@ void write_atomically(const std::string& dir, const std::vector<output_file>& fi
       const std::string tmp = (fs::path(dir) / ("." + f.name + tag)).string();
       temps.push_back(tmp);
       track(tmp);
-      write_whole(tmp, f.content);
+      write_whole(tmp, f.content, (fs::path(dir) / f.name).string());
     }
   } catch (...) {
     for (const auto& t : temps) {
@@ -113,14 +115,16 @@ void replace_directory(const std::string& dir, const std::vector<output_file>& f
   };
   try {
     fs::create_directories(staging, ec);
-    if (ec) throw output_error(fmt::format("cannot create {}: {}", staging.string(), ec.message()));
+    if (ec)
+      throw output_error(
+          fmt::format("cannot write {}: cannot create {}: {}", target.string(), staging.string(), ec.message()));
     for (const auto& f : files) {
       const fs::path p = staging / f.name;
       if (p.has_parent_path() && p.parent_path() != staging) {
         fs::create_directories(p.parent_path(), ec);
-        if (ec) throw output_error(fmt::format("cannot create {}: {}", p.parent_path().string(), ec.message()));
+        if (ec) throw output_error(fmt::format("cannot write {}: {}", (target / f.name).string(), ec.message()));
       }
-      write_whole(p.string(), f.content);
+      write_whole(p.string(), f.content, (target / f.name).string());
     }
   } catch (...) {
     cleanup();
@@ -138,6 +142,8 @@ void replace_directory(const std::string& dir, const std::vector<output_file>& f
     const int e = errno;
     cleanup();
     throw output_error(fmt::format("cannot write {}: {}", target.string(), std::strerror(e)));
+  } else {
+    untrack(staging.string());  // renamed into place: no longer a write in progress
   }
 }
 
