@@ -1,6 +1,7 @@
 #include "app/results.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <numbers>
 
@@ -12,6 +13,13 @@ namespace {
 
 /// A number for JSON: null when not finite (JSON has no NaN).
 json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+/// Appends ",x" to a CSV row: 9 significant digits, or an empty cell when x is not finite, so that
+/// no "nan" or "inf" reaches a spreadsheet or a parser.
+void cell(std::string& row, double x) {
+  row += ',';
+  if (std::isfinite(x)) fmt::format_to(std::back_inserter(row), "{:.9g}", x);
+}
 
 json origin(const catalogue::row_origin& o) {
   return {{"file", o.file}, {"line", o.line}, {"source", o.source}};
@@ -346,10 +354,13 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
   for (std::size_t k = 0; k < n; ++k) {
     out += fmt::format("{:.6g}", static_cast<double>(k) * T);
     for (const auto& run : r.runs) {
-      if (k < run.tr.w.size())
-        out += fmt::format(",{:.9g},{:.9g},{:.9g}", run.tr.w[k], run.tr.p[k], run.tr.q[k]);
-      else
+      if (k < run.tr.w.size()) {
+        cell(out, run.tr.w[k]);
+        cell(out, run.tr.p[k]);
+        cell(out, run.tr.q[k]);
+      } else {
         out += ",,,";
+      }
     }
     out += '\n';
   }
@@ -361,14 +372,22 @@ std::string losses_csv(const design_run& r) {
       "id,label,flow_m3_s,length_m,t_joints,l_joints,inner_diameter_m,velocity_m_s,reynolds,regime,"
       "friction_factor,k_pipe,k_joints,k_contraction,k_expansion,coefficient_pa_s2_m6,dp_pa,return_side\n";
   for (const auto& it : r.losses.items) {
-    if (it.pipe)
-      out += fmt::format("{},{},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
-                         it.id, it.label, it.Q, it.L, it.n_T, it.n_L, it.d, it.v, it.Re,
-                         losses::to_string(it.flow_regime), it.f, it.K_pipe, it.K_joints, it.K_contraction,
-                         it.K_expansion, it.coefficient, it.dp, it.return_side ? 1 : 0);
-    else
-      out += fmt::format("{},{},{:.9g},,,,,,,,,,,,,{:.9g},{:.9g},{}\n", it.id, it.label, it.Q, it.coefficient,
-                         it.dp, it.return_side ? 1 : 0);
+    out += it.id + ',' + it.label;
+    cell(out, it.Q);
+    if (it.pipe) {
+      cell(out, it.L);
+      out += fmt::format(",{},{}", it.n_T, it.n_L);
+      cell(out, it.d);
+      cell(out, it.v);
+      cell(out, it.Re);
+      out += ',' + losses::to_string(it.flow_regime);
+      for (const double x : {it.f, it.K_pipe, it.K_joints, it.K_contraction, it.K_expansion}) cell(out, x);
+    } else {
+      out += ",,,,,,,,,,,,";  // the twelve pipe-only columns
+    }
+    cell(out, it.coefficient);
+    cell(out, it.dp);
+    out += it.return_side ? ",1\n" : ",0\n";
   }
   return out;
 }
