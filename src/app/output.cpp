@@ -19,19 +19,23 @@ namespace hstcad::app {
 
 namespace {
 
-/// Staging directories and temporary files of writes in progress (see remove_staging).
+/// Staging directories and temporary files of writes in progress (see remove_staging). The mutex
+/// also orders the renames that publish an output against remove_staging: a rename holds it, and
+/// remove_staging takes it for good. Once an interrupt's clean-up has begun, no write publishes its
+/// output or starts a new one (its thread blocks until the process exits), so the clean-up cannot
+/// race a rename that would publish a folder while it is being emptied.
 std::mutex staging_mutex;
-std::set<std::string>& staging() {
+std::set<std::string>& in_progress() {
   static std::set<std::string> s;
   return s;
 }
 void track(const std::string& p) {
   const std::lock_guard<std::mutex> lock(staging_mutex);
-  staging().insert(p);
+  in_progress().insert(p);
 }
 void untrack(const std::string& p) {
   const std::lock_guard<std::mutex> lock(staging_mutex);
-  staging().erase(p);
+  in_progress().erase(p);
 }
 
 /// Writes a file completely or throws, retrying short writes and EINTR. The message names `shown`,
@@ -84,15 +88,21 @@ void write_atomically(const std::string& dir, const std::vector<output_file>& fi
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string target = (fs::path(dir) / files[i].name).string();
-    if (std::rename(temps[i].c_str(), target.c_str()) != 0) {
-      const int e = errno;
+    int e = 0;
+    {
+      const std::lock_guard<std::mutex> lock(staging_mutex);
+      if (std::rename(temps[i].c_str(), target.c_str()) != 0)
+        e = errno;
+      else
+        in_progress().erase(temps[i]);
+    }
+    if (e != 0) {
       for (std::size_t k = i; k < temps.size(); ++k) {
         fs::remove(temps[k], ec);
         untrack(temps[k]);
       }
       throw output_error(fmt::format("cannot write {}: {}", target, std::strerror(e)));
     }
-    untrack(temps[i]);
   }
 }
 
@@ -130,28 +140,33 @@ void replace_directory(const std::string& dir, const std::vector<output_file>& f
     cleanup();
     throw;
   }
+  std::unique_lock<std::mutex> lock(staging_mutex);
   if (fs::exists(target, ec)) {
     // Swap in one step, then remove what was there before.
-    if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
-      const int e = errno;
-      cleanup();
-      throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
-    }
-    cleanup();  // staging now holds the previous contents
+    const int e = ::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0 ? errno : 0;
+    lock.unlock();
+    cleanup();  // on success, staging now holds the previous contents
+    if (e != 0) throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
   } else if (std::rename(staging.c_str(), target.c_str()) != 0) {
     const int e = errno;
+    lock.unlock();
     cleanup();
     throw output_error(fmt::format("cannot write {}: {}", target.string(), std::strerror(e)));
   } else {
-    untrack(staging.string());  // renamed into place: no longer a write in progress
+    in_progress().erase(staging.string());  // renamed into place: no longer a write in progress
   }
 }
 
 void remove_staging() {
-  const std::lock_guard<std::mutex> lock(staging_mutex);
+  // Never unlocked: the process exits next (see staging_mutex).
+  staging_mutex.lock();
+  namespace fs = std::filesystem;
   std::error_code ec;
-  for (const auto& p : staging()) std::filesystem::remove_all(p, ec);
-  staging().clear();
+  // A write still in progress may add a file while its folder is emptied; remove_all then fails
+  // on the folder, and another pass takes the latecomer.
+  for (const auto& p : in_progress())
+    for (int pass = 0; pass < 10 && fs::exists(fs::symlink_status(p, ec)); ++pass) fs::remove_all(p, ec);
+  in_progress().clear();
 }
 
 }  // namespace hstcad::app

@@ -26,7 +26,9 @@ void replace_directory(const std::string& dir, const std::vector<output_file>& f
 
 /// Removes every staging directory and temporary file a write in progress has made. Called by
 /// the signal-handling thread of main() on SIGINT or SIGTERM, before the process exits: what was
-/// there before the interrupted run stays as it was, and no temporary is left behind.
+/// there before the interrupted run stays as it was, and no temporary is left behind. From then
+/// on every write_atomically and replace_directory blocks before it renames or starts anything,
+/// for good: call it only right before the process exits.
 void remove_staging();
 
 }  // namespace hstcad::app
