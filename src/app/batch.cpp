@@ -226,7 +226,10 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
                     "damping_uncompensated,damping_compensated,worst_overshoot_pct,max_relief_energy_j,dossier_or_message\n";
   for (const auto& e : entries) {
     const auto row = index_row(e, o.dossier.out);
-    for (std::size_t i = 0; i < row.size(); ++i) csv += (i ? "," : "") + csv_cell(row[i]);
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i) csv += ',';
+      csv += csv_cell(row[i]);
+    }
     csv += "\n";
     table.rows.push_back(row);
     table.emphasised.push_back(e.status == "failed");

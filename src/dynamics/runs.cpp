@@ -116,17 +116,20 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                             short_number(s.op.P_0 / 1e5)));
   const auto runs = scenarios(c, s, duration);
   double total = 0;
-  for (const auto& sc : runs) total += std::round(sc.duration / s.T) * ((sc.unc ? 1 : 0) + (sc.comp ? 1 : 0));
-  if (total > static_cast<double>(max_total_steps))
-    throw_input(c.dynamics.where, "dynamics.scenario", fmt::format("{} scenarios", runs.size()),
-                fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed", short_number(total),
-                            short_number(s.T), max_total_steps));
   for (const auto& sc : runs) {
     const double n = std::round(sc.duration / s.T);
     if (n > static_cast<double>(max_steps))
       throw_input(sc.where, sc.field, fmt::format("{} s", short_number(sc.duration)),
                   fmt::format("the run \"{}\" would take {} steps of {} s; at most {} are allowed", sc.name,
                               short_number(n), short_number(s.T), max_steps));
+    total += n * ((sc.unc ? 1 : 0) + (sc.comp ? 1 : 0));
+  }
+  if (total > static_cast<double>(max_total_steps))
+    throw_input(c.dynamics.where, "dynamics.scenario", fmt::format("{} scenarios", runs.size()),
+                fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed", short_number(total),
+                            short_number(s.T), max_total_steps));
+  for (const auto& sc : runs) {
+    const double n = std::round(sc.duration / s.T);
     const auto steps = static_cast<std::size_t>(std::max(1.0, n));
     for (const auto* m : {&r.uncompensated, &r.compensated}) {
       if ((m == &r.uncompensated && !sc.unc) || (m == &r.compensated && !sc.comp)) continue;
