@@ -88,3 +88,18 @@ TEST_CASE("a template over 1 MiB and a catalogue over 32 MiB are refused naming 
   CHECK_THAT(message_of([&] { catalogue::load_library(t.path.string()); }),
              Contains("pipes.csv: the file has 33554433 bytes; a catalogue file is at most 33554432 bytes"));
 }
+
+TEST_CASE("a binary template is refused naming the file and an empty one changes nothing") {
+  temp_dir t;
+  const std::string def = std::string(HSTCAD_TEMPLATES) + "/default.toml";
+  write(t.path / "binary.toml", std::string("[page]\0\x01\x02", 9));
+  CHECK_THAT(message_of([&] { report::read_template(def, (t.path / "binary.toml").string()); }),
+             Contains("binary.toml: the file contains NUL bytes; expected a TOML template"));
+  write(t.path / "empty.toml", "");
+  const auto a = report::read_template(def);
+  const auto b = report::read_template(def, (t.path / "empty.toml").string());
+  CHECK(b.sections == a.sections);
+  CHECK(b.png_dpi == a.png_dpi);
+  CHECK(b.title.project == a.title.project);
+  CHECK(b.files.size() == 2);
+}
