@@ -27,6 +27,9 @@ pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HSTCAD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++'s <regex> under the sanitizers'
+  # instrumentation; the Release build keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
