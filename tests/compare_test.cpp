@@ -98,6 +98,9 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
   CHECK_THAT(text, Contains("PV-AX-BA-28.1"));
   CHECK_THAT(text, Contains("Scenario “u +10 % U_m”"));
   CHECK_THAT(text, Contains("At a glance"));
+  // A 10 % torque step raises the pressure by a few bar, far from the relief margins of 39.3 and
+  // 91.0 bar (P_set − P_0 of Table 5.1's operating points): named, not drawn.
+  CHECK_THAT(text, Contains("The relief settings, 39.3 bar (A) and 91.0 bar (B) above P_0, are off the scale."));
   CHECK_FALSE(std::regex_search(text, std::regex(R"(\b(nan|inf)\b)", std::regex::icase)));
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "report/assemble.hpp"
 #include "report/layout.hpp"
 #include "report/template.hpp"
 
@@ -256,4 +257,14 @@ TEST_CASE("a simplified polyline keeps its ends and no dropped point is farther 
   };
   for (std::size_t k = 1; k < keep.size(); ++k)
     for (std::size_t i = keep[k - 1] + 1; i < keep[k]; ++i) CHECK(dist(wave[i], wave[keep[k - 1]], wave[keep[k]]) <= 0.01 + 1e-12);
+}
+
+TEST_CASE("a relief line is drawn when the pressure reaches a quarter of the margin, else named in the caption") {
+  plot p;
+  p.lines.push_back({"uncompensated", {0, 1, 2}, {0, -9.9, 3}, 0, line_style::dashed, 1});
+  // The largest deviation is |−9.9| bar: under a quarter of a 40 bar margin, at a quarter of 39.6.
+  CHECK_FALSE(relief_in_view(p, 40));
+  CHECK(relief_in_view(p, 39.6));
+  p.lines.push_back({"compensated", {0, 1}, {0, std::nan("")}, 1, line_style::solid, 1});
+  CHECK_FALSE(relief_in_view(p, 40));  // a NaN sample does not count as a large one
 }

@@ -401,8 +401,13 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
           fig.p.markers.push_back({*met.settling_time, y[i] / states[k].scale, "t_s", run->model == "compensated" ? 1 : 0});
         }
       }
-      if (k == 1) fig.p.limits.push_back({(st.relief_setting - st.op.P_0) / bar, "relief setting"});
-      fig.caption = "";
+      if (k == 1) {
+        const double margin = (st.relief_setting - st.op.P_0) / bar;
+        if (relief_in_view(fig.p, margin))
+          fig.p.limits.push_back({margin, "relief setting"});
+        else
+          fig.caption = fmt::format("The relief setting, {} bar above P_0, is off the scale.", f(margin, 1));
+      }
       s.blocks.push_back(std::move(fig));
     }
     data_table m;
@@ -501,6 +506,14 @@ section appendix_section(const dossier_input& in) {
 }
 
 }  // namespace
+
+bool relief_in_view(const plot& p, double smallest_margin) {
+  double peak = 0;
+  for (const auto& sr : p.lines)
+    for (const double y : sr.y)
+      if (std::isfinite(y)) peak = std::max(peak, std::abs(y));
+  return peak >= 0.25 * smallest_margin;
+}
 
 document assemble(const dossier_input& in, const dossier_template& t) {
   document doc;

@@ -33,4 +33,9 @@ struct dossier_input {
 
 document assemble(const dossier_input& in, const dossier_template& t);
 
+/// Whether a pressure plot draws its relief-setting lines: when its largest deviation reaches a
+/// quarter of the smallest relief margin (P_set − P_0, in the plot's unit). Below that, the lines
+/// would squeeze the traces into the bottom of the axes, and the caption gives the margin instead.
+bool relief_in_view(const plot& p, double smallest_margin);
+
 }  // namespace hstcad::report

@@ -430,9 +430,16 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
           }
           fig.p.lines.push_back(std::move(sr));
         }
-        if (k == 1) {
-          const auto& st = in->dyn->setup;
-          fig.p.limits.push_back({(st.relief_setting - st.op.P_0) / bar, fmt::format("relief {}", colour == 0 ? "A" : "B")});
+      }
+      if (k == 1) {
+        const double ma = (a.dyn->setup.relief_setting - a.dyn->setup.op.P_0) / bar;
+        const double mb = (b.dyn->setup.relief_setting - b.dyn->setup.op.P_0) / bar;
+        if (relief_in_view(fig.p, std::min(ma, mb))) {
+          fig.p.limits.push_back({ma, "relief A"});
+          fig.p.limits.push_back({mb, "relief B"});
+        } else {
+          fig.caption = fmt::format("The relief settings, {} bar (A) and {} bar (B) above P_0, are off the scale.",
+                                    f(ma, 1), f(mb, 1));
         }
       }
       s.blocks.push_back(std::move(fig));
