@@ -93,6 +93,7 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
 
   const std::string text = pdf_text(dir / "dossier.pdf");
   CHECK_THAT(text, Contains("Design comparison"));
+  CHECK_THAT(text, Contains("hstcad design comparison · 2026-12-14"));
   CHECK_THAT(text, Contains("Both cases describe the same task"));
   CHECK_THAT(text, Contains("PV-AX-SW-54.8"));
   CHECK_THAT(text, Contains("PV-AX-BA-28.1"));

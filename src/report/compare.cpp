@@ -623,6 +623,7 @@ document assemble_comparison(const dossier_input& a, const dossier_input& b, con
   doc.meta.case_name = a.input->name + " vs " + b.input->name;
   doc.meta.revision = t.title.revision;
   doc.meta.date = a.date;
+  doc.meta.kind = "design comparison";
   const bool dyn = a.dyn && b.dyn;
   for (const auto& id : t.sections) {
     if (id == "title") doc.sections.push_back(title_section(a, b, t));

@@ -128,6 +128,7 @@ struct metadata {
   std::string title, author, subject, keywords;
   std::string case_name, revision;
   std::string date;  ///< ISO date, reproducible: from the case, SOURCE_DATE_EPOCH or the inputs
+  std::string kind = "design dossier";  ///< named in every page's footer: "hstcad <kind> · <date>"
 };
 
 struct document {

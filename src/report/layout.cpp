@@ -534,7 +534,7 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
     const double nw = m.width_mm(num, s.small);
     pg.items.push_back(placed_line{g.margin_left, fy - 1.2, g.margin_left + g.text_w(), fy - 1.2, 0.4, 0.4});
     pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, fy, nw, num, s.small});
-    pg.items.push_back(placed_text{g.margin_left, fy, g.text_w() - nw - 6, "hstcad design dossier · " + d.meta.date,
+    pg.items.push_back(placed_text{g.margin_left, fy, g.text_w() - nw - 6, "hstcad " + d.meta.kind + " · " + d.meta.date,
                                    s.small});
   }
   return out;
