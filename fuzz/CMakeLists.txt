@@ -18,7 +18,8 @@ endif()
 set(HSTCAD_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer -g)
 
-set(hstcad_fuzz_core ${PROJECT_SOURCE_DIR}/src/core/error.cpp ${PROJECT_SOURCE_DIR}/src/core/strings.cpp)
+set(hstcad_fuzz_core ${PROJECT_SOURCE_DIR}/src/core/error.cpp ${PROJECT_SOURCE_DIR}/src/core/strings.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/files.cpp)
 set(hstcad_fuzz_units ${hstcad_fuzz_core} ${PROJECT_SOURCE_DIR}/src/units/units.cpp)
 set(hstcad_fuzz_catalogue ${hstcad_fuzz_units} ${PROJECT_SOURCE_DIR}/src/catalogue/kinds.cpp
     ${PROJECT_SOURCE_DIR}/src/catalogue/csv.cpp ${PROJECT_SOURCE_DIR}/src/catalogue/catalogue.cpp)
