@@ -1,12 +1,10 @@
 // hstcad compare as a user runs it: Table 5.1's two designs of the same task side by side, a
 // comparison of different tasks, the same case twice, and bad input.
 #include <catch2/catch.hpp>
-
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <regex>
-
-#include <nlohmann/json.hpp>
 
 #include "support.hpp"
 
@@ -34,13 +32,14 @@ std::string pdf_text(const fs::path& pdf) {
 
 TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same task at the same load speed") {
   temp_dir t;
-  const auto r = run("compare " + q(example("hst-design1.toml")) + " " + q(example("hst-design2.toml")) + " --out " +
-                     q(t.path) + " --png-dpi 30");
+  const auto r = run("compare " + q(example("hst-design1.toml")) + " " + q(example("hst-design2.toml")) +
+                     " --out " + q(t.path) + " --png-dpi 30");
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Contains("hst-design1-vs-hst-design2/dossier.pdf"));
   const auto dir = t.path / "hst-design1-vs-hst-design2";
-  for (const char* f : {"dossier.pdf", "page-01.png", "comparison.json", "figures/losses-vs-flow.svg",
-                        "figures/scenario-1-speed.svg", "figures/scenario-1-pressure.svg", "figures/scenario-1-flow.svg"})
+  for (const char* f :
+       {"dossier.pdf", "page-01.png", "comparison.json", "figures/losses-vs-flow.svg",
+        "figures/scenario-1-speed.svg", "figures/scenario-1-pressure.svg", "figures/scenario-1-flow.svg"})
     CHECK(fs::exists(dir / f));
   CHECK(sh("qpdf --check " + q(dir / "dossier.pdf")).code == 0);
 
@@ -65,7 +64,8 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
   // Shaft power = hydraulic power / (η_v·η_m) of each design's pump (eq. 2.17, 2.18).
   for (const char* side : {"a", "b"}) {
     const auto& pump = j[side]["results"]["design"]["pump"];
-    const double eta = pump["volumetric_efficiency"].get<double>() * pump["mechanical_efficiency"].get<double>();
+    const double eta =
+        pump["volumetric_efficiency"].get<double>() * pump["mechanical_efficiency"].get<double>();
     CHECK(figure(j, "shaft_power")[side].get<double>() ==
           Approx(figure(j, "hydraulic_power")[side].get<double>() / eta).epsilon(1e-9));
   }
@@ -73,7 +73,8 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
   // The overlaid runs span the same time: design 1's slow pump control (τ_p = 0.3 s) gives 3 s
   // runs, and design 2's (τ_p = 0.1 s, 1 s alone) are lengthened to match.
   for (const char* side : {"a", "b"})
-    for (const auto& run : j[side]["results"]["dynamics"]["runs"]) CHECK(run["duration_s"].get<double>() == Approx(3));
+    for (const auto& run : j[side]["results"]["dynamics"]["runs"])
+      CHECK(run["duration_s"].get<double>() == Approx(3));
 
   // The speed is compared at the load: the motor's deviation divided by N.
   int matched = 0;
@@ -101,14 +102,16 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
   CHECK_THAT(text, Contains("At a glance"));
   // A 10 % torque step raises the pressure by a few bar, far from the relief margins of 39.3 and
   // 91.0 bar (P_set − P_0 of Table 5.1's operating points): named, not drawn.
-  CHECK_THAT(text, Contains("The relief settings, 39.3 bar (A) and 91.0 bar (B) above P_0, are off the scale."));
+  CHECK_THAT(text,
+             Contains("The relief settings, 39.3 bar (A) and 91.0 bar (B) above P_0, are off the scale."));
   CHECK_FALSE(std::regex_search(text, std::regex(R"(\b(nan|inf)\b)", std::regex::icase)));
 }
 
-TEST_CASE("compare of a cylinder case and a motor case names the differences of the task and has no dynamics") {
+TEST_CASE(
+    "compare of a cylinder case and a motor case names the differences of the task and has no dynamics") {
   temp_dir t;
-  const auto r = run("compare " + q(example("ex1-cylinder.toml")) + " " + q(example("hst-design1.toml")) + " --out " +
-                     q(t.path) + " --png-dpi 30");
+  const auto r = run("compare " + q(example("ex1-cylinder.toml")) + " " + q(example("hst-design1.toml")) +
+                     " --out " + q(t.path) + " --png-dpi 30");
   REQUIRE(r.code == 0);
   const auto dir = t.path / "ex1-cylinder-vs-hst-design1";
   const json j = json::parse(read(dir / "comparison.json"));
@@ -137,8 +140,8 @@ TEST_CASE("compare names a load that differs and not a speed written in other un
   // 210 rpm = 210·2π/60 rad/s: the same requirement written otherwise.
   text.replace(text.find("\"210 rpm\""), 9, "\"21.991148575128552 rad/s\"");
   write(t.path / "heavier.toml", text);
-  const auto r = run("compare " + q(example("hst-design2.toml")) + " " + q(t.path / "heavier.toml") + " --out " +
-                     q(t.path / "out") + " --png-dpi 30");
+  const auto r = run("compare " + q(example("hst-design2.toml")) + " " + q(t.path / "heavier.toml") +
+                     " --out " + q(t.path / "out") + " --png-dpi 30");
   REQUIRE(r.code == 0);
   const json j = json::parse(read(t.path / "out/hst-design2-vs-heavier/comparison.json"));
   CHECK(j["same_task"] == false);
@@ -164,8 +167,8 @@ TEST_CASE("the same case compared with itself differs in nothing") {
 
 TEST_CASE("compare writes the same bytes twice, replacing the previous comparison as a whole") {
   temp_dir t;
-  const std::string args = "compare " + q(example("ex1-cylinder.toml")) + " " + q(example("hst-design2.toml")) +
-                           " --out " + q(t.path) + " --png-dpi 30";
+  const std::string args = "compare " + q(example("ex1-cylinder.toml")) + " " +
+                           q(example("hst-design2.toml")) + " --out " + q(t.path) + " --png-dpi 30";
   REQUIRE(run(args).code == 0);
   const auto dir = t.path / "ex1-cylinder-vs-hst-design2";
   const std::string pdf = read(dir / "dossier.pdf"), json_text = read(dir / "comparison.json");
@@ -174,7 +177,8 @@ TEST_CASE("compare writes the same bytes twice, replacing the previous compariso
   CHECK(read(dir / "dossier.pdf") == pdf);
   CHECK(read(dir / "comparison.json") == json_text);
   CHECK_FALSE(fs::exists(dir / "stale.txt"));
-  for (const auto& e : fs::directory_iterator(t.path)) CHECK(e.path().filename().string().find("staging") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(t.path))
+    CHECK(e.path().filename().string().find("staging") == std::string::npos);
 }
 
 TEST_CASE("bad input to compare exits with the case's code, names the file and writes nothing") {
@@ -182,7 +186,8 @@ TEST_CASE("bad input to compare exits with the case's code, names the file and w
   const auto out = t.path / "out";
   SECTION("a malformed case B") {
     write(t.path / "broken.toml", "[case\ntitle = 1\n");
-    const auto r = run("compare " + q(example("ex1-cylinder.toml")) + " " + q(t.path / "broken.toml") + " --out " + q(out));
+    const auto r = run("compare " + q(example("ex1-cylinder.toml")) + " " + q(t.path / "broken.toml") +
+                       " --out " + q(out));
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Contains("broken.toml:1"));
   }
@@ -190,7 +195,8 @@ TEST_CASE("bad input to compare exits with the case's code, names the file and w
     std::string text = read(example("ex1-cylinder.toml"));
     text.replace(text.find("\"60000 N\""), 9, "\"6000000 N\"");
     write(t.path / "big.toml", text);
-    const auto r = run("compare " + q(t.path / "big.toml") + " " + q(example("ex1-cylinder.toml")) + " --out " + q(out));
+    const auto r =
+        run("compare " + q(t.path / "big.toml") + " " + q(example("ex1-cylinder.toml")) + " --out " + q(out));
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Contains("big.toml") && Contains("no cylinder of type AB"));
   }

@@ -1,18 +1,19 @@
 // Input files are read whole, with a limit on their size: a file over it, /dev/zero or a pipe that
 // does not end is refused, naming the file, after at most the limit + 1 bytes.
-#include <catch2/catch.hpp>
+#include "core/files.hpp"
 
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
 #include <csignal>
 #include <functional>
 #include <thread>
-
-#include <sys/stat.h>
 
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
 #include "catalogue/csv.hpp"
 #include "core/error.hpp"
-#include "core/files.hpp"
 #include "report/template.hpp"
 #include "support.hpp"
 
@@ -45,7 +46,8 @@ TEST_CASE("a file of exactly the limit is read and one byte more is refused with
   CHECK(read_input_file((t.path / "a.toml").string(), "case file", 1000).size() == 1000);
   write(t.path / "b.toml", std::string(1001, '#'));
   CHECK(message_of([&] { read_input_file((t.path / "b.toml").string(), "case file", 1000); }) ==
-        (t.path / "b.toml").string() + ": the file has 1001 bytes; a case file is at most 1000 bytes");
+        fmt::format("{}: the file has 1001 bytes; a case file is at most 1000 bytes",
+                    (t.path / "b.toml").string()));
 }
 
 TEST_CASE("a 100 MB case file is refused by its size, /dev/zero and an endless pipe after the limit") {
@@ -53,8 +55,9 @@ TEST_CASE("a 100 MB case file is refused by its size, /dev/zero and an endless p
   sparse(t.path / "huge.toml", 100'000'000);
   CHECK_THAT(message_of([&] { read_case((t.path / "huge.toml").string()); }),
              Contains("huge.toml: the file has 100000000 bytes; a case file is at most 1048576 bytes"));
-  CHECK_THAT(message_of([] { read_case("/dev/zero"); }),
-             Contains("/dev/zero: the file has more than 1048576 bytes; a case file is at most 1048576 bytes"));
+  CHECK_THAT(
+      message_of([] { read_case("/dev/zero"); }),
+      Contains("/dev/zero: the file has more than 1048576 bytes; a case file is at most 1048576 bytes"));
   const auto fifo = t.path / "pipe.toml";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   // The writer offers 3 MB; the reader stops after 1 MiB + 1 and the writer then sees EPIPE.
@@ -64,26 +67,30 @@ TEST_CASE("a 100 MB case file is refused by its size, /dev/zero and an endless p
     const std::string block(65536, '#');
     for (int i = 0; i < 48 && out; ++i) out << block;
   });
-  CHECK_THAT(message_of([&] { read_case(fifo.string()); }), Contains("pipe.toml: the file has more than 1048576 bytes"));
+  CHECK_THAT(message_of([&] { read_case(fifo.string()); }),
+             Contains("pipe.toml: the file has more than 1048576 bytes"));
   writer.join();
 }
 
 TEST_CASE("missing files and directories are named as the kind of file expected") {
   temp_dir t;
   CHECK(message_of([&] { read_input_file((t.path / "none.csv").string(), "catalogue file", 10); }) ==
-        (t.path / "none.csv").string() + ": no such catalogue file");
+        fmt::format("{}: no such catalogue file", (t.path / "none.csv").string()));
   CHECK(message_of([&] { read_input_file(t.path.string(), "template file", 10); }) ==
-        t.path.string() + ": is a directory, expected a template file");
+        fmt::format("{}: is a directory, expected a template file", t.path.string()));
 }
 
 TEST_CASE("a template over 1 MiB and a catalogue over 32 MiB are refused naming the file") {
   temp_dir t;
   sparse(t.path / "big-template.toml", (1u << 20) + 1);
-  CHECK_THAT(message_of([&] {
-               report::read_template(std::string(HSTCAD_TEMPLATES) + "/default.toml", (t.path / "big-template.toml").string());
-             }),
-             Contains("big-template.toml: the file has 1048577 bytes; a template file is at most 1048576 bytes"));
-  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy(e.path(), t.path / e.path().filename());
+  CHECK_THAT(
+      message_of([&] {
+        report::read_template(std::string(HSTCAD_TEMPLATES) + "/default.toml",
+                              (t.path / "big-template.toml").string());
+      }),
+      Contains("big-template.toml: the file has 1048577 bytes; a template file is at most 1048576 bytes"));
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES))
+    fs::copy(e.path(), t.path / e.path().filename());
   sparse(t.path / "pipes.csv", catalogue::max_catalogue_bytes + 1);
   CHECK_THAT(message_of([&] { catalogue::load_library(t.path.string()); }),
              Contains("pipes.csv: the file has 33554433 bytes; a catalogue file is at most 33554432 bytes"));

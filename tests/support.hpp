@@ -3,17 +3,16 @@
 // byte for byte, shell quoting, and the paths of the bundled examples.
 #pragma once
 
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace hstcad::test {
 
@@ -24,7 +23,8 @@ class temp_dir {
  public:
   temp_dir() {
     static int n = 0;
-    path = fs::temp_directory_path() / ("hstcad-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+    path =
+        fs::temp_directory_path() / ("hstcad-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
     fs::remove_all(path);
     fs::create_directories(path);
   }
@@ -44,7 +44,9 @@ inline std::string read(const fs::path& p) {
   return ss.str();
 }
 
-inline void write(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
+inline void write(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+}
 
 /// A path or word quoted for /bin/sh.
 inline std::string q(const std::string& s) {
@@ -52,10 +54,16 @@ inline std::string q(const std::string& s) {
   for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
-inline std::string q(const fs::path& p) { return q(p.string()); }
-inline std::string q(const char* s) { return q(std::string(s)); }
+inline std::string q(const fs::path& p) {
+  return q(p.string());
+}
+inline std::string q(const char* s) {
+  return q(std::string(s));
+}
 
-inline std::string example(const std::string& name) { return std::string(HSTCAD_EXAMPLES) + "/" + name; }
+inline std::string example(const std::string& name) {
+  return std::string(HSTCAD_EXAMPLES) + "/" + name;
+}
 
 struct command_result {
   int code = -1;       ///< exit code; -1 when killed by a signal
@@ -82,6 +90,8 @@ inline command_result sh(const std::string& cmd) {
 }
 
 /// Runs the hstcad executable with `args` (already quoted where needed).
-inline command_result run(const std::string& args) { return sh(std::string(HSTCAD_BINARY) + " " + args); }
+inline command_result run(const std::string& args) {
+  return sh(std::string(HSTCAD_BINARY) + " " + args);
+}
 
 }  // namespace hstcad::test

@@ -1,9 +1,9 @@
 #include "app/compare_cmd.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <ostream>
-
-#include <fmt/format.h>
 
 #include "app/results.hpp"
 #include "report/compare.hpp"
@@ -13,7 +13,9 @@ namespace hstcad::app {
 namespace {
 
 /// A design's figures in comparison.json: the value, or null where the design has none.
-json value_or_null(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
+json value_or_null(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+}
 
 json case_json(const dossier_case& k) {
   json j;
@@ -27,7 +29,8 @@ json case_json(const dossier_case& k) {
 }
 
 /// Computes one case; a case with no feasible design names its file, as `dossier` does.
-dossier_case compute_one(const compare_options& o, const std::string& path, std::optional<double> duration = {}) {
+dossier_case compute_one(const compare_options& o, const std::string& path,
+                         std::optional<double> duration = {}) {
   dossier_options d = o.common;
   d.case_path = path;
   d.default_duration = duration;
@@ -53,7 +56,8 @@ dossier_files compute_comparison(const compare_options& o) {
   // The overlaid transients need the same time span: runs whose scenario gives no duration take
   // the longer of the two defaults (3 s for a slow pump control, else 1 s) in both designs.
   if (ka.dyn && kb.dyn) {
-    const double da = dynamics::default_duration(ka.dyn->setup.p), db = dynamics::default_duration(kb.dyn->setup.p);
+    const double da = dynamics::default_duration(ka.dyn->setup.p),
+                 db = dynamics::default_duration(kb.dyn->setup.p);
     if (da < db) ka = compute_one(o, o.case_a, db);
     if (db < da) kb = compute_one(o, o.case_b, da);
   }
@@ -75,7 +79,10 @@ dossier_files compute_comparison(const compare_options& o) {
   j["task_differences"] = diff;
   json figures = json::array();
   for (const auto& k : report::key_figures(a, b))
-    figures.push_back({{"key", k.key}, {"label", k.label}, {"unit", k.unit}, {"a", value_or_null(k.a)},
+    figures.push_back({{"key", k.key},
+                       {"label", k.label},
+                       {"unit", k.unit},
+                       {"a", value_or_null(k.a)},
                        {"b", value_or_null(k.b)}});
   j["key_figures"] = std::move(figures);
   json metrics = json::array();

@@ -15,8 +15,6 @@ namespace hstcad::report {
 namespace {
 
 using std::numbers::pi;
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi), mm = 1e-3;
-constexpr double coef_bar = 1e5;
 
 using namespace cells;
 
@@ -47,17 +45,9 @@ section title_section(const dossier_input& in, const dossier_template& t) {
              {"tool", "hstcad " + in.tool_version},
              {"case file", std::filesystem::path(c.path).filename().string()}};
   s.blocks.push_back(tb);
-  kv_table fp;
-  fp.title = "Input fingerprints (SHA-256)";
-  fp.mono_values = true;
-  fp.rows.push_back({std::filesystem::path(c.path).filename().string(), in.case_sha256});
-  for (const auto& [file, hash] : in.catalogue_sha256)
-    fp.rows.push_back({std::filesystem::path(file).filename().string(), hash});
-  if (!in.template_sha256.empty()) fp.rows.push_back({"template", in.template_sha256});
-  s.blocks.push_back(fp);
+  s.blocks.push_back(fingerprints({{std::filesystem::path(c.path).filename().string(), in.case_sha256}}, in));
   s.blocks.push_back(contents{});
-  s.blocks.push_back(paragraph{"Signed off — designer: ____________________   checker: ____________________", false,
-                               false});
+  s.blocks.push_back(sign_off());
   return s;
 }
 
@@ -352,12 +342,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                                            short_number(st.T), f(st.relief_setting / bar, 1), f(st.op.P_0 / bar, 1),
                                            f((st.relief_setting - st.op.P_0) / bar, 1)),
                                false, false});
-  // Group runs by scenario, in order.
-  std::vector<std::string> names;
-  for (const auto& run : r.runs)
-    if (std::find(names.begin(), names.end(), run.name) == names.end()) names.push_back(run.name);
   int scenario_no = 0;
-  for (const auto& name : names) {
+  for (const auto& name : scenario_names(r)) {
     ++scenario_no;
     std::vector<const dynamics::run_result*> runs;
     for (const auto& run : r.runs)
@@ -382,17 +368,11 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       fig.p.x = {"time", "s", 0.0, std::nullopt};
       fig.p.y = {states[k].label, states[k].unit, std::nullopt, std::nullopt};
       for (const auto* run : runs) {
-        const auto& y = k == 0 ? run->tr.w : k == 1 ? run->tr.p : run->tr.q;
-        const auto& met = k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
-        series sr{run->model, {}, {}, run->model == "compensated" ? 1 : 0,
-                  run->model == "compensated" ? line_style::solid : line_style::dashed, 1.3};
-        sr.x.reserve(y.size());
-        sr.y.reserve(y.size());
-        for (std::size_t i = 0; i < y.size(); ++i) {
-          sr.x.push_back(static_cast<double>(i) * run->tr.T);
-          sr.y.push_back(y[i] / states[k].scale);
-        }
-        fig.p.lines.push_back(std::move(sr));
+        const auto& y = state_samples(*run, k);
+        const auto& met = state_metrics(*run, k);
+        const bool comp = run->model == "compensated";
+        fig.p.lines.push_back(state_series(*run, k, states[k].scale, run->model, comp ? 1 : 0,
+                                           comp ? line_style::solid : line_style::dashed, 1.3));
         // A peak at the last sample is only the end of a monotone rise: not worth a marker.
         if (std::abs(met.peak) > 0 && met.peak_time < run->duration - 1.5 * run->tr.T)
           fig.p.markers.push_back({met.peak_time, met.peak / states[k].scale, "peak", run->model == "compensated" ? 1 : 0});
@@ -420,7 +400,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                  {"settling", "s", align::decimal, 0.9}};
     for (const auto* run : runs)
       for (int k = 0; k < 3; ++k) {
-        const auto& met = k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
+        const auto& met = state_metrics(*run, k);
         const double sc = states[k].scale;
         m.rows.push_back({run->model, states[k].id, states[k].unit, g(met.peak / sc, 5),
                           f(met.peak_time, 3), g(met.final / sc, 5), g(met.steady_state / sc, 5),
@@ -506,6 +486,49 @@ section appendix_section(const dossier_input& in) {
 }
 
 }  // namespace
+
+std::vector<std::string> scenario_names(const dynamics::dynamics_result& r) {
+  std::vector<std::string> names;
+  for (const auto& run : r.runs)
+    if (std::find(names.begin(), names.end(), run.name) == names.end()) names.push_back(run.name);
+  return names;
+}
+
+const std::vector<double>& state_samples(const dynamics::run_result& r, int k) {
+  return k == 0 ? r.tr.w : k == 1 ? r.tr.p : r.tr.q;
+}
+
+const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int k) {
+  return k == 0 ? r.speed : k == 1 ? r.pressure : r.flow;
+}
+
+series state_series(const dynamics::run_result& r, int k, double scale, std::string label, int colour,
+                    line_style style, double width_pt) {
+  const auto& y = state_samples(r, k);
+  series sr{std::move(label), {}, {}, colour, style, width_pt};
+  sr.x.reserve(y.size());
+  sr.y.reserve(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    sr.x.push_back(static_cast<double>(i) * r.tr.T);
+    sr.y.push_back(y[i] / scale);
+  }
+  return sr;
+}
+
+kv_table fingerprints(std::vector<std::pair<std::string, std::string>> cases, const dossier_input& in) {
+  kv_table fp;
+  fp.title = "Input fingerprints (SHA-256)";
+  fp.mono_values = true;
+  fp.rows = std::move(cases);
+  for (const auto& [file, hash] : in.catalogue_sha256)
+    fp.rows.push_back({std::filesystem::path(file).filename().string(), hash});
+  if (!in.template_sha256.empty()) fp.rows.push_back({"template", in.template_sha256});
+  return fp;
+}
+
+paragraph sign_off() {
+  return {"Signed off — designer: ____________________   checker: ____________________", false, false};
+}
 
 bool relief_in_view(const plot& p, double smallest_margin) {
   double peak = 0;

@@ -38,4 +38,24 @@ document assemble(const dossier_input& in, const dossier_template& t);
 /// would squeeze the traces into the bottom of the axes, and the caption gives the margin instead.
 bool relief_in_view(const plot& p, double smallest_margin);
 
+// Pieces the comparison (compare.hpp) assembles from too.
+
+/// The scenario names of a dynamics result, in the order of their first run.
+std::vector<std::string> scenario_names(const dynamics::dynamics_result& r);
+
+/// State k of a run, 0 ω_m [rad/s], 1 p_i [Pa], 2 q_p [m³/s]: its samples and its metrics.
+const std::vector<double>& state_samples(const dynamics::run_result& r, int k);
+const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int k);
+
+/// State k of a run as a series over time [s], each sample divided by `scale` (SI to display).
+series state_series(const dynamics::run_result& r, int k, double scale, std::string label, int colour,
+                    line_style style, double width_pt);
+
+/// The title page's "Input fingerprints (SHA-256)": the `cases` rows (name, hash), then every
+/// catalogue and the --template of `in`.
+kv_table fingerprints(std::vector<std::pair<std::string, std::string>> cases, const dossier_input& in);
+
+/// The sign-off line under a title page's contents.
+paragraph sign_off();
+
 }  // namespace hstcad::report

@@ -3,23 +3,38 @@
 // not finite is never printed as "nan" or "inf" but as "-": a dossier shows no NaN.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <optional>
 #include <string>
 
-#include <fmt/format.h>
-
 namespace hstcad::report::cells {
+
+/// The display units of the dossiers, as SI values: divide an SI quantity by one to print it.
+inline constexpr double bar = 1e5;                                // [Pa]
+inline constexpr double lpm = 1e-3 / 60;                          // L/min [m³/s]
+inline constexpr double rpm = 2 * std::numbers::pi / 60;          // [rad/s]
+inline constexpr double cm3_rev = 1e-6 / (2 * std::numbers::pi);  // cm³/rev [m³/rad]
+inline constexpr double mm = 1e-3;                                // [m]
+inline constexpr double coef_bar = 1e5;                           // bar/(m³/s)² [Pa/(m³/s)²]
 
 inline std::string f(double v, int decimals) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-";
 }
-inline std::string g(double v, int digits = 4) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : "-"; }
+inline std::string g(double v, int digits = 4) {
+  return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : "-";
+}
 /// Scientific notation for matrix entries and SI parameters: "4.743e-05".
-inline std::string e(double v) { return std::isfinite(v) ? fmt::format("{:.4e}", v) : "-"; }
+inline std::string e(double v) {
+  return std::isfinite(v) ? fmt::format("{:.4e}", v) : "-";
+}
 /// A fraction as a signed percentage: 0.123 → "+12.3 %".
-inline std::string pct(double v) { return std::isfinite(v) ? fmt::format("{:+.1f} %", 100 * v) : "-"; }
+inline std::string pct(double v) {
+  return std::isfinite(v) ? fmt::format("{:+.1f} %", 100 * v) : "-";
+}
 
 /// A pole: "-12.5" or "-3.2 − 41.7j" [1/s].
 inline std::string pole_text(const std::complex<double>& z) {

@@ -1,11 +1,11 @@
 #include "report/compare.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/strings.hpp"
 #include "report/cells.hpp"
@@ -15,14 +15,15 @@ namespace hstcad::report {
 namespace {
 
 using namespace cells;
-using std::numbers::pi;
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi), mm = 1e-3;
-constexpr double coef_bar = 1e5;
 
-std::string file_name(const case_file& c) { return std::filesystem::path(c.path).filename().string(); }
+std::string file_name(const case_file& c) {
+  return std::filesystem::path(c.path).filename().string();
+}
 
 /// The gear ratio N between motor and load (eq. 2.6); 1 for a straight drive [-].
-double gear_ratio(const case_file& c) { return c.rot && c.rot->red ? c.rot->red->N : 1.0; }
+double gear_ratio(const case_file& c) {
+  return c.rot && c.rot->red ? c.rot->red->N : 1.0;
+}
 
 /// "B/A − 1" as a signed percentage, or "-" where it has no meaning.
 std::string change(double a, double b) {
@@ -32,8 +33,6 @@ std::string change(double a, double b) {
 std::string change(const std::optional<double>& a, const std::optional<double>& b) {
   return a && b ? change(*a, *b) : "-";
 }
-
-std::string opt(const std::optional<double>& v, int decimals) { return v ? f(*v, decimals) : "-"; }
 
 /// The two designs' names for headers: "A" and "B", with the case names in the title table.
 constexpr const char* name_a = "A";
@@ -62,13 +61,15 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
     v.push_back({"piston_diameter", "piston diameter", "mm", d.cyl->D_p / mm, 1});
     v.push_back({"rod_diameter", "rod diameter", "mm", d.cyl->D_r / mm, 1});
   }
-  v.push_back({"load_pressure", d.cyl ? "load pressure (eq. 2.10)" : "load pressure (eq. 2.13)", "bar", d.p_load / bar, 3});
+  v.push_back({"load_pressure", d.cyl ? "load pressure (eq. 2.10)" : "load pressure (eq. 2.13)", "bar",
+               d.p_load / bar, 3});
   v.push_back({"necessary_flow", "necessary flow", "L/min", d.Q_req / lpm, 3});
   v.push_back({"pump_displacement", "pump displacement", "cm³/rev", d.pump.D_p / cm3_rev, 2});
   v.push_back({"pump_flow", "pump flow Q_p", "L/min", d.Q_p / lpm, 3});
   v.push_back({"delivery_dn", "delivery pipe DN", "", d.delivery.dn, 0});
   v.push_back({"total_losses", "total pressure losses (eq. 3.1)", "bar", t.total / bar, 4});
-  v.push_back({"loss_coefficient", "loss coefficient K_t (eq. 3.1, 3.2)", "bar/(m³/s)²", t.total_coefficient / coef_bar, 0});
+  v.push_back({"loss_coefficient", "loss coefficient K_t (eq. 3.1, 3.2)", "bar/(m³/s)²",
+               t.total_coefficient / coef_bar, 0});
   v.push_back({"pump_pressure", "pump pressure (eq. 2.28)", "bar", t.pump_pressure / bar, 3});
   v.push_back({"relief_setting", "relief valve setting", "bar", t.relief_setting / bar, 3});
   v.push_back({"hydraulic_power", "hydraulic power ΔP_p·Q_p (eq. 2.27)", "kW", t.hydraulic_power / 1e3, 4});
@@ -76,7 +77,8 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
   if (in.dyn) {
     const auto& r = *in.dyn;
     for (const auto* m : {&r.uncompensated, &r.compensated}) {
-      if (m->omega_n) v.push_back({"omega_n_" + m->name, "ω_n of the dominant pair, " + m->name, "rad/s", *m->omega_n, 3});
+      if (m->omega_n)
+        v.push_back({"omega_n_" + m->name, "ω_n of the dominant pair, " + m->name, "rad/s", *m->omega_n, 3});
       if (m->zeta) v.push_back({"zeta_" + m->name, "damping ratio ζ, " + m->name, "", *m->zeta, 4});
     }
     // The overshoot of the current steps: after a torque step the speed's final value is small or
@@ -87,7 +89,8 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
         worst_overshoot = std::max(worst_overshoot, *run.speed.overshoot_pct);
       worst_energy = std::max(worst_energy, run.tr.relief_energy);
     }
-    v.push_back({"worst_speed_overshoot", "worst speed overshoot of the current steps", "%", worst_overshoot, 1});
+    v.push_back(
+        {"worst_speed_overshoot", "worst speed overshoot of the current steps", "%", worst_overshoot, 1});
     v.push_back({"worst_relief_energy", "largest relief energy of a run (eq. 4.40)", "J", worst_energy, 1});
   }
   return v;
@@ -102,28 +105,26 @@ section title_section(const dossier_input& a, const dossier_input& b, const doss
   s.blocks.push_back(heading{2, fmt::format("{} and {}", a.input->name, b.input->name)});
   data_table designs;
   designs.title = "The two designs";
-  designs.columns = {{"", "", align::left, 0.3}, {"case", "", align::left, 1.1}, {"title", "", align::left, 3.0},
+  designs.columns = {{"", "", align::left, 0.3},
+                     {"case", "", align::left, 1.1},
+                     {"title", "", align::left, 3.0},
                      {"case file", "", align::left, 1.3}};
   designs.rows = {{name_a, a.input->name, title(*a.input), file_name(*a.input)},
                   {name_b, b.input->name, title(*b.input), file_name(*b.input)}};
   s.blocks.push_back(designs);
   kv_table tb;
   tb.title = "Title block";
-  tb.rows = {{"project", t.title.project},     {"designer", t.title.designer}, {"checker", t.title.checker},
-             {"revision", t.title.revision},   {"date", a.date},               {"tool", "hstcad " + a.tool_version}};
+  tb.rows = {{"project", t.title.project},
+             {"designer", t.title.designer},
+             {"checker", t.title.checker},
+             {"revision", t.title.revision},
+             {"date", a.date},
+             {"tool", "hstcad " + a.tool_version}};
   s.blocks.push_back(tb);
-  kv_table fp;
-  fp.title = "Input fingerprints (SHA-256)";
-  fp.mono_values = true;
-  fp.rows.push_back({"A: " + file_name(*a.input), a.case_sha256});
-  fp.rows.push_back({"B: " + file_name(*b.input), b.case_sha256});
-  for (const auto& [file, hash] : a.catalogue_sha256)
-    fp.rows.push_back({std::filesystem::path(file).filename().string(), hash});
-  if (!a.template_sha256.empty()) fp.rows.push_back({"template", a.template_sha256});
-  s.blocks.push_back(fp);
+  s.blocks.push_back(fingerprints(
+      {{"A: " + file_name(*a.input), a.case_sha256}, {"B: " + file_name(*b.input), b.case_sha256}}, a));
   s.blocks.push_back(contents{});
-  s.blocks.push_back(paragraph{"Signed off — designer: ____________________   checker: ____________________", false,
-                               false});
+  s.blocks.push_back(sign_off());
   return s;
 }
 
@@ -132,19 +133,23 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
   s.blocks.push_back(heading{1, "Task and requirements"});
   const auto diff = task_differences(*a.input, *b.input);
   if (diff.empty())
-    s.blocks.push_back(note{"Both cases describe the same task: the same circuit, actuator kind, load and operating "
-                            "speed. They differ only in how the task is met.",
-                            false});
+    s.blocks.push_back(
+        note{"Both cases describe the same task: the same circuit, actuator kind, load and operating "
+             "speed. They differ only in how the task is met.",
+             false});
   else {
-    std::string text = "Warning: the cases do not describe the same task, so the comparison sets different "
-                       "requirements side by side. Differences: ";
+    std::string text =
+        "Warning: the cases do not describe the same task, so the comparison sets different "
+        "requirements side by side. Differences: ";
     for (std::size_t i = 0; i < diff.size(); ++i) text += (i ? "; " : "") + diff[i];
     s.blocks.push_back(note{text + ".", true});
   }
-  s.blocks.push_back(paragraph{"Every value as written in the two case files; rows where the designs differ are in bold.",
-                               true, false});
+  s.blocks.push_back(
+      paragraph{"Every value as written in the two case files; rows where the designs differ are in bold.",
+                true, false});
   data_table tab;
-  tab.columns = {{"field", "", align::left, 2.0}, {name_a, "", align::left, 1.6}, {name_b, "", align::left, 1.6}};
+  tab.columns = {
+      {"field", "", align::left, 2.0}, {name_a, "", align::left, 1.6}, {name_b, "", align::left, 1.6}};
   std::vector<std::string> fields;
   for (const auto* c : {a.input, b.input})
     for (const auto& gv : c->given)
@@ -165,28 +170,31 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
 
 /// One line describing a component for the side-by-side table.
 std::string pipe_text(const catalogue::pipe& x) {
-  return fmt::format("{}: DN{}, {} / {} mm, {} bar", x.id, short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1),
-                     f(x.p_max / bar, 0));
+  return fmt::format("{}: DN{}, {} / {} mm, {} bar", x.id, short_number(x.dn), f(x.ID / mm, 1),
+                     f(x.OD / mm, 1), f(x.p_max / bar, 0));
 }
 
 std::vector<std::pair<std::string, std::string>> component_lines(const design::design& d) {
   std::vector<std::pair<std::string, std::string>> v;
   if (d.cyl)
-    v.push_back({"cylinder", fmt::format("{}: {} / {} mm, stroke {} mm, {} bar", d.cyl->id, f(d.cyl->D_p / mm, 1),
-                                         f(d.cyl->D_r / mm, 1), f(d.cyl->stroke_max / mm, 0), f(d.cyl->p_max / bar, 0))});
+    v.push_back({"cylinder",
+                 fmt::format("{}: {} / {} mm, stroke {} mm, {} bar", d.cyl->id, f(d.cyl->D_p / mm, 1),
+                             f(d.cyl->D_r / mm, 1), f(d.cyl->stroke_max / mm, 0), f(d.cyl->p_max / bar, 0))});
   if (d.mot)
     v.push_back({"motor", fmt::format("{}: {} cm³/rev, {} rpm, {} bar, η_m {} η_v {}", d.mot->id,
-                                      f(d.mot->D_m / cm3_rev, 2), f(d.mot->n_max / rpm, 0), f(d.mot->p_max / bar, 0),
-                                      f(d.mot->eta_m, 2), f(d.mot->eta_v, 2))});
-  v.push_back({"pump", fmt::format("{}: {} {}, {} cm³/rev, {} rpm, {} bar", d.pump.id, to_string(d.pump.control),
-                                   to_string(d.pump.type), f(d.pump.D_p / cm3_rev, 2), f(d.pump.n_max / rpm, 0),
-                                   f(d.pump.p_max / bar, 0))});
+                                      f(d.mot->D_m / cm3_rev, 2), f(d.mot->n_max / rpm, 0),
+                                      f(d.mot->p_max / bar, 0), f(d.mot->eta_m, 2), f(d.mot->eta_v, 2))});
+  v.push_back(
+      {"pump", fmt::format("{}: {} {}, {} cm³/rev, {} rpm, {} bar", d.pump.id, to_string(d.pump.control),
+                           to_string(d.pump.type), f(d.pump.D_p / cm3_rev, 2), f(d.pump.n_max / rpm, 0),
+                           f(d.pump.p_max / bar, 0))});
   v.push_back({"suction pipe", pipe_text(d.suction)});
   v.push_back({"delivery pipe", pipe_text(d.delivery)});
   v.push_back({"return pipe", pipe_text(d.ret)});
   if (d.dv)
-    v.push_back({"directional valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.dv->id, short_number(d.dv->ng),
-                                                  f(d.dv->p_max / bar, 0), f(d.dv->Q_max / lpm, 0))});
+    v.push_back(
+        {"directional valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.dv->id, short_number(d.dv->ng),
+                                          f(d.dv->p_max / bar, 0), f(d.dv->Q_max / lpm, 0))});
   v.push_back({"relief valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.rv.id, short_number(d.rv.ng),
                                            f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))});
   v.push_back({"return filter", fmt::format("{}: {} L/min, {} µm", d.filter.id, f(d.filter.Q_max / lpm, 0),
@@ -197,12 +205,14 @@ std::vector<std::pair<std::string, std::string>> component_lines(const design::d
 section components_section(const dossier_input& a, const dossier_input& b) {
   section s{"components", "Components and key figures", {}};
   s.blocks.push_back(heading{1, "Components and key figures"});
-  s.blocks.push_back(paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues; the "
-                               "rows where the two designs chose different entries are in bold.",
-                               false, false});
+  s.blocks.push_back(
+      paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues; the "
+                "rows where the two designs chose different entries are in bold.",
+                false, false});
   data_table tab;
   tab.title = "Selected components";
-  tab.columns = {{"role", "", align::left, 1.0}, {name_a, "", align::left, 2.4}, {name_b, "", align::left, 2.4}};
+  tab.columns = {
+      {"role", "", align::left, 1.0}, {name_a, "", align::left, 2.4}, {name_b, "", align::left, 2.4}};
   const auto la = component_lines(*a.d), lb = component_lines(*b.d);
   // Every role either design has, in the order of the circuit (§3.2 steps 1–8).
   std::vector<std::string> roles;
@@ -227,9 +237,14 @@ section components_section(const dossier_input& a, const dossier_input& b) {
 
   data_table kf;
   kf.title = "Key figures";
-  kf.columns = {{"quantity", "", align::left, 2.6}, {"unit", "", align::left, 0.9}, {name_a, "", align::decimal, 1.0},
-                {name_b, "", align::decimal, 1.0},  {"B/A − 1", "%", align::decimal, 0.8}};
-  for (const auto& k : key_figures(a, b)) kf.rows.push_back({k.label, k.unit, opt(k.a, k.decimals), opt(k.b, k.decimals), change(k.a, k.b)});
+  kf.columns = {{"quantity", "", align::left, 2.6},
+                {"unit", "", align::left, 0.9},
+                {name_a, "", align::decimal, 1.0},
+                {name_b, "", align::decimal, 1.0},
+                {"B/A − 1", "%", align::decimal, 0.8}};
+  for (const auto& k : key_figures(a, b))
+    kf.rows.push_back(
+        {k.label, k.unit, metric_cell(k.a, k.decimals), metric_cell(k.b, k.decimals), change(k.a, k.b)});
   s.blocks.push_back(kf);
   return s;
 }
@@ -238,9 +253,10 @@ figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double heigh
   figure fig;
   fig.svg_name = "losses-vs-flow";
   fig.height_mm = height;
-  fig.caption = fmt::format("Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) of both designs; K_t = {} (A) and {} (B) "
-                            "bar/(m³/s)². The markers are the pump flows.",
-                            f(a.losses->total_coefficient / coef_bar, 0), f(b.losses->total_coefficient / coef_bar, 0));
+  fig.caption = fmt::format(
+      "Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) of both designs; K_t = {} (A) and {} (B) "
+      "bar/(m³/s)². The markers are the pump flows.",
+      f(a.losses->total_coefficient / coef_bar, 0), f(b.losses->total_coefficient / coef_bar, 0));
   fig.p.title = "Total pressure loss vs flow";
   fig.p.x = {"flow", "L/min", 0.0, std::nullopt};
   fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
@@ -248,7 +264,8 @@ figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double heigh
   int colour = 0;
   for (const auto* in : {&a, &b}) {
     const double K = in->losses->total_coefficient;
-    series sr{colour == 0 ? "A" : "B", {}, {}, colour, colour == 0 ? line_style::solid : line_style::dashed, 1.4};
+    series sr{
+        colour == 0 ? "A" : "B", {}, {}, colour, colour == 0 ? line_style::solid : line_style::dashed, 1.4};
     for (int i = 0; i <= 60; ++i) {
       const double q = q_max * i / 60;
       sr.x.push_back(q / lpm);
@@ -256,8 +273,8 @@ figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double heigh
     }
     fig.p.lines.push_back(std::move(sr));
     fig.p.markers.push_back({in->d->Q_p / lpm, in->losses->total / bar,
-                             fmt::format("{} {} L/min, {} bar", colour == 0 ? "A" : "B", f(in->d->Q_p / lpm, 1),
-                                         f(in->losses->total / bar, 2)),
+                             fmt::format("{} {} L/min, {} bar", colour == 0 ? "A" : "B",
+                                         f(in->d->Q_p / lpm, 1), f(in->losses->total / bar, 2)),
                              colour});
     ++colour;
   }
@@ -267,15 +284,16 @@ figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double heigh
 section losses_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
   section s{"losses", "Pressure losses", {}};
   s.blocks.push_back(heading{1, "Pressure losses"});
-  s.blocks.push_back(paragraph{fmt::format("Per line and component of each design (§2.3.5–2.3.8, §3.4), at ν = {} cSt "
-                                           "(A) and {} cSt (B). Items are matched by name; \"-\" marks an item one "
-                                           "design does not have.",
-                                           short_number(a.losses->nu / 1e-6), short_number(b.losses->nu / 1e-6)),
-                               false, false});
+  s.blocks.push_back(
+      paragraph{fmt::format("Per line and component of each design (§2.3.5–2.3.8, §3.4), at ν = {} cSt "
+                            "(A) and {} cSt (B). Items are matched by name; \"-\" marks an item one "
+                            "design does not have.",
+                            short_number(a.losses->nu / 1e-6), short_number(b.losses->nu / 1e-6)),
+                false, false});
   data_table tab;
-  tab.columns = {{"item", "", align::left, 2.0},         {"Q A", "L/min", align::decimal, 0.9},
-                 {"Δp A", "bar", align::decimal, 0.9},    {"Q B", "L/min", align::decimal, 0.9},
-                 {"Δp B", "bar", align::decimal, 0.9},    {"Δp B − A", "bar", align::decimal, 0.9}};
+  tab.columns = {{"item", "", align::left, 2.0},       {"Q A", "L/min", align::decimal, 0.9},
+                 {"Δp A", "bar", align::decimal, 0.9}, {"Q B", "L/min", align::decimal, 0.9},
+                 {"Δp B", "bar", align::decimal, 0.9}, {"Δp B − A", "bar", align::decimal, 0.9}};
   std::vector<std::string> labels;
   for (const auto* t : {a.losses, b.losses})
     for (const auto& it : t->items)
@@ -288,10 +306,12 @@ section losses_section(const dossier_input& a, const dossier_input& b, const dos
   for (const auto& label : labels) {
     const auto* ia = item(*a.losses, label);
     const auto* ib = item(*b.losses, label);
-    tab.rows.push_back({label, ia ? f(ia->Q / lpm, 3) : "-", ia ? f(ia->dp / bar, 5) : "-", ib ? f(ib->Q / lpm, 3) : "-",
-                        ib ? f(ib->dp / bar, 5) : "-", ia && ib ? fmt::format("{:+.5f}", (ib->dp - ia->dp) / bar) : "-"});
+    tab.rows.push_back({label, ia ? f(ia->Q / lpm, 3) : "-", ia ? f(ia->dp / bar, 5) : "-",
+                        ib ? f(ib->Q / lpm, 3) : "-", ib ? f(ib->dp / bar, 5) : "-",
+                        ia && ib ? fmt::format("{:+.5f}", (ib->dp - ia->dp) / bar) : "-"});
   }
-  tab.rows.push_back({"total (all but the suction line)", "", f(a.losses->total / bar, 5), "", f(b.losses->total / bar, 5),
+  tab.rows.push_back({"total (all but the suction line)", "", f(a.losses->total / bar, 5), "",
+                      f(b.losses->total / bar, 5),
                       fmt::format("{:+.5f}", (b.losses->total - a.losses->total) / bar)});
   tab.emphasised.assign(tab.rows.size(), false);
   tab.emphasised.back() = true;
@@ -303,20 +323,23 @@ section losses_section(const dossier_input& a, const dossier_input& b, const dos
 section dynamics_section(const dossier_input& a, const dossier_input& b) {
   section s{"dynamics", "Dynamic models", {}};
   s.blocks.push_back(heading{1, "Dynamic models"});
-  s.blocks.push_back(paragraph{"The parameters of both linear models (§4.1, Table 5.1 layout) and their poles. As in "
-                               "§5.2, each design is linearised at its own operating point for the same load speed.",
-                               false, false});
+  s.blocks.push_back(
+      paragraph{"The parameters of both linear models (§4.1, Table 5.1 layout) and their poles. As in "
+                "§5.2, each design is linearised at its own operating point for the same load speed.",
+                false, false});
   const auto& ra = *a.dyn;
   const auto& rb = *b.dyn;
   data_table t;
   t.title = "Parameters (Table 5.1 layout)";
-  t.columns = {{"symbol", "", align::left, 0.6}, {"parameter", "", align::left, 2.4}, {"unit", "", align::left, 0.9},
-               {name_a, "", align::right, 1.0},  {name_b, "", align::right, 1.0},     {"B/A − 1", "%", align::decimal, 0.8}};
+  t.columns = {{"symbol", "", align::left, 0.6}, {"parameter", "", align::left, 2.4},
+               {"unit", "", align::left, 0.9},   {name_a, "", align::right, 1.0},
+               {name_b, "", align::right, 1.0},  {"B/A − 1", "%", align::decimal, 0.8}};
   std::vector<std::string> keys;
   for (const auto* r : {&ra, &rb})
     for (const auto& row : r->setup.table)
       if (std::find(keys.begin(), keys.end(), row.key) == keys.end()) keys.push_back(row.key);
-  const auto row_of = [](const dynamics::dynamics_result& r, const std::string& key) -> const dynamics::parameter_row* {
+  const auto row_of = [](const dynamics::dynamics_result& r,
+                         const std::string& key) -> const dynamics::parameter_row* {
     for (const auto& row : r.setup.table)
       if (row.key == key) return &row;
     return nullptr;
@@ -335,15 +358,19 @@ section dynamics_section(const dossier_input& a, const dossier_input& b) {
     const auto& st = in->dyn->setup;
     const std::string who = in == &a ? "A" : "B";
     op.rows.push_back({who + ": motor speed Ω_0, load speed Ω_0/N",
-                       fmt::format("{} rad/s, {} rad/s", g(st.op.Omega_0, 5), g(st.op.Omega_0 / gear_ratio(*in->input), 5))});
+                       fmt::format("{} rad/s, {} rad/s", g(st.op.Omega_0, 5),
+                                   g(st.op.Omega_0 / gear_ratio(*in->input), 5))});
     op.rows.push_back({who + ": inlet pressure P_0, relief setting",
                        fmt::format("{} bar, {} bar", f(st.op.P_0 / bar, 3), f(st.relief_setting / bar, 3))});
   }
   s.blocks.push_back(op);
   data_table poles;
   poles.title = "Poles and damping";
-  poles.columns = {{"design", "", align::left, 0.5}, {"model", "", align::left, 1.2}, {"poles", "1/s", align::left, 2.8},
-                   {"ω_n", "rad/s", align::decimal, 0.8}, {"ζ", "", align::decimal, 0.7}};
+  poles.columns = {{"design", "", align::left, 0.5},
+                   {"model", "", align::left, 1.2},
+                   {"poles", "1/s", align::left, 2.8},
+                   {"ω_n", "rad/s", align::decimal, 0.8},
+                   {"ζ", "", align::decimal, 0.7}};
   for (const auto* in : {&a, &b})
     for (const auto* m : {&in->dyn->uncompensated, &in->dyn->compensated})
       poles.rows.push_back({in == &a ? "A" : "B", m->name,
@@ -366,28 +393,20 @@ constexpr state_view states[3] = {{"load speed", "load speed deviation", "rad/s"
                                   {"flow", "pump flow deviation", "L/min"}};
 
 /// The display scale of state k for a case: divide the SI deviation by it.
-double scale_of(int k, const case_file& c) { return k == 0 ? gear_ratio(c) : k == 1 ? bar : lpm; }
-
-const dynamics::signal_metrics& metrics_of(const dynamics::run_result& r, int k) {
-  return k == 0 ? r.speed : k == 1 ? r.pressure : r.flow;
-}
-
-std::vector<std::string> scenario_names(const dynamics::dynamics_result& r) {
-  std::vector<std::string> names;
-  for (const auto& run : r.runs)
-    if (std::find(names.begin(), names.end(), run.name) == names.end()) names.push_back(run.name);
-  return names;
+double scale_of(int k, const case_file& c) {
+  return k == 0 ? gear_ratio(c) : k == 1 ? bar : lpm;
 }
 
 section transients_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
   section s{"transients", "Transients", {}};
   s.blocks.push_back(heading{1, "Transients"});
-  s.blocks.push_back(paragraph{"Deviations from each design's operating point after the same step, both designs and both "
-                               "models in the same axes (cf. thesis Fig. 5.2–5.18): design A in blue, B in orange; "
-                               "compensated solid, uncompensated dashed. Current steps are percentages of each "
-                               "design's own U_m, torque steps of its own M (§5.2). The speed is the load's, ω_m/N. "
-                               "The dashed red lines are each design's relief setting as a deviation from its P_0.",
-                               false, false});
+  s.blocks.push_back(
+      paragraph{"Deviations from each design's operating point after the same step, both designs and both "
+                "models in the same axes (cf. thesis Fig. 5.2–5.18): design A in blue, B in orange; "
+                "compensated solid, uncompensated dashed. Current steps are percentages of each "
+                "design's own U_m, torque steps of its own M (§5.2). The speed is the load's, ω_m/N. "
+                "The dashed red lines are each design's relief setting as a deviation from its P_0.",
+                false, false});
   const auto na = scenario_names(*a.dyn), nb = scenario_names(*b.dyn);
   std::vector<std::string> only;
   for (const auto& n : na)
@@ -418,17 +437,10 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
         const double sc = scale_of(k, *in->input);
         for (const auto& run : in->dyn->runs) {
           if (run.name != name) continue;
-          const auto& y = k == 0 ? run.tr.w : k == 1 ? run.tr.p : run.tr.q;
           const bool comp = run.model == "compensated";
-          series sr{fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), {}, {}, colour,
-                    comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1};
-          sr.x.reserve(y.size());
-          sr.y.reserve(y.size());
-          for (std::size_t i = 0; i < y.size(); ++i) {
-            sr.x.push_back(static_cast<double>(i) * run.tr.T);
-            sr.y.push_back(y[i] / sc);
-          }
-          fig.p.lines.push_back(std::move(sr));
+          fig.p.lines.push_back(
+              state_series(run, k, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
+                           comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1));
         }
       }
       if (k == 1) {
@@ -438,32 +450,41 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
           fig.p.limits.push_back({ma, "relief A"});
           fig.p.limits.push_back({mb, "relief B"});
         } else {
-          fig.caption = fmt::format("The relief settings, {} bar (A) and {} bar (B) above P_0, are off the scale.",
-                                    f(ma, 1), f(mb, 1));
+          fig.caption =
+              fmt::format("The relief settings, {} bar (A) and {} bar (B) above P_0, are off the scale.",
+                          f(ma, 1), f(mb, 1));
         }
       }
       s.blocks.push_back(std::move(fig));
     }
     data_table m;
     m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.1},        {"state", "", align::left, 0.8},
-                 {"unit", "", align::left, 0.5},         {"peak A", "", align::decimal, 0.8},
-                 {"peak B", "", align::decimal, 0.8},    {"overshoot A", "%", align::decimal, 0.8},
-                 {"overshoot B", "%", align::decimal, 0.8}, {"settling A", "s", align::decimal, 0.8},
+    m.columns = {{"model", "", align::left, 1.1},
+                 {"state", "", align::left, 0.8},
+                 {"unit", "", align::left, 0.5},
+                 {"peak A", "", align::decimal, 0.8},
+                 {"peak B", "", align::decimal, 0.8},
+                 {"overshoot A", "%", align::decimal, 0.8},
+                 {"overshoot B", "%", align::decimal, 0.8},
+                 {"settling A", "s", align::decimal, 0.8},
                  {"settling B", "s", align::decimal, 0.8}};
     for (const auto& x : metrics) {
       if (x.scenario != name || !x.in_a || !x.in_b) continue;
-      const auto settle = [](const std::optional<double>& v) { return v ? f(*v, 3) : std::string("not settled"); };
-      m.rows.push_back({x.model, x.state, x.unit, opt(x.peak_a, 4), opt(x.peak_b, 4), opt(x.overshoot_a, 1),
-                        opt(x.overshoot_b, 1), settle(x.settling_a), settle(x.settling_b)});
+      const auto settle = [](const std::optional<double>& v) {
+        return v ? f(*v, 3) : std::string("not settled");
+      };
+      m.rows.push_back({x.model, x.state, x.unit, metric_cell(x.peak_a, 4), metric_cell(x.peak_b, 4),
+                        metric_cell(x.overshoot_a, 1), metric_cell(x.overshoot_b, 1), settle(x.settling_a),
+                        settle(x.settling_b)});
     }
     s.blocks.push_back(m);
     std::string relief;
     for (const auto* in : {&a, &b})
       for (const auto& run : in->dyn->runs)
         if (run.name == name)
-          relief += fmt::format("{}{} {}: relief valve open {} s, {} J", relief.empty() ? "" : "; ", in == &a ? "A" : "B",
-                                run.model, f(run.tr.relief_open_time, 3), g(run.tr.relief_energy, 4));
+          relief += fmt::format("{}{} {}: relief valve open {} s, {} J", relief.empty() ? "" : "; ",
+                                in == &a ? "A" : "B", run.model, f(run.tr.relief_open_time, 3),
+                                g(run.tr.relief_energy, 4));
     s.blocks.push_back(paragraph{relief + " (eq. 4.39–4.40).", true, false});
   }
   return s;
@@ -472,21 +493,25 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
 section findings_section(const dossier_input& a, const dossier_input& b) {
   section s{"findings", "Findings", {}};
   s.blocks.push_back(heading{1, "Findings"});
-  s.blocks.push_back(paragraph{"Each design's own review (§2.3 rules, catalogue margins), then the dynamic findings.",
-                               false, false});
+  s.blocks.push_back(paragraph{
+      "Each design's own review (§2.3 rules, catalogue margins), then the dynamic findings.", false, false});
   // The figures an engineer weighs first, with the design that has the lower value: facts, not a
   // verdict (a higher ζ is better damped, a lower relief energy wastes less).
   data_table glance;
   glance.title = "At a glance";
-  glance.columns = {{"quantity", "", align::left, 2.6}, {"unit", "", align::left, 0.8}, {name_a, "", align::decimal, 1.0},
-                    {name_b, "", align::decimal, 1.0},  {"lower", "", align::left, 0.6}};
+  glance.columns = {{"quantity", "", align::left, 2.6},
+                    {"unit", "", align::left, 0.8},
+                    {name_a, "", align::decimal, 1.0},
+                    {name_b, "", align::decimal, 1.0},
+                    {"lower", "", align::left, 0.6}};
   for (const auto& k : key_figures(a, b)) {
-    static const char* const keys[] = {"pump_displacement", "pump_pressure", "total_losses", "shaft_power",
-                                       "zeta_uncompensated", "zeta_compensated", "worst_speed_overshoot",
-                                       "worst_relief_energy"};
+    static const char* const keys[] = {"pump_displacement",     "pump_pressure",      "total_losses",
+                                       "shaft_power",           "zeta_uncompensated", "zeta_compensated",
+                                       "worst_speed_overshoot", "worst_relief_energy"};
     if (std::find(std::begin(keys), std::end(keys), k.key) == std::end(keys) || !k.a || !k.b) continue;
     const std::string lower = *k.a == *k.b ? "equal" : *k.a < *k.b ? name_a : name_b;
-    glance.rows.push_back({k.label, k.unit, opt(k.a, k.decimals), opt(k.b, k.decimals), lower});
+    glance.rows.push_back(
+        {k.label, k.unit, metric_cell(k.a, k.decimals), metric_cell(k.b, k.decimals), lower});
   }
   s.blocks.push_back(glance);
   for (const auto* in : {&a, &b}) {
@@ -498,11 +523,12 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
     if (in->dyn) {
       const auto& r = *in->dyn;
       if (r.uncompensated.zeta && *r.uncompensated.zeta < 0.3)
-        s.blocks.push_back(note{fmt::format("Warning: uncompensated response oscillatory, ζ = {} (thesis conclusion i); "
-                                            "with pressure compensation ζ = {}.",
-                                            f(*r.uncompensated.zeta, 3),
-                                            r.compensated.zeta ? f(*r.compensated.zeta, 3) : std::string("overdamped")),
-                                true});
+        s.blocks.push_back(
+            note{fmt::format("Warning: uncompensated response oscillatory, ζ = {} (thesis conclusion i); "
+                             "with pressure compensation ζ = {}.",
+                             f(*r.uncompensated.zeta, 3),
+                             r.compensated.zeta ? f(*r.compensated.zeta, 3) : std::string("overdamped")),
+                 true});
     }
     if (in->findings->empty() && !in->dyn) s.blocks.push_back(paragraph{"No warnings.", false, false});
   }
@@ -510,10 +536,13 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
     std::string why;
     for (const auto* in : {&a, &b})
       if (!in->dyn)
-        why += fmt::format("{}{} ({}) has no dynamic model", why.empty() ? "" : "; ", in == &a ? "A" : "B", in->input->name);
-    s.blocks.push_back(note{"The dynamics are compared only when both cases are closed-circuit motor drives with a "
-                            "[dynamics] table: " + why + ".",
-                            false});
+        why += fmt::format("{}{} ({}) has no dynamic model", why.empty() ? "" : "; ", in == &a ? "A" : "B",
+                           in->input->name);
+    s.blocks.push_back(
+        note{"The dynamics are compared only when both cases are closed-circuit motor drives with a "
+             "[dynamics] table: " +
+                 why + ".",
+             false});
   }
   return s;
 }
@@ -522,7 +551,8 @@ section appendix_section(const dossier_input& a, const dossier_input& b) {
   section s{"appendix", "Appendix", {}};
   s.blocks.push_back(heading{1, "Appendix"});
   for (const auto* in : {&a, &b}) {
-    s.blocks.push_back(heading{2, fmt::format("{}: the case file as given: {}", in == &a ? "A" : "B", file_name(*in->input))});
+    s.blocks.push_back(heading{
+        2, fmt::format("{}: the case file as given: {}", in == &a ? "A" : "B", file_name(*in->input))});
     s.blocks.push_back(paragraph{in->input->text, false, true});
   }
   return s;
@@ -541,13 +571,14 @@ std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input&
   for (const auto& x : fa) add(x);
   for (const auto& x : fb) add(x);
   // One order whatever the kinds of A and B: the actuator's figures first.
-  static const char* const order[] = {"motor_displacement", "motor_speed", "gear_ratio", "motor_torque",
-                                      "piston_diameter", "rod_diameter"};
+  static const char* const order[] = {"motor_displacement", "motor_speed",     "gear_ratio",
+                                      "motor_torque",       "piston_diameter", "rod_diameter"};
   const auto rank = [](const std::string& key) {
     const auto it = std::find(std::begin(order), std::end(order), key);
     return it == std::end(order) ? std::size(order) : static_cast<std::size_t>(it - std::begin(order));
   };
-  std::stable_sort(out.begin(), out.end(), [&](const key_figure& x, const key_figure& y) { return rank(x.key) < rank(y.key); });
+  std::stable_sort(out.begin(), out.end(),
+                   [&](const key_figure& x, const key_figure& y) { return rank(x.key) < rank(y.key); });
   for (auto& k : out) {
     for (const auto& x : fa)
       if (x.key == k.key) k.a = x.value;
@@ -559,7 +590,8 @@ std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input&
 
 std::vector<std::string> task_differences(const case_file& a, const case_file& b) {
   std::vector<std::string> out;
-  if (a.circuit != b.circuit) out.push_back(fmt::format("circuit: {} vs {}", to_string(a.circuit), to_string(b.circuit)));
+  if (a.circuit != b.circuit)
+    out.push_back(fmt::format("circuit: {} vs {}", to_string(a.circuit), to_string(b.circuit)));
   if (a.actuator != b.actuator)
     out.push_back(fmt::format("actuator: {} vs {}", to_string(a.actuator), to_string(b.actuator)));
   const auto is_task = [](const std::string& field) {
@@ -581,10 +613,14 @@ std::vector<std::string> task_differences(const case_file& a, const case_file& b
     // The same requirement however it is written: "210 rpm" equals "21.99 rad/s" in SI. Words
     // (a motor type) have no SI unit and compare as written.
     bool same = ga && gb;
-    if (same && ga->si_unit.empty() && gb->si_unit.empty()) same = ga->written == gb->written;
-    else if (same) same = ga->si_unit == gb->si_unit && std::abs(ga->si - gb->si) <= 1e-9 * std::max(std::abs(ga->si), std::abs(gb->si));
+    if (same && ga->si_unit.empty() && gb->si_unit.empty())
+      same = ga->written == gb->written;
+    else if (same)
+      same = ga->si_unit == gb->si_unit &&
+             std::abs(ga->si - gb->si) <= 1e-9 * std::max(std::abs(ga->si), std::abs(gb->si));
     if (!same)
-      out.push_back(fmt::format("{}: {} vs {}", field, ga ? ga->written : "not given", gb ? gb->written : "not given"));
+      out.push_back(
+          fmt::format("{}: {} vs {}", field, ga ? ga->written : "not given", gb ? gb->written : "not given"));
   }
   return out;
 }
@@ -600,10 +636,11 @@ std::vector<compared_metric> compared_metrics(const dossier_input& a, const doss
           return x.scenario == run.name && x.model == run.model && x.state == states[k].id;
         });
         if (it == out.end()) {
-          out.push_back({run.name, run.model, states[k].id, states[k].unit, {}, {}, {}, {}, {}, {}, false, false});
+          out.push_back(
+              {run.name, run.model, states[k].id, states[k].unit, {}, {}, {}, {}, {}, {}, false, false});
           it = std::prev(out.end());
         }
-        const auto& met = metrics_of(run, k);
+        const auto& met = state_metrics(run, k);
         const double sc = scale_of(k, *in->input);
         (is_a ? it->in_a : it->in_b) = true;
         (is_a ? it->peak_a : it->peak_b) = met.peak / sc;
@@ -618,7 +655,8 @@ document assemble_comparison(const dossier_input& a, const dossier_input& b, con
   document doc;
   doc.meta.title = fmt::format("Design comparison: {} and {}", a.input->name, b.input->name);
   doc.meta.author = t.title.designer;
-  doc.meta.subject = fmt::format("hstcad {} comparison of {} (A) and {} (B)", a.tool_version, a.input->name, b.input->name);
+  doc.meta.subject =
+      fmt::format("hstcad {} comparison of {} (A) and {} (B)", a.tool_version, a.input->name, b.input->name);
   doc.meta.keywords = "hydrostatic transmission, design comparison, " + a.input->name + ", " + b.input->name;
   doc.meta.case_name = a.input->name + " vs " + b.input->name;
   doc.meta.revision = t.title.revision;
@@ -626,14 +664,22 @@ document assemble_comparison(const dossier_input& a, const dossier_input& b, con
   doc.meta.kind = "design comparison";
   const bool dyn = a.dyn && b.dyn;
   for (const auto& id : t.sections) {
-    if (id == "title") doc.sections.push_back(title_section(a, b, t));
-    else if (id == "requirements") doc.sections.push_back(requirements_section(a, b));
-    else if (id == "components") doc.sections.push_back(components_section(a, b));
-    else if (id == "losses") doc.sections.push_back(losses_section(a, b, t));
-    else if (id == "dynamics" && dyn) doc.sections.push_back(dynamics_section(a, b));
-    else if (id == "transients" && dyn) doc.sections.push_back(transients_section(a, b, t));
-    else if (id == "findings") doc.sections.push_back(findings_section(a, b));
-    else if (id == "appendix") doc.sections.push_back(appendix_section(a, b));
+    if (id == "title")
+      doc.sections.push_back(title_section(a, b, t));
+    else if (id == "requirements")
+      doc.sections.push_back(requirements_section(a, b));
+    else if (id == "components")
+      doc.sections.push_back(components_section(a, b));
+    else if (id == "losses")
+      doc.sections.push_back(losses_section(a, b, t));
+    else if (id == "dynamics" && dyn)
+      doc.sections.push_back(dynamics_section(a, b));
+    else if (id == "transients" && dyn)
+      doc.sections.push_back(transients_section(a, b, t));
+    else if (id == "findings")
+      doc.sections.push_back(findings_section(a, b));
+    else if (id == "appendix")
+      doc.sections.push_back(appendix_section(a, b));
   }
   return doc;
 }
