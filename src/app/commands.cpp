@@ -150,9 +150,7 @@ dossier_files compute_dossier(const dossier_options& o) {
   const report::document doc = report::assemble(input_of(k), k.tpl);
   dossier_files out;
   out.case_name = k.r.input.name;
-  json j = results_json(k.r);
-  if (k.dyn) j["dynamics"] = dynamics_json(*k.dyn);
-  out.files.emplace_back("results.json", j.dump(2) + "\n");
+  out.files.emplace_back("results.json", results_json(k.r, k.dyn ? &*k.dyn : nullptr).dump(2) + "\n");
   out.files.emplace_back("losses.csv", losses_csv(k.r));
   if (k.dyn) out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
   out.pages = render_document(doc, k.tpl, o.render_threads, out.files);
@@ -206,9 +204,7 @@ simulate_run compute_simulation(const simulate_options& o) {
 void run_simulate(const simulate_options& o, std::ostream& out) {
   const simulate_run r = compute_simulation(o);
   const std::string dir = (std::filesystem::path(o.out) / r.design.input.name).string();
-  json j = results_json(r.design);
-  j["dynamics"] = dynamics_json(r.dyn);
-  write_atomically(dir, {{"results.json", j.dump(2) + "\n"},
+  write_atomically(dir, {{"results.json", results_json(r.design, &r.dyn).dump(2) + "\n"},
                          {"losses.csv", losses_csv(r.design)},
                          {"transients.csv", transients_csv(r.dyn)}});
   out << dynamics_summary(r.dyn);

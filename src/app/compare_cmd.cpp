@@ -12,19 +12,12 @@ namespace hstcad::app {
 
 namespace {
 
-/// A design's figures in comparison.json: the value, or null where the design has none.
-json value_or_null(const std::optional<double>& v) {
-  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
-}
-
 json case_json(const dossier_case& k) {
   json j;
   j["case"] = k.r.input.name;
   j["file"] = k.r.input.path;
   j["sha256"] = k.case_sha256;
-  json r = results_json(k.r);
-  if (k.dyn) r["dynamics"] = dynamics_json(*k.dyn);
-  j["results"] = std::move(r);
+  j["results"] = results_json(k.r, k.dyn ? &*k.dyn : nullptr);
   return j;
 }
 
@@ -82,8 +75,8 @@ dossier_files compute_comparison(const compare_options& o) {
     figures.push_back({{"key", k.key},
                        {"label", k.label},
                        {"unit", k.unit},
-                       {"a", value_or_null(k.a)},
-                       {"b", value_or_null(k.b)}});
+                       {"a", number_or_null(k.a)},
+                       {"b", number_or_null(k.b)}});
   j["key_figures"] = std::move(figures);
   json metrics = json::array();
   for (const auto& m : report::compared_metrics(a, b))
@@ -91,12 +84,12 @@ dossier_files compute_comparison(const compare_options& o) {
                        {"model", m.model},
                        {"state", m.state},
                        {"unit", m.unit},
-                       {"peak_a", value_or_null(m.peak_a)},
-                       {"peak_b", value_or_null(m.peak_b)},
-                       {"overshoot_pct_a", value_or_null(m.overshoot_a)},
-                       {"overshoot_pct_b", value_or_null(m.overshoot_b)},
-                       {"settling_time_s_a", value_or_null(m.settling_a)},
-                       {"settling_time_s_b", value_or_null(m.settling_b)}});
+                       {"peak_a", number_or_null(m.peak_a)},
+                       {"peak_b", number_or_null(m.peak_b)},
+                       {"overshoot_pct_a", number_or_null(m.overshoot_a)},
+                       {"overshoot_pct_b", number_or_null(m.overshoot_b)},
+                       {"settling_time_s_a", number_or_null(m.settling_a)},
+                       {"settling_time_s_b", number_or_null(m.settling_b)}});
   j["transient_metrics"] = std::move(metrics);
   out.files.emplace_back("comparison.json", j.dump(2) + "\n");
   out.pages = render_document(doc, ka.tpl, o.common.render_threads, out.files);

@@ -9,10 +9,20 @@
 
 namespace hstcad::app {
 
+json number_or_null(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+}
+
+json results_json(const design_run& r, const dynamics::dynamics_result* dyn) {
+  json j = results_json(r);
+  if (dyn) j["dynamics"] = dynamics_json(*dyn);
+  return j;
+}
+
 namespace {
 
 /// A number for JSON: null when not finite (JSON has no NaN).
-json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json num(double x) { return number_or_null(x); }
 
 /// Appends ",x" to a CSV row: 9 significant digits, or an empty cell when x is not finite, so that
 /// no "nan" or "inf" reaches a spreadsheet or a parser.
@@ -265,8 +275,6 @@ json matrix_json(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-json opt(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
-
 json model_json(const dynamics::model_analysis& m) {
   json re = json::array(), im = json::array();
   for (const auto& e : m.eigenvalues) {
@@ -279,8 +287,8 @@ json model_json(const dynamics::model_analysis& m) {
           {"eigenvalues_re", re},
           {"eigenvalues_im", im},
           {"oscillatory", m.oscillatory},
-          {"natural_frequency_rad_s", opt(m.omega_n)},
-          {"damping_ratio", opt(m.zeta)},
+          {"natural_frequency_rad_s", number_or_null(m.omega_n)},
+          {"damping_ratio", number_or_null(m.zeta)},
           {"appendix_b", {{"natural_frequency_rad_s", num(m.estimate.omega_0)}, {"damping_ratio", num(m.estimate.zeta)}}},
           {"discrete", {{"step_size_s", m.dm.T}, {"g", matrix_json(m.dm.G)}, {"h", matrix_json(m.dm.H)},
                         {"q", matrix_json(m.dm.Q)}}}};
@@ -291,10 +299,10 @@ json metrics_json(const dynamics::signal_metrics& m) {
           {"peak_time_s", num(m.peak_time)},
           {"final", num(m.final)},
           {"steady_state", num(m.steady_state)},
-          {"overshoot_pct", opt(m.overshoot_pct)},
-          {"rise_time_s", opt(m.rise_time)},
+          {"overshoot_pct", number_or_null(m.overshoot_pct)},
+          {"rise_time_s", number_or_null(m.rise_time)},
           {"settled", m.settled},
-          {"settling_time_s", opt(m.settling_time)}};
+          {"settling_time_s", number_or_null(m.settling_time)}};
 }
 
 }  // namespace

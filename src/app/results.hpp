@@ -2,6 +2,7 @@
 // each key name) and losses.csv.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,12 @@ json results_json(const design_run& r);
 
 /// The /dynamics part of results.json.
 json dynamics_json(const dynamics::dynamics_result& r);
+
+/// The whole results.json: the design's parts, and /dynamics when `dyn` is not null.
+json results_json(const design_run& r, const dynamics::dynamics_result* dyn);
+
+/// A number for JSON, or null when it is absent or not finite (JSON has no NaN).
+json number_or_null(const std::optional<double>& v);
 
 /// transients.csv: t and the three deviations of every run, SI, one column per run and state.
 std::string transients_csv(const dynamics::dynamics_result& r);
