@@ -51,6 +51,17 @@ void handle_signals() {
   }).detach();
 }
 
+/// The options of every command that writes dossiers: the catalogue directory, a template over the
+/// default one, and the PNG resolution (the template's unless given).
+void add_rendering_options(CLI::App* cmd, hstcad::app::dossier_options& o) {
+  o.catalogues = hstcad::app::default_catalogues();
+  o.templates_dir = hstcad::app::default_templates();
+  cmd->add_option("--catalogues", o.catalogues, "catalogue directory")->capture_default_str();
+  cmd->add_option("--template", o.template_path, "template over templates/default.toml");
+  cmd->add_option("--png-dpi", o.png_dpi, "resolution of the PNG pages (default: the template's, 150)")
+      ->check(CLI::Range(30.0, 600.0));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,18 +84,12 @@ int main(int argc, char** argv) {
   design->footer(exit_codes_help);
 
   hstcad::app::dossier_options xopt;
-  xopt.catalogues = hstcad::app::default_catalogues();
-  xopt.templates_dir = hstcad::app::default_templates();
   std::vector<std::string> dossier_cases;
-  double png_dpi = 0;
   auto* dossier = app.add_subcommand(
       "dossier", "write the design dossier of each case: PDF, PNG pages, SVG figures and the results files");
   dossier->add_option("cases", dossier_cases, "case files (TOML)")->required();
-  dossier->add_option("--catalogues", xopt.catalogues, "catalogue directory")->capture_default_str();
   dossier->add_option("--out", xopt.out, "output root; each dossier goes to OUT/<case>/")->capture_default_str();
-  dossier->add_option("--template", xopt.template_path, "template over templates/default.toml");
-  dossier->add_option("--png-dpi", png_dpi, "resolution of the PNG pages (default: the template's, 150)")
-      ->check(CLI::Range(30.0, 600.0));
+  add_rendering_options(dossier, xopt);
   dossier->add_flag("--date-today", xopt.date_today,
                     "date the dossier by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
   dossier->footer(exit_codes_help);
@@ -101,25 +106,17 @@ int main(int argc, char** argv) {
   simulate->footer(exit_codes_help);
 
   hstcad::app::batch_options bopt;
-  bopt.dossier.catalogues = hstcad::app::default_catalogues();
-  bopt.dossier.templates_dir = hstcad::app::default_templates();
-  double batch_dpi = 0;
   auto* batch = app.add_subcommand(
       "batch", "write the dossier of every case of directories or files, in parallel, with an archive index");
   batch->add_option("inputs", bopt.inputs, "case files or directories of them (*.toml)")->required();
   batch->add_option("--out", bopt.dossier.out, "output root: OUT/<case>/, OUT/index.csv, OUT/index.pdf")
       ->capture_default_str();
-  batch->add_option("--catalogues", bopt.dossier.catalogues, "catalogue directory")->capture_default_str();
-  batch->add_option("--template", bopt.dossier.template_path, "template over templates/default.toml");
-  batch->add_option("--png-dpi", batch_dpi, "resolution of the PNG pages")->check(CLI::Range(30.0, 600.0));
+  add_rendering_options(batch, bopt.dossier);
   batch->add_option("-j,--jobs", bopt.jobs, "cases in parallel (default: the cores)")->check(CLI::Range(1u, 256u));
   batch->add_flag("--force", bopt.force, "render every case, also those whose inputs did not change");
   batch->footer(exit_codes_help);
 
   hstcad::app::compare_options popt;
-  popt.common.catalogues = hstcad::app::default_catalogues();
-  popt.common.templates_dir = hstcad::app::default_templates();
-  double compare_dpi = 0;
   auto* compare = app.add_subcommand(
       "compare", "write one dossier setting two designs of the same task side by side (cf. thesis Table 5.1)");
   compare->add_option("case_a", popt.case_a, "case file of design A (TOML)")->required();
@@ -127,9 +124,7 @@ int main(int argc, char** argv) {
   compare->add_option("--out", popt.common.out, "output root; the comparison goes to OUT/<a>-vs-<b>/")
       ->capture_default_str();
   compare->add_option("--name", popt.name, "folder under OUT instead of <a>-vs-<b>");
-  compare->add_option("--catalogues", popt.common.catalogues, "catalogue directory")->capture_default_str();
-  compare->add_option("--template", popt.common.template_path, "template over templates/default.toml");
-  compare->add_option("--png-dpi", compare_dpi, "resolution of the PNG pages")->check(CLI::Range(30.0, 600.0));
+  add_rendering_options(compare, popt.common);
   compare->add_flag("--date-today", popt.common.date_today,
                     "date the comparison by the clock when neither case, the template nor SOURCE_DATE_EPOCH does");
   compare->footer(exit_codes_help);
@@ -170,7 +165,6 @@ int main(int argc, char** argv) {
       if (!sweep.empty()) dopt.sweep = sweep;
       hstcad::app::run_design(dopt, std::cout);
     } else if (*dossier) {
-      if (png_dpi > 0) xopt.png_dpi = png_dpi;
       // Every case is attempted; the exit code is the worst of them.
       int worst = 0;
       for (const auto& c : dossier_cases) {
@@ -190,7 +184,6 @@ int main(int argc, char** argv) {
       }
       return worst;
     } else if (*batch) {
-      if (batch_dpi > 0) bopt.dossier.png_dpi = batch_dpi;
       const bool tty = ::isatty(STDERR_FILENO) == 1;
       const auto entries = hstcad::app::run_batch(bopt, tty ? std::cerr : std::cout, tty);
       int worst = 0, failed = 0;
@@ -202,7 +195,6 @@ int main(int argc, char** argv) {
                 << bopt.dossier.out << "/index.pdf\n";
       return worst;
     } else if (*compare) {
-      if (compare_dpi > 0) popt.common.png_dpi = compare_dpi;
       hstcad::app::run_compare(popt, std::cout);
     } else if (*simulate) {
       if (!step.empty()) sopt.step = step;
