@@ -132,6 +132,14 @@ void set_palette_colour(cairo_t* cr, int i) {
   cairo_set_source_rgb(cr, ((c >> 16) & 0xFF) / 255.0, ((c >> 8) & 0xFF) / 255.0, (c & 0xFF) / 255.0);
 }
 
+/// Strokes the current path in a series' colour, dash and width: its line and its legend swatch.
+void stroke_as(cairo_t* cr, const report::series& sr) {
+  set_palette_colour(cr, sr.color);
+  set_dash(cr, sr.style);
+  cairo_set_line_width(cr, std::max(sr.width_pt, 0.1) * mm_per_pt);
+  cairo_stroke(cr);
+}
+
 void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report::plot_geometry& g,
                const report::styles& s) {
   const report::font& small = s.small;
@@ -175,10 +183,7 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
     const report::box margin{a.x - 2, a.y - 2, a.w + 4, a.h + 4};
     for (const auto& sr : p->lines) {
       series_path(cr, sr, m, margin);
-      set_palette_colour(cr, sr.color);
-      set_dash(cr, sr.style);
-      cairo_set_line_width(cr, std::max(sr.width_pt, 0.1) * mm_per_pt);
-      cairo_stroke(cr);
+      stroke_as(cr, sr);
     }
     cairo_set_dash(cr, nullptr, 0, 0);
     // Limit lines: dashed dark red across the area.
@@ -296,10 +301,7 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
         const double yc = top + (static_cast<double>(i % rows) + 0.5) * entry_h;
         cairo_move_to(cr, x0, yc);
         cairo_line_to(cr, x0 + swatch_mm, yc);
-        set_palette_colour(cr, sr.color);
-        set_dash(cr, sr.style);
-        cairo_set_line_width(cr, std::max(sr.width_pt, 0.1) * mm_per_pt);
-        cairo_stroke(cr);
+        stroke_as(cr, sr);
         cairo_set_dash(cr, nullptr, 0, 0);
         cairo_set_source_rgb(cr, 0, 0, 0);
         te.draw(cr, x0 + swatch_mm + legend_gap_mm, yc - th / 2, sr.label, small);
