@@ -9,6 +9,11 @@ function(hstcad_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:hstcad_test_main>)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Catch2::Catch2)
+  # GCC 12 reports "literal" + std::string as overlapping memcpy (GCC bug 105329) wherever its
+  # inliner happens to look; the tests build such strings throughout.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${name} PRIVATE -Wno-restrict)
+  endif()
   target_compile_definitions(${name} PRIVATE
     HSTCAD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"

@@ -11,10 +11,15 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "support.hpp"
 
 using namespace hstcad;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
+
+using hstcad::test::read_text;
+using hstcad::test::edit;
+using hstcad::test::line_of;
 
 namespace {
 
@@ -22,35 +27,12 @@ namespace fs = std::filesystem;
 
 constexpr double pi = 3.14159265358979323846;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("test setup: cannot read " + path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string example_path(const std::string& name) { return std::string(HSTCAD_EXAMPLES) + "/" + name; }
 std::string example(const std::string& name) { return read_text(example_path(name)); }
 std::string ex1() { return example("ex1-cylinder.toml"); }
 std::string hst2() { return example("hst-design2.toml"); }
 
-/// `text` with its one occurrence of `from` replaced by `to`.
-std::string edit(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos)
-    throw std::logic_error("test setup: \"" + from + "\" is not in the text exactly once");
-  return text.replace(at, from.size(), to);
-}
-
-/// 1-based line and column where `needle` (which occurs once) starts in `text`.
-int line_of(const std::string& text, const std::string& needle) {
-  const auto at = text.find(needle);
-  if (at == std::string::npos) throw std::logic_error("test setup: \"" + needle + "\" not found");
-  int line = 1;
-  for (std::size_t i = 0; i < at; ++i) line += text[i] == '\n';
-  return line;
-}
+/// 1-based column where `needle` (which occurs once) starts in `text`.
 int column_of(const std::string& text, const std::string& needle) {
   const auto at = text.find(needle);
   if (at == std::string::npos) throw std::logic_error("test setup: \"" + needle + "\" not found");

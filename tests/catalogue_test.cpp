@@ -13,24 +13,19 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "support.hpp"
 
 using namespace hstcad;
 using namespace hstcad::catalogue;
 using Catch::Matchers::Contains;
+
+using hstcad::test::read_text;
 
 namespace {
 
 namespace fs = std::filesystem;
 
 constexpr double pi = 3.14159265358979323846;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("test setup: cannot read " + path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 const std::string relief_header = "id,ng,max_pressure_bar,max_flow_l_min,source\n";
 const std::string motor_header =

@@ -12,41 +12,22 @@
 #include "casefile/case_file.hpp"
 #include "core/error.hpp"
 #include "units/units.hpp"
+#include "support.hpp"
 
 using namespace hstcad;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
+using hstcad::test::read_text;
+using hstcad::test::edit;
+using hstcad::test::line_of;
+
 namespace {
 
 namespace dim = units::dim;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("test setup: cannot read " + path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string hst1() { return read_text(std::string(HSTCAD_EXAMPLES) + "/hst-design1.toml"); }
 
-/// `text` with its one occurrence of `from` replaced by `to`.
-std::string edit(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos)
-    throw std::logic_error("test setup: \"" + from + "\" is not in the text exactly once");
-  return text.replace(at, from.size(), to);
-}
-
-/// 1-based line of the one occurrence of `needle` in `text`.
-int line_of(const std::string& text, const std::string& needle) {
-  const auto at = text.find(needle);
-  if (at == std::string::npos) throw std::logic_error("test setup: \"" + needle + "\" not found");
-  int line = 1;
-  for (std::size_t i = 0; i < at; ++i) line += text[i] == '\n';
-  return line;
-}
 
 /// The problems parse_case reports for `text` (as the case fuzzer calls it); fails if none.
 std::vector<problem> case_problems(const std::string& text) {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace hstcad::test {
@@ -46,6 +47,32 @@ inline std::string read(const fs::path& p) {
 
 inline void write(const fs::path& p, const std::string& bytes) {
   std::ofstream(p, std::ios::binary) << bytes;
+}
+
+/// The bytes of a file the test needs (an example, a fixture); a missing one stops the test.
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("test setup: cannot read " + path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// `text` with its one occurrence of `from` replaced by `to`.
+inline std::string edit(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos)
+    throw std::logic_error("test setup: \"" + from + "\" is not in the text exactly once");
+  return text.replace(at, from.size(), to);
+}
+
+/// 1-based line of the one occurrence of `needle` in `text`.
+inline int line_of(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  if (at == std::string::npos) throw std::logic_error("test setup: \"" + needle + "\" not found");
+  int line = 1;
+  for (std::size_t i = 0; i < at; ++i) line += text[i] == '\n';
+  return line;
 }
 
 /// A path or word quoted for /bin/sh.
