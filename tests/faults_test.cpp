@@ -492,6 +492,24 @@ TEST_CASE("a full disk during batch fails each case with exit 3 and keeps its do
 
 // --- Output folders that cannot be written ---------------------------------------------------------
 
+/// LSAN_OPTIONS for a child that runs as another user, with the suppressions file (tests/lsan.supp
+/// under scripts/test --sanitize) copied into `dir`: a clone in a private temp folder is not
+/// readable by that user, and the sanitizer would fail the run at exit. Empty when not sanitized.
+std::vector<std::string> sanitizer_env_readable_in(const fs::path& dir) {
+  const char* v = std::getenv("LSAN_OPTIONS");
+  if (!v) return {};
+  std::string options = v;
+  const std::string key = "suppressions=";
+  const auto at = options.find(key);
+  if (at == std::string::npos) return {};
+  const auto from = at + key.size();
+  const auto to = std::min(options.find(':', from), options.size());
+  const auto copy = dir / "lsan.supp";
+  fs::copy_file(options.substr(from, to - from), copy, fs::copy_options::overwrite_existing);
+  options.replace(from, to - from, copy.string());
+  return {"LSAN_OPTIONS=" + options};
+}
+
 TEST_CASE("an output folder the user may not write gives exit 3 and Permission denied for design, dossier and batch") {
   // Root writes through any mode bits, so as root the child becomes nobody (65534). Everything it
   // reads is copied into a folder under /tmp that nobody may read.
@@ -508,7 +526,9 @@ TEST_CASE("an output folder the user may not write gives exit 3 and Permission d
   const auto dir = out / "hst-design1";
   const auto as = [&](std::vector<std::string> args) {
     args.insert(args.end(), {"--catalogues", (t.path / "catalogues").string()});
-    launch l{std::move(args), {"HSTCAD_TEMPLATES=" + (t.path / "templates").string()}};
+    std::vector<std::string> env = sanitizer_env_readable_in(t.path);
+    env.push_back("HSTCAD_TEMPLATES=" + (t.path / "templates").string());
+    launch l{std::move(args), std::move(env)};
     l.binary = bin.string();
     return l;
   };
