@@ -37,7 +37,7 @@ endif()
 set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 
 # One library per module; dependencies point one way:
-# core -> units -> catalogue -> casefile -> design -> losses -> review, dynamics -> report -> render -> app.
+# core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> report -> render -> app.
 add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp src/core/files.cpp)
 add_library(hstcad::core ALIAS hstcad_core)
 target_include_directories(hstcad_core PUBLIC src)
@@ -63,14 +63,15 @@ add_library(hstcad_losses src/losses/losses.cpp)
 add_library(hstcad::losses ALIAS hstcad_losses)
 target_link_libraries(hstcad_losses PUBLIC hstcad::design)
 
-add_library(hstcad_review src/review/review.cpp)
-add_library(hstcad::review ALIAS hstcad_review)
-target_link_libraries(hstcad_review PUBLIC hstcad::losses)
-
 add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
   src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen)
+
+# The review looks at everything computed before it: the design and losses, and the dynamics.
+add_library(hstcad_review src/review/review.cpp src/review/dynamics_review.cpp)
+add_library(hstcad::review ALIAS hstcad_review)
+target_link_libraries(hstcad_review PUBLIC hstcad::losses hstcad::dynamics)
 
 add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
   src/report/assemble.cpp src/report/compare.cpp)

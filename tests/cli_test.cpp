@@ -174,7 +174,9 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   const std::string header = csv.substr(0, csv.find('\n'));
   CHECK(std::count(header.begin(), header.end(), ',') == 30);
   CHECK(header.rfind("t_s,u +10 % U_m / uncompensated: speed_rad_s,", 0) == 0);
-  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 1001);  // 1 s at 1 ms, both ends
+  // Design 2's slowest pole has σ = ζ·ω_n = 0.104 × 8.24 = 0.857 1/s: six time constants are
+  // 7.0 s, rounded up to 10 s, which settles every run; 10 s at 1 ms, both ends.
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 10001);
 }
 
 TEST_CASE("simulate refuses a cylinder case and a bad step size") {

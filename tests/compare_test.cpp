@@ -70,11 +70,13 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
           Approx(figure(j, "hydraulic_power")[side].get<double>() / eta).epsilon(1e-9));
   }
 
-  // The overlaid runs span the same time: design 1's slow pump control (τ_p = 0.3 s) gives 3 s
-  // runs, and design 2's (τ_p = 0.1 s, 1 s alone) are lengthened to match.
+  // The overlaid runs span the same time. Each design alone runs six time constants of its
+  // slowest pole, rounded up to 1-2-5: design 1's uncompensated pair −1.25 ± 13.25j 1/s gives
+  // 6/1.25 = 4.8 → 5 s; design 2's ω_n = 8.24 rad/s, ζ = 0.104 (σ = 0.857 1/s) gives 7.0 → 10 s.
+  // Design 1's runs are lengthened to design 2's.
   for (const char* side : {"a", "b"})
     for (const auto& run : j[side]["results"]["dynamics"]["runs"])
-      CHECK(run["duration_s"].get<double>() == Approx(3));
+      CHECK(run["duration_s"].get<double>() == Approx(10));
 
   // The speed is compared at the load: the motor's deviation divided by N.
   int matched = 0;
@@ -85,7 +87,7 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
       for (const auto& run : j[side]["results"]["dynamics"]["runs"])
         if (run["name"] == m["scenario"] && run["model"] == m["model"]) {
           CHECK(m[std::string("peak_") + side].get<double>() ==
-                Approx(run["metrics"]["speed"]["peak"].get<double>() / N).epsilon(1e-12));
+                Approx(run["metrics"]["speed"]["peak_rad_s"].get<double>() / N).epsilon(1e-12));
           ++matched;
         }
     }

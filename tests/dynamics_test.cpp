@@ -14,6 +14,7 @@
 #include "catalogue/catalogue.hpp"
 #include "core/error.hpp"
 #include "dynamics/runs.hpp"
+#include "review/dynamics_review.hpp"
 
 using namespace hstcad;
 using std::numbers::pi;
@@ -249,7 +250,8 @@ models = ["compensated"]
   CHECK(s.r.runs[0].model == "compensated");
   CHECK(s.r.runs[0].du == Approx(0.2 * 0.467));
   CHECK(s.r.runs[0].dm == Approx(-0.1 * 6.5));
-  CHECK(s.r.runs[0].duration == Approx(1.0));  // τ_p = 0.1 s < 0.2 s: 1 s by default
+  // Compensated only: the slowest pole is the pair's −9.833 1/s, 6/9.833 = 0.61 s → 1 s.
+  CHECK(s.r.runs[0].duration == Approx(1.0));
 }
 
 TEST_CASE("the thesis's conclusions i and ii hold on both designs") {
@@ -325,4 +327,164 @@ TEST_CASE("a case without a dynamics table cannot be simulated and says what is 
   std::string text = example_text("hst-design1.toml");
   text = text.substr(0, text.find("[dynamics]"));
   REQUIRE_THROWS_WITH(sim(text), Catch::Matchers::Contains("missing table [dynamics]"));
+}
+
+// --- Limits of the linear model, durations, steps -----------------------------------------------
+
+namespace {
+const dynamics::limit_crossing* crossing(const dynamics::run_result& r, dynamics::limit_kind k) {
+  for (const auto& x : r.limits)
+    if (x.limit == k) return &x;
+  return nullptr;
+}
+std::string scenario(const std::string& name, const std::string& body) {
+  return fmt::format("\n[[dynamics.scenario]]\nname = \"{}\"\n{}\n", name, body);
+}
+}  // namespace
+
+TEST_CASE("a +60 % current step on design 1 crosses the pump's flow and current limits at the hand-derived times") {
+  // Design 1: U_m = 0.473 A, so Δu = 0.2838 A. Uncompensated, q_p is a first-order lag of the
+  // current alone (a31 = a32 = 0, eq. 4.22): q_p(t) = K_s·K_q·Δu·(1 − e^{−t/τ_p}).
+  const sim s(example_text("hst-design1.toml") + scenario("big", "current = \"60 %\"\nmodels = [\"uncompensated\"]"));
+  const auto& st = s.r.setup;
+  const auto& r = run(s.r, "big", "uncompensated");
+  const double Ks = 0.66987, Kq = 4.6954e-3, tau = 0.3, du = 0.6 * 0.473;
+  // Q_0 = D_m·Ω_0/η_v = 4.7428e-5 × 16 / 0.9; Q_p,max = 54.8 cm³/rev × 1450 rpm × 0.95.
+  const double Q0 = 4.7428e-5 * 16 / 0.9, Qmax = 54.8e-6 * 1450 / 60 * 0.95;
+  CHECK(st.op.Q_0 == Approx(Q0).epsilon(1e-4));
+  CHECK(st.Q_pump_max == Approx(Qmax).epsilon(1e-4));
+  const double t_star = -tau * std::log(1 - (Qmax - Q0) / (Ks * Kq * du));
+  const auto* q = crossing(r, dynamics::limit_kind::pump_flow_max);
+  REQUIRE(q);
+  CHECK(q->first_time >= t_star - 1e-3);
+  CHECK(q->first_time <= t_star + 2e-3);
+  // U_0 + Δu = 0.2681 + 0.2838 A against the range I_max − I_0 = 0.4 A: from the start.
+  const auto* u = crossing(r, dynamics::limit_kind::control_current_range);
+  REQUIRE(u);
+  CHECK(u->first_time == 0.0);
+  CHECK(u->extreme == Approx(st.op.U_0 + du).epsilon(1e-9));
+  CHECK(u->bound == Approx(0.4).epsilon(1e-9));
+  CHECK(crossing(r, dynamics::limit_kind::motor_speed_reversed) == nullptr);
+  // The findings name the scenario, the limits and the time after which the response is not physical.
+  const auto f = review::review_dynamics(s.r);
+  bool found = false;
+  for (const auto& x : f)
+    if (x.code == "linear-limit-crossed" && x.message.find("“big”") != std::string::npos) {
+      found = true;
+      CHECK_THAT(x.message, Catch::Contains("pump_flow_max") && Catch::Contains("control_current_range") &&
+                                Catch::Contains("not physical"));
+    }
+  CHECK(found);
+}
+
+TEST_CASE("a -90 % current step reverses the pump flow and the motor, and a small step crosses nothing") {
+  const sim s(example_text("hst-design1.toml") + scenario("down", "current = \"-90 %\"") +
+              scenario("small", "current = \"1 %\""));
+  const double Ks = 0.66987, Kq = 4.6954e-3, tau = 0.3, du = -0.9 * 0.473;
+  const double Q0 = 4.7428e-5 * 16 / 0.9;
+  const auto& r = run(s.r, "down", "uncompensated");
+  // Q_0 + K_s·K_q·Δu·(1 − e^{−t/τ_p}) = 0 at t = −τ_p·ln(1 − Q_0/(K_s·K_q·|Δu|)).
+  const double t_rev = -tau * std::log(1 - Q0 / (Ks * Kq * -du));
+  const auto* q = crossing(r, dynamics::limit_kind::pump_flow_reversed);
+  REQUIRE(q);
+  CHECK(q->first_time == Approx(t_rev).margin(2e-3));
+  // Steady state ω = K_s·K_q·η_v·Δu/D_m = −25.0 rad/s below Ω_0 = 16 rad/s: the motor reverses.
+  CHECK(Ks * Kq * 0.9 * du / 4.7428e-5 < -16);
+  CHECK(crossing(r, dynamics::limit_kind::motor_speed_reversed) != nullptr);
+  CHECK(crossing(r, dynamics::limit_kind::inlet_pressure_below_zero) != nullptr);
+  // U_0 − 0.4257 A < 0: below the control range from the start.
+  const auto* u = crossing(r, dynamics::limit_kind::control_current_range);
+  REQUIRE(u);
+  CHECK(u->extreme < 0);
+  for (const char* model : {"uncompensated", "compensated"}) CHECK(run(s.r, "small", model).limits.empty());
+}
+
+TEST_CASE("a scenario without a duration runs until both models have settled, from six time constants of the slowest pole") {
+  // Design 1: the slowest pole is the uncompensated pair's real part −1.25 1/s: 6/1.25 = 4.8 s,
+  // rounded up to 5 s, settles every default run.
+  const sim s(example_text("hst-design1.toml"));
+  for (const auto& r : s.r.runs) {
+    INFO(r.name << " " << r.model);
+    CHECK(r.duration == Approx(5.0));
+    CHECK_FALSE(r.duration_given);
+    CHECK(r.settled());
+  }
+  CHECK(dynamics::round_up_125(4.8) == 5.0);
+  CHECK(dynamics::round_up_125(0.61) == 1.0);
+  CHECK(dynamics::round_up_125(12.0) == 20.0);
+  CHECK(dynamics::round_up_125(2.0) == 2.0);
+}
+
+TEST_CASE("a slow, lightly damped drive gets runs long enough to settle") {
+  // 100 times the inertia: the pair's σ = B/(2J) drops to about 0.0125 1/s (B/J dominates the
+  // uncompensated damping of design 1): 6/0.0125 = 480 s → 500 s, within the 1000 s cap at 1 ms.
+  const std::string text = with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"1 ms\"\ninertia = \"800 kg*m2\"");
+  const sim s(text);
+  double sigma = 1e9;
+  for (const auto* m : {&s.r.uncompensated, &s.r.compensated})
+    for (const auto& e : m->eigenvalues) sigma = std::min(sigma, -e.real());
+  CHECK(sigma < 0.05);
+  for (const auto& r : s.r.runs) {
+    INFO(r.name << " " << r.model << " " << r.duration);
+    CHECK(r.settled());
+    CHECK(r.duration >= dynamics::round_up_125(6 / sigma) - 1e-9);
+    CHECK(r.duration <= s.r.duration_cap);
+  }
+}
+
+TEST_CASE("a given duration that ends unsettled is kept, and the finding names a duration that settles it") {
+  const sim s(example_text("hst-design1.toml") + scenario("short", "current = \"10 %\"\nduration = \"0.5 s\""));
+  const auto& r = run(s.r, "short", "uncompensated");
+  CHECK(r.duration == Approx(0.5));
+  CHECK(r.duration_given);
+  CHECK_FALSE(r.settled());
+  REQUIRE(r.settles_within);
+  // Doublings of 0.5 s: the uncompensated speed settles after 2.03 s (5 s run), so 4 s is the first.
+  CHECK(*r.settles_within == Approx(4.0));
+  bool found = false;
+  for (const auto& f : review::review_dynamics(s.r))
+    if (f.code == "run-not-settled" && f.message.find("“short” (uncompensated") != std::string::npos) {
+      found = true;
+      CHECK_THAT(f.message, Catch::Contains("given duration of 0.5 s") && Catch::Contains("4 s settles it"));
+    }
+  CHECK(found);
+}
+
+TEST_CASE("a step size that gives fewer than 20 samples per period is a finding") {
+  // The uncompensated pair's ω_d = 13.25 rad/s: period 0.474 s; at 30 ms that is 15.8 samples.
+  const sim s(with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"30 ms\""));
+  REQUIRE(s.r.samples_per_period);
+  CHECK(*s.r.samples_per_period == Approx(2 * std::numbers::pi / (13.25 * 0.03)).epsilon(1e-3));
+  bool found = false;
+  for (const auto& f : review::review_dynamics(s.r)) found = found || f.code == "coarse-step-size";
+  CHECK(found);
+  const sim fine(example_text("hst-design1.toml"));
+  for (const auto& f : review::review_dynamics(fine.r)) CHECK(f.code != "coarse-step-size");
+}
+
+TEST_CASE("absolute steps beyond ten times their basis or below round-off are refused naming the scenario key") {
+  const std::string base = example_text("hst-design1.toml");
+  REQUIRE_THROWS_WITH(sim(base + scenario("huge", "current = \"1e307 A\"")),
+                      Catch::Contains("dynamics.scenario[0].current: 1e+307 A: a step may be at most 10 times U_m"));
+  REQUIRE_THROWS_WITH(sim(base + scenario("tiny", "current = \"1e-320 A\"")),
+                      Catch::Contains("dynamics.scenario[0].current") && Catch::Contains("must be at least 1e-06"));
+  REQUIRE_THROWS_WITH(sim(base + scenario("t", "torque = \"1e9 N*m\"")),
+                      Catch::Contains("dynamics.scenario[0].torque: 1e+09 N*m: a step may be at most 10 times"));
+  // Within the bounds: 10 × U_m is allowed.
+  CHECK_NOTHROW(sim(base + scenario("ok", "current = \"4.7 A\"\nduration = \"1 s\"")));
+}
+
+TEST_CASE("an operating speed the pump cannot deliver is an error naming the key") {
+  // Design 1's pump gives 75.49 L/min at full swivel; 30 rad/s needs 4.7428e-5 × 30/0.9 = 94.9 L/min.
+  REQUIRE_THROWS_WITH(sim(with(example_text("hst-design1.toml"), "operating_speed = \"16 rad/s\"",
+                               "operating_speed = \"30 rad/s\"")),
+                      Catch::Contains("dynamics.operating_speed") && Catch::Contains("above the flow of pump"));
+}
+
+TEST_CASE("the thesis's U_m of design 1 lies above the pump's control range, which the review says") {
+  // U_m = 0.473 A (Table 5.1) against I_max − I_0 = 0.4 A of the pump's control data.
+  const sim s(example_text("hst-design1.toml"));
+  bool found = false;
+  for (const auto& f : review::review_dynamics(s.r)) found = found || f.code == "basis-current-out-of-range";
+  CHECK(found);
 }

@@ -851,16 +851,19 @@ TEST_CASE("a step just below design 1's stability limit writes null metrics to r
   const std::string text = slurp(dir / "results.json");
   CHECK(non_finite_words(text).empty());
   const auto j = nlohmann::json::parse(text);
-  int unsettled = 0;
   for (const auto& run : j["dynamics"]["runs"]) {
     CHECK(run["step_size_s"].get<double>() == Approx(0.066));
     for (const auto& [state, m] : run["metrics"].items()) {
       INFO(run["name"] << " " << run["model"] << " " << state);
-      CHECK(m["settled"].get<bool>() != m["settling_time_s"].is_null());
-      unsettled += !m["settled"].get<bool>();
+      // A settling time exactly when settled, except for a state with no response at all.
+      CHECK((m["settled"].get<bool>() && !m["negligible"].get<bool>()) != m["settling_time_s"].is_null());
     }
   }
-  CHECK(unsettled > 0);  // the step is coarse enough that some signals never settle
+  // The step is too coarse for the oscillation: 2π/(13.25 rad/s × 0.066 s) = 7.2 samples per
+  // period of the uncompensated pair, fewer than 20.
+  bool coarse = false;
+  for (const auto& f : j["findings"]) coarse = coarse || f["code"] == "coarse-step-size";
+  CHECK(coarse);
   for (const char* csv : {"losses.csv", "transients.csv"}) {
     INFO(csv);
     CHECK(non_finite_words(slurp(dir / csv)).empty());
@@ -886,7 +889,7 @@ TEST_CASE("a dossier at a step just below the stability limit has no nan or inf 
   const auto dir = t.path / "o" / "hst-design1";
   const std::string pdf = pdf_text(dir / "dossier.pdf");
   CHECK_THAT(pdf, Catch::Matchers::Contains("0.066 s"));
-  CHECK_THAT(pdf, Catch::Matchers::Contains("not settled"));
+  CHECK_THAT(pdf, Catch::Matchers::Contains("samples per"));
   CHECK(non_finite_words(pdf).empty());
   for (const char* f : {"results.json", "losses.csv", "transients.csv"}) {
     INFO(f);

@@ -466,8 +466,9 @@ TEST_CASE("A plot without data or with NaNs still lays out a finite geometry") {
   CHECK(std::isfinite(g.map.y.hi));
   CHECK(g.map.x.hi > g.map.x.lo);
   CHECK(g.map.y.hi > g.map.y.lo);
-  REQUIRE(g.marker_labels.size() == 1);
-  CHECK(std::isfinite(g.marker_labels[0].x));
+  // A marker at NaN has no place on the plot: its label is dropped, not put in a corner.
+  CHECK(g.marker_labels.empty());
+  CHECK(g.limit_labels.empty());
   // A frame too small for the margins still gives a positive area.
   const plot_geometry tiny = lay_out_plot(p, box{0, 0, 5, 5}, {});
   CHECK(tiny.area.w > 0);

@@ -116,13 +116,13 @@ std::vector<std::string> index_row(const batch_entry& e, const std::string& out_
   row.push_back(num("/dynamics/models/compensated/damping_ratio", 1, 3));
   std::string worst, energy;
   if (j.is_object() && j.contains("dynamics")) {
-    double w = 0, en = 0;
-    for (const auto& run : j["dynamics"]["runs"]) {
-      const auto& o = run["metrics"]["speed"]["overshoot_pct"];
-      if (o.is_number()) w = std::max(w, o.get<double>());
+    // The worst overshoot as the dynamics stage defines it: the speed after the current steps,
+    // on both models, settled runs only (dynamics_result::worst_overshoot).
+    const auto p = nlohmann::json::json_pointer("/dynamics/worst_overshoot_pct/both");
+    if (j.contains(p) && j[p].is_number()) worst = fmt::format("{:.1f}", j[p].get<double>());
+    double en = 0;
+    for (const auto& run : j["dynamics"]["runs"])
       if (run["relief_energy_j"].is_number()) en = std::max(en, run["relief_energy_j"].get<double>());
-    }
-    worst = fmt::format("{:.1f}", w);
     energy = fmt::format("{:.4g}", en);
   }
   row.push_back(worst);

@@ -18,6 +18,7 @@
 #include "core/sha256.hpp"
 #include "render/render.hpp"
 #include "report/assemble.hpp"
+#include "review/dynamics_review.hpp"
 #include "app/results.hpp"
 #include "app/summary.hpp"
 #include "units/units.hpp"
@@ -63,8 +64,10 @@ dossier_case compute_case(const dossier_options& o) {
   dossier_case k;
   k.r = compute_design(o);
   const auto& c = k.r.input;
-  if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed)
+  if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
     k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
+    for (auto& f : review::review_dynamics(*k.dyn)) k.r.findings.push_back(std::move(f));
+  }
   k.tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
   if (o.png_dpi) k.tpl.png_dpi = *o.png_dpi;
   k.date = dossier_date(c, k.tpl, o.date_today);
@@ -198,6 +201,7 @@ simulate_run compute_simulation(const simulate_options& o) {
     throw_input({d.input.path, 0, 0}, "case.circuit", "",
                 "the dynamic model (ch. IV) is of a closed-circuit HST with a motor; this case has none");
   r.dyn = dynamics::run_dynamics(d.input, d.d, d.losses, step);
+  for (auto& f : review::review_dynamics(r.dyn)) r.design.findings.push_back(std::move(f));
   return r;
 }
 
@@ -208,6 +212,10 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
                          {"losses.csv", losses_csv(r.design)},
                          {"transients.csv", transients_csv(r.dyn)}});
   out << dynamics_summary(r.dyn);
+  if (!r.design.findings.empty()) {
+    out << "\nFindings\n";
+    for (const auto& f : r.design.findings) out << fmt::format("  {:<8} {}\n", review::to_string(f.level), f.message);
+  }
   out << "\nwrote " << dir << "/results.json, losses.csv and transients.csv\n";
 }
 

@@ -47,12 +47,22 @@ dossier_files compute_comparison(const compare_options& o) {
   dossier_case ka = compute_one(o, o.case_a);
   dossier_case kb = compute_one(o, o.case_b);
   // The overlaid transients need the same time span: runs whose scenario gives no duration take
-  // the longer of the two defaults (3 s for a slow pump control, else 1 s) in both designs.
+  // the longest duration either design chose for such a run (each runs until it settles) in both.
   if (ka.dyn && kb.dyn) {
-    const double da = dynamics::default_duration(ka.dyn->setup.p),
-                 db = dynamics::default_duration(kb.dyn->setup.p);
-    if (da < db) ka = compute_one(o, o.case_a, db);
-    if (db < da) kb = compute_one(o, o.case_b, da);
+    const auto longest = [](const dynamics::dynamics_result& r) {
+      double d = 0;
+      for (const auto& run : r.runs)
+        if (!run.duration_given) d = std::max(d, run.duration);
+      return d;
+    };
+    const auto uniform = [](const dynamics::dynamics_result& r, double d) {
+      for (const auto& run : r.runs)
+        if (!run.duration_given && run.duration != d) return false;
+      return true;
+    };
+    const double d = std::max(longest(*ka.dyn), longest(*kb.dyn));
+    if (d > 0 && !uniform(*ka.dyn, d)) ka = compute_one(o, o.case_a, d);
+    if (d > 0 && !uniform(*kb.dyn, d)) kb = compute_one(o, o.case_b, d);
   }
   report::dossier_input a = input_of(ka), b = input_of(kb);
   // One date for the comparison: the later of the two cases' dates (the comparison cannot be

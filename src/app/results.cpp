@@ -294,15 +294,32 @@ json model_json(const dynamics::model_analysis& m) {
                         {"q", matrix_json(m.dm.Q)}}}};
 }
 
-json metrics_json(const dynamics::signal_metrics& m) {
-  return {{"peak", num(m.peak)},
-          {"peak_time_s", num(m.peak_time)},
-          {"final", num(m.final)},
-          {"steady_state", num(m.steady_state)},
+/// The metrics of one state; `u` is the state's SI unit as a key suffix ("rad_s", "pa", "m3_s").
+json metrics_json(const dynamics::signal_metrics& m, const std::string& u) {
+  const auto value = [&](double x) { return m.negligible ? json(nullptr) : num(x); };
+  return {{"peak_" + u, value(m.peak)},
+          {"peak_time_s", value(m.peak_time)},
+          {"final_" + u, num(m.final)},
+          {"steady_state_" + u, num(m.steady_state)},
+          {"reference_" + u, number_or_null(m.reference)},
+          {"reference_from", dynamics::to_string(m.reference_from)},
+          {"returns_to_zero", m.returns},
+          {"negligible", m.negligible},
           {"overshoot_pct", number_or_null(m.overshoot_pct)},
           {"rise_time_s", number_or_null(m.rise_time)},
           {"settled", m.settled},
-          {"settling_time_s", number_or_null(m.settling_time)}};
+          {"settling_time_s", number_or_null(m.settling_time)},
+          {"note", m.why.empty() ? json(nullptr) : json(m.why)}};
+}
+
+json limits_json(const std::vector<dynamics::limit_crossing>& v) {
+  json out = json::array();
+  for (const auto& x : v)
+    out.push_back({{"limit", dynamics::to_string(x.limit)},
+                   {"first_time_s", num(x.first_time)},
+                   {"extreme_si", num(x.extreme)},
+                   {"bound_si", num(x.bound)}});
+  return out;
 }
 
 }  // namespace
@@ -322,12 +339,16 @@ json dynamics_json(const dynamics::dynamics_result& r) {
                     {"step_current_a", num(run.du)},
                     {"step_torque_n_m", num(run.dm)},
                     {"duration_s", num(run.duration)},
+                    {"duration_given", run.duration_given},
                     {"step_size_s", num(run.tr.T)},
+                    {"settled", run.settled()},
+                    {"settles_within_s", number_or_null(run.settles_within)},
                     {"relief_energy_j", num(run.tr.relief_energy)},
                     {"relief_open_time_s", num(run.tr.relief_open_time)},
-                    {"metrics", {{"speed", metrics_json(run.speed)},
-                                 {"pressure", metrics_json(run.pressure)},
-                                 {"flow", metrics_json(run.flow)}}}});
+                    {"limits", limits_json(run.limits)},
+                    {"metrics", {{"speed", metrics_json(run.speed, "rad_s")},
+                                 {"pressure", metrics_json(run.pressure, "pa")},
+                                 {"flow", metrics_json(run.flow, "m3_s")}}}});
   json bulk = {{"oil_pa", num(s.beta_o)}, {"pipe_pa", num(s.beta_p)}, {"air_pa", num(s.beta_a)},
                {"air_fraction", num(s.air_fraction)}};
   return {{"parameters", params},
@@ -338,7 +359,14 @@ json dynamics_json(const dynamics::dynamics_result& r) {
           {"kp_tuned", s.K_p_tuned},
           {"target_damping", s.K_p_tuned ? num(s.target_damping) : json(nullptr)},
           {"operating_point", {{"speed_rad_s", num(s.op.Omega_0)}, {"pressure_pa", num(s.op.P_0)},
+                               {"flow_m3_s", num(s.op.Q_0)},
                                {"current_a", num(s.op.U_0)}, {"current_compensated_a", num(s.op.U_0c)}}},
+          {"pump_max_flow_m3_s", num(s.Q_pump_max)},
+          {"duration_cap_s", num(r.duration_cap)},
+          {"samples_per_period", number_or_null(r.samples_per_period)},
+          {"worst_overshoot_pct", {{"uncompensated", number_or_null(r.worst_overshoot_uncompensated)},
+                                   {"compensated", number_or_null(r.worst_overshoot_compensated)},
+                                   {"both", number_or_null(r.worst_overshoot)}}},
           {"models", {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
           {"runs", runs}};
 }

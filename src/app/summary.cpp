@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "review/dynamics_review.hpp"
+
 namespace hstcad::app {
 
 namespace {
@@ -147,15 +149,20 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
   }
   for (const auto& run : r.runs) {
     add(s, "");
-    add(s, "Run \"{}\" on the {} model: du {:.4g} A, dm {:.4g} N*m, {:.3g} s in steps of {:.3g} s", run.name,
-        run.model, run.du, run.dm, run.duration, run.tr.T);
-    add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>10}", "state", "peak", "t_peak", "final",
-        "steady", "overshoot", "rise", "settling");
+    add(s, "Run \"{}\" on the {} model: du {:.4g} A, dm {:.4g} N*m, {:.4g} s{} in steps of {:.3g} s", run.name,
+        run.model, run.du, run.dm, run.duration, run.duration_given ? " (given)" : "", run.tr.T);
+    add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}", "state", "peak", "t_peak", "final",
+        "reference", "overshoot", "rise", "settling");
     const auto line = [&](const char* name, const dynamics::signal_metrics& m, double scale, const char* unit) {
-      add(s, "  {:<8} {:>12.5g} {:>7.3f}s {:>12.5g} {:>12.5g} {:>10} {:>9} {:>10}  [{}]", name, m.peak / scale,
-          m.peak_time, m.final / scale, m.steady_state / scale, opt_num(m.overshoot_pct, "{:.1f}%"),
-          opt_num(m.rise_time, "{:.3f}s"), m.settled ? fmt::format("{:.3f}s", *m.settling_time) : "not settled",
-          unit);
+      if (m.negligible) {
+        add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}  [{}]", name, "-", "-", "-", "-", "-", "-",
+            "no response", unit);
+        return;
+      }
+      add(s, "  {:<8} {:>12.5g} {:>7.3f}s {:>12.5g} {:>12} {:>10} {:>9} {:>12}  [{}]", name, m.peak / scale,
+          m.peak_time, m.final / scale, m.reference ? fmt::format("{:.5g}", *m.reference / scale) : "none",
+          opt_num(m.overshoot_pct, "{:.1f}%"), opt_num(m.rise_time, "{:.3f}s"),
+          m.settled ? fmt::format("{:.3f}s", *m.settling_time) : "not settled", unit);
     };
     line("speed", run.speed, 1, "rad/s");
     line("pressure", run.pressure, bar, "bar");
@@ -163,6 +170,9 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
     if (run.tr.relief_open_time > 0)
       add(s, "  relief valve open {:.3f} s, energy dissipated {:.4g} J", run.tr.relief_open_time,
           run.tr.relief_energy);
+    for (const auto& x : run.limits)
+      add(s, "  limit {} crossed at t = {:.4g} s: {}", dynamics::to_string(x.limit), x.first_time,
+          review::describe(x));
   }
   return s;
 }

@@ -1,13 +1,55 @@
 #include "dynamics/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 
 namespace hstcad::dynamics {
 
-signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool clipped) {
-  HSTCAD_CHECK(!y.empty() && T > 0, "measure needs samples and a positive step");
+std::string to_string(reference_kind k) {
+  switch (k) {
+    case reference_kind::linear_steady_state: return "linear_steady_state";
+    case reference_kind::final_value: return "final_value";
+    case reference_kind::none: return "none";
+  }
+  return "none";
+}
+
+namespace {
+
+/// The first time s·y reaches s·level (s = ±1, the direction of the reference), interpolated
+/// linearly between the samples around it [s]; none when it never does.
+std::optional<double> first_crossing(const std::vector<double>& y, double T, double level, double s) {
+  for (std::size_t k = 0; k < y.size(); ++k)
+    if (s * y[k] >= s * level) {
+      if (k == 0) return 0.0;
+      const double frac = (level - y[k - 1]) / (y[k] - y[k - 1]);
+      return (static_cast<double>(k - 1) + std::clamp(frac, 0.0, 1.0)) * T;
+    }
+  return std::nullopt;
+}
+
+/// The time after which y stays within centre ± band, interpolated to where the last excursion
+/// re-enters the band [s]; none when the last sample lies outside it.
+std::optional<double> settling_time(const std::vector<double>& y, double T, double centre, double band) {
+  const std::size_t n = y.size();
+  if (std::abs(y[n - 1] - centre) > band) return std::nullopt;
+  std::size_t k = n - 1;
+  while (k > 0 && std::abs(y[k - 1] - centre) <= band) --k;
+  if (k == 0) return 0.0;  // never outside the band
+  // Sample k − 1 is outside, sample k inside: where does the deviation cross ±band?
+  const double d0 = y[k - 1] - centre, d1 = y[k] - centre;
+  const double edge = d0 > 0 ? band : -band;
+  const double frac = d1 == d0 ? 1.0 : (edge - d0) / (d1 - d0);
+  return (static_cast<double>(k - 1) + std::clamp(frac, 0.0, 1.0)) * T;
+}
+
+}  // namespace
+
+signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool relief_opened,
+                       double negligible_below, const metric_options& o) {
+  HSTCAD_CHECK(y.size() >= 2 && T > 0, "measure needs two samples or more and a positive step");
   signal_metrics m;
   m.steady_state = steady_state;
   m.final = y.back();
@@ -16,47 +58,59 @@ signal_metrics measure(const std::vector<double>& y, double T, double steady_sta
     if (std::abs(y[k]) > std::abs(y[ipk])) ipk = k;
   m.peak = y[ipk];
   m.peak_time = static_cast<double>(ipk) * T;
+  const double excursion = std::abs(m.peak);
+  const double duration = static_cast<double>(y.size() - 1) * T;
 
-  const double scale = std::max(std::abs(m.final), std::abs(m.peak));
-  if (scale == 0) {  // the signal never moved
+  if (!(excursion > negligible_below)) {
+    m.negligible = true;
     m.settled = true;
-    m.settling_time = 0.0;
+    m.reference_from = reference_kind::none;
+    m.why = "no response: zero but for round-off";
     return m;
   }
-  // A signal whose reference value is near zero relative to its excursion returns to its start
-  // (a torque step on the uncompensated speed): overshoot and rise time do not apply. The
-  // reference is the linear steady state unless the relief valve clipped the run.
-  const double reference = clipped ? m.final : steady_state;
-  const bool returns = std::abs(reference) < 0.02 * std::abs(m.peak);
 
-  if (!returns) {
-    const double excess = (m.peak - m.final) / std::abs(m.final) * (m.final > 0 ? 1 : -1);
-    m.overshoot_pct = std::max(0.0, 100 * excess);
-    // 10–90 % rise time, first crossings in the direction of the final value.
-    const double s = m.final > 0 ? 1 : -1;
-    std::optional<double> t10, t90;
-    for (std::size_t k = 0; k < y.size() && !t90; ++k) {
-      const double v = s * y[k] / std::abs(m.final);
-      if (!t10 && v >= 0.1) t10 = static_cast<double>(k) * T;
-      if (v >= 0.9) t90 = static_cast<double>(k) * T;
+  if (!relief_opened) {
+    m.reference = steady_state;
+    m.reference_from = reference_kind::linear_steady_state;
+  } else {
+    // The clipped run's true final value is not the linear one. Its final value serves when the
+    // run has settled about it: held within the band over the last fifth of the run.
+    const bool ret = std::abs(m.final) < o.returns_below * excursion;
+    const double centre = ret ? 0.0 : m.final;
+    const double band = o.band * (ret ? excursion : std::abs(m.final));
+    const auto ts = settling_time(y, T, centre, band);
+    if (ts && *ts <= (1 - o.settled_tail) * duration) {
+      m.reference = m.final;
+      m.reference_from = reference_kind::final_value;
+    } else {
+      m.reference_from = reference_kind::none;
+      m.settled = false;
+      m.why = "the relief valve opened and the run has not settled: no reference value";
+      return m;
     }
-    if (t10 && t90) m.rise_time = *t90 - *t10;
   }
 
-  const double band = 0.02 * (returns ? std::abs(m.peak) : std::abs(m.final));
-  std::size_t last_out = 0;
-  bool ever_out = false;
-  for (std::size_t k = 0; k < y.size(); ++k)
-    if (std::abs(y[k] - m.final) > band) {
-      last_out = k;
-      ever_out = true;
-    }
-  const std::size_t n = y.size();
-  const bool late = ever_out && last_out + 1 >= n - n / 10;
-  const double ref = returns ? std::abs(m.peak) : std::abs(steady_state);
-  const bool off_steady = !clipped && std::abs(m.final - steady_state) > 0.02 * ref;
-  m.settled = !late && !off_steady;
-  if (m.settled) m.settling_time = ever_out ? static_cast<double>(last_out + 1) * T : 0.0;
+  const double ref = *m.reference;
+  m.returns = std::abs(ref) < o.returns_below * excursion;
+  const double centre = m.returns ? 0.0 : ref;
+  const double band = o.band * (m.returns ? excursion : std::abs(ref));
+  m.settling_time = settling_time(y, T, centre, band);
+  m.settled = m.settling_time.has_value();
+  const auto add_why = [&](const std::string& w) { m.why += (m.why.empty() ? "" : "; ") + w; };
+  if (m.returns) add_why("returns to zero: no overshoot or rise");
+  if (!m.settled) add_why("not settled: the last sample lies outside the 2 % band");
+  if (m.returns) return m;
+
+  const double s = ref > 0 ? 1.0 : -1.0;
+  double extreme = s * y[0];
+  for (const double v : y) extreme = std::max(extreme, s * v);
+  m.overshoot_pct = 100 * std::max(0.0, (extreme - std::abs(ref)) / std::abs(ref));
+  const auto t_from = first_crossing(y, T, o.rise_from * ref, s);
+  const auto t_to = first_crossing(y, T, o.rise_to * ref, s);
+  if (t_from && t_to)
+    m.rise_time = *t_to - *t_from;
+  else
+    add_why("does not reach 90 % of the reference: no rise time");
   return m;
 }
 

@@ -1,33 +1,69 @@
-// Step-response metrics of one sampled signal: what a reviewer reads off a transient plot.
+// Step-response metrics of one sampled signal: what a reviewer reads off a transient plot, by
+// the usual definitions (those of MATLAB's `stepinfo` and python-control's `step_info`), all
+// measured against a reference value, never against the last sample of the run:
 //
-// peak: the sample of largest magnitude (signed) and its time; final: the last sample;
-// overshoot: (peak − final)/|final| in percent when the peak lies beyond the final value;
-// rise time: from the first crossing of 10 % to the first crossing of 90 % of the final value;
-// settling time: the time after which the signal stays within ±2 % of the final value. A signal
-// whose final value is still more than 2 % from its linear steady state, or that leaves the band
-// within the last tenth of the run, has not settled: that is an answer (`settled == false`), not
-// a number. Signals that return to zero (a torque step on the uncompensated speed) use 2 % of
-// their peak as the band and have no rise time.
+//   reference   the linear steady state −A⁻¹(B·Δu + C·Δm) when the relief valve never opened
+//               during the run; when it opened, the run's final value, provided the run has
+//               settled about it (it stays within the band over the last fifth of the run);
+//               otherwise there is no reference, and overshoot and rise are none.
+//   overshoot   100·max(0, (extreme of y in the direction of the reference − reference)/|reference|)
+//   rise        from the first crossing of 10 % to the first crossing of 90 % of the reference,
+//               each crossing time interpolated linearly between samples
+//   settling    the time after which y stays within ±2 % of |reference| about the reference,
+//               interpolated; a run whose last sample lies outside the band is not settled
+//   peak        the sample of largest |y| (the largest excursion) and its time
+//
+// Two kinds of signal have fewer metrics:
+//   returning   |reference| < 2 % of the largest excursion: the signal returns to zero (the
+//               uncompensated speed after a torque step). Overshoot and rise are none; settling
+//               is measured in a band of 2 % of the largest excursion about zero.
+//   negligible  the largest excursion is below the caller's round-off threshold (the
+//               uncompensated pump flow after a torque step is zero but for 1e-19 wiggles): no
+//               metrics at all, and nothing to settle.
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace hstcad::dynamics {
 
+/// What overshoot, rise and settling were measured against.
+enum class reference_kind {
+  linear_steady_state,  ///< −A⁻¹(B·Δu + C·Δm): the relief valve never opened
+  final_value,          ///< the run's last sample: the valve opened and the run settled
+  none,                 ///< the valve opened and the run has not settled, or the signal is negligible
+};
+std::string to_string(reference_kind k);
+
 struct signal_metrics {
-  double peak = 0;       ///< signed sample of largest magnitude [signal unit]
-  double peak_time = 0;  ///< [s]
-  double final = 0;      ///< last sample [signal unit]
-  double steady_state = 0;  ///< linear steady state −A⁻¹(B·u + C·m) [signal unit]
-  std::optional<double> overshoot_pct;  ///< [%]; none when the final value is ~0
-  std::optional<double> rise_time;      ///< 10–90 % [s]; none when undefined
-  bool settled = false;
-  std::optional<double> settling_time;  ///< 2 % [s]; none when not settled
+  double peak = 0;          ///< signed sample of largest magnitude [signal unit]
+  double peak_time = 0;     ///< [s]
+  double final = 0;         ///< last sample [signal unit]
+  double steady_state = 0;  ///< linear steady state −A⁻¹(B·Δu + C·Δm) [signal unit]
+  reference_kind reference_from = reference_kind::linear_steady_state;
+  std::optional<double> reference;      ///< the value the metrics below are measured against
+  bool returns = false;                 ///< returns to zero: no overshoot, no rise
+  bool negligible = false;              ///< zero but for round-off: no metrics
+  std::optional<double> overshoot_pct;  ///< [%]
+  std::optional<double> rise_time;      ///< 10–90 % [s]
+  bool settled = false;                 ///< true for a negligible signal (nothing to settle)
+  std::optional<double> settling_time;  ///< 2 % [s]; none when not settled or negligible
+  std::string why;  ///< why overshoot or rise or settling are none, when one is; else empty
 };
 
-/// Metrics of y sampled at t_k = k·T. `clipped`: the run was held by the relief valve, so the
-/// linear steady state is not the reference for "settled".
-signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool clipped);
+/// The definitions' constants, in one place.
+struct metric_options {
+  double band = 0.02;             ///< settling band, share of |reference| [-]
+  double returns_below = 0.02;    ///< |reference| below this share of the excursion: returning [-]
+  double rise_from = 0.1, rise_to = 0.9;  ///< rise-time levels, shares of the reference [-]
+  double settled_tail = 0.2;      ///< with a final-value reference: share of the run held in the band [-]
+};
+
+/// Metrics of y sampled at t_k = k·T [s]. `steady_state`: the linear steady state of the signal;
+/// `relief_opened`: the relief valve opened during the run; `negligible_below`: a largest
+/// excursion at or below this [signal unit] is round-off.
+signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool relief_opened,
+                       double negligible_below, const metric_options& o = {});
 
 }  // namespace hstcad::dynamics

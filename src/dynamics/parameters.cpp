@@ -147,6 +147,14 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   const double K = p.K_s * p.K_q;                                             // eq. B.4
   s.op.U_0 = p.D_m * s.op.Omega_0 / p.eta_v / K;                              // eq. 4.20/4.21 at rest
   s.op.U_0c = (p.D_m * s.op.Omega_0 / (p.eta_v * p.K_q) + p.K_p * s.op.P_0) / p.K_s;  // eq. 4.24 at rest
+  s.op.Q_0 = p.D_m * s.op.Omega_0 / p.eta_v;                                  // eq. 4.20 at rest
+  s.Q_pump_max = d.pump.D_p * c.pump.n * d.pump.eta_v;
+  // The operating point must be one the pump can hold (the linear model is about it).
+  if (s.op.Q_0 > s.Q_pump_max)
+    throw_input(R.where, "dynamics.operating_speed", short_number(*R.operating_speed) + " rad/s",
+                fmt::format("the operating point needs a pump flow D_m·Ω_0/η_v = {} L/min, above the flow of pump {} "
+                            "at full swivel, D_p·n·η_v = {} L/min",
+                            short_number(s.op.Q_0 * 60e3), d.pump.id, short_number(s.Q_pump_max * 60e3)));
   const double Omega_r = sh.Omega_m;
   const double P_r = (p.M + p.B * Omega_r) / (p.D_m * p.eta_m);
   s.U_rated = p.D_m * Omega_r / p.eta_v / K;

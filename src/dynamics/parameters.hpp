@@ -39,6 +39,7 @@ struct operating_point {
   double P_0 = 0;      ///< motor inlet pressure (eq. 2.13 at Ω_0) [Pa]
   double U_0 = 0;      ///< control current that holds Ω_0 without compensation [A]
   double U_0c = 0;     ///< ... with pressure compensation (steady state of eq. 4.24) [A]
+  double Q_0 = 0;      ///< pump flow that holds Ω_0, D_m·Ω_0/η_v (eq. 4.20 at rest) [m3/s]
 };
 
 struct dynamics_setup {
@@ -55,6 +56,9 @@ struct dynamics_setup {
   // Intermediates of the derivation, for the report (0 when the result was given).
   double beta_o = 0, beta_p = 0, beta_a = 0, air_fraction = 0;
   double Q_pmax = 0, phi_max = 0, U_max = 0;
+  /// The pump's flow at full swivel, D_p·n·η_v, whatever the control data [m3/s]: the limit
+  /// `pump_flow_max` of the runs (equal to Q_pmax where the pump has control data).
+  double Q_pump_max = 0;
   std::vector<parameter_row> table;
 };
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -17,10 +19,15 @@ constexpr std::size_t max_steps = 10'000'000;
 /// All runs of a case together: 2e7 samples of three doubles and a flag, about 500 MB, the most
 /// a dossier should hold in memory (and twice for a comparison).
 constexpr std::size_t max_total_steps = 20'000'000;
+/// A step of less than this share of its basis (U_m, or the motor's torque) is lost in round-off
+/// against the metrics' thresholds; more than this multiple means nothing the pump or the load
+/// can do (the percentage form's ±1000 %).
+constexpr double min_step_share = 1e-6, max_step_share = 10;
 
 struct scenario {
   std::string name;
-  double du = 0, dm = 0, duration = 0;
+  double du = 0, dm = 0;
+  std::optional<double> duration;  ///< given by the scenario or the caller
   bool unc = true, comp = true;
   location where;
   std::string field;  ///< the case key that set the duration, for messages
@@ -31,29 +38,169 @@ double amount(const std::optional<step_amount>& a, double basis) {
   return a->percent ? a->value / 100 * basis : a->value;
 }
 
+/// Checks an absolute step against what its basis can mean [A] or [N*m].
+void check_step(problem_list& problems, const scenario_request& r, const std::optional<step_amount>& a,
+                const std::string& field, double basis, const char* unit, const std::string& basis_name) {
+  if (!a || a->percent || a->value == 0) return;
+  const double x = std::abs(a->value);
+  if (!(x <= max_step_share * basis))
+    problems.add(r.where, field, fmt::format("{} {}", short_number(a->value), unit),
+                 fmt::format("a step may be at most {} times {} = {} {} in size", short_number(max_step_share),
+                             basis_name, short_number(basis), unit));
+  else if (x < min_step_share * basis)
+    problems.add(r.where, field, fmt::format("{} {}", short_number(a->value), unit),
+                 fmt::format("a step must be at least {} of {} = {} {} in size, or zero", short_number(min_step_share),
+                             basis_name, short_number(basis), unit));
+}
+
 std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s, std::optional<double> duration) {
-  const double default_duration = duration.value_or(dynamics::default_duration(s.p));
   std::vector<scenario> out;
   if (c.dynamics.scenarios.empty()) {
     for (double pct : {10.0, 20.0, 50.0})
-      out.push_back({fmt::format("u +{:.0f} % U_m", pct), pct / 100 * s.U_m, 0, default_duration, true, true,
+      out.push_back({fmt::format("u +{:.0f} % U_m", pct), pct / 100 * s.U_m, 0, duration, true, true,
                      c.dynamics.where, "dynamics"});
     for (double pct : {10.0, 50.0})
-      out.push_back({fmt::format("m +{:.0f} % M", pct), 0, pct / 100 * s.p.M, default_duration, true, true,
+      out.push_back({fmt::format("m +{:.0f} % M", pct), 0, pct / 100 * s.p.M, duration, true, true,
                      c.dynamics.where, "dynamics"});
     return out;
   }
+  // Absolute steps are bounded by what the percentage form allows of the same basis. The torque's
+  // basis is the larger of M and the motor's torque at the rated pressure, so a load with M = 0
+  // can still be stepped.
+  const double torque_basis = std::max(s.p.M, s.p.D_m * s.p.eta_m * c.p_s);
+  problem_list problems;
   for (std::size_t i = 0; i < c.dynamics.scenarios.size(); ++i) {
     const auto& r = c.dynamics.scenarios[i];
-    out.push_back({r.name, amount(r.current, s.U_m), amount(r.torque, s.p.M), r.duration.value_or(default_duration),
+    check_step(problems, r, r.current, fmt::format("dynamics.scenario[{}].current", i), s.U_m, "A", "U_m");
+    check_step(problems, r, r.torque, fmt::format("dynamics.scenario[{}].torque", i), torque_basis, "N*m",
+               "the larger of M and D_m·η_m·p_s");
+    out.push_back({r.name, amount(r.current, s.U_m), amount(r.torque, s.p.M), r.duration ? r.duration : duration,
                    r.uncompensated, r.compensated, r.where, fmt::format("dynamics.scenario[{}].duration", i)});
   }
+  problems.throw_if_any();
   return out;
+}
+
+/// The absolute series of a run against the hardware's limits (run_result::limits).
+std::vector<limit_crossing> check_limits(const run_result& run, const dynamics_setup& s) {
+  struct tracker {
+    limit_kind kind;
+    double bound;
+    bool above;  ///< crossed when the value exceeds the bound (else when it falls below)
+    std::optional<double> first;
+    double extreme = 0;
+    void see(double v, double t) {
+      const bool out = above ? v > bound : v < bound;
+      if (!out) return;
+      if (!first) {
+        first = t;
+        extreme = v;
+      }
+      extreme = above ? std::max(extreme, v) : std::min(extreme, v);
+    }
+  };
+  std::vector<tracker> tr = {{limit_kind::pump_flow_max, s.Q_pump_max, true, {}},
+                             {limit_kind::pump_flow_reversed, 0.0, false, {}},
+                             {limit_kind::inlet_pressure_below_zero, 0.0, false, {}},
+                             {limit_kind::motor_speed_reversed, 0.0, false, {}}};
+  const double T = run.tr.T;
+  for (std::size_t k = 0; k < run.tr.w.size(); ++k) {
+    const double t = static_cast<double>(k) * T;
+    tr[0].see(s.op.Q_0 + run.tr.q[k], t);
+    tr[1].see(s.op.Q_0 + run.tr.q[k], t);
+    tr[2].see(s.op.P_0 + run.tr.p[k], t);
+    tr[3].see(s.op.Omega_0 + run.tr.w[k], t);
+  }
+  std::vector<limit_crossing> out;
+  // The current is a step at t = 0 and constant after it. Its range is known where the pump has
+  // control data (U_max = I_max − I_0 of eq. B.1).
+  if (s.U_max > 0) {
+    const double U = (run.model == "compensated" ? s.op.U_0c : s.op.U_0) + run.du;
+    if (U > s.U_max) out.push_back({limit_kind::control_current_range, 0.0, U, s.U_max});
+    if (U < 0) out.push_back({limit_kind::control_current_range, 0.0, U, 0.0});
+  }
+  for (const auto& x : tr)
+    if (x.first) out.push_back({x.kind, *x.first, x.extreme, x.bound});
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first_time < b.first_time; });
+  return out;
+}
+
+/// The round-off level of each state [SI]: a state whose largest excursion stays below it has
+/// not responded (the uncompensated pump flow after a torque step).
+vec3 negligible_levels(const dynamics_setup& s) {
+  return {1e-9 * std::max(s.op.Omega_0, 1.0), 1e-9 * std::max(s.relief_setting, 1e5),
+          1e-9 * std::max(s.Q_pump_max, 1e-6)};
+}
+
+bool all_finite(const trajectory& tr) {
+  for (const auto* v : {&tr.w, &tr.p, &tr.q})
+    for (const double x : *v)
+      if (!std::isfinite(x)) return false;
+  return true;
+}
+
+/// One scenario on one model for `steps` steps, measured.
+run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_setup& s, const relief_valve& rv,
+                   std::size_t steps) {
+  run_result run;
+  run.name = sc.name;
+  run.model = m.name;
+  run.du = sc.du;
+  run.dm = sc.dm;
+  run.duration = static_cast<double>(steps) * s.T;
+  run.duration_given = sc.duration.has_value();
+  run.tr = simulate(m.dm, sc.du, sc.dm, steps, rv);
+  // −A⁻¹(B·u + C·m), solved in the scaled states where A is well conditioned.
+  const vec3 sc_ = default_scaling();
+  const mat3 As = sc_.asDiagonal() * m.lm.A * sc_.cwiseInverse().asDiagonal();
+  const vec3 rhs = sc_.asDiagonal() * (m.lm.B * sc.du + m.lm.C * sc.dm);
+  run.x_ss = sc_.cwiseInverse().asDiagonal() * vec3(-As.partialPivLu().solve(rhs));
+  const bool opened = run.tr.relief_open_time > 0;
+  const vec3 tiny = negligible_levels(s);
+  run.speed = measure(run.tr.w, s.T, run.x_ss[0], opened, tiny[0]);
+  run.pressure = measure(run.tr.p, s.T, run.x_ss[1], opened, tiny[1]);
+  run.flow = measure(run.tr.q, s.T, run.x_ss[2], opened, tiny[2]);
+  run.limits = check_limits(run, s);
+  return run;
+}
+
+std::size_t steps_of(double duration, double T) {
+  return static_cast<std::size_t>(std::max(1.0, std::round(duration / T)));
 }
 
 }  // namespace
 
-double default_duration(const hst_parameters& p) { return p.tau_p >= 0.2 ? 3.0 : 1.0; }
+std::string to_string(limit_kind k) {
+  switch (k) {
+    case limit_kind::pump_flow_max: return "pump_flow_max";
+    case limit_kind::pump_flow_reversed: return "pump_flow_reversed";
+    case limit_kind::control_current_range: return "control_current_range";
+    case limit_kind::inlet_pressure_below_zero: return "inlet_pressure_below_zero";
+    case limit_kind::motor_speed_reversed: return "motor_speed_reversed";
+  }
+  return "unknown";
+}
+
+bool run_result::settled() const { return speed.settled && pressure.settled && flow.settled; }
+
+double round_up_125(double x) {
+  const double e = std::floor(std::log10(x));
+  const double base = std::pow(10.0, e);
+  for (const double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * base >= x * (1 - 1e-12)) return m * base;
+  return 10 * base;
+}
+
+double duration_cap(double T) { return std::min(3600.0, 1e6 * T); }
+
+double settle_duration(const std::vector<const model_analysis*>& models, double T, double cap) {
+  double sigma = std::numeric_limits<double>::infinity();
+  for (const auto* m : models)
+    for (const auto& e : m->eigenvalues) sigma = std::min(sigma, -e.real());
+  // A model with a pole on or right of the imaginary axis never settles: the thesis's 3 s span.
+  if (!(sigma > 0) || !std::isfinite(sigma)) return std::min(cap, 3.0);
+  return std::min(cap, std::max(round_up_125(6 / sigma), round_up_125(100 * T)));
+}
 
 model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T) {
   model_analysis a;
@@ -114,44 +261,87 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     throw_input(c.dynamics.where, "dynamics.relief_setting", fmt::format("{} bar", short_number(s.relief_setting / 1e5)),
                 fmt::format("the relief setting must lie above the operating pressure P_0 = {} bar",
                             short_number(s.op.P_0 / 1e5)));
+  r.duration_cap = duration_cap(s.T);
   const auto runs = scenarios(c, s, duration);
+  // The step budget is checked on the first durations, before any run starts; a step size from
+  // the command line is named as the cause when it is the command line's.
+  const location step_where = step ? location{"command line", 0, 0} : location{};
+  const auto first_duration = [&](const scenario& sc) {
+    std::vector<const model_analysis*> ms;
+    if (sc.unc) ms.push_back(&r.uncompensated);
+    if (sc.comp) ms.push_back(&r.compensated);
+    return sc.duration ? *sc.duration : settle_duration(ms, s.T, r.duration_cap);
+  };
   double total = 0;
   for (const auto& sc : runs) {
-    const double n = std::round(sc.duration / s.T);
+    const double d0 = first_duration(sc);
+    const double n = std::round(d0 / s.T);
     if (n > static_cast<double>(max_steps))
-      throw_input(sc.where, sc.field, fmt::format("{} s", short_number(sc.duration)),
+      throw_input(step ? step_where : sc.where, step ? "--step" : sc.field,
+                  step ? fmt::format("{} s", short_number(s.T)) : fmt::format("{} s", short_number(d0)),
                   fmt::format("the run \"{}\" would take {} steps of {} s; at most {} are allowed", sc.name,
                               short_number(n), short_number(s.T), max_steps));
     total += n * ((sc.unc ? 1 : 0) + (sc.comp ? 1 : 0));
   }
   if (total > static_cast<double>(max_total_steps))
-    throw_input(c.dynamics.where, "dynamics.scenario", fmt::format("{} scenarios", runs.size()),
+    throw_input(step ? step_where : c.dynamics.where, step ? "--step" : "dynamics.scenario",
+                step ? fmt::format("{} s", short_number(s.T)) : fmt::format("{} scenarios", runs.size()),
                 fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed", short_number(total),
                             short_number(s.T), max_total_steps));
+
+  // A scenario without a duration runs until every state of its runs on both models has settled:
+  // from the pole estimate, doubled while any run is unsettled, up to the cap and within the
+  // total step budget. Both models share the duration, so their curves overlay.
+  double budget = static_cast<double>(max_total_steps) - total;
+  const std::size_t cap_steps = steps_of(r.duration_cap, s.T);
   for (const auto& sc : runs) {
-    const double n = std::round(sc.duration / s.T);
-    const auto steps = static_cast<std::size_t>(std::max(1.0, n));
-    for (const auto* m : {&r.uncompensated, &r.compensated}) {
-      if ((m == &r.uncompensated && !sc.unc) || (m == &r.compensated && !sc.comp)) continue;
-      run_result run;
-      run.name = sc.name;
-      run.model = m->name;
-      run.du = sc.du;
-      run.dm = sc.dm;
-      run.duration = static_cast<double>(steps) * s.T;
-      run.tr = simulate(m->dm, sc.du, sc.dm, steps, rv);
-      // −A⁻¹(B·u + C·m), solved in the scaled states where A is well conditioned.
-      const vec3 sc_ = default_scaling();
-      const mat3 As = sc_.asDiagonal() * m->lm.A * sc_.cwiseInverse().asDiagonal();
-      const vec3 rhs = sc_.asDiagonal() * (m->lm.B * sc.du + m->lm.C * sc.dm);
-      run.x_ss = sc_.cwiseInverse().asDiagonal() * vec3(-As.partialPivLu().solve(rhs));
-      const bool clipped = run.tr.relief_open_time > 0;
-      run.speed = measure(run.tr.w, s.T, run.x_ss[0], clipped);
-      run.pressure = measure(run.tr.p, s.T, run.x_ss[1], clipped);
-      run.flow = measure(run.tr.q, s.T, run.x_ss[2], clipped);
-      r.runs.push_back(std::move(run));
+    std::vector<const model_analysis*> ms;
+    if (sc.unc) ms.push_back(&r.uncompensated);
+    if (sc.comp) ms.push_back(&r.compensated);
+    std::size_t steps = steps_of(first_duration(sc), s.T);
+    std::vector<run_result> done;
+    for (;;) {
+      done.clear();
+      for (const auto* m : ms) done.push_back(run_one(sc, *m, s, rv, steps));
+      if (sc.duration) break;
+      bool settled = true, finite = true;
+      for (const auto& x : done) {
+        settled = settled && x.settled();
+        finite = finite && all_finite(x.tr);
+      }
+      const std::size_t next = std::min(cap_steps, 2 * steps);
+      const double more = static_cast<double>((next - steps) * ms.size());
+      if (settled || !finite || next <= steps || more > budget) break;
+      budget -= more;
+      steps = next;
     }
+    // A run that ends unsettled: how long would it need? Doubled on one trajectory, up to the cap.
+    for (auto& x : done) {
+      if (x.settled() || !all_finite(x.tr)) continue;
+      const model_analysis& m = x.model == "compensated" ? r.compensated : r.uncompensated;
+      for (std::size_t n = 2 * steps; n <= cap_steps; n *= 2) {
+        const run_result longer = run_one(sc, m, s, rv, n);
+        if (longer.settled()) {
+          x.settles_within = longer.duration;
+          break;
+        }
+        if (!all_finite(longer.tr)) break;
+      }
+    }
+    for (auto& x : done) r.runs.push_back(std::move(x));
   }
+
+  // The worst speed overshoot of the current steps, settled runs only.
+  for (const auto& run : r.runs) {
+    if (run.dm != 0 || run.du == 0 || !run.speed.settled || !run.speed.overshoot_pct) continue;
+    auto& w = run.model == "compensated" ? r.worst_overshoot_compensated : r.worst_overshoot_uncompensated;
+    w = std::max(w.value_or(0.0), *run.speed.overshoot_pct);
+    r.worst_overshoot = std::max(r.worst_overshoot.value_or(0.0), *run.speed.overshoot_pct);
+  }
+  double omega_d = 0;
+  for (const auto* m : {&r.uncompensated, &r.compensated})
+    for (const auto& e : m->eigenvalues) omega_d = std::max(omega_d, std::abs(e.imag()));
+  if (omega_d > 0) r.samples_per_period = 2 * std::numbers::pi / (omega_d * s.T);
   return r;
 }
 

@@ -26,36 +26,78 @@ struct model_analysis {
   appendix_b_estimate estimate;        ///< eq. B.9/B.10 (τ_p neglected)
 };
 
+/// The hardware limits a linear run is checked against, in absolute values (operating point +
+/// deviation). Beyond the first crossing the linear response is not physical.
+enum class limit_kind {
+  pump_flow_max,              ///< Q_0 + Δq_p > Q_p,max = D_p·n·η_v (the pump at full swivel)
+  pump_flow_reversed,         ///< Q_0 + Δq_p < 0 (the swivel angle would pass through zero)
+  control_current_range,      ///< U_0 + Δu outside [0, I_max − I_0] (U counts from I_0, eq. B.1)
+  inlet_pressure_below_zero,  ///< P_0 + Δp_i < 0 gauge: the load drives the motor
+  motor_speed_reversed,       ///< Ω_0 + Δω_m < 0
+};
+std::string to_string(limit_kind k);
+
+struct limit_crossing {
+  limit_kind limit = limit_kind::pump_flow_max;
+  double first_time = 0;  ///< first sample beyond the limit [s]
+  double extreme = 0;     ///< the absolute value furthest beyond it during the run [SI]
+  double bound = 0;       ///< the limit [SI]
+};
+
 struct run_result {
   std::string name;   ///< scenario name
   std::string model;  ///< "uncompensated" or "compensated"
   double du = 0;      ///< current step [A]
   double dm = 0;      ///< torque step [N*m]
   double duration = 0;  ///< [s]
+  bool duration_given = false;  ///< the scenario (or the caller) fixed it; else chosen to settle
   trajectory tr;
   vec3 x_ss = vec3::Zero();  ///< linear steady state −A⁻¹(B·u + C·m)
   signal_metrics speed, pressure, flow;
+  std::vector<limit_crossing> limits;  ///< in order of first crossing
+  /// For a run that ends unsettled: the duration that would settle it (a doubling of the run
+  /// up to the duration cap), none when even the cap does not [s].
+  std::optional<double> settles_within;
+  bool settled() const;  ///< every state settled (a negligible state counts as settled)
 };
 
 struct dynamics_result {
   dynamics_setup setup;
   model_analysis uncompensated, compensated;
   std::vector<run_result> runs;
+  double duration_cap = 0;  ///< longest run a default duration may grow to [s]
+  /// The worst speed overshoot of the current steps (Δm = 0) among the settled runs with an
+  /// overshoot, per model and over both: the figure of index.csv and the comparison [%].
+  std::optional<double> worst_overshoot_uncompensated, worst_overshoot_compensated, worst_overshoot;
+  /// Samples per period of the fastest oscillation, 2π/(ω_d·T); none without a complex pole [-].
+  std::optional<double> samples_per_period;
 };
 
 /// The modal analysis of a continuous model (eigenvalues of A computed on the scaled matrix).
 model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T);
 
 /// Derives the parameters, builds and discretises both models and runs every scenario of the case
-/// (or the default ones). `step` overrides the case's step size; `duration` the length of the runs
-/// whose scenario gives none (default_duration otherwise). Throws input_error for a step
-/// size not below the fastest time constant or a run longer than 1e7 steps.
+/// (or the default ones). `step` overrides the case's step size; `duration` fixes the length of
+/// the runs whose scenario gives none (chosen to settle otherwise, see settle_duration). Throws
+/// input_error for a step size not below the fastest time constant, a step outside what the
+/// pump and the load can mean, a run longer than 1e7 steps or runs of more than 2e7 in all.
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
                              std::optional<double> step = std::nullopt,
                              std::optional<double> duration = std::nullopt);
 
-/// The length of a run whose scenario gives none: 3 s for a slow pump control (τ_p ≥ 0.2 s),
-/// else 1 s, the time spans of the thesis's Fig. 5.2–5.18 [s].
-double default_duration(const hst_parameters& p);
+/// The first duration tried for a run whose scenario gives none: six time constants of the
+/// slowest mode of the models run, 6/min|Re λ| (its envelope has decayed to e⁻⁶ = 0.25 %, a margin
+/// of 8 over the 2 % band for modes whose amplitude exceeds the step's), rounded up to 1, 2 or
+/// 5 × 10ᵏ s and at least 100 steps T. A run that has not settled by then is doubled (see
+/// run_dynamics) up to `cap` [s].
+double settle_duration(const std::vector<const model_analysis*>& models, double T, double cap);
+
+/// The smallest of 1, 2, 5 × 10ᵏ not below x (x > 0).
+double round_up_125(double x);
+
+/// The longest a default duration may grow to: 1e6 steps of T (25 MB of samples per run; the
+/// five default scenarios on both models then stay within half the 2e7-step total) and never
+/// more than 3600 s, the longest duration a scenario may give [s].
+double duration_cap(double T);
 
 }  // namespace hstcad::dynamics

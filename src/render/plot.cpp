@@ -181,6 +181,18 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
     cairo_rectangle(cr, a.x, a.y, a.w, a.h);
     cairo_clip(cr);
     const report::box margin{a.x - 2, a.y - 2, a.w + 4, a.h + 4};
+    // Spans under the data: a light tint of their colour over the area's height.
+    for (const auto& sp : p->spans) {
+      const double X0 = std::clamp(m.px(sp.x0), a.x, right), X1 = std::clamp(m.px(sp.x1), a.x, right);
+      if (!finite(X0) || !finite(X1) || !(X1 > X0)) continue;
+      set_palette_colour(cr, sp.color);
+      cairo_pattern_t* src = cairo_get_source(cr);
+      double r = 0, gr = 0, b = 0, al = 0;
+      cairo_pattern_get_rgba(src, &r, &gr, &b, &al);
+      cairo_set_source_rgba(cr, r, gr, b, 0.12);
+      cairo_rectangle(cr, X0, a.y, X1 - X0, a.h);
+      cairo_fill(cr);
+    }
     for (const auto& sr : p->lines) {
       series_path(cr, sr, m, margin);
       stroke_as(cr, sr);
@@ -269,16 +281,11 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
       const double top = std::max(g.frame.y, a.y - title_gap_mm - te.line_height_mm(title_font));
       te.draw(cr, a.x + (a.w - w) / 2, top, p->title, title_font);
     }
-    // Limit labels, right-aligned at the line.
+    // Limit and span labels where the lay-out put them.
     cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
-    for (const auto& lim : p->limits) {
-      const double Y = m.py(lim.y);
-      if (lim.label.empty() || !finite(Y) || !in_y(Y)) continue;
-      const double w = te.width_mm(lim.label, small);
-      // Just above the line; below it when the area's top edge is too close.
-      const double above = Y - 0.3 - th;
-      te.draw(cr, right - 1.0 - w, above >= a.y + 0.3 ? above : Y + 0.3, lim.label, small);
-    }
+    for (const auto& ll : g.limit_labels) te.draw(cr, ll.x, ll.y, ll.text, small);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+    for (const auto& sl : g.span_labels) te.draw(cr, sl.x, sl.y, sl.text, small);
     // Legend.
     const auto entries = legend_entries(*p);
     if (!entries.empty() && g.legend.w > 0 && g.legend.h > 0) {

@@ -1,5 +1,7 @@
 #include "report/assemble.hpp"
 
+#include "review/dynamics_review.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -338,9 +340,15 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
   s.blocks.push_back(paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
                                            "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
                                            "at the relief setting {} bar where it would exceed it (§4.3.4); as a "
-                                           "deviation from P_0 = {} bar that is the dashed line at {} bar.",
+                                           "deviation from P_0 = {} bar that is the dashed line at {} bar. A scenario "
+                                           "without a duration runs until every state of both models has settled "
+                                           "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
+                                           "measured against the linear steady state, or against the final value "
+                                           "of a settled run in which the relief valve opened. A shaded stretch "
+                                           "marks where a run has left what the pump and the motor can do: the "
+                                           "linear response there is not physical.",
                                            short_number(st.T), f(st.relief_setting / bar, 1), f(st.op.P_0 / bar, 1),
-                                           f((st.relief_setting - st.op.P_0) / bar, 1)),
+                                           f((st.relief_setting - st.op.P_0) / bar, 1), short_number(r.duration_cap)),
                                false, false});
   int scenario_no = 0;
   for (const auto& name : scenario_names(r)) {
@@ -371,10 +379,14 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         const auto& y = state_samples(*run, k);
         const auto& met = state_metrics(*run, k);
         const bool comp = run->model == "compensated";
+        if (!run->limits.empty())
+          fig.p.spans.push_back({run->limits.front().first_time, run->duration,
+                                 runs.size() > 1 ? "limits crossed (" + run->model + ")" : "limits crossed",
+                                 comp ? 1 : 0});
         fig.p.lines.push_back(state_series(*run, k, states[k].scale, run->model, comp ? 1 : 0,
                                            comp ? line_style::solid : line_style::dashed, 1.3));
         // A peak at the last sample is only the end of a monotone rise: not worth a marker.
-        if (std::abs(met.peak) > 0 && met.peak_time < run->duration - 1.5 * run->tr.T)
+        if (!met.negligible && std::abs(met.peak) > 0 && met.peak_time < run->duration - 1.5 * run->tr.T)
           fig.p.markers.push_back({met.peak_time, met.peak / states[k].scale, "peak", run->model == "compensated" ? 1 : 0});
         if (met.settled && met.settling_time && *met.settling_time > 0) {
           const std::size_t i = std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
@@ -395,24 +407,44 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     m.columns = {{"model", "", align::left, 1.1},      {"state", "", align::left, 0.7},
                  {"unit", "", align::left, 0.5},
                  {"peak", "", align::decimal, 0.9},    {"t_peak", "s", align::decimal, 0.7},
-                 {"final", "", align::decimal, 0.9},   {"steady state", "", align::decimal, 0.9},
+                 {"final", "", align::decimal, 0.9},   {"reference", "", align::decimal, 0.9},
                  {"overshoot", "%", align::decimal, 0.8}, {"rise", "s", align::decimal, 0.7},
                  {"settling", "s", align::decimal, 0.9}};
+    std::vector<std::string> notes;
     for (const auto* run : runs)
       for (int k = 0; k < 3; ++k) {
         const auto& met = state_metrics(*run, k);
         const double sc = states[k].scale;
-        m.rows.push_back({run->model, states[k].id, states[k].unit, g(met.peak / sc, 5),
-                          f(met.peak_time, 3), g(met.final / sc, 5), g(met.steady_state / sc, 5),
+        // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
+        const std::string model = run->model + (run->limits.empty() ? "" : " †");
+        if (met.negligible) {
+          m.rows.push_back({model, states[k].id, states[k].unit, "–", "–", "–", "–", "–", "–", "no response"});
+          continue;
+        }
+        m.rows.push_back({model, states[k].id, states[k].unit, g(met.peak / sc, 5), f(met.peak_time, 3),
+                          g(met.final / sc, 5), met.reference ? g(*met.reference / sc, 5) : "none",
                           metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
                           met.settled ? f(*met.settling_time, 3) : "not settled"});
+        if (!met.why.empty() && (met.reference_from == dynamics::reference_kind::none || met.returns))
+          notes.push_back(fmt::format("{} {}: {}", run->model, states[k].id, met.why));
       }
     s.blocks.push_back(m);
     std::string relief;
     for (const auto* run : runs)
-      relief += fmt::format("{}{}: relief valve open {} s, energy dissipated {} J", relief.empty() ? "" : "; ",
-                            run->model, f(run->tr.relief_open_time, 3), g(run->tr.relief_energy, 4));
+      relief += fmt::format("{}{}: {} s{}, relief valve open {} s, energy dissipated {} J",
+                            relief.empty() ? "" : "; ", run->model, short_number(run->duration),
+                            run->duration_given ? " (given)" : "", f(run->tr.relief_open_time, 3),
+                            g(run->tr.relief_energy, 4));
     s.blocks.push_back(paragraph{relief + " (eq. 4.39–4.40).", true, false});
+    for (const auto* run : runs)
+      if (!run->limits.empty()) {
+        std::string what;
+        for (const auto& x : run->limits)
+          what += fmt::format("{}{} from {} s", what.empty() ? "" : "; ", review::describe(x), short_number(x.first_time));
+        notes.push_back(fmt::format("† {}: {}; the linear response after {} s is not physical.", run->model, what,
+                                    short_number(run->limits.front().first_time)));
+      }
+    for (const auto& n : notes) s.blocks.push_back(paragraph{n, true, false});
   }
   return s;
 }
@@ -425,22 +457,7 @@ section findings_section(const dossier_input& in) {
   for (const auto& x : *in.findings)
     s.blocks.push_back(note{(x.level == review::severity::warning ? "Warning: " : "Note: ") + x.message,
                             x.level == review::severity::warning});
-  if (in.dyn) {
-    const auto& r = *in.dyn;
-    if (r.uncompensated.zeta && *r.uncompensated.zeta < 0.3)
-      s.blocks.push_back(note{fmt::format("Warning: the uncompensated response is oscillatory: dominant pair ω_n = {} "
-                                          "rad/s, ζ = {} (thesis conclusion i); pressure compensation gives ζ = {}.",
-                                          f(*r.uncompensated.omega_n, 2), f(*r.uncompensated.zeta, 3),
-                                          r.compensated.zeta ? f(*r.compensated.zeta, 3) : std::string("overdamped")),
-                              true});
-    for (const auto& run : r.runs)
-      if (run.tr.relief_open_time > 0)
-        s.blocks.push_back(note{fmt::format("Warning: in scenario “{}” ({} model) the relief valve opens for {} s and "
-                                            "dissipates {} J.",
-                                            run.name, run.model, f(run.tr.relief_open_time, 3), g(run.tr.relief_energy, 4)),
-                                true});
-  }
-  if (in.findings->empty() && !in.dyn) s.blocks.push_back(paragraph{"No warnings.", false, false});
+  if (in.findings->empty()) s.blocks.push_back(paragraph{"No warnings.", false, false});
   data_table t;
   t.title = "Every design rule of the chosen components";
   t.columns = {{"component", "", align::left, 1.2}, {"rule", "", align::left, 2.6},

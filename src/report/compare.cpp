@@ -42,7 +42,7 @@ constexpr const char* name_b = "B";
 
 struct figure_of {
   std::string key, label, unit;
-  double value;
+  std::optional<double> value;  ///< none where the design has no such figure (no settled current step)
   int decimals;
 };
 
@@ -81,16 +81,13 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
         v.push_back({"omega_n_" + m->name, "ω_n of the dominant pair, " + m->name, "rad/s", *m->omega_n, 3});
       if (m->zeta) v.push_back({"zeta_" + m->name, "damping ratio ζ, " + m->name, "", *m->zeta, 4});
     }
-    // The overshoot of the current steps: after a torque step the speed's final value is small or
-    // zero (conclusion iii), and an overshoot relative to it says little.
-    double worst_overshoot = 0, worst_energy = 0;
-    for (const auto& run : r.runs) {
-      if (run.speed.overshoot_pct && run.dm == 0)
-        worst_overshoot = std::max(worst_overshoot, *run.speed.overshoot_pct);
-      worst_energy = std::max(worst_energy, run.tr.relief_energy);
-    }
-    v.push_back(
-        {"worst_speed_overshoot", "worst speed overshoot of the current steps", "%", worst_overshoot, 1});
+    // The worst overshoot as the dynamics stage defines it (current steps, both models, settled
+    // runs only): after a torque step the speed's final value is small or zero (conclusion iii),
+    // and an overshoot relative to it says little.
+    double worst_energy = 0;
+    for (const auto& run : r.runs) worst_energy = std::max(worst_energy, run.tr.relief_energy);
+    v.push_back({"worst_speed_overshoot", "worst speed overshoot of the current steps (settled runs)", "%",
+                 r.worst_overshoot, 1});
     v.push_back({"worst_relief_energy", "largest relief energy of a run (eq. 4.40)", "J", worst_energy, 1});
   }
   return v;

@@ -87,6 +87,14 @@ struct marker {
   int color = 0;
 };
 
+/// A shaded stretch of the x axis (where a run has left the linear model's validity), drawn as a
+/// light tint of `color` over the area's full height, with an optional short label.
+struct span {
+  double x0 = 0, x1 = 0;
+  std::string label;
+  int color = 0;
+};
+
 struct axis {
   std::string label;  ///< e.g. "time"
   std::string unit;   ///< e.g. "s"; ticks may add an engineering prefix to it
@@ -99,6 +107,7 @@ struct plot {
   std::vector<series> lines;
   std::vector<limit_line> limits;
   std::vector<marker> markers;
+  std::vector<span> spans;
 };
 
 /// A figure: a plot with a caption, of a given height on the page (its width is the text width).

@@ -125,6 +125,8 @@ plot_text_metrics plot_metrics(const plot& p, const styles& s, const text_measur
   }
   tm.legend_w = any ? w + legend_swatch_mm + 2 * legend_pad_mm + legend_gap_mm : 0;
   for (const auto& mk : p.markers) tm.marker_label_w.push_back(m.width_mm(mk.label, s.small));
+  for (const auto& l : p.limits) tm.limit_label_w.push_back(m.width_mm(l.label, s.small));
+  for (const auto& sp : p.spans) tm.span_label_w.push_back(m.width_mm(sp.label, s.small));
   const auto widest = [&](const plot_geometry& g) {
     double r = 0;
     for (const auto& l : g.map.y.labels) r = std::max(r, m.width_mm(l, s.small));

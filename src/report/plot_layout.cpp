@@ -258,28 +258,69 @@ double estimated_width(const std::string& text, double text_h) {
   return 0.55 * text_h * static_cast<double>(code_points);
 }
 
-void place_marker_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
+double label_width(const std::vector<double>& measured, std::size_t i, const std::string& text, double h) {
+  return i < measured.size() && std::isfinite(measured[i]) ? std::max(0.0, measured[i]) : estimated_width(text, h);
+}
+
+/// Places every annotation of the plot with one collision check: limit labels first (they name
+/// what a dashed line is), then span labels, then marker labels. Each takes the first of its
+/// candidate boxes that lies inside the area and overlaps neither the legend nor a label placed
+/// before it; one that finds none is dropped.
+void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
   const box& area = g.area;
   const bool has_legend = g.legend.w > 0 && g.legend.h > 0;
   const double h = tm.text_h;
   const double gap = 1.2;
   std::vector<box> placed;
+  const auto fits = [&](const box& b) {
+    if (!within(area, b)) return false;
+    if (has_legend && b.overlaps(g.legend)) return false;
+    for (const box& o : placed)
+      if (b.overlaps(o)) return false;
+    return true;
+  };
+  const auto take = [&](const std::vector<box>& cands, const std::string& text, std::vector<plot_geometry::label_at>& to) {
+    for (const box& b : cands)
+      if (fits(b)) {
+        placed.push_back(b);
+        to.push_back({b.x, b.y, text});
+        return;
+      }
+  };
   g.marker_labels.clear();
-  g.marker_labels.reserve(p.markers.size());
+  g.limit_labels.clear();
+  g.span_labels.clear();
+
+  // Limit labels: just above the line at the right end, else below it, else at the left end.
+  for (std::size_t i = 0; i < p.limits.size(); ++i) {
+    const limit_line& l = p.limits[i];
+    if (l.label.empty() || !std::isfinite(l.y)) continue;
+    const double Y = g.map.py(l.y);
+    if (!std::isfinite(Y) || Y < area.y - 1e-9 || Y > area.y + area.h + 1e-9) continue;
+    const double w = label_width(tm.limit_label_w, i, l.label, h);
+    const double rx = area.x + area.w - 1.0 - w, lx = area.x + 1.0;
+    take({box{rx, Y - 0.3 - h, w, h}, box{rx, Y + 0.3, w, h}, box{lx + 8, Y - 0.3 - h, w, h},
+          box{lx + 8, Y + 0.3, w, h}},
+         l.label, g.limit_labels);
+  }
+  // Span labels: at the top or the bottom of the area, just right of where the span starts.
+  for (std::size_t i = 0; i < p.spans.size(); ++i) {
+    const span& sp = p.spans[i];
+    if (sp.label.empty() || !std::isfinite(sp.x0)) continue;
+    const double w = label_width(tm.span_label_w, i, sp.label, h);
+    const double X = std::clamp(g.map.px(sp.x0), area.x, area.x + area.w);
+    take({box{X + 0.8, area.y + 0.8, w, h}, box{X + 0.8, area.y + area.h - 0.8 - h, w, h},
+          box{X - 0.8 - w, area.y + 0.8, w, h}, box{X - 0.8 - w, area.y + area.h - 0.8 - h, w, h}},
+         sp.label, g.span_labels);
+  }
+  // Marker labels: right-above, left-above, right-below, left-below; then the same pushed into
+  // the area; then those moved clear of the legend.
   for (std::size_t i = 0; i < p.markers.size(); ++i) {
     const marker& mk = p.markers[i];
-    const double w = i < tm.marker_label_w.size() && std::isfinite(tm.marker_label_w[i])
-                         ? std::max(0.0, tm.marker_label_w[i])
-                         : estimated_width(mk.label, h);
-    double mx = finite_point(mk.x, mk.y) ? g.map.px(mk.x) : area.x;
-    double my = finite_point(mk.x, mk.y) ? g.map.py(mk.y) : area.y + area.h;
-    if (!std::isfinite(mx) || !std::isfinite(my)) {
-      mx = area.x;
-      my = area.y + area.h;
-    }
-
-    // Right-above, left-above, right-below, left-below; then the same pushed into the area;
-    // then those moved clear of the legend.
+    if (mk.label.empty() || !finite_point(mk.x, mk.y)) continue;
+    const double w = label_width(tm.marker_label_w, i, mk.label, h);
+    const double mx = g.map.px(mk.x), my = g.map.py(mk.y);
+    if (!std::isfinite(mx) || !std::isfinite(my)) continue;
     const std::array<box, 4> raw{box{mx + gap, my - gap - h, w, h}, box{mx - gap - w, my - gap - h, w, h},
                                  box{mx + gap, my + gap, w, h}, box{mx - gap - w, my + gap, w, h}};
     std::vector<box> cands(raw.begin(), raw.end());
@@ -293,26 +334,7 @@ void place_marker_labels(const plot& p, const plot_text_metrics& tm, plot_geomet
           cands.push_back(clamp_into(area, v));
       }
     }
-    auto fits = [&](const box& b, bool mind_labels) {
-      if (!within(area, b)) return false;
-      if (has_legend && b.overlaps(g.legend)) return false;
-      if (mind_labels)
-        for (const box& o : placed)
-          if (b.overlaps(o)) return false;
-      return true;
-    };
-    std::optional<box> chosen;
-    for (bool mind_labels : {true, false}) {
-      for (const box& b : cands)
-        if (fits(b, mind_labels)) {
-          chosen = b;
-          break;
-        }
-      if (chosen) break;
-    }
-    const box b = chosen ? *chosen : clamp_into(area, raw[0]);
-    placed.push_back(b);
-    g.marker_labels.push_back({b.x, b.y, mk.label});
+    take(cands, mk.label, g.marker_labels);
   }
 }
 
@@ -439,7 +461,7 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
     }
   }
 
-  place_marker_labels(p, tm, g);
+  place_labels(p, tm, g);
   return g;
 }
 

@@ -61,7 +61,11 @@ struct plot_geometry {
     double x = 0, y = 0;  ///< top-left of the label text
     std::string text;
   };
+  /// Placed labels, none overlapping another, the legend or the area's edge. A label that
+  /// finds no free place is dropped (its marker or line stays), never overprinted.
   std::vector<label_at> marker_labels;
+  std::vector<label_at> limit_labels;  ///< one per limit line that has a label and is in view
+  std::vector<label_at> span_labels;
 };
 
 /// Sizes the renderer's text needs, so that the layout can reserve room for it.
@@ -72,6 +76,8 @@ struct plot_text_metrics {
   double legend_entry_h = 3.6;  ///< height of one legend entry [mm]
   /// Width of a marker label; the renderer fills this in from its measurer.
   std::vector<double> marker_label_w;
+  std::vector<double> limit_label_w;  ///< likewise for the limit lines' labels
+  std::vector<double> span_label_w;   ///< and the spans' labels
 };
 
 /// Lays out a plot in `frame`: axes, data area, ticks, and a legend placed in the inside corner

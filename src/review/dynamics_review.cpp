@@ -1,0 +1,114 @@
+#include "review/dynamics_review.hpp"
+
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/strings.hpp"
+
+namespace hstcad::review {
+
+namespace {
+constexpr double bar = 1e5, lpm = 1e-3 / 60;
+
+std::string run_subject(const dynamics::run_result& run) {
+  return fmt::format("scenario “{}” ({})", run.name, run.model);
+}
+}  // namespace
+
+std::string describe(const dynamics::limit_crossing& x) {
+  using dynamics::limit_kind;
+  switch (x.limit) {
+    case limit_kind::pump_flow_max:
+      return fmt::format("the pump flow reaches {} L/min, above its {} L/min at full swivel",
+                         short_number(x.extreme / lpm), short_number(x.bound / lpm));
+    case limit_kind::pump_flow_reversed:
+      return fmt::format("the pump flow falls to {} L/min: the swivel angle would pass through zero",
+                         short_number(x.extreme / lpm));
+    case limit_kind::control_current_range:
+      return x.bound > 0 ? fmt::format("the control current {} A lies above the pump's range of {} A",
+                                       short_number(x.extreme), short_number(x.bound))
+                         : fmt::format("the control current {} A lies below the pump's range, which starts at 0 A",
+                                       short_number(x.extreme));
+    case limit_kind::inlet_pressure_below_zero:
+      return fmt::format("the motor inlet pressure falls to {} bar gauge: the load drives the motor",
+                         short_number(x.extreme / bar));
+    case limit_kind::motor_speed_reversed:
+      return fmt::format("the motor speed falls to {} rad/s: it turns backwards", short_number(x.extreme));
+  }
+  return "";
+}
+
+std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const dynamics_review_options& o) {
+  std::vector<finding> out;
+  const auto add = [&](severity s, std::string code, std::string subject, std::string msg) {
+    out.push_back({s, std::move(code), std::move(subject), std::move(msg)});
+  };
+  const auto& st = r.setup;
+
+  // The operating point and the current basis against the pump's control range (eq. B.1).
+  if (st.U_max > 0) {
+    if (st.U_m > st.U_max)
+      add(severity::warning, "basis-current-out-of-range", "pump control",
+          fmt::format("The basis of the current steps U_m = {} A exceeds the pump's control range of {} A "
+                      "(I_max − I_0): a step of 100 % U_m cannot be commanded.",
+                      short_number(st.U_m), short_number(st.U_max)));
+    for (const auto& [U, which] : {std::pair{st.op.U_0, "uncompensated"}, std::pair{st.op.U_0c, "compensated"}})
+      if (U < 0 || U > st.U_max)
+        add(severity::warning, "operating-current-out-of-range", "pump control",
+            fmt::format("The {} model holds the operating point with {} A, outside the pump's control range "
+                        "[0, {}] A.",
+                        which, short_number(U), short_number(st.U_max)));
+  }
+
+  const auto& u = r.uncompensated;
+  if (u.zeta && *u.zeta < o.oscillatory_below)
+    add(severity::warning, "uncompensated-oscillatory", "uncompensated model",
+        fmt::format("The uncompensated response is oscillatory: dominant pair ω_n = {:.2f} rad/s, ζ = {:.3f} "
+                    "(thesis conclusion i); pressure compensation gives ζ = {}.",
+                    *u.omega_n, *u.zeta, r.compensated.zeta ? fmt::format("{:.3f}", *r.compensated.zeta) : "overdamped"));
+
+  if (r.samples_per_period && *r.samples_per_period < o.min_samples_per_period)
+    add(severity::warning, "coarse-step-size", "step size",
+        fmt::format("The step size {} s resolves the fastest oscillation (period {} s) with {:.1f} samples per "
+                    "period, fewer than {:.0f}: the plotted transients miss its peaks. A step of {} s or less "
+                    "resolves it.",
+                    short_number(st.T), short_number(st.T * *r.samples_per_period), *r.samples_per_period,
+                    o.min_samples_per_period,
+                    short_number(st.T * *r.samples_per_period / o.min_samples_per_period)));
+
+  for (const auto& run : r.runs) {
+    if (run.tr.relief_open_time > 0)
+      add(severity::warning, "relief-valve-opened", run_subject(run),
+          fmt::format("In scenario “{}” ({} model) the relief valve opens for {:.3f} s and dissipates {} J "
+                      "(eq. 4.39–4.40).",
+                      run.name, run.model, run.tr.relief_open_time, short_number(run.tr.relief_energy)));
+    if (!run.limits.empty()) {
+      std::string what;
+      for (const auto& x : run.limits)
+        what += fmt::format("{}{} ({}) from t = {} s", what.empty() ? "" : "; ", describe(x),
+                            dynamics::to_string(x.limit), short_number(x.first_time));
+      add(severity::warning, "linear-limit-crossed", run_subject(run),
+          fmt::format("In scenario “{}” ({} model) the linear model leaves what the hardware can do: {}. The "
+                      "linear response after t = {} s is not physical.",
+                      run.name, run.model, what, short_number(run.limits.front().first_time)));
+    }
+    if (!run.settled()) {
+      std::string states;
+      for (const auto& [m, name] : {std::pair{&run.speed, "speed"}, std::pair{&run.pressure, "pressure"},
+                                    std::pair{&run.flow, "flow"}})
+        if (!m->settled) states += (states.empty() ? "" : ", ") + std::string(name);
+      const std::string need =
+          run.settles_within
+              ? fmt::format("a duration of {} s settles it", short_number(*run.settles_within))
+              : fmt::format("no duration up to the cap of {} s settles it", short_number(r.duration_cap));
+      add(severity::warning, "run-not-settled", run_subject(run),
+          fmt::format("In scenario “{}” ({} model) the {} {} not settled within the {} of {} s; {}.", run.name,
+                      run.model, states, states.find(',') == std::string::npos ? "has" : "have",
+                      run.duration_given ? "given duration" : "duration", short_number(run.duration), need));
+    }
+  }
+  return out;
+}
+
+}  // namespace hstcad::review

@@ -1,0 +1,35 @@
+// The review of the simulation: the findings about the dynamic model and its runs, in the same
+// shape as the design review's (review.hpp), so that results.json /findings, the Findings page
+// and the console list every warning from one place:
+//
+//   uncompensated-oscillatory     the uncompensated dominant pair has ζ < 0.3 (thesis conclusion i)
+//   relief-valve-opened           a run reached the relief setting (§4.3.4)
+//   linear-limit-crossed          a run's absolute values left what the hardware can do
+//                                 (dynamics::limit_kind): the linear response after the first
+//                                 crossing is not physical
+//   run-not-settled               a run ended outside the 2 % band: with the duration that would
+//                                 settle it, or the note that none up to the cap does
+//   coarse-step-size              fewer than 20 samples per period of the fastest oscillation
+//   basis-current-out-of-range    U_m outside the pump's control range [0, I_max − I_0]
+//   operating-current-out-of-range  U_0 or U_0c outside it
+// Every message about a run names its scenario and model.
+#pragma once
+
+#include <vector>
+
+#include "dynamics/runs.hpp"
+#include "review/review.hpp"
+
+namespace hstcad::review {
+
+struct dynamics_review_options {
+  double oscillatory_below = 0.3;       ///< ζ of the uncompensated pair below this is a warning [-]
+  double min_samples_per_period = 20;   ///< of the fastest oscillation [-]
+};
+
+std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const dynamics_review_options& o = {});
+
+/// One sentence naming the crossed limit with its bound and the value reached, in display units.
+std::string describe(const dynamics::limit_crossing& x);
+
+}  // namespace hstcad::review
