@@ -268,3 +268,93 @@ TEST_CASE("a relief line is drawn when the pressure reaches a quarter of the mar
   p.lines.push_back({"compensated", {0, 1}, {0, std::nan("")}, 1, line_style::solid, 1});
   CHECK_FALSE(relief_in_view(p, 40));  // a NaN sample does not count as a large one
 }
+
+// --- Pages that read well --------------------------------------------------------------------------
+
+namespace {
+/// Lowest point of the body's text on a page [mm] (the running header and footer excluded), 0
+/// for a page without any.
+double text_bottom(const page& p, const text_measurer& m, const page_geometry& g) {
+  double b = 0;
+  for (const auto* t : texts(p))
+    if (t->y >= g.margin_top - 1e-9 && t->y < g.margin_top + g.text_h()) b = std::max(b, t->y + m.line_height_mm(t->f));
+  return b;
+}
+data_table rows_table(int n, const std::string& title = "t") {
+  data_table t;
+  t.title = title;
+  t.columns = {{"a", "", align::left, 1}, {"b", "", align::decimal, 1}};
+  for (int i = 0; i < n; ++i) t.rows.push_back({"row " + std::to_string(i), std::to_string(i) + ".5"});
+  return t;
+}
+}  // namespace
+
+TEST_CASE("a short note that would stand alone on a new page moves there with the table it follows") {
+  const page_geometry g;
+  const styles s;
+  // A filler paragraph, then a table that just fits on the rest of the page, then its note.
+  const double lh = M.line_height_mm(s.body);
+  for (int filler_lines = 30; filler_lines <= 60; filler_lines += 3) {
+    std::string filler;
+    for (int i = 0; i < filler_lines; ++i) filler += std::string(80, 'x') + "\n";
+    const auto doc = one_section({paragraph{filler, false, false}, rows_table(6),
+                                  note{"the note that belongs to the table", false}});
+    const auto lo = lay_out(doc, g, s, M);
+    INFO("filler lines " << filler_lines << ", pages " << lo.pages.size());
+    // Wherever the note lands, the table's last row is on the same page, and no page holds
+    // nothing but the note.
+    std::size_t note_page = 0, last_row_page = 0;
+    for (std::size_t i = 0; i < lo.pages.size(); ++i) {
+      for (const auto* t : texts(lo.pages[i])) {
+        if (t->text == "the note that belongs to the table") note_page = i;
+        if (t->text == "row 5") last_row_page = i;
+      }
+    }
+    CHECK(note_page == last_row_page);
+    (void)lh;
+  }
+}
+
+TEST_CASE("a table's continuation page is never nearly empty: rows move over from the page before") {
+  const page_geometry g;
+  const styles s;
+  for (int n = 40; n <= 80; ++n) {
+    const auto lo = lay_out(one_section({rows_table(n)}), g, s, M);
+    INFO(n << " rows on " << lo.pages.size() << " pages");
+    if (lo.pages.size() < 2) continue;
+    const page& last = lo.pages.back();
+    // The last page holds at least 30 % of the body, or every row of the table fits on it.
+    const double fill = (text_bottom(last, M, g) - g.margin_top) / g.text_h();
+    CHECK(fill >= 0.29);
+    // The page before keeps at least two rows of its own.
+    int before = 0;
+    for (const auto* t : texts(lo.pages[lo.pages.size() - 2])) before += t->text.rfind("row ", 0) == 0;
+    CHECK(before >= 2);
+  }
+}
+
+TEST_CASE("a short table that would break with a few rows over starts on the next page whole") {
+  const page_geometry g;
+  const styles s;
+  std::string filler;
+  for (int i = 0; i < 40; ++i) filler += std::string(80, 'x') + "\n";
+  kv_table kv;
+  kv.title = "rules";
+  for (int i = 0; i < 8; ++i) kv.rows.push_back({"key " + std::to_string(i), "value"});
+  for (int extra = 0; extra < 30; ++extra) {
+    std::string f = filler;
+    for (int i = 0; i < extra; ++i) f += "y\n";
+    const auto lo = lay_out(one_section({paragraph{f, false, false}, kv}), g, s, M);
+    INFO("extra lines " << extra);
+    // The title and all eight rows share one page.
+    std::size_t title_page = 99, first = 99, last = 0;
+    for (std::size_t i = 0; i < lo.pages.size(); ++i)
+      for (const auto* t : texts(lo.pages[i])) {
+        if (t->text == "rules") title_page = i;
+        if (t->text == "key 0") first = i;
+        if (t->text == "key 7") last = i;
+      }
+    CHECK(title_page == first);
+    CHECK(first == last);
+  }
+}

@@ -474,3 +474,53 @@ TEST_CASE("A plot without data or with NaNs still lays out a finite geometry") {
   CHECK(tiny.area.w > 0);
   CHECK(tiny.area.h > 0);
 }
+
+TEST_CASE("annotations never overlap each other or the legend; one that finds no place is dropped") {
+  // Many markers crowded at one point, a limit line through them and a span label: every label
+  // that is placed is clear of every other and of the legend; the rest are dropped.
+  plot p;
+  p.lines.push_back(line("uncompensated", {0, 1, 2, 3, 4}, {0, 5, 4, 4.2, 4.1}));
+  p.lines.push_back(line("compensated", {0, 1, 2, 3, 4}, {0, 3, 3.5, 3.6, 3.6}));
+  for (int i = 0; i < 40; ++i) p.markers.push_back({1.0 + 0.01 * i, 4.0, i % 2 ? "peak" : "t_s", i % 2});
+  p.limits.push_back({4.0, "relief setting"});
+  p.spans.push_back({2.0, 4.0, "limits crossed", 0});
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  std::vector<box> boxes;
+  plot_text_metrics tm;
+  const auto add = [&](const std::vector<plot_geometry::label_at>& v) {
+    for (const auto& l : v) boxes.push_back({l.x, l.y, 0.55 * tm.text_h * static_cast<double>(l.text.size()), tm.text_h});
+  };
+  add(g.limit_labels);
+  add(g.span_labels);
+  add(g.marker_labels);
+  REQUIRE(g.limit_labels.size() == 1);  // limit labels are placed first
+  CHECK(g.marker_labels.size() < p.markers.size());
+  CHECK_FALSE(g.marker_labels.empty());
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    CHECK(g.area.contains(boxes[i].x, boxes[i].y));
+    if (g.legend.w > 0) CHECK_FALSE(boxes[i].overlaps(g.legend));
+    for (std::size_t j = i + 1; j < boxes.size(); ++j) CHECK_FALSE(boxes[i].overlaps(boxes[j]));
+  }
+}
+
+TEST_CASE("min/max decimation keeps both ends and every bucket's extremes, and nothing is lost below its size") {
+  std::vector<double> y;
+  for (int i = 0; i < 100001; ++i) y.push_back(std::sin(0.001 * i) + (i == 54321 ? 7.0 : 0.0) - (i == 777 ? 9.0 : 0.0));
+  const auto keep = decimate_minmax(y, 1000);
+  REQUIRE(keep.size() <= 2002);
+  CHECK(keep.front() == 0);
+  CHECK(keep.back() == y.size() - 1);
+  CHECK(std::is_sorted(keep.begin(), keep.end()));
+  CHECK(std::find(keep.begin(), keep.end(), 54321u) != keep.end());  // the spike up
+  CHECK(std::find(keep.begin(), keep.end(), 777u) != keep.end());    // the spike down
+  // The kept samples' extremes are the signal's.
+  double lo = 1e9, hi = -1e9;
+  for (auto i : keep) {
+    lo = std::min(lo, y[i]);
+    hi = std::max(hi, y[i]);
+  }
+  CHECK(lo == *std::min_element(y.begin(), y.end()));
+  CHECK(hi == *std::max_element(y.begin(), y.end()));
+  const std::vector<double> few(300, 1.0);
+  CHECK(decimate_minmax(few, 1000).size() == 300);
+}

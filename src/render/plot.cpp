@@ -189,7 +189,7 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
       cairo_pattern_t* src = cairo_get_source(cr);
       double r = 0, gr = 0, b = 0, al = 0;
       cairo_pattern_get_rgba(src, &r, &gr, &b, &al);
-      cairo_set_source_rgba(cr, r, gr, b, 0.12);
+      cairo_set_source_rgba(cr, r, gr, b, 0.08);
       cairo_rectangle(cr, X0, a.y, X1 - X0, a.h);
       cairo_fill(cr);
     }

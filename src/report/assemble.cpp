@@ -11,6 +11,7 @@
 
 #include "core/strings.hpp"
 #include "report/cells.hpp"
+#include "report/plot_layout.hpp"
 
 namespace hstcad::report {
 
@@ -385,8 +386,12 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                                  comp ? 1 : 0});
         fig.p.lines.push_back(state_series(*run, k, states[k].scale, run->model, comp ? 1 : 0,
                                            comp ? line_style::solid : line_style::dashed, 1.3));
-        // A peak at the last sample is only the end of a monotone rise: not worth a marker.
-        if (!met.negligible && std::abs(met.peak) > 0 && met.peak_time < run->duration - 1.5 * run->tr.T)
+        // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
+        // zero, or a run with no reference. The largest sample of a monotone approach is not.
+        const bool peak_stands_out = met.returns || met.reference_from == dynamics::reference_kind::none ||
+                                     (met.overshoot_pct && *met.overshoot_pct >= 0.5);
+        if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
+            met.peak_time < run->duration - 1.5 * run->tr.T)
           fig.p.markers.push_back({met.peak_time, met.peak / states[k].scale, "peak", run->model == "compensated" ? 1 : 0});
         if (met.settled && met.settling_time && *met.settling_time > 0) {
           const std::size_t i = std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
@@ -404,7 +409,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     }
     data_table m;
     m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.1},      {"state", "", align::left, 0.7},
+    m.columns = {{"model", "", align::left, 1.35},     {"state", "", align::left, 0.7},
                  {"unit", "", align::left, 0.5},
                  {"peak", "", align::decimal, 0.9},    {"t_peak", "s", align::decimal, 0.7},
                  {"final", "", align::decimal, 0.9},   {"reference", "", align::decimal, 0.9},
@@ -523,9 +528,11 @@ series state_series(const dynamics::run_result& r, int k, double scale, std::str
                     line_style style, double width_pt) {
   const auto& y = state_samples(r, k);
   series sr{std::move(label), {}, {}, colour, style, width_pt};
-  sr.x.reserve(y.size());
-  sr.y.reserve(y.size());
-  for (std::size_t i = 0; i < y.size(); ++i) {
+  // Long runs are plotted through their min/max envelope (transients.csv keeps every sample).
+  const auto keep = decimate_minmax(y, 2000);
+  sr.x.reserve(keep.size());
+  sr.y.reserve(keep.size());
+  for (const std::size_t i : keep) {
     sr.x.push_back(static_cast<double>(i) * r.tr.T);
     sr.y.push_back(y[i] / scale);
   }

@@ -158,6 +158,7 @@ class pager {
   double width() const { return g_.text_w(); }
   double bottom() const { return g_.margin_top + g_.text_h(); }
   double room() const { return bottom() - y_; }
+  double body_h() const { return g_.text_h(); }
   bool at_top() const { return y_ <= g_.margin_top + 1e-9; }
   void advance(double dy) { y_ += dy; }
   /// Starts a new page unless `h` fits (or the page is still empty).
@@ -169,6 +170,24 @@ class pager {
   }
   const text_measurer& m() const { return m_; }
   const styles& s() const { return s_; }
+
+  /// Where the layout stands: enough to undo every block laid after it (blocks only append items
+  /// to the last page, start new pages and add outline entries).
+  struct mark {
+    std::size_t pages = 0, items = 0, outline = 0;
+    double y = 0;
+  };
+  mark here() const {
+    return {out_.pages.size(), out_.pages.empty() ? 0 : out_.pages.back().items.size(), out_.outline.size(), y_};
+  }
+  void undo_to(const mark& k) {
+    out_.pages.resize(k.pages);
+    if (!out_.pages.empty()) out_.pages.back().items.resize(k.items);
+    out_.outline.resize(k.outline);
+    y_ = k.y;
+  }
+  std::size_t page_count() const { return out_.pages.size(); }
+  std::size_t items_on_page(std::size_t page) const { return out_.pages[page].items.size(); }
 
  private:
   const page_geometry& g_;
@@ -207,6 +226,37 @@ void lay_note(pager& P, const std::string& id, const note& n) {
     y += lh;
   }
   P.advance(h);
+}
+
+/// The rows before which a table breaks onto a new page, for rows of heights `row_h` [mm] with
+/// `room` left on the first page, pages of body height `body_h` and `repeat_h` repeated at the
+/// top of each continuation (title and header). A last page that would hold only a few rows
+/// (under 30 % of the body) takes more rows from the page before it, as long as that page
+/// keeps two, or the whole table moves when it fits on the new page: a continuation is never a
+/// near-empty page. A break before row 0 means the table starts on a new page.
+std::vector<std::size_t> plan_breaks(const std::vector<double>& row_h, double room, double body_h, double repeat_h) {
+  std::vector<std::size_t> breaks;
+  const double page_room = body_h - repeat_h;
+  for (std::size_t r = 0; r < row_h.size(); ++r) {
+    if (row_h[r] > room && !(r == 0 && breaks.empty() && room >= page_room)) {
+      breaks.push_back(r);
+      room = page_room;
+    }
+    room -= row_h[r];
+  }
+  if (!breaks.empty()) {
+    const std::size_t last = breaks.back();
+    const std::size_t page_start = breaks.size() > 1 ? breaks[breaks.size() - 2] : 0;
+    double rest = 0;
+    for (std::size_t r = last; r < row_h.size(); ++r) rest += row_h[r];
+    // A table that fits on one page may move whole; otherwise the page before keeps two rows.
+    const std::size_t lowest = breaks.size() == 1 && rest + (last > 0 ? row_h[0] : 0) <= page_room ? 0 : page_start + 2;
+    std::size_t b = last;
+    const double want = 0.3 * body_h - repeat_h;
+    while (rest < want && b > lowest && rest + row_h[b - 1] <= page_room) rest += row_h[--b];
+    breaks.back() = b;
+  }
+  return breaks;
 }
 
 /// The font of a table cell: bold in an emphasised row.
@@ -350,10 +400,13 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
       first_lines = std::max(first_lines, first_cells[c].size());
     }
   P.need(title_h + head_h + static_cast<double>(first_lines) * lh + 2 * s.row_pad_mm, id);
-  draw_header(false);
+  // Every row's wrapped cells and height.
+  std::vector<std::vector<std::vector<std::string>>> all_cells(t.rows.size());
+  std::vector<double> row_h(t.rows.size());
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
-    std::vector<std::vector<std::string>> cells(n);
+    auto& cells = all_cells[r];
+    cells.resize(n);
     std::size_t lines = 1;
     const font rf = cell_font(t, r, s);
     for (std::size_t c = 0; c < n; ++c) {
@@ -363,8 +416,22 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
                                                  : std::vector<std::string>{txt};
       lines = std::max(lines, cells[c].size());
     }
-    const double h = static_cast<double>(lines) * lh + 2 * s.row_pad_mm;
-    if (h > P.room()) {
+    row_h[r] = static_cast<double>(lines) * lh + 2 * s.row_pad_mm;
+  }
+  std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
+  if (!breaks.empty() && breaks.front() == 0) {
+    if (!P.at_top()) P.new_page(id);
+    breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
+  }
+  draw_header(false);
+  std::size_t next_break = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& cells = all_cells[r];
+    const font rf = cell_font(t, r, s);
+    const double h = row_h[r];
+    const bool planned = next_break < breaks.size() && breaks[next_break] == r;
+    if (planned) ++next_break;
+    if (planned || h > P.room()) {
       P.new_page(id);
       draw_header(true);
     }
@@ -396,25 +463,43 @@ void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
   kw = std::min(kw + 2 * s.cell_pad_mm, 0.45 * P.width());
   const double vw = P.width() - kw;
   const double lh = m.line_height_mm(s.table);
-  if (!t.title.empty()) {
-    P.need(m.line_height_mm(s.h2) + 2 * lh, id);
-    P.text(P.left(), P.y(), P.width(), t.title, font{s.table_header.family, s.table_header.size_pt + 0.5, true});
-    P.advance(m.line_height_mm(s.h2) * 0.9);
-  }
+  const font& vf = t.mono_values ? s.mono : s.table;
+  std::vector<std::vector<std::string>> keys, values;
+  std::vector<double> row_h;
   for (const auto& [k, v] : t.rows) {
-    const auto kl = wrap(k, s.table_header, kw - 2 * s.cell_pad_mm, m);
-    const font& vf = t.mono_values ? s.mono : s.table;
-    const auto vl = wrap(v, vf, vw - 2 * s.cell_pad_mm, m);
-    const double h = static_cast<double>(std::max(kl.size(), vl.size())) * lh + 2 * s.row_pad_mm;
-    P.need(h, id);
+    keys.push_back(wrap(k, s.table_header, kw - 2 * s.cell_pad_mm, m));
+    values.push_back(wrap(v, vf, vw - 2 * s.cell_pad_mm, m));
+    row_h.push_back(static_cast<double>(std::max(keys.back().size(), values.back().size())) * lh + 2 * s.row_pad_mm);
+  }
+  const double title_h = t.title.empty() ? 0 : m.line_height_mm(s.h2) * 0.9;
+  if (!t.title.empty()) P.need(m.line_height_mm(s.h2) + 2 * lh, id);
+  std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
+  if (!breaks.empty() && breaks.front() == 0) {
+    if (!P.at_top()) P.new_page(id);
+    breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
+  }
+  if (!t.title.empty()) {
+    P.text(P.left(), P.y(), P.width(), t.title, font{s.table_header.family, s.table_header.size_pt + 0.5, true});
+    P.advance(title_h);
+  }
+  std::size_t next_break = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const double h = row_h[r];
+    const bool planned = next_break < breaks.size() && breaks[next_break] == r;
+    if (planned) ++next_break;
+    if (planned) {
+      if (!P.at_top()) P.new_page(id);
+    } else {
+      P.need(h, id);
+    }
     const double top = P.y();
     double y = top + s.row_pad_mm;
-    for (const auto& l : kl) {
+    for (const auto& l : keys[r]) {
       P.text(P.left() + s.cell_pad_mm, y, kw - 2 * s.cell_pad_mm, l, s.table_header);
       y += lh;
     }
     y = top + s.row_pad_mm;
-    for (const auto& l : vl) {
+    for (const auto& l : values[r]) {
       P.text(P.left() + kw + s.cell_pad_mm, y, vw - 2 * s.cell_pad_mm, l, vf);
       y += lh;
     }
@@ -453,10 +538,10 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
     P.new_page(sec.id);
     section_pages.emplace_back(sec.title, static_cast<int>(out.pages.size()));
     out.outline.push_back({sec.title, static_cast<int>(out.pages.size()), 1, P.y()});
-    bool first_block = true;
-    for (const auto& b : sec.blocks) {
-      if (!first_block && !std::holds_alternative<page_break>(b)) P.advance(s.block_gap_mm);
-      first_block = false;
+    // Lays block i (after the gap to the block before it).
+    const auto lay_block = [&](std::size_t i) {
+      const block& b = sec.blocks[i];
+      if (i > 0 && !std::holds_alternative<page_break>(b)) P.advance(s.block_gap_mm);
       if (const auto* h = std::get_if<heading>(&b)) {
         const font& f = h->level == 0 ? s.title : h->level == 1 ? s.h1 : s.h2;
         const double lh = m.line_height_mm(f);
@@ -494,6 +579,54 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
         slots.push_back({static_cast<int>(out.pages.size()), P.y()});
         P.advance(lh * static_cast<double>(n));
       }
+    };
+    // A short trailing block — a note or a small paragraph after a table, a figure or a
+    // paragraph — belongs to the block before it. Where the trailing blocks would stand alone at
+    // the top of a new page, that block (with its heading) moves to the new page with them; a
+    // block that spans pages is not moved.
+    const auto is_tail = [&](std::size_t i) {
+      const block& b = sec.blocks[i];
+      if (const auto* p = std::get_if<paragraph>(&b)) return p->small && !p->monospace;
+      return std::holds_alternative<note>(b);
+    };
+    const auto leads = [&](std::size_t i) {
+      const block& b = sec.blocks[i];
+      return std::holds_alternative<data_table>(b) || std::holds_alternative<figure>(b) ||
+             std::holds_alternative<kv_table>(b) || std::holds_alternative<paragraph>(b);
+    };
+    pager::mark heading_mark = P.here();
+    for (std::size_t i = 0; i < sec.blocks.size();) {
+      if (std::holds_alternative<heading>(sec.blocks[i])) heading_mark = P.here();
+      std::size_t tails_end = i + 1;
+      while (tails_end < sec.blocks.size() && is_tail(tails_end)) ++tails_end;
+      if (tails_end == i + 1 || !leads(i) || is_tail(i)) {
+        lay_block(i);
+        ++i;
+        continue;
+      }
+      const std::size_t start = i > 0 && std::holds_alternative<heading>(sec.blocks[i - 1]) ? i - 1 : i;
+      // The mark before the heading was taken when it was laid: redo it from there if needed.
+      const auto before_lead = start < i ? heading_mark : P.here();
+      const auto lead_mark = P.here();
+      lay_block(i);
+      const auto after_lead = P.here();
+      for (std::size_t j = i + 1; j < tails_end; ++j) lay_block(j);
+      // The trailing blocks ran onto a new page and fill little of it: move the lead there too,
+      // if that keeps them on one page; otherwise leave the first layout.
+      const bool lead_spans = after_lead.pages != lead_mark.pages;
+      const bool spilled = P.page_count() > after_lead.pages;
+      const double last_fill = P.y() - g.margin_top;
+      if (spilled && !lead_spans && last_fill < g.text_h() / 3 && !(before_lead.y <= g.margin_top + 1e-9)) {
+        P.undo_to(before_lead);
+        P.new_page(sec.id);
+        const std::size_t page = P.page_count();
+        for (std::size_t j = start; j < tails_end; ++j) lay_block(j);
+        if (P.page_count() != page) {  // still spills: the first layout was as good
+          P.undo_to(before_lead);
+          for (std::size_t j = start; j < tails_end; ++j) lay_block(j);
+        }
+      }
+      i = tails_end;
     }
   }
 

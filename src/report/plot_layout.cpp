@@ -112,6 +112,8 @@ void label(raw_ticks& r, const std::string& unit) {
     // log10 of a value like 0.001 may land just beside the integer: settle on [1, 1000).
     while (e3 < 3 && largest / pow10i(3 * e3) >= 1000 * (1 - 1e-12)) ++e3;
     while (e3 > -4 && largest / pow10i(3 * e3) < 1 - 1e-12) --e3;
+    // Times read in seconds up to hours: no "ks" (a 1000 s run shows 0 … 1000 s).
+    if (unit == "s") e3 = std::min(e3, 0);
   }
   t.scale = pow10i(3 * e3);
   t.prefix = std::string(prefix_name(e3));
@@ -463,6 +465,31 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
 
   place_labels(p, tm, g);
   return g;
+}
+
+std::vector<std::size_t> decimate_minmax(const std::vector<double>& y, std::size_t buckets) {
+  const std::size_t n = y.size();
+  std::vector<std::size_t> out;
+  if (buckets == 0 || n <= 2 * buckets + 2) {
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = i;
+    return out;
+  }
+  out.reserve(2 * buckets + 2);
+  out.push_back(0);
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t lo = 1 + b * (n - 2) / buckets, hi = 1 + (b + 1) * (n - 2) / buckets;  // [lo, hi)
+    if (lo >= hi) continue;
+    std::size_t imin = lo, imax = lo;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (y[i] < y[imin]) imin = i;
+      if (y[i] > y[imax]) imax = i;
+    }
+    out.push_back(std::min(imin, imax));
+    if (imin != imax) out.push_back(std::max(imin, imax));
+  }
+  out.push_back(n - 1);
+  return out;
 }
 
 std::vector<std::size_t> simplify_polyline(const std::vector<point>& pts, double tol) {

@@ -30,7 +30,7 @@ struct ticks {
 /// Nice ticks covering [min, max] with at most `max_ticks` ticks (at least 2). A degenerate
 /// range (min == max) is widened around the value; a range that includes 0 keeps 0 a tick. The
 /// prefix is chosen so that tick labels lie within [0.1, 1000) where possible: 0.002 s shows as
-/// "2" with prefix "m". Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
+/// "2" with prefix "m"; seconds take none above 1 ("ks" reads badly). Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
 /// keep scale 1.
 ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit);
 
@@ -91,6 +91,13 @@ std::size_t points_inside(const plot& p, const mapping& m, const box& b);
 struct point {
   double x = 0, y = 0;
 };
+
+/// The indices of the samples of y to plot when there are more than 2·buckets + 2: the first and
+/// the last, and in each of `buckets` equal stretches of the index range its smallest and its
+/// largest sample, in index order. The envelope of the signal and every extreme survive; a
+/// 1e6-sample run over a 170 mm plot keeps 4002 points (one bucket per 0.085 mm), which no printer
+/// tells from the original. Fewer samples are all kept.
+std::vector<std::size_t> decimate_minmax(const std::vector<double>& y, std::size_t buckets);
 
 /// Ramer–Douglas–Peucker: the indices of the points of `pts` to keep so that no dropped point
 /// lies farther than `tol` [mm] from the kept polyline. The first and last points are kept. A
