@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/Eigenvalues>
+
 #include "catalogue/catalogue.hpp"
 #include "core/error.hpp"
 #include "dynamics/runs.hpp"
@@ -487,4 +489,74 @@ TEST_CASE("the thesis's U_m of design 1 lies above the pump's control range, whi
   bool found = false;
   for (const auto& f : review::review_dynamics(s.r)) found = found || f.code == "basis-current-out-of-range";
   CHECK(found);
+}
+
+// --- An independent check of the reported metrics on both examples -------------------------------
+
+namespace {
+/// The continuous step response x(t) = A⁻¹(e^{At} − I)·(B·u + C·m), with e^{At} from the
+/// eigendecomposition of A: independent of the ZOH discretisation and of the recurrence.
+struct analytic_response {
+  Eigen::Matrix3cd V, Vinv;
+  Eigen::Vector3cd lambda, w;  ///< w = V⁻¹·A⁻¹·(B·u + C·m)
+  analytic_response(const dynamics::linear_model& lm, double u, double m) {
+    Eigen::EigenSolver<Eigen::Matrix3d> es(lm.A);
+    V = es.eigenvectors();
+    lambda = es.eigenvalues();
+    Vinv = V.inverse();
+    const Eigen::Vector3d f = lm.B * u + lm.C * m;
+    w = Vinv * (lm.A.inverse() * f).cast<std::complex<double>>();
+  }
+  double state(int k, double t) const {
+    std::complex<double> x = 0;
+    for (int i = 0; i < 3; ++i) x += V(k, i) * (std::exp(lambda(i) * t) - 1.0) * w(i);
+    return x.real();
+  }
+};
+
+/// Overshoot [%] and 2 % settling time [s] of the analytic state k against its steady state,
+/// from a 10 µs scan refined by bisection: a different sampling and algorithm than measure's.
+std::pair<double, double> analytic_metrics(const analytic_response& a, int k, double ss, double duration) {
+  const double dt = 1e-5;
+  const double s = ss > 0 ? 1 : -1;
+  double extreme = 0, last_out = -1;
+  for (double t = 0; t <= duration; t += dt) {
+    const double y = a.state(k, t);
+    extreme = std::max(extreme, s * y);
+    if (std::abs(y - ss) > 0.02 * std::abs(ss)) last_out = t;
+  }
+  double lo = last_out, hi = last_out + dt;  // |y − ss| crosses the band edge in (lo, hi)
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::abs(a.state(k, mid) - ss) > 0.02 * std::abs(ss) ? lo : hi) = mid;
+  }
+  return {100 * std::max(0.0, (extreme - std::abs(ss)) / std::abs(ss)), hi};
+}
+}  // namespace
+
+TEST_CASE("the overshoot and settling time of one run per example agree with the continuous response") {
+  struct which {
+    const char* example;
+    const char* scenario;
+    const char* model;
+    int state;  ///< 0 speed, 1 pressure
+  };
+  for (const which w : {which{"hst-design1.toml", "u +10 % U_m", "uncompensated", 0},
+                        which{"hst-design2.toml", "u +10 % U_m", "compensated", 1}}) {
+    INFO(w.example << " " << w.scenario << " " << w.model);
+    const sim s(example_text(w.example));
+    const auto& r = run(s.r, w.scenario, w.model);
+    REQUIRE(r.tr.relief_open_time == 0);  // the linear response is the whole story
+    const auto& lm = std::string(w.model) == "compensated" ? s.r.compensated.lm : s.r.uncompensated.lm;
+    const analytic_response a(lm, r.du, r.dm);
+    const double ss = r.x_ss[w.state];
+    CHECK(a.state(w.state, 1e4) == Approx(ss).epsilon(1e-9));  // the response goes to −A⁻¹(B·u)
+    const auto [overshoot, settling] = analytic_metrics(a, w.state, ss, r.duration);
+    const auto& m = w.state == 0 ? r.speed : r.pressure;
+    REQUIRE(m.overshoot_pct);
+    REQUIRE(m.settling_time);
+    // Sampled at 1 ms, the peak may fall up to half a step beside the continuous one.
+    CHECK(*m.overshoot_pct == Approx(overshoot).margin(0.05));
+    CHECK(*m.settling_time == Approx(settling).margin(2e-3));
+  }
 }
