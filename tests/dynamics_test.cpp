@@ -560,3 +560,20 @@ TEST_CASE("the overshoot and settling time of one run per example agree with the
     CHECK(*m.settling_time == Approx(settling).margin(2e-3));
   }
 }
+
+TEST_CASE("the worst overshoot counts the current steps that settled within the model's limits, once for every reader") {
+  // Design 1 with a −90 % step (beyond the limits: reversed flow and speed) and a torque step:
+  // neither counts; the default current steps do.
+  const sim s(example_text("hst-design1.toml") + scenario("down", "current = \"-90 %\"") +
+              scenario("load", "torque = \"50 %\""));
+  double expected = 0;
+  for (const auto& r : s.r.runs)
+    if (r.dm == 0 && r.du != 0 && r.limits.empty() && r.speed.settled && r.speed.overshoot_pct)
+      expected = std::max(expected, *r.speed.overshoot_pct);
+  REQUIRE(s.r.worst_overshoot);
+  CHECK(*s.r.worst_overshoot == expected);
+  CHECK(run(s.r, "down", "uncompensated").speed.overshoot_pct.value_or(0) > expected);  // excluded
+  // The +10 % step on the uncompensated model: 3.63 % (the continuous-response check above).
+  CHECK(*s.r.worst_overshoot == Approx(3.626).margin(0.01));
+  CHECK(*s.r.worst_overshoot_compensated == Approx(0.0).margin(1e-6));
+}

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 
@@ -356,5 +357,35 @@ TEST_CASE("a short table that would break with a few rows over starts on the nex
       }
     CHECK(title_page == first);
     CHECK(first == last);
+  }
+}
+
+TEST_CASE("decimal columns are wide enough for the widest integer and the widest fraction together") {
+  // "5234" and "77.1234" in one column need "5234.1234" once their points line up; with many
+  // such columns on the page, no cell may reach into its neighbour.
+  data_table t;
+  t.title = "index";
+  for (int c = 0; c < 9; ++c) t.columns.push_back({"c" + std::to_string(c), "", align::decimal, 1});
+  // Each row alternates the wide integer and the wide fraction, so neighbours differ.
+  for (int r = 0; r < 3; ++r) {
+    std::vector<std::string> row;
+    for (int c = 0; c < 9; ++c) row.push_back((c + r) % 2 ? "5234567" : r == 2 ? "-12.5" : "7.123456");
+    t.rows.push_back(row);
+  }
+  const styles s;
+  const auto lo = lay_out(one_section({t}), page_geometry{}, s, M);
+  REQUIRE(lo.pages.size() == 1);
+  std::map<long, std::vector<const placed_text*>> by_row;
+  for (const auto* x : texts(lo.pages[0]))
+    if (!x->text.empty() && (std::isdigit(static_cast<unsigned char>(x->text[0])) || x->text[0] == '-'))
+      by_row[std::lround(x->y * 100)].push_back(x);
+  REQUIRE(by_row.size() == 3);
+  for (auto& [y, cells] : by_row) {
+    std::sort(cells.begin(), cells.end(), [](auto* a, auto* b) { return a->x < b->x; });
+    REQUIRE(cells.size() == 9);
+    for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
+      INFO(cells[i]->text << " at " << cells[i]->x << " and " << cells[i + 1]->text << " at " << cells[i + 1]->x);
+      CHECK(cells[i]->x + M.width_mm(cells[i]->text, cells[i]->f) <= cells[i + 1]->x + 1e-9);
+    }
   }
 }

@@ -331,9 +331,10 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     for (auto& x : done) r.runs.push_back(std::move(x));
   }
 
-  // The worst speed overshoot of the current steps, settled runs only.
+  // The worst speed overshoot of the current steps, settled runs within the model's limits only
+  // (beyond a limit the response is not physical, and neither is its overshoot).
   for (const auto& run : r.runs) {
-    if (run.dm != 0 || run.du == 0 || !run.speed.settled || !run.speed.overshoot_pct) continue;
+    if (run.dm != 0 || run.du == 0 || !run.speed.settled || !run.speed.overshoot_pct || !run.limits.empty()) continue;
     auto& w = run.model == "compensated" ? r.worst_overshoot_compensated : r.worst_overshoot_uncompensated;
     w = std::max(w.value_or(0.0), *run.speed.overshoot_pct);
     r.worst_overshoot = std::max(r.worst_overshoot.value_or(0.0), *run.speed.overshoot_pct);

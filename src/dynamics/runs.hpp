@@ -66,8 +66,8 @@ struct dynamics_result {
   model_analysis uncompensated, compensated;
   std::vector<run_result> runs;
   double duration_cap = 0;  ///< longest run a default duration may grow to [s]
-  /// The worst speed overshoot of the current steps (Δm = 0) among the settled runs with an
-  /// overshoot, per model and over both: the figure of index.csv and the comparison [%].
+  /// The worst speed overshoot of the current steps (Δm = 0) among the settled runs that crossed
+  /// no limit, per model and over both: the figure of index.csv and the comparison [%].
   std::optional<double> worst_overshoot_uncompensated, worst_overshoot_compensated, worst_overshoot;
   /// Samples per period of the fastest oscillation, 2π/(ω_d·T); none without a complex pole [-].
   std::optional<double> samples_per_period;

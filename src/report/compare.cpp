@@ -86,7 +86,7 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
     // and an overshoot relative to it says little.
     double worst_energy = 0;
     for (const auto& run : r.runs) worst_energy = std::max(worst_energy, run.tr.relief_energy);
-    v.push_back({"worst_speed_overshoot", "worst speed overshoot of the current steps (settled runs)", "%",
+    v.push_back({"worst_speed_overshoot", "worst speed overshoot of the current steps (settled, within limits)", "%",
                  r.worst_overshoot, 1});
     v.push_back({"worst_relief_energy", "largest relief energy of a run (eq. 4.40)", "J", worst_energy, 1});
   }

@@ -94,6 +94,13 @@ std::string_view fractional_part(std::string_view t) {
   return t.substr(i);  // ".50", ".5e-3", "" or a suffix such as " %"
 }
 
+/// Whether a cell reads as a number for decimal alignment: a digit first, after an optional sign.
+bool is_number_cell(std::string_view text) {
+  return !text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) ||
+                           ((text[0] == '-' || text[0] == '+') && text.size() > 1 &&
+                            std::isdigit(static_cast<unsigned char>(text[1]))));
+}
+
 double aligned_x(std::string_view text, align a, double w, double pad, double frac_w, const font& f,
                  const text_measurer& m) {
   switch (a) {
@@ -101,10 +108,7 @@ double aligned_x(std::string_view text, align a, double w, double pad, double fr
     case align::right: return w - pad - m.width_mm(text, f);
     case align::decimal: {
       const std::string_view frac = fractional_part(text);
-      const bool number = !text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) ||
-                                            ((text[0] == '-' || text[0] == '+') && text.size() > 1 &&
-                                             std::isdigit(static_cast<unsigned char>(text[1]))));
-      if (!number) return w - pad - m.width_mm(text, f);
+      if (!is_number_cell(text)) return w - pad - m.width_mm(text, f);
       const std::string_view int_part = text.substr(0, text.size() - frac.size());
       return w - pad - frac_w - m.width_mm(int_part, f);
     }
@@ -268,6 +272,26 @@ font cell_font(const data_table& t, std::size_t row, const styles& s) {
 
 /// Column widths: natural widths, then scaled to the text width by the columns' weights.
 /// `min_sum`, when not null, receives the width the columns need without breaking a word.
+/// The width the cells of a decimal-aligned column take once their points line up: the widest
+/// integer part plus the widest fractional part (a cell "5234" and a cell "77.1" need "5234.1"),
+/// or the widest cell that is not a number [mm].
+double decimal_column_width(const data_table& t, std::size_t c, const styles& s, const text_measurer& m) {
+  double int_w = 0, frac_w = 0, other = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (c >= t.rows[r].size()) continue;
+    const std::string_view text = t.rows[r][c];
+    const font f = cell_font(t, r, s);
+    const std::string_view frac = fractional_part(text);
+    if (is_number_cell(text)) {
+      int_w = std::max(int_w, m.width_mm(text.substr(0, text.size() - frac.size()), f));
+      frac_w = std::max(frac_w, m.width_mm(frac, f));
+    } else {
+      other = std::max(other, m.width_mm(text, f));
+    }
+  }
+  return std::max(int_w + frac_w, other);
+}
+
 std::vector<double> column_widths(const data_table& t, const styles& s, const text_measurer& m, double total,
                                   double* min_sum_out = nullptr) {
   const std::size_t n = t.columns.size();
@@ -276,6 +300,7 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
     nat[c] = std::max(m.width_mm(t.columns[c].header, s.table_header), m.width_mm(t.columns[c].unit, s.small));
     for (std::size_t r = 0; r < t.rows.size(); ++r)
       if (c < t.rows[r].size()) nat[c] = std::max(nat[c], m.width_mm(t.rows[r][c], cell_font(t, r, s)));
+    if (t.columns[c].how == align::decimal) nat[c] = std::max(nat[c], decimal_column_width(t, c, s, m));
     nat[c] += 2 * s.cell_pad_mm;
   }
   double sum = 0, wsum = 0;
@@ -311,6 +336,7 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
         need = std::max(need, t.columns[c].how == align::left ? longest_word(t.rows[r][c], f)
                                                               : m.width_mm(t.rows[r][c], f));
       }
+      if (t.columns[c].how == align::decimal) need = std::max(need, decimal_column_width(t, c, s, m));
       min_w[c] = std::min(nat[c], need + 2 * s.cell_pad_mm);
       min_sum += min_w[c];
     }
