@@ -563,9 +563,9 @@ TEST_CASE("the overshoot and settling time of one run per example agree with the
 
 TEST_CASE("the worst overshoot counts the current steps that settled within the model's limits, once for every reader") {
   // Design 1 with a −90 % step (beyond the limits: reversed flow and speed) and a torque step:
-  // neither counts; the default current steps do.
-  const sim s(example_text("hst-design1.toml") + scenario("down", "current = \"-90 %\"") +
-              scenario("load", "torque = \"50 %\""));
+  // neither counts; the +10 % current step does.
+  const sim s(example_text("hst-design1.toml") + scenario("up", "current = \"10 %\"") +
+              scenario("down", "current = \"-90 %\"") + scenario("load", "torque = \"50 %\""));
   double expected = 0;
   for (const auto& r : s.r.runs)
     if (r.dm == 0 && r.du != 0 && r.limits.empty() && r.speed.settled && r.speed.overshoot_pct)
