@@ -562,18 +562,20 @@ TEST_CASE("the overshoot and settling time of one run per example agree with the
 }
 
 TEST_CASE("the worst overshoot counts the current steps that settled within the model's limits, once for every reader") {
-  // Design 1 with a −90 % step (beyond the limits: reversed flow and speed) and a torque step:
-  // neither counts; the +10 % current step does.
-  const sim s(example_text("hst-design1.toml") + scenario("up", "current = \"10 %\"") +
-              scenario("down", "current = \"-90 %\"") + scenario("load", "torque = \"50 %\""));
+  // Design 1 with 100 times the inertia, a −90 % step (beyond the limits: reversed flow and
+  // speed; its swing opens the relief valve, so it overshoots its settled value by far more than
+  // the +10 % step) and a torque step: neither counts; the +10 % current step does.
+  const sim s(with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"1 ms\"\ninertia = \"800 kg*m2\"") +
+              scenario("up", "current = \"10 %\"") + scenario("down", "current = \"-90 %\"") +
+              scenario("load", "torque = \"50 %\""));
   double expected = 0;
   for (const auto& r : s.r.runs)
     if (r.dm == 0 && r.du != 0 && r.limits.empty() && r.speed.settled && r.speed.overshoot_pct)
       expected = std::max(expected, *r.speed.overshoot_pct);
   REQUIRE(s.r.worst_overshoot);
   CHECK(*s.r.worst_overshoot == expected);
+  CHECK_FALSE(run(s.r, "down", "uncompensated").limits.empty());
   CHECK(run(s.r, "down", "uncompensated").speed.overshoot_pct.value_or(0) > expected);  // excluded
-  // The +10 % step on the uncompensated model: 3.63 % (the continuous-response check above).
-  CHECK(*s.r.worst_overshoot == Approx(3.626).margin(0.01));
+  CHECK(*s.r.worst_overshoot == *run(s.r, "up", "uncompensated").speed.overshoot_pct);
   CHECK(*s.r.worst_overshoot_compensated == Approx(0.0).margin(1e-6));
 }
