@@ -578,4 +578,17 @@ TEST_CASE("the worst overshoot counts the current steps that settled within the 
   CHECK(run(s.r, "down", "uncompensated").speed.overshoot_pct.value_or(0) > expected);  // excluded
   CHECK(*s.r.worst_overshoot == *run(s.r, "up", "uncompensated").speed.overshoot_pct);
   CHECK(*s.r.worst_overshoot_compensated == Approx(0.0).margin(1e-6));
+  // Every run without a duration has settled, and every crossed limit is a finding of its run.
+  const auto findings = review::review_dynamics(s.r);
+  for (const auto& r : s.r.runs) {
+    INFO(r.name << " " << r.model);
+    CHECK(r.settled());
+    for (const auto& x : r.limits) {
+      bool named = false;
+      for (const auto& f : findings)
+        named = named || (f.code == "linear-limit-crossed" && f.subject == "scenario “" + r.name + "” (" + r.model + ")" &&
+                          f.message.find(dynamics::to_string(x.limit)) != std::string::npos);
+      CHECK(named);
+    }
+  }
 }
