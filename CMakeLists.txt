@@ -64,7 +64,7 @@ add_library(hstcad::losses ALIAS hstcad_losses)
 target_link_libraries(hstcad_losses PUBLIC hstcad::design)
 
 add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
-  src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp)
+  src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen)
 

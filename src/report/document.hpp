@@ -99,6 +99,7 @@ struct axis {
   std::string label;  ///< e.g. "time"
   std::string unit;   ///< e.g. "s"; ticks may add an engineering prefix to it
   std::optional<double> min, max;  ///< forced range; otherwise from the data
+  bool log = false;   ///< logarithmic, ticked at decades (positive values only; others are dropped)
 };
 
 struct plot {

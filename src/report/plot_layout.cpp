@@ -342,6 +342,27 @@ void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) 
 
 }  // namespace
 
+ticks log_ticks(double min, double max) {
+  ticks t;
+  t.log = true;
+  if (!(min > 0) || !(max > 0) || !std::isfinite(min) || !std::isfinite(max)) min = 1, max = 10;
+  if (min > max) std::swap(min, max);
+  int k0 = static_cast<int>(std::floor(std::log10(min) + 1e-9)), k1 = static_cast<int>(std::ceil(std::log10(max) - 1e-9));
+  k0 = std::clamp(k0, -300, 300);
+  k1 = std::clamp(k1, -300, 300);
+  if (k1 <= k0) k1 = k0 + 1;
+  t.lo = pow10i(k0);
+  t.hi = pow10i(k1);
+  t.step = 10;
+  const int every = (k1 - k0 + 11) / 12;  // at most about 12 labelled decades
+  for (int k = k0; k <= k1; k += std::max(1, every)) {
+    t.values.push_back(pow10i(k));
+    t.labels.push_back(k >= -3 && k <= 3 ? tidy_number(fmt::format("{:.{}f}", pow10i(k), std::max(0, -k)))
+                                         : fmt::format("1e{}", k));
+  }
+  return t;
+}
+
 bool takes_prefix(const std::string& unit) {
   static constexpr std::array<std::string_view, 10> prefixable{"s", "m", "Pa", "N", "N*m",
                                                               "W", "J", "A", "m3/s", "m/s"};
@@ -403,27 +424,30 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
   g.area = box{left, top, std::max(1.0, right - left), std::max(1.0, bottom - top)};
 
   extent ex, ey;
+  // A log axis takes only positive values.
+  const auto usable = [&](double x, double y) { return finite_point(x, y) && (!p.x.log || x > 0) && (!p.y.log || y > 0); };
   for (const series& s : p.lines) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     for (std::size_t i = 0; i < n; ++i) {
-      if (!finite_point(s.x[i], s.y[i])) continue;
+      if (!usable(s.x[i], s.y[i])) continue;
       ex.add(s.x[i]);
       ey.add(s.y[i]);
     }
   }
-  for (const limit_line& l : p.limits) ey.add(l.y);
+  for (const limit_line& l : p.limits)
+    if (!p.y.log || l.y > 0) ey.add(l.y);
   for (const marker& mk : p.markers) {
-    if (!finite_point(mk.x, mk.y)) continue;
+    if (!usable(mk.x, mk.y)) continue;
     ex.add(mk.x);
     ey.add(mk.y);
   }
   const auto [xlo, xhi] = axis_range(ex, p.x, 0.0);
-  const auto [ylo, yhi] = axis_range(ey, p.y, 0.05);
+  const auto [ylo, yhi] = axis_range(ey, p.y, p.y.log ? 0.0 : 0.05);
 
   auto remap = [&] {
     g.map.area = g.area;
-    g.map.x = nice_ticks(xlo, xhi, max_ticks_for(g.area.w, 18), p.x.unit);
-    g.map.y = nice_ticks(ylo, yhi, max_ticks_for(g.area.h, 12), p.y.unit);
+    g.map.x = p.x.log ? log_ticks(xlo, xhi) : nice_ticks(xlo, xhi, max_ticks_for(g.area.w, 18), p.x.unit);
+    g.map.y = p.y.log ? log_ticks(ylo, yhi) : nice_ticks(ylo, yhi, max_ticks_for(g.area.h, 12), p.y.unit);
   };
   remap();
 

@@ -3,6 +3,7 @@
 // where the legend and the marker labels go so that they do not cover the data.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct ticks {
   std::vector<std::string> labels;  ///< tick labels, already divided by `scale`
   double scale = 1;            ///< labels show value/scale
   std::string prefix;          ///< engineering prefix of the unit for `scale` ("m", "k", "M", "" ...)
+  bool log = false;            ///< logarithmic: lo, hi and values are decades, mapped by log10
 };
 
 /// Nice ticks covering [min, max] with at most `max_ticks` ticks (at least 2). A degenerate
@@ -33,6 +35,11 @@ struct ticks {
 /// "2" with prefix "m"; seconds take none above 1 ("ks" reads badly). Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
 /// keep scale 1.
 ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit);
+
+/// Decade ticks covering [min, max] (both > 0; otherwise 1 … 10) for a logarithmic axis: lo and
+/// hi are the decades around the data, labelled 0.001 … 1000 in plain figures and 1e-4, 1e4 …
+/// beyond.
+ticks log_ticks(double min, double max);
 
 /// Whether an engineering prefix may be put in front of `unit` ("s", "Pa", "m", "N*m", "W", "J"
 /// do; "bar", "rpm", "L/min", "rad/s", "%", "-" and "" do not).
@@ -45,8 +52,13 @@ std::string axis_title(const axis& a, const ticks& t);
 struct mapping {
   box area;
   ticks x, y;
-  double px(double xv) const { return area.x + (xv - x.lo) / (x.hi - x.lo) * area.w; }
-  double py(double yv) const { return area.y + area.h - (yv - y.lo) / (y.hi - y.lo) * area.h; }
+  double px(double xv) const { return area.x + frac(x, xv) * area.w; }
+  double py(double yv) const { return area.y + area.h - frac(y, yv) * area.h; }
+  /// Where v lies between t.lo (0) and t.hi (1); on a log axis in log10, NaN for v ≤ 0 there.
+  static double frac(const ticks& t, double v) {
+    if (t.log) return (std::log10(v) - std::log10(t.lo)) / (std::log10(t.hi) - std::log10(t.lo));
+    return (v - t.lo) / (t.hi - t.lo);
+  }
 };
 
 /// Where each part of a laid-out plot goes, all in mm on the page.
