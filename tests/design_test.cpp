@@ -95,7 +95,7 @@ const design::family_candidates& family(const design::design& d, const std::stri
 }  // namespace
 
 TEST_CASE("the shifted load parameters follow eq. 2.3 to 2.8") {
-  // Table 5.1 design 2 with J_m = 0.0015 (ERRATA): J = 8.2/36 + 0.1015 = 0.329278,
+  // Table 5.1 design 2 with J_m = 0.0015 (thesis-corrections.md#shifted-parameters-eq-2325): J = 8.2/36 + 0.1015 = 0.329278,
   // B = 20/36 + 0.01 = 0.565556, M = 36/6 + 0.5 = 6.5, Ω_m = 6·Ω_l, M_m = M + B·Ω_m.
   rotational_load L;
   L.M_l = 36;

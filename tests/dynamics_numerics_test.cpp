@@ -20,7 +20,7 @@ using namespace hstcad::dynamics;
 
 namespace {
 
-// Table 5.1 (starred rows, ERRATA.md), SI.
+// Table 5.1 (starred rows, as corrected in docs/thesis-corrections.md), SI.
 hst_parameters design_1() {
   hst_parameters p;
   p.J = 8.0;
@@ -148,7 +148,7 @@ double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) 
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-// The model (eq. 4.19–4.22, 4.25–4.27 with ERRATA.md)
+// The model (eq. 4.19–4.22, 4.25–4.27 with docs/thesis-corrections.md#eq-426427-the-compensated-model)
 
 TEST_CASE("the uncompensated model of design 1 has the elements of eq. 4.22 by hand") {
   const auto m = uncompensated(design_1());
@@ -178,7 +178,7 @@ TEST_CASE("the uncompensated model of design 1 has the elements of eq. 4.22 by h
   CHECK(m.C(2) == 0.0);
 }
 
-TEST_CASE("the compensated model of design 1 adds the corrected third row of ERRATA.md") {
+TEST_CASE("the compensated model of design 1 adds the corrected third row of eq. 4.26/4.27") {
   const auto u = uncompensated(design_1());
   const auto m = compensated(design_1());
   // K_p·K_q = 0.7e-8·4.695e-3 = 3.2865e-11

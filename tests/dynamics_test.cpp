@@ -91,7 +91,7 @@ TEST_CASE("design 1's derived parameters land within 1 percent of Table 5.1") {
   CHECK_WITHIN_1PCT(st.op.Omega_0, 16.0);
   CHECK_WITHIN_1PCT(st.op.P_0, 80.708e5);
   CHECK(st.op.P_0 == Approx(80.708e5).epsilon(1e-4));  // a printed figure: closer still
-  // Given in the case, as ERRATA.md prescribes: V, U_m, K_p and the relief setting.
+  // Given in the case (docs/thesis-corrections.md#table-51-the-parameters-of-the-two-hst-designs): V, U_m, K_p and the relief setting.
   for (const char* k : {"volume_m3", "basis_current_a", "kp_rad_pa", "relief_setting_pa"}) {
     INFO(k);
     CHECK(given(st, k));
@@ -111,14 +111,14 @@ TEST_CASE("design 2's derived parameters land within 1 percent of Table 5.1") {
   CHECK_WITHIN_1PCT(param(st, "mechanical_efficiency"), 0.94);
   CHECK_WITHIN_1PCT(param(st, "volumetric_efficiency"), 0.92);
   CHECK_WITHIN_1PCT(st.beta_p, 34.0e9);
-  CHECK_WITHIN_1PCT(st.beta_a, 3.36e7);  // print "3.36x10^5" repaired (ERRATA.md)
+  CHECK_WITHIN_1PCT(st.beta_a, 3.36e7);  // print "3.36x10^5" repaired (thesis-corrections.md#bulk-moduli-eq-48410)
   CHECK_WITHIN_1PCT(param(st, "bulk_modulus_pa"), 0.951e9);
   CHECK_WITHIN_1PCT(param(st, "kq_m3_rad_s"), 1.526e-3);
   CHECK_WITHIN_1PCT(param(st, "ks_rad_a"), 1.056);
   CHECK_WITHIN_1PCT(param(st, "tau_p_s"), 0.1);
-  CHECK_WITHIN_1PCT(st.U_rated, 0.321);  // fits the CAD's 22.7 cm3/rev motor (ERRATA.md)
+  CHECK_WITHIN_1PCT(st.U_rated, 0.321);  // fits the CAD's 22.7 cm3/rev motor (thesis-corrections.md#pump-control-appendix-b)
   CHECK_WITHIN_1PCT(st.op.Omega_0, 96.0);
-  // D_m: Table 5.1 prints 0.356e-5, the CAD chose 22.7 cm3/rev = 0.3613e-5 m3/rad (ERRATA.md);
+  // D_m: Table 5.1 prints 0.356e-5, the CAD chose 22.7 cm3/rev = 0.3613e-5 m3/rad (thesis-corrections.md#job-3-the-cad-run-of-design-no-2);
   // P_0 follows it: (6.5 + 0.56556·96)/(0.3613e-5·0.94) = 179.01 bar, not the table's 181.795.
   CHECK(param(st, "displacement_m3_rad") == Approx(22.7e-6 / (2 * pi)).epsilon(1e-9));
   CHECK(st.op.P_0 == Approx((6.5 + (20.0 / 36 + 0.01) * 96) / (22.7e-6 / (2 * pi) * 0.94)).epsilon(1e-9));

@@ -39,7 +39,7 @@ linear_model uncompensated(const hst_parameters& p) {
 
 linear_model compensated(const hst_parameters& p) {
   linear_model m = uncompensated(p);
-  // eq. 4.25 with ṗ_i of eq. 4.20 substituted (eq. 4.26/4.27 as corrected in ERRATA.md): the
+  // eq. 4.25 with ṗ_i of eq. 4.20 substituted (eq. 4.26/4.27 as corrected in docs/thesis-corrections.md): the
   // pressure feedback K_p·p_i acts on the swivel angle, so ṗ_i's terms reappear in q̇_p.
   const double kpkq = p.K_p * p.K_q;
   m.A(2, 0) = kpkq * p.D_m * p.beta_e / (p.V * p.eta_v);

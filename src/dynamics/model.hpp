@@ -9,7 +9,7 @@
 //   a11 = −B/J, a12 = D_m·η_m/J, a21 = −D_m·β_e/(V·η_v), a23 = β_e/V, a33 = −1/τ_p,
 //   b3 = K_s·K_q/τ_p, c1 = −1/J.
 // Pressure compensated (eq. 4.25 with eq. 4.20 substituted; eq. 4.26/4.27 as corrected in
-// ERRATA.md): the same plus
+// docs/thesis-corrections.md#eq-426427-the-compensated-model): the same plus
 //   a31 = K_p·K_q·D_m·β_e/(V·η_v), a32 = −K_p·K_q/τ_p, a33 = −(1/τ_p + K_p·K_q·β_e/V).
 #pragma once
 
@@ -46,7 +46,7 @@ struct linear_model {
 /// eq. 4.22.
 linear_model uncompensated(const hst_parameters& p);
 
-/// eq. 4.27 with the corrected elements of ERRATA.md.
+/// eq. 4.27 with the corrected elements of docs/thesis-corrections.md#eq-426427-the-compensated-model.
 linear_model compensated(const hst_parameters& p);
 
 }  // namespace hstcad::dynamics

@@ -291,7 +291,7 @@ section dynamics_section(const dossier_input& in) {
   s.blocks.push_back(paragraph{"Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
                                "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
                                "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
-                               "ERRATA.md; zero-order-hold discretisation eq. 4.33–4.36.",
+                               "docs/thesis-corrections.md (a33 gains −1/τ_p); zero-order-hold discretisation eq. 4.33–4.36.",
                                false, false});
   data_table t;
   t.title = "Parameters (Table 5.1 layout)";
