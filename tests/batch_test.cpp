@@ -6,10 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
 
 #include "support.hpp"
 
@@ -22,6 +25,7 @@ TEST_CASE("batch writes every dossier and an index, reports a broken case, and s
   for (const char* ex : {"ex1-cylinder.toml", "hst-design1.toml", "hst-design2.toml"})
     fs::copy_file(fs::path(HSTCAD_EXAMPLES) / ex, cases / ex);
   std::ofstream(cases / "broken.toml") << "[case]\ncircuit = \"closd\"\n";
+  std::ofstream(cases / "=1+1.toml") << "[case]\n";  // a name a spreadsheet would run as a formula
   const auto out = t.path / "out";
   const std::string cmd = std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 2 --png-dpi 40";
 
@@ -38,10 +42,51 @@ TEST_CASE("batch writes every dossier and an index, reports a broken case, and s
   }
   CHECK_FALSE(fs::exists(out / "broken"));
   const std::string index = read(out / "index.csv");
-  CHECK(std::count(index.begin(), index.end(), '\n') == 5);  // header + 4 cases
   CHECK_THAT(index, Catch::Matchers::Contains("\nbroken,failed,"));
   CHECK_THAT(index, Catch::Matchers::Contains("\nhst-design2,written,closed,MA-22.7,PV-AX-BA-28.1,"));
   CHECK_THAT(index, Catch::Matchers::Contains("hst-design2/dossier.pdf"));
+  CHECK_THAT(index, Catch::Matchers::Contains("\n\"'=1+1\",failed,"));
+
+  // As another tool reads it: strict RFC 4180, the documented columns, numbers that parse.
+  const auto parsed = read_as_another_tool({out / "index.csv"});
+  INFO(parsed.err);
+  REQUIRE(parsed.code == 0);
+  const auto rows = nlohmann::json::parse(parsed.out)[(out / "index.csv").string()]["rows"];
+  REQUIRE(rows.size() == 5);
+  std::map<std::string, nlohmann::json> by_case;
+  for (const auto& row : rows) by_case[row["case"]] = row;
+  // A failed case: its status, exit code and every problem, as `hstcad design` reports them; no dossier.
+  const auto& broken = by_case.at("broken");
+  CHECK(broken["status"] == "failed");
+  CHECK(broken["exit_code"] == "1");
+  CHECK(broken["dossier"] == "");
+  CHECK(broken["pump_pressure_pa"] == "");
+  const auto alone = run("design " + q(cases / "broken.toml") + " --out " + q(t.path / "alone"));
+  REQUIRE(alone.code == 1);
+  CHECK(broken["message"].get<std::string>() + "\n" == alone.err);
+  CHECK(std::count(alone.err.begin(), alone.err.end(), '\n') == 7);  // five missing tables, two bad keys
+  CHECK(by_case.at("'=1+1")["status"] == "failed");
+  // A written case: its numbers in SI and at full precision, the same doubles as its results.json.
+  const auto& d2 = by_case.at("hst-design2");
+  CHECK(d2["exit_code"] == "0");
+  CHECK(d2["message"] == "");
+  CHECK(d2["dossier"] == "hst-design2/dossier.pdf");
+  CHECK(d2["actuator_id"] == "MA-22.7");
+  const auto results = nlohmann::json::parse(read(out / "hst-design2" / "results.json"));
+  for (const auto& [column, pointer] : std::map<std::string, std::string>{
+           {"pump_pressure_pa", "/losses/pump_pressure_pa"},
+           {"relief_setting_pa", "/losses/relief_setting_pa"},
+           {"shaft_power_w", "/losses/shaft_power_w"},
+           {"damping_ratio_uncompensated", "/dynamics/models/uncompensated/damping_ratio"},
+           {"damping_ratio_compensated", "/dynamics/models/compensated/damping_ratio"}}) {
+    INFO(column);
+    CHECK(std::stod(d2[column].get<std::string>()) == results[nlohmann::json::json_pointer(pointer)].get<double>());
+  }
+  // docs/validation.md: design 2's pump pressure 239.47126 bar on hstcad's line layout, and its
+  // compensated pair's ζ 0.9897.
+  CHECK(std::stod(d2["pump_pressure_pa"].get<std::string>()) == Approx(239.47126e5).epsilon(1e-7));
+  CHECK(std::stod(d2["damping_ratio_compensated"].get<std::string>()) == Approx(0.9897).epsilon(1e-4));
+  CHECK(by_case.at("ex1-cylinder")["damping_ratio_compensated"] == "");
   CHECK(sh("qpdf --check " + q(out / "index.pdf")).code == 0);
 
   // A second run: nothing changed, nothing is rendered again.

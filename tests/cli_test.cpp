@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -12,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/strings.hpp"
 #include "support.hpp"
 
 using namespace hstcad::test;
@@ -171,10 +173,129 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK(j["dynamics"]["runs"].size() == 10);
   CHECK(j["/dynamics/parameters/relief_setting_pa"_json_pointer].get<double>() == Approx(270e5));
   const std::string csv = read(dir / "transients.csv");
-  const std::string header = csv.substr(0, csv.find('\n'));
-  CHECK(std::count(header.begin(), header.end(), ',') == 30);
-  CHECK(header.rfind("t_s,u +10 % U_m / uncompensated: speed_rad_s,", 0) == 0);
-  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 1001);  // 1 s at 1 ms, both ends
+  CHECK(csv.substr(0, csv.find('\n')) ==
+        "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
+        "flow_deviation_m3_s,relief_open");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 10 * 1001);  // 10 runs of 1 s at 1 ms, both ends
+  CHECK(csv.find("\nu +10 % U_m,uncompensated,0,96,") != std::string::npos);  // Ω_0 = 6 × 16 rad/s (§5.2)
+}
+
+TEST_CASE("another tool reads results.json, losses.csv and transients.csv: strict CSV, numbers, the JSON schema") {
+  temp_dir out;
+  REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(out.path)).code == 0);
+  REQUIRE(run("simulate " + example("hst-design1.toml") + " --out " + q(out.path)).code == 0);
+  const auto ex1 = out.path / "ex1-cylinder", d1 = out.path / "hst-design1";
+  const auto r = read_as_another_tool({ex1 / "results.json", ex1 / "losses.csv", d1 / "results.json", d1 / "losses.csv",
+                                       d1 / "transients.csv"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto parsed = nlohmann::json::parse(r.out);
+  const auto num = [](const nlohmann::json& row, const char* column) { return std::stod(row[column].get<std::string>()); };
+
+  // results.json: the layout version and the case's date (examples/*.toml give 2026-12-14).
+  const auto j = nlohmann::json::parse(read(d1 / "results.json"));
+  CHECK(j["schema_version"] == 2);
+  CHECK(read(d1 / "results.json").rfind("{\n  \"schema_version\": 2,\n", 0) == 0);  // the first key
+  CHECK(j["/case/date"_json_pointer] == "2026-12-14");
+
+  // losses.csv of EX1: the thesis's valve loss P→A, 5.76551 bar at Q_p = 63 cm3/rev × 1450 rpm × 0.85,
+  // under an ASCII label.
+  const auto& losses = parsed[(ex1 / "losses.csv").string()]["rows"];
+  REQUIRE(losses.size() == 8);
+  CHECK(losses[2]["id"] == "valve_p_a");
+  CHECK(losses[2]["label"] == "directional valve P->A");
+  CHECK(num(losses[2], "flow_m3_s") == Approx(63e-6 * 1450 / 60 * 0.85).epsilon(1e-9));
+  CHECK(num(losses[2], "dp_pa") == Approx(5.76551e5).epsilon(1e-5));
+  CHECK(losses[2]["length_m"] == "");
+
+  // transients.csv of design 1: 10 runs of 3 s at 1 ms, each from the operating point of Table 5.1:
+  // Ω_0 = 16 rad/s, P_0 = (M + B·Ω_0)/(D_m·η_m) with M 36 N·m, B 20 N·m·s/rad, D_m 298 cm3/rev,
+  // η_m 0.93; Q_0 = D_m·Ω_0/η_v with η_v 0.90. The relief valve holds P_set = 120 bar.
+  const double D_m = 298e-6 / (2 * 3.141592653589793), Omega_0 = 16, P_0 = (36 + 20 * 16) / (D_m * 0.93),
+               Q_0 = D_m * 16 / 0.90, P_set = 120e5;
+  CHECK(P_0 == Approx(80.708e5).epsilon(1e-4));
+  const auto& rows = parsed[(d1 / "transients.csv").string()]["rows"];
+  REQUIRE(rows.size() == 10 * 3001);
+  std::map<std::pair<std::string, std::string>, int> samples;
+  int open = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    const int k = samples[{row["scenario"], row["model"]}]++;
+    INFO("row " << i + 2 << ": " << row.dump());
+    REQUIRE(num(row, "t_s") == Approx(k * 1e-3).margin(1e-12));
+    CHECK(num(row, "speed_rad_s") == Approx(Omega_0 + num(row, "speed_deviation_rad_s")).epsilon(1e-8));
+    CHECK(num(row, "pressure_pa") == Approx(P_0 + num(row, "pressure_deviation_pa")).epsilon(1e-8));
+    CHECK(num(row, "flow_m3_s") == Approx(Q_0 + num(row, "flow_deviation_m3_s")).epsilon(1e-8));
+    CHECK(num(row, "pressure_pa") <= P_set * (1 + 1e-8));
+    if (row["relief_open"] == "1") {
+      ++open;
+      CHECK(num(row, "pressure_pa") == Approx(P_set).epsilon(1e-8));
+    }
+    if (k == 0) {
+      CHECK(num(row, "speed_rad_s") == Omega_0);
+      CHECK(num(row, "pressure_pa") == Approx(P_0).epsilon(1e-8));
+      CHECK(num(row, "flow_m3_s") == Approx(Q_0).epsilon(1e-8));
+    }
+  }
+  CHECK(samples.size() == 10);
+  for (const auto& [run, n] : samples) CHECK(n == 3001);
+  CHECK(open > 0);  // the +20 % and +50 % steps reach the relief setting
+}
+
+TEST_CASE("the reader of the outputs refuses a ragged row, a formula cell and a results.json off the schema") {
+  // The checks of the test above can fail: tests/read_outputs.py on broken files.
+  temp_dir t;
+  REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(t.path)).code == 0);
+  const auto dir = t.path / "ex1-cylinder";
+  std::string losses = read(dir / "losses.csv");
+  const std::string header = losses.substr(0, losses.find('\n') + 1);
+  write(t.path / "losses.csv", losses + "suction,L1\n");
+  auto r = read_as_another_tool({t.path / "losses.csv"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("row 10: 2 cells, the header has 18"));
+  write(t.path / "losses.csv", header + "x,=1+1,1,,,,,,,,,,,,,,,0\n");
+  r = read_as_another_tool({t.path / "losses.csv"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("label: '=1+1' would run as a spreadsheet formula"));
+  write(t.path / "losses.csv", header + "x,y,fast,,,,,,,,,,,,,,,0\n");
+  r = read_as_another_tool({t.path / "losses.csv"});
+  CHECK_THAT(r.err, Catch::Matchers::Contains("flow_m3_s: 'fast' is not a number"));
+  std::string json = read(dir / "results.json");
+  write(t.path / "results.json", edit(json, "\"schema_version\": 2", "\"schema_version\": 1"));
+  r = read_as_another_tool({t.path / "results.json"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("/schema_version: 2 was expected"));
+}
+
+TEST_CASE("a scenario name that a spreadsheet would run as a formula is written as quoted text in transients.csv") {
+  temp_dir t;
+  const auto c = t.path / "formula.toml";
+  write(c, read(example("hst-design2.toml")) +
+               "\n[[dynamics.scenario]]\nname = \"=HYPERLINK(\\\"http://x\\\", \\\"y\\\")\"\ncurrent = \"-10 %\"\n"
+               "duration = \"0.01 s\"\nmodels = [\"compensated\"]\n");
+  const auto r = run("simulate " + q(c) + " --out " + q(t.path));
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const std::string csv = read(t.path / "formula" / "transients.csv");
+  CHECK(csv.find("\n\"'=HYPERLINK(\"\"http://x\"\", \"\"y\"\")\",compensated,0,") != std::string::npos);
+  const auto parsed = read_as_another_tool({t.path / "formula" / "transients.csv"});
+  INFO(parsed.err);
+  REQUIRE(parsed.code == 0);
+  const auto rows = nlohmann::json::parse(parsed.out)[(t.path / "formula" / "transients.csv").string()]["rows"];
+  REQUIRE(rows.size() == 11);  // 0.01 s at 1 ms, both ends
+  CHECK(rows[0]["scenario"] == "'=HYPERLINK(\"http://x\", \"y\")");
+}
+
+TEST_CASE("CSV text cells are quoted per RFC 4180 and kept from running as spreadsheet formulas") {
+  CHECK(hstcad::csv_text("u +10 % U_m") == "u +10 % U_m");
+  CHECK(hstcad::csv_text("") == "");
+  CHECK(hstcad::csv_text("a,b") == "\"a,b\"");
+  CHECK(hstcad::csv_text("say \"hi\"") == "\"say \"\"hi\"\"\"");
+  CHECK(hstcad::csv_text("two\nlines") == "\"two\nlines\"");
+  CHECK(hstcad::csv_text("cr\rinside") == "\"cr\rinside\"");
+  for (const char* f : {"=1+1", "+1", "-10 % U_m", "@SUM(A1)", "\tx", "\rx"})
+    CHECK(hstcad::csv_text(f) == "\"'" + std::string(f) + "\"");
+  CHECK(hstcad::csv_text("=HYPERLINK(\"http://x\")") == "\"'=HYPERLINK(\"\"http://x\"\")\"");
 }
 
 TEST_CASE("simulate refuses a cylinder case and a bad step size") {

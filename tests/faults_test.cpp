@@ -945,11 +945,15 @@ TEST_CASE("losses.csv and transients.csv write an empty cell for a value that is
   const std::string transients = hstcad::app::transients_csv(r.dyn);
   CHECK(non_finite_words(transients).empty());
   const auto t = lines(transients);
-  const auto row = split(t.at(2));  // t = T
+  const auto row = split(t.at(2));  // the first run at t = T
   REQUIRE(row.size() == split(t[0]).size());
-  CHECK(row[1].empty());   // speed
-  CHECK(row[2].empty());   // pressure
-  CHECK_FALSE(row[3].empty());  // flow
+  CHECK(row[2] == "0.001");
+  CHECK(row[3].empty());   // speed
+  CHECK(row[4].empty());   // pressure
+  CHECK_FALSE(row[5].empty());  // flow
+  CHECK(row[6].empty());   // speed deviation
+  CHECK(row[7].empty());   // pressure deviation
+  CHECK_FALSE(row[8].empty());  // flow deviation
 }
 
 // --- The dossier's date ---------------------------------------------------------------------------

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hstcad::test {
 
@@ -119,6 +120,16 @@ inline command_result sh(const std::string& cmd) {
 /// Runs the hstcad executable with `args` (already quoted where needed).
 inline command_result run(const std::string& args) {
   return sh(std::string(HSTCAD_BINARY) + " " + args);
+}
+
+/// tests/read_outputs.py on `files`: reads them as another tool would, with Python's csv module
+/// (strict RFC 4180) and json module, and checks results.json against docs/results.schema.json.
+/// Its stdout is a JSON object of the parsed CSV rows, its stderr the problems (exit 1).
+inline command_result read_as_another_tool(const std::vector<fs::path>& files) {
+  const fs::path root = fs::path(HSTCAD_EXAMPLES).parent_path();
+  std::string cmd = "python3 " + q(root / "tests" / "read_outputs.py") + " --schema " + q(root / "docs" / "results.schema.json");
+  for (const auto& f : files) cmd += " " + q(f);
+  return sh(cmd);
 }
 
 }  // namespace hstcad::test

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "app/output.hpp"
 #include "core/error.hpp"
 #include "core/sha256.hpp"
+#include "core/strings.hpp"
 #include "render/render.hpp"
 #include "report/layout.hpp"
 
@@ -83,9 +85,17 @@ std::string inputs_hash(const std::string& case_path, const dossier_options& o) 
 
 namespace {
 
-/// The index row of one case, read back from its results.json (written now or by an earlier run).
-std::vector<std::string> index_row(const batch_entry& e, const std::string& out_dir) {
-  std::vector<std::string> row{e.name, e.status};
+/// The index of one case, read back from its results.json (written now or by an earlier run): the
+/// row of index.csv (SI, every number in its shortest exact form, the whole message of a failure)
+/// and the row of index.pdf (rounded for reading, the message's first line).
+struct index_rows {
+  std::vector<std::string> csv, pdf;
+};
+
+index_rows index_row(const batch_entry& e, const std::string& out_dir) {
+  index_rows rows;
+  rows.csv = {e.name, e.status};
+  rows.pdf = {e.name, e.status};
   const fs::path results = fs::path(out_dir) / e.name / "results.json";
   nlohmann::json j;
   if (e.status != "failed") {
@@ -95,26 +105,31 @@ std::vector<std::string> index_row(const batch_entry& e, const std::string& out_
       j = nullptr;
     }
   }
-  const auto num = [&](const char* ptr, double scale, int decimals) -> std::string {
-    if (!j.is_object()) return "";
+  const auto value = [&](const char* ptr) -> std::optional<double> {
+    if (!j.is_object()) return std::nullopt;
     const auto p = nlohmann::json::json_pointer(ptr);
-    if (!j.contains(p) || !j[p].is_number()) return "";
-    return fmt::format("{:.{}f}", j[p].get<double>() / scale, decimals);
+    if (!j.contains(p) || !j[p].is_number()) return std::nullopt;
+    return j[p].get<double>();
   };
-  const auto text = [&](const char* ptr) -> std::string {
-    if (!j.is_object()) return "";
+  const auto num = [&](std::optional<double> v, double scale, int decimals) {
+    rows.csv.push_back(v ? fmt::format("{}", *v) : "");
+    rows.pdf.push_back(v ? fmt::format("{:.{}f}", *v / scale, decimals) : "");
+  };
+  const auto text = [&](const char* ptr) {
     const auto p = nlohmann::json::json_pointer(ptr);
-    return j.contains(p) && j[p].is_string() ? j[p].get<std::string>() : "";
+    const std::string t = j.is_object() && j.contains(p) && j[p].is_string() ? j[p].get<std::string>() : "";
+    rows.csv.push_back(t);
+    rows.pdf.push_back(t);
   };
-  row.push_back(text("/case/circuit"));
-  row.push_back(text("/design/actuator/id"));
-  row.push_back(text("/design/pump/id"));
-  row.push_back(num("/losses/pump_pressure_pa", 1e5, 2));
-  row.push_back(num("/losses/relief_setting_pa", 1e5, 2));
-  row.push_back(num("/losses/shaft_power_w", 1e3, 2));
-  row.push_back(num("/dynamics/models/uncompensated/damping_ratio", 1, 3));
-  row.push_back(num("/dynamics/models/compensated/damping_ratio", 1, 3));
-  std::string worst, energy;
+  text("/case/circuit");
+  text("/design/actuator/id");
+  text("/design/pump/id");
+  num(value("/losses/pump_pressure_pa"), 1e5, 2);
+  num(value("/losses/relief_setting_pa"), 1e5, 2);
+  num(value("/losses/shaft_power_w"), 1e3, 2);
+  num(value("/dynamics/models/uncompensated/damping_ratio"), 1, 3);
+  num(value("/dynamics/models/compensated/damping_ratio"), 1, 3);
+  std::optional<double> worst, energy;
   if (j.is_object() && j.contains("dynamics")) {
     double w = 0, en = 0;
     for (const auto& run : j["dynamics"]["runs"]) {
@@ -122,16 +137,31 @@ std::vector<std::string> index_row(const batch_entry& e, const std::string& out_
       if (o.is_number()) w = std::max(w, o.get<double>());
       if (run["relief_energy_j"].is_number()) en = std::max(en, run["relief_energy_j"].get<double>());
     }
-    worst = fmt::format("{:.1f}", w);
-    energy = fmt::format("{:.4g}", en);
+    worst = w;
+    energy = en;
   }
-  row.push_back(worst);
-  row.push_back(energy);
-  // A failed case: the first problem of its message (the console has them all).
-  row.push_back(e.status == "failed" ? e.message.substr(0, std::min<std::size_t>(e.message.find('\n'), 160))
-                                     : e.name + "/dossier.pdf");
-  return row;
+  num(worst, 1, 1);
+  rows.csv.push_back(energy ? fmt::format("{}", *energy) : "");
+  rows.pdf.push_back(energy ? fmt::format("{:.4g}", *energy) : "");
+  const bool failed = e.status == "failed";
+  rows.csv.push_back(failed ? "" : e.name + "/dossier.pdf");
+  rows.csv.push_back(fmt::format("{}", e.code));
+  rows.csv.push_back(e.message);
+  // The PDF's last column: the dossier, or the first problem of a failure (the CSV has them all).
+  rows.pdf.push_back(failed ? e.message.substr(0, std::min<std::size_t>(e.message.find('\n'), 160))
+                            : e.name + "/dossier.pdf");
+  return rows;
 }
+
+/// The columns of index.csv, in order (documented in docs/results.md). The text columns are
+/// escaped by csv_text; the numbers are SI.
+constexpr const char* index_csv_header =
+    "case,status,circuit,actuator_id,pump_id,pump_pressure_pa,relief_setting_pa,shaft_power_w,"
+    "damping_ratio_uncompensated,damping_ratio_compensated,worst_overshoot_pct,max_relief_energy_j,dossier,"
+    "exit_code,message\n";
+
+/// Which index.csv columns hold numbers (written as they are) rather than text (escaped).
+bool index_csv_numeric(std::size_t column) { return (column >= 5 && column <= 11) || column == 13; }
 
 const std::vector<report::column>& index_columns() {
   using report::align;
@@ -144,13 +174,6 @@ const std::vector<report::column>& index_columns() {
       {"worst overshoot", "%", align::decimal, 0.8}, {"max relief energy", "J", align::decimal, 0.9},
       {"dossier / message", "", align::left, 2.4}};
   return c;
-}
-
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
 }
 
 }  // namespace
@@ -222,16 +245,15 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
   // The archive index.
   report::data_table table;
   table.columns = index_columns();
-  std::string csv = "case,status,circuit,actuator,pump,pump_pressure_bar,relief_setting_bar,shaft_power_kw,"
-                    "damping_uncompensated,damping_compensated,worst_overshoot_pct,max_relief_energy_j,dossier_or_message\n";
+  std::string csv = index_csv_header;
   for (const auto& e : entries) {
-    const auto row = index_row(e, o.dossier.out);
-    for (std::size_t i = 0; i < row.size(); ++i) {
+    const auto rows = index_row(e, o.dossier.out);
+    for (std::size_t i = 0; i < rows.csv.size(); ++i) {
       if (i) csv += ',';
-      csv += csv_cell(row[i]);
+      csv += index_csv_numeric(i) ? rows.csv[i] : csv_text(rows.csv[i]);
     }
     csv += "\n";
-    table.rows.push_back(row);
+    table.rows.push_back(rows.pdf);
     table.emphasised.push_back(e.status == "failed");
   }
   report::document doc;

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "core/strings.hpp"
+
 namespace hstcad::app {
 
 json number_or_null(const std::optional<double>& v) {
@@ -29,6 +31,13 @@ json num(double x) { return number_or_null(x); }
 void cell(std::string& row, double x) {
   row += ',';
   if (std::isfinite(x)) fmt::format_to(std::back_inserter(row), "{:.9g}", x);
+}
+
+/// A loss item's label in ASCII for losses.csv: "P→A" becomes "P->A", so that a spreadsheet that
+/// guesses a legacy encoding for a file without a byte-order mark shows it intact.
+std::string ascii_label(std::string label) {
+  for (std::size_t at; (at = label.find("→")) != std::string::npos;) label.replace(at, std::string("→").size(), "->");
+  return label;
 }
 
 json origin(const catalogue::row_origin& o) {
@@ -125,11 +134,13 @@ json results_json(const design_run& r) {
   const auto& c = r.input;
   const auto& d = r.d;
   json j;
+  j["schema_version"] = results_schema_version;
   j["tool"] = {{"name", "hstcad"}, {"version", HSTCAD_VERSION}};
   j["case"] = {{"name", c.name},
                {"path", c.path},
                {"title", c.title},
                {"job", c.job},
+               {"date", c.date.empty() ? json(nullptr) : json(c.date)},
                {"circuit", to_string(c.circuit)},
                {"actuator", to_string(c.actuator)},
                {"catalogues", r.lib.dir}};
@@ -344,33 +355,27 @@ json dynamics_json(const dynamics::dynamics_result& r) {
 }
 
 std::string transients_csv(const dynamics::dynamics_result& r) {
-  // Column names from run names: keep them CSV-safe.
-  const auto safe = [](std::string x) {
-    for (auto& ch : x)
-      if (ch == ',' || ch == '"' || ch == '\n') ch = ' ';
-    return x;
-  };
-  std::string out = "t_s";
-  std::size_t n = 0;
-  double T = r.setup.T;
+  // One row per run and sample (long form): each run's operating point, then deviation and
+  // absolute value of each state.
+  const auto& op = r.setup.op;
+  const double Q_0 = r.setup.p.D_m * op.Omega_0 / r.setup.p.eta_v;  // motor flow at Ω_0 (eq. 4.11)
+  std::string out =
+      "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
+      "flow_deviation_m3_s,relief_open\n";
   for (const auto& run : r.runs) {
-    const std::string base = safe(run.name) + " / " + run.model;
-    out += fmt::format(",{0}: speed_rad_s,{0}: pressure_pa,{0}: flow_m3_s", base);
-    n = std::max(n, run.tr.w.size());
-  }
-  out += '\n';
-  for (std::size_t k = 0; k < n; ++k) {
-    out += fmt::format("{:.6g}", static_cast<double>(k) * T);
-    for (const auto& run : r.runs) {
-      if (k < run.tr.w.size()) {
-        cell(out, run.tr.w[k]);
-        cell(out, run.tr.p[k]);
-        cell(out, run.tr.q[k]);
-      } else {
-        out += ",,,";
-      }
+    const std::string prefix = csv_text(run.name) + ',' + run.model + ',';
+    const auto& tr = run.tr;
+    for (std::size_t k = 0; k < tr.w.size(); ++k) {
+      out += prefix;
+      fmt::format_to(std::back_inserter(out), "{:.12g}", static_cast<double>(k) * tr.T);
+      cell(out, op.Omega_0 + tr.w[k]);
+      cell(out, op.P_0 + tr.p[k]);
+      cell(out, Q_0 + tr.q[k]);
+      cell(out, tr.w[k]);
+      cell(out, tr.p[k]);
+      cell(out, tr.q[k]);
+      out += k < tr.open.size() && tr.open[k] ? ",1\n" : ",0\n";
     }
-    out += '\n';
   }
   return out;
 }
@@ -380,7 +385,7 @@ std::string losses_csv(const design_run& r) {
       "id,label,flow_m3_s,length_m,t_joints,l_joints,inner_diameter_m,velocity_m_s,reynolds,regime,"
       "friction_factor,k_pipe,k_joints,k_contraction,k_expansion,coefficient_pa_s2_m6,dp_pa,return_side\n";
   for (const auto& it : r.losses.items) {
-    out += it.id + ',' + it.label;
+    out += csv_text(it.id) + ',' + csv_text(ascii_label(it.label));
     cell(out, it.Q);
     if (it.pipe) {
       cell(out, it.L);
@@ -388,7 +393,7 @@ std::string losses_csv(const design_run& r) {
       cell(out, it.d);
       cell(out, it.v);
       cell(out, it.Re);
-      out += ',' + losses::to_string(it.flow_regime);
+      out += ',' + csv_text(losses::to_string(it.flow_regime));
       for (const double x : {it.f, it.K_pipe, it.K_joints, it.K_contraction, it.K_expansion}) cell(out, x);
     } else {
       out += ",,,,,,,,,,,,";  // the twelve pipe-only columns

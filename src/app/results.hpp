@@ -1,5 +1,5 @@
 // The machine-readable results: results.json (schema in docs/results.md; SI units, the unit in
-// each key name) and losses.csv.
+// each key name), losses.csv and transients.csv.
 #pragma once
 
 #include <optional>
@@ -13,7 +13,11 @@ namespace hstcad::app {
 
 using json = nlohmann::ordered_json;
 
-/// The /case, /design and /losses parts of results.json.
+/// The value of results.json's top-level "schema_version". Version 1 is the unnumbered file of
+/// hstcad 0.1.0; docs/results.md lists what each version changed.
+inline constexpr int results_schema_version = 2;
+
+/// The /schema_version, /tool, /case, /design and /losses parts of results.json.
 json results_json(const design_run& r);
 
 /// The /dynamics part of results.json.
@@ -25,10 +29,12 @@ json results_json(const design_run& r, const dynamics::dynamics_result* dyn);
 /// A number for JSON, or null when it is absent or not finite (JSON has no NaN).
 json number_or_null(const std::optional<double>& v);
 
-/// transients.csv: t and the three deviations of every run, SI, one column per run and state.
+/// transients.csv in long form: one row per run and sample time, with the scenario and model, the
+/// three states as absolute values (operating point + deviation) and as deviations, SI, and
+/// whether the relief valve was open.
 std::string transients_csv(const dynamics::dynamics_result& r);
 
-/// losses.csv: one row per loss item, SI units in the header.
+/// losses.csv: one row per loss item, SI units in the header, ASCII labels.
 std::string losses_csv(const design_run& r);
 
 /// The SI unit of a display unit used in rule checks ("bar" -> "Pa", "L/min" -> "m3/s").

@@ -61,4 +61,15 @@ std::string quoted_list(const std::vector<std::string>& words) {
 
 std::string short_number(double x) { return fmt::format("{:.6g}", x); }
 
+std::string csv_text(std::string_view cell) {
+  const bool formula = !cell.empty() && std::string_view("=+-@\t\r").find(cell.front()) != std::string_view::npos;
+  if (!formula && cell.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(cell);
+  std::string out = formula ? "\"'" : "\"";
+  for (const char c : cell) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
+}
+
 }  // namespace hstcad

@@ -23,4 +23,11 @@ std::string quoted_list(const std::vector<std::string>& words);
 /// A number for a message: up to 6 significant digits, no trailing zeros.
 std::string short_number(double x);
 
+/// A text cell of a CSV file, safe for parsers and spreadsheets. A cell that starts with `=`,
+/// `+`, `-`, `@`, TAB or CR gets a leading `'`, so that a spreadsheet shows it as text instead
+/// of running it as a formula (OWASP, "CSV Injection"). A cell that then holds a comma, a
+/// double quote, CR or LF, or got the `'`, is put in double quotes with its quotes doubled
+/// (RFC 4180).
+std::string csv_text(std::string_view cell);
+
 }  // namespace hstcad
