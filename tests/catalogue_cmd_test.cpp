@@ -353,3 +353,47 @@ TEST_CASE("every column of the bundled catalogues is described and each word res
   CHECK(hstcad::app::parse_where("swivel_time<1 s", "pumps", pumps).column.header == "min_swivel_time_s");
   CHECK_THROWS_AS(hstcad::app::parse_where("efficiency>0.9", "pumps", pumps), hstcad::input_error);
 }
+
+TEST_CASE("catalogue list --where compares by the loader's schema: its kinds, units and words") {
+  for (const auto& family : hstcad::catalogue::family_names()) {
+    for (const auto& spec : hstcad::catalogue::family_columns(family)) {
+      INFO(family << ": " << spec.name);
+      const auto c = hstcad::app::describe_column(family, spec.name);
+      CHECK(c.base == spec.base);
+      CHECK(c.unit == spec.unit);
+      CHECK(c.dims == spec.dims);
+      CHECK(c.words == spec.words);
+      const bool number = spec.kind == hstcad::catalogue::column_kind::number ||
+                          spec.kind == hstcad::catalogue::column_kind::optional_number;
+      CHECK((c.kind == hstcad::app::column_kind::number) == number);
+    }
+    // The schema is the files' header, in order.
+    std::vector<std::string> names;
+    for (const auto& spec : hstcad::catalogue::family_columns(family)) names.push_back(spec.name);
+    CHECK(names == read_csv(catalogue(family)).header);
+  }
+}
+
+TEST_CASE("dn_mm is a nominal size in mm: --where takes a length, the design reads DN20 as 20") {
+  // The two used to disagree: the loader read dn_mm as a plain number, --where as a length.
+  const auto* dn = hstcad::catalogue::find_column("pipes", "dn_mm");
+  REQUIRE(dn != nullptr);
+  CHECK(dn->unit == "mm");
+  CHECK(dn->nominal);
+  const auto lib = hstcad::catalogue::load_library(HSTCAD_CATALOGUES);
+  const auto dn20 = std::find_if(lib.pipes.begin(), lib.pipes.end(), [](const auto& p) { return p.id == "SCH40-DN20"; });
+  REQUIRE(dn20 != lib.pipes.end());
+  CHECK(dn20->dn == 20);                      // the designation, not 0.02 m
+  CHECK(dn20->ID == Approx(20.9e-3));          // a measurement, in SI
+  const auto mm = run("catalogue list pipes --where 'dn==20 mm'");
+  INFO(mm.out << mm.err);
+  REQUIRE(mm.code == 0);
+  CHECK(listed_ids(mm.out) == std::vector<std::string>{"SCH40-DN20"});
+  CHECK(run("catalogue list pipes --where 'dn==2 cm'").out == mm.out);
+  CHECK(listed_ids(run("catalogue list pipes --where 'dn<=20 mm'").out) ==
+        std::vector<std::string>{"SCH40-DN15", "SCH40-DN20"});
+  expect_error("pipes --where 'dn<=20'", {"column \"dn_mm\": a bare number needs a unit of length"});
+  // ng has no unit in its header: a plain number, as the loader reads it.
+  CHECK(listed_ids(run("catalogue list relief_valves --where 'ng==6' --where 'pressure==315 bar'").out) ==
+        std::vector<std::string>{"RV-NG6-315"});
+}

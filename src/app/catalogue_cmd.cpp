@@ -26,64 +26,6 @@ namespace hstcad::app {
 namespace {
 
 namespace fs = std::filesystem;
-namespace dim = units::dim;
-
-// Δp coefficient dimensions: Pa/(m3/s)^k (as in the catalogue loader).
-constexpr units::dimension dp_per_q1{{-4, 1, -1, 0, 0}};
-constexpr units::dimension dp_per_q2{{-7, 1, 0, 0, 0}};
-constexpr units::dimension dp_per_q3{{-10, 1, 1, 0, 0}};
-
-struct number_column {
-  std::string base;
-  std::string unit;
-  units::dimension dims;
-};
-
-/// The number columns of all families by header name: the header's unit suffix spelled as a
-/// unit expression. "ng" and the efficiencies are unit-less; "dn_mm" is read as the header says.
-const std::map<std::string, number_column>& number_columns() {
-  static const std::map<std::string, number_column> m = {
-      {"piston_diameter_mm", {"piston_diameter", "mm", dim::length}},
-      {"rod_diameter_mm", {"rod_diameter", "mm", dim::length}},
-      {"max_stroke_mm", {"max_stroke", "mm", dim::length}},
-      {"max_pressure_bar", {"max_pressure", "bar", dim::pressure}},
-      {"displacement_cm3_rev", {"displacement", "cm3/rev", dim::displacement}},
-      {"max_speed_rpm", {"max_speed", "rpm", dim::rotational_speed}},
-      {"inertia_kg_m2", {"inertia", "kg*m2", dim::inertia}},
-      {"mechanical_efficiency", {"mechanical_efficiency", "", dim::none}},
-      {"volumetric_efficiency", {"volumetric_efficiency", "", dim::none}},
-      {"max_swivel_angle_deg", {"max_swivel_angle", "deg", dim::angle}},
-      {"control_current_min_a", {"control_current_min", "A", dim::current}},
-      {"control_current_max_a", {"control_current_max", "A", dim::current}},
-      {"min_swivel_time_s", {"min_swivel_time", "s", dim::time}},
-      {"ng", {"ng", "", dim::none}},
-      {"max_flow_l_min", {"max_flow", "L/min", dim::volume_flow}},
-      {"pa_c1_bar_per_l_min", {"pa_c1", "bar/(L/min)", dp_per_q1}},
-      {"pa_c2_bar_per_l_min2", {"pa_c2", "bar/(L/min)2", dp_per_q2}},
-      {"pa_c3_bar_per_l_min3", {"pa_c3", "bar/(L/min)3", dp_per_q3}},
-      {"bt_c1_bar_per_l_min", {"bt_c1", "bar/(L/min)", dp_per_q1}},
-      {"bt_c2_bar_per_l_min2", {"bt_c2", "bar/(L/min)2", dp_per_q2}},
-      {"bt_c3_bar_per_l_min3", {"bt_c3", "bar/(L/min)3", dp_per_q3}},
-      {"filtration_um", {"filtration", "um", dim::length}},
-      {"loss_coefficient_bar_s2_m6", {"loss_coefficient", "bar/(m3/s)2", dim::loss_coefficient}},
-      {"dn_mm", {"dn", "mm", dim::length}},
-      {"outer_diameter_mm", {"outer_diameter", "mm", dim::length}},
-      {"inner_diameter_mm", {"inner_diameter", "mm", dim::length}},
-      {"elastic_modulus_gpa", {"elastic_modulus", "GPa", dim::pressure}},
-  };
-  return m;
-}
-
-std::vector<std::string> words_of(const std::string& family, const std::string& header) {
-  if (header == "type") {
-    if (family == "cylinders") return words_cylinder_type();
-    if (family == "motors") return words_motor_type();
-    if (family == "pumps") return words_pump_type();
-  }
-  if (family == "pumps" && header == "control") return words_pump_control();
-  if (family == "pumps" && header == "construction") return words_pump_construction();
-  return {};
-}
 
 constexpr const char* operators_help = ">=, <=, >, <, == or !=";
 
@@ -216,14 +158,23 @@ column_info describe_column(const std::string& family, const std::string& header
   column_info c;
   c.header = header;
   c.base = header;
-  if (const auto it = number_columns().find(header); it != number_columns().end()) {
-    c.kind = column_kind::number;
-    c.base = it->second.base;
-    c.unit = it->second.unit;
-    c.dims = it->second.dims;
-  } else if (auto w = words_of(family, header); !w.empty()) {
-    c.kind = column_kind::word;
-    c.words = std::move(w);
+  const catalogue::column_spec* spec = catalogue::find_column(family, header);
+  if (!spec) return c;  // a column the loader does not know: text (the loader reports it)
+  c.base = spec->base;
+  switch (spec->kind) {
+    case catalogue::column_kind::text:
+      c.kind = column_kind::text;
+      break;
+    case catalogue::column_kind::word:
+      c.kind = column_kind::word;
+      c.words = spec->words;
+      break;
+    case catalogue::column_kind::number:
+    case catalogue::column_kind::optional_number:
+      c.kind = column_kind::number;
+      c.unit = spec->unit;
+      c.dims = spec->dims;
+      break;
   }
   return c;
 }

@@ -41,7 +41,8 @@ struct catalogue_list_options {
 /// How a catalogue column is compared.
 enum class column_kind { text, word, number };
 
-/// A catalogue column as named in a file's header.
+/// A catalogue column as named in a file's header, as `--where` compares it: the loader's
+/// schema (catalogue::family_columns), which is stated once.
 struct column_info {
   std::string header;  ///< "max_pressure_bar"
   std::string base;    ///< the header without its unit suffix: "max_pressure"
@@ -51,7 +52,8 @@ struct column_info {
   std::vector<std::string> words;  ///< accepted words of a word column
 };
 
-/// The description of column `header` of `family`; an unknown header is a text column.
+/// The description of column `header` of `family`, from the loader's schema; an unknown header
+/// is a text column.
 column_info describe_column(const std::string& family, const std::string& header);
 
 enum class where_op { ge, le, gt, lt, eq, ne };

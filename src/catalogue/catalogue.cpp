@@ -22,82 +22,114 @@ namespace {
 
 namespace dim = units::dim;
 
-enum class col_kind { text, number, optional_number, word };
-enum class col_rule { none, positive, efficiency, nonnegative };
-
-/// One column of a family's schema. Numbers are converted to SI with `unit` (e.g. "cm3/rev").
-struct column {
-  std::string name;
-  col_kind kind = col_kind::number;
-  std::string unit;                 ///< unit of the cell values, for number columns
-  units::dimension dims{};          ///< dimension of that unit
-  col_rule rule = col_rule::positive;
-  std::vector<std::string> words{};  ///< accepted words, for word columns
-};
-
-column text(std::string name) { return {std::move(name), col_kind::text, "", {}, col_rule::none, {}}; }
-column word(std::string name, std::vector<std::string> words) {
-  return {std::move(name), col_kind::word, "", {}, col_rule::none, std::move(words)};
+column_spec text(std::string name) {
+  std::string base = name;
+  return {std::move(name), std::move(base), column_kind::text, "", {}, value_rule::none, {}, false};
 }
-column num(std::string name, std::string unit, units::dimension d, col_rule r = col_rule::positive) {
-  return {std::move(name), col_kind::number, std::move(unit), d, r, {}};
+column_spec word(std::string name, std::vector<std::string> words) {
+  std::string base = name;
+  return {std::move(name), std::move(base), column_kind::word, "", {}, value_rule::none, std::move(words), false};
 }
-column opt(std::string name, std::string unit, units::dimension d, col_rule r = col_rule::positive) {
-  return {std::move(name), col_kind::optional_number, std::move(unit), d, r, {}};
+/// A number column `<base>_<unit suffix>` whose cells are in `unit`.
+column_spec num(std::string name, std::string base, std::string unit, units::dimension d,
+                value_rule r = value_rule::positive) {
+  return {std::move(name), std::move(base), column_kind::number, std::move(unit), d, r, {}, false};
 }
-column eff(std::string name) { return {std::move(name), col_kind::number, "", dim::none, col_rule::efficiency, {}}; }
+/// The same, the cell may be empty.
+column_spec opt(std::string name, std::string base, std::string unit, units::dimension d,
+                value_rule r = value_rule::positive) {
+  return {std::move(name), std::move(base), column_kind::optional_number, std::move(unit), d, r, {}, false};
+}
+/// A unit-less number column: the header is the base.
+column_spec plain(std::string name) {
+  std::string base = name;
+  return {std::move(name), std::move(base), column_kind::number, "", dim::none, value_rule::positive, {}, false};
+}
+column_spec eff(std::string name) {
+  std::string base = name;
+  return {std::move(name), std::move(base), column_kind::number, "", dim::none, value_rule::efficiency, {}, false};
+}
+/// A nominal size in `unit`: compared as a quantity, kept as written (DN20 is 20).
+column_spec nominal(std::string name, std::string base, std::string unit, units::dimension d) {
+  auto c = num(std::move(name), std::move(base), std::move(unit), d);
+  c.nominal = true;
+  return c;
+}
 
 // Δp coefficient dimensions: Pa/(m3/s)^k.
 constexpr units::dimension dp_per_q1{{-4, 1, -1, 0, 0}};
 constexpr units::dimension dp_per_q2{{-7, 1, 0, 0, 0}};
 constexpr units::dimension dp_per_q3{{-10, 1, 1, 0, 0}};
 
-const std::map<std::string, std::vector<column>>& schemas() {
-  static const std::map<std::string, std::vector<column>> s = {
+constexpr auto nonneg = value_rule::nonnegative;
+
+const std::map<std::string, std::vector<column_spec>>& schemas() {
+  static const std::map<std::string, std::vector<column_spec>> s = {
       {"cylinders",
-       {text("id"), word("type", words_cylinder_type()), num("piston_diameter_mm", "mm", dim::length),
-        num("rod_diameter_mm", "mm", dim::length), num("max_stroke_mm", "mm", dim::length),
-        num("max_pressure_bar", "bar", dim::pressure), text("source")}},
+       {text("id"), word("type", words_cylinder_type()),
+        num("piston_diameter_mm", "piston_diameter", "mm", dim::length),
+        num("rod_diameter_mm", "rod_diameter", "mm", dim::length),
+        num("max_stroke_mm", "max_stroke", "mm", dim::length),
+        num("max_pressure_bar", "max_pressure", "bar", dim::pressure), text("source")}},
       {"motors",
        {text("id"), word("type", words_motor_type()),
-        num("displacement_cm3_rev", "cm3/rev", dim::displacement),
-        num("max_speed_rpm", "rpm", dim::rotational_speed), num("max_pressure_bar", "bar", dim::pressure),
-        num("inertia_kg_m2", "kg*m2", dim::inertia), eff("mechanical_efficiency"),
+        num("displacement_cm3_rev", "displacement", "cm3/rev", dim::displacement),
+        num("max_speed_rpm", "max_speed", "rpm", dim::rotational_speed),
+        num("max_pressure_bar", "max_pressure", "bar", dim::pressure),
+        num("inertia_kg_m2", "inertia", "kg*m2", dim::inertia), eff("mechanical_efficiency"),
         eff("volumetric_efficiency"), text("source")}},
       {"pumps",
        {text("id"), word("type", words_pump_type()), word("control", words_pump_control()),
         word("construction", words_pump_construction()),
-        num("displacement_cm3_rev", "cm3/rev", dim::displacement),
-        num("max_speed_rpm", "rpm", dim::rotational_speed), num("max_pressure_bar", "bar", dim::pressure),
-        eff("volumetric_efficiency"), eff("mechanical_efficiency"),
-        opt("max_swivel_angle_deg", "deg", dim::angle),
-        opt("control_current_min_a", "A", dim::current, col_rule::nonnegative),
-        opt("control_current_max_a", "A", dim::current), opt("min_swivel_time_s", "s", dim::time),
-        text("source")}},
+        num("displacement_cm3_rev", "displacement", "cm3/rev", dim::displacement),
+        num("max_speed_rpm", "max_speed", "rpm", dim::rotational_speed),
+        num("max_pressure_bar", "max_pressure", "bar", dim::pressure), eff("volumetric_efficiency"),
+        eff("mechanical_efficiency"), opt("max_swivel_angle_deg", "max_swivel_angle", "deg", dim::angle),
+        opt("control_current_min_a", "control_current_min", "A", dim::current, nonneg),
+        opt("control_current_max_a", "control_current_max", "A", dim::current),
+        opt("min_swivel_time_s", "min_swivel_time", "s", dim::time), text("source")}},
       {"directional_valves",
-       {text("id"), num("ng", "", dim::none), num("max_pressure_bar", "bar", dim::pressure),
-        num("max_flow_l_min", "L/min", dim::volume_flow),
-        num("pa_c1_bar_per_l_min", "bar/(L/min)", dp_per_q1, col_rule::nonnegative),
-        num("pa_c2_bar_per_l_min2", "bar/(L/min)2", dp_per_q2, col_rule::nonnegative),
-        num("pa_c3_bar_per_l_min3", "bar/(L/min)3", dp_per_q3, col_rule::nonnegative),
-        num("bt_c1_bar_per_l_min", "bar/(L/min)", dp_per_q1, col_rule::nonnegative),
-        num("bt_c2_bar_per_l_min2", "bar/(L/min)2", dp_per_q2, col_rule::nonnegative),
-        num("bt_c3_bar_per_l_min3", "bar/(L/min)3", dp_per_q3, col_rule::nonnegative), text("source")}},
+       {text("id"), plain("ng"), num("max_pressure_bar", "max_pressure", "bar", dim::pressure),
+        num("max_flow_l_min", "max_flow", "L/min", dim::volume_flow),
+        num("pa_c1_bar_per_l_min", "pa_c1", "bar/(L/min)", dp_per_q1, nonneg),
+        num("pa_c2_bar_per_l_min2", "pa_c2", "bar/(L/min)2", dp_per_q2, nonneg),
+        num("pa_c3_bar_per_l_min3", "pa_c3", "bar/(L/min)3", dp_per_q3, nonneg),
+        num("bt_c1_bar_per_l_min", "bt_c1", "bar/(L/min)", dp_per_q1, nonneg),
+        num("bt_c2_bar_per_l_min2", "bt_c2", "bar/(L/min)2", dp_per_q2, nonneg),
+        num("bt_c3_bar_per_l_min3", "bt_c3", "bar/(L/min)3", dp_per_q3, nonneg), text("source")}},
       {"relief_valves",
-       {text("id"), num("ng", "", dim::none), num("max_pressure_bar", "bar", dim::pressure),
-        num("max_flow_l_min", "L/min", dim::volume_flow), text("source")}},
+       {text("id"), plain("ng"), num("max_pressure_bar", "max_pressure", "bar", dim::pressure),
+        num("max_flow_l_min", "max_flow", "L/min", dim::volume_flow), text("source")}},
       {"filters",
-       {text("id"), num("max_flow_l_min", "L/min", dim::volume_flow),
-        num("filtration_um", "um", dim::length),
-        num("loss_coefficient_bar_s2_m6", "bar/(m3/s)2", dim::loss_coefficient),
-        num("max_pressure_bar", "bar", dim::pressure), text("source")}},
+       {text("id"), num("max_flow_l_min", "max_flow", "L/min", dim::volume_flow),
+        num("filtration_um", "filtration", "um", dim::length),
+        num("loss_coefficient_bar_s2_m6", "loss_coefficient", "bar/(m3/s)2", dim::loss_coefficient),
+        num("max_pressure_bar", "max_pressure", "bar", dim::pressure), text("source")}},
       {"pipes",
-       {text("id"), num("dn_mm", "", dim::none), num("outer_diameter_mm", "mm", dim::length),
-        num("inner_diameter_mm", "mm", dim::length), num("max_pressure_bar", "bar", dim::pressure),
-        num("elastic_modulus_gpa", "GPa", dim::pressure), text("source")}},
+       {text("id"), nominal("dn_mm", "dn", "mm", dim::length),
+        num("outer_diameter_mm", "outer_diameter", "mm", dim::length),
+        num("inner_diameter_mm", "inner_diameter", "mm", dim::length),
+        num("max_pressure_bar", "max_pressure", "bar", dim::pressure),
+        num("elastic_modulus_gpa", "elastic_modulus", "GPa", dim::pressure), text("source")}},
   };
   return s;
 }
+
+}  // namespace
+
+const std::vector<column_spec>& family_columns(const std::string& family) {
+  const auto it = schemas().find(family);
+  HSTCAD_CHECK(it != schemas().end(), "unknown catalogue family " + family);
+  return it->second;
+}
+
+const column_spec* find_column(const std::string& family, const std::string& header) {
+  for (const auto& c : family_columns(family))
+    if (c.name == header) return &c;
+  return nullptr;
+}
+
+namespace {
 
 /// The cells of one row, validated against the schema, with SI values for numbers.
 struct checked_row {
@@ -119,7 +151,7 @@ std::optional<double> parse_number(const std::string& s) {
   return v;
 }
 
-std::vector<checked_row> check_table(const csv_table& t, const std::vector<column>& schema,
+std::vector<checked_row> check_table(const csv_table& t, const std::vector<column_spec>& schema,
                                      problem_list& problems) {
   std::vector<std::string> names;
   for (const auto& c : schema) names.push_back(c.name);
@@ -169,10 +201,10 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
         ok = false;
       };
       switch (c.kind) {
-        case col_kind::text:
+        case column_kind::text:
           if (cell.empty()) bad("must not be empty");
           break;
-        case col_kind::word: {
+        case column_kind::word: {
           bool known = false;
           for (const auto& w : c.words) known = known || w == cell;
           if (!known) {
@@ -182,10 +214,10 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
           }
           break;
         }
-        case col_kind::number:
-        case col_kind::optional_number: {
+        case column_kind::number:
+        case column_kind::optional_number: {
           if (cell.empty()) {
-            if (c.kind == col_kind::number) bad("must be a number");
+            if (c.kind == column_kind::number) bad("must be a number");
             row.si[c.name] = std::nullopt;
             break;
           }
@@ -194,11 +226,11 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
             bad("not a number");
             break;
           }
-          if (c.rule == col_rule::positive && !(*v > 0)) bad("must be greater than zero");
-          if (c.rule == col_rule::nonnegative && *v < 0) bad("must not be negative");
-          if (c.rule == col_rule::efficiency && !(*v > 0 && *v <= 1))
+          if (c.rule == value_rule::positive && !(*v > 0)) bad("must be greater than zero");
+          if (c.rule == value_rule::nonnegative && *v < 0) bad("must not be negative");
+          if (c.rule == value_rule::efficiency && !(*v > 0 && *v <= 1))
             bad("an efficiency must lie in (0, 1]");
-          const double si = c.unit.empty() ? *v : units::to_si(*v, c.unit, c.dims);
+          const double si = c.unit.empty() || c.nominal ? *v : units::to_si(*v, c.unit, c.dims);
           if (!std::isfinite(si)) bad("out of range once converted to SI");
           row.si[c.name] = si;
           break;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "catalogue/kinds.hpp"
+#include "units/units.hpp"
 
 namespace hstcad::catalogue {
 
@@ -127,6 +128,39 @@ struct library {
 
 /// The family names, which are also the file stems: "cylinders", "motors", ...
 const std::vector<std::string>& family_names();
+
+/// How the cells of a catalogue column are read.
+enum class column_kind {
+  text,             ///< any non-empty text (id, source)
+  word,             ///< one of the column's accepted words (type, control, construction)
+  number,           ///< a number in the column's unit
+  optional_number,  ///< the same, or empty (a fixed pump's control data)
+};
+
+/// The rule a number cell must satisfy.
+enum class value_rule { none, positive, nonnegative, efficiency };
+
+/// One column of a family's file: the schema the loader checks every cell against, and that
+/// `catalogue list --where` compares by. It is stated once, here (docs/catalogues.md).
+struct column_spec {
+  std::string name;  ///< the header: "max_pressure_bar"
+  std::string base;  ///< the header without its unit suffix: "max_pressure"
+  column_kind kind = column_kind::number;
+  std::string unit;                ///< the cells' unit ("bar", "cm3/rev"); empty for text, words, unit-less numbers
+  units::dimension dims{};         ///< the unit's dimension
+  value_rule rule = value_rule::none;
+  std::vector<std::string> words;  ///< the accepted words of a word column
+  /// A nominal size (dn_mm): compared as the quantity its unit says ("dn<=20 mm"), but loaded as
+  /// written, not in SI: DN20 is 20.
+  bool nominal = false;
+};
+
+/// The columns of `family`'s file, in the order of the bundled files. The family must be one of
+/// family_names().
+const std::vector<column_spec>& family_columns(const std::string& family);
+
+/// The column `header` of `family`, or null if the family has no such column.
+const column_spec* find_column(const std::string& family, const std::string& header);
 
 /// Loads and validates all seven files of `dir`. Throws input_error listing every problem of
 /// every file (unknown or missing column, non-numeric cell, size <= 0, duplicate id,
