@@ -630,3 +630,61 @@ TEST_CASE("parse_viscosity_sweep converts both ends to SI") {
   CHECK(s.to == Approx(1e-4));
   CHECK(s.n == 9);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The title block of [case]
+
+TEST_CASE("[case] project, designer, checker and revision are read as written, empty when absent") {
+  const std::string text = edit(ex1(), "job = \"EX1\"\n",
+                                "job = \"EX1\"\nproject = \"Presse 4, Halle Süd\"\ndesigner = \"A. Engineer\"\n"
+                                "checker = \"B. Checker\"\nrevision = \"C\"\n");
+  const case_file c = parse_case(text, case_path);
+  CHECK(c.project == "Presse 4, Halle Süd");
+  CHECK(c.designer == "A. Engineer");
+  CHECK(c.checker == "B. Checker");
+  CHECK(c.revision == "C");
+  const case_file plain = parse_case(ex1(), case_path);
+  CHECK(plain.project.empty());
+  CHECK(plain.designer.empty());
+  CHECK(plain.checker.empty());
+  CHECK(plain.revision.empty());
+  // 100 characters (not bytes: "ü" is two) are allowed.
+  const std::string hundred = std::string(98, 'x') + "üü";
+  CHECK(parse_case(edit(ex1(), "job = \"EX1\"\n", "job = \"EX1\"\nproject = \"" + hundred + "\"\n"), case_path)
+            .project == hundred);
+}
+
+TEST_CASE("a blank, over-long or multi-line title block entry, or one that is not a string, is reported where it stands") {
+  const std::string text = edit(ex1(), "job = \"EX1\"\n",
+                                "job = \"EX1\"\ndesigner = \"  \"\nproject = \"" + std::string(101, 'p') +
+                                    "\"\nchecker = \"B.\\nChecker\"\nrevision = 3\n");
+  const auto ps = problems_of(text);
+  INFO(input_error(ps).what());
+  CHECK(ps.size() == 4);
+  const auto d = problem_for(ps, "case.designer");
+  CHECK(d.where.file == case_path);
+  CHECK(d.where.line == line_of(text, "designer = "));
+  CHECK(d.where.column == column_of(text, "\"  \""));
+  CHECK(d.value == "\"  \"");
+  CHECK_THAT(d.rule, Contains("must not be empty or blank"));
+  const auto p = problem_for(ps, "case.project");
+  CHECK(p.where.line == line_of(text, "project = "));
+  CHECK(p.value == "\"" + std::string(40, 'p') + "…\"");
+  CHECK(p.rule == "too long: 101 characters, at most 100 are allowed");
+  const auto k = problem_for(ps, "case.checker");
+  CHECK(k.where.line == line_of(text, "checker = "));
+  CHECK(k.value == "\"B.\\u000AChecker\"");  // the line feed escaped, not printed
+  CHECK_THAT(k.rule, Contains("control character U+000A"));
+  const auto r = problem_for(ps, "case.revision");
+  CHECK(r.value == "an integer");
+  CHECK(r.rule == "expected a string");
+}
+
+TEST_CASE("a title block entry with a bidirectional override or a C1 control is rejected") {
+  for (const char* bad : {"\\u202Eevil", "a\\u0085b", "tab\\there", "del\\u007F"}) {
+    INFO(bad);
+    const auto pr = only_problem(edit(ex1(), "job = \"EX1\"\n", std::string("job = \"EX1\"\ndesigner = \"") + bad + "\"\n"));
+    CHECK(pr.field == "case.designer");
+    CHECK_THAT(pr.rule, Contains("control character U+"));
+  }
+}

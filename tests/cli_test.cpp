@@ -17,6 +17,7 @@
 #include "support.hpp"
 
 using namespace hstcad::test;
+using Catch::Matchers::Contains;
 
 TEST_CASE("the version flag prints the tool version and the help flag the commands and exit codes") {
   const auto v = run("--version");
@@ -284,6 +285,35 @@ TEST_CASE("a scenario name that a spreadsheet would run as a formula is written 
   const auto rows = nlohmann::json::parse(parsed.out)[(t.path / "formula" / "transients.csv").string()]["rows"];
   REQUIRE(rows.size() == 11);  // 0.01 s at 1 ms, both ends
   CHECK(rows[0]["scenario"] == "'=HYPERLINK(\"http://x\", \"y\")");
+}
+
+TEST_CASE("the case's project, designer, checker and revision fill the dossier's title block over the template's") {
+  temp_dir t;
+  const auto c = t.path / "titled.toml";
+  write(c, edit(read(example("ex1-cylinder.toml")), "job = \"EX1\"\n",
+                "job = \"EX1\"\nproject = \"Press line 4\"\ndesigner = \"A. Engineer\"\nchecker = \"B. Checker\"\n"));
+  const auto r = run("dossier " + q(c) + " " + example("ex1-cylinder.toml") + " --out " + q(t.path) + " --png-dpi 30");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const auto page1 = [&](const std::string& name) {
+    return sh("pdftotext -f 1 -l 1 " + q(t.path / name / "dossier.pdf") + " -").out;
+  };
+  const std::string titled = page1("titled"), plain = page1("ex1-cylinder");
+  // The case's values, and the template's revision where the case gives none.
+  for (const char* v : {"Press line 4", "A. Engineer", "B. Checker", "revision A"}) CHECK_THAT(titled, Contains(v));
+  CHECK_THAT(sh("pdfinfo " + q(t.path / "titled" / "dossier.pdf")).out, Contains("A. Engineer"));
+  // Without them, templates/default.toml's.
+  CHECK_THAT(plain, Contains("hstcad example cases"));
+  CHECK_FALSE(plain.find("A. Engineer") != std::string::npos);
+  const auto j = nlohmann::json::parse(read(t.path / "titled" / "results.json"));
+  CHECK(j["/case/designer"_json_pointer] == "A. Engineer");
+  CHECK(j["/case/revision"_json_pointer] == "");
+  // A bad entry is bad input: exit 1, file:line:column, nothing written.
+  write(c, edit(read(c), "designer = \"A. Engineer\"", "designer = \"\""));
+  const auto bad = run("dossier " + q(c) + " --out " + q(t.path / "bad"));
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.err, Contains(c.string() + ":9:12: case.designer: \"\": must not be empty or blank"));
+  CHECK_FALSE(fs::exists(t.path / "bad"));
 }
 
 TEST_CASE("CSV text cells are quoted per RFC 4180 and kept from running as spreadsheet formulas") {

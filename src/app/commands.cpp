@@ -11,6 +11,7 @@
 #include <functional>
 #include <thread>
 #include <ctime>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -67,6 +68,10 @@ dossier_case compute_case(const dossier_options& o) {
     k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
   k.tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
   if (o.png_dpi) k.tpl.png_dpi = *o.png_dpi;
+  // The case's title block over the template's.
+  for (const auto& [from, to] : {std::pair{&c.project, &k.tpl.title.project}, std::pair{&c.designer, &k.tpl.title.designer},
+                                 std::pair{&c.checker, &k.tpl.title.checker}, std::pair{&c.revision, &k.tpl.title.revision}})
+    if (!from->empty()) *to = *from;
   k.date = dossier_date(c, k.tpl, o.date_today);
   k.case_sha256 = sha256_hex(c.text);
   for (const auto& f : k.r.lib.files) k.catalogue_sha256.emplace_back(f, sha256_file(f));

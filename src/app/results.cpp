@@ -141,6 +141,10 @@ json results_json(const design_run& r) {
                {"title", c.title},
                {"job", c.job},
                {"date", c.date.empty() ? json(nullptr) : json(c.date)},
+               {"project", c.project},
+               {"designer", c.designer},
+               {"checker", c.checker},
+               {"revision", c.revision},
                {"circuit", to_string(c.circuit)},
                {"actuator", to_string(c.actuator)},
                {"catalogues", r.lib.dir}};

@@ -149,6 +149,8 @@ struct case_file {
   std::string title;      ///< free text from [case]
   std::string job;        ///< the thesis's job number or a project reference
   std::string date;       ///< ISO date of the design, for the dossier; empty if not given
+  /// The dossier's title block, over the template's values; empty if not given.
+  std::string project, designer, checker, revision;
   circuit_kind circuit = circuit_kind::open;
   actuator_kind actuator = actuator_kind::cylinder;
   double p_s = 0;  ///< rated system pressure [Pa]
