@@ -316,6 +316,57 @@ TEST_CASE("the case's project, designer, checker and revision fill the dossier's
   CHECK_FALSE(fs::exists(t.path / "bad"));
 }
 
+TEST_CASE("init writes a case file that designs and simulates as written, and never overwrites without --force") {
+  temp_dir t;
+  // cylinder: to stdout and to a file, the same text; it is job EX1, so the thesis's pump pressure.
+  const auto out = run("init cylinder");
+  REQUIRE(out.code == 0);
+  CHECK_THAT(out.out, Contains("docs/case-format.md"));
+  const auto cyl = t.path / "cyl.toml";
+  const auto w = run("init cylinder " + q(cyl));
+  INFO(w.output);
+  REQUIRE(w.code == 0);
+  CHECK(read(cyl) == out.out);
+  const auto d = run("design " + q(cyl) + " --out " + q(t.path / "o"));
+  INFO(d.output);
+  REQUIRE(d.code == 0);
+  const auto jc = nlohmann::json::parse(read(t.path / "o" / "cyl" / "results.json"));
+  CHECK(jc["/design/actuator/id"_json_pointer] == "CYL-AB-100-70");
+  CHECK(jc["/losses/pump_pressure_pa"_json_pointer].get<double>() == Approx(96.84238e5).epsilon(1e-5));
+
+  // hst: simulates as written (Table 5.1 design 1: the thesis's pump and motor), one scenario of 2 s.
+  const auto hst = t.path / "sub" / "hst.toml";
+  REQUIRE(run("init hst " + q(hst)).code == 0);
+  const auto s = run("simulate " + q(hst) + " --out " + q(t.path / "o"));
+  INFO(s.output);
+  REQUIRE(s.code == 0);
+  const auto jh = nlohmann::json::parse(read(t.path / "o" / "hst" / "results.json"));
+  CHECK(jh["/design/actuator/id"_json_pointer] == "MR-298");
+  CHECK(jh["/design/pump/id"_json_pointer] == "PV-AX-SW-54.8");
+  CHECK(jh["/dynamics/runs"_json_pointer].size() == 2);
+  CHECK(jh["/dynamics/models/compensated/damping_ratio"_json_pointer].get<double>() == Approx(0.7).epsilon(1e-9));
+  const std::string tr = read(t.path / "o" / "hst" / "transients.csv");
+  CHECK(std::count(tr.begin(), tr.end(), '\n') == 1 + 2 * 2001);
+
+  // An existing file stays as it was without --force; with it, it is replaced.
+  write(cyl, "# mine\n");
+  const auto again = run("init hst " + q(cyl));
+  CHECK(again.code == 1);
+  CHECK_THAT(again.err, Contains(cyl.string() + ": the file exists; hstcad init does not overwrite it (use --force"));
+  CHECK(read(cyl) == "# mine\n");
+  REQUIRE(run("init hst " + q(cyl) + " --force").code == 0);
+  CHECK(read(cyl) == read(hst));
+  // A directory, an unknown kind: exit 1, nothing written.
+  const auto dir = run("init hst " + q(t.path / "sub"));
+  CHECK(dir.code == 1);
+  CHECK_THAT(dir.err, Contains("is a directory"));
+  const auto kind = run("init hts " + q(t.path / "x.toml"));
+  CHECK(kind.code == 1);
+  CHECK_THAT(kind.err, Contains("init: \"hts\": unknown kind of case; accepted: \"cylinder\" or \"hst\" (did you mean \"hst\"?)"));
+  CHECK_FALSE(fs::exists(t.path / "x.toml"));
+  for (const auto& e : fs::directory_iterator(t.path)) CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+}
+
 TEST_CASE("CSV text cells are quoted per RFC 4180 and kept from running as spreadsheet formulas") {
   CHECK(hstcad::csv_text("u +10 % U_m") == "u +10 % U_m");
   CHECK(hstcad::csv_text("") == "");

@@ -19,6 +19,7 @@
 #include "app/batch.hpp"
 #include "app/catalogue_cmd.hpp"
 #include "app/compare_cmd.hpp"
+#include "app/init_cmd.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
 
@@ -129,6 +130,13 @@ int main(int argc, char** argv) {
                     "date the comparison by the clock when neither case, the template nor SOURCE_DATE_EPOCH does");
   compare->footer(exit_codes_help);
 
+  hstcad::app::init_options iopt;
+  auto* init = app.add_subcommand("init", "write a commented case file to start from: cylinder or hst");
+  init->add_option("kind", iopt.kind, "cylinder (open circuit, differential cylinder) or hst (closed HST)")->required();
+  init->add_option("file", iopt.file, "the case file to write (default: print to stdout)");
+  init->add_flag("--force", iopt.force, "replace FILE if it exists");
+  init->footer(exit_codes_help);
+
   auto* catalogue = app.add_subcommand("catalogue", "check the catalogue files or list a family as a table");
   catalogue->require_subcommand(1);
   catalogue->footer(exit_codes_help);
@@ -199,6 +207,8 @@ int main(int argc, char** argv) {
     } else if (*simulate) {
       if (!step.empty()) sopt.step = step;
       hstcad::app::run_simulate(sopt, std::cout);
+    } else if (*init) {
+      hstcad::app::run_init(iopt, std::cout);
     } else if (*catalogue_check) {
       hstcad::app::run_catalogue_check(copt, std::cout);
     } else if (*catalogue_list) {
