@@ -33,6 +33,16 @@ if(HSTCAD_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (clang only); scripts/fuzz builds and runs them. With HSTCAD_FUZZ every
+# module library is compiled with the fuzzers' coverage instrumentation and sanitizers, so that
+# fuzz/ links the libraries instead of compiling their sources again.
+option(HSTCAD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(HSTCAD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(HSTCAD_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=fuzzer-no-link ${HSTCAD_FUZZ_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The tool version and the directories a fresh checkout uses by default.
 set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 
@@ -104,8 +114,6 @@ if(HSTCAD_BUILD_BENCH)
   endif()
 endif()
 
-# libFuzzer targets (clang only); scripts/fuzz builds and runs them.
-option(HSTCAD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(HSTCAD_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -439,7 +439,7 @@ TEST_CASE("a full disk during design or simulate exits 3 naming the file, keeps 
   l.file_size_limit = 64 << 10;
   check_write_failed(run(l), dir / "results.json", EFBIG, t.path, before);
 
-  // simulate: results.json and losses.csv fit under 256 KiB, transients.csv (1 MB) does not; the two
+  // simulate: results.json and losses.csv fit under 256 KiB, transients.csv (3 MB) does not; the two
   // whole temporaries are removed with the cut one.
   l.args[0] = "simulate";
   l.file_size_limit = 256 << 10;
@@ -451,7 +451,7 @@ TEST_CASE("a full disk during dossier exits 3 naming the file and keeps the prev
   const std::vector<std::string> args{"dossier", example("hst-design1.toml"), "--out", t.path.string(), "--png-dpi", "30"};
   REQUIRE(run(args).code == 0);
   const auto before = snapshot(t.path);
-  // results.json (120 kB) and losses.csv are written to the staging folder; transients.csv (1 MB) is cut.
+  // results.json (120 kB) and losses.csv are written to the staging folder; transients.csv (3 MB) is cut.
   launch l{args};
   l.file_size_limit = 512 << 10;
   check_write_failed(run(l), t.path / "hst-design1" / "transients.csv", EFBIG, t.path, before);
