@@ -132,7 +132,12 @@ def check_json(path, schema_path):
     if schema_path is None:
         problem(path, "no --schema given")
         return
-    import jsonschema
+    try:
+        import jsonschema
+    except ImportError:
+        problem(path, "cannot check the schema: the Python module jsonschema is missing "
+                "(Debian: python3-jsonschema, which scripts/lib.sh installs)")
+        return
 
     with open(schema_path, encoding="utf-8") as f:
         schema = json.load(f)
