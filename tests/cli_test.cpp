@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -177,7 +178,9 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK(csv.substr(0, csv.find('\n')) ==
         "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
         "flow_deviation_m3_s,relief_open");
-  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 10 * 1001);  // 10 runs of 1 s at 1 ms, both ends
+  // Design 2's slowest pole has σ = ζ·ω_n = 0.104 × 8.24 = 0.857 1/s: six time constants are
+  // 7.0 s, rounded up to 10 s, which settles every run; 10 runs of 10 s at 1 ms, both ends.
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 10 * 10001);
   CHECK(csv.find("\nu +10 % U_m,uncompensated,0,96,") != std::string::npos);  // Ω_0 = 6 × 16 rad/s (§5.2)
 }
 
@@ -209,14 +212,23 @@ TEST_CASE("another tool reads results.json, losses.csv and transients.csv: stric
   CHECK(num(losses[2], "dp_pa") == Approx(5.76551e5).epsilon(1e-5));
   CHECK(losses[2]["length_m"] == "");
 
-  // transients.csv of design 1: 10 runs of 3 s at 1 ms, each from the operating point of Table 5.1:
+  // transients.csv of design 1: 10 runs at 1 ms, each from the operating point of Table 5.1:
   // Ω_0 = 16 rad/s, P_0 = (M + B·Ω_0)/(D_m·η_m) with M 36 N·m, B 20 N·m·s/rad, D_m 298 cm3/rev,
   // η_m 0.93; Q_0 = D_m·Ω_0/η_v with η_v 0.90. The relief valve holds P_set = 120 bar.
   const double D_m = 298e-6 / (2 * 3.141592653589793), Omega_0 = 16, P_0 = (36 + 20 * 16) / (D_m * 0.93),
                Q_0 = D_m * 16 / 0.90, P_set = 120e5;
   CHECK(P_0 == Approx(80.708e5).epsilon(1e-4));
   const auto& rows = parsed[(d1 / "transients.csv").string()]["rows"];
-  REQUIRE(rows.size() == 10 * 3001);
+  // Each run has round(duration/T) + 1 rows, its duration as results.json gives it.
+  std::map<std::pair<std::string, std::string>, int> expected;
+  std::size_t total = 0;
+  for (const auto& run : j["dynamics"]["runs"]) {
+    const int n = static_cast<int>(std::lround(run["duration_s"].get<double>() / 1e-3)) + 1;
+    expected[{run["name"], run["model"]}] = n;
+    total += static_cast<std::size_t>(n);
+  }
+  REQUIRE(expected.size() == 10);
+  REQUIRE(rows.size() == total);
   std::map<std::pair<std::string, std::string>, int> samples;
   int open = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -238,8 +250,7 @@ TEST_CASE("another tool reads results.json, losses.csv and transients.csv: stric
       CHECK(num(row, "flow_m3_s") == Approx(Q_0).epsilon(1e-8));
     }
   }
-  CHECK(samples.size() == 10);
-  for (const auto& [run, n] : samples) CHECK(n == 3001);
+  CHECK(samples == expected);
   CHECK(open > 0);  // the +20 % and +50 % steps reach the relief setting
 }
 

@@ -131,13 +131,12 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
   num(value("/dynamics/models/compensated/damping_ratio"), 1, 3);
   std::optional<double> worst, energy;
   if (j.is_object() && j.contains("dynamics")) {
-    double w = 0, en = 0;
-    for (const auto& run : j["dynamics"]["runs"]) {
-      const auto& o = run["metrics"]["speed"]["overshoot_pct"];
-      if (o.is_number()) w = std::max(w, o.get<double>());
+    // The worst overshoot as the dynamics stage defines it: the speed after the current steps,
+    // on both models, settled runs only (dynamics_result::worst_overshoot).
+    worst = value("/dynamics/worst_overshoot_pct/both");
+    double en = 0;
+    for (const auto& run : j["dynamics"]["runs"])
       if (run["relief_energy_j"].is_number()) en = std::max(en, run["relief_energy_j"].get<double>());
-    }
-    worst = w;
     energy = en;
   }
   num(worst, 1, 1);

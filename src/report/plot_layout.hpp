@@ -30,7 +30,7 @@ struct ticks {
 /// Nice ticks covering [min, max] with at most `max_ticks` ticks (at least 2). A degenerate
 /// range (min == max) is widened around the value; a range that includes 0 keeps 0 a tick. The
 /// prefix is chosen so that tick labels lie within [0.1, 1000) where possible: 0.002 s shows as
-/// "2" with prefix "m". Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
+/// "2" with prefix "m"; seconds take none above 1 ("ks" reads badly). Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
 /// keep scale 1.
 ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit);
 
@@ -61,7 +61,11 @@ struct plot_geometry {
     double x = 0, y = 0;  ///< top-left of the label text
     std::string text;
   };
+  /// Placed labels, none overlapping another, the legend or the area's edge. A label that
+  /// finds no free place is dropped (its marker or line stays), never overprinted.
   std::vector<label_at> marker_labels;
+  std::vector<label_at> limit_labels;  ///< one per limit line that has a label and is in view
+  std::vector<label_at> span_labels;
 };
 
 /// Sizes the renderer's text needs, so that the layout can reserve room for it.
@@ -72,6 +76,8 @@ struct plot_text_metrics {
   double legend_entry_h = 3.6;  ///< height of one legend entry [mm]
   /// Width of a marker label; the renderer fills this in from its measurer.
   std::vector<double> marker_label_w;
+  std::vector<double> limit_label_w;  ///< likewise for the limit lines' labels
+  std::vector<double> span_label_w;   ///< and the spans' labels
 };
 
 /// Lays out a plot in `frame`: axes, data area, ticks, and a legend placed in the inside corner
@@ -85,6 +91,13 @@ std::size_t points_inside(const plot& p, const mapping& m, const box& b);
 struct point {
   double x = 0, y = 0;
 };
+
+/// The indices of the samples of y to plot when there are more than 2·buckets + 2: the first and
+/// the last, and in each of `buckets` equal stretches of the index range its smallest and its
+/// largest sample, in index order. The envelope of the signal and every extreme survive; a
+/// 1e6-sample run over a 170 mm plot keeps 4002 points (one bucket per 0.085 mm), which no printer
+/// tells from the original. Fewer samples are all kept.
+std::vector<std::size_t> decimate_minmax(const std::vector<double>& y, std::size_t buckets);
 
 /// Ramer–Douglas–Peucker: the indices of the points of `pts` to keep so that no dropped point
 /// lies farther than `tol` [mm] from the kept polyline. The first and last points are kept. A
