@@ -439,7 +439,7 @@ TEST_CASE("a full disk during design or simulate exits 3 naming the file, keeps 
   l.file_size_limit = 64 << 10;
   check_write_failed(run(l), dir / "results.json", EFBIG, t.path, before);
 
-  // simulate: results.json and losses.csv fit under 256 KiB, transients.csv (1 MB) does not; the two
+  // simulate: results.json and losses.csv fit under 256 KiB, transients.csv (3 MB) does not; the two
   // whole temporaries are removed with the cut one.
   l.args[0] = "simulate";
   l.file_size_limit = 256 << 10;
@@ -451,7 +451,7 @@ TEST_CASE("a full disk during dossier exits 3 naming the file and keeps the prev
   const std::vector<std::string> args{"dossier", example("hst-design1.toml"), "--out", t.path.string(), "--png-dpi", "30"};
   REQUIRE(run(args).code == 0);
   const auto before = snapshot(t.path);
-  // results.json (120 kB) and losses.csv are written to the staging folder; transients.csv (1 MB) is cut.
+  // results.json (120 kB) and losses.csv are written to the staging folder; transients.csv (3 MB) is cut.
   launch l{args};
   l.file_size_limit = 512 << 10;
   check_write_failed(run(l), t.path / "hst-design1" / "transients.csv", EFBIG, t.path, before);
@@ -948,11 +948,15 @@ TEST_CASE("losses.csv and transients.csv write an empty cell for a value that is
   const std::string transients = hstcad::app::transients_csv(r.dyn);
   CHECK(non_finite_words(transients).empty());
   const auto t = lines(transients);
-  const auto row = split(t.at(2));  // t = T
+  const auto row = split(t.at(2));  // the first run at t = T
   REQUIRE(row.size() == split(t[0]).size());
-  CHECK(row[1].empty());   // speed
-  CHECK(row[2].empty());   // pressure
-  CHECK_FALSE(row[3].empty());  // flow
+  CHECK(row[2] == "0.001");
+  CHECK(row[3].empty());   // speed
+  CHECK(row[4].empty());   // pressure
+  CHECK_FALSE(row[5].empty());  // flow
+  CHECK(row[6].empty());   // speed deviation
+  CHECK(row[7].empty());   // pressure deviation
+  CHECK_FALSE(row[8].empty());  // flow deviation
 }
 
 // --- The dossier's date ---------------------------------------------------------------------------
