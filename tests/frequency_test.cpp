@@ -171,7 +171,10 @@ TEST_CASE("the compensation loop's return ratio closes on the compensated poles,
     CHECK(std::abs(f.loop.L[i] - L(cplx(0, f.omega[i]))) < 1e-9 * std::abs(L(cplx(0, f.omega[i]))));
   REQUIRE(f.loop.gain_crossover);
   CHECK(std::abs(L(cplx(0, *f.loop.gain_crossover))) == Approx(1).epsilon(1e-9));
-  CHECK(*f.loop.phase_margin_deg == Approx(180 + std::arg(L(cplx(0, *f.loop.gain_crossover))) * 180 / pi).epsilon(1e-9));
+  // The angular distance from −180°: 180° − |∠L| with ∠L in (−180°, 180°].
+  CHECK(*f.loop.phase_margin_deg == Approx(180 - std::abs(std::arg(L(cplx(0, *f.loop.gain_crossover)))) * 180 / pi).epsilon(1e-9));
+  CHECK(*f.loop.phase_margin_deg > 0);
+  CHECK(*f.loop.phase_margin_deg <= 180);
   // A zero over a second-order denominator: the phase stays above −180°, no gain margin.
   CHECK_FALSE(f.loop.gain_margin_db);
 }

@@ -160,7 +160,10 @@ dossier_files compute_dossier(const dossier_options& o) {
   out.case_name = k.r.input.name;
   out.files.emplace_back("results.json", results_json(k.r, k.dyn ? &*k.dyn : nullptr).dump(2) + "\n");
   out.files.emplace_back("losses.csv", losses_csv(k.r));
-  if (k.dyn) out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
+  if (k.dyn) {
+    out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
+    out.files.emplace_back("frequency_response.csv", frequency_response_csv(*k.dyn));
+  }
   out.pages = render_document(doc, k.tpl, o.render_threads, out.files);
   return out;
 }
@@ -215,13 +218,14 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
   const std::string dir = (std::filesystem::path(o.out) / r.design.input.name).string();
   write_atomically(dir, {{"results.json", results_json(r.design, &r.dyn).dump(2) + "\n"},
                          {"losses.csv", losses_csv(r.design)},
-                         {"transients.csv", transients_csv(r.dyn)}});
+                         {"transients.csv", transients_csv(r.dyn)},
+                         {"frequency_response.csv", frequency_response_csv(r.dyn)}});
   out << dynamics_summary(r.dyn);
   if (!r.design.findings.empty()) {
     out << "\nFindings\n";
     for (const auto& f : r.design.findings) out << fmt::format("  {:<8} {}\n", review::to_string(f.level), f.message);
   }
-  out << "\nwrote " << dir << "/results.json, losses.csv and transients.csv\n";
+  out << "\nwrote " << dir << "/results.json, losses.csv, transients.csv and frequency_response.csv\n";
 }
 
 void run_design(const design_options& o, std::ostream& out) {

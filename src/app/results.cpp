@@ -337,6 +337,45 @@ json limits_json(const std::vector<dynamics::limit_crossing>& v) {
   return out;
 }
 
+json frequency_json(const dynamics::frequency_result& f) {
+  json fr = json::object();
+  for (const auto* m : {&f.uncompensated, &f.compensated}) {
+    json tfs = json::object();
+    for (const auto& tf : m->tfs)
+      tfs[tf.name] = {{"dc_gain", num(tf.dc_gain)},
+                      {"unit", tf.unit},
+                      {"bandwidth_rad_s", number_or_null(tf.bandwidth)},
+                      {"phase_at_bandwidth_deg", number_or_null(tf.phase_at_bandwidth_deg)},
+                      {"resonant_peak_db", number_or_null(tf.resonant_peak_db)},
+                      {"resonant_frequency_rad_s", number_or_null(tf.resonant_frequency)}};
+    fr[m->model] = tfs;
+  }
+  fr["compensation_loop"] = {{"gain_margin_db", number_or_null(f.loop.gain_margin_db)},
+                             {"phase_crossover_rad_s", number_or_null(f.loop.phase_crossover)},
+                             {"phase_margin_deg", number_or_null(f.loop.phase_margin_deg)},
+                             {"gain_crossover_rad_s", number_or_null(f.loop.gain_crossover)}};
+  fr["grid_rad_s"] = {{"from", f.omega.empty() ? json(nullptr) : num(f.omega.front())},
+                      {"to", f.omega.empty() ? json(nullptr) : num(f.omega.back())},
+                      {"points", f.omega.size()}};
+  fr["nyquist_rad_s"] = num(f.nyquist);
+  return fr;
+}
+
+json kp_chart_json(const dynamics::kp_chart& c) {
+  json pts = json::array();
+  for (const auto& k : c.points)
+    pts.push_back({{"kp_rad_pa", num(k.K_p)},
+                   {"damping_ratio", num(k.zeta)},
+                   {"speed_droop_rad_s_per_n_m", num(k.droop)},
+                   {"peak_pressure_pa", num(k.peak_pressure)}});
+  return {{"chosen_kp_rad_pa", num(c.chosen)},
+          {"target_damping", num(c.target_damping)},
+          {"target_given", c.target_given},
+          {"band_kp_from_rad_pa", number_or_null(c.band_from)},
+          {"band_kp_to_rad_pa", number_or_null(c.band_to)},
+          {"points", pts}};
+}
+
 }  // namespace
 
 json dynamics_json(const dynamics::dynamics_result& r) {
@@ -383,6 +422,8 @@ json dynamics_json(const dynamics::dynamics_result& r) {
                                    {"compensated", number_or_null(r.worst_overshoot_compensated)},
                                    {"both", number_or_null(r.worst_overshoot)}}},
           {"models", {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
+          {"frequency_response", frequency_json(r.frequency)},
+          {"kp_chart", kp_chart_json(r.frequency.chart)},
           {"runs", runs}};
 }
 
@@ -408,6 +449,31 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
       out += k < tr.open.size() && tr.open[k] ? ",1\n" : ",0\n";
     }
   }
+  return out;
+}
+
+std::string frequency_response_csv(const dynamics::dynamics_result& r) {
+  // One row per model, transfer function and frequency (long form, as transients.csv): the
+  // continuous response, and the discrete (ZOH) one up to the Nyquist frequency.
+  const auto& f = r.frequency;
+  std::string out = "model,transfer_function,gain_unit,omega_rad_s,magnitude_db,phase_deg,discrete_magnitude_db,discrete_phase_deg\n";
+  const auto db = [](dynamics::cplx z) { return 20 * std::log10(std::abs(z)); };
+  const auto deg = [](dynamics::cplx z) { return std::arg(z) * 180 / std::numbers::pi; };
+  for (const auto* m : {&f.uncompensated, &f.compensated})
+    for (const auto& tf : m->tfs)
+      for (std::size_t i = 0; i < f.omega.size() && i < tf.G.size(); ++i) {
+        out += m->model + ',' + tf.name + ',' + csv_text(tf.unit);
+        cell(out, f.omega[i]);
+        cell(out, db(tf.G[i]));
+        cell(out, deg(tf.G[i]));
+        if (i < tf.G_discrete.size()) {
+          cell(out, db(tf.G_discrete[i]));
+          cell(out, deg(tf.G_discrete[i]));
+        } else {
+          out += ",,";
+        }
+        out += '\n';
+      }
   return out;
 }
 

@@ -34,6 +34,9 @@ json number_or_null(const std::optional<double>& v);
 /// whether the relief valve was open.
 std::string transients_csv(const dynamics::dynamics_result& r);
 
+/// frequency_response.csv: the Bode responses of both models, long form (docs/results.md).
+std::string frequency_response_csv(const dynamics::dynamics_result& r);
+
 /// losses.csv: one row per loss item, SI units in the header, ASCII labels.
 std::string losses_csv(const design_run& r);
 

@@ -147,6 +147,24 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
       add(s, "  {:<14} overdamped (no complex pair); Appendix B estimate omega_0 {:.4g} rad/s, zeta {:.4f}", "",
           m->estimate.omega_0, m->estimate.zeta);
   }
+  add(s, "");
+  add(s, "Frequency response (from A, B, C; grid {:.4g} to {:.4g} rad/s, Nyquist {:.4g} rad/s)",
+      r.frequency.omega.empty() ? 0.0 : r.frequency.omega.front(), r.frequency.omega.empty() ? 0.0 : r.frequency.omega.back(),
+      r.frequency.nyquist);
+  add(s, "  {:<14} {:<21} {:>12} {:<12} {:>12} {:>10} {:>12}", "model", "transfer function", "DC gain", "unit",
+      "bandwidth", "M_r", "at");
+  for (const auto* m : {&r.frequency.uncompensated, &r.frequency.compensated})
+    for (const auto& tf : m->tfs)
+      add(s, "  {:<14} {:<21} {:>12.5g} {:<12} {:>12} {:>10} {:>12}", m->model, tf.name, tf.dc_gain, tf.unit,
+          opt_num(tf.bandwidth, "{:.4g} rad/s"), opt_num(tf.resonant_peak_db, "{:.2f} dB"),
+          opt_num(tf.resonant_frequency, "{:.4g} rad/s"));
+  const auto& lp = r.frequency.loop;
+  add(s, "  compensation loop K_p·K_q·P(s): phase margin {} at {}, gain margin {}", opt_num(lp.phase_margin_deg, "{:.1f} deg"),
+      opt_num(lp.gain_crossover, "{:.4g} rad/s"), opt_num(lp.gain_margin_db, "{:.1f} dB"));
+  const auto& ch = r.frequency.chart;
+  add(s, "  K_p for zeta >= {:.3g}{}: {} to {} rad/Pa (chosen {:.4g} rad/Pa)", ch.target_damping,
+      ch.target_given ? "" : " (0.7: no target given)", opt_num(ch.band_from, "{:.4g}"),
+      ch.band_from && !ch.band_to ? "beyond the chart" : opt_num(ch.band_to, "{:.4g}"), ch.chosen);
   for (const auto& run : r.runs) {
     add(s, "");
     add(s, "Run \"{}\" on the {} model: du {:.4g} A, dm {:.4g} N*m, {:.4g} s{} in steps of {:.3g} s", run.name,

@@ -141,11 +141,9 @@ loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc, cons
     if (!m.gain_crossover && (std::abs(m.L[i - 1]) - 1) * (std::abs(m.L[i]) - 1) <= 0 && std::abs(m.L[i - 1]) != 1) {
       const double wc = bisect_log(mag, omega[i - 1], omega[i]);
       m.gain_crossover = wc;
-      // The phase at wc, continued from the unwrapped grid phase.
-      double phc = phase_deg(loop_gain(p, unc, wc));
-      while (phc - ph[i - 1] > 180) phc -= 360;
-      while (phc - ph[i - 1] < -180) phc += 360;
-      m.phase_margin_deg = 180 + phc;
+      // The angular distance of L(jω_c) from −180°, with ∠L wrapped into (−180°, 180°]: a loop
+      // whose zero leads the phase (∠L > 0) is as far from −180° as 180° − ∠L.
+      m.phase_margin_deg = 180 - std::abs(phase_deg(loop_gain(p, unc, wc)));
     }
     for (double target = -180; target >= -900; target -= 360)
       if (!m.phase_crossover && (ph[i - 1] - target) * (ph[i] - target) < 0) {

@@ -18,8 +18,10 @@
 // feedback K_p·K_q·p_i gives the return ratio
 //   L(s) = K_p·K_q·P(s),  P(s) = e₂ᵀ·(sI − A₂)⁻¹·[0, β_e/V]ᵀ,  A₂ = [[−B/J, D_m·η_m/J], [−D_m·β_e/(V·η_v), 0]]
 // (the (ω_m, p_i) block of eq. 4.22 driven by the pump flow), and 1 + L(s) = 0 is the
-// compensated pair's characteristic equation of eq. B.9/B.10. Its gain and phase margins are
-// read where |L| = 1 and where ∠L = −180°.
+// compensated pair's characteristic equation of eq. B.9/B.10. Its phase margin is read where
+// |L| = 1, as the angular distance of ∠L (wrapped into (−180°, 180°]) from −180°, 180° − |∠L|;
+// its gain margin, −20·log₁₀|L|, where the unwrapped ∠L crosses −180° (never, for this L: a zero
+// over a second-order denominator keeps the phase above −180°).
 //
 // The K_p chart: for K_p from 0 to well past the chosen value, the compensated model's poles, its
 // dominant damping ratio, the steady speed droop under a load step Δω_ss/Δm (thesis conclusion

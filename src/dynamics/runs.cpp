@@ -343,6 +343,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   for (const auto* m : {&r.uncompensated, &r.compensated})
     for (const auto& e : m->eigenvalues) omega_d = std::max(omega_d, std::abs(e.imag()));
   if (omega_d > 0) r.samples_per_period = 2 * std::numbers::pi / (omega_d * s.T);
+  r.frequency = analyse_frequency(s.p, s.T, s.U_m, s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/frequency.hpp"
 #include "dynamics/metrics.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/simulate.hpp"
@@ -71,6 +72,7 @@ struct dynamics_result {
   std::optional<double> worst_overshoot_uncompensated, worst_overshoot_compensated, worst_overshoot;
   /// Samples per period of the fastest oscillation, 2π/(ω_d·T); none without a complex pole [-].
   std::optional<double> samples_per_period;
+  frequency_result frequency;  ///< Bode responses, the compensation loop and the K_p chart
 };
 
 /// The modal analysis of a continuous model (eigenvalues of A computed on the scaled matrix).
