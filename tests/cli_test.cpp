@@ -470,8 +470,11 @@ TEST_CASE("dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG 
   CHECK_THAT(info, Catch::Matchers::Contains("Pages:           " + std::to_string(pngs)));
   CHECK_THAT(info, Catch::Matchers::Contains("Title:           Design dossier"));
   CHECK(pngs >= 10);
-  CHECK(svgs == 16);  // losses vs flow + 5 scenarios × 3 states
-  for (const char* f : {"results.json", "losses.csv", "transients.csv", "page-01.png"}) CHECK(fs::exists(dir / f));
+  // Losses vs flow, 3 transfer functions × (magnitude, phase), the root locus, 3 K_p charts, and
+  // 5 scenarios × 3 states.
+  CHECK(svgs == 1 + 6 + 1 + 3 + 15);
+  for (const char* f : {"results.json", "losses.csv", "transients.csv", "frequency_response.csv", "page-01.png"})
+    CHECK(fs::exists(dir / f));
   // The key figures, as results.json has them, are in the PDF's text.
   const auto j = nlohmann::json::parse(read(dir / "results.json"));
   const std::string text = shell("pdftotext -layout " + q(dir / "dossier.pdf") + " -", code);

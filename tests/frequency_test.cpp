@@ -178,3 +178,27 @@ TEST_CASE("the compensation loop's return ratio closes on the compensated poles,
   // A zero over a second-order denominator: the phase stays above −180°, no gain margin.
   CHECK_FALSE(f.loop.gain_margin_db);
 }
+
+TEST_CASE("the phase at the bandwidth is continued from the phase at zero frequency") {
+  // A chain of three lags 10/(s + 10) (the off-diagonal 1e5 and 1e-8 undo the states' default
+  // scaling): |G| = 1/√2 where (1 + (ω/10)²)³ = 2, i.e. ω_b = 10·√(2^{1/3} − 1), and there
+  // ∠G = −3·atan(ω_b/10).
+  linear_model lm;
+  lm.A << -10, 1e5 * 10, 0,  //
+      0, -10, 1e-8 * 10,     //
+      0, 0, -10;
+  lm.B << 0, 0, 10 * 1e3;
+  std::vector<double> grid;
+  for (int i = 0; i < 400; ++i) grid.push_back(0.01 * std::pow(1e5, i / 399.0));
+  const auto tf = analyse_transfer("x", "-", lm, discretize(lm, 1e-4), 0, false, grid, pi / 1e-4);
+  const double wb = 10 * std::sqrt(std::cbrt(2.0) - 1);
+  REQUIRE(tf.bandwidth);
+  CHECK(*tf.bandwidth == Approx(wb).epsilon(1e-9));
+  CHECK(*tf.phase_at_bandwidth_deg == Approx(-3 * std::atan(wb / 10) * 180 / pi).epsilon(1e-9));
+  // And a lag whose phase passes −180° before the bandwidth keeps going: the uncompensated
+  // speed of design 2 reads −210.8°, not +149.2°.
+  const auto r = example("hst-design2.toml");
+  const auto f = analyse_frequency(r.setup.p, r.setup.T, r.setup.U_m, std::nullopt);
+  REQUIRE(f.uncompensated.tfs[0].phase_at_bandwidth_deg);
+  CHECK(*f.uncompensated.tfs[0].phase_at_bandwidth_deg < -180);
+}

@@ -101,15 +101,24 @@ transfer_function analyse_transfer(std::string name, std::string unit, const lin
     tf.resonant_peak_db = 20 * std::log10(gmax / g0);
     tf.resonant_frequency = w_peak;
   }
-  // Bandwidth: the first grid interval where |G| falls below |G(0)|/√2, refined.
+  // Bandwidth: the first grid interval where |G| falls below |G(0)|/√2, refined. Its phase is
+  // continued along the grid from ∠G(0) (0° or 180°), as the Bode plot shows it.
   const double edge = g0 / std::sqrt(2.0);
-  for (std::size_t i = 1; i < omega.size(); ++i)
+  double unwrapped = tf.G.empty() ? 0 : phase_deg(tf.G[0]);
+  for (std::size_t i = 1; i < omega.size(); ++i) {
+    const auto continue_to = [&](double ph) {
+      while (ph - unwrapped > 180) ph -= 360;
+      while (ph - unwrapped < -180) ph += 360;
+      return ph;
+    };
     if (std::abs(tf.G[i]) < edge && std::abs(tf.G[i - 1]) >= edge) {
       const double wb = bisect_log([&](double w) { return std::abs(G(w)) - edge; }, omega[i - 1], omega[i]);
       tf.bandwidth = wb;
-      tf.phase_at_bandwidth_deg = phase_deg(G(wb));
+      tf.phase_at_bandwidth_deg = continue_to(phase_deg(G(wb)));
       break;
     }
+    unwrapped = continue_to(phase_deg(tf.G[i]));
+  }
   return tf;
 }
 
@@ -176,6 +185,13 @@ kp_point kp_at(const hst_parameters& p0, double K_p, double T, double U_m) {
 }
 
 }  // namespace
+
+double kp_droop(const hst_parameters& p0, double K_p) {
+  hst_parameters p = p0;
+  p.K_p = K_p;
+  const linear_model lm = compensated(p);
+  return dc_gain(lm, 0, lm.C);
+}
 
 cplx frequency_response(const linear_model& lm, int k, const vec3& b, double omega) {
   return resolvent(lm.A, b, k, cplx(0, omega));

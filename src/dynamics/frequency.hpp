@@ -109,6 +109,9 @@ std::vector<double> frequency_grid(const std::vector<const linear_model*>& model
 /// chart's +10 % step [A].
 frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m, std::optional<double> target_zeta);
 
+/// The compensated model's steady speed droop per N·m of load step at K_p [rad/(s*N*m)].
+double kp_droop(const hst_parameters& p, double K_p);
+
 /// ζ of the complex pair of three poles, 1 when all are real.
 double pair_damping(const std::array<cplx, 3>& poles);
 

@@ -333,6 +333,197 @@ section dynamics_section(const dossier_input& in) {
   return s;
 }
 
+section frequency_section(const dossier_input& in, const dossier_template& tpl) {
+  const auto& r = *in.dyn;
+  const auto& fr = r.frequency;
+  section s{"frequency", "Frequency response", {}};
+  s.blocks.push_back(heading{1, "Frequency response"});
+  s.blocks.push_back(paragraph{fmt::format("G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
+                                           "C (eq. 4.22, 4.27), on a log grid from a decade below the slowest pole to a "
+                                           "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
+                                           "the step size {} s, up to the Nyquist frequency π/T = {} rad/s; where it leaves "
+                                           "the continuous curve, the step is too coarse for that frequency.",
+                                           g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T),
+                                           g(fr.nyquist, 4)),
+                               false, false});
+  struct tf_view {
+    const char* title;
+    const char* unit;  ///< of the dB reference
+    double scale;      ///< SI per display unit of the gain
+  };
+  const tf_view views[3] = {{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0},
+                            {"inlet pressure per control current p_i/u", "bar/A", bar},
+                            {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0}};
+  const auto db = [](dynamics::cplx z, double scale) { return 20 * std::log10(std::abs(z) / scale); };
+  // G of transfer function k (0 ω_m/u, 1 p_i/u, 2 ω_m/m) of a model at ω [rad/s].
+  const auto frequency_response_at = [](const dynamics::dynamics_result& d, const std::string& model, int k, double w) {
+    const auto& lm = model == "compensated" ? d.compensated.lm : d.uncompensated.lm;
+    return dynamics::frequency_response(lm, k == 1 ? 1 : 0, k == 2 ? lm.C : lm.B, w);
+  };
+  for (int k = 0; k < 3; ++k) {
+    for (const bool phase : {false, true}) {
+      figure fig;
+      fig.height_mm = tpl.plot_height_mm * 0.6;
+      fig.svg_name = fmt::format("bode-{}-{}", fr.uncompensated.tfs[k].name, phase ? "phase" : "magnitude");
+      fig.p.title = fmt::format("{} — {}", views[k].title, phase ? "phase" : "magnitude");
+      fig.p.x = {"angular frequency ω", "rad/s", std::nullopt, std::nullopt, true};
+      fig.p.y = phase ? axis{"phase", "°", std::nullopt, std::nullopt}
+                      : axis{fmt::format("|G| re 1 {}", views[k].unit), "dB", std::nullopt, std::nullopt};
+      for (const auto* m : {&fr.uncompensated, &fr.compensated}) {
+        const auto& tf = m->tfs[k];
+        const bool comp = m == &fr.compensated;
+        series cont{m->model, {}, {}, comp ? 1 : 0, comp ? line_style::solid : line_style::dashed, 1.3};
+        series disc{"", {}, {}, comp ? 1 : 0, line_style::dotted, 0.9};  // explained in the text
+        double unwrap = 0, prev = 0;
+        for (std::size_t i = 0; i < tf.G.size(); ++i) {
+          double v = phase ? std::arg(tf.G[i]) * 180 / std::numbers::pi : db(tf.G[i], views[k].scale);
+          if (phase) {  // continuous phase along the grid
+            if (i > 0) {
+              while (v + unwrap - prev > 180) unwrap -= 360;
+              while (v + unwrap - prev < -180) unwrap += 360;
+            }
+            v += unwrap;
+            prev = v;
+          }
+          cont.x.push_back(fr.omega[i]);
+          cont.y.push_back(v);
+        }
+        double dunwrap = 0, dprev = 0;
+        for (std::size_t i = 0; i < tf.G_discrete.size(); ++i) {
+          double v = phase ? std::arg(tf.G_discrete[i]) * 180 / std::numbers::pi : db(tf.G_discrete[i], views[k].scale);
+          if (phase) {
+            if (i > 0) {
+              while (v + dunwrap - dprev > 180) dunwrap -= 360;
+              while (v + dunwrap - dprev < -180) dunwrap += 360;
+            }
+            v += dunwrap;
+            dprev = v;
+          }
+          disc.x.push_back(fr.omega[i]);
+          disc.y.push_back(v);
+        }
+        fig.p.lines.push_back(std::move(cont));
+        fig.p.lines.push_back(std::move(disc));
+        if (!phase && tf.resonant_peak_db && tf.resonant_frequency)
+          fig.p.markers.push_back({*tf.resonant_frequency, db(frequency_response_at(r, m->model, k, *tf.resonant_frequency), views[k].scale),
+                                   "M_r", comp ? 1 : 0});
+        if (!phase && tf.bandwidth)
+          fig.p.markers.push_back({*tf.bandwidth, db(frequency_response_at(r, m->model, k, *tf.bandwidth), views[k].scale), "ω_b",
+                                   comp ? 1 : 0});
+      }
+      s.blocks.push_back(std::move(fig));
+    }
+  }
+  data_table t;
+  t.title = "Figures of the frequency response";
+  t.columns = {{"model", "", align::left, 1.1},       {"transfer function", "", align::left, 1.3},
+               {"DC gain", "", align::decimal, 0.9},  {"unit", "", align::left, 0.9},
+               {"bandwidth", "rad/s", align::decimal, 0.8}, {"phase at ω_b", "°", align::decimal, 0.8},
+               {"M_r", "dB", align::decimal, 0.6},    {"at", "rad/s", align::decimal, 0.7}};
+  for (const auto* m : {&fr.uncompensated, &fr.compensated})
+    for (std::size_t k = 0; k < m->tfs.size(); ++k) {
+      const auto& tf = m->tfs[k];
+      t.rows.push_back({m->model, tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].unit, metric_cell(tf.bandwidth, 3),
+                        metric_cell(tf.phase_at_bandwidth_deg, 1), metric_cell(tf.resonant_peak_db, 2),
+                        metric_cell(tf.resonant_frequency, 3)});
+    }
+  s.blocks.push_back(t);
+  s.blocks.push_back(paragraph{"DC gain −eᵀ·A⁻¹·b: the steady state of a unit step. Bandwidth: the first ω where |G| falls 3 dB "
+                               "below |G(0)|. M_r = max|G|/|G(0)|, where the maximum lies above ω → 0; where G(0) = 0 (the "
+                               "torque on the uncompensated speed) the last column is the frequency of the largest |G|.",
+                               true, false});
+  kv_table loop;
+  loop.title = "Compensation loop: L(s) = K_p·K_q·P(s), P(s) = p_i per pump flow, uncompensated";
+  const auto& L = fr.loop;
+  loop.rows = {{"phase margin (|L| = 1)", L.phase_margin_deg ? fmt::format("{}° at {} rad/s", f(*L.phase_margin_deg, 1), g(*L.gain_crossover, 4))
+                                                              : std::string("none: |L| stays below 1")},
+               {"gain margin (∠L = −180°)", L.gain_margin_db ? fmt::format("{} dB at {} rad/s", f(*L.gain_margin_db, 1), g(*L.phase_crossover, 4))
+                                                              : std::string("unbounded: ∠L stays above −180°")}};
+  s.blocks.push_back(loop);
+
+  // The K_p chart.
+  const auto& ch = fr.chart;
+  s.blocks.push_back(heading{2, "Choosing K_p"});
+  figure locus;
+  locus.height_mm = tpl.plot_height_mm;
+  locus.svg_name = "kp-root-locus";
+  locus.p.title = fmt::format("poles of the compensated model, K_p from 0 to {} rad/Pa", e(ch.points.back().K_p));
+  locus.p.x = {"real part", "1/s", std::nullopt, 0.0};
+  locus.p.y = {"imaginary part", "1/s", std::nullopt, std::nullopt};
+  for (int b = 0; b < 3; ++b) {
+    series br{b == 0 ? "poles as K_p rises" : "", {}, {}, 0, line_style::solid, 1.1};
+    for (const auto& k : ch.points) {
+      // Branches: the pole of largest imaginary part, of smallest, and the remaining one.
+      auto p = k.poles;
+      std::sort(p.begin(), p.end(), [](auto x, auto y) { return x.imag() != y.imag() ? x.imag() > y.imag() : x.real() > y.real(); });
+      const auto z = b == 0 ? p[0] : b == 1 ? p[2] : p[1];
+      br.x.push_back(z.real());
+      br.y.push_back(z.imag());
+    }
+    locus.p.lines.push_back(std::move(br));
+  }
+  double re_min = 0, im_max = 0;
+  for (const auto& k : ch.points)
+    for (const auto& z : k.poles) re_min = std::min(re_min, z.real()), im_max = std::max(im_max, std::abs(z.imag()));
+  const double slope = std::tan(std::acos(ch.target_damping));  // the ζ ray: |Im| = tan(acos ζ)·|Re|
+  const double reach = std::min(-re_min, im_max > 0 ? im_max / slope : -re_min);
+  locus.p.lines.push_back({fmt::format("ζ = {}", short_number(ch.target_damping)), {0, -reach}, {0, reach * slope}, 2,
+                           line_style::dotted, 0.9});
+  locus.p.lines.push_back({"", {0, -reach}, {0, -reach * slope}, 2, line_style::dotted, 0.9});
+  for (const auto& k : ch.points)
+    if (k.K_p == ch.chosen)
+      for (const auto& z : k.poles)
+        locus.p.markers.push_back({z.real(), z.imag(), z.imag() > 0 ? "chosen K_p" : "", 1});
+  s.blocks.push_back(std::move(locus));
+
+  const auto kp_plot = [&](const std::string& name, const std::string& title, axis y, auto value, std::string svg) {
+    figure fig;
+    fig.height_mm = tpl.plot_height_mm * 0.55;
+    fig.svg_name = std::move(svg);
+    fig.p.title = title;
+    fig.p.x = {"K_p", "rad/Pa", 0.0, std::nullopt};
+    fig.p.y = std::move(y);
+    series sr{name, {}, {}, 1, line_style::solid, 1.3};
+    for (const auto& k : ch.points) {
+      sr.x.push_back(k.K_p);
+      sr.y.push_back(value(k));
+    }
+    fig.p.lines.push_back(std::move(sr));
+    if (ch.band_from)
+      fig.p.spans.push_back({*ch.band_from, ch.band_to.value_or(ch.points.back().K_p),
+                             fmt::format("ζ ≥ {}", short_number(ch.target_damping)), 2});
+    for (const auto& k : ch.points)
+      if (k.K_p == ch.chosen) fig.p.markers.push_back({k.K_p, value(k), "chosen", 1});
+    return fig;
+  };
+  s.blocks.push_back(kp_plot("ζ", "dominant damping ratio against K_p", axis{"damping ratio ζ", "", 0.0, std::nullopt},
+                             [](const dynamics::kp_point& k) { return k.zeta; }, "kp-damping"));
+  s.blocks.push_back(kp_plot("droop", "steady speed droop per N·m of load step (conclusion iii)",
+                             axis{"Δω_m/Δm", "rad/(s·N·m)", std::nullopt, 0.0},
+                             [](const dynamics::kp_point& k) { return k.droop; }, "kp-droop"));
+  s.blocks.push_back(kp_plot("peak", "peak pressure deviation of a +10 % U_m step (linear, no relief valve)",
+                             axis{"peak Δp_i", "bar", 0.0, std::nullopt},
+                             [](const dynamics::kp_point& k) { return k.peak_pressure / bar; }, "kp-peak-pressure"));
+  // The band and the droop at its ends.
+  std::string band;
+  const auto droop_at = [&](double K) { return dynamics::kp_droop(r.setup.p, K); };
+  if (ch.band_from) {
+    band = fmt::format("K_p from {} rad/Pa{} gives ζ ≥ {}{}; the droop there is {} rad/(s·N·m){}.", e(*ch.band_from),
+                       ch.band_to ? fmt::format(" to {} rad/Pa", e(*ch.band_to)) : std::string(" up to the chart's end and beyond"),
+                       short_number(ch.target_damping), ch.target_given ? " (the case's target_damping)" : " (0.7: the case gives K_p, no target)",
+                       g(droop_at(*ch.band_from), 4),
+                       ch.band_to ? fmt::format(" at the lower end and {} at the upper", g(droop_at(*ch.band_to), 4))
+                                  : fmt::format(" at the lower end and {} at the chart's end", g(ch.points.back().droop, 4)));
+  } else {
+    band = fmt::format("No K_p on the chart reaches ζ = {}.", short_number(ch.target_damping));
+  }
+  s.blocks.push_back(paragraph{fmt::format("The chosen K_p = {} rad/Pa{}. {} More K_p damps the pair but lowers the steady speed "
+                                           "under load: the trade-off of the thesis's conclusion iii.",
+                                           e(ch.chosen), r.setup.K_p_tuned ? " (tuned by eq. B.9/B.10)" : " (given)", band),
+                               true, false});
+  return s;
+}
+
 section transients_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
@@ -579,6 +770,7 @@ document assemble(const dossier_input& in, const dossier_template& t) {
     else if (id == "components") doc.sections.push_back(components_section(in));
     else if (id == "losses") doc.sections.push_back(losses_section(in, t));
     else if (id == "dynamics" && in.dyn) doc.sections.push_back(dynamics_section(in));
+    else if (id == "frequency" && in.dyn) doc.sections.push_back(frequency_section(in, t));
     else if (id == "transients" && in.dyn) doc.sections.push_back(transients_section(in, t));
     else if (id == "findings") doc.sections.push_back(findings_section(in));
     else if (id == "appendix") doc.sections.push_back(appendix_section(in));
