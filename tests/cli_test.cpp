@@ -184,13 +184,13 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK(csv.find("\nu +10 % U_m,uncompensated,0,96,") != std::string::npos);  // Ω_0 = 6 × 16 rad/s (§5.2)
 }
 
-TEST_CASE("another tool reads results.json, losses.csv and transients.csv: strict CSV, numbers, the JSON schema") {
+TEST_CASE("another tool reads results.json, losses.csv, transients.csv and frequency_response.csv: strict CSV, numbers, the JSON schema") {
   temp_dir out;
   REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(out.path)).code == 0);
   REQUIRE(run("simulate " + example("hst-design1.toml") + " --out " + q(out.path)).code == 0);
   const auto ex1 = out.path / "ex1-cylinder", d1 = out.path / "hst-design1";
   const auto r = read_as_another_tool({ex1 / "results.json", ex1 / "losses.csv", d1 / "results.json", d1 / "losses.csv",
-                                       d1 / "transients.csv"});
+                                       d1 / "transients.csv", d1 / "frequency_response.csv"});
   INFO(r.err);
   REQUIRE(r.code == 0);
   const auto parsed = nlohmann::json::parse(r.out);
@@ -252,6 +252,16 @@ TEST_CASE("another tool reads results.json, losses.csv and transients.csv: stric
   }
   CHECK(samples == expected);
   CHECK(open > 0);  // the +20 % and +50 % steps reach the relief setting
+
+  // frequency_response.csv: 2 models × 3 transfer functions × 400 frequencies. At the lowest one,
+  // a decade below the slowest pole, |ω_m/u| of the uncompensated model is its DC gain
+  // K_s·K_q·η_v/D_m = 0.66987 × 4.6954e-3 × 0.9/D_m (Table 5.1) to 0.1 dB.
+  const auto& fr = parsed[(d1 / "frequency_response.csv").string()]["rows"];
+  REQUIRE(fr.size() == 2 * 3 * 400);
+  CHECK(fr[0]["model"] == "uncompensated");
+  CHECK(fr[0]["transfer_function"] == "speed_per_current");
+  CHECK(num(fr[0], "magnitude_db") == Approx(20 * std::log10(0.66987 * 4.6954e-3 * 0.9 / D_m)).margin(0.1));
+  CHECK(num(fr[0], "discrete_magnitude_db") == Approx(num(fr[0], "magnitude_db")).margin(1e-3));
 }
 
 TEST_CASE("the reader of the outputs refuses a ragged row, a formula cell and a results.json off the schema") {

@@ -42,7 +42,13 @@ INDEX = {
     "worst_overshoot_pct": "number", "max_relief_energy_j": "number", "dossier": "text", "exit_code": "integer!",
     "message": "text",
 }
-LAYOUTS = {"losses.csv": LOSSES, "transients.csv": TRANSIENTS, "index.csv": INDEX}
+FREQUENCY = {
+    "model": "text", "transfer_function": "text", "gain_unit": "text", "omega_rad_s": "number!",
+    "magnitude_db": "number", "phase_deg": "number", "discrete_magnitude_db": "number",
+    "discrete_phase_deg": "number",
+}
+LAYOUTS = {"losses.csv": LOSSES, "transients.csv": TRANSIENTS, "index.csv": INDEX,
+           "frequency_response.csv": FREQUENCY}
 
 problems = []
 

@@ -333,6 +333,91 @@ section dynamics_section(const dossier_input& in) {
   return s;
 }
 
+}  // namespace
+
+const std::array<bode_view, 3>& bode_views() {
+  static const std::array<bode_view, 3> v{{{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0, 0},
+                                           {"inlet pressure per control current p_i/u", "bar/A", bar, 1},
+                                           {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0, 0}}};
+  return v;
+}
+
+std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const dossier_template& tpl,
+                                 const std::string& svg_prefix) {
+  const auto db = [](dynamics::cplx z, double scale) { return 20 * std::log10(std::abs(z) / scale); };
+  // The phase continued along the grid from its first point.
+  const auto phases = [](const std::vector<dynamics::cplx>& G) {
+    std::vector<double> out;
+    double prev = 0;
+    for (std::size_t i = 0; i < G.size(); ++i) {
+      double v = std::arg(G[i]) * 180 / std::numbers::pi;
+      if (i > 0) {
+        while (v - prev > 180) v -= 360;
+        while (v - prev < -180) v += 360;
+      }
+      out.push_back(v);
+      prev = v;
+    }
+    return out;
+  };
+  std::vector<figure> figs;
+  const auto& views = bode_views();
+  for (std::size_t k = 0; k < views.size(); ++k)
+    for (const bool phase : {false, true}) {
+      figure fig;
+      fig.height_mm = tpl.plot_height_mm * 0.6;
+      fig.svg_name = fmt::format("{}-{}-{}", svg_prefix, sources.front().f->uncompensated.tfs[k].name,
+                                 phase ? "phase" : "magnitude");
+      // Speeds divided by a gear ratio are the load's.
+      const bool at_load = views[k].state == 0 && std::any_of(sources.begin(), sources.end(),
+                                                              [](const bode_source& x) { return x.speed_scale != 1; });
+      const std::string title = at_load ? std::string("load speed ω_m/N") + (k == 0 ? " per control current" : " per motor torque")
+                                        : std::string(views[k].title);
+      fig.p.title = fmt::format("{} — {}", title, phase ? "phase" : "magnitude");
+      fig.p.x = {"angular frequency ω", "rad/s", std::nullopt, std::nullopt, true};
+      fig.p.y = phase ? axis{"phase", "°", std::nullopt, std::nullopt}
+                      : axis{fmt::format("|G| re 1 {}", views[k].gain_unit), "dB", std::nullopt, std::nullopt};
+      for (const auto& src : sources)
+        for (const auto* m : {&src.f->uncompensated, &src.f->compensated}) {
+          const auto& tf = m->tfs[k];
+          const bool comp = m == &src.f->compensated;
+          const int colour = comp ? src.colour_compensated : src.colour_uncompensated;
+          // The speed divided by the source's speed scale (the gear ratio, to compare at the load).
+          const double scale = views[k].scale * (views[k].state == 0 ? src.speed_scale : 1.0);
+          series cont{src.label + m->model, {}, {}, colour, comp ? line_style::solid : line_style::dashed, 1.3};
+          const auto ph = phases(tf.G);
+          for (std::size_t i = 0; i < tf.G.size(); ++i) {
+            cont.x.push_back(src.f->omega[i]);
+            cont.y.push_back(phase ? ph[i] : db(tf.G[i], scale));
+          }
+          fig.p.lines.push_back(std::move(cont));
+          if (src.discrete) {
+            series disc{"", {}, {}, colour, line_style::dotted, 0.9};  // explained in the text
+            const auto dph = phases(tf.G_discrete);
+            for (std::size_t i = 0; i < tf.G_discrete.size(); ++i) {
+              disc.x.push_back(src.f->omega[i]);
+              disc.y.push_back(phase ? dph[i] : db(tf.G_discrete[i], scale));
+            }
+            fig.p.lines.push_back(std::move(disc));
+          }
+          // M_r and ω_b on the magnitude plot, at the grid point nearest to them.
+          const auto mark = [&](std::optional<double> w, const char* label) {
+            if (phase || !w) return;
+            std::size_t best = 0;
+            for (std::size_t i = 1; i < src.f->omega.size(); ++i)
+              if (std::abs(std::log(src.f->omega[i] / *w)) < std::abs(std::log(src.f->omega[best] / *w))) best = i;
+            fig.p.markers.push_back({*w, db(tf.G[best], scale), label, colour});
+          };
+          if (tf.resonant_peak_db) mark(tf.resonant_frequency, "M_r");
+          if (k == 0) mark(tf.bandwidth, "ω_b");
+        }
+      figs.push_back(std::move(fig));
+    }
+  return figs;
+}
+
+namespace {
+
 section frequency_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& r = *in.dyn;
   const auto& fr = r.frequency;
@@ -346,74 +431,8 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
                                            g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T),
                                            g(fr.nyquist, 4)),
                                false, false});
-  struct tf_view {
-    const char* title;
-    const char* unit;  ///< of the dB reference
-    double scale;      ///< SI per display unit of the gain
-  };
-  const tf_view views[3] = {{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0},
-                            {"inlet pressure per control current p_i/u", "bar/A", bar},
-                            {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0}};
-  const auto db = [](dynamics::cplx z, double scale) { return 20 * std::log10(std::abs(z) / scale); };
-  // G of transfer function k (0 ω_m/u, 1 p_i/u, 2 ω_m/m) of a model at ω [rad/s].
-  const auto frequency_response_at = [](const dynamics::dynamics_result& d, const std::string& model, int k, double w) {
-    const auto& lm = model == "compensated" ? d.compensated.lm : d.uncompensated.lm;
-    return dynamics::frequency_response(lm, k == 1 ? 1 : 0, k == 2 ? lm.C : lm.B, w);
-  };
-  for (int k = 0; k < 3; ++k) {
-    for (const bool phase : {false, true}) {
-      figure fig;
-      fig.height_mm = tpl.plot_height_mm * 0.6;
-      fig.svg_name = fmt::format("bode-{}-{}", fr.uncompensated.tfs[k].name, phase ? "phase" : "magnitude");
-      fig.p.title = fmt::format("{} — {}", views[k].title, phase ? "phase" : "magnitude");
-      fig.p.x = {"angular frequency ω", "rad/s", std::nullopt, std::nullopt, true};
-      fig.p.y = phase ? axis{"phase", "°", std::nullopt, std::nullopt}
-                      : axis{fmt::format("|G| re 1 {}", views[k].unit), "dB", std::nullopt, std::nullopt};
-      for (const auto* m : {&fr.uncompensated, &fr.compensated}) {
-        const auto& tf = m->tfs[k];
-        const bool comp = m == &fr.compensated;
-        series cont{m->model, {}, {}, comp ? 1 : 0, comp ? line_style::solid : line_style::dashed, 1.3};
-        series disc{"", {}, {}, comp ? 1 : 0, line_style::dotted, 0.9};  // explained in the text
-        double unwrap = 0, prev = 0;
-        for (std::size_t i = 0; i < tf.G.size(); ++i) {
-          double v = phase ? std::arg(tf.G[i]) * 180 / std::numbers::pi : db(tf.G[i], views[k].scale);
-          if (phase) {  // continuous phase along the grid
-            if (i > 0) {
-              while (v + unwrap - prev > 180) unwrap -= 360;
-              while (v + unwrap - prev < -180) unwrap += 360;
-            }
-            v += unwrap;
-            prev = v;
-          }
-          cont.x.push_back(fr.omega[i]);
-          cont.y.push_back(v);
-        }
-        double dunwrap = 0, dprev = 0;
-        for (std::size_t i = 0; i < tf.G_discrete.size(); ++i) {
-          double v = phase ? std::arg(tf.G_discrete[i]) * 180 / std::numbers::pi : db(tf.G_discrete[i], views[k].scale);
-          if (phase) {
-            if (i > 0) {
-              while (v + dunwrap - dprev > 180) dunwrap -= 360;
-              while (v + dunwrap - dprev < -180) dunwrap += 360;
-            }
-            v += dunwrap;
-            dprev = v;
-          }
-          disc.x.push_back(fr.omega[i]);
-          disc.y.push_back(v);
-        }
-        fig.p.lines.push_back(std::move(cont));
-        fig.p.lines.push_back(std::move(disc));
-        if (!phase && tf.resonant_peak_db && tf.resonant_frequency)
-          fig.p.markers.push_back({*tf.resonant_frequency, db(frequency_response_at(r, m->model, k, *tf.resonant_frequency), views[k].scale),
-                                   "M_r", comp ? 1 : 0});
-        if (!phase && tf.bandwidth)
-          fig.p.markers.push_back({*tf.bandwidth, db(frequency_response_at(r, m->model, k, *tf.bandwidth), views[k].scale), "ω_b",
-                                   comp ? 1 : 0});
-      }
-      s.blocks.push_back(std::move(fig));
-    }
-  }
+  for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode")) s.blocks.push_back(std::move(fig));
+  const auto& views = bode_views();
   data_table t;
   t.title = "Figures of the frequency response";
   t.columns = {{"model", "", align::left, 1.1},       {"transfer function", "", align::left, 1.3},
@@ -423,7 +442,7 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   for (const auto* m : {&fr.uncompensated, &fr.compensated})
     for (std::size_t k = 0; k < m->tfs.size(); ++k) {
       const auto& tf = m->tfs[k];
-      t.rows.push_back({m->model, tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].unit, metric_cell(tf.bandwidth, 3),
+      t.rows.push_back({m->model, tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].gain_unit, metric_cell(tf.bandwidth, 3),
                         metric_cell(tf.phase_at_bandwidth_deg, 1), metric_cell(tf.resonant_peak_db, 2),
                         metric_cell(tf.resonant_frequency, 3)});
     }

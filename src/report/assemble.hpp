@@ -4,6 +4,7 @@
 // and the appendix. A cylinder case has no dynamics or transients sections.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,6 +55,32 @@ series state_series(const dynamics::run_result& r, int k, double scale, std::str
 /// The title page's "Input fingerprints (SHA-256)": the `cases` rows (name, hash), then every
 /// catalogue and the --template of `in`.
 kv_table fingerprints(std::vector<std::pair<std::string, std::string>> cases, const dossier_input& in);
+
+/// One transfer function's Bode view: its title, the unit of its dB reference, the SI per display
+/// unit of the gain, and the state it measures (0 speed, 1 pressure).
+struct bode_view {
+  const char* title;
+  const char* gain_unit;
+  double scale;
+  int state;
+};
+/// ω_m/u, p_i/u and ω_m/m, in the order of dynamics::model_frequency::tfs.
+const std::array<bode_view, 3>& bode_views();
+
+/// One design's frequency response in a Bode plot: label prefix of its series ("" for a single
+/// design, "A " in a comparison), palette colours, the divisor of its speeds (N to compare at the
+/// load), and whether the ZOH response is drawn too (dotted).
+struct bode_source {
+  const dynamics::frequency_result* f = nullptr;
+  std::string label;
+  int colour_uncompensated = 0, colour_compensated = 1;
+  double speed_scale = 1;
+  bool discrete = true;
+};
+
+/// Magnitude and phase plots of every transfer function, the sources' curves in the same axes.
+std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const dossier_template& tpl,
+                                 const std::string& svg_prefix);
 
 /// The sign-off line under a title page's contents.
 paragraph sign_off();

@@ -394,6 +394,42 @@ double scale_of(int k, const case_file& c) {
   return k == 0 ? gear_ratio(c) : k == 1 ? bar : lpm;
 }
 
+section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
+  section s{"frequency", "Frequency response", {}};
+  s.blocks.push_back(heading{1, "Frequency response"});
+  const double Na = gear_ratio(*a.input), Nb = gear_ratio(*b.input);
+  s.blocks.push_back(paragraph{fmt::format("The Bode responses of both designs and both models in the same axes (each computed "
+                                           "exactly from its A, B and C): design A in blue, B in orange; compensated solid, "
+                                           "uncompensated dashed. The speeds are the load's, ω_m/N (N = {} and {}), per A "
+                                           "of control current and per N·m of torque at each design's motor.",
+                                           short_number(Na), short_number(Nb)),
+                               false, false});
+  for (auto& fig : bode_figures({{&a.dyn->frequency, "A ", 0, 0, Na, false}, {&b.dyn->frequency, "B ", 1, 1, Nb, false}},
+                                tpl, "compare-bode"))
+    s.blocks.push_back(std::move(fig));
+  data_table t;
+  t.title = "Figures of the frequency response";
+  t.columns = {{"model", "", align::left, 1.1},           {"transfer function", "", align::left, 1.3},
+               {"bandwidth A", "rad/s", align::decimal, 0.8}, {"bandwidth B", "rad/s", align::decimal, 0.8},
+               {"M_r A", "dB", align::decimal, 0.6},       {"M_r B", "dB", align::decimal, 0.6},
+               {"phase margin A", "°", align::decimal, 0.8}, {"phase margin B", "°", align::decimal, 0.8}};
+  const auto& fa = a.dyn->frequency, &fb = b.dyn->frequency;
+  for (const auto* model : {"uncompensated", "compensated"}) {
+    const bool comp = std::string(model) == "compensated";
+    const auto& ma = comp ? fa.compensated : fa.uncompensated;
+    const auto& mb = comp ? fb.compensated : fb.uncompensated;
+    for (std::size_t k = 0; k < ma.tfs.size() && k < mb.tfs.size(); ++k)
+      t.rows.push_back({model, ma.tfs[k].name, metric_cell(ma.tfs[k].bandwidth, 3), metric_cell(mb.tfs[k].bandwidth, 3),
+                        metric_cell(ma.tfs[k].resonant_peak_db, 2), metric_cell(mb.tfs[k].resonant_peak_db, 2),
+                        comp && k == 0 ? metric_cell(fa.loop.phase_margin_deg, 1) : "",
+                        comp && k == 0 ? metric_cell(fb.loop.phase_margin_deg, 1) : ""});
+  }
+  s.blocks.push_back(t);
+  s.blocks.push_back(paragraph{"The phase margins are those of the compensation loop L(s) = K_p·K_q·P(s) of each design.", true,
+                               false});
+  return s;
+}
+
 section transients_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
   section s{"transients", "Transients", {}};
   s.blocks.push_back(heading{1, "Transients"});
@@ -671,6 +707,8 @@ document assemble_comparison(const dossier_input& a, const dossier_input& b, con
       doc.sections.push_back(losses_section(a, b, t));
     else if (id == "dynamics" && dyn)
       doc.sections.push_back(dynamics_section(a, b));
+    else if (id == "frequency" && dyn)
+      doc.sections.push_back(frequency_section(a, b, t));
     else if (id == "transients" && dyn)
       doc.sections.push_back(transients_section(a, b, t));
     else if (id == "findings")
