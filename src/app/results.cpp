@@ -30,7 +30,10 @@ json num(double x) { return number_or_null(x); }
 /// no "nan" or "inf" reaches a spreadsheet or a parser.
 void cell(std::string& row, double x) {
   row += ',';
-  if (std::isfinite(x)) fmt::format_to(std::back_inserter(row), "{:.9g}", x);
+  if (!std::isfinite(x)) return;
+  char buf[40];  // formatted on the stack: appending through a back_inserter goes char by char
+  const auto end = fmt::format_to_n(buf, sizeof buf, "{:.9g}", x).out;
+  row.append(buf, end);
 }
 
 /// A loss item's label in ASCII for losses.csv: "P→A" becomes "P->A", so that a spreadsheet that
@@ -434,12 +437,16 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
   std::string out =
       "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
       "flow_deviation_m3_s,relief_open\n";
+  std::size_t rows = 0;
+  for (const auto& run : r.runs) rows += run.tr.w.size();
+  out.reserve(out.size() + rows * 160);  // one allocation for the whole file
   for (const auto& run : r.runs) {
     const std::string prefix = csv_text(run.name) + ',' + run.model + ',';
     const auto& tr = run.tr;
     for (std::size_t k = 0; k < tr.w.size(); ++k) {
       out += prefix;
-      fmt::format_to(std::back_inserter(out), "{:.12g}", static_cast<double>(k) * tr.T);
+      char t[32];
+      out.append(t, fmt::format_to_n(t, sizeof t, "{:.12g}", static_cast<double>(k) * tr.T).out);
       cell(out, op.Omega_0 + tr.w[k]);
       cell(out, op.P_0 + tr.p[k]);
       cell(out, op.Q_0 + tr.q[k]);
