@@ -105,7 +105,8 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
   return m;
 }
 
-/// The temporaries (".<file>.tmp-<pid>") and staging folders (".<case>.staging-<pid>") below `dir`.
+/// The temporaries (".<file>.tmp-<pid>-<random>") and staging folders (".<case>.staging-<pid>-<random>")
+/// below `dir`.
 std::vector<std::string> leftovers(const fs::path& dir) {
   std::vector<std::string> found;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
@@ -649,21 +650,34 @@ void check_interrupted(process& p, int sig, const fs::path& dir, const std::map<
 
 }  // namespace
 
+/// The temporaries of `pid` in `dir` (".<file>.tmp-<pid>-<random>"), by the file they are for.
+std::vector<std::string> temporaries_of(const fs::path& dir, pid_t pid) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  const std::string tag = ".tmp-" + std::to_string(pid) + "-";
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (const auto at = n.find(tag); at != std::string::npos && n.front() == '.') found.push_back(n.substr(1, at - 1));
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+/// HSTCAD_TEST_PAUSE_BEFORE_PUBLISH for a child: it holds its complete temporaries or staging
+/// folder for 20 s before renaming them into place (src/app/output.hpp).
+const std::string hold_before_publish = "HSTCAD_TEST_PAUSE_BEFORE_PUBLISH=20000";
+
 TEST_CASE("SIGINT while design or simulate writes its files exits 130 and leaves the previous results and no temporary") {
   temp_dir t;
   const auto dir = t.path / "hst-design1";
   const auto before = simulated_design1(t.path);
-  // `held` is a FIFO that blocks the child after 4 KiB of it, with the files before it complete.
-  for (const auto& [command, written, held] : {std::array<std::string, 3>{"design", "", "results.json"},
-                                               std::array<std::string, 3>{"simulate", "losses.csv", "transients.csv"}}) {
+  // The child is held with every temporary written, before the first rename.
+  for (const auto& [command, files] : {std::pair<std::string, std::vector<std::string>>{"design", {"losses.csv", "results.json"}},
+                                       {"simulate", {"losses.csv", "results.json", "transients.csv"}}}) {
     INFO(command);
-    process p({{command, example("hst-design1.toml"), "--out", t.path.string()}});
-    const std::string tag = ".tmp-" + std::to_string(p.pid());
-    const held_write fifo(dir / ("." + held + tag));
-    REQUIRE(fifo.made());
+    process p(launch{{command, example("hst-design1.toml"), "--out", t.path.string()}, {hold_before_publish}});
     p.start();
-    REQUIRE(fifo.wait_for_writer(p));
-    if (!written.empty()) CHECK(fs::exists(dir / ("." + written + tag)));
+    REQUIRE(wait_until(p, [&] { return temporaries_of(dir, p.pid()) == files; }));
     p.send(SIGINT);
     check_interrupted(p, SIGINT, t.path, before);
   }
@@ -704,16 +718,21 @@ struct held_dossier {
     REQUIRE(run(args).code == 0);
     before = snapshot(t.path);
     p = std::make_unique<process>(launch{args});
-    staging = t.path / (".hst-design2.staging-" + std::to_string(p->pid()));
+    // The staging folder is ".hst-design2.staging-<pid>-<random>".
+    const std::string prefix = ".hst-design2.staging-" + std::to_string(p->pid()) + "-";
     // The figures go last, in the order of the document: scenario 5's flow is the last of them.
-    const fs::path last = staging / "figures" / "scenario-5-flow.svg";
-    REQUIRE(fs::exists(t.path / "hst-design2" / "figures" / last.filename()));
+    REQUIRE(fs::exists(t.path / "hst-design2" / "figures" / "scenario-5-flow.svg"));
     {
       watch w(t.path, IN_CREATE);
       p->start();
-      REQUIRE(w.wait_for(*p, [&](const std::string& n) { return n == staging.filename().string(); }));
+      REQUIRE(w.wait_for(*p, [&](const std::string& n) {
+        if (n.rfind(prefix, 0) != 0) return false;
+        staging = t.path / n;
+        return true;
+      }));
       p->send(SIGSTOP);
     }
+    const fs::path last = staging / "figures" / "scenario-5-flow.svg";
     REQUIRE(wait_until(*p, [&] { return stopped(p->pid()); }));
     std::error_code ec;
     fs::create_directories(last.parent_path(), ec);
@@ -765,16 +784,15 @@ TEST_CASE("SIGKILL while simulate writes ends it at once: the previous results s
   const auto dir = t.path / "hst-design1";
   const auto before = simulated_design1(t.path);
   const std::vector<std::string> args{"simulate", example("hst-design1.toml"), "--out", t.path.string()};
-  process p(launch{args});
-  const std::string tag = ".tmp-" + std::to_string(p.pid());
-  const held_write fifo(dir / (".transients.csv" + tag));
-  REQUIRE(fifo.made());
+  process p(launch{args, {hold_before_publish}});
   p.start();
-  REQUIRE(fifo.wait_for_writer(p));
+  const std::vector<std::string> files{"losses.csv", "results.json", "transients.csv"};
+  REQUIRE(wait_until(p, [&] { return temporaries_of(dir, p.pid()) == files; }));
   p.send(SIGKILL);
   CHECK(p.wait().signal == SIGKILL);
   auto after = snapshot(t.path);
-  for (const char* f : {".results.json", ".losses.csv", ".transients.csv"}) CHECK(after.erase("hst-design1/" + (f + tag)) == 1);
+  CHECK(leftovers(t.path).size() == 3);
+  for (const auto& l : leftovers(t.path)) after.erase(l);
   CHECK(after == before);
   REQUIRE(run(args).code == 0);
   CHECK(leftovers(t.path).size() == 3);
@@ -1051,4 +1069,164 @@ TEST_CASE("batch at -j 1 and -j 2 writes the same bytes, and the same as dossier
   }
   CHECK(batch.size() == dossier.size());
   CHECK(batch == dossier);
+}
+
+// --- Outputs inside the output root (issue 13) ----------------------------------------------------
+
+namespace {
+
+/// A file outside the output root that a planted link points to, and its bytes.
+struct bait {
+  fs::path file;
+  std::string bytes = "user settings, not hstcad's\n";
+  explicit bait(const fs::path& p) : file(p) { put(file, bytes); }
+  bool intact() const { return fs::is_regular_file(fs::symlink_status(file)) && slurp(file) == bytes; }
+};
+
+}  // namespace
+
+TEST_CASE("links planted at the names of design's and batch's temporaries are not followed: their targets keep their bytes") {
+  temp_dir t;
+  const bait settings(t.path / "settings.conf");
+  const auto out = t.path / "out";
+  const auto dir = out / "ex1-cylinder";
+  fs::create_directories(dir);
+  // Before issue 13 the temporaries were ".<file>.tmp-<pid>", opened with O_CREAT|O_TRUNC.
+  process d(launch{{"design", example("ex1-cylinder.toml"), "--out", out.string()}});
+  for (const char* f : {"results.json", "losses.csv"})
+    fs::create_symlink(settings.file, dir / (std::string(".") + f + ".tmp-" + std::to_string(d.pid())));
+  d.start();
+  const auto r = d.wait();
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK(settings.intact());
+  CHECK(fs::is_regular_file(fs::symlink_status(dir / "results.json")));
+  CHECK(fs::is_regular_file(fs::symlink_status(dir / "losses.csv")));
+
+  process b(launch{{"batch", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"}});
+  for (const char* f : {"index.csv", "index.pdf"})
+    fs::create_symlink(settings.file, out / (std::string(".") + f + ".tmp-" + std::to_string(b.pid())));
+  b.start();
+  const auto rb = b.wait();
+  INFO(rb.output);
+  CHECK(rb.code == 0);
+  CHECK(settings.intact());
+  CHECK(fs::is_regular_file(fs::symlink_status(out / "index.csv")));
+}
+
+TEST_CASE("a staging folder swapped for a link while the dossier is written is neither written through nor published") {
+  temp_dir t;
+  const auto out = t.path / "out";
+  const auto elsewhere = t.path / "elsewhere";
+  fs::create_directories(out);
+  fs::create_directories(elsewhere);
+  process p(launch{{"dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"}});
+  fs::path staging;
+  {
+    watch w(out, IN_CREATE);
+    p.start();
+    REQUIRE(w.wait_for(p, [&](const std::string& n) {
+      if (n.rfind(".ex1-cylinder.staging-", 0) != 0) return false;
+      staging = out / n;
+      return true;
+    }));
+    p.send(SIGSTOP);
+  }
+  REQUIRE(wait_until(p, [&] { return stopped(p.pid()); }));
+  // The attacker's move: the folder the run made is moved away and a link to theirs put at its name.
+  fs::rename(staging, out / "moved");
+  fs::create_directory_symlink(elsewhere, staging);
+  p.send(SIGCONT);
+  const auto r = p.wait();
+  INFO(r.output);
+  CHECK(r.code == 3);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("was replaced while the run wrote it"));
+  CHECK(fs::is_empty(elsewhere));
+  CHECK_FALSE(fs::is_symlink(out / "ex1-cylinder"));
+}
+
+TEST_CASE("design refuses to write through a link at out/<case>; dossier replaces the link and leaves its target alone") {
+  temp_dir t;
+  const auto out = t.path / "out";
+  const auto elsewhere = t.path / "elsewhere";
+  fs::create_directories(out);
+  fs::create_directories(elsewhere);
+  put(elsewhere / "keep.txt", "kept\n");
+  fs::create_directory_symlink(elsewhere, out / "ex1-cylinder");
+  const auto d = run({"design", example("ex1-cylinder.toml"), "--out", out.string()});
+  INFO(d.output);
+  CHECK(d.code == 3);
+  CHECK_THAT(d.output, Catch::Matchers::Contains((out / "ex1-cylinder").string() + ": it is a symbolic link"));
+  CHECK(snapshot(elsewhere) == std::map<std::string, std::string>{{"keep.txt", "kept\n"}});
+
+  const auto x = run({"dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"});
+  INFO(x.output);
+  CHECK(x.code == 0);
+  CHECK(fs::is_directory(fs::symlink_status(out / "ex1-cylinder")));
+  CHECK(fs::exists(out / "ex1-cylinder" / "dossier.pdf"));
+  CHECK(snapshot(elsewhere) == std::map<std::string, std::string>{{"keep.txt", "kept\n"}});
+  CHECK(leftovers(out).empty());
+}
+
+TEST_CASE("two dossier runs that create the same new folder at once both succeed, the later one's files in place") {
+  temp_dir t;
+  const auto out = t.path / "out";
+  // Both hold their staging folders for 1.5 s before publishing: both find no folder when they
+  // wrote, and both publish after the other has started.
+  const std::vector<std::string> args{"dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"};
+  process a(launch{args, {"HSTCAD_TEST_PAUSE_BEFORE_PUBLISH=1500"}});
+  process b(launch{args, {"HSTCAD_TEST_PAUSE_BEFORE_PUBLISH=1500"}});
+  a.start();
+  b.start();
+  const auto ra = a.wait();
+  const auto rb = b.wait();
+  INFO(ra.output << rb.output);
+  CHECK(ra.code == 0);
+  CHECK(rb.code == 0);
+  CHECK(fs::exists(out / "ex1-cylinder" / "dossier.pdf"));
+  CHECK(leftovers(out).empty());
+}
+
+TEST_CASE("a dossier whose old folder cannot be emptied warns and names the folder left behind") {
+  // As root the child becomes nobody: it may write the output root but not the old dossier folder.
+  if (::geteuid() != 0) {
+    WARN("not tested: needs root to make a folder nobody may empty");
+    return;
+  }
+  temp_dir t{"/tmp"};
+  fs::permissions(t.path, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
+  const auto bin = t.path / "hstcad";
+  fs::copy_file(HSTCAD_BINARY, bin);
+  fs::copy(HSTCAD_CATALOGUES, t.path / "catalogues", fs::copy_options::recursive);
+  fs::copy(HSTCAD_TEMPLATES, t.path / "templates", fs::copy_options::recursive);
+  const auto case_file = t.path / "ex1-cylinder.toml";
+  fs::copy_file(example("ex1-cylinder.toml"), case_file);
+  const auto out = t.path / "out";
+  std::vector<std::string> args{"dossier", case_file.string(), "--out", out.string(), "--png-dpi", "30",
+                                "--catalogues", (t.path / "catalogues").string()};
+  std::vector<std::string> env = sanitizer_env_readable_in(t.path);
+  env.push_back("HSTCAD_TEMPLATES=" + (t.path / "templates").string());
+  launch first{args, env};
+  first.binary = bin.string();
+  REQUIRE(run(first).code == 0);
+  fs::permissions(out, fs::perms::all);
+  const auto old = out / "ex1-cylinder";
+  fs::permissions(old, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                           fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  launch l{args, env};
+  l.binary = bin.string();
+  l.as_nobody = true;
+  l.must_be_unwritable = old.string();
+  const auto r = run(l);
+  if (r.could_not_set_up()) {
+    WARN("not tested: " << r.output);
+    return;
+  }
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("warning: wrote " + old.string() +
+                                                 ", but the previous contents could not be removed and are left in " +
+                                                 (out / ".ex1-cylinder.staging-").string()));
+  CHECK(leftovers(out).size() == 1);
 }

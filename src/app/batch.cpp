@@ -11,12 +11,20 @@
 #include <sstream>
 #include <thread>
 
+#include <cerrno>
+#include <cstdint>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "app/output.hpp"
 #include "core/error.hpp"
 #include "core/sha256.hpp"
+#include "core/strings.hpp"
 #include "render/render.hpp"
 #include "report/layout.hpp"
 
@@ -26,11 +34,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// The bytes of a regular file of at most 64 MiB, else "". Never blocks: a FIFO, a device or a
+/// link planted in the output tree (inputs.sha256, results.json) reads as nothing, and an input
+/// that is not a regular file is refused later by its reader, with its name.
 std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return "";
+  struct stat st {};
+  std::string text;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size <= (std::int64_t{64} << 20)) {
+    char buf[65536];
+    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        text.clear();
+        break;
+      }
+      text.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  ::close(fd);
+  return text;
 }
 
 constexpr const char* hash_file = "inputs.sha256";
@@ -58,6 +82,12 @@ std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
   std::map<std::string, std::string> names;
   for (const auto& c : out) {
     const std::string stem = fs::path(c).stem().string();
+    if (const std::string why = why_not_plain_name(stem); !why.empty()) {
+      p.add({c, 0, 0}, "", "",
+            fmt::format("the case's name \"{}\" (the file name without .toml) names its folder under --out; {}",
+                        printable(stem), why));
+      continue;
+    }
     if (auto [it, fresh] = names.emplace(stem, c); !fresh)
       p.add({c, 0, 0}, "", "", fmt::format("two cases named \"{}\" ({} too): out/{}/ cannot hold both", stem, it->second, stem));
   }
@@ -146,8 +176,9 @@ const std::vector<report::column>& index_columns() {
   return c;
 }
 
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+std::string csv_cell(const std::string& cell) {
+  const std::string s = spreadsheet_safe(cell);  // "@SUM(1+1)" is not a formula in a spreadsheet
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
@@ -168,10 +199,10 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
       progress << fmt::format("\r[{}{}] {}/{} {:<30}", std::string(filled, '#'), std::string(width - filled, '.'), n,
                               cases.size(), e.name.substr(0, 30))
                << std::flush;
-      if (e.status == "failed") progress << "\n" << e.case_path << ": " << e.message << "\n";
+      if (!e.message.empty()) progress << "\n" << printable(e.case_path + ": " + e.message) << "\n";
     } else {
-      progress << fmt::format("[{}/{}] {}: {}{}\n", n, cases.size(), e.name, e.status,
-                              e.status == "failed" ? " — " + e.message : "");
+      progress << printable(fmt::format("[{}/{}] {}: {}{}\n", n, cases.size(), e.name, e.status,
+                                        e.message.empty() ? "" : " — " + e.message));
     }
   };
   const auto work = [&] {
@@ -193,7 +224,7 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
           std::vector<output_file> files;
           for (const auto& [name, bytes] : f.files) files.push_back({name, bytes});
           files.push_back({hash_file, hash + "\n"});
-          replace_directory(dir.string(), files);
+          e.message = replace_directory(d.out, e.name, files);  // a warning, or ""
           e.status = "written";
         }
       } catch (const input_error& x) {
@@ -249,9 +280,7 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
   report::styles st;
   const render::pango_measurer m(st);
   const auto lo = report::lay_out(doc, g, st, m);
-  std::error_code ec;
-  fs::create_directories(o.dossier.out, ec);
-  write_atomically(o.dossier.out, {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
+  write_atomically(o.dossier.out, "", {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
   return entries;
 }
 

@@ -11,11 +11,13 @@
 #include <functional>
 #include <thread>
 #include <ctime>
+#include <iostream>
 
 #include <fmt/format.h>
 
 #include "app/output.hpp"
 #include "core/sha256.hpp"
+#include "core/strings.hpp"
 #include "render/render.hpp"
 #include "report/assemble.hpp"
 #include "app/results.hpp"
@@ -32,6 +34,12 @@ std::string default_catalogues() {
 std::string default_templates() {
   if (const char* env = std::getenv("HSTCAD_TEMPLATES"); env && *env) return env;
   return HSTCAD_SOURCE_TEMPLATES;
+}
+
+std::string json_text(const nlohmann::json& j) {
+  // Text from the inputs (a path, a catalogue cell) is checked to be UTF-8 where it is read; a
+  // byte that is not is written as U+FFFD rather than ending the run.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 namespace {
@@ -65,6 +73,7 @@ dossier_case compute_case(const dossier_options& o) {
   const auto& c = k.r.input;
   if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed)
     k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
+  check_utf8_path("--template", o.template_path);
   k.tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
   if (o.png_dpi) k.tpl.png_dpi = *o.png_dpi;
   k.date = dossier_date(c, k.tpl, o.date_today);
@@ -150,7 +159,7 @@ dossier_files compute_dossier(const dossier_options& o) {
   const report::document doc = report::assemble(input_of(k), k.tpl);
   dossier_files out;
   out.case_name = k.r.input.name;
-  out.files.emplace_back("results.json", results_json(k.r, k.dyn ? &*k.dyn : nullptr).dump(2) + "\n");
+  out.files.emplace_back("results.json", json_text(results_json(k.r, k.dyn ? &*k.dyn : nullptr)));
   out.files.emplace_back("losses.csv", losses_csv(k.r));
   if (k.dyn) out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
   out.pages = render_document(doc, k.tpl, o.render_threads, out.files);
@@ -161,14 +170,37 @@ void write_dossier(const std::string& out_root, const dossier_files& d, std::ost
   const std::string dir = (std::filesystem::path(out_root) / d.case_name).string();
   std::vector<output_file> files;
   for (const auto& [name, bytes] : d.files) files.push_back({name, bytes});
-  replace_directory(dir, files);
+  if (const std::string warning = replace_directory(out_root, d.case_name, files); !warning.empty())
+    std::cerr << "hstcad: warning: " << warning << '\n';
   out << "wrote " << dir << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "
       << files.size() - d.pages - 1 << " more files\n";
 }
 
 void run_dossier(const dossier_options& o, std::ostream& out) { write_dossier(o.out, compute_dossier(o), out); }
 
+void check_case_name(const std::string& case_path) {
+  const std::string name = std::filesystem::path(case_path).stem().string();
+  if (const std::string why = why_not_plain_name(name); !why.empty())
+    throw_input({case_path, 0, 0}, "", "",
+                fmt::format("the case's name \"{}\" (the file name without .toml) names its folder under --out; {}",
+                            printable(name), why));
+}
+
+void check_utf8_path(const std::string& option, const std::string& path) {
+  if (first_invalid_utf8(path) != std::string::npos)
+    throw_input({"command line", 0, 0}, option, "\"" + printable(path) + "\"",
+                "the path is not valid UTF-8; hstcad writes the paths of its inputs into results.json and the dossier");
+}
+
+void check_out_root(const std::string& out) {
+  if (out.empty()) throw_input({"command line", 0, 0}, "--out", "\"\"", "the output root must name a folder");
+}
+
 design_run compute_design(const design_options& o) {
+  check_out_root(o.out);
+  check_utf8_path("case file", o.case_path);
+  check_utf8_path("--catalogues", o.catalogues);
+  check_case_name(o.case_path);
   design_run r;
   r.input = read_case(o.case_path);
   if (o.sweep) r.input.sweep = parse_viscosity_sweep(*o.sweep, {"command line", 0, 0}, "--viscosity-sweep");
@@ -190,8 +222,8 @@ simulate_run compute_simulation(const simulate_options& o) {
     } catch (const units::parse_error& e) {
       throw_input({"command line", 0, 0}, "--step", "\"" + *o.step + "\"", e.what());
     }
-    if (!(*step > 0) || *step > 1)
-      throw_input({"command line", 0, 0}, "--step", "\"" + *o.step + "\"", "must lie in (0 s, 1 s]");
+    if (!(*step >= 1e-6) || *step > 1)
+      throw_input({"command line", 0, 0}, "--step", "\"" + *o.step + "\"", "must lie in [1 us, 1 s]");
   }
   const auto& d = r.design;
   if (d.input.actuator != actuator_kind::motor || d.input.circuit != circuit_kind::closed)
@@ -204,18 +236,18 @@ simulate_run compute_simulation(const simulate_options& o) {
 void run_simulate(const simulate_options& o, std::ostream& out) {
   const simulate_run r = compute_simulation(o);
   const std::string dir = (std::filesystem::path(o.out) / r.design.input.name).string();
-  write_atomically(dir, {{"results.json", results_json(r.design, &r.dyn).dump(2) + "\n"},
+  write_atomically(o.out, r.design.input.name, {{"results.json", json_text(results_json(r.design, &r.dyn))},
                          {"losses.csv", losses_csv(r.design)},
                          {"transients.csv", transients_csv(r.dyn)}});
-  out << dynamics_summary(r.dyn);
+  out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
   out << "\nwrote " << dir << "/results.json, losses.csv and transients.csv\n";
 }
 
 void run_design(const design_options& o, std::ostream& out) {
   const design_run r = compute_design(o);
   const std::string dir = (std::filesystem::path(o.out) / r.input.name).string();
-  write_atomically(dir, {{"results.json", results_json(r).dump(2) + "\n"}, {"losses.csv", losses_csv(r)}});
-  out << design_summary(r);
+  write_atomically(o.out, r.input.name, {{"results.json", json_text(results_json(r))}, {"losses.csv", losses_csv(r)}});
+  out << printable(design_summary(r));  // catalogue ids and titles may hold ESC, BEL
   out << "\nwrote " << dir << "/results.json and " << dir << "/losses.csv\n";
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
@@ -97,6 +99,19 @@ std::string default_templates();
 
 /// The default catalogue directory: $HSTCAD_CATALOGUES, else the source tree's catalogues/.
 std::string default_catalogues();
+
+/// Refuses (input_error at the file) a case whose name, its file name without .toml, is not a
+/// plain folder name (why_not_plain_name): "...toml" would write into the parent of --out.
+void check_case_name(const std::string& case_path);
+
+/// Refuses (input_error at `option` on the command line) a path that is not valid UTF-8.
+void check_utf8_path(const std::string& option, const std::string& path);
+
+/// Refuses an empty --out (input_error at the command line): it would write into the working folder.
+void check_out_root(const std::string& out);
+
+/// `j` as written to results.json: indented, a byte that is not UTF-8 replaced by U+FFFD.
+std::string json_text(const nlohmann::json& j);
 
 /// Reads, selects and tabulates; no output is written.
 design_run compute_design(const design_options& o);

@@ -2,7 +2,11 @@
 #include <algorithm>
 #include <iostream>
 
+#include <cmath>
 #include <csignal>
+#include <filesystem>
+#include <map>
+#include <sstream>
 #include <cstdlib>
 #include <thread>
 
@@ -21,6 +25,7 @@
 #include "app/compare_cmd.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "core/strings.hpp"
 
 namespace {
 
@@ -59,7 +64,16 @@ void add_rendering_options(CLI::App* cmd, hstcad::app::dossier_options& o) {
   cmd->add_option("--catalogues", o.catalogues, "catalogue directory")->capture_default_str();
   cmd->add_option("--template", o.template_path, "template over templates/default.toml");
   cmd->add_option("--png-dpi", o.png_dpi, "resolution of the PNG pages (default: the template's, 150)")
-      ->check(CLI::Range(30.0, 600.0));
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            // CLI::Range lets NaN through (every comparison with it is false).
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 30 || x > 600)
+              return "must be a number in [30, 600]";
+            return "";
+          },
+          "[30 - 600]"));
 }
 
 }  // namespace
@@ -165,6 +179,19 @@ int main(int argc, char** argv) {
       if (!sweep.empty()) dopt.sweep = sweep;
       hstcad::app::run_design(dopt, std::cout);
     } else if (*dossier) {
+      // Two cases of the same name would replace each other's OUT/<case>/: refused before any work.
+      {
+        std::map<std::string, std::string> names;
+        hstcad::problem_list p;
+        for (const auto& c : dossier_cases) {
+          const std::string stem = std::filesystem::path(c).stem().string();
+          if (auto [it, fresh] = names.emplace(stem, c); !fresh)
+            p.add({c, 0, 0}, "", "",
+                  "two cases named \"" + stem + "\" (" + it->second + " too): " + xopt.out + "/" + stem +
+                      "/ cannot hold both");
+        }
+        p.throw_if_any();
+      }
       // Every case is attempted; the exit code is the worst of them.
       int worst = 0;
       for (const auto& c : dossier_cases) {
@@ -172,13 +199,13 @@ int main(int argc, char** argv) {
         try {
           hstcad::app::run_dossier(xopt, std::cout);
         } catch (const hstcad::input_error& e) {
-          std::cerr << e.what() << '\n';
+          std::cerr << hstcad::printable(e.what()) << '\n';
           worst = std::max(worst, static_cast<int>(exit_code::bad_input));
         } catch (const hstcad::infeasible_error& e) {
-          std::cerr << "hstcad: " << c << ": no feasible design: " << e.what() << '\n';
+          std::cerr << "hstcad: " << c << ": no feasible design: " << hstcad::printable(e.what()) << '\n';
           worst = std::max(worst, static_cast<int>(exit_code::infeasible));
         } catch (const hstcad::output_error& e) {
-          std::cerr << "hstcad: " << e.what() << '\n';
+          std::cerr << "hstcad: " << hstcad::printable(e.what()) << '\n';
           worst = std::max(worst, static_cast<int>(exit_code::output));
         }
       }
@@ -199,23 +226,33 @@ int main(int argc, char** argv) {
     } else if (*simulate) {
       if (!step.empty()) sopt.step = step;
       hstcad::app::run_simulate(sopt, std::cout);
-    } else if (*catalogue_check) {
-      hstcad::app::run_catalogue_check(copt, std::cout);
-    } else if (*catalogue_list) {
-      hstcad::app::run_catalogue_list(lopt, std::cout);
+    } else if (*catalogue_check || *catalogue_list) {
+      // Catalogue cells reach the terminal: control characters (ESC, BEL) are printed escaped.
+      std::ostringstream text;
+      const auto flush = [&] { std::cout << hstcad::printable(text.str()) << std::flush; };
+      try {
+        if (*catalogue_check)
+          hstcad::app::run_catalogue_check(copt, text);
+        else
+          hstcad::app::run_catalogue_list(lopt, text);
+      } catch (...) {
+        flush();
+        throw;
+      }
+      flush();
     }
     return 0;
   } catch (const hstcad::input_error& e) {
-    std::cerr << e.what() << '\n';
+    std::cerr << hstcad::printable(e.what()) << '\n';
     return static_cast<int>(exit_code::bad_input);
   } catch (const hstcad::infeasible_error& e) {
-    std::cerr << "hstcad: no feasible design: " << e.what() << '\n';
+    std::cerr << "hstcad: no feasible design: " << hstcad::printable(e.what()) << '\n';
     return static_cast<int>(exit_code::infeasible);
   } catch (const hstcad::output_error& e) {
-    std::cerr << "hstcad: " << e.what() << '\n';
+    std::cerr << "hstcad: " << hstcad::printable(e.what()) << '\n';
     return static_cast<int>(exit_code::output);
   } catch (const std::exception& e) {
-    std::cerr << "hstcad: internal error: " << e.what() << '\n';
+    std::cerr << "hstcad: internal error: " << hstcad::printable(e.what()) << '\n';
     return static_cast<int>(exit_code::internal);
   }
 }

@@ -1,23 +1,49 @@
 #include "app/output.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <mutex>
-#include <set>
+#include <random>
+#include <thread>
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <stdio.h>
+#include <sys/random.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/strings.hpp"
 
 namespace hstcad::app {
 
 namespace {
+
+/// A file descriptor closed at scope end.
+struct fd_holder {
+  int fd = -1;
+  explicit fd_holder(int f = -1) : fd(f) {}
+  fd_holder(const fd_holder&) = delete;
+  fd_holder& operator=(const fd_holder&) = delete;
+  ~fd_holder() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+/// A temporary file or staging folder of a write in progress: its name in the folder `dirfd` (a
+/// descriptor of its own, closed when the entry is dropped) and its path for messages.
+struct pending {
+  int dirfd = -1;
+  std::string name;
+};
 
 /// Staging directories and temporary files of writes in progress (see remove_staging). The mutex
 /// also orders the renames that publish an output against remove_staging: a rename holds it, and
@@ -25,147 +51,331 @@ namespace {
 /// output or starts a new one (its thread blocks until the process exits), so the clean-up cannot
 /// race a rename that would publish a folder while it is being emptied.
 std::mutex staging_mutex;
-std::set<std::string>& in_progress() {
-  static std::set<std::string> s;
+std::map<long, pending>& in_progress() {
+  static std::map<long, pending> s;
   return s;
 }
-void track(const std::string& p) {
+long next_id = 0;
+
+long track(int dirfd, const std::string& name) {
   const std::lock_guard<std::mutex> lock(staging_mutex);
-  in_progress().insert(p);
+  const long id = next_id++;
+  in_progress()[id] = {::fcntl(dirfd, F_DUPFD_CLOEXEC, 0), name};
+  return id;
 }
-void untrack(const std::string& p) {
+void untrack_locked(long id) {
+  auto& m = in_progress();
+  if (const auto it = m.find(id); it != m.end()) {
+    if (it->second.dirfd >= 0) ::close(it->second.dirfd);
+    m.erase(it);
+  }
+}
+void untrack(long id) {
   const std::lock_guard<std::mutex> lock(staging_mutex);
-  in_progress().erase(p);
+  untrack_locked(id);
+}
+
+/// 12 random hex digits: the names of temporaries and staging folders cannot be guessed.
+std::string random_tag() {
+  unsigned char b[6];
+  if (::getrandom(b, sizeof b, 0) != static_cast<ssize_t>(sizeof b)) {
+    static thread_local std::mt19937_64 gen{std::random_device{}()};
+    for (auto& c : b) c = static_cast<unsigned char>(gen());
+  }
+  std::string s;
+  for (const unsigned char c : b) s += fmt::format("{:02x}", c);
+  return s;
+}
+
+/// Removes `name` in `dirfd` and, for a folder, everything in it, without following a symbolic
+/// link: a link is removed, not its target. Returns 0 or the first errno.
+int remove_tree_at(int dirfd, const std::string& name) {
+  if (::unlinkat(dirfd, name.c_str(), 0) == 0) return 0;
+  if (errno == ENOENT) return 0;
+  if (errno != EISDIR && errno != EPERM) return errno;
+  const int fd = ::openat(dirfd, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return errno;
+  DIR* d = ::fdopendir(fd);
+  if (!d) {
+    const int e = errno;
+    ::close(fd);
+    return e;
+  }
+  int first = 0;
+  std::vector<std::string> names;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string n = e->d_name;
+    if (n != "." && n != "..") names.push_back(n);
+  }
+  for (const auto& n : names)
+    if (const int e = remove_tree_at(::dirfd(d), n); e != 0 && first == 0) first = e;
+  ::closedir(d);
+  if (::unlinkat(dirfd, name.c_str(), AT_REMOVEDIR) != 0 && errno != ENOENT && first == 0) first = errno;
+  return first;
+}
+
+/// The output root, created if missing, as a descriptor. The root is the user's choice and may be
+/// a symbolic link; nothing below it is followed.
+int open_root(const std::string& root) {
+  namespace fs = std::filesystem;
+  if (root.empty()) throw output_error("the output root (--out) is empty");
+  std::error_code ec;
+  struct stat st {};
+  if (::stat(root.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+    throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", root));
+  fs::create_directories(root, ec);
+  if (ec) throw output_error(fmt::format("cannot create the output directory {}: {}", root, ec.message()));
+  const int fd = ::open(root.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw output_error(fmt::format("cannot open the output directory {}: {}", root, std::strerror(errno)));
+  return fd;
+}
+
+/// Why `name` in `dirfd` cannot be opened as a folder, for a message.
+std::string not_a_folder(int dirfd, const std::string& name, int e) {
+  struct stat st {};
+  if (::fstatat(dirfd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0) {
+    if (S_ISLNK(st.st_mode)) return "it is a symbolic link; hstcad does not write through links inside its output root";
+    if (!S_ISDIR(st.st_mode)) return "it exists and is not a directory";
+  }
+  return std::strerror(e);
+}
+
+/// The folder `name` of `dirfd`, created if missing, opened without following a link.
+int open_folder_at(int dirfd, const std::string& name, const std::string& shown) {
+  if (::mkdirat(dirfd, name.c_str(), 0777) != 0 && errno != EEXIST)
+    throw output_error(fmt::format("cannot create the output directory {}: {}", shown, std::strerror(errno)));
+  const int fd = ::openat(dirfd, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw output_error(fmt::format("cannot write into {}: {}", shown, not_a_folder(dirfd, name, errno)));
+  return fd;
+}
+
+void check_name(const std::string& name, const std::string& root) {
+  if (const std::string why = why_not_plain_name(name); !why.empty())
+    throw output_error(fmt::format("cannot write \"{}\" under {}: {}", printable(name), root, why));
 }
 
 /// Writes a file completely or throws, retrying short writes and EINTR. The message names `shown`,
-/// the path the file is written for: `path` is a temporary that is gone when the user reads it.
-/// No fsync: atomicity against an interrupted or failing run comes from the renames; surviving a
-/// power cut is left to the file system.
-void write_whole(const std::string& path, const std::string& content, const std::string& shown) {
+/// the path the file is written for: a temporary is gone when the user reads it. No fsync:
+/// atomicity against an interrupted or failing run comes from the renames; surviving a power cut
+/// is left to the file system.
+void write_fd(int fd, const std::string& content, const std::string& shown) {
   const auto fail = [&](int e) { return output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e))); };
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw fail(errno);
   std::size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      throw fail(e);
+      throw fail(errno);
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::close(fd) != 0) throw fail(errno);
+}
+
+void close_checked(fd_holder& f, const std::string& shown) {
+  const int fd = f.fd;
+  f.fd = -1;
+  if (::close(fd) != 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(errno)));
 }
 
 }  // namespace
 
-void write_atomically(const std::string& dir, const std::vector<output_file>& files) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", dir));
-  fs::create_directories(dir, ec);
-  if (ec) throw output_error(fmt::format("cannot create the output directory {}: {}", dir, ec.message()));
+void test_pause_before_publish() {
+  if (const char* ms = std::getenv("HSTCAD_TEST_PAUSE_BEFORE_PUBLISH"); ms && *ms)
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(ms)));
+}
 
-  const std::string tag = fmt::format(".tmp-{}", ::getpid());
-  std::vector<std::string> temps;
+void write_atomically(const std::string& root, const std::string& name, const std::vector<output_file>& files) {
+  namespace fs = std::filesystem;
+  const fd_holder rootfd(open_root(root));
+  const std::string dir = name.empty() ? root : (fs::path(root) / name).string();
+  int dirfd = rootfd.fd;
+  fd_holder sub;
+  if (!name.empty()) {
+    check_name(name, root);
+    sub.fd = open_folder_at(rootfd.fd, name, dir);
+    dirfd = sub.fd;
+  }
+
+  const std::string tag = fmt::format(".tmp-{}-", ::getpid());
+  std::vector<std::pair<std::string, long>> temps;  // (name, tracking id)
+  const auto remove_temps = [&](std::size_t from) {
+    for (std::size_t k = from; k < temps.size(); ++k) {
+      ::unlinkat(dirfd, temps[k].first.c_str(), 0);
+      untrack(temps[k].second);
+    }
+  };
   try {
     for (const auto& f : files) {
-      const std::string tmp = (fs::path(dir) / ("." + f.name + tag)).string();
-      temps.push_back(tmp);
-      track(tmp);
-      write_whole(tmp, f.content, (fs::path(dir) / f.name).string());
+      const std::string shown = (fs::path(dir) / f.name).string();
+      // A new file under a name nobody can guess; O_EXCL|O_NOFOLLOW: never a file or link planted there.
+      fd_holder out;
+      std::string tmp;
+      for (int attempt = 0; attempt < 100 && out.fd < 0; ++attempt) {
+        tmp = "." + f.name + tag + random_tag();
+        out.fd = ::openat(dirfd, tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+        if (out.fd < 0 && errno != EEXIST) break;
+      }
+      if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(errno)));
+      temps.emplace_back(tmp, track(dirfd, tmp));
+      write_fd(out.fd, f.content, shown);
+      close_checked(out, shown);
     }
   } catch (...) {
-    for (const auto& t : temps) {
-      fs::remove(t, ec);
-      untrack(t);
-    }
+    remove_temps(0);
     throw;
   }
+  test_pause_before_publish();
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string target = (fs::path(dir) / files[i].name).string();
     int e = 0;
     {
       const std::lock_guard<std::mutex> lock(staging_mutex);
-      if (std::rename(temps[i].c_str(), target.c_str()) != 0)
+      // renameat replaces a link at the target's name; it never writes through it.
+      if (::renameat(dirfd, temps[i].first.c_str(), dirfd, files[i].name.c_str()) != 0)
         e = errno;
       else
-        in_progress().erase(temps[i]);
+        untrack_locked(temps[i].second);
     }
     if (e != 0) {
-      for (std::size_t k = i; k < temps.size(); ++k) {
-        fs::remove(temps[k], ec);
-        untrack(temps[k]);
-      }
+      remove_temps(i);
       throw output_error(fmt::format("cannot write {}: {}", target, std::strerror(e)));
     }
   }
 }
 
-void replace_directory(const std::string& dir, const std::vector<output_file>& files) {
+std::string replace_directory(const std::string& root, const std::string& name, const std::vector<output_file>& files) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path target = fs::absolute(dir, ec);
-  if (fs::exists(target, ec) && !fs::is_directory(target, ec))
-    throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", dir));
-  const fs::path parent = target.parent_path();
-  fs::create_directories(parent, ec);
-  if (ec) throw output_error(fmt::format("cannot create the output directory {}: {}", parent.string(), ec.message()));
-  const fs::path staging = parent / fmt::format(".{}.staging-{}", target.filename().string(), ::getpid());
-  fs::remove_all(staging, ec);
-  track(staging.string());
+  const fs::path target = fs::path(root) / name;
+  check_name(name, root);
+  const fd_holder rootfd(open_root(root));
+  {
+    struct stat st {};
+    if (::fstatat(rootfd.fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISDIR(st.st_mode) &&
+        !S_ISLNK(st.st_mode))
+      throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", target.string()));
+  }
+  // A new folder: mkdir fails if anything (a folder, a link) is already at the name.
+  std::string staging;
+  int made = -1;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    staging = fmt::format(".{}.staging-{}-{}", name, ::getpid(), random_tag());
+    made = ::mkdirat(rootfd.fd, staging.c_str(), 0700);
+    if (made == 0 || errno != EEXIST) break;
+  }
+  const fs::path staging_path = fs::path(root) / staging;
+  if (made != 0)
+    throw output_error(fmt::format("cannot write {}: cannot create {}: {}", target.string(), staging_path.string(),
+                                   std::strerror(errno)));
+  const long id = track(rootfd.fd, staging);
+  ino_t staging_ino = 0;
+  dev_t staging_dev = 0;
   const auto cleanup = [&] {
-    std::error_code e2;
-    fs::remove_all(staging, e2);
-    untrack(staging.string());
+    remove_tree_at(rootfd.fd, staging);
+    untrack(id);
   };
   try {
-    fs::create_directories(staging, ec);
-    if (ec)
-      throw output_error(
-          fmt::format("cannot write {}: cannot create {}: {}", target.string(), staging.string(), ec.message()));
-    for (const auto& f : files) {
-      const fs::path p = staging / f.name;
-      if (p.has_parent_path() && p.parent_path() != staging) {
-        fs::create_directories(p.parent_path(), ec);
-        if (ec) throw output_error(fmt::format("cannot write {}: {}", (target / f.name).string(), ec.message()));
+    const fd_holder stage(::openat(rootfd.fd, staging.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+    struct stat st {};
+    if (stage.fd < 0 || ::fstat(stage.fd, &st) != 0)
+      throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(), staging_path.string(),
+                                     std::strerror(errno)));
+    staging_ino = st.st_ino;
+    staging_dev = st.st_dev;
+    std::map<std::string, int> subdirs;  // descriptors of the subfolders made in the staging folder
+    struct closer {
+      std::map<std::string, int>& m;
+      ~closer() {
+        for (const auto& [n, fd] : m) ::close(fd);
       }
-      write_whole(p.string(), f.content, (target / f.name).string());
+    } close_subdirs{subdirs};
+    for (const auto& f : files) {
+      const std::string shown = (target / f.name).string();
+      const auto slash = f.name.find('/');
+      int dirfd = stage.fd;
+      std::string leaf = f.name;
+      if (slash != std::string::npos) {
+        const std::string sub = f.name.substr(0, slash);
+        leaf = f.name.substr(slash + 1);
+        auto it = subdirs.find(sub);
+        if (it == subdirs.end()) it = subdirs.emplace(sub, open_folder_at(stage.fd, sub, (target / sub).string())).first;
+        dirfd = it->second;
+      }
+      // The staging folder is new and only its owner may write in it; O_NOFOLLOW all the same.
+      fd_holder out(::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644));
+      if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(errno)));
+      write_fd(out.fd, f.content, shown);
+      close_checked(out, shown);
     }
+    // Others read the dossier as they could read the one before it.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(stage.fd, 0777 & ~mask);
   } catch (...) {
     cleanup();
     throw;
   }
+  test_pause_before_publish();
+  // The staging name must still be the folder written: one swapped for a link in the meantime
+  // would be published as OUT/<case>.
+  {
+    struct stat named {};
+    if (::fstatat(rootfd.fd, staging.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(named.st_mode) ||
+        named.st_ino != staging_ino || named.st_dev != staging_dev) {
+      untrack(id);  // not ours any more: left as it is
+      throw output_error(fmt::format("cannot write {}: the staging folder {} was replaced while the run wrote it",
+                                     target.string(), staging_path.string()));
+    }
+  }
   std::unique_lock<std::mutex> lock(staging_mutex);
-  if (fs::exists(target, ec)) {
-    // Swap in one step, then remove what was there before.
-    const int e = ::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0 ? errno : 0;
-    lock.unlock();
-    cleanup();  // on success, staging now holds the previous contents
-    if (e != 0) throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
-  } else if (std::rename(staging.c_str(), target.c_str()) != 0) {
-    const int e = errno;
+  // Exchange with what is there (the previous dossier, or a link, which is replaced, not followed),
+  // else rename into a free name. Another run may create or remove the folder in between: then
+  // try the other way; the later writer wins.
+  int e = 0;
+  bool exchanged = false;
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    if (::renameat2(rootfd.fd, staging.c_str(), rootfd.fd, name.c_str(), RENAME_EXCHANGE) == 0) {
+      e = 0;
+      exchanged = true;
+      break;
+    }
+    e = errno;
+    if (e != ENOENT) break;
+    if (::renameat2(rootfd.fd, staging.c_str(), rootfd.fd, name.c_str(), RENAME_NOREPLACE) == 0) {
+      e = 0;
+      break;
+    }
+    e = errno;
+    if (e != EEXIST) break;
+  }
+  if (e != 0) {
     lock.unlock();
     cleanup();
-    throw output_error(fmt::format("cannot write {}: {}", target.string(), std::strerror(e)));
-  } else {
-    in_progress().erase(staging.string());  // renamed into place: no longer a write in progress
+    throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
   }
+  if (!exchanged) {
+    untrack_locked(id);  // renamed into place: no longer a write in progress
+    return "";
+  }
+  lock.unlock();
+  // The staging name now holds the previous contents.
+  const int r = remove_tree_at(rootfd.fd, staging);
+  untrack(id);
+  if (r != 0)
+    return fmt::format("wrote {}, but the previous contents could not be removed and are left in {}: {}",
+                       target.string(), staging_path.string(), std::strerror(r));
+  return "";
 }
 
 void remove_staging() {
   // Never unlocked: the process exits next (see staging_mutex).
   staging_mutex.lock();
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  // A write still in progress may add a file while its folder is emptied; remove_all then fails
+  // A write still in progress may add a file while its folder is emptied; the removal then fails
   // on the folder, and another pass takes the latecomer.
-  for (const auto& p : in_progress())
-    for (int pass = 0; pass < 10 && fs::exists(fs::symlink_status(p, ec)); ++pass) fs::remove_all(p, ec);
+  for (const auto& [id, p] : in_progress()) {
+    struct stat st {};
+    for (int pass = 0; pass < 10 && ::fstatat(p.dirfd, p.name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0; ++pass)
+      remove_tree_at(p.dirfd, p.name);
+  }
   in_progress().clear();
 }
 

@@ -1,6 +1,14 @@
-// Writing results without ever leaving a half-written file: every file of a run is first written
-// beside its target under a temporary name, and only when all are complete are they renamed into
-// place. A failure removes the temporaries and leaves the previous results as they were.
+// Writing results without ever leaving a half-written file, and never outside the output root:
+// every file of a run is first written beside its target under a temporary name, and only when
+// all are complete are they renamed into place. A failure removes the temporaries and leaves the
+// previous results as they were.
+//
+// The output root is the folder the user names (--out); it is created if missing and may itself
+// be a symbolic link. Inside it nothing is followed: the case folder is opened with O_NOFOLLOW
+// (a symbolic link there is refused, or replaced as a whole by a dossier), temporaries are
+// created with O_CREAT|O_EXCL|O_NOFOLLOW under an unpredictable name, a staging folder with
+// mkdir (which fails if anything is there), and every file is opened relative to a descriptor of
+// its folder (openat). A planted symbolic link can make a run fail, never write elsewhere.
 #pragma once
 
 #include <string>
@@ -14,15 +22,21 @@ struct output_file {
   std::string content;  ///< the bytes to write
 };
 
-/// Writes `files` into `dir` (created if missing). Throws output_error naming the path and the
-/// system's reason; on failure nothing in `dir` has changed.
-void write_atomically(const std::string& dir, const std::vector<output_file>& files);
+/// Writes `files` into `root`/`name` (both created if missing; `name` empty: into `root` itself).
+/// `name` must be a plain name (why_not_plain_name). A symbolic link at `root`/`name` is refused.
+/// Throws output_error naming the path and the system's reason; on failure nothing in the
+/// folder has changed.
+void write_atomically(const std::string& root, const std::string& name, const std::vector<output_file>& files);
 
-/// Replaces the directory `dir` as a whole by one holding exactly `files` (names may contain one
-/// level of subdirectory, "figures/x.svg"): everything is written into a staging directory beside
-/// `dir`, which is then exchanged with `dir` in one step (renameat2 RENAME_EXCHANGE) and the old
-/// contents removed. A failure at any point leaves `dir` as it was and no staging directory.
-void replace_directory(const std::string& dir, const std::vector<output_file>& files);
+/// Replaces the folder `root`/`name` as a whole by one holding exactly `files` (names may contain
+/// one level of subdirectory, "figures/x.svg"): everything is written into a new staging folder
+/// beside it, which is then exchanged with it in one step (renameat2 RENAME_EXCHANGE) and the old
+/// contents removed. Whatever was at `root`/`name` (a folder, a symbolic link) is replaced, never
+/// followed; a regular file there is refused. When another run creates the folder at the same
+/// time, the later rename wins. A failure before the exchange leaves `root`/`name` as it was and
+/// no staging folder. Returns a warning ("" when none) when the old contents could not be removed
+/// after the exchange: the new folder is in place, and the warning names the folder left behind.
+std::string replace_directory(const std::string& root, const std::string& name, const std::vector<output_file>& files);
 
 /// Removes every staging directory and temporary file a write in progress has made. Called by
 /// the signal-handling thread of main() on SIGINT or SIGTERM, before the process exits: what was
@@ -30,5 +44,11 @@ void replace_directory(const std::string& dir, const std::vector<output_file>& f
 /// on every write_atomically and replace_directory blocks before it renames or starts anything,
 /// for good: call it only right before the process exits.
 void remove_staging();
+
+/// Test hook: when the environment variable HSTCAD_TEST_PAUSE_BEFORE_PUBLISH is set to a number
+/// of milliseconds, every write sleeps that long after it has created its temporaries or staging
+/// folder and before it renames them into place, so that a test can plant a symbolic link in the
+/// window deterministically. Unset, nothing changes.
+void test_pause_before_publish();
 
 }  // namespace hstcad::app

@@ -178,7 +178,7 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.added_volume = r.quantity("added_volume", dim::volume, closed(0, 10, "m3"), false).value_or(0);
   D.basis_current = r.quantity("basis_current", dim::current, positive_up_to(100, "A"), false);
   D.target_damping = r.number("target_damping", positive_up_to(2), false);
-  D.step = r.quantity("step", dim::time, positive_up_to(1, "s"), false);
+  D.step = r.quantity("step", dim::time, closed(1e-6, 1, "s"), false);  // 1 us to 1 s
   D.J = r.quantity("inertia", dim::inertia, positive_up_to(1e6, "kg*m2"), false);
   D.B = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"), false);
   D.M = r.quantity("load_torque", dim::torque, closed(0, 1e7, "N*m"), false);
@@ -186,7 +186,7 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.eta_m = r.number("mechanical_efficiency", positive_up_to(1), false);
   D.eta_v = r.number("volumetric_efficiency", positive_up_to(1), false);
   D.beta_e = r.quantity("bulk_modulus", dim::pressure, positive_up_to(1e11, "Pa"), false);
-  D.V = r.quantity("volume", dim::volume, positive_up_to(10, "m3"), false);
+  D.V = r.quantity("volume", dim::volume, closed(1e-6, 10, "m3"), false);  // 1 cm3 to 10 m3 of oil
   D.K_q = r.quantity("kq", dim::flow_gain, positive_up_to(1, "m3/(rad*s)"), false);
   D.K_s = r.quantity("ks", dim::angle_per_current, positive_up_to(1e3, "rad/A"), false);
   D.tau_p = r.quantity("tau_p", dim::time, positive_up_to(100, "s"), false);
@@ -202,6 +202,10 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
     if (!arr || !arr->is_array_of_tables()) {
       p.add(loc(c.path, n->source()), "dynamics.scenario", "",
             "expected an array of tables [[dynamics.scenario]]");
+    } else if (arr->size() > max_scenarios) {
+      // Refused before any is read: each scenario costs a run, its plots and its dossier pages.
+      p.add(loc(c.path, n->source()), "dynamics.scenario", fmt::format("{} scenarios", arr->size()),
+            fmt::format("a case has at most {} scenarios", max_scenarios));
     } else {
       std::size_t i = 0;
       for (const auto& e : *arr) {
@@ -305,7 +309,7 @@ case_file parse_case(const std::string& text, const std::string& path) {
       c.circuit = *parse_circuit_kind(*v);
       circuit_known = true;
     }
-    if (auto v = r.quantity("system_pressure", dim::pressure, positive_up_to(1000 * bar, "bar", bar)))
+    if (auto v = r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, "bar", bar)))
       c.p_s = *v;
     r.finish();
   }

@@ -19,6 +19,11 @@
 
 namespace hstcad {
 
+/// The most [[dynamics.scenario]] entries a case may have: 100. The thesis runs six; each scenario
+/// costs two runs, three plots and a page of the dossier.
+inline constexpr std::size_t max_scenarios = 100;
+
+
 /// A quantity as the user wrote it and in SI, kept for the dossier's requirements page.
 struct given_value {
   std::string field;    ///< dotted key, e.g. "load.force"

@@ -37,16 +37,30 @@ inline range closed(double lo, double hi, std::string unit = "", double scale = 
   return {lo, hi, false, false, std::move(unit), scale};
 }
 
-inline std::string describe(const range& r) {
+/// The smallest value a range open at zero accepts, as a share of its upper bound: 1e-12. No drive
+/// has a pressure, a length or a volume a million-millionth of the largest one hstcad accepts, and
+/// values so small (denormals such as 1e-320) make the design or the model divide to infinity.
+inline constexpr double smallest_share = 1e-12;
+
+inline double smallest(const range& r) {
+  return r.lo_open && r.lo == 0 && std::isfinite(r.hi) ? r.hi * smallest_share : r.lo;
+}
+
+/// The rule `x` broke. A positive value below smallest() is named as such.
+inline std::string describe(const range& r, double x = NAN) {
   const auto b = [&](double x) {
     return short_number(x / r.scale) + (r.unit.empty() ? "" : " " + r.unit);
   };
+  if (x > 0 && x < smallest(r) && x > r.lo)
+    return fmt::format("must lie in {}{}, {}{} and be at least {} (a smaller value is not physical)",
+                       r.lo_open ? "(" : "[", b(r.lo), b(r.hi), r.hi_open ? ")" : "]", b(smallest(r)));
   if (std::isinf(r.hi)) return fmt::format("must be {} {}", r.lo_open ? "greater than" : "at least", b(r.lo));
   return fmt::format("must lie in {}{}, {}{}", r.lo_open ? "(" : "[", b(r.lo), b(r.hi), r.hi_open ? ")" : "]");
 }
 
 inline bool inside(const range& r, double x) {
   if (r.lo_open ? !(x > r.lo) : !(x >= r.lo)) return false;
+  if (!(x >= smallest(r))) return false;
   if (r.hi_open ? !(x < r.hi) : !(x <= r.hi)) return false;
   return true;
 }
@@ -114,7 +128,7 @@ class reader {
     try {
       const auto q = units::parse_quantity(text, d);
       if (!inside(r, q.si)) {
-        p_.add(at, field(key), quote(text), describe(r));
+        p_.add(at, field(key), quote(text), describe(r, q.si));
         return std::nullopt;
       }
       remember({field(key), text, q.si, units::si_unit_of(d)});
@@ -145,7 +159,7 @@ class reader {
       return std::nullopt;
     }
     if (!inside(r, v)) {
-      p_.add(at, field(key), short_number(v), describe(r));
+      p_.add(at, field(key), short_number(v), describe(r, v));
       return std::nullopt;
     }
     remember({field(key), short_number(v), v, "-"});

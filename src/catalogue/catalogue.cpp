@@ -25,6 +25,10 @@ namespace dim = units::dim;
 enum class col_kind { text, number, optional_number, word };
 enum class col_rule { none, positive, efficiency, nonnegative };
 
+/// The smallest magnitude of a number cell other than 0, in the column's own unit (mm, bar, A,
+/// bar/(L/min)^3): the bundled catalogues have valve coefficients of 2e-10.
+constexpr double smallest_cell = 1e-15;
+
 /// One column of a family's schema. Numbers are converted to SI with `unit` (e.g. "cm3/rev").
 struct column {
   std::string name;
@@ -198,6 +202,11 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
           if (c.rule == col_rule::nonnegative && *v < 0) bad("must not be negative");
           if (c.rule == col_rule::efficiency && !(*v > 0 && *v <= 1))
             bad("an efficiency must lie in (0, 1]");
+          // 1e-310 A passed "> 0" and made the design divide to infinity: no rating is so small.
+          if (*v != 0 && std::abs(*v) < smallest_cell)
+            bad(fmt::format("a value other than 0 must be at least {:g} in the column's unit (a smaller one is not "
+                            "physical)",
+                            smallest_cell));
           const double si = c.unit.empty() ? *v : units::to_si(*v, c.unit, c.dims);
           if (!std::isfinite(si)) bad("out of range once converted to SI");
           row.si[c.name] = si;

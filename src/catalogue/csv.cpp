@@ -12,29 +12,6 @@
 
 namespace hstcad::catalogue {
 
-namespace {
-
-/// Index of the first byte that is not part of valid UTF-8, or npos.
-std::size_t first_invalid_utf8(const std::string& s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    std::size_t n = 0;
-    if (c < 0x80) n = 0;
-    else if ((c >> 5) == 0x6) n = 1;
-    else if ((c >> 4) == 0xE) n = 2;
-    else if ((c >> 3) == 0x1E) n = 3;
-    else return i;
-    if (n > 0 && i + n >= s.size()) return i;
-    for (std::size_t k = 1; k <= n; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return i;
-    i += n + 1;
-  }
-  return std::string::npos;
-}
-
-}  // namespace
-
 csv_table parse_csv(const std::string& input, const std::string& path) {
   std::string text = input;
   if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
@@ -42,7 +19,9 @@ csv_table parse_csv(const std::string& input, const std::string& path) {
     int line = 1;
     for (std::size_t i = 0; i < bad; ++i) line += text[i] == '\n';
     throw_input({path, line, 0}, "", "",
-                fmt::format("the file is not UTF-8 text (byte 0x{:02X})", static_cast<unsigned char>(text[bad])));
+                fmt::format("the file is not UTF-8 text (byte 0x{:02X}; overlong forms, surrogates and "
+                            "truncated sequences are refused)",
+                            static_cast<unsigned char>(text[bad])));
   }
   if (text.find('\0') != std::string::npos)
     throw_input({path, 0, 0}, "", "", "the file contains NUL bytes; expected CSV text");
@@ -64,6 +43,11 @@ csv_table parse_csv(const std::string& input, const std::string& path) {
     bool blank = true;
     for (const auto& c : row.cells) blank = blank && c.empty();
     if (!blank || row_has_content) all.push_back(std::move(row));
+    if (all.size() > max_catalogue_rows + 1)  // the header and the rows
+      throw_input({path, row_line, 0}, "", "",
+                  fmt::format("more than {} rows; a catalogue family is at most {} rows (a manufacturer's "
+                              "range is a few hundred)",
+                              max_catalogue_rows, max_catalogue_rows));
     row = csv_row{};
     row_has_content = false;
   };

@@ -29,6 +29,10 @@ csv_table parse_csv(const std::string& text, const std::string& path);
 /// (loading them takes seconds) [bytes].
 inline constexpr std::uintmax_t max_catalogue_bytes = std::uintmax_t{32} << 20;
 
+/// The most data rows a catalogue file may have: 10 000. A manufacturer's range is a few hundred;
+/// more would make the design's candidate lists, results.json and the dossier grow without use.
+inline constexpr std::size_t max_catalogue_rows = 10000;
+
 csv_table read_csv(const std::string& path);
 
 }  // namespace hstcad::catalogue

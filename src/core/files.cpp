@@ -3,9 +3,14 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/error.hpp"
 
@@ -21,21 +26,45 @@ std::string read_input_file(const std::string& path, const std::string& what, st
     throw_input({path, 0, 0}, "", "",
                 fmt::format("the file has {} bytes; a {} is at most {} bytes", size, what, max_bytes));
   };
+  // O_NONBLOCK: opening a FIFO that no one writes does not wait for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw_input({path, 0, 0}, "", "", fmt::format("cannot open the {}: {}", what, std::strerror(errno)));
+  struct closer {
+    int fd;
+    ~closer() { ::close(fd); }
+  } close_at_end{fd};
+  struct stat s {};
+  if (::fstat(fd, &s) != 0)
+    throw_input({path, 0, 0}, "", "", fmt::format("cannot read the {}: {}", what, std::strerror(errno)));
+  const bool regular = S_ISREG(s.st_mode);
   // A regular file says its size: a 100 MB file is refused without reading it.
-  if (fs::is_regular_file(st))
-    if (const auto size = fs::file_size(path, ec); !ec && size > max_bytes) too_big(std::to_string(size));
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw_input({path, 0, 0}, "", "", fmt::format("cannot open the {}: {}", what, std::strerror(errno)));
-  // Others (a pipe, a device) are read up to one byte past the limit.
+  if (regular && static_cast<std::uintmax_t>(s.st_size) > max_bytes) too_big(std::to_string(s.st_size));
+  if (regular) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  // Others (a pipe, a device) are read up to one byte past the limit, for at most `timeout`: a
+  // pipe whose writer neither writes nor closes cannot hold the run.
+  constexpr auto timeout = std::chrono::seconds(10);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::string text;
   char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (!regular && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+        pollfd p{fd, POLLIN, 0};
+        if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) == 0)
+          throw_input({path, 0, 0}, "", "",
+                      fmt::format("the {} is not a regular file and gave no end of file within {} s", what,
+                                  timeout.count()));
+        continue;
+      }
+      throw_input({path, 0, 0}, "", "", fmt::format("cannot read the {}: {}", what, std::strerror(errno)));
+    }
+    text.append(buf, static_cast<std::size_t>(n));
     if (text.size() > max_bytes) too_big(fmt::format("more than {}", max_bytes));
   }
-  if (in.bad())
-    throw_input({path, 0, 0}, "", "", fmt::format("cannot read the {}: {}", what, std::strerror(errno)));
   return text;
 }
 

@@ -1,4 +1,5 @@
-// Reading an input file (a case, a template, a catalogue) whole, with a limit on its size, so that
+// Reading an input file (a case, a template, a catalogue) whole, with a limit on its size and, for
+// what is not a regular file, on the time it may take, so that
 // no input can make hstcad read without end: a 100 MB file, /dev/zero or a pipe that never
 // closes is refused after at most `max_bytes` + 1 bytes, with the file named.
 #pragma once

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -60,5 +61,97 @@ std::string quoted_list(const std::vector<std::string>& words) {
 }
 
 std::string short_number(double x) { return fmt::format("{:.6g}", x); }
+
+}  // namespace hstcad
+
+namespace hstcad {
+
+std::size_t first_invalid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) n = 1;
+    else if (c == 0xE0) n = 2, lo = 0xA0;              // no overlong 3-byte forms
+    else if (c == 0xED) n = 2, hi = 0x9F;              // no surrogates U+D800..U+DFFF
+    else if (c >= 0xE1 && c <= 0xEF) n = 2;
+    else if (c == 0xF0) n = 3, lo = 0x90;              // no overlong 4-byte forms
+    else if (c >= 0xF1 && c <= 0xF3) n = 3;
+    else if (c == 0xF4) n = 3, hi = 0x8F;              // nothing above U+10FFFF
+    else return i;                                     // 80..C1, F5..FF
+    if (i + n >= s.size()) return i;
+    const auto b1 = static_cast<unsigned char>(s[i + 1]);
+    if (b1 < lo || b1 > hi) return i;
+    for (std::size_t k = 2; k <= n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return i;
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
+std::string printable(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x80) {
+      const std::size_t bad = first_invalid_utf8(s.substr(i));
+      if (bad == 0) {
+        out += fmt::format("\\x{:02X}", c);
+        ++i;
+        continue;
+      }
+      // A well-formed sequence: keep it unless it is a C1 control (U+0080..U+009F, C2 80..C2 9F).
+      const std::size_t n = c < 0xE0 ? 2 : c < 0xF0 ? 3 : 4;
+      const auto b1 = static_cast<unsigned char>(s[i + 1]);
+      if (c == 0xC2 && b1 < 0xA0)
+        out += fmt::format("\\u{:04X}", b1);
+      else
+        out.append(s.substr(i, n));
+      i += n;
+      continue;
+    }
+    if ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7F)
+      out += fmt::format("\\x{:02X}", c);
+    else
+      out += static_cast<char>(c);
+    ++i;
+  }
+  return out;
+}
+
+std::string spreadsheet_safe(std::string_view cell) {
+  if (cell.empty()) return std::string(cell);
+  const char c = cell.front();
+  if (c != '=' && c != '+' && c != '-' && c != '@' && c != '\t' && c != '\r') return std::string(cell);
+  if (c == '-' || c == '+') {
+    // A plain number ("-1.5", "+2e5") is data, not a formula.
+    const std::string s(cell);
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    if (end != s.c_str() + 1 && *end == '\0' && s.find_first_not_of("+-0123456789.eE") == std::string::npos)
+      return s;
+  }
+  return "'" + std::string(cell);
+}
+
+std::string why_not_plain_name(std::string_view name) {
+  if (name.empty()) return "the name is empty";
+  if (name.front() == '.') return "the name starts with \".\" (\".\", \"..\" and hidden names are refused)";
+  if (name.find('/') != std::string_view::npos) return "the name contains \"/\"";
+  for (const char ch : name)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F) return "the name contains a control character";
+  if (first_invalid_utf8(name) != std::string_view::npos) return "the name is not valid UTF-8";
+  if (name.size() > 200) return "the name is longer than 200 bytes";
+  if (name == "index.csv" || name == "index.pdf")
+    return "the name is that of the batch index (index.csv, index.pdf) beside the case folders";
+  return "";
+}
 
 }  // namespace hstcad

@@ -24,3 +24,29 @@ std::string quoted_list(const std::vector<std::string>& words);
 std::string short_number(double x);
 
 }  // namespace hstcad
+
+namespace hstcad {
+
+/// The offset of the first byte of `s` that does not start a well-formed UTF-8 sequence
+/// (RFC 3629: no overlong forms such as C0 AF, no surrogates such as ED A0 80, nothing above
+/// U+10FFFF, no truncated sequence), or npos when `s` is all UTF-8.
+std::size_t first_invalid_utf8(std::string_view s);
+
+/// `s` for a terminal or a log: control characters (C0 except tab, DEL, C1) and bytes that are
+/// not UTF-8 become `\xHH`, so that text from an input file (an ESC, a BEL) cannot drive the
+/// terminal. Printable text, including UTF-8, is kept as it is.
+std::string printable(std::string_view s);
+
+/// A spreadsheet-safe cell (OWASP "CSV injection"): a cell starting with `=`, `+`, `-`, `@`,
+/// tab or CR would be read as a formula and gets a leading `'`. Numbers written by hstcad
+/// ("-1.5") are kept, since a spreadsheet reads them as numbers. The caller still quotes the
+/// result for CSV (commas, quotes, line breaks).
+std::string spreadsheet_safe(std::string_view cell);
+
+/// Why `name` cannot be the name of a folder hstcad writes under its output root, or "" when it
+/// can: it must be a plain file name, non-empty, not starting with "." (hstcad's own temporaries
+/// and staging folders, "." and ".."), without "/" or control characters, valid UTF-8, at most
+/// 200 bytes, and not "index.csv" or "index.pdf" (the batch index beside the case folders).
+std::string why_not_plain_name(std::string_view name);
+
+}  // namespace hstcad

@@ -1,0 +1,305 @@
+// Input a careless user or an attacker may give (issue 13): case names that would write outside
+// the output root or over the batch index, bytes that are not UTF-8, values no drive has, more
+// work than any real case needs, inputs that are not regular files, and text that would be a
+// formula in a spreadsheet or drive a terminal. Each is a clear error (exit 1) or handled; none is
+// an internal error (exit 4), and nothing is written outside --out.
+#include <catch2/catch.hpp>
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "core/strings.hpp"
+#include "support.hpp"
+
+using namespace hstcad::test;
+using Catch::Matchers::Contains;
+
+namespace {
+
+/// A copy of the bundled catalogues in `dir`, with `family`.csv's text changed by `change`.
+template <class F>
+fs::path catalogues_with(const fs::path& dir, const std::string& family, F change) {
+  const fs::path c = dir / "catalogues";
+  fs::create_directories(c);
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy(e.path(), c / e.path().filename());
+  write(c / (family + ".csv"), change(read(c / (family + ".csv"))));
+  return c;
+}
+
+/// The number of entries below `dir`, hidden ones too.
+std::size_t entries(const fs::path& dir) {
+  std::size_t n = 0;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) ++n;
+  return n;
+}
+
+}  // namespace
+
+// --- Writing outside the output root -------------------------------------------------------------
+
+TEST_CASE("a case named ...toml is refused by design, simulate, dossier and batch, and nothing is written beside --out") {
+  temp_dir t;
+  const auto cases = t.path / "cases";
+  fs::create_directories(cases);
+  const auto dots = cases / "...toml";
+  write(dots, read(example("hst-design1.toml")));
+  const auto out = t.path / "a" / "out";
+  for (const std::string cmd : {"design", "simulate", "dossier", "batch"}) {
+    INFO(cmd);
+    const auto r = run(cmd + " " + q(dots) + " --out " + q(out));
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK_THAT(r.output, Contains(dots.string() + ": the case's name \"..\" (the file name without .toml) names its "
+                                                  "folder under --out; the name starts with \".\""));
+    CHECK_FALSE(fs::exists(t.path / "a"));
+  }
+}
+
+TEST_CASE("two cases of the same name in one dossier call are refused before either is written") {
+  temp_dir t;
+  fs::create_directories(t.path / "a");
+  fs::create_directories(t.path / "b");
+  fs::copy_file(example("ex1-cylinder.toml"), t.path / "a" / "x.toml");
+  fs::copy_file(example("hst-design1.toml"), t.path / "b" / "x.toml");
+  const auto r = run("dossier " + q(t.path / "a" / "x.toml") + " " + q(t.path / "b" / "x.toml") + " --out " +
+                     q(t.path / "out") + " --png-dpi 30");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains((t.path / "b" / "x.toml").string() + ": two cases named \"x\""));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("a case named like the batch index and an empty --out are refused") {
+  temp_dir t;
+  for (const char* name : {"index.pdf.toml", "index.csv.toml"}) {
+    const auto c = t.path / name;
+    fs::copy_file(example("ex1-cylinder.toml"), c);
+    for (const std::string cmd : {"batch", "dossier", "design"}) {
+      INFO(cmd << " " << name);
+      const auto r = run(cmd + " " + q(c) + " --out " + q(t.path / "out") + (cmd == "design" ? "" : " --png-dpi 30"));
+      CHECK(r.code == 1);
+      CHECK_THAT(r.output, Contains("the name is that of the batch index"));
+    }
+  }
+  CHECK_FALSE(fs::exists(t.path / "out"));
+  // --out '' would write into the working folder.
+  const auto r = sh("cd " + q(t.path) + " && " + HSTCAD_BINARY + " design " + example("ex1-cylinder.toml") + " --out ''");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("command line: --out: \"\": the output root must name a folder"));
+  CHECK_FALSE(fs::exists(t.path / "ex1-cylinder"));
+}
+
+// --- No internal error from user input ---------------------------------------------------------------
+
+TEST_CASE("a catalogue cell with an overlong form or a surrogate is refused at its line by catalogue check and design") {
+  for (const std::string bad : {std::string("\xC0\xAF"), std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80")}) {
+    temp_dir t;
+    const auto cat = catalogues_with(t.path, "pumps", [&](std::string s) { return edit(s, "Appendix D pump file block 2 row 6;", "Appendix D " + bad + ";"); });
+    const auto c = run("catalogue check " + q(cat));
+    INFO(c.output);
+    CHECK(c.code == 1);
+    CHECK_THAT(c.output, Contains((cat / "pumps.csv").string() + ":24: the file is not UTF-8 text"));
+    const auto d = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+    INFO(d.output);
+    CHECK(d.code == 1);
+    CHECK_FALSE(fs::exists(t.path / "out"));
+  }
+}
+
+TEST_CASE("a case path or --catalogues path that is not UTF-8 is an option error, not an internal error") {
+  temp_dir t;
+  const auto dir = t.path / "caf\xE9";
+  fs::create_directories(dir);
+  fs::copy_file(example("ex1-cylinder.toml"), dir / "ex1-cylinder.toml");
+  const auto r = run("design " + q(dir / "ex1-cylinder.toml") + " --out " + q(t.path / "out"));
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("command line: case file: \"" + (t.path / "caf\\xE9").string()));
+  CHECK_THAT(r.output, Contains("the path is not valid UTF-8"));
+  fs::copy(HSTCAD_CATALOGUES, dir / "catalogues");
+  const auto c = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(dir / "catalogues") + " --out " +
+                     q(t.path / "out"));
+  INFO(c.output);
+  CHECK(c.code == 1);
+  CHECK_THAT(c.output, Contains("command line: --catalogues: "));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("--png-dpi nan, inf and out-of-range values are option errors") {
+  temp_dir t;
+  for (const char* v : {"nan", "inf", "-nan", "29", "601", "1e400"}) {
+    INFO(v);
+    const auto r = run("dossier " + example("ex1-cylinder.toml") + " --out " + q(t.path / "out") + " --png-dpi " + v);
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK_THAT(r.output, Contains("--png-dpi"));
+  }
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("a dynamics volume of 1e-300 m3 and a system pressure of 1e-320 bar are outside their physical ranges") {
+  temp_dir t;
+  const std::string text = read(example("hst-design1.toml"));
+  const auto v = t.path / "v.toml";
+  write(v, edit(text, "volume = \"1.209e-3 m3\"", "volume = \"1e-300 m3\""));
+  const auto a = run("simulate " + q(v) + " --out " + q(t.path / "out"));
+  INFO(a.output);
+  CHECK(a.code == 1);
+  CHECK_THAT(a.output, Contains(v.string() + ":" + std::to_string(line_of(read(v), "volume = \"1e-300")) +
+                                ":10: dynamics.volume: \"1e-300 m3\": must lie in [1e-06 m3, 10 m3]"));
+  const auto p = t.path / "p.toml";
+  write(p, edit(text, "system_pressure = \"120 bar\"", "system_pressure = \"1e-320 bar\""));
+  const auto b = run("design " + q(p) + " --out " + q(t.path / "out"));
+  INFO(b.output);
+  CHECK(b.code == 1);
+  CHECK_THAT(b.output, Contains("case.system_pressure: \"1e-320 bar\": must lie in [1 bar, 1000 bar]"));
+  // A range open at zero refuses a denormal too, naming the smallest value it takes.
+  const auto l = t.path / "l.toml";
+  write(l, edit(text, "speed = \"1450 rpm\"", "speed = \"1e-310 rpm\""));
+  const auto c = run("design " + q(l) + " --out " + q(t.path / "out"));
+  INFO(c.output);
+  CHECK(c.code == 1);
+  CHECK_THAT(c.output, Contains("pump.speed: \"1e-310 rpm\": must lie in (0 rpm, 20000 rpm] and be at least 2e-08 rpm"));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("a pump row with a current of 1e-310 A is reported at its catalogue line, not as a case-file error") {
+  temp_dir t;
+  const auto cat = catalogues_with(t.path, "pumps", [](std::string s) {
+    return edit(s, "PV-AX-SW-10,axial_piston,variable,swash_plate,10,5000,350,0.93,0.92,15,0.2,0.6,",
+                "PV-AX-SW-10,axial_piston,variable,swash_plate,10,5000,350,0.93,0.92,15,0.2,1e-310,");
+  });
+  const auto r = run("simulate " + example("hst-design1.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains((cat / "pumps.csv").string() + ":52: control_current_max_a: 1e-310: a value other than 0 "
+                                                                "must be at least 1e-15"));
+}
+
+TEST_CASE("--step 1e-300 s is an error of the option, not of the case file") {
+  temp_dir t;
+  const auto r = run("simulate " + example("hst-design1.toml") + " --out " + q(t.path / "out") + " --step '1e-300 s'");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("command line: --step: \"1e-300 s\": must lie in [1 us, 1 s]"));
+  CHECK_THAT(r.output, !Contains("hst-design1.toml:"));
+}
+
+// --- Bounded work -------------------------------------------------------------------------------------
+
+TEST_CASE("a case with more than 100 scenarios is refused at the array before any run") {
+  temp_dir t;
+  std::string text = read(example("hst-design1.toml"));
+  for (int i = 0; i < 10000; ++i) text += "\n[[dynamics.scenario]]\ncurrent = \"10 %\"\n";
+  const auto c = t.path / "many.toml";
+  write(c, text);
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run("dossier " + q(c) + " --out " + q(t.path / "out") + " --png-dpi 30");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("dynamics.scenario: 10006 scenarios: a case has at most 100 scenarios"));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(10));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("a catalogue family of more than 10 000 rows is refused at the first row past the limit") {
+  temp_dir t;
+  const auto cat = catalogues_with(t.path, "pipes", [](std::string s) {
+    // The first row, its id replaced: ten thousand and one more rows.
+    const auto first = s.find('\n') + 1;
+    const std::string rest = s.substr(first, s.find('\n', first) + 1 - first);
+    const std::string tail = rest.substr(rest.find(','));
+    if (s.back() != '\n') s += '\n';
+    for (int i = 0; i < 10001; ++i) s += "X" + std::to_string(i) + tail;
+    return s;
+  });
+  const auto r = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+  INFO(r.output.substr(0, 2000));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("pipes.csv:10002: more than 10000 rows; a catalogue family is at most 10000 rows"));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("a FIFO as the case file is read without blocking and refused; a FIFO in the output tree does not hang batch") {
+  temp_dir t;
+  const auto fifo = t.path / "pipe.toml";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run("design " + q(fifo) + " --out " + q(t.path / "out"));
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains(fifo.string() + ": the case file is empty"));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+
+  // A first batch, then a FIFO in place of its inputs.sha256: the re-run renders the case again.
+  const auto out = t.path / "out";
+  const std::string batch = "batch " + example("ex1-cylinder.toml") + " --out " + q(out) + " --png-dpi 30";
+  REQUIRE(run(batch).code == 0);
+  fs::remove(out / "ex1-cylinder" / "inputs.sha256");
+  REQUIRE(::mkfifo((out / "ex1-cylinder" / "inputs.sha256").c_str(), 0600) == 0);
+  const auto b = sh("timeout 60 " + std::string(HSTCAD_BINARY) + " " + batch);
+  INFO(b.output);
+  CHECK(b.code == 0);
+  CHECK_THAT(b.output, Contains("ex1-cylinder: written"));
+  CHECK(fs::is_regular_file(fs::symlink_status(out / "ex1-cylinder" / "inputs.sha256")));
+}
+
+// --- Output that cannot be turned against the user ------------------------------------------------
+
+TEST_CASE("index.csv cells a spreadsheet would read as formulas start with a quote") {
+  temp_dir t;
+  const auto c = t.path / "@SUM(1+1).toml";
+  fs::copy_file(example("ex1-cylinder.toml"), c);
+  const auto r = run("batch " + q(c) + " --out " + q(t.path / "out") + " --png-dpi 30");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const std::string csv = read(t.path / "out" / "index.csv");
+  CHECK_THAT(csv, Contains("\n'@SUM(1+1),written,"));
+  CHECK_THAT(csv, !Contains("\n@SUM"));
+}
+
+TEST_CASE("control characters in catalogue ids reach the terminal escaped") {
+  temp_dir t;
+  const auto cat = catalogues_with(t.path, "pumps", [](std::string s) { return edit(s, "PF-VN-63,vane", "PF-VN-63\x1b[2J\x07,vane"); });
+  const auto d = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+  INFO(d.output);
+  CHECK(d.code == 0);
+  CHECK_THAT(d.output, Contains("PF-VN-63\\x1B[2J\\x07"));
+  CHECK(d.output.find('\x1b') == std::string::npos);
+  CHECK(d.output.find('\x07') == std::string::npos);
+  const auto l = run("catalogue list pumps --catalogues " + q(cat));
+  CHECK(l.code == 0);
+  CHECK(l.output.find('\x1b') == std::string::npos);
+}
+
+TEST_CASE("the helpers: strict UTF-8, printable text, spreadsheet-safe cells and plain names") {
+  using namespace hstcad;
+  CHECK(first_invalid_utf8("plain ÄÖü µm ∑ 😀") == std::string::npos);
+  CHECK(first_invalid_utf8("a\xC0\xAF") == 1);
+  CHECK(first_invalid_utf8("ab\xED\xA0\x80") == 2);
+  CHECK(first_invalid_utf8("\xE0\x80\xAF") == 0);
+  CHECK(first_invalid_utf8("\xF0\x80\x80\xAF") == 0);
+  CHECK(first_invalid_utf8("\xF4\x90\x80\x80") == 0);
+  CHECK(first_invalid_utf8("\xE2\x82") == 0);
+  CHECK(first_invalid_utf8("\xED\x9F\xBF") == std::string::npos);  // U+D7FF, the last before the surrogates
+  CHECK(printable("a\x1b[31mb\x07\n\tµ\xff") == "a\\x1B[31mb\\x07\n\tµ\\xFF");
+  CHECK(printable("\xC2\x9B") == "\\u009B");  // C1 CSI
+  CHECK(spreadsheet_safe("@SUM(1+1)") == "'@SUM(1+1)");
+  CHECK(spreadsheet_safe("=1+1") == "'=1+1");
+  CHECK(spreadsheet_safe("+cmd") == "'+cmd");
+  CHECK(spreadsheet_safe("-2+3") == "'-2+3");
+  CHECK(spreadsheet_safe("\tx") == "'\tx");
+  CHECK(spreadsheet_safe("-1.5") == "-1.5");
+  CHECK(spreadsheet_safe("+2e5") == "+2e5");
+  CHECK(spreadsheet_safe("ex1") == "ex1");
+  CHECK(why_not_plain_name("ex1-cylinder").empty());
+  for (const char* bad : {"", ".", "..", ".hidden", "a/b", "index.csv", "index.pdf", "a\x1b", "caf\xE9"}) {
+    INFO(bad);
+    CHECK_FALSE(why_not_plain_name(bad).empty());
+  }
+}
