@@ -49,3 +49,10 @@ hstcad_add_test(faults_test SOURCES faults_test.cpp LIBS hstcad::app)
 add_dependencies(faults_test hstcad)
 hstcad_add_test(hostile_input_test SOURCES hostile_input_test.cpp LIBS hstcad::app)
 add_dependencies(hostile_input_test hstcad)
+# The fuzz corpora (fuzz/corpus/, and build/fuzz/corpus/ when scripts/fuzz has grown them) through
+# the whole command: never exit 4, never a signal, at most HSTCAD_REPLAY_SECONDS in all.
+hstcad_add_test(replay_test SOURCES replay_test.cpp LIBS hstcad::core)
+target_compile_definitions(replay_test PRIVATE HSTCAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(replay_test hstcad)
+hstcad_add_test(template_extremes_test SOURCES template_extremes_test.cpp LIBS hstcad::core)
+add_dependencies(template_extremes_test hstcad)

@@ -291,7 +291,7 @@ TEST_CASE("non-physical dynamics input is a clear error") {
     INFO(to);
     REQUIRE_THROWS_WITH(sim(with(base, from, to)), Catch::Matchers::Contains(message));
   };
-  fails("volume = \"1.209e-3 m3\"", "volume = \"0 m3\"", "dynamics.volume: \"0 m3\": must lie in (0 m3");
+  fails("volume = \"1.209e-3 m3\"", "volume = \"0 m3\"", "dynamics.volume: \"0 m3\": must lie in [1e-06 m3");
   fails("volume = \"1.209e-3 m3\"", "volume = \"-1 L\"", "dynamics.volume");
   fails("step = \"1 ms\"", "tau_p = \"0 s\"", "dynamics.tau_p: \"0 s\": must lie in (0 s");
   fails("step = \"1 ms\"", "mechanical_efficiency = 1.2", "dynamics.mechanical_efficiency: 1.2: must lie in (0, 1]");

@@ -1140,7 +1140,9 @@ TEST_CASE("a staging folder swapped for a link while the dossier is written is n
   const auto r = p.wait();
   INFO(r.output);
   CHECK(r.code == 3);
-  CHECK_THAT(r.output, Catch::Matchers::Contains("was replaced while the run wrote it"));
+  // Found when the folder is opened (O_NOFOLLOW) or, if it was open already, before it is published.
+  CHECK_THAT(r.output, Catch::Matchers::Contains("was replaced while the run wrote it") ||
+                           Catch::Matchers::Contains("cannot open " + staging.string()));
   CHECK(fs::is_empty(elsewhere));
   CHECK_FALSE(fs::is_symlink(out / "ex1-cylinder"));
 }

@@ -202,7 +202,7 @@ TEST_CASE("a case with more than 100 scenarios is refused at the array before an
   const auto r = run("dossier " + q(c) + " --out " + q(t.path / "out") + " --png-dpi 30");
   INFO(r.output);
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Contains("dynamics.scenario: 10006 scenarios: a case has at most 100 scenarios"));
+  CHECK_THAT(r.output, Contains("dynamics.scenario: 10000 scenarios: a case has at most 100 scenarios"));
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(10));
   CHECK_FALSE(fs::exists(t.path / "out"));
 }

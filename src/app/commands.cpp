@@ -111,6 +111,18 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
   }
   const render::pango_measurer& m = *m_holder;
   const report::laid_out lo = report::lay_out(doc, tpl.page, tpl.style, m);
+  // Fonts and margins at the extremes of their ranges can push the header above the page or the
+  // body into the footer: such a template is refused, not printed.
+  if (const auto bad = report::outside_page(lo, tpl.style, m); !bad.empty())
+    throw_input({tpl.files.back(), 0, 0}, "", "",
+                fmt::format("with this template's fonts and margins, {} words or boxes of the dossier fall outside "
+                            "the page or the text area (first: {}); choose smaller fonts or other margins",
+                            bad.size(), bad.front()));
+  // A hostile case or catalogue cannot make a dossier of thousands of pages: refused before rendering.
+  if (lo.pages.size() > max_dossier_pages)
+    throw_input({doc.meta.case_name.empty() ? std::string("dossier") : doc.meta.case_name, 0, 0}, "", "",
+                fmt::format("the dossier would have {} pages; a dossier has at most {} pages", lo.pages.size(),
+                            max_dossier_pages));
   // Rendering is the cost (shaping text, rasterising and compressing PNG pages): the PDF, each
   // PNG page and each SVG figure is an independent task, run on the machine's cores. Each worker
   // has its own Pango measurer (Pango's font map is per thread); the output order is fixed, so the

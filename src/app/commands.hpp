@@ -80,6 +80,10 @@ dossier_case compute_case(const dossier_options& o);
 /// The assembly's view of a computed case; points into `k`, which must outlive it.
 report::dossier_input input_of(const dossier_case& k);
 
+/// The most pages a dossier may have: 500. The examples have 9 to 16; the limit bounds the PNG
+/// pages rendered (and held in memory) for a case or catalogue no real drive has.
+inline constexpr std::size_t max_dossier_pages = 500;
+
 /// Lays out and renders a document: dossier.pdf, page-NN.png and figures/*.svg appended to
 /// `files` in a fixed order, on `threads` threads (0: every core). Returns the page count.
 std::size_t render_document(const report::document& doc, const report::dossier_template& tpl, unsigned threads,

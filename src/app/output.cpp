@@ -122,7 +122,7 @@ int open_root(const std::string& root) {
   std::error_code ec;
   struct stat st {};
   if (::stat(root.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
-    throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", root));
+    throw output_error(fmt::format("cannot create the output directory {}: {}", root, std::strerror(ENOTDIR)));
   fs::create_directories(root, ec);
   if (ec) throw output_error(fmt::format("cannot create the output directory {}: {}", root, ec.message()));
   const int fd = ::open(root.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

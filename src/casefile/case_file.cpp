@@ -292,15 +292,7 @@ case_file parse_case(const std::string& text, const std::string& path) {
     c.title = r.text("title", {}, false).value_or("");
     if (auto d = r.text("date", {}, false)) {
       // An ISO date (YYYY-MM-DD) for the dossier's title block: documents are dated by their inputs.
-      bool iso = d->size() == 10;
-      for (std::size_t i = 0; iso && i < d->size(); ++i)
-        iso = i == 4 || i == 7 ? (*d)[i] == '-' : std::isdigit(static_cast<unsigned char>((*d)[i])) != 0;
-      if (iso) {
-        const int y = std::stoi(d->substr(0, 4)), mo = std::stoi(d->substr(5, 2)), da = std::stoi(d->substr(8, 2));
-        const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-        const int days[12] = {31, leap ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-        iso = mo >= 1 && mo <= 12 && da >= 1 && da <= days[mo - 1];
-      }
+      const bool iso = is_iso_date(*d);
       if (!iso) p.add(r.where("date"), "case.date", "\"" + *d + "\"", "expected an ISO date such as \"2026-12-14\"");
       else c.date = *d;
     }

@@ -155,3 +155,22 @@ std::string why_not_plain_name(std::string_view name) {
 }
 
 }  // namespace hstcad
+
+namespace hstcad {
+
+bool is_iso_date(std::string_view d) {
+  if (d.size() != 10) return false;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (i == 4 || i == 7 ? d[i] != '-' : !std::isdigit(static_cast<unsigned char>(d[i]))) return false;
+  const auto num = [&](std::size_t at, std::size_t n) {
+    int v = 0;
+    for (std::size_t i = at; i < at + n; ++i) v = v * 10 + (d[i] - '0');
+    return v;
+  };
+  const int y = num(0, 4), mo = num(5, 2), da = num(8, 2);
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  const int days[12] = {31, leap ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  return mo >= 1 && mo <= 12 && da >= 1 && da <= days[mo - 1];
+}
+
+}  // namespace hstcad

@@ -50,3 +50,10 @@ std::string spreadsheet_safe(std::string_view cell);
 std::string why_not_plain_name(std::string_view name);
 
 }  // namespace hstcad
+
+namespace hstcad {
+
+/// Whether `d` is a real calendar date written YYYY-MM-DD ("2026-02-30" is not).
+bool is_iso_date(std::string_view d);
+
+}  // namespace hstcad

@@ -439,6 +439,48 @@ void lay_figure(pager& P, const std::string& id, const figure& f) {
 
 }  // namespace
 
+double header_y(const page_geometry& g, const styles& s, const text_measurer& m) {
+  return g.margin_top - g.header_gap - m.line_height_mm(s.small);
+}
+
+double footer_y(const page_geometry& g, const styles& s, const text_measurer& m) {
+  // Below the text area whatever the size of the small font: a large one would otherwise pull the
+  // footer up into the body.
+  const double bottom = g.margin_top + g.text_h();
+  return std::max(bottom + g.footer_gap - m.line_height_mm(s.small), bottom + 2.0);
+}
+
+std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const text_measurer& m) {
+  const auto& g = lo.geometry;
+  constexpr double eps = 0.05;  // [mm]
+  const double hy = header_y(g, s, m), fy = footer_y(g, s, m);
+  const double top = g.margin_top, bottom = g.margin_top + g.text_h();
+  std::vector<std::string> out;
+  const auto outside = [&](double x0, double y0, double x1, double y1) {
+    return x0 < -eps || y0 < -eps || x1 > g.width_mm + eps || y1 > g.height_mm + eps;
+  };
+  for (const auto& pg : lo.pages)
+    for (const auto& it : pg.items) {
+      if (const auto* t = std::get_if<placed_text>(&it)) {
+        const double w = std::max(0.0, m.width_mm(t->text, t->f)), h = m.line_height_mm(t->f);
+        const bool running = t->y == hy || t->y == fy;  // the header and footer lines, in the margins
+        const bool in_body = running || (t->y >= top - eps && t->y + h <= bottom + eps);
+        if (outside(t->x, t->y, t->x + w, t->y + h) || !in_body)
+          out.push_back(fmt::format("page {}: \"{}\"", pg.number, t->text.substr(0, 40)));
+      } else if (const auto* r = std::get_if<placed_rect>(&it)) {
+        if (outside(r->x, r->y, r->x + r->w, r->y + r->h)) out.push_back(fmt::format("page {}: a box", pg.number));
+      } else if (const auto* l = std::get_if<placed_line>(&it)) {
+        if (outside(std::min(l->x1, l->x2), std::min(l->y1, l->y2), std::max(l->x1, l->x2), std::max(l->y1, l->y2)))
+          out.push_back(fmt::format("page {}: a line", pg.number));
+      } else if (const auto* f = std::get_if<placed_figure>(&it)) {
+        if (outside(f->frame.x, f->frame.y, f->frame.x + f->frame.w, f->frame.y + f->frame.h) ||
+            f->frame.y < top - eps || f->frame.y + f->frame.h > bottom + eps)
+          out.push_back(fmt::format("page {}: a figure", pg.number));
+      }
+    }
+  return out;
+}
+
 laid_out lay_out(const document& d, const page_geometry& g, const styles& s, const text_measurer& m) {
   laid_out out;
   out.geometry = g;
@@ -514,8 +556,8 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
 
   // Running header and footer.
   const int total = static_cast<int>(out.pages.size());
-  const double hy = g.margin_top - g.header_gap - m.line_height_mm(s.small);
-  const double fy = g.margin_top + g.text_h() + g.footer_gap - m.line_height_mm(s.small);
+  const double hy = header_y(g, s, m);
+  const double fy = footer_y(g, s, m);
   for (auto& pg : out.pages) {
     const std::string left = d.meta.case_name + (d.meta.title.empty() ? "" : " — " + d.meta.title);
     const std::string right = "revision " + d.meta.revision;

@@ -120,4 +120,13 @@ plot_text_metrics plot_metrics(const plot& p, const styles& s, const text_measur
 /// and on every page a header (case, revision) and a footer ("page N of M", date).
 laid_out lay_out(const document& d, const page_geometry& g, const styles& s, const text_measurer& m);
 
+/// The top of the running header's and of the footer's text on every page [mm].
+double header_y(const page_geometry& g, const styles& s, const text_measurer& m);
+double footer_y(const page_geometry& g, const styles& s, const text_measurer& m);
+
+/// What of a layout is not where it belongs: any text, box, line or figure outside the page, and
+/// any text other than the running header and footer outside the text area between the margins
+/// ("page 3: \"…\""). Empty for a layout that keeps every box in place.
+std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const text_measurer& m);
+
 }  // namespace hstcad::report

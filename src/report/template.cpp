@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "casefile/toml_reader.hpp"
+#include "core/strings.hpp"
 
 namespace hstcad::report {
 
@@ -65,7 +66,13 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
     if (auto v = r.text("designer", {}, false)) t.title.designer = *v;
     if (auto v = r.text("checker", {}, false)) t.title.checker = *v;
     if (auto v = r.text("revision", {}, false)) t.title.revision = *v;
-    if (auto v = r.text("date", {}, false)) t.title.date = *v;
+    if (auto v = r.text("date", {}, false)) {
+      // Empty: dated by the case, SOURCE_DATE_EPOCH or the clock. Else a date as the case's is.
+      if (!v->empty() && !is_iso_date(*v))
+        p.add(r.where("date"), "title_block.date", "\"" + *v + "\"", "expected an ISO date such as \"2026-12-14\", or \"\"");
+      else
+        t.title.date = *v;
+    }
     r.finish();
   }
   if (const auto* tb = top.table("sections", false)) {
