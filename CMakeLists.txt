@@ -13,6 +13,7 @@ endif()
 option(HSTCAD_BUILD_TESTS "Build the test suite" ON)
 option(HSTCAD_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 option(HSTCAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HSTCAD_TSAN "Build with ThreadSanitizer (scripts/test --tsan)" OFF)
 
 find_package(fmt 9 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
@@ -31,6 +32,15 @@ if(HSTCAD_SANITIZE)
   # instrumentation; the Release build keeps the warning.
   add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(HSTCAD_TSAN)
+  if(HSTCAD_SANITIZE)
+    message(FATAL_ERROR "HSTCAD_TSAN and HSTCAD_SANITIZE cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_compile_options(-Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # The tool version and the directories a fresh checkout uses by default.

@@ -130,7 +130,7 @@ TEST_CASE("a case path or --catalogues path that is not UTF-8 is an option error
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
 
-TEST_CASE("--png-dpi nan, inf and out-of-range values are option errors") {
+TEST_CASE("the option --png-dpi refuses nan, inf and out-of-range values") {
   temp_dir t;
   for (const char* v : {"nan", "inf", "-nan", "29", "601", "1e400"}) {
     INFO(v);
@@ -181,7 +181,7 @@ TEST_CASE("a pump row with a current of 1e-310 A is reported at its catalogue li
                                                                 "must be at least 1e-15"));
 }
 
-TEST_CASE("--step 1e-300 s is an error of the option, not of the case file") {
+TEST_CASE("a step of 1e-300 s given with --step is an error of the option, not of the case file") {
   temp_dir t;
   const auto r = run("simulate " + example("hst-design1.toml") + " --out " + q(t.path / "out") + " --step '1e-300 s'");
   INFO(r.output);

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -27,7 +28,7 @@ std::vector<word_box> words_of(const fs::path& pdf) {
   const auto r = sh("pdftotext -bbox " + q(pdf) + " -");
   REQUIRE(r.code == 0);
   std::vector<word_box> out;
-  static const std::regex page(R"(<page width="([0-9.]+)" height="([0-9.]+)">)");
+  static const std::regex page(R"re(<page width="([0-9.]+)" height="([0-9.]+)">)re");
   static const std::regex word(R"re(<word xMin="([-0-9.]+)" yMin="([-0-9.]+)" xMax="([-0-9.]+)" yMax="([-0-9.]+)">([^<]*)</word>)re");
   int n = 0;
   double w = 0, h = 0;
@@ -108,11 +109,10 @@ TEST_CASE("every template value at either end of its range gives a dossier with 
     for (const char* v : {"5 mm", "60 mm"}) templates.push_back(std::string("[page]\n") + k + " = \"" + v + "\"\n");
   for (const char* k : {"body", "small", "table", "heading1", "heading2", "title"})
     for (const char* v : {"4", "40"}) templates.push_back(std::string("[fonts]\n") + k + " = " + v + "\n");
-  for (const char* k : {"height", "svg_width", "svg_height"})
-    for (const char* v : {"20 mm", "200 mm"}) {
-      const std::string val = std::string(k) == "svg_height" && std::string(v) == "20 mm" ? "30 mm" : v;
-      templates.push_back(std::string("[plots]\n") + k + " = \"" + val + "\"\n");
-    }
+  for (const auto& [k, lo, hi] : {std::array<const char*, 3>{"height", "20 mm", "200 mm"},
+                                  std::array<const char*, 3>{"svg_width", "40 mm", "500 mm"},
+                                  std::array<const char*, 3>{"svg_height", "30 mm", "500 mm"}})
+    for (const char* v : {lo, hi}) templates.push_back(std::string("[plots]\n") + k + " = \"" + v + "\"\n");
   templates.push_back("[page]\npaper = \"Letter\"\norientation = \"landscape\"\n");
   templates.push_back("[page]\nmargin_top = \"60 mm\"\nmargin_bottom = \"60 mm\"\nmargin_left = \"60 mm\"\nmargin_right = \"60 mm\"\n");
   templates.push_back("[page]\nmargin_top = \"5 mm\"\nmargin_bottom = \"5 mm\"\nmargin_left = \"5 mm\"\nmargin_right = \"5 mm\"\n");

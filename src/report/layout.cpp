@@ -310,9 +310,10 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
   const double head_h = static_cast<double>(head_lines) * lh + (any_unit ? lh_small : 0) + 2 * s.row_pad_mm;
   const auto draw_header = [&](bool continued) {
     if (!t.title.empty()) {
-      const double th = m.line_height_mm(s.h2) * 0.9;
-      P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title,
-             font{s.table_header.family, s.table_header.size_pt + 0.5, true});
+      const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
+      // At least the title's own line: a small heading2 font would put the header over it.
+      const double th = std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
+      P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title, tf);
       P.advance(th);
     }
     const double top = P.y();
@@ -396,8 +397,10 @@ void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
   const double lh = m.line_height_mm(s.table);
   if (!t.title.empty()) {
     P.need(m.line_height_mm(s.h2) + 2 * lh, id);
-    P.text(P.left(), P.y(), P.width(), t.title, font{s.table_header.family, s.table_header.size_pt + 0.5, true});
-    P.advance(m.line_height_mm(s.h2) * 0.9);
+    const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
+    P.text(P.left(), P.y(), P.width(), t.title, tf);
+    // At least the title's own line: a small heading2 font would put the rows over it.
+    P.advance(std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf)));
   }
   for (const auto& [k, v] : t.rows) {
     const auto kl = wrap(k, s.table_header, kw - 2 * s.cell_pad_mm, m);
@@ -459,10 +462,12 @@ std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const
   const auto outside = [&](double x0, double y0, double x1, double y1) {
     return x0 < -eps || y0 < -eps || x1 > g.width_mm + eps || y1 > g.height_mm + eps;
   };
-  for (const auto& pg : lo.pages)
+  for (const auto& pg : lo.pages) {
+    std::vector<std::pair<box, const placed_text*>> texts;  // the page's text boxes, for overlaps
     for (const auto& it : pg.items) {
       if (const auto* t = std::get_if<placed_text>(&it)) {
         const double w = std::max(0.0, m.width_mm(t->text, t->f)), h = m.line_height_mm(t->f);
+        if (w > 0) texts.push_back({box{t->x, t->y, w, h}, t});
         const bool running = t->y == hy || t->y == fy;  // the header and footer lines, in the margins
         const bool in_body = running || (t->y >= top - eps && t->y + h <= bottom + eps);
         if (outside(t->x, t->y, t->x + w, t->y + h) || !in_body)
@@ -478,6 +483,20 @@ std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const
           out.push_back(fmt::format("page {}: a figure", pg.number));
       }
     }
+    // Text printed over text: two boxes that overlap by more than half the smaller one's width
+    // and a fifth of its height (a unit over its neighbour's in a narrow column, the body over the
+    // footer, rows over a title).
+    for (std::size_t i = 0; i < texts.size(); ++i)
+      for (std::size_t j = i + 1; j < texts.size(); ++j) {
+        const box& a = texts[i].first;
+        const box& b = texts[j].first;
+        const double ox = std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x);
+        const double oy = std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y);
+        if (ox > 0.5 * std::min(a.w, b.w) && oy > 0.2 * std::min(a.h, b.h))
+          out.push_back(fmt::format("page {}: \"{}\" over \"{}\"", pg.number, texts[i].second->text.substr(0, 40),
+                                    texts[j].second->text.substr(0, 40)));
+      }
+  }
   return out;
 }
 
