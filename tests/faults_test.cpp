@@ -1147,7 +1147,7 @@ TEST_CASE("a staging folder swapped for a link while the dossier is written is n
   CHECK_FALSE(fs::is_symlink(out / "ex1-cylinder"));
 }
 
-TEST_CASE("design refuses to write through a link at out/<case>; dossier replaces the link and leaves its target alone") {
+TEST_CASE("design refuses to write through a link at out/<case>, and dossier replaces the link and leaves its target alone") {
   temp_dir t;
   const auto out = t.path / "out";
   const auto elsewhere = t.path / "elsewhere";

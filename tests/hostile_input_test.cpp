@@ -225,7 +225,7 @@ TEST_CASE("a catalogue family of more than 10 000 rows is refused at the first r
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
 
-TEST_CASE("a FIFO as the case file is read without blocking and refused; a FIFO in the output tree does not hang batch") {
+TEST_CASE("a FIFO as the case file that nobody writes is refused after 10 s, and a FIFO in the output tree does not hang batch") {
   temp_dir t;
   const auto fifo = t.path / "pipe.toml";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
@@ -233,8 +233,8 @@ TEST_CASE("a FIFO as the case file is read without blocking and refused; a FIFO 
   const auto r = run("design " + q(fifo) + " --out " + q(t.path / "out"));
   INFO(r.output);
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Contains(fifo.string() + ": the case file is empty"));
-  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+  CHECK_THAT(r.output, Contains(fifo.string() + ": the case file is not a regular file and gave no end of file within 10 s"));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
 
   // A first batch, then a FIFO in place of its inputs.sha256: the re-run renders the case again.
   const auto out = t.path / "out";

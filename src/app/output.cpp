@@ -186,6 +186,9 @@ void test_pause_before_publish() {
 
 void write_atomically(const std::string& root, const std::string& name, const std::vector<output_file>& files) {
   namespace fs = std::filesystem;
+  struct stat st {};
+  if (name.empty() && ::stat(root.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+    throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", root));
   const fd_holder rootfd(open_root(root));
   const std::string dir = name.empty() ? root : (fs::path(root) / name).string();
   int dirfd = rootfd.fd;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -47,19 +48,28 @@ std::string read_input_file(const std::string& path, const std::string& what, st
   std::string text;
   char buf[65536];
   for (;;) {
+    bool hung_up = false;
+    if (!regular) {
+      // Wait for data or the writer's close, at most until the deadline. A FIFO whose writer has not
+      // come yet reads as end of file, so a read is only tried once poll says there is something.
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      pollfd p{fd, POLLIN, 0};
+      const int r = left.count() > 0 ? ::poll(&p, 1, static_cast<int>(left.count())) : 0;
+      if (r < 0 && errno == EINTR) continue;
+      if (r == 0)
+        throw_input({path, 0, 0}, "", "",
+                    fmt::format("the {} is not a regular file and gave no end of file within {} s", what,
+                                timeout.count()));
+      hung_up = (p.revents & (POLLHUP | POLLERR)) != 0;
+    }
     const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n == 0) break;
+    if (n == 0) {
+      if (regular || hung_up) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));  // no writer yet
+      continue;
+    }
     if (n < 0) {
-      if (errno == EINTR) continue;
-      if (!regular && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-        pollfd p{fd, POLLIN, 0};
-        if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) == 0)
-          throw_input({path, 0, 0}, "", "",
-                      fmt::format("the {} is not a regular file and gave no end of file within {} s", what,
-                                  timeout.count()));
-        continue;
-      }
+      if (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK) continue;
       throw_input({path, 0, 0}, "", "", fmt::format("cannot read the {}: {}", what, std::strerror(errno)));
     }
     text.append(buf, static_cast<std::size_t>(n));
