@@ -225,6 +225,28 @@ TEST_CASE("a catalogue family of more than 10 000 rows is refused at the first r
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
 
+TEST_CASE("a dossier of more than 500 pages is refused before its pages are rendered") {
+  // 9 980 more pipes, under the row limit: the candidate tables alone fill some 590 pages.
+  temp_dir t;
+  const auto cat = catalogues_with(t.path, "pipes", [](std::string s) {
+    while (!s.empty() && s.back() == '\n') s.pop_back();
+    const std::string last = s.substr(s.rfind('\n') + 1);
+    const std::string tail = last.substr(last.find(','));
+    s += '\n';
+    for (int i = 0; i < 9980; ++i) s += "X" + std::to_string(i) + tail + "\n";
+    return s;
+  });
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out") +
+                     " --png-dpi 30");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("ex1-cylinder: the dossier would have "));
+  CHECK_THAT(r.output, Contains("pages; a dossier has at most 500 pages"));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
 TEST_CASE("a FIFO as the case file that nobody writes is refused after 10 s, and a FIFO in the output tree does not hang batch") {
   temp_dir t;
   const auto fifo = t.path / "pipe.toml";

@@ -121,8 +121,9 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
   // A hostile case or catalogue cannot make a dossier of thousands of pages: refused before rendering.
   if (lo.pages.size() > max_dossier_pages)
     throw_input({doc.meta.case_name.empty() ? std::string("dossier") : doc.meta.case_name, 0, 0}, "", "",
-                fmt::format("the dossier would have {} pages; a dossier has at most {} pages", lo.pages.size(),
-                            max_dossier_pages));
+                fmt::format("the dossier would have {} pages; a dossier has at most {} pages (its candidate "
+                            "tables list every row of the catalogues)",
+                            lo.pages.size(), max_dossier_pages));
   // Rendering is the cost (shaping text, rasterising and compressing PNG pages): the PDF, each
   // PNG page and each SVG figure is an independent task, run on the machine's cores. Each worker
   // has its own Pango measurer (Pango's font map is per thread); the output order is fixed, so the
