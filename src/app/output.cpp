@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <random>
@@ -147,6 +148,18 @@ int open_folder_at(int dirfd, const std::string& name, const std::string& shown)
   const int fd = ::openat(dirfd, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) throw output_error(fmt::format("cannot write into {}: {}", shown, not_a_folder(dirfd, name, errno)));
   return fd;
+}
+
+/// The process's umask, read without changing it: umask(2) sets it too, and another thread may
+/// create a file in between (batch writes cases on several threads).
+mode_t process_umask() {
+  static const mode_t mask = [] {
+    std::ifstream in("/proc/self/status");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::strtoul(line.c_str() + 6, nullptr, 8));
+    return static_cast<mode_t>(022);
+  }();
+  return mask;
 }
 
 void check_name(const std::string& name, const std::string& root) {
@@ -310,9 +323,7 @@ std::string replace_directory(const std::string& root, const std::string& name, 
       close_checked(out, shown);
     }
     // Others read the dossier as they could read the one before it.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::fchmod(stage.fd, 0777 & ~mask);
+    ::fchmod(stage.fd, 0777 & ~process_umask());
   } catch (...) {
     cleanup();
     throw;
