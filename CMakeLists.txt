@@ -43,11 +43,21 @@ if(HSTCAD_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# libFuzzer targets (clang only); scripts/fuzz builds and runs them. With HSTCAD_FUZZ every
+# module library is compiled with the fuzzers' coverage instrumentation and sanitizers, so that
+# fuzz/ links the libraries instead of compiling their sources again.
+option(HSTCAD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(HSTCAD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(HSTCAD_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=fuzzer-no-link ${HSTCAD_FUZZ_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The tool version and the directories a fresh checkout uses by default.
 set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 
 # One library per module; dependencies point one way:
-# core -> units -> catalogue -> casefile -> design -> losses -> review, dynamics -> report -> render -> app.
+# core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> report -> render -> app.
 add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp src/core/files.cpp)
 add_library(hstcad::core ALIAS hstcad_core)
 target_include_directories(hstcad_core PUBLIC src)
@@ -73,14 +83,15 @@ add_library(hstcad_losses src/losses/losses.cpp)
 add_library(hstcad::losses ALIAS hstcad_losses)
 target_link_libraries(hstcad_losses PUBLIC hstcad::design)
 
-add_library(hstcad_review src/review/review.cpp)
-add_library(hstcad::review ALIAS hstcad_review)
-target_link_libraries(hstcad_review PUBLIC hstcad::losses)
-
 add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
-  src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp)
+  src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen)
+
+# The review looks at everything computed before it: the design and losses, and the dynamics.
+add_library(hstcad_review src/review/review.cpp src/review/dynamics_review.cpp)
+add_library(hstcad::review ALIAS hstcad_review)
+target_link_libraries(hstcad_review PUBLIC hstcad::losses hstcad::dynamics)
 
 add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
   src/report/assemble.cpp src/report/compare.cpp)
@@ -92,7 +103,7 @@ add_library(hstcad::render ALIAS hstcad_render)
 target_link_libraries(hstcad_render PUBLIC hstcad::report PRIVATE PkgConfig::CAIRO)
 
 add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp
-  src/app/catalogue_cmd.cpp src/app/batch.cpp src/app/compare_cmd.cpp)
+  src/app/catalogue_cmd.cpp src/app/batch.cpp src/app/compare_cmd.cpp src/app/init_cmd.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
 target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hstcad_app PUBLIC
@@ -114,8 +125,6 @@ if(HSTCAD_BUILD_BENCH)
   endif()
 endif()
 
-# libFuzzer targets (clang only); scripts/fuzz builds and runs them.
-option(HSTCAD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(HSTCAD_FUZZ)
   add_subdirectory(fuzz)
 endif()

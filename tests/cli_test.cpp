@@ -2,9 +2,11 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -12,9 +14,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/strings.hpp"
 #include "support.hpp"
 
 using namespace hstcad::test;
+using Catch::Matchers::Contains;
 
 TEST_CASE("the version flag prints the tool version and the help flag the commands and exit codes") {
   const auto v = run("--version");
@@ -171,10 +175,219 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK(j["dynamics"]["runs"].size() == 10);
   CHECK(j["/dynamics/parameters/relief_setting_pa"_json_pointer].get<double>() == Approx(270e5));
   const std::string csv = read(dir / "transients.csv");
-  const std::string header = csv.substr(0, csv.find('\n'));
-  CHECK(std::count(header.begin(), header.end(), ',') == 30);
-  CHECK(header.rfind("t_s,u +10 % U_m / uncompensated: speed_rad_s,", 0) == 0);
-  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 1001);  // 1 s at 1 ms, both ends
+  CHECK(csv.substr(0, csv.find('\n')) ==
+        "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
+        "flow_deviation_m3_s,relief_open");
+  // Design 2's slowest pole has σ = ζ·ω_n = 0.104 × 8.24 = 0.857 1/s: six time constants are
+  // 7.0 s, rounded up to 10 s, which settles every run; 10 runs of 10 s at 1 ms, both ends.
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 10 * 10001);
+  CHECK(csv.find("\nu +10 % U_m,uncompensated,0,96,") != std::string::npos);  // Ω_0 = 6 × 16 rad/s (§5.2)
+}
+
+TEST_CASE("another tool reads results.json, losses.csv and transients.csv: strict CSV, numbers, the JSON schema") {
+  temp_dir out;
+  REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(out.path)).code == 0);
+  REQUIRE(run("simulate " + example("hst-design1.toml") + " --out " + q(out.path)).code == 0);
+  const auto ex1 = out.path / "ex1-cylinder", d1 = out.path / "hst-design1";
+  const auto r = read_as_another_tool({ex1 / "results.json", ex1 / "losses.csv", d1 / "results.json", d1 / "losses.csv",
+                                       d1 / "transients.csv"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto parsed = nlohmann::json::parse(r.out);
+  const auto num = [](const nlohmann::json& row, const char* column) { return std::stod(row[column].get<std::string>()); };
+
+  // results.json: the layout version and the case's date (examples/*.toml give 2026-12-14).
+  const auto j = nlohmann::json::parse(read(d1 / "results.json"));
+  CHECK(j["schema_version"] == 2);
+  CHECK(read(d1 / "results.json").rfind("{\n  \"schema_version\": 2,\n", 0) == 0);  // the first key
+  CHECK(j["/case/date"_json_pointer] == "2026-12-14");
+
+  // losses.csv of EX1: the thesis's valve loss P→A, 5.76551 bar at Q_p = 63 cm3/rev × 1450 rpm × 0.85,
+  // under an ASCII label.
+  const auto& losses = parsed[(ex1 / "losses.csv").string()]["rows"];
+  REQUIRE(losses.size() == 8);
+  CHECK(losses[2]["id"] == "valve_p_a");
+  CHECK(losses[2]["label"] == "directional valve P->A");
+  CHECK(num(losses[2], "flow_m3_s") == Approx(63e-6 * 1450 / 60 * 0.85).epsilon(1e-9));
+  CHECK(num(losses[2], "dp_pa") == Approx(5.76551e5).epsilon(1e-5));
+  CHECK(losses[2]["length_m"] == "");
+
+  // transients.csv of design 1: 10 runs at 1 ms, each from the operating point of Table 5.1:
+  // Ω_0 = 16 rad/s, P_0 = (M + B·Ω_0)/(D_m·η_m) with M 36 N·m, B 20 N·m·s/rad, D_m 298 cm3/rev,
+  // η_m 0.93; Q_0 = D_m·Ω_0/η_v with η_v 0.90. The relief valve holds P_set = 120 bar.
+  const double D_m = 298e-6 / (2 * 3.141592653589793), Omega_0 = 16, P_0 = (36 + 20 * 16) / (D_m * 0.93),
+               Q_0 = D_m * 16 / 0.90, P_set = 120e5;
+  CHECK(P_0 == Approx(80.708e5).epsilon(1e-4));
+  const auto& rows = parsed[(d1 / "transients.csv").string()]["rows"];
+  // Each run has round(duration/T) + 1 rows, its duration as results.json gives it.
+  std::map<std::pair<std::string, std::string>, int> expected;
+  std::size_t total = 0;
+  for (const auto& run : j["dynamics"]["runs"]) {
+    const int n = static_cast<int>(std::lround(run["duration_s"].get<double>() / 1e-3)) + 1;
+    expected[{run["name"], run["model"]}] = n;
+    total += static_cast<std::size_t>(n);
+  }
+  REQUIRE(expected.size() == 10);
+  REQUIRE(rows.size() == total);
+  std::map<std::pair<std::string, std::string>, int> samples;
+  int open = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    const int k = samples[{row["scenario"], row["model"]}]++;
+    INFO("row " << i + 2 << ": " << row.dump());
+    REQUIRE(num(row, "t_s") == Approx(k * 1e-3).margin(1e-12));
+    CHECK(num(row, "speed_rad_s") == Approx(Omega_0 + num(row, "speed_deviation_rad_s")).epsilon(1e-8));
+    CHECK(num(row, "pressure_pa") == Approx(P_0 + num(row, "pressure_deviation_pa")).epsilon(1e-8));
+    CHECK(num(row, "flow_m3_s") == Approx(Q_0 + num(row, "flow_deviation_m3_s")).epsilon(1e-8));
+    CHECK(num(row, "pressure_pa") <= P_set * (1 + 1e-8));
+    if (row["relief_open"] == "1") {
+      ++open;
+      CHECK(num(row, "pressure_pa") == Approx(P_set).epsilon(1e-8));
+    }
+    if (k == 0) {
+      CHECK(num(row, "speed_rad_s") == Omega_0);
+      CHECK(num(row, "pressure_pa") == Approx(P_0).epsilon(1e-8));
+      CHECK(num(row, "flow_m3_s") == Approx(Q_0).epsilon(1e-8));
+    }
+  }
+  CHECK(samples == expected);
+  CHECK(open > 0);  // the +20 % and +50 % steps reach the relief setting
+}
+
+TEST_CASE("the reader of the outputs refuses a ragged row, a formula cell and a results.json off the schema") {
+  // The checks of the test above can fail: tests/read_outputs.py on broken files.
+  temp_dir t;
+  REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(t.path)).code == 0);
+  const auto dir = t.path / "ex1-cylinder";
+  std::string losses = read(dir / "losses.csv");
+  const std::string header = losses.substr(0, losses.find('\n') + 1);
+  write(t.path / "losses.csv", losses + "suction,L1\n");
+  auto r = read_as_another_tool({t.path / "losses.csv"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("row 10: 2 cells, the header has 18"));
+  write(t.path / "losses.csv", header + "x,=1+1,1,,,,,,,,,,,,,,,0\n");
+  r = read_as_another_tool({t.path / "losses.csv"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("label: '=1+1' would run as a spreadsheet formula"));
+  write(t.path / "losses.csv", header + "x,y,fast,,,,,,,,,,,,,,,0\n");
+  r = read_as_another_tool({t.path / "losses.csv"});
+  CHECK_THAT(r.err, Catch::Matchers::Contains("flow_m3_s: 'fast' is not a number"));
+  std::string json = read(dir / "results.json");
+  write(t.path / "results.json", edit(json, "\"schema_version\": 2", "\"schema_version\": 1"));
+  r = read_as_another_tool({t.path / "results.json"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("/schema_version: 2 was expected"));
+}
+
+TEST_CASE("a scenario name that a spreadsheet would run as a formula is written as quoted text in transients.csv") {
+  temp_dir t;
+  const auto c = t.path / "formula.toml";
+  write(c, read(example("hst-design2.toml")) +
+               "\n[[dynamics.scenario]]\nname = \"=HYPERLINK(\\\"http://x\\\", \\\"y\\\")\"\ncurrent = \"-10 %\"\n"
+               "duration = \"0.01 s\"\nmodels = [\"compensated\"]\n");
+  const auto r = run("simulate " + q(c) + " --out " + q(t.path));
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const std::string csv = read(t.path / "formula" / "transients.csv");
+  CHECK(csv.find("\n\"'=HYPERLINK(\"\"http://x\"\", \"\"y\"\")\",compensated,0,") != std::string::npos);
+  const auto parsed = read_as_another_tool({t.path / "formula" / "transients.csv"});
+  INFO(parsed.err);
+  REQUIRE(parsed.code == 0);
+  const auto rows = nlohmann::json::parse(parsed.out)[(t.path / "formula" / "transients.csv").string()]["rows"];
+  REQUIRE(rows.size() == 11);  // 0.01 s at 1 ms, both ends
+  CHECK(rows[0]["scenario"] == "'=HYPERLINK(\"http://x\", \"y\")");
+}
+
+TEST_CASE("the case's project, designer, checker and revision fill the dossier's title block over the template's") {
+  temp_dir t;
+  const auto c = t.path / "titled.toml";
+  write(c, edit(read(example("ex1-cylinder.toml")), "job = \"EX1\"\n",
+                "job = \"EX1\"\nproject = \"Press line 4\"\ndesigner = \"A. Engineer\"\nchecker = \"B. Checker\"\n"));
+  const auto r = run("dossier " + q(c) + " " + example("ex1-cylinder.toml") + " --out " + q(t.path) + " --png-dpi 30");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const auto page1 = [&](const std::string& name) {
+    return sh("pdftotext -f 1 -l 1 " + q(t.path / name / "dossier.pdf") + " -").out;
+  };
+  const std::string titled = page1("titled"), plain = page1("ex1-cylinder");
+  // The case's values, and the template's revision where the case gives none.
+  for (const char* v : {"Press line 4", "A. Engineer", "B. Checker", "revision A"}) CHECK_THAT(titled, Contains(v));
+  CHECK_THAT(sh("pdfinfo " + q(t.path / "titled" / "dossier.pdf")).out, Contains("A. Engineer"));
+  // Without them, templates/default.toml's.
+  CHECK_THAT(plain, Contains("hstcad example cases"));
+  CHECK_FALSE(plain.find("A. Engineer") != std::string::npos);
+  const auto j = nlohmann::json::parse(read(t.path / "titled" / "results.json"));
+  CHECK(j["/case/designer"_json_pointer] == "A. Engineer");
+  CHECK(j["/case/revision"_json_pointer] == "");
+  // A bad entry is bad input: exit 1, file:line:column, nothing written.
+  write(c, edit(read(c), "designer = \"A. Engineer\"", "designer = \"\""));
+  const auto bad = run("dossier " + q(c) + " --out " + q(t.path / "bad"));
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.err, Contains(c.string() + ":9:12: case.designer: \"\": must not be empty or blank"));
+  CHECK_FALSE(fs::exists(t.path / "bad"));
+}
+
+TEST_CASE("init writes a case file that designs and simulates as written, and never overwrites without --force") {
+  temp_dir t;
+  // cylinder: to stdout and to a file, the same text; it is job EX1, so the thesis's pump pressure.
+  const auto out = run("init cylinder");
+  REQUIRE(out.code == 0);
+  CHECK_THAT(out.out, Contains("docs/case-format.md"));
+  const auto cyl = t.path / "cyl.toml";
+  const auto w = run("init cylinder " + q(cyl));
+  INFO(w.output);
+  REQUIRE(w.code == 0);
+  CHECK(read(cyl) == out.out);
+  const auto d = run("design " + q(cyl) + " --out " + q(t.path / "o"));
+  INFO(d.output);
+  REQUIRE(d.code == 0);
+  const auto jc = nlohmann::json::parse(read(t.path / "o" / "cyl" / "results.json"));
+  CHECK(jc["/design/actuator/id"_json_pointer] == "CYL-AB-100-70");
+  CHECK(jc["/losses/pump_pressure_pa"_json_pointer].get<double>() == Approx(96.84238e5).epsilon(1e-5));
+
+  // hst: simulates as written (Table 5.1 design 1: the thesis's pump and motor), one scenario of 2 s.
+  const auto hst = t.path / "sub" / "hst.toml";
+  REQUIRE(run("init hst " + q(hst)).code == 0);
+  const auto s = run("simulate " + q(hst) + " --out " + q(t.path / "o"));
+  INFO(s.output);
+  REQUIRE(s.code == 0);
+  const auto jh = nlohmann::json::parse(read(t.path / "o" / "hst" / "results.json"));
+  CHECK(jh["/design/actuator/id"_json_pointer] == "MR-298");
+  CHECK(jh["/design/pump/id"_json_pointer] == "PV-AX-SW-54.8");
+  CHECK(jh["/dynamics/runs"_json_pointer].size() == 2);
+  CHECK(jh["/dynamics/models/compensated/damping_ratio"_json_pointer].get<double>() == Approx(0.7).epsilon(1e-9));
+  const std::string tr = read(t.path / "o" / "hst" / "transients.csv");
+  CHECK(std::count(tr.begin(), tr.end(), '\n') == 1 + 2 * 2001);
+
+  // An existing file stays as it was without --force; with it, it is replaced.
+  write(cyl, "# mine\n");
+  const auto again = run("init hst " + q(cyl));
+  CHECK(again.code == 1);
+  CHECK_THAT(again.err, Contains(cyl.string() + ": the file exists; hstcad init does not overwrite it (use --force"));
+  CHECK(read(cyl) == "# mine\n");
+  REQUIRE(run("init hst " + q(cyl) + " --force").code == 0);
+  CHECK(read(cyl) == read(hst));
+  // A directory, an unknown kind: exit 1, nothing written.
+  const auto dir = run("init hst " + q(t.path / "sub"));
+  CHECK(dir.code == 1);
+  CHECK_THAT(dir.err, Contains("is a directory"));
+  const auto kind = run("init hts " + q(t.path / "x.toml"));
+  CHECK(kind.code == 1);
+  CHECK_THAT(kind.err, Contains("init: \"hts\": unknown kind of case; accepted: \"cylinder\" or \"hst\" (did you mean \"hst\"?)"));
+  CHECK_FALSE(fs::exists(t.path / "x.toml"));
+  for (const auto& e : fs::directory_iterator(t.path)) CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+}
+
+TEST_CASE("CSV text cells are quoted per RFC 4180 and kept from running as spreadsheet formulas") {
+  CHECK(hstcad::csv_text("u +10 % U_m") == "u +10 % U_m");
+  CHECK(hstcad::csv_text("") == "");
+  CHECK(hstcad::csv_text("a,b") == "\"a,b\"");
+  CHECK(hstcad::csv_text("say \"hi\"") == "\"say \"\"hi\"\"\"");
+  CHECK(hstcad::csv_text("two\nlines") == "\"two\nlines\"");
+  CHECK(hstcad::csv_text("cr\rinside") == "\"cr\rinside\"");
+  for (const char* f : {"=1+1", "+1", "-10 % U_m", "@SUM(A1)", "\tx", "\rx"})
+    CHECK(hstcad::csv_text(f) == "\"'" + std::string(f) + "\"");
+  CHECK(hstcad::csv_text("=HYPERLINK(\"http://x\")") == "\"'=HYPERLINK(\"\"http://x\"\")\"");
 }
 
 TEST_CASE("simulate refuses a cylinder case and a bad step size") {

@@ -440,7 +440,7 @@ TEST_CASE("a full disk during design or simulate exits 3 naming the file, keeps 
   l.file_size_limit = 64 << 10;
   check_write_failed(run(l), dir / "results.json", EFBIG, t.path, before);
 
-  // simulate: results.json and losses.csv fit under 256 KiB, transients.csv (1 MB) does not; the two
+  // simulate: results.json and losses.csv fit under 256 KiB, transients.csv (3 MB) does not; the two
   // whole temporaries are removed with the cut one.
   l.args[0] = "simulate";
   l.file_size_limit = 256 << 10;
@@ -452,7 +452,7 @@ TEST_CASE("a full disk during dossier exits 3 naming the file and keeps the prev
   const std::vector<std::string> args{"dossier", example("hst-design1.toml"), "--out", t.path.string(), "--png-dpi", "30"};
   REQUIRE(run(args).code == 0);
   const auto before = snapshot(t.path);
-  // results.json (120 kB) and losses.csv are written to the staging folder; transients.csv (1 MB) is cut.
+  // results.json (120 kB) and losses.csv are written to the staging folder; transients.csv (3 MB) is cut.
   launch l{args};
   l.file_size_limit = 512 << 10;
   check_write_failed(run(l), t.path / "hst-design1" / "transients.csv", EFBIG, t.path, before);
@@ -869,16 +869,19 @@ TEST_CASE("a step just below design 1's stability limit writes null metrics to r
   const std::string text = slurp(dir / "results.json");
   CHECK(non_finite_words(text).empty());
   const auto j = nlohmann::json::parse(text);
-  int unsettled = 0;
   for (const auto& run : j["dynamics"]["runs"]) {
     CHECK(run["step_size_s"].get<double>() == Approx(0.066));
     for (const auto& [state, m] : run["metrics"].items()) {
       INFO(run["name"] << " " << run["model"] << " " << state);
-      CHECK(m["settled"].get<bool>() != m["settling_time_s"].is_null());
-      unsettled += !m["settled"].get<bool>();
+      // A settling time exactly when settled, except for a state with no response at all.
+      CHECK((m["settled"].get<bool>() && !m["negligible"].get<bool>()) != m["settling_time_s"].is_null());
     }
   }
-  CHECK(unsettled > 0);  // the step is coarse enough that some signals never settle
+  // The step is too coarse for the oscillation: 2π/(13.25 rad/s × 0.066 s) = 7.2 samples per
+  // period of the uncompensated pair, fewer than 20.
+  bool coarse = false;
+  for (const auto& f : j["findings"]) coarse = coarse || f["code"] == "coarse-step-size";
+  CHECK(coarse);
   for (const char* csv : {"losses.csv", "transients.csv"}) {
     INFO(csv);
     CHECK(non_finite_words(slurp(dir / csv)).empty());
@@ -904,7 +907,7 @@ TEST_CASE("a dossier at a step just below the stability limit has no nan or inf 
   const auto dir = t.path / "o" / "hst-design1";
   const std::string pdf = pdf_text(dir / "dossier.pdf");
   CHECK_THAT(pdf, Catch::Matchers::Contains("0.066 s"));
-  CHECK_THAT(pdf, Catch::Matchers::Contains("not settled"));
+  CHECK_THAT(pdf, Catch::Matchers::Contains("samples per"));
   CHECK(non_finite_words(pdf).empty());
   for (const char* f : {"results.json", "losses.csv", "transients.csv"}) {
     INFO(f);
@@ -963,11 +966,15 @@ TEST_CASE("losses.csv and transients.csv write an empty cell for a value that is
   const std::string transients = hstcad::app::transients_csv(r.dyn);
   CHECK(non_finite_words(transients).empty());
   const auto t = lines(transients);
-  const auto row = split(t.at(2));  // t = T
+  const auto row = split(t.at(2));  // the first run at t = T
   REQUIRE(row.size() == split(t[0]).size());
-  CHECK(row[1].empty());   // speed
-  CHECK(row[2].empty());   // pressure
-  CHECK_FALSE(row[3].empty());  // flow
+  CHECK(row[2] == "0.001");
+  CHECK(row[3].empty());   // speed
+  CHECK(row[4].empty());   // pressure
+  CHECK_FALSE(row[5].empty());  // flow
+  CHECK(row[6].empty());   // speed deviation
+  CHECK(row[7].empty());   // pressure deviation
+  CHECK_FALSE(row[8].empty());  // flow deviation
 }
 
 // --- The dossier's date ---------------------------------------------------------------------------

@@ -281,7 +281,7 @@ TEST_CASE("index.csv cells a spreadsheet would read as formulas start with a quo
   INFO(r.output);
   REQUIRE(r.code == 0);
   const std::string csv = read(t.path / "out" / "index.csv");
-  CHECK_THAT(csv, Contains("\n'@SUM(1+1),written,"));
+  CHECK_THAT(csv, Contains("\n\"'@SUM(1+1)\",written,"));
   CHECK_THAT(csv, !Contains("\n@SUM"));
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 
@@ -75,7 +76,11 @@ TEST_CASE("a word longer than the width is broken and newlines are kept") {
   CHECK(lines[6] == "end");
   font mono = f;
   mono.monospace = true;
-  CHECK(wrap("a b c d e f g h i j k l m n o p", mono, 5, M).size() == 1);  // preformatted
+  CHECK(wrap("a b c d e f g h i j k l m n o p", mono, 100, M).size() == 1);  // preformatted: not at spaces
+  // A preformatted line wider than the page is broken where it must be, not run off the page.
+  const auto long_mono = wrap("a b c d e f g h i j k l m n o p", mono, 20, M);
+  CHECK(long_mono.size() == 3);  // 11 characters a line
+  for (const auto& l : long_mono) CHECK(M.width_mm(l, mono) <= 20 + 1e-9);
 }
 
 TEST_CASE("decimal points of a column line up") {
@@ -267,4 +272,124 @@ TEST_CASE("a relief line is drawn when the pressure reaches a quarter of the mar
   CHECK(relief_in_view(p, 39.6));
   p.lines.push_back({"compensated", {0, 1}, {0, std::nan("")}, 1, line_style::solid, 1});
   CHECK_FALSE(relief_in_view(p, 40));  // a NaN sample does not count as a large one
+}
+
+// --- Pages that read well --------------------------------------------------------------------------
+
+namespace {
+/// Lowest point of the body's text on a page [mm] (the running header and footer excluded), 0
+/// for a page without any.
+double text_bottom(const page& p, const text_measurer& m, const page_geometry& g) {
+  double b = 0;
+  for (const auto* t : texts(p))
+    if (t->y >= g.margin_top - 1e-9 && t->y < g.margin_top + g.text_h()) b = std::max(b, t->y + m.line_height_mm(t->f));
+  return b;
+}
+data_table rows_table(int n, const std::string& title = "t") {
+  data_table t;
+  t.title = title;
+  t.columns = {{"a", "", align::left, 1}, {"b", "", align::decimal, 1}};
+  for (int i = 0; i < n; ++i) t.rows.push_back({"row " + std::to_string(i), std::to_string(i) + ".5"});
+  return t;
+}
+}  // namespace
+
+TEST_CASE("a short note that would stand alone on a new page moves there with the table it follows") {
+  const page_geometry g;
+  const styles s;
+  // A filler paragraph, then a table that just fits on the rest of the page, then its note.
+  const double lh = M.line_height_mm(s.body);
+  for (int filler_lines = 30; filler_lines <= 60; filler_lines += 3) {
+    std::string filler;
+    for (int i = 0; i < filler_lines; ++i) filler += std::string(80, 'x') + "\n";
+    const auto doc = one_section({paragraph{filler, false, false}, rows_table(6),
+                                  note{"the note that belongs to the table", false}});
+    const auto lo = lay_out(doc, g, s, M);
+    INFO("filler lines " << filler_lines << ", pages " << lo.pages.size());
+    // Wherever the note lands, the table's last row is on the same page, and no page holds
+    // nothing but the note.
+    std::size_t note_page = 0, last_row_page = 0;
+    for (std::size_t i = 0; i < lo.pages.size(); ++i) {
+      for (const auto* t : texts(lo.pages[i])) {
+        if (t->text == "the note that belongs to the table") note_page = i;
+        if (t->text == "row 5") last_row_page = i;
+      }
+    }
+    CHECK(note_page == last_row_page);
+    (void)lh;
+  }
+}
+
+TEST_CASE("a table's continuation page is never nearly empty: rows move over from the page before") {
+  const page_geometry g;
+  const styles s;
+  for (int n = 40; n <= 80; ++n) {
+    const auto lo = lay_out(one_section({rows_table(n)}), g, s, M);
+    INFO(n << " rows on " << lo.pages.size() << " pages");
+    if (lo.pages.size() < 2) continue;
+    const page& last = lo.pages.back();
+    // The last page holds at least 30 % of the body, or every row of the table fits on it.
+    const double fill = (text_bottom(last, M, g) - g.margin_top) / g.text_h();
+    CHECK(fill >= 0.29);
+    // The page before keeps at least two rows of its own.
+    int before = 0;
+    for (const auto* t : texts(lo.pages[lo.pages.size() - 2])) before += t->text.rfind("row ", 0) == 0;
+    CHECK(before >= 2);
+  }
+}
+
+TEST_CASE("a short table that would break with a few rows over starts on the next page whole") {
+  const page_geometry g;
+  const styles s;
+  std::string filler;
+  for (int i = 0; i < 40; ++i) filler += std::string(80, 'x') + "\n";
+  kv_table kv;
+  kv.title = "rules";
+  for (int i = 0; i < 8; ++i) kv.rows.push_back({"key " + std::to_string(i), "value"});
+  for (int extra = 0; extra < 30; ++extra) {
+    std::string f = filler;
+    for (int i = 0; i < extra; ++i) f += "y\n";
+    const auto lo = lay_out(one_section({paragraph{f, false, false}, kv}), g, s, M);
+    INFO("extra lines " << extra);
+    // The title and all eight rows share one page.
+    std::size_t title_page = 99, first = 99, last = 0;
+    for (std::size_t i = 0; i < lo.pages.size(); ++i)
+      for (const auto* t : texts(lo.pages[i])) {
+        if (t->text == "rules") title_page = i;
+        if (t->text == "key 0") first = i;
+        if (t->text == "key 7") last = i;
+      }
+    CHECK(title_page == first);
+    CHECK(first == last);
+  }
+}
+
+TEST_CASE("decimal columns are wide enough for the widest integer and the widest fraction together") {
+  // "5234" and "77.1234" in one column need "5234.1234" once their points line up; with many
+  // such columns on the page, no cell may reach into its neighbour.
+  data_table t;
+  t.title = "index";
+  for (int c = 0; c < 9; ++c) t.columns.push_back({"c" + std::to_string(c), "", align::decimal, 1});
+  // Each row alternates the wide integer and the wide fraction, so neighbours differ.
+  for (int r = 0; r < 3; ++r) {
+    std::vector<std::string> row;
+    for (int c = 0; c < 9; ++c) row.push_back((c + r) % 2 ? "5234567" : r == 2 ? "-12.5" : "7.123456");
+    t.rows.push_back(row);
+  }
+  const styles s;
+  const auto lo = lay_out(one_section({t}), page_geometry{}, s, M);
+  REQUIRE(lo.pages.size() == 1);
+  std::map<long, std::vector<const placed_text*>> by_row;
+  for (const auto* x : texts(lo.pages[0]))
+    if (!x->text.empty() && (std::isdigit(static_cast<unsigned char>(x->text[0])) || x->text[0] == '-'))
+      by_row[std::lround(x->y * 100)].push_back(x);
+  REQUIRE(by_row.size() == 3);
+  for (auto& [y, cells] : by_row) {
+    std::sort(cells.begin(), cells.end(), [](auto* a, auto* b) { return a->x < b->x; });
+    REQUIRE(cells.size() == 9);
+    for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
+      INFO(cells[i]->text << " at " << cells[i]->x << " and " << cells[i + 1]->text << " at " << cells[i + 1]->x);
+      CHECK(cells[i]->x + M.width_mm(cells[i]->text, cells[i]->f) <= cells[i + 1]->x + 1e-9);
+    }
+  }
 }

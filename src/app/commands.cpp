@@ -12,6 +12,7 @@
 #include <thread>
 #include <ctime>
 #include <iostream>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -20,6 +21,7 @@
 #include "core/strings.hpp"
 #include "render/render.hpp"
 #include "report/assemble.hpp"
+#include "review/dynamics_review.hpp"
 #include "app/results.hpp"
 #include "app/summary.hpp"
 #include "units/units.hpp"
@@ -36,7 +38,7 @@ std::string default_templates() {
   return HSTCAD_SOURCE_TEMPLATES;
 }
 
-std::string json_text(const nlohmann::json& j) {
+std::string json_text(const nlohmann::ordered_json& j) {
   // Text from the inputs (a path, a catalogue cell) is checked to be UTF-8 where it is read; a
   // byte that is not is written as U+FFFD rather than ending the run.
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
@@ -71,11 +73,17 @@ dossier_case compute_case(const dossier_options& o) {
   dossier_case k;
   k.r = compute_design(o);
   const auto& c = k.r.input;
-  if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed)
+  if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
     k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
+    for (auto& f : review::review_dynamics(*k.dyn)) k.r.findings.push_back(std::move(f));
+  }
   check_utf8_path("--template", o.template_path);
   k.tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
   if (o.png_dpi) k.tpl.png_dpi = *o.png_dpi;
+  // The case's title block over the template's.
+  for (const auto& [from, to] : {std::pair{&c.project, &k.tpl.title.project}, std::pair{&c.designer, &k.tpl.title.designer},
+                                 std::pair{&c.checker, &k.tpl.title.checker}, std::pair{&c.revision, &k.tpl.title.revision}})
+    if (!from->empty()) *to = *from;
   k.date = dossier_date(c, k.tpl, o.date_today);
   k.case_sha256 = sha256_hex(c.text);
   for (const auto& f : k.r.lib.files) k.catalogue_sha256.emplace_back(f, sha256_file(f));
@@ -243,6 +251,7 @@ simulate_run compute_simulation(const simulate_options& o) {
     throw_input({d.input.path, 0, 0}, "case.circuit", "",
                 "the dynamic model (ch. IV) is of a closed-circuit HST with a motor; this case has none");
   r.dyn = dynamics::run_dynamics(d.input, d.d, d.losses, step);
+  for (auto& f : review::review_dynamics(r.dyn)) r.design.findings.push_back(std::move(f));
   return r;
 }
 
@@ -253,6 +262,10 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
                          {"losses.csv", losses_csv(r.design)},
                          {"transients.csv", transients_csv(r.dyn)}});
   out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
+  if (!r.design.findings.empty()) {
+    out << "\nFindings\n";
+    for (const auto& f : r.design.findings) out << fmt::format("  {:<8} {}\n", review::to_string(f.level), f.message);
+  }
   out << "\nwrote " << dir << "/results.json, losses.csv and transients.csv\n";
 }
 

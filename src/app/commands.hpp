@@ -115,7 +115,7 @@ void check_utf8_path(const std::string& option, const std::string& path);
 void check_out_root(const std::string& out);
 
 /// `j` as written to results.json: indented, a byte that is not UTF-8 replaced by U+FFFD.
-std::string json_text(const nlohmann::json& j);
+std::string json_text(const nlohmann::ordered_json& j);
 
 /// Reads, selects and tabulates; no output is written.
 design_run compute_design(const design_options& o);

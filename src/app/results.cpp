@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "core/strings.hpp"
+
 namespace hstcad::app {
 
 json number_or_null(const std::optional<double>& v) {
@@ -29,6 +31,13 @@ json num(double x) { return number_or_null(x); }
 void cell(std::string& row, double x) {
   row += ',';
   if (std::isfinite(x)) fmt::format_to(std::back_inserter(row), "{:.9g}", x);
+}
+
+/// A loss item's label in ASCII for losses.csv: "P→A" becomes "P->A", so that a spreadsheet that
+/// guesses a legacy encoding for a file without a byte-order mark shows it intact.
+std::string ascii_label(std::string label) {
+  for (std::size_t at; (at = label.find("→")) != std::string::npos;) label.replace(at, std::string("→").size(), "->");
+  return label;
 }
 
 json origin(const catalogue::row_origin& o) {
@@ -125,11 +134,17 @@ json results_json(const design_run& r) {
   const auto& c = r.input;
   const auto& d = r.d;
   json j;
+  j["schema_version"] = results_schema_version;
   j["tool"] = {{"name", "hstcad"}, {"version", HSTCAD_VERSION}};
   j["case"] = {{"name", c.name},
                {"path", c.path},
                {"title", c.title},
                {"job", c.job},
+               {"date", c.date.empty() ? json(nullptr) : json(c.date)},
+               {"project", c.project},
+               {"designer", c.designer},
+               {"checker", c.checker},
+               {"revision", c.revision},
                {"circuit", to_string(c.circuit)},
                {"actuator", to_string(c.actuator)},
                {"catalogues", r.lib.dir}};
@@ -294,15 +309,32 @@ json model_json(const dynamics::model_analysis& m) {
                         {"q", matrix_json(m.dm.Q)}}}};
 }
 
-json metrics_json(const dynamics::signal_metrics& m) {
-  return {{"peak", num(m.peak)},
-          {"peak_time_s", num(m.peak_time)},
-          {"final", num(m.final)},
-          {"steady_state", num(m.steady_state)},
+/// The metrics of one state; `u` is the state's SI unit as a key suffix ("rad_s", "pa", "m3_s").
+json metrics_json(const dynamics::signal_metrics& m, const std::string& u) {
+  const auto value = [&](double x) { return m.negligible ? json(nullptr) : num(x); };
+  return {{"peak_" + u, value(m.peak)},
+          {"peak_time_s", value(m.peak_time)},
+          {"final_" + u, num(m.final)},
+          {"steady_state_" + u, num(m.steady_state)},
+          {"reference_" + u, number_or_null(m.reference)},
+          {"reference_from", dynamics::to_string(m.reference_from)},
+          {"returns_to_zero", m.returns},
+          {"negligible", m.negligible},
           {"overshoot_pct", number_or_null(m.overshoot_pct)},
           {"rise_time_s", number_or_null(m.rise_time)},
           {"settled", m.settled},
-          {"settling_time_s", number_or_null(m.settling_time)}};
+          {"settling_time_s", number_or_null(m.settling_time)},
+          {"note", m.why.empty() ? json(nullptr) : json(m.why)}};
+}
+
+json limits_json(const std::vector<dynamics::limit_crossing>& v) {
+  json out = json::array();
+  for (const auto& x : v)
+    out.push_back({{"limit", dynamics::to_string(x.limit)},
+                   {"first_time_s", num(x.first_time)},
+                   {"extreme_si", num(x.extreme)},
+                   {"bound_si", num(x.bound)}});
+  return out;
 }
 
 }  // namespace
@@ -322,12 +354,16 @@ json dynamics_json(const dynamics::dynamics_result& r) {
                     {"step_current_a", num(run.du)},
                     {"step_torque_n_m", num(run.dm)},
                     {"duration_s", num(run.duration)},
+                    {"duration_given", run.duration_given},
                     {"step_size_s", num(run.tr.T)},
+                    {"settled", run.settled()},
+                    {"settles_within_s", number_or_null(run.settles_within)},
                     {"relief_energy_j", num(run.tr.relief_energy)},
                     {"relief_open_time_s", num(run.tr.relief_open_time)},
-                    {"metrics", {{"speed", metrics_json(run.speed)},
-                                 {"pressure", metrics_json(run.pressure)},
-                                 {"flow", metrics_json(run.flow)}}}});
+                    {"limits", limits_json(run.limits)},
+                    {"metrics", {{"speed", metrics_json(run.speed, "rad_s")},
+                                 {"pressure", metrics_json(run.pressure, "pa")},
+                                 {"flow", metrics_json(run.flow, "m3_s")}}}});
   json bulk = {{"oil_pa", num(s.beta_o)}, {"pipe_pa", num(s.beta_p)}, {"air_pa", num(s.beta_a)},
                {"air_fraction", num(s.air_fraction)}};
   return {{"parameters", params},
@@ -338,39 +374,39 @@ json dynamics_json(const dynamics::dynamics_result& r) {
           {"kp_tuned", s.K_p_tuned},
           {"target_damping", s.K_p_tuned ? num(s.target_damping) : json(nullptr)},
           {"operating_point", {{"speed_rad_s", num(s.op.Omega_0)}, {"pressure_pa", num(s.op.P_0)},
+                               {"flow_m3_s", num(s.op.Q_0)},
                                {"current_a", num(s.op.U_0)}, {"current_compensated_a", num(s.op.U_0c)}}},
+          {"pump_max_flow_m3_s", num(s.Q_pump_max)},
+          {"duration_cap_s", num(r.duration_cap)},
+          {"samples_per_period", number_or_null(r.samples_per_period)},
+          {"worst_overshoot_pct", {{"uncompensated", number_or_null(r.worst_overshoot_uncompensated)},
+                                   {"compensated", number_or_null(r.worst_overshoot_compensated)},
+                                   {"both", number_or_null(r.worst_overshoot)}}},
           {"models", {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
           {"runs", runs}};
 }
 
 std::string transients_csv(const dynamics::dynamics_result& r) {
-  // Column names from run names: keep them CSV-safe.
-  const auto safe = [](std::string x) {
-    for (auto& ch : x)
-      if (ch == ',' || ch == '"' || ch == '\n') ch = ' ';
-    return x;
-  };
-  std::string out = "t_s";
-  std::size_t n = 0;
-  double T = r.setup.T;
+  // One row per run and sample (long form): each run's operating point, then deviation and
+  // absolute value of each state.
+  const auto& op = r.setup.op;
+  std::string out =
+      "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
+      "flow_deviation_m3_s,relief_open\n";
   for (const auto& run : r.runs) {
-    const std::string base = safe(run.name) + " / " + run.model;
-    out += fmt::format(",{0}: speed_rad_s,{0}: pressure_pa,{0}: flow_m3_s", base);
-    n = std::max(n, run.tr.w.size());
-  }
-  out += '\n';
-  for (std::size_t k = 0; k < n; ++k) {
-    out += fmt::format("{:.6g}", static_cast<double>(k) * T);
-    for (const auto& run : r.runs) {
-      if (k < run.tr.w.size()) {
-        cell(out, run.tr.w[k]);
-        cell(out, run.tr.p[k]);
-        cell(out, run.tr.q[k]);
-      } else {
-        out += ",,,";
-      }
+    const std::string prefix = csv_text(run.name) + ',' + run.model + ',';
+    const auto& tr = run.tr;
+    for (std::size_t k = 0; k < tr.w.size(); ++k) {
+      out += prefix;
+      fmt::format_to(std::back_inserter(out), "{:.12g}", static_cast<double>(k) * tr.T);
+      cell(out, op.Omega_0 + tr.w[k]);
+      cell(out, op.P_0 + tr.p[k]);
+      cell(out, op.Q_0 + tr.q[k]);
+      cell(out, tr.w[k]);
+      cell(out, tr.p[k]);
+      cell(out, tr.q[k]);
+      out += k < tr.open.size() && tr.open[k] ? ",1\n" : ",0\n";
     }
-    out += '\n';
   }
   return out;
 }
@@ -380,7 +416,7 @@ std::string losses_csv(const design_run& r) {
       "id,label,flow_m3_s,length_m,t_joints,l_joints,inner_diameter_m,velocity_m_s,reynolds,regime,"
       "friction_factor,k_pipe,k_joints,k_contraction,k_expansion,coefficient_pa_s2_m6,dp_pa,return_side\n";
   for (const auto& it : r.losses.items) {
-    out += it.id + ',' + it.label;
+    out += csv_text(it.id) + ',' + csv_text(ascii_label(it.label));
     cell(out, it.Q);
     if (it.pipe) {
       cell(out, it.L);
@@ -388,7 +424,7 @@ std::string losses_csv(const design_run& r) {
       cell(out, it.d);
       cell(out, it.v);
       cell(out, it.Re);
-      out += ',' + losses::to_string(it.flow_regime);
+      out += ',' + csv_text(losses::to_string(it.flow_regime));
       for (const double x : {it.f, it.K_pipe, it.K_joints, it.K_contraction, it.K_expansion}) cell(out, x);
     } else {
       out += ",,,,,,,,,,,,";  // the twelve pipe-only columns

@@ -47,7 +47,15 @@ std::vector<std::string> wrap(std::string_view text, const font& f, double width
     const std::size_t nl = text.find('\n', start);
     const std::string_view para = text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
     if (f.monospace) {
-      out.emplace_back(para);  // preformatted: never wrapped
+      // Preformatted: never wrapped at spaces, but a line wider than the page is broken where it
+      // must be, so that it does not run off the page (a long comment in the case file).
+      if (para.empty() || m.width_mm(para, f) <= width_mm) {
+        out.emplace_back(para);
+      } else {
+        std::vector<std::string> pieces;
+        break_word(para, f, width_mm, m, pieces);
+        for (auto& piece : pieces) out.push_back(std::move(piece));
+      }
     } else {
       std::string line;
       std::size_t i = 0;
@@ -94,6 +102,13 @@ std::string_view fractional_part(std::string_view t) {
   return t.substr(i);  // ".50", ".5e-3", "" or a suffix such as " %"
 }
 
+/// Whether a cell reads as a number for decimal alignment: a digit first, after an optional sign.
+bool is_number_cell(std::string_view text) {
+  return !text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) ||
+                           ((text[0] == '-' || text[0] == '+') && text.size() > 1 &&
+                            std::isdigit(static_cast<unsigned char>(text[1]))));
+}
+
 double aligned_x(std::string_view text, align a, double w, double pad, double frac_w, const font& f,
                  const text_measurer& m) {
   switch (a) {
@@ -101,10 +116,7 @@ double aligned_x(std::string_view text, align a, double w, double pad, double fr
     case align::right: return w - pad - m.width_mm(text, f);
     case align::decimal: {
       const std::string_view frac = fractional_part(text);
-      const bool number = !text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) ||
-                                            ((text[0] == '-' || text[0] == '+') && text.size() > 1 &&
-                                             std::isdigit(static_cast<unsigned char>(text[1]))));
-      if (!number) return w - pad - m.width_mm(text, f);
+      if (!is_number_cell(text)) return w - pad - m.width_mm(text, f);
       const std::string_view int_part = text.substr(0, text.size() - frac.size());
       return w - pad - frac_w - m.width_mm(int_part, f);
     }
@@ -125,6 +137,8 @@ plot_text_metrics plot_metrics(const plot& p, const styles& s, const text_measur
   }
   tm.legend_w = any ? w + legend_swatch_mm + 2 * legend_pad_mm + legend_gap_mm : 0;
   for (const auto& mk : p.markers) tm.marker_label_w.push_back(m.width_mm(mk.label, s.small));
+  for (const auto& l : p.limits) tm.limit_label_w.push_back(m.width_mm(l.label, s.small));
+  for (const auto& sp : p.spans) tm.span_label_w.push_back(m.width_mm(sp.label, s.small));
   const auto widest = [&](const plot_geometry& g) {
     double r = 0;
     for (const auto& l : g.map.y.labels) r = std::max(r, m.width_mm(l, s.small));
@@ -156,6 +170,7 @@ class pager {
   double width() const { return g_.text_w(); }
   double bottom() const { return g_.margin_top + g_.text_h(); }
   double room() const { return bottom() - y_; }
+  double body_h() const { return g_.text_h(); }
   bool at_top() const { return y_ <= g_.margin_top + 1e-9; }
   void advance(double dy) { y_ += dy; }
   /// Starts a new page unless `h` fits (or the page is still empty).
@@ -167,6 +182,24 @@ class pager {
   }
   const text_measurer& m() const { return m_; }
   const styles& s() const { return s_; }
+
+  /// Where the layout stands: enough to undo every block laid after it (blocks only append items
+  /// to the last page, start new pages and add outline entries).
+  struct mark {
+    std::size_t pages = 0, items = 0, outline = 0;
+    double y = 0;
+  };
+  mark here() const {
+    return {out_.pages.size(), out_.pages.empty() ? 0 : out_.pages.back().items.size(), out_.outline.size(), y_};
+  }
+  void undo_to(const mark& k) {
+    out_.pages.resize(k.pages);
+    if (!out_.pages.empty()) out_.pages.back().items.resize(k.items);
+    out_.outline.resize(k.outline);
+    y_ = k.y;
+  }
+  std::size_t page_count() const { return out_.pages.size(); }
+  std::size_t items_on_page(std::size_t page) const { return out_.pages[page].items.size(); }
 
  private:
   const page_geometry& g_;
@@ -207,6 +240,37 @@ void lay_note(pager& P, const std::string& id, const note& n) {
   P.advance(h);
 }
 
+/// The rows before which a table breaks onto a new page, for rows of heights `row_h` [mm] with
+/// `room` left on the first page, pages of body height `body_h` and `repeat_h` repeated at the
+/// top of each continuation (title and header). A last page that would hold only a few rows
+/// (under 30 % of the body) takes more rows from the page before it, as long as that page
+/// keeps two, or the whole table moves when it fits on the new page: a continuation is never a
+/// near-empty page. A break before row 0 means the table starts on a new page.
+std::vector<std::size_t> plan_breaks(const std::vector<double>& row_h, double room, double body_h, double repeat_h) {
+  std::vector<std::size_t> breaks;
+  const double page_room = body_h - repeat_h;
+  for (std::size_t r = 0; r < row_h.size(); ++r) {
+    if (row_h[r] > room && !(r == 0 && breaks.empty() && room >= page_room)) {
+      breaks.push_back(r);
+      room = page_room;
+    }
+    room -= row_h[r];
+  }
+  if (!breaks.empty()) {
+    const std::size_t last = breaks.back();
+    const std::size_t page_start = breaks.size() > 1 ? breaks[breaks.size() - 2] : 0;
+    double rest = 0;
+    for (std::size_t r = last; r < row_h.size(); ++r) rest += row_h[r];
+    // A table that fits on one page may move whole; otherwise the page before keeps two rows.
+    const std::size_t lowest = breaks.size() == 1 && rest + (last > 0 ? row_h[0] : 0) <= page_room ? 0 : page_start + 2;
+    std::size_t b = last;
+    const double want = 0.3 * body_h - repeat_h;
+    while (rest < want && b > lowest && rest + row_h[b - 1] <= page_room) rest += row_h[--b];
+    breaks.back() = b;
+  }
+  return breaks;
+}
+
 /// The font of a table cell: bold in an emphasised row.
 font cell_font(const data_table& t, std::size_t row, const styles& s) {
   font f = s.table;
@@ -216,6 +280,26 @@ font cell_font(const data_table& t, std::size_t row, const styles& s) {
 
 /// Column widths: natural widths, then scaled to the text width by the columns' weights.
 /// `min_sum`, when not null, receives the width the columns need without breaking a word.
+/// The width the cells of a decimal-aligned column take once their points line up: the widest
+/// integer part plus the widest fractional part (a cell "5234" and a cell "77.1" need "5234.1"),
+/// or the widest cell that is not a number [mm].
+double decimal_column_width(const data_table& t, std::size_t c, const styles& s, const text_measurer& m) {
+  double int_w = 0, frac_w = 0, other = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (c >= t.rows[r].size()) continue;
+    const std::string_view text = t.rows[r][c];
+    const font f = cell_font(t, r, s);
+    const std::string_view frac = fractional_part(text);
+    if (is_number_cell(text)) {
+      int_w = std::max(int_w, m.width_mm(text.substr(0, text.size() - frac.size()), f));
+      frac_w = std::max(frac_w, m.width_mm(frac, f));
+    } else {
+      other = std::max(other, m.width_mm(text, f));
+    }
+  }
+  return std::max(int_w + frac_w, other);
+}
+
 std::vector<double> column_widths(const data_table& t, const styles& s, const text_measurer& m, double total,
                                   double* min_sum_out = nullptr) {
   const std::size_t n = t.columns.size();
@@ -224,6 +308,7 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
     nat[c] = std::max(m.width_mm(t.columns[c].header, s.table_header), m.width_mm(t.columns[c].unit, s.small));
     for (std::size_t r = 0; r < t.rows.size(); ++r)
       if (c < t.rows[r].size()) nat[c] = std::max(nat[c], m.width_mm(t.rows[r][c], cell_font(t, r, s)));
+    if (t.columns[c].how == align::decimal) nat[c] = std::max(nat[c], decimal_column_width(t, c, s, m));
     nat[c] += 2 * s.cell_pad_mm;
   }
   double sum = 0, wsum = 0;
@@ -259,6 +344,7 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
         need = std::max(need, t.columns[c].how == align::left ? longest_word(t.rows[r][c], f)
                                                               : m.width_mm(t.rows[r][c], f));
       }
+      if (t.columns[c].how == align::decimal) need = std::max(need, decimal_column_width(t, c, s, m));
       min_w[c] = std::min(nat[c], need + 2 * s.cell_pad_mm);
       min_sum += min_w[c];
     }
@@ -339,7 +425,9 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
     P.cur().items.push_back(placed_line{P.left(), P.y(), P.left() + P.width(), P.y(), 0.6, 0});
   };
 
-  const double title_h = t.title.empty() ? 0 : m.line_height_mm(s.h2) * 0.9;
+  // The title's line is at least its own font's: a small heading2 font would put the rows over it.
+  const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
+  const double title_h = t.title.empty() ? 0 : std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
   // Keep the header with at least the first row.
   std::vector<std::vector<std::string>> first_cells(n);
   std::size_t first_lines = 1;
@@ -349,10 +437,13 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
       first_lines = std::max(first_lines, first_cells[c].size());
     }
   P.need(title_h + head_h + static_cast<double>(first_lines) * lh + 2 * s.row_pad_mm, id);
-  draw_header(false);
+  // Every row's wrapped cells and height.
+  std::vector<std::vector<std::vector<std::string>>> all_cells(t.rows.size());
+  std::vector<double> row_h(t.rows.size());
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
-    std::vector<std::vector<std::string>> cells(n);
+    auto& cells = all_cells[r];
+    cells.resize(n);
     std::size_t lines = 1;
     const font rf = cell_font(t, r, s);
     for (std::size_t c = 0; c < n; ++c) {
@@ -362,8 +453,22 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
                                                  : std::vector<std::string>{txt};
       lines = std::max(lines, cells[c].size());
     }
-    const double h = static_cast<double>(lines) * lh + 2 * s.row_pad_mm;
-    if (h > P.room()) {
+    row_h[r] = static_cast<double>(lines) * lh + 2 * s.row_pad_mm;
+  }
+  std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
+  if (!breaks.empty() && breaks.front() == 0) {
+    if (!P.at_top()) P.new_page(id);
+    breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
+  }
+  draw_header(false);
+  std::size_t next_break = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& cells = all_cells[r];
+    const font rf = cell_font(t, r, s);
+    const double h = row_h[r];
+    const bool planned = next_break < breaks.size() && breaks[next_break] == r;
+    if (planned) ++next_break;
+    if (planned || h > P.room()) {
       P.new_page(id);
       draw_header(true);
     }
@@ -395,27 +500,45 @@ void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
   kw = std::min(kw + 2 * s.cell_pad_mm, 0.45 * P.width());
   const double vw = P.width() - kw;
   const double lh = m.line_height_mm(s.table);
-  if (!t.title.empty()) {
-    P.need(m.line_height_mm(s.h2) + 2 * lh, id);
-    const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
-    P.text(P.left(), P.y(), P.width(), t.title, tf);
-    // At least the title's own line: a small heading2 font would put the rows over it.
-    P.advance(std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf)));
-  }
+  const font& vf = t.mono_values ? s.mono : s.table;
+  std::vector<std::vector<std::string>> keys, values;
+  std::vector<double> row_h;
   for (const auto& [k, v] : t.rows) {
-    const auto kl = wrap(k, s.table_header, kw - 2 * s.cell_pad_mm, m);
-    const font& vf = t.mono_values ? s.mono : s.table;
-    const auto vl = wrap(v, vf, vw - 2 * s.cell_pad_mm, m);
-    const double h = static_cast<double>(std::max(kl.size(), vl.size())) * lh + 2 * s.row_pad_mm;
-    P.need(h, id);
+    keys.push_back(wrap(k, s.table_header, kw - 2 * s.cell_pad_mm, m));
+    values.push_back(wrap(v, vf, vw - 2 * s.cell_pad_mm, m));
+    row_h.push_back(static_cast<double>(std::max(keys.back().size(), values.back().size())) * lh + 2 * s.row_pad_mm);
+  }
+  // The title's line is at least its own font's: a small heading2 font would put the rows over it.
+  const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
+  const double title_h = t.title.empty() ? 0 : std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
+  if (!t.title.empty()) P.need(m.line_height_mm(s.h2) + 2 * lh, id);
+  std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
+  if (!breaks.empty() && breaks.front() == 0) {
+    if (!P.at_top()) P.new_page(id);
+    breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
+  }
+  if (!t.title.empty()) {
+    P.text(P.left(), P.y(), P.width(), t.title, tf);
+    P.advance(title_h);
+  }
+  std::size_t next_break = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const double h = row_h[r];
+    const bool planned = next_break < breaks.size() && breaks[next_break] == r;
+    if (planned) ++next_break;
+    if (planned) {
+      if (!P.at_top()) P.new_page(id);
+    } else {
+      P.need(h, id);
+    }
     const double top = P.y();
     double y = top + s.row_pad_mm;
-    for (const auto& l : kl) {
+    for (const auto& l : keys[r]) {
       P.text(P.left() + s.cell_pad_mm, y, kw - 2 * s.cell_pad_mm, l, s.table_header);
       y += lh;
     }
     y = top + s.row_pad_mm;
-    for (const auto& l : vl) {
+    for (const auto& l : values[r]) {
       P.text(P.left() + kw + s.cell_pad_mm, y, vw - 2 * s.cell_pad_mm, l, vf);
       y += lh;
     }
@@ -471,7 +594,8 @@ std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const
         const bool running = t->y == hy || t->y == fy;  // the header and footer lines, in the margins
         const bool in_body = running || (t->y >= top - eps && t->y + h <= bottom + eps);
         if (outside(t->x, t->y, t->x + w, t->y + h) || !in_body)
-          out.push_back(fmt::format("page {}: \"{}\"", pg.number, t->text.substr(0, 40)));
+          out.push_back(fmt::format("page {}: \"{}\" at x {:.1f} mm, y {:.1f} to {:.1f} mm (text area {:.1f} to {:.1f} mm)",
+                                    pg.number, t->text.substr(0, 40), t->x, t->y, t->y + h, top, bottom));
       } else if (const auto* r = std::get_if<placed_rect>(&it)) {
         if (outside(r->x, r->y, r->x + r->w, r->y + r->h)) out.push_back(fmt::format("page {}: a box", pg.number));
       } else if (const auto* l = std::get_if<placed_line>(&it)) {
@@ -512,10 +636,10 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
     P.new_page(sec.id);
     section_pages.emplace_back(sec.title, static_cast<int>(out.pages.size()));
     out.outline.push_back({sec.title, static_cast<int>(out.pages.size()), 1, P.y()});
-    bool first_block = true;
-    for (const auto& b : sec.blocks) {
-      if (!first_block && !std::holds_alternative<page_break>(b)) P.advance(s.block_gap_mm);
-      first_block = false;
+    // Lays block i (after the gap to the block before it).
+    const auto lay_block = [&](std::size_t i) {
+      const block& b = sec.blocks[i];
+      if (i > 0 && !std::holds_alternative<page_break>(b)) P.advance(s.block_gap_mm);
       if (const auto* h = std::get_if<heading>(&b)) {
         const font& f = h->level == 0 ? s.title : h->level == 1 ? s.h1 : s.h2;
         const double lh = m.line_height_mm(f);
@@ -553,6 +677,54 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
         slots.push_back({static_cast<int>(out.pages.size()), P.y()});
         P.advance(lh * static_cast<double>(n));
       }
+    };
+    // A short trailing block — a note or a small paragraph after a table, a figure or a
+    // paragraph — belongs to the block before it. Where the trailing blocks would stand alone at
+    // the top of a new page, that block (with its heading) moves to the new page with them; a
+    // block that spans pages is not moved.
+    const auto is_tail = [&](std::size_t i) {
+      const block& b = sec.blocks[i];
+      if (const auto* p = std::get_if<paragraph>(&b)) return p->small && !p->monospace;
+      return std::holds_alternative<note>(b);
+    };
+    const auto leads = [&](std::size_t i) {
+      const block& b = sec.blocks[i];
+      return std::holds_alternative<data_table>(b) || std::holds_alternative<figure>(b) ||
+             std::holds_alternative<kv_table>(b) || std::holds_alternative<paragraph>(b);
+    };
+    pager::mark heading_mark = P.here();
+    for (std::size_t i = 0; i < sec.blocks.size();) {
+      if (std::holds_alternative<heading>(sec.blocks[i])) heading_mark = P.here();
+      std::size_t tails_end = i + 1;
+      while (tails_end < sec.blocks.size() && is_tail(tails_end)) ++tails_end;
+      if (tails_end == i + 1 || !leads(i) || is_tail(i)) {
+        lay_block(i);
+        ++i;
+        continue;
+      }
+      const std::size_t start = i > 0 && std::holds_alternative<heading>(sec.blocks[i - 1]) ? i - 1 : i;
+      // The mark before the heading was taken when it was laid: redo it from there if needed.
+      const auto before_lead = start < i ? heading_mark : P.here();
+      const auto lead_mark = P.here();
+      lay_block(i);
+      const auto after_lead = P.here();
+      for (std::size_t j = i + 1; j < tails_end; ++j) lay_block(j);
+      // The trailing blocks ran onto a new page and fill little of it: move the lead there too,
+      // if that keeps them on one page; otherwise leave the first layout.
+      const bool lead_spans = after_lead.pages != lead_mark.pages;
+      const bool spilled = P.page_count() > after_lead.pages;
+      const double last_fill = P.y() - g.margin_top;
+      if (spilled && !lead_spans && last_fill < g.text_h() / 3 && !(before_lead.y <= g.margin_top + 1e-9)) {
+        P.undo_to(before_lead);
+        P.new_page(sec.id);
+        const std::size_t page = P.page_count();
+        for (std::size_t j = start; j < tails_end; ++j) lay_block(j);
+        if (P.page_count() != page) {  // still spills: the first layout was as good
+          P.undo_to(before_lead);
+          for (std::size_t j = start; j < tails_end; ++j) lay_block(j);
+        }
+      }
+      i = tails_end;
     }
   }
 

@@ -112,6 +112,8 @@ void label(raw_ticks& r, const std::string& unit) {
     // log10 of a value like 0.001 may land just beside the integer: settle on [1, 1000).
     while (e3 < 3 && largest / pow10i(3 * e3) >= 1000 * (1 - 1e-12)) ++e3;
     while (e3 > -4 && largest / pow10i(3 * e3) < 1 - 1e-12) --e3;
+    // Times read in seconds up to hours: no "ks" (a 1000 s run shows 0 … 1000 s).
+    if (unit == "s") e3 = std::min(e3, 0);
   }
   t.scale = pow10i(3 * e3);
   t.prefix = std::string(prefix_name(e3));
@@ -258,28 +260,69 @@ double estimated_width(const std::string& text, double text_h) {
   return 0.55 * text_h * static_cast<double>(code_points);
 }
 
-void place_marker_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
+double label_width(const std::vector<double>& measured, std::size_t i, const std::string& text, double h) {
+  return i < measured.size() && std::isfinite(measured[i]) ? std::max(0.0, measured[i]) : estimated_width(text, h);
+}
+
+/// Places every annotation of the plot with one collision check: limit labels first (they name
+/// what a dashed line is), then span labels, then marker labels. Each takes the first of its
+/// candidate boxes that lies inside the area and overlaps neither the legend nor a label placed
+/// before it; one that finds none is dropped.
+void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
   const box& area = g.area;
   const bool has_legend = g.legend.w > 0 && g.legend.h > 0;
   const double h = tm.text_h;
   const double gap = 1.2;
   std::vector<box> placed;
+  const auto fits = [&](const box& b) {
+    if (!within(area, b)) return false;
+    if (has_legend && b.overlaps(g.legend)) return false;
+    for (const box& o : placed)
+      if (b.overlaps(o)) return false;
+    return true;
+  };
+  const auto take = [&](const std::vector<box>& cands, const std::string& text, std::vector<plot_geometry::label_at>& to) {
+    for (const box& b : cands)
+      if (fits(b)) {
+        placed.push_back(b);
+        to.push_back({b.x, b.y, text});
+        return;
+      }
+  };
   g.marker_labels.clear();
-  g.marker_labels.reserve(p.markers.size());
+  g.limit_labels.clear();
+  g.span_labels.clear();
+
+  // Limit labels: just above the line at the right end, else below it, else at the left end.
+  for (std::size_t i = 0; i < p.limits.size(); ++i) {
+    const limit_line& l = p.limits[i];
+    if (l.label.empty() || !std::isfinite(l.y)) continue;
+    const double Y = g.map.py(l.y);
+    if (!std::isfinite(Y) || Y < area.y - 1e-9 || Y > area.y + area.h + 1e-9) continue;
+    const double w = label_width(tm.limit_label_w, i, l.label, h);
+    const double rx = area.x + area.w - 1.0 - w, lx = area.x + 1.0;
+    take({box{rx, Y - 0.3 - h, w, h}, box{rx, Y + 0.3, w, h}, box{lx + 8, Y - 0.3 - h, w, h},
+          box{lx + 8, Y + 0.3, w, h}},
+         l.label, g.limit_labels);
+  }
+  // Span labels: at the top or the bottom of the area, just right of where the span starts.
+  for (std::size_t i = 0; i < p.spans.size(); ++i) {
+    const span& sp = p.spans[i];
+    if (sp.label.empty() || !std::isfinite(sp.x0)) continue;
+    const double w = label_width(tm.span_label_w, i, sp.label, h);
+    const double X = std::clamp(g.map.px(sp.x0), area.x, area.x + area.w);
+    take({box{X + 0.8, area.y + 0.8, w, h}, box{X + 0.8, area.y + area.h - 0.8 - h, w, h},
+          box{X - 0.8 - w, area.y + 0.8, w, h}, box{X - 0.8 - w, area.y + area.h - 0.8 - h, w, h}},
+         sp.label, g.span_labels);
+  }
+  // Marker labels: right-above, left-above, right-below, left-below; then the same pushed into
+  // the area; then those moved clear of the legend.
   for (std::size_t i = 0; i < p.markers.size(); ++i) {
     const marker& mk = p.markers[i];
-    const double w = i < tm.marker_label_w.size() && std::isfinite(tm.marker_label_w[i])
-                         ? std::max(0.0, tm.marker_label_w[i])
-                         : estimated_width(mk.label, h);
-    double mx = finite_point(mk.x, mk.y) ? g.map.px(mk.x) : area.x;
-    double my = finite_point(mk.x, mk.y) ? g.map.py(mk.y) : area.y + area.h;
-    if (!std::isfinite(mx) || !std::isfinite(my)) {
-      mx = area.x;
-      my = area.y + area.h;
-    }
-
-    // Right-above, left-above, right-below, left-below; then the same pushed into the area;
-    // then those moved clear of the legend.
+    if (mk.label.empty() || !finite_point(mk.x, mk.y)) continue;
+    const double w = label_width(tm.marker_label_w, i, mk.label, h);
+    const double mx = g.map.px(mk.x), my = g.map.py(mk.y);
+    if (!std::isfinite(mx) || !std::isfinite(my)) continue;
     const std::array<box, 4> raw{box{mx + gap, my - gap - h, w, h}, box{mx - gap - w, my - gap - h, w, h},
                                  box{mx + gap, my + gap, w, h}, box{mx - gap - w, my + gap, w, h}};
     std::vector<box> cands(raw.begin(), raw.end());
@@ -293,30 +336,32 @@ void place_marker_labels(const plot& p, const plot_text_metrics& tm, plot_geomet
           cands.push_back(clamp_into(area, v));
       }
     }
-    auto fits = [&](const box& b, bool mind_labels) {
-      if (!within(area, b)) return false;
-      if (has_legend && b.overlaps(g.legend)) return false;
-      if (mind_labels)
-        for (const box& o : placed)
-          if (b.overlaps(o)) return false;
-      return true;
-    };
-    std::optional<box> chosen;
-    for (bool mind_labels : {true, false}) {
-      for (const box& b : cands)
-        if (fits(b, mind_labels)) {
-          chosen = b;
-          break;
-        }
-      if (chosen) break;
-    }
-    const box b = chosen ? *chosen : clamp_into(area, raw[0]);
-    placed.push_back(b);
-    g.marker_labels.push_back({b.x, b.y, mk.label});
+    take(cands, mk.label, g.marker_labels);
   }
 }
 
 }  // namespace
+
+ticks log_ticks(double min, double max) {
+  ticks t;
+  t.log = true;
+  if (!(min > 0) || !(max > 0) || !std::isfinite(min) || !std::isfinite(max)) min = 1, max = 10;
+  if (min > max) std::swap(min, max);
+  int k0 = static_cast<int>(std::floor(std::log10(min) + 1e-9)), k1 = static_cast<int>(std::ceil(std::log10(max) - 1e-9));
+  k0 = std::clamp(k0, -300, 300);
+  k1 = std::clamp(k1, -300, 300);
+  if (k1 <= k0) k1 = k0 + 1;
+  t.lo = pow10i(k0);
+  t.hi = pow10i(k1);
+  t.step = 10;
+  const int every = (k1 - k0 + 11) / 12;  // at most about 12 labelled decades
+  for (int k = k0; k <= k1; k += std::max(1, every)) {
+    t.values.push_back(pow10i(k));
+    t.labels.push_back(k >= -3 && k <= 3 ? tidy_number(fmt::format("{:.{}f}", pow10i(k), std::max(0, -k)))
+                                         : fmt::format("1e{}", k));
+  }
+  return t;
+}
 
 bool takes_prefix(const std::string& unit) {
   static constexpr std::array<std::string_view, 10> prefixable{"s", "m", "Pa", "N", "N*m",
@@ -379,27 +424,30 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
   g.area = box{left, top, std::max(1.0, right - left), std::max(1.0, bottom - top)};
 
   extent ex, ey;
+  // A log axis takes only positive values.
+  const auto usable = [&](double x, double y) { return finite_point(x, y) && (!p.x.log || x > 0) && (!p.y.log || y > 0); };
   for (const series& s : p.lines) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     for (std::size_t i = 0; i < n; ++i) {
-      if (!finite_point(s.x[i], s.y[i])) continue;
+      if (!usable(s.x[i], s.y[i])) continue;
       ex.add(s.x[i]);
       ey.add(s.y[i]);
     }
   }
-  for (const limit_line& l : p.limits) ey.add(l.y);
+  for (const limit_line& l : p.limits)
+    if (!p.y.log || l.y > 0) ey.add(l.y);
   for (const marker& mk : p.markers) {
-    if (!finite_point(mk.x, mk.y)) continue;
+    if (!usable(mk.x, mk.y)) continue;
     ex.add(mk.x);
     ey.add(mk.y);
   }
   const auto [xlo, xhi] = axis_range(ex, p.x, 0.0);
-  const auto [ylo, yhi] = axis_range(ey, p.y, 0.05);
+  const auto [ylo, yhi] = axis_range(ey, p.y, p.y.log ? 0.0 : 0.05);
 
   auto remap = [&] {
     g.map.area = g.area;
-    g.map.x = nice_ticks(xlo, xhi, max_ticks_for(g.area.w, 18), p.x.unit);
-    g.map.y = nice_ticks(ylo, yhi, max_ticks_for(g.area.h, 12), p.y.unit);
+    g.map.x = p.x.log ? log_ticks(xlo, xhi) : nice_ticks(xlo, xhi, max_ticks_for(g.area.w, 18), p.x.unit);
+    g.map.y = p.y.log ? log_ticks(ylo, yhi) : nice_ticks(ylo, yhi, max_ticks_for(g.area.h, 12), p.y.unit);
   };
   remap();
 
@@ -439,8 +487,33 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
     }
   }
 
-  place_marker_labels(p, tm, g);
+  place_labels(p, tm, g);
   return g;
+}
+
+std::vector<std::size_t> decimate_minmax(const std::vector<double>& y, std::size_t buckets) {
+  const std::size_t n = y.size();
+  std::vector<std::size_t> out;
+  if (buckets == 0 || n <= 2 * buckets + 2) {
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = i;
+    return out;
+  }
+  out.reserve(2 * buckets + 2);
+  out.push_back(0);
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t lo = 1 + b * (n - 2) / buckets, hi = 1 + (b + 1) * (n - 2) / buckets;  // [lo, hi)
+    if (lo >= hi) continue;
+    std::size_t imin = lo, imax = lo;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (y[i] < y[imin]) imin = i;
+      if (y[i] > y[imax]) imax = i;
+    }
+    out.push_back(std::min(imin, imax));
+    if (imin != imax) out.push_back(std::max(imin, imax));
+  }
+  out.push_back(n - 1);
+  return out;
 }
 
 std::vector<std::size_t> simplify_polyline(const std::vector<point>& pts, double tol) {

@@ -3,6 +3,7 @@
 // where the legend and the marker labels go so that they do not cover the data.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -25,14 +26,20 @@ struct ticks {
   std::vector<std::string> labels;  ///< tick labels, already divided by `scale`
   double scale = 1;            ///< labels show value/scale
   std::string prefix;          ///< engineering prefix of the unit for `scale` ("m", "k", "M", "" ...)
+  bool log = false;            ///< logarithmic: lo, hi and values are decades, mapped by log10
 };
 
 /// Nice ticks covering [min, max] with at most `max_ticks` ticks (at least 2). A degenerate
 /// range (min == max) is widened around the value; a range that includes 0 keeps 0 a tick. The
 /// prefix is chosen so that tick labels lie within [0.1, 1000) where possible: 0.002 s shows as
-/// "2" with prefix "m". Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
+/// "2" with prefix "m"; seconds take none above 1 ("ks" reads badly). Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
 /// keep scale 1.
 ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit);
+
+/// Decade ticks covering [min, max] (both > 0; otherwise 1 … 10) for a logarithmic axis: lo and
+/// hi are the decades around the data, labelled 0.001 … 1000 in plain figures and 1e-4, 1e4 …
+/// beyond.
+ticks log_ticks(double min, double max);
 
 /// Whether an engineering prefix may be put in front of `unit` ("s", "Pa", "m", "N*m", "W", "J"
 /// do; "bar", "rpm", "L/min", "rad/s", "%", "-" and "" do not).
@@ -45,8 +52,13 @@ std::string axis_title(const axis& a, const ticks& t);
 struct mapping {
   box area;
   ticks x, y;
-  double px(double xv) const { return area.x + (xv - x.lo) / (x.hi - x.lo) * area.w; }
-  double py(double yv) const { return area.y + area.h - (yv - y.lo) / (y.hi - y.lo) * area.h; }
+  double px(double xv) const { return area.x + frac(x, xv) * area.w; }
+  double py(double yv) const { return area.y + area.h - frac(y, yv) * area.h; }
+  /// Where v lies between t.lo (0) and t.hi (1); on a log axis in log10, NaN for v ≤ 0 there.
+  static double frac(const ticks& t, double v) {
+    if (t.log) return (std::log10(v) - std::log10(t.lo)) / (std::log10(t.hi) - std::log10(t.lo));
+    return (v - t.lo) / (t.hi - t.lo);
+  }
 };
 
 /// Where each part of a laid-out plot goes, all in mm on the page.
@@ -61,7 +73,11 @@ struct plot_geometry {
     double x = 0, y = 0;  ///< top-left of the label text
     std::string text;
   };
+  /// Placed labels, none overlapping another, the legend or the area's edge. A label that
+  /// finds no free place is dropped (its marker or line stays), never overprinted.
   std::vector<label_at> marker_labels;
+  std::vector<label_at> limit_labels;  ///< one per limit line that has a label and is in view
+  std::vector<label_at> span_labels;
 };
 
 /// Sizes the renderer's text needs, so that the layout can reserve room for it.
@@ -72,6 +88,8 @@ struct plot_text_metrics {
   double legend_entry_h = 3.6;  ///< height of one legend entry [mm]
   /// Width of a marker label; the renderer fills this in from its measurer.
   std::vector<double> marker_label_w;
+  std::vector<double> limit_label_w;  ///< likewise for the limit lines' labels
+  std::vector<double> span_label_w;   ///< and the spans' labels
 };
 
 /// Lays out a plot in `frame`: axes, data area, ticks, and a legend placed in the inside corner
@@ -85,6 +103,13 @@ std::size_t points_inside(const plot& p, const mapping& m, const box& b);
 struct point {
   double x = 0, y = 0;
 };
+
+/// The indices of the samples of y to plot when there are more than 2·buckets + 2: the first and
+/// the last, and in each of `buckets` equal stretches of the index range its smallest and its
+/// largest sample, in index order. The envelope of the signal and every extreme survive; a
+/// 1e6-sample run over a 170 mm plot keeps 4002 points (one bucket per 0.085 mm), which no printer
+/// tells from the original. Fewer samples are all kept.
+std::vector<std::size_t> decimate_minmax(const std::vector<double>& y, std::size_t buckets);
 
 /// Ramer–Douglas–Peucker: the indices of the points of `pts` to keep so that no dropped point
 /// lies farther than `tol` [mm] from the kept polyline. The first and last points are kept. A
