@@ -76,7 +76,11 @@ TEST_CASE("a word longer than the width is broken and newlines are kept") {
   CHECK(lines[6] == "end");
   font mono = f;
   mono.monospace = true;
-  CHECK(wrap("a b c d e f g h i j k l m n o p", mono, 5, M).size() == 1);  // preformatted
+  CHECK(wrap("a b c d e f g h i j k l m n o p", mono, 100, M).size() == 1);  // preformatted: not at spaces
+  // A preformatted line wider than the page is broken where it must be, not run off the page.
+  const auto long_mono = wrap("a b c d e f g h i j k l m n o p", mono, 20, M);
+  CHECK(long_mono.size() == 3);  // 11 characters a line
+  for (const auto& l : long_mono) CHECK(M.width_mm(l, mono) <= 20 + 1e-9);
 }
 
 TEST_CASE("decimal points of a column line up") {

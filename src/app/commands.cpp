@@ -11,12 +11,14 @@
 #include <functional>
 #include <thread>
 #include <ctime>
+#include <iostream>
 #include <utility>
 
 #include <fmt/format.h>
 
 #include "app/output.hpp"
 #include "core/sha256.hpp"
+#include "core/strings.hpp"
 #include "render/render.hpp"
 #include "report/assemble.hpp"
 #include "review/dynamics_review.hpp"
@@ -34,6 +36,12 @@ std::string default_catalogues() {
 std::string default_templates() {
   if (const char* env = std::getenv("HSTCAD_TEMPLATES"); env && *env) return env;
   return HSTCAD_SOURCE_TEMPLATES;
+}
+
+std::string json_text(const nlohmann::ordered_json& j) {
+  // Text from the inputs (a path, a catalogue cell) is checked to be UTF-8 where it is read; a
+  // byte that is not is written as U+FFFD rather than ending the run.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 namespace {
@@ -69,6 +77,7 @@ dossier_case compute_case(const dossier_options& o) {
     k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
     for (auto& f : review::review_dynamics(*k.dyn)) k.r.findings.push_back(std::move(f));
   }
+  check_utf8_path("--template", o.template_path);
   k.tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
   if (o.png_dpi) k.tpl.png_dpi = *o.png_dpi;
   // The case's title block over the template's.
@@ -110,6 +119,19 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
   }
   const render::pango_measurer& m = *m_holder;
   const report::laid_out lo = report::lay_out(doc, tpl.page, tpl.style, m);
+  // Fonts and margins at the extremes of their ranges can push the header above the page or the
+  // body into the footer: such a template is refused, not printed.
+  if (const auto bad = report::outside_page(lo, tpl.style, m); !bad.empty())
+    throw_input({tpl.files.back(), 0, 0}, "", "",
+                fmt::format("with this template's fonts and margins, {} words or boxes of the dossier fall outside "
+                            "the page or the text area (first: {}); choose smaller fonts or other margins",
+                            bad.size(), bad.front()));
+  // A hostile case or catalogue cannot make a dossier of thousands of pages: refused before rendering.
+  if (lo.pages.size() > max_dossier_pages)
+    throw_input({doc.meta.case_name.empty() ? std::string("dossier") : doc.meta.case_name, 0, 0}, "", "",
+                fmt::format("the dossier would have {} pages; a dossier has at most {} pages (its candidate "
+                            "tables list every row of the catalogues)",
+                            lo.pages.size(), max_dossier_pages));
   // Rendering is the cost (shaping text, rasterising and compressing PNG pages): the PDF, each
   // PNG page and each SVG figure is an independent task, run on the machine's cores. Each worker
   // has its own Pango measurer (Pango's font map is per thread); the output order is fixed, so the
@@ -158,7 +180,7 @@ dossier_files compute_dossier(const dossier_options& o) {
   const report::document doc = report::assemble(input_of(k), k.tpl);
   dossier_files out;
   out.case_name = k.r.input.name;
-  out.files.emplace_back("results.json", results_json(k.r, k.dyn ? &*k.dyn : nullptr).dump(2) + "\n");
+  out.files.emplace_back("results.json", json_text(results_json(k.r, k.dyn ? &*k.dyn : nullptr)));
   out.files.emplace_back("losses.csv", losses_csv(k.r));
   if (k.dyn) {
     out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
@@ -172,14 +194,37 @@ void write_dossier(const std::string& out_root, const dossier_files& d, std::ost
   const std::string dir = (std::filesystem::path(out_root) / d.case_name).string();
   std::vector<output_file> files;
   for (const auto& [name, bytes] : d.files) files.push_back({name, bytes});
-  replace_directory(dir, files);
+  if (const std::string warning = replace_directory(out_root, d.case_name, files); !warning.empty())
+    std::cerr << "hstcad: warning: " << warning << '\n';
   out << "wrote " << dir << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "
       << files.size() - d.pages - 1 << " more files\n";
 }
 
 void run_dossier(const dossier_options& o, std::ostream& out) { write_dossier(o.out, compute_dossier(o), out); }
 
+void check_case_name(const std::string& case_path) {
+  const std::string name = std::filesystem::path(case_path).stem().string();
+  if (const std::string why = why_not_plain_name(name); !why.empty())
+    throw_input({case_path, 0, 0}, "", "",
+                fmt::format("the case's name \"{}\" (the file name without .toml) names its folder under --out; {}",
+                            printable(name), why));
+}
+
+void check_utf8_path(const std::string& option, const std::string& path) {
+  if (first_invalid_utf8(path) != std::string::npos)
+    throw_input({"command line", 0, 0}, option, "\"" + printable(path) + "\"",
+                "the path is not valid UTF-8; hstcad writes the paths of its inputs into results.json and the dossier");
+}
+
+void check_out_root(const std::string& out) {
+  if (out.empty()) throw_input({"command line", 0, 0}, "--out", "\"\"", "the output root must name a folder");
+}
+
 design_run compute_design(const design_options& o) {
+  check_out_root(o.out);
+  check_utf8_path("case file", o.case_path);
+  check_utf8_path("--catalogues", o.catalogues);
+  check_case_name(o.case_path);
   design_run r;
   r.input = read_case(o.case_path);
   if (o.sweep) r.input.sweep = parse_viscosity_sweep(*o.sweep, {"command line", 0, 0}, "--viscosity-sweep");
@@ -201,8 +246,8 @@ simulate_run compute_simulation(const simulate_options& o) {
     } catch (const units::parse_error& e) {
       throw_input({"command line", 0, 0}, "--step", "\"" + *o.step + "\"", e.what());
     }
-    if (!(*step > 0) || *step > 1)
-      throw_input({"command line", 0, 0}, "--step", "\"" + *o.step + "\"", "must lie in (0 s, 1 s]");
+    if (!(*step >= 1e-6) || *step > 1)
+      throw_input({"command line", 0, 0}, "--step", "\"" + *o.step + "\"", "must lie in [1 us, 1 s]");
   }
   const auto& d = r.design;
   if (d.input.actuator != actuator_kind::motor || d.input.circuit != circuit_kind::closed)
@@ -216,14 +261,15 @@ simulate_run compute_simulation(const simulate_options& o) {
 void run_simulate(const simulate_options& o, std::ostream& out) {
   const simulate_run r = compute_simulation(o);
   const std::string dir = (std::filesystem::path(o.out) / r.design.input.name).string();
-  write_atomically(dir, {{"results.json", results_json(r.design, &r.dyn).dump(2) + "\n"},
+  write_atomically(o.out, r.design.input.name, {{"results.json", json_text(results_json(r.design, &r.dyn))},
                          {"losses.csv", losses_csv(r.design)},
                          {"transients.csv", transients_csv(r.dyn)},
                          {"frequency_response.csv", frequency_response_csv(r.dyn)}});
-  out << dynamics_summary(r.dyn);
+  out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
   if (!r.design.findings.empty()) {
     out << "\nFindings\n";
-    for (const auto& f : r.design.findings) out << fmt::format("  {:<8} {}\n", review::to_string(f.level), f.message);
+    for (const auto& f : r.design.findings)
+      out << printable(fmt::format("  {:<8} {}\n", review::to_string(f.level), f.message));
   }
   out << "\nwrote " << dir << "/results.json, losses.csv, transients.csv and frequency_response.csv\n";
 }
@@ -231,8 +277,8 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
 void run_design(const design_options& o, std::ostream& out) {
   const design_run r = compute_design(o);
   const std::string dir = (std::filesystem::path(o.out) / r.input.name).string();
-  write_atomically(dir, {{"results.json", results_json(r).dump(2) + "\n"}, {"losses.csv", losses_csv(r)}});
-  out << design_summary(r);
+  write_atomically(o.out, r.input.name, {{"results.json", json_text(results_json(r))}, {"losses.csv", losses_csv(r)}});
+  out << printable(design_summary(r));  // catalogue ids and titles may hold ESC, BEL
   out << "\nwrote " << dir << "/results.json and " << dir << "/losses.csv\n";
 }
 

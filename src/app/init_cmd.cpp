@@ -204,7 +204,7 @@ void run_init(const init_options& o, std::ostream& out) {
   if (fs::exists(fs::symlink_status(path, ec)) && !o.force)
     throw_input({o.file, 0, 0}, "", "", "the file exists; hstcad init does not overwrite it (use --force to replace it)");
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  write_atomically(dir.string(), {{path.filename().string(), text}});
+  write_atomically(dir.string(), "", {{path.filename().string(), text}});
   out << "wrote " << o.file << " (" << o.kind << " case); next: hstcad design " << o.file << "\n";
 }
 

@@ -47,7 +47,15 @@ std::vector<std::string> wrap(std::string_view text, const font& f, double width
     const std::size_t nl = text.find('\n', start);
     const std::string_view para = text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
     if (f.monospace) {
-      out.emplace_back(para);  // preformatted: never wrapped
+      // Preformatted: never wrapped at spaces, but a line wider than the page is broken where it
+      // must be, so that it does not run off the page (a long comment in the case file).
+      if (para.empty() || m.width_mm(para, f) <= width_mm) {
+        out.emplace_back(para);
+      } else {
+        std::vector<std::string> pieces;
+        break_word(para, f, width_mm, m, pieces);
+        for (auto& piece : pieces) out.push_back(std::move(piece));
+      }
     } else {
       std::string line;
       std::size_t i = 0;
@@ -388,9 +396,10 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
   const double head_h = static_cast<double>(head_lines) * lh + (any_unit ? lh_small : 0) + 2 * s.row_pad_mm;
   const auto draw_header = [&](bool continued) {
     if (!t.title.empty()) {
-      const double th = m.line_height_mm(s.h2) * 0.9;
-      P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title,
-             font{s.table_header.family, s.table_header.size_pt + 0.5, true});
+      const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
+      // At least the title's own line: a small heading2 font would put the header over it.
+      const double th = std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
+      P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title, tf);
       P.advance(th);
     }
     const double top = P.y();
@@ -416,7 +425,9 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
     P.cur().items.push_back(placed_line{P.left(), P.y(), P.left() + P.width(), P.y(), 0.6, 0});
   };
 
-  const double title_h = t.title.empty() ? 0 : m.line_height_mm(s.h2) * 0.9;
+  // The title's line is at least its own font's: a small heading2 font would put the rows over it.
+  const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
+  const double title_h = t.title.empty() ? 0 : std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
   // Keep the header with at least the first row.
   std::vector<std::vector<std::string>> first_cells(n);
   std::size_t first_lines = 1;
@@ -497,7 +508,9 @@ void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
     values.push_back(wrap(v, vf, vw - 2 * s.cell_pad_mm, m));
     row_h.push_back(static_cast<double>(std::max(keys.back().size(), values.back().size())) * lh + 2 * s.row_pad_mm);
   }
-  const double title_h = t.title.empty() ? 0 : m.line_height_mm(s.h2) * 0.9;
+  // The title's line is at least its own font's: a small heading2 font would put the rows over it.
+  const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
+  const double title_h = t.title.empty() ? 0 : std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
   if (!t.title.empty()) P.need(m.line_height_mm(s.h2) + 2 * lh, id);
   std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
   if (!breaks.empty() && breaks.front() == 0) {
@@ -505,7 +518,7 @@ void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
     breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
   }
   if (!t.title.empty()) {
-    P.text(P.left(), P.y(), P.width(), t.title, font{s.table_header.family, s.table_header.size_pt + 0.5, true});
+    P.text(P.left(), P.y(), P.width(), t.title, tf);
     P.advance(title_h);
   }
   std::size_t next_break = 0;
@@ -551,6 +564,65 @@ void lay_figure(pager& P, const std::string& id, const figure& f) {
 }
 
 }  // namespace
+
+double header_y(const page_geometry& g, const styles& s, const text_measurer& m) {
+  return g.margin_top - g.header_gap - m.line_height_mm(s.small);
+}
+
+double footer_y(const page_geometry& g, const styles& s, const text_measurer& m) {
+  // Below the text area whatever the size of the small font: a large one would otherwise pull the
+  // footer up into the body.
+  const double bottom = g.margin_top + g.text_h();
+  return std::max(bottom + g.footer_gap - m.line_height_mm(s.small), bottom + 2.0);
+}
+
+std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const text_measurer& m) {
+  const auto& g = lo.geometry;
+  constexpr double eps = 0.05;  // [mm]
+  const double hy = header_y(g, s, m), fy = footer_y(g, s, m);
+  const double top = g.margin_top, bottom = g.margin_top + g.text_h();
+  std::vector<std::string> out;
+  const auto outside = [&](double x0, double y0, double x1, double y1) {
+    return x0 < -eps || y0 < -eps || x1 > g.width_mm + eps || y1 > g.height_mm + eps;
+  };
+  for (const auto& pg : lo.pages) {
+    std::vector<std::pair<box, const placed_text*>> texts;  // the page's text boxes, for overlaps
+    for (const auto& it : pg.items) {
+      if (const auto* t = std::get_if<placed_text>(&it)) {
+        const double w = std::max(0.0, m.width_mm(t->text, t->f)), h = m.line_height_mm(t->f);
+        if (w > 0) texts.push_back({box{t->x, t->y, w, h}, t});
+        const bool running = t->y == hy || t->y == fy;  // the header and footer lines, in the margins
+        const bool in_body = running || (t->y >= top - eps && t->y + h <= bottom + eps);
+        if (outside(t->x, t->y, t->x + w, t->y + h) || !in_body)
+          out.push_back(fmt::format("page {}: \"{}\" at x {:.1f} mm, y {:.1f} to {:.1f} mm (text area {:.1f} to {:.1f} mm)",
+                                    pg.number, t->text.substr(0, 40), t->x, t->y, t->y + h, top, bottom));
+      } else if (const auto* r = std::get_if<placed_rect>(&it)) {
+        if (outside(r->x, r->y, r->x + r->w, r->y + r->h)) out.push_back(fmt::format("page {}: a box", pg.number));
+      } else if (const auto* l = std::get_if<placed_line>(&it)) {
+        if (outside(std::min(l->x1, l->x2), std::min(l->y1, l->y2), std::max(l->x1, l->x2), std::max(l->y1, l->y2)))
+          out.push_back(fmt::format("page {}: a line", pg.number));
+      } else if (const auto* f = std::get_if<placed_figure>(&it)) {
+        if (outside(f->frame.x, f->frame.y, f->frame.x + f->frame.w, f->frame.y + f->frame.h) ||
+            f->frame.y < top - eps || f->frame.y + f->frame.h > bottom + eps)
+          out.push_back(fmt::format("page {}: a figure", pg.number));
+      }
+    }
+    // Text printed over text: two boxes that overlap by more than half the smaller one's width
+    // and a fifth of its height (a unit over its neighbour's in a narrow column, the body over the
+    // footer, rows over a title).
+    for (std::size_t i = 0; i < texts.size(); ++i)
+      for (std::size_t j = i + 1; j < texts.size(); ++j) {
+        const box& a = texts[i].first;
+        const box& b = texts[j].first;
+        const double ox = std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x);
+        const double oy = std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y);
+        if (ox > 0.5 * std::min(a.w, b.w) && oy > 0.2 * std::min(a.h, b.h))
+          out.push_back(fmt::format("page {}: \"{}\" over \"{}\"", pg.number, texts[i].second->text.substr(0, 40),
+                                    texts[j].second->text.substr(0, 40)));
+      }
+  }
+  return out;
+}
 
 laid_out lay_out(const document& d, const page_geometry& g, const styles& s, const text_measurer& m) {
   laid_out out;
@@ -675,8 +747,8 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
 
   // Running header and footer.
   const int total = static_cast<int>(out.pages.size());
-  const double hy = g.margin_top - g.header_gap - m.line_height_mm(s.small);
-  const double fy = g.margin_top + g.text_h() + g.footer_gap - m.line_height_mm(s.small);
+  const double hy = header_y(g, s, m);
+  const double fy = footer_y(g, s, m);
   for (auto& pg : out.pages) {
     const std::string left = d.meta.case_name + (d.meta.title.empty() ? "" : " — " + d.meta.title);
     const std::string right = "revision " + d.meta.revision;
