@@ -554,3 +554,28 @@ TEST_CASE("an impossible case date is refused") {
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Matchers::Contains("case.date: \"2026-02-30\": expected an ISO date"));
 }
+
+TEST_CASE("a long catalogue family lists the chosen and the feasible candidates and counts the rest") {
+  // 60 pipes more, each rated 1 bar (below EX1's 100 bar): 75 pipe candidates per role, of which
+  // the 60 miss the pressure rule. The Alternatives list at most 40 of a family and count the rest.
+  temp_dir t;
+  const auto cat = t.path / "catalogues";
+  fs::create_directories(cat);
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy_file(e.path(), cat / e.path().filename());
+  {
+    std::ofstream pipes(cat / "pipes.csv", std::ios::app);
+    for (int i = 0; i < 60; ++i) pipes << "WEAK-" << i << ",40,48.3,40.9,1,195.3,test row\n";
+  }
+  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "o") +
+                     " --png-dpi 30");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  std::string text = sh("pdftotext " + q(t.path / "o" / "ex1-cylinder" / "dossier.pdf") + " -").out;
+  std::replace(text.begin(), text.end(), '\n', ' ');  // wrapped lines read as one
+  CHECK_THAT(text, Catch::Matchers::Contains("of 75 candidates listed"));
+  CHECK_THAT(text, Catch::Matchers::Contains("that miss a rule"));
+  CHECK_THAT(text, !Catch::Matchers::Contains("WEAK-59"));
+  // results.json keeps every candidate.
+  const auto j = nlohmann::json::parse(read(t.path / "o" / "ex1-cylinder" / "results.json"));
+  CHECK(j.dump().find("WEAK-59") != std::string::npos);
+}

@@ -241,8 +241,34 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
       row.given = step || c.dynamics.step;
       row.source = step ? "command line" : row.given ? "given" : "default 1 ms";
     }
-  r.uncompensated = analyse("uncompensated", uncompensated(s.p), s.p, s.T);
-  r.compensated = analyse("compensated", compensated(s.p), s.p, s.T);
+  // Every input lies in its range, yet their combination can still make a model that is not
+  // finite (or whose exponential overflows): an input error naming the parameters, not exit 4.
+  const auto finite_model = [&](const linear_model& lm) {
+    return lm.A.allFinite() && lm.B.allFinite() && lm.C.allFinite();
+  };
+  const auto& P = s.p;
+  const std::string inputs =
+      fmt::format("J = {} kg*m2, B = {} N*m*s/rad, D_m = {} m3/rad, eta_m = {}, eta_v = {}, beta_e = {} Pa, V = {} m3, "
+                  "K_q = {} m3/(rad*s), K_s = {} rad/A, tau_p = {} s, K_p = {} rad/Pa, T = {} s",
+                  short_number(P.J), short_number(P.B), short_number(P.D_m), short_number(P.eta_m), short_number(P.eta_v),
+                  short_number(P.beta_e), short_number(P.V), short_number(P.K_q), short_number(P.K_s),
+                  short_number(P.tau_p), short_number(P.K_p), short_number(s.T));
+  const location model_at = c.dynamics.present ? c.dynamics.where : location{c.path, 0, 0};
+  for (const double v : {P.J, P.B, P.M, P.D_m, P.eta_m, P.eta_v, P.beta_e, P.V, P.K_q, P.K_s, P.tau_p, P.K_p})
+    if (!std::isfinite(v))
+      throw_input(model_at, "dynamics", "", "a parameter of the dynamic model is not finite: " + inputs);
+  try {
+    const linear_model lu = uncompensated(P), lc = compensated(P);
+    if (!finite_model(lu) || !finite_model(lc))
+      throw_input(model_at, "dynamics", "", "the matrices of the dynamic model are not finite with " + inputs);
+    r.uncompensated = analyse("uncompensated", lu, P, s.T);
+    r.compensated = analyse("compensated", lc, P, s.T);
+  } catch (const internal_error& e) {
+    throw_input(model_at, "dynamics", "",
+                fmt::format("the dynamic model cannot be built or discretised with {} ({}): the inputs are out of "
+                            "physical proportion to each other",
+                            inputs, e.what()));
+  }
 
   // The step size must resolve the fastest mode: T below the smallest time constant 1/|λ|max.
   double lambda_max = 0;

@@ -104,6 +104,10 @@ void component_checks(section& s, const design::design& d, const std::string& ro
   s.blocks.push_back(kv);
 }
 
+/// The most candidates a role lists in full in the Alternatives; longer families list the chosen
+/// and the feasible entries up to this many and count the rest.
+constexpr std::size_t max_listed_candidates = 40;
+
 section components_section(const dossier_input& in) {
   const auto& d = *in.d;
   section s{"components", "Selected components", {}};
@@ -179,13 +183,29 @@ section components_section(const dossier_input& in) {
     t.columns.push_back({"candidate", "", align::left, 1.6});
     t.columns.push_back({"", "", align::left, 0.3});
     for (const auto& r : fam.entries.front().checks) t.columns.push_back({rule_header(r.rule), "%", align::decimal, 1});
+    // A long family lists the chosen entry and the feasible ones, up to max_listed, and counts the
+    // rest: the dossier stays proportional to what a reviewer reads, whatever the catalogue's size.
+    const bool all = fam.entries.size() <= max_listed_candidates;
+    std::size_t listed = 0, feasible_unlisted = 0, infeasible_unlisted = 0;
     for (const auto& en : fam.entries) {
+      const bool list = all || en.chosen || (en.feasible() && listed < max_listed_candidates);
+      if (!list) {
+        ++(en.feasible() ? feasible_unlisted : infeasible_unlisted);
+        continue;
+      }
+      ++listed;
       std::vector<std::string> row{en.id, en.chosen ? "✓" : (en.feasible() ? "" : "✗")};
       for (const auto& r : en.checks) row.push_back(fmt::format("{:+.1f}", 100 * r.margin()));
       t.rows.push_back(row);
       t.emphasised.push_back(en.chosen);
     }
     s.blocks.push_back(t);
+    if (!all)
+      s.blocks.push_back(paragraph{fmt::format("{} of {} candidates listed: the chosen one and the feasible ones, up to {}. "
+                                               "Not listed: {} more feasible, {} that miss a rule. results.json lists them all.",
+                                               listed, fam.entries.size(), max_listed_candidates, feasible_unlisted,
+                                               infeasible_unlisted),
+                                   true, false});
   }
   return s;
 }
