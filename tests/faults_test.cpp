@@ -673,7 +673,7 @@ TEST_CASE("SIGINT while design or simulate writes its files exits 130 and leaves
   const auto before = simulated_design1(t.path);
   // The child is held with every temporary written, before the first rename.
   for (const auto& [command, files] : {std::pair<std::string, std::vector<std::string>>{"design", {"losses.csv", "results.json"}},
-                                       {"simulate", {"losses.csv", "results.json", "transients.csv"}}}) {
+                                       {"simulate", {"frequency_response.csv", "losses.csv", "results.json", "transients.csv"}}}) {
     INFO(command);
     process p(launch{{command, example("hst-design1.toml"), "--out", t.path.string()}, {hold_before_publish}});
     p.start();

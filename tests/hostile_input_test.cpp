@@ -226,7 +226,24 @@ TEST_CASE("a catalogue family of more than 10 000 rows is refused at the first r
 }
 
 TEST_CASE("a dossier of more than 500 pages is refused before its pages are rendered") {
-  // 9 980 more pipes, under the row limit: the candidate tables alone fill some 590 pages.
+  // 80 000 comment lines (160 kB, under the 1 MiB limit): the appendix prints the case file line
+  // for line, some 960 pages.
+  temp_dir t;
+  std::string text = read(example("ex1-cylinder.toml"));
+  for (int i = 0; i < 80000; ++i) text += "#\n";
+  const auto file = t.path / "ex1-cylinder.toml";
+  write(file, text);
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run("dossier " + q(file) + " --out " + q(t.path / "out") + " --png-dpi 30");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("ex1-cylinder: the dossier would have "));
+  CHECK_THAT(r.output, Contains("pages; a dossier has at most 500 pages"));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("a catalogue family of 10 000 rows gives a dossier of a few pages: the alternatives list 40 and count the rest") {
   temp_dir t;
   const auto cat = catalogues_with(t.path, "pipes", [](std::string s) {
     while (!s.empty() && s.back() == '\n') s.pop_back();
@@ -240,11 +257,11 @@ TEST_CASE("a dossier of more than 500 pages is refused before its pages are rend
   const auto r = run("dossier " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out") +
                      " --png-dpi 30");
   INFO(r.output);
-  CHECK(r.code == 1);
-  CHECK_THAT(r.output, Contains("ex1-cylinder: the dossier would have "));
-  CHECK_THAT(r.output, Contains("pages; a dossier has at most 500 pages"));
+  CHECK(r.code == 0);
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
-  CHECK_FALSE(fs::exists(t.path / "out"));
+  std::size_t pages = 0;
+  for (const auto& e : fs::directory_iterator(t.path / "out" / "ex1-cylinder")) pages += e.path().extension() == ".png";
+  CHECK(pages < 30);
 }
 
 TEST_CASE("a FIFO as the case file that nobody writes is refused after 10 s, and a FIFO in the output tree does not hang batch") {
