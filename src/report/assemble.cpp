@@ -509,10 +509,16 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   locus.p.lines.push_back({fmt::format("ζ = {}", short_number(ch.target_damping)), {0, -reach}, {0, reach * slope}, 2,
                            line_style::dotted, 0.9});
   locus.p.lines.push_back({"", {0, -reach}, {0, -reach * slope}, 2, line_style::dotted, 0.9});
+  // The chosen K_p's poles, one of them labelled: the upper of a pair, or the slowest when all are real.
   for (const auto& k : ch.points)
-    if (k.K_p == ch.chosen)
-      for (const auto& z : k.poles)
-        locus.p.markers.push_back({z.real(), z.imag(), z.imag() > 0 ? "chosen K_p" : "", 1});
+    if (k.K_p == ch.chosen) {
+      const bool pair = std::any_of(k.poles.begin(), k.poles.end(), [](const auto& z) { return z.imag() > 0; });
+      for (std::size_t i = 0; i < k.poles.size(); ++i) {
+        const auto& z = k.poles[i];
+        const bool label = pair ? z.imag() > 0 : i == 0;
+        locus.p.markers.push_back({z.real(), z.imag(), label ? "chosen K_p" : "", 1});
+      }
+    }
   s.blocks.push_back(std::move(locus));
 
   const auto kp_plot = [&](const std::string& name, const std::string& title, axis y, auto value, std::string svg) {
