@@ -1127,7 +1127,10 @@ TEST_CASE("a staging folder swapped for a link while the dossier is written is n
   const auto elsewhere = t.path / "elsewhere";
   fs::create_directories(out);
   fs::create_directories(elsewhere);
-  process p(launch{{"dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"}});
+  // The hook holds the run 2 s before it publishes, so that the staging folder is still there
+  // when the test stops it (without it a fast run could publish before SIGSTOP lands).
+  process p(launch{{"dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"},
+                   {"HSTCAD_TEST_PAUSE_BEFORE_PUBLISH=2000"}});
   fs::path staging;
   {
     watch w(out, IN_CREATE);
