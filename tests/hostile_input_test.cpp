@@ -30,13 +30,6 @@ fs::path catalogues_with(const fs::path& dir, const std::string& family, F chang
   return c;
 }
 
-/// The number of entries below `dir`, hidden ones too.
-std::size_t entries(const fs::path& dir) {
-  std::size_t n = 0;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) ++n;
-  return n;
-}
-
 }  // namespace
 
 // --- Writing outside the output root -------------------------------------------------------------
@@ -97,7 +90,7 @@ TEST_CASE("a case named like the batch index and an empty --out are refused") {
 // --- No internal error from user input ---------------------------------------------------------------
 
 TEST_CASE("a catalogue cell with an overlong form or a surrogate is refused at its line by catalogue check and design") {
-  for (const std::string bad : {std::string("\xC0\xAF"), std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80")}) {
+  for (const std::string& bad : {std::string("\xC0\xAF"), std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80")}) {
     temp_dir t;
     const auto cat = catalogues_with(t.path, "pumps", [&](std::string s) { return edit(s, "Appendix D pump file block 2 row 6;", "Appendix D " + bad + ";"); });
     const auto c = run("catalogue check " + q(cat));
@@ -166,6 +159,33 @@ TEST_CASE("a dynamics volume of 1e-300 m3 and a system pressure of 1e-320 bar ar
   CHECK(c.code == 1);
   CHECK_THAT(c.output, Contains("pump.speed: \"1e-310 rpm\": must lie in (0 rpm, 20000 rpm] and be at least 2e-08 rpm"));
   CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("in-range dynamics inputs whose discretised model overflows are an input error naming every parameter") {
+  // Each value lies inside its key's range; together they give poles of order 1e10 1/s with a
+  // step of 1 s: the matrix exponential of eq. C.2 is not finite. (Found by a search over the
+  // corners of the [dynamics] ranges.) The step-size rule would refuse T too, but the model
+  // cannot be analysed to know its poles.
+  temp_dir t;
+  std::string text = read(example("hst-design1.toml"));
+  text = text.substr(0, text.find("[dynamics]")) +
+         "[dynamics]\noperating_speed = \"16 rad/s\"\noil_bulk_modulus = \"1.38e9 Pa\"\nrelief_setting = \"120 bar\"\n"
+         "inertia = \"1e-6 kg*m2\"\nviscous_friction = \"0 N*m*s/rad\"\ndisplacement = \"1e-14 m3/rad\"\n"
+         "mechanical_efficiency = 1e-12\nvolumetric_efficiency = 1\nbulk_modulus = \"0.1 Pa\"\nvolume = \"1e-6 m3\"\n"
+         "kq = \"1 m3/(rad*s)\"\nks = \"1e-9 rad/A\"\ntau_p = \"1e-10 s\"\nkp = \"1e-3 rad/Pa\"\nstep = \"1 s\"\n";
+  const auto f = t.path / "overflow.toml";
+  write(f, text);
+  for (const std::string& cmd : {std::string("simulate"), std::string("dossier --png-dpi 30")}) {
+    const auto r = run(cmd + " " + q(f) + " --out " + q(t.path / "out"));
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK_THAT(r.output, Contains(f.string() + ":" + std::to_string(line_of(text, "[dynamics]")) +
+                                  ":1: dynamics: the dynamic model cannot be built or discretised with J = 1e-06 kg*m2"));
+    CHECK_THAT(r.output, Contains("K_p = 0.001 rad/Pa, T = 1 s"));
+    CHECK_THAT(r.output, Contains("the inputs are out of physical proportion to each other"));
+    CHECK_THAT(r.output, !Contains(".cpp"));  // the check's message, not its source line
+    CHECK_FALSE(fs::exists(t.path / "out"));
+  }
 }
 
 TEST_CASE("a pump row with a current of 1e-310 A is reported at its catalogue line, not as a case-file error") {

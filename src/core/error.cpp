@@ -56,7 +56,7 @@ void throw_input(location where, std::string field, std::string value, std::stri
 }
 
 void check_failed(const char* expr, const char* file, int line, const std::string& msg) {
-  throw internal_error(fmt::format("{}:{}: check '{}' failed: {}", file, line, expr, msg));
+  throw internal_error(fmt::format("{}:{}: check '{}' failed: {}", file, line, expr, msg), msg);
 }
 
 }  // namespace hstcad

@@ -10,6 +10,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hstcad {
@@ -71,6 +72,13 @@ class output_error : public std::runtime_error {
 class internal_error : public std::logic_error {
  public:
   using std::logic_error::logic_error;
+  /// `what` is the whole report (source file, line, the check); `reason` only the check's
+  /// message, for a caller that turns the failure into an input error a user reads.
+  internal_error(const std::string& what, std::string reason) : std::logic_error(what), reason_(std::move(reason)) {}
+  const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  std::string reason_;
 };
 
 /// Exit codes of the hstcad executable.

@@ -267,7 +267,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     throw_input(model_at, "dynamics", "",
                 fmt::format("the dynamic model cannot be built or discretised with {} ({}): the inputs are out of "
                             "physical proportion to each other",
-                            inputs, e.what()));
+                            inputs, e.reason().empty() ? std::string(e.what()) : e.reason()));
   }
 
   // The step size must resolve the fastest mode: T below the smallest time constant 1/|λ|max.
