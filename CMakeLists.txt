@@ -20,12 +20,21 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Boost.Odeint (header-only) integrates the large-signal model: a well-kept stiff solver at
+# 9.5 MB of download, against some 70 MB and 140 packages (MPI, PETSc) for SUNDIALS.
+find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16 cairo-pdf cairo-svg cairo-png pangocairo>=1.50 libpng16)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Warnings are errors in the sanitizer build of scripts/test (CI), with -Wshadow and -Wconversion
+# on top. -Wsign-conversion is left out: size_t against Eigen's signed Index is noise there.
+option(HSTCAD_WERROR "Treat warnings as errors and add -Wshadow -Wconversion" OFF)
+if(HSTCAD_WERROR)
+  add_compile_options(-Werror -Wshadow -Wconversion)
+endif()
 if(HSTCAD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++'s <regex> under the sanitizers'
@@ -84,9 +93,14 @@ add_library(hstcad::losses ALIAS hstcad_losses)
 target_link_libraries(hstcad_losses PUBLIC hstcad::design)
 
 add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
-  src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp)
+  src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp
+  src/dynamics/large_signal.cpp src/dynamics/large_signal_setup.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
-target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen)
+target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen PRIVATE Boost::headers)
+# Odeint's stiff steppers work on uBLAS, and Boost 1.74's uBLAS calls std::allocator::construct,
+# which C++20 removed: this one file is compiled as C++17 (its interface is plain C++17, and
+# libstdc++ keeps one ABI across the standard modes).
+set_source_files_properties(src/dynamics/large_signal.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 
 # The review looks at everything computed before it: the design and losses, and the dynamics.
 add_library(hstcad_review src/review/review.cpp src/review/dynamics_review.cpp)

@@ -9,7 +9,7 @@ HSTCAD_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 HSTCAD_PACKAGES=(
   g++ cmake make pkg-config
   libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev catch2 libeigen3-dev
-  libcairo2-dev libpango1.0-dev fonts-dejavu-core nettle-dev
+  libcairo2-dev libpango1.0-dev fonts-dejavu-core nettle-dev libboost-dev
   libbenchmark-dev qpdf poppler-utils
   python3 python3-jsonschema
 )

@@ -58,3 +58,4 @@ target_compile_definitions(replay_test PRIVATE HSTCAD_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(replay_test hstcad)
 hstcad_add_test(template_extremes_test SOURCES template_extremes_test.cpp LIBS hstcad::core)
 add_dependencies(template_extremes_test hstcad)
+hstcad_add_test(large_signal_test SOURCES large_signal_test.cpp LIBS hstcad::dynamics)

@@ -1,0 +1,135 @@
+// The large-signal model of the closed PVMF circuit (issue 10): the drive as it behaves at its
+// limits, with the thesis's linear model (§4.1.4–4.1.5) as its linearisation. See
+// docs/dynamics.md §9 for every equation; in short, with gauge pressures g_A, g_B of the two
+// main lines, Δp = g_A − g_B:
+//
+//   J·ω̇   = D_m·η_m·Δp − B·ω − M_a − M_c·s(ω)                 eq. 4.19 with Coulomb friction (6)
+//   τ_p·φ̇_s = K_s·u − φ_s,  φ = φ_s − K_p·Δp                   eq. 4.17, 4.24 (1)
+//   q_p   = K_q·tan φ (swash plate) or K_q·sin φ (bent axis), φ ∈ [0, φ_max]   eq. 4.16, B.2/B.6 (1)
+//   ġ_A   = β(g_A)/V_A·(q_p − Q_m − Q_l − Q_rAB + Q_rBA + Q_cA)  eq. 4.7–4.12 (2)
+//   ġ_B   = β(g_B)/V_B·(Q_m + Q_l − q_p + Q_rAB − Q_rBA + Q_cB)
+//
+// with Q_m = D_m·ω (and the laminar leakage Q_l = K_l·Δp, 5) or the thesis's D_m·ω/η_v, the
+// cross-port relief flows Q_r (3), the make-up flows Q_c of the charge circuit (4), and
+// 1/β(g) = 1/β_o + 1/β_p + s/(κ·(g + p_atm)) (eq. 4.8–4.10 at the line's own pressure, 2).
+// With every effect off (effects::thesis()) the model is eq. 4.19–4.21 / 4.27: line B held at
+// its initial pressure, β = β_e, q_p = K_q·φ, Q_m = D_m·ω/η_v, the relief valve an ideal clip.
+//
+// Solved by Boost.Odeint's rosenbrock4 (an L-stable, error-controlled Rosenbrock method for
+// stiff systems: the valves make the pressures stiff), sampled on the linear run's grid.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dynamics/model.hpp"
+
+namespace hstcad::dynamics {
+struct dynamics_setup;
+}
+
+namespace hstcad::dynamics::large_signal {
+
+/// The six effects of issue 10, each switchable.
+struct effects {
+  bool pump_limits = true;       ///< 1: swivel angle in [0, φ_max], current in [0, U_max], tan/sin flow
+  bool both_lines = true;        ///< 2: both lines compressible, β at the line's own pressure
+  bool relief_flow = true;       ///< 3: cross-port relief valves with a pressure–flow characteristic
+  bool charge_circuit = true;    ///< 4: make-up check valves from the charge pressure
+  bool laminar_leakage = true;   ///< 5: leakage K_l·Δp instead of the speed-proportional D_m·ω/η_v
+  bool coulomb_friction = true;  ///< 6: M_c opposes motion instead of acting as a constant torque
+  /// Every effect off: the thesis's model, eq. 4.19–4.21 / 4.27.
+  static effects thesis() { return {false, false, false, false, false, false}; }
+};
+
+/// The default setting: every effect but 5. The laminar leakage is an alternative to the
+/// thesis's speed-proportional η_v flow, not a limit: it changes the small-signal damping and
+/// the droop under load (docs/dynamics.md §9.5), so it is chosen, not assumed.
+inline effects defaults() {
+  effects e;
+  e.laminar_leakage = false;
+  return e;
+}
+
+/// Everything the model needs, SI. `lin` holds the twelve parameters of the linear model; the
+/// rest are the large-signal model's own (docs/dynamics.md §9.2 gives each default's source).
+struct parameters {
+  hst_parameters lin;
+  double Omega_0 = 0;          ///< operating motor speed [rad/s]
+  double M_c = 0;              ///< the part of lin.M that is Coulomb friction (eq. 2.5: M_fl/N + M_fr) [N*m]
+  bool bent_axis = false;      ///< q_p = K_q·sin φ (B.6) instead of K_q·tan φ (B.2)
+  double phi_max = 0;          ///< swivel range [rad]
+  double U_max = 0;            ///< control current range above I_0 (eq. B.1) [A]
+  double V_B = 0;              ///< oil volume of line B [m3]
+  double beta_o = 0;           ///< oil bulk modulus (eq. 4.8) [Pa]
+  double beta_p = 0;           ///< pipe bulk modulus t·E/D (eq. 4.10) [Pa]
+  double air_fraction = 0;     ///< s of eq. 4.8 [-]
+  double kappa = 1.4;          ///< polytropic exponent of the air (eq. 4.9: 1 isothermal, 1.4 adiabatic) [-]
+  double p_atm = 1e5;          ///< ambient pressure, the zero of the gauge pressures [Pa]
+  double P_set = 0;            ///< relief setting, above the other line's pressure (as the linear model's) [Pa]
+  double relief_override = 0;  ///< pressure rise above P_set at which the valve passes its rated flow [Pa]
+  double relief_flow = 0;      ///< the relief valve's rated flow [m3/s]
+  double p_charge = 0;         ///< charge pressure, gauge [Pa]
+  double check_cracking = 0;   ///< cracking pressure of the make-up check valves [Pa]
+  double check_conductance = 0;  ///< make-up flow per pressure beyond cracking [m3/(s*Pa)]
+  double omega_smooth = 0;     ///< speed below which Coulomb friction is smoothed (tanh) [rad/s]
+};
+
+/// Where the runs start: the steady state of the model at Ω_0 (all derivatives zero).
+struct operating_state {
+  double omega = 0;   ///< [rad/s]
+  double g_A = 0;     ///< gauge pressure of line A [Pa]
+  double g_B = 0;     ///< gauge pressure of line B [Pa]
+  double phi_s = 0;   ///< servo angle [rad]
+  double phi = 0;     ///< swivel angle [rad]
+  double u = 0;       ///< control current above I_0 [A]
+  double M_a = 0;     ///< active load torque (lin.M less the Coulomb part when effect 6 is on) [N*m]
+  double K_l = 0;     ///< laminar leakage coefficient, D_m·Ω_0·(1/η_v − 1)/Δp_0 (effect 5) [m3/(s*Pa)]
+};
+
+/// Throws std::invalid_argument (a message for the caller to place) when the operating point
+/// needs a swivel angle beyond φ_max or a current beyond U_max.
+operating_state operating(const parameters& p, const effects& e, bool compensated);
+
+/// One large-signal run: a step Δu [A] and ΔM [N*m] at t = 0 from the operating state, sampled at
+/// t_k = k·T, k = 0..steps. Absolute values (gauge pressures), not deviations.
+struct run {
+  double T = 0;
+  std::vector<double> omega;     ///< motor speed [rad/s]
+  std::vector<double> g_A, g_B;  ///< gauge pressures of the lines [Pa]
+  std::vector<double> phi;       ///< swivel angle [rad]
+  std::vector<double> q_p;       ///< pump flow [m3/s]
+  std::vector<double> q_relief;  ///< relief flow, both valves, A→B positive [m3/s]
+  std::vector<double> q_makeup;  ///< make-up flow into both lines [m3/s]
+  /// Energies over the run [J]: in (pump hydraulic, charge), out (relief, leakage, motor loss,
+  /// viscous, load work, friction) and stored (kinetic, oil), each from its flow or torque.
+  double E_pump = 0, E_charge = 0, E_relief = 0, E_leak = 0, E_motor_loss = 0, E_viscous = 0, E_load = 0,
+         E_friction = 0, dE_kinetic = 0, dE_oil = 0;
+  /// (in − out − stored)/max(in, |each term|): signed, relative [-].
+  double energy_residual = 0;
+  /// The first time each effect acted, or negative when it did not [s].
+  double first_swivel_limit = -1, first_relief = -1, first_makeup = -1, first_stuck = -1;
+};
+
+struct solver_options {
+  double rel_tol = 1e-7;  ///< relative tolerance of the scaled states [-]
+  double abs_tol = 1e-9;  ///< absolute tolerance of the scaled states [-]
+};
+
+run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,
+             std::size_t steps, const solver_options& o = {});
+
+/// The parameters for a design's dynamics setup, with the defaults of docs/dynamics.md §9.2:
+/// line B as large as line A, the relief valve passing the pump's full flow Q_p,max at 10 %
+/// over its setting, a charge pressure of 20 bar with check valves cracking at 0.5 bar and
+/// passing Q_p,max 1 bar beyond, Coulomb friction smoothed below 1 % of Ω_0. `M_c` is the
+/// Coulomb part of the shifted load torque [N*m]; `bent_axis` the pump's construction.
+/// (Defined in large_signal_setup.cpp: this header is also compiled as C++17.)
+parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, double p_atm);
+
+/// The right-hand side at a state, for tests (linearisation): x = [ω, g_A, g_B, φ_s] with the
+/// inputs u (absolute, above I_0) and M_a (active load torque).
+std::vector<double> derivative(const parameters& p, const effects& e, bool compensated, const operating_state& op,
+                               const std::vector<double>& x, double u, double M_a);
+
+}  // namespace hstcad::dynamics::large_signal

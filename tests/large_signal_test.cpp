@@ -1,0 +1,312 @@
+// The large-signal model against numbers it does not produce: the linear model's matrices
+// (eq. 4.22/4.27, built by dynamics::uncompensated/compensated from the same twelve parameters),
+// the linear runs for small steps, steady states derived by hand, and the energy balance.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <optional>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "catalogue/catalogue.hpp"
+#include "casefile/case_file.hpp"
+#include "design/select.hpp"
+#include "dynamics/discretize.hpp"
+#include "dynamics/large_signal.hpp"
+#include "dynamics/parameters.hpp"
+#include "dynamics/runs.hpp"
+#include "losses/losses.hpp"
+
+using namespace hstcad;
+namespace ls = hstcad::dynamics::large_signal;
+
+namespace {
+
+std::string example_text(const std::string& name) {
+  std::ifstream in(std::string(HSTCAD_EXAMPLES) + "/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct drive {
+  case_file c;
+  design::design d;
+  losses::loss_table t;
+  dynamics::dynamics_result r;
+  ls::parameters p;
+  explicit drive(const std::string& example) {
+    c = parse_case(example_text(example), example);
+    d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
+    t = losses::tabulate(c, d, c.oil.nu);
+    r = dynamics::run_dynamics(c, d, t);
+    const auto& L = *c.rot;
+    const auto red = L.red.value_or(reductor{});
+    const double M_c = L.M_fl / red.N + red.M_fr;  // eq. 2.5's friction terms
+    p = ls::from_setup(r.setup, M_c, d.pump.construction == pump_construction::bent_axis, c.rules.p_atm);
+  }
+};
+
+const char* const examples[] = {"hst-design1.toml", "hst-design2.toml"};
+
+/// The Jacobian of the large-signal model's core states [ω, g_A, g_B, φ_s] by central differences.
+Eigen::Matrix4d jacobian(const ls::parameters& p, const ls::effects& e, bool comp, const ls::operating_state& op,
+                         Eigen::Vector4d& du, Eigen::Vector4d& dM) {
+  const std::vector<double> x0{op.omega, op.g_A, op.g_B, op.phi_s};
+  const double scale[4] = {std::max(op.omega, 1.0), std::max(op.g_A, 1e5), std::max(op.g_A, 1e5), std::max(op.phi_s, 0.1)};
+  Eigen::Matrix4d J;
+  for (int c = 0; c < 4; ++c) {
+    const double h = 1e-5 * scale[c];
+    auto xp = x0, xm = x0;
+    xp[c] += h;
+    xm[c] -= h;
+    const auto fp = ls::derivative(p, e, comp, op, xp, op.u, op.M_a);
+    const auto fm = ls::derivative(p, e, comp, op, xm, op.u, op.M_a);
+    for (int r = 0; r < 4; ++r) J(r, c) = (fp[r] - fm[r]) / (2 * h);
+  }
+  const double hu = 1e-5 * std::max(op.u, 1e-3), hM = 1e-5 * std::max(std::abs(op.M_a), 1.0);
+  const auto up = ls::derivative(p, e, comp, op, x0, op.u + hu, op.M_a);
+  const auto um = ls::derivative(p, e, comp, op, x0, op.u - hu, op.M_a);
+  const auto Mp = ls::derivative(p, e, comp, op, x0, op.u, op.M_a + hM);
+  const auto Mm = ls::derivative(p, e, comp, op, x0, op.u, op.M_a - hM);
+  for (int r = 0; r < 4; ++r) {
+    du(r) = (up[r] - um[r]) / (2 * hu);
+    dM(r) = (Mp[r] - Mm[r]) / (2 * hM);
+  }
+  return J;
+}
+
+}  // namespace
+
+TEST_CASE("with the thesis setting the large-signal model linearises to eq. 4.22 and eq. 4.27") {
+  for (const char* ex : examples) {
+    const drive dr(ex);
+    for (const bool comp : {false, true}) {
+      INFO(ex << (comp ? " compensated" : " uncompensated"));
+      const auto e = ls::effects::thesis();
+      const auto op = ls::operating(dr.p, e, comp);
+      Eigen::Vector4d du, dM;
+      const Eigen::Matrix4d J = jacobian(dr.p, e, comp, op, du, dM);
+      // Line B is held (no dynamics of its own): its row is zero.
+      CHECK(J.row(2).norm() == 0);
+      // The thesis's states z = [ω, p_i, q_p] = T·[ω, g_A, φ_s]: q_p = K_q·(φ_s − K_p·p_i).
+      const auto& L = dr.p.lin;
+      const double Kp = comp ? L.K_p : 0.0;
+      Eigen::Matrix3d T;
+      T << 1, 0, 0, 0, 1, 0, 0, -L.K_q * Kp, L.K_q;
+      Eigen::Matrix3d Jx;
+      Eigen::Vector3d bx, cx;
+      const int keep[3] = {0, 1, 3};
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) Jx(r, c) = J(keep[r], keep[c]);
+        bx(r) = du(keep[r]);
+        cx(r) = dM(keep[r]);
+      }
+      const Eigen::Matrix3d A = T * Jx * T.inverse();
+      const Eigen::Vector3d B = T * bx, C = T * cx;
+      const auto lm = comp ? dynamics::compensated(L) : dynamics::uncompensated(L);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+          INFO("A(" << r << "," << c << ") = " << A(r, c) << " against " << lm.A(r, c));
+          if (lm.A(r, c) == 0)
+            CHECK(std::abs(A(r, c)) <= 1e-9 * lm.A.cwiseAbs().maxCoeff());
+          else
+            CHECK(A(r, c) == Approx(lm.A(r, c)).epsilon(1e-6));
+        }
+        INFO("B(" << r << ") = " << B(r) << " against " << lm.B(r) << "; C = " << C(r) << " against " << lm.C(r));
+        if (lm.B(r) == 0)
+          CHECK(std::abs(B(r)) <= 1e-9 * lm.B.cwiseAbs().maxCoeff());
+        else
+          CHECK(B(r) == Approx(lm.B(r)).epsilon(1e-6));
+        if (lm.C(r) == 0)
+          CHECK(std::abs(C(r)) <= 1e-9 * lm.C.cwiseAbs().maxCoeff());
+        else
+          CHECK(C(r) == Approx(lm.C(r)).epsilon(1e-6));
+      }
+    }
+  }
+}
+
+TEST_CASE("at the operating point the pressure difference holds the load (eq. 4.19 at rest) and nothing moves") {
+  for (const char* ex : examples) {
+    const drive dr(ex);
+    const auto& L = dr.p.lin;
+    for (const bool comp : {false, true}) {
+      INFO(ex << (comp ? " compensated" : " uncompensated"));
+      const ls::effects all;
+      const auto op = ls::operating(dr.p, all, comp);
+      const double friction = dr.p.M_c * std::tanh(dr.p.Omega_0 / dr.p.omega_smooth);
+      CHECK(op.g_A - op.g_B == Approx((L.M - dr.p.M_c + friction + L.B * dr.p.Omega_0) / (L.D_m * L.eta_m)));
+      // With the thesis's model the difference is P_0 itself.
+      const auto th = ls::operating(dr.p, ls::effects::thesis(), comp);
+      CHECK(th.g_A - th.g_B == Approx(dr.r.setup.op.P_0).epsilon(1e-12));
+      const auto run = ls::simulate(dr.p, all, comp, 0, 0, 1e-3, 1000);
+      CHECK(run.omega.back() == Approx(dr.p.Omega_0).epsilon(1e-9));
+      CHECK(run.g_A.back() == Approx(op.g_A).epsilon(1e-9));
+      CHECK(run.first_relief < 0);
+    }
+  }
+}
+
+TEST_CASE("with the motor locked the pressure rises to the relief setting and the relief valve passes the pump's flow") {
+  // Locked: Coulomb friction of ten times the stall torque at P_set holds the motor at rest; the
+  // pump then delivers K_q·tan(K_s·u) and the relief characteristic must pass it all at
+  // Δp = P_set + q/K_r + w/2 (the 5 % smoothing band w of the override; docs/dynamics.md §9).
+  drive dr("hst-design1.toml");
+  auto p = dr.p;
+  const double M_stall = p.lin.D_m * p.lin.eta_m * p.P_set;
+  p.Omega_0 = 0;
+  p.omega_smooth = 1e-3;
+  p.M_c = 10 * M_stall;
+  p.lin.M = p.M_c + 0.2 * M_stall;
+  ls::effects e;
+  e.laminar_leakage = false;  // sized at Ω_0, which is zero here
+  const double u = 0.5 * p.U_max;
+  const auto run = ls::simulate(p, e, false, u, 0, 1e-3, 10000);
+  // The servo angle for u, K_s·a·u with a = φ_max/tan φ_max (the thesis's K_s is per tan φ).
+  const double phi = p.lin.K_s * (p.phi_max / std::tan(p.phi_max)) * u;
+  const double q_pump = p.lin.K_q * std::tan(phi);
+  CHECK(run.q_p.back() == Approx(q_pump).epsilon(1e-9));
+  CHECK(std::abs(run.omega.back()) < 1e-3);
+  CHECK(run.q_relief.back() == Approx(q_pump).epsilon(1e-3));
+  const double K_r = p.relief_flow / p.relief_override;
+  const double dp = run.g_A.back() - run.g_B.back();
+  CHECK(dp > p.P_set);
+  CHECK(dp == Approx(p.P_set + q_pump / K_r + 0.025 * p.relief_override).epsilon(1e-4));
+}
+
+TEST_CASE("with the swivel angle saturated the speed is Q_p,max·η_v/D_m at the load's torque balance") {
+  for (const char* ex : examples) {
+    INFO(ex);
+    const drive dr(ex);
+    const auto& L = dr.p.lin;
+    ls::effects e;
+    e.laminar_leakage = false;  // the thesis's leakage, for the formula of the issue
+    // A current step far beyond the range: the current is held at U_max, the swivel at φ_max.
+    const auto run = ls::simulate(dr.p, e, false, 2 * dr.p.U_max, 0, 1e-3, 20000);
+    const double q_max = L.K_q * (dr.p.bent_axis ? std::sin(dr.p.phi_max) : std::tan(dr.p.phi_max));
+    CHECK(q_max == Approx(dr.r.setup.Q_pmax).epsilon(1e-12));
+    CHECK(run.first_swivel_limit == 0);
+    CHECK(run.q_p.back() == Approx(q_max).epsilon(1e-9));
+    // The flow balance at rest: the pump's flow goes through the motor (eq. 4.20) and the relief valve.
+    const double w = run.omega.back();
+    CHECK(run.q_p.back() == Approx(L.D_m * w / L.eta_v + run.q_relief.back()).epsilon(1e-6));
+    // The torque balance at that speed (eq. 4.19 at rest, friction in motion).
+    const double dp = (L.M - dr.p.M_c + dr.p.M_c * std::tanh(w / dr.p.omega_smooth) + L.B * w) / (L.D_m * L.eta_m);
+    CHECK(run.g_A.back() - run.g_B.back() == Approx(dp).epsilon(1e-6));
+    // Design 1 holds the load at full flow below its relief setting: ω = Q_p,max·η_v/D_m.
+    // Design 2's viscous friction at that speed needs more than its 270 bar: the relief valve
+    // passes the difference, and the speed is lower.
+    if (std::string(ex) == "hst-design1.toml") {
+      CHECK(run.q_relief.back() == 0);
+      CHECK(w == Approx(q_max * L.eta_v / L.D_m).epsilon(1e-6));
+    } else {
+      CHECK(run.q_relief.back() > 0);
+      CHECK(w < q_max * L.eta_v / L.D_m);
+    }
+  }
+}
+
+TEST_CASE("the large-signal runs keep the energy balance within 0.5 % and their limits") {
+  for (const char* ex : examples) {
+    const drive dr(ex);
+    const double U_m = dr.r.setup.U_m, M = dr.p.lin.M;
+    struct step {
+      const char* what;
+      double du, dM;
+    };
+    for (const step st : {step{"+10 % U_m", 0.1 * U_m, 0}, step{"+50 % U_m", 0.5 * U_m, 0},
+                          step{"-90 % U_m", -0.9 * U_m, 0}, step{"+40 % M", 0, 0.4 * M},
+                          step{"load surge to the relief", 0, 2 * M}, step{"load reversal", 0, -2 * M}}) {
+      for (const bool comp : {false, true}) {
+        INFO(ex << ", " << st.what << (comp ? ", compensated" : ", uncompensated"));
+        const ls::effects e;
+        const auto run = ls::simulate(dr.p, e, comp, st.du, st.dM, 1e-3, 5000);
+        INFO("residual " << run.energy_residual << ", pump " << run.E_pump << " J, relief " << run.E_relief << " J");
+        CHECK(std::abs(run.energy_residual) < 0.005);
+        // No line below p_c − p_crack, less the check valve's pressure drop at the largest
+        // make-up flow of the run (its conductance K_c) and its smoothing band.
+        double q_max = 0;
+        for (const double q : run.q_makeup) q_max = std::max(q_max, q);
+        const double floor = dr.p.p_charge - dr.p.check_cracking - q_max / dr.p.check_conductance -
+                             0.05 * std::max(dr.p.check_cracking, 1e4);
+        INFO("floor " << floor << " Pa, largest make-up flow " << q_max << " m3/s");
+        CHECK(*std::min_element(run.g_A.begin(), run.g_A.end()) >= floor);
+        CHECK(*std::min_element(run.g_B.begin(), run.g_B.end()) >= floor);
+        CHECK(*std::min_element(run.phi.begin(), run.phi.end()) >= 0);
+        CHECK(*std::max_element(run.phi.begin(), run.phi.end()) <= dr.p.phi_max);
+      }
+    }
+  }
+}
+
+TEST_CASE("friction alone cannot turn the motor backwards") {
+  // No pressure difference and no active load: the Coulomb and viscous torques oppose the
+  // motion on either side of rest and vanish at rest, so friction can stop the motor but never
+  // reverse it.
+  const drive dr("hst-design2.toml");
+  const ls::effects e;
+  const auto op = ls::operating(dr.p, e, false);
+  const auto accel = [&](double w) {
+    return ls::derivative(dr.p, e, false, op, {w, op.g_B, op.g_B, op.phi_s}, op.u, 0.0)[0];
+  };
+  for (const double f : {1e-6, 1e-3, 0.01, 0.1, 1.0}) {
+    const double w = f * dr.p.Omega_0;
+    INFO("ω = " << w);
+    CHECK(accel(w) < 0);
+    CHECK(accel(-w) > 0);
+    CHECK(accel(w) == Approx(-accel(-w)));
+  }
+  CHECK(accel(0) == 0);
+}
+
+TEST_CASE("small steps on the large-signal model agree with the linear runs") {
+  // 1 % of U_m and 1 % of M, 5 s at 1 ms, on both models of both examples: the largest
+  // difference in ω_m over the run within 1 % of the linear run's peak deviation.
+  // - thesis setting: against the linear model itself;
+  // - the default effects: against the linear model with β_e of eq. 4.8 evaluated at the
+  //   operating pressure of line A rather than at the rated pressure (Table 5.1's choice), and
+  //   the pump's local flow gain: the two small-signal differences of the default model
+  //   (docs/dynamics.md §9.5).
+  for (const char* ex : examples) {
+    const drive dr(ex);
+    const double U_m = dr.r.setup.U_m, M = dr.p.lin.M;
+    for (const bool thesis : {true, false}) {
+      const auto e = thesis ? ls::effects::thesis() : ls::defaults();
+      auto lp = dr.p.lin;
+      if (!thesis) {
+        const double g = ls::operating(dr.p, e, false).g_A;
+        lp.beta_e = 1 / (1 / dr.p.beta_o + 1 / dr.p.beta_p + dr.p.air_fraction / (dr.p.kappa * (g + dr.p.p_atm)));
+        // And the pump's local gain: q_p = K_q·g(φ) about φ_0 instead of the secant over the
+        // range, r = g'(φ_0)·φ_max/g(φ_max), on K_s and K_p alike.
+        const double phi0 = ls::operating(dr.p, e, false).phi, pm = dr.p.phi_max;
+        const double r = dr.p.bent_axis ? std::cos(phi0) * pm / std::sin(pm)
+                                        : pm / (std::cos(phi0) * std::cos(phi0) * std::tan(pm));
+        lp.K_s *= r;
+        lp.K_p *= r;
+      }
+      for (const bool comp : {false, true}) {
+        const auto lm = comp ? dynamics::compensated(lp) : dynamics::uncompensated(lp);
+        const auto dm = dynamics::discretize(lm, 1e-3);
+        for (const int which : {0, 1}) {
+          const double du = which == 0 ? 0.01 * U_m : 0, dM = which == 1 ? 0.01 * M : 0;
+          const std::size_t steps = 5000;
+          const auto lin = dynamics::simulate(dm, du, dM, steps, std::nullopt);
+          const auto op = ls::operating(dr.p, e, comp);
+          const auto run = ls::simulate(dr.p, e, comp, du, dM, 1e-3, steps);
+          double peak = 0, worst = 0;
+          for (std::size_t k = 0; k <= steps; ++k) {
+            peak = std::max(peak, std::abs(lin.w[k]));
+            worst = std::max(worst, std::abs(run.omega[k] - op.omega - lin.w[k]));
+          }
+          INFO(ex << (thesis ? " thesis" : " default") << (comp ? " compensated" : " uncompensated")
+                  << (which == 0 ? " 1 % U_m" : " 1 % M") << ": worst " << worst << " of peak " << peak);
+          CHECK(worst <= 0.01 * peak);
+        }
+      }
+    }
+  }
+}
