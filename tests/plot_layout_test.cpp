@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -523,4 +524,65 @@ TEST_CASE("min/max decimation keeps both ends and every bucket's extremes, and n
   CHECK(hi == *std::max_element(y.begin(), y.end()));
   const std::vector<double> few(300, 1.0);
   CHECK(decimate_minmax(few, 1000).size() == 300);
+}
+
+TEST_CASE("The layout places every text of the plot, so that the renderer only draws it") {
+  plot p = square_plot();
+  p.title = "Pressure";
+  p.lines.push_back(line("high", {0, 10}, {0, 10}));
+  p.lines.push_back(line("", {0, 10}, {10, 0}));
+  p.lines.push_back(line("low", {0, 10}, {5, 5}));
+  plot_text_metrics tm;
+  // Every character 1 mm wide (2 mm in bold): the expected positions follow by hand.
+  tm.width = [](std::string_view t, bool bold) { return static_cast<double>(t.size()) * (bold ? 2 : 1); };
+  const plot_geometry g = lay_out_plot(p, frame160, tm);
+  const box& a = g.area;
+  const double bottom = a.y + a.h, mid_x = a.x + a.w / 2;
+
+  REQUIRE(g.x_tick_at.size() == g.map.x.values.size());
+  REQUIRE(g.x_tick_labels.size() == g.map.x.labels.size());
+  for (std::size_t i = 0; i < g.x_tick_labels.size(); ++i) {
+    const auto& l = g.x_tick_labels[i];
+    CHECK(l.text == g.map.x.labels[i]);
+    CHECK(l.x + static_cast<double>(l.text.size()) / 2 == Approx(g.map.px(g.map.x.values[i])));  // centred
+    CHECK(l.y == Approx(bottom + 1.0));  // 1 mm below the axis
+  }
+  REQUIRE(g.y_tick_labels.size() == g.map.y.labels.size());
+  double widest = 0;
+  for (std::size_t i = 0; i < g.y_tick_labels.size(); ++i) {
+    const auto& l = g.y_tick_labels[i];
+    const double w = static_cast<double>(l.text.size());
+    widest = std::max(widest, w);
+    CHECK(l.x + w == Approx(a.x - 1.0));                                   // right-aligned, 1 mm left
+    CHECK(l.y + 3.2 / 2 == Approx(g.map.py(g.map.y.values[i])));          // centred on its tick
+  }
+  // "time [s]", 8 mm: centred, below the tick labels (1 + 3.2 + 0.8 mm under the axis).
+  CHECK(g.x_title.text == "time [s]");
+  CHECK(g.x_title.x == Approx(mid_x - 4));
+  CHECK(g.x_title.y == Approx(bottom + 5.0));
+  // "pressure [bar]", 14 mm, turned about a point left of the widest tick label.
+  CHECK(g.y_title.text == "pressure [bar]");
+  CHECK(g.y_title.x == Approx(std::max(0.0, a.x - 1 - widest - 0.8 - 3.2)));
+  CHECK(g.y_title.y == Approx(a.y + a.h / 2));
+  CHECK(g.y_title.along == Approx(-7));
+  // "Pressure" in bold, 16 mm, centred 0.8 mm above the area.
+  CHECK(g.title.text == "Pressure");
+  CHECK(g.title.x == Approx(mid_x - 8));
+  CHECK(g.title.y == Approx(std::max(0.0, a.y - 0.8 - 3.2)));
+
+  // Two entries (the unlabelled series has none), in the legend box, each a swatch of 8 mm and
+  // its label 1 mm right of it, centred on the swatch's line.
+  REQUIRE(g.legend.w > 0);
+  REQUIRE(g.legend_entries.size() == 2);
+  CHECK(g.legend_entries[0].series == 0);
+  CHECK(g.legend_entries[1].series == 2);
+  CHECK(g.legend_entries[1].label.text == "low");
+  for (const auto& e : g.legend_entries) {
+    CHECK(e.x0 == Approx(g.legend.x + 1.0));
+    CHECK(e.x1 - e.x0 == Approx(8.0));
+    CHECK(e.label.x == Approx(e.x1 + 1.0));
+    CHECK(e.label.y + 3.2 / 2 == Approx(e.y));
+    CHECK(g.legend.contains(e.x0, e.y));
+  }
+  CHECK(g.legend_entries[1].y - g.legend_entries[0].y == Approx(3.6));  // one entry height apart
 }

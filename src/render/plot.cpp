@@ -22,13 +22,8 @@ namespace {
 constexpr std::array<unsigned, 8> palette{0x0072B2, 0xD55E00, 0x009E73, 0xCC79A7,
                                           0xE69F00, 0x56B4E9, 0x000000, 0xF0E442};
 
-constexpr double tick_gap_mm = 1.0;     // between the axis and its tick labels
-constexpr double title_gap_mm = 0.8;    // between tick labels and the axis title
 constexpr double tick_len_mm = 1.0;     // inward tick marks
 constexpr double marker_d_mm = 1.1;     // marker circle diameter
-using report::legend_gap_mm;  // the legend's sizes are shared with report::plot_metrics
-using report::legend_pad_mm;
-constexpr double swatch_mm = report::legend_swatch_mm;
 
 void set_dash(cairo_t* cr, report::line_style st) {
   auto pt = [](double v) { return v * mm_per_pt; };
@@ -115,13 +110,6 @@ void series_path(cairo_t* cr, const report::series& sr, const report::mapping& m
   flush();
 }
 
-std::vector<const report::series*> legend_entries(const report::plot& p) {
-  std::vector<const report::series*> r;
-  for (const auto& sr : p.lines)
-    if (!sr.label.empty()) r.push_back(&sr);
-  return r;
-}
-
 void grey(cairo_t* cr, double g) { cairo_set_source_rgb(cr, g, g, g); }
 
 }  // namespace
@@ -145,7 +133,6 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
   const report::font& small = s.small;
   report::font title_font = s.small;
   title_font.bold = true;
-  const double th = te.line_height_mm(small);
   const report::box& a = g.area;
   const report::mapping& m = g.map;
   if (!(a.w > 0) || !(a.h > 0)) return;
@@ -153,6 +140,9 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
   const double eps = 1e-6 * std::max(a.w, a.h);
   auto in_x = [&](double X) { return X >= a.x - eps && X <= right + eps; };
   auto in_y = [&](double Y) { return Y >= a.y - eps && Y <= bottom + eps; };
+  const auto draw_label = [&](const report::plot_geometry::label_at& l, const report::font& f) {
+    te.draw(cr, l.x, l.y, l.text, f);
+  };
 
   cairo_save(cr);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
@@ -161,15 +151,11 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
   // Grid.
   grey(cr, 0.86);
   cairo_set_line_width(cr, 0.3 * mm_per_pt);
-  for (double v : m.x.values) {
-    const double X = m.px(v);
-    if (!in_x(X)) continue;
+  for (double X : g.x_tick_at) {
     cairo_move_to(cr, X, a.y);
     cairo_line_to(cr, X, bottom);
   }
-  for (double v : m.y.values) {
-    const double Y = m.py(v);
-    if (!in_y(Y)) continue;
+  for (double Y : g.y_tick_at) {
     cairo_move_to(cr, a.x, Y);
     cairo_line_to(cr, right, Y);
   }
@@ -228,67 +214,37 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
   cairo_rectangle(cr, a.x, a.y, a.w, a.h);
   cairo_stroke(cr);
   cairo_set_line_width(cr, 0.5 * mm_per_pt);
-  for (double v : m.x.values) {
-    const double X = m.px(v);
-    if (!in_x(X)) continue;
+  for (double X : g.x_tick_at) {
     cairo_move_to(cr, X, bottom);
     cairo_line_to(cr, X, bottom - tick_len_mm);
   }
-  for (double v : m.y.values) {
-    const double Y = m.py(v);
-    if (!in_y(Y)) continue;
+  for (double Y : g.y_tick_at) {
     cairo_move_to(cr, a.x, Y);
     cairo_line_to(cr, a.x + tick_len_mm, Y);
   }
   cairo_stroke(cr);
 
   // Tick labels.
-  for (std::size_t i = 0; i < m.x.values.size() && i < m.x.labels.size(); ++i) {
-    const double X = m.px(m.x.values[i]);
-    if (!in_x(X)) continue;
-    const double w = te.width_mm(m.x.labels[i], small);
-    te.draw(cr, X - w / 2, bottom + tick_gap_mm, m.x.labels[i], small);
-  }
-  double widest_y = 0;
-  for (std::size_t i = 0; i < m.y.values.size() && i < m.y.labels.size(); ++i) {
-    const double Y = m.py(m.y.values[i]);
-    if (!in_y(Y)) continue;
-    const double w = te.width_mm(m.y.labels[i], small);
-    widest_y = std::max(widest_y, w);
-    te.draw(cr, a.x - tick_gap_mm - w, Y - th / 2, m.y.labels[i], small);
-  }
+  for (const auto& l : g.x_tick_labels) draw_label(l, small);
+  for (const auto& l : g.y_tick_labels) draw_label(l, small);
 
   if (p) {
-    // Axis titles: x centred under its tick labels, y rotated left of its tick labels.
-    const std::string xt = report::axis_title(p->x, m.x);
-    if (!xt.empty()) {
-      const double w = te.width_mm(xt, small);
-      te.draw(cr, a.x + (a.w - w) / 2, bottom + tick_gap_mm + th + title_gap_mm, xt, small);
-    }
-    const std::string yt = report::axis_title(p->y, m.y);
-    if (!yt.empty()) {
-      const double w = te.width_mm(yt, small);
-      const double left = std::max(g.frame.x, a.x - tick_gap_mm - widest_y - title_gap_mm - th);
+    // Axis titles: y turned a quarter anticlockwise about its anchor.
+    draw_label(g.x_title, small);
+    if (!g.y_title.text.empty()) {
       cairo_save(cr);
-      cairo_translate(cr, left, a.y + a.h / 2);
+      cairo_translate(cr, g.y_title.x, g.y_title.y);
       cairo_rotate(cr, -std::numbers::pi / 2);
-      te.draw(cr, -w / 2, 0, yt, small);
+      te.draw(cr, g.y_title.along, 0, g.y_title.text, small);
       cairo_restore(cr);
     }
-    // Title above the area.
-    if (!p->title.empty()) {
-      const double w = te.width_mm(p->title, title_font);
-      const double top = std::max(g.frame.y, a.y - title_gap_mm - te.line_height_mm(title_font));
-      te.draw(cr, a.x + (a.w - w) / 2, top, p->title, title_font);
-    }
-    // Limit and span labels where the lay-out put them.
+    draw_label(g.title, title_font);
     cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
-    for (const auto& ll : g.limit_labels) te.draw(cr, ll.x, ll.y, ll.text, small);
+    for (const auto& ll : g.limit_labels) draw_label(ll, small);
     cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-    for (const auto& sl : g.span_labels) te.draw(cr, sl.x, sl.y, sl.text, small);
-    // Legend.
-    const auto entries = legend_entries(*p);
-    if (!entries.empty() && g.legend.w > 0 && g.legend.h > 0) {
+    for (const auto& sl : g.span_labels) draw_label(sl, small);
+    // Legend: its box, then each entry's swatch and label.
+    if (!g.legend_entries.empty() && g.legend.w > 0 && g.legend.h > 0) {
       const report::box& L = g.legend;
       cairo_rectangle(cr, L.x, L.y, L.w, L.h);
       cairo_set_source_rgb(cr, 1, 1, 1);
@@ -296,27 +252,18 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
       grey(cr, 0.6);
       cairo_set_line_width(cr, 0.4 * mm_per_pt);
       cairo_stroke(cr);
-      const double entry_h = th * 1.15;
-      const std::size_t n = entries.size();
-      const std::size_t rows = std::clamp<std::size_t>(static_cast<std::size_t>((L.h + 1e-6) / entry_h), 1, n);
-      const std::size_t cols = (n + rows - 1) / rows;
-      const double col_w = L.w / static_cast<double>(cols);
-      const double top = L.y + (L.h - static_cast<double>(rows) * entry_h) / 2;
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto& sr = *entries[i];
-        const double x0 = L.x + static_cast<double>(i / rows) * col_w + legend_pad_mm;
-        const double yc = top + (static_cast<double>(i % rows) + 0.5) * entry_h;
-        cairo_move_to(cr, x0, yc);
-        cairo_line_to(cr, x0 + swatch_mm, yc);
-        stroke_as(cr, sr);
+      for (const auto& e : g.legend_entries) {
+        if (e.series >= p->lines.size()) continue;
+        cairo_move_to(cr, e.x0, e.y);
+        cairo_line_to(cr, e.x1, e.y);
+        stroke_as(cr, p->lines[e.series]);
         cairo_set_dash(cr, nullptr, 0, 0);
         cairo_set_source_rgb(cr, 0, 0, 0);
-        te.draw(cr, x0 + swatch_mm + legend_gap_mm, yc - th / 2, sr.label, small);
+        draw_label(e.label, small);
       }
     }
-    // Marker labels where the lay-out put them.
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    for (const auto& ml : g.marker_labels) te.draw(cr, ml.x, ml.y, ml.text, small);
+    for (const auto& ml : g.marker_labels) draw_label(ml, small);
   }
   cairo_restore(cr);
 }

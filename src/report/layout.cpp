@@ -128,6 +128,14 @@ plot_text_metrics plot_metrics(const plot& p, const styles& s, const text_measur
   plot_text_metrics tm;
   tm.text_h = m.line_height_mm(s.small);
   tm.legend_entry_h = tm.text_h * 1.15;
+  font bold = s.small;
+  bold.bold = true;
+  tm.title_h = m.line_height_mm(bold);
+  tm.width = [&m, &s](std::string_view text, bool in_bold) {
+    font f = s.small;
+    f.bold = in_bold;
+    return m.width_mm(text, f);
+  };
   double w = 0;
   bool any = false;
   for (const auto& sr : p.lines) {

@@ -105,13 +105,12 @@ double aligned_x(std::string_view text, align a, double w, double pad, double fr
 /// The part of a number from its decimal point on ("12.50" -> ".50", "7" -> "", "n/a" -> "").
 std::string_view fractional_part(std::string_view text);
 
-/// Legend geometry shared by the layout and the renderer [mm].
-inline constexpr double legend_swatch_mm = 8, legend_pad_mm = 1.0, legend_gap_mm = 1.0;
-
 /// The text metrics lay_out_plot needs for plot `p` in `frame`, measured with `m` in the styles'
 /// small font: the widest y tick label of a first lay-out (re-checked after a second, as the
 /// ticks may change with the area), the legend width (widest series label + swatch + padding;
-/// 0 without labelled series), line and legend entry heights, and the marker label widths.
+/// 0 without labelled series), line and legend entry heights, the marker label widths, and a
+/// width function over `m` and `s` for the texts placed after the ticks (so `m` and `s` must
+/// outlive the metrics).
 plot_text_metrics plot_metrics(const plot& p, const styles& s, const text_measurer& m,
                                const box& frame = {0, 0, 160, 70});
 

@@ -22,6 +22,10 @@ constexpr double whole_eps = 1e-9;
 constexpr double sample_mm = 2.0;
 /// At most this many samples along one series segment.
 constexpr int max_segment_samples = 500;
+/// Between the axis and its tick labels [mm].
+constexpr double tick_gap_mm = 1.0;
+/// Between the tick labels and the axis title, and between the title and the area [mm].
+constexpr double title_gap_mm = 0.8;
 
 double pow10i(int k) { return std::pow(10.0, static_cast<double>(k)); }
 
@@ -340,6 +344,80 @@ void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) 
   }
 }
 
+/// Width of `text` from the renderer's measurer, else estimated.
+double text_width(const plot_text_metrics& tm, std::string_view text, bool bold) {
+  return tm.width ? tm.width(text, bold) : estimated_width(std::string(text), bold ? tm.title_h : tm.text_h);
+}
+
+/// Places the ticks, their labels, the axis titles, the title and the legend entries: every
+/// text of the plot except the annotations place_labels puts.
+void place_axis_text(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
+  const box& a = g.area;
+  const mapping& m = g.map;
+  const double th = tm.text_h;
+  const double right = a.x + a.w, bottom = a.y + a.h;
+  const double eps = 1e-6 * std::max(a.w, a.h);
+  const auto in_x = [&](double X) { return X >= a.x - eps && X <= right + eps; };
+  const auto in_y = [&](double Y) { return Y >= a.y - eps && Y <= bottom + eps; };
+
+  for (double v : m.x.values)
+    if (const double X = m.px(v); in_x(X)) g.x_tick_at.push_back(X);
+  for (double v : m.y.values)
+    if (const double Y = m.py(v); in_y(Y)) g.y_tick_at.push_back(Y);
+
+  for (std::size_t i = 0; i < m.x.values.size() && i < m.x.labels.size(); ++i) {
+    const double X = m.px(m.x.values[i]);
+    if (!in_x(X)) continue;
+    const double w = text_width(tm, m.x.labels[i], false);
+    g.x_tick_labels.push_back({X - w / 2, bottom + tick_gap_mm, m.x.labels[i]});
+  }
+  double widest_y = 0;
+  for (std::size_t i = 0; i < m.y.values.size() && i < m.y.labels.size(); ++i) {
+    const double Y = m.py(m.y.values[i]);
+    if (!in_y(Y)) continue;
+    const double w = text_width(tm, m.y.labels[i], false);
+    widest_y = std::max(widest_y, w);
+    g.y_tick_labels.push_back({a.x - tick_gap_mm - w, Y - th / 2, m.y.labels[i]});
+  }
+
+  // Axis titles: x centred under its tick labels, y turned, left of its tick labels.
+  if (std::string xt = axis_title(p.x, m.x); !xt.empty()) {
+    const double w = text_width(tm, xt, false);
+    g.x_title = {a.x + (a.w - w) / 2, bottom + tick_gap_mm + th + title_gap_mm, std::move(xt)};
+  }
+  if (std::string yt = axis_title(p.y, m.y); !yt.empty()) {
+    const double w = text_width(tm, yt, false);
+    const double left = std::max(g.frame.x, a.x - tick_gap_mm - widest_y - title_gap_mm - th);
+    g.y_title = {left, a.y + a.h / 2, -w / 2, std::move(yt)};
+  }
+  // Title above the area.
+  if (!p.title.empty()) {
+    const double w = text_width(tm, p.title, true);
+    const double top = std::max(g.frame.y, a.y - title_gap_mm - tm.title_h);
+    g.title = {a.x + (a.w - w) / 2, top, p.title};
+  }
+
+  // Legend entries in a grid of as many rows as the box holds, filled column by column.
+  const box& L = g.legend;
+  if (!(L.w > 0) || !(L.h > 0)) return;
+  std::vector<std::size_t> entries;
+  for (std::size_t i = 0; i < p.lines.size(); ++i)
+    if (!p.lines[i].label.empty()) entries.push_back(i);
+  if (entries.empty()) return;
+  const double entry_h = tm.legend_entry_h;
+  const std::size_t n = entries.size();
+  const std::size_t rows = std::clamp<std::size_t>(static_cast<std::size_t>((L.h + 1e-6) / entry_h), 1, n);
+  const std::size_t cols = (n + rows - 1) / rows;
+  const double col_w = L.w / static_cast<double>(cols);
+  const double top = L.y + (L.h - static_cast<double>(rows) * entry_h) / 2;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x0 = L.x + static_cast<double>(i / rows) * col_w + legend_pad_mm;
+    const double yc = top + (static_cast<double>(i % rows) + 0.5) * entry_h;
+    g.legend_entries.push_back({entries[i], x0, x0 + legend_swatch_mm, yc,
+                                {x0 + legend_swatch_mm + legend_gap_mm, yc - th / 2, p.lines[entries[i]].label}});
+  }
+}
+
 }  // namespace
 
 ticks log_ticks(double min, double max) {
@@ -488,6 +566,7 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
   }
 
   place_labels(p, tm, g);
+  place_axis_text(p, tm, g);
   return g;
 }
 

@@ -1,10 +1,15 @@
 // The geometry of a plot, without drawing it: "nice" axis ticks in 1-2-5 steps with an
-// engineering prefix for the unit, the data range, the mapping from data to the plot box, and
-// where the legend and the marker labels go so that they do not cover the data.
+// engineering prefix for the unit, the data range, the mapping from data to the plot box, where
+// the legend and the marker labels go so that they do not cover the data, and where every text
+// of the plot (tick labels, axis titles, title, legend entries) goes. The renderer only paints
+// what this geometry placed, as a matplotlib backend draws what the artists laid out.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "report/document.hpp"
@@ -61,6 +66,10 @@ struct mapping {
   }
 };
 
+/// Legend geometry [mm]: the swatch's length, the padding inside the box before it, and the gap
+/// between the swatch and the entry's text.
+inline constexpr double legend_swatch_mm = 8, legend_pad_mm = 1.0, legend_gap_mm = 1.0;
+
 /// Where each part of a laid-out plot goes, all in mm on the page.
 struct plot_geometry {
   box frame;    ///< the whole figure
@@ -78,6 +87,29 @@ struct plot_geometry {
   std::vector<label_at> marker_labels;
   std::vector<label_at> limit_labels;  ///< one per limit line that has a label and is in view
   std::vector<label_at> span_labels;
+
+  /// Page positions of the ticks that lie on the area (x of the x ticks, y of the y ticks): the
+  /// grid lines and tick marks go there.
+  std::vector<double> x_tick_at, y_tick_at;
+  /// Tick labels in the small font: x centred under their tick, y right-aligned left of it.
+  std::vector<label_at> x_tick_labels, y_tick_labels;
+  label_at x_title;  ///< centred under the x tick labels; empty text when there is none
+  /// The y axis title, turned a quarter turn anticlockwise (it reads upwards) about (x, y); the
+  /// top-left corner of its line lies `along` mm from there along its baseline.
+  struct turned_label {
+    double x = 0, y = 0, along = 0;
+    std::string text;
+  };
+  turned_label y_title;
+  label_at title;  ///< the plot's title in the bold small font, centred above the area
+  /// One legend entry: a swatch of series `series` (an index into plot::lines) from (x0, y) to
+  /// (x1, y), and its label.
+  struct legend_entry {
+    std::size_t series = 0;
+    double x0 = 0, x1 = 0, y = 0;
+    label_at label;
+  };
+  std::vector<legend_entry> legend_entries;  ///< column by column, empty without a legend box
 };
 
 /// Sizes the renderer's text needs, so that the layout can reserve room for it.
@@ -90,6 +122,11 @@ struct plot_text_metrics {
   std::vector<double> marker_label_w;
   std::vector<double> limit_label_w;  ///< likewise for the limit lines' labels
   std::vector<double> span_label_w;   ///< and the spans' labels
+  double title_h = 3.2;  ///< height of one line of the title's font (the small font in bold) [mm]
+  /// Width of one line of `text` in the small font, or with `bold` in the title's [mm]: tick
+  /// labels, axis titles and the title are placed with it. Empty: widths are estimated from the
+  /// text height. report::plot_metrics sets it to its measurer, which must outlive these metrics.
+  std::function<double(std::string_view text, bool bold)> width;
 };
 
 /// Lays out a plot in `frame`: axes, data area, ticks, and a legend placed in the inside corner
