@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "render/handles.hpp"
 #include "report/layout.hpp"
 
 namespace hstcad::render::detail {
@@ -24,7 +25,6 @@ constexpr double pt_per_mm = 72.0 / 25.4;
 class text_engine {
  public:
   explicit text_engine(std::string mono_family);
-  ~text_engine();
   text_engine(const text_engine&) = delete;
   text_engine& operator=(const text_engine&) = delete;
 
@@ -44,17 +44,17 @@ class text_engine {
   struct metrics {
     double line_h_pt = 0, baseline_pt = 0;
   };
-  PangoFontDescription* description(const report::font& f);
+  const PangoFontDescription* description(const report::font& f);
   const metrics& font_metrics(const report::font& f);
   void set(std::string_view text, const report::font& f);
 
   std::string mono_;
   PangoFontMap* map_ = nullptr;  // not owned (the thread's default PangoCairo font map)
-  PangoContext* ctx_ = nullptr;
-  PangoLayout* layout_ = nullptr;
+  gobject_ptr<PangoContext> ctx_;
+  gobject_ptr<PangoLayout> layout_;
   std::set<std::string> families_;  // lower-case names fontconfig knows
   std::set<std::string> checked_;
-  std::map<std::string, PangoFontDescription*> descs_;
+  std::map<std::string, font_description_ptr> descs_;
   std::map<std::string, metrics> metrics_;
 };
 
@@ -74,7 +74,7 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
 
 /// Destroys `cr`, finishes and destroys the stream surface `surf`, and throws (naming `what`) if
 /// the surface failed: the end of every vector output (PDF, SVG).
-void finish_stream(cairo_t* cr, cairo_surface_t* surf, const char* what);
+void finish_stream(context_ptr cr, surface_ptr surf, const char* what);
 
 /// Throws std::runtime_error if the surface or context is in an error state.
 void check(cairo_surface_t* surf, const char* what);

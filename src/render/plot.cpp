@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "render/detail.hpp"
 #include "render/render.hpp"
@@ -307,22 +308,18 @@ std::string svg(const report::figure& f, double w_mm, double h_mm, const report:
   const report::box frame{0, 0, w_mm, h_mm};
   const report::plot_geometry g = report::lay_out_plot(f.p, frame, report::plot_metrics(f.p, s, m, frame));
   std::string out;
-  cairo_surface_t* surf =
-      cairo_svg_surface_create_for_stream(detail::append_to_string, &out, w_mm * detail::pt_per_mm, h_mm * detail::pt_per_mm);
-  cairo_svg_surface_restrict_to_version(surf, CAIRO_SVG_VERSION_1_1);
-  cairo_svg_surface_set_document_unit(surf, CAIRO_SVG_UNIT_PT);
-  cairo_t* cr = cairo_create(surf);
-  try {
+  detail::surface_ptr surf(cairo_svg_surface_create_for_stream(detail::append_to_string, &out,
+                                                               w_mm * detail::pt_per_mm, h_mm * detail::pt_per_mm));
+  cairo_svg_surface_restrict_to_version(surf.get(), CAIRO_SVG_VERSION_1_1);
+  cairo_svg_surface_set_document_unit(surf.get(), CAIRO_SVG_UNIT_PT);
+  detail::context_ptr cr(cairo_create(surf.get()));
+  {  // the text engine goes before the context and the surface it drew on
     detail::text_engine te(s.mono.family);
-    cairo_scale(cr, detail::pt_per_mm, detail::pt_per_mm);
-    detail::draw_plot(cr, te, &f.p, g, s);
-    detail::check(cr, "svg");
-  } catch (...) {
-    cairo_destroy(cr);
-    cairo_surface_destroy(surf);
-    throw;
+    cairo_scale(cr.get(), detail::pt_per_mm, detail::pt_per_mm);
+    detail::draw_plot(cr.get(), te, &f.p, g, s);
+    detail::check(cr.get(), "svg");
   }
-  detail::finish_stream(cr, surf, "svg");
+  detail::finish_stream(std::move(cr), std::move(surf), "svg");
   return detail::canonical_surface_ids(out);
 }
 

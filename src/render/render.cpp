@@ -9,6 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -74,10 +75,12 @@ std::string pdf(const report::laid_out& l, const report::metadata& meta, const r
                 const std::string& creator) {
   const auto& g = l.geometry;
   std::string out;
-  cairo_surface_t* surf = cairo_pdf_surface_create_for_stream(append_to_string, &out, g.width_mm * pt_per_mm,
-                                                              g.height_mm * pt_per_mm);
-  cairo_t* cr = cairo_create(surf);
-  try {
+  surface_ptr owned_surf(
+      cairo_pdf_surface_create_for_stream(append_to_string, &out, g.width_mm * pt_per_mm, g.height_mm * pt_per_mm));
+  context_ptr owned_cr(cairo_create(owned_surf.get()));
+  cairo_surface_t* surf = owned_surf.get();
+  cairo_t* cr = owned_cr.get();
+  {  // the text engine goes before the context and the surface it drew on
     check(surf, "pdf");
     const std::string date = pdf_date(meta.date);
     const std::string who = creator.rfind("hstcad", 0) == 0 ? creator : "hstcad " + creator;
@@ -115,12 +118,8 @@ std::string pdf(const report::laid_out& l, const report::metadata& meta, const r
       parents.push_back(id);
     }
     check(cr, "pdf");
-  } catch (...) {
-    cairo_destroy(cr);
-    cairo_surface_destroy(surf);
-    throw;
   }
-  finish_stream(cr, surf, "pdf");
+  finish_stream(std::move(owned_cr), std::move(owned_surf), "pdf");
   return out;
 }
 
@@ -133,6 +132,29 @@ void png_flush(png_structp) {}
 [[noreturn]] void png_fail(png_structp, png_const_charp msg) { throw std::runtime_error(std::string("png: ") + msg); }
 void png_warn(png_structp, png_const_charp) {}
 
+/// libpng's write struct and its info struct, destroyed together (png_destroy_write_struct).
+class png_writer {
+ public:
+  png_writer() : png_(png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_fail, png_warn)) {
+    if (!png_) throw std::runtime_error("png: cannot create the encoder");
+    info_ = png_create_info_struct(png_);
+    if (!info_) {
+      png_destroy_write_struct(&png_, nullptr);
+      throw std::runtime_error("png: cannot create the encoder");
+    }
+  }
+  ~png_writer() { png_destroy_write_struct(&png_, &info_); }
+  png_writer(const png_writer&) = delete;
+  png_writer& operator=(const png_writer&) = delete;
+
+  png_structp png() const { return png_; }
+  png_infop info() const { return info_; }
+
+ private:
+  png_structp png_ = nullptr;
+  png_infop info_ = nullptr;
+};
+
 /// Encodes an RGB24 image surface as an 8-bit RGB (or, without colour, grey) PNG. libpng directly rather than
 /// cairo_surface_write_to_png: a document page is mostly white, and zlib's run-length strategy
 /// without row filters encodes it several times faster than the default, for somewhat larger files.
@@ -141,53 +163,46 @@ std::string encode_png(cairo_surface_t* surf) {
   const int stride = cairo_image_surface_get_stride(surf);
   const unsigned char* data = cairo_image_surface_get_data(surf);
   std::string out;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_fail, png_warn);
-  if (!png) throw std::runtime_error("png: cannot create the encoder");
-  png_infop info = png_create_info_struct(png);
+  const png_writer writer;
+  png_structp png = writer.png();
+  png_infop info = writer.info();
   std::vector<unsigned char> row(static_cast<std::size_t>(w) * 3);
-  try {
-    if (!info) throw std::runtime_error("png: cannot create the encoder");
-    png_set_write_fn(png, &out, png_append, png_flush);
-    // A page without colour (text and tables; only plots have colour) is written as 8-bit grey:
-    // a third of the bytes to compress, and the same picture.
-    bool grey = true;
-    for (int y = 0; y < h && grey; ++y) {
-      const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-      for (int x = 0; x < w; ++x) {
-        const uint32_t r = (px[x] >> 16) & 0xFF, g = (px[x] >> 8) & 0xFF, b = px[x] & 0xFF;
-        if (r != g || g != b) {
-          grey = false;
-          break;
-        }
+  png_set_write_fn(png, &out, png_append, png_flush);
+  // A page without colour (text and tables; only plots have colour) is written as 8-bit grey:
+  // a third of the bytes to compress, and the same picture.
+  bool grey = true;
+  for (int y = 0; y < h && grey; ++y) {
+    const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < w; ++x) {
+      const uint32_t r = (px[x] >> 16) & 0xFF, g = (px[x] >> 8) & 0xFF, b = px[x] & 0xFF;
+      if (r != g || g != b) {
+        grey = false;
+        break;
       }
     }
-    png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
-                 grey ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-                 PNG_FILTER_TYPE_DEFAULT);
-    png_set_compression_level(png, 1);
-    png_set_compression_strategy(png, Z_RLE);  // runs of white: RLE is as small as deflate and faster
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
-    png_write_info(png, info);
-    for (int y = 0; y < h; ++y) {
-      // RGB24 pixels are native-endian 32-bit words 0x00RRGGBB.
-      const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-      if (grey) {
-        for (int x = 0; x < w; ++x) row[x] = static_cast<unsigned char>(px[x]);
-      } else {
-        for (int x = 0; x < w; ++x) {
-          row[3 * x] = static_cast<unsigned char>(px[x] >> 16);
-          row[3 * x + 1] = static_cast<unsigned char>(px[x] >> 8);
-          row[3 * x + 2] = static_cast<unsigned char>(px[x]);
-        }
-      }
-      png_write_row(png, row.data());
-    }
-    png_write_end(png, nullptr);
-  } catch (...) {
-    png_destroy_write_struct(&png, &info);
-    throw;
   }
-  png_destroy_write_struct(&png, &info);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
+               grey ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 1);
+  png_set_compression_strategy(png, Z_RLE);  // runs of white: RLE is as small as deflate and faster
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  png_write_info(png, info);
+  for (int y = 0; y < h; ++y) {
+    // RGB24 pixels are native-endian 32-bit words 0x00RRGGBB.
+    const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    if (grey) {
+      for (int x = 0; x < w; ++x) row[x] = static_cast<unsigned char>(px[x]);
+    } else {
+      for (int x = 0; x < w; ++x) {
+        row[3 * x] = static_cast<unsigned char>(px[x] >> 16);
+        row[3 * x + 1] = static_cast<unsigned char>(px[x] >> 8);
+        row[3 * x + 2] = static_cast<unsigned char>(px[x]);
+      }
+    }
+    png_write_row(png, row.data());
+  }
+  png_write_end(png, nullptr);
   return out;
 }
 
@@ -203,21 +218,17 @@ std::string png(const report::laid_out& l, std::size_t page_index, double dpi, c
   if (w <= 0 || h <= 0 || w > 32767 || h > 32767) throw std::invalid_argument("png: page size out of range");
   // One raster per thread, reused from page to page: a fresh 9 MB surface per page costs more in
   // page faults than drawing the page does.
-  struct raster {
-    cairo_surface_t* surf = nullptr;
-    ~raster() {
-      if (surf) cairo_surface_destroy(surf);
-    }
-  };
-  thread_local raster cache;
-  if (!cache.surf || cairo_image_surface_get_width(cache.surf) != w || cairo_image_surface_get_height(cache.surf) != h) {
-    if (cache.surf) cairo_surface_destroy(cache.surf);
-    cache.surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  thread_local surface_ptr cache;
+  if (!cache || cairo_image_surface_get_width(cache.get()) != w || cairo_image_surface_get_height(cache.get()) != h) {
+    cache.reset();
+    cache.reset(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
   }
-  cairo_surface_t* surf = cairo_surface_reference(cache.surf);
-  cairo_t* cr = cairo_create(surf);
+  const surface_ptr owned_surf(cairo_surface_reference(cache.get()));
+  const context_ptr owned_cr(cairo_create(owned_surf.get()));
+  cairo_surface_t* surf = owned_surf.get();
+  cairo_t* cr = owned_cr.get();
   std::string out;
-  try {
+  {  // the text engine goes before the context and the surface it drew on
     check(surf, "png");
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
@@ -228,13 +239,7 @@ std::string png(const report::laid_out& l, std::size_t page_index, double dpi, c
     check(cr, "png");
     cairo_surface_flush(surf);
     out = encode_png(surf);
-  } catch (...) {
-    cairo_destroy(cr);
-    cairo_surface_destroy(surf);
-    throw;
   }
-  cairo_destroy(cr);
-  cairo_surface_destroy(surf);
   return out;
 }
 
