@@ -57,7 +57,8 @@ endif()
 set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 
 # One library per module; dependencies point one way:
-# core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> report -> render -> app.
+# core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> report -> render -> app,
+# and units -> toml (the strict TOML reader) -> casefile and report (templates).
 add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp src/core/files.cpp)
 add_library(hstcad::core ALIAS hstcad_core)
 target_include_directories(hstcad_core PUBLIC src)
@@ -67,13 +68,18 @@ add_library(hstcad_units src/units/units.cpp)
 add_library(hstcad::units ALIAS hstcad_units)
 target_link_libraries(hstcad_units PUBLIC hstcad::core)
 
+# The strict TOML table reader of case files and templates: header-only.
+add_library(hstcad_toml INTERFACE)
+add_library(hstcad::toml ALIAS hstcad_toml)
+target_link_libraries(hstcad_toml INTERFACE hstcad::units tomlplusplus::tomlplusplus)
+
 add_library(hstcad_catalogue src/catalogue/kinds.cpp src/catalogue/csv.cpp src/catalogue/catalogue.cpp)
 add_library(hstcad::catalogue ALIAS hstcad_catalogue)
 target_link_libraries(hstcad_catalogue PUBLIC hstcad::units)
 
 add_library(hstcad_casefile src/casefile/case_file.cpp)
 add_library(hstcad::casefile ALIAS hstcad_casefile)
-target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue tomlplusplus::tomlplusplus)
+target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue PRIVATE hstcad::toml)
 
 add_library(hstcad_design src/design/select.cpp)
 add_library(hstcad::design ALIAS hstcad_design)
@@ -96,7 +102,7 @@ target_link_libraries(hstcad_review PUBLIC hstcad::losses hstcad::dynamics)
 add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
   src/report/assemble.cpp src/report/compare.cpp)
 add_library(hstcad::report ALIAS hstcad_report)
-target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::dynamics)
+target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::dynamics PRIVATE hstcad::toml)
 
 add_library(hstcad_render src/render/text.cpp src/render/plot.cpp src/render/render.cpp)
 add_library(hstcad::render ALIAS hstcad_render)

@@ -14,7 +14,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "casefile/toml_reader.hpp"
+#include "toml/reader.hpp"
 #include "core/strings.hpp"
 #include "units/units.hpp"
 

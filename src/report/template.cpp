@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "casefile/toml_reader.hpp"
+#include "toml/reader.hpp"
 #include "core/strings.hpp"
 
 namespace hstcad::report {

@@ -1,19 +1,21 @@
 // Reading TOML tables strictly: every key asked for is checked for its type, unit and range,
 // every key never asked for is reported as unknown (with the closest known key), and all
 // problems are collected, each as `file:line:column: field: value: rule`. Used for case files
-// and dossier templates alike.
+// (casefile/) and dossier templates (report/) alike; it knows neither, only TOML, units and the
+// problem list.
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "casefile/case_file.hpp"
 #include "core/error.hpp"
 #include "core/strings.hpp"
 #include "units/units.hpp"
@@ -80,16 +82,33 @@ inline toml::table parse_toml(const std::string& text, const std::string& path, 
   }
 }
 
+/// A value read, as the user wrote it and in SI.
+struct value_read {
+  std::string field;    ///< dotted key, e.g. "load.force"
+  std::string written;  ///< as written, e.g. "60000 N" or "1.15"
+  double si = 0;        ///< value in SI
+  std::string si_unit;  ///< e.g. "N"
+};
+
 /// Reads the keys of one TOML table, remembering which were asked for, so that the rest can
 /// be reported as unknown (with the closest known key as a hint).
 class reader {
  public:
-  /// `given`, when not null, collects every value read (for the dossier's requirements page).
+  /// `given`, when set, is called with every value read (for the dossier's requirements page).
   reader(const toml::table& t, std::string prefix, std::string path, problem_list& p,
-         std::vector<given_value>* given = nullptr)
-      : t_(t), prefix_(std::move(prefix)), path_(std::move(path)), p_(p), given_(given) {}
-  reader(const toml::table& t, std::string prefix, case_file& c, problem_list& p)
-      : reader(t, std::move(prefix), c.path, p, &c.given) {}
+         std::function<void(value_read)> given = {})
+      : t_(t), prefix_(std::move(prefix)), path_(std::move(path)), p_(p), given_(std::move(given)) {}
+  /// A table of a source `s` that keeps what was read (a case file): problems name `s.path`, and
+  /// every value read is appended to `s.given`.
+  template <class Source>
+    requires requires(Source& s) {
+      s.path;
+      s.given;
+    }
+  reader(const toml::table& t, std::string prefix, Source& s, problem_list& p)
+      : reader(t, std::move(prefix), s.path, p, [&s](value_read v) {
+          s.given.push_back({std::move(v.field), std::move(v.written), v.si, std::move(v.si_unit)});
+        }) {}
 
   std::string field(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   location where() const { return loc(path_, t_.source()); }
@@ -269,8 +288,8 @@ class reader {
   }
 
  private:
-  void remember(given_value v) {
-    if (given_) given_->push_back(std::move(v));
+  void remember(value_read v) {
+    if (given_) given_(std::move(v));
   }
   void missing(const std::string& key, const std::string& what) {
     p_.add(where(), field(key), "", "missing key; expected " + what);
@@ -310,7 +329,7 @@ class reader {
   std::string prefix_;
   std::string path_;
   problem_list& p_;
-  std::vector<given_value>* given_;
+  std::function<void(value_read)> given_;
   std::set<std::string> known_;
 };
 
