@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <thread>
 
 #include <pthread.h>
@@ -34,10 +36,6 @@ constexpr const char* exit_codes_help =
     "Exit codes: 0 ok, 1 bad input (case, catalogue or option), 2 no feasible design,\n"
     "3 output error, 4 internal error; 130 or 143 when stopped by SIGINT or SIGTERM\n"
     "(previous outputs intact, no temporary files left).";
-
-}  // namespace
-
-namespace {
 
 /// SIGINT and SIGTERM are blocked in every thread and taken by one thread with sigwait, which
 /// removes the staging directories of writes in progress and exits with 128 + the signal: an
@@ -77,6 +75,202 @@ void add_rendering_options(CLI::App* cmd, hstcad::app::dossier_options& o) {
           "[30 - 600]"));
 }
 
+/// A subcommand: its node in the command line, and its action, run when it was given, which
+/// returns the exit code. The options it fills live as long as the action.
+struct command {
+  CLI::App* cli = nullptr;
+  std::function<int()> run;
+};
+
+/// `hstcad design CASE`: the components and the pressure losses of one case.
+command add_design(CLI::App& app) {
+  auto dopt = std::make_shared<hstcad::app::design_options>();
+  auto sweep = std::make_shared<std::string>();
+  dopt->catalogues = hstcad::app::default_catalogues();
+  auto* design = app.add_subcommand("design", "select the components and tabulate the pressure losses of a case");
+  design->add_option("case", dopt->case_path, "case file (TOML)")->required();
+  design->add_option("--catalogues", dopt->catalogues, "catalogue directory")->capture_default_str();
+  design->add_option("--out", dopt->out, "output root; results go to OUT/<case>/")->capture_default_str();
+  design->add_option("--viscosity-sweep", *sweep, "sweep the oil viscosity, e.g. \"20 cSt:100 cSt:9\"");
+  design->footer(exit_codes_help);
+  return {design, [dopt, sweep] {
+            if (!sweep->empty()) dopt->sweep = *sweep;
+            hstcad::app::run_design(*dopt, std::cout);
+            return 0;
+          }};
+}
+
+/// Two cases of the same name would replace each other's OUT/<case>/: refused before any work.
+void check_distinct_names(const std::vector<std::string>& cases, const std::string& out) {
+  std::map<std::string, std::string> names;
+  hstcad::problem_list p;
+  for (const auto& c : cases) {
+    const std::string stem = std::filesystem::path(c).stem().string();
+    if (auto [it, fresh] = names.emplace(stem, c); !fresh)
+      p.add({c, 0, 0}, "", "",
+            "two cases named \"" + stem + "\" (" + it->second + " too): " + out + "/" + stem +
+                "/ cannot hold both");
+  }
+  p.throw_if_any();
+}
+
+/// `hstcad dossier CASE...`: every case is attempted; the exit code is the worst of them.
+command add_dossier(CLI::App& app) {
+  using hstcad::exit_code;
+  auto xopt = std::make_shared<hstcad::app::dossier_options>();
+  auto dossier_cases = std::make_shared<std::vector<std::string>>();
+  auto* dossier = app.add_subcommand(
+      "dossier", "write the design dossier of each case: PDF, PNG pages, SVG figures and the results files");
+  dossier->add_option("cases", *dossier_cases, "case files (TOML)")->required();
+  dossier->add_option("--out", xopt->out, "output root; each dossier goes to OUT/<case>/")->capture_default_str();
+  add_rendering_options(dossier, *xopt);
+  dossier->add_flag("--date-today", xopt->date_today,
+                    "date the dossier by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
+  dossier->footer(exit_codes_help);
+  return {dossier, [xopt, dossier_cases] {
+            check_distinct_names(*dossier_cases, xopt->out);
+            int worst = 0;
+            for (const auto& c : *dossier_cases) {
+              xopt->case_path = c;
+              try {
+                hstcad::app::run_dossier(*xopt, std::cout);
+              } catch (const hstcad::input_error& e) {
+                std::cerr << hstcad::printable(e.what()) << '\n';
+                worst = std::max(worst, static_cast<int>(exit_code::bad_input));
+              } catch (const hstcad::infeasible_error& e) {
+                std::cerr << "hstcad: " << c << ": no feasible design: " << hstcad::printable(e.what()) << '\n';
+                worst = std::max(worst, static_cast<int>(exit_code::infeasible));
+              } catch (const hstcad::output_error& e) {
+                std::cerr << "hstcad: " << hstcad::printable(e.what()) << '\n';
+                worst = std::max(worst, static_cast<int>(exit_code::output));
+              }
+            }
+            return worst;
+          }};
+}
+
+/// `hstcad simulate CASE`: the step responses of a closed-circuit HST.
+command add_simulate(CLI::App& app) {
+  auto sopt = std::make_shared<hstcad::app::simulate_options>();
+  auto step = std::make_shared<std::string>();
+  sopt->catalogues = hstcad::app::default_catalogues();
+  auto* simulate = app.add_subcommand(
+      "simulate", "design the case, then simulate its HST's step responses with and without pressure compensation");
+  simulate->add_option("case", sopt->case_path, "case file (TOML) of a closed-circuit HST")->required();
+  simulate->add_option("--catalogues", sopt->catalogues, "catalogue directory")->capture_default_str();
+  simulate->add_option("--out", sopt->out, "output root; results go to OUT/<case>/")->capture_default_str();
+  simulate->add_option("--step", *step, "step size T, e.g. \"1ms\" (default: the case's, else 1 ms)");
+  simulate->footer(exit_codes_help);
+  return {simulate, [sopt, step] {
+            if (!step->empty()) sopt->step = *step;
+            hstcad::app::run_simulate(*sopt, std::cout);
+            return 0;
+          }};
+}
+
+/// `hstcad batch DIR|CASE...`: every case in parallel, with an archive index.
+command add_batch(CLI::App& app) {
+  auto bopt = std::make_shared<hstcad::app::batch_options>();
+  auto* batch = app.add_subcommand(
+      "batch", "write the dossier of every case of directories or files, in parallel, with an archive index");
+  batch->add_option("inputs", bopt->inputs, "case files or directories of them (*.toml)")->required();
+  batch->add_option("--out", bopt->dossier.out, "output root: OUT/<case>/, OUT/index.csv, OUT/index.pdf")
+      ->capture_default_str();
+  add_rendering_options(batch, bopt->dossier);
+  batch->add_option("-j,--jobs", bopt->jobs, "cases in parallel (default: the cores)")->check(CLI::Range(1u, 256u));
+  batch->add_flag("--force", bopt->force, "render every case, also those whose inputs did not change");
+  batch->footer(exit_codes_help);
+  return {batch, [bopt] {
+            const bool tty = ::isatty(STDERR_FILENO) == 1;
+            const auto entries = hstcad::app::run_batch(*bopt, tty ? std::cerr : std::cout, tty);
+            int worst = 0, failed = 0;
+            for (const auto& e : entries) {
+              worst = std::max(worst, e.code);
+              failed += e.status == "failed";
+            }
+            std::cout << entries.size() << " cases, " << failed << " failed; index: " << bopt->dossier.out
+                      << "/index.csv, " << bopt->dossier.out << "/index.pdf\n";
+            return worst;
+          }};
+}
+
+/// `hstcad compare CASE_A CASE_B`: two designs of one task side by side.
+command add_compare(CLI::App& app) {
+  auto popt = std::make_shared<hstcad::app::compare_options>();
+  auto* compare = app.add_subcommand(
+      "compare", "write one dossier setting two designs of the same task side by side (cf. thesis Table 5.1)");
+  compare->add_option("case_a", popt->case_a, "case file of design A (TOML)")->required();
+  compare->add_option("case_b", popt->case_b, "case file of design B (TOML)")->required();
+  compare->add_option("--out", popt->common.out, "output root; the comparison goes to OUT/<a>-vs-<b>/")
+      ->capture_default_str();
+  compare->add_option("--name", popt->name, "folder under OUT instead of <a>-vs-<b>");
+  add_rendering_options(compare, popt->common);
+  compare->add_flag("--date-today", popt->common.date_today,
+                    "date the comparison by the clock when neither case, the template nor SOURCE_DATE_EPOCH does");
+  compare->footer(exit_codes_help);
+  return {compare, [popt] {
+            hstcad::app::run_compare(*popt, std::cout);
+            return 0;
+          }};
+}
+
+/// `hstcad init cylinder|hst [FILE]`: a commented case file to start from.
+command add_init(CLI::App& app) {
+  auto iopt = std::make_shared<hstcad::app::init_options>();
+  auto* init = app.add_subcommand("init", "write a commented case file to start from: cylinder or hst");
+  init->add_option("kind", iopt->kind, "cylinder (open circuit, differential cylinder) or hst (closed HST)")->required();
+  init->add_option("file", iopt->file, "the case file to write (default: print to stdout)");
+  init->add_flag("--force", iopt->force, "replace FILE if it exists");
+  init->footer(exit_codes_help);
+  return {init, [iopt] {
+            hstcad::app::run_init(*iopt, std::cout);
+            return 0;
+          }};
+}
+
+/// `hstcad catalogue check|list`: the catalogue files checked, or one family listed.
+command add_catalogue(CLI::App& app) {
+  auto* catalogue = app.add_subcommand("catalogue", "check the catalogue files or list a family as a table");
+  catalogue->require_subcommand(1);
+  catalogue->footer(exit_codes_help);
+  auto copt = std::make_shared<hstcad::app::catalogue_check_options>();
+  copt->dir = hstcad::app::default_catalogues();
+  auto* catalogue_check = catalogue->add_subcommand(
+      "check", "validate the seven catalogue files of DIR and report every problem of every file at once");
+  catalogue_check->add_option("dir", copt->dir, "catalogue directory")->capture_default_str();
+  catalogue_check->footer(exit_codes_help);
+  auto lopt = std::make_shared<hstcad::app::catalogue_list_options>();
+  lopt->catalogues = hstcad::app::default_catalogues();
+  auto* catalogue_list = catalogue->add_subcommand("list", "print a catalogue family as a table");
+  catalogue_list->add_option("family", lopt->family,
+                             "cylinders, motors, pumps, directional_valves, relief_valves, filters or pipes")
+      ->required();
+  catalogue_list->add_option("--catalogues", lopt->catalogues, "catalogue directory")->capture_default_str();
+  catalogue_list
+      ->add_option("--where", lopt->where,
+                   "keep the rows where COLUMN OP VALUE holds, e.g. \"pressure>=250 bar\", "
+                   "\"type==vane\"; OP: >=, <=, >, <, ==, !=; COLUMN: a header name or a word of "
+                   "one; repeat to combine (and)")
+      ->allow_extra_args(false);
+  catalogue_list->footer(exit_codes_help);
+  return {catalogue, [catalogue_check, copt, lopt] {
+            // Catalogue cells reach the terminal: control characters (ESC, BEL) are printed escaped.
+            std::ostringstream text;
+            const auto flush = [&] { std::cout << hstcad::printable(text.str()) << std::flush; };
+            try {
+              if (*catalogue_check)
+                hstcad::app::run_catalogue_check(*copt, text);
+              else
+                hstcad::app::run_catalogue_list(*lopt, text);
+            } catch (...) {
+              flush();
+              throw;
+            }
+            flush();
+            return 0;
+          }};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,93 +281,9 @@ int main(int argc, char** argv) {
   app.footer(exit_codes_help);
   app.set_version_flag("--version", "hstcad " HSTCAD_VERSION);
   app.require_subcommand(1);
-
-  hstcad::app::design_options dopt;
-  dopt.catalogues = hstcad::app::default_catalogues();
-  std::string sweep;
-  auto* design = app.add_subcommand("design", "select the components and tabulate the pressure losses of a case");
-  design->add_option("case", dopt.case_path, "case file (TOML)")->required();
-  design->add_option("--catalogues", dopt.catalogues, "catalogue directory")->capture_default_str();
-  design->add_option("--out", dopt.out, "output root; results go to OUT/<case>/")->capture_default_str();
-  design->add_option("--viscosity-sweep", sweep, "sweep the oil viscosity, e.g. \"20 cSt:100 cSt:9\"");
-  design->footer(exit_codes_help);
-
-  hstcad::app::dossier_options xopt;
-  std::vector<std::string> dossier_cases;
-  auto* dossier = app.add_subcommand(
-      "dossier", "write the design dossier of each case: PDF, PNG pages, SVG figures and the results files");
-  dossier->add_option("cases", dossier_cases, "case files (TOML)")->required();
-  dossier->add_option("--out", xopt.out, "output root; each dossier goes to OUT/<case>/")->capture_default_str();
-  add_rendering_options(dossier, xopt);
-  dossier->add_flag("--date-today", xopt.date_today,
-                    "date the dossier by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
-  dossier->footer(exit_codes_help);
-
-  hstcad::app::simulate_options sopt;
-  sopt.catalogues = hstcad::app::default_catalogues();
-  std::string step;
-  auto* simulate = app.add_subcommand(
-      "simulate", "design the case, then simulate its HST's step responses with and without pressure compensation");
-  simulate->add_option("case", sopt.case_path, "case file (TOML) of a closed-circuit HST")->required();
-  simulate->add_option("--catalogues", sopt.catalogues, "catalogue directory")->capture_default_str();
-  simulate->add_option("--out", sopt.out, "output root; results go to OUT/<case>/")->capture_default_str();
-  simulate->add_option("--step", step, "step size T, e.g. \"1ms\" (default: the case's, else 1 ms)");
-  simulate->footer(exit_codes_help);
-
-  hstcad::app::batch_options bopt;
-  auto* batch = app.add_subcommand(
-      "batch", "write the dossier of every case of directories or files, in parallel, with an archive index");
-  batch->add_option("inputs", bopt.inputs, "case files or directories of them (*.toml)")->required();
-  batch->add_option("--out", bopt.dossier.out, "output root: OUT/<case>/, OUT/index.csv, OUT/index.pdf")
-      ->capture_default_str();
-  add_rendering_options(batch, bopt.dossier);
-  batch->add_option("-j,--jobs", bopt.jobs, "cases in parallel (default: the cores)")->check(CLI::Range(1u, 256u));
-  batch->add_flag("--force", bopt.force, "render every case, also those whose inputs did not change");
-  batch->footer(exit_codes_help);
-
-  hstcad::app::compare_options popt;
-  auto* compare = app.add_subcommand(
-      "compare", "write one dossier setting two designs of the same task side by side (cf. thesis Table 5.1)");
-  compare->add_option("case_a", popt.case_a, "case file of design A (TOML)")->required();
-  compare->add_option("case_b", popt.case_b, "case file of design B (TOML)")->required();
-  compare->add_option("--out", popt.common.out, "output root; the comparison goes to OUT/<a>-vs-<b>/")
-      ->capture_default_str();
-  compare->add_option("--name", popt.name, "folder under OUT instead of <a>-vs-<b>");
-  add_rendering_options(compare, popt.common);
-  compare->add_flag("--date-today", popt.common.date_today,
-                    "date the comparison by the clock when neither case, the template nor SOURCE_DATE_EPOCH does");
-  compare->footer(exit_codes_help);
-
-  hstcad::app::init_options iopt;
-  auto* init = app.add_subcommand("init", "write a commented case file to start from: cylinder or hst");
-  init->add_option("kind", iopt.kind, "cylinder (open circuit, differential cylinder) or hst (closed HST)")->required();
-  init->add_option("file", iopt.file, "the case file to write (default: print to stdout)");
-  init->add_flag("--force", iopt.force, "replace FILE if it exists");
-  init->footer(exit_codes_help);
-
-  auto* catalogue = app.add_subcommand("catalogue", "check the catalogue files or list a family as a table");
-  catalogue->require_subcommand(1);
-  catalogue->footer(exit_codes_help);
-  hstcad::app::catalogue_check_options copt;
-  copt.dir = hstcad::app::default_catalogues();
-  auto* catalogue_check = catalogue->add_subcommand(
-      "check", "validate the seven catalogue files of DIR and report every problem of every file at once");
-  catalogue_check->add_option("dir", copt.dir, "catalogue directory")->capture_default_str();
-  catalogue_check->footer(exit_codes_help);
-  hstcad::app::catalogue_list_options lopt;
-  lopt.catalogues = hstcad::app::default_catalogues();
-  auto* catalogue_list = catalogue->add_subcommand("list", "print a catalogue family as a table");
-  catalogue_list->add_option("family", lopt.family,
-                             "cylinders, motors, pumps, directional_valves, relief_valves, filters or pipes")
-      ->required();
-  catalogue_list->add_option("--catalogues", lopt.catalogues, "catalogue directory")->capture_default_str();
-  catalogue_list
-      ->add_option("--where", lopt.where,
-                   "keep the rows where COLUMN OP VALUE holds, e.g. \"pressure>=250 bar\", "
-                   "\"type==vane\"; OP: >=, <=, >, <, ==, !=; COLUMN: a header name or a word of "
-                   "one; repeat to combine (and)")
-      ->allow_extra_args(false);
-  catalogue_list->footer(exit_codes_help);
+  // In the order --help lists them.
+  const std::vector<command> commands{add_design(app),  add_dossier(app), add_simulate(app), add_batch(app),
+                                      add_compare(app), add_init(app),    add_catalogue(app)};
 
   try {
     app.parse(argc, argv);
@@ -183,74 +293,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*design) {
-      if (!sweep.empty()) dopt.sweep = sweep;
-      hstcad::app::run_design(dopt, std::cout);
-    } else if (*dossier) {
-      // Two cases of the same name would replace each other's OUT/<case>/: refused before any work.
-      {
-        std::map<std::string, std::string> names;
-        hstcad::problem_list p;
-        for (const auto& c : dossier_cases) {
-          const std::string stem = std::filesystem::path(c).stem().string();
-          if (auto [it, fresh] = names.emplace(stem, c); !fresh)
-            p.add({c, 0, 0}, "", "",
-                  "two cases named \"" + stem + "\" (" + it->second + " too): " + xopt.out + "/" + stem +
-                      "/ cannot hold both");
-        }
-        p.throw_if_any();
-      }
-      // Every case is attempted; the exit code is the worst of them.
-      int worst = 0;
-      for (const auto& c : dossier_cases) {
-        xopt.case_path = c;
-        try {
-          hstcad::app::run_dossier(xopt, std::cout);
-        } catch (const hstcad::input_error& e) {
-          std::cerr << hstcad::printable(e.what()) << '\n';
-          worst = std::max(worst, static_cast<int>(exit_code::bad_input));
-        } catch (const hstcad::infeasible_error& e) {
-          std::cerr << "hstcad: " << c << ": no feasible design: " << hstcad::printable(e.what()) << '\n';
-          worst = std::max(worst, static_cast<int>(exit_code::infeasible));
-        } catch (const hstcad::output_error& e) {
-          std::cerr << "hstcad: " << hstcad::printable(e.what()) << '\n';
-          worst = std::max(worst, static_cast<int>(exit_code::output));
-        }
-      }
-      return worst;
-    } else if (*batch) {
-      const bool tty = ::isatty(STDERR_FILENO) == 1;
-      const auto entries = hstcad::app::run_batch(bopt, tty ? std::cerr : std::cout, tty);
-      int worst = 0, failed = 0;
-      for (const auto& e : entries) {
-        worst = std::max(worst, e.code);
-        failed += e.status == "failed";
-      }
-      std::cout << entries.size() << " cases, " << failed << " failed; index: " << bopt.dossier.out << "/index.csv, "
-                << bopt.dossier.out << "/index.pdf\n";
-      return worst;
-    } else if (*compare) {
-      hstcad::app::run_compare(popt, std::cout);
-    } else if (*simulate) {
-      if (!step.empty()) sopt.step = step;
-      hstcad::app::run_simulate(sopt, std::cout);
-    } else if (*init) {
-      hstcad::app::run_init(iopt, std::cout);
-    } else if (*catalogue_check || *catalogue_list) {
-      // Catalogue cells reach the terminal: control characters (ESC, BEL) are printed escaped.
-      std::ostringstream text;
-      const auto flush = [&] { std::cout << hstcad::printable(text.str()) << std::flush; };
-      try {
-        if (*catalogue_check)
-          hstcad::app::run_catalogue_check(copt, text);
-        else
-          hstcad::app::run_catalogue_list(lopt, text);
-      } catch (...) {
-        flush();
-        throw;
-      }
-      flush();
-    }
+    for (const command& c : commands)
+      if (*c.cli) return c.run();
     return 0;
   } catch (const hstcad::input_error& e) {
     std::cerr << hstcad::printable(e.what()) << '\n';
