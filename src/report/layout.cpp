@@ -632,6 +632,82 @@ std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const
   return out;
 }
 
+namespace {
+
+/// A heading: level 0 as the document's title (large, centred), level 1 underlined, level 2 and
+/// deeper in the outline under their section.
+void lay_heading(pager& P, const std::string& id, const heading& h, laid_out& out) {
+  const styles& s = P.s();
+  const text_measurer& m = P.m();
+  const font& f = h.level == 0 ? s.title : h.level == 1 ? s.h1 : s.h2;
+  const double lh = m.line_height_mm(f);
+  // Keep a heading with some of what follows it.
+  P.need(lh * 1.3 + 18, id);
+  if (h.level >= 2) out.outline.push_back({h.text, static_cast<int>(out.pages.size()), 2, P.y()});
+  for (const auto& l : wrap(h.text, f, P.width(), m)) {
+    const double x = h.level == 0 ? P.left() + (P.width() - m.width_mm(l, f)) / 2 : P.left();
+    P.text(x, P.y(), P.width(), l, f);
+    P.advance(lh);
+  }
+  if (h.level == 1) {
+    P.cur().items.push_back(placed_line{P.left(), P.y() + 0.6, P.left() + P.width(), P.y() + 0.6, 0.8, 0.3});
+    P.advance(1.5);
+  }
+}
+
+/// The contents lines in their slots, now that every section's first page is known.
+void fill_contents(laid_out& out, const std::vector<contents_slot>& slots,
+                   const std::vector<std::pair<std::string, int>>& section_pages, const styles& s,
+                   const text_measurer& m) {
+  const page_geometry& g = out.geometry;
+  for (const auto& slot : slots) {
+    auto& pg = out.pages[static_cast<std::size_t>(slot.page - 1)];
+    const double lh = m.line_height_mm(s.body);
+    double y = slot.y;
+    for (std::size_t i = 1; i < section_pages.size(); ++i) {
+      const std::string num = std::to_string(section_pages[i].second);
+      const double nw = m.width_mm(num, s.body);
+      pg.items.push_back(placed_text{g.margin_left, y, g.text_w() - nw - 4, section_pages[i].first, s.body});
+      pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, y, nw, num, s.body});
+      const double tw = m.width_mm(section_pages[i].first, s.body);
+      pg.items.push_back(placed_line{g.margin_left + tw + 2, y + lh * 0.75, g.margin_left + g.text_w() - nw - 2,
+                                     y + lh * 0.75, 0.3, 0.6});
+      y += lh;
+    }
+  }
+}
+
+/// The running header (case, title, revision) and footer (kind, date, "page N of M") of every page.
+void add_running_lines(laid_out& out, const metadata& meta, const styles& s, const text_measurer& m) {
+  const page_geometry& g = out.geometry;
+  const int total = static_cast<int>(out.pages.size());
+  const double hy = header_y(g, s, m);
+  const double fy = footer_y(g, s, m);
+  for (auto& pg : out.pages) {
+    const std::string left = meta.case_name + (meta.title.empty() ? "" : " — " + meta.title);
+    const std::string right = "revision " + meta.revision;
+    const double rw = m.width_mm(right, s.small);
+    std::string shown = left;
+    const double lw_max = g.text_w() - rw - 6;
+    if (m.width_mm(shown, s.small) > lw_max) {
+      const auto parts = wrap(shown, s.small, lw_max - m.width_mm("…", s.small), m);
+      shown = parts.empty() ? "" : parts.front() + "…";
+    }
+    pg.items.push_back(placed_text{g.margin_left, hy, lw_max, shown, s.small});
+    pg.items.push_back(placed_text{g.margin_left + g.text_w() - rw, hy, rw, right, s.small});
+    pg.items.push_back(placed_line{g.margin_left, hy + m.line_height_mm(s.small) + 0.8, g.margin_left + g.text_w(),
+                                   hy + m.line_height_mm(s.small) + 0.8, 0.4, 0.4});
+    const std::string num = fmt::format("page {} of {}", pg.number, total);
+    const double nw = m.width_mm(num, s.small);
+    pg.items.push_back(placed_line{g.margin_left, fy - 1.2, g.margin_left + g.text_w(), fy - 1.2, 0.4, 0.4});
+    pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, fy, nw, num, s.small});
+    pg.items.push_back(placed_text{g.margin_left, fy, g.text_w() - nw - 6, "hstcad " + meta.kind + " · " + meta.date,
+                                   s.small});
+  }
+}
+
+}  // namespace
+
 laid_out lay_out(const document& d, const page_geometry& g, const styles& s, const text_measurer& m) {
   laid_out out;
   out.geometry = g;
@@ -649,20 +725,7 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
       const block& b = sec.blocks[i];
       if (i > 0 && !std::holds_alternative<page_break>(b)) P.advance(s.block_gap_mm);
       if (const auto* h = std::get_if<heading>(&b)) {
-        const font& f = h->level == 0 ? s.title : h->level == 1 ? s.h1 : s.h2;
-        const double lh = m.line_height_mm(f);
-        // Keep a heading with some of what follows it.
-        P.need(lh * 1.3 + 18, sec.id);
-        if (h->level >= 2) out.outline.push_back({h->text, static_cast<int>(out.pages.size()), 2, P.y()});
-        for (const auto& l : wrap(h->text, f, P.width(), m)) {
-          const double x = h->level == 0 ? P.left() + (P.width() - m.width_mm(l, f)) / 2 : P.left();
-          P.text(x, P.y(), P.width(), l, f);
-          P.advance(lh);
-        }
-        if (h->level == 1) {
-          P.cur().items.push_back(placed_line{P.left(), P.y() + 0.6, P.left() + P.width(), P.y() + 0.6, 0.8, 0.3});
-          P.advance(1.5);
-        }
+        lay_heading(P, sec.id, *h, out);
       } else if (const auto* p = std::get_if<paragraph>(&b)) {
         font f = p->monospace ? s.mono : p->small ? s.small : s.body;
         lay_paragraph(P, sec.id, p->text, f);
@@ -736,48 +799,8 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
     }
   }
 
-  // The contents lines, now that every section's page is known.
-  for (const auto& slot : slots) {
-    auto& pg = out.pages[static_cast<std::size_t>(slot.page - 1)];
-    const double lh = m.line_height_mm(s.body);
-    double y = slot.y;
-    for (std::size_t i = 1; i < section_pages.size(); ++i) {
-      const std::string num = std::to_string(section_pages[i].second);
-      const double nw = m.width_mm(num, s.body);
-      pg.items.push_back(placed_text{g.margin_left, y, g.text_w() - nw - 4, section_pages[i].first, s.body});
-      pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, y, nw, num, s.body});
-      const double tw = m.width_mm(section_pages[i].first, s.body);
-      pg.items.push_back(placed_line{g.margin_left + tw + 2, y + lh * 0.75, g.margin_left + g.text_w() - nw - 2,
-                                     y + lh * 0.75, 0.3, 0.6});
-      y += lh;
-    }
-  }
-
-  // Running header and footer.
-  const int total = static_cast<int>(out.pages.size());
-  const double hy = header_y(g, s, m);
-  const double fy = footer_y(g, s, m);
-  for (auto& pg : out.pages) {
-    const std::string left = d.meta.case_name + (d.meta.title.empty() ? "" : " — " + d.meta.title);
-    const std::string right = "revision " + d.meta.revision;
-    const double rw = m.width_mm(right, s.small);
-    std::string shown = left;
-    const double lw_max = g.text_w() - rw - 6;
-    if (m.width_mm(shown, s.small) > lw_max) {
-      const auto parts = wrap(shown, s.small, lw_max - m.width_mm("…", s.small), m);
-      shown = parts.empty() ? "" : parts.front() + "…";
-    }
-    pg.items.push_back(placed_text{g.margin_left, hy, lw_max, shown, s.small});
-    pg.items.push_back(placed_text{g.margin_left + g.text_w() - rw, hy, rw, right, s.small});
-    pg.items.push_back(placed_line{g.margin_left, hy + m.line_height_mm(s.small) + 0.8, g.margin_left + g.text_w(),
-                                   hy + m.line_height_mm(s.small) + 0.8, 0.4, 0.4});
-    const std::string num = fmt::format("page {} of {}", pg.number, total);
-    const double nw = m.width_mm(num, s.small);
-    pg.items.push_back(placed_line{g.margin_left, fy - 1.2, g.margin_left + g.text_w(), fy - 1.2, 0.4, 0.4});
-    pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, fy, nw, num, s.small});
-    pg.items.push_back(placed_text{g.margin_left, fy, g.text_w() - nw - 6, "hstcad " + d.meta.kind + " · " + d.meta.date,
-                                   s.small});
-  }
+  fill_contents(out, slots, section_pages, s, m);
+  add_running_lines(out, d.meta, s, m);
   return out;
 }
 
