@@ -109,13 +109,11 @@ shifted_load shift_load(const rotational_load& l, double J_m) {
   return s;
 }
 
-design select(const case_file& c, const catalogue::library& lib) {
-  design d;
-  d.circuit = c.circuit;
-  d.actuator = c.actuator;
-  d.p_s = c.p_s;
-  const bool closed = c.circuit == circuit_kind::closed;
+namespace {
 
+/// §3.2 steps 1–3: the actuator (a cylinder by its load pressure, eq. 2.10, or a motor by the
+/// torque at the rated pressure, eq. 2.13) and its flow demand Q_req (eq. 2.11, 4.11).
+void select_actuator(const case_file& c, const catalogue::library& lib, design& d) {
   // Steps 1–3: the actuator, its flow demand and its return flow.
   if (c.actuator == actuator_kind::cylinder) {
     const auto& L = *c.cyl;
@@ -159,6 +157,12 @@ design select(const case_file& c, const catalogue::library& lib) {
     d.p_load = d.shifted->M_m / (d.mot->D_m * d.mot->eta_m);  // eq. 2.13
     d.Q_req = d.mot->D_m * d.shifted->Omega_m / d.mot->eta_v;  // eq. 4.11 (CADHST: D·n/η_v)
   }
+}
+
+/// §3.2 step 4: the pump, by its flow (eq. 2.15, 2.16) against the demand (§2.3.3 margin in HST
+/// circuits), its speed and its pressure rating.
+void select_pump(const case_file& c, const catalogue::library& lib, design& d) {
+  const bool closed = c.circuit == circuit_kind::closed;
 
   // Step 4: the pump. A fixed pump's net flow must cover the demand; a variable pump delivers
   // the demand, and its geometric capacity must cover it. §2.3.3: 10 % more in HST circuits.
@@ -190,7 +194,11 @@ design select(const case_file& c, const catalogue::library& lib) {
     d.Q_th = d.pump.D_p * P.n;  // eq. 2.15
     d.Q_p = d.pump.control == pump_control::fixed ? d.Q_th * d.pump.eta_v : d.Q_req;  // eq. 2.16
   }
+}
 
+/// After §3.2 step 4: the actuator's speeds and the return flow at the pump's flow Q_p, at which
+/// steps 5–7 size the lines, valves and filter.
+void update_speeds(design& d) {
   // Updated speeds and the return flow.
   if (d.cyl) {
     d.v_forward = d.Q_p / d.A_p;
@@ -200,6 +208,11 @@ design select(const case_file& c, const catalogue::library& lib) {
     d.Omega_m = d.Q_p * d.mot->eta_v / d.mot->D_m;
     d.Q_ret = d.Q_p * d.mot->eta_v;
   }
+}
+
+/// §3.2 step 5: the delivery, suction and return pipes, by the velocity rules of §2.3.4.
+void select_pipes(const case_file& c, const catalogue::library& lib, design& d) {
+  const bool closed = c.circuit == circuit_kind::closed;
 
   // Step 5: pipes, by the velocity rules of §2.3.4 at the updated flow.
   const std::string pipes_file = file_of(lib, "pipes");
@@ -234,6 +247,12 @@ design select(const case_file& c, const catalogue::library& lib) {
         return r;
       },
       d);
+}
+
+/// §3.2 step 6: the directional valve (open circuit only) and the relief valve, by the delivery
+/// line's nominal size (eq. 2.19, 2.21), their pressure rating and their rated flow.
+void select_valves(const case_file& c, const catalogue::library& lib, design& d) {
+  const bool closed = c.circuit == circuit_kind::closed;
 
   // Step 6: valves, by the delivery line's nominal size (eq. 2.19, 2.21).
   const double DN = d.delivery.dn;
@@ -269,7 +288,10 @@ design select(const case_file& c, const catalogue::library& lib) {
         },
         d);
   }
+}
 
+/// §3.2 step 7: the return filter, by the maximum flow and its filtration rating (§2.3.6).
+void select_filter(const case_file& c, const catalogue::library& lib, design& d) {
   // Step 7: the return filter, by the maximum flow and its rating (§2.3.6).
   {
     const auto rows = sorted(
@@ -284,6 +306,21 @@ design select(const case_file& c, const catalogue::library& lib) {
         },
         d);
   }
+}
+
+}  // namespace
+
+design select(const case_file& c, const catalogue::library& lib) {
+  design d;
+  d.circuit = c.circuit;
+  d.actuator = c.actuator;
+  d.p_s = c.p_s;
+  select_actuator(c, lib, d);  // steps 1–3
+  select_pump(c, lib, d);      // step 4
+  update_speeds(d);
+  select_pipes(c, lib, d);     // step 5
+  select_valves(c, lib, d);    // step 6
+  select_filter(c, lib, d);    // step 7
   return d;
 }
 
