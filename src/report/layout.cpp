@@ -368,13 +368,21 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
   return w;
 }
 
-void lay_data_table(pager& P, const std::string& id, const data_table& t) {
-  styles s = P.s();
+/// The font of a data table's title: the header's, half a point larger, bold.
+font table_title_font(const styles& s) { return font{s.table_header.family, s.table_header.size_pt + 0.5, true}; }
+
+/// The height of a table's title line: at least its own font's, as a small heading2 font would
+/// put the header (or the rows) over it.
+double table_title_h(const styles& s, const text_measurer& m) {
+  return std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(table_title_font(s)));
+}
+
+/// The column widths of `t` across the text width. A table whose words cannot all stay whole at
+/// the template's size is set a little smaller (down to 80 %, in `s`) rather than breaking its
+/// words or numbers.
+std::vector<double> fit_columns(const pager& P, const data_table& t, styles& s) {
   const auto& m = P.m();
   const std::size_t n = t.columns.size();
-  if (n == 0) return;
-  // A table whose words cannot all stay whole at the template's size is set a little smaller
-  // (down to 80 %) rather than breaking its words or numbers.
   double min_sum = 0;
   auto w = column_widths(t, s, m, P.width(), &min_sum);
   if (min_sum > P.width()) {
@@ -384,73 +392,78 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
     for (font* f : {&s.table, &s.table_header, &s.small}) f->size_pt *= k;
     w = column_widths(t, s, m, P.width());
   }
-  std::vector<double> frac(n, 0.0);
-  for (std::size_t c = 0; c < n; ++c)
-    if (t.columns[c].how == align::decimal)
-      for (std::size_t r = 0; r < t.rows.size(); ++r)
-        if (c < t.rows[r].size())
-          frac[c] = std::max(frac[c], m.width_mm(fractional_part(t.rows[r][c]), cell_font(t, r, s)));
-  const double lh = m.line_height_mm(s.table), lh_small = m.line_height_mm(s.small);
+  return w;
+}
 
-  // The header: wrapped header texts and, below, the units.
-  std::vector<std::vector<std::string>> head(n);
+/// The header of a data table: each column's header wrapped into its width, and the units below.
+struct table_head {
+  std::vector<std::vector<std::string>> lines;  ///< per column
+  std::size_t line_count = 1;                   ///< of the tallest header
+  double h = 0;                                 ///< with the units' line and the padding [mm]
+};
+
+table_head wrap_head(const data_table& t, const styles& s, const text_measurer& m, const std::vector<double>& w) {
+  const std::size_t n = t.columns.size();
+  table_head hd;
+  hd.lines.resize(n);
   bool any_unit = false;
-  std::size_t head_lines = 1;
   for (std::size_t c = 0; c < n; ++c) {
-    head[c] = wrap(t.columns[c].header, s.table_header, w[c] - 2 * s.cell_pad_mm, m);
-    head_lines = std::max(head_lines, head[c].size());
+    hd.lines[c] = wrap(t.columns[c].header, s.table_header, w[c] - 2 * s.cell_pad_mm, m);
+    hd.line_count = std::max(hd.line_count, hd.lines[c].size());
     any_unit = any_unit || !t.columns[c].unit.empty();
   }
-  const double head_h = static_cast<double>(head_lines) * lh + (any_unit ? lh_small : 0) + 2 * s.row_pad_mm;
-  const auto draw_header = [&](bool continued) {
-    if (!t.title.empty()) {
-      const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
-      // At least the title's own line: a small heading2 font would put the header over it.
-      const double th = std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
-      P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title, tf);
-      P.advance(th);
-    }
-    const double top = P.y();
-    P.cur().items.push_back(placed_rect{P.left(), top, P.width(), head_h, 0.88, 0});
-    double x = P.left();
-    for (std::size_t c = 0; c < n; ++c) {
-      double y = top + s.row_pad_mm;
-      for (const auto& l : head[c]) {
-        const double dx = t.columns[c].how == align::left ? s.cell_pad_mm
-                                                          : w[c] - s.cell_pad_mm - m.width_mm(l, s.table_header);
-        P.text(x + dx, y, w[c] - 2 * s.cell_pad_mm, l, s.table_header);
-        y += lh;
-      }
-      if (!t.columns[c].unit.empty()) {
-        const std::string u = "[" + t.columns[c].unit + "]";
-        const double uy = top + s.row_pad_mm + static_cast<double>(head_lines) * lh;
-        const double dx = t.columns[c].how == align::left ? s.cell_pad_mm : w[c] - s.cell_pad_mm - m.width_mm(u, s.small);
-        P.text(x + dx, uy, w[c] - 2 * s.cell_pad_mm, u, s.small);
-      }
-      x += w[c];
-    }
-    P.advance(head_h);
-    P.cur().items.push_back(placed_line{P.left(), P.y(), P.left() + P.width(), P.y(), 0.6, 0});
-  };
+  const double lh = m.line_height_mm(s.table), lh_small = m.line_height_mm(s.small);
+  hd.h = static_cast<double>(hd.line_count) * lh + (any_unit ? lh_small : 0) + 2 * s.row_pad_mm;
+  return hd;
+}
 
-  // The title's line is at least its own font's: a small heading2 font would put the rows over it.
-  const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
-  const double title_h = t.title.empty() ? 0 : std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
-  // Keep the header with at least the first row.
-  std::vector<std::vector<std::string>> first_cells(n);
-  std::size_t first_lines = 1;
-  if (!t.rows.empty())
-    for (std::size_t c = 0; c < n && c < t.rows[0].size(); ++c) {
-      first_cells[c] = wrap(t.rows[0][c], s.table, w[c] - 2 * s.cell_pad_mm, m);
-      first_lines = std::max(first_lines, first_cells[c].size());
+/// The table's title (marked "continued" on the pages after the first) and its header row.
+void draw_head(pager& P, const data_table& t, const styles& s, const std::vector<double>& w, const table_head& hd,
+               bool continued) {
+  const auto& m = P.m();
+  const double lh = m.line_height_mm(s.table);
+  if (!t.title.empty()) {
+    P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title, table_title_font(s));
+    P.advance(table_title_h(s, m));
+  }
+  const double top = P.y();
+  P.cur().items.push_back(placed_rect{P.left(), top, P.width(), hd.h, 0.88, 0});
+  double x = P.left();
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    double y = top + s.row_pad_mm;
+    for (const auto& l : hd.lines[c]) {
+      const double dx = t.columns[c].how == align::left ? s.cell_pad_mm
+                                                        : w[c] - s.cell_pad_mm - m.width_mm(l, s.table_header);
+      P.text(x + dx, y, w[c] - 2 * s.cell_pad_mm, l, s.table_header);
+      y += lh;
     }
-  P.need(title_h + head_h + static_cast<double>(first_lines) * lh + 2 * s.row_pad_mm, id);
-  // Every row's wrapped cells and height.
-  std::vector<std::vector<std::vector<std::string>>> all_cells(t.rows.size());
-  std::vector<double> row_h(t.rows.size());
+    if (!t.columns[c].unit.empty()) {
+      const std::string u = "[" + t.columns[c].unit + "]";
+      const double uy = top + s.row_pad_mm + static_cast<double>(hd.line_count) * lh;
+      const double dx = t.columns[c].how == align::left ? s.cell_pad_mm : w[c] - s.cell_pad_mm - m.width_mm(u, s.small);
+      P.text(x + dx, uy, w[c] - 2 * s.cell_pad_mm, u, s.small);
+    }
+    x += w[c];
+  }
+  P.advance(hd.h);
+  P.cur().items.push_back(placed_line{P.left(), P.y(), P.left() + P.width(), P.y(), 0.6, 0});
+}
+
+/// Every row's cells wrapped into their columns, and the row's height.
+struct table_rows {
+  std::vector<std::vector<std::vector<std::string>>> cells;  ///< [row][column] lines
+  std::vector<double> h;                                      ///< [mm]
+};
+
+table_rows wrap_rows(const data_table& t, const styles& s, const text_measurer& m, const std::vector<double>& w) {
+  const std::size_t n = t.columns.size();
+  const double lh = m.line_height_mm(s.table);
+  table_rows out;
+  out.cells.resize(t.rows.size());
+  out.h.resize(t.rows.size());
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
-    auto& cells = all_cells[r];
+    auto& cells = out.cells[r];
     cells.resize(n);
     std::size_t lines = 1;
     const font rf = cell_font(t, r, s);
@@ -461,24 +474,55 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
                                                  : std::vector<std::string>{txt};
       lines = std::max(lines, cells[c].size());
     }
-    row_h[r] = static_cast<double>(lines) * lh + 2 * s.row_pad_mm;
+    out.h[r] = static_cast<double>(lines) * lh + 2 * s.row_pad_mm;
   }
+  return out;
+}
+
+void lay_data_table(pager& P, const std::string& id, const data_table& t) {
+  styles s = P.s();
+  const auto& m = P.m();
+  const std::size_t n = t.columns.size();
+  if (n == 0) return;
+  const std::vector<double> w = fit_columns(P, t, s);
+  std::vector<double> frac(n, 0.0);
+  for (std::size_t c = 0; c < n; ++c)
+    if (t.columns[c].how == align::decimal)
+      for (std::size_t r = 0; r < t.rows.size(); ++r)
+        if (c < t.rows[r].size())
+          frac[c] = std::max(frac[c], m.width_mm(fractional_part(t.rows[r][c]), cell_font(t, r, s)));
+  const double lh = m.line_height_mm(s.table);
+  const table_head hd = wrap_head(t, s, m, w);
+  const double head_h = hd.h;
+  const double title_h = t.title.empty() ? 0 : table_title_h(s, m);
+
+  // Keep the header with at least the first row.
+  std::vector<std::vector<std::string>> first_cells(n);
+  std::size_t first_lines = 1;
+  if (!t.rows.empty())
+    for (std::size_t c = 0; c < n && c < t.rows[0].size(); ++c) {
+      first_cells[c] = wrap(t.rows[0][c], s.table, w[c] - 2 * s.cell_pad_mm, m);
+      first_lines = std::max(first_lines, first_cells[c].size());
+    }
+  P.need(title_h + head_h + static_cast<double>(first_lines) * lh + 2 * s.row_pad_mm, id);
+  const table_rows rows = wrap_rows(t, s, m, w);
+  const std::vector<double>& row_h = rows.h;
   std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
   if (!breaks.empty() && breaks.front() == 0) {
     if (!P.at_top()) P.new_page(id);
     breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
   }
-  draw_header(false);
+  draw_head(P, t, s, w, hd, false);
   std::size_t next_break = 0;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const auto& cells = all_cells[r];
+    const auto& cells = rows.cells[r];
     const font rf = cell_font(t, r, s);
     const double h = row_h[r];
     const bool planned = next_break < breaks.size() && breaks[next_break] == r;
     if (planned) ++next_break;
     if (planned || h > P.room()) {
       P.new_page(id);
-      draw_header(true);
+      draw_head(P, t, s, w, hd, true);
     }
     const double top = P.y();
     const bool emph = r < t.emphasised.size() && t.emphasised[r];
