@@ -259,6 +259,89 @@ void write_atomically(const std::string& root, const std::string& name, const st
   }
 }
 
+namespace {
+
+/// A new staging folder ".NAME.staging-PID-TAG" in the output root: mkdir fails if anything (a
+/// folder, a link) is already at the name, so the folder is ours alone. Returns its name.
+std::string make_staging(int rootfd, const std::string& name, const std::string& root, const std::string& target) {
+  namespace fs = std::filesystem;
+  std::string staging;
+  int made = -1;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    staging = fmt::format(".{}.staging-{}-{}", name, ::getpid(), random_tag());
+    made = ::mkdirat(rootfd, staging.c_str(), 0700);
+    if (made == 0 || errno != EEXIST) break;
+  }
+  if (made != 0)
+    throw output_error(fmt::format("cannot write {}: cannot create {}: {}", target, (fs::path(root) / staging).string(),
+                                   std::strerror(errno)));
+  return staging;
+}
+
+/// The identity of a folder, to tell whether a name still points at it.
+struct folder_id {
+  ino_t ino = 0;
+  dev_t dev = 0;
+};
+
+/// Writes `files` into the staging folder (subfolders as their names ask) and opens it to the
+/// others' read as the umask allows; returns the folder's identity.
+folder_id write_staged(int rootfd, const std::string& staging, const std::filesystem::path& staging_path,
+                       const std::filesystem::path& target, const std::vector<output_file>& files) {
+  const fd_holder stage(::openat(rootfd, staging.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+  struct stat st {};
+  if (stage.fd < 0 || ::fstat(stage.fd, &st) != 0)
+    throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(), staging_path.string(),
+                                   std::strerror(errno)));
+  std::map<std::string, int> subdirs;  // descriptors of the subfolders made in the staging folder
+  struct closer {
+    std::map<std::string, int>& m;
+    ~closer() {
+      for (const auto& [n, fd] : m) ::close(fd);
+    }
+  } close_subdirs{subdirs};
+  for (const auto& f : files) {
+    const std::string shown = (target / f.name).string();
+    const auto slash = f.name.find('/');
+    int dirfd = stage.fd;
+    std::string leaf = f.name;
+    if (slash != std::string::npos) {
+      const std::string sub = f.name.substr(0, slash);
+      leaf = f.name.substr(slash + 1);
+      auto it = subdirs.find(sub);
+      if (it == subdirs.end()) it = subdirs.emplace(sub, open_folder_at(stage.fd, sub, (target / sub).string())).first;
+      dirfd = it->second;
+    }
+    // The staging folder is new and only its owner may write in it; O_NOFOLLOW all the same.
+    fd_holder out(::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644));
+    if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(errno)));
+    write_fd(out.fd, f.content, shown);
+    close_checked(out, shown);
+  }
+  // Others read the dossier as they could read the one before it.
+  ::fchmod(stage.fd, 0777 & ~process_umask());
+  return {st.st_ino, st.st_dev};
+}
+
+/// Exchanges the staging folder with what is at `name` (the previous dossier, or a link, which
+/// is replaced, not followed), else renames it into the free name. Another run may create or
+/// remove the folder in between: then the other way is tried; the later writer wins. Returns
+/// the errno of the failure (0 on success) and whether the two were exchanged.
+std::pair<int, bool> swap_into_place(int rootfd, const std::string& staging, const std::string& name) {
+  int e = 0;
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    if (::renameat2(rootfd, staging.c_str(), rootfd, name.c_str(), RENAME_EXCHANGE) == 0) return {0, true};
+    e = errno;
+    if (e != ENOENT) break;
+    if (::renameat2(rootfd, staging.c_str(), rootfd, name.c_str(), RENAME_NOREPLACE) == 0) return {0, false};
+    e = errno;
+    if (e != EEXIST) break;
+  }
+  return {e, false};
+}
+
+}  // namespace
+
 std::string replace_directory(const std::string& root, const std::string& name, const std::vector<output_file>& files) {
   namespace fs = std::filesystem;
   const fs::path target = fs::path(root) / name;
@@ -270,60 +353,16 @@ std::string replace_directory(const std::string& root, const std::string& name, 
         !S_ISLNK(st.st_mode))
       throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", target.string()));
   }
-  // A new folder: mkdir fails if anything (a folder, a link) is already at the name.
-  std::string staging;
-  int made = -1;
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    staging = fmt::format(".{}.staging-{}-{}", name, ::getpid(), random_tag());
-    made = ::mkdirat(rootfd.fd, staging.c_str(), 0700);
-    if (made == 0 || errno != EEXIST) break;
-  }
+  const std::string staging = make_staging(rootfd.fd, name, root, target.string());
   const fs::path staging_path = fs::path(root) / staging;
-  if (made != 0)
-    throw output_error(fmt::format("cannot write {}: cannot create {}: {}", target.string(), staging_path.string(),
-                                   std::strerror(errno)));
   const long id = track(rootfd.fd, staging);
-  ino_t staging_ino = 0;
-  dev_t staging_dev = 0;
   const auto cleanup = [&] {
     remove_tree_at(rootfd.fd, staging);
     untrack(id);
   };
+  folder_id written;
   try {
-    const fd_holder stage(::openat(rootfd.fd, staging.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
-    struct stat st {};
-    if (stage.fd < 0 || ::fstat(stage.fd, &st) != 0)
-      throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(), staging_path.string(),
-                                     std::strerror(errno)));
-    staging_ino = st.st_ino;
-    staging_dev = st.st_dev;
-    std::map<std::string, int> subdirs;  // descriptors of the subfolders made in the staging folder
-    struct closer {
-      std::map<std::string, int>& m;
-      ~closer() {
-        for (const auto& [n, fd] : m) ::close(fd);
-      }
-    } close_subdirs{subdirs};
-    for (const auto& f : files) {
-      const std::string shown = (target / f.name).string();
-      const auto slash = f.name.find('/');
-      int dirfd = stage.fd;
-      std::string leaf = f.name;
-      if (slash != std::string::npos) {
-        const std::string sub = f.name.substr(0, slash);
-        leaf = f.name.substr(slash + 1);
-        auto it = subdirs.find(sub);
-        if (it == subdirs.end()) it = subdirs.emplace(sub, open_folder_at(stage.fd, sub, (target / sub).string())).first;
-        dirfd = it->second;
-      }
-      // The staging folder is new and only its owner may write in it; O_NOFOLLOW all the same.
-      fd_holder out(::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644));
-      if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(errno)));
-      write_fd(out.fd, f.content, shown);
-      close_checked(out, shown);
-    }
-    // Others read the dossier as they could read the one before it.
-    ::fchmod(stage.fd, 0777 & ~process_umask());
+    written = write_staged(rootfd.fd, staging, staging_path, target, files);
   } catch (...) {
     cleanup();
     throw;
@@ -334,33 +373,14 @@ std::string replace_directory(const std::string& root, const std::string& name, 
   {
     struct stat named {};
     if (::fstatat(rootfd.fd, staging.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(named.st_mode) ||
-        named.st_ino != staging_ino || named.st_dev != staging_dev) {
+        named.st_ino != written.ino || named.st_dev != written.dev) {
       untrack(id);  // not ours any more: left as it is
       throw output_error(fmt::format("cannot write {}: the staging folder {} was replaced while the run wrote it",
                                      target.string(), staging_path.string()));
     }
   }
   std::unique_lock<std::mutex> lock(staging_mutex);
-  // Exchange with what is there (the previous dossier, or a link, which is replaced, not followed),
-  // else rename into a free name. Another run may create or remove the folder in between: then
-  // try the other way; the later writer wins.
-  int e = 0;
-  bool exchanged = false;
-  for (int attempt = 0; attempt < 10; ++attempt) {
-    if (::renameat2(rootfd.fd, staging.c_str(), rootfd.fd, name.c_str(), RENAME_EXCHANGE) == 0) {
-      e = 0;
-      exchanged = true;
-      break;
-    }
-    e = errno;
-    if (e != ENOENT) break;
-    if (::renameat2(rootfd.fd, staging.c_str(), rootfd.fd, name.c_str(), RENAME_NOREPLACE) == 0) {
-      e = 0;
-      break;
-    }
-    e = errno;
-    if (e != EEXIST) break;
-  }
+  const auto [e, exchanged] = swap_into_place(rootfd.fd, staging, name);
   if (e != 0) {
     lock.unlock();
     cleanup();
