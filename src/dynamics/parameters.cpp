@@ -35,29 +35,22 @@ double tune_K_p(const hst_parameters& p, double zeta) {
   return x / p.K_q;
 }
 
-dynamics_setup derive(const case_file& c, const design::design& d, const losses::loss_table& t) {
-  const auto& R = c.dynamics;
-  problem_list problems;
-  const location at = R.present ? R.where : location{c.path, 0, 0};
-  if (!R.present) {
-    problems.add(at, "dynamics", "", "missing table [dynamics]: the simulation needs the operating point, "
-                                     "the oil's bulk modulus and air content, and K_p or target_damping");
-    problems.throw_if_any();
-  }
-  if (!d.mot || !d.shifted) throw_input(at, "dynamics", "", "the dynamic model is of an HST with a motor (ch. IV)");
-  const auto need = [&](const auto& v, const char* key, const std::string& why) {
+namespace {
+
+/// Reports a [dynamics] key that is missing although the derivation needs it.
+struct key_needed {
+  problem_list& problems;
+  const location& at;
+  template <class T>
+  void operator()(const T& v, const char* key, const std::string& why) const {
     if (!v) problems.add(at, std::string("dynamics.") + key, "", "missing key; " + why);
-  };
+  }
+};
 
-  dynamics_setup s;
-  auto& p = s.p;
-  std::vector<parameter_row>& rows = s.table;
-  const auto row = [&](std::string key, std::string sym, std::string label, double v, std::string unit,
-                       bool given, std::string src) {
-    rows.push_back({std::move(key), std::move(sym), std::move(label), v, std::move(unit), given,
-                    given ? std::string("given") : std::move(src)});
-  };
-
+/// The load and the motor: J, B, M shifted to the motor (eq. 2.3–2.5) and the chosen motor's
+/// D_m, η_m, η_v, unless given.
+void load_and_motor(const case_file& c, const design::design& d, hst_parameters& p) {
+  const auto& R = c.dynamics;
   // Load and motor.
   const auto& sh = *d.shifted;
   p.J = R.J.value_or(sh.J);
@@ -66,6 +59,15 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   p.D_m = R.D_m.value_or(d.mot->D_m);
   p.eta_m = R.eta_m.value_or(d.mot->eta_m);
   p.eta_v = R.eta_v.value_or(d.mot->eta_v);
+}
+
+/// The equivalent bulk modulus β_e (eq. 4.8–4.10) and the oil volume V of the delivery line,
+/// unless given.
+void bulk_modulus_and_volume(const case_file& c, const design::design& d, dynamics_setup& s, problem_list& problems,
+                             const location& at) {
+  const auto& R = c.dynamics;
+  auto& p = s.p;
+  const key_needed need{problems, at};
 
   // Equivalent bulk modulus, eq. 4.8–4.10.
   if (R.beta_e) {
@@ -85,6 +87,14 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   // Oil volume of the delivery line.
   const double L_delivery = c.lines[static_cast<int>(line_id::delivery)].L;
   p.V = R.V.value_or(pi / 4 * d.delivery.ID * d.delivery.ID * L_delivery + R.added_volume);
+}
+
+/// The pump control coefficients of Appendix B: K_q, K_s (eq. B.1–B.7) and τ_p (eq. B.8), from
+/// the pump's control data unless given; a fixed pump, or one that is not axial piston, needs them given.
+void pump_coefficients(const case_file& c, const design::design& d, dynamics_setup& s, problem_list& problems,
+                       const location& at) {
+  const auto& R = c.dynamics;
+  auto& p = s.p;
 
   // Pump control coefficients, Appendix B.
   const bool derive_pump = !(R.K_q && R.K_s && R.tau_p);
@@ -112,33 +122,16 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   if (R.K_q) p.K_q = *R.K_q;
   if (R.K_s) p.K_s = *R.K_s;
   if (R.tau_p) p.tau_p = *R.tau_p;
+}
 
-  need(R.operating_speed, "operating_speed", "the load speed Ω_l at the operating point (§5.2)");
-  if (!R.K_p && !R.target_damping)
-    problems.add(at, "dynamics.kp", "", "missing key; give kp (rad/Pa) or target_damping to tune it (eq. B.9/B.10)");
-  problems.throw_if_any();
-
-  // Physical checks of the values given or derived (the ranges of single keys were checked when
-  // the case was read; these are what derivations can still produce).
-  const auto positive = [&](double v, const char* key, const char* what) {
-    if (!(v > 0) || !std::isfinite(v))
-      problems.add(at, std::string("dynamics.") + key, short_number(v), std::string(what) + " must be positive");
-  };
-  positive(p.J, "inertia", "the shifted inertia J");
-  positive(p.V, "volume", "the oil volume V");
-  positive(p.beta_e, "bulk_modulus", "the bulk modulus β_e");
-  positive(p.tau_p, "tau_p", "the pump time constant τ_p");
-  positive(p.K_q, "kq", "K_q");
-  positive(p.K_s, "ks", "K_s");
-  problems.throw_if_any();
-
-  if (R.K_p) {
-    p.K_p = *R.K_p;
-  } else {
-    p.K_p = tune_K_p(p, *R.target_damping);
-    s.K_p_tuned = true;
-    s.target_damping = *R.target_damping;
-  }
+/// The operating point of §5.2 (eq. 2.7, 2.8, 2.13, 4.20–4.24 at rest) and the currents, the
+/// relief setting and the step size of the runs. Throws input_error for an operating point the
+/// pump cannot hold.
+void operating_point_and_currents(const case_file& c, const design::design& d, const losses::loss_table& t,
+                                  dynamics_setup& s) {
+  const auto& R = c.dynamics;
+  auto& p = s.p;
+  const auto& sh = *d.shifted;
 
   // Operating point (§5.2) and currents.
   const reductor red = c.rot->red.value_or(reductor{});
@@ -163,6 +156,18 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   s.relief_given = R.relief_setting.has_value();
   s.relief_setting = R.relief_setting.value_or(t.relief_setting);
   s.T = R.step.value_or(1e-3);
+}
+
+/// The rows of the parameter table, in the layout of Table 5.1, each naming its source.
+void parameter_table(const case_file& c, const design::design& d, dynamics_setup& s) {
+  const auto& R = c.dynamics;
+  auto& p = s.p;
+  std::vector<parameter_row>& rows = s.table;
+  const auto row = [&](std::string key, std::string sym, std::string label, double v, std::string unit,
+                       bool given, std::string src) {
+    rows.push_back({std::move(key), std::move(sym), std::move(label), v, std::move(unit), given,
+                    given ? std::string("given") : std::move(src)});
+  };
 
   // The Table 5.1 layout (starred rows: what the simulation uses).
   row("inertia_kg_m2", "J", "inertia shifted to the motor", p.J, "kg*m2", R.J.has_value(), "eq. 2.3");
@@ -193,6 +198,56 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   row("rated_current_a", "U", "control current at the design speed", s.U_rated, "A", false,
       "eq. 4.20/4.21 at the design speed");
   row("step_size_s", "T", "step size", s.T, "s", R.step.has_value(), "default 1 ms");
+}
+
+}  // namespace
+
+dynamics_setup derive(const case_file& c, const design::design& d, const losses::loss_table& t) {
+  const auto& R = c.dynamics;
+  problem_list problems;
+  const location at = R.present ? R.where : location{c.path, 0, 0};
+  if (!R.present) {
+    problems.add(at, "dynamics", "", "missing table [dynamics]: the simulation needs the operating point, "
+                                     "the oil's bulk modulus and air content, and K_p or target_damping");
+    problems.throw_if_any();
+  }
+  if (!d.mot || !d.shifted) throw_input(at, "dynamics", "", "the dynamic model is of an HST with a motor (ch. IV)");
+  const key_needed need{problems, at};
+
+  dynamics_setup s;
+  auto& p = s.p;
+  load_and_motor(c, d, p);
+  bulk_modulus_and_volume(c, d, s, problems, at);  // eq. 4.8–4.10
+  pump_coefficients(c, d, s, problems, at);        // Appendix B
+
+  need(R.operating_speed, "operating_speed", "the load speed Ω_l at the operating point (§5.2)");
+  if (!R.K_p && !R.target_damping)
+    problems.add(at, "dynamics.kp", "", "missing key; give kp (rad/Pa) or target_damping to tune it (eq. B.9/B.10)");
+  problems.throw_if_any();
+
+  // Physical checks of the values given or derived (the ranges of single keys were checked when
+  // the case was read; these are what derivations can still produce).
+  const auto positive = [&](double v, const char* key, const char* what) {
+    if (!(v > 0) || !std::isfinite(v))
+      problems.add(at, std::string("dynamics.") + key, short_number(v), std::string(what) + " must be positive");
+  };
+  positive(p.J, "inertia", "the shifted inertia J");
+  positive(p.V, "volume", "the oil volume V");
+  positive(p.beta_e, "bulk_modulus", "the bulk modulus β_e");
+  positive(p.tau_p, "tau_p", "the pump time constant τ_p");
+  positive(p.K_q, "kq", "K_q");
+  positive(p.K_s, "ks", "K_s");
+  problems.throw_if_any();
+
+  if (R.K_p) {
+    p.K_p = *R.K_p;
+  } else {
+    p.K_p = tune_K_p(p, *R.target_damping);
+    s.K_p_tuned = true;
+    s.target_damping = *R.target_damping;
+  }
+  operating_point_and_currents(c, d, t, s);  // §5.2
+  parameter_table(c, d, s);                  // Table 5.1
   return s;
 }
 
