@@ -204,73 +204,46 @@ const std::vector<report::column>& index_columns() {
   return c;
 }
 
-}  // namespace
-
-std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progress, bool terminal) {
-  const auto cases = collect_cases(o.inputs);
-  std::vector<batch_entry> entries(cases.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex out_mutex;
-  const auto report_progress = [&](const batch_entry& e) {
-    const std::lock_guard<std::mutex> lock(out_mutex);
-    const std::size_t n = ++done;
-    if (terminal) {
-      const int width = 30, filled = static_cast<int>(width * n / cases.size());
-      progress << fmt::format("\r[{}{}] {}/{} {:<30}", std::string(filled, '#'), std::string(width - filled, '.'), n,
-                              cases.size(), e.name.substr(0, 30))
-               << std::flush;
-      if (!e.message.empty()) progress << "\n" << printable(e.case_path + ": " + e.message) << "\n";
+/// One case of a batch: its dossier written, or left as it is when its inputs did not change,
+/// or the reason it failed.
+batch_entry run_one(const batch_options& o, const std::string& case_path) {
+  batch_entry e;
+  e.case_path = case_path;
+  e.name = fs::path(case_path).stem().string();
+  try {
+    dossier_options d = o.dossier;
+    d.case_path = case_path;
+    d.render_threads = 1;  // the cases are the parallel work
+    const std::string hash = inputs_hash(case_path, d);
+    const fs::path dir = fs::path(d.out) / e.name;
+    std::error_code ec;
+    if (!o.force && fs::exists(dir / "dossier.pdf", ec) && slurp((dir / hash_file).string()) == hash + "\n") {
+      e.status = "unchanged";
     } else {
-      progress << printable(fmt::format("[{}/{}] {}: {}{}\n", n, cases.size(), e.name, e.status,
-                                        e.message.empty() ? "" : " — " + e.message));
+      const dossier_files f = compute_dossier(d);
+      std::vector<output_file> files;
+      for (const auto& [name, bytes] : f.files) files.push_back({name, bytes});
+      files.push_back({hash_file, hash + "\n"});
+      e.message = replace_directory(d.out, e.name, files);  // a warning, or ""
+      e.status = "written";
     }
-  };
-  const auto work = [&] {
-    for (std::size_t k; (k = next++) < cases.size();) {
-      batch_entry e;
-      e.case_path = cases[k];
-      e.name = fs::path(cases[k]).stem().string();
-      try {
-        dossier_options d = o.dossier;
-        d.case_path = cases[k];
-        d.render_threads = 1;  // the cases are the parallel work
-        const std::string hash = inputs_hash(cases[k], d);
-        const fs::path dir = fs::path(d.out) / e.name;
-        std::error_code ec;
-        if (!o.force && fs::exists(dir / "dossier.pdf", ec) && slurp((dir / hash_file).string()) == hash + "\n") {
-          e.status = "unchanged";
-        } else {
-          const dossier_files f = compute_dossier(d);
-          std::vector<output_file> files;
-          for (const auto& [name, bytes] : f.files) files.push_back({name, bytes});
-          files.push_back({hash_file, hash + "\n"});
-          e.message = replace_directory(d.out, e.name, files);  // a warning, or ""
-          e.status = "written";
-        }
-      } catch (const input_error& x) {
-        e = {e.case_path, e.name, "failed", x.what(), static_cast<int>(exit_code::bad_input)};
-      } catch (const infeasible_error& x) {
-        e = {e.case_path, e.name, "failed", std::string("no feasible design: ") + x.what(),
-             static_cast<int>(exit_code::infeasible)};
-      } catch (const output_error& x) {
-        e = {e.case_path, e.name, "failed", x.what(), static_cast<int>(exit_code::output)};
-      } catch (const std::exception& x) {
-        e = {e.case_path, e.name, "failed", std::string("internal error: ") + x.what(),
-             static_cast<int>(exit_code::internal)};
-      }
-      entries[k] = e;
-      report_progress(entries[k]);
-    }
-  };
-  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs ? o.jobs : std::thread::hardware_concurrency(),
-                                                        static_cast<unsigned>(cases.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (terminal) progress << "\n";
+  } catch (const input_error& x) {
+    e = {e.case_path, e.name, "failed", x.what(), static_cast<int>(exit_code::bad_input)};
+  } catch (const infeasible_error& x) {
+    e = {e.case_path, e.name, "failed", std::string("no feasible design: ") + x.what(),
+         static_cast<int>(exit_code::infeasible)};
+  } catch (const output_error& x) {
+    e = {e.case_path, e.name, "failed", x.what(), static_cast<int>(exit_code::output)};
+  } catch (const std::exception& x) {
+    e = {e.case_path, e.name, "failed", std::string("internal error: ") + x.what(),
+         static_cast<int>(exit_code::internal)};
+  }
+  return e;
+}
 
-  // The archive index.
+/// The archive index of a batch: index.csv and index.pdf (landscape) in the output root, one row
+/// a case, failed rows emphasised.
+void write_index(const batch_options& o, const std::vector<batch_entry>& entries) {
   report::data_table table;
   table.columns = index_columns();
   std::string csv = index_csv_header;
@@ -300,6 +273,44 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
   const render::pango_measurer m(st);
   const auto lo = report::lay_out(doc, g, st, m);
   write_atomically(o.dossier.out, "", {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
+}
+
+}  // namespace
+
+std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progress, bool terminal) {
+  const auto cases = collect_cases(o.inputs);
+  std::vector<batch_entry> entries(cases.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex out_mutex;
+  const auto report_progress = [&](const batch_entry& e) {
+    const std::lock_guard<std::mutex> lock(out_mutex);
+    const std::size_t n = ++done;
+    if (terminal) {
+      const int width = 30, filled = static_cast<int>(width * n / cases.size());
+      progress << fmt::format("\r[{}{}] {}/{} {:<30}", std::string(filled, '#'), std::string(width - filled, '.'), n,
+                              cases.size(), e.name.substr(0, 30))
+               << std::flush;
+      if (!e.message.empty()) progress << "\n" << printable(e.case_path + ": " + e.message) << "\n";
+    } else {
+      progress << printable(fmt::format("[{}/{}] {}: {}{}\n", n, cases.size(), e.name, e.status,
+                                        e.message.empty() ? "" : " — " + e.message));
+    }
+  };
+  const auto work = [&] {
+    for (std::size_t k; (k = next++) < cases.size();) {
+      entries[k] = run_one(o, cases[k]);
+      report_progress(entries[k]);
+    }
+  };
+  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs ? o.jobs : std::thread::hardware_concurrency(),
+                                                        static_cast<unsigned>(cases.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (terminal) progress << "\n";
+
+  write_index(o, entries);
   return entries;
 }
 
