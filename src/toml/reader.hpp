@@ -82,13 +82,9 @@ inline toml::table parse_toml(const std::string& text, const std::string& path, 
   }
 }
 
-/// A value read, as the user wrote it and in SI.
-struct value_read {
-  std::string field;    ///< dotted key, e.g. "load.force"
-  std::string written;  ///< as written, e.g. "60000 N" or "1.15"
-  double si = 0;        ///< value in SI
-  std::string si_unit;  ///< e.g. "N"
-};
+/// Called with every value read: its dotted key ("load.force"), the value as written ("60000 N",
+/// "1.15"), the value in SI and the SI unit ("N"; "-" for a plain number).
+using value_sink = std::function<void(std::string dotted_key, std::string written, double si, std::string si_unit)>;
 
 /// Reads the keys of one TOML table, remembering which were asked for, so that the rest can
 /// be reported as unknown (with the closest known key as a hint).
@@ -96,7 +92,7 @@ class reader {
  public:
   /// `given`, when set, is called with every value read (for the dossier's requirements page).
   reader(const toml::table& t, std::string prefix, std::string path, problem_list& p,
-         std::function<void(value_read)> given = {})
+         value_sink given = {})
       : t_(t), prefix_(std::move(prefix)), path_(std::move(path)), p_(p), given_(std::move(given)) {}
   /// A table of a source `s` that keeps what was read (a case file): problems name `s.path`, and
   /// every value read is appended to `s.given`.
@@ -106,8 +102,8 @@ class reader {
       s.given;
     }
   reader(const toml::table& t, std::string prefix, Source& s, problem_list& p)
-      : reader(t, std::move(prefix), s.path, p, [&s](value_read v) {
-          s.given.push_back({std::move(v.field), std::move(v.written), v.si, std::move(v.si_unit)});
+      : reader(t, std::move(prefix), s.path, p, [&s](std::string key, std::string written, double si, std::string unit) {
+          s.given.push_back({std::move(key), std::move(written), si, std::move(unit)});
         }) {}
 
   std::string field(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
@@ -150,7 +146,7 @@ class reader {
         p_.add(at, field(key), quote(text), describe(r, q.si));
         return std::nullopt;
       }
-      remember({field(key), text, q.si, units::si_unit_of(d)});
+      remember(field(key), text, q.si, units::si_unit_of(d));
       return q.si;
     } catch (const units::parse_error& e) {
       p_.add(at, field(key), quote(text), e.what());
@@ -181,7 +177,7 @@ class reader {
       p_.add(at, field(key), short_number(v), describe(r, v));
       return std::nullopt;
     }
-    remember({field(key), short_number(v), v, "-"});
+    remember(field(key), short_number(v), v, "-");
     return v;
   }
 
@@ -206,7 +202,7 @@ class reader {
       p_.add(at, field(key), std::to_string(v), fmt::format("must lie in [{}, {}]", lo, hi));
       return std::nullopt;
     }
-    remember({field(key), std::to_string(v), static_cast<double>(v), "-"});
+    remember(field(key), std::to_string(v), static_cast<double>(v), "-");
     return static_cast<int>(v);
   }
 
@@ -237,7 +233,7 @@ class reader {
         return std::nullopt;
       }
     }
-    remember({field(key), v, 0, ""});
+    remember(field(key), v, 0, "");
     return v;
   }
 
@@ -288,8 +284,8 @@ class reader {
   }
 
  private:
-  void remember(value_read v) {
-    if (given_) given_(std::move(v));
+  void remember(std::string dotted_key, std::string written, double si, std::string si_unit) {
+    if (given_) given_(std::move(dotted_key), std::move(written), si, std::move(si_unit));
   }
   void missing(const std::string& key, const std::string& what) {
     p_.add(where(), field(key), "", "missing key; expected " + what);
@@ -329,7 +325,7 @@ class reader {
   std::string prefix_;
   std::string path_;
   problem_list& p_;
-  std::function<void(value_read)> given_;
+  value_sink given_;
   std::set<std::string> known_;
 };
 
