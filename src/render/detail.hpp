@@ -62,7 +62,7 @@ class text_engine {
 void set_palette_colour(cairo_t* cr, int i);
 
 /// Draws a plot (or, without `p`, only its axes and ticks) with the given geometry; `cr` is
-/// scaled to mm.
+/// scaled to mm. It places nothing itself: every text, tick and legend entry is where `g` put it.
 void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report::plot_geometry& g,
                const report::styles& s);
 

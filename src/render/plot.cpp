@@ -1,4 +1,5 @@
-// Drawing a plot from its geometry, the text metrics its lay-out needs, and the standalone SVG.
+// Painting a plot from its geometry (report::lay_out_plot placed every line end, tick and text),
+// and the standalone SVG of a figure.
 #include <cairo-svg.h>
 
 #include <algorithm>
