@@ -586,3 +586,19 @@ TEST_CASE("The layout places every text of the plot, so that the renderer only d
   }
   CHECK(g.legend_entries[1].y - g.legend_entries[0].y == Approx(3.6));  // one entry height apart
 }
+
+TEST_CASE("The layout puts the limit lines and markers in view, and only those, on the page") {
+  plot p = square_plot();  // y forced to [0, 10]
+  p.lines.push_back(line("", {0, 10}, {0, 10}));
+  p.limits.push_back({5, ""});
+  p.limits.push_back({20, ""});  // above the forced range: not drawn
+  p.markers.push_back({5, 20, "", 0});
+  p.markers.push_back({4, 2, "", 1});
+  const plot_geometry g = lay_out_plot(p, frame160, {});
+  REQUIRE(g.limit_y.size() == 1);
+  CHECK(g.limit_y[0] == Approx(g.area.y + g.area.h / 2));  // y = 5 halfway up [0, 10]
+  REQUIRE(g.markers_at.size() == 1);
+  CHECK(g.markers_at[0].marker == 1);
+  CHECK(g.markers_at[0].x == Approx(g.map.px(4)));
+  CHECK(g.markers_at[0].y == Approx(g.area.y + g.area.h * 0.8));  // y = 2 of [0, 10]
+}

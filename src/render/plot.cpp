@@ -139,9 +139,6 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
   const report::mapping& m = g.map;
   if (!(a.w > 0) || !(a.h > 0)) return;
   const double right = a.x + a.w, bottom = a.y + a.h;
-  const double eps = 1e-6 * std::max(a.w, a.h);
-  auto in_x = [&](double X) { return X >= a.x - eps && X <= right + eps; };
-  auto in_y = [&](double Y) { return Y >= a.y - eps && Y <= bottom + eps; };
   const auto draw_label = [&](const report::plot_geometry::label_at& l, const report::font& f) {
     te.draw(cr, l.x, l.y, l.text, f);
   };
@@ -190,21 +187,18 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
     cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
     set_dash(cr, report::line_style::dashed);
     cairo_set_line_width(cr, 0.8 * mm_per_pt);
-    for (const auto& lim : p->limits) {
-      const double Y = m.py(lim.y);
-      if (!finite(Y) || !in_y(Y)) continue;
+    for (const double Y : g.limit_y) {
       cairo_move_to(cr, a.x, Y);
       cairo_line_to(cr, right, Y);
       cairo_stroke(cr);
     }
     cairo_set_dash(cr, nullptr, 0, 0);
     // Markers.
-    for (const auto& mk : p->markers) {
-      const double X = m.px(mk.x), Y = m.py(mk.y);
-      if (!finite(X) || !finite(Y) || !in_x(X) || !in_y(Y)) continue;
+    for (const auto& mk : g.markers_at) {
+      if (mk.marker >= p->markers.size()) continue;
       cairo_new_sub_path(cr);
-      cairo_arc(cr, X, Y, marker_d_mm / 2, 0, 2 * std::numbers::pi);
-      set_palette_colour(cr, mk.color);
+      cairo_arc(cr, mk.x, mk.y, marker_d_mm / 2, 0, 2 * std::numbers::pi);
+      set_palette_colour(cr, p->markers[mk.marker].color);
       cairo_fill(cr);
     }
     cairo_restore(cr);

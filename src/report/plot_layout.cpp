@@ -349,8 +349,9 @@ double text_width(const plot_text_metrics& tm, std::string_view text, bool bold)
   return tm.width ? tm.width(text, bold) : estimated_width(std::string(text), bold ? tm.title_h : tm.text_h);
 }
 
-/// Places the ticks, their labels, the axis titles, the title and the legend entries: every
-/// text of the plot except the annotations place_labels puts.
+/// Places the ticks, the limit lines and markers in view, the tick labels, the axis titles, the
+/// title and the legend entries: everything of the plot but the data and the annotations
+/// place_labels puts.
 void place_axis_text(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
   const box& a = g.area;
   const mapping& m = g.map;
@@ -364,6 +365,12 @@ void place_axis_text(const plot& p, const plot_text_metrics& tm, plot_geometry& 
     if (const double X = m.px(v); in_x(X)) g.x_tick_at.push_back(X);
   for (double v : m.y.values)
     if (const double Y = m.py(v); in_y(Y)) g.y_tick_at.push_back(Y);
+  for (const limit_line& l : p.limits)
+    if (const double Y = m.py(l.y); std::isfinite(Y) && in_y(Y)) g.limit_y.push_back(Y);
+  for (std::size_t i = 0; i < p.markers.size(); ++i) {
+    const double X = m.px(p.markers[i].x), Y = m.py(p.markers[i].y);
+    if (std::isfinite(X) && std::isfinite(Y) && in_x(X) && in_y(Y)) g.markers_at.push_back({i, X, Y});
+  }
 
   for (std::size_t i = 0; i < m.x.values.size() && i < m.x.labels.size(); ++i) {
     const double X = m.px(m.x.values[i]);

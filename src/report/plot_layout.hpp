@@ -91,6 +91,14 @@ struct plot_geometry {
   /// Page positions of the ticks that lie on the area (x of the x ticks, y of the y ticks): the
   /// grid lines and tick marks go there.
   std::vector<double> x_tick_at, y_tick_at;
+  /// Page y of each limit line in view, in the order of plot::limits; each is drawn across the area.
+  std::vector<double> limit_y;
+  /// A marker in view: its index into plot::markers and its centre on the page.
+  struct marker_at {
+    std::size_t marker = 0;
+    double x = 0, y = 0;
+  };
+  std::vector<marker_at> markers_at;
   /// Tick labels in the small font: x centred under their tick, y right-aligned left of it.
   std::vector<label_at> x_tick_labels, y_tick_labels;
   label_at x_title;  ///< centred under the x tick labels; empty text when there is none
