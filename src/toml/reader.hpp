@@ -1,19 +1,21 @@
 // Reading TOML tables strictly: every key asked for is checked for its type, unit and range,
 // every key never asked for is reported as unknown (with the closest known key), and all
 // problems are collected, each as `file:line:column: field: value: rule`. Used for case files
-// and dossier templates alike.
+// (casefile/) and dossier templates (report/) alike; it knows neither, only TOML, units and the
+// problem list.
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "casefile/case_file.hpp"
 #include "core/error.hpp"
 #include "core/strings.hpp"
 #include "units/units.hpp"
@@ -80,16 +82,29 @@ inline toml::table parse_toml(const std::string& text, const std::string& path, 
   }
 }
 
+/// Called with every value read: its dotted key ("load.force"), the value as written ("60000 N",
+/// "1.15"), the value in SI and the SI unit ("N"; "-" for a plain number).
+using value_sink = std::function<void(std::string dotted_key, std::string written, double si, std::string si_unit)>;
+
 /// Reads the keys of one TOML table, remembering which were asked for, so that the rest can
 /// be reported as unknown (with the closest known key as a hint).
 class reader {
  public:
-  /// `given`, when not null, collects every value read (for the dossier's requirements page).
+  /// `given`, when set, is called with every value read (for the dossier's requirements page).
   reader(const toml::table& t, std::string prefix, std::string path, problem_list& p,
-         std::vector<given_value>* given = nullptr)
-      : t_(t), prefix_(std::move(prefix)), path_(std::move(path)), p_(p), given_(given) {}
-  reader(const toml::table& t, std::string prefix, case_file& c, problem_list& p)
-      : reader(t, std::move(prefix), c.path, p, &c.given) {}
+         value_sink given = {})
+      : t_(t), prefix_(std::move(prefix)), path_(std::move(path)), p_(p), given_(std::move(given)) {}
+  /// A table of a source `s` that keeps what was read (a case file): problems name `s.path`, and
+  /// every value read is appended to `s.given`.
+  template <class Source>
+    requires requires(Source& s) {
+      s.path;
+      s.given;
+    }
+  reader(const toml::table& t, std::string prefix, Source& s, problem_list& p)
+      : reader(t, std::move(prefix), s.path, p, [&s](std::string key, std::string written, double si, std::string unit) {
+          s.given.push_back({std::move(key), std::move(written), si, std::move(unit)});
+        }) {}
 
   std::string field(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   location where() const { return loc(path_, t_.source()); }
@@ -131,7 +146,7 @@ class reader {
         p_.add(at, field(key), quote(text), describe(r, q.si));
         return std::nullopt;
       }
-      remember({field(key), text, q.si, units::si_unit_of(d)});
+      remember(field(key), text, q.si, units::si_unit_of(d));
       return q.si;
     } catch (const units::parse_error& e) {
       p_.add(at, field(key), quote(text), e.what());
@@ -162,7 +177,7 @@ class reader {
       p_.add(at, field(key), short_number(v), describe(r, v));
       return std::nullopt;
     }
-    remember({field(key), short_number(v), v, "-"});
+    remember(field(key), short_number(v), v, "-");
     return v;
   }
 
@@ -187,7 +202,7 @@ class reader {
       p_.add(at, field(key), std::to_string(v), fmt::format("must lie in [{}, {}]", lo, hi));
       return std::nullopt;
     }
-    remember({field(key), std::to_string(v), static_cast<double>(v), "-"});
+    remember(field(key), std::to_string(v), static_cast<double>(v), "-");
     return static_cast<int>(v);
   }
 
@@ -218,7 +233,7 @@ class reader {
         return std::nullopt;
       }
     }
-    remember({field(key), v, 0, ""});
+    remember(field(key), v, 0, "");
     return v;
   }
 
@@ -269,8 +284,8 @@ class reader {
   }
 
  private:
-  void remember(given_value v) {
-    if (given_) given_->push_back(std::move(v));
+  void remember(std::string dotted_key, std::string written, double si, std::string si_unit) {
+    if (given_) given_(std::move(dotted_key), std::move(written), si, std::move(si_unit));
   }
   void missing(const std::string& key, const std::string& what) {
     p_.add(where(), field(key), "", "missing key; expected " + what);
@@ -310,7 +325,7 @@ class reader {
   std::string prefix_;
   std::string path_;
   problem_list& p_;
-  std::vector<given_value>* given_;
+  value_sink given_;
   std::set<std::string> known_;
 };
 
