@@ -58,8 +58,7 @@ std::map<long, pending>& in_progress() {
 }
 long next_id = 0;
 
-long track(int dirfd, const std::string& name) {
-  const std::lock_guard<std::mutex> lock(staging_mutex);
+long track_locked(int dirfd, const std::string& name) {
   const long id = next_id++;
   in_progress()[id] = {::fcntl(dirfd, F_DUPFD_CLOEXEC, 0), name};
   return id;
@@ -224,15 +223,22 @@ void write_atomically(const std::string& root, const std::string& name, const st
     for (const auto& f : files) {
       const std::string shown = (fs::path(dir) / f.name).string();
       // A new file under a name nobody can guess; O_EXCL|O_NOFOLLOW: never a file or link planted there.
+      // Created and tracked under the lock: an interrupt's clean-up (remove_staging, which takes
+      // the lock for good) either sees the file or comes before it exists.
       fd_holder out;
       std::string tmp;
-      for (int attempt = 0; attempt < 100 && out.fd < 0; ++attempt) {
-        tmp = "." + f.name + tag + random_tag();
-        out.fd = ::openat(dirfd, tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-        if (out.fd < 0 && errno != EEXIST) break;
+      int e = 0;
+      {
+        const std::lock_guard<std::mutex> lock(staging_mutex);
+        for (int attempt = 0; attempt < 100 && out.fd < 0; ++attempt) {
+          tmp = "." + f.name + tag + random_tag();
+          out.fd = ::openat(dirfd, tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+          if (out.fd < 0 && errno != EEXIST) break;
+        }
+        e = errno;
+        if (out.fd >= 0) temps.emplace_back(tmp, track_locked(dirfd, tmp));
       }
-      if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(errno)));
-      temps.emplace_back(tmp, track(dirfd, tmp));
+      if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e)));
       write_fd(out.fd, f.content, shown);
       close_checked(out, shown);
     }
@@ -263,19 +269,27 @@ namespace {
 
 /// A new staging folder ".NAME.staging-PID-TAG" in the output root: mkdir fails if anything (a
 /// folder, a link) is already at the name, so the folder is ours alone. Returns its name.
-std::string make_staging(int rootfd, const std::string& name, const std::string& root, const std::string& target) {
+std::pair<std::string, long> make_staging(int rootfd, const std::string& name, const std::string& root,
+                                          const std::string& target) {
   namespace fs = std::filesystem;
   std::string staging;
-  int made = -1;
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    staging = fmt::format(".{}.staging-{}-{}", name, ::getpid(), random_tag());
-    made = ::mkdirat(rootfd, staging.c_str(), 0700);
-    if (made == 0 || errno != EEXIST) break;
+  int made = -1, e = 0;
+  long id = -1;
+  {
+    // Made and tracked under the lock, as write_atomically's temporaries.
+    const std::lock_guard<std::mutex> lock(staging_mutex);
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      staging = fmt::format(".{}.staging-{}-{}", name, ::getpid(), random_tag());
+      made = ::mkdirat(rootfd, staging.c_str(), 0700);
+      if (made == 0 || errno != EEXIST) break;
+    }
+    e = errno;
+    if (made == 0) id = track_locked(rootfd, staging);
   }
   if (made != 0)
     throw output_error(fmt::format("cannot write {}: cannot create {}: {}", target, (fs::path(root) / staging).string(),
-                                   std::strerror(errno)));
-  return staging;
+                                   std::strerror(e)));
+  return {staging, id};
 }
 
 /// The identity of a folder, to tell whether a name still points at it.
@@ -353,9 +367,10 @@ std::string replace_directory(const std::string& root, const std::string& name, 
         !S_ISLNK(st.st_mode))
       throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", target.string()));
   }
-  const std::string staging = make_staging(rootfd.fd, name, root, target.string());
+  const auto made = make_staging(rootfd.fd, name, root, target.string());
+  const std::string staging = made.first;
+  const long id = made.second;
   const fs::path staging_path = fs::path(root) / staging;
-  const long id = track(rootfd.fd, staging);
   const auto cleanup = [&] {
     remove_tree_at(rootfd.fd, staging);
     untrack(id);
