@@ -50,8 +50,8 @@ inline double smallest(const range& r) {
 
 /// The rule `x` broke. A positive value below smallest() is named as such.
 inline std::string describe(const range& r, double x = NAN) {
-  const auto b = [&](double x) {
-    return short_number(x / r.scale) + (r.unit.empty() ? "" : " " + r.unit);
+  const auto b = [&](double v) {
+    return short_number(v / r.scale) + (r.unit.empty() ? "" : " " + r.unit);
   };
   if (x > 0 && x < smallest(r) && x > r.lo)
     return fmt::format("must lie in {}{}, {}{} and be at least {} (a smaller value is not physical)",
