@@ -261,11 +261,11 @@ TEST_CASE("when no entry fits, the error names the family, the rule and the clos
 }
 
 TEST_CASE("a rule's margin is relative to its limit") {
-  const design::rule_check ge{"x", 110, 100, true, "", 1};
-  const design::rule_check le{"x", 3.6, 4.5, false, "", 1};
+  const design::rule_check ge{"x", 110, 100, true, units::display::one};
+  const design::rule_check le{"x", 3.6, 4.5, false, units::display::one};
   CHECK(ge.margin() == Approx(0.10));
   CHECK(le.margin() == Approx(0.20));
   CHECK(ge.ok());
   CHECK(le.ok());
-  CHECK_FALSE((design::rule_check{"x", 99, 100, true, "", 1}.ok()));
+  CHECK_FALSE((design::rule_check{"x", 99, 100, true, units::display::one}.ok()));
 }

@@ -60,6 +60,12 @@ json pipe_json(const catalogue::pipe& p, double Q) {
           {"catalogue", origin(p.origin)}};
 }
 
+/// The SI unit a rule check's values are in: that of its display unit's dimension, "-" for a pure
+/// number.
+std::string si_unit(const units::display::display_unit& u) {
+  return u.dims == units::dim::none ? "-" : units::si_unit_of(u.dims);
+}
+
 json checks_json(const design::candidate& c) {
   json a = json::array();
   for (const auto& r : c.checks)
@@ -67,7 +73,7 @@ json checks_json(const design::candidate& c) {
                  {"actual", num(r.actual)},
                  {"limit", num(r.limit)},
                  {"comparison", r.at_least ? ">=" : "<="},
-                 {"unit", si_unit_of_display(r.unit)},
+                 {"unit", si_unit(r.unit)},
                  {"margin", num(r.margin())},
                  {"ok", r.ok()}});
   return a;
@@ -124,14 +130,6 @@ json losses_json(const losses::loss_table& t) {
 }
 
 }  // namespace
-
-std::string si_unit_of_display(const std::string& display) {
-  static const std::map<std::string, std::string> m = {
-      {"bar", "Pa"}, {"L/min", "m3/s"}, {"rpm", "rad/s"}, {"mm", "m"}, {"cm3/rev", "m3/rad"},
-      {"um", "m"},   {"m/s", "m/s"},    {"", "-"}};
-  const auto it = m.find(display);
-  return it == m.end() ? display : it->second;
-}
 
 json results_json(const design_run& r) {
   const auto& c = r.input;

@@ -40,7 +40,4 @@ std::string frequency_response_csv(const dynamics::dynamics_result& r);
 /// losses.csv: one row per loss item, SI units in the header, ASCII labels.
 std::string losses_csv(const design_run& r);
 
-/// The SI unit of a display unit used in rule checks ("bar" -> "Pa", "L/min" -> "m3/s").
-std::string si_unit_of_display(const std::string& display);
-
 }  // namespace hstcad::app

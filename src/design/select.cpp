@@ -14,22 +14,18 @@ namespace hstcad::design {
 namespace {
 
 using std::numbers::pi;
-constexpr double bar = 1e5;
-constexpr double lpm = 1e-3 / 60;  // m3/s per L/min
-constexpr double rpm = 2 * pi / 60;
-constexpr double cm3_rev = 1e-6 / (2 * pi);
-constexpr double mm = 1e-3;
+using namespace units::display;
 
-rule_check at_least(std::string rule, double actual, double limit, std::string unit, double scale) {
-  return {std::move(rule), actual, limit, true, std::move(unit), scale};
+rule_check at_least(std::string rule, double actual, double limit, const display_unit& unit) {
+  return {std::move(rule), actual, limit, true, unit};
 }
-rule_check at_most(std::string rule, double actual, double limit, std::string unit, double scale) {
-  return {std::move(rule), actual, limit, false, std::move(unit), scale};
+rule_check at_most(std::string rule, double actual, double limit, const display_unit& unit) {
+  return {std::move(rule), actual, limit, false, unit};
 }
 
 std::string show(const rule_check& r) {
-  return fmt::format("{}: {} {} (needs {} {} {})", r.rule, short_number(r.actual / r.scale), r.unit,
-                     r.at_least ? ">=" : "<=", short_number(r.limit / r.scale), r.unit);
+  return fmt::format("{}: {} {} (needs {} {} {})", r.rule, short_number(r.actual / r.unit), r.unit.symbol,
+                     r.at_least ? ">=" : "<=", short_number(r.limit / r.unit), r.unit.symbol);
 }
 
 /// Picks the first entry of `rows` (already in size order) that passes every rule, records
@@ -127,9 +123,9 @@ design select(const case_file& c, const catalogue::library& lib) {
         "cylinder", "cylinder of type " + to_string(L.type), file_of(lib, "cylinders"), rows,
         [&](const catalogue::cylinder& x) {
           return std::vector<rule_check>{
-              at_most("load pressure F/A_p (eq. 2.10)", F / area(x.D_p), c.p_s, "bar", bar),
-              at_least("maximum stroke", x.stroke_max, L.stroke, "mm", mm),
-              at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+              at_most("load pressure F/A_p (eq. 2.10)", F / area(x.D_p), c.p_s, bar),
+              at_least("maximum stroke", x.stroke_max, L.stroke, mm),
+              at_least("pressure rating", x.p_max, c.p_s, bar)};
         },
         d);
     d.A_p = area(d.cyl->D_p);
@@ -150,9 +146,9 @@ design select(const case_file& c, const catalogue::library& lib) {
           return std::vector<rule_check>{
               // eq. 2.13: M_m = Δp·D_m·η_m at the rated pressure
               at_least("displacement for M_m at the rated pressure (eq. 2.13)", x.D_m,
-                       s0.M_m / (c.p_s * x.eta_m), "cm3/rev", cm3_rev),
-              at_least("speed rating", x.n_max, s0.Omega_m, "rpm", rpm),
-              at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+                       s0.M_m / (c.p_s * x.eta_m), cm3_rev),
+              at_least("speed rating", x.n_max, s0.Omega_m, rpm),
+              at_least("pressure rating", x.p_max, c.p_s, bar)};
         },
         d);
     d.shifted = shift_load(L, d.mot->J_m);
@@ -182,9 +178,9 @@ design select(const case_file& c, const catalogue::library& lib) {
                                   margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "")
                     : fmt::format("geometric flow D_p·n at {} rpm (eq. 2.15){}", short_number(P.n / rpm),
                                   margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "");
-          return std::vector<rule_check>{at_least(rule, q, margin * d.Q_req, "L/min", lpm),
-                                         at_least("speed rating", x.n_max, P.n, "rpm", rpm),
-                                         at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+          return std::vector<rule_check>{at_least(rule, q, margin * d.Q_req, lpm),
+                                         at_least("speed rating", x.n_max, P.n, rpm),
+                                         at_least("pressure rating", x.p_max, c.p_s, bar)};
         },
         d);
     d.Q_th = d.pump.D_p * P.n;  // eq. 2.15
@@ -210,15 +206,15 @@ design select(const case_file& c, const catalogue::library& lib) {
       "delivery_pipe", "delivery pipe", pipes_file, pipe_rows,
       [&](const catalogue::pipe& x) {
         return std::vector<rule_check>{
-            at_most("delivery velocity (§2.3.4 ii)", velocity(x), c.rules.v_delivery_max, "m/s", 1),
-            at_least("pressure rating", x.p_max, c.p_s, "bar", bar)};
+            at_most("delivery velocity (§2.3.4 ii)", velocity(x), c.rules.v_delivery_max, m_s),
+            at_least("pressure rating", x.p_max, c.p_s, bar)};
       },
       d);
   d.suction = choose<catalogue::pipe>(
       "suction_pipe", "suction pipe", pipes_file, pipe_rows,
       [&](const catalogue::pipe& x) {
         return std::vector<rule_check>{
-            at_most("suction velocity (§2.3.4 i)", velocity(x), c.rules.v_suction_max, "m/s", 1)};
+            at_most("suction velocity (§2.3.4 i)", velocity(x), c.rules.v_suction_max, m_s)};
       },
       d);
   d.ret = choose<catalogue::pipe>(
@@ -226,11 +222,11 @@ design select(const case_file& c, const catalogue::library& lib) {
       [&](const catalogue::pipe& x) {
         std::vector<rule_check> r{
             at_most("return velocity, sized as the suction line (CADHST)", velocity(x), c.rules.v_suction_max,
-                    "m/s", 1),
-            at_least("bore not below the delivery line (§2.3.4 iii)", x.ID, d.delivery.ID, "mm", mm)};
+                    m_s),
+            at_least("bore not below the delivery line (§2.3.4 iii)", x.ID, d.delivery.ID, mm)};
         // §2.3.4: in the closed circuit both main lines are delivery lines.
         if (closed) r.push_back(at_least("pressure rating, a main line of the closed circuit (§2.3.4)", x.p_max,
-                                         c.p_s, "bar", bar));
+                                         c.p_s, bar));
         return r;
       },
       d);
@@ -247,9 +243,9 @@ design select(const case_file& c, const catalogue::library& lib) {
           return std::vector<rule_check>{
               at_least(fmt::format("nominal size NG >= {}·DN{} (eq. 2.19)", short_number(c.rules.dv_size_ratio),
                                    short_number(DN)),
-                       x.ng, c.rules.dv_size_ratio * DN, "", 1),
-              at_least("pressure rating", x.p_max, c.p_s, "bar", bar),
-              at_least("rated flow", x.Q_max, d.Q_p, "L/min", lpm)};
+                       x.ng, c.rules.dv_size_ratio * DN, one),
+              at_least("pressure rating", x.p_max, c.p_s, bar),
+              at_least("rated flow", x.Q_max, d.Q_p, lpm)};
         },
         d);
   }
@@ -263,9 +259,9 @@ design select(const case_file& c, const catalogue::library& lib) {
           return std::vector<rule_check>{
               at_least(fmt::format("nominal size NG >= DN{}/{} (eq. 2.21)", short_number(DN),
                                    short_number(1 / c.rules.rv_size_ratio)),
-                       x.ng, c.rules.rv_size_ratio * DN, "", 1),
-              at_least("pressure rating", x.p_max, c.p_s, "bar", bar),
-              at_least("rated flow", x.Q_max, d.Q_p, "L/min", lpm)};
+                       x.ng, c.rules.rv_size_ratio * DN, one),
+              at_least("pressure rating", x.p_max, c.p_s, bar),
+              at_least("rated flow", x.Q_max, d.Q_p, lpm)};
         },
         d);
   }
@@ -279,8 +275,8 @@ design select(const case_file& c, const catalogue::library& lib) {
         "filter", "return filter", file_of(lib, "filters"), rows,
         [&](const catalogue::filter& x) {
           return std::vector<rule_check>{
-              at_least("rated flow at the maximum flow rate (§3.2 step 7)", x.Q_max, d.Q_p, "L/min", lpm),
-              at_most("filtration rating (§2.3.6)", x.filtration, c.rules.filtration_max, "um", 1e-6)};
+              at_least("rated flow at the maximum flow rate (§3.2 step 7)", x.Q_max, d.Q_p, lpm),
+              at_most("filtration rating (§2.3.6)", x.filtration, c.rules.filtration_max, um)};
         },
         d);
   }

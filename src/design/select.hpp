@@ -12,6 +12,7 @@
 
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::design {
 
@@ -21,8 +22,9 @@ struct rule_check {
   double actual = 0;     ///< the entry's value [SI]
   double limit = 0;      ///< the requirement [SI]
   bool at_least = true;  ///< true: actual must be >= limit; false: <= limit
-  std::string unit;      ///< display unit, e.g. "L/min" (values are still SI here)
-  double scale = 1;      ///< SI per display unit, e.g. 1e5 for bar
+  /// The unit the check is printed in, e.g. L/min; the values stay SI, in the SI unit of its
+  /// dimension (m3/s).
+  units::display::display_unit unit = units::display::one;
 
   bool ok() const { return at_least ? actual >= limit : actual <= limit; }
   /// Relative margin: (actual − limit)/limit for ">=", (limit − actual)/limit for "<=".

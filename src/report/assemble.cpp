@@ -21,9 +21,14 @@ using std::numbers::pi;
 
 using namespace cells;
 
+/// A rule check's value against its limit in its display unit: "3.77 <= 5 m/s".
+std::string value_vs_limit(const design::rule_check& r) {
+  return fmt::format("{} {} {} {}", short_number(r.actual / r.unit), r.at_least ? ">=" : "<=",
+                     short_number(r.limit / r.unit), r.unit.symbol);
+}
+
 std::string margin_text(const design::rule_check& r) {
-  return fmt::format("{} {} {} {} ({})", short_number(r.actual / r.scale), r.at_least ? ">=" : "<=",
-                     short_number(r.limit / r.scale), r.unit, pct(r.margin()));
+  return fmt::format("{} ({})", value_vs_limit(r), pct(r.margin()));
 }
 
 /// Shortens a rule to its name for a column header: "delivery velocity (§2.3.4 ii)" → as is.
@@ -708,8 +713,7 @@ section findings_section(const dossier_input& in) {
       if (e.chosen)
         for (const auto& r : e.checks) {
           t.rows.push_back({e.id, r.rule,
-                            fmt::format("{} {} {} {}", short_number(r.actual / r.scale), r.at_least ? ">=" : "<=",
-                                        short_number(r.limit / r.scale), r.unit),
+                            value_vs_limit(r),
                             fmt::format("{:+.1f}", 100 * r.margin())});
           t.emphasised.push_back(r.margin() < 0.1);
         }
