@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "units/display.hpp"
 #include "support.hpp"
 
 using namespace hstcad;
@@ -158,7 +159,7 @@ TEST_CASE("the EX1 directional valve's cubic fit gives the printout's pressure d
   CHECK(v.p_max == Approx(315e5));
   CHECK(v.Q_max == Approx(120e-3 / 60));
   // c_k bar/(L/min)^k = c_k * 1e5 Pa / (1/60000 m3/s)^k.
-  const double lpm = 1e-3 / 60;
+  const double lpm = units::display::lpm.scale;
   CHECK(v.pa.c1 == Approx(0.01 * 1e5 / lpm));
   CHECK(v.pa.c2 == Approx(0.000819723043099 * 1e5 / (lpm * lpm)));
   CHECK(v.pa.c3 == Approx(0.0000001 * 1e5 / (lpm * lpm * lpm)));

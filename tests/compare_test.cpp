@@ -7,6 +7,7 @@
 #include <regex>
 
 #include "support.hpp"
+#include "units/display.hpp"
 
 using namespace hstcad::test;
 using json = nlohmann::json;
@@ -52,7 +53,7 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
 
   // Table 5.1: pump displacements 0.872e-5 and 0.447e-5 m³/rad, shown in cm³/rev; delivery pipes
   // DN20 and DN15; design 2's reductor N = 6.
-  constexpr double cm3_rev = 1e-6 / (2 * std::numbers::pi);
+  using hstcad::units::display::cm3_rev;
   CHECK(figure(j, "pump_displacement")["a"].get<double>() == Approx(0.872e-5 / cm3_rev).epsilon(2e-3));
   CHECK(figure(j, "pump_displacement")["b"].get<double>() == Approx(0.447e-5 / cm3_rev).epsilon(2e-3));
   CHECK(figure(j, "delivery_dn")["a"] == 20);

@@ -6,13 +6,14 @@
 
 #include "core/error.hpp"
 #include "design/select.hpp"
+#include "units/display.hpp"
 
 using namespace hstcad;
 using std::numbers::pi;
 
 namespace {
 
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi);
+using namespace units::display;
 
 const char* cylinders =
     "id,type,piston_diameter_mm,rod_diameter_mm,max_stroke_mm,max_pressure_bar,source\n"

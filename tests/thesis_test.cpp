@@ -10,14 +10,14 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "units/display.hpp"
 
 using namespace hstcad;
 using std::numbers::pi;
 
 namespace {
 
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi);
-constexpr double coef_bar = 1e5;  // Pa·s2/m6 per bar/(m3/s)2
+using namespace units::display;
 
 /// |actual − printed| within 1e-4 relative or half a unit of the print's last digit.
 bool matches_print(double actual, double printed, int decimals) {

@@ -1,5 +1,6 @@
 // Tests of the unit parser against independently known conversion constants.
 #include "units/units.hpp"
+#include "units/display.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -414,4 +415,30 @@ TEST_CASE("to_si and from_si reject a unit of the wrong dimension", "[units]") {
   REQUIRE_THROWS_WITH(from_si(1.0, "cm3", dim::displacement),
                       Contains("unit \"cm3\" is a volume, expected a displacement"));
   REQUIRE_THROWS_AS(to_si(1.0, "barr", dim::pressure), parse_error);
+}
+
+TEST_CASE("Each display unit is the unit its symbol names, with the scale worked by hand", "[units]") {
+  namespace du = hstcad::units::display;
+  struct expected {
+    du::display_unit u;
+    double scale;  // SI per display unit, by hand
+  };
+  const double pi = 3.14159265358979323846;
+  const expected all[] = {{du::bar, 1e5},        {du::lpm, 1e-3 / 60},           {du::rpm, 2 * pi / 60},
+                          {du::cm3_rev, 1e-6 / (2 * pi)}, {du::mm, 1e-3},       {du::um, 1e-6},
+                          {du::rad_s, 1},        {du::m_s, 1},                  {du::cSt, 1e-6},
+                          {du::kW, 1e3},         {du::coef_bar, 1e5}};
+  for (const auto& x : all) {
+    INFO(x.u.symbol);
+    CHECK(x.u.scale == Approx(x.scale).epsilon(1e-15));
+    const unit parsed = parse_unit(x.u.symbol);
+    CHECK(parsed.dims == x.u.dims);
+    CHECK(parsed.scale == Approx(x.u.scale).epsilon(1e-15));
+  }
+  CHECK(du::one.scale == 1);
+  CHECK(du::one.dims == dim::none);
+  CHECK(si_unit_of(du::lpm.dims) == "m3/s");
+  CHECK(si_unit_of(du::cm3_rev.dims) == "m3/rad");
+  CHECK(250e5 / du::bar == Approx(250));
+  CHECK(1450 * du::rpm == Approx(151.84364).epsilon(1e-7));
 }

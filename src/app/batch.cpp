@@ -28,6 +28,7 @@
 #include "core/strings.hpp"
 #include "render/render.hpp"
 #include "report/layout.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::app {
 
@@ -153,9 +154,9 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
   text("/case/circuit");
   text("/design/actuator/id");
   text("/design/pump/id");
-  num(value("/losses/pump_pressure_pa"), 1e5, 2);
-  num(value("/losses/relief_setting_pa"), 1e5, 2);
-  num(value("/losses/shaft_power_w"), 1e3, 2);
+  num(value("/losses/pump_pressure_pa"), units::display::bar.scale, 2);
+  num(value("/losses/relief_setting_pa"), units::display::bar.scale, 2);
+  num(value("/losses/shaft_power_w"), units::display::kW.scale, 2);
   num(value("/dynamics/models/uncompensated/damping_ratio"), 1, 3);
   num(value("/dynamics/models/compensated/damping_ratio"), 1, 3);
   std::optional<double> worst, energy;

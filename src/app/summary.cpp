@@ -6,13 +6,13 @@
 #include <fmt/format.h>
 
 #include "review/dynamics_review.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::app {
 
 namespace {
 using std::numbers::pi;
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi), mm = 1e-3;
-constexpr double coef_bar = 1e5;  // bar/(m3/s)2 per Pa*s2/m6
+using namespace units::display;
 
 /// Appends one formatted line.
 template <class... Args>
@@ -66,7 +66,7 @@ std::string design_summary(const design_run& r) {
   add(s, "  relief valve    {:<18} NG{:.0f}, {:.0f} bar, {:.0f} L/min", d.rv.id, d.rv.ng, d.rv.p_max / bar,
        d.rv.Q_max / lpm);
   add(s, "  return filter   {:<18} {:.0f} L/min, {:.0f} um, K_f {:.0f} bar/(m3/s)2", d.filter.id,
-       d.filter.Q_max / lpm, d.filter.filtration / 1e-6, d.filter.K_f / coef_bar);
+       d.filter.Q_max / lpm, d.filter.filtration / um, d.filter.K_f / coef_bar);
   add(s, "");
   add(s, "Updated parameters");
   if (d.cyl) {
@@ -76,7 +76,7 @@ std::string design_summary(const design_run& r) {
     add(s, "  motor speed {:.1f} rpm, return flow {:.3f} L/min", d.Omega_m / rpm, d.Q_ret / lpm);
   }
   add(s, "");
-  add(s, "Pressure losses at {:.4g} cSt, {:.1f} kg/m3", t.nu / 1e-6, c.oil.rho);
+  add(s, "Pressure losses at {:.4g} cSt, {:.1f} kg/m3", t.nu / cSt, c.oil.rho);
   add(s, "  {:<24} {:>10} {:>8} {:>8} {:>9} {:>10} {:>10} {:>14}", "item", "Q [L/min]", "d [mm]", "v [m/s]", "Re",
        "regime", "dp [bar]", "K [bar/(m3/s)2]");
   for (const auto& it : t.items) {
@@ -93,8 +93,8 @@ std::string design_summary(const design_run& r) {
   add(s, "  pressure at the pump inlet  {:>12.5f} bar absolute", t.inlet_pressure / bar);
   add(s, "  pump pressure               {:>12.5f} bar", t.pump_pressure / bar);
   add(s, "  relief valve setting        {:>12.5f} bar", t.relief_setting / bar);
-  add(s, "  hydraulic power             {:>12.5f} kW (eq. 2.27)", t.hydraulic_power / 1e3);
-  add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f})", t.shaft_power / 1e3,
+  add(s, "  hydraulic power             {:>12.5f} kW (eq. 2.27)", t.hydraulic_power / kW);
+  add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f})", t.shaft_power / kW,
        d.pump.eta_v * d.pump.eta_m);
   if (!r.findings.empty()) {
     add(s, "");
@@ -106,7 +106,7 @@ std::string design_summary(const design_run& r) {
     add(s, "Viscosity sweep (§5.1)");
     add(s, "  {:>10} {:>14} {:>16}", "nu [cSt]", "losses [bar]", "pump p [bar]");
     for (const auto& w : r.sweep)
-      add(s, "  {:>10.4g} {:>14.5f} {:>16.5f}", w.nu / 1e-6, w.total / bar, w.pump_pressure / bar);
+      add(s, "  {:>10.4g} {:>14.5f} {:>16.5f}", w.nu / cSt, w.total / bar, w.pump_pressure / bar);
   }
   return s;
 }
@@ -171,7 +171,9 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
         run.model, run.du, run.dm, run.duration, run.duration_given ? " (given)" : "", run.tr.T);
     add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}", "state", "peak", "t_peak", "final",
         "reference", "overshoot", "rise", "settling");
-    const auto line = [&](const char* name, const dynamics::signal_metrics& m, double scale, const char* unit) {
+    const auto line = [&](const char* name, const dynamics::signal_metrics& m, const display_unit& u) {
+      const double scale = u.scale;
+      const char* unit = u.symbol;
       if (m.negligible) {
         add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}  [{}]", name, "-", "-", "-", "-", "-", "-",
             "no response", unit);
@@ -182,9 +184,9 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
           opt_num(m.overshoot_pct, "{:.1f}%"), opt_num(m.rise_time, "{:.3f}s"),
           m.settled ? fmt::format("{:.3f}s", *m.settling_time) : "not settled", unit);
     };
-    line("speed", run.speed, 1, "rad/s");
-    line("pressure", run.pressure, bar, "bar");
-    line("flow", run.flow, lpm, "L/min");
+    line("speed", run.speed, rad_s);
+    line("pressure", run.pressure, bar);
+    line("flow", run.flow, lpm);
     if (run.tr.relief_open_time > 0)
       add(s, "  relief valve open {:.3f} s, energy dissipated {:.4g} J", run.tr.relief_open_time,
           run.tr.relief_energy);

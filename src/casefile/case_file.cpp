@@ -16,6 +16,7 @@
 
 #include "casefile/toml_reader.hpp"
 #include "core/strings.hpp"
+#include "units/display.hpp"
 #include "units/units.hpp"
 
 namespace hstcad {
@@ -36,8 +37,10 @@ namespace {
 using namespace toml_reading;
 namespace dim = units::dim;
 
-constexpr double bar = 1e5;
-constexpr double rpm = 2 * 3.14159265358979323846 / 60;
+using units::display::bar;
+using units::display::cSt;
+using units::display::rpm;
+using units::display::um;
 
 /// The longest title-block text [case] accepts, in characters.
 constexpr std::size_t max_title_block_chars = 100;
@@ -124,7 +127,7 @@ void read_motor(reader& load, reader& actuator, reader& top, case_file& c, probl
   rotational_load rl;
   if (auto t = actuator.text("type", words_motor_type())) rl.type = *parse_motor_type(*t);
   auto M = load.quantity("torque", dim::torque, closed(0, 1e7, "N*m"));
-  auto n = load.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, "rpm", rpm));
+  auto n = load.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale));
   auto J = load.quantity("inertia", dim::inertia, closed(0, 1e6, "kg*m2"));
   auto B = load.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
   auto Mf = load.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
@@ -184,7 +187,7 @@ void read_rules(reader& rules, design_rules& d) {
   set(d.v_delivery_max, rules.quantity("delivery_velocity_max", dim::velocity, positive_up_to(30, "m/s"), false));
   set(d.pump_margin_hst, rules.number("pump_margin_hst", closed(1, 2), false));
   set(d.relief_factor, rules.number("relief_factor", closed(1, 2), false));
-  set(d.filtration_max, rules.quantity("filtration_max", dim::length, positive_up_to(1e-3, "um", 1e-6), false));
+  set(d.filtration_max, rules.quantity("filtration_max", dim::length, positive_up_to(1e-3, um.symbol, um.scale), false));
   set(d.dv_size_ratio, rules.number("directional_valve_size_ratio", positive_up_to(2), false));
   set(d.rv_size_ratio, rules.number("relief_valve_size_ratio", positive_up_to(2), false));
   set(d.K_T, rules.number("t_joint_coefficient", closed(0, 10), false));
@@ -192,7 +195,7 @@ void read_rules(reader& rules, design_rules& d) {
   set(d.K_contraction, rules.number("contraction_coefficient", closed(0, 10), false));
   set(d.K_expansion, rules.number("expansion_coefficient", closed(0, 10), false));
   set(d.Re_transition, rules.number("transition_reynolds", closed(1000, 5000), false));
-  set(d.p_atm, rules.quantity("ambient_pressure", dim::pressure, closed(0.5e5, 1.1e5, "bar", 1e5), false));
+  set(d.p_atm, rules.quantity("ambient_pressure", dim::pressure, closed(0.5e5, 1.1e5, bar.symbol, bar.scale), false));
   set(d.g, rules.quantity("gravity", units::dimension{{1, 0, -2, 0, 0}}, closed(9, 10.5, "m/s2"), false));
   rules.finish();
 }
@@ -232,12 +235,12 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.present = true;
   reader r(*t, "dynamics", c, p);
   D.where = r.where();
-  D.operating_speed = r.quantity("operating_speed", dim::rotational_speed, positive_up_to(20000 * rpm, "rpm", rpm), false);
+  D.operating_speed = r.quantity("operating_speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale), false);
   D.oil_bulk_modulus = r.quantity("oil_bulk_modulus", dim::pressure, closed(1e8, 1e10, "Pa"), false);
   D.air_fraction = r.number("air_fraction", closed(0, 0.5), false);
   if (auto v = r.text("air_process", {"isothermal", "adiabatic"}, false))
     D.air = *v == "isothermal" ? air_process::isothermal : air_process::adiabatic;
-  D.air_pressure = r.quantity("air_pressure", dim::pressure, positive_up_to(1000 * bar, "bar", bar), false);
+  D.air_pressure = r.quantity("air_pressure", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
   D.added_volume = r.quantity("added_volume", dim::volume, closed(0, 10, "m3"), false).value_or(0);
   D.basis_current = r.quantity("basis_current", dim::current, positive_up_to(100, "A"), false);
   D.target_damping = r.number("target_damping", positive_up_to(2), false);
@@ -254,7 +257,7 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.K_s = r.quantity("ks", dim::angle_per_current, positive_up_to(1e3, "rad/A"), false);
   D.tau_p = r.quantity("tau_p", dim::time, positive_up_to(100, "s"), false);
   D.K_p = r.quantity("kp", dim::angle_per_pressure, closed(0, 1e-3, "rad/Pa"), false);
-  D.relief_setting = r.quantity("relief_setting", dim::pressure, positive_up_to(1000 * bar, "bar", bar), false);
+  D.relief_setting = r.quantity("relief_setting", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
   if (D.target_damping && D.K_p)
     p.add(r.where("target_damping"), "dynamics.target_damping", short_number(*D.target_damping),
           "give either kp or target_damping, not both");
@@ -334,7 +337,7 @@ viscosity_sweep parse_viscosity_sweep(const std::string& text, const location& w
   const long v = std::strtol(n.c_str(), &end, 10);
   if (n.empty() || *end != '\0' || v < 2 || v > 1000) fail("the count must be a whole number in [2, 1000]");
   s.n = static_cast<int>(v);
-  const range r = closed(1e-6, 1e-2, "cSt", 1e-6);
+  const range r = closed(1e-6, 1e-2, cSt.symbol, cSt.scale);
   if (!inside(r, s.from) || !inside(r, s.to)) fail("viscosities " + describe(r));
   if (!(s.to > s.from)) fail("TO must be greater than FROM");
   return s;
@@ -368,7 +371,7 @@ case_file parse_case(const std::string& text, const std::string& path) {
       c.circuit = *parse_circuit_kind(*v);
       circuit_known = true;
     }
-    if (auto v = r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, "bar", bar)))
+    if (auto v = r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, bar.symbol, bar.scale)))
       c.p_s = *v;
     r.finish();
   }
@@ -414,13 +417,13 @@ case_file parse_case(const std::string& text, const std::string& path) {
     }
     if (type && c.pump.type == pump_type::gear && c.pump.control == pump_control::variable)
       p.add(r.where("control"), "pump.control", "\"variable\"", "gear pumps are fixed-displacement (§2.3.3)");
-    if (auto v = r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, "rpm", rpm))) c.pump.n = *v;
+    if (auto v = r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale))) c.pump.n = *v;
     r.finish();
   }
 
   if (const auto* t = top.table("oil")) {
     reader r(*t, "oil", c, p);
-    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, "cSt", 1e-6))) c.oil.nu = *v;
+    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, cSt.symbol, cSt.scale))) c.oil.nu = *v;
     if (auto v = r.quantity("density", dim::density, closed(500, 2000, "kg/m3"))) c.oil.rho = *v;
     if (auto v = r.text("viscosity_sweep", {}, false)) {
       try {

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::dynamics {
 
@@ -154,7 +155,7 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
     throw_input(R.where, "dynamics.operating_speed", short_number(*R.operating_speed) + " rad/s",
                 fmt::format("the operating point needs a pump flow D_m·Ω_0/η_v = {} L/min, above the flow of pump {} "
                             "at full swivel, D_p·n·η_v = {} L/min",
-                            short_number(s.op.Q_0 * 60e3), d.pump.id, short_number(s.Q_pump_max * 60e3)));
+                            short_number(s.op.Q_0 / units::display::lpm), d.pump.id, short_number(s.Q_pump_max / units::display::lpm)));
   const double Omega_r = sh.Omega_m;
   const double P_r = (p.M + p.B * Omega_r) / (p.D_m * p.eta_m);
   s.U_rated = p.D_m * Omega_r / p.eta_v / K;

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::dynamics {
 
@@ -284,9 +285,9 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
 
   const relief_valve rv{s.relief_setting, s.op.P_0, s.p.D_m / s.p.eta_v};
   if (s.relief_setting <= s.op.P_0)
-    throw_input(c.dynamics.where, "dynamics.relief_setting", fmt::format("{} bar", short_number(s.relief_setting / 1e5)),
+    throw_input(c.dynamics.where, "dynamics.relief_setting", fmt::format("{} bar", short_number(s.relief_setting / units::display::bar)),
                 fmt::format("the relief setting must lie above the operating pressure P_0 = {} bar",
-                            short_number(s.op.P_0 / 1e5)));
+                            short_number(s.op.P_0 / units::display::bar)));
   r.duration_cap = duration_cap(s.T);
   const auto runs = scenarios(c, s, duration);
   // The step budget is checked on the first durations, before any run starts; a step size from

@@ -83,7 +83,7 @@ section requirements_section(const dossier_input& in) {
                 {"delivery line velocity", f(R.v_delivery_max, 2) + " m/s (§2.3.4 ii)"},
                 {"pump capacity margin in HST circuits", f(R.pump_margin_hst, 2) + " × demand (§2.3.3)"},
                 {"relief setting", f(R.relief_factor, 2) + " × pump pressure (CADHST)"},
-                {"return filter rating", f(R.filtration_max / 1e-6, 0) + " µm (§2.3.6)"},
+                {"return filter rating", f(R.filtration_max / um, 0) + " µm (§2.3.6)"},
                 {"valve sizes", fmt::format("NG_dv >= {}·DN (eq. 2.19), NG_rv >= {}·DN (eq. 2.21)",
                                             short_number(R.dv_size_ratio), short_number(R.rv_size_ratio))},
                 {"joint coefficients", fmt::format("T {}, L {}, contraction {}, expansion {} (§2.3.7)",
@@ -163,7 +163,7 @@ section components_section(const dossier_input& in) {
                    {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(d.rv.ng),
                                                          f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))}});
   component_checks(s, d, "filter", "Return filter " + d.filter.id,
-                   {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / 1e-6, 0))},
+                   {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / um, 0))},
                     {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}});
   kv_table up;
   up.title = "Updated speeds and flows";
@@ -249,7 +249,7 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
   fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
   series s{"total loss", {}, {}, 0, line_style::solid, 1.4};
   for (const auto& w : *in.sweep) {
-    s.x.push_back(w.nu / 1e-6);
+    s.x.push_back(w.nu / cSt);
     s.y.push_back(w.total / bar);
   }
   fig.p.lines.push_back(s);
@@ -264,7 +264,7 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
   s.blocks.push_back(paragraph{fmt::format("Per line and component at ν = {} cSt and ρ = {} kg/m³ (§2.3.5–2.3.8, "
                                            "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
                                            "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
-                                           short_number(t.nu / 1e-6), short_number(in.input->oil.rho)),
+                                           short_number(t.nu / cSt), short_number(in.input->oil.rho)),
                                false, false});
   data_table tab;
   tab.columns = {{"item", "", align::left, 2.0},     {"L", "m", align::decimal, 0.7},
@@ -291,9 +291,9 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
               {"pressure at the pump inlet", f(t.inlet_pressure / bar, 5) + " bar absolute"},
               {"pump pressure (eq. 2.28)", f(t.pump_pressure / bar, 5) + " bar"},
               {"relief valve setting", f(t.relief_setting / bar, 5) + " bar"},
-              {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / 1e3, 4) + " kW"},
+              {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / kW, 4) + " kW"},
               {"shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)",
-               f(t.shaft_power / 1e3, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
+               f(t.shaft_power / kW, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
   s.blocks.push_back(tot);
   s.blocks.push_back(loss_vs_flow(in, tpl.plot_height_mm));
   if (in.sweep && !in.sweep->empty()) s.blocks.push_back(loss_vs_viscosity(in, tpl.plot_height_mm));
@@ -362,7 +362,7 @@ section dynamics_section(const dossier_input& in) {
 
 const std::array<bode_view, 3>& bode_views() {
   static const std::array<bode_view, 3> v{{{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0, 0},
-                                           {"inlet pressure per control current p_i/u", "bar/A", bar, 1},
+                                           {"inlet pressure per control current p_i/u", "bar/A", bar.scale, 1},
                                            {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0, 0}}};
   return v;
 }
@@ -604,19 +604,18 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     struct state {
       const char* id;
       const char* label;
-      const char* unit;
-      double scale;
+      display_unit unit;
     };
-    const state states[3] = {{"speed", "motor speed deviation", "rad/s", 1.0},
-                             {"pressure", "inlet pressure deviation", "bar", bar},
-                             {"flow", "pump flow deviation", "L/min", lpm}};
+    const state states[3] = {{"speed", "motor speed deviation", rad_s},
+                             {"pressure", "inlet pressure deviation", bar},
+                             {"flow", "pump flow deviation", lpm}};
     for (int k = 0; k < 3; ++k) {
       figure fig;
       fig.height_mm = tpl.plot_height_mm * 0.75;
       fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, states[k].id);
       fig.p.title = fmt::format("{} — {}", states[k].label, name);
       fig.p.x = {"time", "s", 0.0, std::nullopt};
-      fig.p.y = {states[k].label, states[k].unit, std::nullopt, std::nullopt};
+      fig.p.y = {states[k].label, states[k].unit.print, std::nullopt, std::nullopt};
       for (const auto* run : runs) {
         const auto& y = state_samples(*run, k);
         const auto& met = state_metrics(*run, k);
@@ -625,7 +624,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
           fig.p.spans.push_back({run->limits.front().first_time, run->duration,
                                  runs.size() > 1 ? "limits crossed (" + run->model + ")" : "limits crossed",
                                  comp ? 1 : 0});
-        fig.p.lines.push_back(state_series(*run, k, states[k].scale, run->model, comp ? 1 : 0,
+        fig.p.lines.push_back(state_series(*run, k, states[k].unit.scale, run->model, comp ? 1 : 0,
                                            comp ? line_style::solid : line_style::dashed, 1.3));
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
         // zero, or a run with no reference. The largest sample of a monotone approach is not.
@@ -633,10 +632,10 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                                      (met.overshoot_pct && *met.overshoot_pct >= 0.5);
         if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
             met.peak_time < run->duration - 1.5 * run->tr.T)
-          fig.p.markers.push_back({met.peak_time, met.peak / states[k].scale, "peak", run->model == "compensated" ? 1 : 0});
+          fig.p.markers.push_back({met.peak_time, met.peak / states[k].unit.scale, "peak", run->model == "compensated" ? 1 : 0});
         if (met.settled && met.settling_time && *met.settling_time > 0) {
           const std::size_t i = std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
-          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].scale, "t_s", run->model == "compensated" ? 1 : 0});
+          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].unit.scale, "t_s", run->model == "compensated" ? 1 : 0});
         }
       }
       if (k == 1) {
@@ -660,14 +659,14 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     for (const auto* run : runs)
       for (int k = 0; k < 3; ++k) {
         const auto& met = state_metrics(*run, k);
-        const double sc = states[k].scale;
+        const double sc = states[k].unit.scale;
         // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
         const std::string model = run->model + (run->limits.empty() ? "" : " †");
         if (met.negligible) {
-          m.rows.push_back({model, states[k].id, states[k].unit, "–", "–", "–", "–", "–", "–", "no response"});
+          m.rows.push_back({model, states[k].id, states[k].unit.print, "–", "–", "–", "–", "–", "–", "no response"});
           continue;
         }
-        m.rows.push_back({model, states[k].id, states[k].unit, g(met.peak / sc, 5), f(met.peak_time, 3),
+        m.rows.push_back({model, states[k].id, states[k].unit.print, g(met.peak / sc, 5), f(met.peak_time, 3),
                           g(met.final / sc, 5), met.reference ? g(*met.reference / sc, 5) : "none",
                           metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
                           met.settled ? f(*met.settling_time, 3) : "not settled"});

@@ -7,19 +7,15 @@
 
 #include <cmath>
 #include <complex>
-#include <numbers>
 #include <optional>
 #include <string>
 
+#include "units/display.hpp"
+
 namespace hstcad::report::cells {
 
-/// The display units of the dossiers, as SI values: divide an SI quantity by one to print it.
-inline constexpr double bar = 1e5;                                // [Pa]
-inline constexpr double lpm = 1e-3 / 60;                          // L/min [m³/s]
-inline constexpr double rpm = 2 * std::numbers::pi / 60;          // [rad/s]
-inline constexpr double cm3_rev = 1e-6 / (2 * std::numbers::pi);  // cm³/rev [m³/rad]
-inline constexpr double mm = 1e-3;                                // [m]
-inline constexpr double coef_bar = 1e5;                           // bar/(m³/s)² [Pa/(m³/s)²]
+/// The display units of the dossiers: divide an SI quantity by one to print it.
+using namespace units::display;
 
 inline std::string f(double v, int decimals) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-";

@@ -72,8 +72,8 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
                t.total_coefficient / coef_bar, 0});
   v.push_back({"pump_pressure", "pump pressure (eq. 2.28)", "bar", t.pump_pressure / bar, 3});
   v.push_back({"relief_setting", "relief valve setting", "bar", t.relief_setting / bar, 3});
-  v.push_back({"hydraulic_power", "hydraulic power ΔP_p·Q_p (eq. 2.27)", "kW", t.hydraulic_power / 1e3, 4});
-  v.push_back({"shaft_power", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "kW", t.shaft_power / 1e3, 4});
+  v.push_back({"hydraulic_power", "hydraulic power ΔP_p·Q_p (eq. 2.27)", "kW", t.hydraulic_power / kW, 4});
+  v.push_back({"shaft_power", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "kW", t.shaft_power / kW, 4});
   if (in.dyn) {
     const auto& r = *in.dyn;
     for (const auto* m : {&r.uncompensated, &r.compensated}) {
@@ -195,7 +195,7 @@ std::vector<std::pair<std::string, std::string>> component_lines(const design::d
   v.push_back({"relief valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.rv.id, short_number(d.rv.ng),
                                            f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))});
   v.push_back({"return filter", fmt::format("{}: {} L/min, {} µm", d.filter.id, f(d.filter.Q_max / lpm, 0),
-                                            f(d.filter.filtration / 1e-6, 0))});
+                                            f(d.filter.filtration / um, 0))});
   return v;
 }
 
@@ -285,7 +285,7 @@ section losses_section(const dossier_input& a, const dossier_input& b, const dos
       paragraph{fmt::format("Per line and component of each design (§2.3.5–2.3.8, §3.4), at ν = {} cSt "
                             "(A) and {} cSt (B). Items are matched by name; \"-\" marks an item one "
                             "design does not have.",
-                            short_number(a.losses->nu / 1e-6), short_number(b.losses->nu / 1e-6)),
+                            short_number(a.losses->nu / cSt), short_number(b.losses->nu / cSt)),
                 false, false});
   data_table tab;
   tab.columns = {{"item", "", align::left, 2.0},       {"Q A", "L/min", align::decimal, 0.9},
@@ -391,7 +391,7 @@ constexpr state_view states[3] = {{"load speed", "load speed deviation", "rad/s"
 
 /// The display scale of state k for a case: divide the SI deviation by it.
 double scale_of(int k, const case_file& c) {
-  return k == 0 ? gear_ratio(c) : k == 1 ? bar : lpm;
+  return k == 0 ? gear_ratio(c) : k == 1 ? bar.scale : lpm.scale;
 }
 
 section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {

@@ -5,11 +5,13 @@
 #include <fmt/format.h>
 
 #include "core/strings.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::review {
 
 namespace {
-constexpr double bar = 1e5, lpm = 1e-3 / 60;
+using units::display::bar;
+using units::display::lpm;
 
 std::string run_subject(const dynamics::run_result& run) {
   return fmt::format("scenario “{}” ({})", run.name, run.model);

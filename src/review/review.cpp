@@ -4,13 +4,15 @@
 
 #include <fmt/format.h>
 
+#include "units/display.hpp"
+
 namespace hstcad::review {
 
 std::string to_string(severity s) { return s == severity::warning ? "warning" : "info"; }
 
 namespace {
 using std::numbers::pi;
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60;
+using namespace units::display;
 double area(double d) { return pi / 4 * d * d; }
 }  // namespace
 

@@ -36,6 +36,7 @@ inline constexpr display_unit cm3_rev{"cm3/rev", "cm³/rev", 1e-6 / (2 * std::nu
                                       dim::displacement};                                          // [m3/rad]
 inline constexpr display_unit mm{"mm", "mm", 1e-3, dim::length};                                   // [m]
 inline constexpr display_unit um{"um", "µm", 1e-6, dim::length};                                   // [m]
+inline constexpr display_unit rad_s{"rad/s", "rad/s", 1, dim::rotational_speed};                  // [rad/s]
 inline constexpr display_unit m_s{"m/s", "m/s", 1, dim::velocity};                                 // [m/s]
 inline constexpr display_unit cSt{"cSt", "cSt", 1e-6, dim::kinematic_viscosity};                   // [m2/s]
 inline constexpr display_unit kW{"kW", "kW", 1e3, dim::power};                                     // [W]
