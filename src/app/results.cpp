@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/strings.hpp"
+#include "design/geometry.hpp"
 
 namespace hstcad::app {
 
@@ -48,7 +49,6 @@ json origin(const catalogue::row_origin& o) {
 }
 
 json pipe_json(const catalogue::pipe& p, double Q) {
-  const double A = std::numbers::pi / 4 * p.ID * p.ID;
   return {{"id", p.id},
           {"dn_mm", p.dn},
           {"inner_diameter_m", p.ID},
@@ -56,7 +56,7 @@ json pipe_json(const catalogue::pipe& p, double Q) {
           {"wall_thickness_m", p.t()},
           {"max_pressure_pa", p.p_max},
           {"elastic_modulus_pa", p.E},
-          {"velocity_m_s", num(Q / A)},
+          {"velocity_m_s", num(design::bore_velocity(Q, p.ID))},
           {"catalogue", origin(p.origin)}};
 }
 

@@ -1,17 +1,16 @@
 #include "app/summary.hpp"
 
 #include <complex>
-#include <numbers>
 
 #include <fmt/format.h>
 
+#include "design/geometry.hpp"
 #include "review/dynamics_review.hpp"
 #include "units/display.hpp"
 
 namespace hstcad::app {
 
 namespace {
-using std::numbers::pi;
 using namespace units::display;
 
 /// Appends one formatted line.
@@ -55,7 +54,7 @@ std::string design_summary(const design_run& r) {
        d.Q_p / lpm, c.pump.n / rpm);
   const auto pipe = [&](const char* role, const catalogue::pipe& x) {
     add(s, "  {:<15} {:<18} DN{:.0f}, ID {:.2f} mm, OD {:.2f} mm, {:.3f} m/s at the pump flow", role, x.id, x.dn,
-         x.ID / mm, x.OD / mm, d.Q_p / (pi / 4 * x.ID * x.ID));
+         x.ID / mm, x.OD / mm, design::bore_velocity(d.Q_p, x.ID));
   };
   pipe("suction pipe", d.suction);
   pipe("delivery pipe", d.delivery);

@@ -2,18 +2,17 @@
 
 #include <algorithm>
 #include <functional>
-#include <numbers>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
+#include "design/geometry.hpp"
 
 namespace hstcad::design {
 
 namespace {
 
-using std::numbers::pi;
 using namespace units::display;
 
 rule_check at_least(std::string rule, double actual, double limit, const display_unit& unit) {
@@ -82,8 +81,6 @@ std::string file_of(const catalogue::library& lib, const std::string& family) {
   return family + ".csv";
 }
 
-double area(double d) { return pi / 4 * d * d; }
-
 std::string pump_words(const pump_request& p) {
   std::string s = to_string(p.control) + " " + to_string(p.type);
   if (p.construction != pump_construction::none) s += " (" + to_string(p.construction) + ")";
@@ -123,13 +120,13 @@ design select(const case_file& c, const catalogue::library& lib) {
         "cylinder", "cylinder of type " + to_string(L.type), file_of(lib, "cylinders"), rows,
         [&](const catalogue::cylinder& x) {
           return std::vector<rule_check>{
-              at_most("load pressure F/A_p (eq. 2.10)", F / area(x.D_p), c.p_s, bar),
+              at_most("load pressure F/A_p (eq. 2.10)", F / circle_area(x.D_p), c.p_s, bar),
               at_least("maximum stroke", x.stroke_max, L.stroke, mm),
               at_least("pressure rating", x.p_max, c.p_s, bar)};
         },
         d);
-    d.A_p = area(d.cyl->D_p);
-    d.A_ann = d.A_p - area(d.cyl->D_r);
+    d.A_p = circle_area(d.cyl->D_p);
+    d.A_ann = d.A_p - circle_area(d.cyl->D_r);
     d.p_load = F / d.A_p;   // eq. 2.10
     d.Q_req = d.A_p * L.v;  // eq. 2.11
   } else {
@@ -201,7 +198,7 @@ design select(const case_file& c, const catalogue::library& lib) {
   const std::string pipes_file = file_of(lib, "pipes");
   const auto pipe_rows = sorted(
       lib.pipes, [](const catalogue::pipe&) { return true; }, [](const catalogue::pipe& x) { return x.ID; });
-  const auto velocity = [&](const catalogue::pipe& x) { return d.Q_p / area(x.ID); };
+  const auto velocity = [&](const catalogue::pipe& x) { return bore_velocity(d.Q_p, x.ID); };
   d.delivery = choose<catalogue::pipe>(
       "delivery_pipe", "delivery pipe", pipes_file, pipe_rows,
       [&](const catalogue::pipe& x) {

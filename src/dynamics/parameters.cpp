@@ -1,18 +1,17 @@
 #include "dynamics/parameters.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
+#include "design/geometry.hpp"
 #include "units/display.hpp"
 
 namespace hstcad::dynamics {
 
 namespace {
-using std::numbers::pi;
 constexpr double gamma_air = 1.4;  // eq. 4.9, adiabatic
 }  // namespace
 
@@ -85,7 +84,7 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   }
   // Oil volume of the delivery line.
   const double L_delivery = c.lines[static_cast<int>(line_id::delivery)].L;
-  p.V = R.V.value_or(pi / 4 * d.delivery.ID * d.delivery.ID * L_delivery + R.added_volume);
+  p.V = R.V.value_or(design::circle_area(d.delivery.ID) * L_delivery + R.added_volume);
 
   // Pump control coefficients, Appendix B.
   const bool derive_pump = !(R.K_q && R.K_s && R.tau_p);

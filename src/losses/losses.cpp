@@ -1,7 +1,8 @@
 #include "losses/losses.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "design/geometry.hpp"
 
 namespace hstcad::losses {
 
@@ -16,7 +17,6 @@ std::string to_string(regime r) {
 
 loss_item pipe_loss(std::string id, std::string label, const line_layout& layout, double d, double Q, double nu,
                     double rho, double K_c, double K_e, const design_rules& rules) {
-  using std::numbers::pi;
   loss_item it;
   it.id = std::move(id);
   it.label = std::move(label);
@@ -26,7 +26,7 @@ loss_item pipe_loss(std::string id, std::string label, const line_layout& layout
   it.n_T = layout.n_T;
   it.n_L = layout.n_L;
   it.d = d;
-  const double A = pi / 4 * d * d;
+  const double A = design::circle_area(d);
   it.v = Q / A;
   it.Re = it.v * d / nu;  // eq. 2.26
   if (Q <= 0) return it;  // a line without flow has no loss (§3.4)

@@ -10,14 +10,13 @@
 #include <fmt/format.h>
 
 #include "core/strings.hpp"
+#include "design/geometry.hpp"
 #include "report/cells.hpp"
 #include "report/plot_layout.hpp"
 
 namespace hstcad::report {
 
 namespace {
-
-using std::numbers::pi;
 
 using namespace cells;
 
@@ -150,7 +149,7 @@ section components_section(const dossier_input& in) {
     return std::vector<std::pair<std::string, std::string>>{
         {"DN, inner / outer diameter", fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
         {"pressure rating", f(x.p_max / bar, 0) + " bar"},
-        {"velocity at the pump flow", f(d.Q_p / (pi / 4 * x.ID * x.ID), 3) + " m/s"}};
+        {"velocity at the pump flow", f(design::bore_velocity(d.Q_p, x.ID), 3) + " m/s"}};
   };
   component_checks(s, d, "suction_pipe", "Suction pipe " + d.suction.id, pipe_rows(d.suction));
   component_checks(s, d, "delivery_pipe", "Delivery pipe " + d.delivery.id, pipe_rows(d.delivery));

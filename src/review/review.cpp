@@ -1,9 +1,8 @@
 #include "review/review.hpp"
 
-#include <numbers>
-
 #include <fmt/format.h>
 
+#include "design/geometry.hpp"
 #include "units/display.hpp"
 
 namespace hstcad::review {
@@ -11,9 +10,7 @@ namespace hstcad::review {
 std::string to_string(severity s) { return s == severity::warning ? "warning" : "info"; }
 
 namespace {
-using std::numbers::pi;
 using namespace units::display;
-double area(double d) { return pi / 4 * d * d; }
 }  // namespace
 
 std::vector<finding> review(const case_file& c, const design::design& d, const losses::loss_table& t,
@@ -26,7 +23,7 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
 
   // Line velocities against §2.3.4.
   const auto velocity = [&](const char* role, const catalogue::pipe& p, double limit) {
-    const double v = d.Q_p / area(p.ID);
+    const double v = design::bore_velocity(d.Q_p, p.ID);
     if (v > o.near_limit * limit)
       add(severity::warning, "velocity-near-limit", fmt::format("{} pipe {}", role, p.id),
           fmt::format("The {} line runs at {:.2f} m/s, {:.0f} % of its {:.1f} m/s limit (§2.3.4).", role, v,
@@ -88,7 +85,7 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
       over.push_back(fmt::format("the filter's {:.0f} L/min rating", d.filter.Q_max / lpm));
     if (d.dv && Q_back > d.dv->Q_max)
       over.push_back(fmt::format("the directional valve's {:.0f} L/min rating", d.dv->Q_max / lpm));
-    const double v_back = Q_back / area(d.ret.ID);
+    const double v_back = design::bore_velocity(Q_back, d.ret.ID);
     if (v_back > R.v_suction_max)
       over.push_back(fmt::format("the return line's {:.1f} m/s limit ({:.2f} m/s)", R.v_suction_max, v_back));
     if (!over.empty()) {
