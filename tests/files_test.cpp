@@ -110,3 +110,51 @@ TEST_CASE("a binary template is refused naming the file and an empty one changes
   CHECK(b.title.project == a.title.project);
   CHECK(b.files.size() == 2);
 }
+
+namespace {
+/// `sha256sum`'s digest of a file: a route to the fingerprint that shares no code with hstcad's.
+std::string sha256sum(const fs::path& p) {
+  const auto r = sh("sha256sum " + q(p));
+  REQUIRE(r.code == 0);
+  REQUIRE(r.out.size() >= 64);
+  return r.out.substr(0, 64);
+}
+}  // namespace
+
+TEST_CASE("the catalogue fingerprints are of the bytes parsed, taken when the files were read") {
+  temp_dir t;
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy(e.path(), t.path / e.path().filename());
+  std::vector<std::string> before;
+  for (const auto& family : catalogue::family_names()) before.push_back(sha256sum(t.path / (family + ".csv")));
+  const catalogue::library lib = catalogue::load_library(t.path.string());
+  // A file changed after loading: the library keeps the fingerprint of the text its rows came from.
+  write(t.path / "pipes.csv", read(t.path / "pipes.csv") + "# changed after loading\n");
+  REQUIRE(lib.file_sha256.size() == lib.files.size());
+  REQUIRE(lib.files.size() == before.size());
+  for (std::size_t i = 0; i < lib.files.size(); ++i) {
+    INFO(lib.files[i]);
+    CHECK(lib.file_sha256[i] == before[i]);
+  }
+  const auto pipes = static_cast<std::size_t>(
+      std::find(catalogue::family_names().begin(), catalogue::family_names().end(), "pipes") -
+      catalogue::family_names().begin());
+  CHECK(lib.file_sha256.at(pipes) != sha256sum(t.path / "pipes.csv"));
+}
+
+TEST_CASE("the template fingerprints are of the text parsed, taken when the files were read") {
+  temp_dir t;
+  const std::string def = std::string(HSTCAD_TEMPLATES) + "/default.toml";
+  const fs::path user = t.path / "user.toml";
+  write(user, "[output]\npng_dpi = 72\n");
+  const std::string user_before = sha256sum(user);
+  const auto tpl = report::read_template(def, user.string());
+  write(user, "[output]\npng_dpi = 96\n");
+  REQUIRE(tpl.file_sha256.size() == 2);
+  CHECK(tpl.file_sha256[0] == sha256sum(def));
+  CHECK(tpl.file_sha256[1] == user_before);
+  CHECK(tpl.file_sha256[1] != sha256sum(user));
+  // And a known vector, without a file: the SHA-256 of no bytes (FIPS 180-2) for an empty text.
+  report::dossier_template direct;
+  report::apply_template("", "empty.toml", direct);
+  CHECK(direct.file_sha256.back() == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+}

@@ -86,8 +86,11 @@ dossier_case compute_case(const dossier_options& o) {
     if (!from->empty()) *to = *from;
   k.date = dossier_date(c, k.tpl, o.date_today);
   k.case_sha256 = sha256_hex(c.text);
-  for (const auto& f : k.r.lib.files) k.catalogue_sha256.emplace_back(f, sha256_file(f));
-  if (!o.template_path.empty()) k.template_sha256 = sha256_file(o.template_path);
+  // The fingerprints of the bytes parsed, taken as each file was read: a file changed since
+  // cannot give the fingerprint of another text than the one the dossier was made from.
+  for (std::size_t i = 0; i < k.r.lib.files.size(); ++i)
+    k.catalogue_sha256.emplace_back(k.r.lib.files[i], k.r.lib.file_sha256[i]);
+  if (!o.template_path.empty()) k.template_sha256 = k.tpl.file_sha256.back();
   return k;
 }
 

@@ -376,8 +376,11 @@ library load_library(const std::string& dir) {
   for (const auto& family : family_names()) {
     const std::string path = (fs::path(dir) / (family + ".csv")).string();
     lib.files.push_back(path);
+    lib.file_sha256.emplace_back();
     try {
-      load_table(family, read_csv(path), lib, problems);
+      const csv_table table = read_csv(path);
+      lib.file_sha256.back() = table.sha256;
+      load_table(family, table, lib, problems);
     } catch (const input_error& e) {
       for (const auto& p : e.problems()) problems.add(p.where, p.field, p.value, p.rule);
     }

@@ -124,6 +124,7 @@ struct library {
   std::vector<filter> filters;
   std::vector<pipe> pipes;
   std::vector<std::string> files;  ///< the files read, in family order
+  std::vector<std::string> file_sha256;  ///< lowercase hex SHA-256 of the bytes parsed of each of `files`
 };
 
 /// The family names, which are also the file stems: "cylinders", "motors", ...

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/sha256.hpp"
 #include "core/strings.hpp"
 
 namespace hstcad::catalogue {
@@ -97,7 +98,10 @@ csv_table parse_csv(const std::string& input, const std::string& path) {
 }
 
 csv_table read_csv(const std::string& path) {
-  return parse_csv(read_input_file(path, "catalogue file", max_catalogue_bytes), path);
+  const std::string text = read_input_file(path, "catalogue file", max_catalogue_bytes);
+  csv_table table = parse_csv(text, path);
+  table.sha256 = sha256_hex(text);
+  return table;
 }
 
 }  // namespace hstcad::catalogue

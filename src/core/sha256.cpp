@@ -1,11 +1,6 @@
 #include "core/sha256.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include <nettle/sha2.h>
-
-#include "core/error.hpp"
 
 namespace hstcad {
 
@@ -22,14 +17,6 @@ std::string sha256_hex(std::string_view bytes) {
     out += hex[b & 0xF];
   }
   return out;
-}
-
-std::string sha256_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input({path, 0, 0}, "", "", "cannot read the file to hash it");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return sha256_hex(ss.str());
 }
 
 }  // namespace hstcad

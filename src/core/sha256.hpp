@@ -10,7 +10,4 @@ namespace hstcad {
 /// Lowercase hex SHA-256 of `bytes`.
 std::string sha256_hex(std::string_view bytes);
 
-/// Lowercase hex SHA-256 of a file's bytes; throws input_error when the file cannot be read.
-std::string sha256_file(const std::string& path);
-
 }  // namespace hstcad

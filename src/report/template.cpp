@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "casefile/toml_reader.hpp"
+#include "core/sha256.hpp"
 #include "core/strings.hpp"
 
 namespace hstcad::report {
@@ -119,6 +120,7 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
   top.finish();
   p.throw_if_any();
   t.files.push_back(path);
+  t.file_sha256.push_back(sha256_hex(text));
 }
 
 namespace {
