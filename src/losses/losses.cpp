@@ -1,6 +1,8 @@
 #include "losses/losses.hpp"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "design/geometry.hpp"
 
@@ -47,6 +49,24 @@ loss_item pipe_loss(std::string id, std::string label, const line_layout& layout
   return it;
 }
 
+namespace {
+
+/// A directional valve path at flow Q: Δp by its cubic fit (eq. 2.20), and the coefficient of its
+/// parabolic equivalent Δp/Q² (§3.4).
+loss_item valve_path(std::string id, std::string label, double Q, const catalogue::cubic_fit& dp_of,
+                     bool return_side) {
+  loss_item it;
+  it.id = std::move(id);
+  it.label = std::move(label);
+  it.return_side = return_side;
+  it.Q = Q;
+  it.dp = dp_of(Q);                        // eq. 2.20
+  it.coefficient = it.dp / (it.Q * it.Q);  // §3.4
+  return it;
+}
+
+}  // namespace
+
 loss_table tabulate(const case_file& c, const design::design& d, double nu) {
   loss_table t;
   t.nu = nu;
@@ -62,27 +82,14 @@ loss_table tabulate(const case_file& c, const design::design& d, double nu) {
   t.items.push_back(suction);
   t.items.push_back(delivery);
   if (d.dv) {
-    loss_item pa;
-    pa.id = "valve_p_a";
-    pa.label = "directional valve P→A";
-    pa.Q = d.Q_p;
-    pa.dp = d.dv->pa(pa.Q);             // eq. 2.20
-    pa.coefficient = pa.dp / (pa.Q * pa.Q);  // its parabolic equivalent (§3.4)
-    t.items.push_back(pa);
+    t.items.push_back(valve_path("valve_p_a", "directional valve P→A", d.Q_p, d.dv->pa, false));
     t.items.push_back(pipe_loss("line_a", "L3 line A", layout(line_id::line_a), d.delivery.ID, d.Q_p, nu, rho, 0,
                                 R.K_expansion, R));
     auto lb = pipe_loss("line_b", "L4 line B", layout(line_id::line_b), d.delivery.ID, d.Q_ret, nu, rho,
                         R.K_contraction, 0, R);
     lb.return_side = true;
     t.items.push_back(lb);
-    loss_item bt;
-    bt.id = "valve_b_t";
-    bt.label = "directional valve B→T";
-    bt.return_side = true;
-    bt.Q = d.Q_ret;
-    bt.dp = d.dv->bt(bt.Q);
-    bt.coefficient = bt.dp / (bt.Q * bt.Q);
-    t.items.push_back(bt);
+    t.items.push_back(valve_path("valve_b_t", "directional valve B→T", d.Q_ret, d.dv->bt, true));
   }
   auto ret = pipe_loss("return", "L5 return line", layout(line_id::ret), d.ret.ID, d.Q_ret, nu, rho, 0,
                        R.K_expansion, R);

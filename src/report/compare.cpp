@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <numbers>
 
 #include "core/strings.hpp"
@@ -32,6 +33,30 @@ std::string change(double a, double b) {
 }
 std::string change(const std::optional<double>& a, const std::optional<double>& b) {
   return a && b ? change(*a, *b) : "-";
+}
+
+/// Every key of the elements of `a`, then of `b`, each once, in the order first met: the rows of
+/// a table that sets two designs side by side. `keep` chooses the elements that count.
+template <class T, class Key, class Keep>
+std::vector<std::string> keys_of_both(const std::vector<T>& a, const std::vector<T>& b, Key key, Keep keep) {
+  std::vector<std::string> keys;
+  for (const auto* v : {&a, &b})
+    for (const auto& x : *v) {
+      const std::string& k = std::invoke(key, x);
+      if (keep(x) && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    }
+  return keys;
+}
+template <class T, class Key>
+std::vector<std::string> keys_of_both(const std::vector<T>& a, const std::vector<T>& b, Key key) {
+  return keys_of_both(a, b, key, [](const T&) { return true; });
+}
+
+/// The first element of `v` whose key is `k`, or null where that design has none.
+template <class T, class Key>
+const T* with_key(const std::vector<T>& v, const std::string& k, Key key) {
+  const auto it = std::find_if(v.begin(), v.end(), [&](const T& x) { return std::invoke(key, x) == k; });
+  return it == v.end() ? nullptr : &*it;
 }
 
 /// The two designs' names for headers: "A" and "B", with the case names in the title table.
@@ -147,16 +172,11 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
   data_table tab;
   tab.columns = {
       {"field", "", align::left, 2.0}, {name_a, "", align::left, 1.6}, {name_b, "", align::left, 1.6}};
-  std::vector<std::string> fields;
-  for (const auto* c : {a.input, b.input})
-    for (const auto& gv : c->given)
-      if (std::find(fields.begin(), fields.end(), gv.field) == fields.end()) fields.push_back(gv.field);
   const auto written = [](const case_file& c, const std::string& field) -> std::string {
-    for (const auto& gv : c.given)
-      if (gv.field == field) return gv.written;
-    return "-";
+    const auto* gv = with_key(c.given, field, &given_value::field);
+    return gv ? gv->written : "-";
   };
-  for (const auto& field : fields) {
+  for (const auto& field : keys_of_both(a.input->given, b.input->given, &given_value::field)) {
     const std::string wa = written(*a.input, field), wb = written(*b.input, field);
     tab.rows.push_back({field, wa, wb});
     tab.emphasised.push_back(wa != wb);
@@ -291,18 +311,9 @@ section losses_section(const dossier_input& a, const dossier_input& b, const dos
   tab.columns = {{"item", "", align::left, 2.0},       {"Q A", "L/min", align::decimal, 0.9},
                  {"Δp A", "bar", align::decimal, 0.9}, {"Q B", "L/min", align::decimal, 0.9},
                  {"Δp B", "bar", align::decimal, 0.9}, {"Δp B − A", "bar", align::decimal, 0.9}};
-  std::vector<std::string> labels;
-  for (const auto* t : {a.losses, b.losses})
-    for (const auto& it : t->items)
-      if (std::find(labels.begin(), labels.end(), it.label) == labels.end()) labels.push_back(it.label);
-  const auto item = [](const losses::loss_table& t, const std::string& label) -> const losses::loss_item* {
-    for (const auto& it : t.items)
-      if (it.label == label) return &it;
-    return nullptr;
-  };
-  for (const auto& label : labels) {
-    const auto* ia = item(*a.losses, label);
-    const auto* ib = item(*b.losses, label);
+  for (const auto& label : keys_of_both(a.losses->items, b.losses->items, &losses::loss_item::label)) {
+    const auto* ia = with_key(a.losses->items, label, &losses::loss_item::label);
+    const auto* ib = with_key(b.losses->items, label, &losses::loss_item::label);
     tab.rows.push_back({label, ia ? f(ia->Q / lpm, 3) : "-", ia ? f(ia->dp / bar, 5) : "-",
                         ib ? f(ib->Q / lpm, 3) : "-", ib ? f(ib->dp / bar, 5) : "-",
                         ia && ib ? fmt::format("{:+.5f}", (ib->dp - ia->dp) / bar) : "-"});
@@ -331,19 +342,9 @@ section dynamics_section(const dossier_input& a, const dossier_input& b) {
   t.columns = {{"symbol", "", align::left, 0.6}, {"parameter", "", align::left, 2.4},
                {"unit", "", align::left, 0.9},   {name_a, "", align::right, 1.0},
                {name_b, "", align::right, 1.0},  {"B/A − 1", "%", align::decimal, 0.8}};
-  std::vector<std::string> keys;
-  for (const auto* r : {&ra, &rb})
-    for (const auto& row : r->setup.table)
-      if (std::find(keys.begin(), keys.end(), row.key) == keys.end()) keys.push_back(row.key);
-  const auto row_of = [](const dynamics::dynamics_result& r,
-                         const std::string& key) -> const dynamics::parameter_row* {
-    for (const auto& row : r.setup.table)
-      if (row.key == key) return &row;
-    return nullptr;
-  };
-  for (const auto& key : keys) {
-    const auto* pa = row_of(ra, key);
-    const auto* pb = row_of(rb, key);
+  for (const auto& key : keys_of_both(ra.setup.table, rb.setup.table, &dynamics::parameter_row::key)) {
+    const auto* pa = with_key(ra.setup.table, key, &dynamics::parameter_row::key);
+    const auto* pb = with_key(rb.setup.table, key, &dynamics::parameter_row::key);
     const auto* any = pa ? pa : pb;
     t.rows.push_back({any->symbol, any->label, any->unit, pa ? g(pa->si, 5) : "-", pb ? g(pb->si, 5) : "-",
                       pa && pb ? change(pa->si, pb->si) : "-"});
@@ -596,13 +597,12 @@ section appendix_section(const dossier_input& a, const dossier_input& b) {
 std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input& b) {
   const auto fa = figures_of(a), fb = figures_of(b);
   std::vector<key_figure> out;
-  const auto add = [&](const figure_of& x) {
-    for (const auto& k : out)
-      if (k.key == x.key) return;
-    out.push_back({x.key, x.label, x.unit, std::nullopt, std::nullopt, x.decimals});
-  };
-  for (const auto& x : fa) add(x);
-  for (const auto& x : fb) add(x);
+  for (const auto& key : keys_of_both(fa, fb, &figure_of::key)) {
+    const auto* xa = with_key(fa, key, &figure_of::key);
+    const auto* xb = with_key(fb, key, &figure_of::key);
+    const figure_of& x = xa ? *xa : *xb;
+    out.push_back({x.key, x.label, x.unit, xa ? xa->value : std::nullopt, xb ? xb->value : std::nullopt, x.decimals});
+  }
   // One order whatever the kinds of A and B: the actuator's figures first.
   static const char* const order[] = {"motor_displacement", "motor_speed",     "gear_ratio",
                                       "motor_torque",       "piston_diameter", "rod_diameter"};
@@ -612,12 +612,6 @@ std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input&
   };
   std::stable_sort(out.begin(), out.end(),
                    [&](const key_figure& x, const key_figure& y) { return rank(x.key) < rank(y.key); });
-  for (auto& k : out) {
-    for (const auto& x : fa)
-      if (x.key == k.key) k.a = x.value;
-    for (const auto& x : fb)
-      if (x.key == k.key) k.b = x.value;
-  }
   return out;
 }
 
@@ -630,19 +624,11 @@ std::vector<std::string> task_differences(const case_file& a, const case_file& b
   const auto is_task = [](const std::string& field) {
     return field.starts_with("load.") || field == "dynamics.operating_speed";
   };
-  const auto given = [](const case_file& c, const std::string& field) -> const given_value* {
-    for (const auto& gv : c.given)
-      if (gv.field == field) return &gv;
-    return nullptr;
-  };
-  std::vector<std::string> fields;
-  for (const auto* c : {&a, &b})
-    for (const auto& gv : c->given)
-      if (is_task(gv.field) && std::find(fields.begin(), fields.end(), gv.field) == fields.end())
-        fields.push_back(gv.field);
-  for (const auto& field : fields) {
-    const auto* ga = given(a, field);
-    const auto* gb = given(b, field);
+  const auto task_fields =
+      keys_of_both(a.given, b.given, &given_value::field, [&](const given_value& gv) { return is_task(gv.field); });
+  for (const auto& field : task_fields) {
+    const auto* ga = with_key(a.given, field, &given_value::field);
+    const auto* gb = with_key(b.given, field, &given_value::field);
     // The same requirement however it is written: "210 rpm" equals "21.99 rad/s" in SI. Words
     // (a motor type) have no SI unit and compare as written.
     bool same = ga && gb;
