@@ -95,13 +95,14 @@ section requirements_section(const dossier_input& in) {
   return s;
 }
 
-void component_checks(section& s, const design::design& d, const std::string& role, const std::string& title,
-                      std::vector<std::pair<std::string, std::string>> ratings) {
+/// A component's table: its description, then every rule its selection checked.
+void component_checks(section& s, const design::design& d, const component_description& c) {
   kv_table kv;
-  kv.title = title;
-  kv.rows = std::move(ratings);
+  kv.title = c.title + " " + c.id;
+  kv.rows = c.ratings;
+  kv.rows.insert(kv.rows.end(), c.duty.begin(), c.duty.end());
   for (const auto& fam : d.candidates)
-    if (fam.role == role)
+    if (fam.role == c.role)
       for (const auto& e : fam.entries)
         if (e.chosen)
           for (const auto& r : e.checks) kv.rows.push_back({"rule: " + r.rule, margin_text(r)});
@@ -119,51 +120,7 @@ section components_section(const dossier_input& in) {
   s.blocks.push_back(paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
                                "1–8). Margins are relative to the rule's limit.",
                                false, false});
-  if (d.cyl) {
-    component_checks(s, d, "cylinder", "Cylinder " + d.cyl->id,
-                     {{"piston / rod diameter", f(d.cyl->D_p / mm, 1) + " / " + f(d.cyl->D_r / mm, 1) + " mm"},
-                      {"maximum stroke", f(d.cyl->stroke_max / mm, 0) + " mm"},
-                      {"pressure rating", f(d.cyl->p_max / bar, 0) + " bar"},
-                      {"necessary flow (eq. 2.11)", f(d.Q_req / lpm, 3) + " L/min"},
-                      {"load pressure (eq. 2.10)", f(d.p_load / bar, 3) + " bar"}});
-  } else {
-    const auto& m = *d.mot;
-    component_checks(s, d, "motor", "Motor " + m.id,
-                     {{"displacement", f(m.D_m / cm3_rev, 2) + " cm³/rev (" + e(m.D_m) + " m³/rad)"},
-                      {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + f(m.p_max / bar, 0) + " bar"},
-                      {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
-                      {"rotor inertia", g(m.J_m) + " kg·m²"},
-                      {"torque at the motor M + B·Ω (eq. 2.8)", f(d.shifted->M_m, 3) + " N·m"},
-                      {"necessary flow", f(d.Q_req / lpm, 3) + " L/min"},
-                      {"load pressure (eq. 2.13)", f(d.p_load / bar, 3) + " bar"}});
-  }
-  const auto& p = d.pump;
-  component_checks(s, d, "pump", "Pump " + p.id,
-                   {{"kind", to_string(p.control) + " " + to_string(p.type) +
-                                 (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
-                    {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
-                    {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
-                    {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)},
-                    {"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}});
-  const auto pipe_rows = [&](const catalogue::pipe& x) {
-    return std::vector<std::pair<std::string, std::string>>{
-        {"DN, inner / outer diameter", fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
-        {"pressure rating", f(x.p_max / bar, 0) + " bar"},
-        {"velocity at the pump flow", f(design::bore_velocity(d.Q_p, x.ID), 3) + " m/s"}};
-  };
-  component_checks(s, d, "suction_pipe", "Suction pipe " + d.suction.id, pipe_rows(d.suction));
-  component_checks(s, d, "delivery_pipe", "Delivery pipe " + d.delivery.id, pipe_rows(d.delivery));
-  component_checks(s, d, "return_pipe", "Return pipe " + d.ret.id, pipe_rows(d.ret));
-  if (d.dv)
-    component_checks(s, d, "directional_valve", "Directional valve " + d.dv->id,
-                     {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(d.dv->ng),
-                                                           f(d.dv->p_max / bar, 0), f(d.dv->Q_max / lpm, 0))}});
-  component_checks(s, d, "relief_valve", "Relief valve " + d.rv.id,
-                   {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(d.rv.ng),
-                                                         f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))}});
-  component_checks(s, d, "filter", "Return filter " + d.filter.id,
-                   {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / um, 0))},
-                    {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}});
+  for (const auto& c : component_descriptions(d)) component_checks(s, d, c);
   kv_table up;
   up.title = "Updated speeds and flows";
   if (d.cyl)
@@ -798,6 +755,60 @@ bool relief_in_view(const plot& p, double smallest_margin) {
     for (const double y : sr.y)
       if (std::isfinite(y)) peak = std::max(peak, std::abs(y));
   return peak >= 0.25 * smallest_margin;
+}
+
+std::vector<component_description> component_descriptions(const design::design& d) {
+  std::vector<component_description> v;
+  if (d.cyl)
+    v.push_back({"cylinder", "Cylinder", d.cyl->id,
+                 {{"piston / rod diameter", f(d.cyl->D_p / mm, 1) + " / " + f(d.cyl->D_r / mm, 1) + " mm"},
+                  {"maximum stroke", f(d.cyl->stroke_max / mm, 0) + " mm"},
+                  {"pressure rating", f(d.cyl->p_max / bar, 0) + " bar"}},
+                 {{"necessary flow (eq. 2.11)", f(d.Q_req / lpm, 3) + " L/min"},
+                  {"load pressure (eq. 2.10)", f(d.p_load / bar, 3) + " bar"}}});
+  else {
+    const auto& m = *d.mot;
+    v.push_back({"motor", "Motor", m.id,
+                 {{"displacement", f(m.D_m / cm3_rev, 2) + " cm³/rev (" + e(m.D_m) + " m³/rad)"},
+                  {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + f(m.p_max / bar, 0) + " bar"},
+                  {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
+                  {"rotor inertia", g(m.J_m) + " kg·m²"}},
+                 {{"torque at the motor M + B·Ω (eq. 2.8)", f(d.shifted->M_m, 3) + " N·m"},
+                  {"necessary flow", f(d.Q_req / lpm, 3) + " L/min"},
+                  {"load pressure (eq. 2.13)", f(d.p_load / bar, 3) + " bar"}}});
+  }
+  const auto& p = d.pump;
+  v.push_back({"pump", "Pump", p.id,
+               {{"kind", to_string(p.control) + " " + to_string(p.type) +
+                             (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
+                {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
+                {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
+                {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)}},
+               {{"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}}});
+  const auto pipe = [&](const char* role, const char* title, const catalogue::pipe& x) {
+    v.push_back({role, title, x.id,
+                 {{"DN, inner / outer diameter",
+                   fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
+                  {"pressure rating", f(x.p_max / bar, 0) + " bar"}},
+                 {{"velocity at the pump flow", f(design::bore_velocity(d.Q_p, x.ID), 3) + " m/s"}}});
+  };
+  pipe("suction_pipe", "Suction pipe", d.suction);
+  pipe("delivery_pipe", "Delivery pipe", d.delivery);
+  pipe("return_pipe", "Return pipe", d.ret);
+  const auto valve = [&](const char* role, const char* title, const std::string& id, double ng, double p_max,
+                         double Q_max) {
+    v.push_back({role, title, id,
+                 {{"nominal size, rating",
+                   fmt::format("NG{}, {} bar, {} L/min", short_number(ng), f(p_max / bar, 0), f(Q_max / lpm, 0))}},
+                 {}});
+  };
+  if (d.dv) valve("directional_valve", "Directional valve", d.dv->id, d.dv->ng, d.dv->p_max, d.dv->Q_max);
+  valve("relief_valve", "Relief valve", d.rv.id, d.rv.ng, d.rv.p_max, d.rv.Q_max);
+  v.push_back({"filter", "Return filter", d.filter.id,
+               {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / um, 0))},
+                {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}},
+               {}});
+  return v;
 }
 
 document assemble(const dossier_input& in, const dossier_template& t) {

@@ -34,6 +34,20 @@ struct dossier_input {
 
 document assemble(const dossier_input& in, const dossier_template& t);
 
+/// A selected component as the dossier's tables, the comparison and the console summary all
+/// describe it: rows of {label, value with its unit}, in display units.
+struct component_description {
+  std::string role;   ///< the selection role, as in design::candidates: "suction_pipe"
+  std::string title;  ///< "Suction pipe"
+  std::string id;     ///< the catalogue id
+  std::vector<std::pair<std::string, std::string>> ratings;  ///< the catalogue entry's data
+  std::vector<std::pair<std::string, std::string>> duty;     ///< what the design asks of it (§3.2)
+};
+
+/// The selected components in the order of §3.2 steps 1–8: the actuator, the pump, the pipes,
+/// the valves and the filter.
+std::vector<component_description> component_descriptions(const design::design& d);
+
 /// Whether a pressure plot draws its relief-setting lines: when its largest deviation reaches a
 /// quarter of the smallest relief margin (P_set − P_0, in the plot's unit). Below that, the lines
 /// would squeeze the traces into the bottom of the axes, and the caption gives the margin instead.
