@@ -185,70 +185,37 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
   return s;
 }
 
-/// One line describing a component for the side-by-side table.
-std::string pipe_text(const catalogue::pipe& x) {
-  return fmt::format("{}: DN{}, {} / {} mm, {} bar", x.id, short_number(x.dn), f(x.ID / mm, 1),
-                     f(x.OD / mm, 1), f(x.p_max / bar, 0));
-}
-
-std::vector<std::pair<std::string, std::string>> component_lines(const design::design& d) {
-  std::vector<std::pair<std::string, std::string>> v;
-  if (d.cyl)
-    v.push_back({"cylinder",
-                 fmt::format("{}: {} / {} mm, stroke {} mm, {} bar", d.cyl->id, f(d.cyl->D_p / mm, 1),
-                             f(d.cyl->D_r / mm, 1), f(d.cyl->stroke_max / mm, 0), f(d.cyl->p_max / bar, 0))});
-  if (d.mot)
-    v.push_back({"motor", fmt::format("{}: {} cm³/rev, {} rpm, {} bar, η_m {} η_v {}", d.mot->id,
-                                      f(d.mot->D_m / cm3_rev, 2), f(d.mot->n_max / rpm, 0),
-                                      f(d.mot->p_max / bar, 0), f(d.mot->eta_m, 2), f(d.mot->eta_v, 2))});
-  v.push_back(
-      {"pump", fmt::format("{}: {} {}, {} cm³/rev, {} rpm, {} bar", d.pump.id, to_string(d.pump.control),
-                           to_string(d.pump.type), f(d.pump.D_p / cm3_rev, 2), f(d.pump.n_max / rpm, 0),
-                           f(d.pump.p_max / bar, 0))});
-  v.push_back({"suction pipe", pipe_text(d.suction)});
-  v.push_back({"delivery pipe", pipe_text(d.delivery)});
-  v.push_back({"return pipe", pipe_text(d.ret)});
-  if (d.dv)
-    v.push_back(
-        {"directional valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.dv->id, short_number(d.dv->ng),
-                                          f(d.dv->p_max / bar, 0), f(d.dv->Q_max / lpm, 0))});
-  v.push_back({"relief valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.rv.id, short_number(d.rv.ng),
-                                           f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))});
-  v.push_back({"return filter", fmt::format("{}: {} L/min, {} µm", d.filter.id, f(d.filter.Q_max / lpm, 0),
-                                            f(d.filter.filtration / um, 0))});
-  return v;
-}
-
 section components_section(const dossier_input& a, const dossier_input& b) {
   section s{"components", "Components and key figures", {}};
   s.blocks.push_back(heading{1, "Components and key figures"});
   s.blocks.push_back(
-      paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues; the "
-                "rows where the two designs chose different entries are in bold.",
+      paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues, described "
+                "as in each design's dossier; the rows where the two designs chose different entries are in bold.",
                 false, false});
   data_table tab;
   tab.title = "Selected components";
   tab.columns = {
-      {"role", "", align::left, 1.0}, {name_a, "", align::left, 2.4}, {name_b, "", align::left, 2.4}};
-  const auto la = component_lines(*a.d), lb = component_lines(*b.d);
-  // Every role either design has, in the order of the circuit (§3.2 steps 1–8).
-  std::vector<std::string> roles;
-  for (const char* role : {"cylinder", "motor", "pump", "suction pipe", "delivery pipe", "return pipe",
-                           "directional valve", "relief valve", "return filter"}) {
-    const auto has = [&](const auto& l) {
-      return std::any_of(l.begin(), l.end(), [&](const auto& e) { return e.first == role; });
-    };
-    if (has(la) || has(lb)) roles.push_back(role);
-  }
-  const auto find = [](const auto& l, const std::string& role) -> std::string {
-    for (const auto& [r, text] : l)
-      if (r == role) return text;
-    return "-";
-  };
-  for (const auto& role : roles) {
-    const std::string ta = find(la, role), tb = find(lb, role);
-    tab.rows.push_back({role, ta, tb});
-    tab.emphasised.push_back(ta.substr(0, ta.find(':')) != tb.substr(0, tb.find(':')));
+      {"component", "", align::left, 1.6}, {name_a, "", align::left, 2.1}, {name_b, "", align::left, 2.1}};
+  // Each role either design has, in the order of the circuit (§3.2 steps 1–8): a row of the two
+  // entries' ids, then the rows of their descriptions as the dossiers' tables give them.
+  const auto ca = component_descriptions(*a.d), cb = component_descriptions(*b.d);
+  using row = std::pair<std::string, std::string>;
+  for (const char* role : {"cylinder", "motor", "pump", "suction_pipe", "delivery_pipe", "return_pipe",
+                           "directional_valve", "relief_valve", "filter"}) {
+    const auto* xa = with_key(ca, role, &component_description::role);
+    const auto* xb = with_key(cb, role, &component_description::role);
+    if (!xa && !xb) continue;
+    tab.rows.push_back({(xa ? xa : xb)->title, xa ? xa->id : "-", xb ? xb->id : "-"});
+    tab.emphasised.push_back(!xa || !xb || xa->id != xb->id);
+    const std::vector<row> none;
+    const auto& ra = xa ? xa->ratings : none;
+    const auto& rb = xb ? xb->ratings : none;
+    for (const auto& label : keys_of_both(ra, rb, &row::first)) {
+      const auto* va = with_key(ra, label, &row::first);
+      const auto* vb = with_key(rb, label, &row::first);
+      tab.rows.push_back({label, va ? va->second : "-", vb ? vb->second : "-"});
+      tab.emphasised.push_back(false);
+    }
   }
   s.blocks.push_back(tab);
 
