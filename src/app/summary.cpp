@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "design/geometry.hpp"
+#include "report/assemble.hpp"
 #include "review/dynamics_review.hpp"
 #include "units/display.hpp"
 
@@ -31,41 +31,17 @@ std::string design_summary(const design_run& r) {
        c.p_s / bar);
   add(s, "");
   add(s, "Selected components");
-  if (d.cyl) {
-    add(s, "  cylinder        {:<18} piston {:.1f} mm, rod {:.1f} mm, max stroke {:.1f} mm, {:.0f} bar", d.cyl->id,
-         d.cyl->D_p / mm, d.cyl->D_r / mm, d.cyl->stroke_max / mm, d.cyl->p_max / bar);
-    add(s, "                  necessary flow {:.3f} L/min, load pressure {:.3f} bar", d.Q_req / lpm, d.p_load / bar);
-  } else {
-    const auto& m = *d.mot;
-    const auto& sh = *d.shifted;
-    add(s, "  motor           {:<18} {:.2f} cm3/rev, max {:.0f} rpm, {:.0f} bar, eta_m {:.2f}, eta_v {:.2f}, "
-         "J_m {:.5g} kg*m2",
-         m.id, m.D_m / cm3_rev, m.n_max / rpm, m.p_max / bar, m.eta_m, m.eta_v, m.J_m);
-    add(s, "                  shifted load: J {:.4g} kg*m2, B {:.4g} N*m*s/rad, M {:.4g} N*m; motor speed "
-         "{:.2f} rpm, torque {:.3f} N*m",
-         sh.J, sh.B, sh.M, sh.Omega_m / rpm, sh.M_m);
-    add(s, "                  necessary flow {:.3f} L/min, load pressure {:.3f} bar", d.Q_req / lpm, d.p_load / bar);
+  // The rows of the dossier's component tables, one a line.
+  for (const auto& comp : report::component_descriptions(d)) {
+    add(s, "  {} {}", comp.title, comp.id);
+    for (const auto* rows : {&comp.ratings, &comp.duty})
+      for (const auto& [label, value] : *rows) add(s, "    {:<40} {}", label, value);
+    if (comp.role == "motor") {
+      const auto& sh = *d.shifted;
+      add(s, "    {:<40} J {:.4g} kg*m2, B {:.4g} N*m*s/rad, M {:.4g} N*m; motor speed {:.2f} rpm",
+          "shifted load (eq. 2.3-2.7)", sh.J, sh.B, sh.M, sh.Omega_m / rpm);
+    }
   }
-  const auto& p = d.pump;
-  add(s, "  pump            {:<18} {} {} {:.2f} cm3/rev, max {:.0f} rpm, {:.0f} bar, eta_v {:.2f}, eta_m {:.2f}",
-       p.id, to_string(p.control), to_string(p.type), p.D_p / cm3_rev, p.n_max / rpm, p.p_max / bar, p.eta_v,
-       p.eta_m);
-  add(s, "                  theoretical flow {:.3f} L/min, actual flow {:.3f} L/min at {:.0f} rpm", d.Q_th / lpm,
-       d.Q_p / lpm, c.pump.n / rpm);
-  const auto pipe = [&](const char* role, const catalogue::pipe& x) {
-    add(s, "  {:<15} {:<18} DN{:.0f}, ID {:.2f} mm, OD {:.2f} mm, {:.3f} m/s at the pump flow", role, x.id, x.dn,
-         x.ID / mm, x.OD / mm, design::bore_velocity(d.Q_p, x.ID));
-  };
-  pipe("suction pipe", d.suction);
-  pipe("delivery pipe", d.delivery);
-  pipe("return pipe", d.ret);
-  if (d.dv)
-    add(s, "  directional v.  {:<18} NG{:.0f}, {:.0f} bar, {:.0f} L/min", d.dv->id, d.dv->ng, d.dv->p_max / bar,
-         d.dv->Q_max / lpm);
-  add(s, "  relief valve    {:<18} NG{:.0f}, {:.0f} bar, {:.0f} L/min", d.rv.id, d.rv.ng, d.rv.p_max / bar,
-       d.rv.Q_max / lpm);
-  add(s, "  return filter   {:<18} {:.0f} L/min, {:.0f} um, K_f {:.0f} bar/(m3/s)2", d.filter.id,
-       d.filter.Q_max / lpm, d.filter.filtration / um, d.filter.K_f / coef_bar);
   add(s, "");
   add(s, "Updated parameters");
   if (d.cyl) {

@@ -811,12 +811,6 @@ std::vector<component_description> component_descriptions(const design::design& 
   return v;
 }
 
-std::string one_line(const std::vector<std::pair<std::string, std::string>>& rows) {
-  std::string s;
-  for (const auto& [label, value] : rows) s += (s.empty() ? "" : "; ") + label + " " + value;
-  return s;
-}
-
 document assemble(const dossier_input& in, const dossier_template& t) {
   document doc;
   const auto& c = *in.input;

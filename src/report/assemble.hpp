@@ -48,9 +48,6 @@ struct component_description {
 /// the valves and the filter.
 std::vector<component_description> component_descriptions(const design::design& d);
 
-/// Description rows on one line: "maximum stroke 1275 mm; pressure rating 250 bar".
-std::string one_line(const std::vector<std::pair<std::string, std::string>>& rows);
-
 /// Whether a pressure plot draws its relief-setting lines: when its largest deviation reaches a
 /// quarter of the smallest relief margin (P_set − P_0, in the plot's unit). Below that, the lines
 /// would squeeze the traces into the bottom of the axes, and the caption gives the margin instead.
