@@ -60,8 +60,7 @@ section title_section(const dossier_input& in, const dossier_template& t) {
 
 section requirements_section(const dossier_input& in) {
   const auto& c = *in.input;
-  section s{"requirements", "Requirements", {}};
-  s.blocks.push_back(heading{1, "Requirements"});
+  section s = titled_section("requirements", "Requirements");
   s.blocks.push_back(paragraph{fmt::format("The case file {} as read: every value in the user's units and in SI. "
                                            "Circuit: {}; actuator: {}; rated system pressure {} bar.",
                                            std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
@@ -115,8 +114,7 @@ constexpr std::size_t max_listed_candidates = 40;
 
 section components_section(const dossier_input& in) {
   const auto& d = *in.d;
-  section s{"components", "Selected components", {}};
-  s.blocks.push_back(heading{1, "Selected components"});
+  section s = titled_section("components", "Selected components");
   s.blocks.push_back(paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
                                "1–8). Margins are relative to the rule's limit.",
                                false, false});
@@ -215,8 +213,7 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
 section losses_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& t = *in.losses;
   const auto& d = *in.d;
-  section s{"losses", "Pressure losses", {}};
-  s.blocks.push_back(heading{1, "Pressure losses"});
+  section s = titled_section("losses", "Pressure losses");
   s.blocks.push_back(paragraph{fmt::format("Per line and component at ν = {} cSt and ρ = {} kg/m³ (§2.3.5–2.3.8, "
                                            "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
                                            "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
@@ -270,8 +267,7 @@ data_table matrix_table(const std::string& title, const dynamics::linear_model& 
 section dynamics_section(const dossier_input& in) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
-  section s{"dynamics", "Dynamic model", {}};
-  s.blocks.push_back(heading{1, "Dynamic model"});
+  section s = titled_section("dynamics", "Dynamic model");
   s.blocks.push_back(paragraph{"Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
                                "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
                                "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
@@ -402,8 +398,7 @@ namespace {
 section frequency_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& r = *in.dyn;
   const auto& fr = r.frequency;
-  section s{"frequency", "Frequency response", {}};
-  s.blocks.push_back(heading{1, "Frequency response"});
+  section s = titled_section("frequency", "Frequency response");
   s.blocks.push_back(paragraph{fmt::format("G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
                                            "C (eq. 4.22, 4.27), on a log grid from a decade below the slowest pole to a "
                                            "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
@@ -533,8 +528,7 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
 section transients_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
-  section s{"transients", "Transients", {}};
-  s.blocks.push_back(heading{1, "Transients"});
+  section s = titled_section("transients", "Transients");
   s.blocks.push_back(paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
                                            "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
                                            "at the relief setting {} bar where it would exceed it (§4.3.4); as a "
@@ -652,8 +646,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
 
 section findings_section(const dossier_input& in) {
   const auto& d = *in.d;
-  section s{"findings", "Findings", {}};
-  s.blocks.push_back(heading{1, "Findings"});
+  section s = titled_section("findings", "Findings");
   std::vector<std::string> warnings;
   for (const auto& x : *in.findings)
     s.blocks.push_back(note{(x.level == review::severity::warning ? "Warning: " : "Note: ") + x.message,
@@ -679,8 +672,7 @@ section findings_section(const dossier_input& in) {
 
 section appendix_section(const dossier_input& in) {
   const auto& d = *in.d;
-  section s{"appendix", "Appendix", {}};
-  s.blocks.push_back(heading{1, "Appendix"});
+  section s = titled_section("appendix", "Appendix");
   data_table t;
   t.title = "Catalogue rows used";
   t.columns = {{"id", "", align::left, 1.0}, {"file:line", "", align::left, 1.2}, {"source", "", align::left, 3.0}};
@@ -755,6 +747,12 @@ bool relief_in_view(const plot& p, double smallest_margin) {
     for (const double y : sr.y)
       if (std::isfinite(y)) peak = std::max(peak, std::abs(y));
   return peak >= 0.25 * smallest_margin;
+}
+
+section titled_section(std::string id, const std::string& title) {
+  section s{std::move(id), title, {}};
+  s.blocks.push_back(heading{1, title});
+  return s;
 }
 
 std::vector<component_description> component_descriptions(const design::design& d) {

@@ -34,6 +34,10 @@ struct dossier_input {
 
 document assemble(const dossier_input& in, const dossier_template& t);
 
+/// A section whose first block is its title as a level-1 heading: the contents entry and the
+/// heading of one title.
+section titled_section(std::string id, const std::string& title);
+
 /// A selected component as the dossier's tables, the comparison and the console summary all
 /// describe it: rows of {label, value with its unit}, in display units.
 struct component_description {

@@ -151,8 +151,7 @@ section title_section(const dossier_input& a, const dossier_input& b, const doss
 }
 
 section requirements_section(const dossier_input& a, const dossier_input& b) {
-  section s{"requirements", "Task and requirements", {}};
-  s.blocks.push_back(heading{1, "Task and requirements"});
+  section s = titled_section("requirements", "Task and requirements");
   const auto diff = task_differences(*a.input, *b.input);
   if (diff.empty())
     s.blocks.push_back(
@@ -186,8 +185,7 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
 }
 
 section components_section(const dossier_input& a, const dossier_input& b) {
-  section s{"components", "Components and key figures", {}};
-  s.blocks.push_back(heading{1, "Components and key figures"});
+  section s = titled_section("components", "Components and key figures");
   s.blocks.push_back(
       paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues, described "
                 "as in each design's dossier; the rows where the two designs chose different entries are in bold.",
@@ -266,8 +264,7 @@ figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double heigh
 }
 
 section losses_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
-  section s{"losses", "Pressure losses", {}};
-  s.blocks.push_back(heading{1, "Pressure losses"});
+  section s = titled_section("losses", "Pressure losses");
   s.blocks.push_back(
       paragraph{fmt::format("Per line and component of each design (§2.3.5–2.3.8, §3.4), at ν = {} cSt "
                             "(A) and {} cSt (B). Items are matched by name; \"-\" marks an item one "
@@ -296,8 +293,7 @@ section losses_section(const dossier_input& a, const dossier_input& b, const dos
 }
 
 section dynamics_section(const dossier_input& a, const dossier_input& b) {
-  section s{"dynamics", "Dynamic models", {}};
-  s.blocks.push_back(heading{1, "Dynamic models"});
+  section s = titled_section("dynamics", "Dynamic models");
   s.blocks.push_back(
       paragraph{"The parameters of both linear models (§4.1, Table 5.1 layout) and their poles. As in "
                 "§5.2, each design is linearised at its own operating point for the same load speed.",
@@ -363,8 +359,7 @@ double scale_of(int k, const case_file& c) {
 }
 
 section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
-  section s{"frequency", "Frequency response", {}};
-  s.blocks.push_back(heading{1, "Frequency response"});
+  section s = titled_section("frequency", "Frequency response");
   const double Na = gear_ratio(*a.input), Nb = gear_ratio(*b.input);
   s.blocks.push_back(paragraph{fmt::format("The Bode responses of both designs and both models in the same axes (each computed "
                                            "exactly from its A, B and C): design A in blue, B in orange; compensated solid, "
@@ -399,8 +394,7 @@ section frequency_section(const dossier_input& a, const dossier_input& b, const 
 }
 
 section transients_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
-  section s{"transients", "Transients", {}};
-  s.blocks.push_back(heading{1, "Transients"});
+  section s = titled_section("transients", "Transients");
   s.blocks.push_back(
       paragraph{"Deviations from each design's operating point after the same step, both designs and both "
                 "models in the same axes (cf. thesis Fig. 5.2–5.18): design A in blue, B in orange; "
@@ -492,8 +486,7 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
 }
 
 section findings_section(const dossier_input& a, const dossier_input& b) {
-  section s{"findings", "Findings", {}};
-  s.blocks.push_back(heading{1, "Findings"});
+  section s = titled_section("findings", "Findings");
   s.blocks.push_back(paragraph{
       "Each design's own review (§2.3 rules, catalogue margins), then the dynamic findings.", false, false});
   // The figures an engineer weighs first, with the design that has the lower value: facts, not a
@@ -549,8 +542,7 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
 }
 
 section appendix_section(const dossier_input& a, const dossier_input& b) {
-  section s{"appendix", "Appendix", {}};
-  s.blocks.push_back(heading{1, "Appendix"});
+  section s = titled_section("appendix", "Appendix");
   for (const auto* in : {&a, &b}) {
     s.blocks.push_back(heading{
         2, fmt::format("{}: the case file as given: {}", in == &a ? "A" : "B", file_name(*in->input))});
