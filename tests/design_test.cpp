@@ -6,13 +6,14 @@
 
 #include "core/error.hpp"
 #include "design/select.hpp"
+#include "units/display.hpp"
 
 using namespace hstcad;
 using std::numbers::pi;
 
 namespace {
 
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi);
+using namespace units::display;
 
 const char* cylinders =
     "id,type,piston_diameter_mm,rod_diameter_mm,max_stroke_mm,max_pressure_bar,source\n"
@@ -261,11 +262,11 @@ TEST_CASE("when no entry fits, the error names the family, the rule and the clos
 }
 
 TEST_CASE("a rule's margin is relative to its limit") {
-  const design::rule_check ge{"x", 110, 100, true, "", 1};
-  const design::rule_check le{"x", 3.6, 4.5, false, "", 1};
+  const design::rule_check ge{"x", 110, 100, true, units::display::one};
+  const design::rule_check le{"x", 3.6, 4.5, false, units::display::one};
   CHECK(ge.margin() == Approx(0.10));
   CHECK(le.margin() == Approx(0.20));
   CHECK(ge.ok());
   CHECK(le.ok());
-  CHECK_FALSE((design::rule_check{"x", 99, 100, true, "", 1}.ok()));
+  CHECK_FALSE((design::rule_check{"x", 99, 100, true, units::display::one}.ok()));
 }

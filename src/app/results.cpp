@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/strings.hpp"
+#include "design/geometry.hpp"
 
 namespace hstcad::app {
 
@@ -48,7 +49,6 @@ json origin(const catalogue::row_origin& o) {
 }
 
 json pipe_json(const catalogue::pipe& p, double Q) {
-  const double A = std::numbers::pi / 4 * p.ID * p.ID;
   return {{"id", p.id},
           {"dn_mm", p.dn},
           {"inner_diameter_m", p.ID},
@@ -56,8 +56,14 @@ json pipe_json(const catalogue::pipe& p, double Q) {
           {"wall_thickness_m", p.t()},
           {"max_pressure_pa", p.p_max},
           {"elastic_modulus_pa", p.E},
-          {"velocity_m_s", num(Q / A)},
+          {"velocity_m_s", num(design::bore_velocity(Q, p.ID))},
           {"catalogue", origin(p.origin)}};
+}
+
+/// The SI unit a rule check's values are in: that of its display unit's dimension, "-" for a pure
+/// number.
+std::string si_unit(const units::display::display_unit& u) {
+  return u.dims == units::dim::none ? "-" : units::si_unit_of(u.dims);
 }
 
 json checks_json(const design::candidate& c) {
@@ -67,7 +73,7 @@ json checks_json(const design::candidate& c) {
                  {"actual", num(r.actual)},
                  {"limit", num(r.limit)},
                  {"comparison", r.at_least ? ">=" : "<="},
-                 {"unit", si_unit_of_display(r.unit)},
+                 {"unit", si_unit(r.unit)},
                  {"margin", num(r.margin())},
                  {"ok", r.ok()}});
   return a;
@@ -124,14 +130,6 @@ json losses_json(const losses::loss_table& t) {
 }
 
 }  // namespace
-
-std::string si_unit_of_display(const std::string& display) {
-  static const std::map<std::string, std::string> m = {
-      {"bar", "Pa"}, {"L/min", "m3/s"}, {"rpm", "rad/s"}, {"mm", "m"}, {"cm3/rev", "m3/rad"},
-      {"um", "m"},   {"m/s", "m/s"},    {"", "-"}};
-  const auto it = m.find(display);
-  return it == m.end() ? display : it->second;
-}
 
 json results_json(const design_run& r) {
   const auto& c = r.input;

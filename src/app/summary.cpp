@@ -1,18 +1,17 @@
 #include "app/summary.hpp"
 
 #include <complex>
-#include <numbers>
 
 #include <fmt/format.h>
 
+#include "report/assemble.hpp"
 #include "review/dynamics_review.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::app {
 
 namespace {
-using std::numbers::pi;
-constexpr double bar = 1e5, lpm = 1e-3 / 60, rpm = 2 * pi / 60, cm3_rev = 1e-6 / (2 * pi), mm = 1e-3;
-constexpr double coef_bar = 1e5;  // bar/(m3/s)2 per Pa*s2/m6
+using namespace units::display;
 
 /// Appends one formatted line.
 template <class... Args>
@@ -32,41 +31,17 @@ std::string design_summary(const design_run& r) {
        c.p_s / bar);
   add(s, "");
   add(s, "Selected components");
-  if (d.cyl) {
-    add(s, "  cylinder        {:<18} piston {:.1f} mm, rod {:.1f} mm, max stroke {:.1f} mm, {:.0f} bar", d.cyl->id,
-         d.cyl->D_p / mm, d.cyl->D_r / mm, d.cyl->stroke_max / mm, d.cyl->p_max / bar);
-    add(s, "                  necessary flow {:.3f} L/min, load pressure {:.3f} bar", d.Q_req / lpm, d.p_load / bar);
-  } else {
-    const auto& m = *d.mot;
-    const auto& sh = *d.shifted;
-    add(s, "  motor           {:<18} {:.2f} cm3/rev, max {:.0f} rpm, {:.0f} bar, eta_m {:.2f}, eta_v {:.2f}, "
-         "J_m {:.5g} kg*m2",
-         m.id, m.D_m / cm3_rev, m.n_max / rpm, m.p_max / bar, m.eta_m, m.eta_v, m.J_m);
-    add(s, "                  shifted load: J {:.4g} kg*m2, B {:.4g} N*m*s/rad, M {:.4g} N*m; motor speed "
-         "{:.2f} rpm, torque {:.3f} N*m",
-         sh.J, sh.B, sh.M, sh.Omega_m / rpm, sh.M_m);
-    add(s, "                  necessary flow {:.3f} L/min, load pressure {:.3f} bar", d.Q_req / lpm, d.p_load / bar);
+  // The rows of the dossier's component tables, one a line.
+  for (const auto& comp : report::component_descriptions(d)) {
+    add(s, "  {} {}", comp.title, comp.id);
+    for (const auto* rows : {&comp.ratings, &comp.duty})
+      for (const auto& [label, value] : *rows) add(s, "    {:<40} {}", label, value);
+    if (comp.role == "motor") {
+      const auto& sh = *d.shifted;
+      add(s, "    {:<40} J {:.4g} kg*m2, B {:.4g} N*m*s/rad, M {:.4g} N*m; motor speed {:.2f} rpm",
+          "shifted load (eq. 2.3-2.7)", sh.J, sh.B, sh.M, sh.Omega_m / rpm);
+    }
   }
-  const auto& p = d.pump;
-  add(s, "  pump            {:<18} {} {} {:.2f} cm3/rev, max {:.0f} rpm, {:.0f} bar, eta_v {:.2f}, eta_m {:.2f}",
-       p.id, to_string(p.control), to_string(p.type), p.D_p / cm3_rev, p.n_max / rpm, p.p_max / bar, p.eta_v,
-       p.eta_m);
-  add(s, "                  theoretical flow {:.3f} L/min, actual flow {:.3f} L/min at {:.0f} rpm", d.Q_th / lpm,
-       d.Q_p / lpm, c.pump.n / rpm);
-  const auto pipe = [&](const char* role, const catalogue::pipe& x) {
-    add(s, "  {:<15} {:<18} DN{:.0f}, ID {:.2f} mm, OD {:.2f} mm, {:.3f} m/s at the pump flow", role, x.id, x.dn,
-         x.ID / mm, x.OD / mm, d.Q_p / (pi / 4 * x.ID * x.ID));
-  };
-  pipe("suction pipe", d.suction);
-  pipe("delivery pipe", d.delivery);
-  pipe("return pipe", d.ret);
-  if (d.dv)
-    add(s, "  directional v.  {:<18} NG{:.0f}, {:.0f} bar, {:.0f} L/min", d.dv->id, d.dv->ng, d.dv->p_max / bar,
-         d.dv->Q_max / lpm);
-  add(s, "  relief valve    {:<18} NG{:.0f}, {:.0f} bar, {:.0f} L/min", d.rv.id, d.rv.ng, d.rv.p_max / bar,
-       d.rv.Q_max / lpm);
-  add(s, "  return filter   {:<18} {:.0f} L/min, {:.0f} um, K_f {:.0f} bar/(m3/s)2", d.filter.id,
-       d.filter.Q_max / lpm, d.filter.filtration / 1e-6, d.filter.K_f / coef_bar);
   add(s, "");
   add(s, "Updated parameters");
   if (d.cyl) {
@@ -76,7 +51,7 @@ std::string design_summary(const design_run& r) {
     add(s, "  motor speed {:.1f} rpm, return flow {:.3f} L/min", d.Omega_m / rpm, d.Q_ret / lpm);
   }
   add(s, "");
-  add(s, "Pressure losses at {:.4g} cSt, {:.1f} kg/m3", t.nu / 1e-6, c.oil.rho);
+  add(s, "Pressure losses at {:.4g} cSt, {:.1f} kg/m3", t.nu / cSt, c.oil.rho);
   add(s, "  {:<24} {:>10} {:>8} {:>8} {:>9} {:>10} {:>10} {:>14}", "item", "Q [L/min]", "d [mm]", "v [m/s]", "Re",
        "regime", "dp [bar]", "K [bar/(m3/s)2]");
   for (const auto& it : t.items) {
@@ -93,8 +68,8 @@ std::string design_summary(const design_run& r) {
   add(s, "  pressure at the pump inlet  {:>12.5f} bar absolute", t.inlet_pressure / bar);
   add(s, "  pump pressure               {:>12.5f} bar", t.pump_pressure / bar);
   add(s, "  relief valve setting        {:>12.5f} bar", t.relief_setting / bar);
-  add(s, "  hydraulic power             {:>12.5f} kW (eq. 2.27)", t.hydraulic_power / 1e3);
-  add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f})", t.shaft_power / 1e3,
+  add(s, "  hydraulic power             {:>12.5f} kW (eq. 2.27)", t.hydraulic_power / kW);
+  add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f})", t.shaft_power / kW,
        d.pump.eta_v * d.pump.eta_m);
   if (!r.findings.empty()) {
     add(s, "");
@@ -106,7 +81,7 @@ std::string design_summary(const design_run& r) {
     add(s, "Viscosity sweep (§5.1)");
     add(s, "  {:>10} {:>14} {:>16}", "nu [cSt]", "losses [bar]", "pump p [bar]");
     for (const auto& w : r.sweep)
-      add(s, "  {:>10.4g} {:>14.5f} {:>16.5f}", w.nu / 1e-6, w.total / bar, w.pump_pressure / bar);
+      add(s, "  {:>10.4g} {:>14.5f} {:>16.5f}", w.nu / cSt, w.total / bar, w.pump_pressure / bar);
   }
   return s;
 }
@@ -171,7 +146,9 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
         run.model, run.du, run.dm, run.duration, run.duration_given ? " (given)" : "", run.tr.T);
     add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}", "state", "peak", "t_peak", "final",
         "reference", "overshoot", "rise", "settling");
-    const auto line = [&](const char* name, const dynamics::signal_metrics& m, double scale, const char* unit) {
+    const auto line = [&](const char* name, const dynamics::signal_metrics& m, const display_unit& u) {
+      const double scale = u.scale;
+      const char* unit = u.symbol;
       if (m.negligible) {
         add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}  [{}]", name, "-", "-", "-", "-", "-", "-",
             "no response", unit);
@@ -182,9 +159,9 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
           opt_num(m.overshoot_pct, "{:.1f}%"), opt_num(m.rise_time, "{:.3f}s"),
           m.settled ? fmt::format("{:.3f}s", *m.settling_time) : "not settled", unit);
     };
-    line("speed", run.speed, 1, "rad/s");
-    line("pressure", run.pressure, bar, "bar");
-    line("flow", run.flow, lpm, "L/min");
+    line("speed", run.speed, rad_s);
+    line("pressure", run.pressure, bar);
+    line("flow", run.flow, lpm);
     if (run.tr.relief_open_time > 0)
       add(s, "  relief valve open {:.3f} s, energy dissipated {:.4g} J", run.tr.relief_open_time,
           run.tr.relief_energy);

@@ -1,17 +1,17 @@
 #include "dynamics/parameters.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
+#include "design/geometry.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::dynamics {
 
 namespace {
-using std::numbers::pi;
 constexpr double gamma_air = 1.4;  // eq. 4.9, adiabatic
 }  // namespace
 
@@ -86,7 +86,7 @@ void bulk_modulus_and_volume(const case_file& c, const design::design& d, dynami
   }
   // Oil volume of the delivery line.
   const double L_delivery = c.lines[static_cast<int>(line_id::delivery)].L;
-  p.V = R.V.value_or(pi / 4 * d.delivery.ID * d.delivery.ID * L_delivery + R.added_volume);
+  p.V = R.V.value_or(design::circle_area(d.delivery.ID) * L_delivery + R.added_volume);
 }
 
 /// The pump control coefficients of Appendix B: K_q, K_s (eq. B.1–B.7) and τ_p (eq. B.8), from
@@ -147,7 +147,7 @@ void operating_point_and_currents(const case_file& c, const design::design& d, c
     throw_input(R.where, "dynamics.operating_speed", short_number(*R.operating_speed) + " rad/s",
                 fmt::format("the operating point needs a pump flow D_m·Ω_0/η_v = {} L/min, above the flow of pump {} "
                             "at full swivel, D_p·n·η_v = {} L/min",
-                            short_number(s.op.Q_0 * 60e3), d.pump.id, short_number(s.Q_pump_max * 60e3)));
+                            short_number(s.op.Q_0 / units::display::lpm), d.pump.id, short_number(s.Q_pump_max / units::display::lpm)));
   const double Omega_r = sh.Omega_m;
   const double P_r = (p.M + p.B * Omega_r) / (p.D_m * p.eta_m);
   s.U_rated = p.D_m * Omega_r / p.eta_v / K;

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/strings.hpp"
+#include "design/geometry.hpp"
 #include "report/cells.hpp"
 #include "report/plot_layout.hpp"
 
@@ -17,13 +18,16 @@ namespace hstcad::report {
 
 namespace {
 
-using std::numbers::pi;
-
 using namespace cells;
 
+/// A rule check's value against its limit in its display unit: "3.77 <= 5 m/s".
+std::string value_vs_limit(const design::rule_check& r) {
+  return fmt::format("{} {} {} {}", short_number(r.actual / r.unit), r.at_least ? ">=" : "<=",
+                     short_number(r.limit / r.unit), r.unit.symbol);
+}
+
 std::string margin_text(const design::rule_check& r) {
-  return fmt::format("{} {} {} {} ({})", short_number(r.actual / r.scale), r.at_least ? ">=" : "<=",
-                     short_number(r.limit / r.scale), r.unit, pct(r.margin()));
+  return fmt::format("{} ({})", value_vs_limit(r), pct(r.margin()));
 }
 
 /// Shortens a rule to its name for a column header: "delivery velocity (§2.3.4 ii)" → as is.
@@ -56,8 +60,7 @@ section title_section(const dossier_input& in, const dossier_template& t) {
 
 section requirements_section(const dossier_input& in) {
   const auto& c = *in.input;
-  section s{"requirements", "Requirements", {}};
-  s.blocks.push_back(heading{1, "Requirements"});
+  section s = titled_section("requirements", "Requirements");
   s.blocks.push_back(paragraph{fmt::format("The case file {} as read: every value in the user's units and in SI. "
                                            "Circuit: {}; actuator: {}; rated system pressure {} bar.",
                                            std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
@@ -78,7 +81,7 @@ section requirements_section(const dossier_input& in) {
                 {"delivery line velocity", f(R.v_delivery_max, 2) + " m/s (§2.3.4 ii)"},
                 {"pump capacity margin in HST circuits", f(R.pump_margin_hst, 2) + " × demand (§2.3.3)"},
                 {"relief setting", f(R.relief_factor, 2) + " × pump pressure (CADHST)"},
-                {"return filter rating", f(R.filtration_max / 1e-6, 0) + " µm (§2.3.6)"},
+                {"return filter rating", f(R.filtration_max / um, 0) + " µm (§2.3.6)"},
                 {"valve sizes", fmt::format("NG_dv >= {}·DN (eq. 2.19), NG_rv >= {}·DN (eq. 2.21)",
                                             short_number(R.dv_size_ratio), short_number(R.rv_size_ratio))},
                 {"joint coefficients", fmt::format("T {}, L {}, contraction {}, expansion {} (§2.3.7)",
@@ -91,13 +94,14 @@ section requirements_section(const dossier_input& in) {
   return s;
 }
 
-void component_checks(section& s, const design::design& d, const std::string& role, const std::string& title,
-                      std::vector<std::pair<std::string, std::string>> ratings) {
+/// A component's table: its description, then every rule its selection checked.
+void component_checks(section& s, const design::design& d, const component_description& c) {
   kv_table kv;
-  kv.title = title;
-  kv.rows = std::move(ratings);
+  kv.title = c.title + " " + c.id;
+  kv.rows = c.ratings;
+  kv.rows.insert(kv.rows.end(), c.duty.begin(), c.duty.end());
   for (const auto& fam : d.candidates)
-    if (fam.role == role)
+    if (fam.role == c.role)
       for (const auto& e : fam.entries)
         if (e.chosen)
           for (const auto& r : e.checks) kv.rows.push_back({"rule: " + r.rule, margin_text(r)});
@@ -110,56 +114,11 @@ constexpr std::size_t max_listed_candidates = 40;
 
 section components_section(const dossier_input& in) {
   const auto& d = *in.d;
-  section s{"components", "Selected components", {}};
-  s.blocks.push_back(heading{1, "Selected components"});
+  section s = titled_section("components", "Selected components");
   s.blocks.push_back(paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
                                "1–8). Margins are relative to the rule's limit.",
                                false, false});
-  if (d.cyl) {
-    component_checks(s, d, "cylinder", "Cylinder " + d.cyl->id,
-                     {{"piston / rod diameter", f(d.cyl->D_p / mm, 1) + " / " + f(d.cyl->D_r / mm, 1) + " mm"},
-                      {"maximum stroke", f(d.cyl->stroke_max / mm, 0) + " mm"},
-                      {"pressure rating", f(d.cyl->p_max / bar, 0) + " bar"},
-                      {"necessary flow (eq. 2.11)", f(d.Q_req / lpm, 3) + " L/min"},
-                      {"load pressure (eq. 2.10)", f(d.p_load / bar, 3) + " bar"}});
-  } else {
-    const auto& m = *d.mot;
-    component_checks(s, d, "motor", "Motor " + m.id,
-                     {{"displacement", f(m.D_m / cm3_rev, 2) + " cm³/rev (" + e(m.D_m) + " m³/rad)"},
-                      {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + f(m.p_max / bar, 0) + " bar"},
-                      {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
-                      {"rotor inertia", g(m.J_m) + " kg·m²"},
-                      {"torque at the motor M + B·Ω (eq. 2.8)", f(d.shifted->M_m, 3) + " N·m"},
-                      {"necessary flow", f(d.Q_req / lpm, 3) + " L/min"},
-                      {"load pressure (eq. 2.13)", f(d.p_load / bar, 3) + " bar"}});
-  }
-  const auto& p = d.pump;
-  component_checks(s, d, "pump", "Pump " + p.id,
-                   {{"kind", to_string(p.control) + " " + to_string(p.type) +
-                                 (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
-                    {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
-                    {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
-                    {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)},
-                    {"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}});
-  const auto pipe_rows = [&](const catalogue::pipe& x) {
-    return std::vector<std::pair<std::string, std::string>>{
-        {"DN, inner / outer diameter", fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
-        {"pressure rating", f(x.p_max / bar, 0) + " bar"},
-        {"velocity at the pump flow", f(d.Q_p / (pi / 4 * x.ID * x.ID), 3) + " m/s"}};
-  };
-  component_checks(s, d, "suction_pipe", "Suction pipe " + d.suction.id, pipe_rows(d.suction));
-  component_checks(s, d, "delivery_pipe", "Delivery pipe " + d.delivery.id, pipe_rows(d.delivery));
-  component_checks(s, d, "return_pipe", "Return pipe " + d.ret.id, pipe_rows(d.ret));
-  if (d.dv)
-    component_checks(s, d, "directional_valve", "Directional valve " + d.dv->id,
-                     {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(d.dv->ng),
-                                                           f(d.dv->p_max / bar, 0), f(d.dv->Q_max / lpm, 0))}});
-  component_checks(s, d, "relief_valve", "Relief valve " + d.rv.id,
-                   {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(d.rv.ng),
-                                                         f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))}});
-  component_checks(s, d, "filter", "Return filter " + d.filter.id,
-                   {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / 1e-6, 0))},
-                    {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}});
+  for (const auto& c : component_descriptions(d)) component_checks(s, d, c);
   kv_table up;
   up.title = "Updated speeds and flows";
   if (d.cyl)
@@ -244,7 +203,7 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
   fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
   series s{"total loss", {}, {}, 0, line_style::solid, 1.4};
   for (const auto& w : *in.sweep) {
-    s.x.push_back(w.nu / 1e-6);
+    s.x.push_back(w.nu / cSt);
     s.y.push_back(w.total / bar);
   }
   fig.p.lines.push_back(s);
@@ -254,12 +213,11 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
 section losses_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& t = *in.losses;
   const auto& d = *in.d;
-  section s{"losses", "Pressure losses", {}};
-  s.blocks.push_back(heading{1, "Pressure losses"});
+  section s = titled_section("losses", "Pressure losses");
   s.blocks.push_back(paragraph{fmt::format("Per line and component at ν = {} cSt and ρ = {} kg/m³ (§2.3.5–2.3.8, "
                                            "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
                                            "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
-                                           short_number(t.nu / 1e-6), short_number(in.input->oil.rho)),
+                                           short_number(t.nu / cSt), short_number(in.input->oil.rho)),
                                false, false});
   data_table tab;
   tab.columns = {{"item", "", align::left, 2.0},     {"L", "m", align::decimal, 0.7},
@@ -286,9 +244,9 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
               {"pressure at the pump inlet", f(t.inlet_pressure / bar, 5) + " bar absolute"},
               {"pump pressure (eq. 2.28)", f(t.pump_pressure / bar, 5) + " bar"},
               {"relief valve setting", f(t.relief_setting / bar, 5) + " bar"},
-              {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / 1e3, 4) + " kW"},
+              {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / kW, 4) + " kW"},
               {"shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)",
-               f(t.shaft_power / 1e3, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
+               f(t.shaft_power / kW, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
   s.blocks.push_back(tot);
   s.blocks.push_back(loss_vs_flow(in, tpl.plot_height_mm));
   if (in.sweep && !in.sweep->empty()) s.blocks.push_back(loss_vs_viscosity(in, tpl.plot_height_mm));
@@ -309,8 +267,7 @@ data_table matrix_table(const std::string& title, const dynamics::linear_model& 
 section dynamics_section(const dossier_input& in) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
-  section s{"dynamics", "Dynamic model", {}};
-  s.blocks.push_back(heading{1, "Dynamic model"});
+  section s = titled_section("dynamics", "Dynamic model");
   s.blocks.push_back(paragraph{"Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
                                "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
                                "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
@@ -357,7 +314,7 @@ section dynamics_section(const dossier_input& in) {
 
 const std::array<bode_view, 3>& bode_views() {
   static const std::array<bode_view, 3> v{{{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0, 0},
-                                           {"inlet pressure per control current p_i/u", "bar/A", bar, 1},
+                                           {"inlet pressure per control current p_i/u", "bar/A", bar.scale, 1},
                                            {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0, 0}}};
   return v;
 }
@@ -441,8 +398,7 @@ namespace {
 section frequency_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& r = *in.dyn;
   const auto& fr = r.frequency;
-  section s{"frequency", "Frequency response", {}};
-  s.blocks.push_back(heading{1, "Frequency response"});
+  section s = titled_section("frequency", "Frequency response");
   s.blocks.push_back(paragraph{fmt::format("G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
                                            "C (eq. 4.22, 4.27), on a log grid from a decade below the slowest pole to a "
                                            "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
@@ -572,8 +528,7 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
 section transients_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
-  section s{"transients", "Transients", {}};
-  s.blocks.push_back(heading{1, "Transients"});
+  section s = titled_section("transients", "Transients");
   s.blocks.push_back(paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
                                            "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
                                            "at the relief setting {} bar where it would exceed it (§4.3.4); as a "
@@ -599,19 +554,18 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     struct state {
       const char* id;
       const char* label;
-      const char* unit;
-      double scale;
+      display_unit unit;
     };
-    const state states[3] = {{"speed", "motor speed deviation", "rad/s", 1.0},
-                             {"pressure", "inlet pressure deviation", "bar", bar},
-                             {"flow", "pump flow deviation", "L/min", lpm}};
+    const state states[3] = {{"speed", "motor speed deviation", rad_s},
+                             {"pressure", "inlet pressure deviation", bar},
+                             {"flow", "pump flow deviation", lpm}};
     for (int k = 0; k < 3; ++k) {
       figure fig;
       fig.height_mm = tpl.plot_height_mm * 0.75;
       fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, states[k].id);
       fig.p.title = fmt::format("{} — {}", states[k].label, name);
       fig.p.x = {"time", "s", 0.0, std::nullopt};
-      fig.p.y = {states[k].label, states[k].unit, std::nullopt, std::nullopt};
+      fig.p.y = {states[k].label, states[k].unit.print, std::nullopt, std::nullopt};
       for (const auto* run : runs) {
         const auto& y = state_samples(*run, k);
         const auto& met = state_metrics(*run, k);
@@ -620,7 +574,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
           fig.p.spans.push_back({run->limits.front().first_time, run->duration,
                                  runs.size() > 1 ? "limits crossed (" + run->model + ")" : "limits crossed",
                                  comp ? 1 : 0});
-        fig.p.lines.push_back(state_series(*run, k, states[k].scale, run->model, comp ? 1 : 0,
+        fig.p.lines.push_back(state_series(*run, k, states[k].unit.scale, run->model, comp ? 1 : 0,
                                            comp ? line_style::solid : line_style::dashed, 1.3));
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
         // zero, or a run with no reference. The largest sample of a monotone approach is not.
@@ -628,10 +582,10 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                                      (met.overshoot_pct && *met.overshoot_pct >= 0.5);
         if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
             met.peak_time < run->duration - 1.5 * run->tr.T)
-          fig.p.markers.push_back({met.peak_time, met.peak / states[k].scale, "peak", run->model == "compensated" ? 1 : 0});
+          fig.p.markers.push_back({met.peak_time, met.peak / states[k].unit.scale, "peak", run->model == "compensated" ? 1 : 0});
         if (met.settled && met.settling_time && *met.settling_time > 0) {
           const std::size_t i = std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
-          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].scale, "t_s", run->model == "compensated" ? 1 : 0});
+          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].unit.scale, "t_s", run->model == "compensated" ? 1 : 0});
         }
       }
       if (k == 1) {
@@ -655,14 +609,14 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     for (const auto* run : runs)
       for (int k = 0; k < 3; ++k) {
         const auto& met = state_metrics(*run, k);
-        const double sc = states[k].scale;
+        const double sc = states[k].unit.scale;
         // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
         const std::string model = run->model + (run->limits.empty() ? "" : " †");
         if (met.negligible) {
-          m.rows.push_back({model, states[k].id, states[k].unit, "–", "–", "–", "–", "–", "–", "no response"});
+          m.rows.push_back({model, states[k].id, states[k].unit.print, "–", "–", "–", "–", "–", "–", "no response"});
           continue;
         }
-        m.rows.push_back({model, states[k].id, states[k].unit, g(met.peak / sc, 5), f(met.peak_time, 3),
+        m.rows.push_back({model, states[k].id, states[k].unit.print, g(met.peak / sc, 5), f(met.peak_time, 3),
                           g(met.final / sc, 5), met.reference ? g(*met.reference / sc, 5) : "none",
                           metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
                           met.settled ? f(*met.settling_time, 3) : "not settled"});
@@ -692,8 +646,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
 
 section findings_section(const dossier_input& in) {
   const auto& d = *in.d;
-  section s{"findings", "Findings", {}};
-  s.blocks.push_back(heading{1, "Findings"});
+  section s = titled_section("findings", "Findings");
   std::vector<std::string> warnings;
   for (const auto& x : *in.findings)
     s.blocks.push_back(note{(x.level == review::severity::warning ? "Warning: " : "Note: ") + x.message,
@@ -708,8 +661,7 @@ section findings_section(const dossier_input& in) {
       if (e.chosen)
         for (const auto& r : e.checks) {
           t.rows.push_back({e.id, r.rule,
-                            fmt::format("{} {} {} {}", short_number(r.actual / r.scale), r.at_least ? ">=" : "<=",
-                                        short_number(r.limit / r.scale), r.unit),
+                            value_vs_limit(r),
                             fmt::format("{:+.1f}", 100 * r.margin())});
           t.emphasised.push_back(r.margin() < 0.1);
         }
@@ -720,8 +672,7 @@ section findings_section(const dossier_input& in) {
 
 section appendix_section(const dossier_input& in) {
   const auto& d = *in.d;
-  section s{"appendix", "Appendix", {}};
-  s.blocks.push_back(heading{1, "Appendix"});
+  section s = titled_section("appendix", "Appendix");
   data_table t;
   t.title = "Catalogue rows used";
   t.columns = {{"id", "", align::left, 1.0}, {"file:line", "", align::left, 1.2}, {"source", "", align::left, 3.0}};
@@ -796,6 +747,66 @@ bool relief_in_view(const plot& p, double smallest_margin) {
     for (const double y : sr.y)
       if (std::isfinite(y)) peak = std::max(peak, std::abs(y));
   return peak >= 0.25 * smallest_margin;
+}
+
+section titled_section(std::string id, const std::string& title) {
+  section s{std::move(id), title, {}};
+  s.blocks.push_back(heading{1, title});
+  return s;
+}
+
+std::vector<component_description> component_descriptions(const design::design& d) {
+  std::vector<component_description> v;
+  if (d.cyl)
+    v.push_back({"cylinder", "Cylinder", d.cyl->id,
+                 {{"piston / rod diameter", f(d.cyl->D_p / mm, 1) + " / " + f(d.cyl->D_r / mm, 1) + " mm"},
+                  {"maximum stroke", f(d.cyl->stroke_max / mm, 0) + " mm"},
+                  {"pressure rating", f(d.cyl->p_max / bar, 0) + " bar"}},
+                 {{"necessary flow (eq. 2.11)", f(d.Q_req / lpm, 3) + " L/min"},
+                  {"load pressure (eq. 2.10)", f(d.p_load / bar, 3) + " bar"}}});
+  else {
+    const auto& m = *d.mot;
+    v.push_back({"motor", "Motor", m.id,
+                 {{"displacement", f(m.D_m / cm3_rev, 2) + " cm³/rev (" + e(m.D_m) + " m³/rad)"},
+                  {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + f(m.p_max / bar, 0) + " bar"},
+                  {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
+                  {"rotor inertia", g(m.J_m) + " kg·m²"}},
+                 {{"torque at the motor M + B·Ω (eq. 2.8)", f(d.shifted->M_m, 3) + " N·m"},
+                  {"necessary flow", f(d.Q_req / lpm, 3) + " L/min"},
+                  {"load pressure (eq. 2.13)", f(d.p_load / bar, 3) + " bar"}}});
+  }
+  const auto& p = d.pump;
+  v.push_back({"pump", "Pump", p.id,
+               {{"kind", to_string(p.control) + " " + to_string(p.type) +
+                             (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
+                {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
+                {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
+                {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)}},
+               {{"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}}});
+  const auto pipe = [&](const char* role, const char* title, const catalogue::pipe& x) {
+    v.push_back({role, title, x.id,
+                 {{"DN, inner / outer diameter",
+                   fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
+                  {"pressure rating", f(x.p_max / bar, 0) + " bar"}},
+                 {{"velocity at the pump flow", f(design::bore_velocity(d.Q_p, x.ID), 3) + " m/s"}}});
+  };
+  pipe("suction_pipe", "Suction pipe", d.suction);
+  pipe("delivery_pipe", "Delivery pipe", d.delivery);
+  pipe("return_pipe", "Return pipe", d.ret);
+  const auto valve = [&](const char* role, const char* title, const std::string& id, double ng, double p_max,
+                         double Q_max) {
+    v.push_back({role, title, id,
+                 {{"nominal size, rating",
+                   fmt::format("NG{}, {} bar, {} L/min", short_number(ng), f(p_max / bar, 0), f(Q_max / lpm, 0))}},
+                 {}});
+  };
+  if (d.dv) valve("directional_valve", "Directional valve", d.dv->id, d.dv->ng, d.dv->p_max, d.dv->Q_max);
+  valve("relief_valve", "Relief valve", d.rv.id, d.rv.ng, d.rv.p_max, d.rv.Q_max);
+  v.push_back({"filter", "Return filter", d.filter.id,
+               {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / um, 0))},
+                {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}},
+               {}});
+  return v;
 }
 
 document assemble(const dossier_input& in, const dossier_template& t) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <numbers>
 
 #include "core/strings.hpp"
@@ -32,6 +33,30 @@ std::string change(double a, double b) {
 }
 std::string change(const std::optional<double>& a, const std::optional<double>& b) {
   return a && b ? change(*a, *b) : "-";
+}
+
+/// Every key of the elements of `a`, then of `b`, each once, in the order first met: the rows of
+/// a table that sets two designs side by side. `keep` chooses the elements that count.
+template <class T, class Key, class Keep>
+std::vector<std::string> keys_of_both(const std::vector<T>& a, const std::vector<T>& b, Key key, Keep keep) {
+  std::vector<std::string> keys;
+  for (const auto* v : {&a, &b})
+    for (const auto& x : *v) {
+      const std::string& k = std::invoke(key, x);
+      if (keep(x) && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    }
+  return keys;
+}
+template <class T, class Key>
+std::vector<std::string> keys_of_both(const std::vector<T>& a, const std::vector<T>& b, Key key) {
+  return keys_of_both(a, b, key, [](const T&) { return true; });
+}
+
+/// The first element of `v` whose key is `k`, or null where that design has none.
+template <class T, class Key>
+const T* with_key(const std::vector<T>& v, const std::string& k, Key key) {
+  const auto it = std::find_if(v.begin(), v.end(), [&](const T& x) { return std::invoke(key, x) == k; });
+  return it == v.end() ? nullptr : &*it;
 }
 
 /// The two designs' names for headers: "A" and "B", with the case names in the title table.
@@ -72,8 +97,8 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
                t.total_coefficient / coef_bar, 0});
   v.push_back({"pump_pressure", "pump pressure (eq. 2.28)", "bar", t.pump_pressure / bar, 3});
   v.push_back({"relief_setting", "relief valve setting", "bar", t.relief_setting / bar, 3});
-  v.push_back({"hydraulic_power", "hydraulic power ΔP_p·Q_p (eq. 2.27)", "kW", t.hydraulic_power / 1e3, 4});
-  v.push_back({"shaft_power", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "kW", t.shaft_power / 1e3, 4});
+  v.push_back({"hydraulic_power", "hydraulic power ΔP_p·Q_p (eq. 2.27)", "kW", t.hydraulic_power / kW, 4});
+  v.push_back({"shaft_power", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "kW", t.shaft_power / kW, 4});
   if (in.dyn) {
     const auto& r = *in.dyn;
     for (const auto* m : {&r.uncompensated, &r.compensated}) {
@@ -126,8 +151,7 @@ section title_section(const dossier_input& a, const dossier_input& b, const doss
 }
 
 section requirements_section(const dossier_input& a, const dossier_input& b) {
-  section s{"requirements", "Task and requirements", {}};
-  s.blocks.push_back(heading{1, "Task and requirements"});
+  section s = titled_section("requirements", "Task and requirements");
   const auto diff = task_differences(*a.input, *b.input);
   if (diff.empty())
     s.blocks.push_back(
@@ -147,16 +171,11 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
   data_table tab;
   tab.columns = {
       {"field", "", align::left, 2.0}, {name_a, "", align::left, 1.6}, {name_b, "", align::left, 1.6}};
-  std::vector<std::string> fields;
-  for (const auto* c : {a.input, b.input})
-    for (const auto& gv : c->given)
-      if (std::find(fields.begin(), fields.end(), gv.field) == fields.end()) fields.push_back(gv.field);
   const auto written = [](const case_file& c, const std::string& field) -> std::string {
-    for (const auto& gv : c.given)
-      if (gv.field == field) return gv.written;
-    return "-";
+    const auto* gv = with_key(c.given, field, &given_value::field);
+    return gv ? gv->written : "-";
   };
-  for (const auto& field : fields) {
+  for (const auto& field : keys_of_both(a.input->given, b.input->given, &given_value::field)) {
     const std::string wa = written(*a.input, field), wb = written(*b.input, field);
     tab.rows.push_back({field, wa, wb});
     tab.emphasised.push_back(wa != wb);
@@ -165,70 +184,36 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
   return s;
 }
 
-/// One line describing a component for the side-by-side table.
-std::string pipe_text(const catalogue::pipe& x) {
-  return fmt::format("{}: DN{}, {} / {} mm, {} bar", x.id, short_number(x.dn), f(x.ID / mm, 1),
-                     f(x.OD / mm, 1), f(x.p_max / bar, 0));
-}
-
-std::vector<std::pair<std::string, std::string>> component_lines(const design::design& d) {
-  std::vector<std::pair<std::string, std::string>> v;
-  if (d.cyl)
-    v.push_back({"cylinder",
-                 fmt::format("{}: {} / {} mm, stroke {} mm, {} bar", d.cyl->id, f(d.cyl->D_p / mm, 1),
-                             f(d.cyl->D_r / mm, 1), f(d.cyl->stroke_max / mm, 0), f(d.cyl->p_max / bar, 0))});
-  if (d.mot)
-    v.push_back({"motor", fmt::format("{}: {} cm³/rev, {} rpm, {} bar, η_m {} η_v {}", d.mot->id,
-                                      f(d.mot->D_m / cm3_rev, 2), f(d.mot->n_max / rpm, 0),
-                                      f(d.mot->p_max / bar, 0), f(d.mot->eta_m, 2), f(d.mot->eta_v, 2))});
-  v.push_back(
-      {"pump", fmt::format("{}: {} {}, {} cm³/rev, {} rpm, {} bar", d.pump.id, to_string(d.pump.control),
-                           to_string(d.pump.type), f(d.pump.D_p / cm3_rev, 2), f(d.pump.n_max / rpm, 0),
-                           f(d.pump.p_max / bar, 0))});
-  v.push_back({"suction pipe", pipe_text(d.suction)});
-  v.push_back({"delivery pipe", pipe_text(d.delivery)});
-  v.push_back({"return pipe", pipe_text(d.ret)});
-  if (d.dv)
-    v.push_back(
-        {"directional valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.dv->id, short_number(d.dv->ng),
-                                          f(d.dv->p_max / bar, 0), f(d.dv->Q_max / lpm, 0))});
-  v.push_back({"relief valve", fmt::format("{}: NG{}, {} bar, {} L/min", d.rv.id, short_number(d.rv.ng),
-                                           f(d.rv.p_max / bar, 0), f(d.rv.Q_max / lpm, 0))});
-  v.push_back({"return filter", fmt::format("{}: {} L/min, {} µm", d.filter.id, f(d.filter.Q_max / lpm, 0),
-                                            f(d.filter.filtration / 1e-6, 0))});
-  return v;
-}
-
 section components_section(const dossier_input& a, const dossier_input& b) {
-  section s{"components", "Components and key figures", {}};
-  s.blocks.push_back(heading{1, "Components and key figures"});
+  section s = titled_section("components", "Components and key figures");
   s.blocks.push_back(
-      paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues; the "
-                "rows where the two designs chose different entries are in bold.",
+      paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues, described "
+                "as in each design's dossier; the rows where the two designs chose different entries are in bold.",
                 false, false});
   data_table tab;
   tab.title = "Selected components";
   tab.columns = {
-      {"role", "", align::left, 1.0}, {name_a, "", align::left, 2.4}, {name_b, "", align::left, 2.4}};
-  const auto la = component_lines(*a.d), lb = component_lines(*b.d);
-  // Every role either design has, in the order of the circuit (§3.2 steps 1–8).
-  std::vector<std::string> roles;
-  for (const char* role : {"cylinder", "motor", "pump", "suction pipe", "delivery pipe", "return pipe",
-                           "directional valve", "relief valve", "return filter"}) {
-    const auto has = [&](const auto& l) {
-      return std::any_of(l.begin(), l.end(), [&](const auto& e) { return e.first == role; });
-    };
-    if (has(la) || has(lb)) roles.push_back(role);
-  }
-  const auto find = [](const auto& l, const std::string& role) -> std::string {
-    for (const auto& [r, text] : l)
-      if (r == role) return text;
-    return "-";
-  };
-  for (const auto& role : roles) {
-    const std::string ta = find(la, role), tb = find(lb, role);
-    tab.rows.push_back({role, ta, tb});
-    tab.emphasised.push_back(ta.substr(0, ta.find(':')) != tb.substr(0, tb.find(':')));
+      {"component", "", align::left, 1.6}, {name_a, "", align::left, 2.1}, {name_b, "", align::left, 2.1}};
+  // Each role either design has, in the order of the circuit (§3.2 steps 1–8): a row of the two
+  // entries' ids, then the rows of their descriptions as the dossiers' tables give them.
+  const auto ca = component_descriptions(*a.d), cb = component_descriptions(*b.d);
+  using row = std::pair<std::string, std::string>;
+  for (const char* role : {"cylinder", "motor", "pump", "suction_pipe", "delivery_pipe", "return_pipe",
+                           "directional_valve", "relief_valve", "filter"}) {
+    const auto* xa = with_key(ca, role, &component_description::role);
+    const auto* xb = with_key(cb, role, &component_description::role);
+    if (!xa && !xb) continue;
+    tab.rows.push_back({(xa ? xa : xb)->title, xa ? xa->id : "-", xb ? xb->id : "-"});
+    tab.emphasised.push_back(!xa || !xb || xa->id != xb->id);
+    const std::vector<row> none;
+    const auto& ra = xa ? xa->ratings : none;
+    const auto& rb = xb ? xb->ratings : none;
+    for (const auto& label : keys_of_both(ra, rb, &row::first)) {
+      const auto* va = with_key(ra, label, &row::first);
+      const auto* vb = with_key(rb, label, &row::first);
+      tab.rows.push_back({label, va ? va->second : "-", vb ? vb->second : "-"});
+      tab.emphasised.push_back(false);
+    }
   }
   s.blocks.push_back(tab);
 
@@ -279,30 +264,20 @@ figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double heigh
 }
 
 section losses_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
-  section s{"losses", "Pressure losses", {}};
-  s.blocks.push_back(heading{1, "Pressure losses"});
+  section s = titled_section("losses", "Pressure losses");
   s.blocks.push_back(
       paragraph{fmt::format("Per line and component of each design (§2.3.5–2.3.8, §3.4), at ν = {} cSt "
                             "(A) and {} cSt (B). Items are matched by name; \"-\" marks an item one "
                             "design does not have.",
-                            short_number(a.losses->nu / 1e-6), short_number(b.losses->nu / 1e-6)),
+                            short_number(a.losses->nu / cSt), short_number(b.losses->nu / cSt)),
                 false, false});
   data_table tab;
   tab.columns = {{"item", "", align::left, 2.0},       {"Q A", "L/min", align::decimal, 0.9},
                  {"Δp A", "bar", align::decimal, 0.9}, {"Q B", "L/min", align::decimal, 0.9},
                  {"Δp B", "bar", align::decimal, 0.9}, {"Δp B − A", "bar", align::decimal, 0.9}};
-  std::vector<std::string> labels;
-  for (const auto* t : {a.losses, b.losses})
-    for (const auto& it : t->items)
-      if (std::find(labels.begin(), labels.end(), it.label) == labels.end()) labels.push_back(it.label);
-  const auto item = [](const losses::loss_table& t, const std::string& label) -> const losses::loss_item* {
-    for (const auto& it : t.items)
-      if (it.label == label) return &it;
-    return nullptr;
-  };
-  for (const auto& label : labels) {
-    const auto* ia = item(*a.losses, label);
-    const auto* ib = item(*b.losses, label);
+  for (const auto& label : keys_of_both(a.losses->items, b.losses->items, &losses::loss_item::label)) {
+    const auto* ia = with_key(a.losses->items, label, &losses::loss_item::label);
+    const auto* ib = with_key(b.losses->items, label, &losses::loss_item::label);
     tab.rows.push_back({label, ia ? f(ia->Q / lpm, 3) : "-", ia ? f(ia->dp / bar, 5) : "-",
                         ib ? f(ib->Q / lpm, 3) : "-", ib ? f(ib->dp / bar, 5) : "-",
                         ia && ib ? fmt::format("{:+.5f}", (ib->dp - ia->dp) / bar) : "-"});
@@ -318,8 +293,7 @@ section losses_section(const dossier_input& a, const dossier_input& b, const dos
 }
 
 section dynamics_section(const dossier_input& a, const dossier_input& b) {
-  section s{"dynamics", "Dynamic models", {}};
-  s.blocks.push_back(heading{1, "Dynamic models"});
+  section s = titled_section("dynamics", "Dynamic models");
   s.blocks.push_back(
       paragraph{"The parameters of both linear models (§4.1, Table 5.1 layout) and their poles. As in "
                 "§5.2, each design is linearised at its own operating point for the same load speed.",
@@ -331,19 +305,9 @@ section dynamics_section(const dossier_input& a, const dossier_input& b) {
   t.columns = {{"symbol", "", align::left, 0.6}, {"parameter", "", align::left, 2.4},
                {"unit", "", align::left, 0.9},   {name_a, "", align::right, 1.0},
                {name_b, "", align::right, 1.0},  {"B/A − 1", "%", align::decimal, 0.8}};
-  std::vector<std::string> keys;
-  for (const auto* r : {&ra, &rb})
-    for (const auto& row : r->setup.table)
-      if (std::find(keys.begin(), keys.end(), row.key) == keys.end()) keys.push_back(row.key);
-  const auto row_of = [](const dynamics::dynamics_result& r,
-                         const std::string& key) -> const dynamics::parameter_row* {
-    for (const auto& row : r.setup.table)
-      if (row.key == key) return &row;
-    return nullptr;
-  };
-  for (const auto& key : keys) {
-    const auto* pa = row_of(ra, key);
-    const auto* pb = row_of(rb, key);
+  for (const auto& key : keys_of_both(ra.setup.table, rb.setup.table, &dynamics::parameter_row::key)) {
+    const auto* pa = with_key(ra.setup.table, key, &dynamics::parameter_row::key);
+    const auto* pb = with_key(rb.setup.table, key, &dynamics::parameter_row::key);
     const auto* any = pa ? pa : pb;
     t.rows.push_back({any->symbol, any->label, any->unit, pa ? g(pa->si, 5) : "-", pb ? g(pb->si, 5) : "-",
                       pa && pb ? change(pa->si, pb->si) : "-"});
@@ -391,12 +355,11 @@ constexpr state_view states[3] = {{"load speed", "load speed deviation", "rad/s"
 
 /// The display scale of state k for a case: divide the SI deviation by it.
 double scale_of(int k, const case_file& c) {
-  return k == 0 ? gear_ratio(c) : k == 1 ? bar : lpm;
+  return k == 0 ? gear_ratio(c) : k == 1 ? bar.scale : lpm.scale;
 }
 
 section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
-  section s{"frequency", "Frequency response", {}};
-  s.blocks.push_back(heading{1, "Frequency response"});
+  section s = titled_section("frequency", "Frequency response");
   const double Na = gear_ratio(*a.input), Nb = gear_ratio(*b.input);
   s.blocks.push_back(paragraph{fmt::format("The Bode responses of both designs and both models in the same axes (each computed "
                                            "exactly from its A, B and C): design A in blue, B in orange; compensated solid, "
@@ -431,8 +394,7 @@ section frequency_section(const dossier_input& a, const dossier_input& b, const 
 }
 
 section transients_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
-  section s{"transients", "Transients", {}};
-  s.blocks.push_back(heading{1, "Transients"});
+  section s = titled_section("transients", "Transients");
   s.blocks.push_back(
       paragraph{"Deviations from each design's operating point after the same step, both designs and both "
                 "models in the same axes (cf. thesis Fig. 5.2–5.18): design A in blue, B in orange; "
@@ -524,8 +486,7 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
 }
 
 section findings_section(const dossier_input& a, const dossier_input& b) {
-  section s{"findings", "Findings", {}};
-  s.blocks.push_back(heading{1, "Findings"});
+  section s = titled_section("findings", "Findings");
   s.blocks.push_back(paragraph{
       "Each design's own review (§2.3 rules, catalogue margins), then the dynamic findings.", false, false});
   // The figures an engineer weighs first, with the design that has the lower value: facts, not a
@@ -581,8 +542,7 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
 }
 
 section appendix_section(const dossier_input& a, const dossier_input& b) {
-  section s{"appendix", "Appendix", {}};
-  s.blocks.push_back(heading{1, "Appendix"});
+  section s = titled_section("appendix", "Appendix");
   for (const auto* in : {&a, &b}) {
     s.blocks.push_back(heading{
         2, fmt::format("{}: the case file as given: {}", in == &a ? "A" : "B", file_name(*in->input))});
@@ -596,13 +556,12 @@ section appendix_section(const dossier_input& a, const dossier_input& b) {
 std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input& b) {
   const auto fa = figures_of(a), fb = figures_of(b);
   std::vector<key_figure> out;
-  const auto add = [&](const figure_of& x) {
-    for (const auto& k : out)
-      if (k.key == x.key) return;
-    out.push_back({x.key, x.label, x.unit, std::nullopt, std::nullopt, x.decimals});
-  };
-  for (const auto& x : fa) add(x);
-  for (const auto& x : fb) add(x);
+  for (const auto& key : keys_of_both(fa, fb, &figure_of::key)) {
+    const auto* xa = with_key(fa, key, &figure_of::key);
+    const auto* xb = with_key(fb, key, &figure_of::key);
+    const figure_of& x = xa ? *xa : *xb;
+    out.push_back({x.key, x.label, x.unit, xa ? xa->value : std::nullopt, xb ? xb->value : std::nullopt, x.decimals});
+  }
   // One order whatever the kinds of A and B: the actuator's figures first.
   static const char* const order[] = {"motor_displacement", "motor_speed",     "gear_ratio",
                                       "motor_torque",       "piston_diameter", "rod_diameter"};
@@ -612,12 +571,6 @@ std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input&
   };
   std::stable_sort(out.begin(), out.end(),
                    [&](const key_figure& x, const key_figure& y) { return rank(x.key) < rank(y.key); });
-  for (auto& k : out) {
-    for (const auto& x : fa)
-      if (x.key == k.key) k.a = x.value;
-    for (const auto& x : fb)
-      if (x.key == k.key) k.b = x.value;
-  }
   return out;
 }
 
@@ -630,19 +583,11 @@ std::vector<std::string> task_differences(const case_file& a, const case_file& b
   const auto is_task = [](const std::string& field) {
     return field.starts_with("load.") || field == "dynamics.operating_speed";
   };
-  const auto given = [](const case_file& c, const std::string& field) -> const given_value* {
-    for (const auto& gv : c.given)
-      if (gv.field == field) return &gv;
-    return nullptr;
-  };
-  std::vector<std::string> fields;
-  for (const auto* c : {&a, &b})
-    for (const auto& gv : c->given)
-      if (is_task(gv.field) && std::find(fields.begin(), fields.end(), gv.field) == fields.end())
-        fields.push_back(gv.field);
-  for (const auto& field : fields) {
-    const auto* ga = given(a, field);
-    const auto* gb = given(b, field);
+  const auto task_fields =
+      keys_of_both(a.given, b.given, &given_value::field, [&](const given_value& gv) { return is_task(gv.field); });
+  for (const auto& field : task_fields) {
+    const auto* ga = with_key(a.given, field, &given_value::field);
+    const auto* gb = with_key(b.given, field, &given_value::field);
     // The same requirement however it is written: "210 rpm" equals "21.99 rad/s" in SI. Words
     // (a motor type) have no SI unit and compare as written.
     bool same = ga && gb;
