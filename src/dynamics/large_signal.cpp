@@ -240,7 +240,7 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   namespace odeint = boost::numeric::odeint;
   const operating_state op = operating(p, e, compensated);
   const double q_ref = std::max({p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
-  const double P_ref = std::max({p.P_set, op.g_A, 1e5});
+  const double P_ref = std::max({p.P_set, op.g_A, p.p_atm});  // at least the ambient pressure
   const double duration = T * static_cast<double>(steps);
   const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1),
                  P_ref * q_ref * std::max(duration, 1e-3)};

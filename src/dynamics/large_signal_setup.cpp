@@ -5,6 +5,7 @@
 
 #include "dynamics/large_signal.hpp"
 #include "dynamics/parameters.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::dynamics::large_signal {
 
@@ -32,9 +33,10 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
   p.P_set = s.relief_setting;
   p.relief_override = 0.1 * s.relief_setting;
   p.relief_flow = s.Q_pump_max;
-  p.p_charge = 20e5;
-  p.check_cracking = 0.5e5;
-  p.check_conductance = s.Q_pump_max / 1e5;
+  using units::display::bar;
+  p.p_charge = 20 * bar;
+  p.check_cracking = 0.5 * bar;
+  p.check_conductance = s.Q_pump_max / (1 * bar);
   p.omega_smooth = 0.01 * std::abs(s.op.Omega_0);
   return p;
 }

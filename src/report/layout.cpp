@@ -785,12 +785,12 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
         if (!P.at_top()) P.new_page(sec.id);
       } else if (std::holds_alternative<contents>(b)) {
         const double lh = m.line_height_mm(s.body);
-        const std::size_t n = d.sections.size() - 1;
-        P.need(lh * static_cast<double>(n + 1), sec.id);
+        const std::size_t entries = d.sections.size() - 1;
+        P.need(lh * static_cast<double>(entries + 1), sec.id);
         P.text(P.left(), P.y(), P.width(), "Contents", s.h2);
         P.advance(m.line_height_mm(s.h2));
         slots.push_back({static_cast<int>(out.pages.size()), P.y()});
-        P.advance(lh * static_cast<double>(n));
+        P.advance(lh * static_cast<double>(entries));
       }
     };
     // A short trailing block — a note or a small paragraph after a table, a figure or a
