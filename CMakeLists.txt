@@ -86,7 +86,7 @@ add_library(hstcad_catalogue src/catalogue/kinds.cpp src/catalogue/csv.cpp src/c
 add_library(hstcad::catalogue ALIAS hstcad_catalogue)
 target_link_libraries(hstcad_catalogue PUBLIC hstcad::units)
 
-add_library(hstcad_casefile src/casefile/case_file.cpp)
+add_library(hstcad_casefile src/casefile/case_file.cpp src/casefile/explore.cpp)
 add_library(hstcad::casefile ALIAS hstcad_casefile)
 target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue PRIVATE hstcad::toml)
 
@@ -114,7 +114,7 @@ add_library(hstcad::review ALIAS hstcad_review)
 target_link_libraries(hstcad_review PUBLIC hstcad::losses hstcad::dynamics)
 
 add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
-  src/report/assemble.cpp src/report/compare.cpp)
+  src/report/assemble.cpp src/report/compare.cpp src/report/explore.cpp)
 add_library(hstcad::report ALIAS hstcad_report)
 target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::dynamics PRIVATE hstcad::toml)
 
@@ -123,7 +123,7 @@ add_library(hstcad::render ALIAS hstcad_render)
 target_link_libraries(hstcad_render PUBLIC hstcad::report PRIVATE PkgConfig::CAIRO)
 
 add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp
-  src/app/catalogue_cmd.cpp src/app/batch.cpp src/app/compare_cmd.cpp src/app/init_cmd.cpp)
+  src/app/catalogue_cmd.cpp src/app/batch.cpp src/app/compare_cmd.cpp src/app/init_cmd.cpp src/app/explore.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
 target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hstcad_app PUBLIC

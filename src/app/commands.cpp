@@ -44,8 +44,6 @@ std::string json_text(const nlohmann::ordered_json& j) {
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-namespace {
-
 /// The dossier's date, reproducibly: the case's, the template's, SOURCE_DATE_EPOCH, the clock
 /// only when asked, else "undated".
 std::string dossier_date(const case_file& c, const report::dossier_template& t, bool today) {
@@ -67,23 +65,28 @@ std::string dossier_date(const case_file& c, const report::dossier_template& t, 
   return fmt::format("{:04d}-{:02d}-{:02d}", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday);
 }
 
-}  // namespace
+report::dossier_template template_for(const case_file& c, const dossier_options& o) {
+  check_utf8_path("--template", o.template_path);
+  report::dossier_template tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
+  if (o.png_dpi) tpl.png_dpi = *o.png_dpi;
+  // The case's title block over the template's.
+  for (const auto& [from, to] : {std::pair{&c.project, &tpl.title.project}, std::pair{&c.designer, &tpl.title.designer},
+                                 std::pair{&c.checker, &tpl.title.checker}, std::pair{&c.revision, &tpl.title.revision}})
+    if (!from->empty()) *to = *from;
+  return tpl;
+}
 
-dossier_case compute_case(const dossier_options& o) {
+dossier_case compute_case(const dossier_options& o) { return complete_case(compute_design(o), o); }
+
+dossier_case complete_case(design_run r, const dossier_options& o) {
   dossier_case k;
-  k.r = compute_design(o);
+  k.r = std::move(r);
   const auto& c = k.r.input;
   if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
     k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
     for (auto& f : review::review_dynamics(*k.dyn)) k.r.findings.push_back(std::move(f));
   }
-  check_utf8_path("--template", o.template_path);
-  k.tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
-  if (o.png_dpi) k.tpl.png_dpi = *o.png_dpi;
-  // The case's title block over the template's.
-  for (const auto& [from, to] : {std::pair{&c.project, &k.tpl.title.project}, std::pair{&c.designer, &k.tpl.title.designer},
-                                 std::pair{&c.checker, &k.tpl.title.checker}, std::pair{&c.revision, &k.tpl.title.revision}})
-    if (!from->empty()) *to = *from;
+  k.tpl = template_for(c, o);
   k.date = dossier_date(c, k.tpl, o.date_today);
   k.case_sha256 = sha256_hex(c.text);
   for (const auto& f : k.r.lib.files) k.catalogue_sha256.emplace_back(f, sha256_file(f));
@@ -175,8 +178,9 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
   return lo.pages.size();
 }
 
-dossier_files compute_dossier(const dossier_options& o) {
-  const dossier_case k = compute_case(o);
+dossier_files compute_dossier(const dossier_options& o) { return dossier_of(compute_case(o), o.render_threads); }
+
+dossier_files dossier_of(const dossier_case& k, unsigned render_threads) {
   const report::document doc = report::assemble(input_of(k), k.tpl);
   dossier_files out;
   out.case_name = k.r.input.name;
@@ -186,7 +190,7 @@ dossier_files compute_dossier(const dossier_options& o) {
     out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
     out.files.emplace_back("frequency_response.csv", frequency_response_csv(*k.dyn));
   }
-  out.pages = render_document(doc, k.tpl, o.render_threads, out.files);
+  out.pages = render_document(doc, k.tpl, render_threads, out.files);
   return out;
 }
 
@@ -225,10 +229,15 @@ design_run compute_design(const design_options& o) {
   check_utf8_path("case file", o.case_path);
   check_utf8_path("--catalogues", o.catalogues);
   check_case_name(o.case_path);
+  case_file c = read_case(o.case_path);
+  if (o.sweep) c.sweep = parse_viscosity_sweep(*o.sweep, {"command line", 0, 0}, "--viscosity-sweep");
+  return design_case(std::move(c), catalogue::load_library(o.catalogues));
+}
+
+design_run design_case(case_file c, catalogue::library lib) {
   design_run r;
-  r.input = read_case(o.case_path);
-  if (o.sweep) r.input.sweep = parse_viscosity_sweep(*o.sweep, {"command line", 0, 0}, "--viscosity-sweep");
-  r.lib = catalogue::load_library(o.catalogues);
+  r.input = std::move(c);
+  r.lib = std::move(lib);
   r.d = design::select(r.input, r.lib);
   r.losses = losses::tabulate(r.input, r.d, r.input.oil.nu);
   if (r.input.sweep) r.sweep = losses::sweep(r.input, r.d, *r.input.sweep);

@@ -77,6 +77,10 @@ struct dossier_case {
 
 dossier_case compute_case(const dossier_options& o);
 
+/// The rest of compute_case for a case already designed (an exploration's alternative): its
+/// dynamics, the template of `o`, the date and the fingerprints.
+dossier_case complete_case(design_run r, const dossier_options& o);
+
 /// The assembly's view of a computed case; points into `k`, which must outlive it.
 report::dossier_input input_of(const dossier_case& k);
 
@@ -92,11 +96,21 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
 /// Design, dynamics (when the case has them), assembly, layout and rendering; nothing written.
 dossier_files compute_dossier(const dossier_options& o);
 
+/// Assembly and rendering of a computed case (on `render_threads`, 0: every core).
+dossier_files dossier_of(const dossier_case& k, unsigned render_threads);
+
 /// Replaces OUT/<d.case_name>/ by the files of `d` as a whole and says so on `out`.
 void write_dossier(const std::string& out_root, const dossier_files& d, std::ostream& out);
 
 /// `hstcad dossier`: computes and replaces out/<case>/ as a whole.
 void run_dossier(const dossier_options& o, std::ostream& out);
+
+/// The dossier's date, reproducibly: the case's, the template's, SOURCE_DATE_EPOCH, the clock only
+/// when `today`, else "undated".
+std::string dossier_date(const case_file& c, const report::dossier_template& t, bool today);
+
+/// The template of `o` (--template over the default, --png-dpi) with the case's title block.
+report::dossier_template template_for(const case_file& c, const dossier_options& o);
 
 /// The default template directory: $HSTCAD_TEMPLATES, else the source tree's templates/.
 std::string default_templates();
@@ -119,6 +133,9 @@ std::string json_text(const nlohmann::ordered_json& j);
 
 /// Reads, selects and tabulates; no output is written.
 design_run compute_design(const design_options& o);
+
+/// Selects, tabulates (and sweeps, when the case asks) and reviews a case already read.
+design_run design_case(case_file c, catalogue::library lib);
 
 /// `hstcad design`: compute, print the summary to `out`, write results.json and losses.csv.
 void run_design(const design_options& o, std::ostream& out);

@@ -25,6 +25,7 @@
 #include "app/batch.hpp"
 #include "app/catalogue_cmd.hpp"
 #include "app/compare_cmd.hpp"
+#include "app/explore.hpp"
 #include "app/init_cmd.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -214,6 +215,27 @@ command add_compare(CLI::App& app) {
           }};
 }
 
+/// `hstcad explore CASE`: every combination of the case's [explore] lists designed, simulated and ranked.
+command add_explore(CLI::App& app) {
+  auto eopt = std::make_shared<hstcad::app::explore_options>();
+  auto* explore = app.add_subcommand(
+      "explore", "design, simulate and rank every alternative of a case's [explore] table (the Pareto front)");
+  explore->add_option("case", eopt->dossier.case_path, "case file (TOML) with an [explore] table")->required();
+  explore->add_option("--out", eopt->dossier.out, "output root; the exploration goes to OUT/<case>-explore/")
+      ->capture_default_str();
+  add_rendering_options(explore, eopt->dossier);
+  explore->add_option("-j,--jobs", eopt->jobs, "alternatives in parallel (default: the cores)")->check(CLI::Range(1u, 256u));
+  explore->add_option("--dossiers", eopt->dossiers, "also write the dossier of the top N into OUT/<case>-explore/<alt>/")
+      ->check(CLI::Range(0u, hstcad::app::max_explore_dossiers));
+  explore->add_flag("--date-today", eopt->dossier.date_today,
+                    "date the dossiers by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
+  explore->footer(exit_codes_help);
+  return {explore, [eopt] {
+            hstcad::app::run_explore(*eopt, std::cout);
+            return 0;
+          }};
+}
+
 /// `hstcad init cylinder|hst [FILE]`: a commented case file to start from.
 command add_init(CLI::App& app) {
   auto iopt = std::make_shared<hstcad::app::init_options>();
@@ -283,7 +305,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // In the order --help lists them.
   const std::vector<command> commands{add_design(app),  add_dossier(app), add_simulate(app), add_batch(app),
-                                      add_compare(app), add_init(app),    add_catalogue(app)};
+                                      add_compare(app), add_explore(app), add_init(app),
+                                      add_catalogue(app)};
 
   try {
     app.parse(argc, argv);

@@ -302,15 +302,16 @@ folder_id write_staged(int rootfd, const std::string& staging, const std::filesy
   } close_subdirs{subdirs};
   for (const auto& f : files) {
     const std::string shown = (target / f.name).string();
-    const auto slash = f.name.find('/');
+    // Each level of "a01/figures/x.svg" is made once, relative to the level above it.
     int dirfd = stage.fd;
     std::string leaf = f.name;
-    if (slash != std::string::npos) {
-      const std::string sub = f.name.substr(0, slash);
-      leaf = f.name.substr(slash + 1);
+    for (std::size_t slash; (slash = leaf.find('/')) != std::string::npos;) {
+      const std::string sub = f.name.substr(0, f.name.size() - leaf.size() + slash);
       auto it = subdirs.find(sub);
-      if (it == subdirs.end()) it = subdirs.emplace(sub, open_folder_at(stage.fd, sub, (target / sub).string())).first;
+      if (it == subdirs.end())
+        it = subdirs.emplace(sub, open_folder_at(dirfd, leaf.substr(0, slash), (target / sub).string())).first;
       dirfd = it->second;
+      leaf = leaf.substr(slash + 1);
     }
     // The staging folder is new and only its owner may write in it; O_NOFOLLOW all the same.
     fd_holder out(::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644));

@@ -29,7 +29,7 @@ struct output_file {
 void write_atomically(const std::string& root, const std::string& name, const std::vector<output_file>& files);
 
 /// Replaces the folder `root`/`name` as a whole by one holding exactly `files` (names may contain
-/// one level of subdirectory, "figures/x.svg"): everything is written into a new staging folder
+/// subdirectories, "figures/x.svg", "a01/figures/x.svg"): everything is written into a new staging folder
 /// beside it, which is then exchanged with it in one step (renameat2 RENAME_EXCHANGE) and the old
 /// contents removed. Whatever was at `root`/`name` (a folder, a symbolic link) is replaced, never
 /// followed; a regular file there is refused. When another run creates the folder at the same

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "casefile/readers.hpp"
 #include "toml/reader.hpp"
 #include "core/strings.hpp"
 #include "units/units.hpp"
@@ -132,15 +133,8 @@ void read_motor(reader& load, reader& actuator, reader& top, case_file& c, probl
     load.forbid(key, "a motor load has torque, speed, inertia, viscous_friction and dry_friction; this key is for a cylinder");
   if (const auto* rt = top.table("reductor", false)) {
     reader r(*rt, "reductor", c, p);
-    reductor red;
-    auto N = r.number("ratio", positive_up_to(1000));
-    auto J1 = r.quantity("inertia_load_side", dim::inertia, closed(0, 1e6, "kg*m2"));
-    auto J2 = r.quantity("inertia_motor_side", dim::inertia, closed(0, 1e6, "kg*m2"));
-    auto Br = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
-    auto Mfr = r.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
+    rl.red = casefile_detail::read_reductor_keys(r).value_or(reductor{});
     r.finish();
-    if (N && J1 && J2 && Br && Mfr) red = {*N, *J1, *J2, *Br, *Mfr};
-    rl.red = red;
   }
   if (M && n && J && B && Mf) {
     rl.M_l = *M;
@@ -311,6 +305,20 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
 
 }  // namespace
 
+namespace casefile_detail {
+
+std::optional<reductor> read_reductor_keys(reader& r) {
+  auto N = r.number("ratio", positive_up_to(1000));
+  auto J1 = r.quantity("inertia_load_side", dim::inertia, closed(0, 1e6, "kg*m2"));
+  auto J2 = r.quantity("inertia_motor_side", dim::inertia, closed(0, 1e6, "kg*m2"));
+  auto Br = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
+  auto Mfr = r.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
+  if (N && J1 && J2 && Br && Mfr) return reductor{*N, *J1, *J2, *Br, *Mfr};
+  return std::nullopt;
+}
+
+}  // namespace casefile_detail
+
 std::string to_string(air_process a) { return a == air_process::isothermal ? "isothermal" : "adiabatic"; }
 
 viscosity_sweep parse_viscosity_sweep(const std::string& text, const location& where,
@@ -447,6 +455,8 @@ case_file parse_case(const std::string& text, const std::string& path) {
   read_dynamics(top, c, p);
   if (c.dynamics.present && c.actuator == actuator_kind::cylinder)
     p.add(c.dynamics.where, "dynamics", "", "the dynamic model is of an HST with a motor (ch. IV); a cylinder case has none");
+
+  casefile_detail::read_explore(top, c, p);
 
   if (const auto* t = top.table("rules", false)) {
     reader r(*t, "rules", c, p);

@@ -148,6 +148,37 @@ struct dynamics_request {
   std::vector<scenario_request> scenarios;  ///< empty: the default scenarios
 };
 
+/// A pump an exploration tries: a type and, for an axial piston pump, its construction.
+struct pump_option {
+  pump_type type = pump_type::axial_piston;
+  pump_construction construction = pump_construction::none;
+};
+
+/// The most alternatives an [explore] table may span: 10 000. Each costs a design and, for an HST
+/// with [dynamics], the step runs of both models; more is refused before any work starts.
+inline constexpr std::size_t max_alternatives = 10000;
+
+/// The [explore] table: what an exploration may vary, each a list (docs/case-format.md). An empty
+/// list keeps the case's own choice. Everything else is the case as written.
+struct explore_request {
+  bool present = false;
+  location where;
+  std::vector<motor_type> motor_types;
+  std::vector<std::optional<reductor>> drives;  ///< nullopt: a straight drive (no reductor)
+  std::vector<pump_option> pumps;
+  std::vector<double> system_pressures;  ///< [Pa]
+  std::vector<std::string> criteria;     ///< keys of words_explore_criterion(); empty: the default
+  /// The number of combinations, each empty list counting as one.
+  std::size_t alternatives() const;
+};
+
+/// The criterion keys an [explore] table may name, in the order documented in docs/explore.md.
+std::vector<std::string> words_explore_criterion();
+
+/// The criteria ranked when [explore] names none: shaft power, installed displacement,
+/// uncompensated damping ratio and worst compensated overshoot (issue 12).
+std::vector<std::string> default_explore_criteria();
+
 struct case_file {
   std::string path;       ///< the file as given on the command line
   std::string name;       ///< case name: the file stem, e.g. "ex1-cylinder"
@@ -168,6 +199,7 @@ struct case_file {
   design_rules rules;
   std::optional<viscosity_sweep> sweep;
   dynamics_request dynamics;
+  explore_request explore;         ///< [explore]; present only in a case for `hstcad explore`
   std::vector<given_value> given;  ///< every value read, in file order
   std::string text;                ///< the file as read, for the dossier's appendix
 };

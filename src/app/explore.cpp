@@ -1,0 +1,371 @@
+#include "app/explore.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <ostream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/output.hpp"
+#include "core/sha256.hpp"
+#include "core/strings.hpp"
+#include "dynamics/frequency.hpp"
+
+namespace hstcad::app {
+
+namespace {
+
+/// Sets the given value `field` (replacing it where the case wrote it, else appended).
+void set_given(case_file& c, const std::string& field, std::string written, double si, std::string unit) {
+  for (auto& g : c.given)
+    if (g.field == field) {
+      g = {field, std::move(written), si, std::move(unit)};
+      return;
+    }
+  c.given.push_back({field, std::move(written), si, std::move(unit)});
+}
+
+void drop_given(case_file& c, const std::string& prefix) {
+  std::erase_if(c.given, [&](const given_value& g) { return g.field.rfind(prefix, 0) == 0; });
+}
+
+std::string id_of(std::size_t index, std::size_t count) {
+  const int width = std::max(2, static_cast<int>(std::to_string(count).size()));
+  return fmt::format("a{:0{}d}", index + 1, width);
+}
+
+/// The largest relief energy (eq. 4.40) of the current steps (Δm = 0) on `model`; none without such a run [J].
+std::optional<double> relief_energy(const dynamics::dynamics_result& r, const std::string& model) {
+  std::optional<double> e;
+  for (const auto& run : r.runs)
+    if (run.model == model && run.dm == 0 && run.du != 0) e = std::max(e.value_or(0.0), run.tr.relief_energy);
+  return e;
+}
+
+/// The power the load takes at full speed: (M_l + M_fl + B_l·Ω_l)·Ω_l (eq. 2.8 on the load's
+/// side of a reductor), or for a cylinder the design force times the velocity, F·k·v [W].
+double load_power(const case_file& c) {
+  if (c.rot) return (c.rot->M_l + c.rot->M_fl + c.rot->B_l * c.rot->Omega_l) * c.rot->Omega_l;
+  if (c.cyl) return c.cyl->F * c.cyl->friction_factor * c.cyl->v;
+  return 0;
+}
+
+std::string num(const std::optional<double>& v) { return v && std::isfinite(*v) ? fmt::format("{}", *v) : ""; }
+
+nlohmann::ordered_json json_num(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+std::vector<case_file> alternative_cases(const case_file& c) {
+  const auto& X = c.explore;
+  std::vector<std::optional<motor_type>> motors;
+  for (auto m : X.motor_types) motors.push_back(m);
+  if (motors.empty()) motors.push_back(c.rot ? std::optional(c.rot->type) : std::nullopt);
+  std::vector<std::optional<reductor>> drives = X.drives;
+  if (drives.empty()) drives.push_back(c.rot ? c.rot->red : std::nullopt);
+  std::vector<pump_option> pumps = X.pumps;
+  if (pumps.empty()) pumps.push_back({c.pump.type, c.pump.construction});
+  std::vector<double> pressures = X.system_pressures;
+  if (pressures.empty()) pressures.push_back(c.p_s);
+  const std::size_t count = motors.size() * drives.size() * pumps.size() * pressures.size();
+  std::vector<case_file> out;
+  out.reserve(count);
+  for (const auto& m : motors)
+    for (const auto& red : drives)
+      for (const auto& pu : pumps)
+        for (const double p_s : pressures) {
+          case_file a = c;
+          a.explore = {};
+          a.name = c.name + "-" + id_of(out.size(), count);
+          if (a.rot) {
+            a.rot->type = *m;
+            set_given(a, "actuator.type", to_string(*m), 0, "");
+            a.rot->red = red;
+            drop_given(a, "reductor.");
+            if (red) {
+              set_given(a, "reductor.ratio", short_number(red->N), red->N, "-");
+              set_given(a, "reductor.inertia_load_side", short_number(red->J_r1) + " kg*m2", red->J_r1, "kg*m2");
+              set_given(a, "reductor.inertia_motor_side", short_number(red->J_r2) + " kg*m2", red->J_r2, "kg*m2");
+              set_given(a, "reductor.viscous_friction", short_number(red->B_r) + " N*m*s/rad", red->B_r, "N*m*s/rad");
+              set_given(a, "reductor.dry_friction", short_number(red->M_fr) + " N*m", red->M_fr, "N*m");
+            }
+          }
+          a.pump.type = pu.type;
+          a.pump.construction = pu.construction;
+          set_given(a, "pump.type", to_string(pu.type), 0, "");
+          if (pu.construction == pump_construction::none) drop_given(a, "pump.construction");
+          else set_given(a, "pump.construction", to_string(pu.construction), 0, "");
+          a.p_s = p_s;
+          set_given(a, "case.system_pressure", short_number(p_s / 1e5) + " bar", p_s, "Pa");
+          out.push_back(std::move(a));
+        }
+  return out;
+}
+
+report::alternative evaluate(const case_file& c, const catalogue::library& lib, std::size_t index, std::size_t count) {
+  report::alternative a;
+  a.index = index;
+  a.id = id_of(index, count);
+  if (c.rot) {
+    a.motor_type = to_string(c.rot->type);
+    a.direct = !c.rot->red;
+    a.N = c.rot->red ? c.rot->red->N : 1.0;
+  }
+  a.pump_type = to_string(c.pump.type);
+  if (c.pump.construction != pump_construction::none) a.pump_construction = to_string(c.pump.construction);
+  a.p_s = c.p_s;
+  const auto& defs = report::explore_criteria();
+  a.values.assign(defs.size(), std::nullopt);
+  const auto set = [&](const char* key, std::optional<double> v) { a.values[report::criterion_index(key)] = v; };
+  const report::alternative base = a;
+  try {
+    const design::design d = design::select(c, lib);
+    const losses::loss_table t = losses::tabulate(c, d, c.oil.nu);
+    a.feasible = true;
+    a.pump_id = d.pump.id;
+    a.D_p = d.pump.D_p;
+    if (d.mot) {
+      a.motor_id = d.mot->id;
+      a.D_m = d.mot->D_m;
+    } else if (d.cyl) {
+      a.motor_id = d.cyl->id;
+    }
+    set("shaft_power", t.shaft_power);
+    if (t.shaft_power > 0) set("overall_efficiency", load_power(c) / t.shaft_power);
+    set("installed_displacement", a.D_p + a.D_m);
+    // The tightest rule of the actuator and the pump, the components an exploration varies: the
+    // pipes, valves and filter come in discrete sizes whose rules are often met exactly (NG6 for
+    // DN15/2.5, eq. 2.21), which would make the margin 0 for every alternative.
+    std::optional<double> margin;
+    for (const auto& fam : d.candidates)
+      for (const auto& e : fam.entries)
+        if (e.chosen && (fam.role == "motor" || fam.role == "cylinder" || fam.role == "pump"))
+          for (const auto& r : e.checks)
+            if (!margin || r.margin() < *margin) {
+              margin = r.margin();
+              a.tightest_rule = fam.role + " " + e.id + ": " + r.rule;
+            }
+    set("rule_margin", margin);
+    if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
+      const auto r = dynamics::run_dynamics(c, d, t);
+      // A model without a complex pair is not oscillatory: ζ ≥ 1, counted as 1 (pair_damping).
+      set("damping_uncompensated", r.uncompensated.zeta.value_or(1.0));
+      set("damping_compensated", r.compensated.zeta.value_or(1.0));
+      set("overshoot_uncompensated", r.worst_overshoot_uncompensated);
+      set("overshoot_compensated", r.worst_overshoot_compensated);
+      set("relief_energy_uncompensated", relief_energy(r, "uncompensated"));
+      set("relief_energy_compensated", relief_energy(r, "compensated"));
+      a.K_p = r.setup.p.K_p;
+      set("speed_droop_compensated", std::abs(dynamics::kp_droop(r.setup.p, r.setup.p.K_p)));
+    }
+  } catch (const infeasible_error& e) {
+    a = base;
+    a.reason = e.what();
+  } catch (const input_error& e) {
+    // The case's [dynamics] settings do not fit this design (a step size not below its fastest
+    // time constant): the design is kept out of the ranking, with the reason.
+    a = base;
+    a.reason = std::string("dynamic model: ") + e.what();
+  }
+  return a;
+}
+
+std::string alternatives_csv(const report::exploration& x) {
+  std::string csv =
+      "rank,alternative,motor_type,drive,reductor_ratio,pump_type,pump_construction,system_pressure_pa,motor_id,"
+      "pump_id,feasible,on_front,dominated_by,pump_displacement_m3_per_rad,motor_displacement_m3_per_rad";
+  for (const auto& c : report::explore_criteria()) csv += "," + c.column;
+  csv += ",k_p_rad_per_pa,tightest_rule,reason\n";
+  std::size_t rank = 0;
+  for (const std::size_t i : x.order) {
+    const auto& a = x.alts[i];
+    std::vector<std::string> row{a.feasible ? std::to_string(++rank) : "",
+                                 csv_text(a.id),
+                                 csv_text(a.motor_type),
+                                 a.motor_type.empty() ? "" : (a.direct ? "direct" : "reductor"),
+                                 a.motor_type.empty() ? "" : fmt::format("{}", a.N),
+                                 csv_text(a.pump_type),
+                                 csv_text(a.pump_construction),
+                                 fmt::format("{}", a.p_s),
+                                 csv_text(a.motor_id),
+                                 csv_text(a.pump_id),
+                                 a.feasible ? "1" : "0",
+                                 a.on_front() ? "1" : "0",
+                                 a.dominated_by ? std::to_string(*a.dominated_by) : "",
+                                 a.feasible ? fmt::format("{}", a.D_p) : "",
+                                 a.feasible && a.D_m > 0 ? fmt::format("{}", a.D_m) : ""};
+    for (const auto& v : a.values) row.push_back(num(v));
+    row.push_back(num(a.K_p));
+    row.push_back(csv_text(a.tightest_rule));
+    row.push_back(csv_text(a.reason));
+    for (std::size_t k = 0; k < row.size(); ++k) csv += (k ? "," : "") + row[k];
+    csv += "\n";
+  }
+  return csv;
+}
+
+namespace {
+
+std::string explore_json(const report::exploration& x) {
+  nlohmann::ordered_json j;
+  j["tool"] = "hstcad " HSTCAD_VERSION;
+  j["case"] = x.input->name;
+  j["case_file"] = x.input->path;
+  j["case_sha256"] = x.case_sha256;
+  std::size_t feasible = 0, front = 0;
+  for (const auto& a : x.alts) {
+    feasible += a.feasible;
+    front += a.on_front();
+  }
+  j["alternatives_count"] = x.alts.size();
+  j["feasible_count"] = feasible;
+  j["front_count"] = front;
+  j["ranked_over"] = x.criteria;
+  j["order"] =
+      "by the number of feasible alternatives dominating it (0: on the Pareto front), then by the first criterion "
+      "ranked over (better first), then by alternative index; infeasible alternatives last, by index; a missing "
+      "value counts as the worst";
+  auto& cs = j["criteria"] = nlohmann::ordered_json::array();
+  for (const auto& c : report::explore_criteria())
+    cs.push_back({{"key", c.key},
+                  {"column", c.column},
+                  {"label", c.label},
+                  {"unit", c.si_unit},
+                  {"better", c.sense == report::better::smaller ? "smaller" : "larger"}});
+  auto& as = j["alternatives"] = nlohmann::ordered_json::array();
+  std::size_t rank = 0;
+  for (const std::size_t i : x.order) {
+    const auto& a = x.alts[i];
+    nlohmann::ordered_json e;
+    e["id"] = a.id;
+    e["rank"] = a.feasible ? nlohmann::ordered_json(++rank) : nlohmann::ordered_json(nullptr);
+    e["description"] = a.description();
+    e["motor_type"] = a.motor_type;
+    e["drive"] = {{"direct", a.direct}, {"ratio", a.N}};
+    e["pump_type"] = a.pump_type;
+    e["pump_construction"] = a.pump_construction;
+    e["system_pressure_pa"] = a.p_s;
+    e["feasible"] = a.feasible;
+    e["reason"] = a.reason;
+    e["motor_id"] = a.motor_id;
+    e["pump_id"] = a.pump_id;
+    e["on_front"] = a.on_front();
+    e["dominated_by"] = a.dominated_by ? nlohmann::ordered_json(*a.dominated_by) : nlohmann::ordered_json(nullptr);
+    e["pump_displacement_m3_per_rad"] = json_num(a.feasible ? std::optional(a.D_p) : std::nullopt);
+    e["motor_displacement_m3_per_rad"] = json_num(a.D_m > 0 ? std::optional(a.D_m) : std::nullopt);
+    e["k_p_rad_per_pa"] = json_num(a.K_p);
+    e["tightest_rule"] = a.tightest_rule;
+    auto& v = e["criteria"] = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < a.values.size(); ++k) v[report::explore_criteria()[k].column] = json_num(a.values[k]);
+    as.push_back(std::move(e));
+  }
+  return json_text(j);
+}
+
+}  // namespace
+
+explore_files compute_exploration(const explore_options& o) {
+  const dossier_options& d = o.dossier;
+  check_out_root(d.out);
+  check_utf8_path("case file", d.case_path);
+  check_utf8_path("--catalogues", d.catalogues);
+  check_case_name(d.case_path);
+  const case_file c = read_case(d.case_path);
+  if (!c.explore.present)
+    throw_input({d.case_path, 0, 0}, "explore", "",
+                "the case has no [explore] table: nothing to vary (docs/case-format.md, section [explore])");
+  const catalogue::library lib = catalogue::load_library(d.catalogues);
+  const std::vector<case_file> cases = alternative_cases(c);
+
+  explore_files out;
+  out.folder = c.name + "-explore";
+  auto& x = out.x;
+  x.input = &c;
+  x.alts.resize(cases.size());
+  // Each alternative is designed and simulated on its own; the results go to their index, so
+  // the outputs do not depend on the number of workers or their scheduling.
+  std::vector<std::exception_ptr> errors(cases.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t k; (k = next++) < cases.size();) {
+      try {
+        x.alts[k] = evaluate(cases[k], lib, k, cases.size());
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs ? o.jobs : std::thread::hardware_concurrency(),
+                                                        static_cast<unsigned>(cases.size())));
+  {
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  x.criteria = c.explore.criteria.empty() ? default_explore_criteria() : c.explore.criteria;
+  x.order = report::rank_alternatives(x.alts, x.criteria);
+  x.tool_version = HSTCAD_VERSION;
+  x.case_sha256 = sha256_hex(c.text);
+  const report::dossier_template tpl = template_for(c, d);
+  x.date = dossier_date(c, tpl, d.date_today);
+
+  // The top alternatives computed again in full (design run, dynamics), for the side-by-side
+  // table and the --dossiers: the criteria pass keeps no trajectories.
+  std::vector<dossier_case> top;
+  const std::size_t wanted = std::max<std::size_t>(3, o.dossiers);
+  for (const std::size_t i : x.order) {
+    if (top.size() >= wanted || !x.alts[i].feasible) break;
+    top.push_back(complete_case(design_case(cases[i], lib), d));
+  }
+  std::vector<report::dossier_input> inputs;
+  for (std::size_t k = 0; k < top.size() && k < 3; ++k) inputs.push_back(input_of(top[k]));
+  const report::document doc = report::assemble_exploration(x, inputs, tpl);
+
+  out.files.emplace_back("alternatives.csv", alternatives_csv(x));
+  out.files.emplace_back("explore.json", explore_json(x));
+  out.pages = render_document(doc, tpl, o.jobs, out.files);
+  for (std::size_t k = 0; k < top.size() && k < o.dossiers; ++k) {
+    const std::string& id = x.alts[x.order[k]].id;
+    for (auto& [name, bytes] : dossier_of(top[k], o.jobs).files) out.files.emplace_back(id + "/" + name, std::move(bytes));
+  }
+  // x.input points at `c`, which ends here: the caller gets the case through the alternatives.
+  x.input = nullptr;
+  return out;
+}
+
+void run_explore(const explore_options& o, std::ostream& out) {
+  const explore_files f = compute_exploration(o);
+  std::vector<output_file> files;
+  for (const auto& [name, bytes] : f.files) files.push_back({name, bytes});
+  if (const std::string warning = replace_directory(o.dossier.out, f.folder, files); !warning.empty())
+    out << "hstcad: warning: " << warning << '\n';
+  std::size_t feasible = 0, front = 0;
+  for (const auto& a : f.x.alts) {
+    feasible += a.feasible;
+    front += a.on_front();
+  }
+  const std::string dir = (std::filesystem::path(o.dossier.out) / f.folder).string();
+  out << fmt::format("{} alternatives, {} feasible, {} on the Pareto front\n", f.x.alts.size(), feasible, front);
+  std::size_t rank = 0;
+  for (const std::size_t i : f.x.order) {
+    const auto& a = f.x.alts[i];
+    if (!a.feasible || rank >= 5) break;
+    out << printable(fmt::format("  {}. {} {}{}\n", ++rank, a.id, a.description(), a.on_front() ? " (front)" : ""));
+  }
+  out << fmt::format("wrote {}/alternatives.csv, explore.json, dossier.pdf ({} pages){}\n", dir, f.pages,
+                     o.dossiers ? fmt::format(" and the dossiers of the top {}", std::min<std::size_t>(o.dossiers, feasible)) : "");
+}
+
+}  // namespace hstcad::app

@@ -1,0 +1,405 @@
+#include "report/explore.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/strings.hpp"
+#include "report/cells.hpp"
+#include "report/compare.hpp"
+
+namespace hstcad::report {
+
+using namespace cells;
+
+const std::vector<criterion_def>& explore_criteria() {
+  // decimals < 0: general notation with four significant digits (values of very different sizes).
+  static const std::vector<criterion_def> c = {
+      {"shaft_power", "shaft_power_w", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "W", better::smaller, "kW", 1e3, 3},
+      {"overall_efficiency", "overall_efficiency", "overall efficiency, load power over shaft power", "-",
+       better::larger, "%", 0.01, 1},
+      {"installed_displacement", "installed_displacement_m3_per_rad", "installed size D_p + D_m", "m3/rad",
+       better::smaller, "cm³/rev", cm3_rev, 1},
+      {"rule_margin", "tightest_rule_margin", "margin to the tightest rule of actuator and pump", "-", better::larger, "%", 0.01, 1},
+      {"damping_uncompensated", "damping_ratio_uncompensated", "damping ratio ζ, uncompensated (eq. 4.22)", "-",
+       better::larger, "", 1, 3},
+      {"damping_compensated", "damping_ratio_compensated", "damping ratio ζ, compensated (eq. 4.27)", "-",
+       better::larger, "", 1, 3},
+      {"overshoot_uncompensated", "worst_overshoot_uncompensated_pct",
+       "worst speed overshoot of the current steps, uncompensated", "%", better::smaller, "%", 1, 1},
+      {"overshoot_compensated", "worst_overshoot_compensated_pct",
+       "worst speed overshoot of the current steps, compensated", "%", better::smaller, "%", 1, 1},
+      {"relief_energy_uncompensated", "relief_energy_uncompensated_j",
+       "largest relief energy of a current step, uncompensated (eq. 4.40)", "J", better::smaller, "J", 1, 1},
+      {"relief_energy_compensated", "relief_energy_compensated_j",
+       "largest relief energy of a current step, compensated (eq. 4.40)", "J", better::smaller, "J", 1, 1},
+      {"speed_droop_compensated", "speed_droop_compensated_rad_per_s_per_n_m",
+       "speed droop under load, compensated, |Δω_ss/Δm|", "rad/(s*N*m)", better::smaller, "rad/(s·N·m)", 1, -1},
+  };
+  return c;
+}
+
+std::size_t criterion_index(const std::string& key) {
+  const auto& c = explore_criteria();
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c[i].key == key) return i;
+  HSTCAD_CHECK(false, "unknown exploration criterion " + key);
+  return 0;
+}
+
+std::string alternative::description() const {
+  std::string pump = pump_type;
+  if (!pump_construction.empty()) pump += "/" + pump_construction;
+  std::string s = motor_type.empty() ? "" : motor_type + " motor, ";
+  if (!motor_type.empty()) s += direct ? "direct, " : fmt::format("reductor N = {}, ", short_number(N));
+  return s + pump + " pump, " + f(p_s / bar, 0) + " bar";
+}
+
+std::vector<std::size_t> dominated_by(const std::vector<std::vector<double>>& v, const std::vector<better>& sense) {
+  const std::size_t n = v.size(), k = sense.size();
+  std::vector<std::size_t> count(n, 0);
+  // a dominates b: no worse in every criterion, better in one (values turned so that smaller is better).
+  std::vector<std::vector<double>> s(n, std::vector<double>(k));
+  for (std::size_t i = 0; i < n; ++i) {
+    HSTCAD_CHECK(v[i].size() == k, "a point of the wrong dimension");
+    for (std::size_t c = 0; c < k; ++c) s[i][c] = sense[c] == better::smaller ? v[i][c] : -v[i][c];
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      if (a == b) continue;
+      bool no_worse = true, better_once = false;
+      for (std::size_t c = 0; c < k && no_worse; ++c) {
+        no_worse = s[a][c] <= s[b][c];
+        better_once = better_once || s[a][c] < s[b][c];
+      }
+      count[b] += no_worse && better_once;
+    }
+  return count;
+}
+
+std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts, const std::vector<std::string>& criteria) {
+  std::vector<std::size_t> ks;
+  std::vector<better> sense;
+  for (const auto& key : criteria) {
+    ks.push_back(criterion_index(key));
+    sense.push_back(explore_criteria()[ks.back()].sense);
+  }
+  std::vector<std::size_t> feasible, infeasible;
+  std::vector<std::vector<double>> v;
+  for (std::size_t i = 0; i < alts.size(); ++i) {
+    if (!alts[i].feasible) {
+      alts[i].dominated_by.reset();
+      infeasible.push_back(i);
+      continue;
+    }
+    feasible.push_back(i);
+    std::vector<double> row;
+    for (std::size_t c = 0; c < ks.size(); ++c) {
+      const auto& x = alts[i].values.at(ks[c]);
+      const double worst = sense[c] == better::smaller ? INFINITY : -INFINITY;
+      row.push_back(x && std::isfinite(*x) ? *x : worst);
+    }
+    v.push_back(std::move(row));
+  }
+  const auto counts = dominated_by(v, sense);
+  for (std::size_t j = 0; j < feasible.size(); ++j) alts[feasible[j]].dominated_by = counts[j];
+  std::vector<std::size_t> pos(feasible.size());
+  for (std::size_t j = 0; j < pos.size(); ++j) pos[j] = j;
+  std::stable_sort(pos.begin(), pos.end(), [&](std::size_t a, std::size_t b) {
+    if (counts[a] != counts[b]) return counts[a] < counts[b];
+    if (!ks.empty() && v[a][0] != v[b][0]) return sense[0] == better::smaller ? v[a][0] < v[b][0] : v[a][0] > v[b][0];
+    return feasible[a] < feasible[b];
+  });
+  std::vector<std::size_t> order;
+  for (const std::size_t j : pos) order.push_back(feasible[j]);
+  order.insert(order.end(), infeasible.begin(), infeasible.end());
+  return order;
+}
+
+namespace {
+
+std::string value_cell(const alternative& a, std::size_t k) {
+  const auto& c = explore_criteria()[k];
+  const auto& x = a.values.at(k);
+  if (!x || !std::isfinite(*x)) return "-";
+  const double shown = k == criterion_index("speed_droop_compensated") ? std::abs(*x) : *x;
+  return c.decimals < 0 ? g(shown / c.scale, 4) : f(shown / c.scale, c.decimals);
+}
+
+std::string header_of(const criterion_def& c) {
+  // The column headers: short names, the full label is in the legend table.
+  static const std::map<std::string, std::string> short_names = {
+      {"shaft_power", "shaft power"},
+      {"overall_efficiency", "η overall"},
+      {"installed_displacement", "D_p + D_m"},
+      {"rule_margin", "rule margin"},
+      {"damping_uncompensated", "ζ unc."},
+      {"damping_compensated", "ζ comp."},
+      {"overshoot_uncompensated", "overshoot unc."},
+      {"overshoot_compensated", "overshoot comp."},
+      {"relief_energy_uncompensated", "relief E unc."},
+      {"relief_energy_compensated", "relief E comp."},
+      {"speed_droop_compensated", "droop comp."}};
+  return short_names.at(c.key);
+}
+
+std::string criteria_list(const std::vector<std::string>& keys) {
+  std::string s;
+  for (const auto& k : keys) {
+    const auto& c = explore_criteria()[criterion_index(k)];
+    s += (s.empty() ? "" : "; ") + c.label + (c.sense == better::smaller ? " (smaller is better)" : " (larger is better)");
+  }
+  return s;
+}
+
+section title_section(const exploration& x, const dossier_template& t) {
+  const case_file& c = *x.input;
+  section s{"title", "Title page", {}};
+  s.blocks.push_back(heading{0, "Design exploration"});
+  s.blocks.push_back(heading{2, c.title.empty() ? c.name : c.title});
+  std::size_t feasible = 0, front = 0;
+  for (const auto& a : x.alts) {
+    feasible += a.feasible;
+    front += a.on_front();
+  }
+  kv_table kv;
+  kv.title = "The exploration";
+  kv.rows = {{"case", c.name},
+             {"case file", std::filesystem::path(c.path).filename().string()},
+             {"alternatives", std::to_string(x.alts.size())},
+             {"feasible", std::to_string(feasible)},
+             {"on the Pareto front", std::to_string(front)},
+             {"project", t.title.project},
+             {"designer", t.title.designer},
+             {"date", x.date},
+             {"tool", "hstcad " + x.tool_version},
+             {"case file SHA-256", x.case_sha256}};
+  s.blocks.push_back(kv);
+  s.blocks.push_back(paragraph{
+      "Every combination of the case's [explore] lists is designed with the normal selection rules "
+      "(§3.2) and, where the case is an HST with a dynamic model, simulated on the linear models "
+      "(eq. 4.22, 4.27) with the case's scenarios or the default ones. The ranking uses no weights: "
+      "an alternative dominates another when it is no worse in every criterion below and better in "
+      "one; the Pareto front is the set of feasible alternatives no other dominates. Alternatives are "
+      "ordered by the number of alternatives that dominate them (0 on the front), then by the first "
+      "criterion, then by their number. A missing value (no settled current step) counts as the worst. "
+      "Criteria: " + criteria_list(x.criteria) + ".",
+      false, false});
+  s.blocks.push_back(contents{});
+  return s;
+}
+
+std::string drive_text(const std::optional<reductor>& r) {
+  return r ? fmt::format("reductor N = {}", short_number(r->N)) : "direct";
+}
+
+section task_section(const exploration& x) {
+  const case_file& c = *x.input;
+  section s{"task", "Task", {}};
+  s.blocks.push_back(heading{1, "Task"});
+  s.blocks.push_back(paragraph{"The case as written; the alternatives replace only what [explore] varies.", true, false});
+  kv_table what;
+  what.title = "What varies";
+  const auto& X = c.explore;
+  const auto list = [](const auto& v, const auto& text) {
+    std::string out;
+    for (const auto& e : v) out += (out.empty() ? "" : ", ") + text(e);
+    return out.empty() ? std::string("as in the case") : out;
+  };
+  if (c.actuator == actuator_kind::motor) {
+    what.rows.push_back({"motor types", list(X.motor_types, [](motor_type m) { return to_string(m); })});
+    what.rows.push_back({"drives", list(X.drives, drive_text)});
+  }
+  what.rows.push_back({"pumps", list(X.pumps, [](const pump_option& p) {
+                         return to_string(p.type) +
+                                (p.construction == pump_construction::none ? "" : "/" + to_string(p.construction));
+                       })});
+  what.rows.push_back({"system pressures", list(X.system_pressures, [](double p) { return f(p / bar, 0) + " bar"; })});
+  s.blocks.push_back(what);
+  kv_table given;
+  given.title = "The case's values";
+  for (const auto& gv : c.given) given.rows.push_back({gv.field, gv.written});
+  s.blocks.push_back(given);
+  return s;
+}
+
+section alternatives_section(const exploration& x) {
+  section s{"alternatives", "Ranked alternatives", {}};
+  s.blocks.push_back(heading{1, "Ranked alternatives"});
+  s.blocks.push_back(paragraph{"Feasible alternatives in ranked order; those on the Pareto front in bold. "
+                               "\"dominated by\" counts the feasible alternatives that dominate it.",
+                               true, false});
+  data_table d;
+  d.title = "Designs";
+  d.columns = {{"#", "", align::right, 0.35},       {"alt.", "", align::left, 0.5},
+               {"motor", "", align::left, 1.5},     {"drive", "", align::left, 1.0},
+               {"pump", "", align::left, 1.7},      {"p_s", "bar", align::decimal, 0.55},
+               {"dominated by", "", align::decimal, 0.75}};
+  data_table k1, k2;
+  k1.title = "Criteria at the design point";
+  k2.title = "Dynamic criteria (linear models)";
+  const auto& defs = explore_criteria();
+  for (auto* t : {&k1, &k2}) t->columns = {{"#", "", align::right, 0.35}, {"alt.", "", align::left, 0.5}};
+  std::vector<std::size_t> c1, c2;
+  for (std::size_t k = 0; k < defs.size(); ++k) {
+    auto& into = k < 4 ? c1 : c2;
+    into.push_back(k);
+    (k < 4 ? k1 : k2).columns.push_back({header_of(defs[k]), defs[k].unit, align::decimal, 0.8});
+  }
+  std::size_t pos = 0;
+  data_table bad;
+  bad.title = "Infeasible alternatives";
+  bad.columns = {{"alt.", "", align::left, 0.5}, {"alternative", "", align::left, 2.2}, {"reason", "", align::left, 4.0}};
+  for (const std::size_t i : x.order) {
+    const auto& a = x.alts[i];
+    if (!a.feasible) {
+      bad.rows.push_back({a.id, a.description(), a.reason});
+      continue;
+    }
+    const std::string n = std::to_string(++pos);
+    d.rows.push_back({n, a.id, a.motor_type.empty() ? "-" : a.motor_type + ": " + a.motor_id,
+                      a.motor_type.empty() ? "-" : (a.direct ? "direct" : "N = " + short_number(a.N)),
+                      a.pump_type + (a.pump_construction.empty() ? "" : "/" + a.pump_construction) + ": " + a.pump_id,
+                      f(a.p_s / bar, 0), std::to_string(*a.dominated_by)});
+    for (auto [t, cs] : {std::pair{&k1, &c1}, std::pair{&k2, &c2}}) {
+      std::vector<std::string> row{n, a.id};
+      for (const std::size_t k : *cs) row.push_back(value_cell(a, k));
+      t->rows.push_back(row);
+    }
+    for (auto* t : {&d, &k1, &k2}) t->emphasised.push_back(a.on_front());
+  }
+  if (d.rows.empty()) s.blocks.push_back(note{"No alternative is feasible.", true});
+  else {
+    s.blocks.push_back(d);
+    s.blocks.push_back(k1);
+    if (x.input->dynamics.present) s.blocks.push_back(k2);
+  }
+  kv_table legend;
+  legend.title = "The criteria";
+  for (const auto& c : defs)
+    legend.rows.push_back({header_of(c), c.label + (c.sense == better::smaller ? ", smaller is better" : ", larger is better")});
+  s.blocks.push_back(legend);
+  if (!bad.rows.empty()) {
+    s.blocks.push_back(paragraph{"Infeasible alternatives, with the rule and the closest catalogue entry as "
+                                 "`hstcad design` reports them.",
+                                 true, false});
+    s.blocks.push_back(bad);
+  }
+  return s;
+}
+
+section pareto_section(const exploration& x, const dossier_template& t) {
+  section s{"pareto", "Pareto front", {}};
+  s.blocks.push_back(heading{1, "Pareto front"});
+  const auto& defs = explore_criteria();
+  if (x.criteria.size() < 2) {
+    s.blocks.push_back(note{"One criterion only: the ranking is the order of its values.", false});
+    return s;
+  }
+  s.blocks.push_back(paragraph{fmt::format("The first criterion against each of the others. Alternatives on the "
+                                           "front (over all {} criteria) are drawn in vermillion and labelled, the "
+                                           "others in blue; the front of a projection need not look like a front "
+                                           "in two dimensions.",
+                                           x.criteria.size()),
+                               true, false});
+  const std::size_t kx = criterion_index(x.criteria[0]);
+  for (std::size_t j = 1; j < x.criteria.size(); ++j) {
+    const std::size_t ky = criterion_index(x.criteria[j]);
+    figure fig;
+    fig.height_mm = t.plot_height_mm * 0.8;
+    fig.svg_name = fmt::format("pareto-{}-{}", defs[kx].key, defs[ky].key);
+    fig.p.title = header_of(defs[ky]) + " against " + header_of(defs[kx]);
+    fig.p.x = {header_of(defs[kx]), defs[kx].unit, std::nullopt, std::nullopt, false};
+    fig.p.y = {header_of(defs[ky]), defs[ky].unit, std::nullopt, std::nullopt, false};
+    std::size_t missing = 0;
+    for (const std::size_t i : x.order) {
+      const auto& a = x.alts[i];
+      if (!a.feasible) continue;
+      const auto& vx = a.values.at(kx);
+      const auto& vy = a.values.at(ky);
+      if (!vx || !vy || !std::isfinite(*vx) || !std::isfinite(*vy)) {
+        ++missing;
+        continue;
+      }
+      const auto shown = [&](std::size_t k, double v) {
+        return (k == criterion_index("speed_droop_compensated") ? std::abs(v) : v) / defs[k].scale;
+      };
+      fig.p.markers.push_back({shown(kx, *vx), shown(ky, *vy), a.on_front() ? a.id : "", a.on_front() ? 1 : 0});
+    }
+    fig.caption = fmt::format("{} against {}; {} on the front.{}", defs[ky].label, defs[kx].label,
+                              std::count_if(x.alts.begin(), x.alts.end(), [](const alternative& a) { return a.on_front(); }),
+                              missing ? fmt::format(" {} alternatives without both values are not drawn.", missing) : "");
+    s.blocks.push_back(fig);
+  }
+  return s;
+}
+
+section top_section(const exploration& x, const std::vector<dossier_input>& top) {
+  section s{"top", "The top alternatives", {}};
+  s.blocks.push_back(heading{1, fmt::format("The top {} side by side", top.size())});
+  if (top.empty()) {
+    s.blocks.push_back(note{"No alternative is feasible.", true});
+    return s;
+  }
+  std::vector<const alternative*> alts;
+  for (const std::size_t i : x.order)
+    if (alts.size() < top.size()) alts.push_back(&x.alts[i]);
+  data_table tab;
+  tab.title = "Key figures (as `hstcad compare` lists them)";
+  tab.columns = {{"figure", "", align::left, 2.6}, {"unit", "", align::left, 0.7}};
+  for (const auto* a : alts) tab.columns.push_back({a->id, "", align::decimal, 0.9});
+  // The criteria first, then compare's key figures of each design, in compare's order.
+  for (const auto& key : x.criteria) {
+    const std::size_t k = criterion_index(key);
+    std::vector<std::string> row{explore_criteria()[k].label, explore_criteria()[k].unit};
+    for (const auto* a : alts) row.push_back(value_cell(*a, k));
+    tab.rows.push_back(row);
+    tab.emphasised.push_back(true);
+  }
+  std::vector<std::string> keys;
+  std::vector<std::map<std::string, key_figure>> figs(top.size());
+  for (std::size_t i = 0; i < top.size(); ++i)
+    for (auto& kf : key_figures(top[i], top[i])) {
+      if (std::find(keys.begin(), keys.end(), kf.key) == keys.end()) keys.push_back(kf.key);
+      figs[i][kf.key] = kf;
+    }
+  for (const auto& key : keys) {
+    const key_figure* any = nullptr;
+    for (const auto& m : figs)
+      if (!any && m.count(key)) any = &m.at(key);
+    std::vector<std::string> row{any->label, any->unit};
+    for (const auto& m : figs) row.push_back(m.count(key) ? metric_cell(m.at(key).a, m.at(key).decimals) : "-");
+    tab.rows.push_back(row);
+    tab.emphasised.push_back(false);
+  }
+  for (const auto* a : alts) s.blocks.push_back(paragraph{a->id + ": " + a->description(), true, false});
+  s.blocks.push_back(tab);
+  return s;
+}
+
+}  // namespace
+
+document assemble_exploration(const exploration& x, const std::vector<dossier_input>& top, const dossier_template& t) {
+  document doc;
+  doc.meta.title = "Design exploration: " + x.input->name;
+  doc.meta.author = t.title.designer;
+  doc.meta.subject = fmt::format("hstcad {} exploration of {}", x.tool_version, x.input->name);
+  doc.meta.keywords = "hydrostatic transmission, design exploration, Pareto front, " + x.input->name;
+  doc.meta.case_name = x.input->name + " exploration";
+  doc.meta.revision = t.title.revision;
+  doc.meta.date = x.date;
+  doc.meta.kind = "design exploration";
+  doc.sections.push_back(title_section(x, t));
+  doc.sections.push_back(task_section(x));
+  doc.sections.push_back(alternatives_section(x));
+  doc.sections.push_back(pareto_section(x, t));
+  doc.sections.push_back(top_section(x, top));
+  return doc;
+}
+
+}  // namespace hstcad::report
