@@ -47,8 +47,20 @@ FREQUENCY = {
     "magnitude_db": "number", "phase_deg": "number", "discrete_magnitude_db": "number",
     "discrete_phase_deg": "number",
 }
+ALTERNATIVES = {
+    "rank": "integer", "alternative": "text!", "motor_type": "text", "drive": "text", "reductor_ratio": "number",
+    "pump_type": "text", "pump_construction": "text", "system_pressure_pa": "number!", "motor_id": "text",
+    "pump_id": "text", "feasible": "flag!", "on_front": "flag!", "dominated_by": "integer",
+    "pump_displacement_m3_per_rad": "number", "motor_displacement_m3_per_rad": "number",
+    "shaft_power_w": "number", "overall_efficiency": "number", "installed_displacement_m3_per_rad": "number",
+    "tightest_rule_margin": "number", "damping_ratio_uncompensated": "number",
+    "damping_ratio_compensated": "number", "worst_overshoot_uncompensated_pct": "number",
+    "worst_overshoot_compensated_pct": "number", "relief_energy_uncompensated_j": "number",
+    "relief_energy_compensated_j": "number", "speed_droop_compensated_rad_per_s_per_n_m": "number",
+    "k_p_rad_per_pa": "number", "tightest_rule": "text", "reason": "text",
+}
 LAYOUTS = {"losses.csv": LOSSES, "transients.csv": TRANSIENTS, "index.csv": INDEX,
-           "frequency_response.csv": FREQUENCY}
+           "frequency_response.csv": FREQUENCY, "alternatives.csv": ALTERNATIVES}
 
 problems = []
 
