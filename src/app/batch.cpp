@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/output.hpp"
+#include "app/parallel.hpp"
 #include "core/error.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
@@ -280,7 +281,7 @@ void write_index(const batch_options& o, const std::vector<batch_entry>& entries
 std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progress, bool terminal) {
   const auto cases = collect_cases(o.inputs);
   std::vector<batch_entry> entries(cases.size());
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex out_mutex;
   const auto report_progress = [&](const batch_entry& e) {
     const std::lock_guard<std::mutex> lock(out_mutex);
@@ -296,18 +297,10 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
                                         e.message.empty() ? "" : " — " + e.message));
     }
   };
-  const auto work = [&] {
-    for (std::size_t k; (k = next++) < cases.size();) {
-      entries[k] = run_one(o, cases[k]);
-      report_progress(entries[k]);
-    }
-  };
-  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs ? o.jobs : std::thread::hardware_concurrency(),
-                                                        static_cast<unsigned>(cases.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  run_parallel(cases.size(), o.jobs, [&](std::size_t k) {
+    entries[k] = run_one(o, cases[k]);
+    report_progress(entries[k]);
+  });
   if (terminal) progress << "\n";
 
   write_index(o, entries);

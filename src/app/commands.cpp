@@ -9,6 +9,7 @@
 #include <chrono>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <thread>
 #include <ctime>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "app/output.hpp"
+#include "app/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 #include "render/render.hpp"
@@ -155,25 +157,10 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
           return render::svg(*fig, tpl.svg_w_mm, tpl.svg_h_mm, tpl.style, wm);
         });
   std::vector<std::string> results(tasks.size());
-  std::vector<std::exception_ptr> errors(tasks.size());
-  std::atomic<std::size_t> next{0};
-  const auto worker = [&] {
-    const render::pango_measurer wm(tpl.style);
-    for (std::size_t k; (k = next++) < tasks.size();) {
-      try {
-        results[k] = tasks[k].second(wm);
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    }
-  };
   const unsigned n_threads = threads > 0 ? threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < n_threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  run_parallel(
+      tasks.size(), n_threads, [&] { return std::make_unique<render::pango_measurer>(tpl.style); },
+      [&](const std::unique_ptr<render::pango_measurer>& wm, std::size_t k) { results[k] = tasks[k].second(*wm); });
   for (std::size_t k = 0; k < tasks.size(); ++k) files.emplace_back(tasks[k].first, std::move(results[k]));
   return lo.pages.size();
 }

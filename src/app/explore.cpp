@@ -1,18 +1,16 @@
 #include "app/explore.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <limits>
 #include <ostream>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "app/output.hpp"
+#include "app/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 #include "dynamics/frequency.hpp"
@@ -290,29 +288,9 @@ explore_files compute_exploration(const explore_options& o) {
   auto& x = out.x;
   x.input = &c;
   x.alts.resize(cases.size());
-  // Each alternative is designed and simulated on its own; the results go to their index, so
-  // the outputs do not depend on the number of workers or their scheduling.
-  std::vector<std::exception_ptr> errors(cases.size());
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t k; (k = next++) < cases.size();) {
-      try {
-        x.alts[k] = evaluate(cases[k], lib, k, cases.size());
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    }
-  };
-  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs ? o.jobs : std::thread::hardware_concurrency(),
-                                                        static_cast<unsigned>(cases.size())));
-  {
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  // Each alternative is designed and simulated on its own into its slot: the outputs do not
+  // depend on the number of workers or their scheduling.
+  run_parallel(cases.size(), o.jobs, [&](std::size_t k) { x.alts[k] = evaluate(cases[k], lib, k, cases.size()); });
 
   x.criteria = c.explore.criteria.empty() ? default_explore_criteria() : c.explore.criteria;
   x.order = report::rank_alternatives(x.alts, x.criteria);

@@ -220,6 +220,7 @@ command add_explore(CLI::App& app) {
   auto eopt = std::make_shared<hstcad::app::explore_options>();
   auto* explore = app.add_subcommand(
       "explore", "design, simulate and rank every alternative of a case's [explore] table (the Pareto front)");
+  explore->footer(exit_codes_help);
   explore->add_option("case", eopt->dossier.case_path, "case file (TOML) with an [explore] table")->required();
   explore->add_option("--out", eopt->dossier.out, "output root; the exploration goes to OUT/<case>-explore/")
       ->capture_default_str();
@@ -229,11 +230,7 @@ command add_explore(CLI::App& app) {
       ->check(CLI::Range(0u, hstcad::app::max_explore_dossiers));
   explore->add_flag("--date-today", eopt->dossier.date_today,
                     "date the dossiers by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
-  explore->footer(exit_codes_help);
-  return {explore, [eopt] {
-            hstcad::app::run_explore(*eopt, std::cout);
-            return 0;
-          }};
+  return {explore, [eopt] { return (hstcad::app::run_explore(*eopt, std::cout), 0); }};
 }
 
 /// `hstcad init cylinder|hst [FILE]`: a commented case file to start from.
