@@ -280,6 +280,11 @@ explore_files compute_exploration(const explore_options& o) {
   if (!c.explore.present)
     throw_input({d.case_path, 0, 0}, "explore", "",
                 "the case has no [explore] table: nothing to vary (docs/case-format.md, section [explore])");
+  // The folder's name is checked before any work, as the case's is.
+  if (const std::string why = why_not_plain_name(c.name + "-explore"); !why.empty())
+    throw_input({d.case_path, 0, 0}, "", "",
+                fmt::format("the exploration's folder \"{}-explore\" under --out is not a plain name: {}",
+                            printable(c.name), why));
   const catalogue::library lib = catalogue::load_library(d.catalogues);
   const std::vector<case_file> cases = alternative_cases(c);
 
@@ -292,7 +297,12 @@ explore_files compute_exploration(const explore_options& o) {
   // depend on the number of workers or their scheduling.
   run_parallel(cases.size(), o.jobs, [&](std::size_t k) { x.alts[k] = evaluate(cases[k], lib, k, cases.size()); });
 
-  x.criteria = c.explore.criteria.empty() ? default_explore_criteria() : c.explore.criteria;
+  // Without a dynamic model (a cylinder, an open circuit, no [dynamics]) the default's dynamic
+  // criteria would have no value anywhere: the default is then the design-point pair.
+  const bool dynamic = c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed;
+  x.criteria = !c.explore.criteria.empty() ? c.explore.criteria
+               : dynamic                   ? default_explore_criteria()
+                                           : std::vector<std::string>{"shaft_power", "installed_displacement"};
   x.order = report::rank_alternatives(x.alts, x.criteria);
   x.tool_version = HSTCAD_VERSION;
   x.case_sha256 = sha256_hex(c.text);

@@ -114,6 +114,10 @@ void read_pumps(reader& r, const toml::table& t, case_file& c, problem_list& p) 
       continue;
     }
     any_axial = true;
+    if (cons.empty() && c.pump.construction == pump_construction::none)
+      p.add(types[i].where, "explore.pump_types", "\"axial_piston\"",
+            "an axial piston pump needs a construction and the case's pump has none: give "
+            "explore.pump_constructions");
     if (cons.empty()) X.pumps.push_back({ts[i], c.pump.construction});
     for (const auto& w : cons) X.pumps.push_back({ts[i], *parse_pump_construction(w.text)});
   }

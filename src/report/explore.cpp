@@ -123,6 +123,11 @@ std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts, const
 
 namespace {
 
+/// The most alternatives the dossier's tables list: 150 feasible (about six pages) and 100
+/// infeasible (about eight), so that an exploration of 10 000 stays far below max_dossier_pages.
+/// alternatives.csv has them all.
+constexpr std::size_t max_listed_feasible = 150, max_listed_infeasible = 100;
+
 std::string value_cell(const alternative& a, std::size_t k) {
   const auto& c = explore_criteria()[k];
   const auto& x = a.values.at(k);
@@ -255,10 +260,16 @@ section alternatives_section(const exploration& x) {
   data_table bad;
   bad.title = "Infeasible alternatives";
   bad.columns = {{"alt.", "", align::left, 0.5}, {"alternative", "", align::left, 2.2}, {"reason", "", align::left, 4.0}};
+  std::size_t unlisted_feasible = 0, unlisted_infeasible = 0;
   for (const std::size_t i : x.order) {
     const auto& a = x.alts[i];
     if (!a.feasible) {
-      bad.rows.push_back({a.id, a.description(), a.reason});
+      if (bad.rows.size() < max_listed_infeasible) bad.rows.push_back({a.id, a.description(), a.reason});
+      else ++unlisted_infeasible;
+      continue;
+    }
+    if (pos >= max_listed_feasible) {
+      ++unlisted_feasible;
       continue;
     }
     const std::string n = std::to_string(++pos);
@@ -279,6 +290,11 @@ section alternatives_section(const exploration& x) {
     s.blocks.push_back(k1);
     if (x.input->dynamics.present) s.blocks.push_back(k2);
   }
+  if (unlisted_feasible)
+    s.blocks.push_back(note{fmt::format("The first {} feasible alternatives are listed; {} more are in "
+                                        "alternatives.csv.",
+                                        max_listed_feasible, unlisted_feasible),
+                            false});
   kv_table legend;
   legend.title = "The criteria";
   for (const auto& c : defs)
@@ -289,6 +305,11 @@ section alternatives_section(const exploration& x) {
                                  "`hstcad design` reports them.",
                                  true, false});
     s.blocks.push_back(bad);
+    if (unlisted_infeasible)
+      s.blocks.push_back(note{fmt::format("The first {} infeasible alternatives are listed; {} more are in "
+                                          "alternatives.csv.",
+                                          max_listed_infeasible, unlisted_infeasible),
+                              false});
   }
   return s;
 }
@@ -330,6 +351,12 @@ section pareto_section(const exploration& x, const dossier_template& t) {
         return (k == criterion_index("speed_droop_compensated") ? std::abs(v) : v) / defs[k].scale;
       };
       fig.p.markers.push_back({shown(kx, *vx), shown(ky, *vy), a.on_front() ? a.id : "", a.on_front() ? 1 : 0});
+    }
+    if (fig.p.markers.empty()) {
+      s.blocks.push_back(paragraph{fmt::format("{} against {}: no alternative has both values.", header_of(defs[ky]),
+                                               header_of(defs[kx])),
+                                   true, false});
+      continue;
     }
     fig.caption = fmt::format("{} against {}; {} on the front.{}", defs[ky].label, defs[kx].label,
                               std::count_if(x.alts.begin(), x.alts.end(), [](const alternative& a) { return a.on_front(); }),
