@@ -77,6 +77,18 @@ TEST_CASE("an infeasible alternative keeps the rule and the closest catalogue en
   CHECK_THAT(b.reason, Catch::Contains("no variable radial piston pump in"));
 }
 
+TEST_CASE("a cylinder case explores its pumps and pressures, ranked on shaft power and installed size") {
+  const std::string text = read_text(example("ex1-cylinder.toml")) +
+                           "\n[explore]\npump_types = [\"gear\", \"vane\"]\n"
+                           "system_pressures = [\"100 bar\", \"160 bar\", \"250 bar\"]\n";
+  const case_file c = parse_case(text, "cyl.toml");
+  // 2 pump types x 3 pressures, the motor lists not allowed for a cylinder.
+  CHECK(c.explore.alternatives() == 6);
+  CHECK(app::alternative_cases(c).size() == 6);
+  CHECK_THAT(problems_of(text + "motor_types = [\"gear\"]\n"),
+             Catch::Contains("explore.motor_types: an array: a cylinder case has no motor nor reductor to vary"));
+}
+
 TEST_CASE("dominance counts on a hand-made set of two criteria") {
   // Both smaller-is-better: A(1,4) B(2,2) C(3,3) D(4,1) E(4,4). C is dominated by B only; E by
   // A (equal in the second, better in the first), B, C and D. A, B and D form the front.
@@ -224,6 +236,14 @@ TEST_CASE("a bad [explore] table is refused with file, line, field, value and ru
     const std::string m = problems_of(text);
     CHECK_THAT(m, Catch::Contains(fmt::format("x.toml:{}:", line_of(text, "\n[explore]\n") + 1)));
     CHECK_THAT(m, Catch::Contains("explore: 18000 alternatives: an exploration has at most 10000 alternatives"));
+  }
+  SECTION("an axial piston pump type where neither the case nor [explore] names a construction") {
+    std::string text = edit(base, "pump_constructions = [\"swash_plate\", \"bent_axis\"]\n", "");
+    text = edit(text, "construction = \"swash_plate\"\n", "");
+    text = edit(text, "type = \"axial_piston\"\ncontrol", "type = \"gear\"\ncontrol");
+    text = edit(text, "control = \"variable\"", "control = \"fixed\"");
+    const std::string m = problems_of(text);
+    CHECK_THAT(m, Catch::Contains("explore.pump_types: \"axial_piston\": an axial piston pump needs a construction"));
   }
   SECTION("a case without [explore] is refused by the command") {
     temp_dir t;
