@@ -128,6 +128,22 @@ namespace {
 /// alternatives.csv has them all.
 constexpr std::size_t max_listed_feasible = 150, max_listed_infeasible = 100;
 
+/// `reason` with each path ("/work/catalogues/motors.csv") cut to its file name, for the table's
+/// narrow column; alternatives.csv keeps the reason whole.
+std::string short_paths(const std::string& reason) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < reason.size()) {
+    const std::size_t end = std::min(reason.find(' ', i), reason.size());
+    const std::string word = reason.substr(i, end - i);
+    const std::size_t slash = word.rfind('/');
+    out += slash != std::string::npos && word.size() > 4 && word.ends_with(".csv") ? word.substr(slash + 1) : word;
+    if (end < reason.size()) out += ' ';
+    i = end + 1;
+  }
+  return out;
+}
+
 std::string value_cell(const alternative& a, std::size_t k) {
   const auto& c = explore_criteria()[k];
   const auto& x = a.values.at(k);
@@ -264,7 +280,7 @@ section alternatives_section(const exploration& x) {
   for (const std::size_t i : x.order) {
     const auto& a = x.alts[i];
     if (!a.feasible) {
-      if (bad.rows.size() < max_listed_infeasible) bad.rows.push_back({a.id, a.description(), a.reason});
+      if (bad.rows.size() < max_listed_infeasible) bad.rows.push_back({a.id, a.description(), short_paths(a.reason)});
       else ++unlisted_infeasible;
       continue;
     }
