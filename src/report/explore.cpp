@@ -306,11 +306,13 @@ section alternatives_section(const exploration& x) {
     s.blocks.push_back(k1);
     if (x.input->dynamics.present) s.blocks.push_back(k2);
   }
-  if (unlisted_feasible)
-    s.blocks.push_back(note{fmt::format("The first {} feasible alternatives are listed; {} more are in "
-                                        "alternatives.csv.",
-                                        max_listed_feasible, unlisted_feasible),
-                            false});
+  const auto unlisted = [&](const char* which, std::size_t listed, std::size_t more) {
+    if (more)
+      s.blocks.push_back(
+          note{fmt::format("The first {} {} alternatives are listed; {} more are in alternatives.csv.", listed, which, more),
+               false});
+  };
+  unlisted("feasible", max_listed_feasible, unlisted_feasible);
   kv_table legend;
   legend.title = "The criteria";
   for (const auto& c : defs)
@@ -321,11 +323,7 @@ section alternatives_section(const exploration& x) {
                                  "`hstcad design` reports them.",
                                  true, false});
     s.blocks.push_back(bad);
-    if (unlisted_infeasible)
-      s.blocks.push_back(note{fmt::format("The first {} infeasible alternatives are listed; {} more are in "
-                                          "alternatives.csv.",
-                                          max_listed_infeasible, unlisted_infeasible),
-                              false});
+    unlisted("infeasible", max_listed_infeasible, unlisted_infeasible);
   }
   return s;
 }
