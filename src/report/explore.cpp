@@ -20,11 +20,11 @@ using namespace cells;
 const std::vector<criterion_def>& explore_criteria() {
   // decimals < 0: general notation with four significant digits (values of very different sizes).
   static const std::vector<criterion_def> c = {
-      {"shaft_power", "shaft_power_w", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "W", better::smaller, "kW", 1e3, 3},
+      {"shaft_power", "shaft_power_w", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "W", better::smaller, "kW", kW.scale, 3},
       {"overall_efficiency", "overall_efficiency", "overall efficiency, load power over shaft power", "-",
        better::larger, "%", 0.01, 1},
       {"installed_displacement", "installed_displacement_m3_per_rad", "installed size D_p + D_m", "m3/rad",
-       better::smaller, "cm³/rev", cm3_rev, 1},
+       better::smaller, "cm³/rev", cm3_rev.scale, 1},
       {"rule_margin", "tightest_rule_margin", "margin to the tightest rule of actuator and pump", "-", better::larger, "%", 0.01, 1},
       {"damping_uncompensated", "damping_ratio_uncompensated", "damping ratio ζ, uncompensated (eq. 4.22)", "-",
        better::larger, "", 1, 3},
