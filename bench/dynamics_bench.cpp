@@ -13,7 +13,8 @@ using namespace hstcad::dynamics;
 
 namespace {
 
-// Table 5.1 (starred rows, as corrected in docs/thesis-corrections.md#table-51-the-parameters-of-the-two-hst-designs), SI.
+// Table 5.1 (starred rows, as corrected in
+// docs/thesis-corrections.md#table-51-the-parameters-of-the-two-hst-designs), SI.
 hst_parameters design_1() {
   hst_parameters p;
   p.J = 8.0;

@@ -15,9 +15,17 @@ namespace units = hstcad::units;
 namespace dim = units::dim;
 
 constexpr units::dimension dimensions[] = {
-    dim::none,         dim::length,          dim::pressure,         dim::rotational_speed,
-    dim::torque,       dim::displacement,    dim::kinematic_viscosity, dim::viscous_friction,
-    dim::volume_flow,  dim::loss_coefficient, dim::angle_per_pressure,
+    dim::none,
+    dim::length,
+    dim::pressure,
+    dim::rotational_speed,
+    dim::torque,
+    dim::displacement,
+    dim::kinematic_viscosity,
+    dim::viscous_friction,
+    dim::volume_flow,
+    dim::loss_coefficient,
+    dim::angle_per_pressure,
 };
 
 void require(bool ok) {

@@ -1,18 +1,16 @@
 // hstcad batch as a user runs it: every case into out/<case>/, a failing case reported without
 // stopping the others, the archive index, and unchanged cases skipped on a second run.
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
 
 #include <array>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <sys/wait.h>
-
-#include <nlohmann/json.hpp>
 
 #include "support.hpp"
 
@@ -27,7 +25,8 @@ TEST_CASE("batch writes every dossier and an index, reports a broken case, and s
   std::ofstream(cases / "broken.toml") << "[case]\ncircuit = \"closd\"\n";
   std::ofstream(cases / "=1+1.toml") << "[case]\n";  // a name a spreadsheet would run as a formula
   const auto out = t.path / "out";
-  const std::string cmd = std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 2 --png-dpi 40";
+  const std::string cmd =
+      std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 2 --png-dpi 40";
 
   const auto first = sh(cmd);
   INFO(first.output);
@@ -80,7 +79,8 @@ TEST_CASE("batch writes every dossier and an index, reports a broken case, and s
            {"damping_ratio_uncompensated", "/dynamics/models/uncompensated/damping_ratio"},
            {"damping_ratio_compensated", "/dynamics/models/compensated/damping_ratio"}}) {
     INFO(column);
-    CHECK(std::stod(d2[column].get<std::string>()) == results[nlohmann::json::json_pointer(pointer)].get<double>());
+    CHECK(std::stod(d2[column].get<std::string>()) ==
+          results[nlohmann::json::json_pointer(pointer)].get<double>());
   }
   // docs/validation.md: design 2's pump pressure 239.47126 bar on hstcad's line layout, and its
   // compensated pair's ζ 0.9897.
@@ -117,11 +117,12 @@ TEST_CASE("batch refuses a missing path and two cases of the same name") {
   fs::create_directories(t.path / "b");
   fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "ex1-cylinder.toml", t.path / "a" / "x.toml");
   fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "ex1-cylinder.toml", t.path / "b" / "x.toml");
-  const auto dup = sh(std::string(HSTCAD_BINARY) + " batch " + q(t.path / "a") + " " + q(t.path / "b") + " --out " +
-                      q(t.path / "out"));
+  const auto dup = sh(std::string(HSTCAD_BINARY) + " batch " + q(t.path / "a") + " " + q(t.path / "b") +
+                      " --out " + q(t.path / "out"));
   CHECK(dup.code == 1);
   CHECK_THAT(dup.output, Catch::Matchers::Contains("two cases named \"x\""));
-  const auto missing = sh(std::string(HSTCAD_BINARY) + " batch " + q(t.path / "nope") + " --out " + q(t.path / "out"));
+  const auto missing =
+      sh(std::string(HSTCAD_BINARY) + " batch " + q(t.path / "nope") + " --out " + q(t.path / "out"));
   CHECK(missing.code == 1);
   CHECK_THAT(missing.output, Catch::Matchers::Contains("no such case file or directory"));
   CHECK_FALSE(fs::exists(t.path / "out"));
@@ -132,7 +133,8 @@ TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging di
   const auto cases = t.path / "cases";
   fs::create_directories(cases);
   for (int k = 0; k < 8; ++k)
-    fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "hst-design2.toml", cases / ("c" + std::to_string(k) + ".toml"));
+    fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "hst-design2.toml",
+                  cases / ("c" + std::to_string(k) + ".toml"));
   const auto out = t.path / "out";
   const std::string base = std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 1";
   REQUIRE(sh(base + " --png-dpi 40").code == 0);
@@ -149,7 +151,8 @@ TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging di
     INFO(d);
     CHECK(fs::exists(d / "dossier.pdf"));
     CHECK(fs::exists(d / "inputs.sha256"));
-    for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+    for (const auto& e : fs::directory_iterator(d))
+      CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
   }
   CHECK(read(out / "c7" / "dossier.pdf") == before);
   CHECK(sh("qpdf --check " + q(out / "c7" / "dossier.pdf")).code == 0);

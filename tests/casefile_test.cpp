@@ -1,25 +1,24 @@
 // Tests of the case-file reader: the bundled examples in SI, and every kind of bad input,
 // each reported with file, line, column, field, value and the rule broken.
-#include "casefile/case_file.hpp"
-
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "casefile/case_file.hpp"
 #include "support.hpp"
 
 using namespace hstcad;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
-using hstcad::test::read_text;
 using hstcad::test::edit;
 using hstcad::test::line_of;
+using hstcad::test::read_text;
 
 namespace {
 
@@ -27,10 +26,18 @@ namespace fs = std::filesystem;
 
 constexpr double pi = 3.14159265358979323846;
 
-std::string example_path(const std::string& name) { return std::string(HSTCAD_EXAMPLES) + "/" + name; }
-std::string example(const std::string& name) { return read_text(example_path(name)); }
-std::string ex1() { return example("ex1-cylinder.toml"); }
-std::string hst2() { return example("hst-design2.toml"); }
+std::string example_path(const std::string& name) {
+  return std::string(HSTCAD_EXAMPLES) + "/" + name;
+}
+std::string example(const std::string& name) {
+  return read_text(example_path(name));
+}
+std::string ex1() {
+  return example("ex1-cylinder.toml");
+}
+std::string hst2() {
+  return example("hst-design2.toml");
+}
 
 /// 1-based column where `needle` (which occurs once) starts in `text`.
 int column_of(const std::string& text, const std::string& needle) {
@@ -135,9 +142,10 @@ TEST_CASE("the cylinder example converts every value to SI") {
     double L;
     int n_T, n_L;
   };
-  for (const auto& e : {expected_line{line_id::suction, 4.8, 0, 2}, expected_line{line_id::delivery, 5.4, 1, 2},
-                        expected_line{line_id::line_a, 8.1, 0, 3}, expected_line{line_id::line_b, 12.5, 0, 3},
-                        expected_line{line_id::ret, 9.7, 1, 4}}) {
+  for (const auto& e :
+       {expected_line{line_id::suction, 4.8, 0, 2}, expected_line{line_id::delivery, 5.4, 1, 2},
+        expected_line{line_id::line_a, 8.1, 0, 3}, expected_line{line_id::line_b, 12.5, 0, 3},
+        expected_line{line_id::ret, 9.7, 1, 4}}) {
     INFO(to_string(e.id));
     const auto& l = c.lines[static_cast<int>(e.id)];
     CHECK(l.present);
@@ -213,8 +221,8 @@ TEST_CASE("the straight-drive example has no reductor") {
 }
 
 TEST_CASE("a [rules] table overrides a design constant") {
-  const auto c = parse_case(ex1() + "\n[rules]\nsuction_velocity_max = \"1.2 m/s\"\nt_joint_coefficient = 0.2\n",
-                            case_path);
+  const auto c = parse_case(
+      ex1() + "\n[rules]\nsuction_velocity_max = \"1.2 m/s\"\nt_joint_coefficient = 0.2\n", case_path);
   CHECK(c.rules.v_suction_max == Approx(1.2));
   CHECK(c.rules.K_T == Approx(0.2));
   CHECK(c.rules.v_delivery_max == Approx(4.5));
@@ -403,7 +411,8 @@ TEST_CASE("an unknown pump type is named with the accepted words and the word pr
   CHECK(p.where.line == line_of(text, "\"vain\""));
   CHECK(p.where.column == column_of(text, "\"vain\""));
   CHECK_THAT(p.rule, Contains("did you mean \"vane\""));
-  for (const char* w : {"\"gear\"", "\"vane\"", "\"axial_piston\"", "\"radial_piston\""}) CHECK_THAT(p.rule, Contains(w));
+  for (const char* w : {"\"gear\"", "\"vane\"", "\"axial_piston\"", "\"radial_piston\""})
+    CHECK_THAT(p.rule, Contains(w));
 }
 
 // An unknown word must not make the reader guess a default and then report what follows from
@@ -516,8 +525,8 @@ TEST_CASE("every problem of a file is reported together") {
   text = edit(text, "t_joints = 0\nl_joints = 2", "t_joints = 1.5\nl_joints = 2");
   const auto ps = problems_of(text);
   CHECK(ps.size() == 5);
-  for (const char* f : {"case.system_pressure", "load.velocity", "pump.type", "oil.viscosity",
-                        "layout.suction.t_joints"})
+  for (const char* f :
+       {"case.system_pressure", "load.velocity", "pump.type", "oil.viscosity", "layout.suction.t_joints"})
     CHECK(problem_for(ps, f).where.line > 0);
   // The exception's text has one line per problem.
   try {
@@ -584,7 +593,10 @@ TEST_CASE("a directory given as the case file is reported as a directory") {
 TEST_CASE("a binary file with NUL bytes is rejected as not a case file") {
   const auto dir = scratch_dir("binary");
   const auto path = (dir / "case.bin").string();
-  write_file(path, std::string("\x7f" "ELF\x02\x01\x01\0\0\0\0\0\0\0\0\0", 16) + "[case]\n");
+  write_file(path, std::string("\x7f"
+                               "ELF\x02\x01\x01\0\0\0\0\0\0\0\0\0",
+                               16) +
+                       "[case]\n");
   REQUIRE_THROWS_WITH(read_case(path), Contains(path) && Contains("NUL"));
   fs::remove_all(dir);
   // The same through parse_case, with the NUL in the middle of valid text.
@@ -635,9 +647,10 @@ TEST_CASE("parse_viscosity_sweep converts both ends to SI") {
 // The title block of [case]
 
 TEST_CASE("[case] project, designer, checker and revision are read as written, empty when absent") {
-  const std::string text = edit(ex1(), "job = \"EX1\"\n",
-                                "job = \"EX1\"\nproject = \"Presse 4, Halle Süd\"\ndesigner = \"A. Engineer\"\n"
-                                "checker = \"B. Checker\"\nrevision = \"C\"\n");
+  const std::string text =
+      edit(ex1(), "job = \"EX1\"\n",
+           "job = \"EX1\"\nproject = \"Presse 4, Halle Süd\"\ndesigner = \"A. Engineer\"\n"
+           "checker = \"B. Checker\"\nrevision = \"C\"\n");
   const case_file c = parse_case(text, case_path);
   CHECK(c.project == "Presse 4, Halle Süd");
   CHECK(c.designer == "A. Engineer");
@@ -650,11 +663,14 @@ TEST_CASE("[case] project, designer, checker and revision are read as written, e
   CHECK(plain.revision.empty());
   // 100 characters (not bytes: "ü" is two) are allowed.
   const std::string hundred = std::string(98, 'x') + "üü";
-  CHECK(parse_case(edit(ex1(), "job = \"EX1\"\n", "job = \"EX1\"\nproject = \"" + hundred + "\"\n"), case_path)
-            .project == hundred);
+  CHECK(
+      parse_case(edit(ex1(), "job = \"EX1\"\n", "job = \"EX1\"\nproject = \"" + hundred + "\"\n"), case_path)
+          .project == hundred);
 }
 
-TEST_CASE("a blank, over-long or multi-line title block entry, or one that is not a string, is reported where it stands") {
+TEST_CASE(
+    "a blank, over-long or multi-line title block entry, or one that is not a string, is reported where it "
+    "stands") {
   const std::string text = edit(ex1(), "job = \"EX1\"\n",
                                 "job = \"EX1\"\ndesigner = \"  \"\nproject = \"" + std::string(101, 'p') +
                                     "\"\nchecker = \"B.\\nChecker\"\nrevision = 3\n");
@@ -683,7 +699,8 @@ TEST_CASE("a blank, over-long or multi-line title block entry, or one that is no
 TEST_CASE("a title block entry with a bidirectional override or a C1 control is rejected") {
   for (const char* bad : {"\\u202Eevil", "a\\u0085b", "tab\\there", "del\\u007F"}) {
     INFO(bad);
-    const auto pr = only_problem(edit(ex1(), "job = \"EX1\"\n", std::string("job = \"EX1\"\ndesigner = \"") + bad + "\"\n"));
+    const auto pr = only_problem(
+        edit(ex1(), "job = \"EX1\"\n", std::string("job = \"EX1\"\ndesigner = \"") + bad + "\"\n"));
     CHECK(pr.field == "case.designer");
     CHECK_THAT(pr.rule, Contains("control character U+"));
   }

@@ -1,9 +1,10 @@
 // `hstcad catalogue check` and `hstcad catalogue list`, run as a user runs them; the expected
 // rows are computed from the CSV files by a reader of this test's own.
-#include <catch2/catch.hpp>
+#include "app/catalogue_cmd.hpp"
 
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "app/catalogue_cmd.hpp"
 #include "catalogue/catalogue.hpp"
 #include "core/error.hpp"
 
@@ -173,8 +173,8 @@ TEST_CASE("catalogue check reports the problems of every broken file at once and
   fs::remove(dir.path / "pipes.csv");
   const auto p = run("catalogue check " + q(dir.path.string()));
   CHECK(p.code == 1);
-  CHECK_THAT(p.err, Catch::Matchers::Contains((dir.path / "pipes.csv").string() +
-                                              ": no such catalogue file"));
+  CHECK_THAT(p.err,
+             Catch::Matchers::Contains((dir.path / "pipes.csv").string() + ": no such catalogue file"));
   CHECK_THAT(p.err, Catch::Matchers::Contains("abc: not a number"));
   CHECK_THAT(p.out, Catch::Matchers::Contains("pipes: not readable, "));
   CHECK_THAT(p.out, Catch::Matchers::Contains("3 problems in 3 of 7 files"));
@@ -381,10 +381,11 @@ TEST_CASE("dn_mm is a nominal size in mm: --where takes a length, the design rea
   CHECK(dn->unit == "mm");
   CHECK(dn->nominal);
   const auto lib = hstcad::catalogue::load_library(HSTCAD_CATALOGUES);
-  const auto dn20 = std::find_if(lib.pipes.begin(), lib.pipes.end(), [](const auto& p) { return p.id == "SCH40-DN20"; });
+  const auto dn20 =
+      std::find_if(lib.pipes.begin(), lib.pipes.end(), [](const auto& p) { return p.id == "SCH40-DN20"; });
   REQUIRE(dn20 != lib.pipes.end());
-  CHECK(dn20->dn == 20);                      // the designation, not 0.02 m
-  CHECK(dn20->ID == Approx(20.9e-3));          // a measurement, in SI
+  CHECK(dn20->dn == 20);               // the designation, not 0.02 m
+  CHECK(dn20->ID == Approx(20.9e-3));  // a measurement, in SI
   const auto mm = run("catalogue list pipes --where 'dn==20 mm'");
   INFO(mm.out << mm.err);
   REQUIRE(mm.code == 0);

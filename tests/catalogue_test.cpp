@@ -3,7 +3,6 @@
 #include "catalogue/catalogue.hpp"
 
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -13,8 +12,8 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "units/display.hpp"
 #include "support.hpp"
+#include "units/display.hpp"
 
 using namespace hstcad;
 using namespace hstcad::catalogue;
@@ -34,7 +33,8 @@ const std::string motor_header =
     "volumetric_efficiency,source\n";
 const std::string pump_header =
     "id,type,control,construction,displacement_cm3_rev,max_speed_rpm,max_pressure_bar,volumetric_efficiency,"
-    "mechanical_efficiency,max_swivel_angle_deg,control_current_min_a,control_current_max_a,min_swivel_time_s,"
+    "mechanical_efficiency,max_swivel_angle_deg,control_current_min_a,control_current_max_a,min_swivel_time_"
+    "s,"
     "source\n";
 
 /// Loads one family from text; throws what load_family throws.
@@ -45,7 +45,8 @@ library load(const std::string& family, const std::string& text, const std::stri
 }
 
 /// The problems load_family reports; fails the test if it reports none.
-std::vector<problem> problems_of(const std::string& family, const std::string& text, const std::string& path) {
+std::vector<problem> problems_of(const std::string& family, const std::string& text,
+                                 const std::string& path) {
   try {
     load(family, text, path);
   } catch (const input_error& e) {
@@ -204,21 +205,23 @@ TEST_CASE("an unknown column is named with the column probably meant") {
 }
 
 TEST_CASE("a missing column is named") {
-  const auto p = only_problem("relief_valves", "id,max_pressure_bar,max_flow_l_min,source\nRV-1,630,60,test\n", "rv.csv");
+  const auto p = only_problem("relief_valves",
+                              "id,max_pressure_bar,max_flow_l_min,source\nRV-1,630,60,test\n", "rv.csv");
   CHECK(p.where.line == 1);
   CHECK(p.field == "ng");
   CHECK(p.rule == "missing column");
 }
 
 TEST_CASE("a column given twice is rejected") {
-  const auto p =
-      only_problem("relief_valves", "id,ng,ng,max_pressure_bar,max_flow_l_min,source\nRV-1,6,6,630,60,t\n", "rv.csv");
+  const auto p = only_problem(
+      "relief_valves", "id,ng,ng,max_pressure_bar,max_flow_l_min,source\nRV-1,6,6,630,60,t\n", "rv.csv");
   CHECK(p.field == "ng");
   CHECK_THAT(p.rule, Contains("twice"));
 }
 
 TEST_CASE("a cell that is not a number is named by line, column and value") {
-  const auto p = only_problem("relief_valves", relief_header + "RV-1,6,630,60,a\nRV-2,6,630,sixty,b\n", "rv.csv");
+  const auto p =
+      only_problem("relief_valves", relief_header + "RV-1,6,630,60,a\nRV-2,6,630,sixty,b\n", "rv.csv");
   CHECK(p.where.file == "rv.csv");
   CHECK(p.where.line == 3);
   CHECK(p.field == "max_flow_l_min");
@@ -252,7 +255,8 @@ TEST_CASE("an empty id or source is rejected") {
 }
 
 TEST_CASE("a size of zero or less is rejected") {
-  const auto ps = problems_of("relief_valves", relief_header + "RV-1,0,630,60,a\nRV-2,6,630,-60,b\n", "rv.csv");
+  const auto ps =
+      problems_of("relief_valves", relief_header + "RV-1,0,630,60,a\nRV-2,6,630,-60,b\n", "rv.csv");
   INFO(input_error(ps).what());
   REQUIRE(ps.size() == 2);
   CHECK(ps[0].where.line == 2);
@@ -266,8 +270,8 @@ TEST_CASE("a size of zero or less is rejected") {
 }
 
 TEST_CASE("a duplicate id is reported at its second row") {
-  const auto p = only_problem("relief_valves", relief_header + "RV-1,6,630,60,a\nRV-2,6,315,80,b\nRV-1,10,630,120,c\n",
-                              "rv.csv");
+  const auto p = only_problem(
+      "relief_valves", relief_header + "RV-1,6,630,60,a\nRV-2,6,315,80,b\nRV-1,10,630,120,c\n", "rv.csv");
   CHECK(p.where.line == 4);
   CHECK(p.field == "id");
   CHECK(p.value == "RV-1");
@@ -286,7 +290,9 @@ TEST_CASE("a duplicate of an id whose first row has another problem is reported 
 }
 
 TEST_CASE("an efficiency of 0 or above 1 is rejected and exactly 1 is accepted") {
-  const auto row = [](const std::string& eta_m) { return "MG-1,gear,6.5,5000,250,0.00065," + eta_m + ",0.9,t\n"; };
+  const auto row = [](const std::string& eta_m) {
+    return "MG-1,gear,6.5,5000,250,0.00065," + eta_m + ",0.9,t\n";
+  };
   SECTION("0") {
     const auto p = only_problem("motors", motor_header + row("0"), "m.csv");
     CHECK(p.where.line == 2);
@@ -312,8 +318,8 @@ TEST_CASE("a variable pump without its control columns names each missing one") 
   const auto ps = problems_of("pumps", text, "p.csv");
   INFO(input_error(ps).what());
   REQUIRE(ps.size() == 4);
-  const std::vector<std::string> cols = {"max_swivel_angle_deg", "control_current_min_a", "control_current_max_a",
-                                         "min_swivel_time_s"};
+  const std::vector<std::string> cols = {"max_swivel_angle_deg", "control_current_min_a",
+                                         "control_current_max_a", "min_swivel_time_s"};
   for (std::size_t i = 0; i < cols.size(); ++i) {
     CHECK(ps[i].where.line == 2);
     CHECK(ps[i].field == cols[i]);
@@ -331,7 +337,8 @@ TEST_CASE("a fixed pump with control data is rejected") {
 }
 
 TEST_CASE("a variable pump's current range must rise") {
-  const auto text = pump_header + "PV-1,axial_piston,variable,swash_plate,10,5000,350,0.93,0.92,15,0.6,0.2,0.5,t\n";
+  const auto text =
+      pump_header + "PV-1,axial_piston,variable,swash_plate,10,5000,350,0.93,0.92,15,0.6,0.2,0.5,t\n";
   const auto p = only_problem("pumps", text, "p.csv");
   CHECK(p.field == "control_current_max_a");
   CHECK(p.value == "0.2");
@@ -386,8 +393,9 @@ TEST_CASE("an unknown word in a kind column is named with the word probably mean
 }
 
 TEST_CASE("a cylinder whose rod is as thick as its piston is rejected") {
-  const auto text = "id,type,piston_diameter_mm,rod_diameter_mm,max_stroke_mm,max_pressure_bar,source\n"
-                    "CYL-1,AB,40,40,155,250,t\n";
+  const auto text =
+      "id,type,piston_diameter_mm,rod_diameter_mm,max_stroke_mm,max_pressure_bar,source\n"
+      "CYL-1,AB,40,40,155,250,t\n";
   const auto p = only_problem("cylinders", text, "c.csv");
   CHECK(p.where.line == 2);
   CHECK(p.field == "rod_diameter_mm");
@@ -395,8 +403,9 @@ TEST_CASE("a cylinder whose rod is as thick as its piston is rejected") {
 }
 
 TEST_CASE("a pipe whose inner diameter is not below its outer diameter is rejected") {
-  const auto text = "id,dn_mm,outer_diameter_mm,inner_diameter_mm,max_pressure_bar,elastic_modulus_gpa,source\n"
-                    "P-1,15,21.3,21.3,309,195.3,t\n";
+  const auto text =
+      "id,dn_mm,outer_diameter_mm,inner_diameter_mm,max_pressure_bar,elastic_modulus_gpa,source\n"
+      "P-1,15,21.3,21.3,309,195.3,t\n";
   const auto p = only_problem("pipes", text, "pp.csv");
   CHECK(p.field == "inner_diameter_mm");
   CHECK(p.value == "21.3");
@@ -421,8 +430,9 @@ TEST_CASE("every problem of a catalogue file is reported at once") {
 // CSV details
 
 TEST_CASE("CRLF line endings are accepted") {
-  const auto lib = load("relief_valves", "id,ng,max_pressure_bar,max_flow_l_min,source\r\nRV-1,6,630,60,a\r\nRV-2,6,315,80,b\r\n",
-                        "rv.csv");
+  const auto lib = load(
+      "relief_valves",
+      "id,ng,max_pressure_bar,max_flow_l_min,source\r\nRV-1,6,630,60,a\r\nRV-2,6,315,80,b\r\n", "rv.csv");
   REQUIRE(lib.relief_valves.size() == 2);
   CHECK(lib.relief_valves[1].origin.source == "b");
   CHECK(lib.relief_valves[1].origin.line == 3);
@@ -448,42 +458,47 @@ TEST_CASE("a UTF-8 byte-order mark is accepted") {
 
 TEST_CASE("a quoted cell may hold commas and doubled quotes") {
   const auto lib =
-      load("relief_valves", relief_header + "\"RV-1\",6,630,60,\"Appendix E, job EX1 (\"\"630 bar\"\")\"\n", "rv.csv");
+      load("relief_valves", relief_header + "\"RV-1\",6,630,60,\"Appendix E, job EX1 (\"\"630 bar\"\")\"\n",
+           "rv.csv");
   REQUIRE(lib.relief_valves.size() == 1);
   CHECK(lib.relief_valves[0].id == "RV-1");
   CHECK(lib.relief_valves[0].origin.source == "Appendix E, job EX1 (\"630 bar\")");
 }
 
 TEST_CASE("UTF-8 text in a cell is accepted") {
-  const auto lib = load("relief_valves", relief_header + "RV-1,6,630,60,Δp ≈ 3 bar at 60 L/min (µm)\n", "rv.csv");
+  const auto lib =
+      load("relief_valves", relief_header + "RV-1,6,630,60,Δp ≈ 3 bar at 60 L/min (µm)\n", "rv.csv");
   REQUIRE(lib.relief_valves.size() == 1);
   CHECK(lib.relief_valves[0].origin.source == "Δp ≈ 3 bar at 60 L/min (µm)");
 }
 
 TEST_CASE("bytes that are not UTF-8 are rejected at their line") {
-  const auto p = only_problem("relief_valves", relief_header + "RV-1,6,630,60,a\nRV-2,6,315,80,Latin-1 \xB5m\n", "rv.csv");
+  const auto p = only_problem("relief_valves",
+                              relief_header + "RV-1,6,630,60,a\nRV-2,6,315,80,Latin-1 \xB5m\n", "rv.csv");
   CHECK(p.where.file == "rv.csv");
   CHECK(p.where.line == 3);
   CHECK_THAT(p.rule, Contains("UTF-8"));
 }
 
 TEST_CASE("an unterminated quote is rejected at the line where it opens") {
-  const auto p = only_problem("relief_valves", relief_header + "RV-1,6,630,60,a\nRV-2,6,315,80,\"open\nRV-3,6,315,80,c\n",
-                              "rv.csv");
+  const auto p = only_problem(
+      "relief_valves", relief_header + "RV-1,6,630,60,a\nRV-2,6,315,80,\"open\nRV-3,6,315,80,c\n", "rv.csv");
   CHECK(p.where.file == "rv.csv");
   CHECK(p.where.line == 3);
   CHECK_THAT(p.rule, Contains("unterminated"));
 }
 
 TEST_CASE("blank lines are skipped and later rows keep their own line numbers") {
-  const auto lib = load("relief_valves", relief_header + "\nRV-1,6,630,60,a\n\n\nRV-2,6,315,80,b\n", "rv.csv");
+  const auto lib =
+      load("relief_valves", relief_header + "\nRV-1,6,630,60,a\n\n\nRV-2,6,315,80,b\n", "rv.csv");
   REQUIRE(lib.relief_valves.size() == 2);
   CHECK(lib.relief_valves[0].origin.line == 3);
   CHECK(lib.relief_valves[1].origin.line == 6);
 }
 
 TEST_CASE("a catalogue with NUL bytes is rejected") {
-  const auto p = only_problem("relief_valves", relief_header + std::string("RV-1,6,630,60,a\0\n", 17), "rv.csv");
+  const auto p =
+      only_problem("relief_valves", relief_header + std::string("RV-1,6,630,60,a\0\n", 17), "rv.csv");
   CHECK(p.where.file == "rv.csv");
   CHECK_THAT(p.rule, Contains("NUL"));
 }
@@ -512,8 +527,9 @@ TEST_CASE("a catalogue directory that does not exist is named") {
 
 TEST_CASE("header problems in several catalogue files are all reported together") {
   const auto dir = catalogue_copy("headers");
-  write_file(dir / "cylinders.csv", "id,typ,piston_diameter_mm,rod_diameter_mm,max_stroke_mm,max_pressure_bar,source\n"
-                                    "CYL-1,AB,40,20,155,250,t\n");
+  write_file(dir / "cylinders.csv",
+             "id,typ,piston_diameter_mm,rod_diameter_mm,max_stroke_mm,max_pressure_bar,source\n"
+             "CYL-1,AB,40,20,155,250,t\n");
   write_file(dir / "pipes.csv", "id\n");
   try {
     load_library(dir.string());

@@ -1,18 +1,16 @@
 // The hstcad executable as a user runs it: exit codes, messages, and what it writes (or does not).
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
 
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <sys/wait.h>
-
-#include <nlohmann/json.hpp>
 
 #include "core/strings.hpp"
 #include "support.hpp"
@@ -39,16 +37,33 @@ TEST_CASE("design writes results.json with the documented keys and losses.csv") 
   CHECK_THAT(r.output, Catch::Matchers::Contains("CYL-AB-100-70"));
   const auto dir = out.path / "ex1-cylinder";
   const auto j = nlohmann::json::parse(read(dir / "results.json"));
-  for (const char* ptr :
-       {"/design/actuator/id", "/design/actuator/piston_diameter_m", "/design/actuator/rod_diameter_m",
-        "/design/load_pressure_pa", "/design/required_flow_m3_s", "/design/pump/id",
-        "/design/pump/displacement_m3_rad", "/design/pump/actual_flow_m3_s", "/design/return_flow_m3_s",
-        "/design/velocity_forward_m_s", "/design/velocity_backward_m_s", "/design/pipes/suction/dn_mm",
-        "/design/pipes/delivery/inner_diameter_m", "/design/pipes/return/dn_mm", "/design/directional_valve/ng",
-        "/design/relief_valve/ng", "/design/filter/id", "/design/candidates/pumps", "/losses/items",
-        "/losses/total_pa", "/losses/total_coefficient_pa_s2_m6", "/losses/pump_inlet_pressure_pa",
-        "/losses/pump_pressure_pa", "/losses/relief_setting_pa", "/losses/hydraulic_power_w",
-        "/losses/shaft_power_w", "/viscosity_sweep"}) {
+  for (const char* ptr : {"/design/actuator/id",
+                          "/design/actuator/piston_diameter_m",
+                          "/design/actuator/rod_diameter_m",
+                          "/design/load_pressure_pa",
+                          "/design/required_flow_m3_s",
+                          "/design/pump/id",
+                          "/design/pump/displacement_m3_rad",
+                          "/design/pump/actual_flow_m3_s",
+                          "/design/return_flow_m3_s",
+                          "/design/velocity_forward_m_s",
+                          "/design/velocity_backward_m_s",
+                          "/design/pipes/suction/dn_mm",
+                          "/design/pipes/delivery/inner_diameter_m",
+                          "/design/pipes/return/dn_mm",
+                          "/design/directional_valve/ng",
+                          "/design/relief_valve/ng",
+                          "/design/filter/id",
+                          "/design/candidates/pumps",
+                          "/losses/items",
+                          "/losses/total_pa",
+                          "/losses/total_coefficient_pa_s2_m6",
+                          "/losses/pump_inlet_pressure_pa",
+                          "/losses/pump_pressure_pa",
+                          "/losses/relief_setting_pa",
+                          "/losses/hydraulic_power_w",
+                          "/losses/shaft_power_w",
+                          "/viscosity_sweep"}) {
     INFO(ptr);
     CHECK(j.contains(nlohmann::json::json_pointer(ptr)));
   }
@@ -88,7 +103,8 @@ TEST_CASE("a bad case file exits 1 with file, line and column and writes nothing
   write(bad, text);
   const auto r = run("design " + q(bad) + " --out " + q(out.path / "o"));
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Catch::Matchers::Contains(bad.string() + ":9:19: case.system_pressure: 100: a bare number"));
+  CHECK_THAT(r.output,
+             Catch::Matchers::Contains(bad.string() + ":9:19: case.system_pressure: 100: a bare number"));
   CHECK_FALSE(fs::exists(out.path / "o"));
 }
 
@@ -155,19 +171,32 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK_THAT(r.output, Catch::Matchers::Contains("Poles and damping"));
   const auto dir = out.path / "hst-design2";
   const auto j = nlohmann::json::parse(read(dir / "results.json"));
-  for (const char* ptr :
-       {"/dynamics/parameters/inertia_kg_m2", "/dynamics/parameters/viscous_friction_n_m_s_rad",
-        "/dynamics/parameters/load_torque_n_m", "/dynamics/parameters/bulk_modulus_pa",
-        "/dynamics/parameters/volume_m3", "/dynamics/parameters/kq_m3_rad_s", "/dynamics/parameters/ks_rad_a",
-        "/dynamics/parameters/tau_p_s", "/dynamics/parameters/kp_rad_pa", "/dynamics/parameters/displacement_m3_rad",
-        "/dynamics/parameters/mechanical_efficiency", "/dynamics/parameters/volumetric_efficiency",
-        "/dynamics/parameters/relief_setting_pa", "/dynamics/operating_point/speed_rad_s",
-        "/dynamics/operating_point/pressure_pa", "/dynamics/operating_point/current_a",
-        "/dynamics/models/uncompensated/a", "/dynamics/models/compensated/eigenvalues_re",
-        "/dynamics/models/compensated/eigenvalues_im", "/dynamics/models/compensated/natural_frequency_rad_s",
-        "/dynamics/models/uncompensated/damping_ratio", "/dynamics/runs/0/metrics/speed/settling_time_s",
-        "/dynamics/runs/0/relief_energy_j", "/dynamics/runs/0/step_current_a", "/design/pump/id",
-        "/losses/pump_pressure_pa"}) {
+  for (const char* ptr : {"/dynamics/parameters/inertia_kg_m2",
+                          "/dynamics/parameters/viscous_friction_n_m_s_rad",
+                          "/dynamics/parameters/load_torque_n_m",
+                          "/dynamics/parameters/bulk_modulus_pa",
+                          "/dynamics/parameters/volume_m3",
+                          "/dynamics/parameters/kq_m3_rad_s",
+                          "/dynamics/parameters/ks_rad_a",
+                          "/dynamics/parameters/tau_p_s",
+                          "/dynamics/parameters/kp_rad_pa",
+                          "/dynamics/parameters/displacement_m3_rad",
+                          "/dynamics/parameters/mechanical_efficiency",
+                          "/dynamics/parameters/volumetric_efficiency",
+                          "/dynamics/parameters/relief_setting_pa",
+                          "/dynamics/operating_point/speed_rad_s",
+                          "/dynamics/operating_point/pressure_pa",
+                          "/dynamics/operating_point/current_a",
+                          "/dynamics/models/uncompensated/a",
+                          "/dynamics/models/compensated/eigenvalues_re",
+                          "/dynamics/models/compensated/eigenvalues_im",
+                          "/dynamics/models/compensated/natural_frequency_rad_s",
+                          "/dynamics/models/uncompensated/damping_ratio",
+                          "/dynamics/runs/0/metrics/speed/settling_time_s",
+                          "/dynamics/runs/0/relief_energy_j",
+                          "/dynamics/runs/0/step_current_a",
+                          "/design/pump/id",
+                          "/losses/pump_pressure_pa"}) {
     INFO(ptr);
     CHECK(j.contains(nlohmann::json::json_pointer(ptr)));
   }
@@ -184,17 +213,22 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK(csv.find("\nu +10 % U_m,uncompensated,0,96,") != std::string::npos);  // Ω_0 = 6 × 16 rad/s (§5.2)
 }
 
-TEST_CASE("another tool reads results.json, losses.csv, transients.csv and frequency_response.csv: strict CSV, numbers, the JSON schema") {
+TEST_CASE(
+    "another tool reads results.json, losses.csv, transients.csv and frequency_response.csv: strict CSV, "
+    "numbers, the JSON schema") {
   temp_dir out;
   REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(out.path)).code == 0);
   REQUIRE(run("simulate " + example("hst-design1.toml") + " --out " + q(out.path)).code == 0);
   const auto ex1 = out.path / "ex1-cylinder", d1 = out.path / "hst-design1";
-  const auto r = read_as_another_tool({ex1 / "results.json", ex1 / "losses.csv", d1 / "results.json", d1 / "losses.csv",
-                                       d1 / "transients.csv", d1 / "frequency_response.csv"});
+  const auto r =
+      read_as_another_tool({ex1 / "results.json", ex1 / "losses.csv", d1 / "results.json", d1 / "losses.csv",
+                            d1 / "transients.csv", d1 / "frequency_response.csv"});
   INFO(r.err);
   REQUIRE(r.code == 0);
   const auto parsed = nlohmann::json::parse(r.out);
-  const auto num = [](const nlohmann::json& row, const char* column) { return std::stod(row[column].get<std::string>()); };
+  const auto num = [](const nlohmann::json& row, const char* column) {
+    return std::stod(row[column].get<std::string>());
+  };
 
   // results.json: the layout version and the case's date (examples/*.toml give 2026-12-14).
   const auto j = nlohmann::json::parse(read(d1 / "results.json"));
@@ -264,7 +298,8 @@ TEST_CASE("another tool reads results.json, losses.csv, transients.csv and frequ
   CHECK(num(fr[0], "discrete_magnitude_db") == Approx(num(fr[0], "magnitude_db")).margin(1e-3));
 }
 
-TEST_CASE("the reader of the outputs refuses a ragged row, a formula cell and a results.json off the schema") {
+TEST_CASE(
+    "the reader of the outputs refuses a ragged row, a formula cell and a results.json off the schema") {
   // The checks of the test above can fail: tests/read_outputs.py on broken files.
   temp_dir t;
   REQUIRE(run("design " + example("ex1-cylinder.toml") + " --out " + q(t.path)).code == 0);
@@ -289,12 +324,15 @@ TEST_CASE("the reader of the outputs refuses a ragged row, a formula cell and a 
   CHECK_THAT(r.err, Catch::Matchers::Contains("/schema_version: 2 was expected"));
 }
 
-TEST_CASE("a scenario name that a spreadsheet would run as a formula is written as quoted text in transients.csv") {
+TEST_CASE(
+    "a scenario name that a spreadsheet would run as a formula is written as quoted text in transients.csv") {
   temp_dir t;
   const auto c = t.path / "formula.toml";
-  write(c, read(example("hst-design2.toml")) +
-               "\n[[dynamics.scenario]]\nname = \"=HYPERLINK(\\\"http://x\\\", \\\"y\\\")\"\ncurrent = \"-10 %\"\n"
-               "duration = \"0.01 s\"\nmodels = [\"compensated\"]\n");
+  write(
+      c,
+      read(example("hst-design2.toml")) +
+          "\n[[dynamics.scenario]]\nname = \"=HYPERLINK(\\\"http://x\\\", \\\"y\\\")\"\ncurrent = \"-10 %\"\n"
+          "duration = \"0.01 s\"\nmodels = [\"compensated\"]\n");
   const auto r = run("simulate " + q(c) + " --out " + q(t.path));
   INFO(r.output);
   REQUIRE(r.code == 0);
@@ -303,17 +341,21 @@ TEST_CASE("a scenario name that a spreadsheet would run as a formula is written 
   const auto parsed = read_as_another_tool({t.path / "formula" / "transients.csv"});
   INFO(parsed.err);
   REQUIRE(parsed.code == 0);
-  const auto rows = nlohmann::json::parse(parsed.out)[(t.path / "formula" / "transients.csv").string()]["rows"];
+  const auto rows =
+      nlohmann::json::parse(parsed.out)[(t.path / "formula" / "transients.csv").string()]["rows"];
   REQUIRE(rows.size() == 11);  // 0.01 s at 1 ms, both ends
   CHECK(rows[0]["scenario"] == "'=HYPERLINK(\"http://x\", \"y\")");
 }
 
-TEST_CASE("the case's project, designer, checker and revision fill the dossier's title block over the template's") {
+TEST_CASE(
+    "the case's project, designer, checker and revision fill the dossier's title block over the template's") {
   temp_dir t;
   const auto c = t.path / "titled.toml";
   write(c, edit(read(example("ex1-cylinder.toml")), "job = \"EX1\"\n",
-                "job = \"EX1\"\nproject = \"Press line 4\"\ndesigner = \"A. Engineer\"\nchecker = \"B. Checker\"\n"));
-  const auto r = run("dossier " + q(c) + " " + example("ex1-cylinder.toml") + " --out " + q(t.path) + " --png-dpi 30");
+                "job = \"EX1\"\nproject = \"Press line 4\"\ndesigner = \"A. Engineer\"\nchecker = \"B. "
+                "Checker\"\n"));
+  const auto r =
+      run("dossier " + q(c) + " " + example("ex1-cylinder.toml") + " --out " + q(t.path) + " --png-dpi 30");
   INFO(r.output);
   REQUIRE(r.code == 0);
   const auto page1 = [&](const std::string& name) {
@@ -321,7 +363,8 @@ TEST_CASE("the case's project, designer, checker and revision fill the dossier's
   };
   const std::string titled = page1("titled"), plain = page1("ex1-cylinder");
   // The case's values, and the template's revision where the case gives none.
-  for (const char* v : {"Press line 4", "A. Engineer", "B. Checker", "revision A"}) CHECK_THAT(titled, Contains(v));
+  for (const char* v : {"Press line 4", "A. Engineer", "B. Checker", "revision A"})
+    CHECK_THAT(titled, Contains(v));
   CHECK_THAT(sh("pdfinfo " + q(t.path / "titled" / "dossier.pdf")).out, Contains("A. Engineer"));
   // Without them, templates/default.toml's.
   CHECK_THAT(plain, Contains("hstcad example cases"));
@@ -337,7 +380,8 @@ TEST_CASE("the case's project, designer, checker and revision fill the dossier's
   CHECK_FALSE(fs::exists(t.path / "bad"));
 }
 
-TEST_CASE("init writes a case file that designs and simulates as written, and never overwrites without --force") {
+TEST_CASE(
+    "init writes a case file that designs and simulates as written, and never overwrites without --force") {
   temp_dir t;
   // cylinder: to stdout and to a file, the same text; it is job EX1, so the thesis's pump pressure.
   const auto out = run("init cylinder");
@@ -365,7 +409,8 @@ TEST_CASE("init writes a case file that designs and simulates as written, and ne
   CHECK(jh["/design/actuator/id"_json_pointer] == "MR-298");
   CHECK(jh["/design/pump/id"_json_pointer] == "PV-AX-SW-54.8");
   CHECK(jh["/dynamics/runs"_json_pointer].size() == 2);
-  CHECK(jh["/dynamics/models/compensated/damping_ratio"_json_pointer].get<double>() == Approx(0.7).epsilon(1e-9));
+  CHECK(jh["/dynamics/models/compensated/damping_ratio"_json_pointer].get<double>() ==
+        Approx(0.7).epsilon(1e-9));
   const std::string tr = read(t.path / "o" / "hst" / "transients.csv");
   CHECK(std::count(tr.begin(), tr.end(), '\n') == 1 + 2 * 2001);
 
@@ -373,7 +418,8 @@ TEST_CASE("init writes a case file that designs and simulates as written, and ne
   write(cyl, "# mine\n");
   const auto again = run("init hst " + q(cyl));
   CHECK(again.code == 1);
-  CHECK_THAT(again.err, Contains(cyl.string() + ": the file exists; hstcad init does not overwrite it (use --force"));
+  CHECK_THAT(again.err,
+             Contains(cyl.string() + ": the file exists; hstcad init does not overwrite it (use --force"));
   CHECK(read(cyl) == "# mine\n");
   REQUIRE(run("init hst " + q(cyl) + " --force").code == 0);
   CHECK(read(cyl) == read(hst));
@@ -383,9 +429,13 @@ TEST_CASE("init writes a case file that designs and simulates as written, and ne
   CHECK_THAT(dir.err, Contains("is a directory"));
   const auto kind = run("init hts " + q(t.path / "x.toml"));
   CHECK(kind.code == 1);
-  CHECK_THAT(kind.err, Contains("init: \"hts\": unknown kind of case; accepted: \"cylinder\" or \"hst\" (did you mean \"hst\"?)"));
+  CHECK_THAT(
+      kind.err,
+      Contains(
+          "init: \"hts\": unknown kind of case; accepted: \"cylinder\" or \"hst\" (did you mean \"hst\"?)"));
   CHECK_FALSE(fs::exists(t.path / "x.toml"));
-  for (const auto& e : fs::directory_iterator(t.path)) CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(t.path))
+    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
 }
 
 TEST_CASE("CSV text cells are quoted per RFC 4180 and kept from running as spreadsheet formulas") {
@@ -419,7 +469,8 @@ TEST_CASE("a broken catalogue exits 1 naming file, line, column and rule, and wr
   temp_dir out;
   const auto cat = out.path / "cat";
   fs::create_directories(cat);
-  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy_file(e.path(), cat / e.path().filename());
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES))
+    fs::copy_file(e.path(), cat / e.path().filename());
   // Row 2 of pumps.csv: make its volumetric efficiency 1.5.
   std::string pumps = read(cat / "pumps.csv");
   const auto line2 = pumps.find('\n') + 1;
@@ -435,10 +486,12 @@ TEST_CASE("a broken catalogue exits 1 naming file, line, column and rule, and wr
   for (std::size_t i = 0; i < cells.size(); ++i) fixed += (i ? "," : "") + cells[i];
   pumps.replace(line2, row.size(), fixed);
   write(cat / "pumps.csv", pumps);
-  const auto r = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(out.path / "o"));
+  const auto r = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " +
+                     q(out.path / "o"));
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Catch::Matchers::Contains((cat / "pumps.csv").string() +
-                                                 ":2: volumetric_efficiency: 1.5: an efficiency must lie in (0, 1]"));
+  CHECK_THAT(r.output,
+             Catch::Matchers::Contains((cat / "pumps.csv").string() +
+                                       ":2: volumetric_efficiency: 1.5: an efficiency must lie in (0, 1]"));
   CHECK_FALSE(fs::exists(out.path / "o"));
 }
 
@@ -463,7 +516,8 @@ std::map<std::string, std::string> all_files(const fs::path& dir) {
 }
 }  // namespace
 
-TEST_CASE("dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG figures, the same bytes twice") {
+TEST_CASE(
+    "dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG figures, the same bytes twice") {
   temp_dir out;
   const auto r = run("dossier " + example("hst-design2.toml") + " --out " + q(out.path));
   INFO(r.output);
@@ -483,7 +537,8 @@ TEST_CASE("dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG 
   // Losses vs flow, 3 transfer functions × (magnitude, phase), the root locus, 3 K_p charts, and
   // 5 scenarios × 3 states.
   CHECK(svgs == 1 + 6 + 1 + 3 + 15);
-  for (const char* f : {"results.json", "losses.csv", "transients.csv", "frequency_response.csv", "page-01.png"})
+  for (const char* f :
+       {"results.json", "losses.csv", "transients.csv", "frequency_response.csv", "page-01.png"})
     CHECK(fs::exists(dir / f));
   // The key figures, as results.json has them, are in the PDF's text.
   const auto j = nlohmann::json::parse(read(dir / "results.json"));
@@ -493,7 +548,8 @@ TEST_CASE("dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG 
   CHECK_THAT(text, Catch::Matchers::Contains(buf));
   std::snprintf(buf, sizeof buf, "%.5f bar", j["losses"]["relief_setting_pa"].get<double>() / 1e5);
   CHECK_THAT(text, Catch::Matchers::Contains(buf));
-  std::snprintf(buf, sizeof buf, "%.5g", j["dynamics"]["models"]["compensated"]["eigenvalues_re"][0].get<double>());
+  std::snprintf(buf, sizeof buf, "%.5g",
+                j["dynamics"]["models"]["compensated"]["eigenvalues_re"][0].get<double>());
   CHECK_THAT(text, Catch::Matchers::Contains(buf));
   CHECK_THAT(text, Catch::Matchers::Contains("Poles and damping"));
   // Reproducible: a second run gives the same bytes in every file.
@@ -526,8 +582,8 @@ TEST_CASE("a cylinder dossier has no dynamics pages and a failed run leaves the 
 TEST_CASE("dossier goes on after a failing case and exits with its code") {
   temp_dir out;
   write(out.path / "broken.toml", "[case]\ncircuit = 3\n");
-  const auto r = run("dossier " + q(out.path / "broken.toml") + " " + example("ex1-cylinder.toml") + " --out " +
-                     q(out.path / "o") + " --png-dpi 40");
+  const auto r = run("dossier " + q(out.path / "broken.toml") + " " + example("ex1-cylinder.toml") +
+                     " --out " + q(out.path / "o") + " --png-dpi 40");
   CHECK(r.code == 1);
   CHECK(fs::exists(out.path / "o" / "ex1-cylinder" / "dossier.pdf"));
   CHECK_FALSE(fs::exists(out.path / "o" / "broken"));
@@ -536,8 +592,9 @@ TEST_CASE("dossier goes on after a failing case and exits with its code") {
 TEST_CASE("a template naming a font fontconfig lacks is bad input and the next case still runs") {
   temp_dir out;
   write(out.path / "font.toml", "[fonts]\nfamily = \"No Such Font Family\"\n");
-  const auto r = run("dossier " + example("ex1-cylinder.toml") + " " + example("hst-design1.toml") + " --template " +
-                     q(out.path / "font.toml") + " --out " + q(out.path / "o") + " --png-dpi 40");
+  const auto r =
+      run("dossier " + example("ex1-cylinder.toml") + " " + example("hst-design1.toml") + " --template " +
+          q(out.path / "font.toml") + " --out " + q(out.path / "o") + " --png-dpi 40");
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Matchers::Contains("fonts: font family \"No Such Font Family\""));
   CHECK_FALSE(fs::exists(out.path / "o" / "ex1-cylinder"));
@@ -561,13 +618,14 @@ TEST_CASE("a long catalogue family lists the chosen and the feasible candidates 
   temp_dir t;
   const auto cat = t.path / "catalogues";
   fs::create_directories(cat);
-  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy_file(e.path(), cat / e.path().filename());
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES))
+    fs::copy_file(e.path(), cat / e.path().filename());
   {
     std::ofstream pipes(cat / "pipes.csv", std::ios::app);
     for (int i = 0; i < 60; ++i) pipes << "WEAK-" << i << ",40,48.3,40.9,1,195.3,test row\n";
   }
-  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "o") +
-                     " --png-dpi 30");
+  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " +
+                     q(t.path / "o") + " --png-dpi 30");
   INFO(r.output);
   REQUIRE(r.code == 0);
   std::string text = sh("pdftotext " + q(t.path / "o" / "ex1-cylinder" / "dossier.pdf") + " -").out;

@@ -38,10 +38,10 @@ TEST_CASE("compare sets Table 5.1's designs 1 and 2 side by side as the same tas
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Contains("hst-design1-vs-hst-design2/dossier.pdf"));
   const auto dir = t.path / "hst-design1-vs-hst-design2";
-  for (const char* f :
-       {"dossier.pdf", "page-01.png", "comparison.json", "figures/losses-vs-flow.svg",
-        "figures/scenario-1-speed.svg", "figures/scenario-1-pressure.svg", "figures/scenario-1-flow.svg",
-        "figures/compare-bode-speed_per_current-magnitude.svg", "figures/compare-bode-speed_per_torque-phase.svg"})
+  for (const char* f : {"dossier.pdf", "page-01.png", "comparison.json", "figures/losses-vs-flow.svg",
+                        "figures/scenario-1-speed.svg", "figures/scenario-1-pressure.svg",
+                        "figures/scenario-1-flow.svg", "figures/compare-bode-speed_per_current-magnitude.svg",
+                        "figures/compare-bode-speed_per_torque-phase.svg"})
     CHECK(fs::exists(dir / f));
   CHECK(sh("qpdf --check " + q(dir / "dossier.pdf")).code == 0);
 

@@ -1,7 +1,6 @@
 // Selection rules of §3.2 steps 1–8 on small catalogues written in the tests, so that each
 // rule's boundary can be put exactly where the hand calculation says.
 #include <catch2/catch.hpp>
-
 #include <numbers>
 
 #include "core/error.hpp"
@@ -29,7 +28,8 @@ const char* motors =
     "M40,axial_piston,40,4000,350,0.004,0.9,0.9,test\n";
 const char* pumps =
     "id,type,control,construction,displacement_cm3_rev,max_speed_rpm,max_pressure_bar,volumetric_efficiency,"
-    "mechanical_efficiency,max_swivel_angle_deg,control_current_min_a,control_current_max_a,min_swivel_time_s,"
+    "mechanical_efficiency,max_swivel_angle_deg,control_current_min_a,control_current_max_a,min_swivel_time_"
+    "s,"
     "source\n"
     "G10,gear,fixed,none,10,3000,250,0.9,0.9,,,,,test\n"
     "G20,gear,fixed,none,20,3000,250,0.9,0.9,,,,,test\n"
@@ -96,8 +96,8 @@ const design::family_candidates& family(const design::design& d, const std::stri
 }  // namespace
 
 TEST_CASE("the shifted load parameters follow eq. 2.3 to 2.8") {
-  // Table 5.1 design 2 with J_m = 0.0015 (thesis-corrections.md#shifted-parameters-eq-2325): J = 8.2/36 + 0.1015 = 0.329278,
-  // B = 20/36 + 0.01 = 0.565556, M = 36/6 + 0.5 = 6.5, Ω_m = 6·Ω_l, M_m = M + B·Ω_m.
+  // Table 5.1 design 2 with J_m = 0.0015 (thesis-corrections.md#shifted-parameters-eq-2325): J = 8.2/36 +
+  // 0.1015 = 0.329278, B = 20/36 + 0.01 = 0.565556, M = 36/6 + 0.5 = 6.5, Ω_m = 6·Ω_l, M_m = M + B·Ω_m.
   rotational_load L;
   L.M_l = 36;
   L.Omega_l = 22;
@@ -202,7 +202,7 @@ TEST_CASE("in a closed circuit the return line is also held to the delivery line
   c.p_s = 150 * bar;
   rotational_load L;
   L.type = motor_type::axial_piston;
-  L.M_l = 30;  // needs D >= 30/(150e5·0.9) = 13.96 cm3/rev -> M20
+  L.M_l = 30;              // needs D >= 30/(150e5·0.9) = 13.96 cm3/rev -> M20
   L.Omega_l = 2000 * rpm;  // Q = 20·2000/0.9 = 44.44 L/min = 7.41e-4 m3/s
   c.rot = L;
   c.pump = {pump_type::axial_piston, pump_control::variable, pump_construction::swash_plate, 3000 * rpm};
@@ -248,7 +248,8 @@ TEST_CASE("when no entry fits, the error names the family, the rule and the clos
     const std::string m = e.what();
     CHECK_THAT(m, Catch::Matchers::Contains("no cylinder of type AB"));
     CHECK_THAT(m, Catch::Matchers::Contains("closest: C100"));
-    CHECK_THAT(m, Catch::Matchers::Contains("load pressure F/A_p (eq. 2.10): 101.859 bar (needs <= 100 bar)"));
+    CHECK_THAT(m,
+               Catch::Matchers::Contains("load pressure F/A_p (eq. 2.10): 101.859 bar (needs <= 100 bar)"));
   }
   // A pump kind the catalogue does not have.
   auto c = cylinder_case(40e3, 0.1, 500e-3);

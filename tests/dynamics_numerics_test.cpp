@@ -1,9 +1,8 @@
 // The dynamics stage's numerics: the model elements (eq. 4.19–4.27), the ZOH discretisation
 // (eq. 4.33–4.36) against closed forms and an independent long-double reference, and the
 // step-response recurrence with the relief valve (§4.3.4) against hand calculations.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -79,8 +78,7 @@ mat5l expm_taylor(const mat5l& M) {
 discrete_model reference_scaled(const linear_model& m, double T, const vec3& s) {
   mat5l M = mat5l::Zero();
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j)
-      M(i, j) = static_cast<long double>(s(i)) * m.A(i, j) / s(j) * T;
+    for (int j = 0; j < 3; ++j) M(i, j) = static_cast<long double>(s(i)) * m.A(i, j) / s(j) * T;
     M(i, 3) = static_cast<long double>(s(i)) * m.B(i) * T;
     M(i, 4) = static_cast<long double>(s(i)) * m.C(i) * T;
   }
@@ -430,8 +428,7 @@ TEST_CASE("a torque step lowers the compensated speed by the hand-derived amount
   for (const auto& p : {design_1(), design_2()}) {
     const double torque = 10.0;  // [N*m]
     const double k = p.K_q * p.K_p;
-    const double q_ss = -k * torque / (p.D_m * p.eta_m) /
-                        (1 + k * p.B * p.eta_v / (p.D_m * p.D_m * p.eta_m));
+    const double q_ss = -k * torque / (p.D_m * p.eta_m) / (1 + k * p.B * p.eta_v / (p.D_m * p.D_m * p.eta_m));
     const double w_ss = p.eta_v * q_ss / p.D_m;
     const double p_ss = (p.B * w_ss + torque) / (p.D_m * p.eta_m);
     const auto m = compensated(p);

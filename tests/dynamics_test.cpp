@@ -1,17 +1,15 @@
 // The dynamics stage on the thesis's two HST designs: Table 5.1's derived parameters, the
 // analytic steady states, Appendix B's estimates, K_p tuning, bad input, and the conclusions of
 // chapter VI — each against numbers computed by hand or printed in the thesis.
-#include <catch2/catch.hpp>
-
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Eigenvalues>
 
 #include "catalogue/catalogue.hpp"
 #include "core/error.hpp"
@@ -94,7 +92,8 @@ TEST_CASE("design 1's derived parameters land within 1 percent of Table 5.1") {
   CHECK_WITHIN_1PCT(st.op.Omega_0, 16.0);
   CHECK_WITHIN_1PCT(st.op.P_0, 80.708e5);
   CHECK(st.op.P_0 == Approx(80.708e5).epsilon(1e-4));  // a printed figure: closer still
-  // Given in the case (docs/thesis-corrections.md#table-51-the-parameters-of-the-two-hst-designs): V, U_m, K_p and the relief setting.
+  // Given in the case (docs/thesis-corrections.md#table-51-the-parameters-of-the-two-hst-designs): V, U_m,
+  // K_p and the relief setting.
   for (const char* k : {"volume_m3", "basis_current_a", "kp_rad_pa", "relief_setting_pa"}) {
     INFO(k);
     CHECK(given(st, k));
@@ -114,20 +113,25 @@ TEST_CASE("design 2's derived parameters land within 1 percent of Table 5.1") {
   CHECK_WITHIN_1PCT(param(st, "mechanical_efficiency"), 0.94);
   CHECK_WITHIN_1PCT(param(st, "volumetric_efficiency"), 0.92);
   CHECK_WITHIN_1PCT(st.beta_p, 34.0e9);
-  CHECK_WITHIN_1PCT(st.beta_a, 3.36e7);  // print "3.36x10^5" repaired (thesis-corrections.md#bulk-moduli-eq-48410)
+  CHECK_WITHIN_1PCT(st.beta_a,
+                    3.36e7);  // print "3.36x10^5" repaired (thesis-corrections.md#bulk-moduli-eq-48410)
   CHECK_WITHIN_1PCT(param(st, "bulk_modulus_pa"), 0.951e9);
   CHECK_WITHIN_1PCT(param(st, "kq_m3_rad_s"), 1.526e-3);
   CHECK_WITHIN_1PCT(param(st, "ks_rad_a"), 1.056);
   CHECK_WITHIN_1PCT(param(st, "tau_p_s"), 0.1);
-  CHECK_WITHIN_1PCT(st.U_rated, 0.321);  // fits the CAD's 22.7 cm3/rev motor (thesis-corrections.md#pump-control-appendix-b)
+  CHECK_WITHIN_1PCT(
+      st.U_rated,
+      0.321);  // fits the CAD's 22.7 cm3/rev motor (thesis-corrections.md#pump-control-appendix-b)
   CHECK_WITHIN_1PCT(st.op.Omega_0, 96.0);
-  // D_m: Table 5.1 prints 0.356e-5, the CAD chose 22.7 cm3/rev = 0.3613e-5 m3/rad (thesis-corrections.md#job-3-the-cad-run-of-design-no-2);
-  // P_0 follows it: (6.5 + 0.56556·96)/(0.3613e-5·0.94) = 179.01 bar, not the table's 181.795.
+  // D_m: Table 5.1 prints 0.356e-5, the CAD chose 22.7 cm3/rev = 0.3613e-5 m3/rad
+  // (thesis-corrections.md#job-3-the-cad-run-of-design-no-2); P_0 follows it: (6.5 +
+  // 0.56556·96)/(0.3613e-5·0.94) = 179.01 bar, not the table's 181.795.
   CHECK(param(st, "displacement_m3_rad") == Approx(22.7e-6 / (2 * pi)).epsilon(1e-9));
   CHECK(st.op.P_0 == Approx((6.5 + (20.0 / 36 + 0.01) * 96) / (22.7e-6 / (2 * pi) * 0.94)).epsilon(1e-9));
 }
 
-TEST_CASE("the uncompensated steady state is omega = Ks·Kq·eta_v·u/Dm and a torque step leaves it unchanged") {
+TEST_CASE(
+    "the uncompensated steady state is omega = Ks·Kq·eta_v·u/Dm and a torque step leaves it unchanged") {
   const sim s(example_text("hst-design1.toml"));
   const auto& p = s.r.setup.p;
   const double u = 0.02;
@@ -153,7 +157,8 @@ TEST_CASE("pressure compensation lowers the steady speed after a torque step (th
     const double m = 0.1 * p.M;
     // At rest: q = D_m·ω/η_v = K_q·(K_s·u − K_p·p), p = (B·ω + m)/(D_m·η_m), u = 0:
     //   ω = −K_q·K_p·m/(D_m·η_m) / (D_m/η_v + K_q·K_p·B/(D_m·η_m)).
-    const double w_ss = -p.K_q * p.K_p * m / (p.D_m * p.eta_m) / (p.D_m / p.eta_v + p.K_q * p.K_p * p.B / (p.D_m * p.eta_m));
+    const double w_ss =
+        -p.K_q * p.K_p * m / (p.D_m * p.eta_m) / (p.D_m / p.eta_v + p.K_q * p.K_p * p.B / (p.D_m * p.eta_m));
     const auto& comp = run(s.r, "m +10 % M", "compensated");
     const auto& unc = run(s.r, "m +10 % M", "uncompensated");
     CHECK(w_ss < 0);
@@ -182,7 +187,8 @@ TEST_CASE("the poles are -1/tau_p and the roots of eq. B.9/B.10, for either mode
       CHECK(*m->zeta == Approx(zw2 / (2 * std::sqrt(w2))).epsilon(1e-9));
       bool has_pump_pole = false;
       for (const auto& e : m->eigenvalues)
-        has_pump_pole = has_pump_pole || (std::abs(e.imag()) < 1e-9 && e.real() == Approx(-1 / p.tau_p).epsilon(1e-9));
+        has_pump_pole =
+            has_pump_pole || (std::abs(e.imag()) < 1e-9 && e.real() == Approx(-1 / p.tau_p).epsilon(1e-9));
       CHECK(has_pump_pole);
       CHECK(m->estimate.omega_0 == Approx(std::sqrt(w2)).epsilon(1e-12));
     }
@@ -191,7 +197,8 @@ TEST_CASE("the poles are -1/tau_p and the roots of eq. B.9/B.10, for either mode
 
 TEST_CASE("K_p tuned for a damping ratio of 0.7 gives 0.7 in the compensated model's eigenvalues") {
   // Design 1: bisection on eq. B.9/B.10 by hand (outside hstcad) gives K_p = 6.43306e-9 rad/Pa.
-  const std::string text = with(example_text("hst-design1.toml"), "kp = \"0.7e-8 rad/Pa\"", "target_damping = 0.7");
+  const std::string text =
+      with(example_text("hst-design1.toml"), "kp = \"0.7e-8 rad/Pa\"", "target_damping = 0.7");
   const sim s(text);
   CHECK(s.r.setup.K_p_tuned);
   CHECK(s.r.setup.p.K_p == Approx(6.43306e-9).epsilon(1e-5));
@@ -200,7 +207,8 @@ TEST_CASE("K_p tuned for a damping ratio of 0.7 gives 0.7 in the compensated mod
 }
 
 TEST_CASE("current and torque steps together give the sum of each alone when the relief valve stays shut") {
-  std::string text = with(example_text("hst-design1.toml"), "relief_setting = \"120 bar\"", "relief_setting = \"500 bar\"");
+  std::string text =
+      with(example_text("hst-design1.toml"), "relief_setting = \"120 bar\"", "relief_setting = \"500 bar\"");
   text += R"(
 [[dynamics.scenario]]
 name = "u"
@@ -298,31 +306,38 @@ TEST_CASE("non-physical dynamics input is a clear error") {
   fails("volume = \"1.209e-3 m3\"", "volume = \"0 m3\"", "dynamics.volume: \"0 m3\": must lie in [1e-06 m3");
   fails("volume = \"1.209e-3 m3\"", "volume = \"-1 L\"", "dynamics.volume");
   fails("step = \"1 ms\"", "tau_p = \"0 s\"", "dynamics.tau_p: \"0 s\": must lie in (0 s");
-  fails("step = \"1 ms\"", "mechanical_efficiency = 1.2", "dynamics.mechanical_efficiency: 1.2: must lie in (0, 1]");
-  fails("step = \"1 ms\"", "volumetric_efficiency = 0", "dynamics.volumetric_efficiency: 0: must lie in (0, 1]");
+  fails("step = \"1 ms\"", "mechanical_efficiency = 1.2",
+        "dynamics.mechanical_efficiency: 1.2: must lie in (0, 1]");
+  fails("step = \"1 ms\"", "volumetric_efficiency = 0",
+        "dynamics.volumetric_efficiency: 0: must lie in (0, 1]");
   // Design 1's fastest poles have |λ| = 15.07 1/s (compensated pair): T must stay below 66 ms.
-  fails("step = \"1 ms\"", "step = \"0.1 s\"", "dynamics.step: 0.1 s: the step size must be below the fastest time constant");
+  fails("step = \"1 ms\"", "step = \"0.1 s\"",
+        "dynamics.step: 0.1 s: the step size must be below the fastest time constant");
   fails("kp = \"0.7e-8 rad/Pa\"", "", "dynamics.kp: missing key; give kp (rad/Pa) or target_damping");
   fails("oil_bulk_modulus = \"1.38e9 Pa\"", "", "dynamics.oil_bulk_modulus: missing key");
   fails("operating_speed = \"16 rad/s\"", "", "dynamics.operating_speed: missing key");
-  fails("relief_setting = \"120 bar\"", "relief_setting = \"50 bar\"", "must lie above the operating pressure P_0 = 80.71");
+  fails("relief_setting = \"120 bar\"", "relief_setting = \"50 bar\"",
+        "must lie above the operating pressure P_0 = 80.71");
 }
 
 TEST_CASE("a run longer than ten million steps is refused before it starts") {
   std::string text = with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"0.1 ms\"");
   text += "\n[[dynamics.scenario]]\nname = \"long\"\ncurrent = \"1 %\"\nduration = \"1200 s\"\n";
-  REQUIRE_THROWS_WITH(sim(text), Catch::Matchers::Contains("the run \"long\" would take 1.2e+07 steps of 0.0001 s; "
-                                                           "at most 10000000 are allowed"));
+  REQUIRE_THROWS_WITH(sim(text),
+                      Catch::Matchers::Contains("the run \"long\" would take 1.2e+07 steps of 0.0001 s; "
+                                                "at most 10000000 are allowed"));
 }
 
 TEST_CASE("runs of twenty million steps in all are refused before any starts, each run being allowed") {
   // Three scenarios of 4e6 steps on both models: 2.4e7 steps, each run under its own 1e7 limit.
   std::string text = with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"0.1 ms\"");
   for (int i = 0; i < 3; ++i)
-    text += fmt::format("\n[[dynamics.scenario]]\nname = \"long {}\"\ncurrent = \"1 %\"\nduration = \"400 s\"\n", i);
-  REQUIRE_THROWS_WITH(sim(text), Catch::Matchers::Contains("dynamics.scenario: 3 scenarios: the runs would take "
-                                                           "2.4e+07 steps of 0.0001 s in all; at most 20000000 are "
-                                                           "allowed"));
+    text += fmt::format(
+        "\n[[dynamics.scenario]]\nname = \"long {}\"\ncurrent = \"1 %\"\nduration = \"400 s\"\n", i);
+  REQUIRE_THROWS_WITH(sim(text),
+                      Catch::Matchers::Contains("dynamics.scenario: 3 scenarios: the runs would take "
+                                                "2.4e+07 steps of 0.0001 s in all; at most 20000000 are "
+                                                "allowed"));
 }
 
 TEST_CASE("a case without a dynamics table cannot be simulated and says what is missing") {
@@ -344,10 +359,12 @@ std::string scenario(const std::string& name, const std::string& body) {
 }
 }  // namespace
 
-TEST_CASE("a +60 % current step on design 1 crosses the pump's flow and current limits at the hand-derived times") {
+TEST_CASE(
+    "a +60 % current step on design 1 crosses the pump's flow and current limits at the hand-derived times") {
   // Design 1: U_m = 0.473 A, so Δu = 0.2838 A. Uncompensated, q_p is a first-order lag of the
   // current alone (a31 = a32 = 0, eq. 4.22): q_p(t) = K_s·K_q·Δu·(1 − e^{−t/τ_p}).
-  const sim s(example_text("hst-design1.toml") + scenario("big", "current = \"60 %\"\nmodels = [\"uncompensated\"]"));
+  const sim s(example_text("hst-design1.toml") +
+              scenario("big", "current = \"60 %\"\nmodels = [\"uncompensated\"]"));
   const auto& st = s.r.setup;
   const auto& r = run(s.r, "big", "uncompensated");
   const double Ks = 0.66987, Kq = 4.6954e-3, tau = 0.3, du = 0.6 * 0.473;
@@ -401,7 +418,9 @@ TEST_CASE("a -90 % current step reverses the pump flow and the motor, and a smal
   for (const char* model : {"uncompensated", "compensated"}) CHECK(run(s.r, "small", model).limits.empty());
 }
 
-TEST_CASE("a scenario without a duration runs until both models have settled, from six time constants of the slowest pole") {
+TEST_CASE(
+    "a scenario without a duration runs until both models have settled, from six time constants of the "
+    "slowest pole") {
   // Design 1: the slowest pole is the uncompensated pair's real part −1.25 1/s: 6/1.25 = 4.8 s,
   // rounded up to 5 s, settles every default run.
   const sim s(example_text("hst-design1.toml"));
@@ -420,7 +439,8 @@ TEST_CASE("a scenario without a duration runs until both models have settled, fr
 TEST_CASE("a slow, lightly damped drive gets runs long enough to settle") {
   // 100 times the inertia: the pair's σ = B/(2J) drops to about 0.0125 1/s (B/J dominates the
   // uncompensated damping of design 1): 6/0.0125 = 480 s → 500 s, within the 1000 s cap at 1 ms.
-  const std::string text = with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"1 ms\"\ninertia = \"800 kg*m2\"");
+  const std::string text =
+      with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"1 ms\"\ninertia = \"800 kg*m2\"");
   const sim s(text);
   double sigma = 1e9;
   for (const auto* m : {&s.r.uncompensated, &s.r.compensated})
@@ -435,7 +455,8 @@ TEST_CASE("a slow, lightly damped drive gets runs long enough to settle") {
 }
 
 TEST_CASE("a given duration that ends unsettled is kept, and the finding names a duration that settles it") {
-  const sim s(example_text("hst-design1.toml") + scenario("short", "current = \"10 %\"\nduration = \"0.5 s\""));
+  const sim s(example_text("hst-design1.toml") +
+              scenario("short", "current = \"10 %\"\nduration = \"0.5 s\""));
   const auto& r = run(s.r, "short", "uncompensated");
   CHECK(r.duration == Approx(0.5));
   CHECK(r.duration_given);
@@ -464,23 +485,28 @@ TEST_CASE("a step size that gives fewer than 20 samples per period is a finding"
   for (const auto& f : review::review_dynamics(fine.r)) CHECK(f.code != "coarse-step-size");
 }
 
-TEST_CASE("absolute steps beyond ten times their basis or below round-off are refused naming the scenario key") {
+TEST_CASE(
+    "absolute steps beyond ten times their basis or below round-off are refused naming the scenario key") {
   const std::string base = example_text("hst-design1.toml");
-  REQUIRE_THROWS_WITH(sim(base + scenario("huge", "current = \"1e307 A\"")),
-                      Catch::Contains("dynamics.scenario[0].current: 1e+307 A: a step may be at most 10 times U_m"));
-  REQUIRE_THROWS_WITH(sim(base + scenario("tiny", "current = \"1e-320 A\"")),
-                      Catch::Contains("dynamics.scenario[0].current") && Catch::Contains("must be at least 1e-06"));
-  REQUIRE_THROWS_WITH(sim(base + scenario("t", "torque = \"1e9 N*m\"")),
-                      Catch::Contains("dynamics.scenario[0].torque: 1e+09 N*m: a step may be at most 10 times"));
+  REQUIRE_THROWS_WITH(
+      sim(base + scenario("huge", "current = \"1e307 A\"")),
+      Catch::Contains("dynamics.scenario[0].current: 1e+307 A: a step may be at most 10 times U_m"));
+  REQUIRE_THROWS_WITH(
+      sim(base + scenario("tiny", "current = \"1e-320 A\"")),
+      Catch::Contains("dynamics.scenario[0].current") && Catch::Contains("must be at least 1e-06"));
+  REQUIRE_THROWS_WITH(
+      sim(base + scenario("t", "torque = \"1e9 N*m\"")),
+      Catch::Contains("dynamics.scenario[0].torque: 1e+09 N*m: a step may be at most 10 times"));
   // Within the bounds: 10 × U_m is allowed.
   CHECK_NOTHROW(sim(base + scenario("ok", "current = \"4.7 A\"\nduration = \"1 s\"")));
 }
 
 TEST_CASE("an operating speed the pump cannot deliver is an error naming the key") {
   // Design 1's pump gives 75.49 L/min at full swivel; 30 rad/s needs 4.7428e-5 × 30/0.9 = 94.9 L/min.
-  REQUIRE_THROWS_WITH(sim(with(example_text("hst-design1.toml"), "operating_speed = \"16 rad/s\"",
-                               "operating_speed = \"30 rad/s\"")),
-                      Catch::Contains("dynamics.operating_speed") && Catch::Contains("above the flow of pump"));
+  REQUIRE_THROWS_WITH(
+      sim(with(example_text("hst-design1.toml"), "operating_speed = \"16 rad/s\"",
+               "operating_speed = \"30 rad/s\"")),
+      Catch::Contains("dynamics.operating_speed") && Catch::Contains("above the flow of pump"));
 }
 
 TEST_CASE("the thesis's U_m of design 1 lies above the pump's control range, which the review says") {
@@ -561,13 +587,16 @@ TEST_CASE("the overshoot and settling time of one run per example agree with the
   }
 }
 
-TEST_CASE("the worst overshoot counts the current steps that settled within the model's limits, once for every reader") {
+TEST_CASE(
+    "the worst overshoot counts the current steps that settled within the model's limits, once for every "
+    "reader") {
   // Design 1 with 100 times the inertia, a −90 % step (beyond the limits: reversed flow and
   // speed; its swing opens the relief valve, so it overshoots its settled value by far more than
   // the +10 % step) and a torque step: neither counts; the +10 % current step does.
-  const sim s(with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"1 ms\"\ninertia = \"800 kg*m2\"") +
-              scenario("up", "current = \"10 %\"") + scenario("down", "current = \"-90 %\"") +
-              scenario("load", "torque = \"50 %\""));
+  const sim s(
+      with(example_text("hst-design1.toml"), "step = \"1 ms\"", "step = \"1 ms\"\ninertia = \"800 kg*m2\"") +
+      scenario("up", "current = \"10 %\"") + scenario("down", "current = \"-90 %\"") +
+      scenario("load", "torque = \"50 %\""));
   double expected = 0;
   for (const auto& r : s.r.runs)
     if (r.dm == 0 && r.du != 0 && r.limits.empty() && r.speed.settled && r.speed.overshoot_pct)
@@ -586,7 +615,8 @@ TEST_CASE("the worst overshoot counts the current steps that settled within the 
     for (const auto& x : r.limits) {
       bool named = false;
       for (const auto& f : findings)
-        named = named || (f.code == "linear-limit-crossed" && f.subject == "scenario “" + r.name + "” (" + r.model + ")" &&
+        named = named || (f.code == "linear-limit-crossed" &&
+                          f.subject == "scenario “" + r.name + "” (" + r.model + ")" &&
                           f.message.find(dynamics::to_string(x.limit)) != std::string::npos);
       CHECK(named);
     }

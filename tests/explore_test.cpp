@@ -1,13 +1,14 @@
 // hstcad explore: the [explore] table, the alternatives, an infeasible one's reason, the Pareto
 // ranking on numbers worked out by hand, the CSV as another tool reads it, determinism across -j,
 // and bad [explore] tables refused with their place.
-#include <catch2/catch.hpp>
+#include "app/explore.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "app/explore.hpp"
 #include "support.hpp"
 
 using namespace hstcad;
@@ -85,28 +86,33 @@ TEST_CASE("a cylinder case explores its pumps and pressures, ranked on shaft pow
   // 2 pump types x 3 pressures, the motor lists not allowed for a cylinder.
   CHECK(c.explore.alternatives() == 6);
   CHECK(app::alternative_cases(c).size() == 6);
-  CHECK_THAT(problems_of(text + "motor_types = [\"gear\"]\n"),
-             Catch::Contains("explore.motor_types: an array: a cylinder case has no motor nor reductor to vary"));
+  CHECK_THAT(
+      problems_of(text + "motor_types = [\"gear\"]\n"),
+      Catch::Contains("explore.motor_types: an array: a cylinder case has no motor nor reductor to vary"));
 }
 
 TEST_CASE("dominance counts on a hand-made set of two criteria") {
   // Both smaller-is-better: A(1,4) B(2,2) C(3,3) D(4,1) E(4,4). C is dominated by B only; E by
   // A (equal in the second, better in the first), B, C and D. A, B and D form the front.
   const std::vector<std::vector<double>> v{{1, 4}, {2, 2}, {3, 3}, {4, 1}, {4, 4}};
-  CHECK(report::dominated_by(v, {better::smaller, better::smaller}) == std::vector<std::size_t>{0, 0, 1, 0, 4});
+  CHECK(report::dominated_by(v, {better::smaller, better::smaller}) ==
+        std::vector<std::size_t>{0, 0, 1, 0, 4});
   // The second criterion larger-is-better: A(1,4) dominates all the others; B(2,2) is dominated
   // by A; C(3,3) by A; D(4,1) by A, B, C and E (equal first, better second); E(4,4) by A only
   // (equal second, better first; B, C and D are worse in the second).
-  CHECK(report::dominated_by(v, {better::smaller, better::larger}) == std::vector<std::size_t>{0, 1, 1, 4, 1});
+  CHECK(report::dominated_by(v, {better::smaller, better::larger}) ==
+        std::vector<std::size_t>{0, 1, 1, 4, 1});
   // Equal points do not dominate each other.
   CHECK(report::dominated_by({{1, 1}, {1, 1}}, {better::smaller, better::smaller}) ==
         std::vector<std::size_t>{0, 0});
 }
 
-TEST_CASE("the ranking orders by dominance, then the first criterion, then index, with infeasible ones last") {
+TEST_CASE(
+    "the ranking orders by dominance, then the first criterion, then index, with infeasible ones last") {
   const auto k_power = report::criterion_index("shaft_power");
   const auto k_zeta = report::criterion_index("damping_uncompensated");
-  const auto make = [&](std::size_t i, std::optional<double> P, std::optional<double> zeta, bool feasible = true) {
+  const auto make = [&](std::size_t i, std::optional<double> P, std::optional<double> zeta,
+                        bool feasible = true) {
     report::alternative a;
     a.index = i;
     a.id = "a" + std::to_string(i + 1);
@@ -119,9 +125,9 @@ TEST_CASE("the ranking orders by dominance, then the first criterion, then index
   // Power smaller-is-better, ζ larger-is-better. a1 (10 kW, 0.5) a2 (12 kW, 0.7) a3 (11 kW, 0.4:
   // dominated by a1) a4 infeasible, a5 (10 kW, no ζ: the worst, so dominated by a1) a6 (12 kW, 0.7:
   // equal to a2, both on the front; a2 first by index).
-  std::vector<report::alternative> alts{make(0, 10e3, 0.5),          make(1, 12e3, 0.7), make(2, 11e3, 0.4),
-                                        make(3, 9e3, 0.9, false),    make(4, 10e3, std::nullopt),
-                                        make(5, 12e3, 0.7)};
+  std::vector<report::alternative> alts{make(0, 10e3, 0.5),          make(1, 12e3, 0.7),
+                                        make(2, 11e3, 0.4),          make(3, 9e3, 0.9, false),
+                                        make(4, 10e3, std::nullopt), make(5, 12e3, 0.7)};
   const auto order = report::rank_alternatives(alts, {"shaft_power", "damping_uncompensated"});
   // Front a1 (10 kW), a2 and a6 (12 kW, by index); then a5 and a3, each dominated once, a5 first
   // by its power (10 < 11 kW); the infeasible a4 last.
@@ -235,7 +241,8 @@ TEST_CASE("a bad [explore] table is refused with file, line, field, value and ru
         edit(base, "system_pressures = [\"120 bar\", \"240 bar\"]", "system_pressures = [" + list + "]");
     const std::string m = problems_of(text);
     CHECK_THAT(m, Catch::Contains(fmt::format("x.toml:{}:", line_of(text, "\n[explore]\n") + 1)));
-    CHECK_THAT(m, Catch::Contains("explore: 18000 alternatives: an exploration has at most 10000 alternatives"));
+    CHECK_THAT(m,
+               Catch::Contains("explore: 18000 alternatives: an exploration has at most 10000 alternatives"));
   }
   SECTION("an axial piston pump type where neither the case nor [explore] names a construction") {
     std::string text = edit(base, "pump_constructions = [\"swash_plate\", \"bent_axis\"]\n", "");
@@ -243,7 +250,8 @@ TEST_CASE("a bad [explore] table is refused with file, line, field, value and ru
     text = edit(text, "type = \"axial_piston\"\ncontrol", "type = \"gear\"\ncontrol");
     text = edit(text, "control = \"variable\"", "control = \"fixed\"");
     const std::string m = problems_of(text);
-    CHECK_THAT(m, Catch::Contains("explore.pump_types: \"axial_piston\": an axial piston pump needs a construction"));
+    CHECK_THAT(m, Catch::Contains(
+                      "explore.pump_types: \"axial_piston\": an axial piston pump needs a construction"));
   }
   SECTION("a case without [explore] is refused by the command") {
     temp_dir t;

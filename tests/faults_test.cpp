@@ -4,10 +4,19 @@
 // date. Each test starts the binary in a child process set up for the fault (a file-size limit,
 // another user, a FIFO that holds a write) and checks the exit code, the message, that the earlier
 // outputs keep their bytes and that no temporary file or staging folder is left (docs/reliability.md).
-#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <grp.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/inotify.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -21,24 +30,13 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <fcntl.h>
-#include <grp.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/inotify.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
 #include "app/results.hpp"
@@ -56,9 +54,13 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-void put(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+void put(const fs::path& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
 
-std::string example(const std::string& name) { return std::string(HSTCAD_EXAMPLES) + "/" + name; }
+std::string example(const std::string& name) {
+  return std::string(HSTCAD_EXAMPLES) + "/" + name;
+}
 
 /// The text of an example case with `from` (which must be in it) replaced by `to`.
 std::string example_with(const std::string& name, const std::string& from, const std::string& to) {
@@ -84,8 +86,8 @@ struct temp_dir {
   ~temp_dir() {
     std::error_code ec;
     fs::permissions(path, fs::perms::owner_all, fs::perm_options::add, ec);
-    for (auto it = fs::recursive_directory_iterator(path, ec); !ec && it != fs::recursive_directory_iterator();
-         it.increment(ec))
+    for (auto it = fs::recursive_directory_iterator(path, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
       if (it->is_directory(ec)) fs::permissions(it->path(), fs::perms::owner_all, fs::perm_options::add, ec);
     fs::remove_all(path, ec);
   }
@@ -121,10 +123,12 @@ std::vector<std::string> leftovers(const fs::path& dir) {
 
 /// How to start the binary.
 struct launch {
-  launch(std::vector<std::string> a, std::vector<std::string> e = {}) : args(std::move(a)), env(std::move(e)) {}
+  launch(std::vector<std::string> a, std::vector<std::string> e = {})
+      : args(std::move(a)), env(std::move(e)) {}
   std::vector<std::string> args;  ///< after the program name
   std::vector<std::string> env;   ///< NAME=VALUE to add; SOURCE_DATE_EPOCH is dropped unless given here
-  rlim_t file_size_limit = RLIM_INFINITY;  ///< RLIMIT_FSIZE with SIGXFSZ ignored: a write past it fails with EFBIG
+  rlim_t file_size_limit =
+      RLIM_INFINITY;               ///< RLIMIT_FSIZE with SIGXFSZ ignored: a write past it fails with EFBIG
   bool as_nobody = false;          ///< when root: drop to uid and gid 65534 before exec
   std::string must_be_unwritable;  ///< a folder the child checks it cannot write, before exec
   std::string binary = HSTCAD_BINARY;
@@ -134,8 +138,8 @@ struct launch {
 constexpr int setup_failed = 125;
 
 struct outcome {
-  int code = -1;    ///< exit status; -1 if a signal ended the process
-  int signal = 0;   ///< that signal
+  int code = -1;       ///< exit status; -1 if a signal ended the process
+  int signal = 0;      ///< that signal
   std::string output;  ///< stdout and stderr
   long max_rss_kb = 0;
   bool could_not_set_up() const { return code == setup_failed && output.rfind("fault setup: ", 0) == 0; }
@@ -152,7 +156,8 @@ class process {
     const auto given = [&](const std::string& kv) {
       const std::string name = kv.substr(0, kv.find('=') + 1);
       return name == "SOURCE_DATE_EPOCH=" ||
-             std::any_of(l.env.begin(), l.env.end(), [&](const std::string& e) { return e.rfind(name, 0) == 0; });
+             std::any_of(l.env.begin(), l.env.end(),
+                         [&](const std::string& e) { return e.rfind(name, 0) == 0; });
     };
     for (char** e = environ; *e; ++e)
       if (!given(*e)) envv.emplace_back(*e);
@@ -256,7 +261,8 @@ class process {
   }
   void drain() {
     std::array<char, 4096> buf{};
-    for (ssize_t n; (n = ::read(out_, buf.data(), buf.size())) > 0;) output_.append(buf.data(), static_cast<std::size_t>(n));
+    for (ssize_t n; (n = ::read(out_, buf.data(), buf.size())) > 0;)
+      output_.append(buf.data(), static_cast<std::size_t>(n));
   }
 };
 
@@ -297,7 +303,9 @@ bool handles_signals(pid_t pid) {
 }
 
 /// True when every thread of the child is stopped (by SIGSTOP).
-bool stopped(pid_t pid) { return proc_status(pid, "State").rfind("T", 0) == 0; }
+bool stopped(pid_t pid) {
+  return proc_status(pid, "State").rfind("T", 0) == 0;
+}
 
 /// Events in one folder, watched with inotify from before the child starts.
 class watch {
@@ -391,7 +399,9 @@ std::string shell(const std::string& cmd) {
   return out;
 }
 
-std::string pdf_text(const fs::path& pdf) { return shell("pdftotext -layout '" + pdf.string() + "' -"); }
+std::string pdf_text(const fs::path& pdf) {
+  return shell("pdftotext -layout '" + pdf.string() + "' -");
+}
 
 /// The words "nan", "inf" and "infinity" (any case, any sign) standing alone in a text.
 std::vector<std::string> non_finite_words(const std::string& text) {
@@ -429,7 +439,9 @@ std::map<std::string, std::string> simulated_design1(const fs::path& out) {
 
 // --- A full disk --------------------------------------------------------------------------------
 
-TEST_CASE("a full disk during design or simulate exits 3 naming the file, keeps the previous results, leaves no temporary") {
+TEST_CASE(
+    "a full disk during design or simulate exits 3 naming the file, keeps the previous results, leaves no "
+    "temporary") {
   temp_dir t;
   const auto dir = t.path / "hst-design1";
   const auto before = simulated_design1(t.path);
@@ -447,9 +459,12 @@ TEST_CASE("a full disk during design or simulate exits 3 naming the file, keeps 
   check_write_failed(run(l), dir / "transients.csv", EFBIG, t.path, before);
 }
 
-TEST_CASE("a full disk during dossier exits 3 naming the file and keeps the previous dossier whole, with no staging folder") {
+TEST_CASE(
+    "a full disk during dossier exits 3 naming the file and keeps the previous dossier whole, with no "
+    "staging folder") {
   temp_dir t;
-  const std::vector<std::string> args{"dossier", example("hst-design1.toml"), "--out", t.path.string(), "--png-dpi", "30"};
+  const std::vector<std::string> args{
+      "dossier", example("hst-design1.toml"), "--out", t.path.string(), "--png-dpi", "30"};
   REQUIRE(run(args).code == 0);
   const auto before = snapshot(t.path);
   // results.json (120 kB) and losses.csv are written to the staging folder; transients.csv (3 MB) is cut.
@@ -458,11 +473,21 @@ TEST_CASE("a full disk during dossier exits 3 naming the file and keeps the prev
   check_write_failed(run(l), t.path / "hst-design1" / "transients.csv", EFBIG, t.path, before);
 }
 
-TEST_CASE("a full disk during batch fails each case with exit 3 and keeps its dossier, and an index it cannot write stays as it was") {
+TEST_CASE(
+    "a full disk during batch fails each case with exit 3 and keeps its dossier, and an index it cannot "
+    "write stays as it was") {
   temp_dir t;
   const auto out = t.path / "out";
-  const std::vector<std::string> args{"batch", example("ex1-cylinder.toml"), example("hst-design1.toml"), "--out",
-                                      out.string(), "--png-dpi", "30", "-j", "2", "--force"};
+  const std::vector<std::string> args{"batch",
+                                      example("ex1-cylinder.toml"),
+                                      example("hst-design1.toml"),
+                                      "--out",
+                                      out.string(),
+                                      "--png-dpi",
+                                      "30",
+                                      "-j",
+                                      "2",
+                                      "--force"};
   REQUIRE(run(args).code == 0);
   auto before = snapshot(out);
 
@@ -511,7 +536,9 @@ std::vector<std::string> sanitizer_env_readable_in(const fs::path& dir) {
   return {"LSAN_OPTIONS=" + options};
 }
 
-TEST_CASE("an output folder the user may not write gives exit 3 and Permission denied for design, dossier and batch") {
+TEST_CASE(
+    "an output folder the user may not write gives exit 3 and Permission denied for design, dossier and "
+    "batch") {
   // Root writes through any mode bits, so as root the child becomes nobody (65534). Everything it
   // reads is copied into a folder under /tmp that nobody may read.
   temp_dir t{"/tmp"};
@@ -533,7 +560,8 @@ TEST_CASE("an output folder the user may not write gives exit 3 and Permission d
     l.binary = bin.string();
     return l;
   };
-  const std::vector<std::string> batch{"batch", case_file.string(), "--out", out.string(), "--png-dpi", "30", "--force"};
+  const std::vector<std::string> batch{"batch", case_file.string(), "--out", out.string(), "--png-dpi",
+                                       "30",    "--force"};
   REQUIRE(run(as(batch)).code == 0);
   const auto before = snapshot(out);
   const auto read_only = fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
@@ -581,18 +609,19 @@ TEST_CASE("an output path that is a file exits 3 for dossier and batch, naming i
   fs::create_directories(o);
   put(o / "ex1-cylinder", "y");
   const auto cmd = [](const char* command, const fs::path& out) {
-    return std::vector<std::string>{command, example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"};
+    return std::vector<std::string>{command, example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi",
+                                    "30"};
   };
 
   // --out is a file.
   const auto d = run(cmd("dossier", file));
   CHECK(d.code == 3);
-  CHECK_THAT(d.output, Catch::Matchers::Contains("cannot create the output directory " + file.string() + ": " +
-                                                 std::strerror(ENOTDIR)));
+  CHECK_THAT(d.output, Catch::Matchers::Contains("cannot create the output directory " + file.string() +
+                                                 ": " + std::strerror(ENOTDIR)));
   const auto b = run(cmd("batch", file));
   CHECK(b.code == 3);
-  CHECK_THAT(b.output, Catch::Matchers::Contains("ex1-cylinder: failed — cannot create the output directory " +
-                                                 file.string()));
+  CHECK_THAT(b.output, Catch::Matchers::Contains(
+                           "ex1-cylinder: failed — cannot create the output directory " + file.string()));
   CHECK_THAT(b.output, Catch::Matchers::Contains("cannot write into " + file.string() +
                                                  ": it exists and is not a directory"));
 
@@ -603,8 +632,9 @@ TEST_CASE("an output path that is a file exits 3 for dossier and batch, naming i
                                                   ": it exists and is not a directory"));
   const auto bc = run(cmd("batch", o));
   CHECK(bc.code == 3);
-  CHECK_THAT(bc.output, Catch::Matchers::Contains("ex1-cylinder: failed — cannot write into " +
-                                                  (o / "ex1-cylinder").string() + ": it exists and is not a directory"));
+  CHECK_THAT(bc.output,
+             Catch::Matchers::Contains("ex1-cylinder: failed — cannot write into " +
+                                       (o / "ex1-cylinder").string() + ": it exists and is not a directory"));
   CHECK_THAT(slurp(o / "index.csv"), Catch::Matchers::Contains("\nex1-cylinder,failed,"));
 
   CHECK(slurp(file) == "x");
@@ -612,7 +642,9 @@ TEST_CASE("an output path that is a file exits 3 for dossier and batch, naming i
   CHECK(leftovers(t.path).empty());
 }
 
-TEST_CASE("design and simulate replace their files one by one: a failed rename leaves the new results beside the old, and a file the run does not write stays") {
+TEST_CASE(
+    "design and simulate replace their files one by one: a failed rename leaves the new results beside the "
+    "old, and a file the run does not write stays") {
   temp_dir t;
   const auto dir = t.path / "hst-design1";
   REQUIRE(run({"simulate", example("hst-design1.toml"), "--out", t.path.string()}).code == 0);
@@ -639,7 +671,8 @@ TEST_CASE("design and simulate replace their files one by one: a failed rename l
 namespace {
 
 /// What a run interrupted by `sig` must leave: exit 128 + sig, `dir` as `before`, no temporary.
-void check_interrupted(process& p, int sig, const fs::path& dir, const std::map<std::string, std::string>& before) {
+void check_interrupted(process& p, int sig, const fs::path& dir,
+                       const std::map<std::string, std::string>& before) {
   const auto r = p.wait();
   INFO(r.output);
   CHECK(r.code == 128 + sig);
@@ -657,7 +690,8 @@ std::vector<std::string> temporaries_of(const fs::path& dir, pid_t pid) {
   const std::string tag = ".tmp-" + std::to_string(pid) + "-";
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (const auto at = n.find(tag); at != std::string::npos && n.front() == '.') found.push_back(n.substr(1, at - 1));
+    if (const auto at = n.find(tag); at != std::string::npos && n.front() == '.')
+      found.push_back(n.substr(1, at - 1));
   }
   std::sort(found.begin(), found.end());
   return found;
@@ -667,15 +701,19 @@ std::vector<std::string> temporaries_of(const fs::path& dir, pid_t pid) {
 /// folder for 20 s before renaming them into place (src/app/output.hpp).
 const std::string hold_before_publish = "HSTCAD_TEST_PAUSE_BEFORE_PUBLISH=20000";
 
-TEST_CASE("SIGINT while design or simulate writes its files exits 130 and leaves the previous results and no temporary") {
+TEST_CASE(
+    "SIGINT while design or simulate writes its files exits 130 and leaves the previous results and no "
+    "temporary") {
   temp_dir t;
   const auto dir = t.path / "hst-design1";
   const auto before = simulated_design1(t.path);
   // The child is held with every temporary written, before the first rename.
-  for (const auto& [command, files] : {std::pair<std::string, std::vector<std::string>>{"design", {"losses.csv", "results.json"}},
-                                       {"simulate", {"frequency_response.csv", "losses.csv", "results.json", "transients.csv"}}}) {
+  for (const auto& [command, files] :
+       {std::pair<std::string, std::vector<std::string>>{"design", {"losses.csv", "results.json"}},
+        {"simulate", {"frequency_response.csv", "losses.csv", "results.json", "transients.csv"}}}) {
     INFO(command);
-    process p(launch{{command, example("hst-design1.toml"), "--out", t.path.string()}, {hold_before_publish}});
+    process p(
+        launch{{command, example("hst-design1.toml"), "--out", t.path.string()}, {hold_before_publish}});
     p.start();
     REQUIRE(wait_until(p, [&] { return temporaries_of(dir, p.pid()) == files; }));
     p.send(SIGINT);
@@ -683,9 +721,12 @@ TEST_CASE("SIGINT while design or simulate writes its files exits 130 and leaves
   }
 }
 
-TEST_CASE("SIGTERM while a dossier renders exits 143 and leaves the previous dossier's bytes and no staging folder") {
+TEST_CASE(
+    "SIGTERM while a dossier renders exits 143 and leaves the previous dossier's bytes and no staging "
+    "folder") {
   temp_dir t;
-  REQUIRE(run({"dossier", example("hst-design2.toml"), "--out", t.path.string(), "--png-dpi", "30"}).code == 0);
+  REQUIRE(run({"dossier", example("hst-design2.toml"), "--out", t.path.string(), "--png-dpi", "30"}).code ==
+          0);
   const auto before = snapshot(t.path);
   // At 600 dpi the pages take seconds to render; the signal comes once the render threads run.
   process p({{"dossier", example("hst-design2.toml"), "--out", t.path.string(), "--png-dpi", "600"}});
@@ -694,7 +735,8 @@ TEST_CASE("SIGTERM while a dossier renders exits 143 and leaves the previous dos
   const auto since = std::chrono::steady_clock::now();
   wait_until(p, [&] {
     const std::string threads = proc_status(p.pid(), "Threads");
-    return (!threads.empty() && std::stoi(threads) > 2) || std::chrono::steady_clock::now() - since > std::chrono::seconds(1);
+    return (!threads.empty() && std::stoi(threads) > 2) ||
+           std::chrono::steady_clock::now() - since > std::chrono::seconds(1);
   });
   p.send(SIGTERM);
   check_interrupted(p, SIGTERM, t.path, before);
@@ -708,7 +750,8 @@ namespace {
 /// (with a warning) if the run had written that figure before it could be stopped.
 struct held_dossier {
   temp_dir t;
-  std::vector<std::string> args{"dossier", example("hst-design2.toml"), "--out", t.path.string(), "--png-dpi", "30"};
+  std::vector<std::string> args{"dossier", example("hst-design2.toml"), "--out", t.path.string(), "--png-dpi",
+                                "30"};
   std::map<std::string, std::string> before;
   std::unique_ptr<process> p;
   fs::path staging;
@@ -749,7 +792,9 @@ struct held_dossier {
 
 }  // namespace
 
-TEST_CASE("SIGTERM while a dossier's files are written exits 143 and leaves the previous dossier's bytes and no staging folder") {
+TEST_CASE(
+    "SIGTERM while a dossier's files are written exits 143 and leaves the previous dossier's bytes and no "
+    "staging folder") {
   held_dossier h;
   if (!h.fifo) return;
   // Every file of the dossier is in the staging folder, the last figure half written.
@@ -761,7 +806,9 @@ TEST_CASE("SIGTERM while a dossier's files are written exits 143 and leaves the 
   check_interrupted(*h.p, SIGTERM, h.t.path, h.before);
 }
 
-TEST_CASE("a dossier whose last write completes while SIGTERM's clean-up runs is not published: the previous dossier stays") {
+TEST_CASE(
+    "a dossier whose last write completes while SIGTERM's clean-up runs is not published: the previous "
+    "dossier stays") {
   // The clean-up empties the staging folder while the writer goes on; a rename of that folder into
   // place in the meantime would publish a part of the new dossier (and the clean-up would then
   // delete the old one). 3000 extra files keep the clean-up busy long enough for the writer to
@@ -779,7 +826,9 @@ TEST_CASE("a dossier whose last write completes while SIGTERM's clean-up runs is
   check_interrupted(*h.p, SIGTERM, h.t.path, h.before);
 }
 
-TEST_CASE("SIGKILL while simulate writes ends it at once: the previous results stay, the temporaries are left, and a later run does not remove them") {
+TEST_CASE(
+    "SIGKILL while simulate writes ends it at once: the previous results stay, the temporaries are left, and "
+    "a later run does not remove them") {
   temp_dir t;
   const auto dir = t.path / "hst-design1";
   const auto before = simulated_design1(t.path);
@@ -809,8 +858,9 @@ TEST_CASE("a 100 MB case file is refused by its size, naming the 1 MiB rule, wit
   const auto baseline = run({"design", (t.path / "small.toml").string(), "--out", (t.path / "o").string()});
   const auto r = run({"design", big.string(), "--out", (t.path / "o").string()});
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Catch::Matchers::Contains(big.string() +
-                                                 ": the file has 100000000 bytes; a case file is at most 1048576 bytes"));
+  CHECK_THAT(r.output,
+             Catch::Matchers::Contains(
+                 big.string() + ": the file has 100000000 bytes; a case file is at most 1048576 bytes"));
   // The file was never loaded. (The peak includes the test process forked before the exec, the same
   // in both runs; a loaded file would add at least its 100 MB.)
   CHECK(r.max_rss_kb < baseline.max_rss_kb + 50 * 1024);
@@ -832,8 +882,9 @@ TEST_CASE("a case file of exactly 1 MiB, one long comment line, is accepted and 
   put(path, text + "#");
   const auto r = run({"design", path.string(), "--out", t.path.string()});
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Catch::Matchers::Contains(path.string() +
-                                                 ": the file has 1048577 bytes; a case file is at most 1048576 bytes"));
+  CHECK_THAT(r.output,
+             Catch::Matchers::Contains(path.string() +
+                                       ": the file has 1048577 bytes; a case file is at most 1048576 bytes"));
   CHECK(snapshot(t.path / "hst-design1") == before);
 }
 
@@ -859,7 +910,9 @@ TEST_CASE("an empty, a blank and a binary case file exit 1 naming the file and w
 
 // --- Numerical faults ---------------------------------------------------------------------------
 
-TEST_CASE("a step just below design 1's stability limit writes null metrics to results.json and no nan or inf to the CSV files") {
+TEST_CASE(
+    "a step just below design 1's stability limit writes null metrics to results.json and no nan or inf to "
+    "the CSV files") {
   // The limit is 1/|λ|max = 66.3 ms (docs/reliability.md); 66 ms is the last whole millisecond below it.
   temp_dir t;
   const auto r = run({"simulate", example("hst-design1.toml"), "--out", t.path.string(), "--step", "66ms"});
@@ -892,8 +945,9 @@ TEST_CASE("a step above design 1's stability limit exits 1 naming --step and the
   temp_dir t;
   const auto r = run({"simulate", example("hst-design1.toml"), "--out", t.path.string(), "--step", "67ms"});
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Catch::Matchers::Contains("command line: --step: 0.067 s: the step size must be below the "
-                                                 "fastest time constant of the model, 0.0663"));
+  CHECK_THAT(r.output,
+             Catch::Matchers::Contains("command line: --step: 0.067 s: the step size must be below the "
+                                       "fastest time constant of the model, 0.0663"));
   CHECK_FALSE(fs::exists(t.path / "hst-design1"));
 }
 
@@ -969,30 +1023,34 @@ TEST_CASE("losses.csv and transients.csv write an empty cell for a value that is
   const auto row = split(t.at(2));  // the first run at t = T
   REQUIRE(row.size() == split(t[0]).size());
   CHECK(row[2] == "0.001");
-  CHECK(row[3].empty());   // speed
-  CHECK(row[4].empty());   // pressure
+  CHECK(row[3].empty());        // speed
+  CHECK(row[4].empty());        // pressure
   CHECK_FALSE(row[5].empty());  // flow
-  CHECK(row[6].empty());   // speed deviation
-  CHECK(row[7].empty());   // pressure deviation
+  CHECK(row[6].empty());        // speed deviation
+  CHECK(row[7].empty());        // pressure deviation
   CHECK_FALSE(row[8].empty());  // flow deviation
 }
 
 // --- The dossier's date ---------------------------------------------------------------------------
 
-TEST_CASE("the dossier's date is the case's, else the template's, else SOURCE_DATE_EPOCH's, else today's with --date-today, else undated") {
+TEST_CASE(
+    "the dossier's date is the case's, else the template's, else SOURCE_DATE_EPOCH's, else today's with "
+    "--date-today, else undated") {
   temp_dir t;
   // ex1-cylinder with its date changed, and without one; a one-page template, with a date and without.
   put(t.path / "dated.toml", example_with("ex1-cylinder.toml", ex1_date, "date = \"2011-11-11\"\n"));
   put(t.path / "undated.toml", example_with("ex1-cylinder.toml", ex1_date, ""));
-  put(t.path / "dated-template.toml", "[sections]\norder = [\"title\"]\n[title_block]\ndate = \"2001-02-03\"\n");
+  put(t.path / "dated-template.toml",
+      "[sections]\norder = [\"title\"]\n[title_block]\ndate = \"2001-02-03\"\n");
   put(t.path / "template.toml", "[sections]\norder = [\"title\"]\n");
   int n = 0;
-  const auto date_of = [&](std::vector<std::string> cases, const std::string& tpl, std::vector<std::string> env,
-                           bool today) {
+  const auto date_of = [&](std::vector<std::string> cases, const std::string& tpl,
+                           std::vector<std::string> env, bool today) {
     const auto out = t.path / ("o" + std::to_string(n++));
     std::vector<std::string> args{"dossier"};
     for (const auto& c : cases) args.push_back((t.path / (c + ".toml")).string());
-    args.insert(args.end(), {"--template", (t.path / tpl).string(), "--out", out.string(), "--png-dpi", "30"});
+    args.insert(args.end(),
+                {"--template", (t.path / tpl).string(), "--out", out.string(), "--png-dpi", "30"});
     if (today) args.emplace_back("--date-today");
     const auto r = run(args, env);
     INFO(r.output);
@@ -1034,13 +1092,16 @@ TEST_CASE("the dossier's date is the case's, else the template's, else SOURCE_DA
 
 // --- Batch --------------------------------------------------------------------------------------
 
-TEST_CASE("batch renders an undated case again when SOURCE_DATE_EPOCH changes, because it is in the inputs' hash") {
+TEST_CASE(
+    "batch renders an undated case again when SOURCE_DATE_EPOCH changes, because it is in the inputs' hash") {
   temp_dir t;
   put(t.path / "undated.toml", example_with("ex1-cylinder.toml", ex1_date, ""));
   put(t.path / "template.toml", "[sections]\norder = [\"title\"]\n");
   const auto out = t.path / "out";
-  const std::vector<std::string> args{"batch", (t.path / "undated.toml").string(), "--template",
-                                      (t.path / "template.toml").string(), "--out", out.string(), "--png-dpi", "30"};
+  const std::vector<std::string> args{"batch",      (t.path / "undated.toml").string(),
+                                      "--template", (t.path / "template.toml").string(),
+                                      "--out",      out.string(),
+                                      "--png-dpi",  "30"};
   REQUIRE(run(args).code == 0);
   CHECK_THAT(pdf_text(out / "undated" / "dossier.pdf"), Catch::Matchers::Contains("dossier · undated"));
   const auto again = run(args, {"SOURCE_DATE_EPOCH=86400"});
@@ -1092,7 +1153,9 @@ struct bait {
 
 }  // namespace
 
-TEST_CASE("links planted at the names of design's and batch's temporaries are not followed: their targets keep their bytes") {
+TEST_CASE(
+    "links planted at the names of design's and batch's temporaries are not followed: their targets keep "
+    "their bytes") {
   temp_dir t;
   const bait settings(t.path / "settings.conf");
   const auto out = t.path / "out";
@@ -1121,7 +1184,9 @@ TEST_CASE("links planted at the names of design's and batch's temporaries are no
   CHECK(fs::is_regular_file(fs::symlink_status(out / "index.csv")));
 }
 
-TEST_CASE("a staging folder swapped for a link while the dossier is written is neither written through nor published") {
+TEST_CASE(
+    "a staging folder swapped for a link while the dossier is written is neither written through nor "
+    "published") {
   temp_dir t;
   const auto out = t.path / "out";
   const auto elsewhere = t.path / "elsewhere";
@@ -1157,7 +1222,9 @@ TEST_CASE("a staging folder swapped for a link while the dossier is written is n
   CHECK_FALSE(fs::is_symlink(out / "ex1-cylinder"));
 }
 
-TEST_CASE("design refuses to write through a link at out/<case>, and dossier replaces the link and leaves its target alone") {
+TEST_CASE(
+    "design refuses to write through a link at out/<case>, and dossier replaces the link and leaves its "
+    "target alone") {
   temp_dir t;
   const auto out = t.path / "out";
   const auto elsewhere = t.path / "elsewhere";
@@ -1168,7 +1235,8 @@ TEST_CASE("design refuses to write through a link at out/<case>, and dossier rep
   const auto d = run({"design", example("ex1-cylinder.toml"), "--out", out.string()});
   INFO(d.output);
   CHECK(d.code == 3);
-  CHECK_THAT(d.output, Catch::Matchers::Contains((out / "ex1-cylinder").string() + ": it is a symbolic link"));
+  CHECK_THAT(d.output,
+             Catch::Matchers::Contains((out / "ex1-cylinder").string() + ": it is a symbolic link"));
   CHECK(snapshot(elsewhere) == std::map<std::string, std::string>{{"keep.txt", "kept\n"}});
 
   const auto x = run({"dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"});
@@ -1180,12 +1248,14 @@ TEST_CASE("design refuses to write through a link at out/<case>, and dossier rep
   CHECK(leftovers(out).empty());
 }
 
-TEST_CASE("two dossier runs that create the same new folder at once both succeed, the later one's files in place") {
+TEST_CASE(
+    "two dossier runs that create the same new folder at once both succeed, the later one's files in place") {
   temp_dir t;
   const auto out = t.path / "out";
   // Both hold their staging folders for 1.5 s before publishing: both find no folder when they
   // wrote, and both publish after the other has started.
-  const std::vector<std::string> args{"dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"};
+  const std::vector<std::string> args{
+      "dossier", example("ex1-cylinder.toml"), "--out", out.string(), "--png-dpi", "30"};
   process a(launch{args, {"HSTCAD_TEST_PAUSE_BEFORE_PUBLISH=1500"}});
   process b(launch{args, {"HSTCAD_TEST_PAUSE_BEFORE_PUBLISH=1500"}});
   a.start();
@@ -1215,7 +1285,9 @@ TEST_CASE("a dossier whose old folder cannot be emptied warns and names the fold
   const auto case_file = t.path / "ex1-cylinder.toml";
   fs::copy_file(example("ex1-cylinder.toml"), case_file);
   const auto out = t.path / "out";
-  std::vector<std::string> args{"dossier", case_file.string(), "--out", out.string(), "--png-dpi", "30",
+  std::vector<std::string> args{"dossier",      case_file.string(),
+                                "--out",        out.string(),
+                                "--png-dpi",    "30",
                                 "--catalogues", (t.path / "catalogues").string()};
   std::vector<std::string> env = sanitizer_env_readable_in(t.path);
   env.push_back("HSTCAD_TEMPLATES=" + (t.path / "templates").string());
@@ -1237,8 +1309,9 @@ TEST_CASE("a dossier whose old folder cannot be emptied warns and names the fold
   }
   INFO(r.output);
   CHECK(r.code == 0);
-  CHECK_THAT(r.output, Catch::Matchers::Contains("warning: wrote " + old.string() +
-                                                 ", but the previous contents could not be removed and are left in " +
-                                                 (out / ".ex1-cylinder.staging-").string()));
+  CHECK_THAT(r.output,
+             Catch::Matchers::Contains("warning: wrote " + old.string() +
+                                       ", but the previous contents could not be removed and are left in " +
+                                       (out / ".ex1-cylinder.staging-").string()));
   CHECK(leftovers(out).size() == 1);
 }

@@ -123,9 +123,11 @@ std::string sha256sum(const fs::path& p) {
 
 TEST_CASE("the catalogue fingerprints are of the bytes parsed, taken when the files were read") {
   temp_dir t;
-  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) fs::copy(e.path(), t.path / e.path().filename());
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES))
+    fs::copy(e.path(), t.path / e.path().filename());
   std::vector<std::string> before;
-  for (const auto& family : catalogue::family_names()) before.push_back(sha256sum(t.path / (family + ".csv")));
+  for (const auto& family : catalogue::family_names())
+    before.push_back(sha256sum(t.path / (family + ".csv")));
   const catalogue::library lib = catalogue::load_library(t.path.string());
   // A file changed after loading: the library keeps the fingerprint of the text its rows came from.
   write(t.path / "pipes.csv", read(t.path / "pipes.csv") + "# changed after loading\n");

@@ -2,8 +2,9 @@
 // second-order system's Bode magnitude, phase, resonance and bandwidth; the HST's DC gains
 // against its analytic steady states; the root locus against the roots of eq. B.9/B.10; the
 // tuned K_p on the chart; and the compensation loop's return ratio.
-#include <catch2/catch.hpp>
+#include "dynamics/frequency.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -11,7 +12,6 @@
 
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
-#include "dynamics/frequency.hpp"
 #include "dynamics/runs.hpp"
 #include "losses/losses.hpp"
 
@@ -21,7 +21,8 @@ constexpr double pi = std::numbers::pi;
 
 namespace {
 
-/// ω_m = x₁ of ẍ + 2ζω_n·ẋ + ω_n²·x = ω_n²·u, padded with a decoupled third state: G = ω_n²/(s² + 2ζω_n s + ω_n²).
+/// ω_m = x₁ of ẍ + 2ζω_n·ẋ + ω_n²·x = ω_n²·u, padded with a decoupled third state: G = ω_n²/(s² + 2ζω_n s +
+/// ω_n²).
 linear_model second_order(double zeta, double wn) {
   linear_model lm;
   lm.A << 0, 1e5, 0,  // state 2 is scaled by 1e-5 in the default scaling: keep it O(1) in the solver
@@ -59,16 +60,19 @@ TEST_CASE("a second-order system's Bode magnitude, phase, resonant peak and band
     CHECK(std::arg(g) == Approx(-std::atan2(2 * zeta * r, 1 - r * r)).epsilon(1e-9));
     std::vector<double> grid;
     for (int i = 0; i < 400; ++i) grid.push_back(0.1 * std::pow(1e4, i / 399.0));
-    const auto tf = analyse_transfer("speed_per_current", "-", lm, discretize(lm, 1e-3), 0, false, grid, pi / 1e-3);
+    const auto tf =
+        analyse_transfer("speed_per_current", "-", lm, discretize(lm, 1e-3), 0, false, grid, pi / 1e-3);
     CHECK(tf.dc_gain == Approx(1).epsilon(1e-9));
     // M_r = 1/(2ζ√(1−ζ²)) at ω_r = ω_n√(1−2ζ²), for ζ < 1/√2.
     REQUIRE(tf.resonant_peak_db);
-    CHECK(*tf.resonant_peak_db == Approx(20 * std::log10(1 / (2 * zeta * std::sqrt(1 - zeta * zeta)))).epsilon(1e-6));
+    CHECK(*tf.resonant_peak_db ==
+          Approx(20 * std::log10(1 / (2 * zeta * std::sqrt(1 - zeta * zeta)))).epsilon(1e-6));
     CHECK(*tf.resonant_frequency == Approx(wn * std::sqrt(1 - 2 * zeta * zeta)).epsilon(1e-4));
     // ω_b = ω_n·√(1 − 2ζ² + √(4ζ⁴ − 4ζ² + 2)).
     REQUIRE(tf.bandwidth);
     CHECK(*tf.bandwidth ==
-          Approx(wn * std::sqrt(1 - 2 * zeta * zeta + std::sqrt(4 * std::pow(zeta, 4) - 4 * zeta * zeta + 2))).epsilon(1e-9));
+          Approx(wn * std::sqrt(1 - 2 * zeta * zeta + std::sqrt(4 * std::pow(zeta, 4) - 4 * zeta * zeta + 2)))
+              .epsilon(1e-9));
   }
 }
 
@@ -81,17 +85,20 @@ TEST_CASE("an overdamped response has a bandwidth but no resonance") {
   CHECK(tf.bandwidth);
 }
 
-TEST_CASE("the ZOH response agrees with the continuous one well below the Nyquist frequency and is cut there") {
+TEST_CASE(
+    "the ZOH response agrees with the continuous one well below the Nyquist frequency and is cut there") {
   const linear_model lm = second_order(0.3, 10);
   const double T = 1e-3;
   const discrete_model dm = discretize(lm, T);
   // ZOH: G_d(e^{jωT}) ≈ G(jω)·e^{−jωT/2} for ωT ≪ 1.
   const double w = 5;
-  const cplx gd = discrete_response(dm, 0, dm.H, w), g = frequency_response(lm, 0, lm.B, w) * std::exp(cplx(0, -w * T / 2));
+  const cplx gd = discrete_response(dm, 0, dm.H, w),
+             g = frequency_response(lm, 0, lm.B, w) * std::exp(cplx(0, -w * T / 2));
   CHECK(std::abs(gd - g) < 1e-4 * std::abs(g));
   const auto grid = frequency_grid({&lm}, T);
   CHECK(grid.back() <= pi / T * (1 + 1e-12));
-  CHECK(grid.front() == Approx(std::min(1.0, 10.0) / 10).epsilon(1e-9));  // a decade below the slowest |λ| = 1
+  CHECK(grid.front() ==
+        Approx(std::min(1.0, 10.0) / 10).epsilon(1e-9));  // a decade below the slowest |λ| = 1
 }
 
 TEST_CASE("the DC gains of both HST examples are the analytic steady states") {
@@ -102,12 +109,14 @@ TEST_CASE("the DC gains of both HST examples are the analytic steady states") {
     const auto f = analyse_frequency(p, r.setup.T, r.setup.U_m, std::nullopt);
     // Uncompensated: ω = K_s·K_q·η_v·u/D_m, p_i = B·ω/(D_m·η_m); a torque step leaves ω unchanged.
     CHECK(f.uncompensated.tfs[0].dc_gain == Approx(p.K_s * p.K_q * p.eta_v / p.D_m).epsilon(1e-9));
-    CHECK(f.uncompensated.tfs[1].dc_gain == Approx(p.B * p.K_s * p.K_q * p.eta_v / p.D_m / (p.D_m * p.eta_m)).epsilon(1e-9));
+    CHECK(f.uncompensated.tfs[1].dc_gain ==
+          Approx(p.B * p.K_s * p.K_q * p.eta_v / p.D_m / (p.D_m * p.eta_m)).epsilon(1e-9));
     CHECK(std::abs(f.uncompensated.tfs[2].dc_gain) < 1e-12);
     CHECK_FALSE(f.uncompensated.tfs[2].resonant_peak_db);  // G(0) = 0: no M_r, but a frequency
     CHECK(f.uncompensated.tfs[2].resonant_frequency);
     // Compensated droop: −K_q·K_p/(D_m·η_m) / (D_m/η_v + K_q·K_p·B/(D_m·η_m)) per N·m.
-    const double droop = -p.K_q * p.K_p / (p.D_m * p.eta_m) / (p.D_m / p.eta_v + p.K_q * p.K_p * p.B / (p.D_m * p.eta_m));
+    const double droop =
+        -p.K_q * p.K_p / (p.D_m * p.eta_m) / (p.D_m / p.eta_v + p.K_q * p.K_p * p.B / (p.D_m * p.eta_m));
     CHECK(f.compensated.tfs[2].dc_gain == Approx(droop).epsilon(1e-9));
     // The steady states of the step runs are the DC gains times the steps.
     for (const auto& run : r.runs) {
@@ -155,7 +164,8 @@ TEST_CASE("the root locus follows eq. B.9/B.10 and -1/tau_p, and the tuned K_p g
   }
 }
 
-TEST_CASE("the compensation loop's return ratio closes on the compensated poles, with its margins where |L| = 1") {
+TEST_CASE(
+    "the compensation loop's return ratio closes on the compensated poles, with its margins where |L| = 1") {
   const auto r = example("hst-design1.toml");
   const auto& p = r.setup.p;
   const auto f = analyse_frequency(p, r.setup.T, r.setup.U_m, std::nullopt);
@@ -172,7 +182,8 @@ TEST_CASE("the compensation loop's return ratio closes on the compensated poles,
   REQUIRE(f.loop.gain_crossover);
   CHECK(std::abs(L(cplx(0, *f.loop.gain_crossover))) == Approx(1).epsilon(1e-9));
   // The angular distance from −180°: 180° − |∠L| with ∠L in (−180°, 180°].
-  CHECK(*f.loop.phase_margin_deg == Approx(180 - std::abs(std::arg(L(cplx(0, *f.loop.gain_crossover)))) * 180 / pi).epsilon(1e-9));
+  CHECK(*f.loop.phase_margin_deg ==
+        Approx(180 - std::abs(std::arg(L(cplx(0, *f.loop.gain_crossover)))) * 180 / pi).epsilon(1e-9));
   CHECK(*f.loop.phase_margin_deg > 0);
   CHECK(*f.loop.phase_margin_deg <= 180);
   // A zero over a second-order denominator: the phase stays above −180°, no gain margin.

@@ -2,7 +2,6 @@
 // input_error or parse_error instead of a crash, undefined behaviour or an infinite value; each
 // test says what the input did before.
 #include <catch2/catch.hpp>
-
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -11,23 +10,24 @@
 
 #include "casefile/case_file.hpp"
 #include "core/error.hpp"
-#include "units/units.hpp"
 #include "support.hpp"
+#include "units/units.hpp"
 
 using namespace hstcad;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
-using hstcad::test::read_text;
 using hstcad::test::edit;
 using hstcad::test::line_of;
+using hstcad::test::read_text;
 
 namespace {
 
 namespace dim = units::dim;
 
-std::string hst1() { return read_text(std::string(HSTCAD_EXAMPLES) + "/hst-design1.toml"); }
-
+std::string hst1() {
+  return read_text(std::string(HSTCAD_EXAMPLES) + "/hst-design1.toml");
+}
 
 /// The problems parse_case reports for `text` (as the case fuzzer calls it); fails if none.
 std::vector<problem> case_problems(const std::string& text) {
@@ -101,18 +101,20 @@ TEST_CASE("a step whose SI value overflows is reported at the scenario", "[fuzz]
   // Steps have no range of their own; before, "1e308 kN*m" became an infinite torque step.
   const std::string text = hst1() + "\n[[dynamics.scenario]]\nname = \"huge\"\ntorque = \"1e308 kN*m\"\n";
   const problem p = only_problem(text);
-  CHECK(p.message() == "fuzz.toml:" + std::to_string(line_of(text, "torque = \"1e308")) +
-                           ":10: dynamics.scenario[0].torque: \"1e308 kN*m\": value 1e308 kN*m is out of range; "
-                           "or a percentage such as \"20 %\"");
+  CHECK(p.message() ==
+        "fuzz.toml:" + std::to_string(line_of(text, "torque = \"1e308")) +
+            ":10: dynamics.scenario[0].torque: \"1e308 kN*m\": value 1e308 kN*m is out of range; "
+            "or a percentage such as \"20 %\"");
 }
 
 TEST_CASE("non-ASCII characters outside strings are malformed TOML", "[fuzz]") {
   // toml++ 3.3.0 reaches TOML_UNREACHABLE for these code points (marzer/tomlplusplus#190,
   // #295) and assumes a bare key after "[" in parse_key(); Debian's compiled library reports
   // a parse error for each. These pin that down for the day toml++ changes.
-  for (const std::string& text : {std::string("\xcc\xaa"), std::string("a = \xc2\xa7\n"), std::string("[!]\n"),
-                                 std::string("[\xc2\xa7]\n"), std::string("[[\xc3\xa9]]\n"),
-                                 std::string("a = [1, \xc2\xb0]\n"), std::string("a = 1\xc2\xb5\n")}) {
+  for (const std::string& text :
+       {std::string("\xcc\xaa"), std::string("a = \xc2\xa7\n"), std::string("[!]\n"),
+        std::string("[\xc2\xa7]\n"), std::string("[[\xc3\xa9]]\n"), std::string("a = [1, \xc2\xb0]\n"),
+        std::string("a = 1\xc2\xb5\n")}) {
     INFO(text);
     const problem p = only_problem(text);
     CHECK_THAT(p.message(), StartsWith("fuzz.toml:1:"));

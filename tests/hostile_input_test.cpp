@@ -3,10 +3,9 @@
 // work than any real case needs, inputs that are not regular files, and text that would be a
 // formula in a spreadsheet or drive a terminal. Each is a clear error (exit 1) or handled; none is
 // an internal error (exit 4), and nothing is written outside --out.
-#include <catch2/catch.hpp>
-
 #include <sys/stat.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -34,7 +33,9 @@ fs::path catalogues_with(const fs::path& dir, const std::string& family, F chang
 
 // --- Writing outside the output root -------------------------------------------------------------
 
-TEST_CASE("a case named ...toml is refused by design, simulate, dossier and batch, and nothing is written beside --out") {
+TEST_CASE(
+    "a case named ...toml is refused by design, simulate, dossier and batch, and nothing is written beside "
+    "--out") {
   temp_dir t;
   const auto cases = t.path / "cases";
   fs::create_directories(cases);
@@ -46,8 +47,9 @@ TEST_CASE("a case named ...toml is refused by design, simulate, dossier and batc
     const auto r = run(cmd + " " + q(dots) + " --out " + q(out));
     INFO(r.output);
     CHECK(r.code == 1);
-    CHECK_THAT(r.output, Contains(dots.string() + ": the case's name \"..\" (the file name without .toml) names its "
-                                                  "folder under --out; the name starts with \".\""));
+    CHECK_THAT(r.output,
+               Contains(dots.string() + ": the case's name \"..\" (the file name without .toml) names its "
+                                        "folder under --out; the name starts with \".\""));
     CHECK_FALSE(fs::exists(t.path / "a"));
   }
 }
@@ -73,14 +75,16 @@ TEST_CASE("a case named like the batch index and an empty --out are refused") {
     fs::copy_file(example("ex1-cylinder.toml"), c);
     for (const std::string cmd : {"batch", "dossier", "design"}) {
       INFO(cmd << " " << name);
-      const auto r = run(cmd + " " + q(c) + " --out " + q(t.path / "out") + (cmd == "design" ? "" : " --png-dpi 30"));
+      const auto r =
+          run(cmd + " " + q(c) + " --out " + q(t.path / "out") + (cmd == "design" ? "" : " --png-dpi 30"));
       CHECK(r.code == 1);
       CHECK_THAT(r.output, Contains("the name is that of the batch index"));
     }
   }
   CHECK_FALSE(fs::exists(t.path / "out"));
   // --out '' would write into the working folder.
-  const auto r = sh("cd " + q(t.path) + " && " + HSTCAD_BINARY + " design " + example("ex1-cylinder.toml") + " --out ''");
+  const auto r = sh("cd " + q(t.path) + " && " + HSTCAD_BINARY + " design " + example("ex1-cylinder.toml") +
+                    " --out ''");
   INFO(r.output);
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Contains("command line: --out: \"\": the output root must name a folder"));
@@ -89,15 +93,21 @@ TEST_CASE("a case named like the batch index and an empty --out are refused") {
 
 // --- No internal error from user input ---------------------------------------------------------------
 
-TEST_CASE("a catalogue cell with an overlong form or a surrogate is refused at its line by catalogue check and design") {
-  for (const std::string& bad : {std::string("\xC0\xAF"), std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80")}) {
+TEST_CASE(
+    "a catalogue cell with an overlong form or a surrogate is refused at its line by catalogue check and "
+    "design") {
+  for (const std::string& bad :
+       {std::string("\xC0\xAF"), std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80")}) {
     temp_dir t;
-    const auto cat = catalogues_with(t.path, "pumps", [&](std::string s) { return edit(s, "Appendix D pump file block 2 row 6;", "Appendix D " + bad + ";"); });
+    const auto cat = catalogues_with(t.path, "pumps", [&](std::string s) {
+      return edit(s, "Appendix D pump file block 2 row 6;", "Appendix D " + bad + ";");
+    });
     const auto c = run("catalogue check " + q(cat));
     INFO(c.output);
     CHECK(c.code == 1);
     CHECK_THAT(c.output, Contains((cat / "pumps.csv").string() + ":24: the file is not UTF-8 text"));
-    const auto d = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+    const auto d = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " +
+                       q(t.path / "out"));
     INFO(d.output);
     CHECK(d.code == 1);
     CHECK_FALSE(fs::exists(t.path / "out"));
@@ -115,8 +125,8 @@ TEST_CASE("a case path or --catalogues path that is not UTF-8 is an option error
   CHECK_THAT(r.output, Contains("command line: case file: \"" + (t.path / "caf\\xE9").string()));
   CHECK_THAT(r.output, Contains("the path is not valid UTF-8"));
   fs::copy(HSTCAD_CATALOGUES, dir / "catalogues");
-  const auto c = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(dir / "catalogues") + " --out " +
-                     q(t.path / "out"));
+  const auto c = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(dir / "catalogues") +
+                     " --out " + q(t.path / "out"));
   INFO(c.output);
   CHECK(c.code == 1);
   CHECK_THAT(c.output, Contains("command line: --catalogues: "));
@@ -127,7 +137,8 @@ TEST_CASE("the option --png-dpi refuses nan, inf and out-of-range values") {
   temp_dir t;
   for (const char* v : {"nan", "inf", "-nan", "29", "601", "1e400"}) {
     INFO(v);
-    const auto r = run("dossier " + example("ex1-cylinder.toml") + " --out " + q(t.path / "out") + " --png-dpi " + v);
+    const auto r =
+        run("dossier " + example("ex1-cylinder.toml") + " --out " + q(t.path / "out") + " --png-dpi " + v);
     INFO(r.output);
     CHECK(r.code == 1);
     CHECK_THAT(r.output, Contains("--png-dpi"));
@@ -135,7 +146,8 @@ TEST_CASE("the option --png-dpi refuses nan, inf and out-of-range values") {
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
 
-TEST_CASE("a dynamics volume of 1e-300 m3 and a system pressure of 1e-320 bar are outside their physical ranges") {
+TEST_CASE(
+    "a dynamics volume of 1e-300 m3 and a system pressure of 1e-320 bar are outside their physical ranges") {
   temp_dir t;
   const std::string text = read(example("hst-design1.toml"));
   const auto v = t.path / "v.toml";
@@ -157,11 +169,14 @@ TEST_CASE("a dynamics volume of 1e-300 m3 and a system pressure of 1e-320 bar ar
   const auto c = run("design " + q(l) + " --out " + q(t.path / "out"));
   INFO(c.output);
   CHECK(c.code == 1);
-  CHECK_THAT(c.output, Contains("pump.speed: \"1e-310 rpm\": must lie in (0 rpm, 20000 rpm] and be at least 2e-08 rpm"));
+  CHECK_THAT(
+      c.output,
+      Contains("pump.speed: \"1e-310 rpm\": must lie in (0 rpm, 20000 rpm] and be at least 2e-08 rpm"));
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
 
-TEST_CASE("in-range dynamics inputs whose discretised model overflows are an input error naming every parameter") {
+TEST_CASE(
+    "in-range dynamics inputs whose discretised model overflows are an input error naming every parameter") {
   // Each value lies inside its key's range; together they give poles of order 1e10 1/s with a
   // step of 1 s: the matrix exponential of eq. C.2 is not finite. (Found by a search over the
   // corners of the [dynamics] ranges.) The step-size rule would refuse T too, but the model
@@ -169,18 +184,23 @@ TEST_CASE("in-range dynamics inputs whose discretised model overflows are an inp
   temp_dir t;
   std::string text = read(example("hst-design1.toml"));
   text = text.substr(0, text.find("[dynamics]")) +
-         "[dynamics]\noperating_speed = \"16 rad/s\"\noil_bulk_modulus = \"1.38e9 Pa\"\nrelief_setting = \"120 bar\"\n"
+         "[dynamics]\noperating_speed = \"16 rad/s\"\noil_bulk_modulus = \"1.38e9 Pa\"\nrelief_setting = "
+         "\"120 bar\"\n"
          "inertia = \"1e-6 kg*m2\"\nviscous_friction = \"0 N*m*s/rad\"\ndisplacement = \"1e-14 m3/rad\"\n"
-         "mechanical_efficiency = 1e-12\nvolumetric_efficiency = 1\nbulk_modulus = \"0.1 Pa\"\nvolume = \"1e-6 m3\"\n"
-         "kq = \"1 m3/(rad*s)\"\nks = \"1e-9 rad/A\"\ntau_p = \"1e-10 s\"\nkp = \"1e-3 rad/Pa\"\nstep = \"1 s\"\n";
+         "mechanical_efficiency = 1e-12\nvolumetric_efficiency = 1\nbulk_modulus = \"0.1 Pa\"\nvolume = "
+         "\"1e-6 m3\"\n"
+         "kq = \"1 m3/(rad*s)\"\nks = \"1e-9 rad/A\"\ntau_p = \"1e-10 s\"\nkp = \"1e-3 rad/Pa\"\nstep = \"1 "
+         "s\"\n";
   const auto f = t.path / "overflow.toml";
   write(f, text);
   for (const std::string& cmd : {std::string("simulate"), std::string("dossier --png-dpi 30")}) {
     const auto r = run(cmd + " " + q(f) + " --out " + q(t.path / "out"));
     INFO(r.output);
     CHECK(r.code == 1);
-    CHECK_THAT(r.output, Contains(f.string() + ":" + std::to_string(line_of(text, "[dynamics]")) +
-                                  ":1: dynamics: the dynamic model cannot be built or discretised with J = 1e-06 kg*m2"));
+    CHECK_THAT(
+        r.output,
+        Contains(f.string() + ":" + std::to_string(line_of(text, "[dynamics]")) +
+                 ":1: dynamics: the dynamic model cannot be built or discretised with J = 1e-06 kg*m2"));
     CHECK_THAT(r.output, Contains("K_p = 0.001 rad/Pa, T = 1 s"));
     CHECK_THAT(r.output, Contains("the inputs are out of physical proportion to each other"));
     CHECK_THAT(r.output, !Contains(".cpp"));  // the check's message, not its source line
@@ -188,22 +208,26 @@ TEST_CASE("in-range dynamics inputs whose discretised model overflows are an inp
   }
 }
 
-TEST_CASE("a pump row with a current of 1e-310 A is reported at its catalogue line, not as a case-file error") {
+TEST_CASE(
+    "a pump row with a current of 1e-310 A is reported at its catalogue line, not as a case-file error") {
   temp_dir t;
   const auto cat = catalogues_with(t.path, "pumps", [](std::string s) {
     return edit(s, "PV-AX-SW-10,axial_piston,variable,swash_plate,10,5000,350,0.93,0.92,15,0.2,0.6,",
                 "PV-AX-SW-10,axial_piston,variable,swash_plate,10,5000,350,0.93,0.92,15,0.2,1e-310,");
   });
-  const auto r = run("simulate " + example("hst-design1.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+  const auto r = run("simulate " + example("hst-design1.toml") + " --catalogues " + q(cat) + " --out " +
+                     q(t.path / "out"));
   INFO(r.output);
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Contains((cat / "pumps.csv").string() + ":52: control_current_max_a: 1e-310: a value other than 0 "
-                                                                "must be at least 1e-15"));
+  CHECK_THAT(r.output, Contains((cat / "pumps.csv").string() +
+                                ":52: control_current_max_a: 1e-310: a value other than 0 "
+                                "must be at least 1e-15"));
 }
 
 TEST_CASE("a step of 1e-300 s given with --step is an error of the option, not of the case file") {
   temp_dir t;
-  const auto r = run("simulate " + example("hst-design1.toml") + " --out " + q(t.path / "out") + " --step '1e-300 s'");
+  const auto r =
+      run("simulate " + example("hst-design1.toml") + " --out " + q(t.path / "out") + " --step '1e-300 s'");
   INFO(r.output);
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Contains("command line: --step: \"1e-300 s\": must lie in [1 us, 1 s]"));
@@ -238,10 +262,12 @@ TEST_CASE("a catalogue family of more than 10 000 rows is refused at the first r
     for (int i = 0; i < 10001; ++i) s += "X" + std::to_string(i) + tail;
     return s;
   });
-  const auto r = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+  const auto r = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " +
+                     q(t.path / "out"));
   INFO(r.output.substr(0, 2000));
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Contains("pipes.csv:10002: more than 10000 rows; a catalogue family is at most 10000 rows"));
+  CHECK_THAT(r.output,
+             Contains("pipes.csv:10002: more than 10000 rows; a catalogue family is at most 10000 rows"));
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
 
@@ -263,7 +289,9 @@ TEST_CASE("a dossier of more than 500 pages is refused before its pages are rend
   CHECK_FALSE(fs::exists(t.path / "out"));
 }
 
-TEST_CASE("a catalogue family of 10 000 rows gives a dossier of a few pages: the alternatives list 40 and count the rest") {
+TEST_CASE(
+    "a catalogue family of 10 000 rows gives a dossier of a few pages: the alternatives list 40 and count "
+    "the rest") {
   temp_dir t;
   const auto cat = catalogues_with(t.path, "pipes", [](std::string s) {
     while (!s.empty() && s.back() == '\n') s.pop_back();
@@ -274,17 +302,20 @@ TEST_CASE("a catalogue family of 10 000 rows gives a dossier of a few pages: the
     return s;
   });
   const auto start = std::chrono::steady_clock::now();
-  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out") +
-                     " --png-dpi 30");
+  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " +
+                     q(t.path / "out") + " --png-dpi 30");
   INFO(r.output);
   CHECK(r.code == 0);
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
   std::size_t pages = 0;
-  for (const auto& e : fs::directory_iterator(t.path / "out" / "ex1-cylinder")) pages += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(t.path / "out" / "ex1-cylinder"))
+    pages += e.path().extension() == ".png";
   CHECK(pages < 30);
 }
 
-TEST_CASE("a FIFO as the case file that nobody writes is refused after 10 s, and a FIFO in the output tree does not hang batch") {
+TEST_CASE(
+    "a FIFO as the case file that nobody writes is refused after 10 s, and a FIFO in the output tree does "
+    "not hang batch") {
   temp_dir t;
   const auto fifo = t.path / "pipe.toml";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
@@ -292,7 +323,8 @@ TEST_CASE("a FIFO as the case file that nobody writes is refused after 10 s, and
   const auto r = run("design " + q(fifo) + " --out " + q(t.path / "out"));
   INFO(r.output);
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Contains(fifo.string() + ": the case file is not a regular file and gave no end of file within 10 s"));
+  CHECK_THAT(r.output, Contains(fifo.string() +
+                                ": the case file is not a regular file and gave no end of file within 10 s"));
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
 
   // A first batch, then a FIFO in place of its inputs.sha256: the re-run renders the case again.
@@ -324,8 +356,10 @@ TEST_CASE("index.csv cells a spreadsheet would read as formulas start with a quo
 
 TEST_CASE("control characters in catalogue ids reach the terminal escaped") {
   temp_dir t;
-  const auto cat = catalogues_with(t.path, "pumps", [](std::string s) { return edit(s, "PF-VN-63,vane", "PF-VN-63\x1b[2J\x07,vane"); });
-  const auto d = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+  const auto cat = catalogues_with(
+      t.path, "pumps", [](std::string s) { return edit(s, "PF-VN-63,vane", "PF-VN-63\x1b[2J\x07,vane"); });
+  const auto d = run("design " + example("ex1-cylinder.toml") + " --catalogues " + q(cat) + " --out " +
+                     q(t.path / "out"));
   INFO(d.output);
   CHECK(d.code == 0);
   CHECK_THAT(d.output, Contains("PF-VN-63\\x1B[2J\\x07"));

@@ -1,21 +1,21 @@
 // The large-signal model against numbers it does not produce: the linear model's matrices
 // (eq. 4.22/4.27, built by dynamics::uncompensated/compensated from the same twelve parameters),
 // the linear runs for small steps, steady states derived by hand, and the energy balance.
-#include <catch2/catch.hpp>
+#include "dynamics/large_signal.hpp"
 
 #include <algorithm>
-#include <optional>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "catalogue/catalogue.hpp"
 #include "casefile/case_file.hpp"
+#include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
 #include "dynamics/discretize.hpp"
-#include "dynamics/large_signal.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/runs.hpp"
 #include "losses/losses.hpp"
@@ -53,10 +53,11 @@ struct drive {
 const char* const examples[] = {"hst-design1.toml", "hst-design2.toml"};
 
 /// The Jacobian of the large-signal model's core states [ω, g_A, g_B, φ_s] by central differences.
-Eigen::Matrix4d jacobian(const ls::parameters& p, const ls::effects& e, bool comp, const ls::operating_state& op,
-                         Eigen::Vector4d& du, Eigen::Vector4d& dM) {
+Eigen::Matrix4d jacobian(const ls::parameters& p, const ls::effects& e, bool comp,
+                         const ls::operating_state& op, Eigen::Vector4d& du, Eigen::Vector4d& dM) {
   const std::vector<double> x0{op.omega, op.g_A, op.g_B, op.phi_s};
-  const double scale[4] = {std::max(op.omega, 1.0), std::max(op.g_A, 1e5), std::max(op.g_A, 1e5), std::max(op.phi_s, 0.1)};
+  const double scale[4] = {std::max(op.omega, 1.0), std::max(op.g_A, 1e5), std::max(op.g_A, 1e5),
+                           std::max(op.phi_s, 0.1)};
   Eigen::Matrix4d J;
   for (int c = 0; c < 4; ++c) {
     const double h = 1e-5 * scale[c];
@@ -116,7 +117,8 @@ TEST_CASE("with the thesis setting the large-signal model linearises to eq. 4.22
           else
             CHECK(A(r, c) == Approx(lm.A(r, c)).epsilon(1e-6));
         }
-        INFO("B(" << r << ") = " << B(r) << " against " << lm.B(r) << "; C = " << C(r) << " against " << lm.C(r));
+        INFO("B(" << r << ") = " << B(r) << " against " << lm.B(r) << "; C = " << C(r) << " against "
+                  << lm.C(r));
         if (lm.B(r) == 0)
           CHECK(std::abs(B(r)) <= 1e-9 * lm.B.cwiseAbs().maxCoeff());
         else
@@ -130,7 +132,8 @@ TEST_CASE("with the thesis setting the large-signal model linearises to eq. 4.22
   }
 }
 
-TEST_CASE("at the operating point the pressure difference holds the load (eq. 4.19 at rest) and nothing moves") {
+TEST_CASE(
+    "at the operating point the pressure difference holds the load (eq. 4.19 at rest) and nothing moves") {
   for (const char* ex : examples) {
     const drive dr(ex);
     const auto& L = dr.p.lin;
@@ -151,7 +154,9 @@ TEST_CASE("at the operating point the pressure difference holds the load (eq. 4.
   }
 }
 
-TEST_CASE("with the motor locked the pressure rises to the relief setting and the relief valve passes the pump's flow") {
+TEST_CASE(
+    "with the motor locked the pressure rises to the relief setting and the relief valve passes the pump's "
+    "flow") {
   // Locked: Coulomb friction of ten times the stall torque at P_set holds the motor at rest; the
   // pump then delivers K_q·tan(K_s·u) and the relief characteristic must pass it all at
   // Δp = P_set + q/K_r + w/2 (the 5 % smoothing band w of the override; docs/dynamics.md §9).
@@ -195,7 +200,8 @@ TEST_CASE("with the swivel angle saturated the speed is Q_p,max·η_v/D_m at the
     const double w = run.omega.back();
     CHECK(run.q_p.back() == Approx(L.D_m * w / L.eta_v + run.q_relief.back()).epsilon(1e-6));
     // The torque balance at that speed (eq. 4.19 at rest, friction in motion).
-    const double dp = (L.M - dr.p.M_c + dr.p.M_c * std::tanh(w / dr.p.omega_smooth) + L.B * w) / (L.D_m * L.eta_m);
+    const double dp =
+        (L.M - dr.p.M_c + dr.p.M_c * std::tanh(w / dr.p.omega_smooth) + L.B * w) / (L.D_m * L.eta_m);
     CHECK(run.g_A.back() - run.g_B.back() == Approx(dp).epsilon(1e-6));
     // Design 1 holds the load at full flow below its relief setting: ω = Q_p,max·η_v/D_m.
     // Design 2's viscous friction at that speed needs more than its 270 bar: the relief valve
@@ -225,7 +231,8 @@ TEST_CASE("the large-signal runs keep the energy balance within 0.5 % and their 
         INFO(ex << ", " << st.what << (comp ? ", compensated" : ", uncompensated"));
         const ls::effects e;
         const auto run = ls::simulate(dr.p, e, comp, st.du, st.dM, 1e-3, 5000);
-        INFO("residual " << run.energy_residual << ", pump " << run.E_pump << " J, relief " << run.E_relief << " J");
+        INFO("residual " << run.energy_residual << ", pump " << run.E_pump << " J, relief " << run.E_relief
+                         << " J");
         CHECK(std::abs(run.energy_residual) < 0.005);
         // No line below p_c − p_crack, less the check valve's pressure drop at the largest
         // make-up flow of the run (its conductance K_c) and its smoothing band.
@@ -279,7 +286,8 @@ TEST_CASE("small steps on the large-signal model agree with the linear runs") {
       auto lp = dr.p.lin;
       if (!thesis) {
         const double g = ls::operating(dr.p, e, false).g_A;
-        lp.beta_e = 1 / (1 / dr.p.beta_o + 1 / dr.p.beta_p + dr.p.air_fraction / (dr.p.kappa * (g + dr.p.p_atm)));
+        lp.beta_e =
+            1 / (1 / dr.p.beta_o + 1 / dr.p.beta_p + dr.p.air_fraction / (dr.p.kappa * (g + dr.p.p_atm)));
         // And the pump's local gain: q_p = K_q·g(φ) about φ_0 instead of the secant over the
         // range, r = g'(φ_0)·φ_max/g(φ_max), on K_s and K_p alike.
         const double phi0 = ls::operating(dr.p, e, false).phi, pm = dr.p.phi_max;

@@ -1,8 +1,9 @@
 // Page layout without rendering: a fixed-advance measurer stands in for Pango, so that every
 // position can be checked by hand. Also the dossier templates.
-#include <catch2/catch.hpp>
+#include "report/layout.hpp"
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
 #include <set>
@@ -10,7 +11,6 @@
 
 #include "core/error.hpp"
 #include "report/assemble.hpp"
-#include "report/layout.hpp"
 #include "report/template.hpp"
 
 using namespace hstcad::report;
@@ -105,10 +105,12 @@ TEST_CASE("decimal points of a column line up") {
 TEST_CASE("a table split across pages repeats its header and every cell's text fits its cell") {
   data_table t;
   t.title = "Numbers";
-  t.columns = {{"name", "", align::left, 2}, {"value", "bar", align::decimal, 1}, {"note", "", align::left, 3}};
+  t.columns = {
+      {"name", "", align::left, 2}, {"value", "bar", align::decimal, 1}, {"note", "", align::left, 3}};
   for (int i = 0; i < 150; ++i)
-    t.rows.push_back({"row " + std::to_string(i), std::to_string(i) + "." + std::to_string(i % 10),
-                      "a fairly long remark that has to wrap inside its narrow column number " + std::to_string(i)});
+    t.rows.push_back(
+        {"row " + std::to_string(i), std::to_string(i) + "." + std::to_string(i % 10),
+         "a fairly long remark that has to wrap inside its narrow column number " + std::to_string(i)});
   const document doc = one_section({heading{1, "Section"}, t});
   const auto lo = lay_out(doc, page_geometry{}, styles{}, M);
   REQUIRE(lo.pages.size() >= 3);
@@ -150,7 +152,8 @@ TEST_CASE("nothing is placed below the bottom margin") {
   for (const auto& p : lo.pages)
     for (const auto& it : p.items)
       if (const auto* t = std::get_if<placed_text>(&it)) {
-        if (t->text.rfind("page ", 0) == 0 || t->text.rfind("hstcad design dossier", 0) == 0) continue;  // footer
+        if (t->text.rfind("page ", 0) == 0 || t->text.rfind("hstcad design dossier", 0) == 0)
+          continue;  // footer
         CHECK(t->y + M.line_height_mm(t->f) <= g.margin_top + g.text_h() + 1e-6);
       }
 }
@@ -192,7 +195,8 @@ TEST_CASE("the contents list gives each section's first page and every page says
   document d;
   d.meta = {"T", "a", "s", "k", "case", "B", "2026-12-14"};
   d.sections.push_back({"title", "Title page", {heading{0, "Title"}, contents{}}});
-  d.sections.push_back({"one", "First", {heading{1, "First"}, paragraph{std::string(9000, 'y'), false, false}}});
+  d.sections.push_back(
+      {"one", "First", {heading{1, "First"}, paragraph{std::string(9000, 'y'), false, false}}});
   d.sections.push_back({"two", "Second", {heading{1, "Second"}}});
   const auto lo = lay_out(d, page_geometry{}, styles{}, M);
   // "First" is on page 2; its 9000 characters at 9.5 pt need several pages; "Second" follows.
@@ -203,7 +207,8 @@ TEST_CASE("the contents list gives each section's first page and every page says
   CHECK(has_text(lo.pages[0], "First"));
   CHECK(has_text(lo.pages[0], "2"));
   CHECK(has_text(lo.pages[0], std::to_string(second)));
-  for (const auto& p : lo.pages) CHECK(has_text(p, "page " + std::to_string(p.number) + " of " + std::to_string(lo.pages.size())));
+  for (const auto& p : lo.pages)
+    CHECK(has_text(p, "page " + std::to_string(p.number) + " of " + std::to_string(lo.pages.size())));
   REQUIRE(lo.outline.size() == 3);
   CHECK(lo.outline[1].title == "First");
   CHECK(lo.outline[1].page == 2);
@@ -213,7 +218,8 @@ TEST_CASE("the contents list gives each section's first page and every page says
 TEST_CASE("a user template changes only what it names") {
   dossier_template t;
   t.sections = known_sections();
-  apply_template("[page]\npaper = \"Letter\"\norientation = \"landscape\"\n[output]\npng_dpi = 300\n", "user.toml", t);
+  apply_template("[page]\npaper = \"Letter\"\norientation = \"landscape\"\n[output]\npng_dpi = 300\n",
+                 "user.toml", t);
   CHECK(t.page.width_mm == Approx(279.4));
   CHECK(t.page.height_mm == Approx(215.9));
   CHECK(t.png_dpi == 300);
@@ -231,10 +237,12 @@ TEST_CASE("the default template reads without problems") {
 
 TEST_CASE("unknown template keys and sections are errors with a suggestion") {
   dossier_template t;
-  REQUIRE_THROWS_WITH(apply_template("[page]\npapr = \"A4\"\n", "u.toml", t),
-                      Catch::Matchers::Contains("u.toml:2:1: page.papr: unknown key; did you mean \"paper\"?"));
-  REQUIRE_THROWS_WITH(apply_template("[sections]\norder = [\"title\", \"lossses\"]\n", "u.toml", t),
-                      Catch::Matchers::Contains("unknown section") && Catch::Matchers::Contains("did you mean \"losses\"?"));
+  REQUIRE_THROWS_WITH(
+      apply_template("[page]\npapr = \"A4\"\n", "u.toml", t),
+      Catch::Matchers::Contains("u.toml:2:1: page.papr: unknown key; did you mean \"paper\"?"));
+  REQUIRE_THROWS_WITH(
+      apply_template("[sections]\norder = [\"title\", \"lossses\"]\n", "u.toml", t),
+      Catch::Matchers::Contains("unknown section") && Catch::Matchers::Contains("did you mean \"losses\"?"));
   REQUIRE_THROWS_WITH(apply_template("[plots]\nheight = 60\n", "u.toml", t),
                       Catch::Matchers::Contains("plots.height: 60: a bare number needs a unit of length"));
   REQUIRE_THROWS_WITH(apply_template("[colours]\nx = 1\n", "u.toml", t),
@@ -261,10 +269,12 @@ TEST_CASE("a simplified polyline keeps its ends and no dropped point is farther 
     return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
   };
   for (std::size_t k = 1; k < keep.size(); ++k)
-    for (std::size_t i = keep[k - 1] + 1; i < keep[k]; ++i) CHECK(dist(wave[i], wave[keep[k - 1]], wave[keep[k]]) <= 0.01 + 1e-12);
+    for (std::size_t i = keep[k - 1] + 1; i < keep[k]; ++i)
+      CHECK(dist(wave[i], wave[keep[k - 1]], wave[keep[k]]) <= 0.01 + 1e-12);
 }
 
-TEST_CASE("a relief line is drawn when the pressure reaches a quarter of the margin, else named in the caption") {
+TEST_CASE(
+    "a relief line is drawn when the pressure reaches a quarter of the margin, else named in the caption") {
   plot p;
   p.lines.push_back({"uncompensated", {0, 1, 2}, {0, -9.9, 3}, 0, line_style::dashed, 1});
   // The largest deviation is |−9.9| bar: under a quarter of a 40 bar margin, at a quarter of 39.6.
@@ -282,7 +292,8 @@ namespace {
 double text_bottom(const page& p, const text_measurer& m, const page_geometry& g) {
   double b = 0;
   for (const auto* t : texts(p))
-    if (t->y >= g.margin_top - 1e-9 && t->y < g.margin_top + g.text_h()) b = std::max(b, t->y + m.line_height_mm(t->f));
+    if (t->y >= g.margin_top - 1e-9 && t->y < g.margin_top + g.text_h())
+      b = std::max(b, t->y + m.line_height_mm(t->f));
   return b;
 }
 data_table rows_table(int n, const std::string& title = "t") {
@@ -302,8 +313,8 @@ TEST_CASE("a short note that would stand alone on a new page moves there with th
   for (int filler_lines = 30; filler_lines <= 60; filler_lines += 3) {
     std::string filler;
     for (int i = 0; i < filler_lines; ++i) filler += std::string(80, 'x') + "\n";
-    const auto doc = one_section({paragraph{filler, false, false}, rows_table(6),
-                                  note{"the note that belongs to the table", false}});
+    const auto doc = one_section(
+        {paragraph{filler, false, false}, rows_table(6), note{"the note that belongs to the table", false}});
     const auto lo = lay_out(doc, g, s, M);
     INFO("filler lines " << filler_lines << ", pages " << lo.pages.size());
     // Wherever the note lands, the table's last row is on the same page, and no page holds
@@ -388,7 +399,8 @@ TEST_CASE("decimal columns are wide enough for the widest integer and the widest
     std::sort(cells.begin(), cells.end(), [](auto* a, auto* b) { return a->x < b->x; });
     REQUIRE(cells.size() == 9);
     for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
-      INFO(cells[i]->text << " at " << cells[i]->x << " and " << cells[i + 1]->text << " at " << cells[i + 1]->x);
+      INFO(cells[i]->text << " at " << cells[i]->x << " and " << cells[i + 1]->text << " at "
+                          << cells[i + 1]->x);
       CHECK(cells[i]->x + M.width_mm(cells[i]->text, cells[i]->f) <= cells[i + 1]->x + 1e-9);
     }
   }

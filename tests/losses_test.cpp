@@ -1,7 +1,7 @@
 // Loss formulas (eq. 2.20–2.26, 3.1, 3.2) against hand calculations.
-#include <catch2/catch.hpp>
-
 #include "losses/losses.hpp"
+
+#include <catch2/catch.hpp>
 
 using namespace hstcad;
 
@@ -29,8 +29,8 @@ TEST_CASE("a turbulent line uses the Blasius-type factor 0.332·Re^-0.25 and the
   // d = 10 mm, Q = 40 L/min, ν = 10 cSt, ρ = 870, L = 2 m, one L joint, expansion 1.0:
   //   v = 8.488264 m/s, Re = 8488.26, f = 0.332/8488.26^0.25 = 0.0345886,
   //   K = (f·200 + 1.3 + 1.0)·870/(2·(7.853982e-5)²) = 6.500298e11, Δp = 2.889022e5 Pa.
-  const auto it = losses::pipe_loss("x", "x", {true, 2.0, 0, 1}, 0.01, 40e-3 / 60, 1e-5, 870, 0, 1.0,
-                                    design_rules{});
+  const auto it =
+      losses::pipe_loss("x", "x", {true, 2.0, 0, 1}, 0.01, 40e-3 / 60, 1e-5, 870, 0, 1.0, design_rules{});
   CHECK(it.flow_regime == losses::regime::turbulent);
   CHECK(it.Re == Approx(8488.26).epsilon(1e-6));
   CHECK(it.f == Approx(0.0345886).epsilon(1e-5));

@@ -2,14 +2,13 @@
 // first-order lag, a second-order system of known ζ and ω_n, a ramp that never settles, a signal
 // that returns to zero, round-off, and runs in which the relief valve opened. The expected values
 // come from the formulas and from bisection on the analytic signals, never from `measure`.
-#include <catch2/catch.hpp>
+#include "dynamics/metrics.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <vector>
-
-#include "dynamics/metrics.hpp"
 
 using namespace hstcad;
 using dynamics::measure;
@@ -45,7 +44,8 @@ struct second_order {
   double wd() const { return wn * std::sqrt(1 - zeta * zeta); }
   double operator()(double t) const {
     const double s = zeta * wn;
-    return 1 - std::exp(-s * t) * (std::cos(wd() * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd() * t));
+    return 1 -
+           std::exp(-s * t) * (std::cos(wd() * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd() * t));
   }
 };
 
@@ -82,7 +82,9 @@ TEST_CASE("a falling first-order lag has the same rise and settling as a rising 
   CHECK(m.peak < 0);
 }
 
-TEST_CASE("a second-order system overshoots by exp(-pi·zeta/sqrt(1-zeta^2)) and settles where its error last leaves 2 %") {
+TEST_CASE(
+    "a second-order system overshoots by exp(-pi·zeta/sqrt(1-zeta^2)) and settles where its error last "
+    "leaves 2 %") {
   for (const double zeta : {0.1, 0.3, 0.6}) {
     INFO("zeta " << zeta);
     const second_order s{zeta, 10.0};

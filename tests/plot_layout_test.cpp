@@ -2,9 +2,8 @@
 // Expected values are worked out by hand in the comments next to them.
 #include "report/plot_layout.hpp"
 
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -190,7 +189,8 @@ TEST_CASE("A degenerate range is widened around its value") {
 TEST_CASE("NaN and infinite limits give the safe default [0, 1]") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{{nan, 1}, {0, nan}, {-inf, inf}, {nan, nan}}) {
+  for (const auto& [lo, hi] :
+       std::vector<std::pair<double, double>>{{nan, 1}, {0, nan}, {-inf, inf}, {nan, nan}}) {
     const ticks t = nice_ticks(lo, hi, 6, "s");
     check_invariants(t, 0, 1, 6);
     CHECK(t.lo == 0);
@@ -437,8 +437,8 @@ TEST_CASE("Marker labels stay inside the area and off the legend, even at the ar
   p.lines.push_back(line("flow", {0, 10}, {2, 2}));
   // Corners and edges: every right/left/above/below choice leaves the area for some of them,
   // and the top-right one's only in-area spot (left-below) lies on the legend.
-  p.markers = {{10, 10, "a", 0}, {0, 10, "b", 0}, {0, 0, "c", 0}, {10, 0, "d", 0},
-               {5, 10, "e", 0},  {10, 5, "f", 0}};
+  p.markers = {{10, 10, "a", 0}, {0, 10, "b", 0}, {0, 0, "c", 0},
+               {10, 0, "d", 0},  {5, 10, "e", 0}, {10, 5, "f", 0}};
   plot_text_metrics tm;
   tm.marker_label_w.assign(p.markers.size(), 12);
   const plot_geometry g = lay_out_plot(p, frame160, tm);
@@ -489,7 +489,8 @@ TEST_CASE("annotations never overlap each other or the legend; one that finds no
   std::vector<box> boxes;
   plot_text_metrics tm;
   const auto add = [&](const std::vector<plot_geometry::label_at>& v) {
-    for (const auto& l : v) boxes.push_back({l.x, l.y, 0.55 * tm.text_h * static_cast<double>(l.text.size()), tm.text_h});
+    for (const auto& l : v)
+      boxes.push_back({l.x, l.y, 0.55 * tm.text_h * static_cast<double>(l.text.size()), tm.text_h});
   };
   add(g.limit_labels);
   add(g.span_labels);
@@ -504,9 +505,11 @@ TEST_CASE("annotations never overlap each other or the legend; one that finds no
   }
 }
 
-TEST_CASE("min/max decimation keeps both ends and every bucket's extremes, and nothing is lost below its size") {
+TEST_CASE(
+    "min/max decimation keeps both ends and every bucket's extremes, and nothing is lost below its size") {
   std::vector<double> y;
-  for (int i = 0; i < 100001; ++i) y.push_back(std::sin(0.001 * i) + (i == 54321 ? 7.0 : 0.0) - (i == 777 ? 9.0 : 0.0));
+  for (int i = 0; i < 100001; ++i)
+    y.push_back(std::sin(0.001 * i) + (i == 54321 ? 7.0 : 0.0) - (i == 777 ? 9.0 : 0.0));
   const auto keep = decimate_minmax(y, 1000);
   REQUIRE(keep.size() <= 2002);
   CHECK(keep.front() == 0);
@@ -553,8 +556,8 @@ TEST_CASE("The layout places every text of the plot, so that the renderer only d
     const auto& l = g.y_tick_labels[i];
     const double w = static_cast<double>(l.text.size());
     widest = std::max(widest, w);
-    CHECK(l.x + w == Approx(a.x - 1.0));                                   // right-aligned, 1 mm left
-    CHECK(l.y + 3.2 / 2 == Approx(g.map.py(g.map.y.values[i])));          // centred on its tick
+    CHECK(l.x + w == Approx(a.x - 1.0));                          // right-aligned, 1 mm left
+    CHECK(l.y + 3.2 / 2 == Approx(g.map.py(g.map.y.values[i])));  // centred on its tick
   }
   // "time [s]", 8 mm: centred, below the tick labels (1 + 3.2 + 0.8 mm under the axis).
   CHECK(g.x_title.text == "time [s]");

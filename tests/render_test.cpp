@@ -1,7 +1,11 @@
 // The Cairo/Pango renderer: PDF validity (qpdf, poppler), metadata, page count and text;
 // reproducible bytes; PNG size; SVG content; the Pango measurer's metrics and font checks.
-#include <catch2/catch.hpp>
+#include "render/render.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -10,10 +14,6 @@
 #include <sstream>
 #include <string>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include "render/render.hpp"
 #include "report/plot_layout.hpp"
 
 using namespace hstcad;
@@ -45,7 +45,8 @@ report::figure sample_figure() {
 }
 
 /// Two A4 pages: text, a rect and a line on the first, a figure on the second.
-report::laid_out sample_layout(const report::figure& fig, const report::styles& s, const report::text_measurer& m) {
+report::laid_out sample_layout(const report::figure& fig, const report::styles& s,
+                               const report::text_measurer& m) {
   report::laid_out l;
   report::page p1;
   p1.number = 1;
@@ -60,7 +61,8 @@ report::laid_out sample_layout(const report::figure& fig, const report::styles& 
   p2.number = 2;
   p2.section_id = "plots";
   const report::box frame{20, 30, 172, 80};
-  p2.items.push_back(report::placed_figure{frame, &fig, report::lay_out_plot(fig.p, frame, report::plot_metrics(fig.p, s, m, frame))});
+  p2.items.push_back(report::placed_figure{
+      frame, &fig, report::lay_out_plot(fig.p, frame, report::plot_metrics(fig.p, s, m, frame))});
   p2.items.push_back(report::placed_text{20, 112, 172, fig.caption, s.small});
   l.pages = {p1, p2};
   l.outline = {{"Title", 1, 1, 20}, {"Plots", 2, 1, 20}, {"Pressures", 2, 2, 30}};
@@ -82,7 +84,8 @@ struct temp_dir {
   fs::path path;
   temp_dir() {
     static int n = 0;
-    path = fs::temp_directory_path() / ("hstcad_render_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    path = fs::temp_directory_path() /
+           ("hstcad_render_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
     fs::create_directories(path);
   }
   ~temp_dir() {

@@ -8,9 +8,8 @@
 //   fuzz/corpus/units/*      a unit string as the system pressure of EX1 and as V of design 1
 // The corpora grown by scripts/fuzz in build/fuzz/corpus/ are replayed too when present, for at
 // most HSTCAD_REPLAY_SECONDS (default 120) in all.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -23,12 +22,14 @@ using namespace hstcad::test;
 
 namespace {
 
-const char* const families[] = {"cylinders", "motors", "pumps", "directional_valves", "relief_valves", "filters", "pipes"};
+const char* const families[] = {"cylinders",     "motors",  "pumps", "directional_valves",
+                                "relief_valves", "filters", "pipes"};
 
 /// The files of the corpus folders `names` under fuzz/corpus/ and build/fuzz/corpus/, sorted.
 std::vector<fs::path> corpus(const std::vector<std::string>& names) {
   std::vector<fs::path> files;
-  for (const auto& base : {fs::path(HSTCAD_SOURCE_DIR) / "fuzz" / "corpus", fs::path(HSTCAD_SOURCE_DIR) / "build" / "fuzz" / "corpus"})
+  for (const auto& base : {fs::path(HSTCAD_SOURCE_DIR) / "fuzz" / "corpus",
+                           fs::path(HSTCAD_SOURCE_DIR) / "build" / "fuzz" / "corpus"})
     for (const auto& n : names) {
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(base / n, ec))
@@ -64,9 +65,12 @@ std::string toml_escaped(const std::string& bytes) {
   std::string s;
   for (const char c : bytes) {
     const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') s += std::string("\\") + c;
-    else if (u < 0x20 || u == 0x7F) s += "\\u00" + std::string(1, "0123456789ABCDEF"[u >> 4]) + "0123456789ABCDEF"[u & 15];
-    else s += c;
+    if (c == '"' || c == '\\')
+      s += std::string("\\") + c;
+    else if (u < 0x20 || u == 0x7F)
+      s += "\\u00" + std::string(1, "0123456789ABCDEF"[u >> 4]) + "0123456789ABCDEF"[u & 15];
+    else
+      s += c;
   }
   return s;
 }
@@ -109,7 +113,8 @@ TEST_CASE("every catalogue of the fuzz corpora run through catalogue check and d
     write(target, bytes.substr(1));
     check_run(f.string(), "catalogue check " + q(cat));
     for (const char* e : {"ex1-cylinder.toml", "hst-design1.toml"})
-      check_run(f.string(), "design " + example(e) + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
+      check_run(f.string(),
+                "design " + example(e) + " --catalogues " + q(cat) + " --out " + q(t.path / "out"));
     write(target, original);
     fs::remove_all(t.path / "out");
     ++n;
@@ -117,7 +122,8 @@ TEST_CASE("every catalogue of the fuzz corpora run through catalogue check and d
   WARN(n << " of " << files.size() << " catalogue inputs replayed");
 }
 
-TEST_CASE("every unit string of the fuzz corpora as a case value run through design and simulate never exits 4") {
+TEST_CASE(
+    "every unit string of the fuzz corpora as a case value run through design and simulate never exits 4") {
   const auto files = corpus({"units", "units_fuzz"});
   REQUIRE(files.size() >= 10);
   temp_dir t;

@@ -1,12 +1,12 @@
 // The design review's warnings, triggered where hand calculations put them.
-#include <catch2/catch.hpp>
+#include "review/review.hpp"
 
+#include <catch2/catch.hpp>
 #include <string>
 
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
 #include "losses/losses.hpp"
-#include "review/review.hpp"
 
 using namespace hstcad;
 

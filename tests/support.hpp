@@ -127,7 +127,8 @@ inline command_result run(const std::string& args) {
 /// Its stdout is a JSON object of the parsed CSV rows, its stderr the problems (exit 1).
 inline command_result read_as_another_tool(const std::vector<fs::path>& files) {
   const fs::path root = fs::path(HSTCAD_EXAMPLES).parent_path();
-  std::string cmd = "python3 " + q(root / "tests" / "read_outputs.py") + " --schema " + q(root / "docs" / "results.schema.json");
+  std::string cmd = "python3 " + q(root / "tests" / "read_outputs.py") + " --schema " +
+                    q(root / "docs" / "results.schema.json");
   for (const auto& f : files) cmd += " " + q(f);
   return sh(cmd);
 }

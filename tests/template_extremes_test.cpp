@@ -1,10 +1,9 @@
 // Every template range at its extremes (issue 13): the dossier either keeps every word inside the
 // page, checked independently of the layout code with the word boxes of `pdftotext -bbox`, or the
 // template is refused (exit 1) naming the file. And title_block.date is a real date or "".
-#include <catch2/catch.hpp>
-
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -29,7 +28,8 @@ std::vector<word_box> words_of(const fs::path& pdf) {
   REQUIRE(r.code == 0);
   std::vector<word_box> out;
   static const std::regex page(R"re(<page width="([0-9.]+)" height="([0-9.]+)">)re");
-  static const std::regex word(R"re(<word xMin="([-0-9.]+)" yMin="([-0-9.]+)" xMax="([-0-9.]+)" yMax="([-0-9.]+)">([^<]*)</word>)re");
+  static const std::regex word(
+      R"re(<word xMin="([-0-9.]+)" yMin="([-0-9.]+)" xMax="([-0-9.]+)" yMax="([-0-9.]+)">([^<]*)</word>)re");
   int n = 0;
   double w = 0, h = 0;
   std::istringstream in(r.out);
@@ -76,8 +76,8 @@ struct outcome {
 outcome dossier_with(const temp_dir& t, const std::string& tpl) {
   write(t.path / "t.toml", tpl);
   fs::remove_all(t.path / "out");
-  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --template " + q(t.path / "t.toml") + " --out " +
-                     q(t.path / "out") + " --png-dpi 30");
+  const auto r = run("dossier " + example("ex1-cylinder.toml") + " --template " + q(t.path / "t.toml") +
+                     " --out " + q(t.path / "out") + " --png-dpi 30");
   outcome o{r.code, r.output, {}};
   if (r.code == 0) o.misplaced = misplaced(words_of(t.path / "out" / "ex1-cylinder" / "dossier.pdf"));
   return o;
@@ -93,20 +93,25 @@ TEST_CASE("the default template keeps every word of the dossier inside the page 
   CHECK(o.misplaced == std::vector<std::string>{});
 }
 
-TEST_CASE("every font at 40 pt is refused naming the template, not printed above the page and into the footer") {
+TEST_CASE(
+    "every font at 40 pt is refused naming the template, not printed above the page and into the footer") {
   temp_dir t;
-  const auto o = dossier_with(t, "[fonts]\nbody = 40\nsmall = 40\ntable = 40\nheading1 = 40\nheading2 = 40\ntitle = 40\n");
+  const auto o = dossier_with(
+      t, "[fonts]\nbody = 40\nsmall = 40\ntable = 40\nheading1 = 40\nheading2 = 40\ntitle = 40\n");
   INFO(o.output);
   CHECK(o.code == 1);
   CHECK_THAT(o.output, Contains((t.path / "t.toml").string() + ": with this template's fonts and margins"));
   CHECK_FALSE(fs::exists(t.path / "out" / "ex1-cylinder"));
 }
 
-TEST_CASE("every template value at either end of its range gives a dossier with every word in place, or is refused") {
+TEST_CASE(
+    "every template value at either end of its range gives a dossier with every word in place, or is "
+    "refused") {
   temp_dir t;
   std::vector<std::string> templates;
   for (const char* k : {"margin_top", "margin_bottom", "margin_left", "margin_right"})
-    for (const char* v : {"5 mm", "60 mm"}) templates.push_back(std::string("[page]\n") + k + " = \"" + v + "\"\n");
+    for (const char* v : {"5 mm", "60 mm"})
+      templates.push_back(std::string("[page]\n") + k + " = \"" + v + "\"\n");
   for (const char* k : {"body", "small", "table", "heading1", "heading2", "title"})
     for (const char* v : {"4", "40"}) templates.push_back(std::string("[fonts]\n") + k + " = " + v + "\n");
   for (const auto& [k, lo, hi] : {std::array<const char*, 3>{"height", "20 mm", "200 mm"},
@@ -114,8 +119,12 @@ TEST_CASE("every template value at either end of its range gives a dossier with 
                                   std::array<const char*, 3>{"svg_height", "30 mm", "500 mm"}})
     for (const char* v : {lo, hi}) templates.push_back(std::string("[plots]\n") + k + " = \"" + v + "\"\n");
   templates.push_back("[page]\npaper = \"Letter\"\norientation = \"landscape\"\n");
-  templates.push_back("[page]\nmargin_top = \"60 mm\"\nmargin_bottom = \"60 mm\"\nmargin_left = \"60 mm\"\nmargin_right = \"60 mm\"\n");
-  templates.push_back("[page]\nmargin_top = \"5 mm\"\nmargin_bottom = \"5 mm\"\nmargin_left = \"5 mm\"\nmargin_right = \"5 mm\"\n");
+  templates.push_back(
+      "[page]\nmargin_top = \"60 mm\"\nmargin_bottom = \"60 mm\"\nmargin_left = \"60 mm\"\nmargin_right = "
+      "\"60 mm\"\n");
+  templates.push_back(
+      "[page]\nmargin_top = \"5 mm\"\nmargin_bottom = \"5 mm\"\nmargin_left = \"5 mm\"\nmargin_right = \"5 "
+      "mm\"\n");
   templates.push_back("[fonts]\nbody = 4\nsmall = 4\ntable = 4\nheading1 = 4\nheading2 = 4\ntitle = 4\n");
   int refused = 0;
   for (const auto& tpl : templates) {

@@ -4,7 +4,6 @@
 // A printed figure matches when it agrees to 1e-4 relative, or to half a unit of its last
 // printed digit where the print carries fewer digits than that (".165 m/s").
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -25,10 +24,10 @@ bool matches_print(double actual, double printed, int decimals) {
   return std::abs(actual - printed) <= tol;
 }
 
-#define CHECK_PRINT(actual, printed, decimals)                                         \
-  do {                                                                                 \
-    INFO(#actual " = " << (actual) << ", printed " << (printed));                      \
-    CHECK(matches_print((actual), (printed), (decimals)));                             \
+#define CHECK_PRINT(actual, printed, decimals)                    \
+  do {                                                            \
+    INFO(#actual " = " << (actual) << ", printed " << (printed)); \
+    CHECK(matches_print((actual), (printed), (decimals)));        \
   } while (false)
 
 app::design_run run(const std::string& example) {
@@ -96,8 +95,8 @@ TEST_CASE("EX1 reproduces every printed pressure loss and loss coefficient") {
     double dp_bar;
     double K_bar;
   };
-  // Appendix E as repaired in thesis-corrections.md#job-ex1-the-printed-results (L4 ".57463" -> 0.67463, L5 ".07137" -> 0.07157,
-  // L5 coefficient "164306" -> 164300).
+  // Appendix E as repaired in thesis-corrections.md#job-ex1-the-printed-results (L4 ".57463" -> 0.67463, L5
+  // ".07137" -> 0.07157, L5 coefficient "164306" -> 164300).
   for (const printed p : {printed{"suction", 0.08103, 48385}, printed{"delivery", 0.67712, 404308},
                           printed{"valve_p_a", 5.76551, 3442591}, printed{"line_a", 1.06758, 637452},
                           printed{"line_b", 0.67463, 1548723}, printed{"valve_b_t", 2.12301, 4873715},
@@ -125,7 +124,8 @@ TEST_CASE("EX1 reproduces the printed totals, pump pressure and relief setting")
   CHECK_PRINT(t.return_correction, 0.2601, 4);
   CHECK_PRINT(t.pump_pressure / bar, 96.84238, 5);
   CHECK_PRINT(t.relief_setting / bar, 106.52662, 5);
-  // The printed 13.47593 kW is p·Q_p/0.93 (thesis-corrections.md#the-power-figure); hstcad reports p·Q_p and p·Q_p/η_t.
+  // The printed 13.47593 kW is p·Q_p/0.93 (thesis-corrections.md#the-power-figure); hstcad reports p·Q_p and
+  // p·Q_p/η_t.
   CHECK_PRINT(t.hydraulic_power / 0.93 / 1e3, 13.47593, 5);
   CHECK(t.shaft_power == Approx(t.hydraulic_power / (0.85 * 0.92)).epsilon(1e-12));
 }
@@ -157,7 +157,8 @@ TEST_CASE("job 3 with the thesis's typed-in motor duty reproduces the printed mo
   CHECK_PRINT(d.p_load / bar, 239.137, 3);
   CHECK_PRINT(d.Q_ret / lpm, 28.602, 3);
   CHECK_PRINT(d.Omega_m / rpm, 1260.0, 1);
-  // thesis-corrections.md#job-3-the-cad-run-of-design-no-2: required displacement 2π·M/(p·η_m) = 22.62 cm3/rev.
+  // thesis-corrections.md#job-3-the-cad-run-of-design-no-2: required displacement 2π·M/(p·η_m) = 22.62
+  // cm3/rev.
   CHECK_PRINT(d.candidates.front().entries.front().checks.front().limit / cm3_rev, 22.62, 2);
 }
 
@@ -201,8 +202,8 @@ TEST_CASE("design 1 reproduces the Table 5.1 CAD values") {
   const auto r = run("hst-design1.toml");
   const auto& d = r.d;
   REQUIRE(d.mot);
-  // thesis-corrections.md#design-1s-motor: M + B·Ω = 36 + 20·21.99 = 475.8 N·m at 120 bar, η_m .93, needs >= 4.26e-5 m3/rad;
-  // the radial piston motor is 4.743e-5 m3/rad (298 cm3/rev), J_m 0.1, η_m .93, η_v .90.
+  // thesis-corrections.md#design-1s-motor: M + B·Ω = 36 + 20·21.99 = 475.8 N·m at 120 bar, η_m .93, needs
+  // >= 4.26e-5 m3/rad; the radial piston motor is 4.743e-5 m3/rad (298 cm3/rev), J_m 0.1, η_m .93, η_v .90.
   CHECK_PRINT(d.shifted->M_m, 475.8, 1);
   CHECK_PRINT(d.candidates.front().entries.front().checks.front().limit * 1e5, 4.26, 2);
   CHECK(d.mot->type == motor_type::radial_piston);
@@ -218,7 +219,8 @@ TEST_CASE("design 1 reproduces the Table 5.1 CAD values") {
   // Pump: 1.1·Q/n = 52.8 cm3/rev needed, 54.8 (0.872e-5 m3/rad) chosen, swash plate.
   CHECK(d.pump.construction == pump_construction::swash_plate);
   CHECK_PRINT(d.pump.D_p * 1e5, 0.872, 3);
-  CHECK_PRINT(1.1 * d.Q_req / r.input.pump.n / cm3_rev, 52.75, 2);  // thesis-corrections.md#hst-designs-the-10--pump-margin: 52.75
+  CHECK_PRINT(1.1 * d.Q_req / r.input.pump.n / cm3_rev, 52.75,
+              2);  // thesis-corrections.md#hst-designs-the-10--pump-margin: 52.75
   // Table 5.1 pipe line: d = 0.0209 m.
   CHECK(d.delivery.ID == Approx(0.0209));
 }
@@ -227,7 +229,8 @@ TEST_CASE("design 2 reproduces the Table 5.1 CAD values") {
   const auto r = run("hst-design2.toml");
   const auto& d = r.d;
   // Table 5.1: B 0.566, M 6.5, Ω 132.0; J 0.332 printed, 0.3293 by eq. 2.3 with J_m = 0.0015
-  // (thesis-corrections.md#shifted-parameters-eq-2325). The CAD's motor has J_m = 0.00206 (job 3 printout), giving 0.32984.
+  // (thesis-corrections.md#shifted-parameters-eq-2325). The CAD's motor has J_m = 0.00206 (job 3 printout),
+  // giving 0.32984.
   CHECK_PRINT(d.shifted->B, 0.566, 3);
   CHECK_PRINT(d.shifted->M, 6.5, 1);
   CHECK_PRINT(d.shifted->Omega_m, 132.0, 0);

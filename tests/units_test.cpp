@@ -1,12 +1,12 @@
 // Tests of the unit parser against independently known conversion constants.
 #include "units/units.hpp"
-#include "units/display.hpp"
 
 #include <catch2/catch.hpp>
-
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "units/display.hpp"
 
 using namespace hstcad::units;
 using Catch::Matchers::Contains;
@@ -32,17 +32,28 @@ std::vector<std::string> split_examples(const std::string& list) {
 }
 
 const dimension named_dimensions[] = {
-    dim::length,           dim::area,
-    dim::volume,           dim::mass,
-    dim::time,             dim::current,
-    dim::angle,            dim::velocity,
-    dim::rotational_speed, dim::force,
-    dim::torque,           dim::power,
-    dim::pressure,         dim::volume_flow,
-    dim::displacement,     dim::kinematic_viscosity,
-    dim::density,          dim::inertia,
-    dim::viscous_friction, dim::flow_gain,
-    dim::angle_per_current, dim::angle_per_pressure,
+    dim::length,
+    dim::area,
+    dim::volume,
+    dim::mass,
+    dim::time,
+    dim::current,
+    dim::angle,
+    dim::velocity,
+    dim::rotational_speed,
+    dim::force,
+    dim::torque,
+    dim::power,
+    dim::pressure,
+    dim::volume_flow,
+    dim::displacement,
+    dim::kinematic_viscosity,
+    dim::density,
+    dim::inertia,
+    dim::viscous_friction,
+    dim::flow_gain,
+    dim::angle_per_current,
+    dim::angle_per_pressure,
     dim::loss_coefficient,
 };
 
@@ -271,8 +282,7 @@ TEST_CASE("A unit of the wrong dimension names both dimensions", "[units]") {
                              "(accepted: kg*m2, kg*cm2, g*cm2)"));
   REQUIRE_THROWS_WITH(parse_quantity("5 kg/m", dim::pressure),
                       Contains("unit \"kg/m\" is in kg/m, expected a pressure"));
-  REQUIRE_THROWS_WITH(parse_quantity("5 bar", dim::none),
-                      Contains("expected a dimensionless number"));
+  REQUIRE_THROWS_WITH(parse_quantity("5 bar", dim::none), Contains("expected a dimensionless number"));
   // A volume is not a displacement: the radian is a dimension of its own.
   REQUIRE_THROWS_WITH(parse_quantity("22.7 cm3", dim::displacement),
                       Contains("is a volume, expected a displacement"));
@@ -303,23 +313,18 @@ TEST_CASE("Text without a leading number is rejected with the expected form", "[
 }
 
 TEST_CASE("A percentage is not a unit", "[units]") {
-  REQUIRE_THROWS_WITH(parse_quantity("5 %", dim::none),
-                      Equals("expected \"<number> <unit>\", got \"5 %\""));
+  REQUIRE_THROWS_WITH(parse_quantity("5 %", dim::none), Equals("expected \"<number> <unit>\", got \"5 %\""));
 }
 
 TEST_CASE("A non-finite number is rejected", "[units]") {
-  REQUIRE_THROWS_WITH(parse_quantity("nan bar", dim::pressure),
-                      Equals("value is not a finite number"));
-  REQUIRE_THROWS_WITH(parse_quantity("inf Pa", dim::pressure),
-                      Equals("value is not a finite number"));
-  REQUIRE_THROWS_WITH(parse_quantity("-inf Pa", dim::pressure),
-                      Equals("value is not a finite number"));
+  REQUIRE_THROWS_WITH(parse_quantity("nan bar", dim::pressure), Equals("value is not a finite number"));
+  REQUIRE_THROWS_WITH(parse_quantity("inf Pa", dim::pressure), Equals("value is not a finite number"));
+  REQUIRE_THROWS_WITH(parse_quantity("-inf Pa", dim::pressure), Equals("value is not a finite number"));
   REQUIRE_THROWS_WITH(parse_quantity("1e999 Pa", dim::pressure), Contains("out of range"));
 }
 
 TEST_CASE("An empty value is rejected", "[units]") {
-  REQUIRE_THROWS_WITH(parse_quantity("", dim::pressure),
-                      Equals("empty value; expected \"<number> <unit>\""));
+  REQUIRE_THROWS_WITH(parse_quantity("", dim::pressure), Equals("empty value; expected \"<number> <unit>\""));
   REQUIRE_THROWS_WITH(parse_quantity("   ", dim::pressure),
                       Equals("empty value; expected \"<number> <unit>\""));
 }
@@ -405,8 +410,7 @@ TEST_CASE("to_si and from_si convert both ways", "[units]") {
   CHECK(to_si(22.7, "cm3/rev", dim::displacement) == Approx(3.61285e-6).epsilon(1e-5));
   CHECK(from_si(3.61285e-6, "cm3/rev", dim::displacement) == Approx(22.7).epsilon(1e-5));
   CHECK(from_si(151.8436, "rpm", dim::rotational_speed) == Approx(1450.0).epsilon(1e-6));
-  CHECK(from_si(to_si(81.2, "lbf*ft", dim::torque), "lbf*ft", dim::torque) ==
-        Approx(81.2).epsilon(1e-12));
+  CHECK(from_si(to_si(81.2, "lbf*ft", dim::torque), "lbf*ft", dim::torque) == Approx(81.2).epsilon(1e-12));
 }
 
 TEST_CASE("to_si and from_si reject a unit of the wrong dimension", "[units]") {
@@ -424,10 +428,10 @@ TEST_CASE("Each display unit is the unit its symbol names, with the scale worked
     double scale;  // SI per display unit, by hand
   };
   const double pi = 3.14159265358979323846;
-  const expected all[] = {{du::bar, 1e5},        {du::lpm, 1e-3 / 60},           {du::rpm, 2 * pi / 60},
-                          {du::cm3_rev, 1e-6 / (2 * pi)}, {du::mm, 1e-3},       {du::um, 1e-6},
-                          {du::rad_s, 1},        {du::m_s, 1},                  {du::cSt, 1e-6},
-                          {du::kW, 1e3},         {du::coef_bar, 1e5}};
+  const expected all[] = {
+      {du::bar, 1e5},  {du::lpm, 1e-3 / 60}, {du::rpm, 2 * pi / 60}, {du::cm3_rev, 1e-6 / (2 * pi)},
+      {du::mm, 1e-3},  {du::um, 1e-6},       {du::rad_s, 1},         {du::m_s, 1},
+      {du::cSt, 1e-6}, {du::kW, 1e3},        {du::coef_bar, 1e5}};
   for (const auto& x : all) {
     INFO(x.u.symbol);
     CHECK(x.u.scale == Approx(x.scale).epsilon(1e-15));

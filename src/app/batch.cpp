@@ -1,26 +1,24 @@
 #include "app/batch.hpp"
 
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <cstdlib>
 #include <atomic>
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <sstream>
 #include <thread>
-
-#include <cerrno>
-#include <cstdint>
-
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "app/output.hpp"
 #include "app/parallel.hpp"
@@ -86,13 +84,15 @@ std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
   for (const auto& c : out) {
     const std::string stem = fs::path(c).stem().string();
     if (const std::string why = why_not_plain_name(stem); !why.empty()) {
-      p.add({c, 0, 0}, "", "",
-            fmt::format("the case's name \"{}\" (the file name without .toml) names its folder under --out; {}",
-                        printable(stem), why));
+      p.add(
+          {c, 0, 0}, "", "",
+          fmt::format("the case's name \"{}\" (the file name without .toml) names its folder under --out; {}",
+                      printable(stem), why));
       continue;
     }
     if (auto [it, fresh] = names.emplace(stem, c); !fresh)
-      p.add({c, 0, 0}, "", "", fmt::format("two cases named \"{}\" ({} too): out/{}/ cannot hold both", stem, it->second, stem));
+      p.add({c, 0, 0}, "", "",
+            fmt::format("two cases named \"{}\" ({} too): out/{}/ cannot hold both", stem, it->second, stem));
   }
   p.throw_if_any();
   return out;
@@ -104,7 +104,8 @@ std::string inputs_hash(const std::string& case_path, const dossier_options& o) 
     all += "== " + fs::path(path).filename().string() + "\n" + slurp(path) + "\n";
   };
   add(case_path);
-  for (const auto& family : catalogue::family_names()) add((fs::path(o.catalogues) / (family + ".csv")).string());
+  for (const auto& family : catalogue::family_names())
+    add((fs::path(o.catalogues) / (family + ".csv")).string());
   add(o.templates_dir + "/default.toml");
   if (!o.template_path.empty()) add(o.template_path);
   all += fmt::format("png_dpi {}\n", o.png_dpi ? *o.png_dpi : 0.0);
@@ -191,18 +192,25 @@ constexpr const char* index_csv_header =
     "exit_code,message\n";
 
 /// Which index.csv columns hold numbers (written as they are) rather than text (escaped).
-bool index_csv_numeric(std::size_t column) { return (column >= 5 && column <= 11) || column == 13; }
+bool index_csv_numeric(std::size_t column) {
+  return (column >= 5 && column <= 11) || column == 13;
+}
 
 const std::vector<report::column>& index_columns() {
   using report::align;
-  static const std::vector<report::column> c = {
-      {"case", "", align::left, 1.6},          {"status", "", align::left, 0.9},
-      {"circuit", "", align::left, 0.7},       {"actuator", "", align::left, 1.4},
-      {"pump", "", align::left, 1.4},          {"pump pressure", "bar", align::decimal, 0.9},
-      {"relief setting", "bar", align::decimal, 0.9}, {"shaft power", "kW", align::decimal, 0.8},
-      {"ζ uncomp.", "", align::decimal, 0.7},  {"ζ comp.", "", align::decimal, 0.7},
-      {"worst overshoot", "%", align::decimal, 0.8}, {"max relief energy", "J", align::decimal, 0.9},
-      {"dossier / message", "", align::left, 2.4}};
+  static const std::vector<report::column> c = {{"case", "", align::left, 1.6},
+                                                {"status", "", align::left, 0.9},
+                                                {"circuit", "", align::left, 0.7},
+                                                {"actuator", "", align::left, 1.4},
+                                                {"pump", "", align::left, 1.4},
+                                                {"pump pressure", "bar", align::decimal, 0.9},
+                                                {"relief setting", "bar", align::decimal, 0.9},
+                                                {"shaft power", "kW", align::decimal, 0.8},
+                                                {"ζ uncomp.", "", align::decimal, 0.7},
+                                                {"ζ comp.", "", align::decimal, 0.7},
+                                                {"worst overshoot", "%", align::decimal, 0.8},
+                                                {"max relief energy", "J", align::decimal, 0.9},
+                                                {"dossier / message", "", align::left, 2.4}};
   return c;
 }
 
@@ -260,9 +268,15 @@ void write_index(const batch_options& o, const std::vector<batch_entry>& entries
     table.emphasised.push_back(e.status == "failed");
   }
   report::document doc;
-  doc.meta = {"hstcad archive index", "hstcad", fmt::format("{} cases", entries.size()), "hstcad, index", "index", "-",
+  doc.meta = {"hstcad archive index",
+              "hstcad",
+              fmt::format("{} cases", entries.size()),
+              "hstcad, index",
+              "index",
+              "-",
               ""};
-  doc.sections.push_back({"index", "Archive index",
+  doc.sections.push_back({"index",
+                          "Archive index",
                           {report::heading{1, "Archive index"},
                            report::paragraph{fmt::format("{} cases; failed rows in bold. Each dossier is at "
                                                          "<case>/dossier.pdf beside this index.",
@@ -274,7 +288,8 @@ void write_index(const batch_options& o, const std::vector<batch_entry>& entries
   report::styles st;
   const render::pango_measurer m(st);
   const auto lo = report::lay_out(doc, g, st, m);
-  write_atomically(o.dossier.out, "", {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
+  write_atomically(o.dossier.out, "",
+                   {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
 }
 
 }  // namespace
@@ -289,8 +304,8 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
     const std::size_t n = ++done;
     if (terminal) {
       const int width = 30, filled = static_cast<int>(width * n / cases.size());
-      progress << fmt::format("\r[{}{}] {}/{} {:<30}", std::string(filled, '#'), std::string(width - filled, '.'), n,
-                              cases.size(), e.name.substr(0, 30))
+      progress << fmt::format("\r[{}{}] {}/{} {:<30}", std::string(filled, '#'),
+                              std::string(width - filled, '.'), n, cases.size(), e.name.substr(0, 30))
                << std::flush;
       if (!e.message.empty()) progress << "\n" << printable(e.case_path + ": " + e.message) << "\n";
     } else {

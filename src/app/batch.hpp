@@ -25,7 +25,7 @@ struct batch_entry {
   std::string case_path;
   std::string name;
   std::string status;   ///< "written", "unchanged", or "failed"
-  std::string message;  ///< the error for a failed case; for a written one, a warning or 
+  std::string message;  ///< the error for a failed case; for a written one, a warning or
   int code = 0;         ///< its exit code
 };
 

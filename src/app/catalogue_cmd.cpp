@@ -1,6 +1,6 @@
 #include "app/catalogue_cmd.hpp"
 
-#include "core/files.hpp"
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cctype>
@@ -13,12 +13,11 @@
 #include <ostream>
 #include <sstream>
 
-#include <fmt/format.h>
-
 #include "catalogue/catalogue.hpp"
 #include "catalogue/csv.hpp"
 #include "catalogue/kinds.hpp"
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/strings.hpp"
 
 namespace hstcad::app {

@@ -1,31 +1,30 @@
 #include "app/commands.hpp"
 
-#include <cstdlib>
-#include <filesystem>
-#include <ostream>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <exception>
-#include <functional>
-#include <memory>
-#include <thread>
+#include <cstdlib>
 #include <ctime>
+#include <exception>
+#include <filesystem>
+#include <functional>
 #include <iostream>
+#include <memory>
+#include <ostream>
+#include <thread>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "app/output.hpp"
 #include "app/parallel.hpp"
+#include "app/results.hpp"
+#include "app/summary.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 #include "render/render.hpp"
 #include "report/assemble.hpp"
 #include "review/dynamics_review.hpp"
-#include "app/results.hpp"
-#include "app/summary.hpp"
 #include "units/units.hpp"
 
 namespace hstcad::app {
@@ -56,7 +55,8 @@ std::string dossier_date(const case_file& c, const report::dossier_template& t, 
     char* end = nullptr;
     const long long v = std::strtoll(e, &end, 10);
     if (*end != '\0' || v < 0)
-      throw_input({"environment", 0, 0}, "SOURCE_DATE_EPOCH", e, "expected a whole number of seconds since 1970");
+      throw_input({"environment", 0, 0}, "SOURCE_DATE_EPOCH", e,
+                  "expected a whole number of seconds since 1970");
     when = static_cast<std::time_t>(v);
   } else if (today) {
     when = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -72,13 +72,16 @@ report::dossier_template template_for(const case_file& c, const dossier_options&
   report::dossier_template tpl = report::read_template(o.templates_dir + "/default.toml", o.template_path);
   if (o.png_dpi) tpl.png_dpi = *o.png_dpi;
   // The case's title block over the template's.
-  for (const auto& [from, to] : {std::pair{&c.project, &tpl.title.project}, std::pair{&c.designer, &tpl.title.designer},
-                                 std::pair{&c.checker, &tpl.title.checker}, std::pair{&c.revision, &tpl.title.revision}})
+  for (const auto& [from, to] :
+       {std::pair{&c.project, &tpl.title.project}, std::pair{&c.designer, &tpl.title.designer},
+        std::pair{&c.checker, &tpl.title.checker}, std::pair{&c.revision, &tpl.title.revision}})
     if (!from->empty()) *to = *from;
   return tpl;
 }
 
-dossier_case compute_case(const dossier_options& o) { return complete_case(compute_design(o), o); }
+dossier_case compute_case(const dossier_options& o) {
+  return complete_case(compute_design(o), o);
+}
 
 dossier_case complete_case(design_run r, const dossier_options& o) {
   dossier_case k;
@@ -116,8 +119,8 @@ report::dossier_input input_of(const dossier_case& k) {
   return in;
 }
 
-std::size_t render_document(const report::document& doc, const report::dossier_template& tpl, unsigned threads,
-                            std::vector<std::pair<std::string, std::string>>& files) {
+std::size_t render_document(const report::document& doc, const report::dossier_template& tpl,
+                            unsigned threads, std::vector<std::pair<std::string, std::string>>& files) {
   // A font fontconfig does not have is a template problem, reported as such.
   std::optional<render::pango_measurer> m_holder;
   try {
@@ -130,10 +133,11 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
   // Fonts and margins at the extremes of their ranges can push the header above the page or the
   // body into the footer: such a template is refused, not printed.
   if (const auto bad = report::outside_page(lo, tpl.style, m); !bad.empty())
-    throw_input({tpl.files.back(), 0, 0}, "", "",
-                fmt::format("with this template's fonts and margins, {} words or boxes of the dossier fall outside "
-                            "the page or the text area (first: {}); choose smaller fonts or other margins",
-                            bad.size(), bad.front()));
+    throw_input(
+        {tpl.files.back(), 0, 0}, "", "",
+        fmt::format("with this template's fonts and margins, {} words or boxes of the dossier fall outside "
+                    "the page or the text area (first: {}); choose smaller fonts or other margins",
+                    bad.size(), bad.front()));
   // A hostile case or catalogue cannot make a dossier of thousands of pages: refused before rendering.
   if (lo.pages.size() > max_dossier_pages)
     throw_input({doc.meta.case_name.empty() ? std::string("dossier") : doc.meta.case_name, 0, 0}, "", "",
@@ -163,12 +167,16 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
   const unsigned n_threads = threads > 0 ? threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   run_parallel(
       tasks.size(), n_threads, [&] { return std::make_unique<render::pango_measurer>(tpl.style); },
-      [&](const std::unique_ptr<render::pango_measurer>& wm, std::size_t k) { results[k] = tasks[k].second(*wm); });
+      [&](const std::unique_ptr<render::pango_measurer>& wm, std::size_t k) {
+        results[k] = tasks[k].second(*wm);
+      });
   for (std::size_t k = 0; k < tasks.size(); ++k) files.emplace_back(tasks[k].first, std::move(results[k]));
   return lo.pages.size();
 }
 
-dossier_files compute_dossier(const dossier_options& o) { return dossier_of(compute_case(o), o.render_threads); }
+dossier_files compute_dossier(const dossier_options& o) {
+  return dossier_of(compute_case(o), o.render_threads);
+}
 
 dossier_files dossier_of(const dossier_case& k, unsigned render_threads) {
   const report::document doc = report::assemble(input_of(k), k.tpl);
@@ -194,20 +202,24 @@ void write_dossier(const std::string& out_root, const dossier_files& d, std::ost
       << files.size() - d.pages - 1 << " more files\n";
 }
 
-void run_dossier(const dossier_options& o, std::ostream& out) { write_dossier(o.out, compute_dossier(o), out); }
+void run_dossier(const dossier_options& o, std::ostream& out) {
+  write_dossier(o.out, compute_dossier(o), out);
+}
 
 void check_case_name(const std::string& case_path) {
   const std::string name = std::filesystem::path(case_path).stem().string();
   if (const std::string why = why_not_plain_name(name); !why.empty())
-    throw_input({case_path, 0, 0}, "", "",
-                fmt::format("the case's name \"{}\" (the file name without .toml) names its folder under --out; {}",
-                            printable(name), why));
+    throw_input(
+        {case_path, 0, 0}, "", "",
+        fmt::format("the case's name \"{}\" (the file name without .toml) names its folder under --out; {}",
+                    printable(name), why));
 }
 
 void check_utf8_path(const std::string& option, const std::string& path) {
   if (first_invalid_utf8(path) != std::string::npos)
     throw_input({"command line", 0, 0}, option, "\"" + printable(path) + "\"",
-                "the path is not valid UTF-8; hstcad writes the paths of its inputs into results.json and the dossier");
+                "the path is not valid UTF-8; hstcad writes the paths of its inputs into results.json and "
+                "the dossier");
 }
 
 void check_out_root(const std::string& out) {
@@ -260,10 +272,11 @@ simulate_run compute_simulation(const simulate_options& o) {
 void run_simulate(const simulate_options& o, std::ostream& out) {
   const simulate_run r = compute_simulation(o);
   const std::string dir = (std::filesystem::path(o.out) / r.design.input.name).string();
-  write_atomically(o.out, r.design.input.name, {{"results.json", json_text(results_json(r.design, &r.dyn))},
-                         {"losses.csv", losses_csv(r.design)},
-                         {"transients.csv", transients_csv(r.dyn)},
-                         {"frequency_response.csv", frequency_response_csv(r.dyn)}});
+  write_atomically(o.out, r.design.input.name,
+                   {{"results.json", json_text(results_json(r.design, &r.dyn))},
+                    {"losses.csv", losses_csv(r.design)},
+                    {"transients.csv", transients_csv(r.dyn)},
+                    {"frequency_response.csv", frequency_response_csv(r.dyn)}});
   out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
   if (!r.design.findings.empty()) {
     out << "\nFindings\n";
@@ -276,7 +289,8 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
 void run_design(const design_options& o, std::ostream& out) {
   const design_run r = compute_design(o);
   const std::string dir = (std::filesystem::path(o.out) / r.input.name).string();
-  write_atomically(o.out, r.input.name, {{"results.json", json_text(results_json(r))}, {"losses.csv", losses_csv(r)}});
+  write_atomically(o.out, r.input.name,
+                   {{"results.json", json_text(results_json(r))}, {"losses.csv", losses_csv(r)}});
   out << printable(design_summary(r));  // catalogue ids and titles may hold ESC, BEL
   out << "\nwrote " << dir << "/results.json and " << dir << "/losses.csv\n";
 }

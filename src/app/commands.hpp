@@ -3,11 +3,10 @@
 #pragma once
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
@@ -32,9 +31,9 @@ struct design_run {
 
 struct design_options {
   std::string case_path;
-  std::string catalogues;               ///< catalogue directory
-  std::string out = "out";              ///< output root; results go to <out>/<case>/
-  std::optional<std::string> sweep;     ///< --viscosity-sweep "FROM:TO:N", overrides the case's
+  std::string catalogues;            ///< catalogue directory
+  std::string out = "out";           ///< output root; results go to <out>/<case>/
+  std::optional<std::string> sweep;  ///< --viscosity-sweep "FROM:TO:N", overrides the case's
 };
 
 /// Everything `hstcad simulate` computes: the design and the dynamics of its HST.
@@ -48,11 +47,11 @@ struct simulate_options : design_options {
 };
 
 struct dossier_options : design_options {
-  std::string template_path;            ///< --template FILE; empty: the default template only
-  std::optional<double> png_dpi;        ///< --png-dpi, overrides the template's
-  std::string templates_dir;            ///< where templates/default.toml is
-  bool date_today = false;              ///< --date-today: date the dossier by the clock
-  unsigned render_threads = 0;          ///< threads rendering one dossier; 0: every core
+  std::string template_path;               ///< --template FILE; empty: the default template only
+  std::optional<double> png_dpi;           ///< --png-dpi, overrides the template's
+  std::string templates_dir;               ///< where templates/default.toml is
+  bool date_today = false;                 ///< --date-today: date the dossier by the clock
+  unsigned render_threads = 0;             ///< threads rendering one dossier; 0: every core
   std::optional<double> default_duration;  ///< length of runs whose scenario gives none [s]; compare sets it
 };
 
@@ -90,8 +89,8 @@ inline constexpr std::size_t max_dossier_pages = 500;
 
 /// Lays out and renders a document: dossier.pdf, page-NN.png and figures/*.svg appended to
 /// `files` in a fixed order, on `threads` threads (0: every core). Returns the page count.
-std::size_t render_document(const report::document& doc, const report::dossier_template& tpl, unsigned threads,
-                            std::vector<std::pair<std::string, std::string>>& files);
+std::size_t render_document(const report::document& doc, const report::dossier_template& tpl,
+                            unsigned threads, std::vector<std::pair<std::string, std::string>>& files);
 
 /// Design, dynamics (when the case has them), assembly, layout and rendering; nothing written.
 dossier_files compute_dossier(const dossier_options& o);

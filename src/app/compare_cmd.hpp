@@ -12,7 +12,7 @@ namespace hstcad::app {
 struct compare_options {
   dossier_options common;  ///< catalogues, out, template, png_dpi, date_today, render_threads
   std::string case_a, case_b;
-  std::string name;        ///< the folder under OUT; empty: "<a>-vs-<b>"
+  std::string name;  ///< the folder under OUT; empty: "<a>-vs-<b>"
 };
 
 /// Computes both cases and renders the comparison: dossier.pdf, page-NN.png, figures/*.svg and

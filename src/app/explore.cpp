@@ -1,13 +1,13 @@
 #include "app/explore.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <ostream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "app/output.hpp"
 #include "app/parallel.hpp"
@@ -38,7 +38,8 @@ std::string id_of(std::size_t index, std::size_t count) {
   return fmt::format("a{:0{}d}", index + 1, width);
 }
 
-/// The largest relief energy (eq. 4.40) of the current steps (Δm = 0) on `model`; none without such a run [J].
+/// The largest relief energy (eq. 4.40) of the current steps (Δm = 0) on `model`; none without such a run
+/// [J].
 std::optional<double> relief_energy(const dynamics::dynamics_result& r, const std::string& model) {
   std::optional<double> e;
   for (const auto& run : r.runs)
@@ -54,7 +55,9 @@ double load_power(const case_file& c) {
   return 0;
 }
 
-std::string num(const std::optional<double>& v) { return v && std::isfinite(*v) ? fmt::format("{}", *v) : ""; }
+std::string num(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? fmt::format("{}", *v) : "";
+}
 
 nlohmann::ordered_json json_num(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
@@ -90,17 +93,22 @@ std::vector<case_file> alternative_cases(const case_file& c) {
             drop_given(a, "reductor.");
             if (red) {
               set_given(a, "reductor.ratio", short_number(red->N), red->N, "-");
-              set_given(a, "reductor.inertia_load_side", short_number(red->J_r1) + " kg*m2", red->J_r1, "kg*m2");
-              set_given(a, "reductor.inertia_motor_side", short_number(red->J_r2) + " kg*m2", red->J_r2, "kg*m2");
-              set_given(a, "reductor.viscous_friction", short_number(red->B_r) + " N*m*s/rad", red->B_r, "N*m*s/rad");
+              set_given(a, "reductor.inertia_load_side", short_number(red->J_r1) + " kg*m2", red->J_r1,
+                        "kg*m2");
+              set_given(a, "reductor.inertia_motor_side", short_number(red->J_r2) + " kg*m2", red->J_r2,
+                        "kg*m2");
+              set_given(a, "reductor.viscous_friction", short_number(red->B_r) + " N*m*s/rad", red->B_r,
+                        "N*m*s/rad");
               set_given(a, "reductor.dry_friction", short_number(red->M_fr) + " N*m", red->M_fr, "N*m");
             }
           }
           a.pump.type = pu.type;
           a.pump.construction = pu.construction;
           set_given(a, "pump.type", to_string(pu.type), 0, "");
-          if (pu.construction == pump_construction::none) drop_given(a, "pump.construction");
-          else set_given(a, "pump.construction", to_string(pu.construction), 0, "");
+          if (pu.construction == pump_construction::none)
+            drop_given(a, "pump.construction");
+          else
+            set_given(a, "pump.construction", to_string(pu.construction), 0, "");
           a.p_s = p_s;
           set_given(a, "case.system_pressure", short_number(p_s / 1e5) + " bar", p_s, "Pa");
           out.push_back(std::move(a));
@@ -108,7 +116,8 @@ std::vector<case_file> alternative_cases(const case_file& c) {
   return out;
 }
 
-report::alternative evaluate(const case_file& c, const catalogue::library& lib, std::size_t index, std::size_t count) {
+report::alternative evaluate(const case_file& c, const catalogue::library& lib, std::size_t index,
+                             std::size_t count) {
   report::alternative a;
   a.index = index;
   a.id = id_of(index, count);
@@ -122,7 +131,9 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
   a.p_s = c.p_s;
   const auto& defs = report::explore_criteria();
   a.values.assign(defs.size(), std::nullopt);
-  const auto set = [&](const char* key, std::optional<double> v) { a.values[report::criterion_index(key)] = v; };
+  const auto set = [&](const char* key, std::optional<double> v) {
+    a.values[report::criterion_index(key)] = v;
+  };
   const report::alternative base = a;
   try {
     const design::design d = design::select(c, lib);
@@ -178,7 +189,8 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
 
 std::string alternatives_csv(const report::exploration& x) {
   std::string csv =
-      "rank,alternative,motor_type,drive,reductor_ratio,pump_type,pump_construction,system_pressure_pa,motor_id,"
+      "rank,alternative,motor_type,drive,reductor_ratio,pump_type,pump_construction,system_pressure_pa,motor_"
+      "id,"
       "pump_id,feasible,on_front,dominated_by,pump_displacement_m3_per_rad,motor_displacement_m3_per_rad";
   for (const auto& c : report::explore_criteria()) csv += "," + c.column;
   csv += ",k_p_rad_per_pa,tightest_rule,reason\n";
@@ -228,8 +240,10 @@ std::string explore_json(const report::exploration& x) {
   j["front_count"] = front;
   j["ranked_over"] = x.criteria;
   j["order"] =
-      "by the number of feasible alternatives dominating it (0: on the Pareto front), then by the first criterion "
-      "ranked over (better first), then by alternative index; infeasible alternatives last, by index; a missing "
+      "by the number of feasible alternatives dominating it (0: on the Pareto front), then by the first "
+      "criterion "
+      "ranked over (better first), then by alternative index; infeasible alternatives last, by index; a "
+      "missing "
       "value counts as the worst";
   auto& cs = j["criteria"] = nlohmann::ordered_json::array();
   for (const auto& c : report::explore_criteria())
@@ -256,13 +270,15 @@ std::string explore_json(const report::exploration& x) {
     e["motor_id"] = a.motor_id;
     e["pump_id"] = a.pump_id;
     e["on_front"] = a.on_front();
-    e["dominated_by"] = a.dominated_by ? nlohmann::ordered_json(*a.dominated_by) : nlohmann::ordered_json(nullptr);
+    e["dominated_by"] =
+        a.dominated_by ? nlohmann::ordered_json(*a.dominated_by) : nlohmann::ordered_json(nullptr);
     e["pump_displacement_m3_per_rad"] = json_num(a.feasible ? std::optional(a.D_p) : std::nullopt);
     e["motor_displacement_m3_per_rad"] = json_num(a.D_m > 0 ? std::optional(a.D_m) : std::nullopt);
     e["k_p_rad_per_pa"] = json_num(a.K_p);
     e["tightest_rule"] = a.tightest_rule;
     auto& v = e["criteria"] = nlohmann::ordered_json::object();
-    for (std::size_t k = 0; k < a.values.size(); ++k) v[report::explore_criteria()[k].column] = json_num(a.values[k]);
+    for (std::size_t k = 0; k < a.values.size(); ++k)
+      v[report::explore_criteria()[k].column] = json_num(a.values[k]);
     as.push_back(std::move(e));
   }
   return json_text(j);
@@ -295,14 +311,16 @@ explore_files compute_exploration(const explore_options& o) {
   x.alts.resize(cases.size());
   // Each alternative is designed and simulated on its own into its slot: the outputs do not
   // depend on the number of workers or their scheduling.
-  run_parallel(cases.size(), o.jobs, [&](std::size_t k) { x.alts[k] = evaluate(cases[k], lib, k, cases.size()); });
+  run_parallel(cases.size(), o.jobs,
+               [&](std::size_t k) { x.alts[k] = evaluate(cases[k], lib, k, cases.size()); });
 
   // Without a dynamic model (a cylinder, an open circuit, no [dynamics]) the default's dynamic
   // criteria would have no value anywhere: the default is then the design-point pair.
-  const bool dynamic = c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed;
+  const bool dynamic =
+      c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed;
   x.criteria = !c.explore.criteria.empty() ? c.explore.criteria
                : dynamic                   ? default_explore_criteria()
-                                           : std::vector<std::string>{"shaft_power", "installed_displacement"};
+                         : std::vector<std::string>{"shaft_power", "installed_displacement"};
   x.order = report::rank_alternatives(x.alts, x.criteria);
   x.tool_version = HSTCAD_VERSION;
   x.case_sha256 = sha256_hex(c.text);
@@ -326,7 +344,8 @@ explore_files compute_exploration(const explore_options& o) {
   out.pages = render_document(doc, tpl, o.jobs, out.files);
   for (std::size_t k = 0; k < top.size() && k < o.dossiers; ++k) {
     const std::string& id = x.alts[x.order[k]].id;
-    for (auto& [name, bytes] : dossier_of(top[k], o.jobs).files) out.files.emplace_back(id + "/" + name, std::move(bytes));
+    for (auto& [name, bytes] : dossier_of(top[k], o.jobs).files)
+      out.files.emplace_back(id + "/" + name, std::move(bytes));
   }
   // x.input points at `c`, which ends here: the caller gets the case through the alternatives.
   x.input = nullptr;
@@ -345,15 +364,19 @@ void run_explore(const explore_options& o, std::ostream& out) {
     front += a.on_front();
   }
   const std::string dir = (std::filesystem::path(o.dossier.out) / f.folder).string();
-  out << fmt::format("{} alternatives, {} feasible, {} on the Pareto front\n", f.x.alts.size(), feasible, front);
+  out << fmt::format("{} alternatives, {} feasible, {} on the Pareto front\n", f.x.alts.size(), feasible,
+                     front);
   std::size_t rank = 0;
   for (const std::size_t i : f.x.order) {
     const auto& a = f.x.alts[i];
     if (!a.feasible || rank >= 5) break;
-    out << printable(fmt::format("  {}. {} {}{}\n", ++rank, a.id, a.description(), a.on_front() ? " (front)" : ""));
+    out << printable(
+        fmt::format("  {}. {} {}{}\n", ++rank, a.id, a.description(), a.on_front() ? " (front)" : ""));
   }
-  out << fmt::format("wrote {}/alternatives.csv, explore.json, dossier.pdf ({} pages){}\n", dir, f.pages,
-                     o.dossiers ? fmt::format(" and the dossiers of the top {}", std::min<std::size_t>(o.dossiers, feasible)) : "");
+  out << fmt::format(
+      "wrote {}/alternatives.csv, explore.json, dossier.pdf ({} pages){}\n", dir, f.pages,
+      o.dossiers ? fmt::format(" and the dossiers of the top {}", std::min<std::size_t>(o.dossiers, feasible))
+                 : "");
 }
 
 }  // namespace hstcad::app

@@ -1,9 +1,9 @@
 #include "app/init_cmd.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <ostream>
-
-#include <fmt/format.h>
 
 #include "app/output.hpp"
 #include "core/error.hpp"
@@ -13,7 +13,8 @@ namespace hstcad::app {
 
 namespace {
 
-constexpr const char* cylinder_case = R"(# An hstcad case: an open circuit driving a differential cylinder through a 4/3
+constexpr const char* cylinder_case =
+    R"(# An hstcad case: an open circuit driving a differential cylinder through a 4/3
 # directional valve (Fig. 3.1 of the thesis). Every key is described, with its range, in
 # docs/case-format.md. These values are job EX1 of the thesis (§5.1); change them to your drive.
 #
@@ -87,7 +88,8 @@ l_joints = 4
 # relief_factor = 1.1         # relief setting = factor x pump pressure
 )";
 
-constexpr const char* hst_case = R"(# An hstcad case: a closed-circuit hydrostatic transmission (HST): a variable axial piston
+constexpr const char* hst_case =
+    R"(# An hstcad case: a closed-circuit hydrostatic transmission (HST): a variable axial piston
 # pump driving a fixed motor, with no directional valve (Fig. 3.2 of the thesis). Every key
 # is described, with its range, in docs/case-format.md. These values are Table 5.1's design
 # No. 1 (a straight drive, 120 bar); change them to your drive.
@@ -200,9 +202,11 @@ void run_init(const init_options& o, std::ostream& out) {
   std::error_code ec;
   const fs::path path(o.file);
   if (fs::is_directory(path, ec))
-    throw_input({o.file, 0, 0}, "", "", "is a directory; name the case file to write, e.g. " + (path / "case.toml").string());
+    throw_input({o.file, 0, 0}, "", "",
+                "is a directory; name the case file to write, e.g. " + (path / "case.toml").string());
   if (fs::exists(fs::symlink_status(path, ec)) && !o.force)
-    throw_input({o.file, 0, 0}, "", "", "the file exists; hstcad init does not overwrite it (use --force to replace it)");
+    throw_input({o.file, 0, 0}, "", "",
+                "the file exists; hstcad init does not overwrite it (use --force to replace it)");
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   write_atomically(dir.string(), "", {{path.filename().string(), text}});
   out << "wrote " << o.file << " (" << o.kind << " case); next: hstcad design " << o.file << "\n";

@@ -1,33 +1,30 @@
 // hstcad: from a hydraulic drive's requirements to a reviewable design dossier.
-#include <algorithm>
-#include <iostream>
-
-#include <cmath>
-#include <csignal>
-#include <filesystem>
-#include <map>
-#include <sstream>
-#include <cstdlib>
-#include <functional>
-#include <memory>
-#include <thread>
-
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
-#include "app/output.hpp"
-#include <string>
-#include <vector>
-
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "app/batch.hpp"
 #include "app/catalogue_cmd.hpp"
+#include "app/commands.hpp"
 #include "app/compare_cmd.hpp"
 #include "app/explore.hpp"
 #include "app/init_cmd.hpp"
-#include "app/commands.hpp"
+#include "app/output.hpp"
 #include "core/error.hpp"
 #include "core/strings.hpp"
 
@@ -88,7 +85,8 @@ command add_design(CLI::App& app) {
   auto dopt = std::make_shared<hstcad::app::design_options>();
   auto sweep = std::make_shared<std::string>();
   dopt->catalogues = hstcad::app::default_catalogues();
-  auto* design = app.add_subcommand("design", "select the components and tabulate the pressure losses of a case");
+  auto* design =
+      app.add_subcommand("design", "select the components and tabulate the pressure losses of a case");
   design->add_option("case", dopt->case_path, "case file (TOML)")->required();
   design->add_option("--catalogues", dopt->catalogues, "catalogue directory")->capture_default_str();
   design->add_option("--out", dopt->out, "output root; results go to OUT/<case>/")->capture_default_str();
@@ -123,10 +121,12 @@ command add_dossier(CLI::App& app) {
   auto* dossier = app.add_subcommand(
       "dossier", "write the design dossier of each case: PDF, PNG pages, SVG figures and the results files");
   dossier->add_option("cases", *dossier_cases, "case files (TOML)")->required();
-  dossier->add_option("--out", xopt->out, "output root; each dossier goes to OUT/<case>/")->capture_default_str();
+  dossier->add_option("--out", xopt->out, "output root; each dossier goes to OUT/<case>/")
+      ->capture_default_str();
   add_rendering_options(dossier, *xopt);
-  dossier->add_flag("--date-today", xopt->date_today,
-                    "date the dossier by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
+  dossier->add_flag(
+      "--date-today", xopt->date_today,
+      "date the dossier by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
   dossier->footer(exit_codes_help);
   return {dossier, [xopt, dossier_cases] {
             check_distinct_names(*dossier_cases, xopt->out);
@@ -139,7 +139,8 @@ command add_dossier(CLI::App& app) {
                 std::cerr << hstcad::printable(e.what()) << '\n';
                 worst = std::max(worst, static_cast<int>(exit_code::bad_input));
               } catch (const hstcad::infeasible_error& e) {
-                std::cerr << "hstcad: " << c << ": no feasible design: " << hstcad::printable(e.what()) << '\n';
+                std::cerr << "hstcad: " << c << ": no feasible design: " << hstcad::printable(e.what())
+                          << '\n';
                 worst = std::max(worst, static_cast<int>(exit_code::infeasible));
               } catch (const hstcad::output_error& e) {
                 std::cerr << "hstcad: " << hstcad::printable(e.what()) << '\n';
@@ -156,7 +157,8 @@ command add_simulate(CLI::App& app) {
   auto step = std::make_shared<std::string>();
   sopt->catalogues = hstcad::app::default_catalogues();
   auto* simulate = app.add_subcommand(
-      "simulate", "design the case, then simulate its HST's step responses with and without pressure compensation");
+      "simulate",
+      "design the case, then simulate its HST's step responses with and without pressure compensation");
   simulate->add_option("case", sopt->case_path, "case file (TOML) of a closed-circuit HST")->required();
   simulate->add_option("--catalogues", sopt->catalogues, "catalogue directory")->capture_default_str();
   simulate->add_option("--out", sopt->out, "output root; results go to OUT/<case>/")->capture_default_str();
@@ -178,7 +180,8 @@ command add_batch(CLI::App& app) {
   batch->add_option("--out", bopt->dossier.out, "output root: OUT/<case>/, OUT/index.csv, OUT/index.pdf")
       ->capture_default_str();
   add_rendering_options(batch, bopt->dossier);
-  batch->add_option("-j,--jobs", bopt->jobs, "cases in parallel (default: the cores)")->check(CLI::Range(1u, 256u));
+  batch->add_option("-j,--jobs", bopt->jobs, "cases in parallel (default: the cores)")
+      ->check(CLI::Range(1u, 256u));
   batch->add_flag("--force", bopt->force, "render every case, also those whose inputs did not change");
   batch->footer(exit_codes_help);
   return {batch, [bopt] {
@@ -199,15 +202,17 @@ command add_batch(CLI::App& app) {
 command add_compare(CLI::App& app) {
   auto popt = std::make_shared<hstcad::app::compare_options>();
   auto* compare = app.add_subcommand(
-      "compare", "write one dossier setting two designs of the same task side by side (cf. thesis Table 5.1)");
+      "compare",
+      "write one dossier setting two designs of the same task side by side (cf. thesis Table 5.1)");
   compare->add_option("case_a", popt->case_a, "case file of design A (TOML)")->required();
   compare->add_option("case_b", popt->case_b, "case file of design B (TOML)")->required();
   compare->add_option("--out", popt->common.out, "output root; the comparison goes to OUT/<a>-vs-<b>/")
       ->capture_default_str();
   compare->add_option("--name", popt->name, "folder under OUT instead of <a>-vs-<b>");
   add_rendering_options(compare, popt->common);
-  compare->add_flag("--date-today", popt->common.date_today,
-                    "date the comparison by the clock when neither case, the template nor SOURCE_DATE_EPOCH does");
+  compare->add_flag(
+      "--date-today", popt->common.date_today,
+      "date the comparison by the clock when neither case, the template nor SOURCE_DATE_EPOCH does");
   compare->footer(exit_codes_help);
   return {compare, [popt] {
             hstcad::app::run_compare(*popt, std::cout);
@@ -219,17 +224,23 @@ command add_compare(CLI::App& app) {
 command add_explore(CLI::App& app) {
   auto eopt = std::make_shared<hstcad::app::explore_options>();
   auto* explore = app.add_subcommand(
-      "explore", "design, simulate and rank every alternative of a case's [explore] table (the Pareto front)");
+      "explore",
+      "design, simulate and rank every alternative of a case's [explore] table (the Pareto front)");
   explore->footer(exit_codes_help);
-  explore->add_option("case", eopt->dossier.case_path, "case file (TOML) with an [explore] table")->required();
+  explore->add_option("case", eopt->dossier.case_path, "case file (TOML) with an [explore] table")
+      ->required();
   explore->add_option("--out", eopt->dossier.out, "output root; the exploration goes to OUT/<case>-explore/")
       ->capture_default_str();
   add_rendering_options(explore, eopt->dossier);
-  explore->add_option("-j,--jobs", eopt->jobs, "alternatives in parallel (default: the cores)")->check(CLI::Range(1u, 256u));
-  explore->add_option("--dossiers", eopt->dossiers, "also write the dossier of the top N into OUT/<case>-explore/<alt>/")
+  explore->add_option("-j,--jobs", eopt->jobs, "alternatives in parallel (default: the cores)")
+      ->check(CLI::Range(1u, 256u));
+  explore
+      ->add_option("--dossiers", eopt->dossiers,
+                   "also write the dossier of the top N into OUT/<case>-explore/<alt>/")
       ->check(CLI::Range(0u, hstcad::app::max_explore_dossiers));
-  explore->add_flag("--date-today", eopt->dossier.date_today,
-                    "date the dossiers by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
+  explore->add_flag(
+      "--date-today", eopt->dossier.date_today,
+      "date the dossiers by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
   return {explore, [eopt] { return (hstcad::app::run_explore(*eopt, std::cout), 0); }};
 }
 
@@ -237,7 +248,8 @@ command add_explore(CLI::App& app) {
 command add_init(CLI::App& app) {
   auto iopt = std::make_shared<hstcad::app::init_options>();
   auto* init = app.add_subcommand("init", "write a commented case file to start from: cylinder or hst");
-  init->add_option("kind", iopt->kind, "cylinder (open circuit, differential cylinder) or hst (closed HST)")->required();
+  init->add_option("kind", iopt->kind, "cylinder (open circuit, differential cylinder) or hst (closed HST)")
+      ->required();
   init->add_option("file", iopt->file, "the case file to write (default: print to stdout)");
   init->add_flag("--force", iopt->force, "replace FILE if it exists");
   init->footer(exit_codes_help);
@@ -261,8 +273,9 @@ command add_catalogue(CLI::App& app) {
   auto lopt = std::make_shared<hstcad::app::catalogue_list_options>();
   lopt->catalogues = hstcad::app::default_catalogues();
   auto* catalogue_list = catalogue->add_subcommand("list", "print a catalogue family as a table");
-  catalogue_list->add_option("family", lopt->family,
-                             "cylinders, motors, pumps, directional_valves, relief_valves, filters or pipes")
+  catalogue_list
+      ->add_option("family", lopt->family,
+                   "cylinders, motors, pumps, directional_valves, relief_valves, filters or pipes")
       ->required();
   catalogue_list->add_option("--catalogues", lopt->catalogues, "catalogue directory")->capture_default_str();
   catalogue_list
@@ -301,9 +314,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "hstcad " HSTCAD_VERSION);
   app.require_subcommand(1);
   // In the order --help lists them.
-  const std::vector<command> commands{add_design(app),  add_dossier(app), add_simulate(app), add_batch(app),
-                                      add_compare(app), add_explore(app), add_init(app),
-                                      add_catalogue(app)};
+  const std::vector<command> commands{add_design(app), add_dossier(app),  add_simulate(app),
+                                      add_batch(app),  add_compare(app),  add_explore(app),
+                                      add_init(app),   add_catalogue(app)};
 
   try {
     app.parse(argc, argv);

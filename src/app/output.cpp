@@ -1,5 +1,13 @@
 #include "app/output.hpp"
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <stdio.h>
+#include <sys/random.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -11,15 +19,6 @@
 #include <mutex>
 #include <random>
 #include <thread>
-
-#include <dirent.h>
-#include <fcntl.h>
-#include <stdio.h>
-#include <sys/random.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -122,11 +121,13 @@ int open_root(const std::string& root) {
   std::error_code ec;
   struct stat st {};
   if (::stat(root.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
-    throw output_error(fmt::format("cannot create the output directory {}: {}", root, std::strerror(ENOTDIR)));
+    throw output_error(
+        fmt::format("cannot create the output directory {}: {}", root, std::strerror(ENOTDIR)));
   fs::create_directories(root, ec);
   if (ec) throw output_error(fmt::format("cannot create the output directory {}: {}", root, ec.message()));
   const int fd = ::open(root.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) throw output_error(fmt::format("cannot open the output directory {}: {}", root, std::strerror(errno)));
+  if (fd < 0)
+    throw output_error(fmt::format("cannot open the output directory {}: {}", root, std::strerror(errno)));
   return fd;
 }
 
@@ -134,7 +135,8 @@ int open_root(const std::string& root) {
 std::string not_a_folder(int dirfd, const std::string& name, int e) {
   struct stat st {};
   if (::fstatat(dirfd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0) {
-    if (S_ISLNK(st.st_mode)) return "it is a symbolic link; hstcad does not write through links inside its output root";
+    if (S_ISLNK(st.st_mode))
+      return "it is a symbolic link; hstcad does not write through links inside its output root";
     if (!S_ISDIR(st.st_mode)) return "it exists and is not a directory";
   }
   return std::strerror(e);
@@ -145,7 +147,8 @@ int open_folder_at(int dirfd, const std::string& name, const std::string& shown)
   if (::mkdirat(dirfd, name.c_str(), 0777) != 0 && errno != EEXIST)
     throw output_error(fmt::format("cannot create the output directory {}: {}", shown, std::strerror(errno)));
   const int fd = ::openat(dirfd, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) throw output_error(fmt::format("cannot write into {}: {}", shown, not_a_folder(dirfd, name, errno)));
+  if (fd < 0)
+    throw output_error(fmt::format("cannot write into {}: {}", shown, not_a_folder(dirfd, name, errno)));
   return fd;
 }
 
@@ -155,7 +158,8 @@ mode_t process_umask() {
   static const mode_t mask = [] {
     std::ifstream in("/proc/self/status");
     for (std::string line; std::getline(in, line);)
-      if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::strtoul(line.c_str() + 6, nullptr, 8));
+      if (line.rfind("Umask:", 0) == 0)
+        return static_cast<mode_t>(std::strtoul(line.c_str() + 6, nullptr, 8));
     return static_cast<mode_t>(022);
   }();
   return mask;
@@ -171,7 +175,9 @@ void check_name(const std::string& name, const std::string& root) {
 /// atomicity against an interrupted or failing run comes from the renames; surviving a power cut
 /// is left to the file system.
 void write_fd(int fd, const std::string& content, const std::string& shown) {
-  const auto fail = [&](int e) { return output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e))); };
+  const auto fail = [&](int e) {
+    return output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e)));
+  };
   std::size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
@@ -196,7 +202,8 @@ void test_pause_before_publish() {
     std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(ms)));
 }
 
-void write_atomically(const std::string& root, const std::string& name, const std::vector<output_file>& files) {
+void write_atomically(const std::string& root, const std::string& name,
+                      const std::vector<output_file>& files) {
   namespace fs = std::filesystem;
   struct stat st {};
   if (name.empty() && ::stat(root.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
@@ -287,8 +294,8 @@ std::pair<std::string, long> make_staging(int rootfd, const std::string& name, c
     if (made == 0) id = track_locked(rootfd, staging);
   }
   if (made != 0)
-    throw output_error(fmt::format("cannot write {}: cannot create {}: {}", target, (fs::path(root) / staging).string(),
-                                   std::strerror(e)));
+    throw output_error(fmt::format("cannot write {}: cannot create {}: {}", target,
+                                   (fs::path(root) / staging).string(), std::strerror(e)));
   return {staging, id};
 }
 
@@ -305,8 +312,8 @@ folder_id write_staged(int rootfd, const std::string& staging, const std::filesy
   const fd_holder stage(::openat(rootfd, staging.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
   struct stat st {};
   if (stage.fd < 0 || ::fstat(stage.fd, &st) != 0)
-    throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(), staging_path.string(),
-                                   std::strerror(errno)));
+    throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(),
+                                   staging_path.string(), std::strerror(errno)));
   std::map<std::string, int> subdirs;  // descriptors of the subfolders made in the staging folder
   struct closer {
     std::map<std::string, int>& m;
@@ -323,7 +330,8 @@ folder_id write_staged(int rootfd, const std::string& staging, const std::filesy
       const std::string sub = f.name.substr(0, f.name.size() - leaf.size() + slash);
       auto it = subdirs.find(sub);
       if (it == subdirs.end())
-        it = subdirs.emplace(sub, open_folder_at(dirfd, leaf.substr(0, slash), (target / sub).string())).first;
+        it =
+            subdirs.emplace(sub, open_folder_at(dirfd, leaf.substr(0, slash), (target / sub).string())).first;
       dirfd = it->second;
       leaf = leaf.substr(slash + 1);
     }
@@ -357,7 +365,8 @@ std::pair<int, bool> swap_into_place(int rootfd, const std::string& staging, con
 
 }  // namespace
 
-std::string replace_directory(const std::string& root, const std::string& name, const std::vector<output_file>& files) {
+std::string replace_directory(const std::string& root, const std::string& name,
+                              const std::vector<output_file>& files) {
   namespace fs = std::filesystem;
   const fs::path target = fs::path(root) / name;
   check_name(name, root);
@@ -366,7 +375,8 @@ std::string replace_directory(const std::string& root, const std::string& name, 
     struct stat st {};
     if (::fstatat(rootfd.fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISDIR(st.st_mode) &&
         !S_ISLNK(st.st_mode))
-      throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", target.string()));
+      throw output_error(
+          fmt::format("cannot write into {}: it exists and is not a directory", target.string()));
   }
   const auto made = make_staging(rootfd.fd, name, root, target.string());
   const std::string staging = made.first;
@@ -391,8 +401,9 @@ std::string replace_directory(const std::string& root, const std::string& name, 
     if (::fstatat(rootfd.fd, staging.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(named.st_mode) ||
         named.st_ino != written.ino || named.st_dev != written.dev) {
       untrack(id);  // not ours any more: left as it is
-      throw output_error(fmt::format("cannot write {}: the staging folder {} was replaced while the run wrote it",
-                                     target.string(), staging_path.string()));
+      throw output_error(
+          fmt::format("cannot write {}: the staging folder {} was replaced while the run wrote it",
+                      target.string(), staging_path.string()));
     }
   }
   std::unique_lock<std::mutex> lock(staging_mutex);

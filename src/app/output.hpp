@@ -26,7 +26,8 @@ struct output_file {
 /// `name` must be a plain name (why_not_plain_name). A symbolic link at `root`/`name` is refused.
 /// Throws output_error naming the path and the system's reason; on failure nothing in the
 /// folder has changed.
-void write_atomically(const std::string& root, const std::string& name, const std::vector<output_file>& files);
+void write_atomically(const std::string& root, const std::string& name,
+                      const std::vector<output_file>& files);
 
 /// Replaces the folder `root`/`name` as a whole by one holding exactly `files` (names may contain
 /// subdirectories, "figures/x.svg", "a01/figures/x.svg"): everything is written into a new staging folder
@@ -36,7 +37,8 @@ void write_atomically(const std::string& root, const std::string& name, const st
 /// time, the later rename wins. A failure before the exchange leaves `root`/`name` as it was and
 /// no staging folder. Returns a warning ("" when none) when the old contents could not be removed
 /// after the exchange: the new folder is in place, and the warning names the folder left behind.
-std::string replace_directory(const std::string& root, const std::string& name, const std::vector<output_file>& files);
+std::string replace_directory(const std::string& root, const std::string& name,
+                              const std::vector<output_file>& files);
 
 /// Removes every staging directory and temporary file a write in progress has made. Called by
 /// the signal-handling thread of main() on SIGINT or SIGTERM, before the process exits: what was

@@ -31,8 +31,9 @@ void run_parallel(std::size_t n, unsigned jobs, const MakeState& make_state, con
       }
     }
   };
-  const unsigned threads = std::max(1u, std::min<unsigned>(jobs ? jobs : std::thread::hardware_concurrency(),
-                                                           static_cast<unsigned>(std::min<std::size_t>(n, 1024))));
+  const unsigned threads =
+      std::max(1u, std::min<unsigned>(jobs ? jobs : std::thread::hardware_concurrency(),
+                                      static_cast<unsigned>(std::min<std::size_t>(n, 1024))));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
@@ -43,7 +44,8 @@ void run_parallel(std::size_t n, unsigned jobs, const MakeState& make_state, con
 
 /// The same without a per-thread state.
 inline void run_parallel(std::size_t n, unsigned jobs, const std::function<void(std::size_t)>& task) {
-  run_parallel(n, jobs, [] { return 0; }, [&](int, std::size_t k) { task(k); });
+  run_parallel(
+      n, jobs, [] { return 0; }, [&](int, std::size_t k) { task(k); });
 }
 
 }  // namespace hstcad::app

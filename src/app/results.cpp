@@ -1,11 +1,11 @@
 #include "app/results.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <iterator>
 #include <map>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/strings.hpp"
 #include "design/geometry.hpp"
@@ -25,7 +25,9 @@ json results_json(const design_run& r, const dynamics::dynamics_result* dyn) {
 namespace {
 
 /// A number for JSON: null when not finite (JSON has no NaN).
-json num(double x) { return number_or_null(x); }
+json num(double x) {
+  return number_or_null(x);
+}
 
 /// Appends ",x" to a CSV row: 9 significant digits, or an empty cell when x is not finite, so that
 /// no "nan" or "inf" reaches a spreadsheet or a parser.
@@ -40,7 +42,8 @@ void cell(std::string& row, double x) {
 /// A loss item's label in ASCII for losses.csv: "P→A" becomes "P->A", so that a spreadsheet that
 /// guesses a legacy encoding for a file without a byte-order mark shows it intact.
 std::string ascii_label(std::string label) {
-  for (std::size_t at; (at = label.find("→")) != std::string::npos;) label.replace(at, std::string("→").size(), "->");
+  for (std::size_t at; (at = label.find("→")) != std::string::npos;)
+    label.replace(at, std::string("→").size(), "->");
   return label;
 }
 
@@ -81,10 +84,15 @@ json checks_json(const design::candidate& c) {
 
 /// The family key of a selection role ("delivery_pipe" -> "pipes").
 std::string family_of(const std::string& role) {
-  static const std::map<std::string, std::string> m = {
-      {"cylinder", "cylinders"},          {"motor", "motors"},           {"pump", "pumps"},
-      {"suction_pipe", "pipes"},          {"delivery_pipe", "pipes"},    {"return_pipe", "pipes"},
-      {"directional_valve", "directional_valves"}, {"relief_valve", "relief_valves"}, {"filter", "filters"}};
+  static const std::map<std::string, std::string> m = {{"cylinder", "cylinders"},
+                                                       {"motor", "motors"},
+                                                       {"pump", "pumps"},
+                                                       {"suction_pipe", "pipes"},
+                                                       {"delivery_pipe", "pipes"},
+                                                       {"return_pipe", "pipes"},
+                                                       {"directional_valve", "directional_valves"},
+                                                       {"relief_valve", "relief_valves"},
+                                                       {"filter", "filters"}};
   return m.at(role);
 }
 
@@ -155,16 +163,11 @@ json results_json(const design_run& r) {
   json act;
   if (d.cyl) {
     const auto& y = *d.cyl;
-    act = {{"kind", "cylinder"},
-           {"id", y.id},
-           {"type", to_string(y.type)},
-           {"piston_diameter_m", y.D_p},
-           {"rod_diameter_m", y.D_r},
-           {"piston_area_m2", d.A_p},
-           {"annulus_area_m2", d.A_ann},
-           {"max_stroke_m", y.stroke_max},
-           {"max_pressure_pa", y.p_max},
-           {"design_force_n", c.cyl->F * c.cyl->friction_factor},
+    act = {{"kind", "cylinder"},           {"id", y.id},
+           {"type", to_string(y.type)},    {"piston_diameter_m", y.D_p},
+           {"rod_diameter_m", y.D_r},      {"piston_area_m2", d.A_p},
+           {"annulus_area_m2", d.A_ann},   {"max_stroke_m", y.stroke_max},
+           {"max_pressure_pa", y.p_max},   {"design_force_n", c.cyl->F * c.cyl->friction_factor},
            {"catalogue", origin(y.origin)}};
   } else {
     const auto& m = *d.mot;
@@ -179,12 +182,9 @@ json results_json(const design_run& r) {
            {"volumetric_efficiency", m.eta_v},
            {"catalogue", origin(m.origin)}};
     const auto& s = *d.shifted;
-    des["shifted_load"] = {{"gear_ratio", s.N},
-                           {"inertia_kg_m2", s.J},
-                           {"viscous_friction_n_m_s_rad", s.B},
-                           {"torque_n_m", s.M},
-                           {"motor_speed_rad_s", s.Omega_m},
-                           {"motor_torque_n_m", s.M_m}};
+    des["shifted_load"] = {
+        {"gear_ratio", s.N}, {"inertia_kg_m2", s.J},           {"viscous_friction_n_m_s_rad", s.B},
+        {"torque_n_m", s.M}, {"motor_speed_rad_s", s.Omega_m}, {"motor_torque_n_m", s.M_m}};
   }
   des["actuator"] = act;
   des["load_pressure_pa"] = d.p_load;
@@ -269,7 +269,10 @@ json results_json(const design_run& r) {
   j["losses"] = losses_json(r.losses);
   json f = json::array();
   for (const auto& x : r.findings)
-    f.push_back({{"severity", review::to_string(x.level)}, {"code", x.code}, {"subject", x.subject}, {"message", x.message}});
+    f.push_back({{"severity", review::to_string(x.level)},
+                 {"code", x.code},
+                 {"subject", x.subject},
+                 {"message", x.message}});
   j["findings"] = f;
   if (!r.sweep.empty()) {
     json s = json::array();
@@ -305,9 +308,13 @@ json model_json(const dynamics::model_analysis& m) {
           {"oscillatory", m.oscillatory},
           {"natural_frequency_rad_s", number_or_null(m.omega_n)},
           {"damping_ratio", number_or_null(m.zeta)},
-          {"appendix_b", {{"natural_frequency_rad_s", num(m.estimate.omega_0)}, {"damping_ratio", num(m.estimate.zeta)}}},
-          {"discrete", {{"step_size_s", m.dm.T}, {"g", matrix_json(m.dm.G)}, {"h", matrix_json(m.dm.H)},
-                        {"q", matrix_json(m.dm.Q)}}}};
+          {"appendix_b",
+           {{"natural_frequency_rad_s", num(m.estimate.omega_0)}, {"damping_ratio", num(m.estimate.zeta)}}},
+          {"discrete",
+           {{"step_size_s", m.dm.T},
+            {"g", matrix_json(m.dm.G)},
+            {"h", matrix_json(m.dm.H)},
+            {"q", matrix_json(m.dm.Q)}}}};
 }
 
 /// The metrics of one state; `u` is the state's SI unit as a key suffix ("rad_s", "pa", "m3_s").
@@ -384,8 +391,13 @@ json dynamics_json(const dynamics::dynamics_result& r) {
   json params = json::object(), table = json::array();
   for (const auto& row : s.table) {
     params[row.key] = num(row.si);
-    table.push_back({{"key", row.key}, {"symbol", row.symbol}, {"label", row.label}, {"value", num(row.si)},
-                     {"unit", row.unit}, {"given", row.given}, {"source", row.source}});
+    table.push_back({{"key", row.key},
+                     {"symbol", row.symbol},
+                     {"label", row.label},
+                     {"value", num(row.si)},
+                     {"unit", row.unit},
+                     {"given", row.given},
+                     {"source", row.source}});
   }
   json runs = json::array();
   for (const auto& run : r.runs)
@@ -401,28 +413,38 @@ json dynamics_json(const dynamics::dynamics_result& r) {
                     {"relief_energy_j", num(run.tr.relief_energy)},
                     {"relief_open_time_s", num(run.tr.relief_open_time)},
                     {"limits", limits_json(run.limits)},
-                    {"metrics", {{"speed", metrics_json(run.speed, "rad_s")},
-                                 {"pressure", metrics_json(run.pressure, "pa")},
-                                 {"flow", metrics_json(run.flow, "m3_s")}}}});
-  json bulk = {{"oil_pa", num(s.beta_o)}, {"pipe_pa", num(s.beta_p)}, {"air_pa", num(s.beta_a)},
+                    {"metrics",
+                     {{"speed", metrics_json(run.speed, "rad_s")},
+                      {"pressure", metrics_json(run.pressure, "pa")},
+                      {"flow", metrics_json(run.flow, "m3_s")}}}});
+  json bulk = {{"oil_pa", num(s.beta_o)},
+               {"pipe_pa", num(s.beta_p)},
+               {"air_pa", num(s.beta_a)},
                {"air_fraction", num(s.air_fraction)}};
   return {{"parameters", params},
           {"parameter_table", table},
           {"bulk_modulus_parts", bulk},
-          {"pump_control", {{"max_flow_m3_s", num(s.Q_pmax)}, {"max_swivel_angle_rad", num(s.phi_max)},
-                            {"current_range_a", num(s.U_max)}}},
+          {"pump_control",
+           {{"max_flow_m3_s", num(s.Q_pmax)},
+            {"max_swivel_angle_rad", num(s.phi_max)},
+            {"current_range_a", num(s.U_max)}}},
           {"kp_tuned", s.K_p_tuned},
           {"target_damping", s.K_p_tuned ? num(s.target_damping) : json(nullptr)},
-          {"operating_point", {{"speed_rad_s", num(s.op.Omega_0)}, {"pressure_pa", num(s.op.P_0)},
-                               {"flow_m3_s", num(s.op.Q_0)},
-                               {"current_a", num(s.op.U_0)}, {"current_compensated_a", num(s.op.U_0c)}}},
+          {"operating_point",
+           {{"speed_rad_s", num(s.op.Omega_0)},
+            {"pressure_pa", num(s.op.P_0)},
+            {"flow_m3_s", num(s.op.Q_0)},
+            {"current_a", num(s.op.U_0)},
+            {"current_compensated_a", num(s.op.U_0c)}}},
           {"pump_max_flow_m3_s", num(s.Q_pump_max)},
           {"duration_cap_s", num(r.duration_cap)},
           {"samples_per_period", number_or_null(r.samples_per_period)},
-          {"worst_overshoot_pct", {{"uncompensated", number_or_null(r.worst_overshoot_uncompensated)},
-                                   {"compensated", number_or_null(r.worst_overshoot_compensated)},
-                                   {"both", number_or_null(r.worst_overshoot)}}},
-          {"models", {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
+          {"worst_overshoot_pct",
+           {{"uncompensated", number_or_null(r.worst_overshoot_uncompensated)},
+            {"compensated", number_or_null(r.worst_overshoot_compensated)},
+            {"both", number_or_null(r.worst_overshoot)}}},
+          {"models",
+           {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
           {"frequency_response", frequency_json(r.frequency)},
           {"kp_chart", kp_chart_json(r.frequency.chart)},
           {"runs", runs}};
@@ -461,7 +483,9 @@ std::string frequency_response_csv(const dynamics::dynamics_result& r) {
   // One row per model, transfer function and frequency (long form, as transients.csv): the
   // continuous response, and the discrete (ZOH) one up to the Nyquist frequency.
   const auto& f = r.frequency;
-  std::string out = "model,transfer_function,gain_unit,omega_rad_s,magnitude_db,phase_deg,discrete_magnitude_db,discrete_phase_deg\n";
+  std::string out =
+      "model,transfer_function,gain_unit,omega_rad_s,magnitude_db,phase_deg,discrete_magnitude_db,discrete_"
+      "phase_deg\n";
   const auto db = [](dynamics::cplx z) { return 20 * std::log10(std::abs(z)); };
   const auto deg = [](dynamics::cplx z) { return std::arg(z) * 180 / std::numbers::pi; };
   for (const auto* m : {&f.uncompensated, &f.compensated})

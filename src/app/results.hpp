@@ -2,10 +2,9 @@
 // each key name), losses.csv and transients.csv.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
 

@@ -1,8 +1,8 @@
 #include "app/summary.hpp"
 
-#include <complex>
-
 #include <fmt/format.h>
+
+#include <complex>
 
 #include "report/assemble.hpp"
 #include "review/dynamics_review.hpp"
@@ -27,8 +27,8 @@ std::string design_summary(const design_run& r) {
   const auto& t = r.losses;
   std::string s;
   add(s, "hstcad design: {}{}", c.name, c.title.empty() ? "" : " — " + c.title);
-  add(s, "  circuit {}, actuator {}, rated system pressure {:.1f} bar", to_string(c.circuit), to_string(c.actuator),
-       c.p_s / bar);
+  add(s, "  circuit {}, actuator {}, rated system pressure {:.1f} bar", to_string(c.circuit),
+      to_string(c.actuator), c.p_s / bar);
   add(s, "");
   add(s, "Selected components");
   // The rows of the dossier's component tables, one a line.
@@ -45,32 +45,32 @@ std::string design_summary(const design_run& r) {
   add(s, "");
   add(s, "Updated parameters");
   if (d.cyl) {
-    add(s, "  forward velocity {:.3f} m/s, backward velocity {:.3f} m/s, return flow {:.3f} L/min", d.v_forward,
-         d.v_backward, d.Q_ret / lpm);
+    add(s, "  forward velocity {:.3f} m/s, backward velocity {:.3f} m/s, return flow {:.3f} L/min",
+        d.v_forward, d.v_backward, d.Q_ret / lpm);
   } else {
     add(s, "  motor speed {:.1f} rpm, return flow {:.3f} L/min", d.Omega_m / rpm, d.Q_ret / lpm);
   }
   add(s, "");
   add(s, "Pressure losses at {:.4g} cSt, {:.1f} kg/m3", t.nu / cSt, c.oil.rho);
-  add(s, "  {:<24} {:>10} {:>8} {:>8} {:>9} {:>10} {:>10} {:>14}", "item", "Q [L/min]", "d [mm]", "v [m/s]", "Re",
-       "regime", "dp [bar]", "K [bar/(m3/s)2]");
+  add(s, "  {:<24} {:>10} {:>8} {:>8} {:>9} {:>10} {:>10} {:>14}", "item", "Q [L/min]", "d [mm]", "v [m/s]",
+      "Re", "regime", "dp [bar]", "K [bar/(m3/s)2]");
   for (const auto& it : t.items) {
     if (it.pipe)
       add(s, "  {:<24} {:>10.3f} {:>8.2f} {:>8.3f} {:>9.1f} {:>10} {:>10.5f} {:>14.0f}", it.label, it.Q / lpm,
-           it.d / mm, it.v, it.Re, losses::to_string(it.flow_regime), it.dp / bar, it.coefficient / coef_bar);
+          it.d / mm, it.v, it.Re, losses::to_string(it.flow_regime), it.dp / bar, it.coefficient / coef_bar);
     else
-      add(s, "  {:<24} {:>10.3f} {:>8} {:>8} {:>9} {:>10} {:>10.5f} {:>14.0f}", it.label, it.Q / lpm, "", "", "", "",
-           it.dp / bar, it.coefficient / coef_bar);
+      add(s, "  {:<24} {:>10.3f} {:>8} {:>8} {:>9} {:>10} {:>10.5f} {:>14.0f}", it.label, it.Q / lpm, "", "",
+          "", "", it.dp / bar, it.coefficient / coef_bar);
   }
   add(s, "  total pressure losses       {:>12.5f} bar (all but the suction line)", t.total / bar);
   add(s, "  total loss coefficient      {:>12.0f} bar/(m3/s)2 (eq. 3.1, return side x {:.4f})",
-       t.total_coefficient / coef_bar, t.return_correction);
+      t.total_coefficient / coef_bar, t.return_correction);
   add(s, "  pressure at the pump inlet  {:>12.5f} bar absolute", t.inlet_pressure / bar);
   add(s, "  pump pressure               {:>12.5f} bar", t.pump_pressure / bar);
   add(s, "  relief valve setting        {:>12.5f} bar", t.relief_setting / bar);
   add(s, "  hydraulic power             {:>12.5f} kW (eq. 2.27)", t.hydraulic_power / kW);
   add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f})", t.shaft_power / kW,
-       d.pump.eta_v * d.pump.eta_m);
+      d.pump.eta_v * d.pump.eta_m);
   if (!r.findings.empty()) {
     add(s, "");
     add(s, "Findings");
@@ -115,43 +115,46 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
     add(s, "  {:<14} poles {}, {}, {} 1/s", m->name, pole(m->eigenvalues[0]), pole(m->eigenvalues[1]),
         pole(m->eigenvalues[2]));
     if (m->oscillatory)
-      add(s, "  {:<14} dominant pair: omega_n {:.4g} rad/s, zeta {:.4f}; Appendix B estimate omega_0 {:.4g} rad/s, "
+      add(s,
+          "  {:<14} dominant pair: omega_n {:.4g} rad/s, zeta {:.4f}; Appendix B estimate omega_0 {:.4g} "
+          "rad/s, "
           "zeta {:.4f}",
           "", *m->omega_n, *m->zeta, m->estimate.omega_0, m->estimate.zeta);
     else
-      add(s, "  {:<14} overdamped (no complex pair); Appendix B estimate omega_0 {:.4g} rad/s, zeta {:.4f}", "",
-          m->estimate.omega_0, m->estimate.zeta);
+      add(s, "  {:<14} overdamped (no complex pair); Appendix B estimate omega_0 {:.4g} rad/s, zeta {:.4f}",
+          "", m->estimate.omega_0, m->estimate.zeta);
   }
   add(s, "");
   add(s, "Frequency response (from A, B, C; grid {:.4g} to {:.4g} rad/s, Nyquist {:.4g} rad/s)",
-      r.frequency.omega.empty() ? 0.0 : r.frequency.omega.front(), r.frequency.omega.empty() ? 0.0 : r.frequency.omega.back(),
-      r.frequency.nyquist);
-  add(s, "  {:<14} {:<21} {:>12} {:<12} {:>12} {:>10} {:>12}", "model", "transfer function", "DC gain", "unit",
-      "bandwidth", "M_r", "at");
+      r.frequency.omega.empty() ? 0.0 : r.frequency.omega.front(),
+      r.frequency.omega.empty() ? 0.0 : r.frequency.omega.back(), r.frequency.nyquist);
+  add(s, "  {:<14} {:<21} {:>12} {:<12} {:>12} {:>10} {:>12}", "model", "transfer function", "DC gain",
+      "unit", "bandwidth", "M_r", "at");
   for (const auto* m : {&r.frequency.uncompensated, &r.frequency.compensated})
     for (const auto& tf : m->tfs)
       add(s, "  {:<14} {:<21} {:>12.5g} {:<12} {:>12} {:>10} {:>12}", m->model, tf.name, tf.dc_gain, tf.unit,
           opt_num(tf.bandwidth, "{:.4g} rad/s"), opt_num(tf.resonant_peak_db, "{:.2f} dB"),
           opt_num(tf.resonant_frequency, "{:.4g} rad/s"));
   const auto& lp = r.frequency.loop;
-  add(s, "  compensation loop K_p·K_q·P(s): phase margin {} at {}, gain margin {}", opt_num(lp.phase_margin_deg, "{:.1f} deg"),
-      opt_num(lp.gain_crossover, "{:.4g} rad/s"), opt_num(lp.gain_margin_db, "{:.1f} dB"));
+  add(s, "  compensation loop K_p·K_q·P(s): phase margin {} at {}, gain margin {}",
+      opt_num(lp.phase_margin_deg, "{:.1f} deg"), opt_num(lp.gain_crossover, "{:.4g} rad/s"),
+      opt_num(lp.gain_margin_db, "{:.1f} dB"));
   const auto& ch = r.frequency.chart;
   add(s, "  K_p for zeta >= {:.3g}{}: {} to {} rad/Pa (chosen {:.4g} rad/Pa)", ch.target_damping,
       ch.target_given ? "" : " (0.7: no target given)", opt_num(ch.band_from, "{:.4g}"),
       ch.band_from && !ch.band_to ? "beyond the chart" : opt_num(ch.band_to, "{:.4g}"), ch.chosen);
   for (const auto& run : r.runs) {
     add(s, "");
-    add(s, "Run \"{}\" on the {} model: du {:.4g} A, dm {:.4g} N*m, {:.4g} s{} in steps of {:.3g} s", run.name,
-        run.model, run.du, run.dm, run.duration, run.duration_given ? " (given)" : "", run.tr.T);
+    add(s, "Run \"{}\" on the {} model: du {:.4g} A, dm {:.4g} N*m, {:.4g} s{} in steps of {:.3g} s",
+        run.name, run.model, run.du, run.dm, run.duration, run.duration_given ? " (given)" : "", run.tr.T);
     add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}", "state", "peak", "t_peak", "final",
         "reference", "overshoot", "rise", "settling");
     const auto line = [&](const char* name, const dynamics::signal_metrics& m, const display_unit& u) {
       const double scale = u.scale;
       const char* unit = u.symbol;
       if (m.negligible) {
-        add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}  [{}]", name, "-", "-", "-", "-", "-", "-",
-            "no response", unit);
+        add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}  [{}]", name, "-", "-", "-", "-", "-",
+            "-", "no response", unit);
         return;
       }
       add(s, "  {:<8} {:>12.5g} {:>7.3f}s {:>12.5g} {:>12} {:>10} {:>9} {:>12}  [{}]", name, m.peak / scale,

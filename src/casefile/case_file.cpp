@@ -1,6 +1,7 @@
 #include "casefile/case_file.hpp"
 
-#include "core/files.hpp"
+#include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cctype>
@@ -11,12 +12,10 @@
 #include <set>
 #include <sstream>
 
-#include <fmt/format.h>
-#include <toml++/toml.h>
-
 #include "casefile/readers.hpp"
-#include "toml/reader.hpp"
+#include "core/files.hpp"
 #include "core/strings.hpp"
+#include "toml/reader.hpp"
 #include "units/display.hpp"
 #include "units/units.hpp"
 
@@ -24,11 +23,16 @@ namespace hstcad {
 
 std::string to_string(line_id id) {
   switch (id) {
-    case line_id::suction: return "suction";
-    case line_id::delivery: return "delivery";
-    case line_id::line_a: return "line_a";
-    case line_id::line_b: return "line_b";
-    case line_id::ret: return "return";
+    case line_id::suction:
+      return "suction";
+    case line_id::delivery:
+      return "delivery";
+    case line_id::line_a:
+      return "line_a";
+    case line_id::line_b:
+      return "line_b";
+    case line_id::ret:
+      return "return";
   }
   return "?";
 }
@@ -52,7 +56,8 @@ char32_t next_code_point(const std::string& s, std::size_t& i) {
   const auto b = static_cast<unsigned char>(s[i]);
   const int n = b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
   char32_t cp = n == 1 ? b : n == 2 ? b & 0x1F : n == 3 ? b & 0x0F : b & 0x07;
-  for (int k = 1; k < n && i + k < s.size(); ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+  for (int k = 1; k < n && i + k < s.size(); ++k)
+    cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
   i += n;
   return cp;
 }
@@ -60,8 +65,8 @@ char32_t next_code_point(const std::string& s, std::size_t& i) {
 /// A control character: C0, DEL, C1, the line and paragraph separators, and the bidirectional
 /// embeddings, overrides and isolates that make text display in another order than it reads.
 bool is_control(char32_t cp) {
-  return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || cp == 0x2028 || cp == 0x2029 || (cp >= 0x202A && cp <= 0x202E) ||
-         (cp >= 0x2066 && cp <= 0x2069);
+  return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || cp == 0x2028 || cp == 0x2029 ||
+         (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
 }
 
 /// `s` for a message: control characters as \u escapes, cut after 40 characters.
@@ -100,9 +105,10 @@ std::string title_block_text(reader& r, const std::string& key, problem_list& p)
   if (chars > max_title_block_chars)
     return bad(fmt::format("too long: {} characters, at most {} are allowed", chars, max_title_block_chars));
   if (control)
-    return bad(fmt::format("contains the control character U+{:04X}; write it on one line, without control "
-                           "characters",
-                           static_cast<unsigned>(*control)));
+    return bad(
+        fmt::format("contains the control character U+{:04X}; write it on one line, without control "
+                    "characters",
+                    static_cast<unsigned>(*control)));
   return *v;
 }
 
@@ -114,7 +120,8 @@ void read_cylinder(reader& load, reader& actuator, case_file& c) {
   auto v = load.quantity("velocity", dim::velocity, positive_up_to(10, "m/s"));
   auto s = load.quantity("stroke", dim::length, positive_up_to(20, "m"));
   for (const char* key : {"torque", "speed", "inertia", "viscous_friction", "dry_friction"})
-    load.forbid(key, "a cylinder load has force, friction_factor, velocity and stroke; this key is for a motor");
+    load.forbid(key,
+                "a cylinder load has force, friction_factor, velocity and stroke; this key is for a motor");
   if (F && k && v && s) {
     cl.F = *F;
     cl.friction_factor = *k;
@@ -133,7 +140,9 @@ void read_motor(reader& load, reader& actuator, reader& top, case_file& c, probl
   auto B = load.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
   auto Mf = load.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
   for (const char* key : {"force", "friction_factor", "velocity", "stroke"})
-    load.forbid(key, "a motor load has torque, speed, inertia, viscous_friction and dry_friction; this key is for a cylinder");
+    load.forbid(key,
+                "a motor load has torque, speed, inertia, viscous_friction and dry_friction; this key is for "
+                "a cylinder");
   if (const auto* rt = top.table("reductor", false)) {
     reader r(*rt, "reductor", c, p);
     rl.red = casefile_detail::read_reductor_keys(r).value_or(reductor{});
@@ -177,11 +186,14 @@ void read_rules(reader& rules, design_rules& d) {
   const auto set = [](double& into, std::optional<double> v) {
     if (v) into = *v;
   };
-  set(d.v_suction_max, rules.quantity("suction_velocity_max", dim::velocity, positive_up_to(20, "m/s"), false));
-  set(d.v_delivery_max, rules.quantity("delivery_velocity_max", dim::velocity, positive_up_to(30, "m/s"), false));
+  set(d.v_suction_max,
+      rules.quantity("suction_velocity_max", dim::velocity, positive_up_to(20, "m/s"), false));
+  set(d.v_delivery_max,
+      rules.quantity("delivery_velocity_max", dim::velocity, positive_up_to(30, "m/s"), false));
   set(d.pump_margin_hst, rules.number("pump_margin_hst", closed(1, 2), false));
   set(d.relief_factor, rules.number("relief_factor", closed(1, 2), false));
-  set(d.filtration_max, rules.quantity("filtration_max", dim::length, positive_up_to(1e-3, um.symbol, um.scale), false));
+  set(d.filtration_max,
+      rules.quantity("filtration_max", dim::length, positive_up_to(1e-3, um.symbol, um.scale), false));
   set(d.dv_size_ratio, rules.number("directional_valve_size_ratio", positive_up_to(2), false));
   set(d.rv_size_ratio, rules.number("relief_valve_size_ratio", positive_up_to(2), false));
   set(d.K_T, rules.number("t_joint_coefficient", closed(0, 10), false));
@@ -189,7 +201,8 @@ void read_rules(reader& rules, design_rules& d) {
   set(d.K_contraction, rules.number("contraction_coefficient", closed(0, 10), false));
   set(d.K_expansion, rules.number("expansion_coefficient", closed(0, 10), false));
   set(d.Re_transition, rules.number("transition_reynolds", closed(1000, 5000), false));
-  set(d.p_atm, rules.quantity("ambient_pressure", dim::pressure, closed(0.5e5, 1.1e5, bar.symbol, bar.scale), false));
+  set(d.p_atm,
+      rules.quantity("ambient_pressure", dim::pressure, closed(0.5e5, 1.1e5, bar.symbol, bar.scale), false));
   set(d.g, rules.quantity("gravity", units::dimension{{1, 0, -2, 0, 0}}, closed(9, 10.5, "m/s2"), false));
   rules.finish();
 }
@@ -207,7 +220,8 @@ std::optional<step_amount> read_step(reader& r, const std::string& key, const un
     char* end = nullptr;
     const double v = std::strtod(num.c_str(), &end);
     if (num.empty() || *end != '\0' || !std::isfinite(v) || std::abs(v) > 1000) {
-      p.add(at, r.field(key), "\"" + t + "\"", "a percentage must be a number in [-1000, 1000] followed by %");
+      p.add(at, r.field(key), "\"" + t + "\"",
+            "a percentage must be a number in [-1000, 1000] followed by %");
       return std::nullopt;
     }
     return step_amount{true, v};
@@ -216,8 +230,7 @@ std::optional<step_amount> read_step(reader& r, const std::string& key, const un
     const auto q = units::parse_quantity(t, d);
     return step_amount{false, q.si};
   } catch (const units::parse_error& e) {
-    p.add(at, r.field(key), "\"" + t + "\"",
-          std::string(e.what()) + "; or a percentage such as \"20 %\"");
+    p.add(at, r.field(key), "\"" + t + "\"", std::string(e.what()) + "; or a percentage such as \"20 %\"");
     return std::nullopt;
   }
 }
@@ -229,12 +242,14 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.present = true;
   reader r(*t, "dynamics", c, p);
   D.where = r.where();
-  D.operating_speed = r.quantity("operating_speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale), false);
+  D.operating_speed = r.quantity("operating_speed", dim::rotational_speed,
+                                 positive_up_to(20000 * rpm, rpm.symbol, rpm.scale), false);
   D.oil_bulk_modulus = r.quantity("oil_bulk_modulus", dim::pressure, closed(1e8, 1e10, "Pa"), false);
   D.air_fraction = r.number("air_fraction", closed(0, 0.5), false);
   if (auto v = r.text("air_process", {"isothermal", "adiabatic"}, false))
     D.air = *v == "isothermal" ? air_process::isothermal : air_process::adiabatic;
-  D.air_pressure = r.quantity("air_pressure", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
+  D.air_pressure =
+      r.quantity("air_pressure", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
   D.added_volume = r.quantity("added_volume", dim::volume, closed(0, 10, "m3"), false).value_or(0);
   D.basis_current = r.quantity("basis_current", dim::current, positive_up_to(100, "A"), false);
   D.target_damping = r.number("target_damping", positive_up_to(2), false);
@@ -251,7 +266,8 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.K_s = r.quantity("ks", dim::angle_per_current, positive_up_to(1e3, "rad/A"), false);
   D.tau_p = r.quantity("tau_p", dim::time, positive_up_to(100, "s"), false);
   D.K_p = r.quantity("kp", dim::angle_per_pressure, closed(0, 1e-3, "rad/Pa"), false);
-  D.relief_setting = r.quantity("relief_setting", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
+  D.relief_setting =
+      r.quantity("relief_setting", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
   if (D.target_damping && D.K_p)
     p.add(r.where("target_damping"), "dynamics.target_damping", short_number(*D.target_damping),
           "give either kp or target_damping, not both");
@@ -287,9 +303,12 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
           if (ma)
             for (const auto& w : *ma) {
               const auto word = w.value<std::string>();
-              if (word == "uncompensated") s.uncompensated = true;
-              else if (word == "compensated") s.compensated = true;
-              else ok = false;
+              if (word == "uncompensated")
+                s.uncompensated = true;
+              else if (word == "compensated")
+                s.compensated = true;
+              else
+                ok = false;
             }
           if (!ok)
             p.add(loc(c.path, m->source()), sr.field("models"), "",
@@ -322,13 +341,13 @@ std::optional<reductor> read_reductor_keys(reader& r) {
 
 }  // namespace casefile_detail
 
-std::string to_string(air_process a) { return a == air_process::isothermal ? "isothermal" : "adiabatic"; }
+std::string to_string(air_process a) {
+  return a == air_process::isothermal ? "isothermal" : "adiabatic";
+}
 
 viscosity_sweep parse_viscosity_sweep(const std::string& text, const location& where,
                                       const std::string& field) {
-  const auto fail = [&](const std::string& rule) {
-    throw_input(where, field, "\"" + text + "\"", rule);
-  };
+  const auto fail = [&](const std::string& rule) { throw_input(where, field, "\"" + text + "\"", rule); };
   const auto a = text.find(':');
   const auto b = a == std::string::npos ? a : text.find(':', a + 1);
   if (a == std::string::npos || b == std::string::npos)
@@ -367,8 +386,10 @@ case_file parse_case(const std::string& text, const std::string& path) {
     if (auto d = r.text("date", {}, false)) {
       // An ISO date (YYYY-MM-DD) for the dossier's title block: documents are dated by their inputs.
       const bool iso = is_iso_date(*d);
-      if (!iso) p.add(r.where("date"), "case.date", "\"" + *d + "\"", "expected an ISO date such as \"2026-12-14\"");
-      else c.date = *d;
+      if (!iso)
+        p.add(r.where("date"), "case.date", "\"" + *d + "\"", "expected an ISO date such as \"2026-12-14\"");
+      else
+        c.date = *d;
     }
     c.job = r.text("job", {}, false).value_or("");
     c.project = title_block_text(r, "project", p);
@@ -379,7 +400,8 @@ case_file parse_case(const std::string& text, const std::string& path) {
       c.circuit = *parse_circuit_kind(*v);
       circuit_known = true;
     }
-    if (auto v = r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, bar.symbol, bar.scale)))
+    if (auto v =
+            r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, bar.symbol, bar.scale)))
       c.p_s = *v;
     r.finish();
   }
@@ -425,13 +447,16 @@ case_file parse_case(const std::string& text, const std::string& path) {
     }
     if (type && c.pump.type == pump_type::gear && c.pump.control == pump_control::variable)
       p.add(r.where("control"), "pump.control", "\"variable\"", "gear pumps are fixed-displacement (§2.3.3)");
-    if (auto v = r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale))) c.pump.n = *v;
+    if (auto v =
+            r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale)))
+      c.pump.n = *v;
     r.finish();
   }
 
   if (const auto* t = top.table("oil")) {
     reader r(*t, "oil", c, p);
-    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, cSt.symbol, cSt.scale))) c.oil.nu = *v;
+    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, cSt.symbol, cSt.scale)))
+      c.oil.nu = *v;
     if (auto v = r.quantity("density", dim::density, closed(500, 2000, "kg/m3"))) c.oil.rho = *v;
     if (auto v = r.text("viscosity_sweep", {}, false)) {
       try {
@@ -457,7 +482,8 @@ case_file parse_case(const std::string& text, const std::string& path) {
 
   read_dynamics(top, c, p);
   if (c.dynamics.present && c.actuator == actuator_kind::cylinder)
-    p.add(c.dynamics.where, "dynamics", "", "the dynamic model is of an HST with a motor (ch. IV); a cylinder case has none");
+    p.add(c.dynamics.where, "dynamics", "",
+          "the dynamic model is of an HST with a motor (ch. IV); a cylinder case has none");
 
   casefile_detail::read_explore(top, c, p);
 

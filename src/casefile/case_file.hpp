@@ -23,7 +23,6 @@ namespace hstcad {
 /// costs two runs, three plots and a page of the dossier.
 inline constexpr std::size_t max_scenarios = 100;
 
-
 /// A quantity as the user wrote it and in SI, kept for the dossier's requirements page.
 struct given_value {
   std::string field;    ///< dotted key, e.g. "load.force"
@@ -43,11 +42,11 @@ struct cylinder_load {
 
 /// The reductor between motor and load (Fig. 2.6); absent means N = 1 and no losses.
 struct reductor {
-  double N = 1;      ///< gear ratio, motor speed / load speed (eq. 2.6) [-]
-  double J_r1 = 0;   ///< inertia on the load side [kg*m2]
-  double J_r2 = 0;   ///< inertia on the motor side [kg*m2]
-  double B_r = 0;    ///< viscous friction [N*m*s/rad]
-  double M_fr = 0;   ///< dry friction torque [N*m]
+  double N = 1;     ///< gear ratio, motor speed / load speed (eq. 2.6) [-]
+  double J_r1 = 0;  ///< inertia on the load side [kg*m2]
+  double J_r2 = 0;  ///< inertia on the motor side [kg*m2]
+  double B_r = 0;   ///< viscous friction [N*m*s/rad]
+  double M_fr = 0;  ///< dry friction torque [N*m]
 };
 
 /// Rotational load driven by a hydraulic motor (§2.3.1.2).
@@ -86,20 +85,20 @@ struct line_layout {
 
 /// The thesis's design constants (§2.3), each overridable in `[rules]`; results list them.
 struct design_rules {
-  double v_suction_max = 1.5;    ///< §2.3.4 i: suction (and return) line velocity limit [m/s]
-  double v_delivery_max = 4.5;   ///< §2.3.4 ii: delivery line velocity limit [m/s]
-  double pump_margin_hst = 1.1;  ///< §2.3.3: pump capacity over the largest demand in HST circuits [-]
-  double relief_factor = 1.1;    ///< relief setting over pump pressure (CADHST, Appendix E) [-]
+  double v_suction_max = 1.5;     ///< §2.3.4 i: suction (and return) line velocity limit [m/s]
+  double v_delivery_max = 4.5;    ///< §2.3.4 ii: delivery line velocity limit [m/s]
+  double pump_margin_hst = 1.1;   ///< §2.3.3: pump capacity over the largest demand in HST circuits [-]
+  double relief_factor = 1.1;     ///< relief setting over pump pressure (CADHST, Appendix E) [-]
   double filtration_max = 10e-6;  ///< §2.3.6: return filter rating [m]
-  double dv_size_ratio = 0.5;    ///< eq. 2.19: NG_dv >= ratio·DN_delivery [-]
-  double rv_size_ratio = 0.4;    ///< eq. 2.21: NG_rv >= DN_delivery/2.5 [-]
-  double K_T = 0.1;              ///< §2.3.7: loss coefficient of a T joint [-]
-  double K_L = 1.3;              ///< §2.3.7: loss coefficient of an L joint [-]
-  double K_contraction = 0.5;    ///< §2.3.7: entry from tank or cylinder into a pipe [-]
-  double K_expansion = 1.0;      ///< §2.3.7: exit from a pipe into tank or cylinder [-]
-  double Re_transition = 2500;   ///< eq. 2.24/2.25: laminar below, turbulent above [-]
-  double p_atm = 1e5;            ///< ambient pressure at the tank surface (CADHST: 1 bar) [Pa]
-  double g = 9.81;               ///< gravity (CADHST) [m/s2]
+  double dv_size_ratio = 0.5;     ///< eq. 2.19: NG_dv >= ratio·DN_delivery [-]
+  double rv_size_ratio = 0.4;     ///< eq. 2.21: NG_rv >= DN_delivery/2.5 [-]
+  double K_T = 0.1;               ///< §2.3.7: loss coefficient of a T joint [-]
+  double K_L = 1.3;               ///< §2.3.7: loss coefficient of an L joint [-]
+  double K_contraction = 0.5;     ///< §2.3.7: entry from tank or cylinder into a pipe [-]
+  double K_expansion = 1.0;       ///< §2.3.7: exit from a pipe into tank or cylinder [-]
+  double Re_transition = 2500;    ///< eq. 2.24/2.25: laminar below, turbulent above [-]
+  double p_atm = 1e5;             ///< ambient pressure at the tank surface (CADHST: 1 bar) [Pa]
+  double g = 9.81;                ///< gravity (CADHST) [m/s2]
 };
 
 /// A sweep of the oil viscosity (§5.1): `n` values from `from` to `to`, inclusive [m2/s].
@@ -118,9 +117,9 @@ struct step_amount {
 /// One step scenario of the simulation (§4.3.1): steps in u and m at t = 0, alone or together.
 struct scenario_request {
   std::string name;
-  std::optional<step_amount> current;  ///< step in the pump control current
-  std::optional<step_amount> torque;   ///< step in the load torque
-  std::optional<double> duration;      ///< [s]; default 3 s if τ_p >= 0.2 s, else 1 s
+  std::optional<step_amount> current;             ///< step in the pump control current
+  std::optional<step_amount> torque;              ///< step in the load torque
+  std::optional<double> duration;                 ///< [s]; default 3 s if τ_p >= 0.2 s, else 1 s
   bool uncompensated = true, compensated = true;  ///< which models to run
   location where;
 };
@@ -134,15 +133,15 @@ struct dynamics_request {
   bool present = false;
   location where;
   // Inputs of the derivations.
-  std::optional<double> operating_speed;    ///< load speed Ω_l at the operating point [rad/s]
-  std::optional<double> oil_bulk_modulus;   ///< β_o [Pa]
-  std::optional<double> air_fraction;       ///< s, volumetric share of air [-]
+  std::optional<double> operating_speed;   ///< load speed Ω_l at the operating point [rad/s]
+  std::optional<double> oil_bulk_modulus;  ///< β_o [Pa]
+  std::optional<double> air_fraction;      ///< s, volumetric share of air [-]
   air_process air = air_process::adiabatic;
-  std::optional<double> air_pressure;       ///< P of eq. 4.9 [Pa]; default: rated system pressure
-  double added_volume = 0;                  ///< oil volume added to the delivery pipe's [m3]
-  std::optional<double> basis_current;      ///< U_m, the basis of % current steps [A]
-  std::optional<double> target_damping;     ///< ζ to tune K_p for (eq. B.9/B.10) [-]
-  std::optional<double> step;               ///< step size T [s]; default 1 ms
+  std::optional<double> air_pressure;    ///< P of eq. 4.9 [Pa]; default: rated system pressure
+  double added_volume = 0;               ///< oil volume added to the delivery pipe's [m3]
+  std::optional<double> basis_current;   ///< U_m, the basis of % current steps [A]
+  std::optional<double> target_damping;  ///< ζ to tune K_p for (eq. B.9/B.10) [-]
+  std::optional<double> step;            ///< step size T [s]; default 1 ms
   // Parameters given outright (override the derivation).
   std::optional<double> J, B, M, D_m, eta_m, eta_v, beta_e, V, K_q, K_s, tau_p, K_p, relief_setting;
   std::vector<scenario_request> scenarios;  ///< empty: the default scenarios
@@ -180,11 +179,11 @@ std::vector<std::string> words_explore_criterion();
 std::vector<std::string> default_explore_criteria();
 
 struct case_file {
-  std::string path;       ///< the file as given on the command line
-  std::string name;       ///< case name: the file stem, e.g. "ex1-cylinder"
-  std::string title;      ///< free text from [case]
-  std::string job;        ///< the thesis's job number or a project reference
-  std::string date;       ///< ISO date of the design, for the dossier; empty if not given
+  std::string path;   ///< the file as given on the command line
+  std::string name;   ///< case name: the file stem, e.g. "ex1-cylinder"
+  std::string title;  ///< free text from [case]
+  std::string job;    ///< the thesis's job number or a project reference
+  std::string date;   ///< ISO date of the design, for the dossier; empty if not given
   /// The dossier's title block, over the template's values; empty if not given.
   std::string project, designer, checker, revision;
   circuit_kind circuit = circuit_kind::open;

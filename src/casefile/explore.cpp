@@ -1,13 +1,13 @@
 // The [explore] table of a case file (docs/case-format.md#explore): the lists of what an
 // exploration may vary, read with the same reader, units and problem messages as the rest of the
 // case, and the limit on the number of combinations, refused before any is designed.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "casefile/readers.hpp"
 #include "core/strings.hpp"
@@ -60,8 +60,9 @@ struct word_at {
 /// The strings of the array `key` of [explore], each with its place: a problem for a key that is
 /// not a non-empty array of strings, for an element outside `words` (when given) and for an
 /// element written twice.
-std::vector<word_at> string_list(reader& r, const toml::table& t, const std::string& key, const std::string& path,
-                                 const std::vector<std::string>& words, problem_list& p) {
+std::vector<word_at> string_list(reader& r, const toml::table& t, const std::string& key,
+                                 const std::string& path, const std::vector<std::string>& words,
+                                 problem_list& p) {
   std::vector<word_at> out;
   if (!r.has(key)) return out;
   const toml::node* n = t.get(key);
@@ -138,7 +139,8 @@ void read_drives(reader& r, const toml::table& t, case_file& c, problem_list& p)
   const toml::node* n = t.get("reductor");
   const toml::array* arr = n->as_array();
   if (!arr || !arr->is_array_of_tables() || arr->empty()) {
-    p.add(loc(c.path, n->source()), "explore.reductor", "", "expected an array of tables [[explore.reductor]]");
+    p.add(loc(c.path, n->source()), "explore.reductor", "",
+          "expected an array of tables [[explore.reductor]]");
     return;
   }
   std::size_t i = 0;
@@ -173,8 +175,10 @@ void read_explore(reader& top, case_file& c, problem_list& p) {
   for (const auto& w : string_list(r, *t, "system_pressures", c.path, {}, p)) {
     try {
       const double v = units::parse_quantity(w.text, dim::pressure).si;
-      if (!inside(pr, v)) p.add(w.where, "explore.system_pressures", "\"" + w.text + "\"", describe(pr, v));
-      else X.system_pressures.push_back(v);
+      if (!inside(pr, v))
+        p.add(w.where, "explore.system_pressures", "\"" + w.text + "\"", describe(pr, v));
+      else
+        X.system_pressures.push_back(v);
     } catch (const units::parse_error& e) {
       p.add(w.where, "explore.system_pressures", "\"" + w.text + "\"", e.what());
     }

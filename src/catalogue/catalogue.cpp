@@ -1,5 +1,7 @@
 #include "catalogue/catalogue.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -8,8 +10,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "catalogue/csv.hpp"
 #include "core/error.hpp"
@@ -32,7 +32,8 @@ column_spec text(std::string name) {
 }
 column_spec word(std::string name, std::vector<std::string> words) {
   std::string base = name;
-  return {std::move(name), std::move(base), column_kind::word, "", {}, value_rule::none, std::move(words), false};
+  return {
+      std::move(name), std::move(base), column_kind::word, "", {}, value_rule::none, std::move(words), false};
 }
 /// A number column `<base>_<unit suffix>` whose cells are in `unit`.
 column_spec num(std::string name, std::string base, std::string unit, units::dimension d,
@@ -47,11 +48,19 @@ column_spec opt(std::string name, std::string base, std::string unit, units::dim
 /// A unit-less number column: the header is the base.
 column_spec plain(std::string name) {
   std::string base = name;
-  return {std::move(name), std::move(base), column_kind::number, "", dim::none, value_rule::positive, {}, false};
+  return {
+      std::move(name), std::move(base), column_kind::number, "", dim::none, value_rule::positive, {}, false};
 }
 column_spec eff(std::string name) {
   std::string base = name;
-  return {std::move(name), std::move(base), column_kind::number, "", dim::none, value_rule::efficiency, {}, false};
+  return {std::move(name),
+          std::move(base),
+          column_kind::number,
+          "",
+          dim::none,
+          value_rule::efficiency,
+          {},
+          false};
 }
 /// A nominal size in `unit`: compared as a quantity, kept as written (DN20 is 20).
 column_spec nominal(std::string name, std::string base, std::string unit, units::dimension d) {
@@ -173,8 +182,9 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
     for (const auto& n : names) known = known || n == h;
     if (!known) {
       const auto hint = closest_match(h, names);
-      problems.add({t.path, t.header.line, 0}, h, "",
-                   hint.empty() ? "unknown column" : fmt::format("unknown column; did you mean \"{}\"?", hint));
+      problems.add(
+          {t.path, t.header.line, 0}, h, "",
+          hint.empty() ? "unknown column" : fmt::format("unknown column; did you mean \"{}\"?", hint));
     } else if (index.count(h)) {
       problems.add({t.path, t.header.line, 0}, h, "", "column appears twice");
     } else {
@@ -236,9 +246,10 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
             bad("an efficiency must lie in (0, 1]");
           // 1e-310 A passed "> 0" and made the design divide to infinity: no rating is so small.
           if (*v != 0 && std::abs(*v) < smallest_cell)
-            bad(fmt::format("a value other than 0 must be at least {:g} in the column's unit (a smaller one is not "
-                            "physical)",
-                            smallest_cell));
+            bad(fmt::format(
+                "a value other than 0 must be at least {:g} in the column's unit (a smaller one is not "
+                "physical)",
+                smallest_cell));
           const double si = c.unit.empty() || c.nominal ? *v : units::to_si(*v, c.unit, c.dims);
           if (!std::isfinite(si)) bad("out of range once converted to SI");
           row.si[c.name] = si;
@@ -255,15 +266,21 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
   return out;
 }
 
-row_origin origin_of(const csv_table& t, const checked_row& r) { return {t.path, r.line, r.get("source")}; }
+row_origin origin_of(const csv_table& t, const checked_row& r) {
+  return {t.path, r.line, r.get("source")};
+}
 
-void fill(const std::string& family, const csv_table& t, const std::vector<checked_row>& rows,
-          library& lib, problem_list& problems) {
+void fill(const std::string& family, const csv_table& t, const std::vector<checked_row>& rows, library& lib,
+          problem_list& problems) {
   for (const auto& r : rows) {
     const auto at = [&](const std::string&) { return location{t.path, r.line, 0}; };
     if (family == "cylinders") {
-      cylinder c{r.get("id"), *parse_cylinder_type(r.get("type")), r.num("piston_diameter_mm"),
-                 r.num("rod_diameter_mm"), r.num("max_stroke_mm"), r.num("max_pressure_bar"),
+      cylinder c{r.get("id"),
+                 *parse_cylinder_type(r.get("type")),
+                 r.num("piston_diameter_mm"),
+                 r.num("rod_diameter_mm"),
+                 r.num("max_stroke_mm"),
+                 r.num("max_pressure_bar"),
                  origin_of(t, r)};
       if (c.D_r >= c.D_p)
         problems.add(at("rod_diameter_mm"), "rod_diameter_mm", r.get("rod_diameter_mm"),
@@ -272,8 +289,7 @@ void fill(const std::string& family, const csv_table& t, const std::vector<check
     } else if (family == "motors") {
       lib.motors.push_back({r.get("id"), *parse_motor_type(r.get("type")), r.num("displacement_cm3_rev"),
                             r.num("max_speed_rpm"), r.num("max_pressure_bar"), r.num("inertia_kg_m2"),
-                            r.num("mechanical_efficiency"), r.num("volumetric_efficiency"),
-                            origin_of(t, r)});
+                            r.num("mechanical_efficiency"), r.num("volumetric_efficiency"), origin_of(t, r)});
     } else if (family == "pumps") {
       pump p{r.get("id"),
              *parse_pump_type(r.get("type")),
@@ -307,8 +323,7 @@ void fill(const std::string& family, const csv_table& t, const std::vector<check
         }
       } else {
         for (const auto& c : ctrl_cols)
-          if (r.maybe(c))
-            problems.add(at(c), c, r.get(c), "must be empty for a fixed pump");
+          if (r.maybe(c)) problems.add(at(c), c, r.get(c), "must be empty for a fixed pump");
       }
       const bool axial = p.type == pump_type::axial_piston;
       if (axial && p.construction == pump_construction::none)
@@ -318,23 +333,32 @@ void fill(const std::string& family, const csv_table& t, const std::vector<check
         problems.add(at("construction"), "construction", r.get("construction"),
                      "only axial piston pumps have a construction; use \"none\"");
       if (p.type == pump_type::gear && p.control == pump_control::variable)
-        problems.add(at("control"), "control", r.get("control"), "gear pumps are fixed-displacement (§2.3.3)");
+        problems.add(at("control"), "control", r.get("control"),
+                     "gear pumps are fixed-displacement (§2.3.3)");
       lib.pumps.push_back(std::move(p));
     } else if (family == "directional_valves") {
-      lib.directional_valves.push_back(
-          {r.get("id"), r.num("ng"), r.num("max_pressure_bar"), r.num("max_flow_l_min"),
-           cubic_fit{r.num("pa_c1_bar_per_l_min"), r.num("pa_c2_bar_per_l_min2"), r.num("pa_c3_bar_per_l_min3")},
-           cubic_fit{r.num("bt_c1_bar_per_l_min"), r.num("bt_c2_bar_per_l_min2"), r.num("bt_c3_bar_per_l_min3")},
-           origin_of(t, r)});
+      lib.directional_valves.push_back({r.get("id"), r.num("ng"), r.num("max_pressure_bar"),
+                                        r.num("max_flow_l_min"),
+                                        cubic_fit{r.num("pa_c1_bar_per_l_min"), r.num("pa_c2_bar_per_l_min2"),
+                                                  r.num("pa_c3_bar_per_l_min3")},
+                                        cubic_fit{r.num("bt_c1_bar_per_l_min"), r.num("bt_c2_bar_per_l_min2"),
+                                                  r.num("bt_c3_bar_per_l_min3")},
+                                        origin_of(t, r)});
     } else if (family == "relief_valves") {
       lib.relief_valves.push_back(
           {r.get("id"), r.num("ng"), r.num("max_pressure_bar"), r.num("max_flow_l_min"), origin_of(t, r)});
     } else if (family == "filters") {
       lib.filters.push_back({r.get("id"), r.num("max_flow_l_min"), r.num("filtration_um"),
-                             r.num("loss_coefficient_bar_s2_m6"), r.num("max_pressure_bar"), origin_of(t, r)});
+                             r.num("loss_coefficient_bar_s2_m6"), r.num("max_pressure_bar"),
+                             origin_of(t, r)});
     } else if (family == "pipes") {
-      pipe p{r.get("id"),          r.num("dn_mm"),          r.num("outer_diameter_mm"), r.num("inner_diameter_mm"),
-             r.num("max_pressure_bar"), r.num("elastic_modulus_gpa"), origin_of(t, r)};
+      pipe p{r.get("id"),
+             r.num("dn_mm"),
+             r.num("outer_diameter_mm"),
+             r.num("inner_diameter_mm"),
+             r.num("max_pressure_bar"),
+             r.num("elastic_modulus_gpa"),
+             origin_of(t, r)};
       if (p.ID >= p.OD)
         problems.add(at("inner_diameter_mm"), "inner_diameter_mm", r.get("inner_diameter_mm"),
                      "must be smaller than outer_diameter_mm (" + r.get("outer_diameter_mm") + ")");
@@ -352,13 +376,12 @@ void load_table(const std::string& family, const csv_table& t, library& lib, pro
 }  // namespace
 
 const std::vector<std::string>& family_names() {
-  static const std::vector<std::string> names = {"cylinders",      "motors",  "pumps", "directional_valves",
-                                                  "relief_valves", "filters", "pipes"};
+  static const std::vector<std::string> names = {"cylinders",     "motors",  "pumps", "directional_valves",
+                                                 "relief_valves", "filters", "pipes"};
   return names;
 }
 
-void load_family(const std::string& family, const std::string& text, const std::string& path,
-                 library& into) {
+void load_family(const std::string& family, const std::string& text, const std::string& path, library& into) {
   HSTCAD_CHECK(schemas().count(family) == 1, "unknown family " + family);
   problem_list problems;
   load_table(family, parse_csv(text, path), into, problems);
@@ -370,8 +393,7 @@ library load_library(const std::string& dir) {
   library lib;
   lib.dir = dir;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw_input({dir, 0, 0}, "", "", "the catalogue directory does not exist");
+  if (!fs::is_directory(dir, ec)) throw_input({dir, 0, 0}, "", "", "the catalogue directory does not exist");
   problem_list problems;
   for (const auto& family : family_names()) {
     const std::string path = (fs::path(dir) / (family + ".csv")).string();

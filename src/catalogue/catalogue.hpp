@@ -35,22 +35,22 @@ struct cylinder {
 struct motor {
   std::string id;
   motor_type type{};
-  double D_m = 0;      ///< displacement [m3/rad]
-  double n_max = 0;    ///< maximum speed [rad/s]
-  double p_max = 0;    ///< maximum pressure [Pa]
-  double J_m = 0;      ///< rotor inertia [kg*m2]
-  double eta_m = 0;    ///< mechanical efficiency [-]
-  double eta_v = 0;    ///< volumetric efficiency [-]
+  double D_m = 0;    ///< displacement [m3/rad]
+  double n_max = 0;  ///< maximum speed [rad/s]
+  double p_max = 0;  ///< maximum pressure [Pa]
+  double J_m = 0;    ///< rotor inertia [kg*m2]
+  double eta_m = 0;  ///< mechanical efficiency [-]
+  double eta_v = 0;  ///< volumetric efficiency [-]
   row_origin origin;
 };
 
 /// The control data of a variable pump (Appendix B): maximum swivel angle, the control current
 /// range of Fig. B.1 (U_max = I_max - I_0, eq. B.1) and the minimum swivel time (eq. B.8).
 struct pump_control_data {
-  double phi_max = 0;     ///< maximum swivel angle [rad]
-  double I_0 = 0;         ///< control current at zero displacement [A]
-  double I_max = 0;       ///< control current at full displacement [A]
-  double T_swivel = 0;    ///< minimum swivel time [s]
+  double phi_max = 0;   ///< maximum swivel angle [rad]
+  double I_0 = 0;       ///< control current at zero displacement [A]
+  double I_max = 0;     ///< control current at full displacement [A]
+  double T_swivel = 0;  ///< minimum swivel time [s]
 };
 
 struct pump {
@@ -58,11 +58,11 @@ struct pump {
   pump_type type{};
   pump_control control{};
   pump_construction construction{};
-  double D_p = 0;    ///< (maximum) displacement [m3/rad]
-  double n_max = 0;  ///< maximum speed [rad/s]
-  double p_max = 0;  ///< maximum pressure [Pa]
-  double eta_v = 0;  ///< volumetric efficiency [-]
-  double eta_m = 0;  ///< mechanical efficiency [-]
+  double D_p = 0;                         ///< (maximum) displacement [m3/rad]
+  double n_max = 0;                       ///< maximum speed [rad/s]
+  double p_max = 0;                       ///< maximum pressure [Pa]
+  double eta_v = 0;                       ///< volumetric efficiency [-]
+  double eta_m = 0;                       ///< mechanical efficiency [-]
   std::optional<pump_control_data> ctrl;  ///< present exactly for variable pumps
   row_origin origin;
 };
@@ -104,11 +104,11 @@ struct filter {
 
 struct pipe {
   std::string id;
-  double dn = 0;     ///< nominal diameter DN [mm]
-  double OD = 0;     ///< outer diameter [m]
-  double ID = 0;     ///< inner diameter [m]
-  double p_max = 0;  ///< allowed pressure [Pa]
-  double E = 0;      ///< modulus of elasticity of the wall [Pa]
+  double dn = 0;                              ///< nominal diameter DN [mm]
+  double OD = 0;                              ///< outer diameter [m]
+  double ID = 0;                              ///< inner diameter [m]
+  double p_max = 0;                           ///< allowed pressure [Pa]
+  double E = 0;                               ///< modulus of elasticity of the wall [Pa]
   double t() const { return (OD - ID) / 2; }  ///< wall thickness [m]
   row_origin origin;
 };
@@ -123,7 +123,7 @@ struct library {
   std::vector<relief_valve> relief_valves;
   std::vector<filter> filters;
   std::vector<pipe> pipes;
-  std::vector<std::string> files;  ///< the files read, in family order
+  std::vector<std::string> files;        ///< the files read, in family order
   std::vector<std::string> file_sha256;  ///< lowercase hex SHA-256 of the bytes parsed of each of `files`
 };
 
@@ -147,8 +147,8 @@ struct column_spec {
   std::string name;  ///< the header: "max_pressure_bar"
   std::string base;  ///< the header without its unit suffix: "max_pressure"
   column_kind kind = column_kind::number;
-  std::string unit;                ///< the cells' unit ("bar", "cm3/rev"); empty for text, words, unit-less numbers
-  units::dimension dims{};         ///< the unit's dimension
+  std::string unit;         ///< the cells' unit ("bar", "cm3/rev"); empty for text, words, unit-less numbers
+  units::dimension dims{};  ///< the unit's dimension
   value_rule rule = value_rule::none;
   std::vector<std::string> words;  ///< the accepted words of a word column
   /// A nominal size (dn_mm): compared as the quantity its unit says ("dn<=20 mm"), but loaded as
@@ -169,7 +169,6 @@ const column_spec* find_column(const std::string& family, const std::string& hea
 library load_library(const std::string& dir);
 
 /// Loads one family from CSV text (for tests and `catalogue check`); fills that family only.
-void load_family(const std::string& family, const std::string& text, const std::string& path,
-                 library& into);
+void load_family(const std::string& family, const std::string& text, const std::string& path, library& into);
 
 }  // namespace hstcad::catalogue

@@ -1,13 +1,12 @@
 #include "catalogue/csv.hpp"
 
-#include "core/files.hpp"
+#include <fmt/format.h>
 
 #include <fstream>
 #include <sstream>
 
-#include <fmt/format.h>
-
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 

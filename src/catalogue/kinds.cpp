@@ -19,10 +19,9 @@ constexpr table<pump_type, 4> pump_types{{{pump_type::gear, "gear"},
                                           {pump_type::radial_piston, "radial_piston"}}};
 constexpr table<pump_control, 2> pump_controls{
     {{pump_control::fixed, "fixed"}, {pump_control::variable, "variable"}}};
-constexpr table<pump_construction, 3> pump_constructions{
-    {{pump_construction::none, "none"},
-     {pump_construction::swash_plate, "swash_plate"},
-     {pump_construction::bent_axis, "bent_axis"}}};
+constexpr table<pump_construction, 3> pump_constructions{{{pump_construction::none, "none"},
+                                                          {pump_construction::swash_plate, "swash_plate"},
+                                                          {pump_construction::bent_axis, "bent_axis"}}};
 constexpr table<cylinder_type, 3> cylinder_types{
     {{cylinder_type::ab, "AB"}, {cylinder_type::cdf, "CDF"}, {cylinder_type::e, "E"}}};
 constexpr table<circuit_kind, 2> circuit_kinds{
@@ -51,10 +50,16 @@ std::vector<std::string> words(const table<E, N>& t) {
 
 }  // namespace
 
-#define HSTCAD_ENUM_FUNCTIONS(type, tbl)                                                 \
-  std::string to_string(type v) { return name(tbl, v); }                                \
-  std::optional<type> parse_##type(std::string_view s) { return parse(tbl, s); }        \
-  std::vector<std::string> words_##type() { return words(tbl); }
+#define HSTCAD_ENUM_FUNCTIONS(type, tbl)                 \
+  std::string to_string(type v) {                        \
+    return name(tbl, v);                                 \
+  }                                                      \
+  std::optional<type> parse_##type(std::string_view s) { \
+    return parse(tbl, s);                                \
+  }                                                      \
+  std::vector<std::string> words_##type() {              \
+    return words(tbl);                                   \
+  }
 
 HSTCAD_ENUM_FUNCTIONS(motor_type, motor_types)
 HSTCAD_ENUM_FUNCTIONS(pump_type, pump_types)

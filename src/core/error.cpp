@@ -1,10 +1,10 @@
 #include "core/error.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <tuple>
-
-#include <fmt/format.h>
 
 namespace hstcad {
 
@@ -43,7 +43,8 @@ void problem_list::throw_if_any() const {
   if (problems_.empty()) return;
   auto sorted = problems_;
   std::stable_sort(sorted.begin(), sorted.end(), [](const problem& a, const problem& b) {
-    return std::tie(a.where.file, a.where.line, a.where.column) < std::tie(b.where.file, b.where.line, b.where.column);
+    return std::tie(a.where.file, a.where.line, a.where.column) <
+           std::tie(b.where.file, b.where.line, b.where.column);
   });
   throw input_error(std::move(sorted));
 }

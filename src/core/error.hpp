@@ -74,7 +74,8 @@ class internal_error : public std::logic_error {
   using std::logic_error::logic_error;
   /// `what` is the whole report (source file, line, the check); `reason` only the check's
   /// message, for a caller that turns the failure into an input error a user reads.
-  internal_error(const std::string& what, std::string reason) : std::logic_error(what), reason_(std::move(reason)) {}
+  internal_error(const std::string& what, std::string reason)
+      : std::logic_error(what), reason_(std::move(reason)) {}
   const std::string& reason() const noexcept { return reason_; }
 
  private:
@@ -92,7 +93,7 @@ enum class exit_code : int { ok = 0, bad_input = 1, infeasible = 2, output = 3, 
 }  // namespace hstcad
 
 /// An always-on check of a programmer's assumption (a wrong matrix size, an impossible state).
-#define HSTCAD_CHECK(cond, msg)                                           \
-  do {                                                                    \
+#define HSTCAD_CHECK(cond, msg)                                            \
+  do {                                                                     \
     if (!(cond)) ::hstcad::check_failed(#cond, __FILE__, __LINE__, (msg)); \
   } while (false)

@@ -1,17 +1,16 @@
 #include "core/files.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <thread>
-
-#include <fcntl.h>
-#include <poll.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "core/error.hpp"
 
@@ -29,7 +28,8 @@ std::string read_input_file(const std::string& path, const std::string& what, st
   };
   // O_NONBLOCK: opening a FIFO that no one writes does not wait for a writer.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw_input({path, 0, 0}, "", "", fmt::format("cannot open the {}: {}", what, std::strerror(errno)));
+  if (fd < 0)
+    throw_input({path, 0, 0}, "", "", fmt::format("cannot open the {}: {}", what, std::strerror(errno)));
   struct closer {
     int fd;
     ~closer() { ::close(fd); }
@@ -52,7 +52,8 @@ std::string read_input_file(const std::string& path, const std::string& what, st
     if (!regular) {
       // Wait for data or the writer's close, at most until the deadline. A FIFO whose writer has not
       // come yet reads as end of file, so a read is only tried once poll says there is something.
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       pollfd p{fd, POLLIN, 0};
       const int r = left.count() > 0 ? ::poll(&p, 1, static_cast<int>(left.count())) : 0;
       if (r < 0 && errno == EINTR) continue;

@@ -1,10 +1,10 @@
 #include "core/strings.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
-
-#include <fmt/format.h>
 
 namespace hstcad {
 
@@ -60,10 +60,13 @@ std::string quoted_list(const std::vector<std::string>& words) {
   return out;
 }
 
-std::string short_number(double x) { return fmt::format("{:.6g}", x); }
+std::string short_number(double x) {
+  return fmt::format("{:.6g}", x);
+}
 
 std::string csv_text(std::string_view cell) {
-  const bool formula = !cell.empty() && std::string_view("=+-@\t\r").find(cell.front()) != std::string_view::npos;
+  const bool formula =
+      !cell.empty() && std::string_view("=+-@\t\r").find(cell.front()) != std::string_view::npos;
   if (!formula && cell.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(cell);
   std::string out = formula ? "\"'" : "\"";
   for (const char c : cell) {
@@ -87,14 +90,22 @@ std::size_t first_invalid_utf8(std::string_view s) {
     }
     std::size_t n = 0;
     unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
-    if (c >= 0xC2 && c <= 0xDF) n = 1;
-    else if (c == 0xE0) n = 2, lo = 0xA0;              // no overlong 3-byte forms
-    else if (c == 0xED) n = 2, hi = 0x9F;              // no surrogates U+D800..U+DFFF
-    else if (c >= 0xE1 && c <= 0xEF) n = 2;
-    else if (c == 0xF0) n = 3, lo = 0x90;              // no overlong 4-byte forms
-    else if (c >= 0xF1 && c <= 0xF3) n = 3;
-    else if (c == 0xF4) n = 3, hi = 0x8F;              // nothing above U+10FFFF
-    else return i;                                     // 80..C1, F5..FF
+    if (c >= 0xC2 && c <= 0xDF)
+      n = 1;
+    else if (c == 0xE0)
+      n = 2, lo = 0xA0;  // no overlong 3-byte forms
+    else if (c == 0xED)
+      n = 2, hi = 0x9F;  // no surrogates U+D800..U+DFFF
+    else if (c >= 0xE1 && c <= 0xEF)
+      n = 2;
+    else if (c == 0xF0)
+      n = 3, lo = 0x90;  // no overlong 4-byte forms
+    else if (c >= 0xF1 && c <= 0xF3)
+      n = 3;
+    else if (c == 0xF4)
+      n = 3, hi = 0x8F;  // nothing above U+10FFFF
+    else
+      return i;  // 80..C1, F5..FF
     if (i + n >= s.size()) return i;
     const auto b1 = static_cast<unsigned char>(s[i + 1]);
     if (b1 < lo || b1 > hi) return i;

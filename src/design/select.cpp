@@ -1,9 +1,9 @@
 #include "design/select.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <functional>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -31,8 +31,8 @@ std::string show(const rule_check& r) {
 /// all of them as candidates of `role`, and throws infeasible_error if none passes.
 template <class T>
 const T& choose(const std::string& role, const std::string& what, const std::string& file,
-                const std::vector<const T*>& rows, const std::function<std::vector<rule_check>(const T&)>& rules,
-                design& d) {
+                const std::vector<const T*>& rows,
+                const std::function<std::vector<rule_check>(const T&)>& rules, design& d) {
   if (rows.empty()) throw infeasible_error(fmt::format("no {} in {}", what, file));
   family_candidates fam{role, {}};
   const T* chosen = nullptr;
@@ -138,16 +138,15 @@ void select_actuator(const case_file& c, const catalogue::library& lib, design& 
     d.mot = choose<catalogue::motor>(
         "motor", what, file_of(lib, "motors"), rows,
         [&](const catalogue::motor& x) {
-          return std::vector<rule_check>{
-              // eq. 2.13: M_m = Δp·D_m·η_m at the rated pressure
-              at_least("displacement for M_m at the rated pressure (eq. 2.13)", x.D_m,
-                       s0.M_m / (c.p_s * x.eta_m), cm3_rev),
-              at_least("speed rating", x.n_max, s0.Omega_m, rpm),
-              at_least("pressure rating", x.p_max, c.p_s, bar)};
+          return std::vector<rule_check>{// eq. 2.13: M_m = Δp·D_m·η_m at the rated pressure
+                                         at_least("displacement for M_m at the rated pressure (eq. 2.13)",
+                                                  x.D_m, s0.M_m / (c.p_s * x.eta_m), cm3_rev),
+                                         at_least("speed rating", x.n_max, s0.Omega_m, rpm),
+                                         at_least("pressure rating", x.p_max, c.p_s, bar)};
         },
         d);
     d.shifted = shift_load(L, d.mot->J_m);
-    d.p_load = d.shifted->M_m / (d.mot->D_m * d.mot->eta_m);  // eq. 2.13
+    d.p_load = d.shifted->M_m / (d.mot->D_m * d.mot->eta_m);   // eq. 2.13
     d.Q_req = d.mot->D_m * d.shifted->Omega_m / d.mot->eta_v;  // eq. 4.11 (CADHST: D·n/η_v)
   }
 }
@@ -175,16 +174,17 @@ void select_pump(const case_file& c, const catalogue::library& lib, design& d) {
           const bool fixed = x.control == pump_control::fixed;
           const double q = fixed ? x.D_p * P.n * x.eta_v : x.D_p * P.n;  // eq. 2.16 / 2.15
           const std::string rule =
-              fixed ? fmt::format("net flow D_p·n·η_v at {} rpm (eq. 2.16){}", short_number(P.n / rpm),
-                                  margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "")
-                    : fmt::format("geometric flow D_p·n at {} rpm (eq. 2.15){}", short_number(P.n / rpm),
-                                  margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "");
+              fixed
+                  ? fmt::format("net flow D_p·n·η_v at {} rpm (eq. 2.16){}", short_number(P.n / rpm),
+                                margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "")
+                  : fmt::format("geometric flow D_p·n at {} rpm (eq. 2.15){}", short_number(P.n / rpm),
+                                margin > 1 ? fmt::format(", {}x demand (§2.3.3)", short_number(margin)) : "");
           return std::vector<rule_check>{at_least(rule, q, margin * d.Q_req, lpm),
                                          at_least("speed rating", x.n_max, P.n, rpm),
                                          at_least("pressure rating", x.p_max, c.p_s, bar)};
         },
         d);
-    d.Q_th = d.pump.D_p * P.n;  // eq. 2.15
+    d.Q_th = d.pump.D_p * P.n;                                                        // eq. 2.15
     d.Q_p = d.pump.control == pump_control::fixed ? d.Q_th * d.pump.eta_v : d.Q_req;  // eq. 2.16
   }
 }
@@ -235,8 +235,9 @@ void select_pipes(const case_file& c, const catalogue::library& lib, design& d) 
                     m_s),
             at_least("bore not below the delivery line (§2.3.4 iii)", x.ID, d.delivery.ID, mm)};
         // §2.3.4: in the closed circuit both main lines are delivery lines.
-        if (closed) r.push_back(at_least("pressure rating, a main line of the closed circuit (§2.3.4)", x.p_max,
-                                         c.p_s, bar));
+        if (closed)
+          r.push_back(
+              at_least("pressure rating, a main line of the closed circuit (§2.3.4)", x.p_max, c.p_s, bar));
         return r;
       },
       d);
@@ -257,11 +258,10 @@ void select_valves(const case_file& c, const catalogue::library& lib, design& d)
         "directional_valve", "directional valve", file_of(lib, "directional_valves"), rows,
         [&](const catalogue::directional_valve& x) {
           return std::vector<rule_check>{
-              at_least(fmt::format("nominal size NG >= {}·DN{} (eq. 2.19)", short_number(c.rules.dv_size_ratio),
-                                   short_number(DN)),
+              at_least(fmt::format("nominal size NG >= {}·DN{} (eq. 2.19)",
+                                   short_number(c.rules.dv_size_ratio), short_number(DN)),
                        x.ng, c.rules.dv_size_ratio * DN, one),
-              at_least("pressure rating", x.p_max, c.p_s, bar),
-              at_least("rated flow", x.Q_max, d.Q_p, lpm)};
+              at_least("pressure rating", x.p_max, c.p_s, bar), at_least("rated flow", x.Q_max, d.Q_p, lpm)};
         },
         d);
   }
@@ -276,8 +276,7 @@ void select_valves(const case_file& c, const catalogue::library& lib, design& d)
               at_least(fmt::format("nominal size NG >= DN{}/{} (eq. 2.21)", short_number(DN),
                                    short_number(1 / c.rules.rv_size_ratio)),
                        x.ng, c.rules.rv_size_ratio * DN, one),
-              at_least("pressure rating", x.p_max, c.p_s, bar),
-              at_least("rated flow", x.Q_max, d.Q_p, lpm)};
+              at_least("pressure rating", x.p_max, c.p_s, bar), at_least("rated flow", x.Q_max, d.Q_p, lpm)};
         },
         d);
   }
@@ -311,9 +310,9 @@ design select(const case_file& c, const catalogue::library& lib) {
   select_actuator(c, lib, d);  // steps 1–3
   select_pump(c, lib, d);      // step 4
   update_speeds(d);
-  select_pipes(c, lib, d);     // step 5
-  select_valves(c, lib, d);    // step 6
-  select_filter(c, lib, d);    // step 7
+  select_pipes(c, lib, d);   // step 5
+  select_valves(c, lib, d);  // step 6
+  select_filter(c, lib, d);  // step 7
   return d;
 }
 

@@ -74,9 +74,9 @@ struct design {
   double Q_req = 0;   ///< flow the actuator needs at full speed (eq. 2.11 / 2.14) [m3/s]
 
   catalogue::pump pump;
-  double Q_th = 0;  ///< theoretical pump flow D_p·Ω_p (eq. 2.15) [m3/s]
-  double Q_p = 0;   ///< actual pump flow: D_p·Ω_p·η_v (eq. 2.16, fixed) or Q_req (variable) [m3/s]
-  double Q_ret = 0;  ///< return flow: Q_p·A_ann/A_p (cylinder) or Q_p·η_v (motor) [m3/s]
+  double Q_th = 0;        ///< theoretical pump flow D_p·Ω_p (eq. 2.15) [m3/s]
+  double Q_p = 0;         ///< actual pump flow: D_p·Ω_p·η_v (eq. 2.16, fixed) or Q_req (variable) [m3/s]
+  double Q_ret = 0;       ///< return flow: Q_p·A_ann/A_p (cylinder) or Q_p·η_v (motor) [m3/s]
   double v_forward = 0;   ///< updated cylinder speed, extending [m/s]
   double v_backward = 0;  ///< updated cylinder speed, retracting [m/s]
   double Omega_m = 0;     ///< updated motor speed [rad/s]

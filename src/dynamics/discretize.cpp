@@ -11,7 +11,6 @@
 #include "dynamics/discretize.hpp"
 
 #include <cmath>
-
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/error.hpp"
@@ -20,8 +19,7 @@ namespace hstcad::dynamics {
 
 discrete_model discretize(const linear_model& m, double T, const vec3& scale) {
   HSTCAD_CHECK(std::isfinite(T) && T > 0, "discretize needs a finite step size T > 0");
-  HSTCAD_CHECK(m.A.allFinite() && m.B.allFinite() && m.C.allFinite(),
-               "discretize needs a finite model");
+  HSTCAD_CHECK(m.A.allFinite() && m.B.allFinite() && m.C.allFinite(), "discretize needs a finite model");
   HSTCAD_CHECK(scale.allFinite() && (scale.array() > 0).all(),
                "discretize needs finite positive state scales");
 
@@ -39,8 +37,8 @@ discrete_model discretize(const linear_model& m, double T, const vec3& scale) {
   d.T = T;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) d.G(i, j) = E(i, j) * scale(j) / scale(i);  // eq. 4.33
-    d.H(i) = E(i, 3) / scale(i);                                              // eq. 4.34
-    d.Q(i) = E(i, 4) / scale(i);                                              // eq. 4.35
+    d.H(i) = E(i, 3) / scale(i);                                            // eq. 4.34
+    d.Q(i) = E(i, 4) / scale(i);                                            // eq. 4.35
   }
   // A finite stable model gives a finite exponential; overflow means a model that should not
   // have reached here (an unstable A with a long step).

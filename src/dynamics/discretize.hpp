@@ -22,7 +22,9 @@ struct discrete_model {
 };
 
 /// The default state scaling: ω in rad/s, p in bar, q in L/s.
-inline vec3 default_scaling() { return vec3(1.0, 1e-5, 1e3); }
+inline vec3 default_scaling() {
+  return vec3(1.0, 1e-5, 1e3);
+}
 
 /// eq. 4.33–4.36 for step size T [s] > 0.
 discrete_model discretize(const linear_model& m, double T, const vec3& scale = default_scaling());

@@ -1,10 +1,9 @@
 #include "dynamics/frequency.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Eigenvalues>
 
 #include "core/error.hpp"
 #include "dynamics/simulate.hpp"
@@ -32,7 +31,8 @@ std::array<cplx, 3> sorted_eigenvalues(const mat3& A) {
   const mat3 As = s.asDiagonal() * A * s.cwiseInverse().asDiagonal();
   Eigen::EigenSolver<mat3> es(As, false);
   std::array<cplx, 3> e{es.eigenvalues()[0], es.eigenvalues()[1], es.eigenvalues()[2]};
-  std::sort(e.begin(), e.end(), [](cplx a, cplx b) { return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag(); });
+  std::sort(e.begin(), e.end(),
+            [](cplx a, cplx b) { return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag(); });
   return e;
 }
 
@@ -50,18 +50,23 @@ double bisect_log(F f, double a, double b) {
   const bool fa = f(a) > 0;
   for (int i = 0; i < 80; ++i) {
     const double m = std::sqrt(a * b);
-    if ((f(m) > 0) == fa) a = m;
-    else b = m;
+    if ((f(m) > 0) == fa)
+      a = m;
+    else
+      b = m;
   }
   return std::sqrt(a * b);
 }
 
-double phase_deg(cplx z) { return std::arg(z) * 180 / pi; }
+double phase_deg(cplx z) {
+  return std::arg(z) * 180 / pi;
+}
 
 }  // namespace
 
-transfer_function analyse_transfer(std::string name, std::string unit, const linear_model& lm, const discrete_model& dm,
-                                   int k, bool torque, const std::vector<double>& omega, double nyquist) {
+transfer_function analyse_transfer(std::string name, std::string unit, const linear_model& lm,
+                                   const discrete_model& dm, int k, bool torque,
+                                   const std::vector<double>& omega, double nyquist) {
   transfer_function tf;
   tf.name = std::move(name);
   tf.unit = std::move(unit);
@@ -85,8 +90,10 @@ transfer_function analyse_transfer(std::string name, std::string unit, const lin
     const double r = (std::sqrt(5.0) - 1) / 2;
     for (int i = 0; i < 60; ++i) {
       const double x1 = c - r * (c - a), x2 = a + r * (c - a);
-      if (std::abs(G(std::exp(x1))) > std::abs(G(std::exp(x2)))) c = x2;
-      else a = x1;
+      if (std::abs(G(std::exp(x1))) > std::abs(G(std::exp(x2))))
+        c = x2;
+      else
+        a = x1;
     }
     w_peak = std::exp(0.5 * (a + c));
     gmax = std::max(gmax, std::abs(G(w_peak)));
@@ -132,7 +139,8 @@ cplx loop_gain(const hst_parameters& p, const linear_model& unc, double w) {
   return p.K_p * p.K_q * P;
 }
 
-loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc, const std::vector<double>& omega) {
+loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc,
+                          const std::vector<double>& omega) {
   loop_margins m;
   for (const double w : omega) m.L.push_back(loop_gain(p, unc, w));
   if (p.K_p == 0) return m;
@@ -147,7 +155,8 @@ loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc, cons
       while (ph[i] - ph[i - 1] < -180) ph[i] += 360;
   }
   for (std::size_t i = 1; i < omega.size(); ++i) {
-    if (!m.gain_crossover && (std::abs(m.L[i - 1]) - 1) * (std::abs(m.L[i]) - 1) <= 0 && std::abs(m.L[i - 1]) != 1) {
+    if (!m.gain_crossover && (std::abs(m.L[i - 1]) - 1) * (std::abs(m.L[i]) - 1) <= 0 &&
+        std::abs(m.L[i - 1]) != 1) {
       const double wc = bisect_log(mag, omega[i - 1], omega[i]);
       m.gain_crossover = wc;
       // The angular distance of L(jω_c) from −180°, with ∠L wrapped into (−180°, 180°]: a loop
@@ -157,7 +166,8 @@ loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc, cons
     for (double target = -180; target >= -900; target -= 360)
       if (!m.phase_crossover && (ph[i - 1] - target) * (ph[i] - target) < 0) {
         const double f = (target - ph[i - 1]) / (ph[i] - ph[i - 1]);
-        const double wp = std::exp(std::log(omega[i - 1]) + f * (std::log(omega[i]) - std::log(omega[i - 1])));
+        const double wp =
+            std::exp(std::log(omega[i - 1]) + f * (std::log(omega[i]) - std::log(omega[i - 1])));
         m.phase_crossover = wp;
         m.gain_margin_db = -20 * std::log10(std::abs(loop_gain(p, unc, wp)));
       }
@@ -178,8 +188,8 @@ kp_point kp_at(const hst_parameters& p0, double K_p, double T, double U_m) {
   double sigma = std::numeric_limits<double>::infinity();
   for (const auto& e : k.poles) sigma = std::min(sigma, -e.real());
   const double duration = sigma > 0 && std::isfinite(sigma) ? std::min(6 / sigma, 1e5 * T) : 3.0;
-  const auto tr = simulate(discretize(lm, T), 0.1 * U_m, 0, static_cast<std::size_t>(std::max(10.0, duration / T)),
-                           std::nullopt);
+  const auto tr = simulate(discretize(lm, T), 0.1 * U_m, 0,
+                           static_cast<std::size_t>(std::max(10.0, duration / T)), std::nullopt);
   for (const double x : tr.p) k.peak_pressure = std::max(k.peak_pressure, std::abs(x));
   return k;
 }
@@ -222,18 +232,23 @@ std::vector<double> frequency_grid(const std::vector<const linear_model*>& model
   return w;
 }
 
-frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m, std::optional<double> target_zeta) {
+frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m,
+                                   std::optional<double> target_zeta) {
   HSTCAD_CHECK(T > 0 && std::isfinite(T), "analyse_frequency needs a positive step size");
   frequency_result r;
   const linear_model unc = uncompensated(p), comp = compensated(p);
   r.omega = frequency_grid({&unc, &comp}, T);
   r.nyquist = pi / T;
-  for (auto [lm, out, name] : {std::tuple{&unc, &r.uncompensated, "uncompensated"}, std::tuple{&comp, &r.compensated, "compensated"}}) {
+  for (auto [lm, out, name] : {std::tuple{&unc, &r.uncompensated, "uncompensated"},
+                               std::tuple{&comp, &r.compensated, "compensated"}}) {
     out->model = name;
     const discrete_model dm = discretize(*lm, T);
-    out->tfs.push_back(analyse_transfer("speed_per_current", "rad/(s*A)", *lm, dm, 0, false, r.omega, r.nyquist));
-    out->tfs.push_back(analyse_transfer("pressure_per_current", "Pa/A", *lm, dm, 1, false, r.omega, r.nyquist));
-    out->tfs.push_back(analyse_transfer("speed_per_torque", "rad/(s*N*m)", *lm, dm, 0, true, r.omega, r.nyquist));
+    out->tfs.push_back(
+        analyse_transfer("speed_per_current", "rad/(s*A)", *lm, dm, 0, false, r.omega, r.nyquist));
+    out->tfs.push_back(
+        analyse_transfer("pressure_per_current", "Pa/A", *lm, dm, 1, false, r.omega, r.nyquist));
+    out->tfs.push_back(
+        analyse_transfer("speed_per_torque", "rad/(s*N*m)", *lm, dm, 0, true, r.omega, r.nyquist));
   }
   r.loop = analyse_loop(p, unc, r.omega);
 

@@ -16,7 +16,8 @@
 // The compensation loop: with eq. 4.25 as corrected, the pump delivers q_p = q̃ − K_p·K_q·p_i,
 // where q̃ follows the control current through the lag τ_p alone. Breaking the loop at the
 // feedback K_p·K_q·p_i gives the return ratio
-//   L(s) = K_p·K_q·P(s),  P(s) = e₂ᵀ·(sI − A₂)⁻¹·[0, β_e/V]ᵀ,  A₂ = [[−B/J, D_m·η_m/J], [−D_m·β_e/(V·η_v), 0]]
+//   L(s) = K_p·K_q·P(s),  P(s) = e₂ᵀ·(sI − A₂)⁻¹·[0, β_e/V]ᵀ,  A₂ = [[−B/J, D_m·η_m/J], [−D_m·β_e/(V·η_v),
+//   0]]
 // (the (ω_m, p_i) block of eq. 4.22 driven by the pump flow), and 1 + L(s) = 0 is the
 // compensated pair's characteristic equation of eq. B.9/B.10. Its phase margin is read where
 // |L| = 1, as the angular distance of ∠L (wrapped into (−180°, 180°]) from −180°, 180° − |∠L|;
@@ -48,22 +49,22 @@ cplx frequency_response(const linear_model& lm, int k, const vec3& b, double ome
 cplx discrete_response(const discrete_model& dm, int k, const vec3& h, double omega);
 
 struct transfer_function {
-  std::string name;   ///< "speed_per_current", "pressure_per_current" or "speed_per_torque"
-  std::string unit;   ///< SI unit of the gain, e.g. "rad/(s*A)"
-  double dc_gain = 0;                    ///< G(0) [unit]
-  std::optional<double> bandwidth;       ///< [rad/s]
+  std::string name;                 ///< "speed_per_current", "pressure_per_current" or "speed_per_torque"
+  std::string unit;                 ///< SI unit of the gain, e.g. "rad/(s*A)"
+  double dc_gain = 0;               ///< G(0) [unit]
+  std::optional<double> bandwidth;  ///< [rad/s]
   std::optional<double> phase_at_bandwidth_deg;
   std::optional<double> resonant_peak_db;
   std::optional<double> resonant_frequency;  ///< [rad/s]
-  std::vector<cplx> G;                   ///< on the grid
-  std::vector<cplx> G_discrete;          ///< on the grid up to π/T; empty beyond
+  std::vector<cplx> G;                       ///< on the grid
+  std::vector<cplx> G_discrete;              ///< on the grid up to π/T; empty beyond
 };
 
 /// Margins of the compensation loop's return ratio L(jω).
 struct loop_margins {
   std::optional<double> gain_margin_db, phase_crossover;   ///< where ∠L = −180° [dB], [rad/s]
   std::optional<double> phase_margin_deg, gain_crossover;  ///< where |L| = 1 [°], [rad/s]
-  std::vector<cplx> L;                                    ///< on the grid
+  std::vector<cplx> L;                                     ///< on the grid
 };
 
 struct model_frequency {
@@ -88,8 +89,8 @@ struct kp_chart {
 };
 
 struct frequency_result {
-  std::vector<double> omega;      ///< the log grid [rad/s]
-  double nyquist = 0;             ///< π/T [rad/s]
+  std::vector<double> omega;  ///< the log grid [rad/s]
+  double nyquist = 0;         ///< π/T [rad/s]
   model_frequency uncompensated, compensated;
   loop_margins loop;
   kp_chart chart;
@@ -98,8 +99,9 @@ struct frequency_result {
 /// The transfer function of state k (0 ω_m, 1 p_i) per input (the current's column B, or with
 /// `torque` the torque's C) on the grid `omega` [rad/s], with its figures; the discrete response
 /// on the grid points up to `nyquist` [rad/s].
-transfer_function analyse_transfer(std::string name, std::string unit, const linear_model& lm, const discrete_model& dm,
-                                   int k, bool torque, const std::vector<double>& omega, double nyquist);
+transfer_function analyse_transfer(std::string name, std::string unit, const linear_model& lm,
+                                   const discrete_model& dm, int k, bool torque,
+                                   const std::vector<double>& omega, double nyquist);
 
 /// The log grid: 400 points from a decade below the slowest pole's |λ| to a decade above the
 /// fastest's, and never past π/T.
@@ -107,7 +109,8 @@ std::vector<double> frequency_grid(const std::vector<const linear_model*>& model
 
 /// Everything above for one design's parameters and step size. `U_m` is the basis of the
 /// chart's +10 % step [A].
-frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m, std::optional<double> target_zeta);
+frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m,
+                                   std::optional<double> target_zeta);
 
 /// The compensated model's steady speed droop per N·m of load step at K_p [rad/(s*N*m)].
 double kp_droop(const hst_parameters& p, double K_p);

@@ -1,13 +1,13 @@
 // The large-signal model of the closed PVMF circuit; see large_signal.hpp and docs/dynamics.md §9.
 #include "dynamics/large_signal.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
+#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <stdexcept>
-
-#include <boost/numeric/odeint.hpp>
-#include <fmt/format.h>
 
 namespace hstcad::dynamics::large_signal {
 
@@ -56,8 +56,8 @@ double stored_energy_density(const parameters& p, const effects& e, double g) {
          p.air_fraction / p.kappa * (g - p.p_atm * std::log(abs_p / p.p_atm));
 }
 
-evaluation evaluate(const parameters& p, const effects& e, bool compensated, const operating_state& op, double omega,
-                    double gA, double gB, double phi_s, double u, double M_a) {
+evaluation evaluate(const parameters& p, const effects& e, bool compensated, const operating_state& op,
+                    double omega, double gA, double gB, double phi_s, double u, double M_a) {
   const auto& L = p.lin;
   evaluation v;
   const double dp = gA - gB;
@@ -157,8 +157,8 @@ struct system {
   double u, M_a;
 
   evaluation at(const state& y) const {
-    return evaluate(p, e, compensated, op, y[0] * s.omega, y[1] * s.pressure, y[2] * s.pressure, y[3] * s.angle, u,
-                    M_a);
+    return evaluate(p, e, compensated, op, y[0] * s.omega, y[1] * s.pressure, y[2] * s.pressure,
+                    y[3] * s.angle, u, M_a);
   }
   void operator()(const state& y, state& dy, double /*t*/) const {
     const evaluation v = at(y);
@@ -166,8 +166,8 @@ struct system {
     dy[1] = v.d_gA / s.pressure;
     dy[2] = v.d_gB / s.pressure;
     dy[3] = v.d_phis / s.angle;
-    const double P[n_energy] = {v.P_pump, v.P_charge, v.P_relief, v.P_leak, v.P_motor_loss, v.P_viscous, v.P_load,
-                                v.P_friction};
+    const double P[n_energy] = {v.P_pump,       v.P_charge,  v.P_relief, v.P_leak,
+                                v.P_motor_loss, v.P_viscous, v.P_load,   v.P_friction};
     for (std::size_t k = 0; k < n_energy; ++k) dy[n_core + k] = P[k] / s.energy;
   }
 };
@@ -204,17 +204,20 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
   if (e.laminar_leakage) {
     if (!(dp > 0))
       throw std::invalid_argument(
-          "the laminar leakage is sized at the operating pressure, which must be above zero (a load torque is needed)");
+          "the laminar leakage is sized at the operating pressure, which must be above zero (a load torque "
+          "is needed)");
     op.K_l = L.D_m * p.Omega_0 * (1 / L.eta_v - 1) / dp;
   }
   const double q = L.D_m * p.Omega_0 / L.eta_v;  // eq. 4.20 at rest; the same with K_l by its sizing
   const double g = q / L.K_q;
   if (e.pump_limits) {
-    if (p.bent_axis && g > 1) throw std::invalid_argument("the operating flow is beyond the pump's full swivel");
+    if (p.bent_axis && g > 1)
+      throw std::invalid_argument("the operating flow is beyond the pump's full swivel");
     op.phi = p.bent_axis ? std::asin(g) : std::atan(g);
     if (op.phi > p.phi_max)
-      throw std::invalid_argument(fmt::format("the operating flow needs a swivel angle of {:.4g} rad, beyond φ_max = {:.4g} rad",
-                                              op.phi, p.phi_max));
+      throw std::invalid_argument(
+          fmt::format("the operating flow needs a swivel angle of {:.4g} rad, beyond φ_max = {:.4g} rad",
+                      op.phi, p.phi_max));
   } else {
     op.phi = g;
   }
@@ -223,14 +226,16 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
   op.phi_s = op.phi + (compensated ? L.K_p * a * dp : 0.0);
   op.u = op.phi_s / (L.K_s * a);
   if (e.pump_limits && op.u > p.U_max)
-    throw std::invalid_argument(fmt::format("the operating point needs a control current of {:.4g} A above I_0, beyond "
-                                            "the pump's range of {:.4g} A",
-                                            op.u, p.U_max));
+    throw std::invalid_argument(
+        fmt::format("the operating point needs a control current of {:.4g} A above I_0, beyond "
+                    "the pump's range of {:.4g} A",
+                    op.u, p.U_max));
   return op;
 }
 
-std::vector<double> derivative(const parameters& p, const effects& e, bool compensated, const operating_state& op,
-                               const std::vector<double>& x, double u, double M_a) {
+std::vector<double> derivative(const parameters& p, const effects& e, bool compensated,
+                               const operating_state& op, const std::vector<double>& x, double u,
+                               double M_a) {
   const evaluation v = evaluate(p, e, compensated, op, x.at(0), x.at(1), x.at(2), x.at(3), u, M_a);
   return {v.d_omega, v.d_gA, v.d_gB, v.d_phis};
 }
@@ -279,18 +284,20 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   std::vector<double> times(steps + 1);
   for (std::size_t k = 0; k <= steps; ++k) times[k] = T * static_cast<double>(k);
   auto stepper = odeint::make_dense_output(o.abs_tol, o.rel_tol, odeint::rosenbrock4<double>());
-  odeint::integrate_times(stepper, std::make_pair(sys, jac), y, times.begin(), times.end(), std::min(T, 1e-4), observe);
+  odeint::integrate_times(stepper, std::make_pair(sys, jac), y, times.begin(), times.end(), std::min(T, 1e-4),
+                          observe);
 
   // The energy balance: what the pump and the charge circuit put in, against what the valves,
   // leakage, motor, friction and load take out and what is stored as kinetic and oil energy.
   double E[n_energy];
   for (std::size_t k = 0; k < n_energy; ++k) E[k] = last[n_core + k] * s.energy;
-  r.E_pump = E[0], r.E_charge = E[1], r.E_relief = E[2], r.E_leak = E[3], r.E_motor_loss = E[4], r.E_viscous = E[5],
-  r.E_load = E[6], r.E_friction = E[7];
+  r.E_pump = E[0], r.E_charge = E[1], r.E_relief = E[2], r.E_leak = E[3], r.E_motor_loss = E[4],
+  r.E_viscous = E[5], r.E_load = E[6], r.E_friction = E[7];
   const double w1 = r.omega.back(), gA1 = r.g_A.back(), gB1 = r.g_B.back();
   r.dE_kinetic = p.lin.J * (w1 * w1 - op.omega * op.omega) / 2;
   r.dE_oil = p.lin.V * (stored_energy_density(p, e, gA1) - stored_energy_density(p, e, op.g_A));
-  if (e.both_lines) r.dE_oil += p.V_B * (stored_energy_density(p, e, gB1) - stored_energy_density(p, e, op.g_B));
+  if (e.both_lines)
+    r.dE_oil += p.V_B * (stored_energy_density(p, e, gB1) - stored_energy_density(p, e, op.g_B));
   const double in = r.E_pump + r.E_charge;
   const double out = r.E_relief + r.E_leak + r.E_motor_loss + r.E_viscous + r.E_load + r.E_friction;
   double scale = 0;

@@ -55,36 +55,36 @@ inline effects defaults() {
 /// rest are the large-signal model's own (docs/dynamics.md §9.2 gives each default's source).
 struct parameters {
   hst_parameters lin;
-  double Omega_0 = 0;          ///< operating motor speed [rad/s]
-  double M_c = 0;              ///< the part of lin.M that is Coulomb friction (eq. 2.5: M_fl/N + M_fr) [N*m]
-  bool bent_axis = false;      ///< q_p = K_q·sin φ (B.6) instead of K_q·tan φ (B.2)
-  double phi_max = 0;          ///< swivel range [rad]
-  double U_max = 0;            ///< control current range above I_0 (eq. B.1) [A]
-  double V_B = 0;              ///< oil volume of line B [m3]
-  double beta_o = 0;           ///< oil bulk modulus (eq. 4.8) [Pa]
-  double beta_p = 0;           ///< pipe bulk modulus t·E/D (eq. 4.10) [Pa]
-  double air_fraction = 0;     ///< s of eq. 4.8 [-]
-  double kappa = 1.4;          ///< polytropic exponent of the air (eq. 4.9: 1 isothermal, 1.4 adiabatic) [-]
-  double p_atm = 1e5;          ///< ambient pressure, the zero of the gauge pressures [Pa]
-  double P_set = 0;            ///< relief setting, above the other line's pressure (as the linear model's) [Pa]
-  double relief_override = 0;  ///< pressure rise above P_set at which the valve passes its rated flow [Pa]
-  double relief_flow = 0;      ///< the relief valve's rated flow [m3/s]
-  double p_charge = 0;         ///< charge pressure, gauge [Pa]
-  double check_cracking = 0;   ///< cracking pressure of the make-up check valves [Pa]
+  double Omega_0 = 0;       ///< operating motor speed [rad/s]
+  double M_c = 0;           ///< the part of lin.M that is Coulomb friction (eq. 2.5: M_fl/N + M_fr) [N*m]
+  bool bent_axis = false;   ///< q_p = K_q·sin φ (B.6) instead of K_q·tan φ (B.2)
+  double phi_max = 0;       ///< swivel range [rad]
+  double U_max = 0;         ///< control current range above I_0 (eq. B.1) [A]
+  double V_B = 0;           ///< oil volume of line B [m3]
+  double beta_o = 0;        ///< oil bulk modulus (eq. 4.8) [Pa]
+  double beta_p = 0;        ///< pipe bulk modulus t·E/D (eq. 4.10) [Pa]
+  double air_fraction = 0;  ///< s of eq. 4.8 [-]
+  double kappa = 1.4;       ///< polytropic exponent of the air (eq. 4.9: 1 isothermal, 1.4 adiabatic) [-]
+  double p_atm = 1e5;       ///< ambient pressure, the zero of the gauge pressures [Pa]
+  double P_set = 0;         ///< relief setting, above the other line's pressure (as the linear model's) [Pa]
+  double relief_override = 0;    ///< pressure rise above P_set at which the valve passes its rated flow [Pa]
+  double relief_flow = 0;        ///< the relief valve's rated flow [m3/s]
+  double p_charge = 0;           ///< charge pressure, gauge [Pa]
+  double check_cracking = 0;     ///< cracking pressure of the make-up check valves [Pa]
   double check_conductance = 0;  ///< make-up flow per pressure beyond cracking [m3/(s*Pa)]
-  double omega_smooth = 0;     ///< speed below which Coulomb friction is smoothed (tanh) [rad/s]
+  double omega_smooth = 0;       ///< speed below which Coulomb friction is smoothed (tanh) [rad/s]
 };
 
 /// Where the runs start: the steady state of the model at Ω_0 (all derivatives zero).
 struct operating_state {
-  double omega = 0;   ///< [rad/s]
-  double g_A = 0;     ///< gauge pressure of line A [Pa]
-  double g_B = 0;     ///< gauge pressure of line B [Pa]
-  double phi_s = 0;   ///< servo angle [rad]
-  double phi = 0;     ///< swivel angle [rad]
-  double u = 0;       ///< control current above I_0 [A]
-  double M_a = 0;     ///< active load torque (lin.M less the Coulomb part when effect 6 is on) [N*m]
-  double K_l = 0;     ///< laminar leakage coefficient, D_m·Ω_0·(1/η_v − 1)/Δp_0 (effect 5) [m3/(s*Pa)]
+  double omega = 0;  ///< [rad/s]
+  double g_A = 0;    ///< gauge pressure of line A [Pa]
+  double g_B = 0;    ///< gauge pressure of line B [Pa]
+  double phi_s = 0;  ///< servo angle [rad]
+  double phi = 0;    ///< swivel angle [rad]
+  double u = 0;      ///< control current above I_0 [A]
+  double M_a = 0;    ///< active load torque (lin.M less the Coulomb part when effect 6 is on) [N*m]
+  double K_l = 0;    ///< laminar leakage coefficient, D_m·Ω_0·(1/η_v − 1)/Δp_0 (effect 5) [m3/(s*Pa)]
 };
 
 /// Throws std::invalid_argument (a message for the caller to place) when the operating point
@@ -129,7 +129,7 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
 
 /// The right-hand side at a state, for tests (linearisation): x = [ω, g_A, g_B, φ_s] with the
 /// inputs u (absolute, above I_0) and M_a (active load torque).
-std::vector<double> derivative(const parameters& p, const effects& e, bool compensated, const operating_state& op,
-                               const std::vector<double>& x, double u, double M_a);
+std::vector<double> derivative(const parameters& p, const effects& e, bool compensated,
+                               const operating_state& op, const std::vector<double>& x, double u, double M_a);
 
 }  // namespace hstcad::dynamics::large_signal

@@ -9,9 +9,12 @@ namespace hstcad::dynamics {
 
 std::string to_string(reference_kind k) {
   switch (k) {
-    case reference_kind::linear_steady_state: return "linear_steady_state";
-    case reference_kind::final_value: return "final_value";
-    case reference_kind::none: return "none";
+    case reference_kind::linear_steady_state:
+      return "linear_steady_state";
+    case reference_kind::final_value:
+      return "final_value";
+    case reference_kind::none:
+      return "none";
   }
   return "none";
 }

@@ -54,10 +54,10 @@ struct signal_metrics {
 
 /// The definitions' constants, in one place.
 struct metric_options {
-  double band = 0.02;             ///< settling band, share of |reference| [-]
-  double returns_below = 0.02;    ///< |reference| below this share of the excursion: returning [-]
+  double band = 0.02;                     ///< settling band, share of |reference| [-]
+  double returns_below = 0.02;            ///< |reference| below this share of the excursion: returning [-]
   double rise_from = 0.1, rise_to = 0.9;  ///< rise-time levels, shares of the reference [-]
-  double settled_tail = 0.2;      ///< with a final-value reference: share of the run held in the band [-]
+  double settled_tail = 0.2;  ///< with a final-value reference: share of the run held in the band [-]
 };
 
 /// Metrics of y sampled at t_k = k·T [s]. `steady_state`: the linear steady state of the signal;

@@ -12,8 +12,7 @@ namespace {
 // Callers validate user input; these only catch a parameter set that was never filled in or
 // that would divide by zero and silently put inf/NaN into A.
 void check_parameters(const hst_parameters& p) {
-  const double all[] = {p.J, p.B, p.M, p.D_m, p.eta_m, p.eta_v, p.beta_e,
-                        p.V, p.K_q, p.K_s, p.tau_p, p.K_p};
+  const double all[] = {p.J, p.B, p.M, p.D_m, p.eta_m, p.eta_v, p.beta_e, p.V, p.K_q, p.K_s, p.tau_p, p.K_p};
   for (double v : all) HSTCAD_CHECK(std::isfinite(v), "HST model parameter is not finite");
   HSTCAD_CHECK(p.J > 0, "HST model needs J > 0");
   HSTCAD_CHECK(p.V > 0, "HST model needs V > 0");

@@ -1,8 +1,8 @@
 #include "dynamics/parameters.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -16,7 +16,8 @@ constexpr double gamma_air = 1.4;  // eq. 4.9, adiabatic
 }  // namespace
 
 appendix_b_estimate estimate(const hst_parameters& p) {
-  const double w2 = p.beta_e / (p.J * p.V) * (p.D_m * p.D_m * p.eta_m / p.eta_v + p.K_q * p.K_p * p.B);  // eq. B.9
+  const double w2 =
+      p.beta_e / (p.J * p.V) * (p.D_m * p.D_m * p.eta_m / p.eta_v + p.K_q * p.K_p * p.B);  // eq. B.9
   appendix_b_estimate e;
   e.omega_0 = std::sqrt(w2);
   e.zeta = (p.B / p.J + p.beta_e / p.V * p.K_q * p.K_p) / (2 * e.omega_0);  // eq. B.10
@@ -28,9 +29,10 @@ double tune_K_p(const hst_parameters& p, double zeta) {
   // a = β/V, b = B/J, c = β/(J·V), η = η_m/η_v — a quadratic in x.
   const double a = p.beta_e / p.V, b = p.B / p.J, cc = p.beta_e / (p.J * p.V);
   const double D2eta = p.D_m * p.D_m * p.eta_m / p.eta_v;
-  const double qa = a * a, qb = 2 * a * b - 4 * zeta * zeta * cc * p.B, qc = b * b - 4 * zeta * zeta * cc * D2eta;
-  if (qc >= 0) return 0;  // the load's own friction already gives at least ζ
-  const double disc = qb * qb - 4 * qa * qc;  // > 0 since qa > 0 > qc
+  const double qa = a * a, qb = 2 * a * b - 4 * zeta * zeta * cc * p.B,
+               qc = b * b - 4 * zeta * zeta * cc * D2eta;
+  if (qc >= 0) return 0;                                // the load's own friction already gives at least ζ
+  const double disc = qb * qb - 4 * qa * qc;            // > 0 since qa > 0 > qc
   const double x = (-qb + std::sqrt(disc)) / (2 * qa);  // the one positive root
   return x / p.K_q;
 }
@@ -63,8 +65,8 @@ void load_and_motor(const case_file& c, const design::design& d, hst_parameters&
 
 /// The equivalent bulk modulus β_e (eq. 4.8–4.10) and the oil volume V of the delivery line,
 /// unless given.
-void bulk_modulus_and_volume(const case_file& c, const design::design& d, dynamics_setup& s, problem_list& problems,
-                             const location& at) {
+void bulk_modulus_and_volume(const case_file& c, const design::design& d, dynamics_setup& s,
+                             problem_list& problems, const location& at) {
   const auto& R = c.dynamics;
   auto& p = s.p;
   const key_needed need{problems, at};
@@ -80,7 +82,7 @@ void bulk_modulus_and_volume(const case_file& c, const design::design& d, dynami
       s.air_fraction = *R.air_fraction;
       s.beta_p = d.delivery.t() * d.delivery.E / d.delivery.ID;  // eq. 4.10
       const double P = R.air_pressure.value_or(c.p_s);
-      s.beta_a = R.air == air_process::adiabatic ? gamma_air * P : P;  // eq. 4.9
+      s.beta_a = R.air == air_process::adiabatic ? gamma_air * P : P;            // eq. 4.9
       p.beta_e = 1 / (1 / s.beta_o + 1 / s.beta_p + s.air_fraction / s.beta_a);  // eq. 4.8
     }
   }
@@ -99,25 +101,27 @@ void pump_coefficients(const case_file& c, const design::design& d, dynamics_set
   // Pump control coefficients, Appendix B.
   const bool derive_pump = !(R.K_q && R.K_s && R.tau_p);
   if (derive_pump && !d.pump.ctrl) {
-    problems.add(at, "dynamics", "",
-                 fmt::format("pump {} is fixed-displacement: the model of §4.1.3 needs a variable pump, or kq, ks "
-                             "and tau_p given",
-                             d.pump.id));
+    problems.add(
+        at, "dynamics", "",
+        fmt::format("pump {} is fixed-displacement: the model of §4.1.3 needs a variable pump, or kq, ks "
+                    "and tau_p given",
+                    d.pump.id));
   } else if (derive_pump && d.pump.construction == pump_construction::none && !(R.K_q && R.K_s)) {
-    problems.add(at, "dynamics", "",
-                 fmt::format("pump {} is not an axial piston pump: eq. B.2–B.7 need a swash plate or bent axis; "
-                             "give kq and ks",
-                             d.pump.id));
+    problems.add(
+        at, "dynamics", "",
+        fmt::format("pump {} is not an axial piston pump: eq. B.2–B.7 need a swash plate or bent axis; "
+                    "give kq and ks",
+                    d.pump.id));
   } else if (d.pump.ctrl) {
     const auto& k = *d.pump.ctrl;
     s.phi_max = k.phi_max;
-    s.U_max = k.I_max - k.I_0;                               // eq. B.1
-    s.Q_pmax = d.pump.D_p * c.pump.n * d.pump.eta_v;         // the pump's net flow at full swivel
+    s.U_max = k.I_max - k.I_0;                        // eq. B.1
+    s.Q_pmax = d.pump.D_p * c.pump.n * d.pump.eta_v;  // the pump's net flow at full swivel
     const bool bent = d.pump.construction == pump_construction::bent_axis;
     const double g = bent ? std::sin(k.phi_max) : std::tan(k.phi_max);
-    p.K_q = R.K_q.value_or(s.Q_pmax / g);                    // eq. B.2 / B.6
-    p.K_s = R.K_s.value_or(g / s.U_max);                     // eq. B.5 / B.7
-    p.tau_p = R.tau_p.value_or(k.T_swivel / 4);              // eq. B.8
+    p.K_q = R.K_q.value_or(s.Q_pmax / g);        // eq. B.2 / B.6
+    p.K_s = R.K_s.value_or(g / s.U_max);         // eq. B.5 / B.7
+    p.tau_p = R.tau_p.value_or(k.T_swivel / 4);  // eq. B.8
   }
   if (R.K_q) p.K_q = *R.K_q;
   if (R.K_s) p.K_s = *R.K_s;
@@ -135,19 +139,21 @@ void operating_point_and_currents(const case_file& c, const design::design& d, c
 
   // Operating point (§5.2) and currents.
   const reductor red = c.rot->red.value_or(reductor{});
-  s.op.Omega_0 = red.N * *R.operating_speed;                                  // eq. 2.7
-  s.op.P_0 = (p.M + p.B * s.op.Omega_0) / (p.D_m * p.eta_m);                  // eq. 2.8, 2.13
-  const double K = p.K_s * p.K_q;                                             // eq. B.4
-  s.op.U_0 = p.D_m * s.op.Omega_0 / p.eta_v / K;                              // eq. 4.20/4.21 at rest
+  s.op.Omega_0 = red.N * *R.operating_speed;                                          // eq. 2.7
+  s.op.P_0 = (p.M + p.B * s.op.Omega_0) / (p.D_m * p.eta_m);                          // eq. 2.8, 2.13
+  const double K = p.K_s * p.K_q;                                                     // eq. B.4
+  s.op.U_0 = p.D_m * s.op.Omega_0 / p.eta_v / K;                                      // eq. 4.20/4.21 at rest
   s.op.U_0c = (p.D_m * s.op.Omega_0 / (p.eta_v * p.K_q) + p.K_p * s.op.P_0) / p.K_s;  // eq. 4.24 at rest
-  s.op.Q_0 = p.D_m * s.op.Omega_0 / p.eta_v;                                  // eq. 4.20 at rest
+  s.op.Q_0 = p.D_m * s.op.Omega_0 / p.eta_v;                                          // eq. 4.20 at rest
   s.Q_pump_max = d.pump.D_p * c.pump.n * d.pump.eta_v;
   // The operating point must be one the pump can hold (the linear model is about it).
   if (s.op.Q_0 > s.Q_pump_max)
-    throw_input(R.where, "dynamics.operating_speed", short_number(*R.operating_speed) + " rad/s",
-                fmt::format("the operating point needs a pump flow D_m·Ω_0/η_v = {} L/min, above the flow of pump {} "
-                            "at full swivel, D_p·n·η_v = {} L/min",
-                            short_number(s.op.Q_0 / units::display::lpm), d.pump.id, short_number(s.Q_pump_max / units::display::lpm)));
+    throw_input(
+        R.where, "dynamics.operating_speed", short_number(*R.operating_speed) + " rad/s",
+        fmt::format("the operating point needs a pump flow D_m·Ω_0/η_v = {} L/min, above the flow of pump {} "
+                    "at full swivel, D_p·n·η_v = {} L/min",
+                    short_number(s.op.Q_0 / units::display::lpm), d.pump.id,
+                    short_number(s.Q_pump_max / units::display::lpm)));
   const double Omega_r = sh.Omega_m;
   const double P_r = (p.M + p.B * Omega_r) / (p.D_m * p.eta_m);
   s.U_rated = p.D_m * Omega_r / p.eta_v / K;
@@ -207,11 +213,13 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   problem_list problems;
   const location at = R.present ? R.where : location{c.path, 0, 0};
   if (!R.present) {
-    problems.add(at, "dynamics", "", "missing table [dynamics]: the simulation needs the operating point, "
-                                     "the oil's bulk modulus and air content, and K_p or target_damping");
+    problems.add(at, "dynamics", "",
+                 "missing table [dynamics]: the simulation needs the operating point, "
+                 "the oil's bulk modulus and air content, and K_p or target_damping");
     problems.throw_if_any();
   }
-  if (!d.mot || !d.shifted) throw_input(at, "dynamics", "", "the dynamic model is of an HST with a motor (ch. IV)");
+  if (!d.mot || !d.shifted)
+    throw_input(at, "dynamics", "", "the dynamic model is of an HST with a motor (ch. IV)");
   const key_needed need{problems, at};
 
   dynamics_setup s;
@@ -222,14 +230,16 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
 
   need(R.operating_speed, "operating_speed", "the load speed Ω_l at the operating point (§5.2)");
   if (!R.K_p && !R.target_damping)
-    problems.add(at, "dynamics.kp", "", "missing key; give kp (rad/Pa) or target_damping to tune it (eq. B.9/B.10)");
+    problems.add(at, "dynamics.kp", "",
+                 "missing key; give kp (rad/Pa) or target_damping to tune it (eq. B.9/B.10)");
   problems.throw_if_any();
 
   // Physical checks of the values given or derived (the ranges of single keys were checked when
   // the case was read; these are what derivations can still produce).
   const auto positive = [&](double v, const char* key, const char* what) {
     if (!(v > 0) || !std::isfinite(v))
-      problems.add(at, std::string("dynamics.") + key, short_number(v), std::string(what) + " must be positive");
+      problems.add(at, std::string("dynamics.") + key, short_number(v),
+                   std::string(what) + " must be positive");
   };
   positive(p.J, "inertia", "the shifted inertia J");
   positive(p.V, "volume", "the oil volume V");

@@ -45,14 +45,14 @@ struct operating_point {
 struct dynamics_setup {
   hst_parameters p;
   operating_point op;
-  double U_rated = 0;          ///< current at the design speed, uncompensated (Table 5.1 "U") [A]
-  double U_m = 0;              ///< basis of % current steps (Table 5.1 "U_m") [A]
+  double U_rated = 0;  ///< current at the design speed, uncompensated (Table 5.1 "U") [A]
+  double U_m = 0;      ///< basis of % current steps (Table 5.1 "U_m") [A]
   bool U_m_given = false;
-  double relief_setting = 0;   ///< [Pa], absolute as P_0
+  double relief_setting = 0;  ///< [Pa], absolute as P_0
   bool relief_given = false;
-  double T = 1e-3;             ///< step size [s]
+  double T = 1e-3;  ///< step size [s]
   bool K_p_tuned = false;
-  double target_damping = 0;   ///< ζ the K_p was tuned for [-]
+  double target_damping = 0;  ///< ζ the K_p was tuned for [-]
   // Intermediates of the derivation, for the report (0 when the result was given).
   double beta_o = 0, beta_p = 0, beta_a = 0, air_fraction = 0;
   double Q_pmax = 0, phi_max = 0, U_max = 0;

@@ -1,12 +1,12 @@
 #include "dynamics/runs.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
-
-#include <Eigen/Eigenvalues>
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -46,12 +46,12 @@ void check_step(problem_list& problems, const scenario_request& r, const std::op
   const double x = std::abs(a->value);
   if (!(x <= max_step_share * basis))
     problems.add(r.where, field, fmt::format("{} {}", short_number(a->value), unit),
-                 fmt::format("a step may be at most {} times {} = {} {} in size", short_number(max_step_share),
-                             basis_name, short_number(basis), unit));
+                 fmt::format("a step may be at most {} times {} = {} {} in size",
+                             short_number(max_step_share), basis_name, short_number(basis), unit));
   else if (x < min_step_share * basis)
     problems.add(r.where, field, fmt::format("{} {}", short_number(a->value), unit),
-                 fmt::format("a step must be at least {} of {} = {} {} in size, or zero", short_number(min_step_share),
-                             basis_name, short_number(basis), unit));
+                 fmt::format("a step must be at least {} of {} = {} {} in size, or zero",
+                             short_number(min_step_share), basis_name, short_number(basis), unit));
 }
 
 std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s, std::optional<double> duration) {
@@ -75,8 +75,9 @@ std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s, std
     check_step(problems, r, r.current, fmt::format("dynamics.scenario[{}].current", i), s.U_m, "A", "U_m");
     check_step(problems, r, r.torque, fmt::format("dynamics.scenario[{}].torque", i), torque_basis, "N*m",
                "the larger of M and D_m·η_m·p_s");
-    out.push_back({r.name, amount(r.current, s.U_m), amount(r.torque, s.p.M), r.duration ? r.duration : duration,
-                   r.uncompensated, r.compensated, r.where, fmt::format("dynamics.scenario[{}].duration", i)});
+    out.push_back({r.name, amount(r.current, s.U_m), amount(r.torque, s.p.M),
+                   r.duration ? r.duration : duration, r.uncompensated, r.compensated, r.where,
+                   fmt::format("dynamics.scenario[{}].duration", i)});
   }
   problems.throw_if_any();
   return out;
@@ -122,7 +123,8 @@ std::vector<limit_crossing> check_limits(const run_result& run, const dynamics_s
   }
   for (const auto& x : tr)
     if (x.first) out.push_back({x.kind, *x.first, x.extreme, x.bound});
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first_time < b.first_time; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.first_time < b.first_time; });
   return out;
 }
 
@@ -141,8 +143,8 @@ bool all_finite(const trajectory& tr) {
 }
 
 /// One scenario on one model for `steps` steps, measured.
-run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_setup& s, const relief_valve& rv,
-                   std::size_t steps) {
+run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_setup& s,
+                   const relief_valve& rv, std::size_t steps) {
   run_result run;
   run.name = sc.name;
   run.model = m.name;
@@ -173,16 +175,23 @@ std::size_t steps_of(double duration, double T) {
 
 std::string to_string(limit_kind k) {
   switch (k) {
-    case limit_kind::pump_flow_max: return "pump_flow_max";
-    case limit_kind::pump_flow_reversed: return "pump_flow_reversed";
-    case limit_kind::control_current_range: return "control_current_range";
-    case limit_kind::inlet_pressure_below_zero: return "inlet_pressure_below_zero";
-    case limit_kind::motor_speed_reversed: return "motor_speed_reversed";
+    case limit_kind::pump_flow_max:
+      return "pump_flow_max";
+    case limit_kind::pump_flow_reversed:
+      return "pump_flow_reversed";
+    case limit_kind::control_current_range:
+      return "control_current_range";
+    case limit_kind::inlet_pressure_below_zero:
+      return "inlet_pressure_below_zero";
+    case limit_kind::motor_speed_reversed:
+      return "motor_speed_reversed";
   }
   return "unknown";
 }
 
-bool run_result::settled() const { return speed.settled && pressure.settled && flow.settled; }
+bool run_result::settled() const {
+  return speed.settled && pressure.settled && flow.settled;
+}
 
 double round_up_125(double x) {
   const double e = std::floor(std::log10(x));
@@ -192,7 +201,9 @@ double round_up_125(double x) {
   return 10 * base;
 }
 
-double duration_cap(double T) { return std::min(3600.0, 1e6 * T); }
+double duration_cap(double T) {
+  return std::min(3600.0, 1e6 * T);
+}
 
 double settle_duration(const std::vector<const model_analysis*>& models, double T, double cap) {
   double sigma = std::numeric_limits<double>::infinity();
@@ -213,9 +224,8 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
   const mat3 As = s.asDiagonal() * lm.A * s.cwiseInverse().asDiagonal();
   Eigen::EigenSolver<mat3> es(As, false);
   for (int i = 0; i < 3; ++i) a.eigenvalues[i] = es.eigenvalues()[i];
-  std::sort(a.eigenvalues.begin(), a.eigenvalues.end(), [](auto x, auto y) {
-    return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
-  });
+  std::sort(a.eigenvalues.begin(), a.eigenvalues.end(),
+            [](auto x, auto y) { return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag(); });
   // The dominant pair: the complex pair with the largest real part (slowest decay).
   for (const auto& e : a.eigenvalues)
     if (e.imag() > 1e-9 * std::abs(e)) {
@@ -248,12 +258,12 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     return lm.A.allFinite() && lm.B.allFinite() && lm.C.allFinite();
   };
   const auto& P = s.p;
-  const std::string inputs =
-      fmt::format("J = {} kg*m2, B = {} N*m*s/rad, D_m = {} m3/rad, eta_m = {}, eta_v = {}, beta_e = {} Pa, V = {} m3, "
-                  "K_q = {} m3/(rad*s), K_s = {} rad/A, tau_p = {} s, K_p = {} rad/Pa, T = {} s",
-                  short_number(P.J), short_number(P.B), short_number(P.D_m), short_number(P.eta_m), short_number(P.eta_v),
-                  short_number(P.beta_e), short_number(P.V), short_number(P.K_q), short_number(P.K_s),
-                  short_number(P.tau_p), short_number(P.K_p), short_number(s.T));
+  const std::string inputs = fmt::format(
+      "J = {} kg*m2, B = {} N*m*s/rad, D_m = {} m3/rad, eta_m = {}, eta_v = {}, beta_e = {} Pa, V = {} m3, "
+      "K_q = {} m3/(rad*s), K_s = {} rad/A, tau_p = {} s, K_p = {} rad/Pa, T = {} s",
+      short_number(P.J), short_number(P.B), short_number(P.D_m), short_number(P.eta_m), short_number(P.eta_v),
+      short_number(P.beta_e), short_number(P.V), short_number(P.K_q), short_number(P.K_s),
+      short_number(P.tau_p), short_number(P.K_p), short_number(s.T));
   const location model_at = c.dynamics.present ? c.dynamics.where : location{c.path, 0, 0};
   for (const double v : {P.J, P.B, P.M, P.D_m, P.eta_m, P.eta_v, P.beta_e, P.V, P.K_q, P.K_s, P.tau_p, P.K_p})
     if (!std::isfinite(v))
@@ -261,14 +271,16 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   try {
     const linear_model lu = uncompensated(P), lc = compensated(P);
     if (!finite_model(lu) || !finite_model(lc))
-      throw_input(model_at, "dynamics", "", "the matrices of the dynamic model are not finite with " + inputs);
+      throw_input(model_at, "dynamics", "",
+                  "the matrices of the dynamic model are not finite with " + inputs);
     r.uncompensated = analyse("uncompensated", lu, P, s.T);
     r.compensated = analyse("compensated", lc, P, s.T);
   } catch (const internal_error& e) {
-    throw_input(model_at, "dynamics", "",
-                fmt::format("the dynamic model cannot be built or discretised with {} ({}): the inputs are out of "
-                            "physical proportion to each other",
-                            inputs, e.reason().empty() ? std::string(e.what()) : e.reason()));
+    throw_input(
+        model_at, "dynamics", "",
+        fmt::format("the dynamic model cannot be built or discretised with {} ({}): the inputs are out of "
+                    "physical proportion to each other",
+                    inputs, e.reason().empty() ? std::string(e.what()) : e.reason()));
   }
 
   // The step size must resolve the fastest mode: T below the smallest time constant 1/|λ|max.
@@ -285,7 +297,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
 
   const relief_valve rv{s.relief_setting, s.op.P_0, s.p.D_m / s.p.eta_v};
   if (s.relief_setting <= s.op.P_0)
-    throw_input(c.dynamics.where, "dynamics.relief_setting", fmt::format("{} bar", short_number(s.relief_setting / units::display::bar)),
+    throw_input(c.dynamics.where, "dynamics.relief_setting",
+                fmt::format("{} bar", short_number(s.relief_setting / units::display::bar)),
                 fmt::format("the relief setting must lie above the operating pressure P_0 = {} bar",
                             short_number(s.op.P_0 / units::display::bar)));
   r.duration_cap = duration_cap(s.T);
@@ -313,8 +326,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   if (total > static_cast<double>(max_total_steps))
     throw_input(step ? step_where : c.dynamics.where, step ? "--step" : "dynamics.scenario",
                 step ? fmt::format("{} s", short_number(s.T)) : fmt::format("{} scenarios", runs.size()),
-                fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed", short_number(total),
-                            short_number(s.T), max_total_steps));
+                fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed",
+                            short_number(total), short_number(s.T), max_total_steps));
 
   // A scenario without a duration runs until every state of its runs on both models has settled:
   // from the pole estimate, doubled while any run is unsettled, up to the cap and within the
@@ -361,7 +374,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   // The worst speed overshoot of the current steps, settled runs within the model's limits only
   // (beyond a limit the response is not physical, and neither is its overshoot).
   for (const auto& run : r.runs) {
-    if (run.dm != 0 || run.du == 0 || !run.speed.settled || !run.speed.overshoot_pct || !run.limits.empty()) continue;
+    if (run.dm != 0 || run.du == 0 || !run.speed.settled || !run.speed.overshoot_pct || !run.limits.empty())
+      continue;
     auto& w = run.model == "compensated" ? r.worst_overshoot_compensated : r.worst_overshoot_uncompensated;
     w = std::max(w.value_or(0.0), *run.speed.overshoot_pct);
     r.worst_overshoot = std::max(r.worst_overshoot.value_or(0.0), *run.speed.overshoot_pct);
@@ -370,7 +384,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   for (const auto* m : {&r.uncompensated, &r.compensated})
     for (const auto& e : m->eigenvalues) omega_d = std::max(omega_d, std::abs(e.imag()));
   if (omega_d > 0) r.samples_per_period = 2 * std::numbers::pi / (omega_d * s.T);
-  r.frequency = analyse_frequency(s.p, s.T, s.U_m, s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
+  r.frequency = analyse_frequency(s.p, s.T, s.U_m,
+                                  s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
   return r;
 }
 

@@ -21,10 +21,10 @@ struct model_analysis {
   linear_model lm;
   discrete_model dm;
   std::array<std::complex<double>, 3> eigenvalues{};  ///< sorted by real part, slowest first [1/s]
-  bool oscillatory = false;            ///< has a complex pair
-  std::optional<double> omega_n;       ///< natural frequency of the dominant pair [rad/s]
-  std::optional<double> zeta;          ///< its damping ratio [-]
-  appendix_b_estimate estimate;        ///< eq. B.9/B.10 (τ_p neglected)
+  bool oscillatory = false;                           ///< has a complex pair
+  std::optional<double> omega_n;                      ///< natural frequency of the dominant pair [rad/s]
+  std::optional<double> zeta;                         ///< its damping ratio [-]
+  appendix_b_estimate estimate;                       ///< eq. B.9/B.10 (τ_p neglected)
 };
 
 /// The hardware limits a linear run is checked against, in absolute values (operating point +
@@ -46,11 +46,11 @@ struct limit_crossing {
 };
 
 struct run_result {
-  std::string name;   ///< scenario name
-  std::string model;  ///< "uncompensated" or "compensated"
-  double du = 0;      ///< current step [A]
-  double dm = 0;      ///< torque step [N*m]
-  double duration = 0;  ///< [s]
+  std::string name;             ///< scenario name
+  std::string model;            ///< "uncompensated" or "compensated"
+  double du = 0;                ///< current step [A]
+  double dm = 0;                ///< torque step [N*m]
+  double duration = 0;          ///< [s]
   bool duration_given = false;  ///< the scenario (or the caller) fixed it; else chosen to settle
   trajectory tr;
   vec3 x_ss = vec3::Zero();  ///< linear steady state −A⁻¹(B·u + C·m)

@@ -24,8 +24,7 @@ void simulate(const discrete_model& dm, double u, double m, std::size_t steps,
                "simulate needs a finite discrete model");
   HSTCAD_CHECK(std::isfinite(u) && std::isfinite(m), "simulate needs finite u and m");
   if (rv) {
-    HSTCAD_CHECK(std::isfinite(rv->P_set) && std::isfinite(rv->P_0) &&
-                     std::isfinite(rv->D_m_over_eta_v),
+    HSTCAD_CHECK(std::isfinite(rv->P_set) && std::isfinite(rv->P_0) && std::isfinite(rv->D_m_over_eta_v),
                  "simulate needs a finite relief valve");
     // x_0 = 0 is the operating point; a valve already open there has no steady state to
     // start from.

@@ -14,18 +14,18 @@ namespace hstcad::dynamics {
 
 /// The relief valve as the simulation sees it.
 struct relief_valve {
-  double P_set = 0;  ///< setting, absolute as P_0 [Pa]
-  double P_0 = 0;    ///< operating-point pressure the deviations are taken from [Pa]
+  double P_set = 0;           ///< setting, absolute as P_0 [Pa]
+  double P_0 = 0;             ///< operating-point pressure the deviations are taken from [Pa]
   double D_m_over_eta_v = 0;  ///< useful-flow factor of eq. 4.39 [m3/rad]
 };
 
 /// Deviations after a step at t = 0 from x = 0, sampled at t_k = k·T, k = 0..steps.
 struct trajectory {
-  double T = 0;                  ///< [s]
-  std::vector<double> w, p, q;   ///< ω_m [rad/s], p_i [Pa], q_p [m3/s]; steps + 1 samples each
+  double T = 0;                     ///< [s]
+  std::vector<double> w, p, q;      ///< ω_m [rad/s], p_i [Pa], q_p [m3/s]; steps + 1 samples each
   std::vector<unsigned char> open;  ///< 1 where the relief valve held the pressure
-  double relief_energy = 0;      ///< E of eq. 4.40 [J]
-  double relief_open_time = 0;   ///< number of open samples × T [s]
+  double relief_energy = 0;         ///< E of eq. 4.40 [J]
+  double relief_open_time = 0;      ///< number of open samples × T [s]
 };
 
 /// Runs `steps` steps of eq. 4.36 with constant u [A] and m [N*m].

@@ -10,15 +10,18 @@ namespace hstcad::losses {
 
 std::string to_string(regime r) {
   switch (r) {
-    case regime::laminar: return "laminar";
-    case regime::turbulent: return "turbulent";
-    case regime::none: return "-";
+    case regime::laminar:
+      return "laminar";
+    case regime::turbulent:
+      return "turbulent";
+    case regime::none:
+      return "-";
   }
   return "?";
 }
 
-loss_item pipe_loss(std::string id, std::string label, const line_layout& layout, double d, double Q, double nu,
-                    double rho, double K_c, double K_e, const design_rules& rules) {
+loss_item pipe_loss(std::string id, std::string label, const line_layout& layout, double d, double Q,
+                    double nu, double rho, double K_c, double K_e, const design_rules& rules) {
   loss_item it;
   it.id = std::move(id);
   it.label = std::move(label);
@@ -75,16 +78,16 @@ loss_table tabulate(const case_file& c, const design::design& d, double nu) {
   const auto layout = [&](line_id id) { return c.lines[static_cast<int>(id)]; };
   // Appendix A: contraction FKC1 = FKC4 = 0.5 (out of tank, out of cylinder), expansion
   // FKE3 = FKE5 = 1.0 (into cylinder, into tank); L1 and L5 have the suction/return bore.
-  auto suction = pipe_loss("suction", "L1 suction line", layout(line_id::suction), d.suction.ID, d.Q_p, nu, rho,
-                           R.K_contraction, 0, R);
-  auto delivery = pipe_loss("delivery", "L2 delivery line", layout(line_id::delivery), d.delivery.ID, d.Q_p, nu,
-                            rho, 0, 0, R);
+  auto suction = pipe_loss("suction", "L1 suction line", layout(line_id::suction), d.suction.ID, d.Q_p, nu,
+                           rho, R.K_contraction, 0, R);
+  auto delivery = pipe_loss("delivery", "L2 delivery line", layout(line_id::delivery), d.delivery.ID, d.Q_p,
+                            nu, rho, 0, 0, R);
   t.items.push_back(suction);
   t.items.push_back(delivery);
   if (d.dv) {
     t.items.push_back(valve_path("valve_p_a", "directional valve P→A", d.Q_p, d.dv->pa, false));
-    t.items.push_back(pipe_loss("line_a", "L3 line A", layout(line_id::line_a), d.delivery.ID, d.Q_p, nu, rho, 0,
-                                R.K_expansion, R));
+    t.items.push_back(pipe_loss("line_a", "L3 line A", layout(line_id::line_a), d.delivery.ID, d.Q_p, nu, rho,
+                                0, R.K_expansion, R));
     auto lb = pipe_loss("line_b", "L4 line B", layout(line_id::line_b), d.delivery.ID, d.Q_ret, nu, rho,
                         R.K_contraction, 0, R);
     lb.return_side = true;
@@ -125,8 +128,8 @@ loss_table tabulate(const case_file& c, const design::design& d, double nu) {
   const double back = d.cyl ? d.A_ann / d.A_p : 1.0;
   t.pump_pressure = d.p_load + t.delivery_side + back * t.return_side;
   t.relief_setting = R.relief_factor * t.pump_pressure;
-  t.hydraulic_power = t.pump_pressure * d.Q_p;                                  // eq. 2.27
-  t.shaft_power = t.hydraulic_power / (d.pump.eta_v * d.pump.eta_m);          // eq. 2.17, η_t by eq. 2.18
+  t.hydraulic_power = t.pump_pressure * d.Q_p;                        // eq. 2.27
+  t.shaft_power = t.hydraulic_power / (d.pump.eta_v * d.pump.eta_m);  // eq. 2.17, η_t by eq. 2.18
   return t;
 }
 

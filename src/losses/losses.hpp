@@ -21,20 +21,20 @@ std::string to_string(regime r);
 
 /// One row of the loss table.
 struct loss_item {
-  std::string id;     ///< suction, delivery, valve_p_a, line_a, line_b, valve_b_t, return, filter
-  std::string label;  ///< e.g. "L1 suction line"
-  bool pipe = false;  ///< a pipe line (the pipe fields below are set)
+  std::string id;            ///< suction, delivery, valve_p_a, line_a, line_b, valve_b_t, return, filter
+  std::string label;         ///< e.g. "L1 suction line"
+  bool pipe = false;         ///< a pipe line (the pipe fields below are set)
   bool return_side = false;  ///< carries the return flow (corrected by eq. 3.2 or η_v)
-  double Q = 0;       ///< flow through the item [m3/s]
+  double Q = 0;              ///< flow through the item [m3/s]
   // Pipe lines only:
-  double L = 0;       ///< length [m]
+  double L = 0;  ///< length [m]
   int n_T = 0, n_L = 0;
-  double d = 0;       ///< inner diameter [m]
-  double v = 0;       ///< mean velocity [m/s]
-  double Re = 0;      ///< Reynolds number (eq. 2.26) [-]
+  double d = 0;   ///< inner diameter [m]
+  double v = 0;   ///< mean velocity [m/s]
+  double Re = 0;  ///< Reynolds number (eq. 2.26) [-]
   regime flow_regime = regime::none;
-  double f = 0;       ///< friction factor (eq. 2.24/2.25) [-]
-  double K_pipe = 0;  ///< f·L/d [-]
+  double f = 0;              ///< friction factor (eq. 2.24/2.25) [-]
+  double K_pipe = 0;         ///< f·L/d [-]
   double K_joints = 0;       ///< K_T·n_T + K_L·n_L [-]
   double K_contraction = 0;  ///< [-]
   double K_expansion = 0;    ///< [-]
@@ -59,8 +59,8 @@ struct loss_table {
 };
 
 /// The loss of one pipe line (thesis subroutine LOSS, eq. 2.23–2.26).
-loss_item pipe_loss(std::string id, std::string label, const line_layout& layout, double d, double Q, double nu,
-                    double rho, double K_c, double K_e, const design_rules& rules);
+loss_item pipe_loss(std::string id, std::string label, const line_layout& layout, double d, double Q,
+                    double nu, double rho, double K_c, double K_e, const design_rules& rules);
 
 /// §3.2 steps 9–13 at viscosity `nu` [m2/s] (the case's oil viscosity, or one of a sweep).
 loss_table tabulate(const case_file& c, const design::design& d, double nu);

@@ -3,13 +3,13 @@
 #include <cairo-svg.h>
 
 #include <algorithm>
-#include <cctype>
-#include <map>
-#include <string_view>
 #include <array>
+#include <cctype>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "render/detail.hpp"
@@ -24,8 +24,8 @@ namespace {
 constexpr std::array<unsigned, 8> palette{0x0072B2, 0xD55E00, 0x009E73, 0xCC79A7,
                                           0xE69F00, 0x56B4E9, 0x000000, 0xF0E442};
 
-constexpr double tick_len_mm = 1.0;     // inward tick marks
-constexpr double marker_d_mm = 1.1;     // marker circle diameter
+constexpr double tick_len_mm = 1.0;  // inward tick marks
+constexpr double marker_d_mm = 1.1;  // marker circle diameter
 
 void set_dash(cairo_t* cr, report::line_style st) {
   auto pt = [](double v) { return v * mm_per_pt; };
@@ -76,11 +76,14 @@ bool clip_segment(const report::box& b, double& x0, double& y0, double& x1, doub
   return true;
 }
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v) {
+  return std::isfinite(v);
+}
 
 // The series as a path, clipped (with a margin) to `clip_box`, broken at non-finite points, each
 // finite run simplified to within 0.01 mm (report::simplify_polyline).
-void series_path(cairo_t* cr, const report::series& sr, const report::mapping& m, const report::box& clip_box) {
+void series_path(cairo_t* cr, const report::series& sr, const report::mapping& m,
+                 const report::box& clip_box) {
   const std::size_t n = std::min(sr.x.size(), sr.y.size());
   std::vector<report::point> run;
   const auto flush = [&] {
@@ -112,7 +115,9 @@ void series_path(cairo_t* cr, const report::series& sr, const report::mapping& m
   flush();
 }
 
-void grey(cairo_t* cr, double g) { cairo_set_source_rgb(cr, g, g, g); }
+void grey(cairo_t* cr, double g) {
+  cairo_set_source_rgb(cr, g, g, g);
+}
 
 }  // namespace
 
@@ -303,8 +308,8 @@ std::string svg(const report::figure& f, double w_mm, double h_mm, const report:
   const report::box frame{0, 0, w_mm, h_mm};
   const report::plot_geometry g = report::lay_out_plot(f.p, frame, report::plot_metrics(f.p, s, m, frame));
   std::string out;
-  detail::surface_ptr surf(cairo_svg_surface_create_for_stream(detail::append_to_string, &out,
-                                                               w_mm * detail::pt_per_mm, h_mm * detail::pt_per_mm));
+  detail::surface_ptr surf(cairo_svg_surface_create_for_stream(
+      detail::append_to_string, &out, w_mm * detail::pt_per_mm, h_mm * detail::pt_per_mm));
   cairo_svg_surface_restrict_to_version(surf.get(), CAIRO_SVG_VERSION_1_1);
   cairo_svg_surface_set_document_unit(surf.get(), CAIRO_SVG_UNIT_PT);
   detail::context_ptr cr(cairo_create(surf.get()));

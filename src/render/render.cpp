@@ -1,8 +1,10 @@
 // Pages to PDF and PNG.
-#include <png.h>
-#include <zlib.h>
+#include "render/render.hpp"
+
 #include <cairo-pdf.h>
 #include <fmt/format.h>
+#include <png.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -14,7 +16,6 @@
 #include <vector>
 
 #include "render/detail.hpp"
-#include "render/render.hpp"
 
 namespace hstcad::render {
 
@@ -64,8 +65,7 @@ void draw_page(cairo_t* cr, text_engine& te, const report::page& pg, const repor
 /// `date` does not start with one. Never the clock: Cairo would otherwise stamp the current time.
 std::string pdf_date(const std::string& date) {
   bool ok = date.size() >= 10 && date[4] == '-' && date[7] == '-';
-  for (std::size_t i : {0, 1, 2, 3, 5, 6, 8, 9})
-    ok = ok && std::isdigit(static_cast<unsigned char>(date[i]));
+  for (std::size_t i : {0, 1, 2, 3, 5, 6, 8, 9}) ok = ok && std::isdigit(static_cast<unsigned char>(date[i]));
   return (ok ? date.substr(0, 10) : std::string("1970-01-01")) + "T00:00:00Z";
 }
 
@@ -75,8 +75,8 @@ std::string pdf(const report::laid_out& l, const report::metadata& meta, const r
                 const std::string& creator) {
   const auto& g = l.geometry;
   std::string out;
-  surface_ptr owned_surf(
-      cairo_pdf_surface_create_for_stream(append_to_string, &out, g.width_mm * pt_per_mm, g.height_mm * pt_per_mm));
+  surface_ptr owned_surf(cairo_pdf_surface_create_for_stream(append_to_string, &out, g.width_mm * pt_per_mm,
+                                                             g.height_mm * pt_per_mm));
   context_ptr owned_cr(cairo_create(owned_surf.get()));
   cairo_surface_t* surf = owned_surf.get();
   cairo_t* cr = owned_cr.get();
@@ -111,9 +111,9 @@ std::string pdf(const report::laid_out& l, const report::metadata& meta, const r
       const int parent = depth == 0 ? CAIRO_PDF_OUTLINE_ROOT : parents[static_cast<std::size_t>(depth - 1)];
       const std::string dest = fmt::format("page={} pos=[0 {:.2f}]", std::clamp(e.page, 1, n_pages),
                                            std::max(0.0, e.y_mm) * pt_per_mm);
-      const int id = cairo_pdf_surface_add_outline(surf, parent, e.title.c_str(), dest.c_str(),
-                                                   level == 1 ? CAIRO_PDF_OUTLINE_FLAG_OPEN
-                                                              : static_cast<cairo_pdf_outline_flags_t>(0));
+      const int id = cairo_pdf_surface_add_outline(
+          surf, parent, e.title.c_str(), dest.c_str(),
+          level == 1 ? CAIRO_PDF_OUTLINE_FLAG_OPEN : static_cast<cairo_pdf_outline_flags_t>(0));
       parents.resize(static_cast<std::size_t>(depth));
       parents.push_back(id);
     }
@@ -129,7 +129,9 @@ void png_append(png_structp p, png_bytep data, png_size_t n) {
   static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
 }
 void png_flush(png_structp) {}
-[[noreturn]] void png_fail(png_structp, png_const_charp msg) { throw std::runtime_error(std::string("png: ") + msg); }
+[[noreturn]] void png_fail(png_structp, png_const_charp msg) {
+  throw std::runtime_error(std::string("png: ") + msg);
+}
 void png_warn(png_structp, png_const_charp) {}
 
 /// libpng's write struct and its info struct, destroyed together (png_destroy_write_struct).
@@ -182,8 +184,8 @@ std::string encode_png(cairo_surface_t* surf) {
     }
   }
   png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
-               grey ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+               grey ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, 1);
   png_set_compression_strategy(png, Z_RLE);  // runs of white: RLE is as small as deflate and faster
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
@@ -219,7 +221,8 @@ std::string png(const report::laid_out& l, std::size_t page_index, double dpi, c
   // One raster per thread, reused from page to page: a fresh 9 MB surface per page costs more in
   // page faults than drawing the page does.
   thread_local surface_ptr cache;
-  if (!cache || cairo_image_surface_get_width(cache.get()) != w || cairo_image_surface_get_height(cache.get()) != h) {
+  if (!cache || cairo_image_surface_get_width(cache.get()) != w ||
+      cairo_image_surface_get_height(cache.get()) != h) {
     cache.reset();
     cache.reset(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
   }

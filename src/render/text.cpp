@@ -1,10 +1,10 @@
 // The Pango text engine and the measurer built on it.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "render/detail.hpp"
 #include "render/render.hpp"
@@ -16,7 +16,8 @@ namespace {
 
 std::string lower(std::string_view s) {
   std::string r(s);
-  std::transform(r.begin(), r.end(), r.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(r.begin(), r.end(), r.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return r;
 }
 
@@ -52,7 +53,8 @@ void text_engine::check_family(const std::string& family) {
   if (checked_.count(family)) return;
   const std::string l = lower(family);
   if (!families_.count(l) && !generic_family(l)) {
-    throw std::runtime_error("font family \"" + family + "\" not found by fontconfig (install it or name another)");
+    throw std::runtime_error("font family \"" + family +
+                             "\" not found by fontconfig (install it or name another)");
   }
   // What fontconfig actually gives for it must be that family (or, for an alias, anything).
   if (!generic_family(l)) {
@@ -81,7 +83,8 @@ const PangoFontDescription* text_engine::description(const report::font& f) {
   key += f.italic ? "|i" : "|u";
   if (auto it = descs_.find(key); it != descs_.end()) return it->second.get();
   check_family(family);
-  if (!(f.size_pt > 0)) throw std::runtime_error("font size must be positive, got " + std::to_string(f.size_pt));
+  if (!(f.size_pt > 0))
+    throw std::runtime_error("font size must be positive, got " + std::to_string(f.size_pt));
   font_description_ptr d(pango_font_description_new());
   pango_font_description_set_family(d.get(), family.c_str());
   pango_font_description_set_absolute_size(d.get(), f.size_pt * PANGO_SCALE);  // 1 device unit = 1 pt
@@ -96,8 +99,8 @@ void text_engine::set(std::string_view text, const report::font& f) {
 }
 
 const text_engine::metrics& text_engine::font_metrics(const report::font& f) {
-  const std::string key = (f.monospace ? mono_ : f.family) + '|' + std::to_string(f.size_pt) + (f.bold ? "b" : "r") +
-                          (f.italic ? "i" : "u");
+  const std::string key = (f.monospace ? mono_ : f.family) + '|' + std::to_string(f.size_pt) +
+                          (f.bold ? "b" : "r") + (f.italic ? "i" : "u");
   if (auto it = metrics_.find(key); it != metrics_.end()) return it->second;
   set("Hg", f);
   PangoRectangle logical;
@@ -115,7 +118,9 @@ double text_engine::width_mm(std::string_view text, const report::font& f) {
   return static_cast<double>(logical.width) / PANGO_SCALE * mm_per_pt;
 }
 
-double text_engine::line_height_mm(const report::font& f) { return font_metrics(f).line_h_pt * mm_per_pt; }
+double text_engine::line_height_mm(const report::font& f) {
+  return font_metrics(f).line_h_pt * mm_per_pt;
+}
 
 void text_engine::draw(cairo_t* cr, double x_mm, double y_mm, std::string_view text, const report::font& f) {
   if (text.empty()) return;
@@ -137,7 +142,8 @@ void finish_stream(context_ptr cr, surface_ptr surf, const char* what) {
   cairo_surface_finish(surf.get());
   const cairo_status_t st = cairo_surface_status(surf.get());
   surf.reset();
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(st));
 }
 
 cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
@@ -147,18 +153,22 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
 
 void check(cairo_surface_t* surf, const char* what) {
   const cairo_status_t st = cairo_surface_status(surf);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(st));
 }
 
 void check(cairo_t* cr, const char* what) {
   const cairo_status_t st = cairo_status(cr);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(st));
 }
 
 }  // namespace detail
 
-pango_measurer::pango_measurer(const report::styles& s) : engine_(std::make_unique<detail::text_engine>(s.mono.family)) {
-  for (const report::font* f : {&s.body, &s.small, &s.h1, &s.h2, &s.table, &s.table_header, &s.mono, &s.title}) {
+pango_measurer::pango_measurer(const report::styles& s)
+    : engine_(std::make_unique<detail::text_engine>(s.mono.family)) {
+  for (const report::font* f :
+       {&s.body, &s.small, &s.h1, &s.h2, &s.table, &s.table_header, &s.mono, &s.title}) {
     engine_->check_family(f->monospace ? s.mono.family : f->family);
   }
 }
@@ -176,6 +186,8 @@ double pango_measurer::width_mm(std::string_view text, const report::font& f) co
   return w;
 }
 
-double pango_measurer::line_height_mm(const report::font& f) const { return engine_->line_height_mm(f); }
+double pango_measurer::line_height_mm(const report::font& f) const {
+  return engine_->line_height_mm(f);
+}
 
 }  // namespace hstcad::render

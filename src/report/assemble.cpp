@@ -1,18 +1,17 @@
 #include "report/assemble.hpp"
 
-#include "review/dynamics_review.hpp"
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 
-#include <fmt/format.h>
-
 #include "core/strings.hpp"
 #include "design/geometry.hpp"
 #include "report/cells.hpp"
 #include "report/plot_layout.hpp"
+#include "review/dynamics_review.hpp"
 
 namespace hstcad::report {
 
@@ -22,8 +21,8 @@ using namespace cells;
 
 /// A rule check's value against its limit in its display unit: "3.77 <= 5 m/s".
 std::string value_vs_limit(const design::rule_check& r) {
-  return fmt::format("{} {} {} {}", short_number(r.actual / r.unit), r.at_least ? ">=" : "<=",
-                     short_number(r.limit / r.unit), r.unit.symbol);
+  return fmt::format("{} {} {} {}", short_number(r.actual / r.unit),
+                     r.at_least ? ">=" : "<=", short_number(r.limit / r.unit), r.unit.symbol);
 }
 
 std::string margin_text(const design::rule_check& r) {
@@ -61,14 +60,17 @@ section title_section(const dossier_input& in, const dossier_template& t) {
 section requirements_section(const dossier_input& in) {
   const auto& c = *in.input;
   section s = titled_section("requirements", "Requirements");
-  s.blocks.push_back(paragraph{fmt::format("The case file {} as read: every value in the user's units and in SI. "
-                                           "Circuit: {}; actuator: {}; rated system pressure {} bar.",
-                                           std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
-                                           to_string(c.actuator), short_number(c.p_s / bar)),
-                               false, false});
+  s.blocks.push_back(
+      paragraph{fmt::format("The case file {} as read: every value in the user's units and in SI. "
+                            "Circuit: {}; actuator: {}; rated system pressure {} bar.",
+                            std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
+                            to_string(c.actuator), short_number(c.p_s / bar)),
+                false, false});
   data_table tab;
-  tab.columns = {{"field", "", align::left, 2.2}, {"as given", "", align::left, 1.4},
-                 {"SI value", "", align::decimal, 1.2}, {"SI unit", "", align::left, 0.9}};
+  tab.columns = {{"field", "", align::left, 2.2},
+                 {"as given", "", align::left, 1.4},
+                 {"SI value", "", align::decimal, 1.2},
+                 {"SI unit", "", align::left, 0.9}};
   for (const auto& gv : c.given) {
     const bool text = gv.si_unit.empty();
     tab.rows.push_back({gv.field, gv.written, text ? "" : g(gv.si, 6), text ? "" : gv.si_unit});
@@ -77,19 +79,20 @@ section requirements_section(const dossier_input& in) {
   kv_table rules;
   rules.title = "Design rules applied (thesis defaults unless the case overrides them)";
   const auto& R = c.rules;
-  rules.rows = {{"suction / return line velocity", f(R.v_suction_max, 2) + " m/s (§2.3.4 i)"},
-                {"delivery line velocity", f(R.v_delivery_max, 2) + " m/s (§2.3.4 ii)"},
-                {"pump capacity margin in HST circuits", f(R.pump_margin_hst, 2) + " × demand (§2.3.3)"},
-                {"relief setting", f(R.relief_factor, 2) + " × pump pressure (CADHST)"},
-                {"return filter rating", f(R.filtration_max / um, 0) + " µm (§2.3.6)"},
-                {"valve sizes", fmt::format("NG_dv >= {}·DN (eq. 2.19), NG_rv >= {}·DN (eq. 2.21)",
-                                            short_number(R.dv_size_ratio), short_number(R.rv_size_ratio))},
-                {"joint coefficients", fmt::format("T {}, L {}, contraction {}, expansion {} (§2.3.7)",
-                                                   short_number(R.K_T), short_number(R.K_L),
-                                                   short_number(R.K_contraction), short_number(R.K_expansion))},
-                {"laminar / turbulent", fmt::format("Re {} (eq. 2.24/2.25)", short_number(R.Re_transition))},
-                {"ambient pressure, gravity", fmt::format("{} bar, {} m/s²", short_number(R.p_atm / bar),
-                                                          short_number(R.g))}};
+  rules.rows = {
+      {"suction / return line velocity", f(R.v_suction_max, 2) + " m/s (§2.3.4 i)"},
+      {"delivery line velocity", f(R.v_delivery_max, 2) + " m/s (§2.3.4 ii)"},
+      {"pump capacity margin in HST circuits", f(R.pump_margin_hst, 2) + " × demand (§2.3.3)"},
+      {"relief setting", f(R.relief_factor, 2) + " × pump pressure (CADHST)"},
+      {"return filter rating", f(R.filtration_max / um, 0) + " µm (§2.3.6)"},
+      {"valve sizes", fmt::format("NG_dv >= {}·DN (eq. 2.19), NG_rv >= {}·DN (eq. 2.21)",
+                                  short_number(R.dv_size_ratio), short_number(R.rv_size_ratio))},
+      {"joint coefficients",
+       fmt::format("T {}, L {}, contraction {}, expansion {} (§2.3.7)", short_number(R.K_T),
+                   short_number(R.K_L), short_number(R.K_contraction), short_number(R.K_expansion))},
+      {"laminar / turbulent", fmt::format("Re {} (eq. 2.24/2.25)", short_number(R.Re_transition))},
+      {"ambient pressure, gravity",
+       fmt::format("{} bar, {} m/s²", short_number(R.p_atm / bar), short_number(R.g))}};
   s.blocks.push_back(rules);
   return s;
 }
@@ -115,9 +118,10 @@ constexpr std::size_t max_listed_candidates = 40;
 section components_section(const dossier_input& in) {
   const auto& d = *in.d;
   section s = titled_section("components", "Selected components");
-  s.blocks.push_back(paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
-                               "1–8). Margins are relative to the rule's limit.",
-                               false, false});
+  s.blocks.push_back(
+      paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
+                "1–8). Margins are relative to the rule's limit.",
+                false, false});
   for (const auto& c : component_descriptions(d)) component_checks(s, d, c);
   kv_table up;
   up.title = "Updated speeds and flows";
@@ -130,9 +134,10 @@ section components_section(const dossier_input& in) {
   s.blocks.push_back(up);
 
   s.blocks.push_back(heading{2, "Alternatives: every candidate per role"});
-  s.blocks.push_back(paragraph{"The chosen entry is in bold and marked ✓. Each rule column gives the margin by which the "
-                               "entry meets (+) or misses (−) the rule.",
-                               true, false});
+  s.blocks.push_back(
+      paragraph{"The chosen entry is in bold and marked ✓. Each rule column gives the margin by which the "
+                "entry meets (+) or misses (−) the rule.",
+                true, false});
   for (const auto& fam : d.candidates) {
     if (fam.entries.empty()) continue;
     data_table t;
@@ -141,7 +146,8 @@ section components_section(const dossier_input& in) {
     t.title[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(t.title[0])));
     t.columns.push_back({"candidate", "", align::left, 1.6});
     t.columns.push_back({"", "", align::left, 0.3});
-    for (const auto& r : fam.entries.front().checks) t.columns.push_back({rule_header(r.rule), "%", align::decimal, 1});
+    for (const auto& r : fam.entries.front().checks)
+      t.columns.push_back({rule_header(r.rule), "%", align::decimal, 1});
     // A long family lists the chosen entry and the feasible ones, up to max_listed, and counts the
     // rest: the dossier stays proportional to what a reviewer reads, whatever the catalogue's size.
     const bool all = fam.entries.size() <= max_listed_candidates;
@@ -160,11 +166,12 @@ section components_section(const dossier_input& in) {
     }
     s.blocks.push_back(t);
     if (!all)
-      s.blocks.push_back(paragraph{fmt::format("{} of {} candidates listed: the chosen one and the feasible ones, up to {}. "
-                                               "Not listed: {} more feasible, {} that miss a rule. results.json lists them all.",
-                                               listed, fam.entries.size(), max_listed_candidates, feasible_unlisted,
-                                               infeasible_unlisted),
-                                   true, false});
+      s.blocks.push_back(paragraph{
+          fmt::format("{} of {} candidates listed: the chosen one and the feasible ones, up to {}. "
+                      "Not listed: {} more feasible, {} that miss a rule. results.json lists them all.",
+                      listed, fam.entries.size(), max_listed_candidates, feasible_unlisted,
+                      infeasible_unlisted),
+          true, false});
   }
   return s;
 }
@@ -175,9 +182,10 @@ figure loss_vs_flow(const dossier_input& in, double height) {
   figure fig;
   fig.svg_name = "losses-vs-flow";
   fig.height_mm = height;
-  fig.caption = fmt::format("Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) with K_t = {} bar/(m³/s)², evaluated at "
-                            "the operating point; the marker is the pump flow.",
-                            f(t.total_coefficient / coef_bar, 0));
+  fig.caption = fmt::format(
+      "Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) with K_t = {} bar/(m³/s)², evaluated at "
+      "the operating point; the marker is the pump flow.",
+      f(t.total_coefficient / coef_bar, 0));
   fig.p.title = "Total pressure loss vs flow";
   fig.p.x = {"flow", "L/min", 0.0, std::nullopt};
   fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
@@ -188,7 +196,8 @@ figure loss_vs_flow(const dossier_input& in, double height) {
     s.y.push_back(t.total_coefficient * q * q / bar);
   }
   fig.p.lines.push_back(s);
-  fig.p.markers.push_back({Q / lpm, t.total / bar, fmt::format("Q_p {} L/min, {} bar", f(Q / lpm, 1), f(t.total / bar, 2)), 1});
+  fig.p.markers.push_back(
+      {Q / lpm, t.total / bar, fmt::format("Q_p {} L/min, {} bar", f(Q / lpm, 1), f(t.total / bar, 2)), 1});
   return fig;
 }
 
@@ -196,8 +205,9 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
   figure fig;
   fig.svg_name = "losses-vs-viscosity";
   fig.height_mm = height;
-  fig.caption = "Total pressure loss over the oil viscosity sweep (§5.1). A jump marks a line changing between "
-                "laminar and turbulent flow (Re 2500, eq. 2.24/2.25).";
+  fig.caption =
+      "Total pressure loss over the oil viscosity sweep (§5.1). A jump marks a line changing between "
+      "laminar and turbulent flow (Re 2500, eq. 2.24/2.25).";
   fig.p.title = "Pressure losses vs viscosity";
   fig.p.x = {"viscosity", "cSt", std::nullopt, std::nullopt};
   fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
@@ -214,23 +224,24 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& t = *in.losses;
   const auto& d = *in.d;
   section s = titled_section("losses", "Pressure losses");
-  s.blocks.push_back(paragraph{fmt::format("Per line and component at ν = {} cSt and ρ = {} kg/m³ (§2.3.5–2.3.8, "
-                                           "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
-                                           "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
-                                           short_number(t.nu / cSt), short_number(in.input->oil.rho)),
-                               false, false});
+  s.blocks.push_back(
+      paragraph{fmt::format("Per line and component at ν = {} cSt and ρ = {} kg/m³ (§2.3.5–2.3.8, "
+                            "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
+                            "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
+                            short_number(t.nu / cSt), short_number(in.input->oil.rho)),
+                false, false});
   data_table tab;
-  tab.columns = {{"item", "", align::left, 2.0},     {"L", "m", align::decimal, 0.7},
-                 {"T/L joints", "", align::right, 0.7}, {"d", "mm", align::decimal, 0.7},
-                 {"Q", "L/min", align::decimal, 0.9}, {"v", "m/s", align::decimal, 0.8},
-                 {"Re", "", align::decimal, 0.8},      {"regime", "", align::left, 0.9},
-                 {"f", "", align::decimal, 0.8},       {"Δp", "bar", align::decimal, 0.9},
+  tab.columns = {{"item", "", align::left, 2.0},           {"L", "m", align::decimal, 0.7},
+                 {"T/L joints", "", align::right, 0.7},    {"d", "mm", align::decimal, 0.7},
+                 {"Q", "L/min", align::decimal, 0.9},      {"v", "m/s", align::decimal, 0.8},
+                 {"Re", "", align::decimal, 0.8},          {"regime", "", align::left, 0.9},
+                 {"f", "", align::decimal, 0.8},           {"Δp", "bar", align::decimal, 0.9},
                  {"K", "bar/(m³/s)²", align::decimal, 1.2}};
   for (const auto& it : t.items) {
     if (it.pipe)
-      tab.rows.push_back({it.label, f(it.L, 2), fmt::format("{}/{}", it.n_T, it.n_L), f(it.d / mm, 1), f(it.Q / lpm, 3),
-                          f(it.v, 3), f(it.Re, 0), losses::to_string(it.flow_regime), f(it.f, 4), f(it.dp / bar, 5),
-                          f(it.coefficient / coef_bar, 0)});
+      tab.rows.push_back({it.label, f(it.L, 2), fmt::format("{}/{}", it.n_T, it.n_L), f(it.d / mm, 1),
+                          f(it.Q / lpm, 3), f(it.v, 3), f(it.Re, 0), losses::to_string(it.flow_regime),
+                          f(it.f, 4), f(it.dp / bar, 5), f(it.coefficient / coef_bar, 0)});
     else
       tab.rows.push_back({it.label, "", "", "", f(it.Q / lpm, 3), "", "", "", "", f(it.dp / bar, 5),
                           f(it.coefficient / coef_bar, 0)});
@@ -238,15 +249,16 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
   s.blocks.push_back(tab);
   kv_table tot;
   tot.title = "Totals";
-  tot.rows = {{"total pressure losses (all but the suction line)", f(t.total / bar, 5) + " bar"},
-              {"total loss coefficient K_t (eq. 3.1, 3.2)",
-               f(t.total_coefficient / coef_bar, 0) + " bar/(m³/s)², return side × " + f(t.return_correction, 4)},
-              {"pressure at the pump inlet", f(t.inlet_pressure / bar, 5) + " bar absolute"},
-              {"pump pressure (eq. 2.28)", f(t.pump_pressure / bar, 5) + " bar"},
-              {"relief valve setting", f(t.relief_setting / bar, 5) + " bar"},
-              {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / kW, 4) + " kW"},
-              {"shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)",
-               f(t.shaft_power / kW, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
+  tot.rows = {
+      {"total pressure losses (all but the suction line)", f(t.total / bar, 5) + " bar"},
+      {"total loss coefficient K_t (eq. 3.1, 3.2)",
+       f(t.total_coefficient / coef_bar, 0) + " bar/(m³/s)², return side × " + f(t.return_correction, 4)},
+      {"pressure at the pump inlet", f(t.inlet_pressure / bar, 5) + " bar absolute"},
+      {"pump pressure (eq. 2.28)", f(t.pump_pressure / bar, 5) + " bar"},
+      {"relief valve setting", f(t.relief_setting / bar, 5) + " bar"},
+      {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / kW, 4) + " kW"},
+      {"shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)",
+       f(t.shaft_power / kW, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
   s.blocks.push_back(tot);
   s.blocks.push_back(loss_vs_flow(in, tpl.plot_height_mm));
   if (in.sweep && !in.sweep->empty()) s.blocks.push_back(loss_vs_viscosity(in, tpl.plot_height_mm));
@@ -256,7 +268,7 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
 data_table matrix_table(const std::string& title, const dynamics::linear_model& lm) {
   data_table t;
   t.title = title;
-  t.columns = {{"row", "", align::left, 0.8}, {"ω_m", "", align::right, 1}, {"p_i", "", align::right, 1},
+  t.columns = {{"row", "", align::left, 0.8}, {"ω_m", "", align::right, 1},   {"p_i", "", align::right, 1},
                {"q_p", "", align::right, 1},  {"B (u)", "", align::right, 1}, {"C (m)", "", align::right, 1}};
   const char* names[3] = {"dω_m/dt", "dp_i/dt", "dq_p/dt"};
   for (int i = 0; i < 3; ++i)
@@ -268,54 +280,67 @@ section dynamics_section(const dossier_input& in) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
   section s = titled_section("dynamics", "Dynamic model");
-  s.blocks.push_back(paragraph{"Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
-                               "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
-                               "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
-                               "docs/thesis-corrections.md (a33 gains −1/τ_p); zero-order-hold discretisation eq. 4.33–4.36.",
-                               false, false});
+  s.blocks.push_back(paragraph{
+      "Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
+      "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
+      "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
+      "docs/thesis-corrections.md (a33 gains −1/τ_p); zero-order-hold discretisation eq. 4.33–4.36.",
+      false, false});
   data_table t;
   t.title = "Parameters (Table 5.1 layout)";
-  t.columns = {{"symbol", "", align::left, 0.6}, {"parameter", "", align::left, 2.2}, {"value", "", align::right, 1.0},
-               {"unit", "", align::left, 0.9},   {"derived / given", "", align::left, 2.0}};
+  t.columns = {{"symbol", "", align::left, 0.6},
+               {"parameter", "", align::left, 2.2},
+               {"value", "", align::right, 1.0},
+               {"unit", "", align::left, 0.9},
+               {"derived / given", "", align::left, 2.0}};
   for (const auto& row : st.table)
-    t.rows.push_back({row.symbol, row.label, g(row.si, 5), row.unit, row.given ? "given" : "derived: " + row.source});
+    t.rows.push_back(
+        {row.symbol, row.label, g(row.si, 5), row.unit, row.given ? "given" : "derived: " + row.source});
   s.blocks.push_back(t);
   kv_table op;
   op.title = "Operating point (§5.2)";
-  op.rows = {{"motor speed Ω_0", g(st.op.Omega_0, 5) + " rad/s"},
-             {"inlet pressure P_0 = (M + B·Ω_0)/(D_m·η_m)", f(st.op.P_0 / bar, 3) + " bar"},
-             {"current holding Ω_0, uncompensated / compensated", f(st.op.U_0, 4) + " / " + f(st.op.U_0c, 4) + " A"},
-             {"relief setting (limit of the deviations: " + f((st.relief_setting - st.op.P_0) / bar, 3) + " bar)",
-              f(st.relief_setting / bar, 3) + " bar"}};
+  op.rows = {
+      {"motor speed Ω_0", g(st.op.Omega_0, 5) + " rad/s"},
+      {"inlet pressure P_0 = (M + B·Ω_0)/(D_m·η_m)", f(st.op.P_0 / bar, 3) + " bar"},
+      {"current holding Ω_0, uncompensated / compensated", f(st.op.U_0, 4) + " / " + f(st.op.U_0c, 4) + " A"},
+      {"relief setting (limit of the deviations: " + f((st.relief_setting - st.op.P_0) / bar, 3) + " bar)",
+       f(st.relief_setting / bar, 3) + " bar"}};
   if (st.K_p_tuned)
-    op.rows.push_back({"K_p tuned for ζ = " + short_number(st.target_damping) + " (eq. B.9/B.10)", e(st.p.K_p) + " rad/Pa"});
+    op.rows.push_back({"K_p tuned for ζ = " + short_number(st.target_damping) + " (eq. B.9/B.10)",
+                       e(st.p.K_p) + " rad/Pa"});
   s.blocks.push_back(op);
   s.blocks.push_back(matrix_table("A, B and C without pressure compensation (eq. 4.22)", r.uncompensated.lm));
   s.blocks.push_back(matrix_table("A, B and C with pressure compensation (eq. 4.27)", r.compensated.lm));
   data_table poles;
   poles.title = "Poles and damping";
-  poles.columns = {{"model", "", align::left, 1.2},         {"poles", "1/s", align::left, 2.8},
-                   {"ω_n", "rad/s", align::decimal, 0.8},   {"ζ", "", align::decimal, 0.7},
-                   {"ω_0 (B.9)", "rad/s", align::decimal, 0.8}, {"ζ (B.10)", "", align::decimal, 0.7}};
+  poles.columns = {{"model", "", align::left, 1.2},
+                   {"poles", "1/s", align::left, 2.8},
+                   {"ω_n", "rad/s", align::decimal, 0.8},
+                   {"ζ", "", align::decimal, 0.7},
+                   {"ω_0 (B.9)", "rad/s", align::decimal, 0.8},
+                   {"ζ (B.10)", "", align::decimal, 0.7}};
   for (const auto* m : {&r.uncompensated, &r.compensated})
     poles.rows.push_back({m->name,
-                          pole_text(m->eigenvalues[0]) + ", " + pole_text(m->eigenvalues[1]) + ", " + pole_text(m->eigenvalues[2]),
+                          pole_text(m->eigenvalues[0]) + ", " + pole_text(m->eigenvalues[1]) + ", " +
+                              pole_text(m->eigenvalues[2]),
                           m->omega_n ? f(*m->omega_n, 3) : "overdamped", m->zeta ? f(*m->zeta, 4) : "-",
                           f(m->estimate.omega_0, 3), f(m->estimate.zeta, 4)});
   s.blocks.push_back(poles);
-  s.blocks.push_back(note{"Appendix B's estimates (τ_p neglected) coincide with the dominant pair: with eq. 4.25 as "
-                          "corrected, q_p + K_p·K_q·p_i follows the pump's first-order lag alone, so the pole −1/τ_p "
-                          "separates exactly from the (ω_m, p_i) pair of eq. B.9/B.10.",
-                          false});
+  s.blocks.push_back(
+      note{"Appendix B's estimates (τ_p neglected) coincide with the dominant pair: with eq. 4.25 as "
+           "corrected, q_p + K_p·K_q·p_i follows the pump's first-order lag alone, so the pole −1/τ_p "
+           "separates exactly from the (ω_m, p_i) pair of eq. B.9/B.10.",
+           false});
   return s;
 }
 
 }  // namespace
 
 const std::array<bode_view, 3>& bode_views() {
-  static const std::array<bode_view, 3> v{{{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0, 0},
-                                           {"inlet pressure per control current p_i/u", "bar/A", bar.scale, 1},
-                                           {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0, 0}}};
+  static const std::array<bode_view, 3> v{
+      {{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0, 0},
+       {"inlet pressure per control current p_i/u", "bar/A", bar.scale, 1},
+       {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0, 0}}};
   return v;
 }
 
@@ -346,14 +371,17 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
       fig.svg_name = fmt::format("{}-{}-{}", svg_prefix, sources.front().f->uncompensated.tfs[k].name,
                                  phase ? "phase" : "magnitude");
       // Speeds divided by a gear ratio are the load's.
-      const bool at_load = views[k].state == 0 && std::any_of(sources.begin(), sources.end(),
-                                                              [](const bode_source& x) { return x.speed_scale != 1; });
-      const std::string title = at_load ? std::string("load speed ω_m/N") + (k == 0 ? " per control current" : " per motor torque")
-                                        : std::string(views[k].title);
+      const bool at_load =
+          views[k].state == 0 && std::any_of(sources.begin(), sources.end(),
+                                             [](const bode_source& x) { return x.speed_scale != 1; });
+      const std::string title =
+          at_load ? std::string("load speed ω_m/N") + (k == 0 ? " per control current" : " per motor torque")
+                  : std::string(views[k].title);
       fig.p.title = fmt::format("{} — {}", title, phase ? "phase" : "magnitude");
       fig.p.x = {"angular frequency ω", "rad/s", std::nullopt, std::nullopt, true};
-      fig.p.y = phase ? axis{"phase", "°", std::nullopt, std::nullopt}
-                      : axis{fmt::format("|G| re 1 {}", views[k].gain_unit), "dB", std::nullopt, std::nullopt};
+      fig.p.y = phase
+                    ? axis{"phase", "°", std::nullopt, std::nullopt}
+                    : axis{fmt::format("|G| re 1 {}", views[k].gain_unit), "dB", std::nullopt, std::nullopt};
       for (const auto& src : sources)
         for (const auto* m : {&src.f->uncompensated, &src.f->compensated}) {
           const auto& tf = m->tfs[k];
@@ -361,7 +389,8 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
           const int colour = comp ? src.colour_compensated : src.colour_uncompensated;
           // The speed divided by the source's speed scale (the gear ratio, to compare at the load).
           const double scale = views[k].scale * (views[k].state == 0 ? src.speed_scale : 1.0);
-          series cont{src.label + m->model, {}, {}, colour, comp ? line_style::solid : line_style::dashed, 1.3};
+          series cont{
+              src.label + m->model, {}, {}, colour, comp ? line_style::solid : line_style::dashed, 1.3};
           const auto ph = phases(tf.G);
           for (std::size_t i = 0; i < tf.G.size(); ++i) {
             cont.x.push_back(src.f->omega[i]);
@@ -382,7 +411,8 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
             if (phase || !w) return;
             std::size_t best = 0;
             for (std::size_t i = 1; i < src.f->omega.size(); ++i)
-              if (std::abs(std::log(src.f->omega[i] / *w)) < std::abs(std::log(src.f->omega[best] / *w))) best = i;
+              if (std::abs(std::log(src.f->omega[i] / *w)) < std::abs(std::log(src.f->omega[best] / *w)))
+                best = i;
             fig.p.markers.push_back({*w, db(tf.G[best], scale), label, colour});
           };
           if (tf.resonant_peak_db) mark(tf.resonant_frequency, "M_r");
@@ -399,41 +429,50 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   const auto& r = *in.dyn;
   const auto& fr = r.frequency;
   section s = titled_section("frequency", "Frequency response");
-  s.blocks.push_back(paragraph{fmt::format("G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
-                                           "C (eq. 4.22, 4.27), on a log grid from a decade below the slowest pole to a "
-                                           "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
-                                           "the step size {} s, up to the Nyquist frequency π/T = {} rad/s; where it leaves "
-                                           "the continuous curve, the step is too coarse for that frequency.",
-                                           g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T),
-                                           g(fr.nyquist, 4)),
-                               false, false});
-  for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode")) s.blocks.push_back(std::move(fig));
+  s.blocks.push_back(paragraph{
+      fmt::format("G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
+                  "C (eq. 4.22, 4.27), on a log grid from a decade below the slowest pole to a "
+                  "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
+                  "the step size {} s, up to the Nyquist frequency π/T = {} rad/s; where it leaves "
+                  "the continuous curve, the step is too coarse for that frequency.",
+                  g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T), g(fr.nyquist, 4)),
+      false, false});
+  for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode"))
+    s.blocks.push_back(std::move(fig));
   const auto& views = bode_views();
   data_table t;
   t.title = "Figures of the frequency response";
-  t.columns = {{"model", "", align::left, 1.1},       {"transfer function", "", align::left, 1.3},
-               {"DC gain", "", align::decimal, 0.9},  {"unit", "", align::left, 0.9},
-               {"bandwidth", "rad/s", align::decimal, 0.8}, {"phase at ω_b", "°", align::decimal, 0.8},
-               {"M_r", "dB", align::decimal, 0.6},    {"at", "rad/s", align::decimal, 0.7}};
+  t.columns = {{"model", "", align::left, 1.1},
+               {"transfer function", "", align::left, 1.3},
+               {"DC gain", "", align::decimal, 0.9},
+               {"unit", "", align::left, 0.9},
+               {"bandwidth", "rad/s", align::decimal, 0.8},
+               {"phase at ω_b", "°", align::decimal, 0.8},
+               {"M_r", "dB", align::decimal, 0.6},
+               {"at", "rad/s", align::decimal, 0.7}};
   for (const auto* m : {&fr.uncompensated, &fr.compensated})
     for (std::size_t k = 0; k < m->tfs.size(); ++k) {
       const auto& tf = m->tfs[k];
-      t.rows.push_back({m->model, tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].gain_unit, metric_cell(tf.bandwidth, 3),
-                        metric_cell(tf.phase_at_bandwidth_deg, 1), metric_cell(tf.resonant_peak_db, 2),
-                        metric_cell(tf.resonant_frequency, 3)});
+      t.rows.push_back({m->model, tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].gain_unit,
+                        metric_cell(tf.bandwidth, 3), metric_cell(tf.phase_at_bandwidth_deg, 1),
+                        metric_cell(tf.resonant_peak_db, 2), metric_cell(tf.resonant_frequency, 3)});
     }
   s.blocks.push_back(t);
-  s.blocks.push_back(paragraph{"DC gain −eᵀ·A⁻¹·b: the steady state of a unit step. Bandwidth: the first ω where |G| falls 3 dB "
-                               "below |G(0)|. M_r = max|G|/|G(0)|, where the maximum lies above ω → 0; where G(0) = 0 (the "
-                               "torque on the uncompensated speed) the last column is the frequency of the largest |G|.",
-                               true, false});
+  s.blocks.push_back(paragraph{
+      "DC gain −eᵀ·A⁻¹·b: the steady state of a unit step. Bandwidth: the first ω where |G| falls 3 dB "
+      "below |G(0)|. M_r = max|G|/|G(0)|, where the maximum lies above ω → 0; where G(0) = 0 (the "
+      "torque on the uncompensated speed) the last column is the frequency of the largest |G|.",
+      true, false});
   kv_table loop;
   loop.title = "Compensation loop: L(s) = K_p·K_q·P(s), P(s) = p_i per pump flow, uncompensated";
   const auto& L = fr.loop;
-  loop.rows = {{"phase margin (|L| = 1)", L.phase_margin_deg ? fmt::format("{}° at {} rad/s", f(*L.phase_margin_deg, 1), g(*L.gain_crossover, 4))
-                                                              : std::string("none: |L| stays below 1")},
-               {"gain margin (∠L = −180°)", L.gain_margin_db ? fmt::format("{} dB at {} rad/s", f(*L.gain_margin_db, 1), g(*L.phase_crossover, 4))
-                                                              : std::string("unbounded: ∠L stays above −180°")}};
+  loop.rows = {
+      {"phase margin (|L| = 1)",
+       L.phase_margin_deg ? fmt::format("{}° at {} rad/s", f(*L.phase_margin_deg, 1), g(*L.gain_crossover, 4))
+                          : std::string("none: |L| stays below 1")},
+      {"gain margin (∠L = −180°)",
+       L.gain_margin_db ? fmt::format("{} dB at {} rad/s", f(*L.gain_margin_db, 1), g(*L.phase_crossover, 4))
+                        : std::string("unbounded: ∠L stays above −180°")}};
   s.blocks.push_back(loop);
 
   // The K_p chart.
@@ -442,7 +481,8 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   figure locus;
   locus.height_mm = tpl.plot_height_mm;
   locus.svg_name = "kp-root-locus";
-  locus.p.title = fmt::format("poles of the compensated model, K_p from 0 to {} rad/Pa", e(ch.points.back().K_p));
+  locus.p.title =
+      fmt::format("poles of the compensated model, K_p from 0 to {} rad/Pa", e(ch.points.back().K_p));
   locus.p.x = {"real part", "1/s", std::nullopt, 0.0};
   locus.p.y = {"imaginary part", "1/s", std::nullopt, std::nullopt};
   for (int b = 0; b < 3; ++b) {
@@ -450,7 +490,9 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
     for (const auto& k : ch.points) {
       // Branches: the pole of largest imaginary part, of smallest, and the remaining one.
       auto p = k.poles;
-      std::sort(p.begin(), p.end(), [](auto x, auto y) { return x.imag() != y.imag() ? x.imag() > y.imag() : x.real() > y.real(); });
+      std::sort(p.begin(), p.end(), [](auto x, auto y) {
+        return x.imag() != y.imag() ? x.imag() > y.imag() : x.real() > y.real();
+      });
       const auto z = b == 0 ? p[0] : b == 1 ? p[2] : p[1];
       br.x.push_back(z.real());
       br.y.push_back(z.imag());
@@ -459,16 +501,22 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   }
   double re_min = 0, im_max = 0;
   for (const auto& k : ch.points)
-    for (const auto& z : k.poles) re_min = std::min(re_min, z.real()), im_max = std::max(im_max, std::abs(z.imag()));
+    for (const auto& z : k.poles)
+      re_min = std::min(re_min, z.real()), im_max = std::max(im_max, std::abs(z.imag()));
   const double slope = std::tan(std::acos(ch.target_damping));  // the ζ ray: |Im| = tan(acos ζ)·|Re|
   const double reach = std::min(-re_min, im_max > 0 ? im_max / slope : -re_min);
-  locus.p.lines.push_back({fmt::format("ζ = {}", short_number(ch.target_damping)), {0, -reach}, {0, reach * slope}, 2,
-                           line_style::dotted, 0.9});
+  locus.p.lines.push_back({fmt::format("ζ = {}", short_number(ch.target_damping)),
+                           {0, -reach},
+                           {0, reach * slope},
+                           2,
+                           line_style::dotted,
+                           0.9});
   locus.p.lines.push_back({"", {0, -reach}, {0, -reach * slope}, 2, line_style::dotted, 0.9});
   // The chosen K_p's poles, one of them labelled: the upper of a pair, or the slowest when all are real.
   for (const auto& k : ch.points)
     if (k.K_p == ch.chosen) {
-      const bool pair = std::any_of(k.poles.begin(), k.poles.end(), [](const auto& z) { return z.imag() > 0; });
+      const bool pair =
+          std::any_of(k.poles.begin(), k.poles.end(), [](const auto& z) { return z.imag() > 0; });
       for (std::size_t i = 0; i < k.poles.size(); ++i) {
         const auto& z = k.poles[i];
         const bool label = pair ? z.imag() > 0 : i == 0;
@@ -477,7 +525,8 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
     }
   s.blocks.push_back(std::move(locus));
 
-  const auto kp_plot = [&](const std::string& name, const std::string& title, axis y, auto value, std::string svg) {
+  const auto kp_plot = [&](const std::string& name, const std::string& title, axis y, auto value,
+                           std::string svg) {
     figure fig;
     fig.height_mm = tpl.plot_height_mm * 0.55;
     fig.svg_name = std::move(svg);
@@ -497,31 +546,39 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
       if (k.K_p == ch.chosen) fig.p.markers.push_back({k.K_p, value(k), "chosen", 1});
     return fig;
   };
-  s.blocks.push_back(kp_plot("ζ", "dominant damping ratio against K_p", axis{"damping ratio ζ", "", 0.0, std::nullopt},
-                             [](const dynamics::kp_point& k) { return k.zeta; }, "kp-damping"));
-  s.blocks.push_back(kp_plot("droop", "steady speed droop per N·m of load step (conclusion iii)",
-                             axis{"Δω_m/Δm", "rad/(s·N·m)", std::nullopt, 0.0},
-                             [](const dynamics::kp_point& k) { return k.droop; }, "kp-droop"));
-  s.blocks.push_back(kp_plot("peak", "peak pressure deviation of a +10 % U_m step (linear, no relief valve)",
-                             axis{"peak Δp_i", "bar", 0.0, std::nullopt},
-                             [](const dynamics::kp_point& k) { return k.peak_pressure / bar; }, "kp-peak-pressure"));
+  s.blocks.push_back(kp_plot(
+      "ζ", "dominant damping ratio against K_p", axis{"damping ratio ζ", "", 0.0, std::nullopt},
+      [](const dynamics::kp_point& k) { return k.zeta; }, "kp-damping"));
+  s.blocks.push_back(kp_plot(
+      "droop", "steady speed droop per N·m of load step (conclusion iii)",
+      axis{"Δω_m/Δm", "rad/(s·N·m)", std::nullopt, 0.0}, [](const dynamics::kp_point& k) { return k.droop; },
+      "kp-droop"));
+  s.blocks.push_back(kp_plot(
+      "peak", "peak pressure deviation of a +10 % U_m step (linear, no relief valve)",
+      axis{"peak Δp_i", "bar", 0.0, std::nullopt},
+      [](const dynamics::kp_point& k) { return k.peak_pressure / bar; }, "kp-peak-pressure"));
   // The band and the droop at its ends.
   std::string band;
   const auto droop_at = [&](double K) { return dynamics::kp_droop(r.setup.p, K); };
   if (ch.band_from) {
-    band = fmt::format("K_p from {} rad/Pa{} gives ζ ≥ {}{}; the droop there is {} rad/(s·N·m){}.", e(*ch.band_from),
-                       ch.band_to ? fmt::format(" to {} rad/Pa", e(*ch.band_to)) : std::string(" up to the chart's end and beyond"),
-                       short_number(ch.target_damping), ch.target_given ? " (the case's target_damping)" : " (0.7: the case gives K_p, no target)",
-                       g(droop_at(*ch.band_from), 4),
-                       ch.band_to ? fmt::format(" at the lower end and {} at the upper", g(droop_at(*ch.band_to), 4))
-                                  : fmt::format(" at the lower end and {} at the chart's end", g(ch.points.back().droop, 4)));
+    band = fmt::format(
+        "K_p from {} rad/Pa{} gives ζ ≥ {}{}; the droop there is {} rad/(s·N·m){}.", e(*ch.band_from),
+        ch.band_to ? fmt::format(" to {} rad/Pa", e(*ch.band_to))
+                   : std::string(" up to the chart's end and beyond"),
+        short_number(ch.target_damping),
+        ch.target_given ? " (the case's target_damping)" : " (0.7: the case gives K_p, no target)",
+        g(droop_at(*ch.band_from), 4),
+        ch.band_to
+            ? fmt::format(" at the lower end and {} at the upper", g(droop_at(*ch.band_to), 4))
+            : fmt::format(" at the lower end and {} at the chart's end", g(ch.points.back().droop, 4)));
   } else {
     band = fmt::format("No K_p on the chart reaches ζ = {}.", short_number(ch.target_damping));
   }
-  s.blocks.push_back(paragraph{fmt::format("The chosen K_p = {} rad/Pa{}. {} More K_p damps the pair but lowers the steady speed "
-                                           "under load: the trade-off of the thesis's conclusion iii.",
-                                           e(ch.chosen), r.setup.K_p_tuned ? " (tuned by eq. B.9/B.10)" : " (given)", band),
-                               true, false});
+  s.blocks.push_back(paragraph{
+      fmt::format("The chosen K_p = {} rad/Pa{}. {} More K_p damps the pair but lowers the steady speed "
+                  "under load: the trade-off of the thesis's conclusion iii.",
+                  e(ch.chosen), r.setup.K_p_tuned ? " (tuned by eq. B.9/B.10)" : " (given)", band),
+      true, false});
   return s;
 }
 
@@ -529,19 +586,20 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
   const auto& r = *in.dyn;
   const auto& st = r.setup;
   section s = titled_section("transients", "Transients");
-  s.blocks.push_back(paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
-                                           "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
-                                           "at the relief setting {} bar where it would exceed it (§4.3.4); as a "
-                                           "deviation from P_0 = {} bar that is the dashed line at {} bar. A scenario "
-                                           "without a duration runs until every state of both models has settled "
-                                           "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
-                                           "measured against the linear steady state, or against the final value "
-                                           "of a settled run in which the relief valve opened. A shaded stretch "
-                                           "marks where a run has left what the pump and the motor can do: the "
-                                           "linear response there is not physical.",
-                                           short_number(st.T), f(st.relief_setting / bar, 1), f(st.op.P_0 / bar, 1),
-                                           f((st.relief_setting - st.op.P_0) / bar, 1), short_number(r.duration_cap)),
-                               false, false});
+  s.blocks.push_back(
+      paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
+                            "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
+                            "at the relief setting {} bar where it would exceed it (§4.3.4); as a "
+                            "deviation from P_0 = {} bar that is the dashed line at {} bar. A scenario "
+                            "without a duration runs until every state of both models has settled "
+                            "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
+                            "measured against the linear steady state, or against the final value "
+                            "of a settled run in which the relief valve opened. A shaded stretch "
+                            "marks where a run has left what the pump and the motor can do: the "
+                            "linear response there is not physical.",
+                            short_number(st.T), f(st.relief_setting / bar, 1), f(st.op.P_0 / bar, 1),
+                            f((st.relief_setting - st.op.P_0) / bar, 1), short_number(r.duration_cap)),
+                false, false});
   int scenario_no = 0;
   for (const auto& name : scenario_names(r)) {
     ++scenario_no;
@@ -550,7 +608,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       if (run.name == name) runs.push_back(&run);
     if (scenario_no > 1) s.blocks.push_back(page_break{});
     const auto* r0 = runs.front();
-    s.blocks.push_back(heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} N·m", name, g(r0->du, 4), g(r0->dm, 4))});
+    s.blocks.push_back(
+        heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} N·m", name, g(r0->du, 4), g(r0->dm, 4))});
     struct state {
       const char* id;
       const char* label;
@@ -582,10 +641,13 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                                      (met.overshoot_pct && *met.overshoot_pct >= 0.5);
         if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
             met.peak_time < run->duration - 1.5 * run->tr.T)
-          fig.p.markers.push_back({met.peak_time, met.peak / states[k].unit.scale, "peak", run->model == "compensated" ? 1 : 0});
+          fig.p.markers.push_back(
+              {met.peak_time, met.peak / states[k].unit.scale, "peak", run->model == "compensated" ? 1 : 0});
         if (met.settled && met.settling_time && *met.settling_time > 0) {
-          const std::size_t i = std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
-          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].unit.scale, "t_s", run->model == "compensated" ? 1 : 0});
+          const std::size_t i =
+              std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
+          fig.p.markers.push_back(
+              {*met.settling_time, y[i] / states[k].unit.scale, "t_s", run->model == "compensated" ? 1 : 0});
         }
       }
       if (k == 1) {
@@ -599,12 +661,11 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     }
     data_table m;
     m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.35},     {"state", "", align::left, 0.7},
-                 {"unit", "", align::left, 0.5},
-                 {"peak", "", align::decimal, 0.9},    {"t_peak", "s", align::decimal, 0.7},
-                 {"final", "", align::decimal, 0.9},   {"reference", "", align::decimal, 0.9},
-                 {"overshoot", "%", align::decimal, 0.8}, {"rise", "s", align::decimal, 0.7},
-                 {"settling", "s", align::decimal, 0.9}};
+    m.columns = {{"model", "", align::left, 1.35},       {"state", "", align::left, 0.7},
+                 {"unit", "", align::left, 0.5},         {"peak", "", align::decimal, 0.9},
+                 {"t_peak", "s", align::decimal, 0.7},   {"final", "", align::decimal, 0.9},
+                 {"reference", "", align::decimal, 0.9}, {"overshoot", "%", align::decimal, 0.8},
+                 {"rise", "s", align::decimal, 0.7},     {"settling", "s", align::decimal, 0.9}};
     std::vector<std::string> notes;
     for (const auto* run : runs)
       for (int k = 0; k < 3; ++k) {
@@ -613,7 +674,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
         const std::string model = run->model + (run->limits.empty() ? "" : " †");
         if (met.negligible) {
-          m.rows.push_back({model, states[k].id, states[k].unit.print, "–", "–", "–", "–", "–", "–", "no response"});
+          m.rows.push_back(
+              {model, states[k].id, states[k].unit.print, "–", "–", "–", "–", "–", "–", "no response"});
           continue;
         }
         m.rows.push_back({model, states[k].id, states[k].unit.print, g(met.peak / sc, 5), f(met.peak_time, 3),
@@ -635,9 +697,10 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       if (!run->limits.empty()) {
         std::string what;
         for (const auto& x : run->limits)
-          what += fmt::format("{}{} from {} s", what.empty() ? "" : "; ", review::describe(x), short_number(x.first_time));
-        notes.push_back(fmt::format("† {}: {}; the linear response after {} s is not physical.", run->model, what,
-                                    short_number(run->limits.front().first_time)));
+          what += fmt::format("{}{} from {} s", what.empty() ? "" : "; ", review::describe(x),
+                              short_number(x.first_time));
+        notes.push_back(fmt::format("† {}: {}; the linear response after {} s is not physical.", run->model,
+                                    what, short_number(run->limits.front().first_time)));
       }
     for (const auto& n : notes) s.blocks.push_back(paragraph{n, true, false});
   }
@@ -654,15 +717,15 @@ section findings_section(const dossier_input& in) {
   if (in.findings->empty()) s.blocks.push_back(paragraph{"No warnings.", false, false});
   data_table t;
   t.title = "Every design rule of the chosen components";
-  t.columns = {{"component", "", align::left, 1.2}, {"rule", "", align::left, 2.6},
-               {"value vs limit", "", align::left, 1.8}, {"margin", "%", align::decimal, 0.7}};
+  t.columns = {{"component", "", align::left, 1.2},
+               {"rule", "", align::left, 2.6},
+               {"value vs limit", "", align::left, 1.8},
+               {"margin", "%", align::decimal, 0.7}};
   for (const auto& fam : d.candidates)
     for (const auto& e : fam.entries)
       if (e.chosen)
         for (const auto& r : e.checks) {
-          t.rows.push_back({e.id, r.rule,
-                            value_vs_limit(r),
-                            fmt::format("{:+.1f}", 100 * r.margin())});
+          t.rows.push_back({e.id, r.rule, value_vs_limit(r), fmt::format("{:+.1f}", 100 * r.margin())});
           t.emphasised.push_back(r.margin() < 0.1);
         }
   s.blocks.push_back(t);
@@ -675,9 +738,11 @@ section appendix_section(const dossier_input& in) {
   section s = titled_section("appendix", "Appendix");
   data_table t;
   t.title = "Catalogue rows used";
-  t.columns = {{"id", "", align::left, 1.0}, {"file:line", "", align::left, 1.2}, {"source", "", align::left, 3.0}};
+  t.columns = {
+      {"id", "", align::left, 1.0}, {"file:line", "", align::left, 1.2}, {"source", "", align::left, 3.0}};
   const auto add = [&](const std::string& id, const catalogue::row_origin& o) {
-    t.rows.push_back({id, fmt::format("{}:{}", std::filesystem::path(o.file).filename().string(), o.line), o.source});
+    t.rows.push_back(
+        {id, fmt::format("{}:{}", std::filesystem::path(o.file).filename().string(), o.line), o.source});
   };
   if (d.cyl) add(d.cyl->id, d.cyl->origin);
   if (d.mot) add(d.mot->id, d.mot->origin);
@@ -689,7 +754,8 @@ section appendix_section(const dossier_input& in) {
   add(d.rv.id, d.rv.origin);
   add(d.filter.id, d.filter.origin);
   s.blocks.push_back(t);
-  s.blocks.push_back(heading{2, "The case file as given: " + std::filesystem::path(in.input->path).filename().string()});
+  s.blocks.push_back(
+      heading{2, "The case file as given: " + std::filesystem::path(in.input->path).filename().string()});
   s.blocks.push_back(paragraph{in.input->text, false, true});
   return s;
 }
@@ -758,7 +824,9 @@ section titled_section(std::string id, const std::string& title) {
 std::vector<component_description> component_descriptions(const design::design& d) {
   std::vector<component_description> v;
   if (d.cyl)
-    v.push_back({"cylinder", "Cylinder", d.cyl->id,
+    v.push_back({"cylinder",
+                 "Cylinder",
+                 d.cyl->id,
                  {{"piston / rod diameter", f(d.cyl->D_p / mm, 1) + " / " + f(d.cyl->D_r / mm, 1) + " mm"},
                   {"maximum stroke", f(d.cyl->stroke_max / mm, 0) + " mm"},
                   {"pressure rating", f(d.cyl->p_max / bar, 0) + " bar"}},
@@ -766,7 +834,9 @@ std::vector<component_description> component_descriptions(const design::design& 
                   {"load pressure (eq. 2.10)", f(d.p_load / bar, 3) + " bar"}}});
   else {
     const auto& m = *d.mot;
-    v.push_back({"motor", "Motor", m.id,
+    v.push_back({"motor",
+                 "Motor",
+                 m.id,
                  {{"displacement", f(m.D_m / cm3_rev, 2) + " cm³/rev (" + e(m.D_m) + " m³/rad)"},
                   {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + f(m.p_max / bar, 0) + " bar"},
                   {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
@@ -776,15 +846,20 @@ std::vector<component_description> component_descriptions(const design::design& 
                   {"load pressure (eq. 2.13)", f(d.p_load / bar, 3) + " bar"}}});
   }
   const auto& p = d.pump;
-  v.push_back({"pump", "Pump", p.id,
-               {{"kind", to_string(p.control) + " " + to_string(p.type) +
-                             (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
-                {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
-                {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
-                {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)}},
-               {{"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}}});
+  v.push_back(
+      {"pump",
+       "Pump",
+       p.id,
+       {{"kind", to_string(p.control) + " " + to_string(p.type) +
+                     (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
+        {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
+        {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
+        {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)}},
+       {{"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}}});
   const auto pipe = [&](const char* role, const char* title, const catalogue::pipe& x) {
-    v.push_back({role, title, x.id,
+    v.push_back({role,
+                 title,
+                 x.id,
                  {{"DN, inner / outer diameter",
                    fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
                   {"pressure rating", f(x.p_max / bar, 0) + " bar"}},
@@ -795,15 +870,20 @@ std::vector<component_description> component_descriptions(const design::design& 
   pipe("return_pipe", "Return pipe", d.ret);
   const auto valve = [&](const char* role, const char* title, const std::string& id, double ng, double p_max,
                          double Q_max) {
-    v.push_back({role, title, id,
-                 {{"nominal size, rating",
-                   fmt::format("NG{}, {} bar, {} L/min", short_number(ng), f(p_max / bar, 0), f(Q_max / lpm, 0))}},
+    v.push_back({role,
+                 title,
+                 id,
+                 {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(ng),
+                                                       f(p_max / bar, 0), f(Q_max / lpm, 0))}},
                  {}});
   };
   if (d.dv) valve("directional_valve", "Directional valve", d.dv->id, d.dv->ng, d.dv->p_max, d.dv->Q_max);
   valve("relief_valve", "Relief valve", d.rv.id, d.rv.ng, d.rv.p_max, d.rv.Q_max);
-  v.push_back({"filter", "Return filter", d.filter.id,
-               {{"rating", fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / um, 0))},
+  v.push_back({"filter",
+               "Return filter",
+               d.filter.id,
+               {{"rating",
+                 fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / um, 0))},
                 {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}},
                {}});
   return v;
@@ -821,15 +901,24 @@ document assemble(const dossier_input& in, const dossier_template& t) {
   doc.meta.revision = t.title.revision;
   doc.meta.date = in.date;
   for (const auto& id : t.sections) {
-    if (id == "title") doc.sections.push_back(title_section(in, t));
-    else if (id == "requirements") doc.sections.push_back(requirements_section(in));
-    else if (id == "components") doc.sections.push_back(components_section(in));
-    else if (id == "losses") doc.sections.push_back(losses_section(in, t));
-    else if (id == "dynamics" && in.dyn) doc.sections.push_back(dynamics_section(in));
-    else if (id == "frequency" && in.dyn) doc.sections.push_back(frequency_section(in, t));
-    else if (id == "transients" && in.dyn) doc.sections.push_back(transients_section(in, t));
-    else if (id == "findings") doc.sections.push_back(findings_section(in));
-    else if (id == "appendix") doc.sections.push_back(appendix_section(in));
+    if (id == "title")
+      doc.sections.push_back(title_section(in, t));
+    else if (id == "requirements")
+      doc.sections.push_back(requirements_section(in));
+    else if (id == "components")
+      doc.sections.push_back(components_section(in));
+    else if (id == "losses")
+      doc.sections.push_back(losses_section(in, t));
+    else if (id == "dynamics" && in.dyn)
+      doc.sections.push_back(dynamics_section(in));
+    else if (id == "frequency" && in.dyn)
+      doc.sections.push_back(frequency_section(in, t));
+    else if (id == "transients" && in.dyn)
+      doc.sections.push_back(transients_section(in, t));
+    else if (id == "findings")
+      doc.sections.push_back(findings_section(in));
+    else if (id == "appendix")
+      doc.sections.push_back(appendix_section(in));
   }
   return doc;
 }

@@ -24,9 +24,9 @@ struct dossier_input {
   const losses::loss_table* losses = nullptr;
   const std::vector<losses::loss_table>* sweep = nullptr;  ///< may be empty
   const std::vector<review::finding>* findings = nullptr;
-  const dynamics::dynamics_result* dyn = nullptr;          ///< null for a case without dynamics
+  const dynamics::dynamics_result* dyn = nullptr;  ///< null for a case without dynamics
   std::string tool_version;
-  std::string date;                                        ///< ISO date for the title block
+  std::string date;  ///< ISO date for the title block
   std::string case_sha256;
   std::vector<std::pair<std::string, std::string>> catalogue_sha256;  ///< (file, hash)
   std::string template_sha256;

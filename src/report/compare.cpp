@@ -111,7 +111,8 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
     // and an overshoot relative to it says little.
     double worst_energy = 0;
     for (const auto& run : r.runs) worst_energy = std::max(worst_energy, run.tr.relief_energy);
-    v.push_back({"worst_speed_overshoot", "worst speed overshoot of the current steps (settled, within limits)", "%",
+    v.push_back({"worst_speed_overshoot",
+                 "worst speed overshoot of the current steps (settled, within limits)", "%",
                  r.worst_overshoot, 1});
     v.push_back({"worst_relief_energy", "largest relief energy of a run (eq. 4.40)", "J", worst_energy, 1});
   }
@@ -186,10 +187,10 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
 
 section components_section(const dossier_input& a, const dossier_input& b) {
   section s = titled_section("components", "Components and key figures");
-  s.blocks.push_back(
-      paragraph{"Each design's components as selected by §3.2 steps 1–8 from the same catalogues, described "
-                "as in each design's dossier; the rows where the two designs chose different entries are in bold.",
-                false, false});
+  s.blocks.push_back(paragraph{
+      "Each design's components as selected by §3.2 steps 1–8 from the same catalogues, described "
+      "as in each design's dossier; the rows where the two designs chose different entries are in bold.",
+      false, false});
   data_table tab;
   tab.title = "Selected components";
   tab.columns = {
@@ -361,35 +362,43 @@ double scale_of(int k, const case_file& c) {
 section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
   section s = titled_section("frequency", "Frequency response");
   const double Na = gear_ratio(*a.input), Nb = gear_ratio(*b.input);
-  s.blocks.push_back(paragraph{fmt::format("The Bode responses of both designs and both models in the same axes (each computed "
-                                           "exactly from its A, B and C): design A in blue, B in orange; compensated solid, "
-                                           "uncompensated dashed. The speeds are the load's, ω_m/N (N = {} and {}), per A "
-                                           "of control current and per N·m of torque at each design's motor.",
-                                           short_number(Na), short_number(Nb)),
-                               false, false});
-  for (auto& fig : bode_figures({{&a.dyn->frequency, "A ", 0, 0, Na, false}, {&b.dyn->frequency, "B ", 1, 1, Nb, false}},
-                                tpl, "compare-bode"))
+  s.blocks.push_back(paragraph{
+      fmt::format("The Bode responses of both designs and both models in the same axes (each computed "
+                  "exactly from its A, B and C): design A in blue, B in orange; compensated solid, "
+                  "uncompensated dashed. The speeds are the load's, ω_m/N (N = {} and {}), per A "
+                  "of control current and per N·m of torque at each design's motor.",
+                  short_number(Na), short_number(Nb)),
+      false, false});
+  for (auto& fig :
+       bode_figures({{&a.dyn->frequency, "A ", 0, 0, Na, false}, {&b.dyn->frequency, "B ", 1, 1, Nb, false}},
+                    tpl, "compare-bode"))
     s.blocks.push_back(std::move(fig));
   data_table t;
   t.title = "Figures of the frequency response";
-  t.columns = {{"model", "", align::left, 1.1},           {"transfer function", "", align::left, 1.3},
-               {"bandwidth A", "rad/s", align::decimal, 0.8}, {"bandwidth B", "rad/s", align::decimal, 0.8},
-               {"M_r A", "dB", align::decimal, 0.6},       {"M_r B", "dB", align::decimal, 0.6},
-               {"phase margin A", "°", align::decimal, 0.8}, {"phase margin B", "°", align::decimal, 0.8}};
-  const auto& fa = a.dyn->frequency, &fb = b.dyn->frequency;
+  t.columns = {{"model", "", align::left, 1.1},
+               {"transfer function", "", align::left, 1.3},
+               {"bandwidth A", "rad/s", align::decimal, 0.8},
+               {"bandwidth B", "rad/s", align::decimal, 0.8},
+               {"M_r A", "dB", align::decimal, 0.6},
+               {"M_r B", "dB", align::decimal, 0.6},
+               {"phase margin A", "°", align::decimal, 0.8},
+               {"phase margin B", "°", align::decimal, 0.8}};
+  const auto &fa = a.dyn->frequency, &fb = b.dyn->frequency;
   for (const auto* model : {"uncompensated", "compensated"}) {
     const bool comp = std::string(model) == "compensated";
     const auto& ma = comp ? fa.compensated : fa.uncompensated;
     const auto& mb = comp ? fb.compensated : fb.uncompensated;
     for (std::size_t k = 0; k < ma.tfs.size() && k < mb.tfs.size(); ++k)
-      t.rows.push_back({model, ma.tfs[k].name, metric_cell(ma.tfs[k].bandwidth, 3), metric_cell(mb.tfs[k].bandwidth, 3),
-                        metric_cell(ma.tfs[k].resonant_peak_db, 2), metric_cell(mb.tfs[k].resonant_peak_db, 2),
+      t.rows.push_back({model, ma.tfs[k].name, metric_cell(ma.tfs[k].bandwidth, 3),
+                        metric_cell(mb.tfs[k].bandwidth, 3), metric_cell(ma.tfs[k].resonant_peak_db, 2),
+                        metric_cell(mb.tfs[k].resonant_peak_db, 2),
                         comp && k == 0 ? metric_cell(fa.loop.phase_margin_deg, 1) : "",
                         comp && k == 0 ? metric_cell(fb.loop.phase_margin_deg, 1) : ""});
   }
   s.blocks.push_back(t);
-  s.blocks.push_back(paragraph{"The phase margins are those of the compensation loop L(s) = K_p·K_q·P(s) of each design.", true,
-                               false});
+  s.blocks.push_back(
+      paragraph{"The phase margins are those of the compensation loop L(s) = K_p·K_q·P(s) of each design.",
+                true, false});
   return s;
 }
 
@@ -560,7 +569,8 @@ std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input&
     const auto* xa = with_key(fa, key, &figure_of::key);
     const auto* xb = with_key(fb, key, &figure_of::key);
     const figure_of& x = xa ? *xa : *xb;
-    out.push_back({x.key, x.label, x.unit, xa ? xa->value : std::nullopt, xb ? xb->value : std::nullopt, x.decimals});
+    out.push_back(
+        {x.key, x.label, x.unit, xa ? xa->value : std::nullopt, xb ? xb->value : std::nullopt, x.decimals});
   }
   // One order whatever the kinds of A and B: the actuator's figures first.
   static const char* const order[] = {"motor_displacement", "motor_speed",     "gear_ratio",
@@ -583,8 +593,8 @@ std::vector<std::string> task_differences(const case_file& a, const case_file& b
   const auto is_task = [](const std::string& field) {
     return field.starts_with("load.") || field == "dynamics.operating_speed";
   };
-  const auto task_fields =
-      keys_of_both(a.given, b.given, &given_value::field, [&](const given_value& gv) { return is_task(gv.field); });
+  const auto task_fields = keys_of_both(a.given, b.given, &given_value::field,
+                                        [&](const given_value& gv) { return is_task(gv.field); });
   for (const auto& field : task_fields) {
     const auto* ga = with_key(a.given, field, &given_value::field);
     const auto* gb = with_key(b.given, field, &given_value::field);

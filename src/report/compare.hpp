@@ -14,9 +14,9 @@ namespace hstcad::report {
 
 /// One figure of both designs, in display units, for the comparison table and comparison.json.
 struct key_figure {
-  std::string key;     ///< e.g. "pump_pressure"
-  std::string label;   ///< e.g. "pump pressure (eq. 2.28)"
-  std::string unit;    ///< display unit, e.g. "bar"
+  std::string key;             ///< e.g. "pump_pressure"
+  std::string label;           ///< e.g. "pump pressure (eq. 2.28)"
+  std::string unit;            ///< display unit, e.g. "bar"
   std::optional<double> a, b;  ///< absent where a design has no such quantity (a cylinder's motor speed)
   int decimals = 3;
 };

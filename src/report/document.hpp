@@ -29,8 +29,8 @@ struct heading {
 /// Running text; may wrap over several lines. Plain UTF-8, no markup.
 struct paragraph {
   std::string text;
-  bool small = false;       ///< the template's small size (notes, captions)
-  bool monospace = false;   ///< preformatted text (the case file in the appendix): no wrapping
+  bool small = false;      ///< the template's small size (notes, captions)
+  bool monospace = false;  ///< preformatted text (the case file in the appendix): no wrapping
 };
 
 /// A highlighted remark: a warning or an explanation, drawn boxed.
@@ -52,7 +52,7 @@ struct column {
   std::string header;  ///< e.g. "Δp"
   std::string unit;    ///< e.g. "bar"; shown under the header
   align how = align::left;
-  double weight = 1;   ///< share of the table width, relative to the other columns
+  double weight = 1;  ///< share of the table width, relative to the other columns
 };
 
 /// A table with a header row that is repeated when the table continues on the next page.
@@ -69,7 +69,7 @@ enum class line_style { solid, dashed, dotted, dash_dot };
 struct series {
   std::string label;
   std::vector<double> x, y;
-  int color = 0;                 ///< index into the renderer's palette
+  int color = 0;  ///< index into the renderer's palette
   line_style style = line_style::solid;
   double width_pt = 1.2;
 };
@@ -96,10 +96,10 @@ struct span {
 };
 
 struct axis {
-  std::string label;  ///< e.g. "time"
-  std::string unit;   ///< e.g. "s"; ticks may add an engineering prefix to it
+  std::string label;               ///< e.g. "time"
+  std::string unit;                ///< e.g. "s"; ticks may add an engineering prefix to it
   std::optional<double> min, max;  ///< forced range; otherwise from the data
-  bool log = false;   ///< logarithmic, ticked at decades (positive values only; others are dropped)
+  bool log = false;  ///< logarithmic, ticked at decades (positive values only; others are dropped)
 };
 
 struct plot {

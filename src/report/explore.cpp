@@ -1,12 +1,12 @@
 #include "report/explore.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -20,14 +20,16 @@ using namespace cells;
 const std::vector<criterion_def>& explore_criteria() {
   // decimals < 0: general notation with four significant digits (values of very different sizes).
   static const std::vector<criterion_def> c = {
-      {"shaft_power", "shaft_power_w", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "W", better::smaller, "kW", kW.scale, 3},
+      {"shaft_power", "shaft_power_w", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "W", better::smaller,
+       "kW", kW.scale, 3},
       {"overall_efficiency", "overall_efficiency", "overall efficiency, load power over shaft power", "-",
        better::larger, "%", 0.01, 1},
       {"installed_displacement", "installed_displacement_m3_per_rad", "installed size D_p + D_m", "m3/rad",
        better::smaller, "cm³/rev", cm3_rev.scale, 1},
-      {"rule_margin", "tightest_rule_margin", "margin to the tightest rule of actuator and pump", "-", better::larger, "%", 0.01, 1},
-      {"damping_uncompensated", "damping_ratio_uncompensated", "damping ratio ζ, uncompensated (eq. 4.22)", "-",
-       better::larger, "", 1, 3},
+      {"rule_margin", "tightest_rule_margin", "margin to the tightest rule of actuator and pump", "-",
+       better::larger, "%", 0.01, 1},
+      {"damping_uncompensated", "damping_ratio_uncompensated", "damping ratio ζ, uncompensated (eq. 4.22)",
+       "-", better::larger, "", 1, 3},
       {"damping_compensated", "damping_ratio_compensated", "damping ratio ζ, compensated (eq. 4.27)", "-",
        better::larger, "", 1, 3},
       {"overshoot_uncompensated", "worst_overshoot_uncompensated_pct",
@@ -39,7 +41,8 @@ const std::vector<criterion_def>& explore_criteria() {
       {"relief_energy_compensated", "relief_energy_compensated_j",
        "largest relief energy of a current step, compensated (eq. 4.40)", "J", better::smaller, "J", 1, 1},
       {"speed_droop_compensated", "speed_droop_compensated_rad_per_s_per_n_m",
-       "speed droop under load, compensated, |Δω_ss/Δm|", "rad/(s*N*m)", better::smaller, "rad/(s·N·m)", 1, -1},
+       "speed droop under load, compensated, |Δω_ss/Δm|", "rad/(s*N*m)", better::smaller, "rad/(s·N·m)", 1,
+       -1},
   };
   return c;
 }
@@ -60,7 +63,8 @@ std::string alternative::description() const {
   return s + pump + " pump, " + f(p_s / bar, 0) + " bar";
 }
 
-std::vector<std::size_t> dominated_by(const std::vector<std::vector<double>>& v, const std::vector<better>& sense) {
+std::vector<std::size_t> dominated_by(const std::vector<std::vector<double>>& v,
+                                      const std::vector<better>& sense) {
   const std::size_t n = v.size(), k = sense.size();
   std::vector<std::size_t> count(n, 0);
   // a dominates b: no worse in every criterion, better in one (values turned so that smaller is better).
@@ -82,7 +86,8 @@ std::vector<std::size_t> dominated_by(const std::vector<std::vector<double>>& v,
   return count;
 }
 
-std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts, const std::vector<std::string>& criteria) {
+std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts,
+                                           const std::vector<std::string>& criteria) {
   std::vector<std::size_t> ks;
   std::vector<better> sense;
   for (const auto& key : criteria) {
@@ -112,7 +117,8 @@ std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts, const
   for (std::size_t j = 0; j < pos.size(); ++j) pos[j] = j;
   std::stable_sort(pos.begin(), pos.end(), [&](std::size_t a, std::size_t b) {
     if (counts[a] != counts[b]) return counts[a] < counts[b];
-    if (!ks.empty() && v[a][0] != v[b][0]) return sense[0] == better::smaller ? v[a][0] < v[b][0] : v[a][0] > v[b][0];
+    if (!ks.empty() && v[a][0] != v[b][0])
+      return sense[0] == better::smaller ? v[a][0] < v[b][0] : v[a][0] > v[b][0];
     return feasible[a] < feasible[b];
   });
   std::vector<std::size_t> order;
@@ -137,7 +143,8 @@ std::string short_paths(const std::string& reason) {
     const std::size_t end = std::min(reason.find(' ', i), reason.size());
     const std::string word = reason.substr(i, end - i);
     const std::size_t slash = word.rfind('/');
-    out += slash != std::string::npos && word.size() > 4 && word.ends_with(".csv") ? word.substr(slash + 1) : word;
+    out += slash != std::string::npos && word.size() > 4 && word.ends_with(".csv") ? word.substr(slash + 1)
+                                                                                   : word;
     if (end < reason.size()) out += ' ';
     i = end + 1;
   }
@@ -173,7 +180,8 @@ std::string criteria_list(const std::vector<std::string>& keys) {
   std::string s;
   for (const auto& k : keys) {
     const auto& c = explore_criteria()[criterion_index(k)];
-    s += (s.empty() ? "" : "; ") + c.label + (c.sense == better::smaller ? " (smaller is better)" : " (larger is better)");
+    s += (s.empty() ? "" : "; ") + c.label +
+         (c.sense == better::smaller ? " (smaller is better)" : " (larger is better)");
   }
   return s;
 }
@@ -209,7 +217,8 @@ section title_section(const exploration& x, const dossier_template& t) {
       "one; the Pareto front is the set of feasible alternatives no other dominates. Alternatives are "
       "ordered by the number of alternatives that dominate them (0 on the front), then by the first "
       "criterion, then by their number. A missing value (no settled current step) counts as the worst. "
-      "Criteria: " + criteria_list(x.criteria) + ".",
+      "Criteria: " +
+          criteria_list(x.criteria) + ".",
       false, false});
   s.blocks.push_back(contents{});
   return s;
@@ -223,7 +232,8 @@ section task_section(const exploration& x) {
   const case_file& c = *x.input;
   section s{"task", "Task", {}};
   s.blocks.push_back(heading{1, "Task"});
-  s.blocks.push_back(paragraph{"The case as written; the alternatives replace only what [explore] varies.", true, false});
+  s.blocks.push_back(
+      paragraph{"The case as written; the alternatives replace only what [explore] varies.", true, false});
   kv_table what;
   what.title = "What varies";
   const auto& X = c.explore;
@@ -237,10 +247,12 @@ section task_section(const exploration& x) {
     what.rows.push_back({"drives", list(X.drives, drive_text)});
   }
   what.rows.push_back({"pumps", list(X.pumps, [](const pump_option& p) {
-                         return to_string(p.type) +
-                                (p.construction == pump_construction::none ? "" : "/" + to_string(p.construction));
+                         return to_string(p.type) + (p.construction == pump_construction::none
+                                                         ? ""
+                                                         : "/" + to_string(p.construction));
                        })});
-  what.rows.push_back({"system pressures", list(X.system_pressures, [](double p) { return f(p / bar, 0) + " bar"; })});
+  what.rows.push_back(
+      {"system pressures", list(X.system_pressures, [](double p) { return f(p / bar, 0) + " bar"; })});
   s.blocks.push_back(what);
   kv_table given;
   given.title = "The case's values";
@@ -252,14 +264,18 @@ section task_section(const exploration& x) {
 section alternatives_section(const exploration& x) {
   section s{"alternatives", "Ranked alternatives", {}};
   s.blocks.push_back(heading{1, "Ranked alternatives"});
-  s.blocks.push_back(paragraph{"Feasible alternatives in ranked order; those on the Pareto front in bold. "
-                               "\"dominated by\" counts the feasible alternatives that dominate it.",
-                               true, false});
+  s.blocks.push_back(
+      paragraph{"Feasible alternatives in ranked order; those on the Pareto front in bold. "
+                "\"dominated by\" counts the feasible alternatives that dominate it.",
+                true, false});
   data_table d;
   d.title = "Designs";
-  d.columns = {{"#", "", align::right, 0.35},       {"alt.", "", align::left, 0.5},
-               {"motor", "", align::left, 1.5},     {"drive", "", align::left, 1.0},
-               {"pump", "", align::left, 1.7},      {"p_s", "bar", align::decimal, 0.55},
+  d.columns = {{"#", "", align::right, 0.35},
+               {"alt.", "", align::left, 0.5},
+               {"motor", "", align::left, 1.5},
+               {"drive", "", align::left, 1.0},
+               {"pump", "", align::left, 1.7},
+               {"p_s", "bar", align::decimal, 0.55},
                {"dominated by", "", align::decimal, 0.75}};
   data_table k1, k2;
   k1.title = "Criteria at the design point";
@@ -275,13 +291,17 @@ section alternatives_section(const exploration& x) {
   std::size_t pos = 0;
   data_table bad;
   bad.title = "Infeasible alternatives";
-  bad.columns = {{"alt.", "", align::left, 0.5}, {"alternative", "", align::left, 2.2}, {"reason", "", align::left, 4.0}};
+  bad.columns = {{"alt.", "", align::left, 0.5},
+                 {"alternative", "", align::left, 2.2},
+                 {"reason", "", align::left, 4.0}};
   std::size_t unlisted_feasible = 0, unlisted_infeasible = 0;
   for (const std::size_t i : x.order) {
     const auto& a = x.alts[i];
     if (!a.feasible) {
-      if (bad.rows.size() < max_listed_infeasible) bad.rows.push_back({a.id, a.description(), short_paths(a.reason)});
-      else ++unlisted_infeasible;
+      if (bad.rows.size() < max_listed_infeasible)
+        bad.rows.push_back({a.id, a.description(), short_paths(a.reason)});
+      else
+        ++unlisted_infeasible;
       continue;
     }
     if (pos >= max_listed_feasible) {
@@ -289,10 +309,11 @@ section alternatives_section(const exploration& x) {
       continue;
     }
     const std::string n = std::to_string(++pos);
-    d.rows.push_back({n, a.id, a.motor_type.empty() ? "-" : a.motor_type + ": " + a.motor_id,
-                      a.motor_type.empty() ? "-" : (a.direct ? "direct" : "N = " + short_number(a.N)),
-                      a.pump_type + (a.pump_construction.empty() ? "" : "/" + a.pump_construction) + ": " + a.pump_id,
-                      f(a.p_s / bar, 0), std::to_string(*a.dominated_by)});
+    d.rows.push_back(
+        {n, a.id, a.motor_type.empty() ? "-" : a.motor_type + ": " + a.motor_id,
+         a.motor_type.empty() ? "-" : (a.direct ? "direct" : "N = " + short_number(a.N)),
+         a.pump_type + (a.pump_construction.empty() ? "" : "/" + a.pump_construction) + ": " + a.pump_id,
+         f(a.p_s / bar, 0), std::to_string(*a.dominated_by)});
     for (auto [t, cs] : {std::pair{&k1, &c1}, std::pair{&k2, &c2}}) {
       std::vector<std::string> row{n, a.id};
       for (const std::size_t k : *cs) row.push_back(value_cell(a, k));
@@ -300,7 +321,8 @@ section alternatives_section(const exploration& x) {
     }
     for (auto* t : {&d, &k1, &k2}) t->emphasised.push_back(a.on_front());
   }
-  if (d.rows.empty()) s.blocks.push_back(note{"No alternative is feasible.", true});
+  if (d.rows.empty())
+    s.blocks.push_back(note{"No alternative is feasible.", true});
   else {
     s.blocks.push_back(d);
     s.blocks.push_back(k1);
@@ -309,19 +331,22 @@ section alternatives_section(const exploration& x) {
   const auto unlisted = [&](const char* which, std::size_t listed, std::size_t more) {
     if (more)
       s.blocks.push_back(
-          note{fmt::format("The first {} {} alternatives are listed; {} more are in alternatives.csv.", listed, which, more),
+          note{fmt::format("The first {} {} alternatives are listed; {} more are in alternatives.csv.",
+                           listed, which, more),
                false});
   };
   unlisted("feasible", max_listed_feasible, unlisted_feasible);
   kv_table legend;
   legend.title = "The criteria";
   for (const auto& c : defs)
-    legend.rows.push_back({header_of(c), c.label + (c.sense == better::smaller ? ", smaller is better" : ", larger is better")});
+    legend.rows.push_back({header_of(c), c.label + (c.sense == better::smaller ? ", smaller is better"
+                                                                               : ", larger is better")});
   s.blocks.push_back(legend);
   if (!bad.rows.empty()) {
-    s.blocks.push_back(paragraph{"Infeasible alternatives, with the rule and the closest catalogue entry as "
-                                 "`hstcad design` reports them.",
-                                 true, false});
+    s.blocks.push_back(
+        paragraph{"Infeasible alternatives, with the rule and the closest catalogue entry as "
+                  "`hstcad design` reports them.",
+                  true, false});
     s.blocks.push_back(bad);
     unlisted("infeasible", max_listed_infeasible, unlisted_infeasible);
   }
@@ -336,12 +361,13 @@ section pareto_section(const exploration& x, const dossier_template& t) {
     s.blocks.push_back(note{"One criterion only: the ranking is the order of its values.", false});
     return s;
   }
-  s.blocks.push_back(paragraph{fmt::format("The first criterion against each of the others. Alternatives on the "
-                                           "front (over all {} criteria) are drawn in vermillion and labelled, the "
-                                           "others in blue; the front of a projection need not look like a front "
-                                           "in two dimensions.",
-                                           x.criteria.size()),
-                               true, false});
+  s.blocks.push_back(
+      paragraph{fmt::format("The first criterion against each of the others. Alternatives on the "
+                            "front (over all {} criteria) are drawn in vermillion and labelled, the "
+                            "others in blue; the front of a projection need not look like a front "
+                            "in two dimensions.",
+                            x.criteria.size()),
+                true, false});
   const std::size_t kx = criterion_index(x.criteria[0]);
   for (std::size_t j = 1; j < x.criteria.size(); ++j) {
     const std::size_t ky = criterion_index(x.criteria[j]);
@@ -364,17 +390,19 @@ section pareto_section(const exploration& x, const dossier_template& t) {
       const auto shown = [&](std::size_t k, double v) {
         return (k == criterion_index("speed_droop_compensated") ? std::abs(v) : v) / defs[k].scale;
       };
-      fig.p.markers.push_back({shown(kx, *vx), shown(ky, *vy), a.on_front() ? a.id : "", a.on_front() ? 1 : 0});
+      fig.p.markers.push_back(
+          {shown(kx, *vx), shown(ky, *vy), a.on_front() ? a.id : "", a.on_front() ? 1 : 0});
     }
     if (fig.p.markers.empty()) {
-      s.blocks.push_back(paragraph{fmt::format("{} against {}: no alternative has both values.", header_of(defs[ky]),
-                                               header_of(defs[kx])),
+      s.blocks.push_back(paragraph{fmt::format("{} against {}: no alternative has both values.",
+                                               header_of(defs[ky]), header_of(defs[kx])),
                                    true, false});
       continue;
     }
-    fig.caption = fmt::format("{} against {}; {} on the front.{}", defs[ky].label, defs[kx].label,
-                              std::count_if(x.alts.begin(), x.alts.end(), [](const alternative& a) { return a.on_front(); }),
-                              missing ? fmt::format(" {} alternatives without both values are not drawn.", missing) : "");
+    fig.caption = fmt::format(
+        "{} against {}; {} on the front.{}", defs[ky].label, defs[kx].label,
+        std::count_if(x.alts.begin(), x.alts.end(), [](const alternative& a) { return a.on_front(); }),
+        missing ? fmt::format(" {} alternatives without both values are not drawn.", missing) : "");
     s.blocks.push_back(fig);
   }
   return s;
@@ -414,7 +442,8 @@ section top_section(const exploration& x, const std::vector<dossier_input>& top)
     for (const auto& m : figs)
       if (!any && m.count(key)) any = &m.at(key);
     std::vector<std::string> row{any->label, any->unit};
-    for (const auto& m : figs) row.push_back(m.count(key) ? metric_cell(m.at(key).a, m.at(key).decimals) : "-");
+    for (const auto& m : figs)
+      row.push_back(m.count(key) ? metric_cell(m.at(key).a, m.at(key).decimals) : "-");
     tab.rows.push_back(row);
     tab.emphasised.push_back(false);
   }
@@ -425,7 +454,8 @@ section top_section(const exploration& x, const std::vector<dossier_input>& top)
 
 }  // namespace
 
-document assemble_exploration(const exploration& x, const std::vector<dossier_input>& top, const dossier_template& t) {
+document assemble_exploration(const exploration& x, const std::vector<dossier_input>& top,
+                              const dossier_template& t) {
   document doc;
   doc.meta.title = "Design exploration: " + x.input->name;
   doc.meta.author = t.title.designer;

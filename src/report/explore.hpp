@@ -32,8 +32,8 @@ struct criterion_def {
   std::string label;   ///< e.g. "shaft power (eq. 2.17, 2.18)"
   std::string si_unit;
   better sense = better::smaller;
-  std::string unit;    ///< display unit, e.g. "kW"
-  double scale = 1;    ///< SI per display unit
+  std::string unit;  ///< display unit, e.g. "kW"
+  double scale = 1;  ///< SI per display unit
   int decimals = 2;
 };
 
@@ -45,44 +45,48 @@ std::size_t criterion_index(const std::string& key);
 
 /// One alternative of an exploration: what was chosen, feasible or why not, its criteria.
 struct alternative {
-  std::size_t index = 0;  ///< in enumeration order, from 0
-  std::string id;         ///< "a01", …: its folder name for --dossiers
+  std::size_t index = 0;                                 ///< in enumeration order, from 0
+  std::string id;                                        ///< "a01", …: its folder name for --dossiers
   std::string motor_type, pump_type, pump_construction;  ///< words of the case file; "" for none
-  double N = 1;           ///< gear ratio, 1 for a straight drive [-]
-  bool direct = true;     ///< no reductor
-  double p_s = 0;         ///< rated system pressure [Pa]
+  double N = 1;                                          ///< gear ratio, 1 for a straight drive [-]
+  bool direct = true;                                    ///< no reductor
+  double p_s = 0;                                        ///< rated system pressure [Pa]
   bool feasible = false;
-  std::string reason;     ///< why not, as `hstcad design` says it
+  std::string reason;  ///< why not, as `hstcad design` says it
   std::string motor_id, pump_id;
-  double D_p = 0, D_m = 0;     ///< pump and motor displacement [m3/rad]
-  std::string tightest_rule;   ///< the rule with the smallest margin
-  std::optional<double> K_p;   ///< the compensated model's K_p [rad/Pa]
+  double D_p = 0, D_m = 0;                    ///< pump and motor displacement [m3/rad]
+  std::string tightest_rule;                  ///< the rule with the smallest margin
+  std::optional<double> K_p;                  ///< the compensated model's K_p [rad/Pa]
   std::vector<std::optional<double>> values;  ///< SI, one per explore_criteria()
-  std::optional<std::size_t> dominated_by;  ///< feasible alternatives dominating it; none when infeasible
+  std::optional<std::size_t> dominated_by;    ///< feasible alternatives dominating it; none when infeasible
   bool on_front() const { return dominated_by && *dominated_by == 0; }
-  std::string description() const;  ///< e.g. "radial_piston motor, direct, axial_piston (swash_plate) pump, 120 bar"
+  std::string description()
+      const;  ///< e.g. "radial_piston motor, direct, axial_piston (swash_plate) pump, 120 bar"
 };
 
 /// For each point `v[i]`, how many other points dominate it (0: on the Pareto front), criterion k
 /// better as `sense[k]`. NaN is not allowed; give a missing value as the worst, ±infinity.
-std::vector<std::size_t> dominated_by(const std::vector<std::vector<double>>& v, const std::vector<better>& sense);
+std::vector<std::size_t> dominated_by(const std::vector<std::vector<double>>& v,
+                                      const std::vector<better>& sense);
 
 /// Ranks the feasible alternatives over `criteria` (keys) and returns the indices into `alts`
 /// in the documented order, the infeasible ones last; sets each feasible one's dominated_by.
-std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts, const std::vector<std::string>& criteria);
+std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts,
+                                           const std::vector<std::string>& criteria);
 
 /// An exploration, ranked.
 struct exploration {
   const case_file* input = nullptr;
-  std::vector<alternative> alts;       ///< enumeration order
-  std::vector<std::size_t> order;      ///< ranked order (feasible), then the infeasible by index
-  std::vector<std::string> criteria;   ///< the keys ranked over
+  std::vector<alternative> alts;      ///< enumeration order
+  std::vector<std::size_t> order;     ///< ranked order (feasible), then the infeasible by index
+  std::vector<std::string> criteria;  ///< the keys ranked over
   std::string date, tool_version, case_sha256;
 };
 
 /// The exploration dossier: the task, the ranked alternatives (infeasible ones with their reasons
 /// at the end), Pareto scatter plots with the front marked and the top alternatives side by side
 /// (`top`: their inputs, in ranked order, at most three).
-document assemble_exploration(const exploration& x, const std::vector<dossier_input>& top, const dossier_template& t);
+document assemble_exploration(const exploration& x, const std::vector<dossier_input>& top,
+                              const dossier_template& t);
 
 }  // namespace hstcad::report

@@ -1,9 +1,9 @@
 #include "report/layout.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace hstcad::report {
 
@@ -45,7 +45,8 @@ std::vector<std::string> wrap(std::string_view text, const font& f, double width
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t nl = text.find('\n', start);
-    const std::string_view para = text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
+    const std::string_view para =
+        text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
     if (f.monospace) {
       // Preformatted: never wrapped at spaces, but a line wider than the page is broken where it
       // must be, so that it does not run off the page (a long comment in the case file).
@@ -112,8 +113,10 @@ bool is_number_cell(std::string_view text) {
 double aligned_x(std::string_view text, align a, double w, double pad, double frac_w, const font& f,
                  const text_measurer& m) {
   switch (a) {
-    case align::left: return pad;
-    case align::right: return w - pad - m.width_mm(text, f);
+    case align::left:
+      return pad;
+    case align::right:
+      return w - pad - m.width_mm(text, f);
     case align::decimal: {
       const std::string_view frac = fractional_part(text);
       if (!is_number_cell(text)) return w - pad - m.width_mm(text, f);
@@ -198,7 +201,8 @@ class pager {
     double y = 0;
   };
   mark here() const {
-    return {out_.pages.size(), out_.pages.empty() ? 0 : out_.pages.back().items.size(), out_.outline.size(), y_};
+    return {out_.pages.size(), out_.pages.empty() ? 0 : out_.pages.back().items.size(), out_.outline.size(),
+            y_};
   }
   void undo_to(const mark& k) {
     out_.pages.resize(k.pages);
@@ -254,7 +258,8 @@ void lay_note(pager& P, const std::string& id, const note& n) {
 /// (under 30 % of the body) takes more rows from the page before it, as long as that page
 /// keeps two, or the whole table moves when it fits on the new page: a continuation is never a
 /// near-empty page. A break before row 0 means the table starts on a new page.
-std::vector<std::size_t> plan_breaks(const std::vector<double>& row_h, double room, double body_h, double repeat_h) {
+std::vector<std::size_t> plan_breaks(const std::vector<double>& row_h, double room, double body_h,
+                                     double repeat_h) {
   std::vector<std::size_t> breaks;
   const double page_room = body_h - repeat_h;
   for (std::size_t r = 0; r < row_h.size(); ++r) {
@@ -270,7 +275,8 @@ std::vector<std::size_t> plan_breaks(const std::vector<double>& row_h, double ro
     double rest = 0;
     for (std::size_t r = last; r < row_h.size(); ++r) rest += row_h[r];
     // A table that fits on one page may move whole; otherwise the page before keeps two rows.
-    const std::size_t lowest = breaks.size() == 1 && rest + (last > 0 ? row_h[0] : 0) <= page_room ? 0 : page_start + 2;
+    const std::size_t lowest =
+        breaks.size() == 1 && rest + (last > 0 ? row_h[0] : 0) <= page_room ? 0 : page_start + 2;
     std::size_t b = last;
     const double want = 0.3 * body_h - repeat_h;
     while (rest < want && b > lowest && rest + row_h[b - 1] <= page_room) rest += row_h[--b];
@@ -313,7 +319,8 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
   const std::size_t n = t.columns.size();
   std::vector<double> nat(n, 0.0);
   for (std::size_t c = 0; c < n; ++c) {
-    nat[c] = std::max(m.width_mm(t.columns[c].header, s.table_header), m.width_mm(t.columns[c].unit, s.small));
+    nat[c] =
+        std::max(m.width_mm(t.columns[c].header, s.table_header), m.width_mm(t.columns[c].unit, s.small));
     for (std::size_t r = 0; r < t.rows.size(); ++r)
       if (c < t.rows[r].size()) nat[c] = std::max(nat[c], m.width_mm(t.rows[r][c], cell_font(t, r, s)));
     if (t.columns[c].how == align::decimal) nat[c] = std::max(nat[c], decimal_column_width(t, c, s, m));
@@ -344,8 +351,9 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
     std::vector<double> min_w(n);
     double min_sum = 0;
     for (std::size_t c = 0; c < n; ++c) {
-      double need = std::max(longest_word(t.columns[c].header, s.table_header),
-                             m.width_mm(t.columns[c].unit.empty() ? "" : "[" + t.columns[c].unit + "]", s.small));
+      double need =
+          std::max(longest_word(t.columns[c].header, s.table_header),
+                   m.width_mm(t.columns[c].unit.empty() ? "" : "[" + t.columns[c].unit + "]", s.small));
       for (std::size_t r = 0; r < t.rows.size(); ++r) {
         if (c >= t.rows[r].size()) continue;
         const font f = cell_font(t, r, s);
@@ -369,7 +377,9 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
 }
 
 /// The font of a data table's title: the header's, half a point larger, bold.
-font table_title_font(const styles& s) { return font{s.table_header.family, s.table_header.size_pt + 0.5, true}; }
+font table_title_font(const styles& s) {
+  return font{s.table_header.family, s.table_header.size_pt + 0.5, true};
+}
 
 /// The height of a table's title line: at least its own font's, as a small heading2 font would
 /// put the header (or the rows) over it.
@@ -402,7 +412,8 @@ struct table_head {
   double h = 0;                                 ///< with the units' line and the padding [mm]
 };
 
-table_head wrap_head(const data_table& t, const styles& s, const text_measurer& m, const std::vector<double>& w) {
+table_head wrap_head(const data_table& t, const styles& s, const text_measurer& m,
+                     const std::vector<double>& w) {
   const std::size_t n = t.columns.size();
   table_head hd;
   hd.lines.resize(n);
@@ -418,8 +429,8 @@ table_head wrap_head(const data_table& t, const styles& s, const text_measurer& 
 }
 
 /// The table's title (marked "continued" on the pages after the first) and its header row.
-void draw_head(pager& P, const data_table& t, const styles& s, const std::vector<double>& w, const table_head& hd,
-               bool continued) {
+void draw_head(pager& P, const data_table& t, const styles& s, const std::vector<double>& w,
+               const table_head& hd, bool continued) {
   const auto& m = P.m();
   const double lh = m.line_height_mm(s.table);
   if (!t.title.empty()) {
@@ -432,15 +443,17 @@ void draw_head(pager& P, const data_table& t, const styles& s, const std::vector
   for (std::size_t c = 0; c < t.columns.size(); ++c) {
     double y = top + s.row_pad_mm;
     for (const auto& l : hd.lines[c]) {
-      const double dx = t.columns[c].how == align::left ? s.cell_pad_mm
-                                                        : w[c] - s.cell_pad_mm - m.width_mm(l, s.table_header);
+      const double dx = t.columns[c].how == align::left
+                            ? s.cell_pad_mm
+                            : w[c] - s.cell_pad_mm - m.width_mm(l, s.table_header);
       P.text(x + dx, y, w[c] - 2 * s.cell_pad_mm, l, s.table_header);
       y += lh;
     }
     if (!t.columns[c].unit.empty()) {
       const std::string u = "[" + t.columns[c].unit + "]";
       const double uy = top + s.row_pad_mm + static_cast<double>(hd.line_count) * lh;
-      const double dx = t.columns[c].how == align::left ? s.cell_pad_mm : w[c] - s.cell_pad_mm - m.width_mm(u, s.small);
+      const double dx =
+          t.columns[c].how == align::left ? s.cell_pad_mm : w[c] - s.cell_pad_mm - m.width_mm(u, s.small);
       P.text(x + dx, uy, w[c] - 2 * s.cell_pad_mm, u, s.small);
     }
     x += w[c];
@@ -452,10 +465,11 @@ void draw_head(pager& P, const data_table& t, const styles& s, const std::vector
 /// Every row's cells wrapped into their columns, and the row's height.
 struct table_rows {
   std::vector<std::vector<std::vector<std::string>>> cells;  ///< [row][column] lines
-  std::vector<double> h;                                      ///< [mm]
+  std::vector<double> h;                                     ///< [mm]
 };
 
-table_rows wrap_rows(const data_table& t, const styles& s, const text_measurer& m, const std::vector<double>& w) {
+table_rows wrap_rows(const data_table& t, const styles& s, const text_measurer& m,
+                     const std::vector<double>& w) {
   const std::size_t n = t.columns.size();
   const double lh = m.line_height_mm(s.table);
   table_rows out;
@@ -507,7 +521,8 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
   P.need(title_h + head_h + static_cast<double>(first_lines) * lh + 2 * s.row_pad_mm, id);
   const table_rows rows = wrap_rows(t, s, m, w);
   const std::vector<double>& row_h = rows.h;
-  std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
+  std::vector<std::size_t> breaks =
+      plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
   if (!breaks.empty() && breaks.front() == 0) {
     if (!P.at_top()) P.new_page(id);
     breaks = plan_breaks(row_h, P.room() - title_h - head_h, P.body_h(), title_h + head_h);
@@ -558,7 +573,8 @@ void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
   for (const auto& [k, v] : t.rows) {
     keys.push_back(wrap(k, s.table_header, kw - 2 * s.cell_pad_mm, m));
     values.push_back(wrap(v, vf, vw - 2 * s.cell_pad_mm, m));
-    row_h.push_back(static_cast<double>(std::max(keys.back().size(), values.back().size())) * lh + 2 * s.row_pad_mm);
+    row_h.push_back(static_cast<double>(std::max(keys.back().size(), values.back().size())) * lh +
+                    2 * s.row_pad_mm);
   }
   // The title's line is at least its own font's: a small heading2 font would put the rows over it.
   const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
@@ -646,12 +662,15 @@ std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const
         const bool running = t->y == hy || t->y == fy;  // the header and footer lines, in the margins
         const bool in_body = running || (t->y >= top - eps && t->y + h <= bottom + eps);
         if (outside(t->x, t->y, t->x + w, t->y + h) || !in_body)
-          out.push_back(fmt::format("page {}: \"{}\" at x {:.1f} mm, y {:.1f} to {:.1f} mm (text area {:.1f} to {:.1f} mm)",
-                                    pg.number, t->text.substr(0, 40), t->x, t->y, t->y + h, top, bottom));
+          out.push_back(fmt::format(
+              "page {}: \"{}\" at x {:.1f} mm, y {:.1f} to {:.1f} mm (text area {:.1f} to {:.1f} mm)",
+              pg.number, t->text.substr(0, 40), t->x, t->y, t->y + h, top, bottom));
       } else if (const auto* r = std::get_if<placed_rect>(&it)) {
-        if (outside(r->x, r->y, r->x + r->w, r->y + r->h)) out.push_back(fmt::format("page {}: a box", pg.number));
+        if (outside(r->x, r->y, r->x + r->w, r->y + r->h))
+          out.push_back(fmt::format("page {}: a box", pg.number));
       } else if (const auto* l = std::get_if<placed_line>(&it)) {
-        if (outside(std::min(l->x1, l->x2), std::min(l->y1, l->y2), std::max(l->x1, l->x2), std::max(l->y1, l->y2)))
+        if (outside(std::min(l->x1, l->x2), std::min(l->y1, l->y2), std::max(l->x1, l->x2),
+                    std::max(l->y1, l->y2)))
           out.push_back(fmt::format("page {}: a line", pg.number));
       } else if (const auto* f = std::get_if<placed_figure>(&it)) {
         if (outside(f->frame.x, f->frame.y, f->frame.x + f->frame.w, f->frame.y + f->frame.h) ||
@@ -669,7 +688,8 @@ std::vector<std::string> outside_page(const laid_out& lo, const styles& s, const
         const double ox = std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x);
         const double oy = std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y);
         if (ox > 0.5 * std::min(a.w, b.w) && oy > 0.2 * std::min(a.h, b.h))
-          out.push_back(fmt::format("page {}: \"{}\" over \"{}\"", pg.number, texts[i].second->text.substr(0, 40),
+          out.push_back(fmt::format("page {}: \"{}\" over \"{}\"", pg.number,
+                                    texts[i].second->text.substr(0, 40),
                                     texts[j].second->text.substr(0, 40)));
       }
   }
@@ -714,8 +734,8 @@ void fill_contents(laid_out& out, const std::vector<contents_slot>& slots,
       pg.items.push_back(placed_text{g.margin_left, y, g.text_w() - nw - 4, section_pages[i].first, s.body});
       pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, y, nw, num, s.body});
       const double tw = m.width_mm(section_pages[i].first, s.body);
-      pg.items.push_back(placed_line{g.margin_left + tw + 2, y + lh * 0.75, g.margin_left + g.text_w() - nw - 2,
-                                     y + lh * 0.75, 0.3, 0.6});
+      pg.items.push_back(placed_line{g.margin_left + tw + 2, y + lh * 0.75,
+                                     g.margin_left + g.text_w() - nw - 2, y + lh * 0.75, 0.3, 0.6});
       y += lh;
     }
   }
@@ -739,14 +759,15 @@ void add_running_lines(laid_out& out, const metadata& meta, const styles& s, con
     }
     pg.items.push_back(placed_text{g.margin_left, hy, lw_max, shown, s.small});
     pg.items.push_back(placed_text{g.margin_left + g.text_w() - rw, hy, rw, right, s.small});
-    pg.items.push_back(placed_line{g.margin_left, hy + m.line_height_mm(s.small) + 0.8, g.margin_left + g.text_w(),
-                                   hy + m.line_height_mm(s.small) + 0.8, 0.4, 0.4});
+    pg.items.push_back(placed_line{g.margin_left, hy + m.line_height_mm(s.small) + 0.8,
+                                   g.margin_left + g.text_w(), hy + m.line_height_mm(s.small) + 0.8, 0.4,
+                                   0.4});
     const std::string num = fmt::format("page {} of {}", pg.number, total);
     const double nw = m.width_mm(num, s.small);
     pg.items.push_back(placed_line{g.margin_left, fy - 1.2, g.margin_left + g.text_w(), fy - 1.2, 0.4, 0.4});
     pg.items.push_back(placed_text{g.margin_left + g.text_w() - nw, fy, nw, num, s.small});
-    pg.items.push_back(placed_text{g.margin_left, fy, g.text_w() - nw - 6, "hstcad " + meta.kind + " · " + meta.date,
-                                   s.small});
+    pg.items.push_back(placed_text{g.margin_left, fy, g.text_w() - nw - 6,
+                                   "hstcad " + meta.kind + " · " + meta.date, s.small});
   }
 }
 

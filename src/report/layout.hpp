@@ -26,7 +26,7 @@ class text_measurer {
 };
 
 struct page_geometry {
-  double width_mm = 210, height_mm = 297;  ///< A4 portrait
+  double width_mm = 210, height_mm = 297;                                           ///< A4 portrait
   double margin_top = 20, margin_bottom = 18, margin_left = 20, margin_right = 18;  ///< [mm]
   double header_gap = 6;  ///< header line sits this far above the text area [mm]
   double footer_gap = 7;  ///< footer line sits this far below the text area [mm]
@@ -43,9 +43,9 @@ struct styles {
   font table_header{"DejaVu Sans", 8.5, true};
   font mono{"DejaVu Sans Mono", 7.5, false, false, true};
   font title{"DejaVu Sans", 22, true};
-  double block_gap_mm = 3.5;   ///< space between blocks
-  double cell_pad_mm = 1.6;    ///< horizontal padding inside table cells
-  double row_pad_mm = 0.6;     ///< vertical padding inside table rows
+  double block_gap_mm = 3.5;  ///< space between blocks
+  double cell_pad_mm = 1.6;   ///< horizontal padding inside table cells
+  double row_pad_mm = 0.6;    ///< vertical padding inside table rows
 };
 
 /// Text with its top-left corner at (x, y); `width` is the box it was fitted into.
@@ -56,8 +56,8 @@ struct placed_text {
 };
 struct placed_rect {
   double x = 0, y = 0, w = 0, h = 0;
-  double grey = 0.93;     ///< fill grey level (1 = white); < 0 for no fill
-  double stroke_pt = 0;   ///< outline width; 0 for none
+  double grey = 0.93;    ///< fill grey level (1 = white); < 0 for no fill
+  double stroke_pt = 0;  ///< outline width; 0 for none
 };
 struct placed_line {
   double x1 = 0, y1 = 0, x2 = 0, y2 = 0;

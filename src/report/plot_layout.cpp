@@ -2,6 +2,8 @@
 // marker labels go. Pure geometry: no drawing, no I/O.
 #include "report/plot_layout.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,8 +11,6 @@
 #include <optional>
 #include <string_view>
 #include <utility>
-
-#include <fmt/format.h>
 
 namespace hstcad::report {
 
@@ -27,7 +27,9 @@ constexpr double tick_gap_mm = 1.0;
 /// Between the tick labels and the axis title, and between the title and the area [mm].
 constexpr double title_gap_mm = 0.8;
 
-double pow10i(int k) { return std::pow(10.0, static_cast<double>(k)); }
+double pow10i(int k) {
+  return std::pow(10.0, static_cast<double>(k));
+}
 
 /// idx × mant × 10^k as exactly as doubles allow (an integer divided by an exact power of ten
 /// rounds once, where idx × 0.1 would round twice); never -0.
@@ -88,21 +90,28 @@ std::string tidy_number(std::string s) {
     while (!s.empty() && s.back() == '0') s.pop_back();
     if (!s.empty() && s.back() == '.') s.pop_back();
   }
-  if (s.size() > 1 && s.front() == '-' && s.find_first_not_of("0.", 1) == std::string::npos)
-    s.erase(0, 1);
+  if (s.size() > 1 && s.front() == '-' && s.find_first_not_of("0.", 1) == std::string::npos) s.erase(0, 1);
   return s;
 }
 
 std::string_view prefix_name(int e3) {
   switch (e3) {
-    case -4: return "p";
-    case -3: return "n";
-    case -2: return "\u00b5";
-    case -1: return "m";
-    case 1: return "k";
-    case 2: return "M";
-    case 3: return "G";
-    default: return "";
+    case -4:
+      return "p";
+    case -3:
+      return "n";
+    case -2:
+      return "\u00b5";
+    case -1:
+      return "m";
+    case 1:
+      return "k";
+    case 2:
+      return "M";
+    case 3:
+      return "G";
+    default:
+      return "";
   }
 }
 
@@ -175,9 +184,12 @@ std::pair<double, double> axis_range(const extent& e, const axis& a, double pad)
   if (fmin) lo = *fmin;
   if (fmax) hi = *fmax;
   if (lo > hi) {
-    if (fmin && !fmax) hi = lo;
-    else if (fmax && !fmin) lo = hi;
-    else std::swap(lo, hi);
+    if (fmin && !fmax)
+      hi = lo;
+    else if (fmax && !fmin)
+      lo = hi;
+    else
+      std::swap(lo, hi);
   }
   const double width = hi - lo;
   if (pad > 0 && width > 0 && std::isfinite(width)) {
@@ -193,7 +205,9 @@ int max_ticks_for(double length_mm, double spacing_mm) {
   return static_cast<int>(std::min(n, 1000.0));
 }
 
-bool finite_point(double x, double y) { return std::isfinite(x) && std::isfinite(y); }
+bool finite_point(double x, double y) {
+  return std::isfinite(x) && std::isfinite(y);
+}
 
 /// Everything the legend must not cover, in page mm: the series points, samples along long
 /// segments between them, samples along the limit lines, and the markers.
@@ -265,7 +279,8 @@ double estimated_width(const std::string& text, double text_h) {
 }
 
 double label_width(const std::vector<double>& measured, std::size_t i, const std::string& text, double h) {
-  return i < measured.size() && std::isfinite(measured[i]) ? std::max(0.0, measured[i]) : estimated_width(text, h);
+  return i < measured.size() && std::isfinite(measured[i]) ? std::max(0.0, measured[i])
+                                                           : estimated_width(text, h);
 }
 
 /// Places every annotation of the plot with one collision check: limit labels first (they name
@@ -285,7 +300,8 @@ void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) 
       if (b.overlaps(o)) return false;
     return true;
   };
-  const auto take = [&](const std::vector<box>& cands, const std::string& text, std::vector<plot_geometry::label_at>& to) {
+  const auto take = [&](const std::vector<box>& cands, const std::string& text,
+                        std::vector<plot_geometry::label_at>& to) {
     for (const box& b : cands)
       if (fits(b)) {
         placed.push_back(b);
@@ -420,8 +436,12 @@ void place_axis_text(const plot& p, const plot_text_metrics& tm, plot_geometry& 
   for (std::size_t i = 0; i < n; ++i) {
     const double x0 = L.x + static_cast<double>(i / rows) * col_w + legend_pad_mm;
     const double yc = top + (static_cast<double>(i % rows) + 0.5) * entry_h;
-    g.legend_entries.push_back({entries[i], x0, x0 + legend_swatch_mm, yc,
-                                {x0 + legend_swatch_mm + legend_gap_mm, yc - th / 2, p.lines[entries[i]].label}});
+    g.legend_entries.push_back(
+        {entries[i],
+         x0,
+         x0 + legend_swatch_mm,
+         yc,
+         {x0 + legend_swatch_mm + legend_gap_mm, yc - th / 2, p.lines[entries[i]].label}});
   }
 }
 
@@ -432,7 +452,8 @@ ticks log_ticks(double min, double max) {
   t.log = true;
   if (!(min > 0) || !(max > 0) || !std::isfinite(min) || !std::isfinite(max)) min = 1, max = 10;
   if (min > max) std::swap(min, max);
-  int k0 = static_cast<int>(std::floor(std::log10(min) + 1e-9)), k1 = static_cast<int>(std::ceil(std::log10(max) - 1e-9));
+  int k0 = static_cast<int>(std::floor(std::log10(min) + 1e-9)),
+      k1 = static_cast<int>(std::ceil(std::log10(max) - 1e-9));
   k0 = std::clamp(k0, -300, 300);
   k1 = std::clamp(k1, -300, 300);
   if (k1 <= k0) k1 = k0 + 1;
@@ -449,8 +470,8 @@ ticks log_ticks(double min, double max) {
 }
 
 bool takes_prefix(const std::string& unit) {
-  static constexpr std::array<std::string_view, 10> prefixable{"s", "m", "Pa", "N", "N*m",
-                                                              "W", "J", "A", "m3/s", "m/s"};
+  static constexpr std::array<std::string_view, 10> prefixable{"s", "m", "Pa", "N",    "N*m",
+                                                               "W", "J", "A",  "m3/s", "m/s"};
   return std::find(prefixable.begin(), prefixable.end(), unit) != prefixable.end();
 }
 
@@ -510,7 +531,9 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
 
   extent ex, ey;
   // A log axis takes only positive values.
-  const auto usable = [&](double x, double y) { return finite_point(x, y) && (!p.x.log || x > 0) && (!p.y.log || y > 0); };
+  const auto usable = [&](double x, double y) {
+    return finite_point(x, y) && (!p.x.log || x > 0) && (!p.y.log || y > 0);
+  };
   for (const series& s : p.lines) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     for (std::size_t i = 0; i < n; ++i) {
@@ -536,7 +559,8 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
   };
   remap();
 
-  const auto entries = std::count_if(p.lines.begin(), p.lines.end(), [](const series& s) { return !s.label.empty(); });
+  const auto entries =
+      std::count_if(p.lines.begin(), p.lines.end(), [](const series& s) { return !s.label.empty(); });
   if (entries > 0) {
     const double lw = tm.legend_w;
     const double lh = static_cast<double>(entries) * tm.legend_entry_h + 2;

@@ -25,20 +25,20 @@ struct box {
 
 /// Ticks of one axis.
 struct ticks {
-  double lo = 0, hi = 1;       ///< the axis range, a whole number of steps wide
-  double step = 1;             ///< 1, 2 or 5 × 10^k
-  std::vector<double> values;  ///< tick positions in data units, lo..hi
+  double lo = 0, hi = 1;            ///< the axis range, a whole number of steps wide
+  double step = 1;                  ///< 1, 2 or 5 × 10^k
+  std::vector<double> values;       ///< tick positions in data units, lo..hi
   std::vector<std::string> labels;  ///< tick labels, already divided by `scale`
-  double scale = 1;            ///< labels show value/scale
-  std::string prefix;          ///< engineering prefix of the unit for `scale` ("m", "k", "M", "" ...)
-  bool log = false;            ///< logarithmic: lo, hi and values are decades, mapped by log10
+  double scale = 1;                 ///< labels show value/scale
+  std::string prefix;               ///< engineering prefix of the unit for `scale` ("m", "k", "M", "" ...)
+  bool log = false;                 ///< logarithmic: lo, hi and values are decades, mapped by log10
 };
 
 /// Nice ticks covering [min, max] with at most `max_ticks` ticks (at least 2). A degenerate
 /// range (min == max) is widened around the value; a range that includes 0 keeps 0 a tick. The
 /// prefix is chosen so that tick labels lie within [0.1, 1000) where possible: 0.002 s shows as
-/// "2" with prefix "m"; seconds take none above 1 ("ks" reads badly). Units that take no prefix (°, %, bar, rpm, L/min — see takes_prefix)
-/// keep scale 1.
+/// "2" with prefix "m"; seconds take none above 1 ("ks" reads badly). Units that take no prefix (°, %, bar,
+/// rpm, L/min — see takes_prefix) keep scale 1.
 ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit);
 
 /// Decade ticks covering [min, max] (both > 0; otherwise 1 … 10) for a logarithmic axis: lo and
@@ -72,10 +72,10 @@ inline constexpr double legend_swatch_mm = 8, legend_pad_mm = 1.0, legend_gap_mm
 
 /// Where each part of a laid-out plot goes, all in mm on the page.
 struct plot_geometry {
-  box frame;    ///< the whole figure
-  box area;     ///< the data area inside the axes
+  box frame;  ///< the whole figure
+  box area;   ///< the data area inside the axes
   mapping map;
-  box legend;   ///< the legend box (w = h = 0 when there is no legend)
+  box legend;                   ///< the legend box (w = h = 0 when there is no legend)
   bool legend_outside = false;  ///< no inside corner was free: the legend sits below the area, or
                                 ///< right of it when below it would take over a quarter of its height
   struct label_at {
@@ -122,9 +122,9 @@ struct plot_geometry {
 
 /// Sizes the renderer's text needs, so that the layout can reserve room for it.
 struct plot_text_metrics {
-  double tick_label_w = 10;  ///< widest y tick label [mm]
-  double text_h = 3.2;       ///< height of one line of small text [mm]
-  double legend_w = 30;      ///< width of the legend box (widest entry + swatch) [mm]
+  double tick_label_w = 10;     ///< widest y tick label [mm]
+  double text_h = 3.2;          ///< height of one line of small text [mm]
+  double legend_w = 30;         ///< width of the legend box (widest entry + swatch) [mm]
   double legend_entry_h = 3.6;  ///< height of one legend entry [mm]
   /// Width of a marker label; the renderer fills this in from its measurer.
   std::vector<double> marker_label_w;

@@ -1,11 +1,10 @@
 #include "report/template.hpp"
 
-#include "core/files.hpp"
-
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
+#include "core/files.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 #include "toml/reader.hpp"
@@ -16,7 +15,7 @@ using namespace toml_reading;
 namespace dim = units::dim;
 
 const std::vector<std::string>& known_sections() {
-  static const std::vector<std::string> s = {"title",     "requirements", "components", "losses",    "dynamics",
+  static const std::vector<std::string> s = {"title",     "requirements", "components", "losses",  "dynamics",
                                              "frequency", "transients",   "findings",   "appendix"};
   return s;
 }
@@ -35,7 +34,8 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
       t.page.height_mm = *paper == "A4" ? 297 : 279.4;
     }
     if (orient) {
-      const double a = std::min(t.page.width_mm, t.page.height_mm), b = std::max(t.page.width_mm, t.page.height_mm);
+      const double a = std::min(t.page.width_mm, t.page.height_mm),
+                   b = std::max(t.page.width_mm, t.page.height_mm);
       t.page.width_mm = *orient == "portrait" ? a : b;
       t.page.height_mm = *orient == "portrait" ? b : a;
     }
@@ -70,7 +70,8 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
     if (auto v = r.text("date", {}, false)) {
       // Empty: dated by the case, SOURCE_DATE_EPOCH or the clock. Else a date as the case's is.
       if (!v->empty() && !is_iso_date(*v))
-        p.add(r.where("date"), "title_block.date", "\"" + *v + "\"", "expected an ISO date such as \"2026-12-14\", or \"\"");
+        p.add(r.where("date"), "title_block.date", "\"" + *v + "\"",
+              "expected an ISO date such as \"2026-12-14\", or \"\"");
       else
         t.title.date = *v;
     }
@@ -107,9 +108,12 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
   }
   if (const auto* tb = top.table("plots", false)) {
     reader r(*tb, "plots", path, p);
-    if (auto v = r.quantity("height", dim::length, closed(20e-3, 200e-3, "mm", 1e-3), false)) t.plot_height_mm = mm(*v);
-    if (auto v = r.quantity("svg_width", dim::length, closed(40e-3, 500e-3, "mm", 1e-3), false)) t.svg_w_mm = mm(*v);
-    if (auto v = r.quantity("svg_height", dim::length, closed(30e-3, 500e-3, "mm", 1e-3), false)) t.svg_h_mm = mm(*v);
+    if (auto v = r.quantity("height", dim::length, closed(20e-3, 200e-3, "mm", 1e-3), false))
+      t.plot_height_mm = mm(*v);
+    if (auto v = r.quantity("svg_width", dim::length, closed(40e-3, 500e-3, "mm", 1e-3), false))
+      t.svg_w_mm = mm(*v);
+    if (auto v = r.quantity("svg_height", dim::length, closed(30e-3, 500e-3, "mm", 1e-3), false))
+      t.svg_h_mm = mm(*v);
     r.finish();
   }
   if (const auto* tb = top.table("output", false)) {
@@ -125,7 +129,9 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
 
 namespace {
 /// A template is a page of settings; 1 MiB, as for a case file.
-std::string slurp(const std::string& path) { return read_input_file(path, "template file", 1 << 20); }
+std::string slurp(const std::string& path) {
+  return read_input_file(path, "template file", 1 << 20);
+}
 }  // namespace
 
 dossier_template read_template(const std::string& default_path, const std::string& user_path) {

@@ -22,7 +22,7 @@ struct dossier_template {
   double plot_height_mm = 62;
   double svg_w_mm = 170, svg_h_mm = 80;
   double png_dpi = 150;
-  std::vector<std::string> files;  ///< the template files read, default first
+  std::vector<std::string> files;        ///< the template files read, default first
   std::vector<std::string> file_sha256;  ///< lowercase hex SHA-256 of the text parsed of each of `files`
 };
 

@@ -1,8 +1,8 @@
 #include "review/dynamics_review.hpp"
 
-#include <numbers>
-
 #include <fmt/format.h>
+
+#include <numbers>
 
 #include "core/strings.hpp"
 #include "units/display.hpp"
@@ -28,10 +28,11 @@ std::string describe(const dynamics::limit_crossing& x) {
       return fmt::format("the pump flow falls to {} L/min: the swivel angle would pass through zero",
                          short_number(x.extreme / lpm));
     case limit_kind::control_current_range:
-      return x.bound > 0 ? fmt::format("the control current {} A lies above the pump's range of {} A",
-                                       short_number(x.extreme), short_number(x.bound))
-                         : fmt::format("the control current {} A lies below the pump's range, which starts at 0 A",
-                                       short_number(x.extreme));
+      return x.bound > 0
+                 ? fmt::format("the control current {} A lies above the pump's range of {} A",
+                               short_number(x.extreme), short_number(x.bound))
+                 : fmt::format("the control current {} A lies below the pump's range, which starts at 0 A",
+                               short_number(x.extreme));
     case limit_kind::inlet_pressure_below_zero:
       return fmt::format("the motor inlet pressure falls to {} bar gauge: the load drives the motor",
                          short_number(x.extreme / bar));
@@ -55,7 +56,8 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
           fmt::format("The basis of the current steps U_m = {} A exceeds the pump's control range of {} A "
                       "(I_max − I_0): a step of 100 % U_m cannot be commanded.",
                       short_number(st.U_m), short_number(st.U_max)));
-    for (const auto& [U, which] : {std::pair{st.op.U_0, "uncompensated"}, std::pair{st.op.U_0c, "compensated"}})
+    for (const auto& [U, which] :
+         {std::pair{st.op.U_0, "uncompensated"}, std::pair{st.op.U_0c, "compensated"}})
       if (U < 0 || U > st.U_max)
         add(severity::warning, "operating-current-out-of-range", "pump control",
             fmt::format("The {} model holds the operating point with {} A, outside the pump's control range "
@@ -68,16 +70,17 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
     add(severity::warning, "uncompensated-oscillatory", "uncompensated model",
         fmt::format("The uncompensated response is oscillatory: dominant pair ω_n = {:.2f} rad/s, ζ = {:.3f} "
                     "(thesis conclusion i); pressure compensation gives ζ = {}.",
-                    *u.omega_n, *u.zeta, r.compensated.zeta ? fmt::format("{:.3f}", *r.compensated.zeta) : "overdamped"));
+                    *u.omega_n, *u.zeta,
+                    r.compensated.zeta ? fmt::format("{:.3f}", *r.compensated.zeta) : "overdamped"));
 
   if (r.samples_per_period && *r.samples_per_period < o.min_samples_per_period)
     add(severity::warning, "coarse-step-size", "step size",
-        fmt::format("The step size {} s resolves the fastest oscillation (period {} s) with {:.1f} samples per "
-                    "period, fewer than {:.0f}: the plotted transients miss its peaks. A step of {} s or less "
-                    "resolves it.",
-                    short_number(st.T), short_number(st.T * *r.samples_per_period), *r.samples_per_period,
-                    o.min_samples_per_period,
-                    short_number(st.T * *r.samples_per_period / o.min_samples_per_period)));
+        fmt::format(
+            "The step size {} s resolves the fastest oscillation (period {} s) with {:.1f} samples per "
+            "period, fewer than {:.0f}: the plotted transients miss its peaks. A step of {} s or less "
+            "resolves it.",
+            short_number(st.T), short_number(st.T * *r.samples_per_period), *r.samples_per_period,
+            o.min_samples_per_period, short_number(st.T * *r.samples_per_period / o.min_samples_per_period)));
 
   for (const auto& run : r.runs) {
     if (run.tr.relief_open_time > 0)
@@ -105,8 +108,8 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
               ? fmt::format("a duration of {} s settles it", short_number(*run.settles_within))
               : fmt::format("no duration up to the cap of {} s settles it", short_number(r.duration_cap));
       add(severity::warning, "run-not-settled", run_subject(run),
-          fmt::format("In scenario “{}” ({} model) the {} {} not settled within the {} of {} s; {}.", run.name,
-                      run.model, states, states.find(',') == std::string::npos ? "has" : "have",
+          fmt::format("In scenario “{}” ({} model) the {} {} not settled within the {} of {} s; {}.",
+                      run.name, run.model, states, states.find(',') == std::string::npos ? "has" : "have",
                       run.duration_given ? "given duration" : "duration", short_number(run.duration), need));
     }
   }

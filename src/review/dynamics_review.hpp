@@ -23,11 +23,12 @@
 namespace hstcad::review {
 
 struct dynamics_review_options {
-  double oscillatory_below = 0.3;       ///< ζ of the uncompensated pair below this is a warning [-]
-  double min_samples_per_period = 20;   ///< of the fastest oscillation [-]
+  double oscillatory_below = 0.3;      ///< ζ of the uncompensated pair below this is a warning [-]
+  double min_samples_per_period = 20;  ///< of the fastest oscillation [-]
 };
 
-std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const dynamics_review_options& o = {});
+std::vector<finding> review_dynamics(const dynamics::dynamics_result& r,
+                                     const dynamics_review_options& o = {});
 
 /// One sentence naming the crossed limit with its bound and the value reached, in display units.
 std::string describe(const dynamics::limit_crossing& x);

@@ -7,7 +7,9 @@
 
 namespace hstcad::review {
 
-std::string to_string(severity s) { return s == severity::warning ? "warning" : "info"; }
+std::string to_string(severity s) {
+  return s == severity::warning ? "warning" : "info";
+}
 
 namespace {
 using namespace units::display;
@@ -41,8 +43,8 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
                     100 * c.pump.n / p.n_max, p.n_max / rpm));
   if (t.pump_pressure > p.p_max)
     add(severity::warning, "pump-pressure-over-rating", "pump " + p.id,
-        fmt::format("The pump pressure {:.2f} bar exceeds the pump's {:.0f} bar rating.", t.pump_pressure / bar,
-                    p.p_max / bar));
+        fmt::format("The pump pressure {:.2f} bar exceeds the pump's {:.0f} bar rating.",
+                    t.pump_pressure / bar, p.p_max / bar));
   else if (t.pump_pressure > o.near_limit * p.p_max)
     add(severity::warning, "pump-pressure-near-rating", "pump " + p.id,
         fmt::format("The pump pressure {:.2f} bar is {:.0f} % of the pump's {:.0f} bar rating.",
@@ -103,8 +105,9 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
   for (const auto& it : t.items)
     if (it.pipe && it.flow_regime == losses::regime::turbulent)
       add(severity::info, "turbulent-line", it.label,
-          fmt::format("{} is turbulent (Re {:.0f}); its loss was computed with f = 0.332·Re^-0.25 (eq. 2.25).",
-                      it.label, it.Re));
+          fmt::format(
+              "{} is turbulent (Re {:.0f}); its loss was computed with f = 0.332·Re^-0.25 (eq. 2.25).",
+              it.label, it.Re));
   return out;
 }
 

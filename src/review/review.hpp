@@ -24,8 +24,8 @@ struct finding {
 
 /// Limits of the review, each a fraction of the limit it watches.
 struct review_options {
-  double near_limit = 0.9;         ///< a value above this share of its limit is "near" it [-]
-  double p_inlet_min = 0.8e5;      ///< lowest safe absolute pressure at the pump inlet [Pa]
+  double near_limit = 0.9;     ///< a value above this share of its limit is "near" it [-]
+  double p_inlet_min = 0.8e5;  ///< lowest safe absolute pressure at the pump inlet [Pa]
 };
 
 std::vector<finding> review(const case_file& c, const design::design& d, const losses::loss_table& t,

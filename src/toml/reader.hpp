@@ -5,6 +5,9 @@
 // problem list.
 #pragma once
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -12,9 +15,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -50,14 +50,13 @@ inline double smallest(const range& r) {
 
 /// The rule `x` broke. A positive value below smallest() is named as such.
 inline std::string describe(const range& r, double x = NAN) {
-  const auto b = [&](double v) {
-    return short_number(v / r.scale) + (r.unit.empty() ? "" : " " + r.unit);
-  };
+  const auto b = [&](double v) { return short_number(v / r.scale) + (r.unit.empty() ? "" : " " + r.unit); };
   if (x > 0 && x < smallest(r) && x > r.lo)
     return fmt::format("must lie in {}{}, {}{} and be at least {} (a smaller value is not physical)",
                        r.lo_open ? "(" : "[", b(r.lo), b(r.hi), r.hi_open ? ")" : "]", b(smallest(r)));
   if (std::isinf(r.hi)) return fmt::format("must be {} {}", r.lo_open ? "greater than" : "at least", b(r.lo));
-  return fmt::format("must lie in {}{}, {}{}", r.lo_open ? "(" : "[", b(r.lo), b(r.hi), r.hi_open ? ")" : "]");
+  return fmt::format("must lie in {}{}, {}{}", r.lo_open ? "(" : "[", b(r.lo), b(r.hi),
+                     r.hi_open ? ")" : "]");
 }
 
 inline bool inside(const range& r, double x) {
@@ -78,33 +77,35 @@ inline toml::table parse_toml(const std::string& text, const std::string& path, 
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw_input(loc(path, e.source()), "", "", std::string("malformed TOML: ") + std::string(e.description()));
+    throw_input(loc(path, e.source()), "", "",
+                std::string("malformed TOML: ") + std::string(e.description()));
   }
 }
 
 /// Called with every value read: its dotted key ("load.force"), the value as written ("60000 N",
 /// "1.15"), the value in SI and the SI unit ("N"; "-" for a plain number).
-using value_sink = std::function<void(std::string dotted_key, std::string written, double si, std::string si_unit)>;
+using value_sink =
+    std::function<void(std::string dotted_key, std::string written, double si, std::string si_unit)>;
 
 /// Reads the keys of one TOML table, remembering which were asked for, so that the rest can
 /// be reported as unknown (with the closest known key as a hint).
 class reader {
  public:
   /// `given`, when set, is called with every value read (for the dossier's requirements page).
-  reader(const toml::table& t, std::string prefix, std::string path, problem_list& p,
-         value_sink given = {})
+  reader(const toml::table& t, std::string prefix, std::string path, problem_list& p, value_sink given = {})
       : t_(t), prefix_(std::move(prefix)), path_(std::move(path)), p_(p), given_(std::move(given)) {}
   /// A table of a source `s` that keeps what was read (a case file): problems name `s.path`, and
   /// every value read is appended to `s.given`.
   template <class Source>
-    requires requires(Source& s) {
-      s.path;
-      s.given;
-    }
+  requires requires(Source& s) {
+    s.path;
+    s.given;
+  }
   reader(const toml::table& t, std::string prefix, Source& s, problem_list& p)
-      : reader(t, std::move(prefix), s.path, p, [&s](std::string key, std::string written, double si, std::string unit) {
-          s.given.push_back({std::move(key), std::move(written), si, std::move(unit)});
-        }) {}
+      : reader(t, std::move(prefix), s.path, p,
+               [&s](std::string key, std::string written, double si, std::string unit) {
+                 s.given.push_back({std::move(key), std::move(written), si, std::move(unit)});
+               }) {}
 
   std::string field(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   location where() const { return loc(path_, t_.source()); }
@@ -135,8 +136,8 @@ class reader {
       return std::nullopt;
     }
     if (!n->is_string()) {
-      p_.add(at, field(key), type_name(*n), fmt::format("expected a {} as a string such as \"{}\"",
-                                                        units::name_of(d), example(d)));
+      p_.add(at, field(key), type_name(*n),
+             fmt::format("expected a {} as a string such as \"{}\"", units::name_of(d), example(d)));
       return std::nullopt;
     }
     const std::string text = n->value<std::string>().value_or("");
@@ -192,8 +193,8 @@ class reader {
     const auto at = loc(path_, n->source());
     if (!n->is_integer()) {
       const std::string v = n->is_floating_point() ? short_number(n->value<double>().value_or(0))
-                            : n->is_string()        ? quote(n->value<std::string>().value_or(""))
-                                                    : type_name(*n);
+                            : n->is_string()       ? quote(n->value<std::string>().value_or(""))
+                                                   : type_name(*n);
       p_.add(at, field(key), v, "expected a whole number");
       return std::nullopt;
     }
@@ -208,12 +209,11 @@ class reader {
 
   /// A string, optionally restricted to a list of words.
   std::optional<std::string> text(const std::string& key, const std::vector<std::string>& words = {},
-                                   bool required = true) {
+                                  bool required = true) {
     known_.insert(key);
     const toml::node* n = t_.get(key);
     if (!n) {
-      if (required)
-        missing(key, words.empty() ? std::string("a string") : "one of " + quoted_list(words));
+      if (required) missing(key, words.empty() ? std::string("a string") : "one of " + quoted_list(words));
       return std::nullopt;
     }
     const auto at = loc(path_, n->source());
@@ -277,7 +277,7 @@ class reader {
       const auto hint = closest_match(key, known);
       const std::string what = v.is_table() ? "unknown table" : "unknown key";
       p_.add(loc(path_, k.source()), field(key), "",
-             !hint.empty()    ? fmt::format("{}; did you mean \"{}\"?", what, hint)
+             !hint.empty()   ? fmt::format("{}; did you mean \"{}\"?", what, hint)
              : known.empty() ? what
                              : fmt::format("{} (known here: {})", what, quoted_list(known)));
     }
@@ -298,13 +298,20 @@ class reader {
   }
   static std::string type_name(const toml::node& n) {
     switch (n.type()) {
-      case toml::node_type::table: return "a table";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a number";
-      case toml::node_type::boolean: return "a boolean";
-      default: return "a date or time";
+      case toml::node_type::table:
+        return "a table";
+      case toml::node_type::array:
+        return "an array";
+      case toml::node_type::string:
+        return "a string";
+      case toml::node_type::integer:
+        return "an integer";
+      case toml::node_type::floating_point:
+        return "a number";
+      case toml::node_type::boolean:
+        return "a boolean";
+      default:
+        return "a date or time";
     }
   }
   static std::string example(const units::dimension& d) {
@@ -328,6 +335,5 @@ class reader {
   value_sink given_;
   std::set<std::string> known_;
 };
-
 
 }  // namespace hstcad::toml_reading

@@ -151,7 +151,9 @@ int edit_distance(std::string_view a, std::string_view b) {
   return d[n][m];
 }
 
-char ascii_lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
+char ascii_lower(char c) {
+  return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+}
 
 bool equal_ignoring_case(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
@@ -250,9 +252,7 @@ class unit_parser {
     throw parse_error("cannot read unit \"" + std::string(text_) + "\": " + why);
   }
 
-  static bool is_continuation_byte(char c) {
-    return (static_cast<unsigned char>(c) & 0xC0) == 0x80;
-  }
+  static bool is_continuation_byte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
 
   /// `d` if every exponent stays within max_power: nested powers ("((m99)99)99") multiply.
   dimension checked(const dimension& d) const {
@@ -328,9 +328,7 @@ class unit_parser {
     return unit{int_pow(base.scale, power), checked(scaled(base.dims, power))};
   }
 
-  bool is_digit_at(std::size_t i) const {
-    return i < text_.size() && text_[i] >= '0' && text_[i] <= '9';
-  }
+  bool is_digit_at(std::size_t i) const { return i < text_.size() && text_[i] >= '0' && text_[i] <= '9'; }
 
   unit parse_symbol() {
     const std::size_t start = pos_;
@@ -412,13 +410,11 @@ const std::vector<dimension_info>& dimension_table() {
       {dim::kinematic_viscosity, "kinematic viscosity", "m2/s", "cSt, mm2/s, m2/s"},
       {dim::density, "density", "kg/m3", "kg/m3, g/cm3, kg/L"},
       {dim::inertia, "inertia", "kg*m2", "kg*m2, kg*cm2, g*cm2"},
-      {dim::viscous_friction, "viscous friction", "N*m*s/rad",
-       "N*m*s/rad, N*m/(rad/s), N*m/rpm"},
+      {dim::viscous_friction, "viscous friction", "N*m*s/rad", "N*m*s/rad, N*m/(rad/s), N*m/rpm"},
       {dim::flow_gain, "flow gain", "m3/(rad*s)", "m3/(rad*s), L/min/rad, cm3/(rad*s)"},
       {dim::angle_per_current, "angle per current", "rad/A", "rad/A, rad/mA, deg/mA"},
       {dim::angle_per_pressure, "angle per pressure", "rad/Pa", "rad/Pa, rad/bar, deg/bar"},
-      {dim::loss_coefficient, "loss coefficient", "Pa*s2/m6",
-       "Pa*s2/m6, bar/(m3/s)2, bar/(L/min)2"},
+      {dim::loss_coefficient, "loss coefficient", "Pa*s2/m6", "Pa*s2/m6, bar/(m3/s)2, bar/(L/min)2"},
   };
   return table;
 }
@@ -514,7 +510,9 @@ std::string examples_for(const dimension& d) {
   return generic_si(d);
 }
 
-unit parse_unit(std::string_view text) { return unit_parser(text).parse(); }
+unit parse_unit(std::string_view text) {
+  return unit_parser(text).parse();
+}
 
 quantity parse_quantity(std::string_view text, const dimension& expected) {
   const std::string_view trimmed = trim(text);
@@ -535,8 +533,7 @@ quantity parse_quantity(std::string_view text, const dimension& expected) {
   // from_chars is locale-independent, unlike strtod: "0.5" never becomes "0,5".
   const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), value);
   if (ec == std::errc::invalid_argument) fail_form(trimmed);
-  const std::string_view number_text =
-      trimmed.substr(0, static_cast<std::size_t>(end - trimmed.data()));
+  const std::string_view number_text = trimmed.substr(0, static_cast<std::size_t>(end - trimmed.data()));
   if (ec == std::errc::result_out_of_range) {
     throw parse_error("value " + std::string(number_text) + " is out of range");
   }
@@ -557,8 +554,7 @@ quantity parse_quantity(std::string_view text, const dimension& expected) {
     const std::string examples = examples_for(expected);
     const std::string first = examples.substr(0, examples.find(", "));
     throw parse_error("a bare number needs a unit of " + name_of(expected) + ", e.g. \"" +
-                      std::string(number_text) + " " + first + "\" (accepted: " + examples +
-                      ")");
+                      std::string(number_text) + " " + first + "\" (accepted: " + examples + ")");
   }
   if (!can_start_unit(unit_text)) fail_form(trimmed);
 

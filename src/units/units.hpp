@@ -29,30 +29,30 @@ struct dimension {
 /// The dimensions a field can ask for. Each has a name used in messages.
 namespace dim {
 inline constexpr dimension none{{0, 0, 0, 0, 0}};
-inline constexpr dimension length{{1, 0, 0, 0, 0}};                 // m
-inline constexpr dimension area{{2, 0, 0, 0, 0}};                   // m2
-inline constexpr dimension volume{{3, 0, 0, 0, 0}};                 // m3
-inline constexpr dimension mass{{0, 1, 0, 0, 0}};                   // kg
-inline constexpr dimension time{{0, 0, 1, 0, 0}};                   // s
-inline constexpr dimension current{{0, 0, 0, 1, 0}};                // A
-inline constexpr dimension angle{{0, 0, 0, 0, 1}};                  // rad
-inline constexpr dimension velocity{{1, 0, -1, 0, 0}};              // m/s
-inline constexpr dimension rotational_speed{{0, 0, -1, 0, 1}};      // rad/s
-inline constexpr dimension force{{1, 1, -2, 0, 0}};                 // N
-inline constexpr dimension torque{{2, 1, -2, 0, 0}};                // N*m (also J)
-inline constexpr dimension energy{{2, 1, -2, 0, 0}};                // J
-inline constexpr dimension power{{2, 1, -3, 0, 0}};                 // W
-inline constexpr dimension pressure{{-1, 1, -2, 0, 0}};             // Pa
-inline constexpr dimension volume_flow{{3, 0, -1, 0, 0}};           // m3/s
-inline constexpr dimension displacement{{3, 0, 0, 0, -1}};          // m3/rad
-inline constexpr dimension kinematic_viscosity{{2, 0, -1, 0, 0}};   // m2/s
-inline constexpr dimension density{{-3, 1, 0, 0, 0}};               // kg/m3
-inline constexpr dimension inertia{{2, 1, 0, 0, 0}};                // kg*m2
-inline constexpr dimension viscous_friction{{2, 1, -1, 0, -1}};     // N*m*s/rad
-inline constexpr dimension flow_gain{{3, 0, -1, 0, -1}};            // m3/(rad*s)  (K_q)
-inline constexpr dimension angle_per_current{{0, 0, 0, -1, 1}};     // rad/A       (K_s)
-inline constexpr dimension angle_per_pressure{{1, -1, 2, 0, 1}};    // rad/Pa      (K_p)
-inline constexpr dimension loss_coefficient{{-7, 1, 0, 0, 0}};      // Pa*s2/m6
+inline constexpr dimension length{{1, 0, 0, 0, 0}};                // m
+inline constexpr dimension area{{2, 0, 0, 0, 0}};                  // m2
+inline constexpr dimension volume{{3, 0, 0, 0, 0}};                // m3
+inline constexpr dimension mass{{0, 1, 0, 0, 0}};                  // kg
+inline constexpr dimension time{{0, 0, 1, 0, 0}};                  // s
+inline constexpr dimension current{{0, 0, 0, 1, 0}};               // A
+inline constexpr dimension angle{{0, 0, 0, 0, 1}};                 // rad
+inline constexpr dimension velocity{{1, 0, -1, 0, 0}};             // m/s
+inline constexpr dimension rotational_speed{{0, 0, -1, 0, 1}};     // rad/s
+inline constexpr dimension force{{1, 1, -2, 0, 0}};                // N
+inline constexpr dimension torque{{2, 1, -2, 0, 0}};               // N*m (also J)
+inline constexpr dimension energy{{2, 1, -2, 0, 0}};               // J
+inline constexpr dimension power{{2, 1, -3, 0, 0}};                // W
+inline constexpr dimension pressure{{-1, 1, -2, 0, 0}};            // Pa
+inline constexpr dimension volume_flow{{3, 0, -1, 0, 0}};          // m3/s
+inline constexpr dimension displacement{{3, 0, 0, 0, -1}};         // m3/rad
+inline constexpr dimension kinematic_viscosity{{2, 0, -1, 0, 0}};  // m2/s
+inline constexpr dimension density{{-3, 1, 0, 0, 0}};              // kg/m3
+inline constexpr dimension inertia{{2, 1, 0, 0, 0}};               // kg*m2
+inline constexpr dimension viscous_friction{{2, 1, -1, 0, -1}};    // N*m*s/rad
+inline constexpr dimension flow_gain{{3, 0, -1, 0, -1}};           // m3/(rad*s)  (K_q)
+inline constexpr dimension angle_per_current{{0, 0, 0, -1, 1}};    // rad/A       (K_s)
+inline constexpr dimension angle_per_pressure{{1, -1, 2, 0, 1}};   // rad/Pa      (K_p)
+inline constexpr dimension loss_coefficient{{-7, 1, 0, 0, 0}};     // Pa*s2/m6
 }  // namespace dim
 
 /// A human name for a dimension, e.g. "pressure"; the SI unit string if it has no name.
@@ -79,9 +79,9 @@ unit parse_unit(std::string_view text);
 
 /// A quantity as written and in SI.
 struct quantity {
-  double si = 0.0;          ///< value in SI units of `dims`
-  double value = 0.0;       ///< the number as written
-  std::string unit_text;    ///< the unit as written, e.g. "bar"
+  double si = 0.0;        ///< value in SI units of `dims`
+  double value = 0.0;     ///< the number as written
+  std::string unit_text;  ///< the unit as written, e.g. "bar"
   dimension dims{};
 };
 
