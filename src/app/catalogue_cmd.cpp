@@ -62,6 +62,7 @@ std::size_t resolve_column(const std::string& expr, const std::string& name, con
                            const std::vector<std::string>& header) {
   const std::string q = lower(name);
   std::vector<column_info> cols;
+  cols.reserve(header.size());
   for (const auto& h : header) cols.push_back(describe_column(family, h));
   for (std::size_t i = 0; i < cols.size(); ++i)
     if (cols[i].header == q) return i;
@@ -74,6 +75,7 @@ std::size_t resolve_column(const std::string& expr, const std::string& name, con
   if (found.size() == 1) return found.front();
   if (found.size() > 1) {
     std::vector<std::string> names;
+    names.reserve(found.size());
     for (const auto i : found) names.push_back(cols[i].header);
     bad_where(expr, fmt::format("column \"{}\" is ambiguous in {}: it matches {}; write one of them", name,
                                 family, quoted_list(names)));
@@ -324,6 +326,7 @@ void run_catalogue_list(const catalogue_list_options& o, std::ostream& out) {
     if (!std::all_of(where.begin(), where.end(), [&](const where_clause& w) { return matches(w, r.cells); }))
       continue;
     std::vector<std::string> line;
+    line.reserve(order.size());
     for (const auto i : order)
       line.push_back(header[i] == "source" ? truncate(r.cells.at(i), source_width) : r.cells.at(i));
     shown.push_back(std::move(line));

@@ -345,7 +345,7 @@ explore_files compute_exploration(const explore_options& o) {
   for (std::size_t k = 0; k < top.size() && k < o.dossiers; ++k) {
     const std::string& id = x.alts[x.order[k]].id;
     for (auto& [name, bytes] : dossier_of(top[k], o.jobs).files)
-      out.files.emplace_back(id + "/" + name, std::move(bytes));
+      out.files.emplace_back(fmt::format("{}/{}", id, name), std::move(bytes));
   }
   // x.input points at `c`, which ends here: the caller gets the case through the alternatives.
   x.input = nullptr;

@@ -1,4 +1,5 @@
 // hstcad: from a hydraulic drive's requirements to a reviewable design dossier.
+#include <fmt/format.h>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -107,8 +108,8 @@ void check_distinct_names(const std::vector<std::string>& cases, const std::stri
     const std::string stem = std::filesystem::path(c).stem().string();
     if (auto [it, fresh] = names.emplace(stem, c); !fresh)
       p.add({c, 0, 0}, "", "",
-            "two cases named \"" + stem + "\" (" + it->second + " too): " + out + "/" + stem +
-                "/ cannot hold both");
+            fmt::format("two cases named \"{}\" ({} too): {}/{}/ cannot hold both", stem, it->second, out,
+                        stem));
   }
   p.throw_if_any();
 }

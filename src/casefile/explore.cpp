@@ -103,6 +103,7 @@ void read_pumps(reader& r, const toml::table& t, case_file& c, problem_list& p) 
   if (types.empty() && cons.empty()) return;
   // The case's own pump type where only the constructions vary.
   std::vector<pump_type> ts;
+  ts.reserve(types.size() + 1);
   for (const auto& w : types) ts.push_back(*parse_pump_type(w.text));
   if (types.empty()) ts.push_back(c.pump.type);
   bool any_axial = false;

@@ -167,6 +167,7 @@ std::optional<double> parse_number(const std::string& s) {
 std::vector<checked_row> check_table(const csv_table& t, const std::vector<column_spec>& schema,
                                      problem_list& problems) {
   std::vector<std::string> names;
+  names.reserve(schema.size());
   for (const auto& c : schema) names.push_back(c.name);
   // Header: every column known, none missing, none twice.
   std::map<std::string, std::size_t> index;

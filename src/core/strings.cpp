@@ -154,7 +154,7 @@ std::string spreadsheet_safe(std::string_view cell) {
   if (c != '=' && c != '+' && c != '-' && c != '@' && c != '\t' && c != '\r') return std::string(cell);
   if (c == '-' || c == '+') {
     // A plain number ("-1.5", "+2e5") is data, not a formula.
-    const std::string s(cell);
+    std::string s(cell);
     char* end = nullptr;
     std::strtod(s.c_str(), &end);
     if (end != s.c_str() + 1 && *end == '\0' && s.find_first_not_of("+-0123456789.eE") == std::string::npos)

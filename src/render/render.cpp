@@ -197,9 +197,10 @@ std::string encode_png(cairo_surface_t* surf) {
       for (int x = 0; x < w; ++x) row[x] = static_cast<unsigned char>(px[x]);
     } else {
       for (int x = 0; x < w; ++x) {
-        row[3 * x] = static_cast<unsigned char>(px[x] >> 16);
-        row[3 * x + 1] = static_cast<unsigned char>(px[x] >> 8);
-        row[3 * x + 2] = static_cast<unsigned char>(px[x]);
+        const std::size_t at = 3 * static_cast<std::size_t>(x);
+        row[at] = static_cast<unsigned char>(px[x] >> 16);
+        row[at + 1] = static_cast<unsigned char>(px[x] >> 8);
+        row[at + 2] = static_cast<unsigned char>(px[x]);
       }
     }
     png_write_row(png, row.data());

@@ -122,6 +122,7 @@ std::vector<std::size_t> rank_alternatives(std::vector<alternative>& alts,
     return feasible[a] < feasible[b];
   });
   std::vector<std::size_t> order;
+  order.reserve(pos.size() + infeasible.size());
   for (const std::size_t j : pos) order.push_back(feasible[j]);
   order.insert(order.end(), infeasible.begin(), infeasible.end());
   return order;

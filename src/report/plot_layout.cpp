@@ -434,7 +434,8 @@ void place_axis_text(const plot& p, const plot_text_metrics& tm, plot_geometry& 
   const double col_w = L.w / static_cast<double>(cols);
   const double top = L.y + (L.h - static_cast<double>(rows) * entry_h) / 2;
   for (std::size_t i = 0; i < n; ++i) {
-    const double x0 = L.x + static_cast<double>(i / rows) * col_w + legend_pad_mm;
+    const std::size_t column = i / rows;  // entries fill the columns top to bottom
+    const double x0 = L.x + static_cast<double>(column) * col_w + legend_pad_mm;
     const double yc = top + (static_cast<double>(i % rows) + 0.5) * entry_h;
     g.legend_entries.push_back(
         {entries[i],
@@ -549,8 +550,9 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
     ex.add(mk.x);
     ey.add(mk.y);
   }
-  const auto [xlo, xhi] = axis_range(ex, p.x, 0.0);
-  const auto [ylo, yhi] = axis_range(ey, p.y, p.y.log ? 0.0 : 0.05);
+  // Plain names, not structured bindings: the lambda below captures them (clang 14 cannot).
+  const auto xr = axis_range(ex, p.x, 0.0), yr = axis_range(ey, p.y, p.y.log ? 0.0 : 0.05);
+  const double xlo = xr.first, xhi = xr.second, ylo = yr.first, yhi = yr.second;
 
   auto remap = [&] {
     g.map.area = g.area;
