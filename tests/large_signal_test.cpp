@@ -19,18 +19,12 @@
 #include "dynamics/parameters.hpp"
 #include "dynamics/runs.hpp"
 #include "losses/losses.hpp"
+#include "support.hpp"
 
 using namespace hstcad;
 namespace ls = hstcad::dynamics::large_signal;
 
 namespace {
-
-std::string example_text(const std::string& name) {
-  std::ifstream in(std::string(HSTCAD_EXAMPLES) + "/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct drive {
   case_file c;
@@ -39,7 +33,7 @@ struct drive {
   dynamics::dynamics_result r;
   ls::parameters p;
   explicit drive(const std::string& example) {
-    c = parse_case(example_text(example), example);
+    c = parse_case(test::read_text(test::example(example)), example);
     d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
     t = losses::tabulate(c, d, c.oil.nu);
     r = dynamics::run_dynamics(c, d, t);
