@@ -394,6 +394,9 @@ section pareto_section(const exploration& x, const dossier_template& t) {
       fig.p.markers.push_back(
           {shown(kx, *vx), shown(ky, *vy), a.on_front() ? a.id : "", a.on_front() ? 1 : 0});
     }
+    // The front drawn last, so that an alternative off the front at the same point cannot hide it.
+    std::stable_partition(fig.p.markers.begin(), fig.p.markers.end(),
+                          [](const marker& m) { return m.color == 0; });
     if (fig.p.markers.empty()) {
       s.blocks.push_back(paragraph{fmt::format("{} against {}: no alternative has both values.",
                                                header_of(defs[ky]), header_of(defs[kx])),
