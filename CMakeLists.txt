@@ -30,7 +30,7 @@ pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # Warnings are errors in the sanitizer build of scripts/test (CI), with -Wshadow and -Wconversion
-# on top. -Wsign-conversion is left out: size_t against Eigen's signed Index is noise there.
+# on top. -Wsign-conversion is not on yet: 13 findings in src/ (pixel rows, Eigen's signed Index).
 option(HSTCAD_WERROR "Treat warnings as errors and add -Wshadow -Wconversion" OFF)
 if(HSTCAD_WERROR)
   add_compile_options(-Werror -Wshadow -Wconversion)
