@@ -42,18 +42,22 @@ double angle_per_secant(const parameters& p) {
   return p.phi_max / g;
 }
 
+/// The absolute pressure of gauge g, kept above a thousandth of p_atm so that the air term of
+/// eq. 4.9 stays finite in a line drawn towards vacuum [Pa].
+double absolute(const parameters& p, double g) {
+  return std::max(g + p.p_atm, 1e-3 * p.p_atm);
+}
+
 /// 1/β at gauge pressure g: eq. 4.8 with the air term of eq. 4.9 at the absolute pressure.
 double inverse_bulk(const parameters& p, double g) {
-  const double abs_p = std::max(g + p.p_atm, 1e-3 * p.p_atm);
-  return 1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * abs_p);
+  return 1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * absolute(p, g));
 }
 
 /// ∫₀^g g'/β(g') dg' [J/m3]: the energy stored per volume of oil compressed to gauge g.
 double stored_energy_density(const parameters& p, const effects& e, double g) {
   if (!e.both_lines) return g * g / (2 * p.lin.beta_e);
-  const double abs_p = std::max(g + p.p_atm, 1e-3 * p.p_atm);
   return (1 / p.beta_o + 1 / p.beta_p) * g * g / 2 +
-         p.air_fraction / p.kappa * (g - p.p_atm * std::log(abs_p / p.p_atm));
+         p.air_fraction / p.kappa * (g - p.p_atm * std::log(absolute(p, g) / p.p_atm));
 }
 
 evaluation evaluate(const parameters& p, const effects& e, bool compensated, const operating_state& op,
