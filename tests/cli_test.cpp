@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "core/strings.hpp"
 #include "support.hpp"
@@ -205,12 +206,17 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK(j["/dynamics/parameters/relief_setting_pa"_json_pointer].get<double>() == Approx(270e5));
   const std::string csv = read(dir / "transients.csv");
   CHECK(csv.substr(0, csv.find('\n')) ==
-        "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
-        "flow_deviation_m3_s,relief_open");
+        "scenario,model,simulation,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,"
+        "pressure_deviation_pa,flow_deviation_m3_s,relief_open,line_a_pressure_gauge_pa,line_b_pressure_"
+        "gauge_pa,"
+        "swivel_angle_rad,relief_flow_m3_s,makeup_flow_m3_s");
   // Design 2's slowest pole has σ = ζ·ω_n = 0.104 × 8.24 = 0.857 1/s: six time constants are
-  // 7.0 s, rounded up to 10 s, which settles every run; 10 runs of 10 s at 1 ms, both ends.
-  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 10 * 10001);
-  CHECK(csv.find("\nu +10 % U_m,uncompensated,0,96,") != std::string::npos);  // Ω_0 = 6 × 16 rad/s (§5.2)
+  // 7.0 s, rounded up to 10 s, which settles every run; 10 runs of 10 s at 1 ms, both ends, on
+  // the linear and on the large-signal model.
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 2 * 10 * 10001);
+  CHECK(csv.find("\nu +10 % U_m,uncompensated,linear,0,96,") !=
+        std::string::npos);  // Ω_0 = 6 × 16 rad/s (§5.2)
+  CHECK(csv.find("\nu +10 % U_m,uncompensated,large_signal,0,96,") != std::string::npos);
 }
 
 TEST_CASE(
@@ -254,25 +260,44 @@ TEST_CASE(
   CHECK(P_0 == Approx(80.708e5).epsilon(1e-4));
   const auto& rows = parsed[(d1 / "transients.csv").string()]["rows"];
   // Each run has round(duration/T) + 1 rows, its duration as results.json gives it.
-  std::map<std::pair<std::string, std::string>, int> expected;
+  // Linear and large-signal runs alike.
+  std::map<std::tuple<std::string, std::string, std::string>, int> expected;
   std::size_t total = 0;
   for (const auto& run : j["dynamics"]["runs"]) {
     const int n = static_cast<int>(std::lround(run["duration_s"].get<double>() / 1e-3)) + 1;
-    expected[{run["name"], run["model"]}] = n;
-    total += static_cast<std::size_t>(n);
+    expected[{run["name"], run["model"], "linear"}] = n;
+    expected[{run["name"], run["model"], "large_signal"}] = n;
+    total += 2 * static_cast<std::size_t>(n);
   }
-  REQUIRE(expected.size() == 10);
+  REQUIRE(expected.size() == 20);
   REQUIRE(rows.size() == total);
-  std::map<std::pair<std::string, std::string>, int> samples;
-  int open = 0;
+  // The large-signal model's defaults (docs/dynamics.md §9.2): a charge pressure of 20 bar and
+  // check valves cracking at 0.5 bar; relief valves passing the pump's full flow at 10 % over
+  // the setting, with the opening smoothed over 5 % of that (so at most 1.025 × 10 % over it).
+  const double p_c = 20e5, p_crack = 0.5e5, override = 0.1 * P_set;
+  std::map<std::tuple<std::string, std::string, std::string>, int> samples;
+  int open = 0, open_large = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& row = rows[i];
-    const int k = samples[{row["scenario"], row["model"]}]++;
+    const int k = samples[{row["scenario"], row["model"], row["simulation"]}]++;
     INFO("row " << i + 2 << ": " << row.dump());
     REQUIRE(num(row, "t_s") == Approx(k * 1e-3).margin(1e-12));
     CHECK(num(row, "speed_rad_s") == Approx(Omega_0 + num(row, "speed_deviation_rad_s")).epsilon(1e-8));
     CHECK(num(row, "pressure_pa") == Approx(P_0 + num(row, "pressure_deviation_pa")).epsilon(1e-8));
     CHECK(num(row, "flow_m3_s") == Approx(Q_0 + num(row, "flow_deviation_m3_s")).epsilon(1e-8));
+    if (row["simulation"] == "large_signal") {
+      const double pA = num(row, "line_a_pressure_gauge_pa"), pB = num(row, "line_b_pressure_gauge_pa");
+      CHECK(num(row, "pressure_pa") == Approx(pA - pB).epsilon(1e-8));
+      CHECK(std::min(pA, pB) >= p_c - p_crack);
+      CHECK(num(row, "pressure_pa") <= P_set + 1.025 * override);
+      if (row["relief_open"] == "1") {
+        ++open_large;
+        CHECK(num(row, "pressure_pa") > P_set);
+        CHECK(num(row, "relief_flow_m3_s") > 0);
+      }
+      continue;
+    }
+    CHECK(row["line_a_pressure_gauge_pa"] == "");
     CHECK(num(row, "pressure_pa") <= P_set * (1 + 1e-8));
     if (row["relief_open"] == "1") {
       ++open;
@@ -285,7 +310,8 @@ TEST_CASE(
     }
   }
   CHECK(samples == expected);
-  CHECK(open > 0);  // the +20 % and +50 % steps reach the relief setting
+  CHECK(open > 0);        // the +20 % and +50 % steps reach the relief setting
+  CHECK(open_large > 0);  // and open the large-signal model's relief valves
 
   // frequency_response.csv: 2 models × 3 transfer functions × 400 frequencies. At the lowest one,
   // a decade below the slowest pole, |ω_m/u| of the uncompensated model is its DC gain
@@ -337,13 +363,14 @@ TEST_CASE(
   INFO(r.output);
   REQUIRE(r.code == 0);
   const std::string csv = read(t.path / "formula" / "transients.csv");
-  CHECK(csv.find("\n\"'=HYPERLINK(\"\"http://x\"\", \"\"y\"\")\",compensated,0,") != std::string::npos);
+  CHECK(csv.find("\n\"'=HYPERLINK(\"\"http://x\"\", \"\"y\"\")\",compensated,linear,0,") !=
+        std::string::npos);
   const auto parsed = read_as_another_tool({t.path / "formula" / "transients.csv"});
   INFO(parsed.err);
   REQUIRE(parsed.code == 0);
   const auto rows =
       nlohmann::json::parse(parsed.out)[(t.path / "formula" / "transients.csv").string()]["rows"];
-  REQUIRE(rows.size() == 11);  // 0.01 s at 1 ms, both ends
+  REQUIRE(rows.size() == 2 * 11);  // 0.01 s at 1 ms, both ends, linear and large-signal
   CHECK(rows[0]["scenario"] == "'=HYPERLINK(\"http://x\", \"y\")");
 }
 
@@ -412,7 +439,7 @@ TEST_CASE(
   CHECK(jh["/dynamics/models/compensated/damping_ratio"_json_pointer].get<double>() ==
         Approx(0.7).epsilon(1e-9));
   const std::string tr = read(t.path / "o" / "hst" / "transients.csv");
-  CHECK(std::count(tr.begin(), tr.end(), '\n') == 1 + 2 * 2001);
+  CHECK(std::count(tr.begin(), tr.end(), '\n') == 1 + 2 * 2 * 2001);  // linear and large-signal
 
   // An existing file stays as it was without --force; with it, it is replaced.
   write(cyl, "# mine\n");
@@ -535,8 +562,8 @@ TEST_CASE(
   CHECK_THAT(info, Catch::Matchers::Contains("Title:           Design dossier"));
   CHECK(pngs >= 10);
   // Losses vs flow, 3 transfer functions × (magnitude, phase), the root locus, 3 K_p charts, and
-  // 5 scenarios × 3 states.
-  CHECK(svgs == 1 + 6 + 1 + 3 + 15);
+  // 5 scenarios × (3 states + the large-signal line pressures and swivel angle).
+  CHECK(svgs == 1 + 6 + 1 + 3 + 5 * (3 + 2));
   for (const char* f :
        {"results.json", "losses.csv", "transients.csv", "frequency_response.csv", "page-01.png"})
     CHECK(fs::exists(dir / f));

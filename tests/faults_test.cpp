@@ -763,8 +763,9 @@ struct held_dossier {
     p = std::make_unique<process>(launch{args});
     // The staging folder is ".hst-design2.staging-<pid>-<random>".
     const std::string prefix = ".hst-design2.staging-" + std::to_string(p->pid()) + "-";
-    // The figures go last, in the order of the document: scenario 5's flow is the last of them.
-    REQUIRE(fs::exists(t.path / "hst-design2" / "figures" / "scenario-5-flow.svg"));
+    // The figures go last, in the order of the document: scenario 5's swivel angle (the
+    // large-signal model's) is the last of them.
+    REQUIRE(fs::exists(t.path / "hst-design2" / "figures" / "scenario-5-swivel.svg"));
     {
       watch w(t.path, IN_CREATE);
       p->start();
@@ -775,7 +776,7 @@ struct held_dossier {
       }));
       p->send(SIGSTOP);
     }
-    const fs::path last = staging / "figures" / "scenario-5-flow.svg";
+    const fs::path last = staging / "figures" / "scenario-5-swivel.svg";
     REQUIRE(wait_until(*p, [&] { return stopped(p->pid()); }));
     std::error_code ec;
     fs::create_directories(last.parent_path(), ec);
@@ -1022,13 +1023,17 @@ TEST_CASE("losses.csv and transients.csv write an empty cell for a value that is
   const auto t = lines(transients);
   const auto row = split(t.at(2));  // the first run at t = T
   REQUIRE(row.size() == split(t[0]).size());
-  CHECK(row[2] == "0.001");
-  CHECK(row[3].empty());        // speed
-  CHECK(row[4].empty());        // pressure
-  CHECK_FALSE(row[5].empty());  // flow
-  CHECK(row[6].empty());        // speed deviation
-  CHECK(row[7].empty());        // pressure deviation
-  CHECK_FALSE(row[8].empty());  // flow deviation
+  const auto tcol = [h = split(t[0])](const std::string& name) {
+    return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+  };
+  CHECK(row[tcol("simulation")] == "linear");
+  CHECK(row[tcol("t_s")] == "0.001");
+  CHECK(row[tcol("speed_rad_s")].empty());
+  CHECK(row[tcol("pressure_pa")].empty());
+  CHECK_FALSE(row[tcol("flow_m3_s")].empty());
+  CHECK(row[tcol("speed_deviation_rad_s")].empty());
+  CHECK(row[tcol("pressure_deviation_pa")].empty());
+  CHECK_FALSE(row[tcol("flow_deviation_m3_s")].empty());
 }
 
 // --- The dossier's date ---------------------------------------------------------------------------

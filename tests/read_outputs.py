@@ -31,9 +31,11 @@ LOSSES = {
     "return_side": "flag!",
 }
 TRANSIENTS = {
-    "scenario": "text", "model": "text", "t_s": "number!", "speed_rad_s": "number", "pressure_pa": "number",
-    "flow_m3_s": "number", "speed_deviation_rad_s": "number", "pressure_deviation_pa": "number",
-    "flow_deviation_m3_s": "number", "relief_open": "flag!",
+    "scenario": "text", "model": "text", "simulation": "text", "t_s": "number!", "speed_rad_s": "number",
+    "pressure_pa": "number", "flow_m3_s": "number", "speed_deviation_rad_s": "number",
+    "pressure_deviation_pa": "number", "flow_deviation_m3_s": "number", "relief_open": "flag!",
+    "line_a_pressure_gauge_pa": "number", "line_b_pressure_gauge_pa": "number", "swivel_angle_rad": "number",
+    "relief_flow_m3_s": "number", "makeup_flow_m3_s": "number",
 }
 INDEX = {
     "case": "text", "status": "text", "circuit": "text", "actuator_id": "text", "pump_id": "text",

@@ -386,6 +386,87 @@ json kp_chart_json(const dynamics::kp_chart& c) {
 
 }  // namespace
 
+namespace {
+
+/// /dynamics/large_signal (docs/results.md): what was used, and each run beside its linear partner.
+json large_signal_json(const dynamics::large_signal_result& ls) {
+  const auto& e = ls.effects;
+  json settings = {{"enabled", ls.enabled},
+                   {"setting", ls.setting},
+                   {"effects",
+                    {{"pump_limits", e.pump_limits},
+                     {"both_lines", e.both_lines},
+                     {"relief_flow", e.relief_flow},
+                     {"charge_circuit", e.charge_circuit},
+                     {"laminar_leakage", e.laminar_leakage},
+                     {"coulomb_friction", e.coulomb_friction}}},
+                   {"pump_construction", ls.params.bent_axis ? "bent_axis" : "swash_plate"},
+                   {"solver",
+                    {{"method", "rosenbrock4 (Boost.Odeint), dense output"},
+                     {"relative_tolerance", num(ls.solver.rel_tol)},
+                     {"absolute_tolerance", num(ls.solver.abs_tol)}}},
+                   {"departure_threshold", num(ls.departure_threshold)},
+                   {"not_run", ls.not_run.empty() ? json(nullptr) : json(ls.not_run)}};
+  json params = json::object();
+  for (const auto& row : ls.table) params[row.key] = num(row.si);
+  json runs = json::array();
+  for (const auto& run : ls.runs) {
+    json j = {{"name", run.name},
+              {"model", run.model},
+              {"step_current_a", num(run.du)},
+              {"step_torque_n_m", num(run.dm)},
+              {"completed", run.ran()},
+              {"failure", run.ran() ? json(nullptr) : json(run.failure)}};
+    if (run.ran()) {
+      const auto& a = run.abs;
+      const auto extremes = [](json& out, const std::string& key, const std::vector<double>& v) {
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        out["min_" + key] = num(*lo);
+        out["max_" + key] = num(*hi);
+      };
+      json x = json::object();
+      extremes(x, "line_a_pressure_gauge_pa", a.g_A);
+      extremes(x, "line_b_pressure_gauge_pa", a.g_B);
+      extremes(x, "swivel_angle_rad", a.phi);
+      extremes(x, "motor_speed_rad_s", a.omega);
+      json acted = json::array();
+      for (const auto& ev : run.effects)
+        acted.push_back({{"effect", ev.effect}, {"first_time_s", num(ev.first_time)}});
+      json dep = json::array();
+      for (const auto& d : run.departures)
+        dep.push_back({{"state", d.state},
+                       {"what", d.what},
+                       {"linear_si", num(d.linear)},
+                       {"large_signal_si", num(d.large)},
+                       {"relative", num(d.relative)},
+                       {"above_threshold", d.relative > ls.departure_threshold}});
+      j["relief_energy_j"] = num(a.E_relief);
+      j["relief_open_time_s"] = num(run.dev.relief_open_time);
+      j["energy_balance_residual"] = num(a.energy_residual);
+      j["energies_j"] = {{"pump", num(a.E_pump)},
+                         {"charge", num(a.E_charge)},
+                         {"relief", num(a.E_relief)},
+                         {"leakage", num(a.E_leak)},
+                         {"motor_loss", num(a.E_motor_loss)},
+                         {"viscous", num(a.E_viscous)},
+                         {"load", num(a.E_load)},
+                         {"friction", num(a.E_friction)},
+                         {"kinetic_change", num(a.dE_kinetic)},
+                         {"oil_change", num(a.dE_oil)}};
+      j["effects"] = acted;
+      j["extremes"] = x;
+      j["departures"] = dep;
+      j["metrics"] = {{"speed", metrics_json(run.speed, "rad_s")},
+                      {"pressure", metrics_json(run.pressure, "pa")},
+                      {"flow", metrics_json(run.flow, "m3_s")}};
+    }
+    runs.push_back(std::move(j));
+  }
+  return {{"settings", settings}, {"parameters", params}, {"runs", runs}};
+}
+
+}  // namespace
+
 json dynamics_json(const dynamics::dynamics_result& r) {
   const auto& s = r.setup;
   json params = json::object(), table = json::array();
@@ -447,33 +528,65 @@ json dynamics_json(const dynamics::dynamics_result& r) {
            {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
           {"frequency_response", frequency_json(r.frequency)},
           {"kp_chart", kp_chart_json(r.frequency.chart)},
-          {"runs", runs}};
+          {"runs", runs},
+          {"large_signal", large_signal_json(r.large_signal)}};
 }
 
 std::string transients_csv(const dynamics::dynamics_result& r) {
-  // One row per run and sample (long form): each run's operating point, then deviation and
-  // absolute value of each state.
+  // One row per run and sample (long form), linear runs first, then the large-signal runs
+  // (docs/results.md): each run's absolute values, then the deviations from its operating point;
+  // the large-signal rows add the two lines' gauge pressures, the swivel angle, the relief and
+  // make-up flows, which the linear rows leave empty.
   const auto& op = r.setup.op;
   std::string out =
-      "scenario,model,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,pressure_deviation_pa,"
-      "flow_deviation_m3_s,relief_open\n";
+      "scenario,model,simulation,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,"
+      "pressure_deviation_pa,flow_deviation_m3_s,relief_open,line_a_pressure_gauge_pa,line_b_pressure_gauge_"
+      "pa,"
+      "swivel_angle_rad,relief_flow_m3_s,makeup_flow_m3_s\n";
   std::size_t rows = 0;
   for (const auto& run : r.runs) rows += run.tr.w.size();
-  out.reserve(out.size() + rows * 160);  // one allocation for the whole file
+  for (const auto& run : r.large_signal.runs) rows += run.dev.w.size();
+  out.reserve(out.size() + rows * 200);  // one allocation for the whole file
+  const auto time = [&out](double t) {
+    char b[32];
+    out.append(b, fmt::format_to_n(b, sizeof b, "{:.12g}", t).out);
+  };
   for (const auto& run : r.runs) {
-    const std::string prefix = csv_text(run.name) + ',' + run.model + ',';
+    const std::string prefix = csv_text(run.name) + ',' + run.model + ",linear,";
     const auto& tr = run.tr;
     for (std::size_t k = 0; k < tr.w.size(); ++k) {
       out += prefix;
-      char t[32];
-      out.append(t, fmt::format_to_n(t, sizeof t, "{:.12g}", static_cast<double>(k) * tr.T).out);
+      time(static_cast<double>(k) * tr.T);
       cell(out, op.Omega_0 + tr.w[k]);
       cell(out, op.P_0 + tr.p[k]);
       cell(out, op.Q_0 + tr.q[k]);
       cell(out, tr.w[k]);
       cell(out, tr.p[k]);
       cell(out, tr.q[k]);
-      out += k < tr.open.size() && tr.open[k] ? ",1\n" : ",0\n";
+      out += k < tr.open.size() && tr.open[k] ? ",1,,,,,\n" : ",0,,,,,\n";
+    }
+  }
+  for (const auto& run : r.large_signal.runs) {
+    if (!run.ran()) continue;
+    const std::string prefix = csv_text(run.name) + ',' + run.model + ",large_signal,";
+    const auto& a = run.abs;
+    const auto& d = run.dev;
+    for (std::size_t k = 0; k < d.w.size(); ++k) {
+      out += prefix;
+      time(static_cast<double>(k) * d.T);
+      cell(out, a.omega[k]);
+      cell(out, a.g_A[k] - a.g_B[k]);
+      cell(out, a.q_p[k]);
+      cell(out, d.w[k]);
+      cell(out, d.p[k]);
+      cell(out, d.q[k]);
+      out += d.open[k] ? ",1" : ",0";
+      cell(out, a.g_A[k]);
+      cell(out, a.g_B[k]);
+      cell(out, a.phi[k]);
+      cell(out, a.q_relief[k]);
+      cell(out, a.q_makeup[k]);
+      out += '\n';
     }
   }
   return out;

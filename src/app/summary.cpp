@@ -143,7 +143,17 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
   add(s, "  K_p for zeta >= {:.3g}{}: {} to {} rad/Pa (chosen {:.4g} rad/Pa)", ch.target_damping,
       ch.target_given ? "" : " (0.7: no target given)", opt_num(ch.band_from, "{:.4g}"),
       ch.band_from && !ch.band_to ? "beyond the chart" : opt_num(ch.band_to, "{:.4g}"), ch.chosen);
-  for (const auto& run : r.runs) {
+  const auto& ls = r.large_signal;
+  add(s, "");
+  if (!ls.not_run.empty())
+    add(s, "Large-signal model: not run, {}", ls.not_run);
+  else
+    add(s,
+        "Large-signal model (docs/dynamics.md §9): setting \"{}\", effects {}; rosenbrock4, rtol {:.3g}, "
+        "atol {:.3g}",
+        ls.setting, dynamics::describe(ls.effects), ls.solver.rel_tol, ls.solver.abs_tol);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const auto& run = r.runs[i];
     add(s, "");
     add(s, "Run \"{}\" on the {} model: du {:.4g} A, dm {:.4g} N*m, {:.4g} s{} in steps of {:.3g} s",
         run.name, run.model, run.du, run.dm, run.duration, run.duration_given ? " (given)" : "", run.tr.T);
@@ -171,6 +181,21 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
     for (const auto& x : run.limits)
       add(s, "  limit {} crossed at t = {:.4g} s: {}", dynamics::to_string(x.limit), x.first_time,
           review::describe(x));
+    if (i >= ls.runs.size()) continue;
+    const auto& big = ls.runs[i];
+    if (!big.ran()) {
+      add(s, "  large-signal run: not completed, {}", big.failure);
+      continue;
+    }
+    add(s, "  large-signal model:");
+    line("speed", big.speed, rad_s);
+    line("pressure", big.pressure, bar);
+    line("flow", big.flow, lpm);
+    std::string acted;
+    for (const auto& e : big.effects)
+      acted += fmt::format("{}{} from {:.4g} s", acted.empty() ? "" : ", ", e.effect, e.first_time);
+    add(s, "  relief energy {:.4g} J (from the flow), energy balance residual {:.2e}; {}", big.abs.E_relief,
+        big.abs.energy_residual, acted.empty() ? "no limit acted" : acted);
   }
   return s;
 }

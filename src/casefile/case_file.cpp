@@ -44,6 +44,7 @@ namespace dim = units::dim;
 
 using units::display::bar;
 using units::display::cSt;
+using units::display::lpm;
 using units::display::rpm;
 using units::display::um;
 
@@ -235,6 +236,41 @@ std::optional<step_amount> read_step(reader& r, const std::string& key, const un
   }
 }
 
+void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
+  const toml::table* t = dyn.table("large_signal", false);
+  if (!t) return;
+  auto& L = c.dynamics.large_signal;
+  L.present = true;
+  reader r(*t, "dynamics.large_signal", c, p);
+  L.where = r.where();
+  L.enabled = r.boolean("enabled", false).value_or(true);
+  L.setting = r.text("setting", {"defaults", "thesis"}, false).value_or("defaults");
+  L.pump_limits = r.boolean("pump_limits", false);
+  L.both_lines = r.boolean("both_lines", false);
+  L.relief_flow = r.boolean("relief_flow", false);
+  L.charge_circuit = r.boolean("charge_circuit", false);
+  L.laminar_leakage = r.boolean("laminar_leakage", false);
+  L.coulomb_friction = r.boolean("coulomb_friction", false);
+  L.line_b_volume = r.quantity("line_b_volume", dim::volume, closed(1e-6, 10, "m3"), false);
+  L.relief_override =
+      r.quantity("relief_override", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
+  L.relief_rated_flow = r.quantity("relief_rated_flow", dim::volume_flow,
+                                   positive_up_to(10000 * lpm, lpm.symbol, lpm.scale), false);
+  L.charge_pressure =
+      r.quantity("charge_pressure", dim::pressure, closed(0, 100 * bar, bar.symbol, bar.scale), false);
+  L.check_cracking_pressure =
+      r.quantity("check_cracking_pressure", dim::pressure, closed(0, 20 * bar, bar.symbol, bar.scale), false);
+  L.check_full_flow_pressure = r.quantity("check_full_flow_pressure", dim::pressure,
+                                          positive_up_to(100 * bar, bar.symbol, bar.scale), false);
+  L.polytropic_exponent = r.number("polytropic_exponent", closed(1, 1.4), false);
+  L.friction_torque = r.quantity("friction_torque", dim::torque, closed(0, 1e7, "N*m"), false);
+  L.friction_smoothing_speed = r.quantity("friction_smoothing_speed", dim::rotational_speed,
+                                          positive_up_to(1000 * rpm, rpm.symbol, rpm.scale), false);
+  L.relative_tolerance = r.number("relative_tolerance", closed(1e-12, 1e-3), false);
+  L.absolute_tolerance = r.number("absolute_tolerance", closed(1e-14, 1e-3), false);
+  r.finish();
+}
+
 void read_dynamics(reader& top, case_file& c, problem_list& p) {
   const toml::table* t = top.table("dynamics", false);
   if (!t) return;
@@ -322,6 +358,7 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
       }
     }
   }
+  read_large_signal(r, c, p);
   r.finish();
 }
 

@@ -127,6 +127,29 @@ struct scenario_request {
 /// Air in the oil: isothermal (β_a = P) or adiabatic (β_a = γ·P, γ = 1.4), eq. 4.9.
 enum class air_process { isothermal, adiabatic };
 
+/// The [dynamics.large_signal] table: the settings and parameters of the large-signal model
+/// (docs/dynamics.md §9, docs/case-format.md). Every parameter not given takes the default that
+/// docs/dynamics.md §9.2 derives from the design.
+struct large_signal_request {
+  bool present = false;
+  location where;
+  bool enabled = true;               ///< run the large-signal model beside the linear one
+  std::string setting = "defaults";  ///< "defaults" (every effect but 5) or "thesis" (none)
+  /// Each effect of issue 10 switched on or off over the setting; nullopt: as the setting says.
+  std::optional<bool> pump_limits, both_lines, relief_flow, charge_circuit, laminar_leakage, coulomb_friction;
+  std::optional<double> line_b_volume;            ///< V_B [m3]
+  std::optional<double> relief_override;          ///< pressure rise over P_set at the rated flow [Pa]
+  std::optional<double> relief_rated_flow;        ///< the relief valve's rated flow [m3/s]
+  std::optional<double> charge_pressure;          ///< gauge [Pa]
+  std::optional<double> check_cracking_pressure;  ///< [Pa]
+  std::optional<double>
+      check_full_flow_pressure;               ///< beyond cracking, where a check valve passes Q_p,max [Pa]
+  std::optional<double> polytropic_exponent;  ///< κ of the air (eq. 4.9) [-]
+  std::optional<double> friction_torque;      ///< M_c, the Coulomb part of M [N*m]
+  std::optional<double> friction_smoothing_speed;                ///< ω_s of the tanh [rad/s]
+  std::optional<double> relative_tolerance, absolute_tolerance;  ///< of the integrator, scaled states [-]
+};
+
 /// The [dynamics] table: the inputs of the dynamic model (thesis ch. IV, Appendix B). Every
 /// model parameter may be given outright; those not given are derived from the design.
 struct dynamics_request {
@@ -145,6 +168,7 @@ struct dynamics_request {
   // Parameters given outright (override the derivation).
   std::optional<double> J, B, M, D_m, eta_m, eta_v, beta_e, V, K_q, K_s, tau_p, K_p, relief_setting;
   std::vector<scenario_request> scenarios;  ///< empty: the default scenarios
+  large_signal_request large_signal;
 };
 
 /// A pump an exploration tries: a type and, for an axial piston pump, its construction.

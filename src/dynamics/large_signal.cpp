@@ -30,6 +30,7 @@ double opening(double x, double w) {
 struct evaluation {
   double d_omega = 0, d_gA = 0, d_gB = 0, d_phis = 0;  // [rad/s2], [Pa/s], [Pa/s], [rad/s]
   double phi = 0, q_p = 0, q_relief = 0, q_makeup = 0;
+  double q_anticavitation = 0;  ///< the part of q_makeup fed into the high-pressure line [m3/s]
   bool at_swivel_limit = false;
   // Powers [W].
   double P_pump = 0, P_charge = 0, P_relief = 0, P_leak = 0, P_motor_loss = 0, P_viscous = 0, P_load = 0,
@@ -107,6 +108,7 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
     const double makeup = p.check_conductance * opening(floor - (A_low ? gB : gA), w);
     q_cA = A_low ? hold : makeup;
     q_cB = A_low ? makeup : hold;
+    v.q_anticavitation = makeup;
   }
   double net_A = v.q_p - q_motor - q_leak - q_rAB + q_rBA + q_cA;
   double net_B = q_motor + q_leak - v.q_p + q_rAB - q_rBA + q_cB;
@@ -281,7 +283,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
     };
     first(r.first_swivel_limit, v.at_swivel_limit);
     first(r.first_relief, std::abs(v.q_relief) > tiny_flow);
-    first(r.first_makeup, v.q_makeup > tiny_flow);
+    first(r.first_makeup, v.q_anticavitation > tiny_flow);
+    first(r.first_line_swap, (x[1] - x[2]) * (op.g_A - op.g_B) < 0);
     first(r.first_stuck, e.coulomb_friction && p.M_c > 0 && std::abs(x[0] * s.omega) < p.omega_smooth);
     last = x;
   };

@@ -107,8 +107,13 @@ struct run {
          E_friction = 0, dE_kinetic = 0, dE_oil = 0;
   /// (in − out − stored)/max(in, |each term|): signed, relative [-].
   double energy_residual = 0;
-  /// The first time each effect acted, or negative when it did not [s].
-  double first_swivel_limit = -1, first_relief = -1, first_makeup = -1, first_stuck = -1;
+  /// The first time each effect acted, or negative when it did not [s]: the swivel angle or the
+  /// current at a limit; a relief valve passing flow; the anti-cavitation check valve feeding the
+  /// high-pressure line (the charge circuit's holding flow into the low line does not count);
+  /// the motor within the friction's smoothing band (|ω| < ω_s: stopped by friction); the load
+  /// pressure changing sign (the load drives the motor and the lines swap roles).
+  double first_swivel_limit = -1, first_relief = -1, first_makeup = -1, first_stuck = -1,
+         first_line_swap = -1;
 };
 
 struct solver_options {

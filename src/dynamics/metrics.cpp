@@ -48,10 +48,14 @@ std::optional<double> settling_time(const std::vector<double>& y, double T, doub
   return (static_cast<double>(k - 1) + std::clamp(frac, 0.0, 1.0)) * T;
 }
 
-}  // namespace
+/// The reference a run is measured against.
+enum class reference_rule {
+  linear,       ///< the linear steady state
+  final_value,  ///< the final value, if the run settled about it
+};
 
-signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool relief_opened,
-                       double negligible_below, const metric_options& o) {
+signal_metrics measure_with(const std::vector<double>& y, double T, double steady_state, reference_rule rule,
+                            const char* unsettled_why, double negligible_below, const metric_options& o) {
   HSTCAD_CHECK(y.size() >= 2 && T > 0, "measure needs two samples or more and a positive step");
   signal_metrics m;
   m.steady_state = steady_state;
@@ -72,7 +76,7 @@ signal_metrics measure(const std::vector<double>& y, double T, double steady_sta
     return m;
   }
 
-  if (!relief_opened) {
+  if (rule == reference_rule::linear) {
     m.reference = steady_state;
     m.reference_from = reference_kind::linear_steady_state;
   } else {
@@ -88,7 +92,7 @@ signal_metrics measure(const std::vector<double>& y, double T, double steady_sta
     } else {
       m.reference_from = reference_kind::none;
       m.settled = false;
-      m.why = "the relief valve opened and the run has not settled: no reference value";
+      m.why = unsettled_why;
       return m;
     }
   }
@@ -115,6 +119,21 @@ signal_metrics measure(const std::vector<double>& y, double T, double steady_sta
   else
     add_why("does not reach 90 % of the reference: no rise time");
   return m;
+}
+
+}  // namespace
+
+signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool relief_opened,
+                       double negligible_below, const metric_options& o) {
+  return measure_with(
+      y, T, steady_state, relief_opened ? reference_rule::final_value : reference_rule::linear,
+      "the relief valve opened and the run has not settled: no reference value", negligible_below, o);
+}
+
+signal_metrics measure_against_final(const std::vector<double>& y, double T, double steady_state,
+                                     double negligible_below, const metric_options& o) {
+  return measure_with(y, T, steady_state, reference_rule::final_value,
+                      "the run has not settled: no reference value", negligible_below, o);
 }
 
 }  // namespace hstcad::dynamics

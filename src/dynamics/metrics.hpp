@@ -66,4 +66,11 @@ struct metric_options {
 signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool relief_opened,
                        double negligible_below, const metric_options& o = {});
 
+/// Metrics of a run that has no linear steady state to refer to (a large-signal run, issue 10):
+/// measured against the run's final value when the run has settled about it (held within the
+/// band over the last fifth of the run), with no reference otherwise. `steady_state` is reported
+/// as given (the linear run's, for comparison) and is not the reference.
+signal_metrics measure_against_final(const std::vector<double>& y, double T, double steady_state,
+                                     double negligible_below, const metric_options& o = {});
+
 }  // namespace hstcad::dynamics

@@ -128,13 +128,6 @@ std::vector<limit_crossing> check_limits(const run_result& run, const dynamics_s
   return out;
 }
 
-/// The round-off level of each state [SI]: a state whose largest excursion stays below it has
-/// not responded (the uncompensated pump flow after a torque step).
-vec3 negligible_levels(const dynamics_setup& s) {
-  return {1e-9 * std::max(s.op.Omega_0, 1.0), 1e-9 * std::max(s.relief_setting, 1e5),
-          1e-9 * std::max(s.Q_pump_max, 1e-6)};
-}
-
 bool all_finite(const trajectory& tr) {
   for (const auto* v : {&tr.w, &tr.p, &tr.q})
     for (const double x : *v)
@@ -172,6 +165,11 @@ std::size_t steps_of(double duration, double T) {
 }
 
 }  // namespace
+
+vec3 negligible_levels(const dynamics_setup& s) {
+  return {1e-9 * std::max(s.op.Omega_0, 1.0), 1e-9 * std::max(s.relief_setting, 1e5),
+          1e-9 * std::max(s.Q_pump_max, 1e-6)};
+}
 
 std::string to_string(limit_kind k) {
   switch (k) {
@@ -303,6 +301,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                             short_number(s.op.P_0 / units::display::bar)));
   r.duration_cap = duration_cap(s.T);
   const auto runs = scenarios(c, s, duration);
+  r.large_signal = large_signal_setup(c, d, s);
   // The step budget is checked on the first durations, before any run starts; a step size from
   // the command line is named as the cause when it is the command line's.
   const location step_where = step ? location{"command line", 0, 0} : location{};
@@ -386,6 +385,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   if (omega_d > 0) r.samples_per_period = 2 * std::numbers::pi / (omega_d * s.T);
   r.frequency = analyse_frequency(s.p, s.T, s.U_m,
                                   s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
+  run_large_signal(r);
   return r;
 }
 

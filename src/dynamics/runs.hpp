@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dynamics/frequency.hpp"
+#include "dynamics/large_signal_runs.hpp"
 #include "dynamics/metrics.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/simulate.hpp"
@@ -72,8 +73,13 @@ struct dynamics_result {
   std::optional<double> worst_overshoot_uncompensated, worst_overshoot_compensated, worst_overshoot;
   /// Samples per period of the fastest oscillation, 2π/(ω_d·T); none without a complex pole [-].
   std::optional<double> samples_per_period;
-  frequency_result frequency;  ///< Bode responses, the compensation loop and the K_p chart
+  frequency_result frequency;        ///< Bode responses, the compensation loop and the K_p chart
+  large_signal_result large_signal;  ///< every run again on the large-signal model (issue 10)
 };
+
+/// The round-off level of each state [SI]: a state whose largest excursion stays below it has
+/// not responded (the uncompensated pump flow after a torque step).
+vec3 negligible_levels(const dynamics_setup& s);
 
 /// The modal analysis of a continuous model (eigenvalues of A computed on the scaled matrix).
 model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T);

@@ -276,6 +276,36 @@ data_table matrix_table(const std::string& title, const dynamics::linear_model& 
   return t;
 }
 
+/// The large-signal model's settings and parameters (docs/dynamics.md §9), after the linear one's.
+void large_signal_blocks(section& s, const dynamics::large_signal_result& ls) {
+  s.blocks.push_back(heading{2, "Large-signal model"});
+  if (!ls.not_run.empty()) {
+    s.blocks.push_back(paragraph{"The large-signal model was not run: " + ls.not_run + ".", false, false});
+    return;
+  }
+  s.blocks.push_back(paragraph{
+      fmt::format("Every run is repeated on a nonlinear model of the closed circuit whose linearisation "
+                  "is the model above (docs/dynamics.md §9): both main lines with the bulk modulus at "
+                  "their own pressure, the swivel angle and control current within their ranges, "
+                  "cross-port relief valves with a pressure–flow characteristic, the charge circuit's "
+                  "check valves, and Coulomb friction. Setting “{}”; effects on: {}. Integrated by an "
+                  "error-controlled Rosenbrock method (rtol {}, atol {} on scaled states) and sampled on "
+                  "the linear runs' grid.",
+                  ls.setting, dynamics::describe(ls.effects), short_number(ls.solver.rel_tol),
+                  short_number(ls.solver.abs_tol)),
+      false, false});
+  data_table t;
+  t.title = "Large-signal parameters";
+  t.columns = {{"symbol", "", align::left, 0.6},
+               {"parameter", "", align::left, 2.2},
+               {"value", "", align::right, 1.0},
+               {"unit", "", align::left, 0.9},
+               {"source", "", align::left, 2.0}};
+  for (const auto& row : ls.table)
+    t.rows.push_back({row.symbol, row.label, g(row.si, 5), row.unit, row.source});
+  s.blocks.push_back(t);
+}
+
 section dynamics_section(const dossier_input& in) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
@@ -331,6 +361,7 @@ section dynamics_section(const dossier_input& in) {
            "corrected, q_p + K_p·K_q·p_i follows the pump's first-order lag alone, so the pole −1/τ_p "
            "separates exactly from the (ω_m, p_i) pair of eq. B.9/B.10.",
            false});
+  large_signal_blocks(s, r.large_signal);
   return s;
 }
 
@@ -582,9 +613,78 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   return s;
 }
 
+/// An effect of a large-signal run in words.
+std::string effect_words(const std::string& effect) {
+  if (effect == "swivel_limit") return "swivel angle or current at its limit";
+  if (effect == "relief_flow") return "relief flow";
+  if (effect == "makeup_flow") return "make-up flow into the high-pressure line";
+  if (effect == "friction_stop") return "motor stopped by friction";
+  if (effect == "line_swap") return "load driving the motor (lines swapped)";
+  return effect;
+}
+
+/// The large-signal runs of one scenario's linear runs (same index in r.runs), completed or not.
+std::vector<const dynamics::large_signal_run*> large_signal_partners(
+    const dynamics::dynamics_result& r, const std::vector<const dynamics::run_result*>& runs) {
+  std::vector<const dynamics::large_signal_run*> out;
+  for (const auto* run : runs) {
+    const auto i = static_cast<std::size_t>(run - r.runs.data());
+    if (i < r.large_signal.runs.size()) out.push_back(&r.large_signal.runs[i]);
+  }
+  return out;
+}
+
+/// The absolute line pressures of a scenario's large-signal runs against the relief valves'
+/// opening (P_set above the other line, here the charge pressure), the rated pressure and the
+/// charge circuit's floor; and the swivel angle against its range.
+void large_signal_figures(section& s, const std::vector<const dynamics::large_signal_run*>& big,
+                          const dynamics::large_signal_result& ls, double rated, const dossier_template& tpl,
+                          int scenario_no, const std::string& name) {
+  figure pf;
+  pf.height_mm = tpl.plot_height_mm * 0.75;
+  pf.svg_name = fmt::format("scenario-{}-line-pressures", scenario_no);
+  pf.p.title = "line pressures, large-signal model — " + name;
+  pf.p.x = {"time", "s", 0.0, std::nullopt};
+  pf.p.y = {"gauge pressure", bar.print, std::nullopt, std::nullopt};
+  figure af;
+  af.height_mm = tpl.plot_height_mm * 0.6;
+  af.svg_name = fmt::format("scenario-{}-swivel", scenario_no);
+  af.p.title = "swivel angle, large-signal model — " + name;
+  af.p.x = {"time", "s", 0.0, std::nullopt};
+  af.p.y = {"swivel angle φ", "rad", std::nullopt, std::nullopt};
+  for (const auto* run : big) {
+    if (!run->ran()) continue;
+    const bool comp = run->model == "compensated";
+    const auto& a = run->abs;
+    const auto add = [&](figure& fig, const std::vector<double>& y, double scale, std::string label,
+                         int colour, line_style style) {
+      series sr{std::move(label), {}, {}, colour, style, 1.2};
+      for (const std::size_t i : decimate_minmax(y, 2000)) {
+        sr.x.push_back(static_cast<double>(i) * a.T);
+        sr.y.push_back(y[i] / scale);
+      }
+      fig.p.lines.push_back(std::move(sr));
+    };
+    const line_style style = comp ? line_style::solid : line_style::dashed;
+    add(pf, a.g_A, bar.scale, "p_A, " + run->model, comp ? 3 : 2, style);
+    add(pf, a.g_B, bar.scale, "p_B, " + run->model, comp ? 5 : 4, style);
+    add(af, a.phi, 1.0, "φ, " + run->model, comp ? 3 : 2, style);
+  }
+  const auto& p = ls.params;
+  pf.p.limits.push_back({(p.p_charge + p.P_set) / bar, "relief opens (p_c + P_set)"});
+  pf.p.limits.push_back({rated / bar, "rated pressure"});
+  pf.p.limits.push_back({(p.p_charge - p.check_cracking) / bar, "make-up floor"});
+  af.p.limits.push_back({p.phi_max, "φ_max"});
+  af.p.limits.push_back({0.0, "zero swivel"});
+  s.blocks.push_back(std::move(pf));
+  s.blocks.push_back(std::move(af));
+}
+
 section transients_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
+  const auto& ls = r.large_signal;
+  const bool with_large = ls.not_run.empty();
   section s = titled_section("transients", "Transients");
   s.blocks.push_back(
       paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
@@ -600,12 +700,23 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                             short_number(st.T), f(st.relief_setting / bar, 1), f(st.op.P_0 / bar, 1),
                             f((st.relief_setting - st.op.P_0) / bar, 1), short_number(r.duration_cap)),
                 false, false});
+  if (with_large)
+    s.blocks.push_back(paragraph{
+        "The large-signal runs (green and purple) start from the same operating point and are measured "
+        "the same way, against their own final value; their pressure is the load pressure p_A − p_B. "
+        "Below the deviations, the line pressures of the large-signal runs against the relief "
+        "valves' opening, the rated pressure and the charge circuit's floor, and the swivel angle "
+        "against its range.",
+        false, false});
+  else
+    s.blocks.push_back(paragraph{"The large-signal model was not run: " + ls.not_run + ".", false, false});
   int scenario_no = 0;
   for (const auto& name : scenario_names(r)) {
     ++scenario_no;
     std::vector<const dynamics::run_result*> runs;
     for (const auto& run : r.runs)
       if (run.name == name) runs.push_back(&run);
+    const auto big = large_signal_partners(r, runs);
     if (scenario_no > 1) s.blocks.push_back(page_break{});
     const auto* r0 = runs.front();
     s.blocks.push_back(
@@ -626,14 +737,15 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       fig.p.x = {"time", "s", 0.0, std::nullopt};
       fig.p.y = {states[k].label, states[k].unit.print, std::nullopt, std::nullopt};
       for (const auto* run : runs) {
-        const auto& y = state_samples(*run, k);
+        const auto& y = state_samples(run->tr, k);
         const auto& met = state_metrics(*run, k);
         const bool comp = run->model == "compensated";
         if (!run->limits.empty())
           fig.p.spans.push_back({run->limits.front().first_time, run->duration,
                                  runs.size() > 1 ? "limits crossed (" + run->model + ")" : "limits crossed",
                                  comp ? 1 : 0});
-        fig.p.lines.push_back(state_series(*run, k, states[k].unit.scale, run->model, comp ? 1 : 0,
+        fig.p.lines.push_back(state_series(run->tr, k, states[k].unit.scale,
+                                           with_large ? "linear, " + run->model : run->model, comp ? 1 : 0,
                                            comp ? line_style::solid : line_style::dashed, 1.3));
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
         // zero, or a run with no reference. The largest sample of a monotone approach is not.
@@ -650,6 +762,13 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
               {*met.settling_time, y[i] / states[k].unit.scale, "t_s", run->model == "compensated" ? 1 : 0});
         }
       }
+      for (const auto* run : big)
+        if (run->ran()) {
+          const bool comp = run->model == "compensated";
+          fig.p.lines.push_back(state_series(run->dev, k, states[k].unit.scale, "large-signal, " + run->model,
+                                             comp ? 3 : 2, comp ? line_style::solid : line_style::dashed,
+                                             1.0));
+        }
       if (k == 1) {
         const double margin = (st.relief_setting - st.op.P_0) / bar;
         if (relief_in_view(fig.p, margin))
@@ -659,32 +778,42 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       }
       s.blocks.push_back(std::move(fig));
     }
+    if (with_large) large_signal_figures(s, big, ls, in.input->p_s, tpl, scenario_no, name);
     data_table m;
     m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.35},       {"state", "", align::left, 0.7},
+    m.columns = {{"model", "", align::left, 1.6},        {"state", "", align::left, 0.7},
                  {"unit", "", align::left, 0.5},         {"peak", "", align::decimal, 0.9},
                  {"t_peak", "s", align::decimal, 0.7},   {"final", "", align::decimal, 0.9},
                  {"reference", "", align::decimal, 0.9}, {"overshoot", "%", align::decimal, 0.8},
                  {"rise", "s", align::decimal, 0.7},     {"settling", "s", align::decimal, 0.9}};
     std::vector<std::string> notes;
-    for (const auto* run : runs)
+    const auto metric_rows = [&](const std::string& model, const std::string& label, const auto& metrics_of) {
       for (int k = 0; k < 3; ++k) {
-        const auto& met = state_metrics(*run, k);
+        const dynamics::signal_metrics& met = metrics_of(k);
         const double sc = states[k].unit.scale;
-        // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
-        const std::string model = run->model + (run->limits.empty() ? "" : " †");
         if (met.negligible) {
           m.rows.push_back(
-              {model, states[k].id, states[k].unit.print, "–", "–", "–", "–", "–", "–", "no response"});
+              {label, states[k].id, states[k].unit.print, "–", "–", "–", "–", "–", "–", "no response"});
           continue;
         }
-        m.rows.push_back({model, states[k].id, states[k].unit.print, g(met.peak / sc, 5), f(met.peak_time, 3),
+        m.rows.push_back({label, states[k].id, states[k].unit.print, g(met.peak / sc, 5), f(met.peak_time, 3),
                           g(met.final / sc, 5), met.reference ? g(*met.reference / sc, 5) : "none",
                           metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
                           met.settled ? f(*met.settling_time, 3) : "not settled"});
         if (!met.why.empty() && (met.reference_from == dynamics::reference_kind::none || met.returns))
-          notes.push_back(fmt::format("{} {}: {}", run->model, states[k].id, met.why));
+          notes.push_back(fmt::format("{} {}: {}", model, states[k].id, met.why));
       }
+    };
+    for (const auto* run : runs)
+      // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
+      metric_rows(run->model, run->model + (run->limits.empty() ? "" : " †"),
+                  [run](int k) -> const dynamics::signal_metrics& { return state_metrics(*run, k); });
+    for (const auto* run : big)
+      if (run->ran())
+        metric_rows("large-signal " + run->model, "LS " + run->model,
+                    [run](int k) -> const dynamics::signal_metrics& {
+                      return k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
+                    });
     s.blocks.push_back(m);
     std::string relief;
     for (const auto* run : runs)
@@ -693,6 +822,23 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                             run->duration_given ? " (given)" : "", f(run->tr.relief_open_time, 3),
                             g(run->tr.relief_energy, 4));
     s.blocks.push_back(paragraph{relief + " (eq. 4.39–4.40).", true, false});
+    for (const auto* run : big) {
+      if (!run->ran()) {
+        notes.push_back(
+            fmt::format("The large-signal run ({}) was not completed: {}.", run->model, run->failure));
+        continue;
+      }
+      std::string acted;
+      for (const auto& e : run->effects)
+        acted += fmt::format("{}{} from {} s", acted.empty() ? "" : ", ", effect_words(e.effect),
+                             short_number(e.first_time));
+      s.blocks.push_back(paragraph{
+          fmt::format("LS {}: relief valves passed flow {} s and dissipated {} J (∫ Δp·Q_relief dt); energy "
+                      "balance residual {}; {}.",
+                      run->model, f(run->dev.relief_open_time, 3), g(run->abs.E_relief, 4),
+                      e(run->abs.energy_residual), acted.empty() ? "no limit acted" : acted),
+          true, false});
+    }
     for (const auto* run : runs)
       if (!run->limits.empty()) {
         std::string what;
@@ -769,24 +915,24 @@ std::vector<std::string> scenario_names(const dynamics::dynamics_result& r) {
   return names;
 }
 
-const std::vector<double>& state_samples(const dynamics::run_result& r, int k) {
-  return k == 0 ? r.tr.w : k == 1 ? r.tr.p : r.tr.q;
+const std::vector<double>& state_samples(const dynamics::trajectory& tr, int k) {
+  return k == 0 ? tr.w : k == 1 ? tr.p : tr.q;
 }
 
 const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int k) {
   return k == 0 ? r.speed : k == 1 ? r.pressure : r.flow;
 }
 
-series state_series(const dynamics::run_result& r, int k, double scale, std::string label, int colour,
+series state_series(const dynamics::trajectory& tr, int k, double scale, std::string label, int colour,
                     line_style style, double width_pt) {
-  const auto& y = state_samples(r, k);
+  const auto& y = state_samples(tr, k);
   series sr{std::move(label), {}, {}, colour, style, width_pt};
   // Long runs are plotted through their min/max envelope (transients.csv keeps every sample).
   const auto keep = decimate_minmax(y, 2000);
   sr.x.reserve(keep.size());
   sr.y.reserve(keep.size());
   for (const std::size_t i : keep) {
-    sr.x.push_back(static_cast<double>(i) * r.tr.T);
+    sr.x.push_back(static_cast<double>(i) * tr.T);
     sr.y.push_back(y[i] / scale);
   }
   return sr;

@@ -62,12 +62,12 @@ bool relief_in_view(const plot& p, double smallest_margin);
 /// The scenario names of a dynamics result, in the order of their first run.
 std::vector<std::string> scenario_names(const dynamics::dynamics_result& r);
 
-/// State k of a run, 0 ω_m [rad/s], 1 p_i [Pa], 2 q_p [m³/s]: its samples and its metrics.
-const std::vector<double>& state_samples(const dynamics::run_result& r, int k);
+/// State k of a trajectory, 0 ω_m [rad/s], 1 p_i [Pa], 2 q_p [m³/s]: its samples; of a run, its metrics.
+const std::vector<double>& state_samples(const dynamics::trajectory& tr, int k);
 const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int k);
 
-/// State k of a run as a series over time [s], each sample divided by `scale` (SI to display).
-series state_series(const dynamics::run_result& r, int k, double scale, std::string label, int colour,
+/// State k of a trajectory as a series over time [s], each sample divided by `scale` (SI to display).
+series state_series(const dynamics::trajectory& tr, int k, double scale, std::string label, int colour,
                     line_style style, double width_pt);
 
 /// The title page's "Input fingerprints (SHA-256)": the `cases` rows (name, hash), then every

@@ -443,7 +443,7 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
           if (run.name != name) continue;
           const bool comp = run.model == "compensated";
           fig.p.lines.push_back(
-              state_series(run, k, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
+              state_series(run.tr, k, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
                            comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1));
         }
       }

@@ -11,6 +11,7 @@ namespace hstcad::review {
 
 namespace {
 using units::display::bar;
+using units::display::display_unit;
 using units::display::lpm;
 
 std::string run_subject(const dynamics::run_result& run) {
@@ -41,6 +42,83 @@ std::string describe(const dynamics::limit_crossing& x) {
   }
   return "";
 }
+
+namespace {
+
+std::string cause_of(const dynamics::large_signal_run& run, const dynamics::large_signal_result& ls,
+                     double beta_e) {
+  std::string acted;
+  for (const auto& e : run.effects) {
+    std::string what = e.effect == "swivel_limit"    ? "the swivel angle or control current at its limit"
+                       : e.effect == "relief_flow"   ? "the relief valve's flow"
+                       : e.effect == "makeup_flow"   ? "make-up flow into the high-pressure line"
+                       : e.effect == "friction_stop" ? "the motor stopped by friction"
+                       : e.effect == "line_swap"     ? "the load driving the motor (the lines swap roles)"
+                                                     : e.effect;
+    acted += fmt::format("{}{} from t = {} s", acted.empty() ? "" : ", ", what, short_number(e.first_time));
+  }
+  if (!acted.empty()) return acted;
+  // No limit acted: the smooth nonlinearities. The air term makes β depend on the pressure, and
+  // the linear model takes β_e at the rated (or given) pressure, not the operating one.
+  const double b = run.bulk_modulus_at_operating;
+  if (ls.effects.both_lines && std::abs(b - beta_e) > 0.05 * beta_e)
+    return fmt::format(
+        "no limit acted; the bulk modulus at the line's operating pressure is {} bar against the "
+        "linear model's β_e = {} bar (eq. 4.8–4.9 at another pressure)",
+        short_number(b / bar), short_number(beta_e / bar));
+  return "no limit acted; the smooth nonlinearities (the pump's tan/sin flow, β at the line's pressure)";
+}
+
+/// The large-signal model's findings: not run, a run not completed, an energy balance off by
+/// more than 0.5 %, and a linear run that departs from its large-signal partner by more than the
+/// threshold in a peak or a final value.
+template <class Add>
+void review_large_signal(const dynamics::dynamics_result& r, const dynamics_review_options& o, Add& add) {
+  const auto& ls = r.large_signal;
+  if (!ls.not_run.empty()) {
+    add(severity::info, "large-signal-not-run", "large-signal model",
+        "The large-signal model was not run: " + ls.not_run + ".");
+    return;
+  }
+  for (std::size_t i = 0; i < ls.runs.size() && i < r.runs.size(); ++i) {
+    const auto& big = ls.runs[i];
+    const auto& lin = r.runs[i];
+    if (!big.ran()) {
+      add(severity::warning, "large-signal-run-failed", run_subject(lin),
+          fmt::format("In scenario “{}” ({} model) the large-signal run was not completed: {}.", lin.name,
+                      lin.model, big.failure));
+      continue;
+    }
+    if (std::abs(big.abs.energy_residual) > o.energy_residual_above)
+      add(severity::warning, "large-signal-energy-balance", run_subject(lin),
+          fmt::format("In scenario “{}” ({} model) the large-signal run's energy balance is off by {:.2g} % "
+                      "(more than {:.2g} %): its integration is not to be trusted.",
+                      lin.name, lin.model, 100 * big.abs.energy_residual, 100 * o.energy_residual_above));
+    std::string what;
+    const std::pair<const char*, display_unit> states[] = {
+        {"speed", units::display::rad_s}, {"pressure", bar}, {"flow", lpm}};
+    for (const auto& [state, unit] : states) {
+      // The larger departure of the state, peak or final, when above the threshold.
+      const dynamics::departure* worst = nullptr;
+      for (const auto& d : big.departures)
+        if (d.state == state && d.relative > ls.departure_threshold &&
+            (!worst || d.relative > worst->relative))
+          worst = &d;
+      if (!worst) continue;
+      what += fmt::format("{}{} {} {} against {} {} ({:.0f} %)", what.empty() ? "" : "; ", state, worst->what,
+                          short_number(worst->linear / unit), short_number(worst->large / unit), unit.symbol,
+                          100 * worst->relative);
+    }
+    if (what.empty()) continue;
+    add(severity::warning, "large-signal-departs", run_subject(lin),
+        fmt::format(
+            "In scenario “{}” ({} model) the linear model departs from the large-signal model by more "
+            "than {:.0f} %: {} (linear against large-signal deviations). Cause: {}.",
+            lin.name, lin.model, 100 * ls.departure_threshold, what, cause_of(big, ls, r.setup.p.beta_e)));
+  }
+}
+
+}  // namespace
 
 std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const dynamics_review_options& o) {
   std::vector<finding> out;
@@ -113,6 +191,7 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
                       run.duration_given ? "given duration" : "duration", short_number(run.duration), need));
     }
   }
+  review_large_signal(r, o, add);
   return out;
 }
 

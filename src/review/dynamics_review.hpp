@@ -12,6 +12,11 @@
 //   coarse-step-size              fewer than 20 samples per period of the fastest oscillation
 //   basis-current-out-of-range    U_m outside the pump's control range [0, I_max − I_0]
 //   operating-current-out-of-range  U_0 or U_0c outside it
+//   large-signal-departs          a linear run departs from its large-signal partner by more than
+//                                 10 % in a peak or final value, with the effects that acted
+//   large-signal-not-run          (info) the case switched the model off
+//   large-signal-run-failed       a large-signal run could not be completed, with the reason
+//   large-signal-energy-balance   a large-signal run's energy balance is off by more than 0.5 %
 // Every message about a run names its scenario and model.
 #pragma once
 
@@ -23,8 +28,9 @@
 namespace hstcad::review {
 
 struct dynamics_review_options {
-  double oscillatory_below = 0.3;      ///< ζ of the uncompensated pair below this is a warning [-]
-  double min_samples_per_period = 20;  ///< of the fastest oscillation [-]
+  double oscillatory_below = 0.3;        ///< ζ of the uncompensated pair below this is a warning [-]
+  double min_samples_per_period = 20;    ///< of the fastest oscillation [-]
+  double energy_residual_above = 0.005;  ///< a large-signal run's energy balance off by more is a warning [-]
 };
 
 std::vector<finding> review_dynamics(const dynamics::dynamics_result& r,

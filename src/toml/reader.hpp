@@ -237,6 +237,23 @@ class reader {
     return v;
   }
 
+  /// A boolean (true or false); nullopt (and a problem) if missing or not a boolean.
+  std::optional<bool> boolean(const std::string& key, bool required = true) {
+    known_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) missing(key, "true or false");
+      return std::nullopt;
+    }
+    if (!n->is_boolean()) {
+      p_.add(loc(path_, n->source()), field(key), show(*n), "expected true or false");
+      return std::nullopt;
+    }
+    const bool v = n->value<bool>().value_or(false);
+    remember(field(key), v ? "true" : "false", 0, "");
+    return v;
+  }
+
   /// A sub-table; nullptr (and a problem when required) if missing or not a table.
   const toml::table* table(const std::string& key, bool required = true) {
     known_.insert(key);

@@ -1,0 +1,246 @@
+#include "dynamics/large_signal_runs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "casefile/case_file.hpp"
+#include "core/error.hpp"
+#include "core/strings.hpp"
+#include "design/select.hpp"
+#include "dynamics/runs.hpp"
+#include "units/display.hpp"
+
+namespace hstcad::dynamics {
+
+namespace {
+
+using units::display::bar;
+
+large_signal::effects effects_of(const large_signal_request& q) {
+  large_signal::effects e =
+      q.setting == "thesis" ? large_signal::effects::thesis() : large_signal::defaults();
+  const auto set = [](bool& flag, const std::optional<bool>& v) {
+    if (v) flag = *v;
+  };
+  set(e.pump_limits, q.pump_limits);
+  set(e.both_lines, q.both_lines);
+  set(e.relief_flow, q.relief_flow);
+  set(e.charge_circuit, q.charge_circuit);
+  set(e.laminar_leakage, q.laminar_leakage);
+  set(e.coulomb_friction, q.coulomb_friction);
+  return e;
+}
+
+/// β at gauge g, eq. 4.8 with the air term of eq. 4.9 at the absolute pressure (as the model's).
+double bulk_modulus_at(const large_signal::parameters& p, double g) {
+  const double abs_p = std::max(g + p.p_atm, 1e-3 * p.p_atm);
+  return 1 / (1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * abs_p));
+}
+
+std::vector<double> deviation(const std::vector<double>& y) {
+  std::vector<double> d(y.size());
+  for (std::size_t k = 0; k < y.size(); ++k) d[k] = y[k] - y.front();
+  return d;
+}
+
+/// The comparisons of the module comment, for one state.
+void compare(std::vector<departure>& out, const char* state, const signal_metrics& lin,
+             const signal_metrics& big) {
+  if (lin.negligible) return;
+  const double peak = std::abs(lin.peak);
+  out.push_back({state, "peak", lin.peak, big.peak, std::abs(big.peak - lin.peak) / peak});
+  const bool returns = std::abs(lin.final) < 0.02 * peak;
+  const double basis = returns ? peak : std::abs(lin.final);
+  out.push_back({state, "final", lin.final, big.final, std::abs(big.final - lin.final) / basis});
+}
+
+}  // namespace
+
+std::string describe(const large_signal::effects& e) {
+  std::string out;
+  for (const auto& [on, name] :
+       {std::pair{e.pump_limits, "pump_limits"}, std::pair{e.both_lines, "both_lines"},
+        std::pair{e.relief_flow, "relief_flow"}, std::pair{e.charge_circuit, "charge_circuit"},
+        std::pair{e.laminar_leakage, "laminar_leakage"}, std::pair{e.coulomb_friction, "coulomb_friction"}})
+    if (on) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out.empty() ? "none (the thesis's model)" : out;
+}
+
+large_signal_result large_signal_setup(const case_file& c, const design::design& d, const dynamics_setup& s) {
+  large_signal_result ls;
+  const auto& q = c.dynamics.large_signal;
+  ls.enabled = q.enabled;
+  ls.setting = q.setting;
+  ls.effects = effects_of(q);
+  if (!ls.enabled) {
+    ls.not_run = "switched off in [dynamics.large_signal] (enabled = false)";
+    return ls;
+  }
+  // The Coulomb part of M: eq. 2.5's dry-friction terms, M_fl/N + M_fr, unless the case gives it.
+  double M_c = 0;
+  std::string M_c_source = "eq. 2.5: M_fl/N + M_fr";
+  if (c.rot) {
+    const auto red = c.rot->red.value_or(reductor{});
+    M_c = c.rot->M_fl / red.N + red.M_fr;
+  }
+  if (q.friction_torque) {
+    M_c = *q.friction_torque;
+    M_c_source = "given";
+  }
+  if (M_c > s.p.M)
+    throw_input(
+        q.present ? q.where : c.dynamics.where,
+        q.friction_torque ? "dynamics.large_signal.friction_torque" : "dynamics.load_torque",
+        fmt::format("{} N*m", short_number(q.friction_torque ? M_c : s.p.M)),
+        fmt::format(
+            "the Coulomb friction M_c = {} N·m cannot exceed the load torque M = {} N·m it is part of",
+            short_number(M_c), short_number(s.p.M)));
+  auto& p = ls.params;
+  p = large_signal::from_setup(s, M_c, d.pump.construction == pump_construction::bent_axis, c.rules.p_atm);
+  if (q.line_b_volume) p.V_B = *q.line_b_volume;
+  if (q.relief_override) p.relief_override = *q.relief_override;
+  if (q.relief_rated_flow) p.relief_flow = *q.relief_rated_flow;
+  if (q.charge_pressure) p.p_charge = *q.charge_pressure;
+  if (q.check_cracking_pressure) p.check_cracking = *q.check_cracking_pressure;
+  const double full_flow = q.check_full_flow_pressure.value_or(1 * bar);
+  p.check_conductance = s.Q_pump_max / full_flow;
+  if (q.polytropic_exponent)
+    p.kappa = *q.polytropic_exponent;
+  else if (c.dynamics.air == air_process::isothermal)
+    p.kappa = 1;
+  if (q.friction_smoothing_speed) p.omega_smooth = *q.friction_smoothing_speed;
+  if (q.relative_tolerance) ls.solver.rel_tol = *q.relative_tolerance;
+  if (q.absolute_tolerance) ls.solver.abs_tol = *q.absolute_tolerance;
+  if (ls.effects.pump_limits && !(p.phi_max > 0 && p.U_max > 0))
+    throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.pump_limits", "true",
+                "the pump's swivel range and current range are not known (kq and ks are given outright, "
+                "without the pump's control data): set pump_limits = false");
+  if (ls.effects.coulomb_friction && !(p.omega_smooth > 0))
+    throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.friction_smoothing_speed", "0",
+                "the Coulomb friction needs a smoothing speed above zero");
+
+  const auto row = [&](std::string key, std::string symbol, std::string label, double v, std::string unit,
+                       bool given, std::string source) {
+    ls.table.push_back(
+        {std::move(key), std::move(symbol), std::move(label), v, std::move(unit), given, std::move(source)});
+  };
+  row("line_b_volume_m3", "V_B", "oil volume of line B", p.V_B, "m3", q.line_b_volume.has_value(),
+      q.line_b_volume ? "given" : "default: as line A, V");
+  row("oil_bulk_modulus_pa", "β_o", "bulk modulus of the oil", p.beta_o, "Pa", false,
+      s.beta_o > 0 ? "as the linear model (eq. 4.8)" : "β_e given: no air term");
+  row("air_fraction", "s", "volumetric share of air", p.air_fraction, "-", false,
+      "as the linear model (eq. 4.8)");
+  row("polytropic_exponent", "κ", "polytropic exponent of the air", p.kappa, "-",
+      q.polytropic_exponent.has_value(),
+      q.polytropic_exponent ? "given"
+                            : (c.dynamics.air == air_process::isothermal ? "isothermal (eq. 4.9)"
+                                                                         : "adiabatic, 1.4 (eq. 4.9)"));
+  row("ambient_pressure_pa", "p_atm", "ambient pressure, the zero of the gauge pressures", p.p_atm, "Pa",
+      false, "[rules] p_atm");
+  row("relief_setting_pa", "P_set", "relief setting (load pressure)", p.P_set, "Pa", s.relief_given,
+      "as the linear model");
+  row("relief_override_pa", "Δp_r", "rise over P_set at the rated relief flow", p.relief_override, "Pa",
+      q.relief_override.has_value(), q.relief_override ? "given" : "default: 10 % of P_set");
+  row("relief_rated_flow_m3_s", "Q_r", "rated relief flow", p.relief_flow, "m3/s",
+      q.relief_rated_flow.has_value(), q.relief_rated_flow ? "given" : "default: Q_p,max = D_p·n·η_v");
+  row("charge_pressure_pa", "p_c", "charge pressure (gauge)", p.p_charge, "Pa", q.charge_pressure.has_value(),
+      q.charge_pressure ? "given" : "default: 20 bar");
+  row("check_cracking_pressure_pa", "p_crack", "cracking pressure of the check valves", p.check_cracking,
+      "Pa", q.check_cracking_pressure.has_value(), q.check_cracking_pressure ? "given" : "default: 0.5 bar");
+  row("check_conductance_m3_s_pa", "K_c", "check valve flow per pressure beyond cracking",
+      p.check_conductance, "m3/(s*Pa)", q.check_full_flow_pressure.has_value(),
+      q.check_full_flow_pressure ? "Q_p,max over the given full-flow pressure" : "default: Q_p,max at 1 bar");
+  row("swivel_range_rad", "φ_max", "swivel range of the pump", p.phi_max, "rad", false,
+      "the pump (eq. B.2/B.6)");
+  row("current_range_a", "U_max", "control current range, I_max − I_0", p.U_max, "A", false,
+      "the pump (eq. B.1)");
+  row("friction_torque_n_m", "M_c", "Coulomb part of the load torque", p.M_c, "N*m",
+      q.friction_torque.has_value(), M_c_source);
+  row("friction_smoothing_speed_rad_s", "ω_s", "speed below which the friction is smoothed (tanh)",
+      p.omega_smooth, "rad/s", q.friction_smoothing_speed.has_value(),
+      q.friction_smoothing_speed ? "given" : "default: 1 % of Ω_0");
+  row("relative_tolerance", "rtol", "integrator's relative tolerance (scaled states)", ls.solver.rel_tol, "-",
+      q.relative_tolerance.has_value(), q.relative_tolerance ? "given" : "default");
+  row("absolute_tolerance", "atol", "integrator's absolute tolerance (scaled states)", ls.solver.abs_tol, "-",
+      q.absolute_tolerance.has_value(), q.absolute_tolerance ? "given" : "default");
+  return ls;
+}
+
+large_signal_run run_large_signal_one(const large_signal_result& ls, const dynamics_setup& s,
+                                      const run_result& lin) {
+  large_signal_run out;
+  out.name = lin.name;
+  out.model = lin.model;
+  out.du = lin.du;
+  out.dm = lin.dm;
+  const bool comp = lin.model == "compensated";
+  const std::size_t steps = lin.tr.w.size() - 1;
+  try {
+    out.abs = large_signal::simulate(ls.params, ls.effects, comp, lin.du, lin.dm, lin.tr.T, steps, ls.solver);
+  } catch (const std::exception& e) {
+    // The operating point beyond the pump's range, or the integrator giving up: said, not fatal.
+    out.failure = e.what();
+    return out;
+  }
+  const auto& a = out.abs;
+  if (a.omega.size() != steps + 1) {
+    out.failure = fmt::format("the integrator stopped after {} of {} samples", a.omega.size(), steps + 1);
+    return out;
+  }
+  auto& d = out.dev;
+  d.T = lin.tr.T;
+  d.w = deviation(a.omega);
+  std::vector<double> dp(a.g_A.size());
+  for (std::size_t k = 0; k < dp.size(); ++k) dp[k] = a.g_A[k] - a.g_B[k];
+  d.p = deviation(dp);
+  d.q = deviation(a.q_p);
+  const double tiny_flow = 1e-9 * std::max(ls.params.relief_flow, 1e-9);
+  d.open.resize(a.q_relief.size());
+  std::size_t open = 0;
+  for (std::size_t k = 0; k < a.q_relief.size(); ++k) {
+    d.open[k] = std::abs(a.q_relief[k]) > tiny_flow ? 1 : 0;
+    open += d.open[k];
+  }
+  d.relief_open_time = static_cast<double>(open) * d.T;
+  d.relief_energy = a.E_relief;
+  const vec3 tiny = negligible_levels(s);
+  out.speed = measure_against_final(d.w, d.T, lin.x_ss[0], tiny[0]);
+  out.pressure = measure_against_final(d.p, d.T, lin.x_ss[1], tiny[1]);
+  out.flow = measure_against_final(d.q, d.T, lin.x_ss[2], tiny[2]);
+  for (const auto& [name, t] :
+       {std::pair{"swivel_limit", a.first_swivel_limit}, std::pair{"relief_flow", a.first_relief},
+        std::pair{"makeup_flow", a.first_makeup}, std::pair{"friction_stop", a.first_stuck},
+        std::pair{"line_swap", a.first_line_swap}})
+    if (t >= 0) out.effects.push_back({name, t});
+  std::stable_sort(out.effects.begin(), out.effects.end(),
+                   [](const auto& x, const auto& y) { return x.first_time < y.first_time; });
+  compare(out.departures, "speed", lin.speed, out.speed);
+  compare(out.departures, "pressure", lin.pressure, out.pressure);
+  compare(out.departures, "flow", lin.flow, out.flow);
+  out.bulk_modulus_at_operating = bulk_modulus_at(ls.params, a.g_A.front());
+  return out;
+}
+
+void run_large_signal(dynamics_result& r, const large_signal::solver_options* solver) {
+  auto& ls = r.large_signal;
+  if (!ls.enabled) return;
+  if (solver) ls.solver = *solver;
+  std::size_t samples = 0;
+  for (const auto& lin : r.runs) samples += lin.tr.w.size();
+  if (samples > max_large_signal_samples) {
+    ls.not_run = fmt::format(
+        "the runs would take {} samples of {} s, more than the {} the large-signal model is run for; a "
+        "larger "
+        "[dynamics] step or shorter scenario durations bring them within it",
+        samples, short_number(r.setup.T), max_large_signal_samples);
+    return;
+  }
+  ls.runs.clear();
+  ls.runs.reserve(r.runs.size());
+  for (const auto& lin : r.runs) ls.runs.push_back(run_large_signal_one(ls, r.setup, lin));
+}
+
+}  // namespace hstcad::dynamics
