@@ -47,6 +47,7 @@ const std::vector<symbol_entry>& symbol_table() {
       // mass
       {"kg", 1.0, dim::mass},
       {"g", 1e-3, dim::mass},
+      {"lb", 0.45359237, dim::mass},  // avoirdupois pound (exact)
       // time
       {"s", 1.0, dim::time},
       {"ms", 1e-3, dim::time},
