@@ -116,6 +116,12 @@ void apply_template(const std::string& text, const std::string& path, dossier_te
       t.svg_h_mm = mm(*v);
     r.finish();
   }
+  if (const auto* tb = top.table("units", false)) {
+    reader r(*tb, "units", path, p);
+    if (auto v = r.text("system", {"si", "us"}, false))
+      t.units = *v == "us" ? units::display::unit_system::us : units::display::unit_system::si;
+    r.finish();
+  }
   if (const auto* tb = top.table("output", false)) {
     reader r(*tb, "output", path, p);
     if (auto v = r.number("png_dpi", closed(30, 600), false)) t.png_dpi = *v;

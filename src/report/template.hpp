@@ -1,5 +1,5 @@
 // Dossier templates (templates/*.toml): paper, margins, fonts, title-block values, the sections
-// and their order, plot sizes and PNG resolution. The default template is read first; a user
+// and their order, plot sizes, PNG resolution and the unit system. The default template is read first; a user
 // template only gives what it changes. Unknown keys and sections are errors, as in case files.
 #pragma once
 
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "report/layout.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::report {
 
@@ -22,6 +23,9 @@ struct dossier_template {
   double plot_height_mm = 62;
   double svg_w_mm = 170, svg_h_mm = 80;
   double png_dpi = 150;
+  /// The units of the dossier's text, tables and plot axes ([units] system). The results files are
+  /// SI whatever this is.
+  units::display::unit_system units = units::display::unit_system::si;
   std::vector<std::string> files;        ///< the template files read, default first
   std::vector<std::string> file_sha256;  ///< lowercase hex SHA-256 of the text parsed of each of `files`
 };
