@@ -19,14 +19,61 @@ namespace {
 
 using namespace cells;
 
-/// A rule check's value against its limit in its display unit: "3.77 <= 5 m/s".
-std::string value_vs_limit(const design::rule_check& r) {
-  return fmt::format("{} {} {} {}", short_number(r.actual / r.unit),
-                     r.at_least ? ">=" : "<=", short_number(r.limit / r.unit), r.unit.symbol);
+/// A rule check's value against its limit in its display unit, or that unit's counterpart in `U`:
+/// "3.77 <= 5 m/s".
+std::string value_vs_limit(const design::rule_check& r, const unit_set& U) {
+  const display_unit u = counterpart(r.unit, U);
+  return fmt::format("{} {} {} {}", short_number(r.actual / u),
+                     r.at_least ? ">=" : "<=", short_number(r.limit / u), u.symbol);
 }
 
-std::string margin_text(const design::rule_check& r) {
-  return fmt::format("{} ({})", value_vs_limit(r), pct(r.margin()));
+std::string margin_text(const design::rule_check& r, const unit_set& U) {
+  return fmt::format("{} ({})", value_vs_limit(r, U), pct(r.margin()));
+}
+
+/// The units a value read from the case file is shown in by the US requirements table: the US unit
+/// and the SI display unit beside it, chosen by its dimension and, for a length, by the size of
+/// the unit it was written in (mm → in, m → ft, µm as it is). None for a quantity both systems
+/// print alike (a current, a time, a flow gain): it is shown in SI.
+std::optional<std::pair<display_unit, display_unit>> given_units(const units::dimension& d,
+                                                                 double written_scale) {
+  if (d == units::dim::length) {
+    if (written_scale <= 1e-5) return std::pair{um, um};
+    return written_scale < 0.1 ? std::pair{us_units.size, si_units.size}
+                               : std::pair{us_units.length, si_units.length};
+  }
+  for (const auto slot : unit_slots)
+    if (!same_unit(si_units.*slot, us_units.*slot) && (si_units.*slot).dims == d && slot != &unit_set::size &&
+        slot != &unit_set::length)
+      return std::pair{us_units.*slot, si_units.*slot};
+  if (d == units::dim::rotational_speed) return std::pair{rpm, rpm};
+  if (d == units::dim::kinematic_viscosity) return std::pair{cSt, cSt};
+  return std::nullopt;
+}
+
+/// A value read from the case file in US units with its SI value beside it: "3480.91 psi (240 bar)",
+/// a no-break space between each number and its unit, so that a narrow column breaks the cell only
+/// before the SI value. Empty for a text value.
+std::string us_with_si(const given_value& gv) {
+  if (gv.si_unit.empty()) return "";
+  if (gv.si_unit == "-") return g(gv.si, 6);  // a pure number
+  constexpr const char* nbsp = "\u00a0";
+  units::dimension dims;
+  double written_scale = 1;
+  try {
+    dims = units::parse_unit(gv.si_unit).dims;
+    const auto q = units::parse_quantity(gv.written, dims);
+    if (q.value != 0) written_scale = q.si / q.value;
+  } catch (const units::parse_error&) {
+    return g(gv.si, 6) + nbsp + gv.si_unit;
+  }
+  if (dims == units::dim::none) return g(gv.si, 6);
+  const auto us = given_units(dims, written_scale);
+  if (!us) return g(gv.si, 6) + nbsp + gv.si_unit;
+  const auto& [shown, si] = *us;
+  if (same_unit(shown, si)) return g(gv.si / shown, 6) + nbsp + shown.print;
+  return fmt::format("{}{}{} ({}{}{})", g(gv.si / shown, 6), nbsp, shown.print, short_number(gv.si / si),
+                     nbsp, si.print);
 }
 
 /// Shortens a rule to its name for a column header: "delivery velocity (§2.3.4 ii)" → as is.
@@ -57,34 +104,52 @@ section title_section(const dossier_input& in, const dossier_template& t) {
   return s;
 }
 
-section requirements_section(const dossier_input& in) {
+section requirements_section(const dossier_input& in, const unit_set& U) {
   const auto& c = *in.input;
+  const bool us = !same_unit(U.pressure, bar);
   section s = titled_section("requirements", "Requirements");
-  s.blocks.push_back(
-      paragraph{fmt::format("The case file {} as read: every value in the user's units and in SI. "
-                            "Circuit: {}; actuator: {}; rated system pressure {} bar.",
-                            std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
-                            to_string(c.actuator), short_number(c.p_s / bar)),
-                false, false});
+  s.blocks.push_back(paragraph{
+      us ? fmt::format("The case file {} as read: every value in the user's units, in US customary units "
+                       "with the SI value beside it, and in SI. Circuit: {}; actuator: {}; rated system "
+                       "pressure {} {} ({} bar).",
+                       std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
+                       to_string(c.actuator), g(c.p_s / U.pressure, 6), U.pressure.print,
+                       short_number(c.p_s / bar))
+         : fmt::format("The case file {} as read: every value in the user's units and in SI. "
+                       "Circuit: {}; actuator: {}; rated system pressure {} bar.",
+                       std::filesystem::path(c.path).filename().string(), to_string(c.circuit),
+                       to_string(c.actuator), short_number(c.p_s / bar)),
+      false, false});
   data_table tab;
-  tab.columns = {{"field", "", align::left, 2.2},
-                 {"as given", "", align::left, 1.4},
-                 {"SI value", "", align::decimal, 1.2},
-                 {"SI unit", "", align::left, 0.9}};
+  if (us)
+    tab.columns = {{"field", "", align::left, 1.9},
+                   {"as given", "", align::left, 1.2},
+                   {"US customary (SI)", "", align::left, 2.6},
+                   {"SI value", "", align::decimal, 1.0},
+                   {"SI unit", "", align::left, 0.8}};
+  else
+    tab.columns = {{"field", "", align::left, 2.2},
+                   {"as given", "", align::left, 1.4},
+                   {"SI value", "", align::decimal, 1.2},
+                   {"SI unit", "", align::left, 0.9}};
   for (const auto& gv : c.given) {
     const bool text = gv.si_unit.empty();
-    tab.rows.push_back({gv.field, gv.written, text ? "" : g(gv.si, 6), text ? "" : gv.si_unit});
+    if (us)
+      tab.rows.push_back(
+          {gv.field, gv.written, us_with_si(gv), text ? "" : g(gv.si, 6), text ? "" : gv.si_unit});
+    else
+      tab.rows.push_back({gv.field, gv.written, text ? "" : g(gv.si, 6), text ? "" : gv.si_unit});
   }
   s.blocks.push_back(tab);
   kv_table rules;
   rules.title = "Design rules applied (thesis defaults unless the case overrides them)";
   const auto& R = c.rules;
   rules.rows = {
-      {"suction / return line velocity", f(R.v_suction_max, 2) + " m/s (§2.3.4 i)"},
-      {"delivery line velocity", f(R.v_delivery_max, 2) + " m/s (§2.3.4 ii)"},
+      {"suction / return line velocity", fqu(R.v_suction_max, U.velocity, 2) + " (§2.3.4 i)"},
+      {"delivery line velocity", fqu(R.v_delivery_max, U.velocity, 2) + " (§2.3.4 ii)"},
       {"pump capacity margin in HST circuits", f(R.pump_margin_hst, 2) + " × demand (§2.3.3)"},
       {"relief setting", f(R.relief_factor, 2) + " × pump pressure (CADHST)"},
-      {"return filter rating", f(R.filtration_max / um, 0) + " µm (§2.3.6)"},
+      {"return filter rating", fqu(R.filtration_max, U.filtration, 0) + " (§2.3.6)"},
       {"valve sizes", fmt::format("NG_dv >= {}·DN (eq. 2.19), NG_rv >= {}·DN (eq. 2.21)",
                                   short_number(R.dv_size_ratio), short_number(R.rv_size_ratio))},
       {"joint coefficients",
@@ -92,13 +157,15 @@ section requirements_section(const dossier_input& in) {
                    short_number(R.K_L), short_number(R.K_contraction), short_number(R.K_expansion))},
       {"laminar / turbulent", fmt::format("Re {} (eq. 2.24/2.25)", short_number(R.Re_transition))},
       {"ambient pressure, gravity",
-       fmt::format("{} bar, {} m/s²", short_number(R.p_atm / bar), short_number(R.g))}};
+       fmt::format("{} {}, {} {}", short_number(R.p_atm / U.pressure), U.pressure.print,
+                   short_number(R.g / U.acceleration), U.acceleration.print)}};
   s.blocks.push_back(rules);
   return s;
 }
 
 /// A component's table: its description, then every rule its selection checked.
-void component_checks(section& s, const design::design& d, const component_description& c) {
+void component_checks(section& s, const design::design& d, const component_description& c,
+                      const unit_set& U) {
   kv_table kv;
   kv.title = c.title + " " + c.id;
   kv.rows = c.ratings;
@@ -107,7 +174,7 @@ void component_checks(section& s, const design::design& d, const component_descr
     if (fam.role == c.role)
       for (const auto& e : fam.entries)
         if (e.chosen)
-          for (const auto& r : e.checks) kv.rows.push_back({"rule: " + r.rule, margin_text(r)});
+          for (const auto& r : e.checks) kv.rows.push_back({"rule: " + r.rule, margin_text(r, U)});
   s.blocks.push_back(kv);
 }
 
@@ -115,22 +182,23 @@ void component_checks(section& s, const design::design& d, const component_descr
 /// and the feasible entries up to this many and count the rest.
 constexpr std::size_t max_listed_candidates = 40;
 
-section components_section(const dossier_input& in) {
+section components_section(const dossier_input& in, const unit_set& U) {
   const auto& d = *in.d;
   section s = titled_section("components", "Selected components");
   s.blocks.push_back(
       paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
                 "1–8). Margins are relative to the rule's limit.",
                 false, false});
-  for (const auto& c : component_descriptions(d)) component_checks(s, d, c);
+  for (const auto& c : component_descriptions(d, U)) component_checks(s, d, c, U);
   kv_table up;
   up.title = "Updated speeds and flows";
   if (d.cyl)
-    up.rows = {{"forward / backward velocity", f(d.v_forward, 3) + " / " + f(d.v_backward, 3) + " m/s"},
-               {"return flow", f(d.Q_ret / lpm, 3) + " L/min"}};
+    up.rows = {{"forward / backward velocity",
+                fq(d.v_forward, U.velocity, 3) + " / " + fqu(d.v_backward, U.velocity, 3)},
+               {"return flow", fqu(d.Q_ret, U.flow, 3)}};
   else
     up.rows = {{"motor speed", f(d.Omega_m / rpm, 1) + " rpm (" + f(d.Omega_m, 2) + " rad/s)"},
-               {"return flow", f(d.Q_ret / lpm, 3) + " L/min"}};
+               {"return flow", fqu(d.Q_ret, U.flow, 3)}};
   s.blocks.push_back(up);
 
   s.blocks.push_back(heading{2, "Alternatives: every candidate per role"});
@@ -176,32 +244,32 @@ section components_section(const dossier_input& in) {
   return s;
 }
 
-figure loss_vs_flow(const dossier_input& in, double height) {
+figure loss_vs_flow(const dossier_input& in, double height, const unit_set& U) {
   const auto& t = *in.losses;
   const double Q = in.d->Q_p;
   figure fig;
   fig.svg_name = "losses-vs-flow";
   fig.height_mm = height;
   fig.caption = fmt::format(
-      "Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) with K_t = {} bar/(m³/s)², evaluated at "
+      "Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) with K_t = {}, evaluated at "
       "the operating point; the marker is the pump flow.",
-      f(t.total_coefficient / coef_bar, 0));
+      fqu(t.total_coefficient, U.loss_coefficient, 0));
   fig.p.title = "Total pressure loss vs flow";
-  fig.p.x = {"flow", "L/min", 0.0, std::nullopt};
-  fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
+  fig.p.x = {"flow", U.flow.print, 0.0, std::nullopt};
+  fig.p.y = {"total loss", U.pressure.print, 0.0, std::nullopt};
   series s{"ΔP_t = K_t·Q²", {}, {}, 0, line_style::solid, 1.4};
   for (int i = 0; i <= 60; ++i) {
     const double q = 1.5 * Q * i / 60;
-    s.x.push_back(q / lpm);
-    s.y.push_back(t.total_coefficient * q * q / bar);
+    s.x.push_back(q / U.flow);
+    s.y.push_back(t.total_coefficient * q * q / U.pressure);
   }
   fig.p.lines.push_back(s);
-  fig.p.markers.push_back(
-      {Q / lpm, t.total / bar, fmt::format("Q_p {} L/min, {} bar", f(Q / lpm, 1), f(t.total / bar, 2)), 1});
+  fig.p.markers.push_back({Q / U.flow, t.total / U.pressure,
+                           fmt::format("Q_p {}, {}", fqu(Q, U.flow, 1), fqu(t.total, U.pressure, 2)), 1});
   return fig;
 }
 
-figure loss_vs_viscosity(const dossier_input& in, double height) {
+figure loss_vs_viscosity(const dossier_input& in, double height, const unit_set& U) {
   figure fig;
   fig.svg_name = "losses-vs-viscosity";
   fig.height_mm = height;
@@ -210,11 +278,11 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
       "laminar and turbulent flow (Re 2500, eq. 2.24/2.25).";
   fig.p.title = "Pressure losses vs viscosity";
   fig.p.x = {"viscosity", "cSt", std::nullopt, std::nullopt};
-  fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
+  fig.p.y = {"total loss", U.pressure.print, 0.0, std::nullopt};
   series s{"total loss", {}, {}, 0, line_style::solid, 1.4};
   for (const auto& w : *in.sweep) {
     s.x.push_back(w.nu / cSt);
-    s.y.push_back(w.total / bar);
+    s.y.push_back(w.total / U.pressure);
   }
   fig.p.lines.push_back(s);
   return fig;
@@ -223,45 +291,52 @@ figure loss_vs_viscosity(const dossier_input& in, double height) {
 section losses_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& t = *in.losses;
   const auto& d = *in.d;
+  const unit_set& U = units_of(tpl.units);
   section s = titled_section("losses", "Pressure losses");
-  s.blocks.push_back(
-      paragraph{fmt::format("Per line and component at ν = {} cSt and ρ = {} kg/m³ (§2.3.5–2.3.8, "
-                            "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
-                            "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
-                            short_number(t.nu / cSt), short_number(in.input->oil.rho)),
-                false, false});
+  s.blocks.push_back(paragraph{
+      fmt::format("Per line and component at ν = {} cSt and ρ = {} {} (§2.3.5–2.3.8, "
+                  "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
+                  "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
+                  short_number(t.nu / cSt), short_number(in.input->oil.rho / U.density), U.density.print),
+      false, false});
   data_table tab;
-  tab.columns = {{"item", "", align::left, 2.0},           {"L", "m", align::decimal, 0.7},
-                 {"T/L joints", "", align::right, 0.7},    {"d", "mm", align::decimal, 0.7},
-                 {"Q", "L/min", align::decimal, 0.9},      {"v", "m/s", align::decimal, 0.8},
-                 {"Re", "", align::decimal, 0.8},          {"regime", "", align::left, 0.9},
-                 {"f", "", align::decimal, 0.8},           {"Δp", "bar", align::decimal, 0.9},
-                 {"K", "bar/(m³/s)²", align::decimal, 1.2}};
+  tab.columns = {{"item", "", align::left, 2.0},
+                 {"L", U.length.print, align::decimal, 0.7},
+                 {"T/L joints", "", align::right, 0.7},
+                 {"d", U.size.print, align::decimal, 0.7},
+                 {"Q", U.flow.print, align::decimal, 0.9},
+                 {"v", U.velocity.print, align::decimal, 0.8},
+                 {"Re", "", align::decimal, 0.8},
+                 {"regime", "", align::left, 0.9},
+                 {"f", "", align::decimal, 0.8},
+                 {"Δp", U.pressure.print, align::decimal, 0.9},
+                 {"K", U.loss_coefficient.print, align::decimal, 1.2}};
   for (const auto& it : t.items) {
     if (it.pipe)
-      tab.rows.push_back({it.label, f(it.L, 2), fmt::format("{}/{}", it.n_T, it.n_L), f(it.d / mm, 1),
-                          f(it.Q / lpm, 3), f(it.v, 3), f(it.Re, 0), losses::to_string(it.flow_regime),
-                          f(it.f, 4), f(it.dp / bar, 5), f(it.coefficient / coef_bar, 0)});
+      tab.rows.push_back({it.label, fq(it.L, U.length, 2), fmt::format("{}/{}", it.n_T, it.n_L),
+                          fq(it.d, U.size, 1), fq(it.Q, U.flow, 3), fq(it.v, U.velocity, 3), f(it.Re, 0),
+                          losses::to_string(it.flow_regime), f(it.f, 4), fq(it.dp, U.pressure, 5),
+                          fq(it.coefficient, U.loss_coefficient, 0)});
     else
-      tab.rows.push_back({it.label, "", "", "", f(it.Q / lpm, 3), "", "", "", "", f(it.dp / bar, 5),
-                          f(it.coefficient / coef_bar, 0)});
+      tab.rows.push_back({it.label, "", "", "", fq(it.Q, U.flow, 3), "", "", "", "", fq(it.dp, U.pressure, 5),
+                          fq(it.coefficient, U.loss_coefficient, 0)});
   }
   s.blocks.push_back(tab);
   kv_table tot;
   tot.title = "Totals";
   tot.rows = {
-      {"total pressure losses (all but the suction line)", f(t.total / bar, 5) + " bar"},
+      {"total pressure losses (all but the suction line)", fqu(t.total, U.pressure, 5)},
       {"total loss coefficient K_t (eq. 3.1, 3.2)",
-       f(t.total_coefficient / coef_bar, 0) + " bar/(m³/s)², return side × " + f(t.return_correction, 4)},
-      {"pressure at the pump inlet", f(t.inlet_pressure / bar, 5) + " bar absolute"},
-      {"pump pressure (eq. 2.28)", f(t.pump_pressure / bar, 5) + " bar"},
-      {"relief valve setting", f(t.relief_setting / bar, 5) + " bar"},
-      {"hydraulic power ΔP_p·Q_p (eq. 2.27)", f(t.hydraulic_power / kW, 4) + " kW"},
+       fqu(t.total_coefficient, U.loss_coefficient, 0) + ", return side × " + f(t.return_correction, 4)},
+      {"pressure at the pump inlet", fqu(t.inlet_pressure, U.pressure, 5) + " absolute"},
+      {"pump pressure (eq. 2.28)", fqu(t.pump_pressure, U.pressure, 5)},
+      {"relief valve setting", fqu(t.relief_setting, U.pressure, 5)},
+      {"hydraulic power ΔP_p·Q_p (eq. 2.27)", fqu(t.hydraulic_power, U.power, 4)},
       {"shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)",
-       f(t.shaft_power / kW, 4) + " kW (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
+       fqu(t.shaft_power, U.power, 4) + " (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
   s.blocks.push_back(tot);
-  s.blocks.push_back(loss_vs_flow(in, tpl.plot_height_mm));
-  if (in.sweep && !in.sweep->empty()) s.blocks.push_back(loss_vs_viscosity(in, tpl.plot_height_mm));
+  s.blocks.push_back(loss_vs_flow(in, tpl.plot_height_mm, U));
+  if (in.sweep && !in.sweep->empty()) s.blocks.push_back(loss_vs_viscosity(in, tpl.plot_height_mm, U));
   return s;
 }
 
@@ -276,7 +351,7 @@ data_table matrix_table(const std::string& title, const dynamics::linear_model& 
   return t;
 }
 
-section dynamics_section(const dossier_input& in) {
+section dynamics_section(const dossier_input& in, const unit_set& U) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
   section s = titled_section("dynamics", "Dynamic model");
@@ -301,10 +376,10 @@ section dynamics_section(const dossier_input& in) {
   op.title = "Operating point (§5.2)";
   op.rows = {
       {"motor speed Ω_0", g(st.op.Omega_0, 5) + " rad/s"},
-      {"inlet pressure P_0 = (M + B·Ω_0)/(D_m·η_m)", f(st.op.P_0 / bar, 3) + " bar"},
+      {"inlet pressure P_0 = (M + B·Ω_0)/(D_m·η_m)", fqu(st.op.P_0, U.pressure, 3)},
       {"current holding Ω_0, uncompensated / compensated", f(st.op.U_0, 4) + " / " + f(st.op.U_0c, 4) + " A"},
-      {"relief setting (limit of the deviations: " + f((st.relief_setting - st.op.P_0) / bar, 3) + " bar)",
-       f(st.relief_setting / bar, 3) + " bar"}};
+      {"relief setting (limit of the deviations: " + fqu(st.relief_setting - st.op.P_0, U.pressure, 3) + ")",
+       fqu(st.relief_setting, U.pressure, 3)}};
   if (st.K_p_tuned)
     op.rows.push_back({"K_p tuned for ζ = " + short_number(st.target_damping) + " (eq. B.9/B.10)",
                        e(st.p.K_p) + " rad/Pa"});
@@ -336,16 +411,17 @@ section dynamics_section(const dossier_input& in) {
 
 }  // namespace
 
-const std::array<bode_view, 3>& bode_views() {
-  static const std::array<bode_view, 3> v{
-      {{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0, 0},
-       {"inlet pressure per control current p_i/u", "bar/A", bar.scale, 1},
-       {"motor speed per load torque ω_m/m", "rad/(s·N·m)", 1.0, 0}}};
-  return v;
+std::array<bode_view, 3> bode_views(const unit_set& U) {
+  // A gain per torque in rad/(s·lbf·ft) is 1/(lbf·ft in N·m) of one in rad/(s·N·m).
+  return {{{"motor speed per control current ω_m/u", "rad/(s·A)", 1.0, 0},
+           {"inlet pressure per control current p_i/u", fmt::format("{}/A", U.pressure.print),
+            U.pressure.scale, 1},
+           {"motor speed per load torque ω_m/m", fmt::format("rad/(s·{})", U.torque.print),
+            1.0 / U.torque.scale, 0}}};
 }
 
 std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const dossier_template& tpl,
-                                 const std::string& svg_prefix) {
+                                 const std::string& svg_prefix, const unit_set& U) {
   const auto db = [](dynamics::cplx z, double scale) { return 20 * std::log10(std::abs(z) / scale); };
   // The phase continued along the grid from its first point.
   const auto phases = [](const std::vector<dynamics::cplx>& G) {
@@ -363,7 +439,7 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
     return out;
   };
   std::vector<figure> figs;
-  const auto& views = bode_views();
+  const auto views = bode_views(U);
   for (std::size_t k = 0; k < views.size(); ++k)
     for (const bool phase : {false, true}) {
       figure fig;
@@ -426,6 +502,7 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
 namespace {
 
 section frequency_section(const dossier_input& in, const dossier_template& tpl) {
+  const unit_set& U = units_of(tpl.units);
   const auto& r = *in.dyn;
   const auto& fr = r.frequency;
   section s = titled_section("frequency", "Frequency response");
@@ -437,9 +514,9 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
                   "the continuous curve, the step is too coarse for that frequency.",
                   g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T), g(fr.nyquist, 4)),
       false, false});
-  for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode"))
+  for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode", U))
     s.blocks.push_back(std::move(fig));
-  const auto& views = bode_views();
+  const auto views = bode_views(U);
   data_table t;
   t.title = "Figures of the frequency response";
   t.columns = {{"model", "", align::left, 1.1},
@@ -549,28 +626,31 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   s.blocks.push_back(kp_plot(
       "ζ", "dominant damping ratio against K_p", axis{"damping ratio ζ", "", 0.0, std::nullopt},
       [](const dynamics::kp_point& k) { return k.zeta; }, "kp-damping"));
+  // A droop per lbf·ft is the droop per N·m times the N·m of one lbf·ft [rad/(s*N*m)].
+  const double per_torque = U.torque.scale;
+  const std::string droop_unit = fmt::format("rad/(s·{})", U.torque.print);
   s.blocks.push_back(kp_plot(
-      "droop", "steady speed droop per N·m of load step (conclusion iii)",
-      axis{"Δω_m/Δm", "rad/(s·N·m)", std::nullopt, 0.0}, [](const dynamics::kp_point& k) { return k.droop; },
-      "kp-droop"));
+      "droop", fmt::format("steady speed droop per {} of load step (conclusion iii)", U.torque.print),
+      axis{"Δω_m/Δm", droop_unit, std::nullopt, 0.0},
+      [per_torque](const dynamics::kp_point& k) { return k.droop * per_torque; }, "kp-droop"));
   s.blocks.push_back(kp_plot(
       "peak", "peak pressure deviation of a +10 % U_m step (linear, no relief valve)",
-      axis{"peak Δp_i", "bar", 0.0, std::nullopt},
-      [](const dynamics::kp_point& k) { return k.peak_pressure / bar; }, "kp-peak-pressure"));
+      axis{"peak Δp_i", U.pressure.print, 0.0, std::nullopt},
+      [&U](const dynamics::kp_point& k) { return k.peak_pressure / U.pressure; }, "kp-peak-pressure"));
   // The band and the droop at its ends.
   std::string band;
-  const auto droop_at = [&](double K) { return dynamics::kp_droop(r.setup.p, K); };
+  const auto droop_at = [&](double K) { return dynamics::kp_droop(r.setup.p, K) * per_torque; };
   if (ch.band_from) {
     band = fmt::format(
-        "K_p from {} rad/Pa{} gives ζ ≥ {}{}; the droop there is {} rad/(s·N·m){}.", e(*ch.band_from),
+        "K_p from {} rad/Pa{} gives ζ ≥ {}{}; the droop there is {} {}{}.", e(*ch.band_from),
         ch.band_to ? fmt::format(" to {} rad/Pa", e(*ch.band_to))
                    : std::string(" up to the chart's end and beyond"),
         short_number(ch.target_damping),
         ch.target_given ? " (the case's target_damping)" : " (0.7: the case gives K_p, no target)",
-        g(droop_at(*ch.band_from), 4),
-        ch.band_to
-            ? fmt::format(" at the lower end and {} at the upper", g(droop_at(*ch.band_to), 4))
-            : fmt::format(" at the lower end and {} at the chart's end", g(ch.points.back().droop, 4)));
+        g(droop_at(*ch.band_from), 4), droop_unit,
+        ch.band_to ? fmt::format(" at the lower end and {} at the upper", g(droop_at(*ch.band_to), 4))
+                   : fmt::format(" at the lower end and {} at the chart's end",
+                                 g(ch.points.back().droop * per_torque, 4)));
   } else {
     band = fmt::format("No K_p on the chart reaches ζ = {}.", short_number(ch.target_damping));
   }
@@ -583,23 +663,24 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
 }
 
 section transients_section(const dossier_input& in, const dossier_template& tpl) {
+  const unit_set& U = units_of(tpl.units);
   const auto& r = *in.dyn;
   const auto& st = r.setup;
   section s = titled_section("transients", "Transients");
-  s.blocks.push_back(
-      paragraph{fmt::format("Deviations from the operating point after a step at t = 0, both models "
-                            "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
-                            "at the relief setting {} bar where it would exceed it (§4.3.4); as a "
-                            "deviation from P_0 = {} bar that is the dashed line at {} bar. A scenario "
-                            "without a duration runs until every state of both models has settled "
-                            "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
-                            "measured against the linear steady state, or against the final value "
-                            "of a settled run in which the relief valve opened. A shaded stretch "
-                            "marks where a run has left what the pump and the motor can do: the "
-                            "linear response there is not physical.",
-                            short_number(st.T), f(st.relief_setting / bar, 1), f(st.op.P_0 / bar, 1),
-                            f((st.relief_setting - st.op.P_0) / bar, 1), short_number(r.duration_cap)),
-                false, false});
+  s.blocks.push_back(paragraph{
+      fmt::format("Deviations from the operating point after a step at t = 0, both models "
+                  "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
+                  "at the relief setting {} where it would exceed it (§4.3.4); as a "
+                  "deviation from P_0 = {} that is the dashed line at {}. A scenario "
+                  "without a duration runs until every state of both models has settled "
+                  "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
+                  "measured against the linear steady state, or against the final value "
+                  "of a settled run in which the relief valve opened. A shaded stretch "
+                  "marks where a run has left what the pump and the motor can do: the "
+                  "linear response there is not physical.",
+                  short_number(st.T), fqu(st.relief_setting, U.pressure, 1), fqu(st.op.P_0, U.pressure, 1),
+                  fqu(st.relief_setting - st.op.P_0, U.pressure, 1), short_number(r.duration_cap)),
+      false, false});
   int scenario_no = 0;
   for (const auto& name : scenario_names(r)) {
     ++scenario_no;
@@ -608,16 +689,16 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       if (run.name == name) runs.push_back(&run);
     if (scenario_no > 1) s.blocks.push_back(page_break{});
     const auto* r0 = runs.front();
-    s.blocks.push_back(
-        heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} N·m", name, g(r0->du, 4), g(r0->dm, 4))});
+    s.blocks.push_back(heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} {}", name, g(r0->du, 4),
+                                              g(r0->dm / U.torque, 4), U.torque.print)});
     struct state {
       const char* id;
       const char* label;
       display_unit unit;
     };
     const state states[3] = {{"speed", "motor speed deviation", rad_s},
-                             {"pressure", "inlet pressure deviation", bar},
-                             {"flow", "pump flow deviation", lpm}};
+                             {"pressure", "inlet pressure deviation", U.pressure},
+                             {"flow", "pump flow deviation", U.flow}};
     for (int k = 0; k < 3; ++k) {
       figure fig;
       fig.height_mm = tpl.plot_height_mm * 0.75;
@@ -651,11 +732,12 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         }
       }
       if (k == 1) {
-        const double margin = (st.relief_setting - st.op.P_0) / bar;
+        const double margin = (st.relief_setting - st.op.P_0) / U.pressure;
         if (relief_in_view(fig.p, margin))
           fig.p.limits.push_back({margin, "relief setting"});
         else
-          fig.caption = fmt::format("The relief setting, {} bar above P_0, is off the scale.", f(margin, 1));
+          fig.caption = fmt::format("The relief setting, {} above P_0, is off the scale.",
+                                    fqu(st.relief_setting - st.op.P_0, U.pressure, 1));
       }
       s.blocks.push_back(std::move(fig));
     }
@@ -707,7 +789,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
   return s;
 }
 
-section findings_section(const dossier_input& in) {
+section findings_section(const dossier_input& in, const unit_set& U) {
   const auto& d = *in.d;
   section s = titled_section("findings", "Findings");
   std::vector<std::string> warnings;
@@ -725,7 +807,7 @@ section findings_section(const dossier_input& in) {
     for (const auto& e : fam.entries)
       if (e.chosen)
         for (const auto& r : e.checks) {
-          t.rows.push_back({e.id, r.rule, value_vs_limit(r), fmt::format("{:+.1f}", 100 * r.margin())});
+          t.rows.push_back({e.id, r.rule, value_vs_limit(r, U), fmt::format("{:+.1f}", 100 * r.margin())});
           t.emphasised.push_back(r.margin() < 0.1);
         }
   s.blocks.push_back(t);
@@ -821,29 +903,32 @@ section titled_section(std::string id, const std::string& title) {
   return s;
 }
 
-std::vector<component_description> component_descriptions(const design::design& d) {
+std::vector<component_description> component_descriptions(const design::design& d, const unit_set& U) {
   std::vector<component_description> v;
   if (d.cyl)
     v.push_back({"cylinder",
                  "Cylinder",
                  d.cyl->id,
-                 {{"piston / rod diameter", f(d.cyl->D_p / mm, 1) + " / " + f(d.cyl->D_r / mm, 1) + " mm"},
-                  {"maximum stroke", f(d.cyl->stroke_max / mm, 0) + " mm"},
-                  {"pressure rating", f(d.cyl->p_max / bar, 0) + " bar"}},
-                 {{"necessary flow (eq. 2.11)", f(d.Q_req / lpm, 3) + " L/min"},
-                  {"load pressure (eq. 2.10)", f(d.p_load / bar, 3) + " bar"}}});
+                 {{"piston / rod diameter", fq(d.cyl->D_p, U.size, 1) + " / " + fqu(d.cyl->D_r, U.size, 1)},
+                  {"maximum stroke", fqu(d.cyl->stroke_max, U.size, 0)},
+                  {"pressure rating", fqu(d.cyl->p_max, U.pressure, 0)}},
+                 {{"necessary flow (eq. 2.11)", fqu(d.Q_req, U.flow, 3)},
+                  {"load pressure (eq. 2.10)", fqu(d.p_load, U.pressure, 3)}}});
   else {
     const auto& m = *d.mot;
-    v.push_back({"motor",
-                 "Motor",
-                 m.id,
-                 {{"displacement", f(m.D_m / cm3_rev, 2) + " cm³/rev (" + e(m.D_m) + " m³/rad)"},
-                  {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + f(m.p_max / bar, 0) + " bar"},
-                  {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
-                  {"rotor inertia", g(m.J_m) + " kg·m²"}},
-                 {{"torque at the motor M + B·Ω (eq. 2.8)", f(d.shifted->M_m, 3) + " N·m"},
-                  {"necessary flow", f(d.Q_req / lpm, 3) + " L/min"},
-                  {"load pressure (eq. 2.13)", f(d.p_load / bar, 3) + " bar"}}});
+    v.push_back(
+        {"motor",
+         "Motor",
+         m.id,
+         {{"displacement", fqu(m.D_m, U.displacement, 2) +
+                               // the SI value of Table 5.1's D_m; the US dossier shows US units only
+                               (same_unit(U.displacement, cm3_rev) ? " (" + e(m.D_m) + " m³/rad)" : "")},
+          {"speed / pressure rating", f(m.n_max / rpm, 0) + " rpm / " + fqu(m.p_max, U.pressure, 0)},
+          {"efficiencies η_m / η_v", f(m.eta_m, 2) + " / " + f(m.eta_v, 2)},
+          {"rotor inertia", g(m.J_m / U.inertia) + " " + U.inertia.print}},
+         {{"torque at the motor M + B·Ω (eq. 2.8)", fqu(d.shifted->M_m, U.torque, 3)},
+          {"necessary flow", fqu(d.Q_req, U.flow, 3)},
+          {"load pressure (eq. 2.13)", fqu(d.p_load, U.pressure, 3)}}});
   }
   const auto& p = d.pump;
   v.push_back(
@@ -852,18 +937,18 @@ std::vector<component_description> component_descriptions(const design::design& 
        p.id,
        {{"kind", to_string(p.control) + " " + to_string(p.type) +
                      (p.construction != pump_construction::none ? ", " + to_string(p.construction) : "")},
-        {"displacement", f(p.D_p / cm3_rev, 2) + " cm³/rev"},
-        {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + f(p.p_max / bar, 0) + " bar"},
+        {"displacement", fqu(p.D_p, U.displacement, 2)},
+        {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + fqu(p.p_max, U.pressure, 0)},
         {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)}},
-       {{"theoretical / actual flow", f(d.Q_th / lpm, 3) + " / " + f(d.Q_p / lpm, 3) + " L/min"}}});
+       {{"theoretical / actual flow", fq(d.Q_th, U.flow, 3) + " / " + fqu(d.Q_p, U.flow, 3)}}});
   const auto pipe = [&](const char* role, const char* title, const catalogue::pipe& x) {
     v.push_back({role,
                  title,
                  x.id,
-                 {{"DN, inner / outer diameter",
-                   fmt::format("DN{} — {} / {} mm", short_number(x.dn), f(x.ID / mm, 1), f(x.OD / mm, 1))},
-                  {"pressure rating", f(x.p_max / bar, 0) + " bar"}},
-                 {{"velocity at the pump flow", f(design::bore_velocity(d.Q_p, x.ID), 3) + " m/s"}}});
+                 {{"DN, inner / outer diameter", fmt::format("DN{} — {} / {}", short_number(x.dn),
+                                                             fq(x.ID, U.size, 1), fqu(x.OD, U.size, 1))},
+                  {"pressure rating", fqu(x.p_max, U.pressure, 0)}},
+                 {{"velocity at the pump flow", fqu(design::bore_velocity(d.Q_p, x.ID), U.velocity, 3)}}});
   };
   pipe("suction_pipe", "Suction pipe", d.suction);
   pipe("delivery_pipe", "Delivery pipe", d.delivery);
@@ -873,8 +958,8 @@ std::vector<component_description> component_descriptions(const design::design& 
     v.push_back({role,
                  title,
                  id,
-                 {{"nominal size, rating", fmt::format("NG{}, {} bar, {} L/min", short_number(ng),
-                                                       f(p_max / bar, 0), f(Q_max / lpm, 0))}},
+                 {{"nominal size, rating", fmt::format("NG{}, {}, {}", short_number(ng),
+                                                       fqu(p_max, U.pressure, 0), fqu(Q_max, U.flow, 0))}},
                  {}});
   };
   if (d.dv) valve("directional_valve", "Directional valve", d.dv->id, d.dv->ng, d.dv->p_max, d.dv->Q_max);
@@ -882,9 +967,9 @@ std::vector<component_description> component_descriptions(const design::design& 
   v.push_back({"filter",
                "Return filter",
                d.filter.id,
-               {{"rating",
-                 fmt::format("{} L/min, {} µm", f(d.filter.Q_max / lpm, 0), f(d.filter.filtration / um, 0))},
-                {"loss coefficient K_f (eq. 2.22)", f(d.filter.K_f / coef_bar, 0) + " bar/(m³/s)²"}},
+               {{"rating", fmt::format("{}, {}", fqu(d.filter.Q_max, U.flow, 0),
+                                       fqu(d.filter.filtration, U.filtration, 0))},
+                {"loss coefficient K_f (eq. 2.22)", fqu(d.filter.K_f, U.loss_coefficient, 0)}},
                {}});
   return v;
 }
@@ -892,6 +977,7 @@ std::vector<component_description> component_descriptions(const design::design& 
 document assemble(const dossier_input& in, const dossier_template& t) {
   document doc;
   const auto& c = *in.input;
+  const unit_set& U = units_of(t.units);
   doc.meta.title = "Design dossier: " + (c.title.empty() ? c.name : c.title);
   doc.meta.author = t.title.designer;
   doc.meta.subject = fmt::format("hstcad {} design of {} ({} circuit, {})", in.tool_version, c.name,
@@ -904,19 +990,19 @@ document assemble(const dossier_input& in, const dossier_template& t) {
     if (id == "title")
       doc.sections.push_back(title_section(in, t));
     else if (id == "requirements")
-      doc.sections.push_back(requirements_section(in));
+      doc.sections.push_back(requirements_section(in, U));
     else if (id == "components")
-      doc.sections.push_back(components_section(in));
+      doc.sections.push_back(components_section(in, U));
     else if (id == "losses")
       doc.sections.push_back(losses_section(in, t));
     else if (id == "dynamics" && in.dyn)
-      doc.sections.push_back(dynamics_section(in));
+      doc.sections.push_back(dynamics_section(in, U));
     else if (id == "frequency" && in.dyn)
       doc.sections.push_back(frequency_section(in, t));
     else if (id == "transients" && in.dyn)
       doc.sections.push_back(transients_section(in, t));
     else if (id == "findings")
-      doc.sections.push_back(findings_section(in));
+      doc.sections.push_back(findings_section(in, U));
     else if (id == "appendix")
       doc.sections.push_back(appendix_section(in));
   }

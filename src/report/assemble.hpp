@@ -49,8 +49,9 @@ struct component_description {
 };
 
 /// The selected components in the order of §3.2 steps 1–8: the actuator, the pump, the pipes,
-/// the valves and the filter.
-std::vector<component_description> component_descriptions(const design::design& d);
+/// the valves and the filter, in the display units `U` (the comparison and the console: SI).
+std::vector<component_description> component_descriptions(
+    const design::design& d, const units::display::unit_set& U = units::display::si_units);
 
 /// Whether a pressure plot draws its relief-setting lines: when its largest deviation reaches a
 /// quarter of the smallest relief margin (P_set − P_0, in the plot's unit). Below that, the lines
@@ -78,12 +79,13 @@ kv_table fingerprints(std::vector<std::pair<std::string, std::string>> cases, co
 /// unit of the gain, and the state it measures (0 speed, 1 pressure).
 struct bode_view {
   const char* title;
-  const char* gain_unit;
+  std::string gain_unit;
   double scale;
   int state;
 };
-/// ω_m/u, p_i/u and ω_m/m, in the order of dynamics::model_frequency::tfs.
-const std::array<bode_view, 3>& bode_views();
+/// ω_m/u, p_i/u and ω_m/m, in the order of dynamics::model_frequency::tfs, with the pressure and
+/// the torque in the display units `U`.
+std::array<bode_view, 3> bode_views(const units::display::unit_set& U = units::display::si_units);
 
 /// One design's frequency response in a Bode plot: label prefix of its series ("" for a single
 /// design, "A " in a comparison), palette colours, the divisor of its speeds (N to compare at the
@@ -98,7 +100,8 @@ struct bode_source {
 
 /// Magnitude and phase plots of every transfer function, the sources' curves in the same axes.
 std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const dossier_template& tpl,
-                                 const std::string& svg_prefix);
+                                 const std::string& svg_prefix,
+                                 const units::display::unit_set& U = units::display::si_units);
 
 /// The sign-off line under a title page's contents.
 paragraph sign_off();

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <optional>
@@ -36,6 +37,25 @@ inline std::string pct(double v) {
 inline std::string pole_text(const std::complex<double>& z) {
   if (std::abs(z.imag()) < 1e-12) return g(z.real(), 5);
   return fmt::format("{} {} {}j", g(z.real(), 5), z.imag() < 0 ? "−" : "+", g(std::abs(z.imag()), 5));
+}
+
+/// The decimals that print a value in display unit `u` about as finely as `si_decimals` print it
+/// in u's SI display unit: one more per factor of ten that `u` is larger (mm → in: +1), one less
+/// per factor of ten that it is smaller (bar → psi: −1), never fewer than none. For an SI unit,
+/// `si_decimals` as they are.
+inline int decimals_in(const display_unit& u, int si_decimals) {
+  const display_unit si = si_counterpart(u);
+  if (same_unit(si, u)) return si_decimals;
+  return std::max(0, si_decimals + static_cast<int>(std::lround(std::log10(u.scale / si.scale))));
+}
+/// An SI value in display unit `u`, fixed, as finely as `si_decimals` in the SI display unit: the
+/// number of "f(p / bar, 1)" for any unit system.
+inline std::string fq(double si, const display_unit& u, int si_decimals) {
+  return f(si / u, decimals_in(u, si_decimals));
+}
+/// fq with the unit: "3480.9 psi".
+inline std::string fqu(double si, const display_unit& u, int si_decimals) {
+  return fq(si, u, si_decimals) + " " + u.print;
 }
 
 /// An optional metric: the value with `decimals` and `unit`, or "-" when it does not exist.
