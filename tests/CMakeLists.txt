@@ -58,6 +58,8 @@ target_compile_definitions(replay_test PRIVATE HSTCAD_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(replay_test hstcad)
 hstcad_add_test(template_extremes_test SOURCES template_extremes_test.cpp LIBS hstcad::core)
 add_dependencies(template_extremes_test hstcad)
+hstcad_add_test(us_units_test SOURCES us_units_test.cpp LIBS hstcad::report)
+add_dependencies(us_units_test hstcad)
 hstcad_add_test(large_signal_test SOURCES large_signal_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(explore_test SOURCES explore_test.cpp LIBS hstcad::app)
 add_dependencies(explore_test hstcad)
