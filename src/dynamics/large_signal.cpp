@@ -7,6 +7,8 @@
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <stdexcept>
 
 namespace hstcad::dynamics::large_signal {
@@ -145,6 +147,34 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   v.P_friction = friction * omega;
   return v;
 }
+
+/// The sample times t_k = k·T as an iterator (odeint steps back once from the end), so that a run of 10⁶
+/// samples does not first allocate its 8 MB of times.
+struct grid_iterator {
+  using iterator_category = std::bidirectional_iterator_tag;
+  using value_type = double;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const double*;
+  using reference = double;
+  double T = 0;
+  std::size_t k = 0;
+  double operator*() const { return T * static_cast<double>(k); }
+  grid_iterator& operator++() {
+    ++k;
+    return *this;
+  }
+  grid_iterator operator++(int) {
+    grid_iterator old = *this;
+    ++k;
+    return old;
+  }
+  grid_iterator& operator--() {
+    --k;
+    return *this;
+  }
+  bool operator==(const grid_iterator& o) const { return k == o.k; }
+  bool operator!=(const grid_iterator& o) const { return k != o.k; }
+};
 
 // The integrated state, scaled so that every component is of order one: [ω, g_A, g_B, φ_s] and
 // the energies [pump, charge, relief, leak, motor loss, viscous, load, friction].
@@ -288,11 +318,9 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
     first(r.first_stuck, e.coulomb_friction && p.M_c > 0 && std::abs(x[0] * s.omega) < p.omega_smooth);
     last = x;
   };
-  std::vector<double> times(steps + 1);
-  for (std::size_t k = 0; k <= steps; ++k) times[k] = T * static_cast<double>(k);
   auto stepper = odeint::make_dense_output(o.abs_tol, o.rel_tol, odeint::rosenbrock4<double>());
-  odeint::integrate_times(stepper, std::make_pair(sys, jac), y, times.begin(), times.end(), std::min(T, 1e-4),
-                          observe);
+  odeint::integrate_times(stepper, std::make_pair(sys, jac), y, grid_iterator{T, 0},
+                          grid_iterator{T, steps + 1}, std::min(T, 1e-4), observe);
 
   // The energy balance: what the pump and the charge circuit put in, against what the valves,
   // leakage, motor, friction and load take out and what is stored as kinetic and oil energy.

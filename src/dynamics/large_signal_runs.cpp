@@ -40,9 +40,12 @@ double bulk_modulus_at(const large_signal::parameters& p, double g) {
   return 1 / (1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * abs_p));
 }
 
-std::vector<double> deviation(const std::vector<double>& y) {
-  std::vector<double> d(y.size());
-  for (std::size_t k = 0; k < y.size(); ++k) d[k] = y[k] - y.front();
+/// y − y[0], or (y − z) − (y[0] − z[0]) when z is given.
+std::vector<double> deviation(const std::vector<double>& y, const std::vector<double>* z = nullptr) {
+  std::vector<double> d;
+  d.reserve(y.size());  // not value-initialised: every element is written once
+  const double y0 = y.front() - (z ? z->front() : 0.0);
+  for (std::size_t k = 0; k < y.size(); ++k) d.push_back(y[k] - (z ? (*z)[k] : 0.0) - y0);
   return d;
 }
 
@@ -193,16 +196,14 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   auto& d = out.dev;
   d.T = lin.tr.T;
   d.w = deviation(a.omega);
-  std::vector<double> dp(a.g_A.size());
-  for (std::size_t k = 0; k < dp.size(); ++k) dp[k] = a.g_A[k] - a.g_B[k];
-  d.p = deviation(dp);
+  d.p = deviation(a.g_A, &a.g_B);  // the load pressure p_A − p_B
   d.q = deviation(a.q_p);
   const double tiny_flow = 1e-9 * std::max(ls.params.relief_flow, 1e-9);
-  d.open.resize(a.q_relief.size());
+  d.open.reserve(a.q_relief.size());
   std::size_t open = 0;
-  for (std::size_t k = 0; k < a.q_relief.size(); ++k) {
-    d.open[k] = std::abs(a.q_relief[k]) > tiny_flow ? 1 : 0;
-    open += d.open[k];
+  for (const double q : a.q_relief) {
+    d.open.push_back(std::abs(q) > tiny_flow ? 1 : 0);
+    open += d.open.back();
   }
   d.relief_open_time = static_cast<double>(open) * d.T;
   d.relief_energy = a.E_relief;

@@ -1,0 +1,43 @@
+// The large-signal model (issue 10): the ten runs of examples/hst-design2.toml (the five default
+// scenarios on both models, 10 s at 1 ms each) on one core, after the design and the linear runs,
+// which are set up once outside the timed loop.
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "casefile/case_file.hpp"
+#include "catalogue/catalogue.hpp"
+#include "design/select.hpp"
+#include "dynamics/runs.hpp"
+#include "losses/losses.hpp"
+
+using namespace hstcad;
+
+namespace {
+
+dynamics::dynamics_result design2() {
+  const std::string path = std::string(HSTCAD_EXAMPLES) + "/hst-design2.toml";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const case_file c = parse_case(text.str(), path);
+  const auto d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
+  const auto t = losses::tabulate(c, d, c.oil.nu);
+  return dynamics::run_dynamics(c, d, t);
+}
+
+void BM_large_signal_runs_design2(benchmark::State& state) {
+  auto r = design2();
+  std::size_t samples = 0;
+  for (const auto& run : r.runs) samples += run.tr.w.size();
+  for (auto _ : state) {
+    dynamics::run_large_signal(r);
+    benchmark::DoNotOptimize(r.large_signal.runs.data());
+  }
+  state.counters["runs"] = static_cast<double>(r.large_signal.runs.size());
+  state.counters["samples"] = static_cast<double>(samples);
+}
+BENCHMARK(BM_large_signal_runs_design2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
