@@ -123,7 +123,8 @@ add_library(hstcad::render ALIAS hstcad_render)
 target_link_libraries(hstcad_render PUBLIC hstcad::report PRIVATE PkgConfig::CAIRO)
 
 add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp
-  src/app/catalogue_cmd.cpp src/app/batch.cpp src/app/compare_cmd.cpp src/app/init_cmd.cpp src/app/explore.cpp)
+  src/app/catalogue_cmd.cpp src/app/batch.cpp src/app/compare_cmd.cpp src/app/init_cmd.cpp src/app/explore.cpp
+  src/app/index.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
 target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hstcad_app PUBLIC

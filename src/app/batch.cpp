@@ -253,12 +253,14 @@ batch_entry run_one(const batch_options& o, const std::string& case_path) {
 
 /// The archive index of a batch: index.csv and index.pdf (landscape) in the output root, one row
 /// a case, failed rows emphasised.
-void write_index(const batch_options& o, const std::vector<batch_entry>& entries) {
+}  // namespace
+
+void write_batch_index(const std::string& out, const std::vector<batch_entry>& entries) {
   report::data_table table;
   table.columns = index_columns();
   std::string csv = index_csv_header;
   for (const auto& e : entries) {
-    const auto rows = index_row(e, o.dossier.out);
+    const auto rows = index_row(e, out);
     for (std::size_t i = 0; i < rows.csv.size(); ++i) {
       if (i) csv += ',';
       csv += index_csv_numeric(i) ? rows.csv[i] : csv_text(rows.csv[i]);
@@ -288,14 +290,82 @@ void write_index(const batch_options& o, const std::vector<batch_entry>& entries
   report::styles st;
   const render::pango_measurer m(st);
   const auto lo = report::lay_out(doc, g, st, m);
-  write_atomically(o.dossier.out, "",
+  write_atomically(out, "",
                    {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
+}
+
+shard_spec parse_shard(const std::string& text) {
+  const auto refuse = [&](const std::string& rule) {
+    throw_input({"command line", 0, 0}, "--shard", fmt::format("\"{}\"", printable(text)), rule);
+  };
+  const auto slash = text.find('/');
+  const auto digits = [](std::string_view v) {
+    return !v.empty() && v.size() <= 6 &&
+           std::all_of(v.begin(), v.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  };
+  if (slash == std::string::npos || !digits(std::string_view(text).substr(0, slash)) ||
+      !digits(std::string_view(text).substr(slash + 1)))
+    refuse("expected K/N, two decimal numbers such as 0/4 (shard K of N, K counting from 0)");
+  const unsigned long k = std::stoul(text.substr(0, slash)), n = std::stoul(text.substr(slash + 1));
+  if (n < 1 || n > max_shards) refuse(fmt::format("N must be in [1, {}]", max_shards));
+  if (k >= n)
+    refuse(
+        fmt::format("K must be less than N: K counts from 0, as SLURM_ARRAY_TASK_ID does with "
+                    "--array=0-{}, so the shards are 0/{} to {}/{}",
+                    n - 1, n, n - 1, n));
+  return {static_cast<unsigned>(k), static_cast<unsigned>(n)};
+}
+
+namespace {
+
+/// The hash of a batch's case list, in input order: every shard of one run has the same.
+std::string case_list_sha256(const std::vector<std::string>& cases) {
+  std::string all;
+  for (const auto& c : cases) all += c + '\n';
+  return sha256_hex(all);
 }
 
 }  // namespace
 
+batch_record read_batch_record(const std::string& path, const std::string& text) {
+  batch_record r;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    r.shard = {j.at("shard").get<unsigned>(), j.at("shards").get<unsigned>()};
+    r.cases = j.at("cases").get<std::size_t>();
+    r.cases_sha256 = j.at("cases_sha256").get<std::string>();
+    for (const auto& e : j.at("entries")) {
+      batch_entry b{e.at("case_path").get<std::string>(), e.at("name").get<std::string>(),
+                    e.at("status").get<std::string>(), e.at("message").get<std::string>(),
+                    e.at("code").get<int>()};
+      r.entries.emplace_back(e.at("position").get<std::size_t>(), std::move(b));
+    }
+    if (r.shard.n < 1 || r.shard.k >= r.shard.n) throw std::runtime_error("shard K/N out of range");
+  } catch (const std::exception& x) {
+    throw_input({path, 0, 0}, "", "", fmt::format("not a batch shard's record: {}", x.what()));
+  }
+  return r;
+}
+
 std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progress, bool terminal) {
-  const auto cases = collect_cases(o.inputs);
+  const auto all = collect_cases(o.inputs);
+  // A shard's cases: those whose name is at position K, K + N, … of the sorted names (the names
+  // are distinct: collect_cases refused two of one name), kept in input order.
+  std::vector<std::size_t> positions;
+  if (o.shard) {
+    std::vector<std::string> names;
+    for (const auto& c : all) names.push_back(fs::path(c).stem().string());
+    std::vector<std::string> sorted = names;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const auto at = std::lower_bound(sorted.begin(), sorted.end(), names[k]) - sorted.begin();
+      if (in_shard(static_cast<std::size_t>(at), *o.shard)) positions.push_back(k);
+    }
+  } else {
+    for (std::size_t k = 0; k < all.size(); ++k) positions.push_back(k);
+  }
+  std::vector<std::string> cases;
+  for (const std::size_t k : positions) cases.push_back(all[k]);
   std::vector<batch_entry> entries(cases.size());
   std::atomic<std::size_t> done{0};
   std::mutex out_mutex;
@@ -317,9 +387,31 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
     entries[k] = run_one(o, cases[k]);
     report_progress(entries[k]);
   });
-  if (terminal) progress << "\n";
+  if (terminal && !cases.empty()) progress << "\n";
 
-  write_index(o, entries);
+  if (!o.shard) {
+    write_batch_index(o.dossier.out, entries);
+    return entries;
+  }
+  // The shard's record: what the index needs and cannot read from the case folders (the status
+  // of each case in this run, and a failure's message and exit code).
+  nlohmann::ordered_json j;
+  j["kind"] = "batch";
+  j["tool"] = "hstcad " HSTCAD_VERSION;
+  j["shard"] = o.shard->k;
+  j["shards"] = o.shard->n;
+  j["cases"] = all.size();
+  j["cases_sha256"] = case_list_sha256(all);
+  auto& es = j["entries"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    es.push_back({{"position", positions[i]},
+                  {"name", entries[i].name},
+                  {"case_path", entries[i].case_path},
+                  {"status", entries[i].status},
+                  {"code", entries[i].code},
+                  {"message", entries[i].message}});
+  write_atomically((fs::path(o.dossier.out) / shard_records_dir).string(), "",
+                   {{fmt::format("batch.{}-of-{}.json", o.shard->k, o.shard->n), json_text(j)}});
   return entries;
 }
 

@@ -3,9 +3,15 @@
 // the catalogues, the template and the tool version, kept in out/<case>/inputs.sha256), and
 // writes an archive index, out/index.csv and out/index.pdf, one row per case. A failing case is
 // reported and does not stop the others.
+//
+// On a cluster the work is split into shards (--shard K/N, docs/cluster.md): shard K takes the
+// cases whose position in the sorted list of case names is K modulo N, writes their folders and a
+// record of their outcomes into OUT/.hstcad-shards/, and no index; `hstcad index OUT` (index.hpp)
+// then writes the index from the records, the same bytes as one run without --shard.
 #pragma once
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,11 +19,34 @@
 
 namespace hstcad::app {
 
+/// Shard K of N (--shard K/N): K counts from 0, as SLURM_ARRAY_TASK_ID does with --array=0-(N-1).
+struct shard_spec {
+  unsigned k = 0, n = 1;
+};
+
+/// The most shards: 10 000 (a Slurm array's default MaxArraySize is 1001).
+inline constexpr unsigned max_shards = 10000;
+
+/// Reads "K/N" (decimal, 1 <= N <= max_shards, 0 <= K < N); throws input_error naming --shard,
+/// the value and the rule.
+shard_spec parse_shard(const std::string& text);
+
+/// Whether the item at `sorted_position` (its place in the sorted order of the items: case names,
+/// alternative indices) belongs to shard `s`: sorted_position mod N == K.
+inline bool in_shard(std::size_t sorted_position, const shard_spec& s) {
+  return sorted_position % s.n == s.k;
+}
+
+/// The folder under the output root that holds the shards' records until `hstcad index` has
+/// used them.
+inline constexpr const char* shard_records_dir = ".hstcad-shards";
+
 struct batch_options {
   std::vector<std::string> inputs;  ///< case files and directories (their *.toml, sorted)
   dossier_options dossier;          ///< catalogues, template, out, png dpi
   unsigned jobs = 0;                ///< cases in parallel; 0: every core
   bool force = false;               ///< re-render unchanged cases too
+  std::optional<shard_spec> shard;  ///< --shard K/N: only this shard's cases, a record, no index
 };
 
 /// One case's outcome.
@@ -38,6 +67,23 @@ std::string inputs_hash(const std::string& case_path, const dossier_options& o);
 
 /// Runs the batch; progress goes to `progress` (a bar on a terminal, plain lines otherwise).
 /// Returns every case's outcome in input order, after writing out/index.csv and out/index.pdf.
+/// With a shard: only the shard's cases, in input order, after writing its record
+/// OUT/.hstcad-shards/batch.K-of-N.json instead of the index.
 std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progress, bool terminal);
+
+/// The archive index of `entries` (in index order): OUT/index.csv and OUT/index.pdf, the numbers
+/// read from each case's results.json under `out`.
+void write_batch_index(const std::string& out, const std::vector<batch_entry>& entries);
+
+/// A batch shard's record, as read back by `hstcad index`.
+struct batch_record {
+  shard_spec shard;
+  std::size_t cases = 0;     ///< cases of the whole batch
+  std::string cases_sha256;  ///< of the whole batch's case list, in input order
+  std::vector<std::pair<std::size_t, batch_entry>> entries;  ///< (position in input order, outcome)
+};
+
+/// Reads a record written by a batch shard; throws input_error naming `path` when it is not one.
+batch_record read_batch_record(const std::string& path, const std::string& text);
 
 }  // namespace hstcad::app

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "app/batch.hpp"
 #include "app/output.hpp"
 #include "app/parallel.hpp"
 #include "core/sha256.hpp"
@@ -177,7 +179,15 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
     }
   } catch (const infeasible_error& e) {
     a = base;
+    // The reason names the catalogue file by its name alone ("motors.csv"): the folder is the
+    // machine's (--catalogues, or the default's absolute path), and the table is read elsewhere.
     a.reason = e.what();
+    for (const auto& file : lib.files) {
+      const std::string name = std::filesystem::path(file).filename().string();
+      if (name == file) continue;
+      for (std::size_t at; (at = a.reason.find(file)) != std::string::npos;)
+        a.reason.replace(at, file.size(), name);
+    }
   } catch (const input_error& e) {
     // The case's [dynamics] settings do not fit this design (a step size not below its fastest
     // time constant): the design is kept out of the ranking, with the reason.
@@ -286,13 +296,23 @@ std::string explore_json(const report::exploration& x) {
 
 }  // namespace
 
-explore_files compute_exploration(const explore_options& o) {
-  const dossier_options& d = o.dossier;
+namespace {
+
+/// What every exploration reads before it evaluates: the case, the catalogues, the alternatives.
+struct exploration_inputs {
+  case_file c;
+  catalogue::library lib;
+  std::vector<case_file> cases;
+};
+
+exploration_inputs read_exploration(const dossier_options& d) {
   check_out_root(d.out);
   check_utf8_path("case file", d.case_path);
   check_utf8_path("--catalogues", d.catalogues);
   check_case_name(d.case_path);
-  const case_file c = read_case(d.case_path);
+  exploration_inputs in;
+  in.c = read_case(d.case_path);
+  const case_file& c = in.c;
   if (!c.explore.present)
     throw_input({d.case_path, 0, 0}, "explore", "",
                 "the case has no [explore] table: nothing to vary (docs/case-format.md, section [explore])");
@@ -301,18 +321,34 @@ explore_files compute_exploration(const explore_options& o) {
     throw_input({d.case_path, 0, 0}, "", "",
                 fmt::format("the exploration's folder \"{}-explore\" under --out is not a plain name: {}",
                             printable(c.name), why));
-  const catalogue::library lib = catalogue::load_library(d.catalogues);
-  const std::vector<case_file> cases = alternative_cases(c);
+  in.lib = catalogue::load_library(d.catalogues);
+  in.cases = alternative_cases(c);
+  return in;
+}
 
+/// Evaluates the alternatives at `indices` into their slots of `alts`, on `jobs` threads.
+void evaluate_all(const exploration_inputs& in, const std::vector<std::size_t>& indices, unsigned jobs,
+                  std::vector<report::alternative>& alts) {
+  // Each alternative is designed and simulated on its own into its slot: the outputs do not
+  // depend on the number of workers or their scheduling.
+  run_parallel(indices.size(), jobs, [&](std::size_t k) {
+    const std::size_t i = indices[k];
+    alts[i] = evaluate(in.cases[i], in.lib, i, in.cases.size());
+  });
+}
+
+/// The ranking and every output file of an exploration whose alternatives are evaluated.
+explore_files finish_exploration(const explore_options& o, const exploration_inputs& in,
+                                 std::vector<report::alternative> alts) {
+  const dossier_options& d = o.dossier;
+  const case_file& c = in.c;
+  const catalogue::library& lib = in.lib;
+  const std::vector<case_file>& cases = in.cases;
   explore_files out;
   out.folder = c.name + "-explore";
   auto& x = out.x;
   x.input = &c;
-  x.alts.resize(cases.size());
-  // Each alternative is designed and simulated on its own into its slot: the outputs do not
-  // depend on the number of workers or their scheduling.
-  run_parallel(cases.size(), o.jobs,
-               [&](std::size_t k) { x.alts[k] = evaluate(cases[k], lib, k, cases.size()); });
+  x.alts = std::move(alts);
 
   // Without a dynamic model (a cylinder, an open circuit, no [dynamics]) the default's dynamic
   // criteria would have no value anywhere: the default is then the design-point pair.
@@ -347,9 +383,216 @@ explore_files compute_exploration(const explore_options& o) {
     for (auto& [name, bytes] : dossier_of(top[k], o.jobs).files)
       out.files.emplace_back(fmt::format("{}/{}", id, name), std::move(bytes));
   }
-  // x.input points at `c`, which ends here: the caller gets the case through the alternatives.
+  // x.input points at the caller's case, which may end before the result: the caller gets the
+  // case through the alternatives.
   x.input = nullptr;
   return out;
+}
+
+std::string real(double v) {
+  return fmt::format("{}", v);
+}
+
+/// Reads back real(v): the shortest form that is the same double, also inf and nan.
+double real_of(const nlohmann::json& j) {
+  const std::string s = j.get<std::string>();
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0') throw std::runtime_error("not a number: \"" + s + "\"");
+  return v;
+}
+
+nlohmann::ordered_json optional_real(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(real(*v)) : nlohmann::ordered_json(nullptr);
+}
+
+std::optional<double> optional_real_of(const nlohmann::json& j) {
+  return j.is_null() ? std::nullopt : std::optional(real_of(j));
+}
+
+/// An evaluated alternative as a shard records it: every field, each double exactly.
+nlohmann::ordered_json alternative_record(const report::alternative& a) {
+  nlohmann::ordered_json e;
+  e["index"] = a.index;
+  e["id"] = a.id;
+  e["motor_type"] = a.motor_type;
+  e["pump_type"] = a.pump_type;
+  e["pump_construction"] = a.pump_construction;
+  e["N"] = real(a.N);
+  e["direct"] = a.direct;
+  e["p_s"] = real(a.p_s);
+  e["feasible"] = a.feasible;
+  e["reason"] = a.reason;
+  e["motor_id"] = a.motor_id;
+  e["pump_id"] = a.pump_id;
+  e["D_p"] = real(a.D_p);
+  e["D_m"] = real(a.D_m);
+  e["tightest_rule"] = a.tightest_rule;
+  e["K_p"] = optional_real(a.K_p);
+  auto& v = e["values"] = nlohmann::ordered_json::array();
+  for (const auto& x : a.values) v.push_back(optional_real(x));
+  return e;
+}
+
+report::alternative alternative_of(const nlohmann::json& e) {
+  report::alternative a;
+  a.index = e.at("index").get<std::size_t>();
+  a.id = e.at("id").get<std::string>();
+  a.motor_type = e.at("motor_type").get<std::string>();
+  a.pump_type = e.at("pump_type").get<std::string>();
+  a.pump_construction = e.at("pump_construction").get<std::string>();
+  a.N = real_of(e.at("N"));
+  a.direct = e.at("direct").get<bool>();
+  a.p_s = real_of(e.at("p_s"));
+  a.feasible = e.at("feasible").get<bool>();
+  a.reason = e.at("reason").get<std::string>();
+  a.motor_id = e.at("motor_id").get<std::string>();
+  a.pump_id = e.at("pump_id").get<std::string>();
+  a.D_p = real_of(e.at("D_p"));
+  a.D_m = real_of(e.at("D_m"));
+  a.tightest_rule = e.at("tightest_rule").get<std::string>();
+  a.K_p = optional_real_of(e.at("K_p"));
+  for (const auto& x : e.at("values")) a.values.push_back(optional_real_of(x));
+  if (a.values.size() != report::explore_criteria().size())
+    throw std::runtime_error(fmt::format("{} criteria where this hstcad has {}", a.values.size(),
+                                         report::explore_criteria().size()));
+  return a;
+}
+
+/// The options a shard ran with, which the index step runs the rest with. Paths as given.
+nlohmann::ordered_json options_record(const explore_options& o) {
+  const dossier_options& d = o.dossier;
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  std::error_code ec;
+  return {{"case_path", d.case_path},
+          {"working_directory", std::filesystem::current_path(ec).string()},
+          {"catalogues", d.catalogues},
+          {"templates_dir", d.templates_dir},
+          {"template_path", d.template_path},
+          {"png_dpi", d.png_dpi ? nlohmann::ordered_json(real(*d.png_dpi)) : nlohmann::ordered_json(nullptr)},
+          {"date_today", d.date_today},
+          {"dossiers", o.dossiers},
+          {"source_date_epoch", epoch ? nlohmann::ordered_json(epoch) : nlohmann::ordered_json(nullptr)}};
+}
+
+}  // namespace
+
+explore_files compute_exploration(const explore_options& o) {
+  const exploration_inputs in = read_exploration(o.dossier);
+  std::vector<report::alternative> alts(in.cases.size());
+  std::vector<std::size_t> all(in.cases.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  evaluate_all(in, all, o.jobs, alts);
+  return finish_exploration(o, in, std::move(alts));
+}
+
+explore_shard_result run_explore_shard(const explore_options& o, const shard_spec& s) {
+  const exploration_inputs in = read_exploration(o.dossier);
+  // The alternatives are numbered in enumeration order, which is their sorted order: shard K
+  // takes a(K+1), a(K+1+N), …
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < in.cases.size(); ++i)
+    if (in_shard(i, s)) mine.push_back(i);
+  std::vector<report::alternative> alts(in.cases.size());
+  evaluate_all(in, mine, o.jobs, alts);
+
+  explore_shard_result r;
+  r.folder = in.c.name + "-explore";
+  r.count = in.cases.size();
+  nlohmann::ordered_json j;
+  j["kind"] = "explore";
+  j["tool"] = "hstcad " HSTCAD_VERSION;
+  j["folder"] = r.folder;
+  j["shard"] = s.k;
+  j["shards"] = s.n;
+  j["alternatives_count"] = in.cases.size();
+  j["case_sha256"] = sha256_hex(in.c.text);
+  j["options"] = options_record(o);
+  auto& as = j["alternatives"] = nlohmann::ordered_json::array();
+  for (const std::size_t i : mine) {
+    as.push_back(alternative_record(alts[i]));
+    ++r.evaluated;
+    r.feasible += alts[i].feasible;
+  }
+  r.record = fmt::format("{}.{}-of-{}.json", r.folder, s.k, s.n);
+  write_atomically((std::filesystem::path(o.dossier.out) / shard_records_dir).string(), "",
+                   {{r.record, json_text(j)}});
+  return r;
+}
+
+explore_record read_explore_record(const std::string& path, const std::string& text) {
+  explore_record r;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    r.folder = j.at("folder").get<std::string>();
+    r.shard = {j.at("shard").get<unsigned>(), j.at("shards").get<unsigned>()};
+    r.count = j.at("alternatives_count").get<std::size_t>();
+    r.case_sha256 = j.at("case_sha256").get<std::string>();
+    r.options = j.at("options").dump();
+    const auto& op = j.at("options");
+    r.o.dossier.case_path = op.at("case_path").get<std::string>();
+    r.working_directory = op.at("working_directory").get<std::string>();
+    r.o.dossier.catalogues = op.at("catalogues").get<std::string>();
+    r.o.dossier.templates_dir = op.at("templates_dir").get<std::string>();
+    r.o.dossier.template_path = op.at("template_path").get<std::string>();
+    if (!op.at("png_dpi").is_null()) r.o.dossier.png_dpi = real_of(op.at("png_dpi"));
+    r.o.dossier.date_today = op.at("date_today").get<bool>();
+    r.o.dossiers = op.at("dossiers").get<unsigned>();
+    if (!op.at("source_date_epoch").is_null())
+      r.source_date_epoch = op.at("source_date_epoch").get<std::string>();
+    for (const auto& e : j.at("alternatives")) r.alts.push_back(alternative_of(e));
+    if (r.shard.n < 1 || r.shard.k >= r.shard.n) throw std::runtime_error("shard K/N out of range");
+  } catch (const std::exception& x) {
+    throw_input({path, 0, 0}, "", "", fmt::format("not an exploration shard's record: {}", x.what()));
+  }
+  return r;
+}
+
+explore_files assemble_explore_shards(const std::vector<explore_record>& records, const std::string& out,
+                                      unsigned jobs) {
+  const explore_record& first = records.front();
+  explore_options o = first.o;
+  o.dossier.out = out;
+  o.jobs = jobs;
+  const std::string where = (std::filesystem::path(out) / shard_records_dir / (first.folder + ".*")).string();
+  // The paths are used as the shards were given them (explore.json and results.json hold them):
+  // relative ones only mean the same from the same working directory.
+  std::error_code ec;
+  const std::string here = std::filesystem::current_path(ec).string();
+  for (const std::string* p :
+       {&o.dossier.case_path, &o.dossier.catalogues, &o.dossier.templates_dir, &o.dossier.template_path})
+    if (!p->empty() && std::filesystem::path(*p).is_relative() && here != first.working_directory)
+      throw_input(
+          {where, 0, 0}, "", "",
+          fmt::format("the shards ran in {} with the relative path \"{}\": run hstcad index from that "
+                      "folder (here: {})",
+                      first.working_directory, *p, here));
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (first.source_date_epoch != (epoch ? std::optional<std::string>(epoch) : std::nullopt))
+    throw_input({where, 0, 0}, "SOURCE_DATE_EPOCH", epoch ? epoch : "(unset)",
+                fmt::format("the shards ran with SOURCE_DATE_EPOCH {}: the index step needs the same, since "
+                            "the dossier is dated by it",
+                            first.source_date_epoch.value_or("unset")));
+  const exploration_inputs in = read_exploration(o.dossier);
+  if (sha256_hex(in.c.text) != first.case_sha256 || in.cases.size() != first.count)
+    throw_input({o.dossier.case_path, 0, 0}, "", "",
+                fmt::format("the case changed after the shards ran ({}): run the shards again", where));
+  std::vector<report::alternative> alts(in.cases.size());
+  std::vector<bool> seen(in.cases.size(), false);
+  for (const auto& r : records)
+    for (const auto& a : r.alts) {
+      if (a.index >= alts.size() || seen[a.index] || !in_shard(a.index, r.shard))
+        throw_input(
+            {where, 0, 0}, "", "",
+            fmt::format("alternative {} is out of place in shard {}/{}", a.index, r.shard.k, r.shard.n));
+      seen[a.index] = true;
+      alts[a.index] = a;
+    }
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i])
+      throw_input({where, 0, 0}, "", "",
+                  fmt::format("no shard has alternative {} of {}", i + 1, seen.size()));
+  return finish_exploration(o, in, std::move(alts));
 }
 
 void run_explore(const explore_options& o, std::ostream& out) {

@@ -6,9 +6,11 @@
 #pragma once
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "app/batch.hpp"
 #include "app/commands.hpp"
 #include "report/explore.hpp"
 
@@ -46,6 +48,40 @@ explore_files compute_exploration(const explore_options& o);
 
 /// alternatives.csv: one row per alternative, in ranked order (docs/results.md).
 std::string alternatives_csv(const report::exploration& x);
+
+/// What one shard of an exploration did.
+struct explore_shard_result {
+  std::string folder;  ///< "<case>-explore"
+  std::string record;  ///< its record's name under OUT/.hstcad-shards/
+  std::size_t count = 0, evaluated = 0, feasible = 0;
+};
+
+/// `hstcad explore --shard K/N`: evaluates the alternatives whose index i (from 0, enumeration
+/// order) has i mod N == K, and writes them with the options of the run into
+/// OUT/.hstcad-shards/<case>-explore.K-of-N.json; nothing else is written.
+explore_shard_result run_explore_shard(const explore_options& o, const shard_spec& s);
+
+/// An exploration shard's record, as read back by `hstcad index`.
+struct explore_record {
+  std::string folder;
+  shard_spec shard;
+  std::size_t count = 0;
+  std::string case_sha256;
+  std::string options;  ///< the options as recorded, for comparing the shards of one run
+  explore_options o;    ///< the same, read back
+  std::string working_directory;
+  std::optional<std::string> source_date_epoch;
+  std::vector<report::alternative> alts;
+};
+
+/// Reads a record written by run_explore_shard; throws input_error naming `path` when it is not one.
+explore_record read_explore_record(const std::string& path, const std::string& text);
+
+/// The outputs of an exploration from the records of all its shards (one run, every K of N):
+/// the case and the catalogues read again as the shards named them, the ranking, the table, the
+/// dossier and the --dossiers, the same bytes as one run without --shard.
+explore_files assemble_explore_shards(const std::vector<explore_record>& records, const std::string& out,
+                                      unsigned jobs);
 
 /// `hstcad explore`: computes, then replaces OUT/<case>-explore/ as a whole.
 void run_explore(const explore_options& o, std::ostream& out);

@@ -24,6 +24,7 @@
 #include "app/commands.hpp"
 #include "app/compare_cmd.hpp"
 #include "app/explore.hpp"
+#include "app/index.hpp"
 #include "app/init_cmd.hpp"
 #include "app/output.hpp"
 #include "core/error.hpp"
@@ -184,8 +185,13 @@ command add_batch(CLI::App& app) {
   batch->add_option("-j,--jobs", bopt->jobs, "cases in parallel (default: the cores)")
       ->check(CLI::Range(1u, 256u));
   batch->add_flag("--force", bopt->force, "render every case, also those whose inputs did not change");
+  auto shard = std::make_shared<std::string>();
+  batch->add_option("--shard", *shard,
+                    "K/N: only shard K (from 0) of N, the cases at K, K+N, ... of the sorted names; no "
+                    "index (then: hstcad index OUT)");
   batch->footer(exit_codes_help);
-  return {batch, [bopt] {
+  return {batch, [bopt, shard] {
+            if (!shard->empty()) bopt->shard = hstcad::app::parse_shard(*shard);
             const bool tty = ::isatty(STDERR_FILENO) == 1;
             const auto entries = hstcad::app::run_batch(*bopt, tty ? std::cerr : std::cout, tty);
             int worst = 0, failed = 0;
@@ -193,8 +199,15 @@ command add_batch(CLI::App& app) {
               worst = std::max(worst, e.code);
               failed += e.status == "failed";
             }
-            std::cout << entries.size() << " cases, " << failed << " failed; index: " << bopt->dossier.out
-                      << "/index.csv, " << bopt->dossier.out << "/index.pdf\n";
+            if (bopt->shard)
+              std::cout << fmt::format(
+                  "shard {}/{}: {} cases, {} failed; record: {}/{}/batch.{}-of-{}.json; "
+                  "the index: hstcad index {} once every shard has run\n",
+                  bopt->shard->k, bopt->shard->n, entries.size(), failed, bopt->dossier.out,
+                  hstcad::app::shard_records_dir, bopt->shard->k, bopt->shard->n, bopt->dossier.out);
+            else
+              std::cout << entries.size() << " cases, " << failed << " failed; index: " << bopt->dossier.out
+                        << "/index.csv, " << bopt->dossier.out << "/index.pdf\n";
             return worst;
           }};
 }
@@ -242,7 +255,45 @@ command add_explore(CLI::App& app) {
   explore->add_flag(
       "--date-today", eopt->dossier.date_today,
       "date the dossiers by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
-  return {explore, [eopt] { return (hstcad::app::run_explore(*eopt, std::cout), 0); }};
+  auto shard = std::make_shared<std::string>();
+  explore->add_option("--shard", *shard,
+                      "K/N: only the alternatives a(K+1), a(K+1+N), ... of shard K (from 0) of N, "
+                      "recorded for hstcad index OUT, which ranks them and writes the outputs");
+  return {explore, [eopt, shard] {
+            if (shard->empty()) return (hstcad::app::run_explore(*eopt, std::cout), 0);
+            const auto s = hstcad::app::parse_shard(*shard);
+            const auto r = hstcad::app::run_explore_shard(*eopt, s);
+            std::cout << fmt::format(
+                "shard {}/{}: {} of {} alternatives evaluated, {} feasible; record: {}/{}/{}; the outputs: "
+                "hstcad index {} once every shard has run\n",
+                s.k, s.n, r.evaluated, r.count, r.feasible, eopt->dossier.out, hstcad::app::shard_records_dir,
+                r.record, eopt->dossier.out);
+            return 0;
+          }};
+}
+
+/// `hstcad index OUT`: the index and the explorations of a sharded run, from its shards' records.
+command add_index(CLI::App& app) {
+  auto iopt = std::make_shared<hstcad::app::index_options>();
+  auto* index = app.add_subcommand(
+      "index",
+      "after the shards of a run (--shard K/N): write OUT/index.csv, OUT/index.pdf and each exploration's "
+      "outputs from their records, as one run without --shard does");
+  index->add_option("out", iopt->out, "the output root the shards wrote into")->required();
+  index
+      ->add_option("-j,--jobs", iopt->jobs, "threads rendering an exploration's dossier (default: the cores)")
+      ->check(CLI::Range(1u, 256u));
+  index->footer(exit_codes_help);
+  return {index, [iopt] {
+            const auto r = hstcad::app::run_index(*iopt);
+            for (const auto& f : r.explorations)
+              std::cout << fmt::format("wrote {}/{}/ from its shards\n", iopt->out, f);
+            if (r.batch)
+              std::cout << fmt::format(
+                  "{} cases, {} failed{}; index: {}/index.csv, {}/index.pdf\n", r.cases, r.failed,
+                  r.from_records ? "" : " (the case folders, no shard records)", iopt->out, iopt->out);
+            return r.worst;
+          }};
 }
 
 /// `hstcad init cylinder|hst [FILE]`: a commented case file to start from.
@@ -315,9 +366,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "hstcad " HSTCAD_VERSION);
   app.require_subcommand(1);
   // In the order --help lists them.
-  const std::vector<command> commands{add_design(app), add_dossier(app),  add_simulate(app),
-                                      add_batch(app),  add_compare(app),  add_explore(app),
-                                      add_init(app),   add_catalogue(app)};
+  const std::vector<command> commands{add_design(app), add_dossier(app), add_simulate(app),
+                                      add_batch(app),  add_compare(app), add_explore(app),
+                                      add_index(app),  add_init(app),    add_catalogue(app)};
 
   try {
     app.parse(argc, argv);
