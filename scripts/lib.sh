@@ -5,13 +5,15 @@ HSTCAD_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 # The Debian packages hstcad needs to build, test and render. python3 and python3-jsonschema
 # are for tests/read_outputs.py, which reads the output files as another tool would (strict
-# CSV, and results.json against docs/results.schema.json).
+# CSV, and results.json against docs/results.schema.json). slurm-wlm and munge are for
+# tests/slurm_test.sh, which brings up a one-node Slurm cluster (docs/cluster.md).
 HSTCAD_PACKAGES=(
   g++ cmake make pkg-config
   libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev catch2 libeigen3-dev
   libcairo2-dev libpango1.0-dev fonts-dejavu-core nettle-dev libboost-dev
   libbenchmark-dev qpdf poppler-utils
   python3 python3-jsonschema
+  slurm-wlm munge
 )
 
 log() { printf '==> %s\n' "$*" >&2; }
