@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Sharding overhead: a 100-case batch (the variants of bench/batch.sh) at -j 2, once without
+# --shard and once as 4 shards run one after another and the index step (hyperfine medians).
+#   bench/shard.sh [HSTCAD_BINARY]     (default: build/test/hstcad)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${1:-$root/build/test/hstcad}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/cases"
+i=0
+for ex in "$root"/examples/ex1-cylinder.toml "$root"/examples/hst-design1.toml "$root"/examples/hst-design2.toml; do
+  for k in $(seq 1 34); do
+    ((i < 100)) || break
+    sed -e "s/^length = \"\([0-9.]*\) m\"/length = \"\1$k m\"/" "$ex" >"$work/cases/$(basename "$ex" .toml)-v$k.toml"
+    i=$((i + 1))
+  done
+done
+echo "cases: $(ls "$work/cases" | wc -l)"
+shards="for k in 0 1 2 3; do $bin batch $work/cases --out $work/sharded -j 2 --force --shard \$k/4 >/dev/null || exit; done; $bin index $work/sharded >/dev/null"
+hyperfine -w 1 -r "${RUNS:-5}" --export-json "$work/shard.json" \
+  -n unsharded "$bin batch $work/cases --out $work/one -j 2 --force" \
+  -n "4 shards + index" "$shards"
+diff -r "$work/one" "$work/sharded" >/dev/null && echo "the same files and bytes"
+grep -o '"median": *[0-9.eE+-]*' "$work/shard.json" | awk -F': *' '
+  { m[NR] = $2 }
+  END { printf "median unsharded: %.2f s, 4 shards + index: %.2f s, ratio: %.3f (target <= 1.1)\n", m[1], m[2], m[2] / m[1] }'
