@@ -14,3 +14,9 @@ target_compile_definitions(dossier_bench PRIVATE
   HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
   HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues"
   HSTCAD_TEMPLATES="${PROJECT_SOURCE_DIR}/templates")
+
+add_executable(explore_bench explore_bench.cpp)
+target_link_libraries(explore_bench PRIVATE hstcad::app benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(explore_bench PRIVATE
+  HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues")
