@@ -354,6 +354,7 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
   std::vector<std::size_t> positions;
   if (o.shard) {
     std::vector<std::string> names;
+    names.reserve(all.size());
     for (const auto& c : all) names.push_back(fs::path(c).stem().string());
     std::vector<std::string> sorted = names;
     std::sort(sorted.begin(), sorted.end());
@@ -365,6 +366,7 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
     for (std::size_t k = 0; k < all.size(); ++k) positions.push_back(k);
   }
   std::vector<std::string> cases;
+  cases.reserve(positions.size());
   for (const std::size_t k : positions) cases.push_back(all[k]);
   std::vector<batch_entry> entries(cases.size());
   std::atomic<std::size_t> done{0};
