@@ -64,3 +64,11 @@ hstcad_add_test(large_signal_test SOURCES large_signal_test.cpp LIBS hstcad::dyn
 hstcad_add_test(large_signal_runs_test SOURCES large_signal_runs_test.cpp LIBS hstcad::review)
 hstcad_add_test(explore_test SOURCES explore_test.cpp LIBS hstcad::app)
 add_dependencies(explore_test hstcad)
+hstcad_add_test(shard_test SOURCES shard_test.cpp LIBS hstcad::app)
+add_dependencies(shard_test hstcad)
+# A real one-node Slurm (munged, slurmctld, slurmd as root, state in a temporary folder): a 4-task
+# array of scripts/slurm-batch and its index job give the same bytes as one unsharded run. Skips
+# (77) where Slurm cannot run; label slurm, which the sanitizer stages leave out (scripts/test).
+add_test(NAME slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:hstcad>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS slurm PROCESSORS 2)
