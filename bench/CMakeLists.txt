@@ -18,6 +18,9 @@ target_compile_definitions(dossier_bench PRIVATE
 add_executable(large_signal_bench large_signal_bench.cpp)
 target_link_libraries(large_signal_bench PRIVATE hstcad::dynamics benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(large_signal_bench PRIVATE
+  HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues")
+
 add_executable(explore_bench explore_bench.cpp)
 target_link_libraries(explore_bench PRIVATE hstcad::app benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(explore_bench PRIVATE

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Exploring 1008 alternatives: Table 5.1's task with 3 motor types x 4 drives (direct and
 # reductors of N = 2, 4, 6) x 3 pumps x 28 system pressures (100 to 235 bar), -j 2: every one
-# designed and, when feasible, simulated on the linear models; no --dossiers (hyperfine medians).
+# designed and, when feasible, simulated on the linear models (the large-signal model is switched
+# off: this is the design + linear-runs figure of issue 12); no --dossiers (hyperfine medians).
 #   bench/explore.sh [HSTCAD_BINARY]     (default: build/test/hstcad)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -10,8 +11,12 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 pressures="$(seq 100 5 235 | sed 's/.*/"& bar"/' | paste -sd, -)"
 {
-  sed -n '1,/^\[explore\]/p' "$root/examples/table51-explore.toml"
+  sed -n '1,/^\[explore\]/{/^\[explore\]/!p}' "$root/examples/table51-explore.toml"
   cat <<TOML
+[dynamics.large_signal]
+enabled = false
+
+[explore]
 motor_types = ["radial_piston", "axial_piston", "gear"]
 direct_drive = true
 pump_types = ["axial_piston", "radial_piston"]
