@@ -138,9 +138,14 @@ TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging di
   const auto out = t.path / "out";
   const std::string base = std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 1";
   REQUIRE(sh(base + " --png-dpi 40").code == 0);
-  const std::string before = read(out / "c7" / "dossier.pdf");  // the last case: not reached in 0.5 s
-  // Again with --force at 150 dpi (slower), interrupted with SIGINT after half a second.
-  const auto r = sh(base + " --force & pid=$!; sleep 0.5; kill -INT $pid; wait $pid; echo \"exit=$?\"");
+  const std::string before = read(out / "c7" / "dossier.pdf");  // the last case: not reached when stopped
+  // Again with --force at 150 dpi (slower), interrupted with SIGINT once the first staging folder
+  // appears (at most 30 s). Not after a fixed time: a background job of sh starts with SIGINT
+  // ignored, and a signal that arrives before hstcad has blocked it for its signal thread (a slow
+  // start under load) is discarded, and the batch runs to its end.
+  const auto r = sh(base + " --force & pid=$!; i=0; until ls -a " + q(out) +
+                    " | grep -q staging || [ $i -ge 600 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $pid; "
+                    "wait $pid; echo \"exit=$?\"");
   INFO(r.output);
   CHECK_THAT(r.output, Catch::Matchers::Contains("exit=130"));
   for (const auto& e : fs::directory_iterator(out))

@@ -351,6 +351,21 @@ data_table matrix_table(const std::string& title, const dynamics::linear_model& 
   return t;
 }
 
+/// A model's parameter rows as a table: symbol, parameter, value (SI), unit and `last`.
+template <class Last>
+data_table parameter_table(std::string title, const std::vector<dynamics::parameter_row>& rows,
+                           const char* last_title, const Last& last) {
+  data_table t;
+  t.title = std::move(title);
+  t.columns = {{"symbol", "", align::left, 0.6},
+               {"parameter", "", align::left, 2.2},
+               {"value", "", align::right, 1.0},
+               {"unit", "", align::left, 0.9},
+               {last_title, "", align::left, 2.0}};
+  for (const auto& row : rows) t.rows.push_back({row.symbol, row.label, g(row.si, 5), row.unit, last(row)});
+  return t;
+}
+
 /// The large-signal model's settings and parameters (docs/dynamics.md §9), after the linear one's.
 void large_signal_blocks(section& s, const dynamics::large_signal_result& ls) {
   s.blocks.push_back(heading{2, "Large-signal model"});
@@ -369,16 +384,8 @@ void large_signal_blocks(section& s, const dynamics::large_signal_result& ls) {
                   ls.setting, dynamics::describe(ls.effects), short_number(ls.solver.rel_tol),
                   short_number(ls.solver.abs_tol)),
       false, false});
-  data_table t;
-  t.title = "Large-signal parameters";
-  t.columns = {{"symbol", "", align::left, 0.6},
-               {"parameter", "", align::left, 2.2},
-               {"value", "", align::right, 1.0},
-               {"unit", "", align::left, 0.9},
-               {"source", "", align::left, 2.0}};
-  for (const auto& row : ls.table)
-    t.rows.push_back({row.symbol, row.label, g(row.si, 5), row.unit, row.source});
-  s.blocks.push_back(t);
+  s.blocks.push_back(parameter_table("Large-signal parameters", ls.table, "source",
+                                     [](const dynamics::parameter_row& row) { return row.source; }));
 }
 
 section dynamics_section(const dossier_input& in, const unit_set& U) {
@@ -391,17 +398,9 @@ section dynamics_section(const dossier_input& in, const unit_set& U) {
       "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
       "docs/thesis-corrections.md (a33 gains −1/τ_p); zero-order-hold discretisation eq. 4.33–4.36.",
       false, false});
-  data_table t;
-  t.title = "Parameters (Table 5.1 layout)";
-  t.columns = {{"symbol", "", align::left, 0.6},
-               {"parameter", "", align::left, 2.2},
-               {"value", "", align::right, 1.0},
-               {"unit", "", align::left, 0.9},
-               {"derived / given", "", align::left, 2.0}};
-  for (const auto& row : st.table)
-    t.rows.push_back(
-        {row.symbol, row.label, g(row.si, 5), row.unit, row.given ? "given" : "derived: " + row.source});
-  s.blocks.push_back(t);
+  s.blocks.push_back(parameter_table(
+      "Parameters (Table 5.1 layout)", st.table, "derived / given",
+      [](const dynamics::parameter_row& row) { return row.given ? "given" : "derived: " + row.source; }));
   kv_table op;
   op.title = "Operating point (§5.2)";
   op.rows = {
