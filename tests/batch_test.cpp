@@ -132,13 +132,16 @@ TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging di
   temp_dir t;
   const auto cases = t.path / "cases";
   fs::create_directories(cases);
-  for (int k = 0; k < 8; ++k)
+  // Four cases at -j 1: the SIGINT comes while the first is written, so the last is not reached.
+  constexpr int n = 4;
+  for (int k = 0; k < n; ++k)
     fs::copy_file(fs::path(HSTCAD_EXAMPLES) / "hst-design2.toml",
                   cases / ("c" + std::to_string(k) + ".toml"));
   const auto out = t.path / "out";
   const std::string base = std::string(HSTCAD_BINARY) + " batch " + q(cases) + " --out " + q(out) + " -j 1";
   REQUIRE(sh(base + " --png-dpi 40").code == 0);
-  const std::string before = read(out / "c7" / "dossier.pdf");  // the last case: not reached when stopped
+  const auto last = out / ("c" + std::to_string(n - 1));
+  const std::string before = read(last / "dossier.pdf");
   // Again with --force at 150 dpi (slower), interrupted with SIGINT once the first staging folder
   // appears (at most 30 s). Not after a fixed time: a background job of sh starts with SIGINT
   // ignored, and a signal that arrives before hstcad has blocked it for its signal thread (a slow
@@ -151,7 +154,7 @@ TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging di
   for (const auto& e : fs::directory_iterator(out))
     CHECK(e.path().filename().string().find("staging") == std::string::npos);
   // Each case folder holds a whole dossier: the old one or, if it finished in time, a new one.
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < n; ++k) {
     const auto d = out / ("c" + std::to_string(k));
     INFO(d);
     CHECK(fs::exists(d / "dossier.pdf"));
@@ -159,6 +162,6 @@ TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging di
     for (const auto& e : fs::directory_iterator(d))
       CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
   }
-  CHECK(read(out / "c7" / "dossier.pdf") == before);
-  CHECK(sh("qpdf --check " + q(out / "c7" / "dossier.pdf")).code == 0);
+  CHECK(read(last / "dossier.pdf") == before);
+  CHECK(sh("qpdf --check " + q(last / "dossier.pdf")).code == 0);
 }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <iterator>
 #include <map>
@@ -34,9 +35,11 @@ json num(double x) {
 void cell(std::string& row, double x) {
   row += ',';
   if (!std::isfinite(x)) return;
-  char buf[40];  // formatted on the stack: appending through a back_inserter goes char by char
-  const auto end = fmt::format_to_n(buf, sizeof buf, "{:.9g}", x).out;
-  row.append(buf, end);
+  // %.9g by the standard library's shortest-digits conversion, on the stack: the same characters
+  // as fmt's "{:.9g}", at a fraction of the cost (it is most of writing transients.csv).
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 9);
+  row.append(buf, r.ptr);
 }
 
 /// A loss item's label in ASCII for losses.csv: "P→A" becomes "P->A", so that a spreadsheet that
@@ -549,7 +552,7 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
   out.reserve(out.size() + rows * 200);  // one allocation for the whole file
   const auto time = [&out](double t) {
     char b[32];
-    out.append(b, fmt::format_to_n(b, sizeof b, "{:.12g}", t).out);
+    out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
   };
   for (const auto& run : r.runs) {
     const std::string prefix = csv_text(run.name) + ',' + run.model + ",linear,";
