@@ -12,6 +12,7 @@
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
+#include "drive.hpp"
 #include "dynamics/runs.hpp"
 #include "losses/losses.hpp"
 #include "review/dynamics_review.hpp"
@@ -21,18 +22,8 @@ using namespace hstcad;
 
 namespace {
 
-struct drive {
-  case_file c;
-  design::design d;
-  losses::loss_table t;
-  dynamics::dynamics_result r;
-  /// An example with `extra` appended (scenarios, a [dynamics.large_signal] table).
-  drive(const std::string& example, const std::string& extra) {
-    c = parse_case(test::read_text(test::example(example)) + extra, example);
-    d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
-    t = losses::tabulate(c, d, c.oil.nu);
-    r = dynamics::run_dynamics(c, d, t);
-  }
+struct drive : test::designed_drive {
+  using designed_drive::designed_drive;
   const dynamics::large_signal_run& big(std::size_t i) const { return r.large_signal.runs.at(i); }
 };
 

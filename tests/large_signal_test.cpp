@@ -15,6 +15,7 @@
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
+#include "drive.hpp"
 #include "dynamics/discretize.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/runs.hpp"
@@ -26,17 +27,9 @@ namespace ls = hstcad::dynamics::large_signal;
 
 namespace {
 
-struct drive {
-  case_file c;
-  design::design d;
-  losses::loss_table t;
-  dynamics::dynamics_result r;
+struct drive : test::designed_drive {
   ls::parameters p;
-  explicit drive(const std::string& example) {
-    c = parse_case(test::read_text(test::example(example)), example);
-    d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
-    t = losses::tabulate(c, d, c.oil.nu);
-    r = dynamics::run_dynamics(c, d, t);
+  explicit drive(const std::string& example) : designed_drive(example) {
     const auto& L = *c.rot;
     const auto red = L.red.value_or(reductor{});
     const double M_c = L.M_fl / red.N + red.M_fr;  // eq. 2.5's friction terms

@@ -228,6 +228,10 @@ struct jacobian {
 
 }  // namespace
 
+double bulk_modulus(const parameters& p, double g) {
+  return 1 / inverse_bulk(p, g);
+}
+
 operating_state operating(const parameters& p, const effects& e, bool compensated) {
   const auto& L = p.lin;
   operating_state op;

@@ -75,6 +75,10 @@ struct parameters {
   double omega_smooth = 0;       ///< speed below which Coulomb friction is smoothed (tanh) [rad/s]
 };
 
+/// β at gauge pressure g [Pa]: eq. 4.8 with the air term of eq. 4.9 at the line's absolute
+/// pressure, as the model's effect 2 uses it.
+double bulk_modulus(const parameters& p, double g);
+
 /// Where the runs start: the steady state of the model at Ω_0 (all derivatives zero).
 struct operating_state {
   double omega = 0;  ///< [rad/s]

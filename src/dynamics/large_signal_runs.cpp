@@ -34,12 +34,6 @@ large_signal::effects effects_of(const large_signal_request& q) {
   return e;
 }
 
-/// β at gauge g, eq. 4.8 with the air term of eq. 4.9 at the absolute pressure (as the model's).
-double bulk_modulus_at(const large_signal::parameters& p, double g) {
-  const double abs_p = std::max(g + p.p_atm, 1e-3 * p.p_atm);
-  return 1 / (1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * abs_p));
-}
-
 /// y − y[0], or (y − z) − (y[0] − z[0]) when z is given.
 std::vector<double> deviation(const std::vector<double>& y, const std::vector<double>* z = nullptr) {
   std::vector<double> d;
@@ -61,6 +55,15 @@ void compare(std::vector<departure>& out, const char* state, const signal_metric
 }
 
 }  // namespace
+
+std::string describe_effect(const std::string& effect) {
+  if (effect == "swivel_limit") return "the swivel angle or control current at its limit";
+  if (effect == "relief_flow") return "the relief valve's flow";
+  if (effect == "makeup_flow") return "make-up flow into the high-pressure line";
+  if (effect == "friction_stop") return "the motor stopped by friction";
+  if (effect == "line_swap") return "the load driving the motor (the lines swap roles)";
+  return effect;
+}
 
 std::string describe(const large_signal::effects& e) {
   std::string out;
@@ -221,7 +224,7 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   compare(out.departures, "speed", lin.speed, out.speed);
   compare(out.departures, "pressure", lin.pressure, out.pressure);
   compare(out.departures, "flow", lin.flow, out.flow);
-  out.bulk_modulus_at_operating = bulk_modulus_at(ls.params, a.g_A.front());
+  out.bulk_modulus_at_operating = large_signal::bulk_modulus(ls.params, a.g_A.front());
   return out;
 }
 

@@ -85,6 +85,9 @@ struct large_signal_result {
 /// reason (a case with poles so slow that its runs last minutes wants a larger step).
 inline constexpr std::size_t max_large_signal_samples = 2'000'000;
 
+/// An effect_event's effect in words, for the dossier and the findings.
+std::string describe_effect(const std::string& effect);
+
 /// The effects that are on, by name ("pump_limits, both_lines, …"), or "none (the thesis's model)".
 std::string describe(const large_signal::effects& e);
 

@@ -692,16 +692,6 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   return s;
 }
 
-/// An effect of a large-signal run in words.
-std::string effect_words(const std::string& effect) {
-  if (effect == "swivel_limit") return "swivel angle or current at its limit";
-  if (effect == "relief_flow") return "relief flow";
-  if (effect == "makeup_flow") return "make-up flow into the high-pressure line";
-  if (effect == "friction_stop") return "motor stopped by friction";
-  if (effect == "line_swap") return "load driving the motor (lines swapped)";
-  return effect;
-}
-
 /// The large-signal runs of one scenario's linear runs (same index in r.runs), completed or not.
 std::vector<const dynamics::large_signal_run*> large_signal_partners(
     const dynamics::dynamics_result& r, const std::vector<const dynamics::run_result*>& runs) {
@@ -912,7 +902,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       }
       std::string acted;
       for (const auto& e : run->effects)
-        acted += fmt::format("{}{} from {} s", acted.empty() ? "" : ", ", effect_words(e.effect),
+        acted += fmt::format("{}{} from {} s", acted.empty() ? "" : ", ", dynamics::describe_effect(e.effect),
                              short_number(e.first_time));
       s.blocks.push_back(paragraph{
           fmt::format("LS {}: relief valves passed flow {} s and dissipated {} J (∫ Δp·Q_relief dt); energy "

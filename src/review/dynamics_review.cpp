@@ -48,15 +48,9 @@ namespace {
 std::string cause_of(const dynamics::large_signal_run& run, const dynamics::large_signal_result& ls,
                      double beta_e) {
   std::string acted;
-  for (const auto& e : run.effects) {
-    std::string what = e.effect == "swivel_limit"    ? "the swivel angle or control current at its limit"
-                       : e.effect == "relief_flow"   ? "the relief valve's flow"
-                       : e.effect == "makeup_flow"   ? "make-up flow into the high-pressure line"
-                       : e.effect == "friction_stop" ? "the motor stopped by friction"
-                       : e.effect == "line_swap"     ? "the load driving the motor (the lines swap roles)"
-                                                     : e.effect;
-    acted += fmt::format("{}{} from t = {} s", acted.empty() ? "" : ", ", what, short_number(e.first_time));
-  }
+  for (const auto& e : run.effects)
+    acted += fmt::format("{}{} from t = {} s", acted.empty() ? "" : ", ", dynamics::describe_effect(e.effect),
+                         short_number(e.first_time));
   if (!acted.empty()) return acted;
   // No limit acted: the smooth nonlinearities. The air term makes β depend on the pressure, and
   // the linear model takes β_e at the rated (or given) pressure, not the operating one.
