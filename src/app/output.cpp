@@ -329,15 +329,27 @@ folder_id write_staged(int rootfd, const std::string& staging, const std::filesy
     for (std::size_t slash; (slash = leaf.find('/')) != std::string::npos;) {
       const std::string sub = f.name.substr(0, f.name.size() - leaf.size() + slash);
       auto it = subdirs.find(sub);
-      if (it == subdirs.end())
+      if (it == subdirs.end()) {
+        // Under the lock, as the files below: see the next comment.
+        const std::lock_guard<std::mutex> lock(staging_mutex);
         it =
             subdirs.emplace(sub, open_folder_at(dirfd, leaf.substr(0, slash), (target / sub).string())).first;
+      }
       dirfd = it->second;
       leaf = leaf.substr(slash + 1);
     }
     // The staging folder is new and only its owner may write in it; O_NOFOLLOW all the same.
-    fd_holder out(::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644));
-    if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(errno)));
+    // Created under the lock: once an interrupt's clean-up (remove_staging) holds it, no file or
+    // folder appears in a staging folder while it is emptied (a writer that created files faster
+    // than the clean-up removed them left the folder behind).
+    fd_holder out;
+    int e = 0;
+    {
+      const std::lock_guard<std::mutex> lock(staging_mutex);
+      out.fd = ::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+      e = errno;
+    }
+    if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e)));
     write_fd(out.fd, f.content, shown);
     close_checked(out, shown);
   }
@@ -430,8 +442,9 @@ std::string replace_directory(const std::string& root, const std::string& name,
 void remove_staging() {
   // Never unlocked: the process exits next (see staging_mutex).
   staging_mutex.lock();
-  // A write still in progress may add a file while its folder is emptied; the removal then fails
-  // on the folder, and another pass takes the latecomer.
+  // No write creates a file or folder in a staging folder without the lock (write_staged,
+  // write_atomically), so what is tracked now is all there is; the passes are for a removal that
+  // fails on a busy file system.
   for (const auto& [id, p] : in_progress()) {
     struct stat st {};
     for (int pass = 0; pass < 10 && ::fstatat(p.dirfd, p.name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0; ++pass)
