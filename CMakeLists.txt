@@ -68,7 +68,8 @@ set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
 # One library per module; dependencies point one way:
 # core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> report -> render -> app,
 # and units -> toml (the strict TOML reader) -> casefile and report (templates).
-add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp src/core/files.cpp)
+add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp src/core/files.cpp
+                        src/core/memory.cpp)
 add_library(hstcad::core ALIAS hstcad_core)
 target_include_directories(hstcad_core PUBLIC src)
 target_link_libraries(hstcad_core PUBLIC fmt::fmt PRIVATE PkgConfig::NETTLE)

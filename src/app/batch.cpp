@@ -21,8 +21,8 @@
 #include <thread>
 
 #include "app/output.hpp"
-#include "app/parallel.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 #include "render/render.hpp"
@@ -230,9 +230,7 @@ batch_entry run_one(const batch_options& o, const std::string& case_path) {
     if (!o.force && fs::exists(dir / "dossier.pdf", ec) && slurp((dir / hash_file).string()) == hash + "\n") {
       e.status = "unchanged";
     } else {
-      const dossier_files f = compute_dossier(d);
-      std::vector<output_file> files;
-      for (const auto& [name, bytes] : f.files) files.push_back({name, bytes});
+      std::vector<output_file> files = output_files(compute_dossier(d).files);
       files.push_back({hash_file, hash + "\n"});
       e.message = replace_directory(d.out, e.name, files);  // a warning, or ""
       e.status = "written";

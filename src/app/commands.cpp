@@ -10,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <future>
 #include <iostream>
 #include <memory>
 #include <ostream>
@@ -17,9 +18,9 @@
 #include <utility>
 
 #include "app/output.hpp"
-#include "app/parallel.hpp"
 #include "app/results.hpp"
 #include "app/summary.hpp"
+#include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 #include "render/render.hpp"
@@ -88,7 +89,7 @@ dossier_case complete_case(design_run r, const dossier_options& o) {
   k.r = std::move(r);
   const auto& c = k.r.input;
   if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
-    k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration);
+    k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration, o.render_threads);
     for (auto& f : review::review_dynamics(*k.dyn)) k.r.findings.push_back(std::move(f));
   }
   k.tpl = template_for(c, o);
@@ -179,23 +180,35 @@ dossier_files compute_dossier(const dossier_options& o) {
 }
 
 dossier_files dossier_of(const dossier_case& k, unsigned render_threads) {
+  // The data files (results.json and the CSVs: transients.csv is tens of MB) do not depend on the
+  // document: with more than one render thread they are formatted on a thread of their own while
+  // this one assembles and lays out the document, which is single-threaded work. At one render
+  // thread (a batch's cases, each on one core) everything runs here, one thing after another.
+  const auto data_files = [&k] {
+    std::vector<std::pair<std::string, std::string>> f;
+    f.emplace_back("results.json", json_text(results_json(k.r, k.dyn ? &*k.dyn : nullptr)));
+    f.emplace_back("losses.csv", losses_csv(k.r));
+    if (k.dyn) {
+      f.emplace_back("transients.csv", transients_csv(*k.dyn));
+      f.emplace_back("frequency_response.csv", frequency_response_csv(*k.dyn));
+    }
+    return f;
+  };
+  std::future<std::vector<std::pair<std::string, std::string>>> data;
+  if (render_threads != 1) data = std::async(std::launch::async, data_files);
   const report::document doc = report::assemble(input_of(k), k.tpl);
   dossier_files out;
   out.case_name = k.r.input.name;
-  out.files.emplace_back("results.json", json_text(results_json(k.r, k.dyn ? &*k.dyn : nullptr)));
-  out.files.emplace_back("losses.csv", losses_csv(k.r));
-  if (k.dyn) {
-    out.files.emplace_back("transients.csv", transients_csv(*k.dyn));
-    out.files.emplace_back("frequency_response.csv", frequency_response_csv(*k.dyn));
-  }
-  out.pages = render_document(doc, k.tpl, render_threads, out.files);
+  std::vector<std::pair<std::string, std::string>> rendered;
+  out.pages = render_document(doc, k.tpl, render_threads, rendered);
+  out.files = data.valid() ? data.get() : data_files();
+  for (auto& f : rendered) out.files.push_back(std::move(f));
   return out;
 }
 
-void write_dossier(const std::string& out_root, const dossier_files& d, std::ostream& out) {
+void write_dossier(const std::string& out_root, dossier_files d, std::ostream& out) {
   const std::string dir = (std::filesystem::path(out_root) / d.case_name).string();
-  std::vector<output_file> files;
-  for (const auto& [name, bytes] : d.files) files.push_back({name, bytes});
+  const std::vector<output_file> files = output_files(std::move(d.files));
   if (const std::string warning = replace_directory(out_root, d.case_name, files); !warning.empty())
     std::cerr << "hstcad: warning: " << warning << '\n';
   out << "wrote " << dir << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "

@@ -99,7 +99,7 @@ dossier_files compute_dossier(const dossier_options& o);
 dossier_files dossier_of(const dossier_case& k, unsigned render_threads);
 
 /// Replaces OUT/<d.case_name>/ by the files of `d` as a whole and says so on `out`.
-void write_dossier(const std::string& out_root, const dossier_files& d, std::ostream& out);
+void write_dossier(const std::string& out_root, dossier_files d, std::ostream& out);
 
 /// `hstcad dossier`: computes and replaces out/<case>/ as a whole.
 void run_dossier(const dossier_options& o, std::ostream& out);

@@ -12,7 +12,7 @@
 
 #include "app/batch.hpp"
 #include "app/output.hpp"
-#include "app/parallel.hpp"
+#include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
 #include "dynamics/frequency.hpp"
@@ -596,9 +596,8 @@ explore_files assemble_explore_shards(const std::vector<explore_record>& records
 }
 
 void run_explore(const explore_options& o, std::ostream& out) {
-  const explore_files f = compute_exploration(o);
-  std::vector<output_file> files;
-  for (const auto& [name, bytes] : f.files) files.push_back({name, bytes});
+  explore_files f = compute_exploration(o);
+  const std::vector<output_file> files = output_files(std::move(f.files));
   if (const std::string warning = replace_directory(o.dossier.out, f.folder, files); !warning.empty())
     out << "hstcad: warning: " << warning << '\n';
   std::size_t feasible = 0, front = 0;

@@ -149,10 +149,8 @@ index_result run_index(const index_options& o) {
     check_complete(folder, shards, keys, names, records.string());
     assembled.emplace_back(folder, assemble_explore_shards(rs, o.out, o.jobs));
   }
-  for (const auto& [folder, f] : assembled) {
-    std::vector<output_file> out;
-    for (const auto& [name, bytes] : f.files) out.push_back({name, bytes});
-    replace_directory(o.out, folder, out);
+  for (auto& [folder, f] : assembled) {
+    replace_directory(o.out, folder, output_files(std::move(f.files)));
     res.explorations.push_back(folder);
   }
   if (res.batch) {

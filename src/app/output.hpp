@@ -22,6 +22,16 @@ struct output_file {
   std::string content;  ///< the bytes to write
 };
 
+/// The (name, bytes) pairs of a computed dossier as output files, moved, not copied: a dossier's
+/// transients.csv alone is tens of MB, and a copy of it costs a page fault per 4 KiB.
+inline std::vector<output_file> output_files(std::vector<std::pair<std::string, std::string>>&& files) {
+  std::vector<output_file> out;
+  out.reserve(files.size());
+  for (auto& [name, bytes] : files) out.push_back({std::move(name), std::move(bytes)});
+  files.clear();
+  return out;
+}
+
 /// Writes `files` into `root`/`name` (both created if missing; `name` empty: into `root` itself).
 /// `name` must be a plain name (why_not_plain_name). A symbolic link at `root`/`name` is refused.
 /// Throws output_error naming the path and the system's reason; on failure nothing in the

@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 
+#include "core/memory.hpp"
 #include "core/strings.hpp"
 #include "design/geometry.hpp"
 
@@ -549,7 +550,7 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
   std::size_t rows = 0;
   for (const auto& run : r.runs) rows += run.tr.w.size();
   for (const auto& run : r.large_signal.runs) rows += run.dev.w.size();
-  out.reserve(out.size() + rows * 200);  // one allocation for the whole file
+  reserve_large(out, out.size() + rows * 200);  // one allocation for the whole file, in huge pages
   const auto time = [&out](double t) {
     char b[32];
     out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);

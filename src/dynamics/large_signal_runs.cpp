@@ -8,6 +8,7 @@
 
 #include "casefile/case_file.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/strings.hpp"
 #include "design/select.hpp"
 #include "dynamics/runs.hpp"
@@ -228,7 +229,7 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   return out;
 }
 
-void run_large_signal(dynamics_result& r, const large_signal::solver_options* solver) {
+void run_large_signal(dynamics_result& r, const large_signal::solver_options* solver, unsigned threads) {
   auto& ls = r.large_signal;
   if (!ls.enabled) return;
   if (solver) ls.solver = *solver;
@@ -242,9 +243,12 @@ void run_large_signal(dynamics_result& r, const large_signal::solver_options* so
         samples, short_number(r.setup.T), max_large_signal_samples);
     return;
   }
-  ls.runs.clear();
-  ls.runs.reserve(r.runs.size());
-  for (const auto& lin : r.runs) ls.runs.push_back(run_large_signal_one(ls, r.setup, lin));
+  // The runs are independent (each reads the setup and its linear partner, and fills its own
+  // entry), so they may run on several threads; the results do not depend on which.
+  const std::size_t n = r.runs.size();
+  std::vector<large_signal_run> runs(n);
+  run_parallel(n, threads, [&](std::size_t k) { runs[k] = run_large_signal_one(ls, r.setup, r.runs[k]); });
+  ls.runs = std::move(runs);
 }
 
 }  // namespace hstcad::dynamics

@@ -98,7 +98,9 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
 
 /// Runs every linear run of `r` on the large-signal model set up in r.large_signal (settings and
 /// parameters filled), in place. `solver` replaces the tolerances (for the tolerance check).
-void run_large_signal(dynamics_result& r, const large_signal::solver_options* solver = nullptr);
+/// The runs are spread over `threads` threads (0: every core); the results are the same.
+void run_large_signal(dynamics_result& r, const large_signal::solver_options* solver = nullptr,
+                      unsigned threads = 1);
 
 /// One large-signal run with the same scenario, model and grid as `lin`, measured and compared.
 large_signal_run run_large_signal_one(const large_signal_result& ls, const dynamics_setup& s,

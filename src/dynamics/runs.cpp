@@ -239,7 +239,7 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
 }
 
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
-                             std::optional<double> step, std::optional<double> duration) {
+                             std::optional<double> step, std::optional<double> duration, unsigned threads) {
   dynamics_result r;
   r.setup = derive(c, d, t);
   auto& s = r.setup;
@@ -385,7 +385,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   if (omega_d > 0) r.samples_per_period = 2 * std::numbers::pi / (omega_d * s.T);
   r.frequency = analyse_frequency(s.p, s.T, s.U_m,
                                   s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
-  run_large_signal(r);
+  run_large_signal(r, nullptr, threads);
   return r;
 }
 

@@ -89,9 +89,10 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
 /// the runs whose scenario gives none (chosen to settle otherwise, see settle_duration). Throws
 /// input_error for a step size not below the fastest time constant, a step outside what the
 /// pump and the load can mean, a run longer than 1e7 steps or runs of more than 2e7 in all.
+/// The large-signal runs are spread over `threads` threads (0: every core; run_large_signal).
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
                              std::optional<double> step = std::nullopt,
-                             std::optional<double> duration = std::nullopt);
+                             std::optional<double> duration = std::nullopt, unsigned threads = 1);
 
 /// The first duration tried for a run whose scenario gives none: six time constants of the
 /// slowest mode of the models run, 6/min|Re λ| (its envelope has decayed to e⁻⁶ = 0.25 %, a margin

@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/memory.hpp"
 #include "render/detail.hpp"
 
 namespace hstcad::render {
@@ -169,19 +170,21 @@ std::string encode_png(cairo_surface_t* surf) {
   png_structp png = writer.png();
   png_infop info = writer.info();
   std::vector<unsigned char> row(static_cast<std::size_t>(w) * 3);
+  // About what a page compresses to at most (a colour page of plots, 0.6 MB at 150 dpi): one
+  // allocation instead of a dozen growing copies.
+  out.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) / 4);
   png_set_write_fn(png, &out, png_append, png_flush);
   // A page without colour (text and tables; only plots have colour) is written as 8-bit grey:
   // a third of the bytes to compress, and the same picture.
+  // A row is grey when every pixel has r = g = b, that is when (p ^ p >> 8) & 0xFFFF, whose bytes
+  // are r ^ g and g ^ b, is 0 for all of them: or-ed over the row without a branch, which the
+  // compiler vectorises (the check scans every pixel of a grey page).
   bool grey = true;
   for (int y = 0; y < h && grey; ++y) {
     const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < w; ++x) {
-      const uint32_t r = (px[x] >> 16) & 0xFF, g = (px[x] >> 8) & 0xFF, b = px[x] & 0xFF;
-      if (r != g || g != b) {
-        grey = false;
-        break;
-      }
-    }
+    uint32_t differ = 0;
+    for (int x = 0; x < w; ++x) differ |= (px[x] ^ (px[x] >> 8)) & 0xFFFFu;
+    grey = differ == 0;
   }
   png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
                grey ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
@@ -220,14 +223,27 @@ std::string png(const report::laid_out& l, std::size_t page_index, double dpi, c
   const int h = static_cast<int>(std::lround(l.geometry.height_mm * px_per_mm));
   if (w <= 0 || h <= 0 || w > 32767 || h > 32767) throw std::invalid_argument("png: page size out of range");
   // One raster per thread, reused from page to page: a fresh 9 MB surface per page costs more in
-  // page faults than drawing the page does.
-  thread_local surface_ptr cache;
-  if (!cache || cairo_image_surface_get_width(cache.get()) != w ||
-      cairo_image_surface_get_height(cache.get()) != h) {
-    cache.reset();
-    cache.reset(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
+  // page faults than drawing the page does. Its pixels are ours, in huge pages where the kernel
+  // gives them (a 4 KiB first touch costs several µs on this kind of machine).
+  struct raster {
+    std::string pixels;
+    surface_ptr surf;
+  };
+  thread_local raster cache;
+  if (!cache.surf || cairo_image_surface_get_width(cache.surf.get()) != w ||
+      cairo_image_surface_get_height(cache.surf.get()) != h) {
+    cache.surf.reset();
+    const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
+    cache.pixels.clear();
+    cache.pixels.shrink_to_fit();
+    const std::size_t bytes = static_cast<std::size_t>(stride) * static_cast<std::size_t>(h);
+    reserve_large(cache.pixels, bytes);
+    cache.pixels.resize(bytes);  // touched here, after the advice; the page is painted white below
+    // cairo wants 4-byte aligned rows; operator new's blocks are 16-byte aligned.
+    cache.surf.reset(cairo_image_surface_create_for_data(
+        reinterpret_cast<unsigned char*>(cache.pixels.data()), CAIRO_FORMAT_RGB24, w, h, stride));
   }
-  const surface_ptr owned_surf(cairo_surface_reference(cache.get()));
+  const surface_ptr owned_surf(cairo_surface_reference(cache.surf.get()));
   const context_ptr owned_cr(cairo_create(owned_surf.get()));
   cairo_surface_t* surf = owned_surf.get();
   cairo_t* cr = owned_cr.get();

@@ -209,13 +209,14 @@ bool finite_point(double x, double y) {
   return std::isfinite(x) && std::isfinite(y);
 }
 
-/// Everything the legend must not cover, in page mm: the series points, samples along long
-/// segments between them, samples along the limit lines, and the markers.
-std::vector<std::pair<double, double>> obstacles(const plot& p, const mapping& m) {
-  std::vector<std::pair<double, double>> out;
+/// Calls `visit(x, y)` for every point a legend would cover [mm]: the series' points, with samples
+/// every sample_mm along long segments, samples along the limit lines, and the markers. A visitor,
+/// not a vector: a dossier lays out some hundred plots of 4000-point series, and the points were
+/// a quarter of its page faults.
+template <class Visit>
+void visit_obstacles(const plot& p, const mapping& m, Visit&& visit) {
   for (const series& s : p.lines) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
-    out.reserve(out.size() + n);
     bool have_prev = false;
     double px0 = 0, py0 = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -225,16 +226,19 @@ std::vector<std::pair<double, double>> obstacles(const plot& p, const mapping& m
       }
       const double px = m.px(s.x[i]), py = m.py(s.y[i]);
       if (have_prev) {
-        const double d = std::hypot(px - px0, py - py0);
-        if (d > sample_mm && std::isfinite(d)) {
+        // Page millimetres of finite points: no overflow for hypot to guard against, and the
+        // square root only for segments long enough to sample.
+        const double d2 = (px - px0) * (px - px0) + (py - py0) * (py - py0);
+        if (d2 > sample_mm * sample_mm && std::isfinite(d2)) {
+          const double d = std::sqrt(d2);
           const int steps = std::min(max_segment_samples, static_cast<int>(std::ceil(d / sample_mm)));
           for (int j = 1; j < steps; ++j) {
             const double f = static_cast<double>(j) / steps;
-            out.emplace_back(px0 + f * (px - px0), py0 + f * (py - py0));
+            visit(px0 + f * (px - px0), py0 + f * (py - py0));
           }
         }
       }
-      out.emplace_back(px, py);
+      visit(px, py);
       px0 = px;
       py0 = py;
       have_prev = true;
@@ -246,16 +250,21 @@ std::vector<std::pair<double, double>> obstacles(const plot& p, const mapping& m
     const double py = m.py(l.y);
     if (py < a.y || py > a.y + a.h) continue;
     const int n = std::max(2, static_cast<int>(std::ceil(a.w / sample_mm)) + 1);
-    for (int j = 0; j < n; ++j) out.emplace_back(a.x + a.w * j / (n - 1), py);
+    for (int j = 0; j < n; ++j) visit(a.x + a.w * j / (n - 1), py);
   }
   for (const marker& mk : p.markers)
-    if (finite_point(mk.x, mk.y)) out.emplace_back(m.px(mk.x), m.py(mk.y));
-  return out;
+    if (finite_point(mk.x, mk.y)) visit(m.px(mk.x), m.py(mk.y));
 }
 
-std::size_t count_inside(const std::vector<std::pair<double, double>>& pts, const box& b) {
-  return static_cast<std::size_t>(
-      std::count_if(pts.begin(), pts.end(), [&](const auto& q) { return b.contains(q.first, q.second); }));
+/// How many of the plot's obstacle points (visit_obstacles) fall in each of the boxes.
+template <std::size_t N>
+std::array<std::size_t, N> count_inside(const plot& p, const mapping& m, const std::array<box, N>& boxes) {
+  std::array<std::size_t, N> n{};
+  visit_obstacles(p, m, [&](double x, double y) {
+    for (std::size_t k = 0; k < N; ++k)
+      if (boxes[k].contains(x, y)) ++n[k];
+  });
+  return n;
 }
 
 bool within(const box& outer, const box& b) {
@@ -572,15 +581,13 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
     const double ty = a.y + inset, by = a.y + a.h - inset - lh;
     const std::array<box, 6> cands{box{rx, ty, lw, lh}, box{lx, ty, lw, lh}, box{rx, by, lw, lh},
                                    box{lx, by, lw, lh}, box{cx, ty, lw, lh}, box{cx, by, lw, lh}};
-    const auto pts = obstacles(p, g.map);
+    const auto counts = count_inside(p, g.map, cands);
     std::size_t best_n = std::numeric_limits<std::size_t>::max();
-    for (const box& c : cands) {
-      const std::size_t n = count_inside(pts, c);
-      if (n < best_n) {
-        best_n = n;
-        g.legend = c;
+    for (std::size_t k = 0; k < cands.size(); ++k)
+      if (counts[k] < best_n) {
+        best_n = counts[k];
+        g.legend = cands[k];
       }
-    }
     if (best_n > 0) {
       g.legend_outside = true;
       if (lh + 2 > 0.25 * g.area.h) {

@@ -1,4 +1,5 @@
-// Independent tasks on a few threads: the cases of a batch, the alternatives of an exploration.
+// Independent tasks on a few threads: the cases of a batch, the alternatives of an exploration,
+// the pages of a dossier, the large-signal runs of a case.
 // Each task writes only its own slot of the caller's results, so the results do not depend on
 // the number of threads or their scheduling.
 #pragma once
@@ -11,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-namespace hstcad::app {
+namespace hstcad {
 
 /// Runs task(state, k) for every k in [0, n) on `jobs` threads, this one included (0: one per
 /// core; never more than n), each thread with its own state from make_state() (a text measurer,
@@ -48,4 +49,4 @@ inline void run_parallel(std::size_t n, unsigned jobs, const std::function<void(
       n, jobs, [] { return 0; }, [&](int, std::size_t k) { task(k); });
 }
 
-}  // namespace hstcad::app
+}  // namespace hstcad
