@@ -205,6 +205,72 @@ TEST_CASE("explore --dossiers 1 writes the top alternative's dossier into its fo
   CHECK(fs::exists(dir / first / "dossier.pdf"));
   CHECK(fs::exists(dir / first / "results.json"));
   CHECK(fs::exists(dir / first / "figures"));
+
+  // The large-signal criteria of that alternative, worked out again from its dossier's
+  // results.json: the worst speed overshoot of the settled current steps (Δm = 0) and the largest
+  // relief energy of the current steps, per model.
+  const auto parsed = read_as_another_tool({dir / "alternatives.csv"});
+  REQUIRE(parsed.code == 0);
+  const auto rows = nlohmann::json::parse(parsed.out).begin().value()["rows"];
+  nlohmann::json row;
+  for (const auto& x : rows)
+    if (x["alternative"] == first) row = x;
+  REQUIRE(row.is_object());
+  const auto results = nlohmann::json::parse(read(dir / first / "results.json"));
+  int steps = 0;
+  for (const char* model : {"uncompensated", "compensated"}) {
+    INFO(model);
+    std::optional<double> overshoot, energy;
+    for (const auto& run : results["dynamics"]["large_signal"]["runs"]) {
+      if (run["model"] != model || run["step_torque_n_m"].get<double>() != 0 ||
+          run["step_current_a"].get<double>() == 0 || !run["completed"].get<bool>())
+        continue;
+      ++steps;
+      energy = std::max(energy.value_or(0.0), run["relief_energy_j"].get<double>());
+      const auto& speed = run["metrics"]["speed"];
+      if (speed["settled"].get<bool>() && speed["overshoot_pct"].is_number())
+        overshoot = std::max(overshoot.value_or(0.0), speed["overshoot_pct"].get<double>());
+    }
+    const auto cell = [&](const std::string& column) -> std::optional<double> {
+      const std::string v = row[column].get<std::string>();
+      if (v.empty()) return std::nullopt;
+      return std::stod(v);
+    };
+    const auto e = cell(std::string("ls_relief_energy_") + model + "_j");
+    const auto o = cell(std::string("ls_worst_overshoot_") + model + "_pct");
+    REQUIRE(energy.has_value());
+    REQUIRE(e.has_value());
+    CHECK(*e == Approx(*energy).epsilon(1e-12));
+    REQUIRE(o.has_value() == overshoot.has_value());
+    if (o) CHECK(*o == Approx(*overshoot).epsilon(1e-12));
+  }
+  CHECK(steps >= 4);  // the default scenarios' current steps on both models
+}
+
+TEST_CASE("an exploration without the large-signal model leaves its criteria empty and its table out") {
+  temp_dir t;
+  const fs::path c = t.path / "nols.toml";
+  write(c, read(table51) + "\n[dynamics.large_signal]\nenabled = false\n");
+  const auto r = run("explore " + q(c) + " --out " + q(t.path) + " -j 2 --png-dpi 30");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const fs::path dir = t.path / "nols-explore";
+  const auto parsed = read_as_another_tool({dir / "alternatives.csv"});
+  REQUIRE(parsed.code == 0);
+  const auto j = nlohmann::json::parse(parsed.out);  // kept: the loop below runs over a part of it
+  int feasible = 0;
+  for (const auto& row : j.begin().value()["rows"]) {
+    if (row["feasible"] != "1") continue;
+    ++feasible;
+    CHECK(row["worst_overshoot_uncompensated_pct"] != "");  // the linear criteria are there
+    for (const char* col : {"ls_worst_overshoot_uncompensated_pct", "ls_worst_overshoot_compensated_pct",
+                            "ls_relief_energy_uncompensated_j", "ls_relief_energy_compensated_j"})
+      CHECK(row[col] == "");
+  }
+  CHECK(feasible > 2);
+  const auto text = sh("pdftotext " + q(dir / "dossier.pdf") + " -").output;
+  CHECK_THAT(text, Catch::Matchers::Contains("Dynamic criteria (linear models)"));
+  CHECK_THAT(text, !Catch::Matchers::Contains("Dynamic criteria (large-signal model)"));
 }
 
 TEST_CASE("a bad [explore] table is refused with file, line, field, value and rule") {

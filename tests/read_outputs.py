@@ -59,6 +59,8 @@ ALTERNATIVES = {
     "damping_ratio_compensated": "number", "worst_overshoot_uncompensated_pct": "number",
     "worst_overshoot_compensated_pct": "number", "relief_energy_uncompensated_j": "number",
     "relief_energy_compensated_j": "number", "speed_droop_compensated_rad_per_s_per_n_m": "number",
+    "ls_worst_overshoot_uncompensated_pct": "number", "ls_worst_overshoot_compensated_pct": "number",
+    "ls_relief_energy_uncompensated_j": "number", "ls_relief_energy_compensated_j": "number",
     "k_p_rad_per_pa": "number", "tightest_rule": "text", "reason": "text",
 }
 LAYOUTS = {"losses.csv": LOSSES, "transients.csv": TRANSIENTS, "index.csv": INDEX,

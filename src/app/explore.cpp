@@ -49,6 +49,21 @@ std::optional<double> relief_energy(const dynamics::dynamics_result& r, const st
   return e;
 }
 
+/// The worst speed overshoot and the largest relief energy (∫Δp·Q_relief dt, from the flow) of
+/// the current steps (Δm = 0) on the large-signal model of `model`, over the runs that were made;
+/// the overshoot only of runs that settled [%], [J]. None without such a run.
+std::pair<std::optional<double>, std::optional<double>> large_signal_steps(const dynamics::dynamics_result& r,
+                                                                           const std::string& model) {
+  std::optional<double> overshoot, energy;
+  for (const auto& run : r.large_signal.runs) {
+    if (!run.ran() || run.model != model || run.dm != 0 || run.du == 0) continue;
+    energy = std::max(energy.value_or(0.0), run.dev.relief_energy);
+    if (run.speed.settled && run.speed.overshoot_pct)
+      overshoot = std::max(overshoot.value_or(0.0), *run.speed.overshoot_pct);
+  }
+  return {overshoot, energy};
+}
+
 /// The power the load takes at full speed: (M_l + M_fl + B_l·Ω_l)·Ω_l (eq. 2.8 on the load's
 /// side of a reductor), or for a cylinder the design force times the velocity, F·k·v [W].
 double load_power(const case_file& c) {
@@ -133,7 +148,7 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
   a.p_s = c.p_s;
   const auto& defs = report::explore_criteria();
   a.values.assign(defs.size(), std::nullopt);
-  const auto set = [&](const char* key, std::optional<double> v) {
+  const auto set = [&](const std::string& key, std::optional<double> v) {
     a.values[report::criterion_index(key)] = v;
   };
   const report::alternative base = a;
@@ -176,6 +191,11 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
       set("relief_energy_compensated", relief_energy(r, "compensated"));
       a.K_p = r.setup.p.K_p;
       set("speed_droop_compensated", std::abs(dynamics::kp_droop(r.setup.p, r.setup.p.K_p)));
+      for (const char* model : {"uncompensated", "compensated"}) {
+        const auto [overshoot, energy] = large_signal_steps(r, model);
+        set(std::string("ls_overshoot_") + model, overshoot);
+        set(std::string("ls_relief_energy_") + model, energy);
+      }
     }
   } catch (const infeasible_error& e) {
     a = base;

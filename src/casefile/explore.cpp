@@ -26,7 +26,11 @@ std::vector<std::string> words_explore_criterion() {
           "overshoot_compensated",
           "relief_energy_uncompensated",
           "relief_energy_compensated",
-          "speed_droop_compensated"};
+          "speed_droop_compensated",
+          "ls_overshoot_uncompensated",
+          "ls_overshoot_compensated",
+          "ls_relief_energy_uncompensated",
+          "ls_relief_energy_compensated"};
 }
 
 std::vector<std::string> default_explore_criteria() {

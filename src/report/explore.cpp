@@ -43,6 +43,20 @@ const std::vector<criterion_def>& explore_criteria() {
       {"speed_droop_compensated", "speed_droop_compensated_rad_per_s_per_n_m",
        "speed droop under load, compensated, |Δω_ss/Δm|", "rad/(s*N*m)", better::smaller, "rad/(s·N·m)", 1,
        -1},
+      // The same current steps on the large-signal model (docs/dynamics.md §9): the drive at its
+      // limits, where the linear figures above can promise what the pump cannot deliver.
+      {"ls_overshoot_uncompensated", "ls_worst_overshoot_uncompensated_pct",
+       "worst speed overshoot of the current steps on the large-signal model, uncompensated", "%",
+       better::smaller, "%", 1, 1},
+      {"ls_overshoot_compensated", "ls_worst_overshoot_compensated_pct",
+       "worst speed overshoot of the current steps on the large-signal model, compensated", "%",
+       better::smaller, "%", 1, 1},
+      {"ls_relief_energy_uncompensated", "ls_relief_energy_uncompensated_j",
+       "largest relief energy ∫Δp·Q_relief dt of a current step on the large-signal model, uncompensated",
+       "J", better::smaller, "J", 1, 1},
+      {"ls_relief_energy_compensated", "ls_relief_energy_compensated_j",
+       "largest relief energy ∫Δp·Q_relief dt of a current step on the large-signal model, compensated", "J",
+       better::smaller, "J", 1, 1},
   };
   return c;
 }
@@ -173,6 +187,10 @@ std::string header_of(const criterion_def& c) {
       {"overshoot_compensated", "overshoot comp."},
       {"relief_energy_uncompensated", "relief E unc."},
       {"relief_energy_compensated", "relief E comp."},
+      {"ls_overshoot_uncompensated", "LS overshoot unc."},
+      {"ls_overshoot_compensated", "LS overshoot comp."},
+      {"ls_relief_energy_uncompensated", "LS relief E unc."},
+      {"ls_relief_energy_compensated", "LS relief E comp."},
       {"speed_droop_compensated", "droop comp."}};
   return short_names.at(c.key);
 }
@@ -278,16 +296,20 @@ section alternatives_section(const exploration& x) {
                {"pump", "", align::left, 1.7},
                {"p_s", "bar", align::decimal, 0.55},
                {"dominated by", "", align::decimal, 0.75}};
-  data_table k1, k2;
+  data_table k1, k2, k3;
   k1.title = "Criteria at the design point";
   k2.title = "Dynamic criteria (linear models)";
+  k3.title = "Dynamic criteria (large-signal model)";
   const auto& defs = explore_criteria();
-  for (auto* t : {&k1, &k2}) t->columns = {{"#", "", align::right, 0.35}, {"alt.", "", align::left, 0.5}};
-  std::vector<std::size_t> c1, c2;
+  for (auto* t : {&k1, &k2, &k3})
+    t->columns = {{"#", "", align::right, 0.35}, {"alt.", "", align::left, 0.5}};
+  std::vector<std::size_t> c1, c2, c3;
   for (std::size_t k = 0; k < defs.size(); ++k) {
-    auto& into = k < 4 ? c1 : c2;
-    into.push_back(k);
-    (k < 4 ? k1 : k2).columns.push_back({header_of(defs[k]), defs[k].unit, align::decimal, 0.8});
+    // The first four are of the design point; the large-signal ones are named ls_….
+    const bool ls = defs[k].key.rfind("ls_", 0) == 0;
+    const auto [t, into] = k < 4 ? std::pair{&k1, &c1} : ls ? std::pair{&k3, &c3} : std::pair{&k2, &c2};
+    into->push_back(k);
+    t->columns.push_back({header_of(defs[k]), defs[k].unit, align::decimal, 0.8});
   }
   std::size_t pos = 0;
   data_table bad;
@@ -315,12 +337,12 @@ section alternatives_section(const exploration& x) {
          a.motor_type.empty() ? "-" : (a.direct ? "direct" : "N = " + short_number(a.N)),
          a.pump_type + (a.pump_construction.empty() ? "" : "/" + a.pump_construction) + ": " + a.pump_id,
          f(a.p_s / bar, 0), std::to_string(*a.dominated_by)});
-    for (auto [t, cs] : {std::pair{&k1, &c1}, std::pair{&k2, &c2}}) {
+    for (auto [t, cs] : {std::pair{&k1, &c1}, std::pair{&k2, &c2}, std::pair{&k3, &c3}}) {
       std::vector<std::string> row{n, a.id};
       for (const std::size_t k : *cs) row.push_back(value_cell(a, k));
       t->rows.push_back(row);
     }
-    for (auto* t : {&d, &k1, &k2}) t->emphasised.push_back(a.on_front());
+    for (auto* t : {&d, &k1, &k2, &k3}) t->emphasised.push_back(a.on_front());
   }
   if (d.rows.empty())
     s.blocks.push_back(note{"No alternative is feasible.", true});
@@ -328,6 +350,7 @@ section alternatives_section(const exploration& x) {
     s.blocks.push_back(d);
     s.blocks.push_back(k1);
     if (x.input->dynamics.present) s.blocks.push_back(k2);
+    if (x.input->dynamics.present && x.input->dynamics.large_signal.enabled) s.blocks.push_back(k3);
   }
   const auto unlisted = [&](const char* which, std::size_t listed, std::size_t more) {
     if (more)
