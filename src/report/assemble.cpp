@@ -853,7 +853,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     if (with_large) large_signal_figures(s, big, ls, in.input->p_s, tpl, U, scenario_no, name);
     data_table m;
     m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.6},        {"state", "", align::left, 0.7},
+    m.columns = {{"model", "", align::left, 1.6, true},  {"state", "", align::left, 0.7},
                  {"unit", "", align::left, 0.5},         {"peak", "", align::decimal, 0.9},
                  {"t_peak", "s", align::decimal, 0.7},   {"final", "", align::decimal, 0.9},
                  {"reference", "", align::decimal, 0.9}, {"overshoot", "%", align::decimal, 0.8},

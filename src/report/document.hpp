@@ -53,6 +53,9 @@ struct column {
   std::string unit;    ///< e.g. "bar"; shown under the header
   align how = align::left;
   double weight = 1;  ///< share of the table width, relative to the other columns
+  /// The cells are labels that read badly broken ("LS uncompensated"): a table too wide for
+  /// the page sets its font smaller (to 80 %, as for a word) before it breaks them.
+  bool whole = false;
 };
 
 /// A table with a header row that is repeated when the table continues on the next page.

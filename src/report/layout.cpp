@@ -357,8 +357,9 @@ std::vector<double> column_widths(const data_table& t, const styles& s, const te
       for (std::size_t r = 0; r < t.rows.size(); ++r) {
         if (c >= t.rows[r].size()) continue;
         const font f = cell_font(t, r, s);
-        need = std::max(need, t.columns[c].how == align::left ? longest_word(t.rows[r][c], f)
-                                                              : m.width_mm(t.rows[r][c], f));
+        need = std::max(need, t.columns[c].how == align::left && !t.columns[c].whole
+                                  ? longest_word(t.rows[r][c], f)
+                                  : m.width_mm(t.rows[r][c], f));
       }
       if (t.columns[c].how == align::decimal) need = std::max(need, decimal_column_width(t, c, s, m));
       min_w[c] = std::min(nat[c], need + 2 * s.cell_pad_mm);
