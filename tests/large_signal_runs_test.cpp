@@ -81,6 +81,31 @@ TEST_CASE("halving the large-signal tolerances changes no reported metric by mor
   }
 }
 
+TEST_CASE("the large-signal runs on two threads give exactly what they give on one") {
+  // A dossier spreads the runs over its render threads; each run only reads the setup and its
+  // linear partner, so every sample must be the same double whichever thread made it.
+  const drive dr("hst-design2.toml", "");
+  auto two = dr.r;
+  two.large_signal.runs.clear();
+  dynamics::run_large_signal(two, nullptr, 2);
+  REQUIRE(two.large_signal.runs.size() == dr.r.large_signal.runs.size());
+  REQUIRE(two.large_signal.runs.size() == 10);
+  for (std::size_t i = 0; i < two.large_signal.runs.size(); ++i) {
+    const auto &a = dr.big(i), &b = two.large_signal.runs[i];
+    INFO(a.name << " / " << a.model);
+    CHECK(a.name == b.name);
+    CHECK(a.model == b.model);
+    CHECK(a.abs.omega == b.abs.omega);
+    CHECK(a.abs.g_A == b.abs.g_A);
+    CHECK(a.abs.g_B == b.abs.g_B);
+    CHECK(a.abs.phi == b.abs.phi);
+    CHECK(a.abs.q_relief == b.abs.q_relief);
+    CHECK(a.dev.w == b.dev.w);
+    CHECK(a.abs.E_relief == b.abs.E_relief);
+    CHECK(a.speed.peak == b.speed.peak);
+  }
+}
+
 TEST_CASE("a current step that saturates the pump: full swivel, then the speed Q_p,max·η_v/D_m") {
   // HST design 2 (Table 5.1), +80 % U_m without compensation: the linear model asks for a pump
   // flow beyond full swivel (U_0 + 0.8·U_m is above I_max − I_0). At rest the relief valve may

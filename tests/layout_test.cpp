@@ -405,3 +405,43 @@ TEST_CASE("decimal columns are wide enough for the widest integer and the widest
     }
   }
 }
+
+TEST_CASE("a column of whole labels sets a too-wide table smaller instead of breaking its labels") {
+  // Two columns: the label "LS uncompensated" and a filler word sized so that the table fits
+  // the text width with the label broken after "LS" but not with the label whole.
+  const styles s;
+  const page_geometry g;
+  const double W = g.text_w(), pad = s.cell_pad_mm;
+  const double c = M.width_mm("x", s.table);
+  const double label_word = M.width_mm("uncompensated", s.table) + 2 * pad;
+  const auto k = static_cast<std::size_t>(std::floor((W - label_word - 2 * pad) / c)) - 1;
+  const std::string filler(k, 'x');
+  REQUIRE(label_word + M.width_mm(filler, s.table) + 2 * pad < W);
+  REQUIRE(M.width_mm("LS uncompensated", s.table) + 2 * pad + M.width_mm(filler, s.table) + 2 * pad > W);
+  const auto placed = [&](bool whole) {
+    data_table t;
+    t.title = "Metrics";
+    t.columns = {{"model", "", align::left, 1.6, whole}, {"f", "", align::left, 1}};
+    t.rows = {{"LS uncompensated", filler}, {"compensated", "x"}};
+    const auto lo = lay_out(one_section({t}), g, s, M);
+    REQUIRE(lo.pages.size() == 1);
+    std::vector<placed_text> out;  // copies: the layout goes out of scope here
+    for (const auto* x : texts(lo.pages[0])) out.push_back(*x);
+    return out;
+  };
+  const auto whole = placed(true);
+  const auto label =
+      std::find_if(whole.begin(), whole.end(), [](const auto& x) { return x.text == "LS uncompensated"; });
+  REQUIRE(label != whole.end());
+  CHECK(label->f.size_pt < s.table.size_pt);  // set smaller, at most to 80 %
+  CHECK(label->f.size_pt >= 0.8 * s.table.size_pt - 1e-9);
+  for (const auto& x : whole) CHECK(x.x + M.width_mm(x.text, x.f) <= g.width_mm - g.margin_right + 1e-6);
+  // The same table without the flag breaks the label and keeps the font.
+  const auto broken = placed(false);
+  CHECK(
+      std::none_of(broken.begin(), broken.end(), [](const auto& x) { return x.text == "LS uncompensated"; }));
+  const auto word =
+      std::find_if(broken.begin(), broken.end(), [](const auto& x) { return x.text == "uncompensated"; });
+  REQUIRE(word != broken.end());
+  CHECK(word->f.size_pt == s.table.size_pt);
+}
