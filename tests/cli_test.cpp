@@ -271,10 +271,11 @@ TEST_CASE(
   }
   REQUIRE(expected.size() == 20);
   REQUIRE(rows.size() == total);
-  // The large-signal model's defaults (docs/dynamics.md §9.2): a charge pressure of 20 bar and
-  // check valves cracking at 0.5 bar; relief valves passing the pump's full flow at 10 % over
-  // the setting, with the opening smoothed over 5 % of that (so at most 1.025 × 10 % over it).
-  const double p_c = 20e5, p_crack = 0.5e5, override = 0.1 * P_set;
+  // The large-signal model's defaults (docs/dynamics.md §9.2): relief valves passing their rated
+  // flow at 10 % over the setting, with the opening smoothed over 5 % of that (so at most
+  // 1.025 × 10 % over it); a finite charge pump (15 % of Q_p,max) whose pressure may fall when the
+  // loop takes more, so that a line is bounded only by the vapour pressure, 0.01 bar absolute.
+  const double p_floor = 0.01e5 - 1e5, override = 0.1 * P_set;
   std::map<std::tuple<std::string, std::string, std::string>, int> samples;
   int open = 0, open_large = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -288,7 +289,7 @@ TEST_CASE(
     if (row["simulation"] == "large_signal") {
       const double pA = num(row, "line_a_pressure_gauge_pa"), pB = num(row, "line_b_pressure_gauge_pa");
       CHECK(num(row, "pressure_pa") == Approx(pA - pB).epsilon(1e-8));
-      CHECK(std::min(pA, pB) >= p_c - p_crack);
+      CHECK(std::min(pA, pB) > p_floor);
       CHECK(num(row, "pressure_pa") <= P_set + 1.025 * override);
       if (row["relief_open"] == "1") {
         ++open_large;

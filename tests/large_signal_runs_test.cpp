@@ -181,8 +181,13 @@ TEST_CASE("a torque surge that opens the relief valves: flow through them, energ
 TEST_CASE("a negative torque step that makes the load drive the motor swaps the lines' roles") {
   // HST design 1: M = 36 N·m and B·Ω_0 = 20 × 16 = 320 N·m; a step of −500 N·m leaves
   // 36 − 500 + 320 = −144 N·m at Ω_0: the load drives the motor. Line B becomes the high-pressure
-  // line, line A is held at the charge pressure, and the pump (its flow unchanged without
-  // compensation) holds the speed at Ω_0: D_m·ω/η_v = q_p.
+  // line, line A is held at the charge pressure, and the pump's swivel (unchanged without
+  // compensation) sets the speed. The losses oppose the power flow (issue 21): the motor runs as
+  // a pump and both machines' leakage flows from B back to A, so by hand
+  //   ω = q_th·(2 − η_vp)/(D_m·(2 − 1/η_v)), q_th = D_m·Ω_0/(η_v·η_vp), faster than Ω_0;
+  //   D_m·(2 − η_m)·Δp = B·ω + M + ΔM (the motor's torque loss adds to the braking torque).
+  // (Before issue 21 the speed came back to Ω_0 and Δp was −32.6 bar: the leakage and the torque
+  // loss, applied in the motoring sense, fed energy into the loop.)
   const drive dr("hst-design1.toml",
                  "\n[[dynamics.scenario]]\nname = \"overrun\"\ntorque = \"-500 N*m\"\nduration = \"20 s\"\n"
                  "models = [\"uncompensated\"]\n");
@@ -203,11 +208,20 @@ TEST_CASE("a negative torque step that makes the load drive the motor swaps the 
   CHECK(*std::min_element(big.abs.g_B.begin(), big.abs.g_B.end()) >= floor);
   CHECK(big.abs.g_B[n] > big.abs.g_A[n]);
   CHECK(big.abs.g_A[n] == Approx(p.p_charge).epsilon(1e-3));
-  // At rest: the speed back at Ω_0, and the torque balance D_m·η_m·Δp = M_a + ΔM + M_c + B·Ω_0
-  // with M_a + M_c = M (the friction still opposes the forward motion): −144 N·m, Δp = −32.6 bar.
-  CHECK(big.abs.omega[n] == Approx(s.op.Omega_0).epsilon(1e-4));
-  const double dp = big.abs.g_A[n] - big.abs.g_B[n];
-  CHECK(s.p.D_m * s.p.eta_m * dp == Approx(s.p.M - 500 + s.p.B * s.op.Omega_0).epsilon(1e-4));
+  // The load pressure here (about 2 bar) lies within the leakage's smoothing band Δp_s = 1 % of
+  // P_set, so its sign is σ = tanh(Δp/Δp_s), not −1: the balances are solved with it by
+  // fixed-point iteration, ω from the flows and Δp from the torques.
+  const double eta_vp = dr.d.pump.eta_v, k_v = 1 / s.p.eta_v - 1;
+  const double q_th = s.p.D_m * s.op.Omega_0 / (s.p.eta_v * eta_vp);
+  double w = s.op.Omega_0, dp = -1e5;
+  for (int k = 0; k < 200; ++k) {
+    const double sg = std::tanh(dp / p.pressure_smoothing);
+    w = q_th * (1 - (1 - eta_vp) * sg) / (s.p.D_m * (1 + k_v * sg));
+    dp = (s.p.M - 500 + s.p.B * w) / (s.p.D_m * (2 - s.p.eta_m));
+  }
+  CHECK(w > s.op.Omega_0);
+  CHECK(big.abs.omega[n] == Approx(w).epsilon(1e-5));
+  CHECK(big.abs.g_A[n] - big.abs.g_B[n] == Approx(dp).epsilon(1e-4));
   CHECK(dp < 0);
 }
 

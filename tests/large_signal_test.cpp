@@ -33,7 +33,7 @@ struct drive : test::designed_drive {
     const auto& L = *c.rot;
     const auto red = L.red.value_or(reductor{});
     const double M_c = L.M_fl / red.N + red.M_fr;  // eq. 2.5's friction terms
-    p = ls::from_setup(r.setup, M_c, d.pump.construction == pump_construction::bent_axis, c.rules.p_atm);
+    p = ls::from_design(r.setup, d, M_c, c.rules.p_atm);
   }
 };
 
@@ -203,7 +203,7 @@ TEST_CASE("with the swivel angle saturated the speed is Q_p,max·η_v/D_m at the
   }
 }
 
-TEST_CASE("the large-signal runs keep the energy balance within 0.5 % and their limits") {
+TEST_CASE("the large-signal runs keep the energy balance within 1e-6 and their limits") {
   for (const char* ex : examples) {
     const drive dr(ex);
     const double U_m = dr.r.setup.U_m, M = dr.p.lin.M;
@@ -211,27 +211,35 @@ TEST_CASE("the large-signal runs keep the energy balance within 0.5 % and their 
       const char* what;
       double du, dM;
     };
-    for (const step st : {step{"+10 % U_m", 0.1 * U_m, 0}, step{"+50 % U_m", 0.5 * U_m, 0},
-                          step{"-90 % U_m", -0.9 * U_m, 0}, step{"+40 % M", 0, 0.4 * M},
-                          step{"load surge to the relief", 0, 2 * M}, step{"load reversal", 0, -2 * M}}) {
-      for (const bool comp : {false, true}) {
-        INFO(ex << ", " << st.what << (comp ? ", compensated" : ", uncompensated"));
-        const ls::effects e;
-        const auto run = ls::simulate(dr.p, e, comp, st.du, st.dM, 1e-3, 5000);
-        INFO("residual " << run.energy_residual << ", pump " << run.E_pump << " J, relief " << run.E_relief
-                         << " J");
-        CHECK(std::abs(run.energy_residual) < 0.005);
-        // No line below p_c − p_crack, less the check valve's pressure drop at the largest
-        // make-up flow of the run (its conductance K_c) and its smoothing band.
-        double q_max = 0;
-        for (const double q : run.q_makeup) q_max = std::max(q_max, q);
-        const double floor = dr.p.p_charge - dr.p.check_cracking - q_max / dr.p.check_conductance -
-                             0.05 * std::max(dr.p.check_cracking, 1e4);
-        INFO("floor " << floor << " Pa, largest make-up flow " << q_max << " m3/s");
-        CHECK(*std::min_element(run.g_A.begin(), run.g_A.end()) >= floor);
-        CHECK(*std::min_element(run.g_B.begin(), run.g_B.end()) >= floor);
-        CHECK(*std::min_element(run.phi.begin(), run.phi.end()) >= 0);
-        CHECK(*std::max_element(run.phi.begin(), run.phi.end()) <= dr.p.phi_max);
+    for (const bool finite : {true, false}) {
+      for (const step st : {step{"+10 % U_m", 0.1 * U_m, 0}, step{"+50 % U_m", 0.5 * U_m, 0},
+                            step{"-90 % U_m", -0.9 * U_m, 0}, step{"+40 % M", 0, 0.4 * M},
+                            step{"load surge to the relief", 0, 2 * M}, step{"load reversal", 0, -2 * M}}) {
+        for (const bool comp : {false, true}) {
+          INFO(ex << ", " << st.what << (comp ? ", compensated" : ", uncompensated")
+                  << (finite ? ", finite charge" : ", unlimited charge"));
+          ls::effects e;
+          e.finite_charge = finite;
+          const auto run = ls::simulate(dr.p, e, comp, st.du, st.dM, 1e-3, 5000);
+          INFO("residual " << run.energy_residual << ", pump " << run.E_pump << " J, relief " << run.E_relief
+                           << " J");
+          CHECK(std::abs(run.energy_residual) < 1e-6);
+          // Without effect 9 the charge circuit holds p_c whatever it takes: no line below
+          // p_c − p_crack, less the check valve's pressure drop at the largest make-up flow of the
+          // run (its conductance K_c) and its smoothing band. With it, the charge pressure itself
+          // may fall (charge_short), and the floor is the vapour pressure (effect 10).
+          double q_max = 0;
+          for (const double q : run.q_makeup) q_max = std::max(q_max, q);
+          const double floor = finite ? dr.p.vapour_pressure - dr.p.p_atm
+                                      : dr.p.p_charge - dr.p.check_cracking - q_max / dr.p.check_conductance -
+                                            0.05 * std::max(dr.p.check_cracking, 1e4);
+          INFO("floor " << floor << " Pa, largest make-up flow " << q_max << " m3/s");
+          CHECK(*std::min_element(run.g_A.begin(), run.g_A.end()) >= floor);
+          CHECK(*std::min_element(run.g_B.begin(), run.g_B.end()) >= floor);
+          // The over-centre pump (effect 8) swivels within ±φ_max.
+          CHECK(*std::min_element(run.phi.begin(), run.phi.end()) >= -dr.p.phi_max);
+          CHECK(*std::max_element(run.phi.begin(), run.phi.end()) <= dr.p.phi_max);
+        }
       }
     }
   }
@@ -264,12 +272,15 @@ TEST_CASE("small steps on the large-signal model agree with the linear runs") {
   // - the default effects: against the linear model with β_e of eq. 4.8 evaluated at the
   //   operating pressure of line A rather than at the rated pressure (Table 5.1's choice), and
   //   the pump's local flow gain: the two small-signal differences of the default model
-  //   (docs/dynamics.md §9.5).
+  //   (docs/dynamics.md §9.5), with line B held as the thesis holds it (effect 9 off: the finite
+  //   charge circuit holds line B through the charge relief's slope, the third difference, checked
+  //   on its own below).
   for (const char* ex : examples) {
     const drive dr(ex);
     const double U_m = dr.r.setup.U_m, M = dr.p.lin.M;
     for (const bool thesis : {true, false}) {
-      const auto e = thesis ? ls::effects::thesis() : ls::defaults();
+      auto e = thesis ? ls::effects::thesis() : ls::defaults();
+      e.finite_charge = false;
       auto lp = dr.p.lin;
       if (!thesis) {
         const double g = ls::operating(dr.p, e, false).g_A;
@@ -300,6 +311,20 @@ TEST_CASE("small steps on the large-signal model agree with the linear runs") {
           INFO(ex << (thesis ? " thesis" : " default") << (comp ? " compensated" : " uncompensated")
                   << (which == 0 ? " 1 % U_m" : " 1 % M") << ": worst " << worst << " of peak " << peak);
           CHECK(worst <= 0.01 * peak);
+          if (!thesis) {
+            // With the finite charge circuit (the default) line B yields to the charge relief's
+            // slope Q_cp/Δp_cr: 1.2 % / 5.1 % (design 1, U / M) and 1.2 % / 2.1 % (design 2) when
+            // measured, docs/dynamics.md §9.5; bounded here at 6 %.
+            auto f = e;
+            f.finite_charge = true;
+            const auto fr = ls::simulate(dr.p, f, comp, du, dM, 1e-3, steps);
+            const auto fo = ls::operating(dr.p, f, comp);
+            double fw = 0;
+            for (std::size_t k = 0; k <= steps; ++k)
+              fw = std::max(fw, std::abs(fr.omega[k] - fo.omega - lin.w[k]));
+            INFO("with the finite charge circuit: worst " << fw);
+            CHECK(fw <= 0.06 * peak);
+          }
         }
       }
     }

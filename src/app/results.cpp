@@ -403,7 +403,12 @@ json large_signal_json(const dynamics::large_signal_result& ls) {
                      {"relief_flow", e.relief_flow},
                      {"charge_circuit", e.charge_circuit},
                      {"laminar_leakage", e.laminar_leakage},
-                     {"coulomb_friction", e.coulomb_friction}}},
+                     {"coulomb_friction", e.coulomb_friction},
+                     {"four_quadrant", e.four_quadrant},
+                     {"over_centre", e.over_centre},
+                     {"finite_charge", e.finite_charge},
+                     {"cavitation", e.cavitation},
+                     {"servo_rate_limit", e.servo_rate_limit}}},
                    {"pump_construction", ls.params.bent_axis ? "bent_axis" : "swash_plate"},
                    {"solver",
                     {{"method", "rosenbrock4 (Boost.Odeint), dense output"},
@@ -419,6 +424,7 @@ json large_signal_json(const dynamics::large_signal_result& ls) {
               {"model", run.model},
               {"step_current_a", num(run.du)},
               {"step_torque_n_m", num(run.dm)},
+              {"load", run.reactive ? "reactive" : "active"},
               {"completed", run.ran()},
               {"failure", run.ran() ? json(nullptr) : json(run.failure)}};
     if (run.ran()) {
@@ -433,9 +439,12 @@ json large_signal_json(const dynamics::large_signal_result& ls) {
       extremes(x, "line_b_pressure_gauge_pa", a.g_B);
       extremes(x, "swivel_angle_rad", a.phi);
       extremes(x, "motor_speed_rad_s", a.omega);
+      extremes(x, "charge_pressure_gauge_pa", a.g_c);
       json acted = json::array();
       for (const auto& ev : run.effects)
-        acted.push_back({{"effect", ev.effect}, {"first_time_s", num(ev.first_time)}});
+        acted.push_back({{"effect", ev.effect},
+                         {"first_time_s", num(ev.first_time)},
+                         {"duration_s", ev.effect == "stopped" ? json(num(a.stopped_for)) : json(nullptr)}});
       json dep = json::array();
       for (const auto& d : run.departures)
         dep.push_back({{"state", d.state},
@@ -456,7 +465,12 @@ json large_signal_json(const dynamics::large_signal_result& ls) {
                          {"load", num(a.E_load)},
                          {"friction", num(a.E_friction)},
                          {"kinetic_change", num(a.dE_kinetic)},
-                         {"oil_change", num(a.dE_oil)}};
+                         {"oil_change", num(a.dE_oil)},
+                         {"pump_leakage", num(a.E_pump_leak)},
+                         {"pump_loss", num(a.E_pump_loss)},
+                         {"charge_pump", num(a.E_charge_pump)},
+                         {"charge_relief", num(a.E_charge_relief)},
+                         {"check_valves", num(a.E_check)}};
       j["effects"] = acted;
       j["extremes"] = x;
       j["departures"] = dep;

@@ -251,6 +251,28 @@ void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
   L.charge_circuit = r.boolean("charge_circuit", false);
   L.laminar_leakage = r.boolean("laminar_leakage", false);
   L.coulomb_friction = r.boolean("coulomb_friction", false);
+  L.four_quadrant = r.boolean("four_quadrant", false);
+  L.over_centre = r.boolean("over_centre", false);
+  L.finite_charge = r.boolean("finite_charge", false);
+  L.cavitation = r.boolean("cavitation", false);
+  L.servo_rate_limit = r.boolean("servo_rate_limit", false);
+  L.charge_flow =
+      r.quantity("charge_flow", dim::volume_flow, positive_up_to(10000 * lpm, lpm.symbol, lpm.scale), false);
+  L.vapour_pressure =
+      r.quantity("vapour_pressure", dim::pressure, positive_up_to(0.9 * bar, bar.symbol, bar.scale), false);
+  L.gas_release_pressure = r.quantity("gas_release_pressure", dim::pressure,
+                                      positive_up_to(0.99 * bar, bar.symbol, bar.scale), false);
+  L.case_drain_share = r.number("case_drain_share", closed(0, 0.99), false);
+  {
+    // Both absolute; the released gas must lie between the vapour pressure and the ambient.
+    const double p_v = L.vapour_pressure.value_or(0.01 * c.rules.p_atm);
+    const double p_g = L.gas_release_pressure.value_or(0.3 * c.rules.p_atm);
+    if ((L.vapour_pressure || L.gas_release_pressure) && !(p_v < p_g))
+      p.add(r.where(L.gas_release_pressure ? "gas_release_pressure" : "vapour_pressure"),
+            "dynamics.large_signal.gas_release_pressure", fmt::format("{} bar", short_number(p_g / bar)),
+            fmt::format("the gas-release pressure (absolute) must lie above the vapour pressure, {} bar",
+                        short_number(p_v / bar)));
+  }
   L.line_b_volume = r.quantity("line_b_volume", dim::volume, closed(1e-6, 10, "m3"), false);
   L.relief_override =
       r.quantity("relief_override", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
@@ -329,6 +351,14 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
         s.current = read_step(sr, "current", dim::current, p);
         s.torque = read_step(sr, "torque", dim::torque, p);
         s.duration = sr.quantity("duration", dim::time, positive_up_to(3600, "s"), false);
+        s.reactive = sr.text("load", {"active", "reactive"}, false).value_or("active") == "reactive";
+        if (s.reactive && s.torque && s.torque->value < 0)
+          p.add(
+              sr.where("torque"), sr.field("torque"),
+              s.torque->percent ? fmt::format("{} %", short_number(s.torque->value))
+                                : fmt::format("{} N*m", short_number(s.torque->value)),
+              "a reactive torque step opposes the motion and is given as its size: it must be at least zero "
+              "(an overrunning load is active: load = \"active\")");
         if (!sr.has("current") && !sr.has("torque"))
           p.add(s.where, sr.field("current"), "", "a scenario needs a step in current, torque or both");
         if (sr.has("models")) {

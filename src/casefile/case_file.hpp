@@ -121,6 +121,9 @@ struct scenario_request {
   std::optional<step_amount> torque;              ///< step in the load torque
   std::optional<double> duration;                 ///< [s]; default 3 s if τ_p >= 0.2 s, else 1 s
   bool uncompensated = true, compensated = true;  ///< which models to run
+  /// `load = "reactive"`: the torque step opposes the motion (friction, a stall, a cutting force)
+  /// and never drives the motor; "active" (the default) keeps its sign like gravity (issue 21).
+  bool reactive = false;
   location where;
 };
 
@@ -137,6 +140,12 @@ struct large_signal_request {
   std::string setting = "defaults";  ///< "defaults" (every effect but 5) or "thesis" (none)
   /// Each effect of issue 10 switched on or off over the setting; nullopt: as the setting says.
   std::optional<bool> pump_limits, both_lines, relief_flow, charge_circuit, laminar_leakage, coulomb_friction;
+  /// ... and the four-quadrant effects of issue 21.
+  std::optional<bool> four_quadrant, over_centre, finite_charge, cavitation, servo_rate_limit;
+  std::optional<double> charge_flow;              ///< Q_cp, the charge pump's flow [m3/s]
+  std::optional<double> vapour_pressure;          ///< p_v, absolute [Pa]
+  std::optional<double> gas_release_pressure;     ///< p_gas, absolute [Pa]
+  std::optional<double> case_drain_share;         ///< f_e, the laminar leakage's share to the case [-]
   std::optional<double> line_b_volume;            ///< V_B [m3]
   std::optional<double> relief_override;          ///< pressure rise over P_set at the rated flow [Pa]
   std::optional<double> relief_rated_flow;        ///< the relief valve's rated flow [m3/s]

@@ -27,16 +27,25 @@ double opening(double x, double w) {
   return x - w / 2;
 }
 
+/// A smooth sign, tanh(x/w), w > 0: continuous through zero, and exactly ±1 in double
+/// precision beyond about 19·w, so that a machine far from a quadrant's boundary sees the plain
+/// sign (the motoring runs of the examples keep their results).
+double smooth_sign(double x, double w) {
+  return std::tanh(x / w);
+}
+
 /// Everything the right-hand side computes at one state: the derivatives and the flows and
 /// powers the energy balance and the outputs need.
 struct evaluation {
   double d_omega = 0, d_gA = 0, d_gB = 0, d_phis = 0;  // [rad/s2], [Pa/s], [Pa/s], [rad/s]
   double phi = 0, q_p = 0, q_relief = 0, q_makeup = 0;
   double q_anticavitation = 0;  ///< the part of q_makeup fed into the high-pressure line [m3/s]
-  bool at_swivel_limit = false;
+  double g_c = 0;               ///< gauge pressure of the charge gallery [Pa]
+  bool at_swivel_limit = false, at_rate_limit = false, charge_short = false;
   // Powers [W].
   double P_pump = 0, P_charge = 0, P_relief = 0, P_leak = 0, P_motor_loss = 0, P_viscous = 0, P_load = 0,
-         P_friction = 0;
+         P_friction = 0, P_pump_leak = 0, P_pump_loss = 0, P_charge_relief = 0, P_check = 0,
+         P_charge_pump = 0;
 };
 
 /// φ_max/g(φ_max): the swivel angle per unit of the thesis's tan φ (or sin φ) [rad].
@@ -51,45 +60,138 @@ double absolute(const parameters& p, double g) {
   return std::max(g + p.p_atm, 1e-3 * p.p_atm);
 }
 
-/// 1/β at gauge pressure g: eq. 4.8 with the air term of eq. 4.9 at the absolute pressure.
-double inverse_bulk(const parameters& p, double g) {
-  return 1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * absolute(p, g));
+/// x = p − p_v of effect 10, kept above a millionth of p_atm (the compliance is then so large
+/// that no finite flow moves the pressure further) [Pa].
+double above_vapour(const parameters& p, double g) {
+  return std::max(g + p.p_atm - p.vapour_pressure, 1e-6 * p.p_atm);
+}
+
+/// The gas-release compliance of effect 10: c_v·(1/x − 1/x_gas) below p_gas (x = p − p_v,
+/// x_gas = p_gas − p_v), zero above; continuous at p_gas and unbounded at the vapour pressure,
+/// so that a line's pressure approaches p_v but never reaches it [1/Pa].
+double gas_release(const parameters& p, double g) {
+  const double x = above_vapour(p, g), x_gas = p.gas_release_pressure - p.vapour_pressure;
+  return x < x_gas ? p.gas_release_compliance * (1 / x - 1 / x_gas) : 0.0;
+}
+
+/// 1/β at gauge pressure g: eq. 4.8 with the air term of eq. 4.9 at the absolute pressure, and
+/// the gas released below p_gas (effect 10).
+double inverse_bulk(const parameters& p, const effects& e, double g) {
+  return 1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * absolute(p, g)) +
+         (e.cavitation ? gas_release(p, g) : 0.0);
 }
 
 /// ∫₀^g g'/β(g') dg' [J/m3]: the energy stored per volume of oil compressed to gauge g.
 double stored_energy_density(const parameters& p, const effects& e, double g) {
   if (!e.both_lines) return g * g / (2 * p.lin.beta_e);
-  return (1 / p.beta_o + 1 / p.beta_p) * g * g / 2 +
-         p.air_fraction / p.kappa * (g - p.p_atm * std::log(absolute(p, g) / p.p_atm));
+  double E = (1 / p.beta_o + 1 / p.beta_p) * g * g / 2 +
+             p.air_fraction / p.kappa * (g - p.p_atm * std::log(absolute(p, g) / p.p_atm));
+  const double x = above_vapour(p, g), x_gas = p.gas_release_pressure - p.vapour_pressure;
+  if (e.cavitation && x < x_gas) {
+    // ∫ g'·c_v·(1/x' − 1/x_gas) dg' from g_gas down to g, with g' = x' − k, k = p_atm − p_v:
+    // F(x) = x − k·ln x − x²/(2·x_gas) + k·x/x_gas (zero above g_gas, which lies below 0 gauge).
+    const double k = p.p_atm - p.vapour_pressure;
+    const auto F = [&](double y) { return y - k * std::log(y) - y * y / (2 * x_gas) + k * y / x_gas; };
+    E += p.gas_release_compliance * (F(x) - F(x_gas));
+  }
+  return E;
+}
+
+/// The charge circuit of effect 9, solved at each state: the gallery pressure g_c at which the
+/// charge pump's flow Q_cp leaves through the charge relief (cracking p_c − Δ_cr, passing Q_cp at
+/// p_c), the low line's path K_c·(g_c − g_low) and the anti-cavitation check valve into the high
+/// line. f(g_c) = Q_r(g_c) + K_c·(g_c − g_low) + K_c·r(g_c − p_crack − g_high) − Q_cp is convex and
+/// increasing (slope ≥ K_c), so Newton's method from a point where f ≥ 0 falls monotonically to
+/// its root; the gallery has no volume of its own (it is quasi-static beside the lines).
+struct charge_flows {
+  double g_c = 0, q_relief = 0, q_hold = 0, q_makeup = 0;  // [Pa], [m3/s]
+};
+
+charge_flows solve_charge(const parameters& p, double g_low, double g_high) {
+  const double d = p.charge_relief_override, w_r = 0.05 * d, p_cc = p.p_charge - d;
+  const double K_r = p.charge_flow / (d - w_r / 2), K_c = p.check_conductance;
+  const double w = 0.05 * std::max(p.check_cracking, 1e4);
+  const auto slope = [](double x, double band) { return x <= 0 ? 0.0 : (x < band ? x / band : 1.0); };
+  double g = std::max(p.p_charge, g_low + p.charge_flow / K_c);
+  for (int k = 0; k < 60; ++k) {
+    const double f = K_r * opening(g - p_cc, w_r) + K_c * (g - g_low) +
+                     K_c * opening(g - p.check_cracking - g_high, w) - p.charge_flow;
+    const double df = K_r * slope(g - p_cc, w_r) + K_c + K_c * slope(g - p.check_cracking - g_high, w);
+    const double step = f / df;
+    g -= step;
+    if (std::abs(step) <= 1e-13 * (std::abs(g) + p.p_atm)) break;
+  }
+  charge_flows c;
+  c.g_c = g;
+  c.q_relief = K_r * opening(g - p_cc, w_r);
+  c.q_hold = K_c * (g - g_low);
+  c.q_makeup = K_c * opening(g - p.check_cracking - g_high, w);
+  return c;
 }
 
 evaluation evaluate(const parameters& p, const effects& e, bool compensated, const operating_state& op,
-                    double omega, double gA, double gB, double phi_s, double u, double M_a) {
+                    double omega, double gA, double gB, double phi_s, double u, double M_a, double M_r) {
   const auto& L = p.lin;
   evaluation v;
   const double dp = gA - gB;
+  const bool fq = e.four_quadrant;
+  // The pressure compensator (eq. 4.24): the thesis's signed φ_s − K_p·Δp, or (effect 7) a
+  // compensator that senses the higher line through a shuttle and takes |Δp| off |φ_s|, never
+  // beyond zero: it de-strokes the pump in either direction and cannot stroke it up.
+  const auto compensate = [&](double phis, double Kp) {
+    if (!compensated) return phis;
+    if (fq) return std::copysign(std::max(std::abs(phis) - Kp * std::abs(dp), 0.0), phis);
+    return phis - Kp * dp;
+  };
   // Pump and control (effect 1): eq. 4.17 and 4.24. The thesis's K_s and K_p act on g(φ) = tan φ
   // or sin φ (eq. B.5/B.7: K_s = g(φ_max)/U_max, the secant over the range); on the swivel angle
   // itself they become K_s·a and K_p·a with a = φ_max/g(φ_max), so that u = U_max gives φ_max.
-  const double u_c = e.pump_limits ? std::clamp(u, 0.0, p.U_max) : u;
-  double phi = 0;
+  double g_phi = 0;  // g(φ): the share of the full displacement [-]
   if (e.pump_limits) {
+    const double lo = e.over_centre ? -1.0 : 0.0;  // effect 8: a double-direction pump
+    const double u_c = std::clamp(u, lo * p.U_max, p.U_max);
     const double a = angle_per_secant(p);
     v.d_phis = (L.K_s * a * u_c - phi_s) / L.tau_p;
-    const double raw = phi_s - (compensated ? L.K_p * a * dp : 0.0);
-    v.at_swivel_limit = raw < 0 || raw > p.phi_max || u != u_c;
-    phi = std::clamp(raw, 0.0, p.phi_max);
-    v.q_p = L.K_q * (p.bent_axis ? std::sin(phi) : std::tan(phi));  // eq. 4.16 with B.2 / B.6
+    if (e.servo_rate_limit && p.swivel_rate_max > 0) {
+      // Effect 11: the servo cannot swivel faster than the catalogue's φ_max/T_swivel.
+      v.at_rate_limit = std::abs(v.d_phis) > p.swivel_rate_max;
+      v.d_phis = std::clamp(v.d_phis, -p.swivel_rate_max, p.swivel_rate_max);
+    }
+    const double raw = compensate(phi_s, L.K_p * a);
+    v.at_swivel_limit = raw < lo * p.phi_max || raw > p.phi_max || u != u_c;
+    v.phi = std::clamp(raw, lo * p.phi_max, p.phi_max);
+    g_phi = p.bent_axis ? std::sin(v.phi) : std::tan(v.phi);  // eq. 4.16 with B.2 / B.6
   } else {
-    v.d_phis = (L.K_s * u_c - phi_s) / L.tau_p;
-    phi = phi_s - (compensated ? L.K_p * dp : 0.0);
-    v.q_p = L.K_q * phi;  // the thesis's model: q_p = K_q·φ (eq. 4.18)
+    v.d_phis = (L.K_s * u - phi_s) / L.tau_p;
+    v.phi = compensate(phi_s, L.K_p);
+    g_phi = v.phi;  // the thesis's model: q_p = K_q·φ (eq. 4.18)
   }
-  v.phi = phi;
+  if (fq) {
+    // Effect 7: the pump's leakage flows from the higher line to the lower whichever way the pump
+    // turns oil (K_q is net of η_vp at full swivel, eq. B.2): laminar K_lp·Δp, or the thesis's
+    // form, a share (1 − η_vp) of the displaced flow. Its torque loss is pressure-proportional
+    // friction, (1 − η_mp)·|Δp|·|q_th| of power, whichever way the power flows.
+    const double q_th = L.K_q / p.eta_vp * g_phi;
+    const double q_lp = e.laminar_leakage
+                            ? op.K_lp * dp
+                            : (1 - p.eta_vp) * std::abs(q_th) * smooth_sign(dp, p.pressure_smoothing);
+    v.q_p = q_th - q_lp;
+    v.P_pump_leak = dp * q_lp;
+    v.P_pump_loss = (1 - p.eta_mp) * std::abs(q_th) * std::abs(dp);
+  } else {
+    v.q_p = L.K_q * g_phi;
+  }
 
-  // Motor flow and leakage (effect 5): laminar K_l·Δp, or the thesis's D_m·ω/η_v (eq. 4.11).
+  // Motor flow and leakage (effect 5): laminar K_l·Δp, or the thesis's D_m·ω/η_v (eq. 4.11),
+  // which effect 7 turns to flow from the higher line to the lower in every quadrant.
   const double q_motor = L.D_m * omega;
-  const double q_leak = e.laminar_leakage ? op.K_l * dp : q_motor * (1 / L.eta_v - 1);
+  const double k_v = 1 / L.eta_v - 1;
+  const double q_leak = e.laminar_leakage ? (1 - p.case_drain_share) * op.K_l * dp
+                        : fq ? k_v * L.D_m * std::abs(omega) * smooth_sign(dp, p.pressure_smoothing)
+                             : q_motor * k_v;
+  // The case drain (a share of the laminar leakage): from each line to the case at 0 gauge.
+  const double K_e = e.laminar_leakage ? p.case_drain_share * op.K_l : 0.0;
+  const double q_eA = K_e * gA, q_eB = K_e * gB;
 
   // Cross-port relief valves (effect 3): 0 below P_set, the rated flow at P_set + override.
   double q_rAB = 0, q_rBA = 0;
@@ -101,19 +203,34 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   // The charge circuit (effect 4): it holds the low-pressure line at p_c, feeding through its
   // check valve and bleeding through the flushing and charge relief valves (one conductance K_c),
   // and feeds the high-pressure line through the other check valve if that falls below
-  // p_c − p_crack (anti-cavitation).
+  // p_c − p_crack (anti-cavitation). With effect 9 the p_c it holds is the gallery's, which falls
+  // when the loop takes more than the charge pump gives.
   double q_cA = 0, q_cB = 0;
+  v.g_c = e.charge_circuit ? p.p_charge : 0.0;
   if (e.charge_circuit) {
-    const double floor = p.p_charge - p.check_cracking, w = 0.05 * std::max(p.check_cracking, 1e4);
     const bool A_low = gA < gB;
-    const double hold = p.check_conductance * (p.p_charge - (A_low ? gA : gB));
-    const double makeup = p.check_conductance * opening(floor - (A_low ? gB : gA), w);
+    const double g_low = A_low ? gA : gB, g_high = A_low ? gB : gA;
+    double hold = 0, makeup = 0;
+    if (e.finite_charge) {
+      const charge_flows c = solve_charge(p, g_low, g_high);
+      v.g_c = c.g_c;
+      hold = c.q_hold;
+      makeup = c.q_makeup;
+      v.charge_short = c.g_c < p.p_charge - p.charge_relief_override;
+      v.P_charge_pump = c.g_c * p.charge_flow;
+      v.P_charge_relief = c.g_c * c.q_relief;
+      v.P_check = (c.g_c - g_low) * hold + (c.g_c - g_high) * makeup;
+    } else {
+      const double floor = p.p_charge - p.check_cracking, w = 0.05 * std::max(p.check_cracking, 1e4);
+      hold = p.check_conductance * (p.p_charge - g_low);
+      makeup = p.check_conductance * opening(floor - g_high, w);
+    }
     q_cA = A_low ? hold : makeup;
     q_cB = A_low ? makeup : hold;
     v.q_anticavitation = makeup;
   }
-  double net_A = v.q_p - q_motor - q_leak - q_rAB + q_rBA + q_cA;
-  double net_B = q_motor + q_leak - v.q_p + q_rAB - q_rBA + q_cB;
+  double net_A = v.q_p - q_motor - q_leak - q_rAB + q_rBA + q_cA - q_eA;
+  double net_B = q_motor + q_leak - v.q_p + q_rAB - q_rBA + q_cB - q_eB;
   double q_clip = 0;
   if (!e.relief_flow && dp >= p.P_set && net_A > 0) {
     // The thesis's relief valve: an ideal clip that passes whatever would raise the pressure.
@@ -123,27 +240,38 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   }
   // Compressibility (effect 2): each line with its own volume and β at its own pressure.
   if (e.both_lines) {
-    v.d_gA = net_A / (p.lin.V * inverse_bulk(p, gA));
-    v.d_gB = net_B / (p.V_B * inverse_bulk(p, gB));
+    v.d_gA = net_A / (p.lin.V * inverse_bulk(p, e, gA));
+    v.d_gB = net_B / (p.V_B * inverse_bulk(p, e, gB));
   } else {
     v.d_gA = L.beta_e / L.V * net_A;  // eq. 4.20
     v.d_gB = 0;                       // line B held: what reaches it returns to the charge circuit
   }
 
-  // Motor and load: eq. 4.19, the Coulomb part opposing motion (effect 6).
-  const double friction = e.coulomb_friction ? p.M_c * std::tanh(omega / p.omega_smooth) : 0.0;
-  const double torque = L.D_m * L.eta_m * dp;
-  v.d_omega = (torque - L.B * omega - M_a - friction) / L.J;
+  // Motor and load: eq. 4.19, the Coulomb part opposing motion (effect 6). With effect 7 the
+  // motor's torque loss (1 − η_m)·D_m·|Δp| opposes the motion: D_m·η_m·Δp when it motors,
+  // D_m·(2 − η_m)·Δp of braking torque when the load drives it as a pump.
+  const double s_w = smooth_sign(omega, p.omega_smooth);
+  const double friction = e.coulomb_friction ? p.M_c * s_w : 0.0;
+  const double reactive = M_r * s_w;  // a reactive load opposes the motion and never drives it
+  double torque = 0;
+  if (fq) {
+    const double loss = (1 - L.eta_m) * L.D_m * std::abs(dp) * s_w;
+    torque = L.D_m * dp - loss;
+    v.P_motor_loss = loss * omega;
+  } else {
+    torque = L.D_m * L.eta_m * dp;
+    v.P_motor_loss = (1 - L.eta_m) * dp * q_motor;
+  }
+  v.d_omega = (torque - L.B * omega - M_a - reactive - friction) / L.J;
 
   v.q_relief = q_rAB - q_rBA + q_clip;
   v.q_makeup = q_cA + q_cB;
   v.P_pump = dp * v.q_p;
   v.P_charge = gA * q_cA + gB * q_cB - (e.both_lines ? 0.0 : gB * net_B);
   v.P_relief = dp * v.q_relief;
-  v.P_leak = dp * q_leak;
-  v.P_motor_loss = (1 - L.eta_m) * dp * q_motor;
+  v.P_leak = dp * q_leak + gA * q_eA + gB * q_eB;
   v.P_viscous = L.B * omega * omega;
-  v.P_load = M_a * omega;
+  v.P_load = (M_a + reactive) * omega;
   v.P_friction = friction * omega;
   return v;
 }
@@ -177,8 +305,14 @@ struct grid_iterator {
 };
 
 // The integrated state, scaled so that every component is of order one: [ω, g_A, g_B, φ_s] and
-// the energies [pump, charge, relief, leak, motor loss, viscous, load, friction].
-constexpr std::size_t n_core = 4, n_energy = 8, n_state = n_core + n_energy;
+// the energies of `run`, in the order of `powers`.
+constexpr std::size_t n_core = 4, n_energy = 13, n_state = n_core + n_energy;
+
+std::array<double, n_energy> powers(const evaluation& v) {
+  return {v.P_pump,          v.P_charge, v.P_relief,     v.P_leak,      v.P_motor_loss,
+          v.P_viscous,       v.P_load,   v.P_friction,   v.P_pump_leak, v.P_pump_loss,
+          v.P_charge_relief, v.P_check,  v.P_charge_pump};
+}
 
 struct scales {
   double omega, pressure, angle, energy;
@@ -190,11 +324,11 @@ struct system {
   bool compensated;
   const operating_state& op;
   scales s;
-  double u, M_a;
+  double u, M_a, M_r;
 
   evaluation at(const state& y) const {
     return evaluate(p, e, compensated, op, y[0] * s.omega, y[1] * s.pressure, y[2] * s.pressure,
-                    y[3] * s.angle, u, M_a);
+                    y[3] * s.angle, u, M_a, M_r);
   }
   void operator()(const state& y, state& dy, double /*t*/) const {
     const evaluation v = at(y);
@@ -202,8 +336,7 @@ struct system {
     dy[1] = v.d_gA / s.pressure;
     dy[2] = v.d_gB / s.pressure;
     dy[3] = v.d_phis / s.angle;
-    const double P[n_energy] = {v.P_pump,       v.P_charge,  v.P_relief, v.P_leak,
-                                v.P_motor_loss, v.P_viscous, v.P_load,   v.P_friction};
+    const auto P = powers(v);
     for (std::size_t k = 0; k < n_energy; ++k) dy[n_core + k] = P[k] / s.energy;
   }
 };
@@ -229,7 +362,7 @@ struct jacobian {
 }  // namespace
 
 double bulk_modulus(const parameters& p, double g) {
-  return 1 / inverse_bulk(p, g);
+  return 1 / (1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * absolute(p, g)));
 }
 
 operating_state operating(const parameters& p, const effects& e, bool compensated) {
@@ -237,59 +370,122 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
   operating_state op;
   op.omega = p.Omega_0;
   op.M_a = e.coulomb_friction ? L.M - p.M_c : L.M;
-  const double friction = e.coulomb_friction ? p.M_c * std::tanh(p.Omega_0 / p.omega_smooth) : 0.0;
-  const double dp = (op.M_a + friction + L.B * p.Omega_0) / (L.D_m * L.eta_m);  // eq. 4.19 at rest
-  op.g_B = e.charge_circuit ? p.p_charge : 0.0;
-  op.g_A = op.g_B + dp;
+  const bool fq = e.four_quadrant;
+  const double s_w = smooth_sign(p.Omega_0, p.omega_smooth);
+  const double friction = e.coulomb_friction ? p.M_c * s_w : 0.0;
+  // eq. 4.19 at rest; with effect 7 the torque loss (1 − η_m)·D_m·|Δp|·s(ω) opposes the motion.
+  const double rhs = op.M_a + friction + L.B * p.Omega_0;
+  const double dp = !fq        ? rhs / (L.D_m * L.eta_m)
+                    : rhs >= 0 ? rhs / (L.D_m * (1 - (1 - L.eta_m) * s_w))
+                               : rhs / (L.D_m * (1 + (1 - L.eta_m) * s_w));
   if (e.laminar_leakage) {
-    if (!(dp > 0))
-      throw std::invalid_argument(
-          "the laminar leakage is sized at the operating pressure, which must be above zero (a load torque "
-          "is needed)");
-    op.K_l = L.D_m * p.Omega_0 * (1 / L.eta_v - 1) / dp;
+    if (p.motor_rated_speed > 0 && p.motor_rated_pressure > 0) {
+      // Sized at the catalogue's rated point: the η_v of the data sheet at the motor's maximum
+      // speed and pressure, the leakage then independent of the speed.
+      op.K_l = L.D_m * p.motor_rated_speed * (1 / L.eta_v - 1) / p.motor_rated_pressure;
+    } else {
+      if (!(dp > 0))
+        throw std::invalid_argument(
+            "the laminar leakage is sized at the operating pressure, which must be above zero (a load "
+            "torque is needed)");
+      op.K_l = L.D_m * p.Omega_0 * (1 / L.eta_v - 1) / dp;
+    }
+    if (fq && p.pump_rated_pressure > 0 && e.pump_limits) {
+      const double g_max = p.bent_axis ? std::sin(p.phi_max) : std::tan(p.phi_max);
+      op.K_lp = (1 - p.eta_vp) * L.K_q / p.eta_vp * g_max / p.pump_rated_pressure;
+    }
   }
-  const double q = L.D_m * p.Omega_0 / L.eta_v;  // eq. 4.20 at rest; the same with K_l by its sizing
-  const double g = q / L.K_q;
+  // The charge circuit holds the low line at p_c; the other carries the load pressure. With a
+  // case drain the charge circuit makes up its flow at rest, K_e·(g_low + g_high), through the
+  // low line's path, which then lies below p_c: found by bisection (the supply falls and the
+  // drain rises with g_low).
+  const double K_e = e.laminar_leakage ? p.case_drain_share * op.K_l : 0.0;
+  double low = e.charge_circuit ? p.p_charge : 0.0;
+  if (e.charge_circuit && K_e > 0) {
+    const auto surplus = [&](double g) {
+      const double supply = e.finite_charge ? solve_charge(p, g, g + std::abs(dp)).q_hold
+                                            : p.check_conductance * (p.p_charge - g);
+      return supply - K_e * (2 * g + std::abs(dp));
+    };
+    double lo = p.vapour_pressure - p.p_atm, hi = p.p_charge;
+    if (surplus(lo) <= 0)
+      throw std::invalid_argument(fmt::format(
+          "the case drain takes more than the charge circuit can make up at rest, even with the low line at "
+          "its vapour pressure ({:.4g} L/min at the operating pressure)",
+          K_e * (2 * lo + std::abs(dp)) * 6e4));
+    for (int k = 0; k < 200 && hi - lo > 1e-12 * p.p_atm; ++k) {
+      const double mid = (lo + hi) / 2;
+      (surplus(mid) > 0 ? lo : hi) = mid;
+    }
+    low = (lo + hi) / 2;
+  }
+  op.g_B = dp >= 0 || !e.charge_circuit ? low : low - dp;
+  op.g_A = op.g_B + dp;
+  op.g_c = e.charge_circuit && e.finite_charge ? solve_charge(p, low, low + std::abs(dp)).g_c : p.p_charge;
+  // The flow the motor takes at Ω_0 (eq. 4.20 at rest) with the high line's case drain, and the
+  // pump's displaced flow that delivers it net of the pump's own leakage (effect 7).
+  const double k_v = 1 / L.eta_v - 1;
+  const double q = L.D_m * p.Omega_0 + K_e * (dp >= 0 ? op.g_A : -op.g_B) +
+                   (e.laminar_leakage ? (1 - p.case_drain_share) * op.K_l * dp
+                    : fq ? k_v * L.D_m * std::abs(p.Omega_0) * smooth_sign(dp, p.pressure_smoothing)
+                         : k_v * L.D_m * p.Omega_0);
+  double q_th = q;  // the thesis's K_q is net of η_vp
+  if (fq) {
+    if (e.laminar_leakage)
+      q_th = q + op.K_lp * dp;
+    else
+      q_th = q / (1 - (1 - p.eta_vp) * smooth_sign(dp, p.pressure_smoothing) * (q >= 0 ? 1 : -1));
+    q_th *= p.eta_vp;  // in units of K_q, which is net of η_vp at full swivel
+  }
+  const double g = q_th / L.K_q;
   if (e.pump_limits) {
-    if (p.bent_axis && g > 1)
+    if (p.bent_axis && std::abs(g) > 1)
       throw std::invalid_argument("the operating flow is beyond the pump's full swivel");
     op.phi = p.bent_axis ? std::asin(g) : std::atan(g);
-    if (op.phi > p.phi_max)
+    if (std::abs(op.phi) > p.phi_max || (op.phi < 0 && !e.over_centre))
       throw std::invalid_argument(
-          fmt::format("the operating flow needs a swivel angle of {:.4g} rad, beyond φ_max = {:.4g} rad",
-                      op.phi, p.phi_max));
+          fmt::format("the operating flow needs a swivel angle of {:.4g} rad, beyond the pump's range of "
+                      "{}{:.4g} rad",
+                      op.phi, e.over_centre ? "±" : "0 to ", p.phi_max));
   } else {
     op.phi = g;
   }
-  // eq. 4.24 at rest, on the angle (effect 1) or on the thesis's g(φ).
+  // eq. 4.24 at rest, on the angle (effect 1) or on the thesis's g(φ); with effect 7 the
+  // compensator takes K_p·|Δp| off |φ_s|.
   const double a = e.pump_limits ? angle_per_secant(p) : 1.0;
-  op.phi_s = op.phi + (compensated ? L.K_p * a * dp : 0.0);
+  const double Kp = compensated ? L.K_p * a : 0.0;
+  op.phi_s = fq ? (op.phi == 0 ? 0.0 : std::copysign(std::abs(op.phi) + Kp * std::abs(dp), op.phi))
+                : op.phi + Kp * dp;
   op.u = op.phi_s / (L.K_s * a);
-  if (e.pump_limits && op.u > p.U_max)
+  if (e.pump_limits && (op.u > p.U_max || op.u < (e.over_centre ? -p.U_max : 0.0)))
     throw std::invalid_argument(
         fmt::format("the operating point needs a control current of {:.4g} A above I_0, beyond "
-                    "the pump's range of {:.4g} A",
-                    op.u, p.U_max));
+                    "the pump's range of {}{:.4g} A",
+                    op.u, e.over_centre ? "±" : "0 to ", p.U_max));
   return op;
 }
 
 std::vector<double> derivative(const parameters& p, const effects& e, bool compensated,
                                const operating_state& op, const std::vector<double>& x, double u,
                                double M_a) {
-  const evaluation v = evaluate(p, e, compensated, op, x.at(0), x.at(1), x.at(2), x.at(3), u, M_a);
+  const evaluation v = evaluate(p, e, compensated, op, x.at(0), x.at(1), x.at(2), x.at(3), u, M_a, 0.0);
   return {v.d_omega, v.d_gA, v.d_gB, v.d_phis};
 }
 
 run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,
-             std::size_t steps, const solver_options& o) {
+             std::size_t steps, const solver_options& o, bool reactive) {
   namespace odeint = boost::numeric::odeint;
+  if (reactive && dM < 0)
+    throw std::invalid_argument(fmt::format(
+        "a reactive torque step opposes the motion and is given as its size, at least zero (got {:.6g} N·m)",
+        dM));
   const operating_state op = operating(p, e, compensated);
   const double q_ref = std::max({p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
-  const double P_ref = std::max({p.P_set, op.g_A, p.p_atm});  // at least the ambient pressure
+  const double P_ref = std::max({p.P_set, std::abs(op.g_A), std::abs(op.g_B), p.p_atm});
   const double duration = T * static_cast<double>(steps);
   const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1),
                  P_ref * q_ref * std::max(duration, 1e-3)};
-  const system sys{p, e, compensated, op, s, op.u + du, op.M_a + dM};
+  const system sys{p, e, compensated, op, s, op.u + du, op.M_a + (reactive ? 0.0 : dM), reactive ? dM : 0.0};
   const jacobian jac{sys};
 
   state y(n_state, 0.0);
@@ -300,38 +496,61 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
 
   run r;
   r.T = T;
-  for (auto* v : {&r.omega, &r.g_A, &r.g_B, &r.phi, &r.q_p, &r.q_relief, &r.q_makeup}) v->reserve(steps + 1);
+  for (auto* v : {&r.omega, &r.g_A, &r.g_B, &r.phi, &r.q_p, &r.q_relief, &r.q_makeup, &r.g_c})
+    v->reserve(steps + 1);
   const double tiny_flow = 1e-9 * q_ref;
+  const double w_s = p.omega_smooth, direction = p.Omega_0 > 0 ? 1.0 : p.Omega_0 < 0 ? -1.0 : 0.0;
+  const double dwell = std::max(stop_dwell, 10 * T);
+  double rest_since = -1;  // the start of the current rest, or negative while the motor moves
   state last = y;
   const auto observe = [&](const state& x, double t) {
     const evaluation v = sys.at(x);
-    r.omega.push_back(x[0] * s.omega);
-    r.g_A.push_back(x[1] * s.pressure);
-    r.g_B.push_back(x[2] * s.pressure);
+    const double w = x[0] * s.omega, gA = x[1] * s.pressure, gB = x[2] * s.pressure;
+    r.omega.push_back(w);
+    r.g_A.push_back(gA);
+    r.g_B.push_back(gB);
     r.phi.push_back(v.phi);
     r.q_p.push_back(v.q_p);
     r.q_relief.push_back(v.q_relief);
     r.q_makeup.push_back(v.q_makeup);
+    r.g_c.push_back(v.g_c);
     const auto first = [t](double& at, bool now) {
       if (now && at < 0) at = t;
     };
     first(r.first_swivel_limit, v.at_swivel_limit);
     first(r.first_relief, std::abs(v.q_relief) > tiny_flow);
     first(r.first_makeup, v.q_anticavitation > tiny_flow);
-    first(r.first_line_swap, (x[1] - x[2]) * (op.g_A - op.g_B) < 0);
-    first(r.first_stuck, e.coulomb_friction && p.M_c > 0 && std::abs(x[0] * s.omega) < p.omega_smooth);
+    first(r.first_line_swap, (gA - gB) * (op.g_A - op.g_B) < 0);
+    first(r.first_reversed, w_s > 0 && direction * w < -w_s);
+    first(r.first_cavitation,
+          e.both_lines && e.cavitation && std::min(gA, gB) + p.p_atm < p.gas_release_pressure);
+    first(r.first_charge_short, v.charge_short);
+    first(r.first_rate_limit, v.at_rate_limit);
+    // Stopped and held: at rest (|ω| < ω_s) for the dwell at least, not a passage through zero.
+    if (w_s > 0 && std::abs(w) < w_s) {
+      if (rest_since < 0) rest_since = t;
+      if (t - rest_since >= dwell - 1e-9 * T) {
+        if (r.first_stopped < 0) r.first_stopped = rest_since;
+        if (r.first_stopped == rest_since) r.stopped_for = t - rest_since;
+      }
+    } else {
+      rest_since = -1;
+    }
     last = x;
   };
   auto stepper = odeint::make_dense_output(o.abs_tol, o.rel_tol, odeint::rosenbrock4<double>());
   odeint::integrate_times(stepper, std::make_pair(sys, jac), y, grid_iterator{T, 0},
                           grid_iterator{T, steps + 1}, std::min(T, 1e-4), observe);
 
-  // The energy balance: what the pump and the charge circuit put in, against what the valves,
-  // leakage, motor, friction and load take out and what is stored as kinetic and oil energy.
-  double E[n_energy];
+  // The energy balance of the loop: what the pump and the charge circuit put in, against what the
+  // valves, leakage, motor, friction and load take out and what is stored as kinetic and oil
+  // energy. The pump's own losses and the charge circuit's lie outside the loop and are reported
+  // beside it.
+  std::array<double, n_energy> E{};
   for (std::size_t k = 0; k < n_energy; ++k) E[k] = last[n_core + k] * s.energy;
   r.E_pump = E[0], r.E_charge = E[1], r.E_relief = E[2], r.E_leak = E[3], r.E_motor_loss = E[4],
-  r.E_viscous = E[5], r.E_load = E[6], r.E_friction = E[7];
+  r.E_viscous = E[5], r.E_load = E[6], r.E_friction = E[7], r.E_pump_leak = E[8], r.E_pump_loss = E[9],
+  r.E_charge_relief = E[10], r.E_check = E[11], r.E_charge_pump = E[12];
   const double w1 = r.omega.back(), gA1 = r.g_A.back(), gB1 = r.g_B.back();
   r.dE_kinetic = p.lin.J * (w1 * w1 - op.omega * op.omega) / 2;
   r.dE_oil = p.lin.V * (stored_energy_density(p, e, gA1) - stored_energy_density(p, e, op.g_A));

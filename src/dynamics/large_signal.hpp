@@ -27,10 +27,14 @@
 namespace hstcad::dynamics {
 struct dynamics_setup;
 }
+namespace hstcad::design {
+struct design;
+}
 
 namespace hstcad::dynamics::large_signal {
 
-/// The six effects of issue 10, each switchable.
+/// The effects of the large-signal model, each switchable: six of issue 10, five of issue 21
+/// (four quadrants).
 struct effects {
   bool pump_limits = true;       ///< 1: swivel angle in [0, φ_max], current in [0, U_max], tan/sin flow
   bool both_lines = true;        ///< 2: both lines compressible, β at the line's own pressure
@@ -38,8 +42,18 @@ struct effects {
   bool charge_circuit = true;    ///< 4: make-up check valves from the charge pressure
   bool laminar_leakage = true;   ///< 5: leakage K_l·Δp instead of the speed-proportional D_m·ω/η_v
   bool coulomb_friction = true;  ///< 6: M_c opposes motion instead of acting as a constant torque
+  /// 7: the losses of the motor and of the pump oppose the power flow in every quadrant (torque
+  /// loss against the motion, leakage from the higher line to the lower), and the pressure
+  /// compensator senses the load pressure through a shuttle, |Δp|, and de-strokes towards zero.
+  bool four_quadrant = true;
+  bool over_centre = true;    ///< 8: swivel in [−φ_max, φ_max], current in [−U_max, U_max] (with 1)
+  bool finite_charge = true;  ///< 9: the charge pump's flow Q_cp and its relief limit the make-up (with 4)
+  bool cavitation = true;  ///< 10: gas release below p_gas keeps each line above the vapour pressure (with 2)
+  bool servo_rate_limit = true;  ///< 11: |φ̇_s| ≤ φ_max/T_swivel, the catalogue's minimum swivel time (with 1)
   /// Every effect off: the thesis's model, eq. 4.19–4.21 / 4.27.
-  static effects thesis() { return {false, false, false, false, false, false}; }
+  static effects thesis() {
+    return {false, false, false, false, false, false, false, false, false, false, false};
+  }
 };
 
 /// The default setting: every effect but 5. The laminar leakage is an alternative to the
@@ -73,6 +87,22 @@ struct parameters {
   double check_cracking = 0;     ///< cracking pressure of the make-up check valves [Pa]
   double check_conductance = 0;  ///< make-up flow per pressure beyond cracking [m3/(s*Pa)]
   double omega_smooth = 0;       ///< speed below which Coulomb friction is smoothed (tanh) [rad/s]
+  // Issue 21: four quadrants.
+  double eta_vp = 1;                ///< the pump's volumetric efficiency (K_q is net of it, eq. B.2) [-]
+  double eta_mp = 1;                ///< the pump's mechanical efficiency [-]
+  double motor_rated_speed = 0;     ///< where the motor's η_v is rated: its maximum speed; 0 unknown [rad/s]
+  double motor_rated_pressure = 0;  ///< ... and its maximum pressure; 0 unknown [Pa]
+  double pump_rated_pressure = 0;   ///< where the pump's η_v is rated (full swivel); 0 unknown [Pa]
+  double pressure_smoothing = 0;    ///< Δp below which the sign of a leakage is smoothed (tanh) [Pa]
+  double charge_flow = 0;           ///< Q_cp, the charge pump's flow (effect 9) [m3/s]
+  double charge_relief_override = 0;  ///< rise from the charge relief's cracking to p_c at Q_cp [Pa]
+  double vapour_pressure = 0;         ///< p_v, absolute: no line falls to it (effect 10) [Pa]
+  double gas_release_pressure = 0;    ///< p_gas, absolute: gas comes out of solution below it [Pa]
+  double gas_release_compliance = 0;  ///< c_v: released gas per volume of oil, dV/V = c_v·d(ln(p − p_v)) [-]
+  double swivel_rate_max = 0;         ///< φ_max/T_swivel (effect 11); 0 unknown [rad/s]
+  /// The share of the motor's laminar leakage (effect 5) that leaves the loop through the case
+  /// drain: f_e·K_l·g of each line to the case, the rest K_l·(1 − f_e)·Δp across [-].
+  double case_drain_share = 0;
 };
 
 /// β at gauge pressure g [Pa]: eq. 4.8 with the air term of eq. 4.9 at the line's absolute
@@ -88,7 +118,9 @@ struct operating_state {
   double phi = 0;    ///< swivel angle [rad]
   double u = 0;      ///< control current above I_0 [A]
   double M_a = 0;    ///< active load torque (lin.M less the Coulomb part when effect 6 is on) [N*m]
-  double K_l = 0;    ///< laminar leakage coefficient, D_m·Ω_0·(1/η_v − 1)/Δp_0 (effect 5) [m3/(s*Pa)]
+  double K_l = 0;    ///< the motor's laminar leakage coefficient (effect 5) [m3/(s*Pa)]
+  double K_lp = 0;   ///< the pump's laminar leakage coefficient (effects 5 and 7) [m3/(s*Pa)]
+  double g_c = 0;    ///< gauge pressure of the charge gallery (effect 9) [Pa]
 };
 
 /// Throws std::invalid_argument (a message for the caller to place) when the operating point
@@ -105,36 +137,60 @@ struct run {
   std::vector<double> q_p;       ///< pump flow [m3/s]
   std::vector<double> q_relief;  ///< relief flow, both valves, A→B positive [m3/s]
   std::vector<double> q_makeup;  ///< make-up flow into both lines [m3/s]
-  /// Energies over the run [J]: in (pump hydraulic, charge), out (relief, leakage, motor loss,
-  /// viscous, load work, friction) and stored (kinetic, oil), each from its flow or torque.
+  std::vector<double> g_c;       ///< gauge pressure of the charge gallery (effect 9; else p_c) [Pa]
+  /// Energies over the run [J]. Into the loop: the pump's hydraulic energy Δp·q_p and the charge
+  /// circuit's g·Q_c. Dissipated in the loop: relief, motor leakage, motor torque loss, viscous,
+  /// friction; the load's work (negative where it drives the motor); stored: kinetic, oil. Outside
+  /// the loop, each ≥ 0: the pump's leakage and torque loss (its shaft energy is E_pump + both),
+  /// the charge relief's and the check valves' losses (the charge pump's E_charge_pump is
+  /// E_charge + both).
   double E_pump = 0, E_charge = 0, E_relief = 0, E_leak = 0, E_motor_loss = 0, E_viscous = 0, E_load = 0,
          E_friction = 0, dE_kinetic = 0, dE_oil = 0;
+  double E_pump_leak = 0, E_pump_loss = 0, E_charge_relief = 0, E_check = 0, E_charge_pump = 0;
   /// (in − out − stored)/max(in, |each term|): signed, relative [-].
   double energy_residual = 0;
   /// The first time each effect acted, or negative when it did not [s]: the swivel angle or the
   /// current at a limit; a relief valve passing flow; the anti-cavitation check valve feeding the
   /// high-pressure line (the charge circuit's holding flow into the low line does not count);
-  /// the motor within the friction's smoothing band (|ω| < ω_s: stopped by friction); the load
-  /// pressure changing sign (the load drives the motor and the lines swap roles).
-  double first_swivel_limit = -1, first_relief = -1, first_makeup = -1, first_stuck = -1,
-         first_line_swap = -1;
+  /// the load pressure changing sign (the load drives the motor and the lines swap roles); the
+  /// motor turning against its operating direction faster than ω_s; a line's absolute pressure
+  /// below p_gas (cavitation); the charge relief closed, the whole charge flow taken by the loop
+  /// (charge flow short); the servo at its rate limit.
+  double first_swivel_limit = -1, first_relief = -1, first_makeup = -1, first_line_swap = -1,
+         first_reversed = -1, first_cavitation = -1, first_charge_short = -1, first_rate_limit = -1;
+  /// The motor at rest (|ω| < ω_s) for at least `stop_dwell`: when the first such rest began and
+  /// how long it lasted [s]; negative when it never rested that long.
+  double first_stopped = -1, stopped_for = -1;
 };
+
+/// The shortest rest that counts as stopped: 0.1 s (and at least ten samples), so that a motor
+/// passing through zero when it reverses is not reported as held [s].
+inline constexpr double stop_dwell = 0.1;
 
 struct solver_options {
   double rel_tol = 1e-7;  ///< relative tolerance of the scaled states [-]
   double abs_tol = 1e-9;  ///< absolute tolerance of the scaled states [-]
 };
 
+/// `reactive`: the torque step ΔM ≥ 0 opposes the motion (|ΔM|·tanh(ω/ω_s): friction, a stall,
+/// a cutting force) instead of keeping its sign (gravity, an overrunning load).
 run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,
-             std::size_t steps, const solver_options& o = {});
+             std::size_t steps, const solver_options& o = {}, bool reactive = false);
 
 /// The parameters for a design's dynamics setup, with the defaults of docs/dynamics.md §9.2:
 /// line B as large as line A, the relief valve passing the pump's full flow Q_p,max at 10 %
 /// over its setting, a charge pressure of 20 bar with check valves cracking at 0.5 bar and
-/// passing Q_p,max 1 bar beyond, Coulomb friction smoothed below 1 % of Ω_0. `M_c` is the
-/// Coulomb part of the shifted load torque [N*m]; `bent_axis` the pump's construction.
+/// passing Q_p,max 1 bar beyond, a charge pump of 15 % of Q_p,max (thesis §2.2: 10 to 15 % of
+/// the largest system flow), Coulomb friction smoothed below 1 % of Ω_0. `M_c` is the Coulomb
+/// part of the shifted load torque [N*m]; `bent_axis` the pump's construction. Without the
+/// components' data: an ideal pump (η = 1), no servo rate limit, leakage sized at Ω_0.
 /// (Defined in large_signal_setup.cpp: this header is also compiled as C++17.)
 parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, double p_atm);
+
+/// As from_setup, with the selected components' data (issue 21): the relief valve's rated flow
+/// (catalogue), the pump's efficiencies, maximum pressure and minimum swivel time, the motor's
+/// rated point (maximum speed and pressure) for the laminar leakage.
+parameters from_design(const dynamics_setup& s, const design::design& d, double M_c, double p_atm);
 
 /// The right-hand side at a state, for tests (linearisation): x = [ω, g_A, g_B, φ_s] with the
 /// inputs u (absolute, above I_0) and M_a (active load torque).

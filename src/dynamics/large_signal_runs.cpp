@@ -32,6 +32,11 @@ large_signal::effects effects_of(const large_signal_request& q) {
   set(e.charge_circuit, q.charge_circuit);
   set(e.laminar_leakage, q.laminar_leakage);
   set(e.coulomb_friction, q.coulomb_friction);
+  set(e.four_quadrant, q.four_quadrant);
+  set(e.over_centre, q.over_centre);
+  set(e.finite_charge, q.finite_charge);
+  set(e.cavitation, q.cavitation);
+  set(e.servo_rate_limit, q.servo_rate_limit);
   return e;
 }
 
@@ -61,8 +66,14 @@ std::string describe_effect(const std::string& effect) {
   if (effect == "swivel_limit") return "the swivel angle or control current at its limit";
   if (effect == "relief_flow") return "the relief valve's flow";
   if (effect == "makeup_flow") return "make-up flow into the high-pressure line";
-  if (effect == "friction_stop") return "the motor stopped by friction";
+  if (effect == "stopped")
+    return fmt::format("the motor at rest (held for {} s or more)", short_number(large_signal::stop_dwell));
   if (effect == "line_swap") return "the load driving the motor (the lines swap roles)";
+  if (effect == "motor_reversed") return "the motor turning backwards";
+  if (effect == "cavitation") return "cavitation (a line below the gas-release pressure)";
+  if (effect == "charge_short")
+    return "the charge flow short (the charge relief closed, the charge pressure falling)";
+  if (effect == "servo_rate_limit") return "the pump's servo at its rate limit";
   return effect;
 }
 
@@ -71,7 +82,10 @@ std::string describe(const large_signal::effects& e) {
   for (const auto& [on, name] :
        {std::pair{e.pump_limits, "pump_limits"}, std::pair{e.both_lines, "both_lines"},
         std::pair{e.relief_flow, "relief_flow"}, std::pair{e.charge_circuit, "charge_circuit"},
-        std::pair{e.laminar_leakage, "laminar_leakage"}, std::pair{e.coulomb_friction, "coulomb_friction"}})
+        std::pair{e.laminar_leakage, "laminar_leakage"}, std::pair{e.coulomb_friction, "coulomb_friction"},
+        std::pair{e.four_quadrant, "four_quadrant"}, std::pair{e.over_centre, "over_centre"},
+        std::pair{e.finite_charge, "finite_charge"}, std::pair{e.cavitation, "cavitation"},
+        std::pair{e.servo_rate_limit, "servo_rate_limit"}})
     if (on) out += (out.empty() ? "" : ", ") + std::string(name);
   return out.empty() ? "none (the thesis's model)" : out;
 }
@@ -106,11 +120,21 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
             "the Coulomb friction M_c = {} N·m cannot exceed the load torque M = {} N·m it is part of",
             short_number(M_c), short_number(s.p.M)));
   auto& p = ls.params;
-  p = large_signal::from_setup(s, M_c, d.pump.construction == pump_construction::bent_axis, c.rules.p_atm);
+  p = large_signal::from_design(s, d, M_c, c.rules.p_atm);
   if (q.line_b_volume) p.V_B = *q.line_b_volume;
   if (q.relief_override) p.relief_override = *q.relief_override;
   if (q.relief_rated_flow) p.relief_flow = *q.relief_rated_flow;
-  if (q.charge_pressure) p.p_charge = *q.charge_pressure;
+  if (q.charge_pressure) {
+    p.p_charge = *q.charge_pressure;
+    p.charge_relief_override = 0.1 * p.p_charge;
+  }
+  if (q.charge_flow) p.charge_flow = *q.charge_flow;
+  if (q.vapour_pressure) p.vapour_pressure = *q.vapour_pressure;
+  if (q.gas_release_pressure) p.gas_release_pressure = *q.gas_release_pressure;
+  if (q.case_drain_share) p.case_drain_share = *q.case_drain_share;
+  if (p.case_drain_share > 0 && !ls.effects.laminar_leakage)
+    throw_input(q.where, "dynamics.large_signal.case_drain_share", short_number(p.case_drain_share),
+                "the case drain is a share of the laminar leakage: it needs laminar_leakage = true");
   if (q.check_cracking_pressure) p.check_cracking = *q.check_cracking_pressure;
   const double full_flow = q.check_full_flow_pressure.value_or(1 * bar);
   p.check_conductance = s.Q_pump_max / full_flow;
@@ -125,6 +149,10 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
     throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.pump_limits", "true",
                 "the pump's swivel range and current range are not known (kq and ks are given outright, "
                 "without the pump's control data): set pump_limits = false");
+  if (ls.effects.charge_circuit && ls.effects.finite_charge && !(p.p_charge > 0))
+    throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.charge_pressure", "0 bar",
+                "the finite charge circuit (finite_charge) needs a charge pressure above zero: its relief "
+                "sets it");
   if (ls.effects.coulomb_friction && !(p.omega_smooth > 0))
     throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.friction_smoothing_speed", "0",
                 "the Coulomb friction needs a smoothing speed above zero");
@@ -152,14 +180,36 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   row("relief_override_pa", "Δp_r", "rise over P_set at the rated relief flow", p.relief_override, "Pa",
       q.relief_override.has_value(), q.relief_override ? "given" : "default: 10 % of P_set");
   row("relief_rated_flow_m3_s", "Q_r", "rated relief flow", p.relief_flow, "m3/s",
-      q.relief_rated_flow.has_value(), q.relief_rated_flow ? "given" : "default: Q_p,max = D_p·n·η_v");
+      q.relief_rated_flow.has_value(),
+      q.relief_rated_flow ? "given" : fmt::format("the selected valve {} (catalogue)", d.rv.id));
   row("charge_pressure_pa", "p_c", "charge pressure (gauge)", p.p_charge, "Pa", q.charge_pressure.has_value(),
       q.charge_pressure ? "given" : "default: 20 bar");
+  row("charge_flow_m3_s", "Q_cp", "charge pump flow", p.charge_flow, "m3/s", q.charge_flow.has_value(),
+      q.charge_flow ? "given" : "default: 15 % of Q_p,max (thesis §2.2: 10 to 15 %)");
+  row("charge_relief_override_pa", "Δp_cr", "charge relief's rise from cracking to p_c at Q_cp",
+      p.charge_relief_override, "Pa", false, "10 % of p_c");
   row("check_cracking_pressure_pa", "p_crack", "cracking pressure of the check valves", p.check_cracking,
       "Pa", q.check_cracking_pressure.has_value(), q.check_cracking_pressure ? "given" : "default: 0.5 bar");
   row("check_conductance_m3_s_pa", "K_c", "check valve flow per pressure beyond cracking",
       p.check_conductance, "m3/(s*Pa)", q.check_full_flow_pressure.has_value(),
       q.check_full_flow_pressure ? "Q_p,max over the given full-flow pressure" : "default: Q_p,max at 1 bar");
+  row("vapour_pressure_pa", "p_v", "vapour pressure (absolute): no line reaches it", p.vapour_pressure, "Pa",
+      q.vapour_pressure.has_value(), q.vapour_pressure ? "given" : "default: 0.01 bar");
+  row("gas_release_pressure_pa", "p_gas", "gas-release pressure (absolute): cavitation below it",
+      p.gas_release_pressure, "Pa", q.gas_release_pressure.has_value(),
+      q.gas_release_pressure ? "given" : "default: 0.3 bar");
+  row("gas_release_compliance", "c_v", "gas released per volume, dV/V = c_v·d ln(p − p_v)",
+      p.gas_release_compliance, "-", false, "default: 0.01");
+  row("case_drain_share", "f_e", "share of the motor's laminar leakage to the case drain", p.case_drain_share,
+      "-", q.case_drain_share.has_value(), q.case_drain_share ? "given" : "default: none");
+  row("pump_volumetric_efficiency", "η_vp", "pump's volumetric efficiency", p.eta_vp, "-", false,
+      "the pump (catalogue)");
+  row("pump_mechanical_efficiency", "η_mp", "pump's mechanical efficiency", p.eta_mp, "-", false,
+      "the pump (catalogue)");
+  row("swivel_rate_max_rad_s", "φ̇_max", "servo rate limit, φ_max/T_swivel", p.swivel_rate_max, "rad/s", false,
+      p.swivel_rate_max > 0 ? "the pump's minimum swivel time (catalogue)" : "unknown: no limit");
+  row("pressure_smoothing_pa", "Δp_s", "pressure band of a leakage's sign (tanh)", p.pressure_smoothing, "Pa",
+      false, "1 % of P_set");
   row("swivel_range_rad", "φ_max", "swivel range of the pump", p.phi_max, "rad", false,
       "the pump (eq. B.2/B.6)");
   row("current_range_a", "U_max", "control current range, I_max − I_0", p.U_max, "A", false,
@@ -183,10 +233,12 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   out.model = lin.model;
   out.du = lin.du;
   out.dm = lin.dm;
+  out.reactive = lin.reactive;
   const bool comp = lin.model == "compensated";
   const std::size_t steps = lin.tr.w.size() - 1;
   try {
-    out.abs = large_signal::simulate(ls.params, ls.effects, comp, lin.du, lin.dm, lin.tr.T, steps, ls.solver);
+    out.abs = large_signal::simulate(ls.params, ls.effects, comp, lin.du, lin.dm, lin.tr.T, steps, ls.solver,
+                                     lin.reactive);
   } catch (const std::exception& e) {
     // The operating point beyond the pump's range, or the integrator giving up: said, not fatal.
     out.failure = e.what();
@@ -217,8 +269,10 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   out.flow = measure_against_final(d.q, d.T, lin.x_ss[2], tiny[2]);
   for (const auto& [name, t] :
        {std::pair{"swivel_limit", a.first_swivel_limit}, std::pair{"relief_flow", a.first_relief},
-        std::pair{"makeup_flow", a.first_makeup}, std::pair{"friction_stop", a.first_stuck},
-        std::pair{"line_swap", a.first_line_swap}})
+        std::pair{"makeup_flow", a.first_makeup}, std::pair{"stopped", a.first_stopped},
+        std::pair{"line_swap", a.first_line_swap}, std::pair{"motor_reversed", a.first_reversed},
+        std::pair{"cavitation", a.first_cavitation}, std::pair{"charge_short", a.first_charge_short},
+        std::pair{"servo_rate_limit", a.first_rate_limit}})
     if (t >= 0) out.effects.push_back({name, t});
   std::stable_sort(out.effects.begin(), out.effects.end(),
                    [](const auto& x, const auto& y) { return x.first_time < y.first_time; });

@@ -37,7 +37,9 @@ struct run_result;
 
 /// An effect that acted during a large-signal run and when it first did.
 struct effect_event {
-  std::string effect;     ///< "swivel_limit", "relief_flow", "makeup_flow", "friction_stop", "line_swap"
+  /// "swivel_limit", "relief_flow", "makeup_flow", "stopped", "line_swap", "motor_reversed",
+  /// "cavitation", "charge_short", "servo_rate_limit"
+  std::string effect;
   double first_time = 0;  ///< [s]
 };
 
@@ -54,6 +56,7 @@ struct large_signal_run {
   std::string name;       ///< the scenario
   std::string model;      ///< "uncompensated" or "compensated"
   double du = 0, dm = 0;  ///< the steps [A], [N*m]
+  bool reactive = false;  ///< the torque step opposes the motion (scenario `load = "reactive"`)
   std::string failure;    ///< why the run could not be completed; empty when it was
   large_signal::run abs;  ///< absolute series, energies, first times
   /// Deviations from the first sample on the linear run's grid (see above); `open` marks the

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "design/select.hpp"
 #include "dynamics/large_signal.hpp"
 #include "dynamics/parameters.hpp"
 #include "units/display.hpp"
@@ -37,7 +38,36 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
   p.p_charge = 20 * bar;
   p.check_cracking = 0.5 * bar;
   p.check_conductance = s.Q_pump_max / (1 * bar);
-  p.omega_smooth = 0.01 * std::abs(s.op.Omega_0);
+  // 1 % of Ω_0; a drive at rest (Ω_0 = 0) takes 1e-3 rad/s, the order of a creeping load.
+  p.omega_smooth = s.op.Omega_0 != 0 ? 0.01 * std::abs(s.op.Omega_0) : 1e-3;
+  // Issue 21. The sign of a leakage flow turns within 1 % of the relief setting.
+  p.pressure_smoothing = 0.01 * s.relief_setting;
+  // Thesis §2.2: the boost (charge) pump is normally selected as 10 or 15 % of the largest
+  // system flow; the larger share, as issue 20's [rules] default.
+  p.charge_flow = 0.15 * s.Q_pump_max;
+  p.charge_relief_override = 0.1 * p.p_charge;  // a direct relief valve's 10 %, as the main reliefs
+  // Effect 10: gas comes out of solution below 0.3 bar absolute and the line cannot fall to the
+  // 1 kPa taken as the oil's vapour pressure (the released gas's pressure bounds it above the
+  // mineral oil's own vapour pressure, which is lower); c_v = 1 %: at 1 % of p_gas above p_v the
+  // released gas is about 4.6 % of the line's volume.
+  p.vapour_pressure = 0.01 * p_atm;
+  p.gas_release_pressure = 0.3 * p_atm;
+  p.gas_release_compliance = 0.01;
+  return p;
+}
+
+parameters from_design(const dynamics_setup& s, const design::design& d, double M_c, double p_atm) {
+  parameters p = from_setup(s, M_c, d.pump.construction == pump_construction::bent_axis, p_atm);
+  if (d.rv.Q_max > 0) p.relief_flow = d.rv.Q_max;  // the selected valve's rated flow (catalogue)
+  p.eta_vp = d.pump.eta_v > 0 ? d.pump.eta_v : 1.0;
+  p.eta_mp = d.pump.eta_m > 0 ? d.pump.eta_m : 1.0;
+  p.pump_rated_pressure = d.pump.p_max;
+  if (d.mot) {
+    p.motor_rated_speed = d.mot->n_max;
+    p.motor_rated_pressure = d.mot->p_max;
+  }
+  if (d.pump.ctrl && d.pump.ctrl->T_swivel > 0 && p.phi_max > 0)
+    p.swivel_rate_max = p.phi_max / d.pump.ctrl->T_swivel;
   return p;
 }
 

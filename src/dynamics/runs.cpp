@@ -32,6 +32,7 @@ struct scenario {
   bool unc = true, comp = true;
   location where;
   std::string field;  ///< the case key that set the duration, for messages
+  bool reactive = false;
 };
 
 double amount(const std::optional<step_amount>& a, double basis) {
@@ -77,7 +78,7 @@ std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s, std
                "the larger of M and D_m·η_m·p_s");
     out.push_back({r.name, amount(r.current, s.U_m), amount(r.torque, s.p.M),
                    r.duration ? r.duration : duration, r.uncompensated, r.compensated, r.where,
-                   fmt::format("dynamics.scenario[{}].duration", i)});
+                   fmt::format("dynamics.scenario[{}].duration", i), r.reactive});
   }
   problems.throw_if_any();
   return out;
@@ -143,6 +144,7 @@ run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_s
   run.model = m.name;
   run.du = sc.du;
   run.dm = sc.dm;
+  run.reactive = sc.reactive;
   run.duration = static_cast<double>(steps) * s.T;
   run.duration_given = sc.duration.has_value();
   run.tr = simulate(m.dm, sc.du, sc.dm, steps, rv);

@@ -51,6 +51,7 @@ struct run_result {
   std::string model;            ///< "uncompensated" or "compensated"
   double du = 0;                ///< current step [A]
   double dm = 0;                ///< torque step [N*m]
+  bool reactive = false;        ///< the torque step opposes the motion (the large-signal model's)
   double duration = 0;          ///< [s]
   bool duration_given = false;  ///< the scenario (or the caller) fixed it; else chosen to settle
   trajectory tr;
