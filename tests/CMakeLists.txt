@@ -84,3 +84,4 @@ add_dependencies(shard_test hstcad)
 add_test(NAME slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:hstcad>
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS slurm PROCESSORS 2)
+hstcad_add_test(ratings_test SOURCES ratings_test.cpp LIBS hstcad::app)

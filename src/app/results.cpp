@@ -393,7 +393,7 @@ json kp_chart_json(const dynamics::kp_chart& c) {
 namespace {
 
 /// /dynamics/large_signal (docs/results.md): what was used, and each run beside its linear partner.
-json large_signal_json(const dynamics::large_signal_result& ls) {
+json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::component_ratings& rated) {
   const auto& e = ls.effects;
   json settings = {{"enabled", ls.enabled},
                    {"setting", ls.setting},
@@ -457,7 +457,16 @@ json large_signal_json(const dynamics::large_signal_result& ls) {
                          {"friction", num(a.E_friction)},
                          {"kinetic_change", num(a.dE_kinetic)},
                          {"oil_change", num(a.dE_oil)}};
+      json beyond = json::array();
+      for (const auto& c : dynamics::check_ratings(a, rated))
+        beyond.push_back({{"quantity", c.quantity},
+                          {"unit", dynamics::si_unit(c)},
+                          {"value_si", num(c.value)},
+                          {"rating_si", num(c.limit)},
+                          {"component", c.component},
+                          {"first_time_s", num(c.first_time)}});
       j["effects"] = acted;
+      j["ratings"] = beyond;
       j["extremes"] = x;
       j["departures"] = dep;
       j["metrics"] = {{"speed", metrics_json(run.speed, "rad_s")},
@@ -467,6 +476,21 @@ json large_signal_json(const dynamics::large_signal_result& ls) {
     runs.push_back(std::move(j));
   }
   return {{"settings", settings}, {"parameters", params}, {"runs", runs}};
+}
+
+/// /dynamics/reachable_speed: the steady speed at full control current beside the design speed
+/// (docs/results.md); null where the pump's control range is not known.
+json reachable_speed_json(const dynamics::dynamics_setup& s) {
+  const auto& R = s.reach;
+  if (!R.known) return nullptr;
+  return {{"full_current_a", num(R.U_max)},
+          {"design_speed_rad_s", num(R.design_speed)},
+          {"design_load_pressure_pa", num(R.design_load_pressure)},
+          {"uncompensated_rad_s", num(R.uncompensated)},
+          {"compensated_rad_s", num(R.compensated)},
+          {"reaches_design_speed", R.reaches_design_speed()},
+          {"largest_kp_rad_pa", number_or_null(R.K_p_max)},
+          {"damping_ratio_at_largest_kp", R.K_p_max ? num(R.zeta_at_K_p_max) : json(nullptr)}};
 }
 
 }  // namespace
@@ -522,6 +546,7 @@ json dynamics_json(const dynamics::dynamics_result& r) {
             {"current_a", num(s.op.U_0)},
             {"current_compensated_a", num(s.op.U_0c)}}},
           {"pump_max_flow_m3_s", num(s.Q_pump_max)},
+          {"reachable_speed", reachable_speed_json(s)},
           {"duration_cap_s", num(r.duration_cap)},
           {"samples_per_period", number_or_null(r.samples_per_period)},
           {"worst_overshoot_pct",
@@ -533,7 +558,7 @@ json dynamics_json(const dynamics::dynamics_result& r) {
           {"frequency_response", frequency_json(r.frequency)},
           {"kp_chart", kp_chart_json(r.frequency.chart)},
           {"runs", runs},
-          {"large_signal", large_signal_json(r.large_signal)}};
+          {"large_signal", large_signal_json(r.large_signal, s.ratings)}};
 }
 
 std::string transients_csv(const dynamics::dynamics_result& r) {

@@ -258,6 +258,9 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
   }
   operating_point_and_currents(c, d, t, s);  // §5.2
   parameter_table(c, d, s);                  // Table 5.1
+  const bool bent = d.pump.construction == pump_construction::bent_axis;
+  s.reach = reach(p, s.U_max, bent ? std::sin(s.phi_max) : std::tan(s.phi_max), d.Omega_m);  // eq. B.5/B.7
+  s.ratings = ratings_of(d);
   return s;
 }
 

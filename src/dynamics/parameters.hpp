@@ -12,13 +12,16 @@
 //   τ_p                T_swivel/4 (eq. B.8, the smallest time constant it allows)
 //   K_p                given, or tuned for a target damping ratio by eq. B.9/B.10
 // and the operating point: Ω_0 = N·Ω_l,0, P_0 = (M + B·Ω_0)/(D_m·η_m), and the currents that
-// hold it without and with pressure compensation.
+// hold it without and with pressure compensation; the speed the drive reaches at full current
+// (reachable_speed.hpp) and the components' ratings (ratings.hpp).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "dynamics/model.hpp"
+#include "dynamics/ratings.hpp"
+#include "dynamics/reachable_speed.hpp"
 #include "losses/losses.hpp"
 
 namespace hstcad::dynamics {
@@ -60,6 +63,12 @@ struct dynamics_setup {
   /// `pump_flow_max` of the runs (equal to Q_pmax where the pump has control data).
   double Q_pump_max = 0;
   std::vector<parameter_row> table;
+  /// The speed the drive reaches at full control current, beside the design speed (eq. 4.16–4.24
+  /// at rest); not known for a pump without control data.
+  reachable_speed reach;
+  /// The ratings of the selected pipes, pump, motor and relief valve that the large-signal runs
+  /// are checked against (ratings.hpp).
+  component_ratings ratings;
 };
 
 /// Derives every parameter not given. Throws input_error naming the [dynamics] key that is

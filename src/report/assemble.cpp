@@ -413,6 +413,21 @@ section dynamics_section(const dossier_input& in, const unit_set& U) {
     op.rows.push_back({"K_p tuned for ζ = " + short_number(st.target_damping) + " (eq. B.9/B.10)",
                        e(st.p.K_p) + " rad/Pa"});
   s.blocks.push_back(op);
+  if (const auto& R = st.reach; R.known) {
+    kv_table reach;
+    reach.title = "Speed at full control current (eq. 4.16–4.24 at rest)";
+    reach.rows = {{"design motor speed Ω_m", g(R.design_speed, 5) + " rad/s"},
+                  {fmt::format("steady speed at U_max = {} A, uncompensated", g(R.U_max, 4)),
+                   g(R.uncompensated, 5) + " rad/s"},
+                  {fmt::format("… compensated, K_p = {} rad/Pa", e(st.p.K_p)),
+                   g(R.compensated, 5) + " rad/s" + (R.reaches_design_speed() ? "" : ": below Ω_m")}};
+    if (R.K_p_max)
+      reach.rows.push_back({"largest K_p that reaches Ω_m, and its ζ (eq. B.9/B.10)",
+                            fmt::format("{} rad/Pa, ζ = {}", e(*R.K_p_max), f(R.zeta_at_K_p_max, 3))});
+    else if (R.uncompensated < R.design_speed)
+      reach.rows.push_back({"largest K_p that reaches Ω_m", "none: full swivel does not reach it"});
+    s.blocks.push_back(reach);
+  }
   s.blocks.push_back(matrix_table("A, B and C without pressure compensation (eq. 4.22)", r.uncompensated.lm));
   s.blocks.push_back(matrix_table("A, B and C with pressure compensation (eq. 4.27)", r.compensated.lm));
   data_table poles;
@@ -904,11 +919,14 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       for (const auto& e : run->effects)
         acted += fmt::format("{}{} from {} s", acted.empty() ? "" : ", ", dynamics::describe_effect(e.effect),
                              short_number(e.first_time));
+      std::string beyond;
+      for (const auto& x : dynamics::check_ratings(run->abs, st.ratings))
+        beyond += (beyond.empty() ? "; beyond the ratings: " : "; ") + review::describe(x);
       s.blocks.push_back(paragraph{
           fmt::format("LS {}: relief valves passed flow {} s and dissipated {} J (∫ Δp·Q_relief dt); energy "
-                      "balance residual {}; {}.",
+                      "balance residual {}; {}{}.",
                       run->model, f(run->dev.relief_open_time, 3), g(run->abs.E_relief, 4),
-                      e(run->abs.energy_residual), acted.empty() ? "no limit acted" : acted),
+                      e(run->abs.energy_residual), acted.empty() ? "no limit acted" : acted, beyond),
           true, false});
     }
     for (const auto* run : runs)

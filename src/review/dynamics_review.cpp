@@ -13,6 +13,7 @@ namespace {
 using units::display::bar;
 using units::display::display_unit;
 using units::display::lpm;
+using units::display::rpm;
 
 std::string run_subject(const dynamics::run_result& run) {
   return fmt::format("scenario “{}” ({})", run.name, run.model);
@@ -43,6 +44,17 @@ std::string describe(const dynamics::limit_crossing& x) {
   return "";
 }
 
+std::string describe(const dynamics::rating_crossing& x) {
+  const char* what = x.quantity == "line_a_pressure"   ? "the line A pressure"
+                     : x.quantity == "line_b_pressure" ? "the line B pressure"
+                     : x.quantity == "motor_speed"     ? "the motor speed |ω|"
+                                                       : "the relief flow |Q_relief|";
+  const display_unit& u = x.quantity == "motor_speed" ? rpm : x.quantity == "relief_flow" ? lpm : bar;
+  return fmt::format("{} reaches {} {}, above the {} {} of {}, from t = {} s", what,
+                     short_number(x.value / u), u.symbol, short_number(x.limit / u), u.symbol, x.component,
+                     short_number(x.first_time));
+}
+
 namespace {
 
 std::string cause_of(const dynamics::large_signal_run& run, const dynamics::large_signal_result& ls,
@@ -61,6 +73,34 @@ std::string cause_of(const dynamics::large_signal_run& run, const dynamics::larg
         "linear model's β_e = {} bar (eq. 4.8–4.9 at another pressure)",
         short_number(b / bar), short_number(beta_e / bar));
   return "no limit acted; the smooth nonlinearities (the pump's tan/sin flow, β at the line's pressure)";
+}
+
+/// The speed the drive reaches at full current with the chosen K_p against the design speed
+/// (reachable_speed.hpp), with the largest K_p that reaches it and the damping ratio that K_p gives.
+template <class Add>
+void review_reachable_speed(const dynamics::dynamics_setup& st, Add& add) {
+  const auto& R = st.reach;
+  if (!R.known || R.reaches_design_speed()) return;
+  std::string remedy;
+  if (R.K_p_max)
+    remedy = fmt::format(
+        " The largest K_p that reaches it is {} rad/Pa, which gives ζ = {:.3f} (eq. B.9/B.10); {}",
+        short_number(*R.K_p_max), R.zeta_at_K_p_max,
+        st.K_p_tuned
+            ? fmt::format(
+                  "the K_p of {} rad/Pa tuned for ζ = {} is kept, as the thesis keeps its K_p (give kp "
+                  "to choose another).",
+                  short_number(st.p.K_p), short_number(st.target_damping))
+            : fmt::format("the case gives K_p = {} rad/Pa.", short_number(st.p.K_p)));
+  else
+    remedy = " Even without compensation the pump's full swivel does not reach it: no K_p does.";
+  add(severity::warning, "design-speed-unreachable", "pump control",
+      fmt::format(
+          "At full control current U_max = {} A and the design load, the compensated drive reaches {} "
+          "rad/s, below the design speed Ω_m = {} rad/s (without compensation: {} rad/s; eq. 4.16–4.24 "
+          "at rest).{}",
+          short_number(R.U_max), short_number(R.compensated), short_number(R.design_speed),
+          short_number(R.uncompensated), remedy));
 }
 
 /// The large-signal model's findings: not run, a run not completed, an energy balance off by
@@ -88,6 +128,18 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
           fmt::format("In scenario “{}” ({} model) the large-signal run's energy balance is off by {:.2g} % "
                       "(more than {:.2g} %): its integration is not to be trusted.",
                       lin.name, lin.model, 100 * big.abs.energy_residual, 100 * o.energy_residual_above));
+    // The ratings first: where a run goes beyond what the components are built for, that is the
+    // headline, and the linear model's departure from it is a note (docs/dynamics.md §9.6).
+    const auto crossings = dynamics::check_ratings(big.abs, r.setup.ratings);
+    if (!crossings.empty()) {
+      std::string beyond;
+      for (const auto& x : crossings) beyond += (beyond.empty() ? "" : "; ") + describe(x);
+      add(severity::warning, "large-signal-beyond-rating", run_subject(lin),
+          fmt::format(
+              "In scenario “{}” ({} model) the large-signal run goes beyond the ratings of the selected "
+              "components: {}.",
+              lin.name, lin.model, beyond));
+    }
     std::string what;
     const std::pair<const char*, display_unit> states[] = {
         {"speed", units::display::rad_s}, {"pressure", bar}, {"flow", lpm}};
@@ -104,11 +156,14 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
                           100 * worst->relative);
     }
     if (what.empty()) continue;
-    add(severity::warning, "large-signal-departs", run_subject(lin),
+    add(crossings.empty() ? severity::warning : severity::info, "large-signal-departs", run_subject(lin),
         fmt::format(
             "In scenario “{}” ({} model) the linear model departs from the large-signal model by more "
-            "than {:.0f} %: {} (linear against large-signal deviations). Cause: {}.",
-            lin.name, lin.model, 100 * ls.departure_threshold, what, cause_of(big, ls, r.setup.p.beta_e)));
+            "than {:.0f} %: {} (linear against large-signal deviations). Cause: {}.{}",
+            lin.name, lin.model, 100 * ls.departure_threshold, what, cause_of(big, ls, r.setup.p.beta_e),
+            crossings.empty() ? ""
+                              : " The run goes beyond the components' ratings (large-signal-beyond-rating): "
+                                "that, not the departure, is what to act on."));
   }
 }
 
@@ -136,6 +191,8 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
                         "[0, {}] A.",
                         which, short_number(U), short_number(st.U_max)));
   }
+
+  review_reachable_speed(st, add);
 
   const auto& u = r.uncompensated;
   if (u.zeta && *u.zeta < o.oscillatory_below)

@@ -12,6 +12,13 @@
 //   coarse-step-size              fewer than 20 samples per period of the fastest oscillation
 //   basis-current-out-of-range    U_m outside the pump's control range [0, I_max − I_0]
 //   operating-current-out-of-range  U_0 or U_0c outside it
+//   design-speed-unreachable      at full control current the compensated drive stays below the
+//                                 design speed (eq. 4.16–4.24 at rest), with the largest K_p that
+//                                 reaches it and its ζ (eq. B.9/B.10)
+//   large-signal-beyond-rating    a large-signal run's line pressure, motor speed or relief flow
+//                                 goes beyond a selected component's rating (dynamics/ratings.hpp):
+//                                 one finding per run listing each crossing, before the run's
+//                                 large-signal-departs, which it turns into information
 //   large-signal-departs          a linear run departs from its large-signal partner by more than
 //                                 10 % in a peak or final value, with the effects that acted
 //   large-signal-not-run          (info) the case switched the model off
@@ -38,5 +45,9 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r,
 
 /// One sentence naming the crossed limit with its bound and the value reached, in display units.
 std::string describe(const dynamics::limit_crossing& x);
+
+/// A rating crossing in words, in display units (bar, rpm, L/min): the quantity, the value it
+/// reaches, the rating with its component, and the first time.
+std::string describe(const dynamics::rating_crossing& x);
 
 }  // namespace hstcad::review
