@@ -109,6 +109,11 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
         row.given ? "given" : "derived: " + row.source);
   add(s, "  operating point: Omega_0 {:.4g} rad/s, P_0 {:.3f} bar, U_0 {:.4f} A (compensated {:.4f} A)",
       st.op.Omega_0, st.op.P_0 / bar, st.op.U_0, st.op.U_0c);
+  if (const auto& R = st.reach; R.known)
+    add(s,
+        "  at full current U_max {:.4g} A: {:.4g} rad/s uncompensated, {:.4g} rad/s compensated; design "
+        "speed {:.4g} rad/s",
+        R.U_max, R.uncompensated, R.compensated, R.design_speed);
   add(s, "");
   add(s, "Poles and damping");
   for (const auto* m : {&r.uncompensated, &r.compensated}) {
