@@ -579,6 +579,12 @@ TEST_CASE(
                 j["dynamics"]["models"]["compensated"]["eigenvalues_re"][0].get<double>());
   CHECK_THAT(text, Catch::Matchers::Contains(buf));
   CHECK_THAT(text, Catch::Matchers::Contains("Poles and damping"));
+  // The speed at full control current beside the design speed (dynamics.md §2.3).
+  CHECK_THAT(text, Catch::Matchers::Contains("Speed at full control current"));
+  for (const char* key : {"design_speed_rad_s", "uncompensated_rad_s", "compensated_rad_s"}) {
+    std::snprintf(buf, sizeof buf, "%.5g rad/s", j["dynamics"]["reachable_speed"][key].get<double>());
+    CHECK_THAT(text, Catch::Matchers::Contains(buf));
+  }
   // Reproducible: a second run gives the same bytes in every file.
   const auto first = all_files(dir);
   REQUIRE(run("dossier " + example("hst-design2.toml") + " --out " + q(out.path)).code == 0);
