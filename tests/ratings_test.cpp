@@ -92,6 +92,26 @@ TEST_CASE("the speed at full control current of Table 5.1's designs, without and
   }
 }
 
+TEST_CASE("the reachable speeds docs/dynamics.md §2.3 prints for Table 5.1's designs") {
+  struct row {
+    const char* example;
+    double design, uncompensated, compensated, K_p_max, zeta;  // [rad/s] ×3, [rad/Pa], [-]
+  };
+  for (const auto& x : {row{"hst-design1.toml", 21.99, 23.87, 18.21, 1.959e-9, 0.293},
+                        row{"hst-design2.toml", 131.9, 164.3, 109.5, 3.482e-9, 0.583}}) {
+    INFO(x.example);
+    const test::designed_drive dr(x.example);
+    const by_hand h(dr, 0.7e-8);
+    // Ω_m = N·n_l: 210 rpm for both loads.
+    CHECK(dr.d.Omega_m == Approx(dr.d.shifted->N * 210 * 2 * std::numbers::pi / 60).epsilon(1e-9));
+    CHECK(dr.d.Omega_m == Approx(x.design).epsilon(5e-4));
+    CHECK(h.uncompensated == Approx(x.uncompensated).epsilon(5e-4));
+    CHECK(h.compensated == Approx(x.compensated).epsilon(5e-4));
+    CHECK(h.K_p_max == Approx(x.K_p_max).epsilon(5e-4));
+    CHECK(h.zeta == Approx(x.zeta).epsilon(2e-3));
+  }
+}
+
 TEST_CASE("the largest K_p that still reaches the design speed, and the damping ratio it gives") {
   for (const char* ex : {"hst-design1.toml", "hst-design2.toml"}) {
     INFO(ex);
