@@ -1,4 +1,4 @@
-// The large-signal model (issue 10): the ten runs of examples/hst-design2.toml (the five default
+// The large-signal model (issues 10 and 21): the ten runs of examples/hst-design2.toml (the five default
 // scenarios on both models, 10 s at 1 ms each) on one core, after the design and the linear runs,
 // which are set up once outside the timed loop.
 #include <benchmark/benchmark.h>
@@ -39,5 +39,30 @@ void BM_large_signal_runs_design2(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(samples);
 }
 BENCHMARK(BM_large_signal_runs_design2)->Unit(benchmark::kMillisecond);
+
+/// The same ten runs with one of the four-quadrant effects of issue 21 off (the argument: 0 all
+/// of them, the model of issue 10; 7–11 the effect), to see what each costs.
+void BM_large_signal_runs_design2_without(benchmark::State& state) {
+  auto r = design2();
+  auto& e = r.large_signal.effects;
+  const auto k = state.range(0);
+  if (k == 0 || k == 7) e.four_quadrant = false;
+  if (k == 0 || k == 8) e.over_centre = false;
+  if (k == 0 || k == 9) e.finite_charge = false;
+  if (k == 0 || k == 10) e.cavitation = false;
+  if (k == 0 || k == 11) e.servo_rate_limit = false;
+  for (auto _ : state) {
+    dynamics::run_large_signal(r);
+    benchmark::DoNotOptimize(r.large_signal.runs.data());
+  }
+}
+BENCHMARK(BM_large_signal_runs_design2_without)
+    ->Arg(0)
+    ->Arg(7)
+    ->Arg(8)
+    ->Arg(9)
+    ->Arg(10)
+    ->Arg(11)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

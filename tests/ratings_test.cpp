@@ -237,6 +237,15 @@ TEST_CASE("a synthetic large-signal run beyond its ratings: each crossing with i
   // A rating that is not known (0) is not checked.
   r.line_b_pipe.limit = 0;
   CHECK(dynamics::check_ratings(a, r).size() == 4);
+  // The charge pressure is a floor: the lowest value and the first sample below it.
+  a.g_c = {20e5, 19e5, 17.5e5, 16e5, 17e5, 19e5, 20e5};
+  r.charge_pressure = {"charge pump CP", 18e5};
+  const auto y = dynamics::check_ratings(a, r);
+  REQUIRE(y.size() == 5);
+  is(y[4], "charge_pressure", "charge pump CP", 16e5, 18e5, 0.02);
+  CHECK(review::describe(y[4]) ==
+        "the charge pressure falls to 16 bar, below the 18 bar at which the charge pump CP runs short (the "
+        "loop takes its whole flow), from t = 0.02 s");
 }
 
 TEST_CASE("design 1's line pipes, pump, motor and relief valve are the ratings of its runs") {
@@ -256,17 +265,20 @@ TEST_CASE("design 1's line pipes, pump, motor and relief valve are the ratings o
 
 TEST_CASE(
     "a torque snag beyond the relief torque on design 1 goes beyond its motor's and relief valve's ratings") {
-  // 1500 N*m against D_m·η_m·P_set = 4.743e-5 m3/rad × 0.93 × 120 bar = 529 N*m: the relief valve
+  // 2500 N*m against D_m·η_m·P_set = 4.743e-5 m3/rad × 0.93 × 120 bar = 529 N*m: the relief valve
   // opens, line A rises above the motor's 160 bar, the load drives the motor backwards beyond its
-  // 400 rpm, and the relief valve passes more than its catalogue's 120 L/min.
+  // 400 rpm, the relief valve passes more than its catalogue's 120 L/min (its rated flow, which
+  // sets its characteristic: the pressure rises beyond P_set + override with more), and the loop
+  // takes more than the charge pump's 15 % of Q_p,max as line A compresses, so that the charge
+  // pressure falls below the charge relief's cracking p_c − Δp_cr = 18 bar.
   const test::designed_drive dr("hst-design1.toml",
-                                "\n[[dynamics.scenario]]\nname = \"snag\"\ntorque = \"1500 N*m\"\n"
+                                "\n[[dynamics.scenario]]\nname = \"snag\"\ntorque = \"2500 N*m\"\n"
                                 "duration = \"2 s\"\nmodels = [\"uncompensated\"]\n");
   const auto& big = dr.r.large_signal.runs.at(0);
   REQUIRE(big.ran());
   const auto& a = big.abs;
   const auto& d = dr.d;
-  CHECK(D_m_eta_m_P_set(dr) < 1500);
+  CHECK(D_m_eta_m_P_set(dr) < 2500);
   // Each crossing by hand from the run's own series: the largest value and the first sample beyond.
   const auto first_beyond = [&](const std::vector<double>& y, double limit, bool magnitude) {
     for (std::size_t k = 0; k < y.size(); ++k)
@@ -287,7 +299,18 @@ TEST_CASE(
   CHECK(largest(a.g_A, false) < d.delivery.p_max);  // the pipe and the pump are rated higher
   CHECK(largest(a.g_A, false) < d.pump.p_max);
   const auto x = dynamics::check_ratings(a, dr.r.setup.ratings);
-  REQUIRE(x.size() == 3);
+  REQUIRE(x.size() == 4);
+  const auto& ls = dr.r.large_signal.params;
+  double lowest = a.g_c.front(), t_c = -1;
+  for (std::size_t k = 0; k < a.g_c.size(); ++k) {
+    lowest = std::min(lowest, a.g_c[k]);
+    if (t_c < 0 && a.g_c[k] < 18e5) t_c = static_cast<double>(k) * a.T;
+  }
+  CHECK(ls.p_charge - ls.charge_relief_override == Approx(18e5));
+  CHECK(x[3].quantity == "charge_pressure");
+  CHECK(x[3].limit == Approx(18e5));
+  CHECK(x[3].value == lowest);
+  CHECK(x[3].first_time == t_c);
   CHECK(x[0].quantity == "line_a_pressure");
   CHECK(x[0].component == "motor " + d.mot->id);
   CHECK(x[0].limit == d.mot->p_max);
@@ -324,7 +347,7 @@ TEST_CASE(
   // results.json: /dynamics/large_signal/runs/0/ratings, SI.
   const auto j = app::dynamics_json(dr.r);
   const auto& rj = j["large_signal"]["runs"][0]["ratings"];
-  REQUIRE(rj.size() == 3);
+  REQUIRE(rj.size() == 4);
   CHECK(rj[1]["quantity"] == "motor_speed");
   CHECK(rj[1]["unit"] == "rad/s");
   CHECK(rj[1]["value_si"].get<double>() == x[1].value);

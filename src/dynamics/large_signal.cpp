@@ -135,6 +135,8 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   evaluation v;
   const double dp = gA - gB;
   const bool fq = e.four_quadrant;
+  // The sign of the leakages (effect 7), computed once: both machines' leak from the higher line.
+  const double s_p = fq && !e.laminar_leakage ? smooth_sign(dp, p.pressure_smoothing) : 1.0;
   // The pressure compensator (eq. 4.24): the thesis's signed φ_s − K_p·Δp, or (effect 7) a
   // compensator that senses the higher line through a shuttle and takes |Δp| off |φ_s|, never
   // beyond zero: it de-strokes the pump in either direction and cannot stroke it up.
@@ -172,9 +174,7 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
     // form, a share (1 − η_vp) of the displaced flow. Its torque loss is pressure-proportional
     // friction, (1 − η_mp)·|Δp|·|q_th| of power, whichever way the power flows.
     const double q_th = L.K_q / p.eta_vp * g_phi;
-    const double q_lp = e.laminar_leakage
-                            ? op.K_lp * dp
-                            : (1 - p.eta_vp) * std::abs(q_th) * smooth_sign(dp, p.pressure_smoothing);
+    const double q_lp = e.laminar_leakage ? op.K_lp * dp : (1 - p.eta_vp) * std::abs(q_th) * s_p;
     v.q_p = q_th - q_lp;
     v.P_pump_leak = dp * q_lp;
     v.P_pump_loss = (1 - p.eta_mp) * std::abs(q_th) * std::abs(dp);
@@ -187,8 +187,8 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   const double q_motor = L.D_m * omega;
   const double k_v = 1 / L.eta_v - 1;
   const double q_leak = e.laminar_leakage ? (1 - p.case_drain_share) * op.K_l * dp
-                        : fq ? k_v * L.D_m * std::abs(omega) * smooth_sign(dp, p.pressure_smoothing)
-                             : q_motor * k_v;
+                        : fq              ? k_v * L.D_m * std::abs(omega) * s_p
+                                          : q_motor * k_v;
   // The case drain (a share of the laminar leakage): from each line to the case at 0 gauge.
   const double K_e = e.laminar_leakage ? p.case_drain_share * op.K_l : 0.0;
   const double q_eA = K_e * gA, q_eB = K_e * gB;
@@ -305,13 +305,21 @@ struct grid_iterator {
 };
 
 // The integrated state, scaled so that every component is of order one: [ω, g_A, g_B, φ_s] and
-// the energies of `run`, in the order of `powers`.
-constexpr std::size_t n_core = 4, n_energy = 13, n_state = n_core + n_energy;
+// the energies of the loop's balance, in the order of `powers`. The stiff stepper factorises a
+// dense matrix of the whole state at every step, so the energies outside the loop (the pump's
+// and the charge circuit's losses, which no balance checks) are summed on the sample grid
+// instead (`outside`): with all 13 energies in the state the ten runs of design 2 took about
+// 4 times as long.
+constexpr std::size_t n_core = 4, n_energy = 8, n_state = n_core + n_energy;
 
 std::array<double, n_energy> powers(const evaluation& v) {
-  return {v.P_pump,          v.P_charge, v.P_relief,     v.P_leak,      v.P_motor_loss,
-          v.P_viscous,       v.P_load,   v.P_friction,   v.P_pump_leak, v.P_pump_loss,
-          v.P_charge_relief, v.P_check,  v.P_charge_pump};
+  return {v.P_pump, v.P_charge, v.P_relief, v.P_leak, v.P_motor_loss, v.P_viscous, v.P_load, v.P_friction};
+}
+
+/// The powers outside the loop: pump leakage and torque loss, charge relief, check valves, charge pump.
+constexpr std::size_t n_outside = 5;
+std::array<double, n_outside> outside(const evaluation& v) {
+  return {v.P_pump_leak, v.P_pump_loss, v.P_charge_relief, v.P_check, v.P_charge_pump};
 }
 
 struct scales {
@@ -502,6 +510,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   const double w_s = p.omega_smooth, direction = p.Omega_0 > 0 ? 1.0 : p.Omega_0 < 0 ? -1.0 : 0.0;
   const double dwell = std::max(stop_dwell, 10 * T);
   double rest_since = -1;  // the start of the current rest, or negative while the motor moves
+  std::array<double, n_outside> E_out{}, P_last{};
+  bool first_sample = true;
   state last = y;
   const auto observe = [&](const state& x, double t) {
     const evaluation v = sys.at(x);
@@ -526,6 +536,14 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
           e.both_lines && e.cavitation && std::min(gA, gB) + p.p_atm < p.gas_release_pressure);
     first(r.first_charge_short, v.charge_short);
     first(r.first_rate_limit, v.at_rate_limit);
+    // The energies outside the loop by the trapezoidal rule on the samples (each power ≥ 0, so
+    // each sum is too).
+    const auto P = outside(v);
+    for (std::size_t k = 0; k < n_outside; ++k) {
+      if (!first_sample) E_out[k] += (P_last[k] + P[k]) / 2 * T;
+      P_last[k] = P[k];
+    }
+    first_sample = false;
     // Stopped and held: at rest (|ω| < ω_s) for the dwell at least, not a passage through zero.
     if (w_s > 0 && std::abs(w) < w_s) {
       if (rest_since < 0) rest_since = t;
@@ -549,8 +567,9 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   std::array<double, n_energy> E{};
   for (std::size_t k = 0; k < n_energy; ++k) E[k] = last[n_core + k] * s.energy;
   r.E_pump = E[0], r.E_charge = E[1], r.E_relief = E[2], r.E_leak = E[3], r.E_motor_loss = E[4],
-  r.E_viscous = E[5], r.E_load = E[6], r.E_friction = E[7], r.E_pump_leak = E[8], r.E_pump_loss = E[9],
-  r.E_charge_relief = E[10], r.E_check = E[11], r.E_charge_pump = E[12];
+  r.E_viscous = E[5], r.E_load = E[6], r.E_friction = E[7];
+  r.E_pump_leak = E_out[0], r.E_pump_loss = E_out[1], r.E_charge_relief = E_out[2], r.E_check = E_out[3],
+  r.E_charge_pump = E_out[4];
   const double w1 = r.omega.back(), gA1 = r.g_A.back(), gB1 = r.g_B.back();
   r.dE_kinetic = p.lin.J * (w1 * w1 - op.omega * op.omega) / 2;
   r.dE_oil = p.lin.V * (stored_energy_density(p, e, gA1) - stored_energy_density(p, e, op.g_A));

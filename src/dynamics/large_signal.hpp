@@ -138,7 +138,8 @@ struct run {
   std::vector<double> q_relief;  ///< relief flow, both valves, A→B positive [m3/s]
   std::vector<double> q_makeup;  ///< make-up flow into both lines [m3/s]
   std::vector<double> g_c;       ///< gauge pressure of the charge gallery (effect 9; else p_c) [Pa]
-  /// Energies over the run [J]. Into the loop: the pump's hydraulic energy Δp·q_p and the charge
+  /// Energies over the run [J], integrated with the states (those outside the loop: by the
+  /// trapezoidal rule on the samples). Into the loop: the pump's hydraulic energy Δp·q_p and the charge
   /// circuit's g·Q_c. Dissipated in the loop: relief, motor leakage, motor torque loss, viscous,
   /// friction; the load's work (negative where it drives the motor); stored: kinetic, oil. Outside
   /// the loop, each ≥ 0: the pump's leakage and torque loss (its shaft energy is E_pump + both),

@@ -32,15 +32,17 @@ namespace {
 
 /// Appends the crossing of `y` (|y| when `magnitude`) beyond `rt`, if there is one: the largest
 /// value over the run and the time of the first sample beyond the rating.
+/// With `floor`, the crossing is a fall below the rating and the value the lowest.
 void check(std::vector<rating_crossing>& out, const char* quantity, const std::vector<double>& y,
-           bool magnitude, const rating& rt, double T) {
+           bool magnitude, const rating& rt, double T, bool floor = false) {
   if (!(rt.limit > 0)) return;  // not known: not checked
+  const double sign = floor ? -1.0 : 1.0;
   double largest = 0;
   std::ptrdiff_t first = -1;
   for (std::size_t k = 0; k < y.size(); ++k) {
     const double v = magnitude ? std::abs(y[k]) : y[k];
-    if (k == 0 || v > largest) largest = v;
-    if (first < 0 && v > rt.limit) first = static_cast<std::ptrdiff_t>(k);
+    if (k == 0 || sign * v > sign * largest) largest = v;
+    if (first < 0 && sign * v > sign * rt.limit) first = static_cast<std::ptrdiff_t>(k);
   }
   if (first >= 0) out.push_back({quantity, rt.component, largest, rt.limit, static_cast<double>(first) * T});
 }
@@ -54,6 +56,7 @@ std::vector<rating_crossing> check_ratings(const large_signal::run& a, const com
     for (const rating* rt : {pipe, &r.pump, &r.motor}) check(out, quantity, *g, false, *rt, a.T);
   check(out, "motor_speed", a.omega, true, r.motor_speed, a.T);
   check(out, "relief_flow", a.q_relief, true, r.relief_flow, a.T);
+  check(out, "charge_pressure", a.g_c, false, r.charge_pressure, a.T, true);
   return out;
 }
 

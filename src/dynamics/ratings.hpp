@@ -39,6 +39,10 @@ struct component_ratings {
   rating motor;        ///< the motor's pressure rating, on both lines [Pa]
   rating motor_speed;  ///< the motor's maximum speed, either direction [rad/s]
   rating relief_flow;  ///< the relief valve's rated flow, either direction [m3/s]
+  /// A floor, not a ceiling: the charge pressure below which the charge pump runs short (its
+  /// relief's cracking p_c − Δp_cr: the loop takes the whole charge flow and asks for more).
+  /// Set with the large-signal model's finite charge circuit (effect 9), else unknown [Pa].
+  rating charge_pressure;
 };
 
 /// The pipes of the two main lines of a closed circuit: line A, the delivery line of the
@@ -54,16 +58,18 @@ component_ratings ratings_of(const design::design& d);
 
 /// One quantity of a run beyond one rating.
 struct rating_crossing {
-  std::string quantity;   ///< "line_a_pressure", "line_b_pressure", "motor_speed" or "relief_flow"
+  /// "line_a_pressure", "line_b_pressure", "motor_speed", "relief_flow" or "charge_pressure"
+  std::string quantity;
   std::string component;  ///< the rated component, as in rating::component
-  double value = 0;       ///< the largest value of the quantity over the run (|ω|, |Q_relief|) [SI]
+  /// The largest value of the quantity over the run (|ω|, |Q_relief|); the lowest charge pressure [SI]
+  double value = 0;
   double limit = 0;       ///< the rating [SI]
   double first_time = 0;  ///< the first sample beyond the rating [s]
 };
 
 /// Every rating the run's series go beyond, in the order line A (pipe, pump, motor), line B
-/// (pipe, pump, motor), motor speed, relief flow. Gauge pressures are compared with the
-/// pressure ratings (catalogue ratings are gauge); speed and relief flow by magnitude.
+/// (pipe, pump, motor), motor speed, relief flow, charge pressure (below its floor). Gauge pressures are
+/// compared with the pressure ratings (catalogue ratings are gauge); speed and relief flow by magnitude.
 std::vector<rating_crossing> check_ratings(const large_signal::run& a, const component_ratings& r);
 
 /// The SI unit of a crossing's quantity: "Pa", "rad/s" or "m3/s".

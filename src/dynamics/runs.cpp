@@ -304,6 +304,10 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   r.duration_cap = duration_cap(s.T);
   const auto runs = scenarios(c, s, duration);
   r.large_signal = large_signal_setup(c, d, s);
+  if (const auto& ls = r.large_signal; ls.enabled && ls.effects.charge_circuit && ls.effects.finite_charge)
+    s.ratings.charge_pressure = {
+        fmt::format("charge pump of {} L/min", short_number(ls.params.charge_flow / units::display::lpm)),
+        ls.params.p_charge - ls.params.charge_relief_override};
   // The step budget is checked on the first durations, before any run starts; a step size from
   // the command line is named as the cause when it is the command line's.
   const location step_where = step ? location{"command line", 0, 0} : location{};

@@ -48,8 +48,15 @@ std::string describe(const dynamics::rating_crossing& x) {
   const char* what = x.quantity == "line_a_pressure"   ? "the line A pressure"
                      : x.quantity == "line_b_pressure" ? "the line B pressure"
                      : x.quantity == "motor_speed"     ? "the motor speed |ω|"
-                                                       : "the relief flow |Q_relief|";
+                     : x.quantity == "relief_flow"     ? "the relief flow |Q_relief|"
+                                                       : "the charge pressure";
   const display_unit& u = x.quantity == "motor_speed" ? rpm : x.quantity == "relief_flow" ? lpm : bar;
+  if (x.quantity == "charge_pressure")
+    return fmt::format(
+        "{} falls to {} {}, below the {} {} at which the {} runs short (the loop takes its whole flow), "
+        "from t = {} s",
+        what, short_number(x.value / u), u.symbol, short_number(x.limit / u), u.symbol, x.component,
+        short_number(x.first_time));
   return fmt::format("{} reaches {} {}, above the {} {} of {}, from t = {} s", what,
                      short_number(x.value / u), u.symbol, short_number(x.limit / u), u.symbol, x.component,
                      short_number(x.first_time));
