@@ -49,6 +49,7 @@ hstcad_add_test(plot_layout_test SOURCES plot_layout_test.cpp LIBS hstcad::repor
 hstcad_add_test(layout_test SOURCES layout_test.cpp LIBS hstcad::report)
 hstcad_add_test(render_test SOURCES render_test.cpp LIBS hstcad::render)
 hstcad_add_test(thesis_test SOURCES thesis_test.cpp LIBS hstcad::app)
+hstcad_add_test(charged_test SOURCES charged_test.cpp LIBS hstcad::app)
 hstcad_add_test(cli_test SOURCES cli_test.cpp LIBS hstcad::app)
 add_dependencies(cli_test hstcad)
 hstcad_add_test(catalogue_cmd_test SOURCES catalogue_cmd_test.cpp LIBS hstcad::app)

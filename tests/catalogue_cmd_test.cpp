@@ -166,7 +166,7 @@ TEST_CASE("catalogue check reports the problems of every broken file at once and
                                               ": 1 problem\n"));
   CHECK_THAT(r.out, Catch::Matchers::Contains("relief_valves: 12 rows, " + v + ": 1 problem\n"));
   CHECK_THAT(r.out, Catch::Matchers::Contains("pumps: 78 rows, " + (dir.path / "pumps.csv").string() + "\n"));
-  CHECK_THAT(r.out, Catch::Matchers::Contains("2 problems in 2 of 7 files"));
+  CHECK_THAT(r.out, Catch::Matchers::Contains("2 problems in 2 of 13 files"));
   CHECK_THAT(r.out, !Catch::Matchers::Contains("all catalogues valid"));
 
   // A missing file is a problem of its own, and the others are still reported.
@@ -177,7 +177,7 @@ TEST_CASE("catalogue check reports the problems of every broken file at once and
              Catch::Matchers::Contains((dir.path / "pipes.csv").string() + ": no such catalogue file"));
   CHECK_THAT(p.err, Catch::Matchers::Contains("abc: not a number"));
   CHECK_THAT(p.out, Catch::Matchers::Contains("pipes: not readable, "));
-  CHECK_THAT(p.out, Catch::Matchers::Contains("3 problems in 3 of 7 files"));
+  CHECK_THAT(p.out, Catch::Matchers::Contains("3 problems in 3 of 13 files"));
 
   const auto none = run("catalogue check " + q((dir.path / "none").string()));
   CHECK(none.code == 1);

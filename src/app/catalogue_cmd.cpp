@@ -262,9 +262,19 @@ void run_catalogue_check(const catalogue_check_options& o, std::ostream& out) {
   const auto& families = catalogue::family_names();
   try {
     const catalogue::library lib = catalogue::load_library(o.dir);
-    const std::vector<std::size_t> counts = {
-        lib.cylinders.size(),     lib.motors.size(),  lib.pumps.size(), lib.directional_valves.size(),
-        lib.relief_valves.size(), lib.filters.size(), lib.pipes.size()};
+    const std::vector<std::size_t> counts = {lib.cylinders.size(),
+                                             lib.motors.size(),
+                                             lib.pumps.size(),
+                                             lib.directional_valves.size(),
+                                             lib.relief_valves.size(),
+                                             lib.filters.size(),
+                                             lib.pipes.size(),
+                                             lib.tubes.size(),
+                                             lib.hoses.size(),
+                                             lib.loop_relief_valves.size(),
+                                             lib.charge_relief_valves.size(),
+                                             lib.check_valves.size(),
+                                             lib.charge_filters.size()};
     for (std::size_t i = 0; i < families.size(); ++i)
       out << fmt::format("{}: {} rows, {}\n", families[i], counts.at(i), lib.files.at(i));
     out << "all catalogues valid\n";

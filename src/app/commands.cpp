@@ -97,7 +97,9 @@ dossier_case complete_case(design_run r, const dossier_options& o) {
   k.case_sha256 = sha256_hex(c.text);
   // The fingerprints of the bytes parsed, taken as each file was read: a file changed since
   // cannot give the fingerprint of another text than the one the dossier was made from.
-  for (std::size_t i = 0; i < k.r.lib.files.size(); ++i)
+  // The thesis's layouts choose from the first seven families only, and list those (issue 20).
+  const std::size_t families = k.r.d.charge ? k.r.lib.files.size() : catalogue::thesis_families;
+  for (std::size_t i = 0; i < k.r.lib.files.size() && i < families; ++i)
     k.catalogue_sha256.emplace_back(k.r.lib.files[i], k.r.lib.file_sha256[i]);
   if (!o.template_path.empty()) k.template_sha256 = k.tpl.file_sha256.back();
   return k;

@@ -90,9 +90,11 @@ l_joints = 4
 
 constexpr const char* hst_case =
     R"(# An hstcad case: a closed-circuit hydrostatic transmission (HST): a variable axial piston
-# pump driving a fixed motor, with no directional valve (Fig. 3.2 of the thesis). Every key
-# is described, with its range, in docs/case-format.md. These values are Table 5.1's design
-# No. 1 (a straight drive, 120 bar); change them to your drive.
+# pump driving a fixed motor, with no directional valve (Fig. 3.2 of the thesis), in the charged
+# loop as it is built: a charge pump makes up the leakage through check valves (§2.2), both loop
+# lines are delivery lines (§2.3.4), with cross-port relief valves, a charge relief and a charge
+# filter. Every key is described, with its range, in docs/case-format.md. These values are
+# Table 5.1's design No. 1 (a straight drive, 120 bar); change them to your drive.
 #
 #   hstcad design THIS.toml      select the components, tabulate the losses
 #   hstcad simulate THIS.toml    then simulate the step responses (thesis ch. IV)
@@ -110,6 +112,7 @@ title = "HST drive"           # free text, printed in the summary and the dossie
 # checker = "B. Checker"
 # revision = "A"
 circuit = "closed"            # a closed HST: pump, motor, pump
+loop = "charged"              # charged: as built; "thesis": the thesis program's layout (job 3)
 system_pressure = "120 bar"   # rated system pressure p_s; every rating must reach it
 
 [actuator]
@@ -143,21 +146,32 @@ density = "858.2 kg/m3"
 [layout]
 tank_height = "0.5 m"         # tank above the pump inlet (negative if below)
 
-# The three lines of a closed circuit: length, and the number of T and L (elbow) joints.
-[layout.suction]              # tank (boost) to pump
+# The lines of the charged loop: length, and the number of T and L (elbow) joints.
+[layout.suction]              # tank to the charge pump
 length = "1.0 m"
 t_joints = 0
 l_joints = 1
 
-[layout.delivery]             # pump to motor: the line the dynamic model's oil volume is in
+[layout.delivery]             # line A, pump to motor: the line the dynamic model's oil volume is in
 length = "2.5 m"
 t_joints = 1
 l_joints = 2
 
-[layout.return]               # motor back to the pump
+[layout.return]               # line B, motor back to the pump
 length = "2.5 m"
 t_joints = 1
 l_joints = 2
+
+[layout.drain]                # the case drain line, the units' cases to the tank (optional)
+length = "3.0 m"
+t_joints = 1
+l_joints = 2
+
+[rules]                       # the charged loop's design constants, overridden one by one
+charge_flow_fraction = 0.1    # charge pump flow over the main pump's maximum flow (§2.2: 10 or 15 %)
+# charge_pressure = "20 bar"  # the charge relief setting
+# flushing_flow = "5 L/min"   # a loop flushing valve taking this flow from the low line
+# loop_lines = "hoses"        # the loop lines from catalogues/hoses.csv instead of tubes.csv
 
 [dynamics]                    # the linear model of thesis ch. IV (hstcad simulate)
 operating_speed = "16 rad/s"  # the load speed the steps start from

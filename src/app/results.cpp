@@ -86,20 +86,6 @@ json checks_json(const design::candidate& c) {
   return a;
 }
 
-/// The family key of a selection role ("delivery_pipe" -> "pipes").
-std::string family_of(const std::string& role) {
-  static const std::map<std::string, std::string> m = {{"cylinder", "cylinders"},
-                                                       {"motor", "motors"},
-                                                       {"pump", "pumps"},
-                                                       {"suction_pipe", "pipes"},
-                                                       {"delivery_pipe", "pipes"},
-                                                       {"return_pipe", "pipes"},
-                                                       {"directional_valve", "directional_valves"},
-                                                       {"relief_valve", "relief_valves"},
-                                                       {"filter", "filters"}};
-  return m.at(role);
-}
-
 json loss_item_json(const losses::loss_item& it) {
   json j = {{"id", it.id},
             {"label", it.label},
@@ -107,6 +93,9 @@ json loss_item_json(const losses::loss_item& it) {
             {"flow_m3_s", num(it.Q)},
             {"dp_pa", num(it.dp)},
             {"coefficient_pa_s2_m6", num(it.coefficient)}};
+  // The charged loop's rows say which direction of travel they belong to (docs/results.md).
+  if (it.direction)
+    j["direction"] = it.direction == 'A' ? "a_high" : it.direction == 'B' ? "b_high" : "charge";
   if (it.pipe) {
     j["length_m"] = it.L;
     j["t_joints"] = it.n_T;
@@ -124,21 +113,45 @@ json loss_item_json(const losses::loss_item& it) {
   return j;
 }
 
-json losses_json(const losses::loss_table& t) {
+json losses_json(const losses::loss_table& t, bool charged) {
   json items = json::array();
   for (const auto& it : t.items) items.push_back(loss_item_json(it));
-  return {{"viscosity_m2_s", t.nu},
-          {"items", items},
-          {"total_pa", num(t.total)},
-          {"total_coefficient_pa_s2_m6", num(t.total_coefficient)},
-          {"return_correction", num(t.return_correction)},
-          {"delivery_side_pa", num(t.delivery_side)},
-          {"return_side_pa", num(t.return_side)},
-          {"pump_inlet_pressure_pa", num(t.inlet_pressure)},
-          {"pump_pressure_pa", num(t.pump_pressure)},
-          {"relief_setting_pa", num(t.relief_setting)},
-          {"hydraulic_power_w", num(t.hydraulic_power)},
-          {"shaft_power_w", num(t.shaft_power)}};
+  json j = {{"viscosity_m2_s", t.nu},
+            {"items", items},
+            {"total_pa", num(t.total)},
+            {"total_coefficient_pa_s2_m6", num(t.total_coefficient)},
+            {"return_correction", num(t.return_correction)},
+            {"delivery_side_pa", num(t.delivery_side)},
+            {"return_side_pa", num(t.return_side)},
+            {"pump_inlet_pressure_pa", num(t.inlet_pressure)},
+            {"pump_pressure_pa", num(t.pump_pressure)},
+            {"relief_setting_pa", num(t.relief_setting)},
+            {"hydraulic_power_w", num(t.hydraulic_power)},
+            {"shaft_power_w", num(t.shaft_power)}};
+  if (charged) {
+    j["pump_pressure_a_high_pa"] = num(t.pump_pressure_a);
+    j["pump_pressure_b_high_pa"] = num(t.pump_pressure_b);
+    j["charge_outlet_pressure_pa"] = num(t.charge_outlet);
+    j["charge_power_w"] = num(t.charge_power);
+  }
+  return j;
+}
+
+json valve_json(const catalogue::relief_valve& v) {
+  return {{"id", v.id},
+          {"ng", v.ng},
+          {"max_pressure_pa", v.p_max},
+          {"max_flow_m3_s", v.Q_max},
+          {"catalogue", origin(v.origin)}};
+}
+
+json filter_json(const catalogue::filter& f) {
+  return {{"id", f.id},
+          {"max_flow_m3_s", f.Q_max},
+          {"filtration_m", f.filtration},
+          {"loss_coefficient_pa_s2_m6", f.K_f},
+          {"max_pressure_pa", f.p_max},
+          {"catalogue", origin(f.origin)}};
 }
 
 }  // namespace
@@ -161,6 +174,8 @@ json results_json(const design_run& r) {
                {"circuit", to_string(c.circuit)},
                {"actuator", to_string(c.actuator)},
                {"catalogues", r.lib.dir}};
+  const bool charged = d.charge.has_value();
+  if (charged) j["case"]["loop"] = to_string(d.loop);  // the thesis layout keeps its keys as before
 
   json des;
   des["rated_pressure_pa"] = d.p_s;
@@ -223,6 +238,35 @@ json results_json(const design_run& r) {
   des["pipes"] = {{"suction", pipe_json(d.suction, d.Q_p)},
                   {"delivery", pipe_json(d.delivery, d.Q_p)},
                   {"return", pipe_json(d.ret, d.Q_p)}};
+  if (charged) {
+    // The charged loop: `delivery` and `return` are lines A and B, `suction` the charge pump's.
+    const auto& ch = *d.charge;
+    des["pipes"]["suction"] = pipe_json(d.suction, ch.flow);
+    des["pipes"]["line_a"] = pipe_json(*d.line_a, d.Q_p);
+    des["pipes"]["line_b"] = pipe_json(*d.line_b, d.Q_p);
+    if (ch.drain) des["pipes"]["drain"] = pipe_json(*ch.drain, ch.Q_drain);
+    des["charge_pump"] = {{"id", ch.pump.id},
+                          {"type", to_string(ch.pump.type)},
+                          {"displacement_m3_rad", ch.pump.D_p},
+                          {"max_speed_rad_s", ch.pump.n_max},
+                          {"max_pressure_pa", ch.pump.p_max},
+                          {"volumetric_efficiency", ch.pump.eta_v},
+                          {"mechanical_efficiency", ch.pump.eta_m},
+                          {"flow_m3_s", ch.flow},
+                          {"power_w", ch.power},
+                          {"catalogue", origin(ch.pump.origin)}};
+    des["charge_circuit"] = {{"charge_pressure_pa", ch.pressure},
+                             {"flow_fraction", ch.fraction},
+                             {"main_pump_max_flow_m3_s", ch.Q_max},
+                             {"leakage_m3_s", ch.Q_leak},
+                             {"flushing_flow_m3_s", ch.Q_flushing},
+                             {"required_flow_m3_s", ch.Q_required},
+                             {"drain_flow_m3_s", ch.drain ? json(ch.Q_drain) : json(nullptr)},
+                             {"loop_max_pressure_pa", d.p_loop_max},
+                             {"filter", filter_json(ch.filter)},
+                             {"relief_valve", valve_json(ch.relief)},
+                             {"check_valve", valve_json(ch.check)}};
+  }
   if (d.dv)
     des["directional_valve"] = {{"id", d.dv->id},
                                 {"ng", d.dv->ng},
@@ -231,20 +275,11 @@ json results_json(const design_run& r) {
                                 {"catalogue", origin(d.dv->origin)}};
   else
     des["directional_valve"] = nullptr;
-  des["relief_valve"] = {{"id", d.rv.id},
-                         {"ng", d.rv.ng},
-                         {"max_pressure_pa", d.rv.p_max},
-                         {"max_flow_m3_s", d.rv.Q_max},
-                         {"catalogue", origin(d.rv.origin)}};
-  des["filter"] = {{"id", d.filter.id},
-                   {"max_flow_m3_s", d.filter.Q_max},
-                   {"filtration_m", d.filter.filtration},
-                   {"loss_coefficient_pa_s2_m6", d.filter.K_f},
-                   {"max_pressure_pa", d.filter.p_max},
-                   {"catalogue", origin(d.filter.origin)}};
+  des["relief_valve"] = valve_json(d.rv);
+  des["filter"] = filter_json(d.filter);
   json cands = json::object();
   for (const auto& fam : d.candidates) {
-    const std::string key = family_of(fam.role);
+    const std::string& key = fam.family;
     if (!cands.contains(key)) cands[key] = json::array();
     for (const auto& e : fam.entries)
       cands[key].push_back({{"id", e.id},
@@ -269,8 +304,15 @@ json results_json(const design_run& r) {
                   {"transition_reynolds", R.Re_transition},
                   {"ambient_pressure_pa", R.p_atm},
                   {"gravity_m_s2", R.g}};
+  if (charged) {
+    des["rules"]["charge_flow_fraction"] = R.charge_flow_fraction;
+    des["rules"]["charge_pressure_pa"] = R.p_charge;
+    des["rules"]["flushing_flow_m3_s"] = R.Q_flushing;
+    des["rules"]["drain_flow_m3_s"] = R.Q_drain ? json(*R.Q_drain) : json(nullptr);
+    des["rules"]["loop_lines"] = R.loop_hoses ? "hoses" : "tubes";
+  }
   j["design"] = des;
-  j["losses"] = losses_json(r.losses);
+  j["losses"] = losses_json(r.losses, charged);
   json f = json::array();
   for (const auto& x : r.findings)
     f.push_back({{"severity", review::to_string(x.level)},
@@ -280,7 +322,7 @@ json results_json(const design_run& r) {
   j["findings"] = f;
   if (!r.sweep.empty()) {
     json s = json::array();
-    for (const auto& t : r.sweep) s.push_back(losses_json(t));
+    for (const auto& t : r.sweep) s.push_back(losses_json(t, charged));
     j["viscosity_sweep"] = s;
   }
   return j;

@@ -65,12 +65,19 @@ std::string design_summary(const design_run& r) {
   add(s, "  total pressure losses       {:>12.5f} bar (all but the suction line)", t.total / bar);
   add(s, "  total loss coefficient      {:>12.0f} bar/(m3/s)2 (eq. 3.1, return side x {:.4f})",
       t.total_coefficient / coef_bar, t.return_correction);
-  add(s, "  pressure at the pump inlet  {:>12.5f} bar absolute", t.inlet_pressure / bar);
+  add(s, "  {:<27} {:>12.5f} bar absolute",
+      d.charge ? "charge pump inlet pressure" : "pressure at the pump inlet", t.inlet_pressure / bar);
+  if (d.charge)
+    add(s, "  pump pressure A / B high    {:>12.5f} / {:.5f} bar", t.pump_pressure_a / bar,
+        t.pump_pressure_b / bar);
   add(s, "  pump pressure               {:>12.5f} bar", t.pump_pressure / bar);
   add(s, "  relief valve setting        {:>12.5f} bar", t.relief_setting / bar);
   add(s, "  hydraulic power             {:>12.5f} kW (eq. 2.27)", t.hydraulic_power / kW);
-  add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f})", t.shaft_power / kW,
-      d.pump.eta_v * d.pump.eta_m);
+  if (d.charge)
+    add(s, "  charge pump outlet, power   {:>12.5f} bar, {:.5f} kW (eq. 2.17)", t.charge_outlet / bar,
+        t.charge_power / kW);
+  add(s, "  shaft power                 {:>12.5f} kW (eq. 2.17, eta_t = {:.4f}){}", t.shaft_power / kW,
+      d.pump.eta_v * d.pump.eta_m, d.charge ? ", with the charge pump's" : "");
   if (!r.findings.empty()) {
     add(s, "");
     add(s, "Findings");

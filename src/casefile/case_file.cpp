@@ -33,8 +33,24 @@ std::string to_string(line_id id) {
       return "line_b";
     case line_id::ret:
       return "return";
+    case line_id::drain:
+      return "drain";
   }
   return "?";
+}
+
+std::string to_string(loop_layout v) {
+  return v == loop_layout::charged ? "charged" : "thesis";
+}
+
+std::optional<loop_layout> parse_loop_layout(std::string_view s) {
+  if (s == "thesis") return loop_layout::thesis;
+  if (s == "charged") return loop_layout::charged;
+  return std::nullopt;
+}
+
+std::vector<std::string> words_loop_layout() {
+  return {"thesis", "charged"};
 }
 
 namespace {
@@ -183,10 +199,33 @@ void read_line(reader& layout, const std::string& key, line_id id, want wanted, 
   if (L && nT && nL) c.lines[static_cast<int>(id)] = {true, *L, *nT, *nL};
 }
 
-void read_rules(reader& rules, design_rules& d) {
+/// The [rules] keys of the charged loop (docs/case-format.md#the-charged-loop); in any other case
+/// each one given is an error.
+void read_charged_rules(reader& rules, const case_file& c, design_rules& d) {
+  const std::vector<std::string> keys = {"charge_flow_fraction", "charge_pressure", "flushing_flow",
+                                         "drain_flow", "loop_lines"};
+  if (c.loop != loop_layout::charged) {
+    for (const auto& k : keys)
+      rules.forbid(k, "belongs to the charged loop (case.loop = \"charged\" in a closed circuit)");
+    return;
+  }
+  if (auto v = rules.number("charge_flow_fraction", closed(0.05, 1), false)) d.charge_flow_fraction = *v;
+  if (auto v = rules.quantity("charge_pressure", dim::pressure,
+                              closed(5 * bar, 60 * bar, bar.symbol, bar.scale), false))
+    d.p_charge = *v;
+  if (auto v = rules.quantity("flushing_flow", dim::volume_flow, closed(0, 1000 * lpm, lpm.symbol, lpm.scale),
+                              false))
+    d.Q_flushing = *v;
+  d.Q_drain = rules.quantity("drain_flow", dim::volume_flow,
+                             positive_up_to(1000 * lpm, lpm.symbol, lpm.scale), false);
+  if (auto v = rules.text("loop_lines", {"tubes", "hoses"}, false)) d.loop_hoses = *v == "hoses";
+}
+
+void read_rules(reader& rules, const case_file& c, design_rules& d) {
   const auto set = [](double& into, std::optional<double> v) {
     if (v) into = *v;
   };
+  read_charged_rules(rules, c, d);
   set(d.v_suction_max,
       rules.quantity("suction_velocity_max", dim::velocity, positive_up_to(20, "m/s"), false));
   set(d.v_delivery_max,
@@ -440,6 +479,15 @@ case_file parse_case(const std::string& text, const std::string& path) {
     if (auto v =
             r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, bar.symbol, bar.scale)))
       c.p_s = *v;
+    if (r.has("loop")) {
+      // The loop layout belongs to a closed circuit; an open circuit has a directional valve instead.
+      if (circuit_known && c.circuit == circuit_kind::open)
+        r.forbid("loop",
+                 "a loop layout belongs to a closed circuit (circuit = \"closed\"); an open circuit "
+                 "has none");
+      else if (auto v = r.text("loop", words_loop_layout(), false))
+        c.loop = *parse_loop_layout(*v);
+    }
     r.finish();
   }
 
@@ -514,6 +562,10 @@ case_file parse_case(const std::string& text, const std::string& path) {
     read_line(r, "line_a", line_id::line_a, ab, c, p);
     read_line(r, "line_b", line_id::line_b, ab, c, p);
     read_line(r, "return", line_id::ret, want::yes, c, p);
+    if (c.loop == loop_layout::charged)
+      read_line(r, "drain", line_id::drain, want::maybe, c, p);
+    else
+      r.forbid("drain", "only the charged loop has a case drain line (case.loop = \"charged\")");
     r.finish();
   }
 
@@ -526,7 +578,7 @@ case_file parse_case(const std::string& text, const std::string& path) {
 
   if (const auto* t = top.table("rules", false)) {
     reader r(*t, "rules", c, p);
-    read_rules(r, c.rules);
+    read_rules(r, c, c.rules);
   }
   top.finish();
   p.throw_if_any();

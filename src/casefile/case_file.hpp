@@ -12,6 +12,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "catalogue/kinds.hpp"
@@ -72,8 +73,9 @@ struct oil {
   double rho = 0;  ///< density [kg/m3]
 };
 
-/// The five lines of Fig. 3.1/3.2, in the thesis's order LN1..LN5.
-enum class line_id { suction = 0, delivery = 1, line_a = 2, line_b = 3, ret = 4 };
+/// The five lines of Fig. 3.1/3.2, in the thesis's order LN1..LN5, and the case drain line of the
+/// charged loop (optional, `[layout.drain]`).
+enum class line_id { suction = 0, delivery = 1, line_a = 2, line_b = 3, ret = 4, drain = 5 };
 std::string to_string(line_id id);
 
 struct line_layout {
@@ -99,7 +101,26 @@ struct design_rules {
   double Re_transition = 2500;    ///< eq. 2.24/2.25: laminar below, turbulent above [-]
   double p_atm = 1e5;             ///< ambient pressure at the tank surface (CADHST: 1 bar) [Pa]
   double g = 9.81;                ///< gravity (CADHST) [m/s2]
+  // The charged loop only (case.loop = "charged"; docs/case-format.md#the-charged-loop).
+  /// §2.2: the boost (charge) pump delivers 10–15 % of the maximum system flow [-]
+  double charge_flow_fraction = 0.15;
+  double p_charge = 20e5;  ///< charge relief setting, gauge (Series 90 / A4VG: about 20 bar) [Pa]
+  double Q_flushing = 0;   ///< flow the loop flushing valve takes from the low line; 0: none [m3/s]
+  /// Flow of the case drain line; nullopt: the leakage of the pump and the motor, and the flushing
+  /// flow, which leaves through the motor's case [m3/s]
+  std::optional<double> Q_drain;
+  bool loop_hoses = false;  ///< loop lines from hoses.csv instead of tubes.csv [-]
 };
+
+/// The layout of a closed circuit (issue 20). `thesis`: what the thesis's program CADHST designs
+/// (job 3): the pump draws from the tank, the motor returns through a return filter, the return line
+/// is sized as a suction line. `charged`: the loop as it is built (§2.2, Fig. 2.3–2.4): a charge
+/// pump makes up the leakage through check valves, both loop lines are delivery lines (§2.3.4),
+/// cross-port relief valves, a charge relief and a charge filter.
+enum class loop_layout { thesis, charged };
+std::string to_string(loop_layout v);
+std::optional<loop_layout> parse_loop_layout(std::string_view s);
+std::vector<std::string> words_loop_layout();
 
 /// A sweep of the oil viscosity (§5.1): `n` values from `from` to `to`, inclusive [m2/s].
 struct viscosity_sweep {
@@ -217,7 +238,9 @@ struct case_file {
   std::optional<rotational_load> rot;
   pump_request pump;
   struct oil oil;
-  std::array<line_layout, 5> lines{};
+  /// The loop layout of a closed circuit; "thesis" when [case] has no `loop` key.
+  loop_layout loop = loop_layout::thesis;
+  std::array<line_layout, 6> lines{};
   double h_tank = 0;  ///< height of the tank above the pump (negative: pump above) [m]
   design_rules rules;
   std::optional<viscosity_sweep> sweep;

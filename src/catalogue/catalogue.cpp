@@ -130,8 +130,19 @@ const std::map<std::string, std::vector<column_spec>>& schemas() {
 
 }  // namespace
 
+std::string record_family(const std::string& family) {
+  static const std::map<std::string, std::string> shared = {{"tubes", "pipes"},
+                                                            {"hoses", "pipes"},
+                                                            {"loop_relief_valves", "relief_valves"},
+                                                            {"charge_relief_valves", "relief_valves"},
+                                                            {"check_valves", "relief_valves"},
+                                                            {"charge_filters", "filters"}};
+  const auto it = shared.find(family);
+  return it == shared.end() ? family : it->second;
+}
+
 const std::vector<column_spec>& family_columns(const std::string& family) {
-  const auto it = schemas().find(family);
+  const auto it = schemas().find(record_family(family));
   HSTCAD_CHECK(it != schemas().end(), "unknown catalogue family " + family);
   return it->second;
 }
@@ -271,8 +282,28 @@ row_origin origin_of(const csv_table& t, const checked_row& r) {
   return {t.path, r.line, r.get("source")};
 }
 
-void fill(const std::string& family, const csv_table& t, const std::vector<checked_row>& rows, library& lib,
+/// The vector a family of relief-valve, filter or pipe records fills.
+template <class T>
+std::vector<T>& target(const std::string& family, library& lib);
+template <>
+std::vector<relief_valve>& target(const std::string& family, library& lib) {
+  return family == "loop_relief_valves"     ? lib.loop_relief_valves
+         : family == "charge_relief_valves" ? lib.charge_relief_valves
+         : family == "check_valves"         ? lib.check_valves
+                                            : lib.relief_valves;
+}
+template <>
+std::vector<filter>& target(const std::string& family, library& lib) {
+  return family == "charge_filters" ? lib.charge_filters : lib.filters;
+}
+template <>
+std::vector<pipe>& target(const std::string& family, library& lib) {
+  return family == "tubes" ? lib.tubes : family == "hoses" ? lib.hoses : lib.pipes;
+}
+
+void fill(const std::string& named, const csv_table& t, const std::vector<checked_row>& rows, library& lib,
           problem_list& problems) {
+  const std::string family = record_family(named);
   for (const auto& r : rows) {
     const auto at = [&](const std::string&) { return location{t.path, r.line, 0}; };
     if (family == "cylinders") {
@@ -346,12 +377,13 @@ void fill(const std::string& family, const csv_table& t, const std::vector<check
                                                   r.num("bt_c3_bar_per_l_min3")},
                                         origin_of(t, r)});
     } else if (family == "relief_valves") {
-      lib.relief_valves.push_back(
-          {r.get("id"), r.num("ng"), r.num("max_pressure_bar"), r.num("max_flow_l_min"), origin_of(t, r)});
+      target<relief_valve>(named, lib)
+          .push_back({r.get("id"), r.num("ng"), r.num("max_pressure_bar"), r.num("max_flow_l_min"),
+                      origin_of(t, r)});
     } else if (family == "filters") {
-      lib.filters.push_back({r.get("id"), r.num("max_flow_l_min"), r.num("filtration_um"),
-                             r.num("loss_coefficient_bar_s2_m6"), r.num("max_pressure_bar"),
-                             origin_of(t, r)});
+      target<filter>(named, lib)
+          .push_back({r.get("id"), r.num("max_flow_l_min"), r.num("filtration_um"),
+                      r.num("loss_coefficient_bar_s2_m6"), r.num("max_pressure_bar"), origin_of(t, r)});
     } else if (family == "pipes") {
       pipe p{r.get("id"),
              r.num("dn_mm"),
@@ -363,13 +395,13 @@ void fill(const std::string& family, const csv_table& t, const std::vector<check
       if (p.ID >= p.OD)
         problems.add(at("inner_diameter_mm"), "inner_diameter_mm", r.get("inner_diameter_mm"),
                      "must be smaller than outer_diameter_mm (" + r.get("outer_diameter_mm") + ")");
-      lib.pipes.push_back(std::move(p));
+      target<pipe>(named, lib).push_back(std::move(p));
     }
   }
 }
 
 void load_table(const std::string& family, const csv_table& t, library& lib, problem_list& problems) {
-  const auto& schema = schemas().at(family);
+  const auto& schema = schemas().at(record_family(family));
   const auto rows = check_table(t, schema, problems);
   fill(family, t, rows, lib, problems);
 }
@@ -377,13 +409,15 @@ void load_table(const std::string& family, const csv_table& t, library& lib, pro
 }  // namespace
 
 const std::vector<std::string>& family_names() {
-  static const std::vector<std::string> names = {"cylinders",     "motors",  "pumps", "directional_valves",
-                                                 "relief_valves", "filters", "pipes"};
+  static const std::vector<std::string> names = {
+      "cylinders", "motors", "pumps", "directional_valves", "relief_valves", "filters", "pipes",
+      // the charged loop's (issue 20)
+      "tubes", "hoses", "loop_relief_valves", "charge_relief_valves", "check_valves", "charge_filters"};
   return names;
 }
 
 void load_family(const std::string& family, const std::string& text, const std::string& path, library& into) {
-  HSTCAD_CHECK(schemas().count(family) == 1, "unknown family " + family);
+  HSTCAD_CHECK(schemas().count(record_family(family)) == 1, "unknown family " + family);
   problem_list problems;
   load_table(family, parse_csv(text, path), into, problems);
   problems.throw_if_any();

@@ -123,12 +123,29 @@ struct library {
   std::vector<relief_valve> relief_valves;
   std::vector<filter> filters;
   std::vector<pipe> pipes;
-  std::vector<std::string> files;        ///< the files read, in family order
+  // The charged loop's families (issue 20; docs/catalogues.md): read from files of their own, so the
+  // thesis's layout, which never looks at them, chooses from the same rows as before.
+  std::vector<pipe> tubes;                         ///< precision steel tubes, EN 10305-4
+  std::vector<pipe> hoses;                         ///< hydraulic hoses, SAE J517 / EN 853 / EN 856
+  std::vector<relief_valve> loop_relief_valves;    ///< cross-port high-pressure relief valves
+  std::vector<relief_valve> charge_relief_valves;  ///< charge relief valves
+  std::vector<relief_valve> check_valves;          ///< make-up check valves (rated flow, pressure)
+  std::vector<filter> charge_filters;              ///< pressure filters for the charge line
+  std::vector<std::string> files;                  ///< the files read, in family order
   std::vector<std::string> file_sha256;  ///< lowercase hex SHA-256 of the bytes parsed of each of `files`
 };
 
-/// The family names, which are also the file stems: "cylinders", "motors", ...
+/// The family names, which are also the file stems: "cylinders", "motors", ... The seven of the
+/// thesis first, then the charged loop's six.
 const std::vector<std::string>& family_names();
+
+/// How many of family_names() the thesis's layouts choose from: the first seven.
+inline constexpr std::size_t thesis_families = 7;
+
+/// The family whose columns and record `family` shares: "tubes" and "hoses" are "pipes",
+/// "loop_relief_valves", "charge_relief_valves" and "check_valves" are "relief_valves",
+/// "charge_filters" is "filters"; any other family is its own.
+std::string record_family(const std::string& family);
 
 /// How the cells of a catalogue column are read.
 enum class column_kind {
@@ -163,7 +180,7 @@ const std::vector<column_spec>& family_columns(const std::string& family);
 /// The column `header` of `family`, or null if the family has no such column.
 const column_spec* find_column(const std::string& family, const std::string& header);
 
-/// Loads and validates all seven files of `dir`. Throws input_error listing every problem of
+/// Loads and validates every family's file of `dir`. Throws input_error listing every problem of
 /// every file (unknown or missing column, non-numeric cell, size <= 0, duplicate id,
 /// efficiency outside (0, 1], unknown word in a kind column, an empty family).
 library load_library(const std::string& dir);

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <functional>
 
 #include "core/error.hpp"
@@ -34,7 +36,7 @@ const T& choose(const std::string& role, const std::string& what, const std::str
                 const std::vector<const T*>& rows,
                 const std::function<std::vector<rule_check>(const T&)>& rules, design& d) {
   if (rows.empty()) throw infeasible_error(fmt::format("no {} in {}", what, file));
-  family_candidates fam{role, {}};
+  family_candidates fam{role, {}, std::filesystem::path(file).stem().string()};
   const T* chosen = nullptr;
   for (const T* row : rows) {
     candidate c{row->id, false, rules(*row)};
@@ -45,13 +47,18 @@ const T& choose(const std::string& role, const std::string& what, const std::str
     fam.entries.push_back(std::move(c));
   }
   if (!chosen) {
-    // The closest entry: fewest failed rules; among equals, the largest.
-    std::size_t best = 0, best_fail = SIZE_MAX;
+    // The closest entry: the smallest shortfall, each failed rule's miss relative to its limit
+    // (−margin) summed over the rules it fails; among equals, the largest. (Counting the failed
+    // rules named the largest pipe, DN300 at 76 bar for a 230 bar winch, where DN50 at 155 bar
+    // missed by far less: issue 20.)
+    std::size_t best = 0;
+    double best_shortfall = HUGE_VAL;
     for (std::size_t i = 0; i < fam.entries.size(); ++i) {
-      std::size_t fails = 0;
-      for (const auto& r : fam.entries[i].checks) fails += !r.ok();
-      if (fails <= best_fail) {
-        best_fail = fails;
+      double shortfall = 0;
+      for (const auto& r : fam.entries[i].checks)
+        if (!r.ok()) shortfall += std::isfinite(r.margin()) ? -r.margin() : HUGE_VAL;
+      if (shortfall <= best_shortfall) {
+        best_shortfall = shortfall;
         best = i;
       }
     }
@@ -72,6 +79,13 @@ std::vector<const T*> sorted(const std::vector<T>& all, Pred keep, Key key) {
     if (keep(x)) out.push_back(&x);
   std::stable_sort(out.begin(), out.end(), [&](const T* a, const T* b) { return key(*a) < key(*b); });
   return out;
+}
+
+/// Every row of `all`, in the order of `key`.
+template <class T, class Key>
+std::vector<const T*> all_by(const std::vector<T>& all, Key key) {
+  return sorted(
+      all, [](const T&) { return true; }, key);
 }
 
 std::string file_of(const catalogue::library& lib, const std::string& family) {
@@ -300,6 +314,152 @@ void select_filter(const case_file& c, const catalogue::library& lib, design& d)
   }
 }
 
+/// The charged loop (issue 20), instead of §3.2 steps 5–7 of the thesis's program. The loop lines A
+/// and B are both delivery lines (§2.3.4: "in the closed circuit ... both of them should be
+/// considered as delivery line"); the charge pump delivers a share of the maximum system flow (§2.2:
+/// 10 or 15 per cent) and at least the loop's leakage and flushing flow (Danfoss Series 90 technical
+/// information, charge pump sizing); cross-port relief valves, rated for the full pump flow, open
+/// into the low line, which the charge relief holds at the charge pressure (Bosch Rexroth A4VG,
+/// RE 92003; ISO 4413 §5.4.3: every part rated for the highest pressure it can see).
+void select_charged_loop(const case_file& c, const catalogue::library& lib, design& d) {
+  const auto& R = c.rules;
+  const double p_c = R.p_charge;
+  const double p_relief = R.relief_factor * c.p_s;  // the highest relief setting p_s allows (CADHST factor)
+  d.p_loop_max = p_relief + p_c;  // a cross-port relief opens at its setting over the low line
+
+  // Lines A and B: each carries the pump flow in one direction of travel (§2.3.4 ii, §2.3.4).
+  const bool hoses = R.loop_hoses;
+  const std::string family = hoses ? "hoses" : "tubes";
+  const auto rows = all_by(hoses ? lib.hoses : lib.tubes, [](const catalogue::pipe& x) { return x.ID; });
+  const auto loop_line = [&](const char* role, const char* what) {
+    return choose<catalogue::pipe>(
+        role, what, file_of(lib, family), rows,
+        [&](const catalogue::pipe& x) {
+          return std::vector<rule_check>{
+              at_most("delivery velocity at the pump flow, both loop lines (§2.3.4 ii)",
+                      bore_velocity(d.Q_p, x.ID), R.v_delivery_max, m_s),
+              at_least("pressure rating, relief setting over the charge pressure (ISO 4413)", x.p_max,
+                       d.p_loop_max, bar)};
+        },
+        d);
+  };
+  d.line_a = loop_line("line_a", "loop line A");
+  d.line_b = loop_line("line_b", "loop line B");
+  d.delivery = *d.line_a;
+  d.ret = *d.line_b;
+
+  // Cross-port high-pressure relief valves: the setting, and the full pump flow D_p·n·η_v when the
+  // motor stalls at full displacement (eq. 2.16).
+  const double Q_full = d.Q_th * d.pump.eta_v;
+  {
+    const auto rv_rows =
+        all_by(lib.loop_relief_valves, [](const catalogue::relief_valve& x) { return x.ng; });
+    d.rv = choose<catalogue::relief_valve>(
+        "loop_relief_valve", "cross-port relief valve", file_of(lib, "loop_relief_valves"), rv_rows,
+        [&](const catalogue::relief_valve& x) {
+          return std::vector<rule_check>{
+              at_least(
+                  fmt::format("pressure rating, the relief setting {}·p_s", short_number(R.relief_factor)),
+                  x.p_max, p_relief, bar),
+              at_least("rated flow, the full pump flow D_p·n·η_v (eq. 2.16)", x.Q_max, Q_full, lpm)};
+        },
+        d);
+  }
+
+  charge_design ch;
+  ch.pressure = p_c;
+  ch.fraction = R.charge_flow_fraction;
+  ch.Q_max = d.Q_th;  // eq. 2.15: the main pump at full displacement
+  ch.Q_leak = (1 - d.pump.eta_v) * d.Q_th + (1 - d.mot->eta_v) * d.Q_p;
+  ch.Q_flushing = R.Q_flushing;
+  ch.Q_required = std::max(ch.fraction * ch.Q_max, ch.Q_leak + ch.Q_flushing);
+  {
+    // The charge pump: a fixed gear pump on the main pump's shaft, so at its speed n.
+    const double n = c.pump.n;
+    const auto pump_rows = sorted(
+        lib.pumps,
+        [](const catalogue::pump& x) {
+          return x.type == pump_type::gear && x.control == pump_control::fixed;
+        },
+        [](const catalogue::pump& x) { return x.D_p; });
+    ch.pump = choose<catalogue::pump>(
+        "charge_pump", "fixed gear pump", file_of(lib, "pumps"), pump_rows,
+        [&](const catalogue::pump& x) {
+          return std::vector<rule_check>{
+              at_least(fmt::format("net flow D_c·n·η_v (eq. 2.16), {} % of the maximum flow (§2.2)",
+                                   short_number(100 * ch.fraction)),
+                       x.D_p * n * x.eta_v, ch.fraction * ch.Q_max, lpm),
+              at_least("net flow, the loop's leakage and flushing flow (Series 90)", x.D_p * n * x.eta_v,
+                       ch.Q_leak + ch.Q_flushing, lpm),
+              at_least("speed rating, on the main pump's shaft", x.n_max, n, rpm),
+              at_least("pressure rating, the charge pressure", x.p_max, p_c, bar)};
+        },
+        d);
+    ch.flow = ch.pump.D_p * n * ch.pump.eta_v;  // eq. 2.16
+  }
+  const std::string pipes_file = file_of(lib, "pipes");
+  const auto pipe_rows = all_by(lib.pipes, [](const catalogue::pipe& x) { return x.ID; });
+  ch.suction = choose<catalogue::pipe>(
+      "charge_suction_pipe", "charge suction pipe", pipes_file, pipe_rows,
+      [&](const catalogue::pipe& x) {
+        return std::vector<rule_check>{at_most("suction velocity at the charge flow (§2.3.4 i)",
+                                               bore_velocity(ch.flow, x.ID), R.v_suction_max, m_s)};
+      },
+      d);
+  d.suction = ch.suction;
+  {
+    const auto f_rows = all_by(lib.charge_filters,
+                               [](const catalogue::filter& x) { return std::pair(x.Q_max, -x.filtration); });
+    ch.filter = choose<catalogue::filter>(
+        "charge_filter", "charge filter", file_of(lib, "charge_filters"), f_rows,
+        [&](const catalogue::filter& x) {
+          return std::vector<rule_check>{
+              at_least("rated flow at the charge flow", x.Q_max, ch.flow, lpm),
+              at_most("filtration rating (§2.3.6)", x.filtration, R.filtration_max, um),
+              at_least("pressure rating, the charge pressure", x.p_max, p_c, bar)};
+        },
+        d);
+    d.filter = ch.filter;
+  }
+  // The charge relief passes the whole charge flow when the loop takes none.
+  const auto valve_rows = [](const std::vector<catalogue::relief_valve>& all) {
+    return all_by(all, [](const catalogue::relief_valve& x) { return x.ng; });
+  };
+  ch.relief = choose<catalogue::relief_valve>(
+      "charge_relief_valve", "charge relief valve", file_of(lib, "charge_relief_valves"),
+      valve_rows(lib.charge_relief_valves),
+      [&](const catalogue::relief_valve& x) {
+        return std::vector<rule_check>{at_least("pressure rating, the charge pressure", x.p_max, p_c, bar),
+                                       at_least("rated flow at the charge flow", x.Q_max, ch.flow, lpm)};
+      },
+      d);
+  // A make-up check valve passes the charge flow into the low line and holds the high line shut.
+  ch.check = choose<catalogue::relief_valve>(
+      "check_valve", "make-up check valve", file_of(lib, "check_valves"), valve_rows(lib.check_valves),
+      [&](const catalogue::relief_valve& x) {
+        return std::vector<rule_check>{
+            at_least("pressure rating, relief setting over the charge pressure (ISO 4413)", x.p_max,
+                     d.p_loop_max, bar),
+            at_least("rated flow at the charge flow", x.Q_max, ch.flow, lpm)};
+      },
+      d);
+  // The case drain: the leakage of both units and the flushing flow, which leaves through the motor's
+  // case, back to the tank at a low case pressure (sized by the suction limit, hstcad's choice).
+  if (c.lines[static_cast<int>(line_id::drain)].present) {
+    ch.Q_drain = R.Q_drain.value_or(ch.Q_leak + ch.Q_flushing);
+    ch.drain = choose<catalogue::pipe>(
+        "drain_pipe", "case drain pipe", pipes_file, pipe_rows,
+        [&](const catalogue::pipe& x) {
+          return std::vector<rule_check>{at_most("velocity at the drain flow, sized as a suction line",
+                                                 bore_velocity(ch.Q_drain, x.ID), R.v_suction_max, m_s)};
+        },
+        d);
+  }
+  // eq. 2.17 with the filter's loss (eq. 2.22): the charge pump delivers Q_c at the charge pressure.
+  ch.power = (p_c + ch.filter.K_f * ch.flow * ch.flow) * ch.flow / (ch.pump.eta_v * ch.pump.eta_m);
+  d.charge = std::move(ch);
+}
+
 }  // namespace
 
 design select(const case_file& c, const catalogue::library& lib) {
@@ -310,6 +470,11 @@ design select(const case_file& c, const catalogue::library& lib) {
   select_actuator(c, lib, d);  // steps 1–3
   select_pump(c, lib, d);      // step 4
   update_speeds(d);
+  d.loop = c.circuit == circuit_kind::closed ? c.loop : loop_layout::thesis;
+  if (d.loop == loop_layout::charged) {
+    select_charged_loop(c, lib, d);  // both loop lines, the charge circuit, the loop's valves
+    return d;
+  }
   select_pipes(c, lib, d);   // step 5
   select_valves(c, lib, d);  // step 6
   select_filter(c, lib, d);  // step 7

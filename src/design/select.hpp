@@ -47,6 +47,29 @@ struct candidate {
 struct family_candidates {
   std::string role;
   std::vector<candidate> entries;
+  std::string family;  ///< the catalogue family they come from ("pipes", "tubes", ...)
+};
+
+/// The charge circuit of the charged loop (case.loop = "charged", issue 20): a fixed pump on the
+/// main pump's shaft that makes up the loop's leakage through the make-up check valves and holds
+/// the low line at the charge pressure (§2.2, Fig. 2.3–2.4), with its suction line, its filter,
+/// its relief valve, and the loop's flushing valve and case drain line when the case has them.
+struct charge_design {
+  catalogue::pump pump;            ///< from the pumps catalogue: fixed gear pumps
+  double flow = 0;                 ///< delivered charge flow D_c·n·η_v (eq. 2.16) [m3/s]
+  double pressure = 0;             ///< charge relief setting, gauge [Pa]
+  double power = 0;                ///< shaft power (p_c + Δp_filter)·Q_c/(η_v·η_m) (eq. 2.17, 2.22) [W]
+  double Q_max = 0;                ///< the main pump's maximum flow D_p·n (eq. 2.15) [m3/s]
+  double fraction = 0;             ///< the share of Q_max the charge pump must deliver (§2.2) [-]
+  double Q_leak = 0;               ///< leakage of the loop: (1−η_v,p)·D_p·n + (1−η_v,m)·Q_p [m3/s]
+  double Q_flushing = 0;           ///< flow the loop flushing valve takes from the low line; 0: none [m3/s]
+  double Q_required = 0;           ///< max(fraction·Q_max, Q_leak + Q_flushing) [m3/s]
+  catalogue::pipe suction;         ///< tank to the charge pump (§2.3.4 i)
+  catalogue::filter filter;        ///< charge filter, on the charge pump's outlet
+  catalogue::relief_valve relief;  ///< charge relief valve
+  catalogue::relief_valve check;   ///< each of the two make-up check valves
+  std::optional<catalogue::pipe> drain;  ///< case drain line, when the case has [layout.drain]
+  double Q_drain = 0;                    ///< flow of the case drain line [m3/s]
 };
 
 /// A rotational load shifted to the motor shaft (eq. 2.3–2.8). J includes the chosen motor.
@@ -81,10 +104,21 @@ struct design {
   double v_backward = 0;  ///< updated cylinder speed, retracting [m/s]
   double Omega_m = 0;     ///< updated motor speed [rad/s]
 
+  /// The thesis layout: L1, L2, L5. The charged loop: `suction` is the charge pump's, `delivery` and
+  /// `ret` are copies of line_a and line_b (the dynamic model's delivery line is line A).
   catalogue::pipe suction, delivery, ret;
+  loop_layout loop = loop_layout::thesis;
+  /// The charged loop's lines: pump port A to the motor and back from it to port B, both sized and
+  /// rated as delivery lines (§2.3.4); nullopt in the thesis layout.
+  std::optional<catalogue::pipe> line_a, line_b;
+  std::optional<charge_design> charge;  ///< the charge circuit; nullopt in the thesis layout
+  /// The highest pressure a loop line sees, gauge: relief_factor·p_s, the highest relief setting,
+  /// over the charge pressure in the low line the cross-port relief valve opens into [Pa]; 0 in the
+  /// thesis layout.
+  double p_loop_max = 0;
   std::optional<catalogue::directional_valve> dv;
-  catalogue::relief_valve rv;
-  catalogue::filter filter;
+  catalogue::relief_valve rv;  ///< the relief valve; in the charged loop each cross-port relief valve
+  catalogue::filter filter;    ///< the return filter; in the charged loop the charge filter
 
   std::vector<family_candidates> candidates;
 };

@@ -1,5 +1,6 @@
 #include "losses/losses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -68,9 +69,89 @@ loss_item valve_path(std::string id, std::string label, double Q, const catalogu
   return it;
 }
 
+/// The charged loop (issue 20): each loop line carries the pump flow Q_p when it is the high line
+/// and the motor's outflow Q_ret = η_v·Q_p when it is the low line (§2.3.4: in the closed circuit
+/// the lines interchange); the pump pressure is the larger of the two directions' (eq. 2.28). The
+/// charge pump draws Q_c through its suction line and delivers it through the charge filter at the
+/// charge pressure; its power adds to the main pump's (eq. 2.17).
+loss_table tabulate_charged(const case_file& c, const design::design& d, double nu) {
+  loss_table t;
+  t.nu = nu;
+  const auto& R = c.rules;
+  const double rho = c.oil.rho;
+  const auto& ch = *d.charge;
+  const auto layout = [&](line_id id) { return c.lines[static_cast<int>(id)]; };
+  const auto line = [&](const char* id, const char* label, line_id lay, const catalogue::pipe& p, double Q,
+                        bool ret, char dir) {
+    auto it = pipe_loss(id, label, layout(lay), p.ID, Q, nu, rho, 0, 0, R);
+    it.return_side = ret;
+    it.direction = dir;
+    t.items.push_back(it);
+  };
+  // [layout.delivery] is line A (pump port A to the motor), [layout.return] line B.
+  line("line_a", "line A, A high", line_id::delivery, *d.line_a, d.Q_p, false, 'A');
+  line("line_b", "line B, A high", line_id::ret, *d.line_b, d.Q_ret, true, 'A');
+  line("line_b_high", "line B, B high", line_id::ret, *d.line_b, d.Q_p, false, 'B');
+  line("line_a_low", "line A, B high", line_id::delivery, *d.line_a, d.Q_ret, true, 'B');
+  auto suction = pipe_loss("charge_suction", "charge suction line", layout(line_id::suction), ch.suction.ID,
+                           ch.flow, nu, rho, R.K_contraction, 0, R);
+  suction.direction = 'C';
+  t.items.push_back(suction);
+  loss_item fi;
+  fi.id = "charge_filter";
+  fi.label = "charge filter";
+  fi.Q = ch.flow;
+  fi.coefficient = ch.filter.K_f;
+  fi.dp = fi.coefficient * fi.Q * fi.Q;  // eq. 2.22
+  fi.direction = 'C';
+  t.items.push_back(fi);
+  if (ch.drain) {
+    auto dr = pipe_loss("case_drain", "case drain line", layout(line_id::drain), ch.drain->ID, ch.Q_drain, nu,
+                        rho, 0, R.K_expansion, R);
+    dr.direction = 'C';
+    t.items.push_back(dr);
+  }
+
+  // eq. 3.2 for a motor: the return side scaled by η_v² to the pump flow (as the thesis layout).
+  const double ratio = d.mot->eta_v;
+  t.return_correction = ratio * ratio;
+  const auto direction = [&](char dir, double& total, double& del, double& ret, double& K) {
+    double K_d = 0, K_r = 0;
+    total = del = ret = 0;
+    for (const auto& it : t.items) {
+      if (it.direction != dir) continue;
+      total += it.dp;
+      (it.return_side ? ret : del) += it.dp;
+      (it.return_side ? K_r : K_d) += it.coefficient;
+    }
+    K = K_d + t.return_correction * K_r;  // eq. 3.1/3.2
+    return d.p_load + del + ret;          // eq. 2.28, the motor's outlet pressure acting directly
+  };
+  double tot_a, del_a, ret_a, K_a, tot_b, del_b, ret_b, K_b;
+  t.pump_pressure_a = direction('A', tot_a, del_a, ret_a, K_a);
+  t.pump_pressure_b = direction('B', tot_b, del_b, ret_b, K_b);
+  const bool a = t.pump_pressure_a >= t.pump_pressure_b;
+  t.total = a ? tot_a : tot_b;
+  t.delivery_side = a ? del_a : del_b;
+  t.return_side = a ? ret_a : ret_b;
+  t.total_coefficient = a ? K_a : K_b;
+  t.pump_pressure = std::max(t.pump_pressure_a, t.pump_pressure_b);
+  // The main pump's inlet is the low line at the charge pressure; the pump that draws from the tank
+  // is the charge pump: ambient + head of the tank above it − its suction loss.
+  t.inlet_pressure = R.p_atm + rho * R.g * c.h_tank - suction.dp;
+  // The cross-port relief setting over the low line, as the thesis's factor on the pump pressure.
+  t.relief_setting = R.relief_factor * t.pump_pressure;
+  t.hydraulic_power = t.pump_pressure * d.Q_p;  // eq. 2.27
+  t.charge_outlet = ch.pressure + fi.dp;
+  t.charge_power = t.charge_outlet * ch.flow / (ch.pump.eta_v * ch.pump.eta_m);        // eq. 2.17
+  t.shaft_power = t.hydraulic_power / (d.pump.eta_v * d.pump.eta_m) + t.charge_power;  // eq. 2.17, 2.18
+  return t;
+}
+
 }  // namespace
 
 loss_table tabulate(const case_file& c, const design::design& d, double nu) {
+  if (d.charge) return tabulate_charged(c, d, nu);
   loss_table t;
   t.nu = nu;
   const auto& R = c.rules;

@@ -41,6 +41,9 @@ struct loss_item {
   // Every item:
   double coefficient = 0;  ///< K with Δp = K·Q² [Pa*s2/m6]
   double dp = 0;           ///< pressure loss [Pa]
+  /// The charged loop only: the direction of travel the row belongs to, 'A' (line A high), 'B'
+  /// (line B high), or 'C' (the charge circuit and the case drain); 0 in the thesis layout.
+  char direction = 0;
 };
 
 struct loss_table {
@@ -55,14 +58,21 @@ struct loss_table {
   double pump_pressure = 0;      ///< eq. 2.28, gauge [Pa]
   double relief_setting = 0;     ///< relief_factor × pump pressure [Pa]
   double hydraulic_power = 0;    ///< eq. 2.27, ΔP_p·Q_p [W]
-  double shaft_power = 0;        ///< eq. 2.17/2.18, ΔP_p·Q_p/η_t [W]
+  double shaft_power = 0;        ///< eq. 2.17/2.18, ΔP_p·Q_p/η_t, plus the charge pump's [W]
+  // The charged loop only (0 in the thesis layout):
+  double pump_pressure_a = 0;  ///< ΔP_p with line A high (eq. 2.28) [Pa]
+  double pump_pressure_b = 0;  ///< ΔP_p with line B high (eq. 2.28) [Pa]
+  double charge_outlet = 0;    ///< charge pump outlet, gauge: charge pressure + filter loss [Pa]
+  double charge_power = 0;     ///< the charge pump's shaft power, in shaft_power (eq. 2.17) [W]
 };
 
 /// The loss of one pipe line (thesis subroutine LOSS, eq. 2.23–2.26).
 loss_item pipe_loss(std::string id, std::string label, const line_layout& layout, double d, double Q,
                     double nu, double rho, double K_c, double K_e, const design_rules& rules);
 
-/// §3.2 steps 9–13 at viscosity `nu` [m2/s] (the case's oil viscosity, or one of a sweep).
+/// §3.2 steps 9–13 at viscosity `nu` [m2/s] (the case's oil viscosity, or one of a sweep). In the
+/// charged loop: the loop in both directions of travel (A high, then B high; the pump pressure is
+/// the larger), the charge circuit, and the charge pump's power in the shaft power.
 loss_table tabulate(const case_file& c, const design::design& d, double nu);
 
 /// The table at each viscosity of a sweep (§5.1).

@@ -159,6 +159,16 @@ section requirements_section(const dossier_input& in, const unit_set& U) {
       {"ambient pressure, gravity",
        fmt::format("{} {}, {} {}", short_number(R.p_atm / U.pressure), U.pressure.print,
                    short_number(R.g / U.acceleration), U.acceleration.print)}};
+  if (c.loop == loop_layout::charged && c.circuit == circuit_kind::closed) {
+    rules.rows.push_back(
+        {"loop layout", "charged: both loop lines delivery lines (§2.3.4), a charge pump (§2.2)"});
+    rules.rows.push_back({"charge pump flow", f(100 * R.charge_flow_fraction, 0) +
+                                                  " % of the main pump's maximum flow (§2.2), at least the "
+                                                  "leakage and the flushing flow"});
+    rules.rows.push_back({"charge pressure", fqu(R.p_charge, U.pressure, 1) + " (charge relief setting)"});
+    rules.rows.push_back({"loop flushing flow", R.Q_flushing > 0 ? fqu(R.Q_flushing, U.flow, 2) : "none"});
+    rules.rows.push_back({"loop lines", R.loop_hoses ? "hoses (hoses.csv)" : "tubes (tubes.csv)"});
+  }
   s.blocks.push_back(rules);
   return s;
 }
@@ -299,6 +309,14 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
                   "0.332·Re^-0.25 above. Valve paths: cubic fit (eq. 2.20).",
                   short_number(t.nu / cSt), short_number(in.input->oil.rho / U.density), U.density.print),
       false, false});
+  if (d.charge)
+    s.blocks.push_back(paragraph{
+        "The charged loop in both directions of travel (§2.3.4): line A high, line A carries the pump "
+        "flow and line B the motor's outflow η_v·Q_p back to the pump; then line B high. The pump pressure "
+        "is the larger direction's (eq. 2.28). Then the charge circuit: the charge pump draws its flow "
+        "through the charge suction line and delivers it through the charge filter at the charge "
+        "pressure; its power is part of the shaft power (eq. 2.17).",
+        false, false});
   data_table tab;
   tab.columns = {{"item", "", align::left, 2.0},
                  {"L", U.length.print, align::decimal, 0.7},
@@ -334,6 +352,19 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
       {"hydraulic power ΔP_p·Q_p (eq. 2.27)", fqu(t.hydraulic_power, U.power, 4)},
       {"shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)",
        fqu(t.shaft_power, U.power, 4) + " (η_t = " + f(d.pump.eta_v * d.pump.eta_m, 4) + ")"}};
+  if (d.charge) {
+    // The charged loop: both directions, the charge pump's inlet and its power in the shaft power.
+    tot.rows[0].first = "total pressure losses of the loop, the larger direction";
+    tot.rows[2].first = "pressure at the charge pump's inlet";
+    tot.rows.insert(tot.rows.begin() + 3,
+                    {{"pump pressure, line A high / line B high",
+                      fq(t.pump_pressure_a, U.pressure, 5) + " / " + fqu(t.pump_pressure_b, U.pressure, 5)}});
+    tot.rows[5].first = "cross-port relief setting (over the low line)";
+    tot.rows.push_back(
+        {"charge pump outlet: charge pressure + filter loss", fqu(t.charge_outlet, U.pressure, 4)});
+    tot.rows.push_back({"charge pump power (eq. 2.17), in the shaft power", fqu(t.charge_power, U.power, 4)});
+    tot.rows[7].first = "shaft power, main pump ΔP_p·Q_p/η_t (eq. 2.17, 2.18) + charge pump";
+  }
   s.blocks.push_back(tot);
   s.blocks.push_back(loss_vs_flow(in, tpl.plot_height_mm, U));
   if (in.sweep && !in.sweep->empty()) s.blocks.push_back(loss_vs_viscosity(in, tpl.plot_height_mm, U));
@@ -970,7 +1001,16 @@ section appendix_section(const dossier_input& in) {
   if (d.ret.id != d.suction.id && d.ret.id != d.delivery.id) add(d.ret.id, d.ret.origin);
   if (d.dv) add(d.dv->id, d.dv->origin);
   add(d.rv.id, d.rv.origin);
-  add(d.filter.id, d.filter.origin);
+  if (d.charge) {
+    const auto& ch = *d.charge;
+    add(ch.pump.id, ch.pump.origin);
+    add(ch.filter.id, ch.filter.origin);
+    add(ch.relief.id, ch.relief.origin);
+    add(ch.check.id, ch.check.origin);
+    if (ch.drain && ch.drain->id != d.suction.id) add(ch.drain->id, ch.drain->origin);
+  } else {
+    add(d.filter.id, d.filter.origin);
+  }
   s.blocks.push_back(t);
   s.blocks.push_back(
       heading{2, "The case file as given: " + std::filesystem::path(in.input->path).filename().string()});
@@ -1077,18 +1117,17 @@ std::vector<component_description> component_descriptions(const design::design& 
         {"speed / pressure rating", f(p.n_max / rpm, 0) + " rpm / " + fqu(p.p_max, U.pressure, 0)},
         {"efficiencies η_v / η_m", f(p.eta_v, 2) + " / " + f(p.eta_m, 2)}},
        {{"theoretical / actual flow", fq(d.Q_th, U.flow, 3) + " / " + fqu(d.Q_p, U.flow, 3)}}});
-  const auto pipe = [&](const char* role, const char* title, const catalogue::pipe& x) {
-    v.push_back({role,
-                 title,
-                 x.id,
-                 {{"DN, inner / outer diameter", fmt::format("DN{} — {} / {}", short_number(x.dn),
-                                                             fq(x.ID, U.size, 1), fqu(x.OD, U.size, 1))},
-                  {"pressure rating", fqu(x.p_max, U.pressure, 0)}},
-                 {{"velocity at the pump flow", fqu(design::bore_velocity(d.Q_p, x.ID), U.velocity, 3)}}});
+  const auto pipe = [&](const char* role, const char* title, const catalogue::pipe& x, double Q,
+                        const char* at) {
+    v.push_back(
+        {role,
+         title,
+         x.id,
+         {{"DN, inner / outer diameter",
+           fmt::format("DN{} — {} / {}", short_number(x.dn), fq(x.ID, U.size, 1), fqu(x.OD, U.size, 1))},
+          {"pressure rating", fqu(x.p_max, U.pressure, 0)}},
+         {{std::string("velocity at the ") + at, fqu(design::bore_velocity(Q, x.ID), U.velocity, 3)}}});
   };
-  pipe("suction_pipe", "Suction pipe", d.suction);
-  pipe("delivery_pipe", "Delivery pipe", d.delivery);
-  pipe("return_pipe", "Return pipe", d.ret);
   const auto valve = [&](const char* role, const char* title, const std::string& id, double ng, double p_max,
                          double Q_max) {
     v.push_back({role,
@@ -1098,15 +1137,56 @@ std::vector<component_description> component_descriptions(const design::design& 
                                                        fqu(p_max, U.pressure, 0), fqu(Q_max, U.flow, 0))}},
                  {}});
   };
+  const auto filter = [&](const char* role, const char* title, const catalogue::filter& x) {
+    v.push_back(
+        {role,
+         title,
+         x.id,
+         {{"rating", fmt::format("{}, {}", fqu(x.Q_max, U.flow, 0), fqu(x.filtration, U.filtration, 0))},
+          {"loss coefficient K_f (eq. 2.22)", fqu(x.K_f, U.loss_coefficient, 0)}},
+         {}});
+  };
+  if (d.charge) {
+    // The charged loop (issue 20): the loop's lines and valves, then the charge circuit.
+    const auto& ch = *d.charge;
+    pipe("line_a", "Loop line A", *d.line_a, d.Q_p, "pump flow");
+    pipe("line_b", "Loop line B", *d.line_b, d.Q_p, "pump flow");
+    valve("loop_relief_valve", "Cross-port relief valves (2)", d.rv.id, d.rv.ng, d.rv.p_max, d.rv.Q_max);
+    v.push_back(
+        {"charge_pump",
+         "Charge pump",
+         ch.pump.id,
+         {{"kind", to_string(ch.pump.control) + " " + to_string(ch.pump.type) + ", on the main pump's shaft"},
+          {"displacement", fqu(ch.pump.D_p, U.displacement, 2)},
+          {"speed / pressure rating",
+           f(ch.pump.n_max / rpm, 0) + " rpm / " + fqu(ch.pump.p_max, U.pressure, 0)},
+          {"efficiencies η_v / η_m", f(ch.pump.eta_v, 2) + " / " + f(ch.pump.eta_m, 2)}},
+         {{"charge flow (eq. 2.16) / required",
+           fq(ch.flow, U.flow, 3) + " / " + fqu(ch.Q_required, U.flow, 3)},
+          {"loop leakage + flushing flow", fq(ch.Q_leak, U.flow, 3) + " + " + fqu(ch.Q_flushing, U.flow, 3)},
+          {"charge pressure / shaft power",
+           fqu(ch.pressure, U.pressure, 1) + " / " + fqu(ch.power, U.power, 3)}}});
+    pipe("charge_suction_pipe", "Charge suction pipe", ch.suction, ch.flow, "charge flow");
+    filter("charge_filter", "Charge filter", ch.filter);
+    valve("charge_relief_valve", "Charge relief valve", ch.relief.id, ch.relief.ng, ch.relief.p_max,
+          ch.relief.Q_max);
+    valve("check_valve", "Make-up check valves (2)", ch.check.id, ch.check.ng, ch.check.p_max,
+          ch.check.Q_max);
+    if (ch.Q_flushing > 0)
+      v.push_back({"flushing_valve",
+                   "Loop flushing valve",
+                   "-",
+                   {},
+                   {{"flow from the low line, to the motor's case", fqu(ch.Q_flushing, U.flow, 3)}}});
+    if (ch.drain) pipe("drain_pipe", "Case drain pipe", *ch.drain, ch.Q_drain, "drain flow");
+    return v;
+  }
+  pipe("suction_pipe", "Suction pipe", d.suction, d.Q_p, "pump flow");
+  pipe("delivery_pipe", "Delivery pipe", d.delivery, d.Q_p, "pump flow");
+  pipe("return_pipe", "Return pipe", d.ret, d.Q_p, "pump flow");
   if (d.dv) valve("directional_valve", "Directional valve", d.dv->id, d.dv->ng, d.dv->p_max, d.dv->Q_max);
   valve("relief_valve", "Relief valve", d.rv.id, d.rv.ng, d.rv.p_max, d.rv.Q_max);
-  v.push_back({"filter",
-               "Return filter",
-               d.filter.id,
-               {{"rating", fmt::format("{}, {}", fqu(d.filter.Q_max, U.flow, 0),
-                                       fqu(d.filter.filtration, U.filtration, 0))},
-                {"loss coefficient K_f (eq. 2.22)", fqu(d.filter.K_f, U.loss_coefficient, 0)}},
-               {}});
+  filter("filter", "Return filter", d.filter);
   return v;
 }
 

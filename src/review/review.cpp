@@ -31,9 +31,22 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
           fmt::format("The {} line runs at {:.2f} m/s, {:.0f} % of its {:.1f} m/s limit (§2.3.4).", role, v,
                       100 * v / limit, limit));
   };
-  velocity("suction", d.suction, R.v_suction_max);
-  velocity("delivery", d.delivery, R.v_delivery_max);
-  velocity("return", d.ret, R.v_suction_max);
+  if (d.charge) {
+    // The charged loop: both loop lines are delivery lines (§2.3.4); the charge suction line carries
+    // the charge flow.
+    velocity("line A", *d.line_a, R.v_delivery_max);
+    velocity("line B", *d.line_b, R.v_delivery_max);
+    const double v = design::bore_velocity(d.charge->flow, d.suction.ID);
+    if (v > o.near_limit * R.v_suction_max)
+      add(severity::warning, "velocity-near-limit", "charge suction pipe " + d.suction.id,
+          fmt::format(
+              "The charge suction line runs at {:.2f} m/s, {:.0f} % of its {:.1f} m/s limit (§2.3.4).", v,
+              100 * v / R.v_suction_max, R.v_suction_max));
+  } else {
+    velocity("suction", d.suction, R.v_suction_max);
+    velocity("delivery", d.delivery, R.v_delivery_max);
+    velocity("return", d.ret, R.v_suction_max);
+  }
 
   // Pump ratings at the operating point.
   const auto& p = d.pump;
@@ -64,16 +77,51 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
                       t.relief_setting / bar, rating / bar, what));
   };
   setting_over("pump " + p.id, p.p_max);
-  setting_over("relief valve " + d.rv.id, d.rv.p_max);
-  setting_over("delivery pipe " + d.delivery.id, d.delivery.p_max);
-  if (d.dv) setting_over("directional valve " + d.dv->id, d.dv->p_max);
-  if (d.cyl) setting_over("cylinder " + d.cyl->id, d.cyl->p_max);
-  if (d.mot) setting_over("motor " + d.mot->id, d.mot->p_max);
-  if (d.circuit == circuit_kind::closed) setting_over("return pipe " + d.ret.id, d.ret.p_max);
+  if (d.charge) {
+    // The charged loop: a cross-port relief valve opens at its setting over the low line, which the
+    // charge relief holds at the charge pressure; every part of the loop sees the sum (ISO 4413).
+    const auto& ch = *d.charge;
+    setting_over("cross-port relief valve " + d.rv.id, d.rv.p_max);
+    if (d.mot) setting_over("motor " + d.mot->id, d.mot->p_max);
+    const double p_high = t.relief_setting + ch.pressure;
+    const auto loop_over = [&](const std::string& what, double rating) {
+      if (p_high > rating)
+        add(severity::warning, "loop-rating-below-relief", what,
+            fmt::format(
+                "The {} is rated {:.0f} bar, below the {:.2f} bar a loop line reaches when the "
+                "cross-port relief opens: its setting {:.2f} bar over the charge pressure {:.1f} bar.",
+                what, rating / bar, p_high / bar, t.relief_setting / bar, ch.pressure / bar));
+    };
+    loop_over("loop line A " + d.line_a->id, d.line_a->p_max);
+    loop_over("loop line B " + d.line_b->id, d.line_b->p_max);
+    loop_over("make-up check valve " + ch.check.id, ch.check.p_max);
+    if (t.charge_outlet > ch.filter.p_max)
+      add(severity::warning, "charge-rating-below-pressure", "charge filter " + ch.filter.id,
+          fmt::format(
+              "The charge pump's outlet pressure {:.2f} bar exceeds the {:.0f} bar rating of the charge "
+              "filter.",
+              t.charge_outlet / bar, ch.filter.p_max / bar));
+    // Danfoss Series 90 technical information: a case pressure of at most 3 bar in continuous duty.
+    for (const auto& it : t.items)
+      if (it.id == "case_drain" && it.dp > 3e5)
+        add(severity::warning, "case-pressure-high", "case drain pipe " + ch.drain->id,
+            fmt::format(
+                "The case drain line loses {:.2f} bar at {:.1f} L/min: the units' cases would run above "
+                "the 3 bar of continuous duty (Danfoss Series 90); enlarge the drain line.",
+                it.dp / bar, it.Q / lpm));
+  } else {
+    setting_over("relief valve " + d.rv.id, d.rv.p_max);
+    setting_over("delivery pipe " + d.delivery.id, d.delivery.p_max);
+    if (d.dv) setting_over("directional valve " + d.dv->id, d.dv->p_max);
+    if (d.cyl) setting_over("cylinder " + d.cyl->id, d.cyl->p_max);
+    if (d.mot) setting_over("motor " + d.mot->id, d.mot->p_max);
+    if (d.circuit == circuit_kind::closed) setting_over("return pipe " + d.ret.id, d.ret.p_max);
+  }
 
-  // Cavitation at the pump inlet.
+  // Cavitation at the inlet of the pump that draws from the tank (the charge pump in a charged loop).
   if (t.inlet_pressure < o.p_inlet_min)
-    add(severity::warning, "inlet-pressure-low", "pump " + p.id,
+    add(severity::warning, "inlet-pressure-low",
+        (d.charge ? "charge pump " + d.charge->pump.id : "pump " + p.id),
         fmt::format("The pressure at the pump inlet is {:.3f} bar absolute, below {:.2f} bar: risk of "
                     "cavitation; raise the tank or enlarge the suction line.",
                     t.inlet_pressure / bar, o.p_inlet_min / bar));
