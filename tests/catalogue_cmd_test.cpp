@@ -110,8 +110,8 @@ TEST_CASE("catalogue check on the bundled catalogues: one line per family and ex
   CHECK(r.err.empty());
   const auto ls = lines(r.out);
   const auto& families = hstcad::catalogue::family_names();
-  REQUIRE(families.size() == 7);
-  REQUIRE(ls.size() == 8);
+  REQUIRE(families.size() == 13);  // the thesis's seven and the charged loop's six (issue 20)
+  REQUIRE(ls.size() == 14);
   for (std::size_t i = 0; i < families.size(); ++i) {
     const auto rows = read_csv(catalogue(families[i])).rows.size();
     CHECK(ls[i] == families[i] + ": " + std::to_string(rows) + " rows, " +

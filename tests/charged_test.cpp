@@ -2,10 +2,13 @@
 // lines as delivery lines, cross-port relief valves, a charge relief, make-up check valves and a
 // charge filter; the closest entry of an infeasible family; the case-file key and its errors.
 // Expected values are worked out by hand from the bundled catalogues' rows, cited in comments.
+#include <fmt/format.h>
+
 #include <catch2/catch.hpp>
 #include <numbers>
 
 #include "app/commands.hpp"
+#include "app/init_cmd.hpp"
 #include "app/results.hpp"
 #include "core/error.hpp"
 #include "design/select.hpp"
@@ -283,4 +286,36 @@ TEST_CASE("results.json has the charge pump and the loop lines in the charged la
   CHECK_FALSE(thesis["design"].contains("charge_pump"));
   CHECK_FALSE(thesis["design"]["pipes"].contains("line_a"));
   CHECK_FALSE(thesis["case"].contains("loop"));
+}
+
+TEST_CASE("hstcad init hst writes a charged case that designs without a warning about its layout") {
+  const case_file c = parse_case(app::starter_case("hst"), "my-drive.toml");
+  REQUIRE(c.loop == loop_layout::charged);
+  const auto d = design::select(c, bundled());
+  const auto t = losses::tabulate(c, d, c.oil.nu);
+  check_loop_ratings(d, t);
+  // Table 5.1 design 1 at 120 bar: the rating 1.1 · 120 + 20 = 152 bar; the case drain line is sized.
+  CHECK(d.p_loop_max == Approx(152 * bar));
+  CHECK(d.charge->drain);
+  CHECK(d.charge->flow >= 0.1 * d.charge->Q_max);
+  for (const auto& f : review::review(c, d, t)) {
+    INFO(f.message);
+    CHECK(f.level != review::severity::warning);
+  }
+}
+
+TEST_CASE("a loop component rated below the relief setting over the charge pressure is a warning") {
+  const case_file c = read_case(std::string(HSTCAD_EXAMPLES) + "/hst-design2-charged.toml");
+  auto d = design::select(c, bundled());
+  const auto t = losses::tabulate(c, d, c.oil.nu);
+  // As if line B were a hose rated 250 bar: the relief opens at 1.1 · ΔP_p over the 20 bar low line.
+  d.line_b->p_max = 250 * bar;
+  d.line_b->id = "H2SN-DN16";
+  const double p_high = 1.1 * t.pump_pressure + 20 * bar;
+  std::vector<std::string> messages;
+  for (const auto& f : review::review(c, d, t))
+    if (f.code == "loop-rating-below-relief") messages.push_back(f.message);
+  REQUIRE(messages.size() == 1);
+  CHECK_THAT(messages[0], Contains("The loop line B H2SN-DN16 is rated 250 bar, below the " +
+                                   fmt::format("{:.2f}", p_high / bar) + " bar a loop line reaches"));
 }

@@ -160,6 +160,11 @@ section requirements_section(const dossier_input& in, const unit_set& U) {
        fmt::format("{} {}, {} {}", short_number(R.p_atm / U.pressure), U.pressure.print,
                    short_number(R.g / U.acceleration), U.acceleration.print)}};
   if (c.loop == loop_layout::charged && c.circuit == circuit_kind::closed) {
+    // The thesis's rows as the charged loop applies them.
+    rules.rows[0].first = "suction line velocity (charge suction, case drain)";
+    rules.rows[1].first = "delivery line velocity (loop lines A and B)";
+    rules.rows[4].first = "charge filter rating";
+    rules.rows[5] = {"valve sizes", "by their rated flow and pressure (eq. 2.19/2.21 not used)"};
     rules.rows.push_back(
         {"loop layout", "charged: both loop lines delivery lines (§2.3.4), a charge pump (§2.2)"});
     rules.rows.push_back({"charge pump flow", f(100 * R.charge_flow_fraction, 0) +
