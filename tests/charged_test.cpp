@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <numbers>
 
 #include "app/commands.hpp"
@@ -318,4 +319,29 @@ TEST_CASE("a loop component rated below the relief setting over the charge press
   REQUIRE(messages.size() == 1);
   CHECK_THAT(messages[0], Contains("The loop line B H2SN-DN16 is rated 250 bar, below the " +
                                    fmt::format("{:.2f}", p_high / bar) + " bar a loop line reaches"));
+}
+
+TEST_CASE("the charged loop's catalogues load, the tubes rated by Barlow and the lines reaching 420 bar") {
+  const auto& lib = bundled();
+  CHECK(lib.tubes.size() == 24);
+  CHECK(lib.hoses.size() == 15);
+  CHECK_FALSE(lib.loop_relief_valves.empty());
+  CHECK_FALSE(lib.charge_relief_valves.empty());
+  CHECK_FALSE(lib.check_valves.empty());
+  CHECK_FALSE(lib.charge_filters.empty());
+  // EN 10305-4, E235+N: p = 2·S·t/OD with S = 235 MPa / 1.5, rounded down to 1 bar (docs/catalogues.md);
+  // e.g. 20 x 3 mm: 2 · 156.67 MPa · 3 / 20 = 47.0 MPa = 470 bar.
+  double tube_max = 0, hose_max = 0;
+  for (const auto& x : lib.tubes) {
+    INFO(x.id);
+    const double t = (x.OD - x.ID) / 2;
+    CHECK(x.p_max == Approx(std::floor(2 * 235e6 / 1.5 * t / x.OD / 1e5) * 1e5));
+    CHECK_FALSE(x.origin.source.empty());
+    tube_max = std::max(tube_max, x.p_max);
+  }
+  for (const auto& x : lib.hoses) hose_max = std::max(hose_max, x.p_max);
+  CHECK(tube_max >= 420 * bar);
+  CHECK(hose_max >= 420 * bar);  // EN 856 4SP DN10: 445 bar
+  for (const auto& v : lib.loop_relief_valves) CHECK(v.p_max >= 420 * bar);
+  for (const auto& v : lib.check_valves) CHECK(v.p_max >= 420 * bar);
 }

@@ -62,7 +62,8 @@ std::string design_summary(const design_run& r) {
       add(s, "  {:<24} {:>10.3f} {:>8} {:>8} {:>9} {:>10} {:>10.5f} {:>14.0f}", it.label, it.Q / lpm, "", "",
           "", "", it.dp / bar, it.coefficient / coef_bar);
   }
-  add(s, "  total pressure losses       {:>12.5f} bar (all but the suction line)", t.total / bar);
+  add(s, "  total pressure losses       {:>12.5f} bar ({})", t.total / bar,
+      d.charge ? "the loop, in the larger direction" : "all but the suction line");
   add(s, "  total loss coefficient      {:>12.0f} bar/(m3/s)2 (eq. 3.1, return side x {:.4f})",
       t.total_coefficient / coef_bar, t.return_correction);
   add(s, "  {:<27} {:>12.5f} bar absolute",
