@@ -315,12 +315,13 @@ void select_filter(const case_file& c, const catalogue::library& lib, design& d)
 }
 
 /// The charged loop (issue 20), instead of §3.2 steps 5–7 of the thesis's program. The loop lines A
-/// and B are both delivery lines (§2.3.4: "in the closed circuit ... both of them should be
-/// considered as delivery line"); the charge pump delivers a share of the maximum system flow (§2.2:
-/// 10 or 15 per cent) and at least the loop's leakage and flushing flow (Danfoss Series 90 technical
-/// information, charge pump sizing); cross-port relief valves, rated for the full pump flow, open
-/// into the low line, which the charge relief holds at the charge pressure (Bosch Rexroth A4VG,
-/// RE 92003; ISO 4413 §5.4.3: every part rated for the highest pressure it can see).
+/// and B are both delivery lines (§2.3.4: in a closed circuit the two main lines swap roles with
+/// the direction of travel, so each is sized as a delivery line); the charge pump delivers a share
+/// of the largest system flow (§2.2: ten or fifteen per cent) and at least the loop's leakage and
+/// flushing flow (Danfoss Series 90 technical information, charge pump sizing); cross-port relief
+/// valves, rated for the full pump flow, open into the low line, which the charge relief holds at
+/// the charge pressure (Bosch Rexroth A4VG, data sheet RE 92003; ISO 4413: every component rated
+/// for the highest pressure it can see).
 void select_charged_loop(const case_file& c, const catalogue::library& lib, design& d) {
   const auto& R = c.rules;
   const double p_c = R.p_charge;
