@@ -141,6 +141,17 @@ TEST_CASE("the charged example designs Table 5.1 design 2's task with both loop 
   for (const auto& it : t.items) ids.push_back(it.id);
   CHECK(ids == std::vector<std::string>{"line_a", "line_b", "line_b_high", "line_a_low", "charge_suction",
                                         "charge_filter"});
+  // Line A high, by hand (eq. 2.23–2.26): v = 3.36598 m/s, Re = v·d/ν = 3.36598 · 0.014 / 4e-5 =
+  // 1178.1 (laminar), f = 64/Re = 0.054325; K = (f·2.5/0.014 + 0.1·1 + 1.3·2)·ρ/(2A²) with
+  // A = π/4·0.014² and ρ = 858.2: (9.7009 + 2.7) · 1.81079e10 = 2.24553e11 Pa·s²/m⁶, Δp = K·Q_p² =
+  // 0.60289 bar. Line B carries η_v·Q_p = 28.602 L/min back; the pump pressure is the load pressure
+  // 238.8756 bar plus both lines' losses.
+  const double v = d.Q_p / (pi / 4 * 0.014 * 0.014), Re = v * 0.014 / 4e-5, f = 64 / Re;
+  const double K = (f * 2.5 / 0.014 + 0.1 * 1 + 1.3 * 2) * 858.2 / (2 * std::pow(pi / 4 * 0.014 * 0.014, 2));
+  CHECK(t.items[0].dp == Approx(K * d.Q_p * d.Q_p).epsilon(1e-9));
+  CHECK(t.items[0].dp == Approx(0.60289 * bar).epsilon(1e-4));
+  CHECK(t.items[1].Q == Approx(0.92 * d.Q_p));
+  CHECK(t.pump_pressure_a == Approx(d.p_load + t.items[0].dp + t.items[1].dp));
   // No finding says a loop component is rated below its relief setting.
   for (const auto& f : review::review(c, d, t)) CHECK(f.code != "loop-rating-below-relief");
 }
