@@ -356,3 +356,17 @@ TEST_CASE("the charged loop's catalogues load, the tubes rated by Barlow and the
   for (const auto& v : lib.loop_relief_valves) CHECK(v.p_max >= 420 * bar);
   for (const auto& v : lib.check_valves) CHECK(v.p_max >= 420 * bar);
 }
+
+TEST_CASE("a loop line near the delivery limit is a warning naming the loop line") {
+  // The winch at 280 bar with a 3.2 m/s limit: T35x5 still passes at 2.962 m/s, 92.6 % of the limit.
+  const case_file c =
+      parse_case(winch("280 bar", "charged", "[rules]\ndelivery_velocity_max = \"3.2 m/s\"\n"), "winch.toml");
+  const auto d = design::select(c, bundled());
+  REQUIRE(d.line_a->id == "T35x5");
+  std::vector<std::string> messages;
+  for (const auto& f : review::review(c, d, losses::tabulate(c, d, c.oil.nu)))
+    if (f.code == "velocity-near-limit") messages.push_back(f.message);
+  REQUIRE(messages.size() == 2);
+  CHECK(messages[0] == "The loop A line runs at 2.96 m/s, 93 % of its 3.2 m/s limit (§2.3.4).");
+  CHECK(messages[1] == "The loop B line runs at 2.96 m/s, 93 % of its 3.2 m/s limit (§2.3.4).");
+}

@@ -34,8 +34,8 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
   if (d.charge) {
     // The charged loop: both loop lines are delivery lines (§2.3.4); the charge suction line carries
     // the charge flow.
-    velocity("line A", *d.line_a, R.v_delivery_max);
-    velocity("line B", *d.line_b, R.v_delivery_max);
+    velocity("loop A", *d.line_a, R.v_delivery_max);
+    velocity("loop B", *d.line_b, R.v_delivery_max);
     const double v = design::bore_velocity(d.charge->flow, d.suction.ID);
     if (v > o.near_limit * R.v_suction_max)
       add(severity::warning, "velocity-near-limit", "charge suction pipe " + d.suction.id,
