@@ -21,6 +21,8 @@
 #include <thread>
 
 #include "app/output.hpp"
+#include "casefile/case_file.hpp"
+#include "catalogue/catalogue.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/sha256.hpp"
@@ -104,8 +106,18 @@ std::string inputs_hash(const std::string& case_path, const dossier_options& o) 
     all += "== " + fs::path(path).filename().string() + "\n" + slurp(path) + "\n";
   };
   add(case_path);
-  for (const auto& family : catalogue::family_names())
-    add((fs::path(o.catalogues) / (family + ".csv")).string());
+  // A thesis-layout case reads only the thesis's seven families, so its hash (and inputs.sha256)
+  // stays what it was before the charged loop's families were added (issue 20); a case that does
+  // not read is hashed with every family, and fails in the run itself.
+  bool charged = true;
+  try {
+    const case_file c = read_case(case_path);
+    charged = c.circuit == circuit_kind::closed && c.loop == loop_layout::charged;
+  } catch (const input_error&) {
+  }
+  const auto& families = catalogue::family_names();
+  for (std::size_t i = 0; i < families.size() && (charged || i < catalogue::thesis_families); ++i)
+    add((fs::path(o.catalogues) / (families[i] + ".csv")).string());
   add(o.templates_dir + "/default.toml");
   if (!o.template_path.empty()) add(o.template_path);
   all += fmt::format("png_dpi {}\n", o.png_dpi ? *o.png_dpi : 0.0);
