@@ -183,9 +183,13 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
       q.relief_rated_flow.has_value(),
       q.relief_rated_flow ? "given" : fmt::format("the selected valve {} (catalogue)", d.rv.id));
   row("charge_pressure_pa", "p_c", "charge pressure (gauge)", p.p_charge, "Pa", q.charge_pressure.has_value(),
-      q.charge_pressure ? "given" : "default: 20 bar");
+      q.charge_pressure ? "given"
+      : d.charge        ? fmt::format("the charge relief's setting (design, {})", d.charge->relief.id)
+                        : "default: 20 bar");
   row("charge_flow_m3_s", "Q_cp", "charge pump flow", p.charge_flow, "m3/s", q.charge_flow.has_value(),
-      q.charge_flow ? "given" : "default: 15 % of Q_p,max (thesis §2.2: 10 to 15 %)");
+      q.charge_flow ? "given"
+      : d.charge    ? fmt::format("the selected charge pump {} (design)", d.charge->pump.id)
+                    : "default: 15 % of Q_p,max (thesis §2.2: 10 to 15 %)");
   row("charge_relief_override_pa", "Δp_cr", "charge relief's rise from cracking to p_c at Q_cp",
       p.charge_relief_override, "Pa", false, "10 % of p_c");
   row("check_cracking_pressure_pa", "p_crack", "cracking pressure of the check valves", p.check_cracking,

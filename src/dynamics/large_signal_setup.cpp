@@ -66,6 +66,12 @@ parameters from_design(const dynamics_setup& s, const design::design& d, double 
     p.motor_rated_speed = d.mot->n_max;
     p.motor_rated_pressure = d.mot->p_max;
   }
+  if (d.charge) {
+    // The charged loop (issue 20): the selected charge pump's flow and its relief's setting.
+    p.charge_flow = d.charge->flow;
+    p.p_charge = d.charge->pressure;
+    p.charge_relief_override = 0.1 * p.p_charge;
+  }
   if (d.pump.ctrl && d.pump.ctrl->T_swivel > 0 && p.phi_max > 0)
     p.swivel_rate_max = p.phi_max / d.pump.ctrl->T_swivel;
   return p;
