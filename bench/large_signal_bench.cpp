@@ -41,7 +41,8 @@ void BM_large_signal_runs_design2(benchmark::State& state) {
 BENCHMARK(BM_large_signal_runs_design2)->Unit(benchmark::kMillisecond);
 
 /// The same ten runs with one of the four-quadrant effects of issue 21 off (the argument: 0 all
-/// of them, the model of issue 10; 7–11 the effect), to see what each costs.
+/// of them and the relief valves rated at Q_p,max, the model of issue 10; 6 the relief valves
+/// alone; 7–11 the effect), to see what each costs.
 void BM_large_signal_runs_design2_without(benchmark::State& state) {
   auto r = design2();
   auto& e = r.large_signal.effects;
@@ -51,6 +52,7 @@ void BM_large_signal_runs_design2_without(benchmark::State& state) {
   if (k == 0 || k == 9) e.finite_charge = false;
   if (k == 0 || k == 10) e.cavitation = false;
   if (k == 0 || k == 11) e.servo_rate_limit = false;
+  if (k == 0 || k == 6) r.large_signal.params.relief_flow = r.setup.Q_pump_max;  // issue 10's relief valves
   for (auto _ : state) {
     dynamics::run_large_signal(r);
     benchmark::DoNotOptimize(r.large_signal.runs.data());
@@ -58,6 +60,7 @@ void BM_large_signal_runs_design2_without(benchmark::State& state) {
 }
 BENCHMARK(BM_large_signal_runs_design2_without)
     ->Arg(0)
+    ->Arg(6)
     ->Arg(7)
     ->Arg(8)
     ->Arg(9)

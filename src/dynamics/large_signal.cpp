@@ -433,10 +433,12 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
   // The flow the motor takes at Ω_0 (eq. 4.20 at rest) with the high line's case drain, and the
   // pump's displaced flow that delivers it net of the pump's own leakage (effect 7).
   const double k_v = 1 / L.eta_v - 1;
-  const double q = L.D_m * p.Omega_0 + K_e * (dp >= 0 ? op.g_A : -op.g_B) +
-                   (e.laminar_leakage ? (1 - p.case_drain_share) * op.K_l * dp
-                    : fq ? k_v * L.D_m * std::abs(p.Omega_0) * smooth_sign(dp, p.pressure_smoothing)
-                         : k_v * L.D_m * p.Omega_0);
+  // (The thesis's form as eq. 4.20 writes it, D_m·Ω_0/η_v: the same rounding as the linear model.)
+  const double q =
+      e.laminar_leakage
+          ? L.D_m * p.Omega_0 + K_e * (dp >= 0 ? op.g_A : -op.g_B) + (1 - p.case_drain_share) * op.K_l * dp
+      : fq ? L.D_m * p.Omega_0 + k_v * L.D_m * std::abs(p.Omega_0) * smooth_sign(dp, p.pressure_smoothing)
+           : L.D_m * p.Omega_0 / L.eta_v;
   double q_th = q;  // the thesis's K_q is net of η_vp
   if (fq) {
     if (e.laminar_leakage)
@@ -488,7 +490,10 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
         "a reactive torque step opposes the motion and is given as its size, at least zero (got {:.6g} N·m)",
         dM));
   const operating_state op = operating(p, e, compensated);
-  const double q_ref = std::max({p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
+  // The flow scale of the energies' error control: the pump's full flow (a flow of the drive, not
+  // of a valve, so that a relief valve of another size does not move the integrator's steps).
+  const double q_ref = std::max(
+      {p.Q_pump_max > 0 ? p.Q_pump_max : p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
   const double P_ref = std::max({p.P_set, std::abs(op.g_A), std::abs(op.g_B), p.p_atm});
   const double duration = T * static_cast<double>(steps);
   const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1),

@@ -81,8 +81,10 @@ struct parameters {
   double kappa = 1.4;       ///< polytropic exponent of the air (eq. 4.9: 1 isothermal, 1.4 adiabatic) [-]
   double p_atm = 1e5;       ///< ambient pressure, the zero of the gauge pressures [Pa]
   double P_set = 0;         ///< relief setting, above the other line's pressure (as the linear model's) [Pa]
-  double relief_override = 0;    ///< pressure rise above P_set at which the valve passes its rated flow [Pa]
-  double relief_flow = 0;        ///< the relief valve's rated flow [m3/s]
+  double relief_override = 0;  ///< pressure rise above P_set at which the valve passes its rated flow [Pa]
+  double relief_flow = 0;      ///< the relief valve's rated flow [m3/s]
+  double Q_pump_max =
+      0;  ///< the pump's flow at full swivel D_p·n·η_v: the flow scale of the integrator [m3/s]
   double p_charge = 0;           ///< charge pressure, gauge [Pa]
   double check_cracking = 0;     ///< cracking pressure of the make-up check valves [Pa]
   double check_conductance = 0;  ///< make-up flow per pressure beyond cracking [m3/(s*Pa)]

@@ -34,6 +34,7 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
   p.P_set = s.relief_setting;
   p.relief_override = 0.1 * s.relief_setting;
   p.relief_flow = s.Q_pump_max;
+  p.Q_pump_max = s.Q_pump_max;
   using units::display::bar;
   p.p_charge = 20 * bar;
   p.check_cracking = 0.5 * bar;

@@ -773,10 +773,12 @@ void large_signal_figures(section& s, const std::vector<const dynamics::large_si
   af.p.title = "swivel angle, large-signal model — " + name;
   af.p.x = {"time", "s", 0.0, std::nullopt};
   af.p.y = {"swivel angle φ", "rad", std::nullopt, std::nullopt};
+  bool over_centre = false;  // a run swivelled through zero (effect 8): its lower limit is −φ_max
   for (const auto* run : big) {
     if (!run->ran()) continue;
     const bool comp = run->model == "compensated";
     const auto& a = run->abs;
+    over_centre = over_centre || std::any_of(a.phi.begin(), a.phi.end(), [](double x) { return x < 0; });
     const auto add = [&](figure& fig, const std::vector<double>& y, double scale, std::string label,
                          int colour, line_style style) {
       series sr{std::move(label), {}, {}, colour, style, 1.2};
@@ -797,6 +799,7 @@ void large_signal_figures(section& s, const std::vector<const dynamics::large_si
   pf.p.limits.push_back({(p.p_charge - p.check_cracking) / P, "make-up floor"});
   af.p.limits.push_back({p.phi_max, "φ_max"});
   af.p.limits.push_back({0.0, "zero swivel"});
+  if (over_centre) af.p.limits.push_back({-p.phi_max, "−φ_max"});
   s.blocks.push_back(std::move(pf));
   s.blocks.push_back(std::move(af));
 }
