@@ -287,7 +287,7 @@ TEST_CASE("the servo swivels no faster than the catalogue's φ_max over its mini
     for (std::size_t k = 1; k < run.phi.size(); ++k)
       fastest = std::max(fastest, std::abs(run.phi[k] - run.phi[k - 1]) / 1e-3);
     CHECK(fastest <= rate * (1 + 1e-3));  // the integrator's error at the limit's kink
-    CHECK(fastest >= 0.99 * rate);  // a full-range step is rate-limited
+    CHECK(fastest >= 0.99 * rate);        // a full-range step is rate-limited
     CHECK(run.first_rate_limit == 0);
     check_energies(run, "saturating step");
   }
