@@ -57,15 +57,6 @@ std::string winch(const std::string& pressure, const std::string& loop, const st
          extra;
 }
 
-const design::candidate& chosen(const design::design& d, const std::string& role) {
-  for (const auto& f : d.candidates)
-    if (f.role == role)
-      for (const auto& e : f.entries)
-        if (e.chosen) return e;
-  FAIL("no chosen entry for " << role);
-  throw;
-}
-
 /// Every rule of every chosen entry is met, and each loop component is rated at or above the
 /// pressure a loop line reaches when a cross-port relief opens: its setting over the charge pressure.
 void check_loop_ratings(const design::design& d, const losses::loss_table& t) {
@@ -153,7 +144,7 @@ TEST_CASE("the charged example designs Table 5.1 design 2's task with both loop 
   CHECK(t.items[1].Q == Approx(0.92 * d.Q_p));
   CHECK(t.pump_pressure_a == Approx(d.p_load + t.items[0].dp + t.items[1].dp));
   // No finding says a loop component is rated below its relief setting.
-  for (const auto& f : review::review(c, d, t)) CHECK(f.code != "loop-rating-below-relief");
+  for (const auto& x : review::review(c, d, t)) CHECK(x.code != "loop-rating-below-relief");
 }
 
 TEST_CASE("a forestry winch at 280 bar finds its tubes, hoses, valves and charge pump in the charged loop") {
