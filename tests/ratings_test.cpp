@@ -29,6 +29,9 @@ const review::finding* find(const std::vector<review::finding>& f, const std::st
     if (x.code == code && (subject.empty() || x.subject.find(subject) != std::string::npos)) return &x;
   return nullptr;
 }
+/// The pointer points into the findings: a temporary list would leave it dangling.
+const review::finding* find(std::vector<review::finding>&& f, const std::string& code,
+                            const std::string& subject = "") = delete;
 
 /// The reachable speeds of an example worked out by hand from its catalogue rows and case: the
 /// pump's full flow Q_p,max = D_p·n·η_v, K_q = Q_p,max/g(φ_max) (eq. B.2/B.6), K_s·U_max = g(φ_max)
@@ -158,7 +161,8 @@ TEST_CASE("a K_p tuned for a damping ratio that leaves the design speed out of r
   REQUIRE(s.reach.K_p_max);
   CHECK(*s.reach.K_p_max == Approx(h.K_p_max).epsilon(1e-9));
   CHECK(h.zeta < 0.7);
-  const auto* x = find(review::review_dynamics(tuned.r), "design-speed-unreachable");
+  const auto findings = review::review_dynamics(tuned.r);
+  const auto* x = find(findings, "design-speed-unreachable");
   REQUIRE(x);
   CHECK_THAT(x->message, Catch::Matchers::Contains("tuned for ζ = 0.7 is kept"));
   CHECK_THAT(x->message, Catch::Matchers::Contains(short_number(h.K_p_max) + " rad/Pa"));
