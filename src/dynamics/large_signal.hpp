@@ -190,6 +190,10 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
 /// (Defined in large_signal_setup.cpp: this header is also compiled as C++17.)
 parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, double p_atm);
 
+/// Sets the charge pressure p_c and, with it, the charge relief's override Δp_cr = 10 % of p_c
+/// (a direct relief valve, as the main reliefs): the one place that ties the two.
+void set_charge_pressure(parameters& p, double p_charge);
+
 /// As from_setup, with the selected components' data (issue 21): the relief valve's rated flow
 /// (catalogue), the pump's efficiencies, maximum pressure and minimum swivel time, the motor's
 /// rated point (maximum speed and pressure) for the laminar leakage.

@@ -124,10 +124,7 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   if (q.line_b_volume) p.V_B = *q.line_b_volume;
   if (q.relief_override) p.relief_override = *q.relief_override;
   if (q.relief_rated_flow) p.relief_flow = *q.relief_rated_flow;
-  if (q.charge_pressure) {
-    p.p_charge = *q.charge_pressure;
-    p.charge_relief_override = 0.1 * p.p_charge;
-  }
+  if (q.charge_pressure) large_signal::set_charge_pressure(p, *q.charge_pressure);
   if (q.charge_flow) p.charge_flow = *q.charge_flow;
   if (q.vapour_pressure) p.vapour_pressure = *q.vapour_pressure;
   if (q.gas_release_pressure) p.gas_release_pressure = *q.gas_release_pressure;

@@ -36,7 +36,7 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
   p.relief_flow = s.Q_pump_max;
   p.Q_pump_max = s.Q_pump_max;
   using units::display::bar;
-  p.p_charge = 20 * bar;
+  set_charge_pressure(p, 20 * bar);
   p.check_cracking = 0.5 * bar;
   p.check_conductance = s.Q_pump_max / (1 * bar);
   // 1 % of Ω_0; a drive at rest (Ω_0 = 0) takes 1e-3 rad/s, the order of a creeping load.
@@ -46,7 +46,6 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
   // Thesis §2.2: the boost (charge) pump is normally selected as 10 or 15 % of the largest
   // system flow; the larger share, as issue 20's [rules] default.
   p.charge_flow = 0.15 * s.Q_pump_max;
-  p.charge_relief_override = 0.1 * p.p_charge;  // a direct relief valve's 10 %, as the main reliefs
   // Effect 10: gas comes out of solution below 0.3 bar absolute and the line cannot fall to the
   // 1 kPa taken as the oil's vapour pressure (the released gas's pressure bounds it above the
   // mineral oil's own vapour pressure, which is lower); c_v = 1 %: at 1 % of p_gas above p_v the
@@ -55,6 +54,11 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
   p.gas_release_pressure = 0.3 * p_atm;
   p.gas_release_compliance = 0.01;
   return p;
+}
+
+void set_charge_pressure(parameters& p, double p_charge) {
+  p.p_charge = p_charge;
+  p.charge_relief_override = 0.1 * p_charge;
 }
 
 parameters from_design(const dynamics_setup& s, const design::design& d, double M_c, double p_atm) {
@@ -70,8 +74,7 @@ parameters from_design(const dynamics_setup& s, const design::design& d, double 
   if (d.charge) {
     // The charged loop (issue 20): the selected charge pump's flow and its relief's setting.
     p.charge_flow = d.charge->flow;
-    p.p_charge = d.charge->pressure;
-    p.charge_relief_override = 0.1 * p.p_charge;
+    set_charge_pressure(p, d.charge->pressure);
   }
   if (d.pump.ctrl && d.pump.ctrl->T_swivel > 0 && p.phi_max > 0)
     p.swivel_rate_max = p.phi_max / d.pump.ctrl->T_swivel;
