@@ -13,14 +13,24 @@ if(HSTCAD_SANITIZE OR HSTCAD_TSAN)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${hstcad_test_options}")
 endif()
 
+# The tests' own sources are compiled without optimisation or debug information in every build
+# (-O0 -g0 after the build type's flags, so they win): what a test computes itself is small beside
+# the code it tests, which the module libraries and the hstcad binary carry at the build's level
+# (-O2 in Release, -O1 with the sanitizers). A test file then compiles in about 40 % of the time
+# (units_test 16 s → 6 s, cli_test 47 s → 18 s here), which keeps CI's three builds within its
+# 30 minutes.
+set(hstcad_test_compile_options -O0 -g0)
+
 add_library(hstcad_test_main OBJECT main.cpp)
 target_link_libraries(hstcad_test_main PUBLIC Catch2::Catch2)
+target_compile_options(hstcad_test_main PRIVATE ${hstcad_test_compile_options})
 
 # hstcad_add_test(NAME SOURCES... LIBS ...): one executable per module, discovered by ctest.
 function(hstcad_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:hstcad_test_main>)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Catch2::Catch2)
+  target_compile_options(${name} PRIVATE ${hstcad_test_compile_options})
   # GCC 12 reports "literal" + std::string as overlapping memcpy (GCC bug 105329) wherever its
   # inliner happens to look; the tests build such strings throughout.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
