@@ -102,7 +102,8 @@ target_link_libraries(hstcad_losses PUBLIC hstcad::design)
 add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
   src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp
   src/dynamics/large_signal.cpp src/dynamics/large_signal_setup.cpp
-  src/dynamics/large_signal_runs.cpp src/dynamics/ratings.cpp src/dynamics/reachable_speed.cpp)
+  src/dynamics/large_signal_runs.cpp src/dynamics/ratings.cpp src/dynamics/reachable_speed.cpp
+  src/dynamics/linearise.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen PRIVATE Boost::headers)
 # Odeint's stiff steppers work on uBLAS, and Boost 1.74's uBLAS calls std::allocator::construct,

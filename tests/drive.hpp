@@ -19,8 +19,14 @@ struct designed_drive {
   design::design d;
   losses::loss_table t;
   dynamics::dynamics_result r;
-  explicit designed_drive(const std::string& example_name, const std::string& extra = "") {
-    c = parse_case(read_text(example(example_name)) + extra, example_name);
+  explicit designed_drive(const std::string& example_name, const std::string& extra = "")
+      : designed_drive(case_text{read_text(example(example_name)) + extra, example_name}) {}
+  /// A case's whole text, named as its file.
+  struct case_text {
+    std::string text, name;
+  };
+  explicit designed_drive(const case_text& k) {
+    c = parse_case(k.text, k.name);
     d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
     t = losses::tabulate(c, d, c.oil.nu);
     r = dynamics::run_dynamics(c, d, t);

@@ -106,7 +106,7 @@ TEST_CASE("the DC gains of both HST examples are the analytic steady states") {
     INFO(ex);
     const auto r = example(ex);
     const auto& p = r.setup.p;
-    const auto f = analyse_frequency(p, r.setup.T, r.setup.U_m, std::nullopt);
+    const auto f = analyse_frequency(p, thesis_family(p), r.setup.T, r.setup.U_m, std::nullopt);
     // Uncompensated: ω = K_s·K_q·η_v·u/D_m, p_i = B·ω/(D_m·η_m); a torque step leaves ω unchanged.
     CHECK(f.uncompensated.tfs[0].dc_gain == Approx(p.K_s * p.K_q * p.eta_v / p.D_m).epsilon(1e-9));
     CHECK(f.uncompensated.tfs[1].dc_gain ==
@@ -131,7 +131,7 @@ TEST_CASE("the root locus follows eq. B.9/B.10 and -1/tau_p, and the tuned K_p g
     INFO(ex);
     const auto r = example(ex);
     const auto& p = r.setup.p;
-    const auto f = analyse_frequency(p, r.setup.T, r.setup.U_m, 0.7);
+    const auto f = analyse_frequency(p, thesis_family(p), r.setup.T, r.setup.U_m, 0.7);
     REQUIRE(f.chart.points.size() > 50);
     CHECK(f.chart.points.front().K_p == 0);
     CHECK(f.chart.points.back().K_p >= 3 * p.K_p * (1 - 1e-12));
@@ -168,7 +168,7 @@ TEST_CASE(
     "the compensation loop's return ratio closes on the compensated poles, with its margins where |L| = 1") {
   const auto r = example("hst-design1.toml");
   const auto& p = r.setup.p;
-  const auto f = analyse_frequency(p, r.setup.T, r.setup.U_m, std::nullopt);
+  const auto f = analyse_frequency(p, thesis_family(p), r.setup.T, r.setup.U_m, std::nullopt);
   // L(s) = K_p·K_q·(β_e/V)·(s + B/J)/(s² + (B/J)·s + D_m²·η_m·β_e/(J·V·η_v)), derived by hand.
   const auto L = [&](cplx s) {
     return p.K_p * p.K_q * (p.beta_e / p.V) * (s + p.B / p.J) /
@@ -209,7 +209,7 @@ TEST_CASE("the phase at the bandwidth is continued from the phase at zero freque
   // And a lag whose phase passes −180° before the bandwidth keeps going: the uncompensated
   // speed of design 2 reads −210.8°, not +149.2°.
   const auto r = example("hst-design2.toml");
-  const auto f = analyse_frequency(r.setup.p, r.setup.T, r.setup.U_m, std::nullopt);
+  const auto f = analyse_frequency(r.setup.p, thesis_family(r.setup.p), r.setup.T, r.setup.U_m, std::nullopt);
   REQUIRE(f.uncompensated.tfs[0].phase_at_bandwidth_deg);
   CHECK(*f.uncompensated.tfs[0].phase_at_bandwidth_deg < -180);
 }

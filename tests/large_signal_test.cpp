@@ -330,3 +330,132 @@ TEST_CASE("small steps on the large-signal model agree with the linear runs") {
     }
   }
 }
+
+namespace {
+
+/// The charged example with K_p = 0.3e-8 rad/Pa instead of 0.7e-8: with the case's K_p the
+/// compensated operating point needs 0.4024 A of the pump's 0.4 A (the design speed out of reach,
+/// ratings_test), so its large-signal runs start at the current limit; below it they do not.
+test::designed_drive charged_drive() {
+  std::string text = test::read_text(test::example("hst-design2-charged.toml"));
+  const std::string from = "kp = \"0.7e-8 rad/Pa\"";
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), "kp = \"0.3e-8 rad/Pa\"");
+  return test::designed_drive(test::designed_drive::case_text{text, "hst-design2-charged.toml"});
+}
+
+}  // namespace
+
+TEST_CASE("in the charged layout the linear model is the large-signal model's Jacobian, line B held") {
+  // Hand-derived partial derivatives of docs/dynamics.md §9 at the motoring operating point
+  // (Δp > 0, ω ≫ ω_s, φ > 0; laminar leakage of both machines, the default of this layout), line B
+  // at the charge circuit's equilibrium, mapped to [ω_m, p_i, q_p] as docs/dynamics.md §9.9 says;
+  // against the models run_dynamics built, per element of the matrices scaled by the operating
+  // point (ω by Ω_0, p by P_0, q by Q_0), to 1e-6 of the largest scaled element.
+  const auto dr = charged_drive();
+  const auto& ls_r = dr.r.large_signal;
+  const auto& p = ls_r.params;
+  const auto& e = ls_r.effects;
+  REQUIRE(e.laminar_leakage);  // the charged layout's default
+  REQUIRE(e.four_quadrant);
+  REQUIRE(e.finite_charge);
+  REQUIRE(p.case_drain_share == 0);
+  REQUIRE(dr.r.linear.thesis == false);
+  const auto& L = p.lin;
+  for (const bool comp : {false, true}) {
+    INFO((comp ? "compensated" : "uncompensated"));
+    const auto op = ls::operating(p, e, comp);
+    const double dp = op.g_A - op.g_B;
+    REQUIRE(dp > 0);
+    const double gmax = p.bent_axis ? std::sin(p.phi_max) : std::tan(p.phi_max);
+    const double a = p.phi_max / gmax;  // the angle per secant unit
+    const double K_pa = comp ? L.K_p * a : 0.0;
+    const double gp = p.bent_axis ? std::cos(op.phi) : 1 / (std::cos(op.phi) * std::cos(op.phi));
+    const double kq = L.K_q / p.eta_vp * gp;                                       // ∂q_th/∂φ
+    const double q_A = -kq * K_pa - op.K_lp, q_B = kq * K_pa + op.K_lp, q_s = kq;  // ∂q_p/∂(g_A, g_B, φ_s)
+    const double bA = ls::bulk_modulus(p, op.g_A) / L.V, bB = ls::bulk_modulus(p, op.g_B) / p.V_B;
+    // The charge gallery: the check valve's conductance K_c in series with the charge relief's
+    // slope (Q_cp over its override less half the smoothing band, on the band's ramp if inside it).
+    const double d_cr = p.charge_relief_override, w_r = 0.05 * d_cr;
+    const double x = op.g_c - (p.p_charge - d_cr);
+    const double K_r = p.charge_flow / (d_cr - w_r / 2) * (x >= w_r ? 1.0 : x / w_r);
+    const double K_eff = p.check_conductance * K_r / (K_r + p.check_conductance);
+    Eigen::Matrix4d J;
+    J << -L.B / L.J, L.D_m * L.eta_m / L.J, -L.D_m * L.eta_m / L.J, 0,             //
+        bA * -L.D_m, bA * (q_A - op.K_l), bA * (q_B + op.K_l), bA * q_s,           //
+        bB * L.D_m, bB * (op.K_l - q_A), bB * (-op.K_l - q_B - K_eff), -bB * q_s,  //
+        0, 0, 0, -1 / L.tau_p;
+    const Eigen::Vector4d dq(0, q_A, q_B, q_s);
+    const Eigen::Vector4d bu(0, 0, 0, L.K_s * a / L.tau_p), cM(-1 / L.J, 0, 0, 0);
+    // Reduce to z = [ω, g_A, φ_s] with g_B = G·z (ġ_B = 0), and map to x = T·z.
+    const int z[3] = {0, 1, 3};
+    Eigen::Matrix3d Jz;
+    Eigen::Vector3d G, bz, cz, dqz;
+    for (int r = 0; r < 3; ++r) {
+      G(r) = -J(2, z[r]) / J(2, 2);
+      bz(r) = bu(z[r]);
+      cz(r) = cM(z[r]);
+    }
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) Jz(r, c) = J(z[r], z[c]) + J(z[r], 2) * G(c);
+      dqz(r) = dq(z[r]) + dq(2) * G(r);
+    }
+    Eigen::Matrix3d T;
+    T << 1, 0, 0, -G(0), 1 - G(1), -G(2), dqz(0), dqz(1), dqz(2);
+    const Eigen::Matrix3d A = T * Jz * T.inverse();
+    const Eigen::Vector3d B = T * bz, C = T * cz;
+
+    const auto& lm = comp ? dr.r.compensated.lm : dr.r.uncompensated.lm;
+    const Eigen::Vector3d s(1 / op.omega, 1 / dp, 1 / (L.D_m * op.omega));
+    const Eigen::Matrix3d As = s.asDiagonal() * A * s.cwiseInverse().asDiagonal();
+    const Eigen::Matrix3d Ls = s.asDiagonal() * lm.A * s.cwiseInverse().asDiagonal();
+    const double top = As.cwiseAbs().maxCoeff();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        INFO("A(" << r << "," << c << ") = " << lm.A(r, c) << " against " << A(r, c) << " by hand");
+        CHECK(std::abs(Ls(r, c) - As(r, c)) <= 1e-6 * top);
+      }
+    const Eigen::Vector3d Bs = s.asDiagonal() * B, Cs = s.asDiagonal() * C;
+    const Eigen::Vector3d Bl = s.asDiagonal() * lm.B, Cl = s.asDiagonal() * lm.C;
+    CHECK((Bl - Bs).cwiseAbs().maxCoeff() <= 1e-6 * Bs.cwiseAbs().maxCoeff());
+    CHECK((Cl - Cs).cwiseAbs().maxCoeff() <= 1e-6 * Cs.cwiseAbs().maxCoeff());
+    // Not eq. 4.22/4.27: the leakage damps the pressure (a22 < 0, which eq. 4.22 has as 0).
+    CHECK(lm.A(1, 1) < -1.0);
+  }
+}
+
+TEST_CASE("in the charged layout 1 % steps on the linear model agree with the large-signal runs within 1 %") {
+  // 1 % of U_m and 1 % of M, 5 s at 1 ms, on both models: the largest difference in ω_m and in the
+  // load pressure over the run within 1 % of the linear run's peak deviation. The linear models
+  // are run_dynamics' own (the Jacobian); the large-signal runs have every effect of the layout,
+  // the finite charge circuit included (line B then yields to the charge relief's slope, which
+  // the reduction of §9.9 keeps).
+  const auto dr = charged_drive();
+  const auto& p = dr.r.large_signal.params;
+  const auto& e = dr.r.large_signal.effects;
+  const double U_m = dr.r.setup.U_m, M = p.lin.M;
+  for (const bool comp : {false, true}) {
+    const auto& lm = comp ? dr.r.compensated.lm : dr.r.uncompensated.lm;
+    const auto dm = dynamics::discretize(lm, 1e-3);
+    const auto op = ls::operating(p, e, comp);
+    for (const int which : {0, 1}) {
+      const double du = which == 0 ? 0.01 * U_m : 0, dM = which == 1 ? 0.01 * M : 0;
+      const std::size_t steps = 5000;
+      const auto lin = dynamics::simulate(dm, du, dM, steps, std::nullopt);
+      const auto run = ls::simulate(p, e, comp, du, dM, 1e-3, steps);
+      double peak_w = 0, worst_w = 0, peak_p = 0, worst_p = 0;
+      for (std::size_t k = 0; k <= steps; ++k) {
+        peak_w = std::max(peak_w, std::abs(lin.w[k]));
+        worst_w = std::max(worst_w, std::abs(run.omega[k] - op.omega - lin.w[k]));
+        peak_p = std::max(peak_p, std::abs(lin.p[k]));
+        worst_p = std::max(worst_p, std::abs(run.g_A[k] - run.g_B[k] - (op.g_A - op.g_B) - lin.p[k]));
+      }
+      INFO((comp ? "compensated" : "uncompensated")
+           << (which == 0 ? " 1 % U_m" : " 1 % M") << ": speed worst " << worst_w << " of peak " << peak_w
+           << ", pressure worst " << worst_p << " of peak " << peak_p);
+      CHECK(worst_w <= 0.01 * peak_w);
+      CHECK(worst_p <= 0.01 * peak_p);
+    }
+  }
+}

@@ -190,7 +190,7 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
       set("relief_energy_uncompensated", relief_energy(r, "uncompensated"));
       set("relief_energy_compensated", relief_energy(r, "compensated"));
       a.K_p = r.setup.p.K_p;
-      set("speed_droop_compensated", std::abs(dynamics::kp_droop(r.setup.p, r.setup.p.K_p)));
+      set("speed_droop_compensated", std::abs(dynamics::kp_droop(r.linear, r.setup.p.K_p)));
       for (const char* model : {"uncompensated", "compensated"}) {
         const auto [overshoot, energy] = large_signal_steps(r, model);
         set(std::string("ls_overshoot_") + model, overshoot);

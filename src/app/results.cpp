@@ -609,6 +609,7 @@ json dynamics_json(const dynamics::dynamics_result& r) {
            {{"uncompensated", number_or_null(r.worst_overshoot_uncompensated)},
             {"compensated", number_or_null(r.worst_overshoot_compensated)},
             {"both", number_or_null(r.worst_overshoot)}}},
+          {"linear_model", r.linear.thesis ? "thesis" : "jacobian"},
           {"models",
            {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
           {"frequency_response", frequency_json(r.frequency)},

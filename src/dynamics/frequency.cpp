@@ -3,7 +3,10 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "dynamics/simulate.hpp"
@@ -24,16 +27,6 @@ cplx resolvent(const mat3& M0, const vec3& b0, int k, cplx z) {
   const cmat3 R = z * cmat3::Identity() - M.cast<cplx>();
   const cvec3 x = R.partialPivLu().solve((s.asDiagonal() * b0).cast<cplx>());
   return x(k) / s(k);
-}
-
-std::array<cplx, 3> sorted_eigenvalues(const mat3& A) {
-  const vec3 s = default_scaling();
-  const mat3 As = s.asDiagonal() * A * s.cwiseInverse().asDiagonal();
-  Eigen::EigenSolver<mat3> es(As, false);
-  std::array<cplx, 3> e{es.eigenvalues()[0], es.eigenvalues()[1], es.eigenvalues()[2]};
-  std::sort(e.begin(), e.end(),
-            [](cplx a, cplx b) { return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag(); });
-  return e;
 }
 
 /// −eᵀ·A⁻¹·b, solved in the scaled states.
@@ -139,12 +132,24 @@ cplx loop_gain(const hst_parameters& p, const linear_model& unc, double w) {
   return p.K_p * p.K_q * P;
 }
 
-loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc,
+/// The return ratio of the compensation loop from the two models at the same operating point,
+/// for a model whose feedback is not written out (the charged layout's Jacobian): the feedback
+/// changes A by a matrix of rank one, b·cᵀ, so det(sI − A_c) = det(sI − A_u)·(1 + L(s)) whatever
+/// the coordinates, and L(s) = det(sI − A_c)/det(sI − A_u) − 1 (for eq. 4.22/4.27 it is the
+/// K_p·K_q·P(s) of loop_gain, the τ_p pole cancelling).
+cplx loop_gain_of(const linear_model& unc, const linear_model& comp, double w) {
+  const cplx s(0, w);
+  const Eigen::Matrix3cd I = Eigen::Matrix3cd::Identity();
+  const Eigen::Matrix3cd Au = unc.A.cast<cplx>(), Ac = comp.A.cast<cplx>();
+  return (s * I - Ac).determinant() / (s * I - Au).determinant() - 1.0;
+}
+
+loop_margins analyse_loop(double K_p, const std::function<cplx(double)>& loop,
                           const std::vector<double>& omega) {
   loop_margins m;
-  for (const double w : omega) m.L.push_back(loop_gain(p, unc, w));
-  if (p.K_p == 0) return m;
-  const auto mag = [&](double w) { return std::abs(loop_gain(p, unc, w)) - 1; };
+  for (const double w : omega) m.L.push_back(loop(w));
+  if (K_p == 0) return m;
+  const auto mag = [&](double w) { return std::abs(loop(w)) - 1; };
   // The phase unwrapped along the grid, so that a crossing of −180° is seen as one.
   std::vector<double> ph(m.L.size());
   for (std::size_t i = 0; i < m.L.size(); ++i) {
@@ -161,7 +166,7 @@ loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc,
       m.gain_crossover = wc;
       // The angular distance of L(jω_c) from −180°, with ∠L wrapped into (−180°, 180°]: a loop
       // whose zero leads the phase (∠L > 0) is as far from −180° as 180° − ∠L.
-      m.phase_margin_deg = 180 - std::abs(phase_deg(loop_gain(p, unc, wc)));
+      m.phase_margin_deg = 180 - std::abs(phase_deg(loop(wc)));
     }
     for (double target = -180; target >= -900; target -= 360)
       if (!m.phase_crossover && (ph[i - 1] - target) * (ph[i] - target) < 0) {
@@ -169,16 +174,14 @@ loop_margins analyse_loop(const hst_parameters& p, const linear_model& unc,
         const double wp =
             std::exp(std::log(omega[i - 1]) + f * (std::log(omega[i]) - std::log(omega[i - 1])));
         m.phase_crossover = wp;
-        m.gain_margin_db = -20 * std::log10(std::abs(loop_gain(p, unc, wp)));
+        m.gain_margin_db = -20 * std::log10(std::abs(loop(wp)));
       }
   }
   return m;
 }
 
-kp_point kp_at(const hst_parameters& p0, double K_p, double T, double U_m) {
-  hst_parameters p = p0;
-  p.K_p = K_p;
-  const linear_model lm = compensated(p);
+kp_point kp_at(const linear_family& fam, double K_p, double T, double U_m) {
+  const linear_model lm = fam.at(K_p);
   kp_point k;
   k.K_p = K_p;
   k.poles = sorted_eigenvalues(lm.A);
@@ -196,11 +199,19 @@ kp_point kp_at(const hst_parameters& p0, double K_p, double T, double U_m) {
 
 }  // namespace
 
-double kp_droop(const hst_parameters& p0, double K_p) {
-  hst_parameters p = p0;
-  p.K_p = K_p;
-  const linear_model lm = compensated(p);
+double kp_droop(const linear_family& fam, double K_p) {
+  const linear_model lm = fam.at(K_p);
   return dc_gain(lm, 0, lm.C);
+}
+
+std::array<cplx, 3> sorted_eigenvalues(const mat3& A) {
+  const vec3 s = default_scaling();
+  const mat3 As = s.asDiagonal() * A * s.cwiseInverse().asDiagonal();
+  Eigen::EigenSolver<mat3> es(As, false);
+  std::array<cplx, 3> e{es.eigenvalues()[0], es.eigenvalues()[1], es.eigenvalues()[2]};
+  std::sort(e.begin(), e.end(),
+            [](cplx a, cplx b) { return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag(); });
+  return e;
 }
 
 cplx frequency_response(const linear_model& lm, int k, const vec3& b, double omega) {
@@ -215,6 +226,39 @@ double pair_damping(const std::array<cplx, 3>& poles) {
   for (const auto& e : poles)
     if (e.imag() > 1e-9 * std::abs(e)) return -e.real() / std::abs(e);
   return 1.0;
+}
+
+kp_tune_result tune_K_p_on(const linear_family& fam, double zeta, double K_hi) {
+  const auto zeta_at = [&](double K) -> std::optional<double> {
+    try {
+      return pair_damping(sorted_eigenvalues(fam.at(K).A));
+    } catch (const std::invalid_argument&) {
+      return std::nullopt;
+    }
+  };
+  kp_tune_result best;
+  best.zeta = -1;
+  const int n = K_hi > 0 ? 120 : 0;
+  std::optional<double> prev_K;
+  for (int i = 0; i <= n; ++i) {
+    const double K = n > 0 ? K_hi * i / n : 0.0;
+    const auto z = zeta_at(K);
+    if (!z) continue;
+    if (*z >= zeta) {
+      if (!prev_K) return {K, *z, true};
+      double a = *prev_K, b = K;
+      while (b - a > 1e-9 * K_hi) {
+        const double m = 0.5 * (a + b);
+        const auto zm = zeta_at(m);
+        (zm && *zm >= zeta ? b : a) = m;
+      }
+      return {b, zeta_at(b).value_or(*z), true};
+    }
+    if (*z > best.zeta) best = {K, *z, false};
+    prev_K = K;
+  }
+  if (best.zeta < 0) best.zeta = 0;
+  return best;
 }
 
 std::vector<double> frequency_grid(const std::vector<const linear_model*>& models, double T) {
@@ -232,11 +276,12 @@ std::vector<double> frequency_grid(const std::vector<const linear_model*>& model
   return w;
 }
 
-frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m,
+frequency_result analyse_frequency(const hst_parameters& p, const linear_family& fam, double T, double U_m,
                                    std::optional<double> target_zeta) {
   HSTCAD_CHECK(T > 0 && std::isfinite(T), "analyse_frequency needs a positive step size");
   frequency_result r;
-  const linear_model unc = uncompensated(p), comp = compensated(p);
+  const linear_model unc = fam.thesis ? uncompensated(p) : fam.at(0.0);
+  const linear_model comp = fam.thesis ? compensated(p) : fam.at(p.K_p);
   r.omega = frequency_grid({&unc, &comp}, T);
   r.nyquist = pi / T;
   for (auto [lm, out, name] : {std::tuple{&unc, &r.uncompensated, "uncompensated"},
@@ -250,7 +295,12 @@ frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m
     out->tfs.push_back(
         analyse_transfer("speed_per_torque", "rad/(s*N*m)", *lm, dm, 0, true, r.omega, r.nyquist));
   }
-  r.loop = analyse_loop(p, unc, r.omega);
+  if (fam.thesis)
+    r.loop = analyse_loop(
+        p.K_p, [&](double w) { return loop_gain(p, unc, w); }, r.omega);
+  else
+    r.loop = analyse_loop(
+        p.K_p, [&](double w) { return loop_gain_of(unc, comp, w); }, r.omega);
 
   // The K_p chart: 0 to three times the larger of the chosen K_p and the one tuned for the target.
   auto& ch = r.chart;
@@ -268,12 +318,10 @@ frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m
     if (tuned > 0) ks.push_back(tuned);
     std::sort(ks.begin(), ks.end());
     ks.erase(std::unique(ks.begin(), ks.end()), ks.end());
-    for (const double K : ks) ch.points.push_back(kp_at(p, K, T, U_m));
+    for (const double K : ks) ch.points.push_back(kp_at(fam, K, T, U_m));
     // The band of ζ ≥ target, its edges refined by bisection on ζ(K_p).
     const auto zeta_minus = [&](double K) {
-      hst_parameters q = p;
-      q.K_p = K;
-      return pair_damping(sorted_eigenvalues(compensated(q).A)) - ch.target_damping;
+      return pair_damping(sorted_eigenvalues(fam.at(K).A)) - ch.target_damping;
     };
     for (std::size_t i = 0; i < ch.points.size(); ++i) {
       const bool in = ch.points[i].zeta >= ch.target_damping;
@@ -294,7 +342,7 @@ frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m
       }
     }
   } else {
-    ch.points.push_back(kp_at(p, p.K_p, T, U_m));
+    ch.points.push_back(kp_at(fam, p.K_p, T, U_m));
   }
   return r;
 }

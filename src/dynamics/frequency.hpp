@@ -107,15 +107,33 @@ transfer_function analyse_transfer(std::string name, std::string unit, const lin
 /// fastest's, and never past π/T.
 std::vector<double> frequency_grid(const std::vector<const linear_model*>& models, double T);
 
-/// Everything above for one design's parameters and step size. `U_m` is the basis of the
-/// chart's +10 % step [A].
-frequency_result analyse_frequency(const hst_parameters& p, double T, double U_m,
+/// Everything above for one design's parameters and step size, on the models of `fam` (the
+/// thesis's eq. 4.22/4.27, or the charged layout's Jacobian: then the loop's L(s) is
+/// det(sI − A_c)/det(sI − A_u) − 1, the same function in any coordinates). `U_m` is the basis of
+/// the chart's +10 % step [A].
+frequency_result analyse_frequency(const hst_parameters& p, const linear_family& fam, double T, double U_m,
                                    std::optional<double> target_zeta);
 
 /// The compensated model's steady speed droop per N·m of load step at K_p [rad/(s*N*m)].
-double kp_droop(const hst_parameters& p, double K_p);
+double kp_droop(const linear_family& fam, double K_p);
+
+/// The eigenvalues of A (computed on the scaled matrix), slowest first [1/s].
+std::array<cplx, 3> sorted_eigenvalues(const mat3& A);
 
 /// ζ of the complex pair of three poles, 1 when all are real.
 double pair_damping(const std::array<cplx, 3>& poles);
+
+/// K_p tuned on a model family for the dominant pair's damping ζ (the charged layout's Jacobian,
+/// where eq. B.9/B.10 do not hold: the laminar leakage damps the pair).
+struct kp_tune_result {
+  double K_p = 0;        ///< [rad/Pa]
+  double zeta = 0;       ///< the damping there [-]
+  bool reached = false;  ///< ζ reached the target; else K_p gives the largest ζ searched
+};
+
+/// The smallest K_p in [0, K_hi] whose compensated model has ζ ≥ `zeta` (1 when every pole is
+/// real): 120 points, the crossing refined by bisection to 1e-9 of K_hi; where none does, the
+/// point of the largest ζ. Points where the family cannot be taken are skipped.
+kp_tune_result tune_K_p_on(const linear_family& fam, double zeta, double K_hi);
 
 }  // namespace hstcad::dynamics

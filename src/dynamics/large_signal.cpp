@@ -479,7 +479,7 @@ std::vector<double> derivative(const parameters& p, const effects& e, bool compe
                                const operating_state& op, const std::vector<double>& x, double u,
                                double M_a) {
   const evaluation v = evaluate(p, e, compensated, op, x.at(0), x.at(1), x.at(2), x.at(3), u, M_a, 0.0);
-  return {v.d_omega, v.d_gA, v.d_gB, v.d_phis};
+  return {v.d_omega, v.d_gA, v.d_gB, v.d_phis, v.q_p};
 }
 
 run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,

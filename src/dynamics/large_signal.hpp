@@ -199,8 +199,10 @@ void set_charge_pressure(parameters& p, double p_charge);
 /// rated point (maximum speed and pressure) for the laminar leakage.
 parameters from_design(const dynamics_setup& s, const design::design& d, double M_c, double p_atm);
 
-/// The right-hand side at a state, for tests (linearisation): x = [ω, g_A, g_B, φ_s] with the
-/// inputs u (absolute, above I_0) and M_a (active load torque).
+/// The right-hand side at a state, for the linearisation (linearise.hpp) and tests: x = [ω, g_A,
+/// g_B, φ_s] with the inputs u (absolute, above I_0) and M_a (active load torque). Returns
+/// [ω̇, ġ_A, ġ_B, φ̇_s] in [rad/s2, Pa/s, Pa/s, rad/s] and, fifth, the pump's flow q_p into line A
+/// [m3/s] (net of its leakage with effect 7), the third state of the linear model.
 std::vector<double> derivative(const parameters& p, const effects& e, bool compensated,
                                const operating_state& op, const std::vector<double>& x, double u, double M_a);
 

@@ -20,9 +20,12 @@ namespace {
 
 using units::display::bar;
 
-large_signal::effects effects_of(const large_signal_request& q) {
+large_signal::effects effects_of(const large_signal_request& q, loop_layout loop) {
   large_signal::effects e =
       q.setting == "thesis" ? large_signal::effects::thesis() : large_signal::defaults();
+  // The charged loop as it is built (issue 21, item 2): its leakage is pressure-driven, calibrated
+  // to the catalogue's η_v at the rated point, unless the case chooses the thesis's form.
+  if (q.setting != "thesis" && loop == loop_layout::charged) e.laminar_leakage = true;
   const auto set = [](bool& flag, const std::optional<bool>& v) {
     if (v) flag = *v;
   };
@@ -95,10 +98,11 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   const auto& q = c.dynamics.large_signal;
   ls.enabled = q.enabled;
   ls.setting = q.setting;
-  ls.effects = effects_of(q);
+  ls.effects = effects_of(q, c.loop);
   if (!ls.enabled) {
     ls.not_run = "switched off in [dynamics.large_signal] (enabled = false)";
-    return ls;
+    // The charged layout's linear model is this model's Jacobian: its parameters are still needed.
+    if (c.loop != loop_layout::charged) return ls;
   }
   // The Coulomb part of M: eq. 2.5's dry-friction terms, M_fl/N + M_fr, unless the case gives it.
   double M_c = 0;

@@ -47,4 +47,16 @@ linear_model compensated(const hst_parameters& p) {
   return m;
 }
 
+linear_family thesis_family(const hst_parameters& p) {
+  linear_family f;
+  f.at = [p](double K_p) {
+    hst_parameters q = p;
+    q.K_p = K_p;
+    return compensated(q);  // at K_p = 0 the elements of eq. 4.22 (the feedback terms vanish)
+  };
+  f.thesis = true;
+  f.source = "eq. 4.22 / 4.27";
+  return f;
+}
+
 }  // namespace hstcad::dynamics

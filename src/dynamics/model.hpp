@@ -14,6 +14,8 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
+#include <string>
 
 namespace hstcad::dynamics {
 
@@ -48,5 +50,18 @@ linear_model uncompensated(const hst_parameters& p);
 
 /// eq. 4.27 with the corrected elements of docs/thesis-corrections.md#eq-426427-the-compensated-model.
 linear_model compensated(const hst_parameters& p);
+
+/// The linear model as a function of the compensation gain K_p [rad/Pa] (K_p = 0: the
+/// uncompensated model), for the poles, the Bode responses, the K_p chart and the linear runs.
+/// The thesis layout's is eq. 4.22 / 4.27 from the twelve parameters; the charged layout's is the
+/// Jacobian of its large-signal model (linearise.hpp, docs/dynamics.md §9.9).
+struct linear_family {
+  std::function<linear_model(double K_p)> at;
+  bool thesis = true;  ///< eq. 4.22 / 4.27 (else the Jacobian)
+  std::string source;  ///< what the models are, for the outputs
+};
+
+/// eq. 4.22 / 4.27 with the parameters of `p` and the K_p given.
+linear_family thesis_family(const hst_parameters& p);
 
 }  // namespace hstcad::dynamics

@@ -196,7 +196,9 @@ void parameter_table(const case_file& c, const design::design& d, dynamics_setup
       d.pump.construction == pump_construction::bent_axis ? "eq. B.7" : "eq. B.5");
   row("tau_p_s", "tau_p", "pump control time constant", p.tau_p, "s", R.tau_p.has_value(), "eq. B.8");
   row("kp_rad_pa", "K_p", "pressure compensation gain", p.K_p, "rad/Pa", R.K_p.has_value(),
-      s.K_p_tuned ? fmt::format("eq. B.9/B.10 for zeta = {}", short_number(s.target_damping)) : "given");
+      !s.K_p_tuned           ? std::string("given")
+      : s.K_p_source.empty() ? fmt::format("eq. B.9/B.10 for zeta = {}", short_number(s.target_damping))
+                             : s.K_p_source);
   row("relief_setting_pa", "P_set", "relief valve setting", s.relief_setting, "Pa", s.relief_given,
       "1.1 × pump pressure (design)");
   row("basis_current_a", "U_m", "design control current with compensation", s.U_m, "A", s.U_m_given,
@@ -208,7 +210,8 @@ void parameter_table(const case_file& c, const design::design& d, dynamics_setup
 
 }  // namespace
 
-dynamics_setup derive(const case_file& c, const design::design& d, const losses::loss_table& t) {
+dynamics_setup derive(const case_file& c, const design::design& d, const losses::loss_table& t,
+                      const kp_tuner& tuner) {
   const auto& R = c.dynamics;
   problem_list problems;
   const location at = R.present ? R.where : location{c.path, 0, 0};
@@ -257,7 +260,13 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
     s.target_damping = *R.target_damping;
   }
   operating_point_and_currents(c, d, t, s);  // §5.2
-  parameter_table(c, d, s);                  // Table 5.1
+  if (s.K_p_tuned && tuner) {
+    const kp_tuning k = tuner(s);
+    p.K_p = k.K_p;
+    s.K_p_source = k.source;
+    operating_point_and_currents(c, d, t, s);  // U_0c and U_m at the new K_p
+  }
+  parameter_table(c, d, s);  // Table 5.1
   const bool bent = d.pump.construction == pump_construction::bent_axis;
   s.reach = reach(p, s.U_max, bent ? std::sin(s.phi_max) : std::tan(s.phi_max), d.Omega_m);  // eq. B.5/B.7
   s.ratings = ratings_of(d);

@@ -16,6 +16,7 @@
 // (reachable_speed.hpp) and the components' ratings (ratings.hpp).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,7 @@ struct dynamics_setup {
   double T = 1e-3;  ///< step size [s]
   bool K_p_tuned = false;
   double target_damping = 0;  ///< ζ the K_p was tuned for [-]
+  std::string K_p_source;     ///< how it was tuned, where not by eq. B.9/B.10 (kp_tuner)
   // Intermediates of the derivation, for the report (0 when the result was given).
   double beta_o = 0, beta_p = 0, beta_a = 0, air_fraction = 0;
   double Q_pmax = 0, phi_max = 0, U_max = 0;
@@ -71,9 +73,21 @@ struct dynamics_setup {
   component_ratings ratings;
 };
 
+/// A K_p tuned for the target damping on another model than eq. B.9/B.10 (the charged layout's
+/// Jacobian, runs.cpp), with what the parameter table says of it.
+struct kp_tuning {
+  double K_p = 0;      ///< [rad/Pa]
+  std::string source;  ///< e.g. "the Jacobian (charged layout) for zeta = 0.7"
+};
+using kp_tuner = std::function<kp_tuning(const dynamics_setup&)>;
+
 /// Derives every parameter not given. Throws input_error naming the [dynamics] key that is
 /// missing or non-physical (V ≤ 0, τ_p ≤ 0, η outside (0, 1], a pump without control data).
-dynamics_setup derive(const case_file& c, const design::design& d, const losses::loss_table& t);
+/// Where the case tunes K_p (target_damping) and `tuner` is given, K_p is first tuned by
+/// eq. B.9/B.10, then by `tuner` on the setup that K_p gives (the operating point does not depend
+/// on it), and the currents that depend on K_p (U_0c, U_m) follow the second.
+dynamics_setup derive(const case_file& c, const design::design& d, const losses::loss_table& t,
+                      const kp_tuner& tuner = {});
 
 /// K_p such that eq. B.9/B.10 (τ_p neglected) give damping ratio ζ; 0 if B/J alone damps more.
 double tune_K_p(const hst_parameters& p, double zeta);

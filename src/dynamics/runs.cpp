@@ -7,9 +7,12 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
+#include "casefile/case_file.hpp"
 #include "core/error.hpp"
 #include "core/strings.hpp"
+#include "dynamics/linearise.hpp"
 #include "units/display.hpp"
 
 namespace hstcad::dynamics {
@@ -243,7 +246,22 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
                              std::optional<double> step, std::optional<double> duration, unsigned threads) {
   dynamics_result r;
-  r.setup = derive(c, d, t);
+  // The charged layout tunes K_p on the model it runs, its large-signal model's Jacobian (eq.
+  // B.9/B.10 leave out the laminar leakage, which damps the pair), searched up to three times the
+  // K_p that eq. B.9/B.10 give for ζ = 1.
+  const kp_tuner on_jacobian = [&](const dynamics_setup& s0) {
+    const auto ls = large_signal_setup(c, d, s0);
+    const auto fam = large_signal::jacobian_family(ls.params, ls.effects);
+    const double K_hi = 3 * std::max(tune_K_p(s0.p, 1.0), tune_K_p(s0.p, s0.target_damping));
+    const kp_tune_result k = tune_K_p_on(fam, s0.target_damping, K_hi);
+    return kp_tuning{
+        k.K_p,
+        k.reached
+            ? fmt::format("the Jacobian (charged layout) for zeta = {}", short_number(s0.target_damping))
+            : fmt::format("the Jacobian (charged layout): zeta = {} at most, below the target {}",
+                          short_number(k.zeta), short_number(s0.target_damping))};
+  };
+  r.setup = derive(c, d, t, c.loop == loop_layout::charged ? on_jacobian : kp_tuner{});
   auto& s = r.setup;
   if (step) s.T = *step;
   for (auto& row : s.table)
@@ -268,8 +286,36 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   for (const double v : {P.J, P.B, P.M, P.D_m, P.eta_m, P.eta_v, P.beta_e, P.V, P.K_q, P.K_s, P.tau_p, P.K_p})
     if (!std::isfinite(v))
       throw_input(model_at, "dynamics", "", "a parameter of the dynamic model is not finite: " + inputs);
+  // The charged layout's linear model is its large-signal model's Jacobian (issue 21, item 11;
+  // docs/dynamics.md §9.9): the large-signal parameters come first.
+  r.large_signal = large_signal_setup(c, d, s);
+  const bool jacobian = c.loop == loop_layout::charged;
+  r.linear = jacobian ? large_signal::jacobian_family(r.large_signal.params, r.large_signal.effects)
+                      : thesis_family(P);
+  if (jacobian && s.reach.K_p_max) {
+    // The damping at the largest K_p that reaches the design speed, on the model that runs.
+    try {
+      s.reach.zeta_at_K_p_max = pair_damping(sorted_eigenvalues(r.linear.at(*s.reach.K_p_max).A));
+    } catch (const std::invalid_argument&) {
+    }
+  }
   try {
-    const linear_model lu = uncompensated(P), lc = compensated(P);
+    linear_model lu, lc;
+    if (jacobian) {
+      try {
+        lu = r.linear.at(0.0);
+        lc = r.linear.at(P.K_p);
+      } catch (const std::invalid_argument& e) {
+        throw_input(
+            model_at, "dynamics", "",
+            fmt::format("the charged layout's linear model (the large-signal model's Jacobian) cannot "
+                        "be taken at the operating point: {}",
+                        e.what()));
+      }
+    } else {
+      lu = uncompensated(P);
+      lc = compensated(P);
+    }
     if (!finite_model(lu) || !finite_model(lc))
       throw_input(model_at, "dynamics", "",
                   "the matrices of the dynamic model are not finite with " + inputs);
@@ -303,7 +349,6 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                             short_number(s.op.P_0 / units::display::bar)));
   r.duration_cap = duration_cap(s.T);
   const auto runs = scenarios(c, s, duration);
-  r.large_signal = large_signal_setup(c, d, s);
   if (const auto& ls = r.large_signal; ls.enabled && ls.effects.charge_circuit && ls.effects.finite_charge)
     s.ratings.charge_pressure = {
         fmt::format("charge pump of {} L/min", short_number(ls.params.charge_flow / units::display::lpm)),
@@ -389,7 +434,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   for (const auto* m : {&r.uncompensated, &r.compensated})
     for (const auto& e : m->eigenvalues) omega_d = std::max(omega_d, std::abs(e.imag()));
   if (omega_d > 0) r.samples_per_period = 2 * std::numbers::pi / (omega_d * s.T);
-  r.frequency = analyse_frequency(s.p, s.T, s.U_m,
+  r.frequency = analyse_frequency(s.p, r.linear, s.T, s.U_m,
                                   s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
   run_large_signal(r, nullptr, threads);
   return r;

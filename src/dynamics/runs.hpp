@@ -74,6 +74,8 @@ struct dynamics_result {
   std::optional<double> worst_overshoot_uncompensated, worst_overshoot_compensated, worst_overshoot;
   /// Samples per period of the fastest oscillation, 2π/(ω_d·T); none without a complex pole [-].
   std::optional<double> samples_per_period;
+  /// The linear model at any K_p: eq. 4.22 / 4.27, or the charged layout's Jacobian.
+  linear_family linear;
   frequency_result frequency;        ///< Bode responses, the compensation loop and the K_p chart
   large_signal_result large_signal;  ///< every run again on the large-signal model (issue 10)
 };

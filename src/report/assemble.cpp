@@ -428,11 +428,18 @@ section dynamics_section(const dossier_input& in, const unit_set& U) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
   section s = titled_section("dynamics", "Dynamic model");
+  const bool thesis_model = r.linear.thesis;
   s.blocks.push_back(paragraph{
-      "Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
-      "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
-      "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
-      "docs/thesis-corrections.md (a33 gains −1/τ_p); zero-order-hold discretisation eq. 4.33–4.36.",
+      thesis_model
+          ? "Linear model of the variable-pump / fixed-motor HST about the operating point (§4.1): "
+            "state x = [ω_m, p_i, q_p] (deviations, SI), input u (A), disturbance m (N·m); "
+            "uncompensated eq. 4.22, pressure compensated eq. 4.27 with the corrected elements of "
+            "docs/thesis-corrections.md (a33 gains −1/τ_p); zero-order-hold discretisation eq. 4.33–4.36."
+          : "Linear model of the charged loop about the operating point: the Jacobian of its large-signal "
+            "model (docs/dynamics.md §9.9), with the laminar leakage of both machines, β at the line's "
+            "pressure and the pump's tan/sin flow, line B at the charge circuit's equilibrium, in the "
+            "thesis's states x = [ω_m, p_i, q_p] (deviations, SI; p_i the load pressure), input u (A), "
+            "disturbance m (N·m); zero-order-hold discretisation eq. 4.33–4.36.",
       false, false});
   s.blocks.push_back(parameter_table(
       "Parameters (Table 5.1 layout)", st.table, "derived / given",
@@ -446,7 +453,8 @@ section dynamics_section(const dossier_input& in, const unit_set& U) {
       {"relief setting (limit of the deviations: " + fqu(st.relief_setting - st.op.P_0, U.pressure, 3) + ")",
        fqu(st.relief_setting, U.pressure, 3)}};
   if (st.K_p_tuned)
-    op.rows.push_back({"K_p tuned for ζ = " + short_number(st.target_damping) + " (eq. B.9/B.10)",
+    op.rows.push_back({"K_p tuned for ζ = " + short_number(st.target_damping) +
+                           (st.K_p_source.empty() ? " (eq. B.9/B.10)" : " (on the Jacobian)"),
                        e(st.p.K_p) + " rad/Pa"});
   s.blocks.push_back(op);
   if (const auto& R = st.reach; R.known) {
@@ -458,14 +466,19 @@ section dynamics_section(const dossier_input& in, const unit_set& U) {
                   {fmt::format("… compensated, K_p = {} rad/Pa", e(st.p.K_p)),
                    g(R.compensated, 5) + " rad/s" + (R.reaches_design_speed() ? "" : ": below Ω_m")}};
     if (R.K_p_max)
-      reach.rows.push_back({"largest K_p that reaches Ω_m, and its ζ (eq. B.9/B.10)",
+      reach.rows.push_back({thesis_model ? "largest K_p that reaches Ω_m, and its ζ (eq. B.9/B.10)"
+                                         : "largest K_p that reaches Ω_m, and its ζ (the Jacobian)",
                             fmt::format("{} rad/Pa, ζ = {}", e(*R.K_p_max), f(R.zeta_at_K_p_max, 3))});
     else if (R.uncompensated < R.design_speed)
       reach.rows.push_back({"largest K_p that reaches Ω_m", "none: full swivel does not reach it"});
     s.blocks.push_back(reach);
   }
-  s.blocks.push_back(matrix_table("A, B and C without pressure compensation (eq. 4.22)", r.uncompensated.lm));
-  s.blocks.push_back(matrix_table("A, B and C with pressure compensation (eq. 4.27)", r.compensated.lm));
+  s.blocks.push_back(matrix_table(thesis_model ? "A, B and C without pressure compensation (eq. 4.22)"
+                                               : "A, B and C without pressure compensation (the Jacobian)",
+                                  r.uncompensated.lm));
+  s.blocks.push_back(matrix_table(thesis_model ? "A, B and C with pressure compensation (eq. 4.27)"
+                                               : "A, B and C with pressure compensation (the Jacobian)",
+                                  r.compensated.lm));
   data_table poles;
   poles.title = "Poles and damping";
   poles.columns = {{"model", "", align::left, 1.2},
@@ -588,12 +601,14 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   const auto& fr = r.frequency;
   section s = titled_section("frequency", "Frequency response");
   s.blocks.push_back(paragraph{
-      fmt::format("G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
-                  "C (eq. 4.22, 4.27), on a log grid from a decade below the slowest pole to a "
-                  "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
-                  "the step size {} s, up to the Nyquist frequency π/T = {} rad/s; where it leaves "
-                  "the continuous curve, the step is too coarse for that frequency.",
-                  g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T), g(fr.nyquist, 4)),
+      fmt::format(
+          "G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
+          "C ({}), on a log grid from a decade below the slowest pole to a "
+          "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
+          "the step size {} s, up to the Nyquist frequency π/T = {} rad/s; where it leaves "
+          "the continuous curve, the step is too coarse for that frequency.",
+          r.linear.thesis ? "eq. 4.22, 4.27" : "the large-signal model's Jacobian, docs/dynamics.md §9.9",
+          g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T), g(fr.nyquist, 4)),
       false, false});
   for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode", U))
     s.blocks.push_back(std::move(fig));
@@ -720,7 +735,7 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
       [&U](const dynamics::kp_point& k) { return k.peak_pressure / U.pressure; }, "kp-peak-pressure"));
   // The band and the droop at its ends.
   std::string band;
-  const auto droop_at = [&](double K) { return dynamics::kp_droop(r.setup.p, K) * per_torque; };
+  const auto droop_at = [&](double K) { return dynamics::kp_droop(r.linear, K) * per_torque; };
   if (ch.band_from) {
     band = fmt::format(
         "K_p from {} rad/Pa{} gives ζ ≥ {}{}; the droop there is {} {}{}.", e(*ch.band_from),
