@@ -8,7 +8,6 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstddef>
-#include <iterator>
 #include <stdexcept>
 
 namespace hstcad::dynamics::large_signal {
@@ -276,41 +275,15 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   return v;
 }
 
-/// The sample times t_k = k·T as an iterator (odeint steps back once from the end), so that a run of 10⁶
-/// samples does not first allocate its 8 MB of times.
-struct grid_iterator {
-  using iterator_category = std::bidirectional_iterator_tag;
-  using value_type = double;
-  using difference_type = std::ptrdiff_t;
-  using pointer = const double*;
-  using reference = double;
-  double T = 0;
-  std::size_t k = 0;
-  double operator*() const { return T * static_cast<double>(k); }
-  grid_iterator& operator++() {
-    ++k;
-    return *this;
-  }
-  grid_iterator operator++(int) {
-    grid_iterator old = *this;
-    ++k;
-    return old;
-  }
-  grid_iterator& operator--() {
-    --k;
-    return *this;
-  }
-  bool operator==(const grid_iterator& o) const { return k == o.k; }
-  bool operator!=(const grid_iterator& o) const { return k != o.k; }
-};
-
-// The integrated state, scaled so that every component is of order one: [ω, g_A, g_B, φ_s] and
-// the energies of the loop's balance, in the order of `powers`. The stiff stepper factorises a
-// dense matrix of the whole state at every step, so the energies outside the loop (the pump's
-// and the charge circuit's losses, which no balance checks) are summed on the sample grid
-// instead (`outside`): with all 13 energies in the state the ten runs of design 2 took about
-// 4 times as long.
-constexpr std::size_t n_core = 4, n_energy = 8, n_state = n_core + n_energy;
+// The integrated state, scaled so that every component is of order one: [ω, g_A, g_B, φ_s]. The
+// energies are not in it: they are quadratures of the powers along the solution, ∫P(y(t))·dt,
+// taken step by step on the stepper's dense output (Gauss–Legendre, three nodes a step), so that
+// the stiff stepper factorises a 4 × 4 matrix at each step instead of the 12 × 12 of the state
+// with the loop's eight energies (issue 21: the ten runs of design 2 took 66 ms with them, and
+// the sanitizer builds spent most of a dossier in the LU of the larger matrix). The balance of
+// §9.3 then checks the integrator for real: the stored energy at the end against the powers
+// integrated along the computed trajectory.
+constexpr std::size_t n_core = 4, n_energy = 8;
 
 std::array<double, n_energy> powers(const evaluation& v) {
   return {v.P_pump, v.P_charge, v.P_relief, v.P_leak, v.P_motor_loss, v.P_viscous, v.P_load, v.P_friction};
@@ -323,7 +296,7 @@ std::array<double, n_outside> outside(const evaluation& v) {
 }
 
 struct scales {
-  double omega, pressure, angle, energy;
+  double omega, pressure, angle;
 };
 
 struct system {
@@ -344,26 +317,23 @@ struct system {
     dy[1] = v.d_gA / s.pressure;
     dy[2] = v.d_gB / s.pressure;
     dy[3] = v.d_phis / s.angle;
-    const auto P = powers(v);
-    for (std::size_t k = 0; k < n_energy; ++k) dy[n_core + k] = P[k] / s.energy;
   }
 };
 
-/// The Jacobian by forward differences in the core states (the energies enter no derivative).
+/// The Jacobian by forward differences.
 struct jacobian {
   const system& sys;
   void operator()(const state& y, matrix& J, double t, state& dfdt) const {
-    state f0(n_state), f1(n_state), yh = y;
+    state f0(n_core), f1(n_core), yh = y;
     sys(y, f0, t);
-    J.clear();
     for (std::size_t c = 0; c < n_core; ++c) {
       const double h = 1e-7 * std::max(std::abs(y[c]), 1.0);
       yh[c] = y[c] + h;
       sys(yh, f1, t);
       yh[c] = y[c];
-      for (std::size_t r = 0; r < n_state; ++r) J(r, c) = (f1[r] - f0[r]) / h;
+      for (std::size_t r = 0; r < n_core; ++r) J(r, c) = (f1[r] - f0[r]) / h;
     }
-    for (std::size_t r = 0; r < n_state; ++r) dfdt[r] = 0;  // autonomous
+    for (std::size_t r = 0; r < n_core; ++r) dfdt[r] = 0;  // autonomous
   }
 };
 
@@ -490,18 +460,16 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
         "a reactive torque step opposes the motion and is given as its size, at least zero (got {:.6g} N·m)",
         dM));
   const operating_state op = operating(p, e, compensated);
-  // The flow scale of the energies' error control: the pump's full flow (a flow of the drive, not
-  // of a valve, so that a relief valve of another size does not move the integrator's steps).
+  // The flow scale of what counts as no flow: the pump's full flow (a flow of the drive, not of a
+  // valve, so that a relief valve of another size does not change it).
   const double q_ref = std::max(
       {p.Q_pump_max > 0 ? p.Q_pump_max : p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
   const double P_ref = std::max({p.P_set, std::abs(op.g_A), std::abs(op.g_B), p.p_atm});
-  const double duration = T * static_cast<double>(steps);
-  const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1),
-                 P_ref * q_ref * std::max(duration, 1e-3)};
+  const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1)};
   const system sys{p, e, compensated, op, s, op.u + du, op.M_a + (reactive ? 0.0 : dM), reactive ? dM : 0.0};
   const jacobian jac{sys};
 
-  state y(n_state, 0.0);
+  state y(n_core, 0.0);
   y[0] = op.omega / s.omega;
   y[1] = op.g_A / s.pressure;
   y[2] = op.g_B / s.pressure;
@@ -515,9 +483,6 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   const double w_s = p.omega_smooth, direction = p.Omega_0 > 0 ? 1.0 : p.Omega_0 < 0 ? -1.0 : 0.0;
   const double dwell = std::max(stop_dwell, 10 * T);
   double rest_since = -1;  // the start of the current rest, or negative while the motor moves
-  std::array<double, n_outside> E_out{}, P_last{};
-  bool first_sample = true;
-  state last = y;
   const auto observe = [&](const state& x, double t) {
     const evaluation v = sys.at(x);
     const double w = x[0] * s.omega, gA = x[1] * s.pressure, gB = x[2] * s.pressure;
@@ -541,14 +506,6 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
           e.both_lines && e.cavitation && std::min(gA, gB) + p.p_atm < p.gas_release_pressure);
     first(r.first_charge_short, v.charge_short);
     first(r.first_rate_limit, v.at_rate_limit);
-    // The energies outside the loop by the trapezoidal rule on the samples (each power ≥ 0, so
-    // each sum is too).
-    const auto P = outside(v);
-    for (std::size_t k = 0; k < n_outside; ++k) {
-      if (!first_sample) E_out[k] += (P_last[k] + P[k]) / 2 * T;
-      P_last[k] = P[k];
-    }
-    first_sample = false;
     // Stopped and held: at rest (|ω| < ω_s) for the dwell at least, not a passage through zero.
     if (w_s > 0 && std::abs(w) < w_s) {
       if (rest_since < 0) rest_since = t;
@@ -559,18 +516,46 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
     } else {
       rest_since = -1;
     }
-    last = x;
   };
+
+  // The stepper's own steps, as odeint's integrate_times takes them (the last one shortened to end
+  // on the last sample), each sample interpolated on the dense output, and each step's energies
+  // by three-node Gauss–Legendre on it (exact for a power of degree 5 in t; every weight is
+  // positive, so an energy whose power is ≥ 0 at every node is ≥ 0).
   auto stepper = odeint::make_dense_output(o.abs_tol, o.rel_tol, odeint::rosenbrock4<double>());
-  odeint::integrate_times(stepper, std::make_pair(sys, jac), y, grid_iterator{T, 0},
-                          grid_iterator{T, steps + 1}, std::min(T, 1e-4), observe);
+  const auto rhs = std::make_pair(sys, jac);
+  const double t_last = T * static_cast<double>(steps);
+  std::array<double, n_energy> E{};
+  std::array<double, n_outside> E_out{};
+  state x(n_core);
+  const auto integrate_powers = [&](double a, double b) {
+    const double c = (a + b) / 2, h = (b - a) / 2, d = h * std::sqrt(0.6);
+    for (const auto& [t, w] : {std::pair{c - d, 5.0 / 9}, std::pair{c, 8.0 / 9}, std::pair{c + d, 5.0 / 9}}) {
+      stepper.calc_state(t, x);
+      const evaluation v = sys.at(x);
+      const auto P = powers(v);
+      const auto Q = outside(v);
+      for (std::size_t k = 0; k < n_energy; ++k) E[k] += w * h * P[k];
+      for (std::size_t k = 0; k < n_outside; ++k) E_out[k] += w * h * Q[k];
+    }
+  };
+  stepper.initialize(y, 0.0, std::min(T, 1e-4));
+  observe(y, 0.0);
+  for (std::size_t k = 1; k <= steps;) {
+    if (stepper.current_time() + stepper.current_time_step() > t_last)
+      stepper.initialize(stepper.current_state(), stepper.current_time(), t_last - stepper.current_time());
+    const auto [t0, t1] = stepper.do_step(rhs);
+    integrate_powers(t0, std::min(t1, t_last));
+    for (; k <= steps && T * static_cast<double>(k) <= t1; ++k) {
+      stepper.calc_state(T * static_cast<double>(k), x);
+      observe(x, T * static_cast<double>(k));
+    }
+  }
 
   // The energy balance of the loop: what the pump and the charge circuit put in, against what the
   // valves, leakage, motor, friction and load take out and what is stored as kinetic and oil
   // energy. The pump's own losses and the charge circuit's lie outside the loop and are reported
   // beside it.
-  std::array<double, n_energy> E{};
-  for (std::size_t k = 0; k < n_energy; ++k) E[k] = last[n_core + k] * s.energy;
   r.E_pump = E[0], r.E_charge = E[1], r.E_relief = E[2], r.E_leak = E[3], r.E_motor_loss = E[4],
   r.E_viscous = E[5], r.E_load = E[6], r.E_friction = E[7];
   r.E_pump_leak = E_out[0], r.E_pump_loss = E_out[1], r.E_charge_relief = E_out[2], r.E_check = E_out[3],
