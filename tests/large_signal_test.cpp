@@ -459,3 +459,30 @@ TEST_CASE("in the charged layout 1 % steps on the linear model agree with the la
     }
   }
 }
+
+TEST_CASE("in the charged layout target_damping tunes K_p on the Jacobian, not by eq. B.9/B.10") {
+  std::string text = test::read_text(test::example("hst-design2-charged.toml"));
+  const std::string from = "kp = \"0.7e-8 rad/Pa\"";
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), "target_damping = 0.8");
+  const test::designed_drive dr(test::designed_drive::case_text{text, "hst-design2-charged.toml"});
+  const auto& st = dr.r.setup;
+  REQUIRE(st.K_p_tuned);
+  CHECK(st.K_p_source.find("Jacobian") != std::string::npos);
+  // The compensated model that runs has the damping asked for.
+  REQUIRE(dr.r.compensated.zeta.has_value());
+  CHECK(*dr.r.compensated.zeta == Approx(0.8).epsilon(1e-6));
+  // Eq. B.9/B.10 leave out the laminar leakage's damping: their K_p gives another ζ on this model
+  // (the uncompensated pair alone has ζ = 0.674 here, against eq. B.10's 0.104).
+  const double K_b9 = dynamics::tune_K_p(st.p, 0.8);
+  const auto poles = dynamics::sorted_eigenvalues(dr.r.linear.at(K_b9).A);
+  CHECK(std::abs(dynamics::pair_damping(poles) - 0.8) > 0.05);
+  CHECK(*dr.r.uncompensated.zeta == Approx(0.674).margin(0.001));
+  CHECK(dynamics::estimate([&] {
+          auto q = st.p;
+          q.K_p = 0;
+          return q;
+        }())
+            .zeta == Approx(0.104).margin(0.001));
+}
