@@ -486,3 +486,45 @@ TEST_CASE("in the charged layout target_damping tunes K_p on the Jacobian, not b
         }())
             .zeta == Approx(0.104).margin(0.001));
 }
+
+TEST_CASE("relief valves with a time constant: the same stall pressure, a higher peak, none without it") {
+  // A reactive snag of 3·D_m·η_m·P_set stalls design 1's motor (four_quadrant_test); the pump's
+  // flow then leaves through the relief valve, so the load pressure settles where the valve passes
+  // it. With the valve's flow lagging by τ_r the pressure overshoots that level first (line A
+  // compresses while the valve opens); with τ_r → 0 the run is the static valve's.
+  const drive dr("hst-design1.toml");
+  const auto e = ls::defaults();
+  const double dM = 3 * dr.p.lin.D_m * dr.p.lin.eta_m * dr.p.P_set;
+  const std::size_t steps = 2000;
+  const auto op = ls::operating(dr.p, e, false);
+  const auto run_with = [&](double tau) {
+    auto p = dr.p;
+    p.relief_time_constant = tau;
+    return ls::simulate(p, e, false, 0.0, dM, 1e-3, steps, {}, true);
+  };
+  const auto fixed = run_with(0), fast = run_with(1e-5), slow = run_with(0.02);
+  const auto peak = [](const ls::run& r) {
+    double m = 0;
+    for (std::size_t k = 0; k < r.g_A.size(); ++k) m = std::max(m, r.g_A[k] - r.g_B[k]);
+    return m;
+  };
+  const double dp_range = peak(fixed) - (op.g_A - op.g_B);
+  for (const auto* r : {&fixed, &fast, &slow}) {
+    // Stalled (the snag holds the motor within ω_s, where it creeps at the speed at which
+    // ΔM·tanh(ω/ω_s) balances the motor's torque), the pump's flow leaves through the valve but
+    // for the creeping motor's D_m·ω (its leakage, (1/η_v − 1)·D_m·|ω|, is below the tolerance).
+    CHECK(std::abs(r->omega.back()) < dr.p.omega_smooth);
+    CHECK(r->q_relief.back() == Approx(r->q_p.back() - dr.p.lin.D_m * r->omega.back()).epsilon(1e-3));
+    CHECK(r->E_relief >= 0);
+    CHECK(std::abs(r->energy_residual) <= 1e-6);
+  }
+  // The same final pressure: the lag does not move the valve's characteristic.
+  CHECK(slow.g_A.back() - slow.g_B.back() == Approx(fixed.g_A.back() - fixed.g_B.back()).epsilon(1e-4));
+  // τ_r = 10 µs, a hundredth of the step: the static valve's run to 1e-3 of the pressure's rise.
+  double worst = 0;
+  for (std::size_t k = 0; k <= steps; ++k)
+    worst = std::max(worst, std::abs((fast.g_A[k] - fast.g_B[k]) - (fixed.g_A[k] - fixed.g_B[k])));
+  CHECK(worst <= 1e-3 * dp_range);
+  // τ_r = 20 ms: the pressure overshoots the static valve's peak.
+  CHECK(peak(slow) > peak(fixed) + 0.01 * dp_range);
+}

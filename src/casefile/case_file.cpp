@@ -317,6 +317,7 @@ void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
       r.quantity("relief_override", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
   L.relief_rated_flow = r.quantity("relief_rated_flow", dim::volume_flow,
                                    positive_up_to(10000 * lpm, lpm.symbol, lpm.scale), false);
+  L.relief_time_constant = r.quantity("relief_time_constant", dim::time, closed(0, 1, "s"), false);
   L.charge_pressure =
       r.quantity("charge_pressure", dim::pressure, closed(0, 100 * bar, bar.symbol, bar.scale), false);
   L.check_cracking_pressure =

@@ -170,6 +170,7 @@ struct large_signal_request {
   std::optional<double> line_b_volume;            ///< V_B [m3]
   std::optional<double> relief_override;          ///< pressure rise over P_set at the rated flow [Pa]
   std::optional<double> relief_rated_flow;        ///< the relief valve's rated flow [m3/s]
+  std::optional<double> relief_time_constant;     ///< first-order lag of the relief valves' flow [s]
   std::optional<double> charge_pressure;          ///< gauge [Pa]
   std::optional<double> check_cracking_pressure;  ///< [Pa]
   std::optional<double>

@@ -37,6 +37,7 @@ double smooth_sign(double x, double w) {
 /// powers the energy balance and the outputs need.
 struct evaluation {
   double d_omega = 0, d_gA = 0, d_gB = 0, d_phis = 0;  // [rad/s2], [Pa/s], [Pa/s], [rad/s]
+  double d_yAB = 0, d_yBA = 0;  ///< the relief valves' lagged flow capacities (relief_time_constant) [m3/s2]
   double phi = 0, q_p = 0, q_relief = 0, q_makeup = 0;
   double q_anticavitation = 0;  ///< the part of q_makeup fed into the high-pressure line [m3/s]
   double g_c = 0;               ///< gauge pressure of the charge gallery [Pa]
@@ -129,7 +130,8 @@ charge_flows solve_charge(const parameters& p, double g_low, double g_high) {
 }
 
 evaluation evaluate(const parameters& p, const effects& e, bool compensated, const operating_state& op,
-                    double omega, double gA, double gB, double phi_s, double u, double M_a, double M_r) {
+                    double omega, double gA, double gB, double phi_s, double u, double M_a, double M_r,
+                    double y_AB = 0, double y_BA = 0) {
   const auto& L = p.lin;
   evaluation v;
   const double dp = gA - gB;
@@ -196,8 +198,20 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   double q_rAB = 0, q_rBA = 0;
   if (e.relief_flow) {
     const double k = p.relief_flow / p.relief_override, w = 0.05 * p.relief_override;
-    q_rAB = k * opening(dp - p.P_set, w);
-    q_rBA = k * opening(-dp - p.P_set, w);
+    const double static_AB = k * opening(dp - p.P_set, w), static_BA = k * opening(-dp - p.P_set, w);
+    if (p.relief_time_constant > 0) {
+      // Valve dynamics: each valve's capacity lags its static flow; an open valve passes it the
+      // way the pressure drives it (y·tanh(Δp/Δp_s) from A to B), so Δp·q ≥ 0 at every instant.
+      const double w_p = p.pressure_smoothing > 0 ? p.pressure_smoothing : 0.01 * p.P_set;
+      const double s_dp = smooth_sign(dp, w_p);
+      q_rAB = y_AB * s_dp;
+      q_rBA = -y_BA * s_dp;
+      v.d_yAB = (static_AB - y_AB) / p.relief_time_constant;
+      v.d_yBA = (static_BA - y_BA) / p.relief_time_constant;
+    } else {
+      q_rAB = static_AB;
+      q_rBA = static_BA;
+    }
   }
   // The charge circuit (effect 4): it holds the low-pressure line at p_c, feeding through its
   // check valve and bleeding through the flushing and charge relief valves (one conductance K_c),
@@ -296,7 +310,7 @@ std::array<double, n_outside> outside(const evaluation& v) {
 }
 
 struct scales {
-  double omega, pressure, angle;
+  double omega, pressure, angle, flow;
 };
 
 struct system {
@@ -308,8 +322,9 @@ struct system {
   double u, M_a, M_r;
 
   evaluation at(const state& y) const {
+    const bool lag = y.size() > n_core;
     return evaluate(p, e, compensated, op, y[0] * s.omega, y[1] * s.pressure, y[2] * s.pressure,
-                    y[3] * s.angle, u, M_a, M_r);
+                    y[3] * s.angle, u, M_a, M_r, lag ? y[4] * s.flow : 0.0, lag ? y[5] * s.flow : 0.0);
   }
   void operator()(const state& y, state& dy, double /*t*/) const {
     const evaluation v = at(y);
@@ -317,6 +332,10 @@ struct system {
     dy[1] = v.d_gA / s.pressure;
     dy[2] = v.d_gB / s.pressure;
     dy[3] = v.d_phis / s.angle;
+    if (y.size() > n_core) {
+      dy[4] = v.d_yAB / s.flow;
+      dy[5] = v.d_yBA / s.flow;
+    }
   }
 };
 
@@ -324,16 +343,17 @@ struct system {
 struct jacobian {
   const system& sys;
   void operator()(const state& y, matrix& J, double t, state& dfdt) const {
-    state f0(n_core), f1(n_core), yh = y;
+    const std::size_t n = y.size();
+    state f0(n), f1(n), yh = y;
     sys(y, f0, t);
-    for (std::size_t c = 0; c < n_core; ++c) {
+    for (std::size_t c = 0; c < n; ++c) {
       const double h = 1e-7 * std::max(std::abs(y[c]), 1.0);
       yh[c] = y[c] + h;
       sys(yh, f1, t);
       yh[c] = y[c];
-      for (std::size_t r = 0; r < n_core; ++r) J(r, c) = (f1[r] - f0[r]) / h;
+      for (std::size_t r = 0; r < n; ++r) J(r, c) = (f1[r] - f0[r]) / h;
     }
-    for (std::size_t r = 0; r < n_core; ++r) dfdt[r] = 0;  // autonomous
+    for (std::size_t r = 0; r < n; ++r) dfdt[r] = 0;  // autonomous
   }
 };
 
@@ -465,11 +485,13 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   const double q_ref = std::max(
       {p.Q_pump_max > 0 ? p.Q_pump_max : p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
   const double P_ref = std::max({p.P_set, std::abs(op.g_A), std::abs(op.g_B), p.p_atm});
-  const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1)};
+  const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1), q_ref};
+  // The relief valves' dynamics add their two lagged flows to the state (both closed at rest).
+  const bool lag = e.relief_flow && p.relief_time_constant > 0;
   const system sys{p, e, compensated, op, s, op.u + du, op.M_a + (reactive ? 0.0 : dM), reactive ? dM : 0.0};
   const jacobian jac{sys};
 
-  state y(n_core, 0.0);
+  state y(lag ? n_core + 2 : n_core, 0.0);
   y[0] = op.omega / s.omega;
   y[1] = op.g_A / s.pressure;
   y[2] = op.g_B / s.pressure;
@@ -527,7 +549,7 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   const double t_last = T * static_cast<double>(steps);
   std::array<double, n_energy> E{};
   std::array<double, n_outside> E_out{};
-  state x(n_core);
+  state x(y.size());
   const auto integrate_powers = [&](double a, double b) {
     const double c = (a + b) / 2, h = (b - a) / 2, d = h * std::sqrt(0.6);
     for (const auto& [t, w] : {std::pair{c - d, 5.0 / 9}, std::pair{c, 8.0 / 9}, std::pair{c + d, 5.0 / 9}}) {

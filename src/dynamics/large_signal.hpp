@@ -83,6 +83,11 @@ struct parameters {
   double P_set = 0;         ///< relief setting, above the other line's pressure (as the linear model's) [Pa]
   double relief_override = 0;  ///< pressure rise above P_set at which the valve passes its rated flow [Pa]
   double relief_flow = 0;      ///< the relief valve's rated flow [m3/s]
+  /// The relief valves' dynamics (with effect 3; thesis §VI names them as the thesis's own
+  /// extension): each valve's flow capacity y follows its static characteristic through a
+  /// first-order lag, τ_r·ẏ = Q_r(Δp) − y, and passes y·tanh(Δp/Δp_s) (an open valve passes flow
+  /// the way the pressure drives it, so its power Δp·q is never negative). 0: the static valve [s].
+  double relief_time_constant = 0;
   double Q_pump_max =
       0;  ///< the pump's flow at full swivel D_p·n·η_v: the flow scale of the integrator [m3/s]
   double p_charge = 0;           ///< charge pressure, gauge [Pa]

@@ -128,6 +128,12 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   if (q.line_b_volume) p.V_B = *q.line_b_volume;
   if (q.relief_override) p.relief_override = *q.relief_override;
   if (q.relief_rated_flow) p.relief_flow = *q.relief_rated_flow;
+  if (q.relief_time_constant) p.relief_time_constant = *q.relief_time_constant;
+  if (p.relief_time_constant > 0 && !ls.effects.relief_flow)
+    throw_input(
+        q.where, "dynamics.large_signal.relief_time_constant",
+        fmt::format("{} s", short_number(p.relief_time_constant)),
+        "the relief valves' dynamics lag their pressure–flow characteristic: they need relief_flow = true");
   if (q.charge_pressure) large_signal::set_charge_pressure(p, *q.charge_pressure);
   if (q.charge_flow) p.charge_flow = *q.charge_flow;
   if (q.vapour_pressure) p.vapour_pressure = *q.vapour_pressure;
@@ -183,6 +189,9 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   row("relief_rated_flow_m3_s", "Q_r", "rated relief flow", p.relief_flow, "m3/s",
       q.relief_rated_flow.has_value(),
       q.relief_rated_flow ? "given" : fmt::format("the selected valve {} (catalogue)", d.rv.id));
+  row("relief_time_constant_s", "τ_r", "relief valves' time constant (first-order lag of their flow)",
+      p.relief_time_constant, "s", q.relief_time_constant.has_value(),
+      q.relief_time_constant ? "given" : "default: 0, the static characteristic");
   row("charge_pressure_pa", "p_c", "charge pressure (gauge)", p.p_charge, "Pa", q.charge_pressure.has_value(),
       q.charge_pressure ? "given"
       : d.charge        ? fmt::format("the charge relief's setting (design, {})", d.charge->relief.id)
