@@ -333,16 +333,21 @@ TEST_CASE("small steps on the large-signal model agree with the linear runs") {
 
 namespace {
 
-/// The charged example with K_p = 0.3e-8 rad/Pa instead of 0.7e-8: with the case's K_p the
-/// compensated operating point needs 0.4024 A of the pump's 0.4 A (the design speed out of reach,
-/// ratings_test), so its large-signal runs start at the current limit; below it they do not.
-test::designed_drive charged_drive() {
+/// The charged example with its K_p line replaced by `k_p_line`, designed and simulated.
+test::designed_drive charged_with(const std::string& k_p_line) {
   std::string text = test::read_text(test::example("hst-design2-charged.toml"));
   const std::string from = "kp = \"0.7e-8 rad/Pa\"";
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), "kp = \"0.3e-8 rad/Pa\"");
+  text.replace(at, from.size(), k_p_line);
   return test::designed_drive(test::designed_drive::case_text{text, "hst-design2-charged.toml"});
+}
+
+/// The charged example with K_p = 0.3e-8 rad/Pa instead of 0.7e-8: with the case's K_p the
+/// compensated operating point needs 0.4024 A of the pump's 0.4 A (the design speed out of reach,
+/// ratings_test), so its large-signal runs start at the current limit; below it they do not.
+test::designed_drive charged_drive() {
+  return charged_with("kp = \"0.3e-8 rad/Pa\"");
 }
 
 }  // namespace
@@ -461,12 +466,7 @@ TEST_CASE("in the charged layout 1 % steps on the linear model agree with the la
 }
 
 TEST_CASE("in the charged layout target_damping tunes K_p on the Jacobian, not by eq. B.9/B.10") {
-  std::string text = test::read_text(test::example("hst-design2-charged.toml"));
-  const std::string from = "kp = \"0.7e-8 rad/Pa\"";
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), "target_damping = 0.8");
-  const test::designed_drive dr(test::designed_drive::case_text{text, "hst-design2-charged.toml"});
+  const test::designed_drive dr = charged_with("target_damping = 0.8");
   const auto& st = dr.r.setup;
   REQUIRE(st.K_p_tuned);
   CHECK(st.K_p_source.find("Jacobian") != std::string::npos);
