@@ -138,6 +138,32 @@ target_compile_definitions(hstcad_app PUBLIC
 add_executable(hstcad src/app/main.cpp)
 target_link_libraries(hstcad PRIVATE hstcad::app CLI11::CLI11)
 
+# One precompiled header for every library of src/ and the executable: the standard and fmt
+# headers nearly every file includes, and Eigen, which the dynamics headers bring into most of the
+# rest. Parsing them was about 40 % of a file's compile time, paid once a file in each of CI's
+# three builds. The Release build still checks that each file compiles on its own: a missing
+# #include is caught by clang-tidy (scripts/lint), which parses each file without the PCH.
+# large_signal.cpp is compiled as C++17 (above) and so cannot use a C++20 PCH; hstcad_render's
+# three files are compiled with Pango's -pthread (_REENTRANT), which GCC's PCH must match. The tests have one
+# of their own (tests/CMakeLists.txt): they are compiled with other options.
+option(HSTCAD_PCH "Precompile the common headers (faster builds)" ON)
+if(HSTCAD_PCH)
+  set(HSTCAD_PCH_HEADERS <algorithm> <cmath> <functional> <map> <optional> <string> <string_view> <vector>
+      <filesystem> <fmt/format.h> <Eigen/Dense>)
+  # The header's owner is a target of its own, which depends on nothing of ours.
+  file(WRITE "${PROJECT_BINARY_DIR}/hstcad_pch.cpp" "// The owner of the precompiled header (CMakeLists.txt).\n")
+  add_library(hstcad_pch OBJECT "${PROJECT_BINARY_DIR}/hstcad_pch.cpp")
+  target_link_libraries(hstcad_pch PRIVATE fmt::fmt Eigen3::Eigen)
+  target_precompile_headers(hstcad_pch PRIVATE ${HSTCAD_PCH_HEADERS})
+  set_source_files_properties(src/dynamics/large_signal.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+  foreach(t hstcad_core hstcad_units hstcad_catalogue hstcad_casefile hstcad_design hstcad_losses hstcad_dynamics
+          hstcad_review hstcad_report hstcad_app hstcad)
+    target_precompile_headers(${t} REUSE_FROM hstcad_pch)
+    # The PCH's text form includes Eigen; the compiled one needs no include path, the fallback does.
+    target_link_libraries(${t} PRIVATE Eigen3::Eigen)
+  endforeach()
+endif()
+
 if(HSTCAD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

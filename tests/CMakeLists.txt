@@ -24,6 +24,17 @@ set(hstcad_test_compile_options -O0 -g0)
 add_library(hstcad_test_main OBJECT main.cpp)
 target_link_libraries(hstcad_test_main PUBLIC Catch2::Catch2)
 target_compile_options(hstcad_test_main PRIVATE ${hstcad_test_compile_options})
+if(HSTCAD_PCH)
+  # Catch2's single header is most of a test file's parse; every test reuses this one PCH, owned by
+  # a target of its own (main.cpp defines CATCH_CONFIG_MAIN before it includes Catch2, so it
+  # cannot take the PCH).
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/hstcad_test_pch.cpp" "// The owner of the tests' precompiled header.\n")
+  add_library(hstcad_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/hstcad_test_pch.cpp")
+  target_link_libraries(hstcad_test_pch PRIVATE Catch2::Catch2 fmt::fmt Eigen3::Eigen nlohmann_json::nlohmann_json)
+  target_compile_options(hstcad_test_pch PRIVATE ${hstcad_test_compile_options})
+  target_precompile_headers(hstcad_test_pch PRIVATE <catch2/catch.hpp> ${HSTCAD_PCH_HEADERS} <sstream>
+                            <fstream> <nlohmann/json.hpp>)
+endif()
 
 # hstcad_add_test(NAME SOURCES... LIBS ...): one executable per module, discovered by ctest.
 function(hstcad_add_test name)
@@ -31,6 +42,10 @@ function(hstcad_add_test name)
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:hstcad_test_main>)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Catch2::Catch2)
   target_compile_options(${name} PRIVATE ${hstcad_test_compile_options})
+  if(HSTCAD_PCH)
+    target_precompile_headers(${name} REUSE_FROM hstcad_test_pch)
+    target_link_libraries(${name} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+  endif()
   # GCC 12 reports "literal" + std::string as overlapping memcpy (GCC bug 105329) wherever its
   # inliner happens to look; the tests build such strings throughout.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

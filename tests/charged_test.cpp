@@ -302,7 +302,7 @@ TEST_CASE("hstcad init hst writes a charged case that designs without a warning 
   CHECK(d.charge->drain);
   CHECK(d.charge->flow >= 0.1 * d.charge->Q_max);
   for (const auto& f : review::review(c, d, t)) {
-    INFO(f.message);
+    INFO(f.text());
     CHECK(f.level != review::severity::warning);
   }
 }
@@ -317,10 +317,10 @@ TEST_CASE("a loop component rated below the relief setting over the charge press
   const double p_high = 1.1 * t.pump_pressure + 20 * bar;
   std::vector<std::string> messages;
   for (const auto& f : review::review(c, d, t))
-    if (f.code == "loop-rating-below-relief") messages.push_back(f.message);
+    if (f.code == "loop-rating-below-relief") messages.push_back(f.text());
   REQUIRE(messages.size() == 1);
   CHECK_THAT(messages[0], Contains("The loop line B H2SN-DN16 is rated 250 bar, below the " +
-                                   fmt::format("{:.2f}", p_high / bar) + " bar a loop line reaches"));
+                                   fmt::format("{:.4g}", p_high / bar) + " bar a loop line reaches"));
 }
 
 TEST_CASE("the charged loop's catalogues load, the tubes rated by Barlow and the lines reaching 420 bar") {
@@ -356,7 +356,7 @@ TEST_CASE("a loop line near the delivery limit is a warning naming the loop line
   REQUIRE(d.line_a->id == "T35x5");
   std::vector<std::string> messages;
   for (const auto& f : review::review(c, d, losses::tabulate(c, d, c.oil.nu)))
-    if (f.code == "velocity-near-limit") messages.push_back(f.message);
+    if (f.code == "velocity-near-limit") messages.push_back(f.text());
   REQUIRE(messages.size() == 2);
   CHECK(messages[0] == "The loop A line runs at 2.96 m/s, 93 % of its 3.2 m/s limit (§2.3.4).");
   CHECK(messages[1] == "The loop B line runs at 2.96 m/s, 93 % of its 3.2 m/s limit (§2.3.4).");

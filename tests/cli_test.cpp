@@ -238,8 +238,8 @@ TEST_CASE(
 
   // results.json: the layout version and the case's date (examples/*.toml give 2026-12-14).
   const auto j = nlohmann::json::parse(read(d1 / "results.json"));
-  CHECK(j["schema_version"] == 3);
-  CHECK(read(d1 / "results.json").rfind("{\n  \"schema_version\": 3,\n", 0) == 0);  // the first key
+  CHECK(j["schema_version"] == 4);
+  CHECK(read(d1 / "results.json").rfind("{\n  \"schema_version\": 4,\n", 0) == 0);  // the first key
   CHECK(j["/case/date"_json_pointer] == "2026-12-14");
 
   // losses.csv of EX1: the thesis's valve loss P→A, 5.76551 bar at Q_p = 63 cm3/rev × 1450 rpm × 0.85,
@@ -345,10 +345,10 @@ TEST_CASE(
   r = read_as_another_tool({t.path / "losses.csv"});
   CHECK_THAT(r.err, Catch::Matchers::Contains("flow_m3_s: 'fast' is not a number"));
   std::string json = read(dir / "results.json");
-  write(t.path / "results.json", edit(json, "\"schema_version\": 3", "\"schema_version\": 1"));
+  write(t.path / "results.json", edit(json, "\"schema_version\": 4", "\"schema_version\": 1"));
   r = read_as_another_tool({t.path / "results.json"});
   CHECK(r.code == 1);
-  CHECK_THAT(r.err, Catch::Matchers::Contains("/schema_version: 3 was expected"));
+  CHECK_THAT(r.err, Catch::Matchers::Contains("/schema_version: 4 was expected"));
 }
 
 TEST_CASE(

@@ -580,3 +580,122 @@ TEST_CASE("simulate rejects a non-finite input and a valve already open at the o
   CHECK_THROWS_AS(simulate(d, 0.1, 0.0, 10, relief_valve{100e5, 120e5, 5e-5}), internal_error);
   CHECK_THROWS_AS(simulate(discrete_model{}, 0.1, 0.0, 10, std::nullopt), internal_error);  // T = 0
 }
+
+// The exact clip (issue 22, item 4): the valve's opening and closing located inside the step and
+// the clipped system integrated exactly, so that a clipped run converges with the step size.
+namespace {
+
+trajectory exact_clip(const linear_model& lm, double T, double u, double m, double duration,
+                      const relief_valve& rv) {
+  trajectory tr;
+  simulate_exact_clip(lm, discretize(lm, T), u, m, static_cast<std::size_t>(std::llround(duration / T)), rv,
+                      tr);
+  return tr;
+}
+
+}  // namespace
+
+TEST_CASE("a torque step beyond the relief torque ends at the analytic clipped speed at any step size") {
+  // Design 1 without compensation, P_0 = 80.708 bar, P_set = 120 bar: the motor holds at most
+  // D_m·η_m·(P_set − P_0) = 173.3 N·m more, so a 300 N·m step opens the valve for good. With p held
+  // at the setting, J·ω̇ = −B·ω + D_m·η_m·Δp_clip − m settles at ω = (D_m·η_m·Δp_clip − m)/B, and
+  // the valve passes the pump flow the motor does not take, q_r = q_p − D_m/η_v·ω with q_p = 0.
+  const auto p = design_1();
+  const relief_valve rv{120e5, 80.708e5, p.D_m / p.eta_v};
+  const double dp_clip = rv.P_set - rv.P_0, m = 300.0;
+  const double w_ss = (p.D_m * p.eta_m * dp_clip - m) / p.B;  // −6.335 rad/s
+  const double q_r = -p.D_m / p.eta_v * w_ss;                 // [m3/s]
+  const auto lm = uncompensated(p);
+  std::vector<trajectory> runs;
+  for (const double T : {1e-3, 1e-4, 1e-5}) runs.push_back(exact_clip(lm, T, 0.0, m, 12.0, rv));
+  for (const auto& tr : runs) {
+    // 12 s is 30 time constants J/B of the held speed: the final value is the steady state.
+    CHECK(tr.w.back() == Approx(w_ss).epsilon(1e-6));
+    CHECK(tr.p.back() == dp_clip);
+    CHECK(*std::max_element(tr.p.begin(), tr.p.end()) <= dp_clip);
+    CHECK(tr.relief_energy == Approx(runs.front().relief_energy).epsilon(1e-6));
+    CHECK(tr.relief_open_time == Approx(runs.front().relief_open_time).epsilon(1e-6));
+    CHECK(tr.open.back() == 1);
+  }
+  // The energy's rate at the end is P_set·q_r: the last second against a 13 s run.
+  const auto longer = exact_clip(lm, 1e-3, 0.0, m, 13.0, rv);
+  CHECK(longer.relief_energy - runs.front().relief_energy == Approx(rv.P_set * q_r * 1.0).epsilon(1e-6));
+  // The per-step clip at 1 ms misses the same steady state: the step size shows in its result.
+  const auto per_step = simulate(discretize(lm, 1e-3), 0.0, m, 12000, rv);
+  CHECK(std::abs(per_step.w.back() - w_ss) > 1e-3 * std::abs(w_ss));
+}
+
+TEST_CASE("the exact clip opens where the free response reaches the setting") {
+  // A current step that holds the valve open: until it opens the clipped run is the free one, and
+  // it opens at the instant the free response crosses the setting, found here from a 1 us run.
+  const auto p = design_1();
+  const relief_valve rv{120e5, 80.708e5, p.D_m / p.eta_v};
+  const double dp_clip = rv.P_set - rv.P_0;
+  const auto lm = uncompensated(p);
+  const double T_fine = 1e-6;
+  const auto fine = simulate(discretize(lm, T_fine), 0.473, 0.0, 500000, std::nullopt);
+  std::size_t k = 0;
+  while (fine.p[k + 1] <= dp_clip) ++k;
+  // Linear interpolation inside the 1 us step: error O(T²·p̈), far below 1 us.
+  const double t_open =
+      (static_cast<double>(k) + (dp_clip - fine.p[k]) / (fine.p[k + 1] - fine.p[k])) * T_fine;
+  for (const double T : {1e-3, 1e-4}) {
+    const auto tr = exact_clip(lm, T, 0.473, 0.0, 3.0, rv);
+    const auto first =
+        static_cast<std::size_t>(std::find(tr.open.begin(), tr.open.end(), 1) - tr.open.begin());
+    REQUIRE(first < tr.open.size());
+    CHECK(static_cast<double>(first) * T >= t_open);
+    CHECK(static_cast<double>(first - 1) * T < t_open);
+    const auto step = static_cast<std::size_t>(std::llround(T / T_fine));
+    for (std::size_t j = 0; j < first; ++j) CHECK(tr.p[j] == Approx(fine.p[j * step]).margin(1e-6 * dp_clip));
+    // The valve stays open from there (the free steady state lies above the setting).
+    CHECK(std::count(tr.open.begin() + static_cast<std::ptrdiff_t>(first), tr.open.end(), 1) ==
+          static_cast<std::ptrdiff_t>(tr.open.size() - first));
+    CHECK(tr.relief_open_time == Approx(3.0 - t_open).margin(1e-9));
+  }
+}
+
+TEST_CASE("a valve that closes again hands the run back to the free model at any step size") {
+  // A current step whose free steady pressure is 80 % of the headroom, with an overshoot above
+  // it: the valve opens on the first peak, closes, and the run settles at the free steady state
+  // p = B·ω/(D_m·η_m), ω = η_v·K_s·K_q·u/D_m (eq. 4.19–4.21 at rest).
+  const auto p = design_1();
+  const relief_valve rv{120e5, 80.708e5, p.D_m / p.eta_v};
+  const double dp_clip = rv.P_set - rv.P_0;
+  const double u = 0.8 * dp_clip * p.D_m * p.eta_m * p.D_m / (p.B * p.eta_v * p.K_s * p.K_q);
+  const double w_ss = p.eta_v * p.K_s * p.K_q * u / p.D_m;
+  const auto lm = uncompensated(p);
+  const auto free = simulate(discretize(lm, 1e-4), u, 0.0, 100000, std::nullopt);
+  REQUIRE(*std::max_element(free.p.begin(), free.p.end()) > dp_clip);
+  std::vector<trajectory> runs;
+  // 16 s: the slowest pole, −1.25 ± 13.25j, has decayed to e⁻²⁰ of its amplitude.
+  for (const double T : {1e-3, 1e-4, 1e-5}) runs.push_back(exact_clip(lm, T, u, 0.0, 16.0, rv));
+  for (const auto& tr : runs) {
+    CHECK(tr.open.back() == 0);
+    CHECK(tr.relief_open_time > 0);
+    CHECK(tr.w.back() == Approx(w_ss).epsilon(1e-6));
+    CHECK(tr.p.back() == Approx(0.8 * dp_clip).epsilon(1e-6));
+    CHECK(tr.relief_energy > 0);
+    CHECK(tr.relief_energy == Approx(runs.back().relief_energy).epsilon(1e-6));
+    CHECK(tr.relief_open_time == Approx(runs.back().relief_open_time).epsilon(1e-6));
+    // The speed at 2 s, mid-transient after the valve has closed, is the same at every step size.
+    const auto at = static_cast<std::size_t>(std::llround(2.0 / tr.T));
+    CHECK(tr.w[at] ==
+          Approx(runs.back().w[static_cast<std::size_t>(std::llround(2.0 / 1e-5))]).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("the exact clip of the compensated model converges with the step size") {
+  // Design 2, +50 % U_m with compensation: the clipped pump is de-stroked by the held pressure.
+  const auto p = design_2();
+  const relief_valve rv{270e5, 181.795e5, p.D_m / p.eta_v};
+  const auto lm = compensated(p);
+  std::vector<trajectory> runs;
+  for (const double T : {1e-3, 1e-4, 1e-5}) runs.push_back(exact_clip(lm, T, 0.2335, 0.0, 3.0, rv));
+  REQUIRE(runs.front().relief_open_time > 0);
+  for (const auto& tr : runs) {
+    CHECK(tr.w.back() == Approx(runs.back().w.back()).epsilon(1e-6));
+    CHECK(tr.q.back() == Approx(runs.back().q.back()).epsilon(1e-6));
+    CHECK(tr.relief_energy == Approx(runs.back().relief_energy).epsilon(1e-6));
+  }
+}

@@ -388,10 +388,10 @@ TEST_CASE(
   const auto f = review::review_dynamics(s.r);
   bool found = false;
   for (const auto& x : f)
-    if (x.code == "linear-limit-crossed" && x.message.find("“big”") != std::string::npos) {
+    if (x.code == "linear-limit-crossed" && x.text().find("“big”") != std::string::npos) {
       found = true;
-      CHECK_THAT(x.message, Catch::Contains("pump_flow_max") && Catch::Contains("control_current_range") &&
-                                Catch::Contains("not physical"));
+      CHECK_THAT(x.text(), Catch::Contains("pump_flow_max") && Catch::Contains("control_current_range") &&
+                               Catch::Contains("not physical"));
     }
   CHECK(found);
 }
@@ -466,9 +466,9 @@ TEST_CASE("a given duration that ends unsettled is kept, and the finding names a
   CHECK(*r.settles_within == Approx(4.0));
   bool found = false;
   for (const auto& f : review::review_dynamics(s.r))
-    if (f.code == "run-not-settled" && f.message.find("“short” (uncompensated") != std::string::npos) {
+    if (f.code == "run-not-settled" && f.text().find("“short” (uncompensated") != std::string::npos) {
       found = true;
-      CHECK_THAT(f.message, Catch::Contains("given duration of 0.5 s") && Catch::Contains("4 s settles it"));
+      CHECK_THAT(f.text(), Catch::Contains("given duration of 0.5 s") && Catch::Contains("4 s settles it"));
     }
   CHECK(found);
 }
@@ -617,7 +617,7 @@ TEST_CASE(
       for (const auto& f : findings)
         named = named || (f.code == "linear-limit-crossed" &&
                           f.subject == "scenario “" + r.name + "” (" + r.model + ")" &&
-                          f.message.find(dynamics::to_string(x.limit)) != std::string::npos);
+                          f.text().find(dynamics::to_string(x.limit)) != std::string::npos);
       CHECK(named);
     }
   }

@@ -23,6 +23,11 @@ using namespace hstcad;
 
 namespace {
 
+/// A message's quantity tokens printed in the SI display units (bar, L/min, rpm).
+std::string render_si(const std::string& message) {
+  return review::render(message, units::display::si_units);
+}
+
 const review::finding* find(const std::vector<review::finding>& f, const std::string& code,
                             const std::string& subject = "") {
   for (const auto& x : f)
@@ -135,11 +140,13 @@ TEST_CASE("the largest K_p that still reaches the design speed, and the damping 
     const auto f = review::review_dynamics(dr.r);
     const auto* x = find(f, "design-speed-unreachable");
     REQUIRE(x);
-    CHECK(x->level == review::severity::warning);
-    CHECK_THAT(x->message, Catch::Matchers::Contains(short_number(R.compensated) + " rad/s"));
-    CHECK_THAT(x->message, Catch::Matchers::Contains(short_number(R.design_speed) + " rad/s"));
-    CHECK_THAT(x->message, Catch::Matchers::Contains(short_number(h.K_p_max) + " rad/Pa"));
-    CHECK_THAT(x->message, Catch::Matchers::Contains(fmt::format("ζ = {:.3f}", h.zeta)));
+    CHECK(x->level == review::severity::error);
+    CHECK_THAT(x->text(),
+               Catch::Matchers::Contains(fmt::format("{:.4g} rpm", R.compensated / units::display::rpm)));
+    CHECK_THAT(x->text(),
+               Catch::Matchers::Contains(fmt::format("{:.4g} rpm", R.design_speed / units::display::rpm)));
+    CHECK_THAT(x->text(), Catch::Matchers::Contains(short_number(h.K_p_max) + " rad/Pa"));
+    CHECK_THAT(x->text(), Catch::Matchers::Contains(fmt::format("ζ = {:.3f}", h.zeta)));
   }
 }
 
@@ -164,8 +171,8 @@ TEST_CASE("a K_p tuned for a damping ratio that leaves the design speed out of r
   const auto findings = review::review_dynamics(tuned.r);
   const auto* x = find(findings, "design-speed-unreachable");
   REQUIRE(x);
-  CHECK_THAT(x->message, Catch::Matchers::Contains("tuned for ζ = 0.7 is kept"));
-  CHECK_THAT(x->message, Catch::Matchers::Contains(short_number(h.K_p_max) + " rad/Pa"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("tuned for ζ = 0.7 is kept"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains(short_number(h.K_p_max) + " rad/Pa"));
 }
 
 TEST_CASE("the issue's winch: K_s·U_max = 0.268 less K_p·P_m = 0.154 reaches 43.9 of 80 rad/s") {
@@ -231,12 +238,12 @@ TEST_CASE("a synthetic large-signal run beyond its ratings: each crossing with i
   CHECK(std::string(dynamics::si_unit(x[3])) == "rad/s");
   CHECK(std::string(dynamics::si_unit(x[4])) == "m3/s");
   // In words, in display units: bar, rpm, L/min.
-  CHECK(review::describe(x[0]) ==
+  CHECK(render_si(review::describe(x[0])) ==
         "the line A pressure reaches 260 bar, above the 200 bar of pipe P-A, from t = 0.03 s");
-  CHECK_THAT(review::describe(x[3]),
-             Catch::Matchers::Contains(short_number(50 * 60 / (2 * std::numbers::pi)) + " rpm"));
+  CHECK_THAT(render_si(review::describe(x[3])),
+             Catch::Matchers::Contains(fmt::format("{:.4g}", 50 * 60 / (2 * std::numbers::pi)) + " rpm"));
   CHECK_THAT(
-      review::describe(x[4]),
+      render_si(review::describe(x[4])),
       Catch::Matchers::Contains("|Q_relief| reaches 180 L/min, above the 120 L/min of relief valve RV"));
   // A rating that is not known (0) is not checked.
   r.line_b_pipe.limit = 0;
@@ -247,7 +254,7 @@ TEST_CASE("a synthetic large-signal run beyond its ratings: each crossing with i
   const auto y = dynamics::check_ratings(a, r);
   REQUIRE(y.size() == 5);
   is(y[4], "charge_pressure", "charge pump CP", 16e5, 18e5, 0.02);
-  CHECK(review::describe(y[4]) ==
+  CHECK(render_si(review::describe(y[4])) ==
         "the charge pressure falls to 16 bar, below the 18 bar at which the charge pump CP runs short (the "
         "loop takes its whole flow), from t = 0.02 s");
 }
@@ -339,15 +346,17 @@ TEST_CASE(
     if (f[i].code == "large-signal-departs") at_departs = i;
   }
   REQUIRE(beyond);
-  CHECK(beyond->level == review::severity::warning);
+  CHECK(beyond->level == review::severity::error);
   CHECK(beyond->subject == "scenario “snag” (uncompensated)");
-  for (const auto& c : x) CHECK_THAT(beyond->message, Catch::Matchers::Contains(review::describe(c)));
-  CHECK_THAT(beyond->message, Catch::Matchers::Contains("above the 160 bar of motor " + d.mot->id));
-  CHECK_THAT(beyond->message, Catch::Matchers::Contains("above the 400 rpm of motor " + d.mot->id));
-  CHECK_THAT(beyond->message, Catch::Matchers::Contains("above the 120 L/min of relief valve " + d.rv.id));
-  CHECK_THAT(beyond->message, Catch::Matchers::Contains("from t = " + short_number(t_w) + " s"));
+  for (const auto& c : x)
+    CHECK_THAT(beyond->text(), Catch::Matchers::Contains(render_si(review::describe(c))));
+  const std::string text = beyond->text();
+  CHECK_THAT(text, Catch::Matchers::Contains("above the 160 bar of motor " + d.mot->id));
+  CHECK_THAT(text, Catch::Matchers::Contains("above the 400 rpm of motor " + d.mot->id));
+  CHECK_THAT(text, Catch::Matchers::Contains("above the 120 L/min of relief valve " + d.rv.id));
+  CHECK_THAT(text, Catch::Matchers::Contains("from t = " + fmt::format("{:.3g}", t_w) + " s"));
   REQUIRE(at_departs > at_beyond);
-  CHECK(f[at_departs].level == review::severity::info);
+  CHECK(f[at_departs].level == review::severity::note);
   // results.json: /dynamics/large_signal/runs/0/ratings, SI.
   const auto j = app::dynamics_json(dr.r);
   const auto& rj = j["large_signal"]["runs"][0]["ratings"];

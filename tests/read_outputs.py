@@ -41,7 +41,9 @@ INDEX = {
     "case": "text", "status": "text", "circuit": "text", "actuator_id": "text", "pump_id": "text",
     "pump_pressure_pa": "number", "relief_setting_pa": "number", "shaft_power_w": "number",
     "damping_ratio_uncompensated": "number", "damping_ratio_compensated": "number",
-    "worst_overshoot_pct": "number", "max_relief_energy_j": "number", "dossier": "text", "exit_code": "integer!",
+    "worst_overshoot_pct": "number", "max_relief_energy_j": "number",
+    "max_relief_energy_large_signal_j": "number", "runs_beyond_ratings": "number", "errors": "number",
+    "warnings": "number", "dossier": "text", "exit_code": "integer!",
     "message": "text",
 }
 FREQUENCY = {

@@ -41,10 +41,10 @@ TEST_CASE("EX1's retract stroke returns more than the filter and the valve are r
   const auto* x = find(f, "retract-return-flow");
   REQUIRE(x);
   CHECK(x->level == review::severity::warning);
-  CHECK_THAT(x->message, Catch::Matchers::Contains("152.3 L/min"));
-  CHECK_THAT(x->message, Catch::Matchers::Contains("filter's 150 L/min"));
-  CHECK_THAT(x->message, Catch::Matchers::Contains("directional valve's 120 L/min"));
-  CHECK_THAT(x->message, Catch::Matchers::Contains("2.62 m/s"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("152 L/min"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("filter's 150 L/min"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("directional valve's 120 L/min"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("2.62 m/s"));
   // The delivery line runs at 3.772 m/s, 84 % of 4.5 m/s: not near the limit.
   CHECK_FALSE(find(f, "velocity-near-limit"));
   CHECK_FALSE(find(f, "inlet-pressure-low"));
@@ -56,7 +56,7 @@ TEST_CASE("a velocity above 90 percent of its limit is reported") {
   const auto f = r.findings();
   const auto* x = find(f, "velocity-near-limit", "delivery");
   REQUIRE(x);
-  CHECK_THAT(x->message, Catch::Matchers::Contains("3.77 m/s, 94 % of its 4.0 m/s limit"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("3.77 m/s, 94 % of its 4 m/s limit"));
 }
 
 TEST_CASE("a pump inlet below 0.8 bar absolute is a cavitation risk") {
@@ -66,7 +66,7 @@ TEST_CASE("a pump inlet below 0.8 bar absolute is a cavitation risk") {
   const auto f = r.findings();
   const auto* x = find(f, "inlet-pressure-low");
   REQUIRE(x);
-  CHECK_THAT(x->message, Catch::Matchers::Contains("0.498 bar absolute"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("0.498 bar absolute"));
 }
 
 TEST_CASE("design 2's relief setting exceeds the rating of its DN25 return line") {
@@ -76,7 +76,7 @@ TEST_CASE("design 2's relief setting exceeds the rating of its DN25 return line"
   const auto f = r.findings();
   const auto* x = find(f, "relief-setting-over-rating", "return pipe");
   REQUIRE(x);
-  CHECK_THAT(x->message, Catch::Matchers::Contains("244 bar"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("244 bar"));
   CHECK(r.t.relief_setting > 244e5);
 }
 
@@ -86,5 +86,5 @@ TEST_CASE("a pump pressure above the rated system pressure is reported with the 
   const auto f = r.findings();
   const auto* x = find(f, "pump-pressure-over-system-pressure");
   REQUIRE(x);
-  CHECK_THAT(x->message, Catch::Matchers::Contains("exceeds the rated system pressure 239 bar"));
+  CHECK_THAT(x->text(), Catch::Matchers::Contains("exceeds the rated system pressure 239 bar"));
 }

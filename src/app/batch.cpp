@@ -178,14 +178,46 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
     // The worst overshoot as the dynamics stage defines it: the speed after the current steps,
     // on both models, settled runs only (dynamics_result::worst_overshoot).
     worst = value("/dynamics/worst_overshoot_pct/both");
+    // The linear runs within the model's limits only: beyond them the response, and so its relief
+    // energy, is not physical (docs/results.md#indexcsv).
     double en = 0;
     for (const auto& run : j["dynamics"]["runs"])
-      if (run["relief_energy_j"].is_number()) en = std::max(en, run["relief_energy_j"].get<double>());
+      if (run["relief_energy_j"].is_number() && (!run.contains("limits") || run["limits"].empty()))
+        en = std::max(en, run["relief_energy_j"].get<double>());
     energy = en;
+  }
+  // The large-signal runs: the largest relief energy and the number that go beyond a rating.
+  std::optional<double> energy_ls, beyond;
+  if (j.is_object() && j.contains(nlohmann::json::json_pointer("/dynamics/large_signal/runs"))) {
+    double en = 0, n = 0;
+    for (const auto& run : j["dynamics"]["large_signal"]["runs"]) {
+      if (run.contains("relief_energy_j") && run["relief_energy_j"].is_number())
+        en = std::max(en, run["relief_energy_j"].get<double>());
+      if (run.contains("ratings") && run["ratings"].is_array() && !run["ratings"].empty()) ++n;
+    }
+    if (!j["dynamics"]["large_signal"]["runs"].empty()) {
+      energy_ls = en;
+      beyond = n;
+    }
+  }
+  std::optional<double> errors, warnings;
+  if (j.is_object() && j.contains("findings") && j["findings"].is_array()) {
+    errors = warnings = 0.0;
+    for (const auto& f : j["findings"]) {
+      const std::string level =
+          f.contains("severity") && f["severity"].is_string() ? f["severity"].get<std::string>() : "";
+      if (level == "error") *errors += 1;
+      if (level == "warning") *warnings += 1;
+    }
   }
   num(worst, 1, 1);
   rows.csv.push_back(energy ? fmt::format("{}", *energy) : "");
   rows.pdf.push_back(energy ? fmt::format("{:.4g}", *energy) : "");
+  rows.csv.push_back(energy_ls ? fmt::format("{}", *energy_ls) : "");
+  rows.csv.push_back(beyond ? fmt::format("{}", *beyond) : "");
+  rows.csv.push_back(errors ? fmt::format("{}", *errors) : "");
+  rows.csv.push_back(warnings ? fmt::format("{}", *warnings) : "");
+  rows.pdf.push_back(errors ? fmt::format("{:.0f} / {:.0f}", *errors, *warnings) : "");
   const bool failed = e.status == "failed";
   rows.csv.push_back(failed ? "" : e.name + "/dossier.pdf");
   rows.csv.push_back(fmt::format("{}", e.code));
@@ -200,12 +232,12 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
 /// escaped by csv_text; the numbers are SI.
 constexpr const char* index_csv_header =
     "case,status,circuit,actuator_id,pump_id,pump_pressure_pa,relief_setting_pa,shaft_power_w,"
-    "damping_ratio_uncompensated,damping_ratio_compensated,worst_overshoot_pct,max_relief_energy_j,dossier,"
-    "exit_code,message\n";
+    "damping_ratio_uncompensated,damping_ratio_compensated,worst_overshoot_pct,max_relief_energy_j,"
+    "max_relief_energy_large_signal_j,runs_beyond_ratings,errors,warnings,dossier,exit_code,message\n";
 
 /// Which index.csv columns hold numbers (written as they are) rather than text (escaped).
 bool index_csv_numeric(std::size_t column) {
-  return (column >= 5 && column <= 11) || column == 13;
+  return (column >= 5 && column <= 15) || column == 17;
 }
 
 const std::vector<report::column>& index_columns() {
@@ -222,6 +254,7 @@ const std::vector<report::column>& index_columns() {
                                                 {"ζ comp.", "", align::decimal, 0.7},
                                                 {"worst overshoot", "%", align::decimal, 0.8},
                                                 {"max relief energy", "J", align::decimal, 0.9},
+                                                {"errors / warnings", "", align::left, 0.8},
                                                 {"dossier / message", "", align::left, 2.4}};
   return c;
 }

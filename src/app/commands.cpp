@@ -296,7 +296,7 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
   if (!r.design.findings.empty()) {
     out << "\nFindings\n";
     for (const auto& f : r.design.findings)
-      out << printable(fmt::format("  {:<8} {}\n", review::to_string(f.level), f.message));
+      out << printable(fmt::format("  {:<8} {}\n", review::to_string(f.level), f.text()));
   }
   out << "\nwrote " << dir << "/results.json, losses.csv, transients.csv and frequency_response.csv\n";
 }

@@ -7,6 +7,8 @@
 #include <iterator>
 #include <map>
 #include <numbers>
+#include <string>
+#include <string_view>
 
 #include "core/memory.hpp"
 #include "core/strings.hpp"
@@ -46,9 +48,17 @@ void cell(std::string& row, double x) {
 /// A loss item's label in ASCII for losses.csv: "P→A" becomes "P->A", so that a spreadsheet that
 /// guesses a legacy encoding for a file without a byte-order mark shows it intact.
 std::string ascii_label(std::string label) {
-  for (std::size_t at; (at = label.find("→")) != std::string::npos;)
-    label.replace(at, std::string("→").size(), "->");
-  return label;
+  constexpr std::string_view arrow = "→";
+  std::string out;
+  out.reserve(label.size());
+  for (std::size_t from = 0;;) {
+    const std::size_t at = label.find(arrow, from);
+    out.append(label, from, at == std::string::npos ? std::string::npos : at - from);
+    if (at == std::string::npos) break;
+    out += "->";
+    from = at + arrow.size();
+  }
+  return out;
 }
 
 json origin(const catalogue::row_origin& o) {
@@ -318,7 +328,7 @@ json results_json(const design_run& r) {
     f.push_back({{"severity", review::to_string(x.level)},
                  {"code", x.code},
                  {"subject", x.subject},
-                 {"message", x.message}});
+                 {"message", x.text()}});
   j["findings"] = f;
   if (!r.sweep.empty()) {
     json s = json::array();
@@ -577,6 +587,10 @@ json dynamics_json(const dynamics::dynamics_result& r) {
                     {"settles_within_s", number_or_null(run.settles_within)},
                     {"relief_energy_j", num(run.tr.relief_energy)},
                     {"relief_open_time_s", num(run.tr.relief_open_time)},
+                    {"exact_clip", run.exact_clip_final_speed
+                                       ? json{{"final_speed_rad_s", num(*run.exact_clip_final_speed)},
+                                              {"relief_energy_j", num(*run.exact_clip_relief_energy)}}
+                                       : json(nullptr)},
                     {"limits", limits_json(run.limits)},
                     {"metrics",
                      {{"speed", metrics_json(run.speed, "rad_s")},
@@ -610,6 +624,7 @@ json dynamics_json(const dynamics::dynamics_result& r) {
             {"compensated", number_or_null(r.worst_overshoot_compensated)},
             {"both", number_or_null(r.worst_overshoot)}}},
           {"linear_model", r.linear.thesis ? "thesis" : "jacobian"},
+          {"relief_clip", dynamics::to_string(s.clip)},
           {"models",
            {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
           {"frequency_response", frequency_json(r.frequency)},

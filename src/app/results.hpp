@@ -14,7 +14,7 @@ using json = nlohmann::ordered_json;
 
 /// The value of results.json's top-level "schema_version". Version 1 is the unnumbered file of
 /// hstcad 0.1.0; docs/results.md lists what each version changed.
-inline constexpr int results_schema_version = 3;
+inline constexpr int results_schema_version = 4;
 
 /// The /schema_version, /tool, /case, /design and /losses parts of results.json.
 json results_json(const design_run& r);

@@ -82,7 +82,7 @@ std::string design_summary(const design_run& r) {
   if (!r.findings.empty()) {
     add(s, "");
     add(s, "Findings");
-    for (const auto& f : r.findings) add(s, "  {:<8} {}", review::to_string(f.level), f.message);
+    for (const auto& f : r.findings) add(s, "  {:<8} {}", review::to_string(f.level), f.text());
   }
   if (!r.sweep.empty()) {
     add(s, "");

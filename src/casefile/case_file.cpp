@@ -352,6 +352,7 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.basis_current = r.quantity("basis_current", dim::current, positive_up_to(100, "A"), false);
   D.target_damping = r.number("target_damping", positive_up_to(2), false);
   D.step = r.quantity("step", dim::time, closed(1e-6, 1, "s"), false);  // 1 us to 1 s
+  D.relief_clip = r.text("relief_clip", {"exact", "per_step"}, false);
   D.J = r.quantity("inertia", dim::inertia, positive_up_to(1e6, "kg*m2"), false);
   D.B = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"), false);
   D.M = r.quantity("load_torque", dim::torque, closed(0, 1e7, "N*m"), false);

@@ -196,6 +196,9 @@ struct dynamics_request {
   std::optional<double> basis_current;   ///< U_m, the basis of % current steps [A]
   std::optional<double> target_damping;  ///< ζ to tune K_p for (eq. B.9/B.10) [-]
   std::optional<double> step;            ///< step size T [s]; default 1 ms
+  /// How the linear runs clip at the relief setting: "exact" (default) or "per_step", the
+  /// thesis's clip after each step (dynamics/simulate.hpp); nullopt: not given.
+  std::optional<std::string> relief_clip;
   // Parameters given outright (override the derivation).
   std::optional<double> J, B, M, D_m, eta_m, eta_v, beta_e, V, K_q, K_s, tau_p, K_p, relief_setting;
   std::vector<scenario_request> scenarios;  ///< empty: the default scenarios

@@ -160,7 +160,9 @@ std::string spreadsheet_safe(std::string_view cell) {
     if (end != s.c_str() + 1 && *end == '\0' && s.find_first_not_of("+-0123456789.eE") == std::string::npos)
       return s;
   }
-  return "'" + std::string(cell);
+  std::string quoted(1, '\'');
+  quoted += cell;
+  return quoted;
 }
 
 std::string why_not_plain_name(std::string_view name) {

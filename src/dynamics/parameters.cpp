@@ -259,6 +259,7 @@ dynamics_setup derive(const case_file& c, const design::design& d, const losses:
     s.K_p_tuned = true;
     s.target_damping = *R.target_damping;
   }
+  if (R.relief_clip == "per_step") s.clip = clip_method::per_step;
   operating_point_and_currents(c, d, t, s);  // §5.2
   if (s.K_p_tuned && tuner) {
     const kp_tuning k = tuner(s);

@@ -23,6 +23,7 @@
 #include "dynamics/model.hpp"
 #include "dynamics/ratings.hpp"
 #include "dynamics/reachable_speed.hpp"
+#include "dynamics/simulate.hpp"
 #include "losses/losses.hpp"
 
 namespace hstcad::dynamics {
@@ -55,6 +56,9 @@ struct dynamics_setup {
   double relief_setting = 0;  ///< [Pa], absolute as P_0
   bool relief_given = false;
   double T = 1e-3;  ///< step size [s]
+  /// How the linear runs clip at the relief setting (simulate.hpp): exact unless the case asks
+  /// for the thesis's per-step clip.
+  clip_method clip = clip_method::exact;
   bool K_p_tuned = false;
   double target_damping = 0;  ///< ζ the K_p was tuned for [-]
   std::string K_p_source;     ///< how it was tuned, where not by eq. B.9/B.10 (kp_tuner)

@@ -150,7 +150,16 @@ run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_s
   run.reactive = sc.reactive;
   run.duration = static_cast<double>(steps) * s.T;
   run.duration_given = sc.duration.has_value();
-  run.tr = simulate(m.dm, sc.du, sc.dm, steps, rv);
+  if (s.clip == clip_method::exact)
+    simulate_exact_clip(m.lm, m.dm, sc.du, sc.dm, steps, rv, run.tr);
+  else
+    run.tr = simulate(m.dm, sc.du, sc.dm, steps, rv);
+  if (s.clip == clip_method::per_step && run.tr.relief_open_time > 0) {
+    trajectory exact;
+    simulate_exact_clip(m.lm, m.dm, sc.du, sc.dm, steps, rv, exact);
+    run.exact_clip_final_speed = exact.w.back();
+    run.exact_clip_relief_energy = exact.relief_energy;
+  }
   // −A⁻¹(B·u + C·m), solved in the scaled states where A is well conditioned.
   const vec3 sc_ = default_scaling();
   const mat3 As = sc_.asDiagonal() * m.lm.A * sc_.cwiseInverse().asDiagonal();
@@ -351,7 +360,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   const auto runs = scenarios(c, s, duration);
   if (const auto& ls = r.large_signal; ls.enabled && ls.effects.charge_circuit && ls.effects.finite_charge)
     s.ratings.charge_pressure = {
-        fmt::format("charge pump of {} L/min", short_number(ls.params.charge_flow / units::display::lpm)),
+        fmt::format("charge pump of {:.3g} L/min", ls.params.charge_flow / units::display::lpm),
         ls.params.p_charge - ls.params.charge_relief_override};
   // The step budget is checked on the first durations, before any run starts; a step size from
   // the command line is named as the cause when it is the command line's.

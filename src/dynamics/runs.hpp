@@ -61,6 +61,10 @@ struct run_result {
   /// For a run that ends unsettled: the duration that would settle it (a doubling of the run
   /// up to the duration cap), none when even the cap does not [s].
   std::optional<double> settles_within;
+  /// For a run clipped per step (clip_method::per_step) that opened the valve: the same run with
+  /// the exact clip, its final speed deviation [rad/s] and relief energy [J], to show how far the
+  /// step-size-dependent clip is off.
+  std::optional<double> exact_clip_final_speed, exact_clip_relief_energy;
   bool settled() const;  ///< every state settled (a negligible state counts as settled)
 };
 

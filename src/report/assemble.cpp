@@ -23,8 +23,8 @@ using namespace cells;
 /// "3.77 <= 5 m/s".
 std::string value_vs_limit(const design::rule_check& r, const unit_set& U) {
   const display_unit u = counterpart(r.unit, U);
-  return fmt::format("{} {} {} {}", short_number(r.actual / u),
-                     r.at_least ? ">=" : "<=", short_number(r.limit / u), u.symbol);
+  // Four significant digits: a rule's margin is shown beside it to 0.1 %.
+  return fmt::format("{:.4g} {} {:.4g} {}", r.actual / u, r.at_least ? ">=" : "<=", r.limit / u, u.symbol);
 }
 
 std::string margin_text(const design::rule_check& r, const unit_set& U) {
@@ -829,7 +829,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
   s.blocks.push_back(paragraph{
       fmt::format("Deviations from the operating point after a step at t = 0, both models "
                   "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
-                  "at the relief setting {} where it would exceed it (§4.3.4); as a "
+                  "at the relief setting {} where it would exceed it (§4.3.4), {}; as a "
                   "deviation from P_0 = {} that is the dashed line at {}. A scenario "
                   "without a duration runs until every state of both models has settled "
                   "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
@@ -837,8 +837,14 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                   "of a settled run in which the relief valve opened. A shaded stretch "
                   "marks where a run has left what the pump and the motor can do: the "
                   "linear response there is not physical.",
-                  short_number(st.T), fqu(st.relief_setting, U.pressure, 1), fqu(st.op.P_0, U.pressure, 1),
-                  fqu(st.relief_setting - st.op.P_0, U.pressure, 1), short_number(r.duration_cap)),
+                  short_number(st.T), fqu(st.relief_setting, U.pressure, 1),
+                  st.clip == dynamics::clip_method::exact
+                      ? "the valve's opening and closing located inside the step and the clipped system "
+                        "integrated exactly (relief_clip = \"exact\": independent of the step size)"
+                      : "clipped after each step as the thesis does (relief_clip = \"per_step\": the clipped "
+                        "runs depend on the step size)",
+                  fqu(st.op.P_0, U.pressure, 1), fqu(st.relief_setting - st.op.P_0, U.pressure, 1),
+                  short_number(r.duration_cap)),
       false, false});
   if (with_large)
     s.blocks.push_back(paragraph{
@@ -997,14 +1003,241 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
   return s;
 }
 
+}  // namespace
+
+std::vector<block> findings_blocks(const std::vector<review::finding>& findings, const unit_set& U,
+                                   const std::function<std::string(const review::finding&)>& where) {
+  // One note a kind of finding, errors first: the first finding of the kind in full, and the
+  // other subjects it concerns.
+  std::vector<std::vector<const review::finding*>> groups;
+  for (const auto level : {review::severity::error, review::severity::warning, review::severity::note})
+    for (const auto& x : findings) {
+      if (x.level != level) continue;
+      auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& gr) {
+        return gr.front()->code == x.code && gr.front()->level == level;
+      });
+      if (g == groups.end())
+        groups.push_back({&x});
+      else
+        g->push_back(&x);
+    }
+  std::vector<block> out;
+  for (const auto& g : groups) {
+    const auto& first = *g.front();
+    const char* label = first.level == review::severity::error     ? "Error"
+                        : first.level == review::severity::warning ? "Warning"
+                                                                   : "Note";
+    std::string text = fmt::format("{}: {}", label, review::title_of(first.code));
+    if (g.size() > 1) {
+      std::string others;
+      for (std::size_t i = 1; i < g.size(); ++i) {
+        others += (i == 1 ? "" : "; ") + g[i]->subject;
+        if (where) others += where(*g[i]);
+      }
+      text += fmt::format(", {} times. {}{} The same for {}.", g.size(), first.text(U),
+                          where ? where(first) : "", others);
+    } else {
+      text += ". " + first.text(U) + (where ? where(first) : "");
+    }
+    out.push_back(note{text, first.level != review::severity::note});
+  }
+  return out;
+}
+
+namespace {
+
+/// The dossier's page of the evidence for a finding: the transients of its scenario, the
+/// dynamics section for the pump control, the components for the rest.
+std::string evidence_page(const review::finding& f, const dossier_input& in) {
+  if (in.dyn) {
+    const auto names = scenario_names(*in.dyn);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (f.subject.rfind("scenario “" + names[i] + "”", 0) == 0) {
+        const bool lines = f.code == "large-signal-beyond-rating" && in.dyn->large_signal.not_run.empty();
+        return fmt::format(" (p.\u00a0{})", page_ref(fmt::format("scenario-{}-{}", i + 1,
+                                                                 lines ? "line-pressures" : "speed")));
+      }
+    if (f.subject == "pump control" || f.subject == "step size" ||
+        f.subject.find("model") != std::string::npos)
+      return fmt::format(" (p.\u00a0{})", page_ref("dynamics"));
+  }
+  return fmt::format(" (p.\u00a0{})", page_ref("components"));
+}
+
+section verdict_section(const dossier_input& in, const unit_set& U) {
+  section s = titled_section("verdict", "Verdict");
+  const auto& d = *in.d;
+  struct criterion {
+    std::string what;
+    std::optional<bool> pass;  ///< nullopt: not decided (no data)
+    std::string evidence;
+  };
+  std::vector<criterion> cs;
+  const auto& F = *in.findings;
+  const auto errors_of = [&](std::initializer_list<const char*> codes) {
+    std::vector<const review::finding*> out;
+    for (const auto& f : F)
+      if (f.level == review::severity::error)
+        for (const char* c : codes)
+          if (f.code == c) out.push_back(&f);
+    return out;
+  };
+  const auto page_of = [&](const review::finding& f) { return evidence_page(f, in); };
+
+  // 1. Every design rule of the chosen components, and every rating the settings must stay under.
+  {
+    std::size_t n = 0, failed = 0;
+    const design::rule_check* tightest = nullptr;
+    std::string tight_id;
+    for (const auto& fam : d.candidates)
+      for (const auto& e : fam.entries)
+        if (e.chosen)
+          for (const auto& r : e.checks) {
+            ++n;
+            if (r.margin() < 0) ++failed;
+            // The tightest rule with some margin: an exact match of a catalogue class (margin 0)
+            // says nothing about how close the design sits.
+            if (r.margin() != 0 && (!tightest || r.margin() < tightest->margin())) {
+              tightest = &r;
+              tight_id = e.id;
+            }
+          }
+    const auto rated = errors_of({"pump-pressure-over-rating", "relief-setting-over-rating",
+                                  "loop-rating-below-relief", "charge-rating-below-pressure"});
+    std::string ev = fmt::format("{} rules of the chosen components, {} failed", n, failed);
+    if (tightest)
+      ev += fmt::format("; the tightest: {} of {}, margin {:+.1f} %", tightest->rule, tight_id,
+                        100 * tightest->margin());
+    ev += fmt::format(" (p.\u00a0{})", page_ref("findings"));
+    for (const auto* f : rated) ev += ". " + f->text(U) + page_of(*f);
+    cs.push_back({"Every design rule and component rating is met", failed == 0 && rated.empty(), ev});
+  }
+  if (const auto* r = in.dyn) {
+    const auto& st = r->setup;
+    // 2. Every run within the ratings: the large-signal runs, which are what the hardware does.
+    if (r->large_signal.not_run.empty()) {
+      std::size_t n = 0;
+      std::vector<std::string> beyond;
+      for (const auto& big : r->large_signal.runs) {
+        if (!big.ran()) continue;
+        ++n;
+      }
+      for (const auto* f : errors_of({"large-signal-beyond-rating"}))
+        beyond.push_back(f->subject + page_of(*f));
+      std::string ev = beyond.empty()
+                           ? fmt::format(
+                                 "all {} large-signal runs stay within the ratings of the "
+                                 "pipes, pump, motor and relief valves",
+                                 n)
+                           : fmt::format("{} of {} large-signal runs {} beyond a rating: ", beyond.size(), n,
+                                         beyond.size() == 1 ? "goes" : "go");
+      for (std::size_t i = 0; i < beyond.size(); ++i) ev += (i ? "; " : "") + beyond[i];
+      cs.push_back({"Every run stays within the components' ratings", beyond.empty(), ev});
+    } else {
+      cs.push_back({"Every run stays within the components' ratings", std::nullopt,
+                    "not decided: the large-signal model did not run (" + r->large_signal.not_run + ")"});
+    }
+    // 3. The design speed, reachable at full control current with compensation.
+    if (st.reach.known)
+      cs.push_back(
+          {"The design speed is reachable with pressure compensation", st.reach.reaches_design_speed(),
+           fmt::format("Ω_m = {}; at full current U_max = {} the drive reaches {} with compensation "
+                       "and {} without (p.\u00a0{})",
+                       review::render(review::q(review::quantity_kind::speed, st.reach.design_speed), U),
+                       review::render(review::q(review::quantity_kind::current, st.reach.U_max, 3), U),
+                       review::render(review::q(review::quantity_kind::speed, st.reach.compensated), U),
+                       review::render(review::q(review::quantity_kind::speed, st.reach.uncompensated), U),
+                       page_ref("dynamics"))});
+    else
+      cs.push_back({"The design speed is reachable with pressure compensation", std::nullopt,
+                    "not decided: the pump has no control data (I_0, I_max)"});
+    // 4. The design control current and the operating currents inside the pump's range.
+    if (st.U_max > 0) {
+      const bool in_range = st.U_m <= st.U_max && st.op.U_0 >= 0 && st.op.U_0 <= st.U_max &&
+                            st.op.U_0c >= 0 && st.op.U_0c <= st.U_max;
+      cs.push_back(
+          {"The control currents lie within the pump's range", in_range,
+           fmt::format("design control current U_m = {}{}; operating currents U_0 = {}, U_0c = {}; range "
+                       "0 to {} (I_max − I_0) (p.\u00a0{})",
+                       review::render(review::q(review::quantity_kind::current, st.U_m, 3), U),
+                       st.U_m > st.U_max ? ", out of range" : "",
+                       review::render(review::q(review::quantity_kind::current, st.op.U_0, 3), U),
+                       review::render(review::q(review::quantity_kind::current, st.op.U_0c, 3), U),
+                       review::render(review::q(review::quantity_kind::current, st.U_max, 3), U),
+                       page_ref("dynamics"))});
+    }
+    // 5. The compensated damping at or above its target.
+    const auto zeta = r->compensated.zeta;
+    if (st.K_p_tuned) {
+      const bool ok = !zeta || *zeta >= st.target_damping * (1 - 1e-3);
+      cs.push_back({"The compensated damping meets its target", ok,
+                    fmt::format("ζ = {} against the target {} (p.\u00a0{})",
+                                zeta ? fmt::format("{:.3f}", *zeta) : "(no pair: overdamped)",
+                                short_number(st.target_damping), page_ref("dynamics"))});
+    } else {
+      cs.push_back(
+          {"The compensated damping meets its target", std::nullopt,
+           fmt::format("not decided: the case gives K_p, not target_damping; ζ = {} with compensation, {} "
+                       "without (p.\u00a0{})",
+                       zeta ? fmt::format("{:.3f}", *zeta) : "overdamped",
+                       r->uncompensated.zeta ? fmt::format("{:.3f}", *r->uncompensated.zeta) : "overdamped",
+                       page_ref("dynamics"))});
+    }
+  }
+  std::size_t failed = 0, open = 0;
+  for (const auto& c : cs) {
+    if (c.pass && !*c.pass) ++failed;
+    if (!c.pass) ++open;
+  }
+  const std::string verdict =
+      failed > 0 ? fmt::format("The design does not pass: {} of the {} criteria {}.", failed, cs.size(),
+                               failed == 1 ? "fails" : "fail")
+      : open > 0 ? fmt::format("The design passes the {} criteria that could be decided; {} could not be.",
+                               cs.size() - open, open)
+                 : fmt::format("The design passes all {} criteria.", cs.size());
+  s.blocks.push_back(note{verdict, failed > 0});
+  data_table t;
+  t.title = "Criteria";
+  t.columns = {{"criterion", "", align::left, 1.6},
+               {"result", "", align::left, 0.5},
+               {"evidence", "", align::left, 3.4}};
+  for (const auto& c : cs) {
+    t.rows.push_back({c.what, !c.pass ? "not decided" : *c.pass ? "pass" : "FAIL", c.evidence});
+    t.emphasised.push_back(c.pass && !*c.pass);
+  }
+  s.blocks.push_back(t);
+  std::vector<review::finding> deciding;
+  for (const auto& f : F)
+    if (f.level == review::severity::error) deciding.push_back(f);
+  if (!deciding.empty()) {
+    s.blocks.push_back(heading{2, "The findings that decide it"});
+    for (auto& b : findings_blocks(deciding, U, page_of)) s.blocks.push_back(std::move(b));
+  }
+  std::size_t warnings = 0, notes = 0;
+  for (const auto& f : F) {
+    warnings += f.level == review::severity::warning;
+    notes += f.level == review::severity::note;
+  }
+  s.blocks.push_back(paragraph{
+      fmt::format(
+          "Criteria: every design rule of the chosen components met and no setting above a component's "
+          "rating; every large-signal run within the ratings of the pipes, pump, motor and relief valves; "
+          "the design speed reachable at full control current with pressure compensation; the control "
+          "currents inside the pump's range; the compensated damping at or above the case's "
+          "target_damping. Besides the errors above, the findings (p.\u00a0{}) hold {} warning{} and {} "
+          "note{}.",
+          page_ref("findings"), warnings, warnings == 1 ? "" : "s", notes, notes == 1 ? "" : "s"),
+      true, false});
+  return s;
+}
+
 section findings_section(const dossier_input& in, const unit_set& U) {
   const auto& d = *in.d;
   section s = titled_section("findings", "Findings");
-  std::vector<std::string> warnings;
-  for (const auto& x : *in.findings)
-    s.blocks.push_back(note{(x.level == review::severity::warning ? "Warning: " : "Note: ") + x.message,
-                            x.level == review::severity::warning});
-  if (in.findings->empty()) s.blocks.push_back(paragraph{"No warnings.", false, false});
+  for (auto& b :
+       findings_blocks(*in.findings, U, [&](const review::finding& f) { return evidence_page(f, in); }))
+    s.blocks.push_back(std::move(b));
+  if (in.findings->empty()) s.blocks.push_back(paragraph{"No findings.", false, false});
   data_table t;
   t.title = "Every design rule of the chosen components";
   t.columns = {{"component", "", align::left, 1.2},
@@ -1016,10 +1249,14 @@ section findings_section(const dossier_input& in, const unit_set& U) {
       if (e.chosen)
         for (const auto& r : e.checks) {
           t.rows.push_back({e.id, r.rule, value_vs_limit(r, U), fmt::format("{:+.1f}", 100 * r.margin())});
-          t.emphasised.push_back(r.margin() < 0.1);
+          // An exact match (a filtration class equal to the one required) is met, not tight.
+          t.emphasised.push_back(r.margin() < 0.1 && r.margin() != 0);
         }
   s.blocks.push_back(t);
-  s.blocks.push_back(paragraph{"Rules met with less than 10 % margin are in bold.", true, false});
+  s.blocks.push_back(
+      paragraph{"Rules met with less than 10 % margin are in bold; an exact match of a catalogue class "
+                "(margin 0) is not.",
+                true, false});
   return s;
 }
 
@@ -1246,6 +1483,8 @@ document assemble(const dossier_input& in, const dossier_template& t) {
   for (const auto& id : t.sections) {
     if (id == "title")
       doc.sections.push_back(title_section(in, t));
+    else if (id == "verdict")
+      doc.sections.push_back(verdict_section(in, U));
     else if (id == "requirements")
       doc.sections.push_back(requirements_section(in, U));
     else if (id == "components")

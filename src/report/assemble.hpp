@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,13 @@
 #include "review/review.hpp"
 
 namespace hstcad::report {
+
+/// The findings as the dossier lists them: one note a kind (code), errors first, then warnings,
+/// then notes; the first finding of a kind in full, in the units of `U`, and the other subjects it
+/// concerns. `where` (optional) adds a page reference to each.
+std::vector<block> findings_blocks(const std::vector<review::finding>& findings,
+                                   const units::display::unit_set& U,
+                                   const std::function<std::string(const review::finding&)>& where = {});
 
 /// Everything the dossier shows, computed by the stages before it.
 struct dossier_input {

@@ -109,12 +109,15 @@ std::vector<figure_of> figures_of(const dossier_input& in) {
     // The worst overshoot as the dynamics stage defines it (current steps, both models, settled
     // runs only): after a torque step the speed's final value is small or zero (conclusion iii),
     // and an overshoot relative to it says little.
-    double worst_energy = 0;
-    for (const auto& run : r.runs) worst_energy = std::max(worst_energy, run.tr.relief_energy);
+    // Only runs within the limits of the linear model: beyond them its relief energy is not physical.
+    std::optional<double> worst_energy;
+    for (const auto& run : r.runs)
+      if (run.limits.empty()) worst_energy = std::max(worst_energy.value_or(0.0), run.tr.relief_energy);
     v.push_back({"worst_speed_overshoot",
                  "worst speed overshoot of the current steps (settled, within limits)", "%",
                  r.worst_overshoot, 1});
-    v.push_back({"worst_relief_energy", "largest relief energy of a run (eq. 4.40)", "J", worst_energy, 1});
+    v.push_back({"worst_relief_energy", "largest relief energy of a run within the limits (eq. 4.40)", "J",
+                 worst_energy, 1});
   }
   return v;
 }
@@ -512,7 +515,9 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
                                        "shaft_power",           "zeta_uncompensated", "zeta_compensated",
                                        "worst_speed_overshoot", "worst_relief_energy"};
     if (std::find(std::begin(keys), std::end(keys), k.key) == std::end(keys) || !k.a || !k.b) continue;
-    const std::string lower = *k.a == *k.b ? "equal" : *k.a < *k.b ? name_a : name_b;
+    // Equal where the two print the same: a difference below half the last digit shown is round-off.
+    const bool tie = std::abs(*k.a - *k.b) < 0.5 * std::pow(10.0, -k.decimals);
+    const std::string lower = tie ? "equal" : *k.a < *k.b ? name_a : name_b;
     glance.rows.push_back(
         {k.label, k.unit, metric_cell(k.a, k.decimals), metric_cell(k.b, k.decimals), lower});
   }
@@ -520,9 +525,8 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
   for (const auto* in : {&a, &b}) {
     const std::string who = in == &a ? "A" : "B";
     s.blocks.push_back(heading{2, fmt::format("{}: {}", who, in->input->name)});
-    for (const auto& x : *in->findings)
-      s.blocks.push_back(note{(x.level == review::severity::warning ? "Warning: " : "Note: ") + x.message,
-                              x.level == review::severity::warning});
+    for (auto& blk : findings_blocks(*in->findings, units::display::si_units))
+      s.blocks.push_back(std::move(blk));
     if (in->dyn) {
       const auto& r = *in->dyn;
       if (r.uncompensated.zeta && *r.uncompensated.zeta < 0.3)

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -127,6 +128,13 @@ struct page_break {};
 
 /// The list of sections with their page numbers, filled in by the layout.
 struct contents {};
+
+/// A page reference in a text block: page_ref("transients") or page_ref("scenario-2-speed")
+/// prints the page of that section (by id) or figure (by svg_name), resolved by the layout.
+inline constexpr std::string_view page_ref_open = "⟦", page_ref_close = "⟧";
+inline std::string page_ref(const std::string& anchor) {
+  return std::string(page_ref_open) + anchor + std::string(page_ref_close);
+}
 
 using block = std::variant<heading, paragraph, note, kv_table, data_table, figure, page_break, contents>;
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace hstcad::report {
 
@@ -742,6 +743,32 @@ void fill_contents(laid_out& out, const std::vector<contents_slot>& slots,
   }
 }
 
+/// Every page reference ⟦anchor⟧ in the text, replaced by the page the anchor is on: a section's
+/// id (its first page) or a figure's svg_name. An anchor the document does not have prints "?".
+void resolve_page_refs(laid_out& out, const document& d,
+                       const std::vector<std::pair<std::string, int>>& section_pages) {
+  std::map<std::string, int> at;
+  for (const auto& pg : out.pages)
+    for (const auto& it : pg.items)
+      if (const auto* f = std::get_if<placed_figure>(&it); f && f->fig && !f->fig->svg_name.empty())
+        at.emplace(f->fig->svg_name, pg.number);
+  for (std::size_t i = 0; i < section_pages.size() && i < d.sections.size(); ++i)
+    at.emplace(d.sections[i].id, section_pages[i].second);
+  for (auto& pg : out.pages)
+    for (auto& it : pg.items) {
+      auto* t = std::get_if<placed_text>(&it);
+      if (!t) continue;
+      for (std::size_t open; (open = t->text.find(page_ref_open)) != std::string::npos;) {
+        const std::size_t from = open + page_ref_open.size();
+        const std::size_t close = t->text.find(page_ref_close, from);
+        if (close == std::string::npos) break;
+        const auto hit = at.find(t->text.substr(from, close - from));
+        t->text.replace(open, close + page_ref_close.size() - open,
+                        hit == at.end() ? std::string("?") : std::to_string(hit->second));
+      }
+    }
+}
+
 /// The running header (case, title, revision) and footer (kind, date, "page N of M") of every page.
 void add_running_lines(laid_out& out, const metadata& meta, const styles& s, const text_measurer& m) {
   const page_geometry& g = out.geometry;
@@ -866,6 +893,7 @@ laid_out lay_out(const document& d, const page_geometry& g, const styles& s, con
   }
 
   fill_contents(out, slots, section_pages, s, m);
+  resolve_page_refs(out, d, section_pages);
   add_running_lines(out, d.meta, s, m);
   return out;
 }

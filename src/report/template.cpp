@@ -15,8 +15,9 @@ using namespace toml_reading;
 namespace dim = units::dim;
 
 const std::vector<std::string>& known_sections() {
-  static const std::vector<std::string> s = {"title",     "requirements", "components", "losses",  "dynamics",
-                                             "frequency", "transients",   "findings",   "appendix"};
+  static const std::vector<std::string> s = {"title",    "verdict",  "requirements", "components",
+                                             "losses",   "dynamics", "frequency",    "transients",
+                                             "findings", "appendix"};
   return s;
 }
 

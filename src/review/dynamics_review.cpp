@@ -10,10 +10,6 @@
 namespace hstcad::review {
 
 namespace {
-using units::display::bar;
-using units::display::display_unit;
-using units::display::lpm;
-using units::display::rpm;
 
 std::string run_subject(const dynamics::run_result& run) {
   return fmt::format("scenario “{}” ({})", run.name, run.model);
@@ -24,22 +20,23 @@ std::string describe(const dynamics::limit_crossing& x) {
   using dynamics::limit_kind;
   switch (x.limit) {
     case limit_kind::pump_flow_max:
-      return fmt::format("the pump flow reaches {} L/min, above its {} L/min at full swivel",
-                         short_number(x.extreme / lpm), short_number(x.bound / lpm));
+      return fmt::format("the pump flow reaches {}, above its {} at full swivel",
+                         q(quantity_kind::flow, x.extreme), q(quantity_kind::flow, x.bound));
     case limit_kind::pump_flow_reversed:
-      return fmt::format("the pump flow falls to {} L/min: the swivel angle would pass through zero",
-                         short_number(x.extreme / lpm));
+      return fmt::format("the pump flow falls to {}: the swivel angle would pass through zero",
+                         q(quantity_kind::flow, x.extreme));
     case limit_kind::control_current_range:
       return x.bound > 0
-                 ? fmt::format("the control current {} A lies above the pump's range of {} A",
-                               short_number(x.extreme), short_number(x.bound))
-                 : fmt::format("the control current {} A lies below the pump's range, which starts at 0 A",
-                               short_number(x.extreme));
+                 ? fmt::format("the control current {} lies above the pump's range of {}",
+                               q(quantity_kind::current, x.extreme, 3), q(quantity_kind::current, x.bound, 3))
+                 : fmt::format("the control current {} lies below the pump's range, which starts at 0 A",
+                               q(quantity_kind::current, x.extreme, 3));
     case limit_kind::inlet_pressure_below_zero:
-      return fmt::format("the motor inlet pressure falls to {} bar gauge: the load drives the motor",
-                         short_number(x.extreme / bar));
+      return fmt::format("the motor inlet pressure falls to {} gauge: the load drives the motor",
+                         q(quantity_kind::pressure, x.extreme));
     case limit_kind::motor_speed_reversed:
-      return fmt::format("the motor speed falls to {} rad/s: it turns backwards", short_number(x.extreme));
+      return fmt::format("the motor speed falls to {}: it turns backwards",
+                         q(quantity_kind::speed, x.extreme));
   }
   return "";
 }
@@ -50,16 +47,16 @@ std::string describe(const dynamics::rating_crossing& x) {
                      : x.quantity == "motor_speed"     ? "the motor speed |ω|"
                      : x.quantity == "relief_flow"     ? "the relief flow |Q_relief|"
                                                        : "the charge pressure";
-  const display_unit& u = x.quantity == "motor_speed" ? rpm : x.quantity == "relief_flow" ? lpm : bar;
+  const quantity_kind k = x.quantity == "motor_speed"   ? quantity_kind::speed
+                          : x.quantity == "relief_flow" ? quantity_kind::flow
+                                                        : quantity_kind::pressure;
   if (x.quantity == "charge_pressure")
     return fmt::format(
-        "{} falls to {} {}, below the {} {} at which the {} runs short (the loop takes its whole flow), "
-        "from t = {} s",
-        what, short_number(x.value / u), u.symbol, short_number(x.limit / u), u.symbol, x.component,
-        short_number(x.first_time));
-  return fmt::format("{} reaches {} {}, above the {} {} of {}, from t = {} s", what,
-                     short_number(x.value / u), u.symbol, short_number(x.limit / u), u.symbol, x.component,
-                     short_number(x.first_time));
+        "{} falls to {}, below the {} at which the {} runs short (the loop takes its whole flow), "
+        "from t = {}",
+        what, q(k, x.value), q(k, x.limit), x.component, q(quantity_kind::time, x.first_time, 3));
+  return fmt::format("{} reaches {}, above the {} of {}, from t = {}", what, q(k, x.value), q(k, x.limit),
+                     x.component, q(quantity_kind::time, x.first_time, 3));
 }
 
 namespace {
@@ -68,17 +65,17 @@ std::string cause_of(const dynamics::large_signal_run& run, const dynamics::larg
                      double beta_e) {
   std::string acted;
   for (const auto& e : run.effects)
-    acted += fmt::format("{}{} from t = {} s", acted.empty() ? "" : ", ", dynamics::describe_effect(e.effect),
-                         short_number(e.first_time));
+    acted += fmt::format("{}{} from t = {}", acted.empty() ? "" : ", ", dynamics::describe_effect(e.effect),
+                         q(quantity_kind::time, e.first_time, 3));
   if (!acted.empty()) return acted;
   // No limit acted: the smooth nonlinearities. The air term makes β depend on the pressure, and
   // the linear model takes β_e at the rated (or given) pressure, not the operating one.
   const double b = run.bulk_modulus_at_operating;
   if (ls.effects.both_lines && std::abs(b - beta_e) > 0.05 * beta_e)
     return fmt::format(
-        "no limit acted; the bulk modulus at the line's operating pressure is {} bar against the "
-        "linear model's β_e = {} bar (eq. 4.8–4.9 at another pressure)",
-        short_number(b / bar), short_number(beta_e / bar));
+        "no limit acted; the bulk modulus at the line's operating pressure is {} against the "
+        "linear model's β_e = {} (eq. 4.8–4.9 at another pressure)",
+        q(quantity_kind::pressure, b), q(quantity_kind::pressure, beta_e));
   return "no limit acted; the smooth nonlinearities (the pump's tan/sin flow, β at the line's pressure)";
 }
 
@@ -101,13 +98,11 @@ void review_reachable_speed(const dynamics::dynamics_setup& st, Add& add) {
             : fmt::format("the case gives K_p = {} rad/Pa.", short_number(st.p.K_p)));
   else
     remedy = " Even without compensation the pump's full swivel does not reach it: no K_p does.";
-  add(severity::warning, "design-speed-unreachable", "pump control",
-      fmt::format(
-          "At full control current U_max = {} A and the design load, the compensated drive reaches {} "
-          "rad/s, below the design speed Ω_m = {} rad/s (without compensation: {} rad/s; eq. 4.16–4.24 "
-          "at rest).{}",
-          short_number(R.U_max), short_number(R.compensated), short_number(R.design_speed),
-          short_number(R.uncompensated), remedy));
+  add(severity::error, "design-speed-unreachable", "pump control",
+      fmt::format("At full control current U_max = {} and the design load, the compensated drive reaches {}, "
+                  "below the design speed Ω_m = {} (without compensation: {}; eq. 4.16–4.24 at rest).{}",
+                  q(quantity_kind::current, R.U_max, 3), q(quantity_kind::speed, R.compensated),
+                  q(quantity_kind::speed, R.design_speed), q(quantity_kind::speed, R.uncompensated), remedy));
 }
 
 /// The large-signal model's findings: not run, a run not completed, an energy balance off by
@@ -117,7 +112,7 @@ template <class Add>
 void review_large_signal(const dynamics::dynamics_result& r, const dynamics_review_options& o, Add& add) {
   const auto& ls = r.large_signal;
   if (!ls.not_run.empty()) {
-    add(severity::info, "large-signal-not-run", "large-signal model",
+    add(severity::note, "large-signal-not-run", "large-signal model",
         "The large-signal model was not run: " + ls.not_run + ".");
     return;
   }
@@ -141,16 +136,17 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
     if (!crossings.empty()) {
       std::string beyond;
       for (const auto& x : crossings) beyond += (beyond.empty() ? "" : "; ") + describe(x);
-      add(severity::warning, "large-signal-beyond-rating", run_subject(lin),
+      add(severity::error, "large-signal-beyond-rating", run_subject(lin),
           fmt::format(
               "In scenario “{}” ({} model) the large-signal run goes beyond the ratings of the selected "
               "components: {}.",
               lin.name, lin.model, beyond));
     }
     std::string what;
-    const std::pair<const char*, display_unit> states[] = {
-        {"speed", units::display::rad_s}, {"pressure", bar}, {"flow", lpm}};
-    for (const auto& [state, unit] : states) {
+    const std::pair<const char*, quantity_kind> states[] = {{"speed", quantity_kind::angular_velocity},
+                                                            {"pressure", quantity_kind::pressure},
+                                                            {"flow", quantity_kind::flow}};
+    for (const auto& [state, kind] : states) {
       // The larger departure of the state, peak or final, when above the threshold.
       const dynamics::departure* worst = nullptr;
       for (const auto& d : big.departures)
@@ -158,12 +154,11 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
             (!worst || d.relative > worst->relative))
           worst = &d;
       if (!worst) continue;
-      what += fmt::format("{}{} {} {} against {} {} ({:.0f} %)", what.empty() ? "" : "; ", state, worst->what,
-                          short_number(worst->linear / unit), short_number(worst->large / unit), unit.symbol,
-                          100 * worst->relative);
+      what += fmt::format("{}{} {} {} against {} ({:.0f} %)", what.empty() ? "" : "; ", state, worst->what,
+                          q(kind, worst->linear), q(kind, worst->large), 100 * worst->relative);
     }
     if (what.empty()) continue;
-    add(crossings.empty() ? severity::warning : severity::info, "large-signal-departs", run_subject(lin),
+    add(severity::note, "large-signal-departs", run_subject(lin),
         fmt::format(
             "In scenario “{}” ({} model) the linear model departs from the large-signal model by more "
             "than {:.0f} %: {} (linear against large-signal deviations). Cause: {}.{}",
@@ -186,24 +181,25 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
   // The operating point and the current basis against the pump's control range (eq. B.1).
   if (st.U_max > 0) {
     if (st.U_m > st.U_max)
-      add(severity::warning, "basis-current-out-of-range", "pump control",
-          fmt::format("The basis of the current steps U_m = {} A exceeds the pump's control range of {} A "
-                      "(I_max − I_0): a step of 100 % U_m cannot be commanded.",
-                      short_number(st.U_m), short_number(st.U_max)));
+      add(severity::error, "basis-current-out-of-range", "pump control",
+          fmt::format(
+              "The design control current U_m = {}, the basis of the current steps, exceeds the pump's "
+              "control range of {} (I_max − I_0): a step of 100 % U_m cannot be commanded.",
+              q(quantity_kind::current, st.U_m, 3), q(quantity_kind::current, st.U_max, 3)));
     for (const auto& [U, which] :
          {std::pair{st.op.U_0, "uncompensated"}, std::pair{st.op.U_0c, "compensated"}})
       if (U < 0 || U > st.U_max)
-        add(severity::warning, "operating-current-out-of-range", "pump control",
-            fmt::format("The {} model holds the operating point with {} A, outside the pump's control range "
-                        "[0, {}] A.",
-                        which, short_number(U), short_number(st.U_max)));
+        add(severity::error, "operating-current-out-of-range", "pump control",
+            fmt::format("The {} model holds the operating point with {}, outside the pump's control range "
+                        "[0, {}].",
+                        which, q(quantity_kind::current, U, 3), q(quantity_kind::current, st.U_max, 3)));
   }
 
   review_reachable_speed(st, add);
 
   const auto& u = r.uncompensated;
   if (u.zeta && *u.zeta < o.oscillatory_below)
-    add(severity::warning, "uncompensated-oscillatory", "uncompensated model",
+    add(severity::note, "uncompensated-oscillatory", "uncompensated model",
         fmt::format("The uncompensated response is oscillatory: dominant pair ω_n = {:.2f} rad/s, ζ = {:.3f} "
                     "(thesis conclusion i); pressure compensation gives ζ = {}.",
                     *u.omega_n, *u.zeta,
@@ -211,28 +207,47 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
 
   if (r.samples_per_period && *r.samples_per_period < o.min_samples_per_period)
     add(severity::warning, "coarse-step-size", "step size",
-        fmt::format(
-            "The step size {} s resolves the fastest oscillation (period {} s) with {:.1f} samples per "
-            "period, fewer than {:.0f}: the plotted transients miss its peaks. A step of {} s or less "
-            "resolves it.",
-            short_number(st.T), short_number(st.T * *r.samples_per_period), *r.samples_per_period,
-            o.min_samples_per_period, short_number(st.T * *r.samples_per_period / o.min_samples_per_period)));
+        fmt::format("The step size {} resolves the fastest oscillation (period {}) with {:.1f} samples per "
+                    "period, fewer than {:.0f}: the plotted transients miss its peaks. A step of {} or less "
+                    "resolves it.",
+                    q(quantity_kind::time, st.T, 3), q(quantity_kind::time, st.T * *r.samples_per_period, 3),
+                    *r.samples_per_period, o.min_samples_per_period,
+                    q(quantity_kind::time, st.T * *r.samples_per_period / o.min_samples_per_period, 2)));
 
   for (const auto& run : r.runs) {
     if (run.tr.relief_open_time > 0)
-      add(severity::warning, "relief-valve-opened", run_subject(run),
-          fmt::format("In scenario “{}” ({} model) the relief valve opens for {:.3f} s and dissipates {} J "
+      add(severity::note, "relief-valve-opened", run_subject(run),
+          fmt::format("In scenario “{}” ({} model) the relief valve opens for {} and dissipates {} "
                       "(eq. 4.39–4.40).",
-                      run.name, run.model, run.tr.relief_open_time, short_number(run.tr.relief_energy)));
+                      run.name, run.model, q(quantity_kind::time, run.tr.relief_open_time, 3),
+                      q(quantity_kind::energy, run.tr.relief_energy, 3)));
+    if (run.exact_clip_final_speed) {
+      const double w = run.tr.w.back(), we = *run.exact_clip_final_speed;
+      add(severity::note, "per-step-relief-clip", run_subject(run),
+          fmt::format(
+              "In scenario “{}” ({} model) the relief valve is applied once a step, as the thesis does "
+              "(relief_clip = \"per_step\"), so the run depends on the step size: it ends at a speed "
+              "deviation of {} and {} of relief energy, where the exact clip gives {} "
+              "({:+.2f} %) and {}.",
+              run.name, run.model, q(quantity_kind::angular_velocity, w),
+              q(quantity_kind::energy, run.tr.relief_energy, 3), q(quantity_kind::angular_velocity, we),
+              we != 0 ? 100 * (w - we) / std::abs(we) : 0.0,
+              q(quantity_kind::energy, *run.exact_clip_relief_energy, 3)));
+    }
     if (!run.limits.empty()) {
       std::string what;
       for (const auto& x : run.limits)
-        what += fmt::format("{}{} ({}) from t = {} s", what.empty() ? "" : "; ", describe(x),
-                            dynamics::to_string(x.limit), short_number(x.first_time));
-      add(severity::warning, "linear-limit-crossed", run_subject(run),
+        what += fmt::format("{}{} ({}) from t = {}", what.empty() ? "" : "; ", describe(x),
+                            dynamics::to_string(x.limit), q(quantity_kind::time, x.first_time, 3));
+      // Where the large-signal model runs, it stands in for the linear one beyond these limits.
+      add(r.large_signal.not_run.empty() ? severity::note : severity::warning, "linear-limit-crossed",
+          run_subject(run),
           fmt::format("In scenario “{}” ({} model) the linear model leaves what the hardware can do: {}. The "
-                      "linear response after t = {} s is not physical.",
-                      run.name, run.model, what, short_number(run.limits.front().first_time)));
+                      "linear response after t = {} is not physical{}.",
+                      run.name, run.model, what, q(quantity_kind::time, run.limits.front().first_time, 3),
+                      r.large_signal.not_run.empty()
+                          ? "; the large-signal run of the scenario is the one to read"
+                          : ""));
     }
     if (!run.settled()) {
       std::string states;
@@ -241,12 +256,14 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
         if (!m->settled) states += (states.empty() ? "" : ", ") + std::string(name);
       const std::string need =
           run.settles_within
-              ? fmt::format("a duration of {} s settles it", short_number(*run.settles_within))
-              : fmt::format("no duration up to the cap of {} s settles it", short_number(r.duration_cap));
+              ? fmt::format("a duration of {} settles it", q(quantity_kind::time, *run.settles_within, 3))
+              : fmt::format("no duration up to the cap of {} settles it",
+                            q(quantity_kind::time, r.duration_cap, 3));
       add(severity::warning, "run-not-settled", run_subject(run),
-          fmt::format("In scenario “{}” ({} model) the {} {} not settled within the {} of {} s; {}.",
-                      run.name, run.model, states, states.find(',') == std::string::npos ? "has" : "have",
-                      run.duration_given ? "given duration" : "duration", short_number(run.duration), need));
+          fmt::format("In scenario “{}” ({} model) the {} {} not settled within the {} of {}; {}.", run.name,
+                      run.model, states, states.find(',') == std::string::npos ? "has" : "have",
+                      run.duration_given ? "given duration" : "duration",
+                      q(quantity_kind::time, run.duration, 3), need));
     }
   }
   review_large_signal(r, o, add);

@@ -9,18 +9,57 @@
 #include <vector>
 
 #include "losses/losses.hpp"
+#include "units/display.hpp"
 
 namespace hstcad::review {
 
-enum class severity { info, warning };
+/// What a quantity in a finding measures, and so the unit it is printed in: the dossier's unit
+/// system for those a template chooses (pressure, flow, ...), SI with a prefix for the others.
+enum class quantity_kind {
+  pressure,          ///< bar | psi
+  flow,              ///< L/min | gpm
+  speed,             ///< rpm
+  angular_velocity,  ///< rad/s
+  velocity,          ///< m/s | ft/s
+  power,             ///< kW | hp
+  torque,            ///< N·m | lbf·ft
+  energy,            ///< J, kJ, MJ, GJ
+  time,              ///< s
+  current,           ///< A
+  length,            ///< m | ft
+  size,              ///< mm | in
+  filtration,        ///< µm
+  plain,             ///< a pure number
+};
+
+/// A quantity of `kind`, x in SI, as a token inside a message, printed with `digits` significant
+/// digits (at least the integer part) by render(): the finding stays a sentence, and each printer
+/// formats its quantities in its own units (a US dossier in psi and gpm).
+std::string q(quantity_kind kind, double si, int digits = 4);
+
+/// The message with each quantity token in the units of `U`.
+std::string render(const std::string& message, const units::display::unit_set& U);
+
+/// error: the design fails one of the verdict's criteria (a rating exceeded, the design speed out
+/// of reach, the damping below its target); warning: a risk the checker should weigh (near a
+/// limit, a run that does not settle); note: information (a relief valve that opened in a run, a
+/// linear run beyond what the hardware does where the large-signal model stands in).
+enum class severity { note, warning, error };
 std::string to_string(severity s);
 
 struct finding {
-  severity level = severity::info;
+  severity level = severity::note;
   std::string code;     ///< stable identifier, e.g. "velocity-near-limit"
   std::string subject;  ///< what it is about, e.g. "delivery pipe SCH40-DN20"
-  std::string message;  ///< one sentence, with the numbers
+  std::string message;  ///< one sentence, with the numbers as quantity tokens (q())
+  /// The message with its quantities in the units of `U`.
+  std::string text(const units::display::unit_set& U = units::display::si_units) const {
+    return render(message, U);
+  }
 };
+
+/// A short title for the kind of finding `code` names, for the grouped list of the dossier.
+std::string title_of(const std::string& code);
 
 /// Limits of the review, each a fraction of the limit it watches.
 struct review_options {
