@@ -1,4 +1,5 @@
 // The hstcad executable as a user runs it: exit codes, messages, and what it writes (or does not).
+#include <fmt/format.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -206,10 +207,9 @@ TEST_CASE("simulate writes transients.csv and the dynamics part of results.json"
   CHECK(j["/dynamics/parameters/relief_setting_pa"_json_pointer].get<double>() == Approx(270e5));
   const std::string csv = read(dir / "transients.csv");
   CHECK(csv.substr(0, csv.find('\n')) ==
-        "scenario,model,simulation,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,"
-        "pressure_deviation_pa,flow_deviation_m3_s,relief_open,line_a_pressure_gauge_pa,line_b_pressure_"
-        "gauge_pa,"
-        "swivel_angle_rad,relief_flow_m3_s,makeup_flow_m3_s");
+        "scenario,model,simulation,t_s,speed_rad_s,load_pressure_pa,flow_m3_s,speed_deviation_rad_s,"
+        "load_pressure_deviation_pa,flow_deviation_m3_s,relief_open,line_a_pressure_gauge_pa,line_b_pressure_"
+        "gauge_pa,swivel_angle_rad,relief_flow_m3_s,makeup_flow_m3_s,charge_relief_return_m3_s");
   // Design 2's slowest pole has σ = ζ·ω_n = 0.104 × 8.24 = 0.857 1/s: six time constants are
   // 7.0 s, rounded up to 10 s, which settles every run; 10 runs of 10 s at 1 ms, both ends, on
   // the linear and on the large-signal model.
@@ -284,29 +284,33 @@ TEST_CASE(
     INFO("row " << i + 2 << ": " << row.dump());
     REQUIRE(num(row, "t_s") == Approx(k * 1e-3).margin(1e-12));
     CHECK(num(row, "speed_rad_s") == Approx(Omega_0 + num(row, "speed_deviation_rad_s")).epsilon(1e-8));
-    CHECK(num(row, "pressure_pa") == Approx(P_0 + num(row, "pressure_deviation_pa")).epsilon(1e-8));
+    CHECK(num(row, "load_pressure_pa") == Approx(P_0 + num(row, "load_pressure_deviation_pa")).epsilon(1e-8));
     CHECK(num(row, "flow_m3_s") == Approx(Q_0 + num(row, "flow_deviation_m3_s")).epsilon(1e-8));
     if (row["simulation"] == "large_signal") {
       const double pA = num(row, "line_a_pressure_gauge_pa"), pB = num(row, "line_b_pressure_gauge_pa");
-      CHECK(num(row, "pressure_pa") == Approx(pA - pB).epsilon(1e-8));
+      CHECK(num(row, "load_pressure_pa") == Approx(pA - pB).epsilon(1e-8));
       CHECK(std::min(pA, pB) > p_floor);
-      CHECK(num(row, "pressure_pa") <= P_set + 1.025 * override);
+      CHECK(num(row, "load_pressure_pa") <= P_set + 1.025 * override);
+      // The charge circuit's flow, split by its sign: never both at once.
+      CHECK(num(row, "makeup_flow_m3_s") >= 0);
+      CHECK(num(row, "charge_relief_return_m3_s") >= 0);
+      CHECK(num(row, "makeup_flow_m3_s") * num(row, "charge_relief_return_m3_s") == 0);
       if (row["relief_open"] == "1") {
         ++open_large;
-        CHECK(num(row, "pressure_pa") > P_set);
+        CHECK(num(row, "load_pressure_pa") > P_set);
         CHECK(num(row, "relief_flow_m3_s") > 0);
       }
       continue;
     }
     CHECK(row["line_a_pressure_gauge_pa"] == "");
-    CHECK(num(row, "pressure_pa") <= P_set * (1 + 1e-8));
+    CHECK(num(row, "load_pressure_pa") <= P_set * (1 + 1e-8));
     if (row["relief_open"] == "1") {
       ++open;
-      CHECK(num(row, "pressure_pa") == Approx(P_set).epsilon(1e-8));
+      CHECK(num(row, "load_pressure_pa") == Approx(P_set).epsilon(1e-8));
     }
     if (k == 0) {
       CHECK(num(row, "speed_rad_s") == Omega_0);
-      CHECK(num(row, "pressure_pa") == Approx(P_0).epsilon(1e-8));
+      CHECK(num(row, "load_pressure_pa") == Approx(P_0).epsilon(1e-8));
       CHECK(num(row, "flow_m3_s") == Approx(Q_0).epsilon(1e-8));
     }
   }
@@ -321,8 +325,16 @@ TEST_CASE(
   REQUIRE(fr.size() == 2 * 3 * 400);
   CHECK(fr[0]["model"] == "uncompensated");
   CHECK(fr[0]["transfer_function"] == "speed_per_current");
-  CHECK(num(fr[0], "magnitude_db") == Approx(20 * std::log10(0.66987 * 4.6954e-3 * 0.9 / D_m)).margin(0.1));
-  CHECK(num(fr[0], "discrete_magnitude_db") == Approx(num(fr[0], "magnitude_db")).margin(1e-3));
+  CHECK(num(fr[0], "magnitude_db_re_gain_unit") ==
+        Approx(20 * std::log10(0.66987 * 4.6954e-3 * 0.9 / D_m)).margin(0.1));
+  CHECK(num(fr[0], "discrete_magnitude_db_re_gain_unit") ==
+        Approx(num(fr[0], "magnitude_db_re_gain_unit")).margin(1e-3));
+  // The pressure gain re 1 bar/A, as the dossier plots it: 100 dB below its value re 1 Pa/A.
+  const auto at = std::find_if(fr.begin(), fr.end(), [](const auto& row) {
+    return row["transfer_function"] == "pressure_per_current";
+  });
+  REQUIRE(at != fr.end());
+  CHECK((*at)["gain_unit"] == "bar/A");
 }
 
 TEST_CASE(
@@ -565,6 +577,29 @@ TEST_CASE(
   // Losses vs flow, 3 transfer functions × (magnitude, phase), the root locus, 3 K_p charts, and
   // 5 scenarios × (3 states + the large-signal line pressures and swivel angle).
   CHECK(svgs == 1 + 6 + 1 + 3 + 5 * (3 + 2));
+  // docs/dossier.md says so, and names every figure (issue 22: docs that cannot drift).
+  const std::string doc = read(fs::path(HSTCAD_EXAMPLES) / ".." / "docs" / "dossier.md");
+  CHECK_THAT(doc, Catch::Matchers::Contains(
+                      fmt::format("`examples/hst-design2.toml` gives {} pages and {} SVGs", pngs, svgs)));
+  for (const auto& e : fs::directory_iterator(dir / "figures")) {
+    std::string name = e.path().stem().string();
+    if (name.rfind("scenario-", 0) == 0) name = "scenario-<k>-" + name.substr(name.find('-', 9) + 1);
+    if (name.rfind("bode-", 0) == 0) {
+      const auto tf = name.substr(5, name.rfind('-') - 5);
+      CHECK_THAT(doc, Catch::Matchers::Contains("`" + tf + "`"));
+      name = "bode-<transfer function>" + name.substr(name.rfind('-'));
+      if (name.ends_with("-phase")) name = "-phase";
+    }
+    INFO(e.path().filename());
+    CHECK_THAT(doc, Catch::Matchers::Contains("`" + name + "`"));
+  }
+  // The verdict page follows the title page and names the design control current out of range.
+  const std::string verdict = shell("pdftotext -f 2 -l 2 -layout " + q(dir / "dossier.pdf") + " -", code);
+  CHECK_THAT(verdict, Catch::Matchers::Contains("Verdict"));
+  CHECK_THAT(verdict, Catch::Matchers::Contains("The design does not pass"));
+  CHECK_THAT(verdict, Catch::Matchers::Contains("U_m = 0.467 A, out of range"));
+  CHECK_THAT(verdict, Catch::Matchers::Contains("Every run stays"));
+  CHECK(verdict.find("⟦") == std::string::npos);  // every page reference resolved
   for (const char* f :
        {"results.json", "losses.csv", "transients.csv", "frequency_response.csv", "page-01.png"})
     CHECK(fs::exists(dir / f));
@@ -601,6 +636,12 @@ TEST_CASE("a cylinder dossier has no dynamics pages and a failed run leaves the 
   CHECK_THAT(text, !Catch::Matchers::Contains("Dynamic model"));
   CHECK_THAT(text, Catch::Matchers::Contains("96.8425"));  // pump pressure, bar
   CHECK_FALSE(fs::exists(dir / "transients.csv"));
+  std::size_t pngs = 0, svgs = 0;
+  for (const auto& e : fs::directory_iterator(dir)) pngs += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(dir / "figures")) svgs += e.path().extension() == ".svg";
+  const std::string doc = read(fs::path(HSTCAD_EXAMPLES) / ".." / "docs" / "dossier.md");
+  CHECK_THAT(doc, Catch::Matchers::Contains(fmt::format("`examples/ex1-cylinder.toml` {} pages and {} SVG{}",
+                                                        pngs, svgs, svgs == 1 ? "" : "s")));
   const auto before = all_files(dir);
   // The same case name with a broken template: exit 1, nothing changed, no staging left behind.
   write(out.path / "bad.toml", "[page]\npapr = \"A4\"\n");

@@ -1029,10 +1029,10 @@ TEST_CASE("losses.csv and transients.csv write an empty cell for a value that is
   CHECK(row[tcol("simulation")] == "linear");
   CHECK(row[tcol("t_s")] == "0.001");
   CHECK(row[tcol("speed_rad_s")].empty());
-  CHECK(row[tcol("pressure_pa")].empty());
+  CHECK(row[tcol("load_pressure_pa")].empty());
   CHECK_FALSE(row[tcol("flow_m3_s")].empty());
   CHECK(row[tcol("speed_deviation_rad_s")].empty());
-  CHECK(row[tcol("pressure_deviation_pa")].empty());
+  CHECK(row[tcol("load_pressure_deviation_pa")].empty());
   CHECK_FALSE(row[tcol("flow_deviation_m3_s")].empty());
 }
 

@@ -32,10 +32,10 @@ LOSSES = {
 }
 TRANSIENTS = {
     "scenario": "text", "model": "text", "simulation": "text", "t_s": "number!", "speed_rad_s": "number",
-    "pressure_pa": "number", "flow_m3_s": "number", "speed_deviation_rad_s": "number",
-    "pressure_deviation_pa": "number", "flow_deviation_m3_s": "number", "relief_open": "flag!",
+    "load_pressure_pa": "number", "flow_m3_s": "number", "speed_deviation_rad_s": "number",
+    "load_pressure_deviation_pa": "number", "flow_deviation_m3_s": "number", "relief_open": "flag!",
     "line_a_pressure_gauge_pa": "number", "line_b_pressure_gauge_pa": "number", "swivel_angle_rad": "number",
-    "relief_flow_m3_s": "number", "makeup_flow_m3_s": "number",
+    "relief_flow_m3_s": "number", "makeup_flow_m3_s": "number", "charge_relief_return_m3_s": "number",
 }
 INDEX = {
     "case": "text", "status": "text", "circuit": "text", "actuator_id": "text", "pump_id": "text",
@@ -48,7 +48,7 @@ INDEX = {
 }
 FREQUENCY = {
     "model": "text", "transfer_function": "text", "gain_unit": "text", "omega_rad_s": "number!",
-    "magnitude_db": "number", "phase_deg": "number", "discrete_magnitude_db": "number",
+    "magnitude_db_re_gain_unit": "number", "phase_deg": "number", "discrete_magnitude_db_re_gain_unit": "number",
     "discrete_phase_deg": "number",
 }
 ALTERNATIVES = {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iterator>
@@ -640,10 +641,9 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
   // make-up flows, which the linear rows leave empty.
   const auto& op = r.setup.op;
   std::string out =
-      "scenario,model,simulation,t_s,speed_rad_s,pressure_pa,flow_m3_s,speed_deviation_rad_s,"
-      "pressure_deviation_pa,flow_deviation_m3_s,relief_open,line_a_pressure_gauge_pa,line_b_pressure_gauge_"
-      "pa,"
-      "swivel_angle_rad,relief_flow_m3_s,makeup_flow_m3_s\n";
+      "scenario,model,simulation,t_s,speed_rad_s,load_pressure_pa,flow_m3_s,speed_deviation_rad_s,"
+      "load_pressure_deviation_pa,flow_deviation_m3_s,relief_open,line_a_pressure_gauge_pa,line_b_pressure_"
+      "gauge_pa,swivel_angle_rad,relief_flow_m3_s,makeup_flow_m3_s,charge_relief_return_m3_s\n";
   std::size_t rows = 0;
   for (const auto& run : r.runs) rows += run.tr.w.size();
   for (const auto& run : r.large_signal.runs) rows += run.dev.w.size();
@@ -664,7 +664,7 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
       cell(out, tr.w[k]);
       cell(out, tr.p[k]);
       cell(out, tr.q[k]);
-      out += k < tr.open.size() && tr.open[k] ? ",1,,,,,\n" : ",0,,,,,\n";
+      out += k < tr.open.size() && tr.open[k] ? ",1,,,,,,\n" : ",0,,,,,,\n";
     }
   }
   for (const auto& run : r.large_signal.runs) {
@@ -686,7 +686,12 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
       cell(out, a.g_B[k]);
       cell(out, a.phi[k]);
       cell(out, a.q_relief[k]);
-      cell(out, a.q_makeup[k]);
+      // The charge circuit's net flow into the loop, split by its sign: make-up through the check
+      // valves (into the loop), and the low line's flow back out through the charge relief where
+      // it stands above the charge pressure (the two cannot flow at once: make-up into the high
+      // line needs it below the gallery, a return needs the low line above it).
+      cell(out, std::max(a.q_makeup[k], 0.0));
+      cell(out, std::max(-a.q_makeup[k], 0.0));
       out += '\n';
     }
   }
@@ -698,14 +703,21 @@ std::string frequency_response_csv(const dynamics::dynamics_result& r) {
   // continuous response, and the discrete (ZOH) one up to the Nyquist frequency.
   const auto& f = r.frequency;
   std::string out =
-      "model,transfer_function,gain_unit,omega_rad_s,magnitude_db,phase_deg,discrete_magnitude_db,discrete_"
-      "phase_deg\n";
-  const auto db = [](dynamics::cplx z) { return 20 * std::log10(std::abs(z)); };
+      "model,transfer_function,gain_unit,omega_rad_s,magnitude_db_re_gain_unit,phase_deg,"
+      "discrete_magnitude_db_re_gain_unit,discrete_phase_deg\n";
+  // The gains in the units the SI dossier plots them in, bar/A for the pressure (the dB values then
+  // agree with the PDF's): dB re 1 gain_unit.
+  const auto display = [](const dynamics::transfer_function& tf) -> std::pair<std::string, double> {
+    if (tf.unit == "Pa/A") return {"bar/A", units::display::bar.scale};
+    return {tf.unit, 1.0};
+  };
   const auto deg = [](dynamics::cplx z) { return std::arg(z) * 180 / std::numbers::pi; };
   for (const auto* m : {&f.uncompensated, &f.compensated})
     for (const auto& tf : m->tfs)
       for (std::size_t i = 0; i < f.omega.size() && i < tf.G.size(); ++i) {
-        out += m->model + ',' + tf.name + ',' + csv_text(tf.unit);
+        const auto [unit, scale] = display(tf);
+        const auto db = [scale](dynamics::cplx z) { return 20 * std::log10(std::abs(z) / scale); };
+        out += m->model + ',' + tf.name + ',' + csv_text(unit);
         cell(out, f.omega[i]);
         cell(out, db(tf.G[i]));
         cell(out, deg(tf.G[i]));

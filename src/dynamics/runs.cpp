@@ -27,6 +27,8 @@ constexpr std::size_t max_total_steps = 20'000'000;
 /// against the metrics' thresholds; more than this multiple means nothing the pump or the load
 /// can do (the percentage form's ±1000 %).
 constexpr double min_step_share = 1e-6, max_step_share = 10;
+/// A steady pressure deviation below this share of P_0 has no overshoot worth a number [-].
+constexpr double small_pressure_share = 0.05;
 
 struct scenario {
   std::string name;
@@ -169,6 +171,17 @@ run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_s
   const vec3 tiny = negligible_levels(s);
   run.speed = measure(run.tr.w, s.T, run.x_ss[0], opened, tiny[0]);
   run.pressure = measure(run.tr.p, s.T, run.x_ss[1], opened, tiny[1]);
+  // A pressure overshoot is a share of the steady deviation: of a deviation below 5 % of P_0 (a
+  // torque step the compensator nearly cancels, a current step at constant load) it is a large
+  // number about a small pressure and says nothing of the load on the lines; the peak does.
+  if (run.pressure.overshoot_pct && run.pressure.reference &&
+      std::abs(*run.pressure.reference) < small_pressure_share * s.op.P_0) {
+    run.pressure.overshoot_pct.reset();
+    run.pressure.why +=
+        fmt::format("{}no overshoot: the steady deviation {} bar is below {:.0f} % of P_0 = {} bar",
+                    run.pressure.why.empty() ? "" : "; ", short_number(*run.pressure.reference / 1e5),
+                    100 * small_pressure_share, short_number(s.op.P_0 / 1e5));
+  }
   run.flow = measure(run.tr.q, s.T, run.x_ss[2], opened, tiny[2]);
   run.limits = check_limits(run, s);
   return run;

@@ -549,9 +549,14 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
                   : std::string(views[k].title);
       fig.p.title = fmt::format("{} — {}", title, phase ? "phase" : "magnitude");
       fig.p.x = {"angular frequency ω", "rad/s", std::nullopt, std::nullopt, true};
-      fig.p.y = phase
-                    ? axis{"phase", "°", std::nullopt, std::nullopt}
-                    : axis{fmt::format("|G| re 1 {}", views[k].gain_unit), "dB", std::nullopt, std::nullopt};
+      // Ticks every 20 dB and every 45° (or a multiple where the axis is short).
+      fig.p.y = phase ? axis{"phase", "°", std::nullopt, std::nullopt, false, 45.0}
+                      : axis{fmt::format("|G| re 1 {}", views[k].gain_unit),
+                             "dB",
+                             std::nullopt,
+                             std::nullopt,
+                             false,
+                             20.0};
       for (const auto& src : sources)
         for (const auto* m : {&src.f->uncompensated, &src.f->compensated}) {
           const auto& tf = m->tfs[k];
@@ -568,7 +573,9 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
           }
           fig.p.lines.push_back(std::move(cont));
           if (src.discrete) {
-            series disc{"", {}, {}, colour, line_style::dotted, 0.9};  // explained in the text
+            // The ZOH model in a colour of its own, drawn over the continuous one: where the two
+            // agree (well below π/T) its dots lie on the line, and they part towards π/T.
+            series disc{fmt::format("ZOH, {}", m->model), {}, {}, colour + 4, line_style::dotted, 1.6};
             const auto dph = phases(tf.G_discrete);
             for (std::size_t i = 0; i < tf.G_discrete.size(); ++i) {
               disc.x.push_back(src.f->omega[i]);
@@ -577,7 +584,7 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
             fig.p.lines.push_back(std::move(disc));
           }
           // M_r and ω_b on the magnitude plot, at the grid point nearest to them.
-          const auto mark = [&](std::optional<double> w, const char* label) {
+          const auto mark = [&](std::optional<double> w, const std::string& label) {
             if (phase || !w) return;
             std::size_t best = 0;
             for (std::size_t i = 1; i < src.f->omega.size(); ++i)
@@ -585,8 +592,10 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
                 best = i;
             fig.p.markers.push_back({*w, db(tf.G[best], scale), label, colour});
           };
-          if (tf.resonant_peak_db) mark(tf.resonant_frequency, "M_r");
-          if (k == 0) mark(tf.bandwidth, "ω_b");
+          // Each model's marks named for it: two "ω_b" side by side would not say whose is whose.
+          const char* who = comp ? "comp." : "unc.";
+          if (tf.resonant_peak_db) mark(tf.resonant_frequency, fmt::format("M_r {}", who));
+          if (k == 0) mark(tf.bandwidth, fmt::format("ω_b {}", who));
         }
       figs.push_back(std::move(fig));
     }
@@ -834,9 +843,10 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                   "without a duration runs until every state of both models has settled "
                   "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
                   "measured against the linear steady state, or against the final value "
-                  "of a settled run in which the relief valve opened. A shaded stretch "
-                  "marks where a run has left what the pump and the motor can do: the "
-                  "linear response there is not physical.",
+                  "of a settled run in which the relief valve opened. Where a linear run "
+                  "leaves what the pump and the motor can do, its curve goes on thin and "
+                  "dotted (\"beyond its limits\"): the linear response there is not physical, "
+                  "and the other curves keep their look.",
                   short_number(st.T), fqu(st.relief_setting, U.pressure, 1),
                   st.clip == dynamics::clip_method::exact
                       ? "the valve's opening and closing located inside the step and the clipped system "
@@ -848,7 +858,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       false, false});
   if (with_large)
     s.blocks.push_back(paragraph{
-        "The large-signal runs (green and purple) start from the same operating point and are measured "
+        "The large-signal runs (green and purple, the wide bands under the linear curves, so that both "
+        "show where the models agree) start from the same operating point and are measured "
         "the same way, against their own final value; their pressure is the load pressure p_A − p_B. "
         "Below the deviations, the line pressures of the large-signal runs against the relief "
         "valves' opening, the rated pressure and the charge circuit's floor, and the swivel angle "
@@ -886,13 +897,27 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         const auto& y = state_samples(run->tr, k);
         const auto& met = state_metrics(*run, k);
         const bool comp = run->model == "compensated";
-        if (!run->limits.empty())
-          fig.p.spans.push_back({run->limits.front().first_time, run->duration,
-                                 runs.size() > 1 ? "limits crossed (" + run->model + ")" : "limits crossed",
-                                 comp ? 1 : 0});
-        fig.p.lines.push_back(state_series(run->tr, k, states[k].unit.scale,
-                                           with_large ? "linear, " + run->model : run->model, comp ? 1 : 0,
-                                           comp ? line_style::solid : line_style::dashed, 1.3));
+        // Beyond the first limit it crosses, a run's curve is drawn thin and dotted, labelled so:
+        // the other curves of the plot keep their look (issue 22: a shaded plot made valid curves
+        // look invalid).
+        const std::string label = with_large ? "linear, " + run->model : run->model;
+        series line = state_series(run->tr, k, states[k].unit.scale, label, comp ? 1 : 0,
+                                   comp ? line_style::solid : line_style::dashed, 1.3);
+        if (!run->limits.empty()) {
+          const double t_x = run->limits.front().first_time;
+          series beyond{label + ", beyond its limits", {}, {}, comp ? 1 : 0, line_style::dotted, 0.9};
+          std::size_t cut = 0;
+          while (cut < line.x.size() && line.x[cut] < t_x) ++cut;
+          beyond.x.assign(line.x.begin() + static_cast<std::ptrdiff_t>(cut > 0 ? cut - 1 : 0), line.x.end());
+          beyond.y.assign(line.y.begin() + static_cast<std::ptrdiff_t>(cut > 0 ? cut - 1 : 0), line.y.end());
+          line.x.resize(cut);
+          line.y.resize(cut);
+          if (line.x.empty()) line.label.clear();
+          fig.p.lines.push_back(std::move(line));
+          fig.p.lines.push_back(std::move(beyond));
+        } else {
+          fig.p.lines.push_back(std::move(line));
+        }
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
         // zero, or a run with no reference. The largest sample of a monotone approach is not.
         const bool peak_stands_out = met.returns || met.reference_from == dynamics::reference_kind::none ||
@@ -908,13 +933,17 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
               {*met.settling_time, y[i] / states[k].unit.scale, "t_s", run->model == "compensated" ? 1 : 0});
         }
       }
+      // The large-signal curves wide and solid under the linear ones: where the two models agree
+      // the linear line runs inside the wider band, and both can be seen.
+      std::vector<series> under;
       for (const auto* run : big)
         if (run->ran()) {
           const bool comp = run->model == "compensated";
-          fig.p.lines.push_back(state_series(run->dev, k, states[k].unit.scale, "large-signal, " + run->model,
-                                             comp ? 3 : 2, comp ? line_style::solid : line_style::dashed,
-                                             1.0));
+          under.push_back(state_series(run->dev, k, states[k].unit.scale, "large-signal, " + run->model,
+                                       comp ? 3 : 2, line_style::solid, 3.2));
         }
+      fig.p.lines.insert(fig.p.lines.begin(), std::make_move_iterator(under.begin()),
+                         std::make_move_iterator(under.end()));
       if (k == 1) {
         const double margin = (st.relief_setting - st.op.P_0) / U.pressure;
         if (relief_in_view(fig.p, margin))
@@ -947,7 +976,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                           g(met.final / sc, 5), met.reference ? g(*met.reference / sc, 5) : "none",
                           metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
                           met.settled ? f(*met.settling_time, 3) : "not settled"});
-        if (!met.why.empty() && (met.reference_from == dynamics::reference_kind::none || met.returns))
+        if (!met.why.empty() &&
+            (met.reference_from == dynamics::reference_kind::none || met.returns || !met.overshoot_pct))
           notes.push_back(fmt::format("{} {}: {}", model, states[k].id, met.why));
       }
     };
@@ -962,6 +992,41 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                       return k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
                     });
     s.blocks.push_back(m);
+    {
+      // The absolute values a reviewer checks against the drive's task and the ratings: the speed
+      // at the load (through the reductor), the load pressure and, large-signal, each line's.
+      const double N = in.input->rot && in.input->rot->red ? in.input->rot->red->N : 1.0;
+      data_table a;
+      a.title = "Absolute values";
+      a.columns = {{"run", "", align::left, 1.6, true},
+                   {"load speed, final", "rpm", align::decimal, 1.0},
+                   {"load speed, peak", "rpm", align::decimal, 1.0},
+                   {"load pressure, final", U.pressure.print, align::decimal, 1.0},
+                   {"load pressure, peak", U.pressure.print, align::decimal, 1.0},
+                   {"line A / B, peak", U.pressure.print, align::left, 1.2}};
+      const auto peak_of = [](const std::vector<double>& y, double base) {
+        double v = 0;
+        for (const double x : y) v = std::abs(base + x) > std::abs(v) ? base + x : v;
+        return v;
+      };
+      for (const auto* run : runs)
+        a.rows.push_back({run->model, g((st.op.Omega_0 + run->tr.w.back()) / N / rpm, 4),
+                          g(peak_of(run->tr.w, st.op.Omega_0) / N / rpm, 4),
+                          g((st.op.P_0 + run->tr.p.back()) / U.pressure, 4),
+                          g(peak_of(run->tr.p, st.op.P_0) / U.pressure, 4), "–"});
+      for (const auto* run : big)
+        if (run->ran() && !run->abs.omega.empty()) {
+          const auto& A = run->abs;
+          std::vector<double> dp(A.g_A.size());
+          for (std::size_t i = 0; i < dp.size(); ++i) dp[i] = A.g_A[i] - A.g_B[i];
+          a.rows.push_back(
+              {"LS " + run->model, g(A.omega.back() / N / rpm, 4), g(peak_of(A.omega, 0) / N / rpm, 4),
+               g(dp.back() / U.pressure, 4), g(peak_of(dp, 0) / U.pressure, 4),
+               fmt::format("{} / {}", g(*std::max_element(A.g_A.begin(), A.g_A.end()) / U.pressure, 4),
+                           g(*std::max_element(A.g_B.begin(), A.g_B.end()) / U.pressure, 4))});
+        }
+      s.blocks.push_back(a);
+    }
     std::string relief;
     for (const auto* run : runs)
       relief += fmt::format("{}{}: {} s{}, relief valve open {} s, energy dissipated {} J",
@@ -981,7 +1046,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                              short_number(e.first_time));
       std::string beyond;
       for (const auto& x : dynamics::check_ratings(run->abs, st.ratings))
-        beyond += (beyond.empty() ? "; beyond the ratings: " : "; ") + review::describe(x);
+        beyond += (beyond.empty() ? "; beyond the ratings: " : "; ") + review::render(review::describe(x), U);
       s.blocks.push_back(paragraph{
           fmt::format("LS {}: relief valves passed flow {} s and dissipated {} J (∫ Δp·Q_relief dt); energy "
                       "balance residual {}; {}{}.",
@@ -993,8 +1058,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       if (!run->limits.empty()) {
         std::string what;
         for (const auto& x : run->limits)
-          what += fmt::format("{}{} from {} s", what.empty() ? "" : "; ", review::describe(x),
-                              short_number(x.first_time));
+          what += fmt::format("{}{} from {} s", what.empty() ? "" : "; ",
+                              review::render(review::describe(x), U), short_number(x.first_time));
         notes.push_back(fmt::format("† {}: {}; the linear response after {} s is not physical.", run->model,
                                     what, short_number(run->limits.front().first_time)));
       }

@@ -104,6 +104,9 @@ struct axis {
   std::string unit;                ///< e.g. "s"; ticks may add an engineering prefix to it
   std::optional<double> min, max;  ///< forced range; otherwise from the data
   bool log = false;  ///< logarithmic, ticked at decades (positive values only; others are dropped)
+  /// A tick spacing of the quantity's own (20 dB, 45°) instead of the 1-2-5 choice; linear axes
+  /// only. Where it would give more ticks than the axis has room for, a multiple of it is used.
+  std::optional<double> step = std::nullopt;
 };
 
 struct plot {

@@ -457,6 +457,28 @@ void place_axis_text(const plot& p, const plot_text_metrics& tm, plot_geometry& 
 
 }  // namespace
 
+ticks stepped_ticks(double min, double max, double step, int max_ticks) {
+  if (!(step > 0) || !std::isfinite(step) || !std::isfinite(min) || !std::isfinite(max) || !(max > min))
+    return nice_ticks(min, max, max_ticks, "");
+  // The smallest multiple 1, 2, 4, 8, … of the step that fits.
+  double s = step;
+  for (int i = 0;
+       i < 40 && (std::floor(max / s + whole_eps) - std::ceil(min / s - whole_eps) + 1) > max_ticks; ++i)
+    s *= 2;
+  ticks t;
+  t.step = s;
+  const double lo_i = std::floor(min / s + whole_eps),
+               hi_i = std::max(std::ceil(max / s - whole_eps), lo_i + 1);
+  for (double i = lo_i; i <= hi_i; ++i) {
+    const double v = i * s == 0 ? 0.0 : i * s;
+    t.values.push_back(v);
+    t.labels.push_back(tidy_number(fmt::format("{:.6g}", v)));
+  }
+  t.lo = t.values.front();
+  t.hi = t.values.back();
+  return t;
+}
+
 ticks log_ticks(double min, double max) {
   ticks t;
   t.log = true;
@@ -469,6 +491,16 @@ ticks log_ticks(double min, double max) {
   if (k1 <= k0) k1 = k0 + 1;
   t.lo = pow10i(k0);
   t.hi = pow10i(k1);
+  // The axis ends where the data end, not at the next decade, when at least one decade lies
+  // inside them to tick: a response computed to 296 rad/s is not drawn to 1000.
+  const int in0 = static_cast<int>(std::ceil(std::log10(min) - 1e-9)),
+            in1 = static_cast<int>(std::floor(std::log10(max) + 1e-9));
+  if (in1 >= in0 && std::clamp(in0, -300, 300) == in0 && std::clamp(in1, -300, 300) == in1 && max > min) {
+    t.lo = min;
+    t.hi = max;
+    k0 = in0;
+    k1 = in1;
+  }
   t.step = 10;
   const int every = (k1 - k0 + 11) / 12;  // at most about 12 labelled decades
   for (int k = k0; k <= k1; k += std::max(1, every)) {
@@ -566,7 +598,9 @@ plot_geometry lay_out_plot(const plot& p, const box& frame, const plot_text_metr
   auto remap = [&] {
     g.map.area = g.area;
     g.map.x = p.x.log ? log_ticks(xlo, xhi) : nice_ticks(xlo, xhi, max_ticks_for(g.area.w, 18), p.x.unit);
-    g.map.y = p.y.log ? log_ticks(ylo, yhi) : nice_ticks(ylo, yhi, max_ticks_for(g.area.h, 12), p.y.unit);
+    g.map.y = p.y.log    ? log_ticks(ylo, yhi)
+              : p.y.step ? stepped_ticks(ylo, yhi, *p.y.step, max_ticks_for(g.area.h, 12))
+                         : nice_ticks(ylo, yhi, max_ticks_for(g.area.h, 12), p.y.unit);
   };
   remap();
 

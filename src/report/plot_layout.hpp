@@ -41,10 +41,14 @@ struct ticks {
 /// rpm, L/min — see takes_prefix) keep scale 1.
 ticks nice_ticks(double min, double max, int max_ticks, const std::string& unit);
 
-/// Decade ticks covering [min, max] (both > 0; otherwise 1 … 10) for a logarithmic axis: lo and
-/// hi are the decades around the data, labelled 0.001 … 1000 in plain figures and 1e-4, 1e4 …
-/// beyond.
+/// Decade ticks for a logarithmic axis over [min, max] (both > 0; otherwise 1 … 10): lo and hi are
+/// min and max where a decade lies between them (the axis is bound to the data), else the decades
+/// around them; labelled 0.001 … 1000 in plain figures and 1e-4, 1e4 … beyond.
 ticks log_ticks(double min, double max);
+
+/// Ticks at the multiples of `step` (20 dB, 45°) covering [min, max], or of 2, 4, 8 … times it
+/// where more than `max_ticks` would not fit; labels in plain figures, no prefix.
+ticks stepped_ticks(double min, double max, double step, int max_ticks);
 
 /// Whether an engineering prefix may be put in front of `unit` ("s", "Pa", "m", "N*m", "W", "J"
 /// do; "bar", "rpm", "L/min", "rad/s", "%", "-" and "" do not).
