@@ -3,10 +3,14 @@
 // templates/us-customary.toml, read back with pdftotext: the pressures in psi computed here by
 // hand with the bar beside them, no bar or L/min left in the loss tables, and results.json and
 // the CSV files byte for byte those of the SI dossier.
+#include <fmt/format.h>
+
 #include <catch2/catch.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "report/template.hpp"
 #include "support.hpp"
@@ -28,6 +32,31 @@ std::string g6(double v) {
 }
 
 /// The page of a pdftotext text (pages are separated by form feeds) that holds `needle`.
+/// The text of a US dossier or comparison without the requirements section (which shows the
+/// user's values as written and the SI value beside each) and the appendix (the case files as
+/// written): what is left is hstcad's own, and is to be in US units only.
+std::string own_text(const std::string& text, const std::string& requirements, const std::string& next) {
+  const auto r = text.find("\n" + requirements + "\n"), n = text.find("\n" + next + "\n", r);
+  const auto app = text.find("\nAppendix\n", n);
+  if (r == std::string::npos || n == std::string::npos || app == std::string::npos) return "";
+  return text.substr(0, r) + text.substr(n, app - n);
+}
+
+/// Every SI display unit of pressure, flow, power, displacement and torque in `text`, as words.
+std::vector<std::string> si_units_in(const std::string& text) {
+  std::vector<std::string> out;
+  for (const char* u : {" bar", "L/min", " kW", "cm³/rev", "N·m "})
+    for (auto at = text.find(u); at != std::string::npos; at = text.find(u, at + 1)) {
+      // " bar" as a word: not "barrel", "bar/…" in a plain SI unit column is still SI.
+      const auto end = at + std::string(u).size();
+      if (std::string(u) == " bar" && end < text.size() &&
+          std::isalpha(static_cast<unsigned char>(text[end])))
+        continue;
+      out.push_back(text.substr(at >= 40 ? at - 40 : 0, 60));
+    }
+  return out;
+}
+
 std::string page_with(const std::string& text, const std::string& needle) {
   const auto at = text.find(needle);
   if (at == std::string::npos) return "";
@@ -159,6 +188,16 @@ TEST_CASE("a US dossier of design 2 prints psi with the bar beside it and writes
   CHECK_THAT(x, Catch::Matchers::Contains("inlet pressure deviation [psi]"));
   CHECK_THAT(x, Catch::Matchers::Contains("pump flow deviation [gpm]"));
 
+  // Outside the requirements table and the appendix, no SI pressure, flow, power, displacement or
+  // torque unit (issue 22): the findings, the verdict, the tables and the plots speak psi, gpm, hp.
+  const std::string own = own_text(text.out, "Requirements", "Selected components");
+  REQUIRE_FALSE(own.empty());
+  CHECK_THAT(own, Catch::Matchers::Contains("psi"));
+  for (const auto& hit : si_units_in(own)) {
+    INFO(hit);
+    CHECK(hit.find("disturbance m (N·m)") != std::string::npos);  // the SI matrices say they are SI
+  }
+
   // The results files are SI, the same bytes as the SI dossier's.
   for (const char* f : {"results.json", "losses.csv", "transients.csv", "frequency_response.csv"}) {
     INFO(f);
@@ -166,4 +205,28 @@ TEST_CASE("a US dossier of design 2 prints psi with the bar beside it and writes
     CHECK(read(a / f) == read(b / f));
   }
   CHECK_THAT(read(a / "results.json"), !Catch::Matchers::Contains("psi"));
+}
+
+TEST_CASE("a US comparison of designs 1 and 2 prints no SI pressure, flow or power unit of its own",
+          "[compare]") {
+  temp_dir t;
+  const auto r =
+      run("compare " + example("hst-design1.toml") + " " + example("hst-design2.toml") + " --template " +
+          q(std::string(HSTCAD_TEMPLATES) + "/us-customary.toml") + " --out " + q(t.path) + " --png-dpi 30");
+  REQUIRE(r.code == 0);
+  const auto text =
+      sh("pdftotext -layout " + q(t.path / "hst-design1-vs-hst-design2" / "dossier.pdf") + " -");
+  REQUIRE(text.code == 0);
+  const std::string own = own_text(text.out, "Task and requirements", "Components and key figures");
+  REQUIRE_FALSE(own.empty());
+  CHECK_THAT(own, Catch::Matchers::Contains("psi"));
+  CHECK_THAT(own, Catch::Matchers::Contains("gpm"));
+  CHECK_THAT(own, Catch::Matchers::Contains(" hp"));
+  for (const auto& hit : si_units_in(own)) {
+    INFO(hit);
+    CHECK(false);
+  }
+  // The key figures with sensible precision: the pump pressure of design 2, 239.47 bar, in psi to
+  // one decimal fewer than bar's three (bar × 14.5037738).
+  CHECK_THAT(own, Catch::Matchers::Contains(fmt::format("{:.2f}", 239.47126 * 14.5037738)));
 }

@@ -195,7 +195,7 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   row("charge_pressure_pa", "p_c", "charge pressure (gauge)", p.p_charge, "Pa", q.charge_pressure.has_value(),
       q.charge_pressure ? "given"
       : d.charge        ? fmt::format("the charge relief's setting (design, {})", d.charge->relief.id)
-                        : "default: 20 bar");
+                        : "default: 2e6 Pa (Series 90, A4VG)");
   row("charge_flow_m3_s", "Q_cp", "charge pump flow", p.charge_flow, "m3/s", q.charge_flow.has_value(),
       q.charge_flow ? "given"
       : d.charge    ? fmt::format("the selected charge pump {} (design)", d.charge->pump.id)
@@ -203,15 +203,16 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   row("charge_relief_override_pa", "Δp_cr", "charge relief's rise from cracking to p_c at Q_cp",
       p.charge_relief_override, "Pa", false, "10 % of p_c");
   row("check_cracking_pressure_pa", "p_crack", "cracking pressure of the check valves", p.check_cracking,
-      "Pa", q.check_cracking_pressure.has_value(), q.check_cracking_pressure ? "given" : "default: 0.5 bar");
+      "Pa", q.check_cracking_pressure.has_value(), q.check_cracking_pressure ? "given" : "default: 5e4 Pa");
   row("check_conductance_m3_s_pa", "K_c", "check valve flow per pressure beyond cracking",
       p.check_conductance, "m3/(s*Pa)", q.check_full_flow_pressure.has_value(),
-      q.check_full_flow_pressure ? "Q_p,max over the given full-flow pressure" : "default: Q_p,max at 1 bar");
+      q.check_full_flow_pressure ? "Q_p,max over the given full-flow pressure"
+                                 : "default: Q_p,max at 1e5 Pa");
   row("vapour_pressure_pa", "p_v", "vapour pressure (absolute): no line reaches it", p.vapour_pressure, "Pa",
-      q.vapour_pressure.has_value(), q.vapour_pressure ? "given" : "default: 0.01 bar");
+      q.vapour_pressure.has_value(), q.vapour_pressure ? "given" : "default: 1e3 Pa");
   row("gas_release_pressure_pa", "p_gas", "gas-release pressure (absolute): cavitation below it",
       p.gas_release_pressure, "Pa", q.gas_release_pressure.has_value(),
-      q.gas_release_pressure ? "given" : "default: 0.3 bar");
+      q.gas_release_pressure ? "given" : "default: 3e4 Pa");
   row("gas_release_compliance", "c_v", "gas released per volume, dV/V = c_v·d ln(p − p_v)",
       p.gas_release_compliance, "-", false, "default: 0.01");
   row("case_drain_share", "f_e", "share of the motor's laminar leakage to the case drain", p.case_drain_share,

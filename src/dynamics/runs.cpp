@@ -177,10 +177,8 @@ run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_s
   if (run.pressure.overshoot_pct && run.pressure.reference &&
       std::abs(*run.pressure.reference) < small_pressure_share * s.op.P_0) {
     run.pressure.overshoot_pct.reset();
-    run.pressure.why +=
-        fmt::format("{}no overshoot: the steady deviation {} bar is below {:.0f} % of P_0 = {} bar",
-                    run.pressure.why.empty() ? "" : "; ", short_number(*run.pressure.reference / 1e5),
-                    100 * small_pressure_share, short_number(s.op.P_0 / 1e5));
+    run.pressure.why += fmt::format("{}no overshoot: the steady deviation is below {:.0f} % of P_0",
+                                    run.pressure.why.empty() ? "" : "; ", 100 * small_pressure_share);
   }
   run.flow = measure(run.tr.q, s.T, run.x_ss[2], opened, tiny[2]);
   run.limits = check_limits(run, s);
@@ -372,9 +370,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   r.duration_cap = duration_cap(s.T);
   const auto runs = scenarios(c, s, duration);
   if (const auto& ls = r.large_signal; ls.enabled && ls.effects.charge_circuit && ls.effects.finite_charge)
-    s.ratings.charge_pressure = {
-        fmt::format("charge pump of {:.3g} L/min", ls.params.charge_flow / units::display::lpm),
-        ls.params.p_charge - ls.params.charge_relief_override};
+    s.ratings.charge_pressure = {std::string("charge pump"),
+                                 ls.params.p_charge - ls.params.charge_relief_override};
   // The step budget is checked on the first durations, before any run starts; a step size from
   // the command line is named as the cause when it is the command line's.
   const location step_where = step ? location{"command line", 0, 0} : location{};

@@ -900,24 +900,9 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         // Beyond the first limit it crosses, a run's curve is drawn thin and dotted, labelled so:
         // the other curves of the plot keep their look (issue 22: a shaded plot made valid curves
         // look invalid).
-        const std::string label = with_large ? "linear, " + run->model : run->model;
-        series line = state_series(run->tr, k, states[k].unit.scale, label, comp ? 1 : 0,
-                                   comp ? line_style::solid : line_style::dashed, 1.3);
-        if (!run->limits.empty()) {
-          const double t_x = run->limits.front().first_time;
-          series beyond{label + ", beyond its limits", {}, {}, comp ? 1 : 0, line_style::dotted, 0.9};
-          std::size_t cut = 0;
-          while (cut < line.x.size() && line.x[cut] < t_x) ++cut;
-          beyond.x.assign(line.x.begin() + static_cast<std::ptrdiff_t>(cut > 0 ? cut - 1 : 0), line.x.end());
-          beyond.y.assign(line.y.begin() + static_cast<std::ptrdiff_t>(cut > 0 ? cut - 1 : 0), line.y.end());
-          line.x.resize(cut);
-          line.y.resize(cut);
-          if (line.x.empty()) line.label.clear();
-          fig.p.lines.push_back(std::move(line));
-          fig.p.lines.push_back(std::move(beyond));
-        } else {
-          fig.p.lines.push_back(std::move(line));
-        }
+        add_run_series(fig.p, *run, k, states[k].unit.scale,
+                       with_large ? "linear, " + run->model : run->model, comp ? 1 : 0,
+                       comp ? line_style::solid : line_style::dashed, 1.3);
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
         // zero, or a run with no reference. The largest sample of a monotone approach is not.
         const bool peak_stands_out = met.returns || met.reference_from == dynamics::reference_kind::none ||
@@ -1391,6 +1376,27 @@ series state_series(const dynamics::trajectory& tr, int k, double scale, std::st
     sr.y.push_back(y[i] / scale);
   }
   return sr;
+}
+
+void add_run_series(plot& p, const dynamics::run_result& run, int k, double scale, const std::string& label,
+                    int colour, line_style style, double width_pt) {
+  series line = state_series(run.tr, k, scale, label, colour, style, width_pt);
+  if (run.limits.empty()) {
+    p.lines.push_back(std::move(line));
+    return;
+  }
+  const double t_x = run.limits.front().first_time;
+  series beyond{label + ", beyond its limits", {}, {}, colour, line_style::dotted, 1.1};
+  std::size_t cut = 0;
+  while (cut < line.x.size() && line.x[cut] < t_x) ++cut;
+  const auto from = static_cast<std::ptrdiff_t>(cut > 0 ? cut - 1 : 0);  // joined at the last sample before
+  beyond.x.assign(line.x.begin() + from, line.x.end());
+  beyond.y.assign(line.y.begin() + from, line.y.end());
+  line.x.resize(cut);
+  line.y.resize(cut);
+  if (line.x.empty()) line.label.clear();
+  p.lines.push_back(std::move(line));
+  p.lines.push_back(std::move(beyond));
 }
 
 kv_table fingerprints(std::vector<std::pair<std::string, std::string>> cases, const dossier_input& in) {

@@ -81,6 +81,12 @@ series state_series(const dynamics::trajectory& tr, int k, double scale, std::st
 
 /// The title page's "Input fingerprints (SHA-256)": the `cases` rows (name, hash), then every
 /// catalogue and the --template of `in`.
+/// Run `run`'s state k as a series of `p`; beyond the run's first limit crossing (the linear model no
+/// longer physical) it goes on thin and dotted, as a series of its own labelled "…, beyond its
+/// limits", so that the plot's other curves keep their look.
+void add_run_series(plot& p, const dynamics::run_result& run, int k, double scale, const std::string& label,
+                    int colour, line_style style, double width_pt);
+
 kv_table fingerprints(std::vector<std::pair<std::string, std::string>> cases, const dossier_input& in);
 
 /// One transfer function's Bode view: its title, the unit of its dB reference, the SI per display

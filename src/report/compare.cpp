@@ -72,33 +72,37 @@ struct figure_of {
 };
 
 /// The key figures of one design, in display units.
-std::vector<figure_of> figures_of(const dossier_input& in) {
+std::vector<figure_of> figures_of(const dossier_input& in, const unit_set& U) {
   const auto& d = *in.d;
   const auto& t = *in.losses;
   std::vector<figure_of> v;
+  // A value in U's unit for its kind, as finely as `si_decimals` print it in SI (psi: one fewer).
+  const auto in_u = [&](std::string key, std::string label, const display_unit& u, double si,
+                        int si_decimals) {
+    v.push_back({std::move(key), std::move(label), u.print, si / u, decimals_in(u, si_decimals)});
+  };
   if (d.mot) {
-    v.push_back({"motor_displacement", "motor displacement", "cm³/rev", d.mot->D_m / cm3_rev, 2});
+    in_u("motor_displacement", "motor displacement", U.displacement, d.mot->D_m, 2);
     v.push_back({"motor_speed", "motor speed (updated)", "rpm", d.Omega_m / rpm, 1});
     v.push_back({"gear_ratio", "gear ratio N (eq. 2.6)", "", gear_ratio(*in.input), 2});
-    v.push_back({"motor_torque", "torque at the motor M + B·Ω (eq. 2.8)", "N·m", d.shifted->M_m, 3});
+    in_u("motor_torque", "torque at the motor M + B·Ω (eq. 2.8)", U.torque, d.shifted->M_m, 3);
   }
   if (d.cyl) {
-    v.push_back({"piston_diameter", "piston diameter", "mm", d.cyl->D_p / mm, 1});
-    v.push_back({"rod_diameter", "rod diameter", "mm", d.cyl->D_r / mm, 1});
+    in_u("piston_diameter", "piston diameter", U.size, d.cyl->D_p, 1);
+    in_u("rod_diameter", "rod diameter", U.size, d.cyl->D_r, 1);
   }
-  v.push_back({"load_pressure", d.cyl ? "load pressure (eq. 2.10)" : "load pressure (eq. 2.13)", "bar",
-               d.p_load / bar, 3});
-  v.push_back({"necessary_flow", "necessary flow", "L/min", d.Q_req / lpm, 3});
-  v.push_back({"pump_displacement", "pump displacement", "cm³/rev", d.pump.D_p / cm3_rev, 2});
-  v.push_back({"pump_flow", "pump flow Q_p", "L/min", d.Q_p / lpm, 3});
+  in_u("load_pressure", d.cyl ? "load pressure (eq. 2.10)" : "load pressure (eq. 2.13)", U.pressure, d.p_load,
+       3);
+  in_u("necessary_flow", "necessary flow", U.flow, d.Q_req, 3);
+  in_u("pump_displacement", "pump displacement", U.displacement, d.pump.D_p, 2);
+  in_u("pump_flow", "pump flow Q_p", U.flow, d.Q_p, 3);
   v.push_back({"delivery_dn", "delivery pipe DN", "", d.delivery.dn, 0});
-  v.push_back({"total_losses", "total pressure losses (eq. 3.1)", "bar", t.total / bar, 4});
-  v.push_back({"loss_coefficient", "loss coefficient K_t (eq. 3.1, 3.2)", "bar/(m³/s)²",
-               t.total_coefficient / coef_bar, 0});
-  v.push_back({"pump_pressure", "pump pressure (eq. 2.28)", "bar", t.pump_pressure / bar, 3});
-  v.push_back({"relief_setting", "relief valve setting", "bar", t.relief_setting / bar, 3});
-  v.push_back({"hydraulic_power", "hydraulic power ΔP_p·Q_p (eq. 2.27)", "kW", t.hydraulic_power / kW, 4});
-  v.push_back({"shaft_power", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "kW", t.shaft_power / kW, 4});
+  in_u("total_losses", "total pressure losses (eq. 3.1)", U.pressure, t.total, 4);
+  in_u("loss_coefficient", "loss coefficient K_t (eq. 3.1, 3.2)", U.loss_coefficient, t.total_coefficient, 0);
+  in_u("pump_pressure", "pump pressure (eq. 2.28)", U.pressure, t.pump_pressure, 3);
+  in_u("relief_setting", "relief valve setting", U.pressure, t.relief_setting, 3);
+  in_u("hydraulic_power", "hydraulic power ΔP_p·Q_p (eq. 2.27)", U.power, t.hydraulic_power, 4);
+  in_u("shaft_power", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", U.power, t.shaft_power, 4);
   if (in.dyn) {
     const auto& r = *in.dyn;
     for (const auto* m : {&r.uncompensated, &r.compensated}) {
@@ -188,7 +192,7 @@ section requirements_section(const dossier_input& a, const dossier_input& b) {
   return s;
 }
 
-section components_section(const dossier_input& a, const dossier_input& b) {
+section components_section(const dossier_input& a, const dossier_input& b, const unit_set& U) {
   section s = titled_section("components", "Components and key figures");
   s.blocks.push_back(paragraph{
       "Each design's components as selected by §3.2 steps 1–8 from the same catalogues, described "
@@ -200,7 +204,7 @@ section components_section(const dossier_input& a, const dossier_input& b) {
       {"component", "", align::left, 1.6}, {name_a, "", align::left, 2.1}, {name_b, "", align::left, 2.1}};
   // Each role either design has, in the order of the circuit (§3.2 steps 1–8): a row of the two
   // entries' ids, then the rows of their descriptions as the dossiers' tables give them.
-  const auto ca = component_descriptions(*a.d), cb = component_descriptions(*b.d);
+  const auto ca = component_descriptions(*a.d, U), cb = component_descriptions(*b.d, U);
   using row = std::pair<std::string, std::string>;
   for (const char* role : {"cylinder", "motor", "pump", "suction_pipe", "delivery_pipe", "return_pipe",
                            "directional_valve", "relief_valve", "filter"}) {
@@ -228,24 +232,25 @@ section components_section(const dossier_input& a, const dossier_input& b) {
                 {name_a, "", align::decimal, 1.0},
                 {name_b, "", align::decimal, 1.0},
                 {"B/A − 1", "%", align::decimal, 0.8}};
-  for (const auto& k : key_figures(a, b))
+  for (const auto& k : key_figures(a, b, U))
     kf.rows.push_back(
         {k.label, k.unit, metric_cell(k.a, k.decimals), metric_cell(k.b, k.decimals), change(k.a, k.b)});
   s.blocks.push_back(kf);
   return s;
 }
 
-figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double height) {
+figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double height, const unit_set& U) {
   figure fig;
   fig.svg_name = "losses-vs-flow";
   fig.height_mm = height;
   fig.caption = fmt::format(
       "Total pressure loss ΔP_t = K_t·Q² (eq. 3.1) of both designs; K_t = {} (A) and {} (B) "
-      "bar/(m³/s)². The markers are the pump flows.",
-      f(a.losses->total_coefficient / coef_bar, 0), f(b.losses->total_coefficient / coef_bar, 0));
+      "{}. The markers are the pump flows.",
+      fq(a.losses->total_coefficient, U.loss_coefficient, 0),
+      fq(b.losses->total_coefficient, U.loss_coefficient, 0), U.loss_coefficient.print);
   fig.p.title = "Total pressure loss vs flow";
-  fig.p.x = {"flow", "L/min", 0.0, std::nullopt};
-  fig.p.y = {"total loss", "bar", 0.0, std::nullopt};
+  fig.p.x = {"flow", U.flow.print, 0.0, std::nullopt};
+  fig.p.y = {"total loss", U.pressure.print, 0.0, std::nullopt};
   const double q_max = 1.5 * std::max(a.d->Q_p, b.d->Q_p);
   int colour = 0;
   for (const auto* in : {&a, &b}) {
@@ -254,20 +259,21 @@ figure loss_vs_flow(const dossier_input& a, const dossier_input& b, double heigh
         colour == 0 ? "A" : "B", {}, {}, colour, colour == 0 ? line_style::solid : line_style::dashed, 1.4};
     for (int i = 0; i <= 60; ++i) {
       const double q = q_max * i / 60;
-      sr.x.push_back(q / lpm);
-      sr.y.push_back(K * q * q / bar);
+      sr.x.push_back(q / U.flow);
+      sr.y.push_back(K * q * q / U.pressure);
     }
     fig.p.lines.push_back(std::move(sr));
-    fig.p.markers.push_back({in->d->Q_p / lpm, in->losses->total / bar,
-                             fmt::format("{} {} L/min, {} bar", colour == 0 ? "A" : "B",
-                                         f(in->d->Q_p / lpm, 1), f(in->losses->total / bar, 2)),
+    fig.p.markers.push_back({in->d->Q_p / U.flow, in->losses->total / U.pressure,
+                             fmt::format("{} {}, {}", colour == 0 ? "A" : "B", fqu(in->d->Q_p, U.flow, 1),
+                                         fqu(in->losses->total, U.pressure, 2)),
                              colour});
     ++colour;
   }
   return fig;
 }
 
-section losses_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
+section losses_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl,
+                       const unit_set& U) {
   section s = titled_section("losses", "Pressure losses");
   s.blocks.push_back(
       paragraph{fmt::format("Per line and component of each design (§2.3.5–2.3.8, §3.4), at ν = {} cSt "
@@ -276,27 +282,33 @@ section losses_section(const dossier_input& a, const dossier_input& b, const dos
                             short_number(a.losses->nu / cSt), short_number(b.losses->nu / cSt)),
                 false, false});
   data_table tab;
-  tab.columns = {{"item", "", align::left, 2.0},       {"Q A", "L/min", align::decimal, 0.9},
-                 {"Δp A", "bar", align::decimal, 0.9}, {"Q B", "L/min", align::decimal, 0.9},
-                 {"Δp B", "bar", align::decimal, 0.9}, {"Δp B − A", "bar", align::decimal, 0.9}};
+  tab.columns = {{"item", "", align::left, 2.0},
+                 {"Q A", U.flow.print, align::decimal, 0.9},
+                 {"Δp A", U.pressure.print, align::decimal, 0.9},
+                 {"Q B", U.flow.print, align::decimal, 0.9},
+                 {"Δp B", U.pressure.print, align::decimal, 0.9},
+                 {"Δp B − A", U.pressure.print, align::decimal, 0.9}};
   for (const auto& label : keys_of_both(a.losses->items, b.losses->items, &losses::loss_item::label)) {
     const auto* ia = with_key(a.losses->items, label, &losses::loss_item::label);
     const auto* ib = with_key(b.losses->items, label, &losses::loss_item::label);
-    tab.rows.push_back({label, ia ? f(ia->Q / lpm, 3) : "-", ia ? f(ia->dp / bar, 5) : "-",
-                        ib ? f(ib->Q / lpm, 3) : "-", ib ? f(ib->dp / bar, 5) : "-",
-                        ia && ib ? fmt::format("{:+.5f}", (ib->dp - ia->dp) / bar) : "-"});
+    tab.rows.push_back(
+        {label, ia ? fq(ia->Q, U.flow, 3) : "-", ia ? fq(ia->dp, U.pressure, 5) : "-",
+         ib ? fq(ib->Q, U.flow, 3) : "-", ib ? fq(ib->dp, U.pressure, 5) : "-",
+         ia && ib ? fmt::format("{:+.{}f}", (ib->dp - ia->dp) / U.pressure, decimals_in(U.pressure, 5))
+                  : "-"});
   }
-  tab.rows.push_back({"total (all but the suction line)", "", f(a.losses->total / bar, 5), "",
-                      f(b.losses->total / bar, 5),
-                      fmt::format("{:+.5f}", (b.losses->total - a.losses->total) / bar)});
+  tab.rows.push_back({"total (all but the suction line)", "", fq(a.losses->total, U.pressure, 5), "",
+                      fq(b.losses->total, U.pressure, 5),
+                      fmt::format("{:+.{}f}", (b.losses->total - a.losses->total) / U.pressure,
+                                  decimals_in(U.pressure, 5))});
   tab.emphasised.assign(tab.rows.size(), false);
   tab.emphasised.back() = true;
   s.blocks.push_back(tab);
-  s.blocks.push_back(loss_vs_flow(a, b, tpl.plot_height_mm));
+  s.blocks.push_back(loss_vs_flow(a, b, tpl.plot_height_mm, U));
   return s;
 }
 
-section dynamics_section(const dossier_input& a, const dossier_input& b) {
+section dynamics_section(const dossier_input& a, const dossier_input& b, const unit_set& U) {
   section s = titled_section("dynamics", "Dynamic models");
   s.blocks.push_back(
       paragraph{"The parameters of both linear models (§4.1, Table 5.1 layout) and their poles. As in "
@@ -325,8 +337,9 @@ section dynamics_section(const dossier_input& a, const dossier_input& b) {
     op.rows.push_back({who + ": motor speed Ω_0, load speed Ω_0/N",
                        fmt::format("{} rad/s, {} rad/s", g(st.op.Omega_0, 5),
                                    g(st.op.Omega_0 / gear_ratio(*in->input), 5))});
-    op.rows.push_back({who + ": inlet pressure P_0, relief setting",
-                       fmt::format("{} bar, {} bar", f(st.op.P_0 / bar, 3), f(st.relief_setting / bar, 3))});
+    op.rows.push_back(
+        {who + ": inlet pressure P_0, relief setting",
+         fmt::format("{}, {}", fqu(st.op.P_0, U.pressure, 3), fqu(st.relief_setting, U.pressure, 3))});
   }
   s.blocks.push_back(op);
   data_table poles;
@@ -351,30 +364,35 @@ section dynamics_section(const dossier_input& a, const dossier_input& b) {
 struct state_view {
   const char* id;
   const char* label;
-  const char* unit;
 };
-constexpr state_view states[3] = {{"load speed", "load speed deviation", "rad/s"},
-                                  {"pressure", "inlet pressure deviation", "bar"},
-                                  {"flow", "pump flow deviation", "L/min"}};
+constexpr state_view states[3] = {{"load speed", "load speed deviation"},
+                                  {"pressure", "inlet pressure deviation"},
+                                  {"flow", "pump flow deviation"}};
 
-/// The display scale of state k for a case: divide the SI deviation by it.
-double scale_of(int k, const case_file& c) {
-  return k == 0 ? gear_ratio(c) : k == 1 ? bar.scale : lpm.scale;
+/// The display unit of state k in U.
+std::string unit_of(int k, const unit_set& U) {
+  return k == 0 ? "rad/s" : k == 1 ? U.pressure.print : U.flow.print;
 }
 
-section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
+/// The display scale of state k for a case: divide the SI deviation by it.
+double scale_of(int k, const case_file& c, const unit_set& U) {
+  return k == 0 ? gear_ratio(c) : k == 1 ? U.pressure.scale : U.flow.scale;
+}
+
+section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl,
+                          const unit_set& U) {
   section s = titled_section("frequency", "Frequency response");
   const double Na = gear_ratio(*a.input), Nb = gear_ratio(*b.input);
   s.blocks.push_back(paragraph{
       fmt::format("The Bode responses of both designs and both models in the same axes (each computed "
                   "exactly from its A, B and C): design A in blue, B in orange; compensated solid, "
                   "uncompensated dashed. The speeds are the load's, ω_m/N (N = {} and {}), per A "
-                  "of control current and per N·m of torque at each design's motor.",
-                  short_number(Na), short_number(Nb)),
+                  "of control current and per {} of torque at each design's motor.",
+                  short_number(Na), short_number(Nb), U.torque.print),
       false, false});
   for (auto& fig :
        bode_figures({{&a.dyn->frequency, "A ", 0, 0, Na, false}, {&b.dyn->frequency, "B ", 1, 1, Nb, false}},
-                    tpl, "compare-bode"))
+                    tpl, "compare-bode", U))
     s.blocks.push_back(std::move(fig));
   data_table t;
   t.title = "Figures of the frequency response";
@@ -405,14 +423,17 @@ section frequency_section(const dossier_input& a, const dossier_input& b, const 
   return s;
 }
 
-section transients_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl) {
+section transients_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl,
+                           const unit_set& U) {
   section s = titled_section("transients", "Transients");
   s.blocks.push_back(
       paragraph{"Deviations from each design's operating point after the same step, both designs and both "
                 "models in the same axes (cf. thesis Fig. 5.2–5.18): design A in blue, B in orange; "
                 "compensated solid, uncompensated dashed. Current steps are percentages of each "
                 "design's own U_m, torque steps of its own M (§5.2). The speed is the load's, ω_m/N. "
-                "The dashed red lines are each design's relief setting as a deviation from its P_0.",
+                "The dashed red lines are each design's relief setting as a deviation from its P_0. The "
+                "wide bands are the large-signal runs (A sky blue, B orange); a linear curve goes on "
+                "thin and dotted where its run leaves what the pump and the motor can do.",
                 false, false});
   const auto na = scenario_names(*a.dyn), nb = scenario_names(*b.dyn);
   std::vector<std::string> only;
@@ -425,7 +446,7 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
     for (std::size_t i = 0; i < only.size(); ++i) text += (i ? ", " : "") + only[i];
     s.blocks.push_back(note{text + ".", false});
   }
-  const auto metrics = compared_metrics(a, b);
+  const auto metrics = compared_metrics(a, b, U);
   int scenario_no = 0;
   for (const auto& name : na) {
     if (std::find(nb.begin(), nb.end(), name) == nb.end()) continue;
@@ -438,28 +459,38 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
       fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, k == 0 ? "speed" : states[k].id);
       fig.p.title = fmt::format("{}{} — {}", states[k].label, k == 0 ? " ω_m/N" : "", name);
       fig.p.x = {"time", "s", 0.0, std::nullopt};
-      fig.p.y = {states[k].label, states[k].unit, std::nullopt, std::nullopt};
+      fig.p.y = {states[k].label, unit_of(k, U), std::nullopt, std::nullopt};
+      // The large-signal runs first, as wide bands under the linear curves (sky blue for A, orange
+      // for B), so that both show where the models agree; then the linear runs, each dotted beyond
+      // the first limit it crosses.
+      for (const auto* in : {&a, &b}) {
+        const double sc = scale_of(k, *in->input, U);
+        for (const auto& run : in->dyn->large_signal.runs)
+          if (run.name == name && run.ran())
+            fig.p.lines.push_back(state_series(
+                run.dev, k, sc, fmt::format("{} large-signal, {}", in == &a ? "A" : "B", run.model),
+                in == &a ? 5 : 4, line_style::solid, 3.0));
+      }
       for (const auto* in : {&a, &b}) {
         const int colour = in == &a ? 0 : 1;
-        const double sc = scale_of(k, *in->input);
+        const double sc = scale_of(k, *in->input, U);
         for (const auto& run : in->dyn->runs) {
           if (run.name != name) continue;
           const bool comp = run.model == "compensated";
-          fig.p.lines.push_back(
-              state_series(run.tr, k, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
-                           comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1));
+          add_run_series(fig.p, run, k, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
+                         comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1);
         }
       }
       if (k == 1) {
-        const double ma = (a.dyn->setup.relief_setting - a.dyn->setup.op.P_0) / bar;
-        const double mb = (b.dyn->setup.relief_setting - b.dyn->setup.op.P_0) / bar;
+        const double ma = (a.dyn->setup.relief_setting - a.dyn->setup.op.P_0) / U.pressure;
+        const double mb = (b.dyn->setup.relief_setting - b.dyn->setup.op.P_0) / U.pressure;
         if (relief_in_view(fig.p, std::min(ma, mb))) {
           fig.p.limits.push_back({ma, "relief A"});
           fig.p.limits.push_back({mb, "relief B"});
         } else {
-          fig.caption =
-              fmt::format("The relief settings, {} bar (A) and {} bar (B) above P_0, are off the scale.",
-                          f(ma, 1), f(mb, 1));
+          fig.caption = fmt::format("The relief settings, {} (A) and {} (B) above P_0, are off the scale.",
+                                    fqu(ma * U.pressure.scale, U.pressure, 1),
+                                    fqu(mb * U.pressure.scale, U.pressure, 1));
         }
       }
       s.blocks.push_back(std::move(fig));
@@ -497,7 +528,7 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
   return s;
 }
 
-section findings_section(const dossier_input& a, const dossier_input& b) {
+section findings_section(const dossier_input& a, const dossier_input& b, const unit_set& U) {
   section s = titled_section("findings", "Findings");
   s.blocks.push_back(paragraph{
       "Each design's own review (§2.3 rules, catalogue margins), then the dynamic findings.", false, false});
@@ -510,7 +541,7 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
                     {name_a, "", align::decimal, 1.0},
                     {name_b, "", align::decimal, 1.0},
                     {"lower", "", align::left, 0.6}};
-  for (const auto& k : key_figures(a, b)) {
+  for (const auto& k : key_figures(a, b, U)) {
     static const char* const keys[] = {"pump_displacement",     "pump_pressure",      "total_losses",
                                        "shaft_power",           "zeta_uncompensated", "zeta_compensated",
                                        "worst_speed_overshoot", "worst_relief_energy"};
@@ -525,8 +556,7 @@ section findings_section(const dossier_input& a, const dossier_input& b) {
   for (const auto* in : {&a, &b}) {
     const std::string who = in == &a ? "A" : "B";
     s.blocks.push_back(heading{2, fmt::format("{}: {}", who, in->input->name)});
-    for (auto& blk : findings_blocks(*in->findings, units::display::si_units))
-      s.blocks.push_back(std::move(blk));
+    for (auto& blk : findings_blocks(*in->findings, U)) s.blocks.push_back(std::move(blk));
     if (in->dyn) {
       const auto& r = *in->dyn;
       if (r.uncompensated.zeta && *r.uncompensated.zeta < 0.3)
@@ -566,8 +596,8 @@ section appendix_section(const dossier_input& a, const dossier_input& b) {
 
 }  // namespace
 
-std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input& b) {
-  const auto fa = figures_of(a), fb = figures_of(b);
+std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input& b, const unit_set& U) {
+  const auto fa = figures_of(a, U), fb = figures_of(b, U);
   std::vector<key_figure> out;
   for (const auto& key : keys_of_both(fa, fb, &figure_of::key)) {
     const auto* xa = with_key(fa, key, &figure_of::key);
@@ -617,7 +647,8 @@ std::vector<std::string> task_differences(const case_file& a, const case_file& b
   return out;
 }
 
-std::vector<compared_metric> compared_metrics(const dossier_input& a, const dossier_input& b) {
+std::vector<compared_metric> compared_metrics(const dossier_input& a, const dossier_input& b,
+                                              const unit_set& U) {
   std::vector<compared_metric> out;
   for (const auto* in : {&a, &b}) {
     if (!in->dyn) continue;
@@ -629,11 +660,11 @@ std::vector<compared_metric> compared_metrics(const dossier_input& a, const doss
         });
         if (it == out.end()) {
           out.push_back(
-              {run.name, run.model, states[k].id, states[k].unit, {}, {}, {}, {}, {}, {}, false, false});
+              {run.name, run.model, states[k].id, unit_of(k, U), {}, {}, {}, {}, {}, {}, false, false});
           it = std::prev(out.end());
         }
         const auto& met = state_metrics(run, k);
-        const double sc = scale_of(k, *in->input);
+        const double sc = scale_of(k, *in->input, U);
         (is_a ? it->in_a : it->in_b) = true;
         (is_a ? it->peak_a : it->peak_b) = met.peak / sc;
         (is_a ? it->overshoot_a : it->overshoot_b) = met.overshoot_pct;
@@ -655,23 +686,24 @@ document assemble_comparison(const dossier_input& a, const dossier_input& b, con
   doc.meta.date = a.date;
   doc.meta.kind = "design comparison";
   const bool dyn = a.dyn && b.dyn;
+  const unit_set& U = units_of(t.units);
   for (const auto& id : t.sections) {
     if (id == "title")
       doc.sections.push_back(title_section(a, b, t));
     else if (id == "requirements")
       doc.sections.push_back(requirements_section(a, b));
     else if (id == "components")
-      doc.sections.push_back(components_section(a, b));
+      doc.sections.push_back(components_section(a, b, U));
     else if (id == "losses")
-      doc.sections.push_back(losses_section(a, b, t));
+      doc.sections.push_back(losses_section(a, b, t, U));
     else if (id == "dynamics" && dyn)
-      doc.sections.push_back(dynamics_section(a, b));
+      doc.sections.push_back(dynamics_section(a, b, U));
     else if (id == "frequency" && dyn)
-      doc.sections.push_back(frequency_section(a, b, t));
+      doc.sections.push_back(frequency_section(a, b, t, U));
     else if (id == "transients" && dyn)
-      doc.sections.push_back(transients_section(a, b, t));
+      doc.sections.push_back(transients_section(a, b, t, U));
     else if (id == "findings")
-      doc.sections.push_back(findings_section(a, b));
+      doc.sections.push_back(findings_section(a, b, U));
     else if (id == "appendix")
       doc.sections.push_back(appendix_section(a, b));
   }

@@ -23,7 +23,8 @@ struct key_figure {
 
 /// The key figures of two designs: actuator, pump, flows, pressures, losses, powers, and, where
 /// both cases have a dynamic model, damping, natural frequencies, worst overshoot and relief energy.
-std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input& b);
+std::vector<key_figure> key_figures(const dossier_input& a, const dossier_input& b,
+                                    const units::display::unit_set& U = units::display::si_units);
 
 /// The task of a case is its circuit, its actuator kind, every value of [load] and the operating
 /// speed of [dynamics]. Lists each that differs between the two cases ("load.torque: 36 N*m vs
@@ -38,7 +39,8 @@ struct compared_metric {
 };
 
 /// Every (scenario, model, state) of either design, matched by scenario name and model.
-std::vector<compared_metric> compared_metrics(const dossier_input& a, const dossier_input& b);
+std::vector<compared_metric> compared_metrics(const dossier_input& a, const dossier_input& b,
+                                              const units::display::unit_set& U = units::display::si_units);
 
 /// The comparison document. `a` and `b` are each complete as for `assemble`; the template's
 /// section order applies, and the appendix holds both case files.
