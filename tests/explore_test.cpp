@@ -245,6 +245,36 @@ TEST_CASE("explore --dossiers 1 writes the top alternative's dossier into its fo
     if (o) CHECK(*o == Approx(*overshoot).epsilon(1e-12));
   }
   CHECK(steps >= 4);  // the default scenarios' current steps on both models
+
+  // The alternative is a case file of its own (issue 22, item 8): beside its dossier, and `hstcad
+  // dossier` of that file gives the same files, byte for byte.
+  const std::string name = "table51-explore-" + first;
+  const fs::path own = dir / first / (name + ".toml");
+  REQUIRE(fs::exists(own));
+  // Run from its folder, as its first lines say: results.json records the case's path as given.
+  const auto again = sh("cd " + q(dir / first) + " && " + std::string(HSTCAD_BINARY) + " dossier " +
+                        q(name + ".toml") + " --out " + q(t.path / "again") + " --png-dpi 30");
+  INFO(again.output);
+  REQUIRE(again.code == 0);
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(t.path / "again" / name)) {
+    if (!e.is_regular_file()) continue;
+    ++files;
+    const auto rel = fs::relative(e.path(), t.path / "again" / name);
+    INFO(rel);
+    REQUIRE(fs::exists(dir / first / rel));
+    CHECK(read(e.path()) == read(dir / first / rel));
+  }
+  CHECK(files > 10);
+  // It has no [explore], its title names the alternative, and its dossier shows it as read.
+  const std::string text = read(own);
+  CHECK(text.find("[explore]") == std::string::npos);
+  const auto j = nlohmann::json::parse(read(dir / first / "results.json"));
+  CHECK_THAT(j["case"]["title"].get<std::string>(), Catch::Contains("alternative " + first));
+  const auto pdf = sh("pdftotext " + q(dir / first / "dossier.pdf") + " -");
+  REQUIRE(pdf.code == 0);
+  CHECK_THAT(pdf.out, Catch::Contains("The case file " + name + ".toml as read"));
+  CHECK_THAT(pdf.out, Catch::Contains("Alternative " + first + " of the exploration table51-explore.toml"));
 }
 
 TEST_CASE("an exploration without the large-signal model leaves its criteria empty and its table out") {

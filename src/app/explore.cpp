@@ -21,20 +21,6 @@ namespace hstcad::app {
 
 namespace {
 
-/// Sets the given value `field` (replacing it where the case wrote it, else appended).
-void set_given(case_file& c, const std::string& field, std::string written, double si, std::string unit) {
-  for (auto& g : c.given)
-    if (g.field == field) {
-      g = {field, std::move(written), si, std::move(unit)};
-      return;
-    }
-  c.given.push_back({field, std::move(written), si, std::move(unit)});
-}
-
-void drop_given(case_file& c, const std::string& prefix) {
-  std::erase_if(c.given, [&](const given_value& g) { return g.field.rfind(prefix, 0) == 0; });
-}
-
 std::string id_of(std::size_t index, std::size_t count) {
   const int width = std::max(2, static_cast<int>(std::to_string(count).size()));
   return fmt::format("a{:0{}d}", index + 1, width);
@@ -100,34 +86,34 @@ std::vector<case_file> alternative_cases(const case_file& c) {
     for (const auto& red : drives)
       for (const auto& pu : pumps)
         for (const double p_s : pressures) {
-          case_file a = c;
-          a.explore = {};
-          a.name = c.name + "-" + id_of(out.size(), count);
-          if (a.rot) {
-            a.rot->type = *m;
-            set_given(a, "actuator.type", to_string(*m), 0, "");
-            a.rot->red = red;
-            drop_given(a, "reductor.");
-            if (red) {
-              set_given(a, "reductor.ratio", short_number(red->N), red->N, "-");
-              set_given(a, "reductor.inertia_load_side", short_number(red->J_r1) + " kg*m2", red->J_r1,
-                        "kg*m2");
-              set_given(a, "reductor.inertia_motor_side", short_number(red->J_r2) + " kg*m2", red->J_r2,
-                        "kg*m2");
-              set_given(a, "reductor.viscous_friction", short_number(red->B_r) + " N*m*s/rad", red->B_r,
-                        "N*m*s/rad");
-              set_given(a, "reductor.dry_friction", short_number(red->M_fr) + " N*m", red->M_fr, "N*m");
-            }
+          // Each alternative is a case file of its own (issue 22, item 8): the exploration's text
+          // with the choices written in, read as any case is, so that `hstcad dossier` of that
+          // file (written beside the alternative's dossier) gives the same dossier.
+          const std::string id = id_of(out.size(), count);
+          std::string what;
+          if (c.rot)
+            what = fmt::format(
+                "{} motor, {}, ", to_string(*m),
+                red ? fmt::format("reductor N = {}", short_number(red->N)) : std::string("straight drive"));
+          what += fmt::format(
+              "{} pump{}, {} bar", to_string(pu.type),
+              pu.construction == pump_construction::none ? "" : " (" + to_string(pu.construction) + ")",
+              short_number(p_s / 1e5));
+          alternative_choice ch;
+          if (c.rot) {
+            ch.motor = *m;
+            ch.drive = red;
           }
-          a.pump.type = pu.type;
-          a.pump.construction = pu.construction;
-          set_given(a, "pump.type", to_string(pu.type), 0, "");
-          if (pu.construction == pump_construction::none)
-            drop_given(a, "pump.construction");
-          else
-            set_given(a, "pump.construction", to_string(pu.construction), 0, "");
-          a.p_s = p_s;
-          set_given(a, "case.system_pressure", short_number(p_s / 1e5) + " bar", p_s, "Pa");
+          ch.pump = pu;
+          ch.p_s = p_s;
+          ch.title = fmt::format("{}: alternative {} ({})", c.title.empty() ? c.name : c.title, id, what);
+          const std::string file = c.name + "-" + id + ".toml";
+          const std::string text = alternative_text(
+              c, ch,
+              fmt::format("Alternative {} of the exploration {}: {}.\nWritten by hstcad explore; `hstcad "
+                          "dossier {}` gives the dossier beside it.",
+                          id, std::filesystem::path(c.path).filename().string(), what, file));
+          case_file a = parse_case(text, file);
           out.push_back(std::move(a));
         }
   return out;
@@ -402,6 +388,8 @@ explore_files finish_exploration(const explore_options& o, const exploration_inp
     const std::string& id = x.alts[x.order[k]].id;
     for (auto& [name, bytes] : dossier_of(top[k], o.jobs).files)
       out.files.emplace_back(fmt::format("{}/{}", id, name), std::move(bytes));
+    // The alternative's own case file: `hstcad dossier` of it gives the files above.
+    out.files.emplace_back(fmt::format("{}/{}.toml", id, top[k].r.input.name), top[k].r.input.text);
   }
   // x.input points at the caller's case, which may end before the result: the caller gets the
   // case through the alternatives.

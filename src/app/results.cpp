@@ -48,7 +48,7 @@ void cell(std::string& row, double x) {
 
 /// A loss item's label in ASCII for losses.csv: "P→A" becomes "P->A", so that a spreadsheet that
 /// guesses a legacy encoding for a file without a byte-order mark shows it intact.
-std::string ascii_label(std::string label) {
+std::string ascii_label(const std::string& label) {
   constexpr std::string_view arrow = "→";
   std::string out;
   out.reserve(label.size());
@@ -713,11 +713,13 @@ std::string frequency_response_csv(const dynamics::dynamics_result& r) {
   };
   const auto deg = [](dynamics::cplx z) { return std::arg(z) * 180 / std::numbers::pi; };
   for (const auto* m : {&f.uncompensated, &f.compensated})
-    for (const auto& tf : m->tfs)
+    for (const auto& tf : m->tfs) {
+      const auto shown = display(tf);
+      const double scale = shown.second;  // a plain name: clang 14's lambdas cannot capture a binding
+      const std::string prefix = m->model + ',' + tf.name + ',' + csv_text(shown.first);
+      const auto db = [scale](dynamics::cplx z) { return 20 * std::log10(std::abs(z) / scale); };
       for (std::size_t i = 0; i < f.omega.size() && i < tf.G.size(); ++i) {
-        const auto [unit, scale] = display(tf);
-        const auto db = [scale](dynamics::cplx z) { return 20 * std::log10(std::abs(z) / scale); };
-        out += m->model + ',' + tf.name + ',' + csv_text(unit);
+        out += prefix;
         cell(out, f.omega[i]);
         cell(out, db(tf.G[i]));
         cell(out, deg(tf.G[i]));
@@ -729,6 +731,7 @@ std::string frequency_response_csv(const dynamics::dynamics_result& r) {
         }
         out += '\n';
       }
+    }
   return out;
 }
 

@@ -263,6 +263,21 @@ struct case_file {
   std::string text;                ///< the file as read, for the dossier's appendix
 };
 
+/// What an exploration's alternative changes in its case (docs/explore.md).
+struct alternative_choice {
+  std::optional<motor_type> motor;  ///< a motor case's motor type
+  std::optional<reductor> drive;    ///< a motor case's reductor; nullopt: a straight drive
+  pump_option pump;
+  double p_s = 0;     ///< rated system pressure [Pa]
+  std::string title;  ///< the alternative's title, for [case] title
+};
+
+/// The case file of an alternative: `c`'s text (TOML) with [explore] removed and the choices of `a`
+/// written in (case.title, case.system_pressure, actuator.type, [reductor], pump.type and
+/// pump.construction), every number in its shortest exact form, after a comment naming where it
+/// comes from. `hstcad dossier` of this text is the alternative's dossier (issue 22, item 8).
+std::string alternative_text(const case_file& c, const alternative_choice& a, const std::string& comment);
+
 /// Reads a case file. Throws input_error listing every problem found.
 case_file read_case(const std::string& path);
 

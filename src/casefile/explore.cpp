@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,39 @@
 #include "units/units.hpp"
 
 namespace hstcad {
+
+std::string alternative_text(const case_file& c, const alternative_choice& a, const std::string& comment) {
+  toml::table t = toml_reading::parse_toml(c.text, c.path, "a TOML case file");
+  t.erase("explore");
+  const auto exact = [](double v) { return fmt::format("{}", v); };  // the shortest exact form
+  if (auto* cs = t["case"].as_table()) {
+    cs->insert_or_assign("title", a.title);
+    cs->insert_or_assign("system_pressure", exact(a.p_s / 1e5) + " bar");
+  }
+  if (a.motor)
+    if (auto* act = t["actuator"].as_table()) act->insert_or_assign("type", to_string(*a.motor));
+  if (c.rot) {
+    t.erase("reductor");
+    if (a.drive)
+      t.insert_or_assign("reductor", toml::table{{"ratio", a.drive->N},
+                                                 {"inertia_load_side", exact(a.drive->J_r1) + " kg*m2"},
+                                                 {"inertia_motor_side", exact(a.drive->J_r2) + " kg*m2"},
+                                                 {"viscous_friction", exact(a.drive->B_r) + " N*m*s/rad"},
+                                                 {"dry_friction", exact(a.drive->M_fr) + " N*m"}});
+  }
+  if (auto* pu = t["pump"].as_table()) {
+    pu->insert_or_assign("type", to_string(a.pump.type));
+    if (a.pump.construction == pump_construction::none)
+      pu->erase("construction");
+    else
+      pu->insert_or_assign("construction", to_string(a.pump.construction));
+  }
+  std::ostringstream os;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) os << "# " << line << "\n";
+  os << "\n" << toml::toml_formatter{t} << "\n";
+  return os.str();
+}
 
 std::vector<std::string> words_explore_criterion() {
   return {"shaft_power",

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -393,8 +394,29 @@ section pareto_section(const exploration& x, const dossier_template& t) {
                             x.criteria.size()),
                 true, false});
   const std::size_t kx = criterion_index(x.criteria[0]);
+  // A criterion with one value over every feasible alternative decides nothing: it cannot make one
+  // alternative dominate another, so it does not shape the front, and a plot of it is a line.
+  const auto constant = [&](std::size_t k) -> std::optional<double> {
+    std::optional<double> first;
+    for (const auto& a : x.alts) {
+      if (!a.feasible) continue;
+      const auto& v = a.values.at(k);
+      if (!v || !std::isfinite(*v)) return std::nullopt;
+      if (!first) first = *v;
+      if (std::abs(*v - *first) > 1e-12 * std::max(std::abs(*first), 1e-300)) return std::nullopt;
+    }
+    return first;
+  };
   for (std::size_t j = 1; j < x.criteria.size(); ++j) {
     const std::size_t ky = criterion_index(x.criteria[j]);
+    if (const auto c = constant(ky)) {
+      s.blocks.push_back(paragraph{
+          fmt::format("{} is {} {} for every feasible alternative: it decides nothing between them, and is "
+                      "not plotted.",
+                      header_of(defs[ky]), g(*c / defs[ky].scale, 4), defs[ky].unit),
+          true, false});
+      continue;
+    }
     figure fig;
     fig.height_mm = t.plot_height_mm * 0.8;
     fig.svg_name = fmt::format("pareto-{}-{}", defs[kx].key, defs[ky].key);
