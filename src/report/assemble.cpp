@@ -1114,6 +1114,10 @@ std::string evidence_page(const review::finding& f, const dossier_input& in) {
   return fmt::format(" (p.\u00a0{})", page_ref("components"));
 }
 
+/// A rule's margin this close to zero is a catalogue class matched exactly (10 µm for 10 µm, after
+/// the unit's round trip), not a design sitting at its limit [-].
+constexpr double exact_match = 1e-9;
+
 section verdict_section(const dossier_input& in, const unit_set& U) {
   section s = titled_section("verdict", "Verdict");
   const auto& d = *in.d;
@@ -1147,7 +1151,7 @@ section verdict_section(const dossier_input& in, const unit_set& U) {
             if (r.margin() < 0) ++failed;
             // The tightest rule with some margin: an exact match of a catalogue class (margin 0)
             // says nothing about how close the design sits.
-            if (r.margin() != 0 && (!tightest || r.margin() < tightest->margin())) {
+            if (std::abs(r.margin()) > exact_match && (!tightest || r.margin() < tightest->margin())) {
               tightest = &r;
               tight_id = e.id;
             }
@@ -1220,18 +1224,21 @@ section verdict_section(const dossier_input& in, const unit_set& U) {
     const auto zeta = r->compensated.zeta;
     if (st.K_p_tuned) {
       const bool ok = !zeta || *zeta >= st.target_damping * (1 - 1e-3);
-      cs.push_back({"The compensated damping meets its target", ok,
-                    fmt::format("ζ = {} against the target {} (p.\u00a0{})",
-                                zeta ? fmt::format("{:.3f}", *zeta) : "(no pair: overdamped)",
-                                short_number(st.target_damping), page_ref("dynamics"))});
+      cs.push_back(
+          {"The compensated damping meets its target", ok,
+           fmt::format("{} against the target ζ = {} (p.\u00a0{})",
+                       zeta ? fmt::format("ζ = {:.3f}", *zeta) : std::string("overdamped (no complex pair)"),
+                       short_number(st.target_damping), page_ref("dynamics"))});
     } else {
       cs.push_back(
           {"The compensated damping meets its target", std::nullopt,
-           fmt::format("not decided: the case gives K_p, not target_damping; ζ = {} with compensation, {} "
-                       "without (p.\u00a0{})",
-                       zeta ? fmt::format("{:.3f}", *zeta) : "overdamped",
-                       r->uncompensated.zeta ? fmt::format("{:.3f}", *r->uncompensated.zeta) : "overdamped",
-                       page_ref("dynamics"))});
+           fmt::format(
+               "not decided: the case gives K_p, not target_damping; with compensation {}, without {} "
+               "(p.\u00a0{})",
+               zeta ? fmt::format("ζ = {:.3f}", *zeta) : std::string("overdamped"),
+               r->uncompensated.zeta ? fmt::format("ζ = {:.3f}", *r->uncompensated.zeta)
+                                     : std::string("overdamped"),
+               page_ref("dynamics"))});
     }
   }
   std::size_t failed = 0, open = 0;
@@ -1300,7 +1307,7 @@ section findings_section(const dossier_input& in, const unit_set& U) {
         for (const auto& r : e.checks) {
           t.rows.push_back({e.id, r.rule, value_vs_limit(r, U), fmt::format("{:+.1f}", 100 * r.margin())});
           // An exact match (a filtration class equal to the one required) is met, not tight.
-          t.emphasised.push_back(r.margin() < 0.1 && r.margin() != 0);
+          t.emphasised.push_back(r.margin() < 0.1 && std::abs(r.margin()) > exact_match);
         }
   s.blocks.push_back(t);
   s.blocks.push_back(
