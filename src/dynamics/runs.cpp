@@ -156,12 +156,6 @@ run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_s
     simulate_exact_clip(m.lm, m.dm, sc.du, sc.dm, steps, rv, run.tr);
   else
     run.tr = simulate(m.dm, sc.du, sc.dm, steps, rv);
-  if (s.clip == clip_method::per_step && run.tr.relief_open_time > 0) {
-    trajectory exact;
-    simulate_exact_clip(m.lm, m.dm, sc.du, sc.dm, steps, rv, exact);
-    run.exact_clip_final_speed = exact.w.back();
-    run.exact_clip_relief_energy = exact.relief_energy;
-  }
   // −A⁻¹(B·u + C·m), solved in the scaled states where A is well conditioned.
   const vec3 sc_ = default_scaling();
   const mat3 As = sc_.asDiagonal() * m.lm.A * sc_.cwiseInverse().asDiagonal();
@@ -437,7 +431,18 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
         if (!all_finite(longer.tr)) break;
       }
     }
-    for (auto& x : done) r.runs.push_back(std::move(x));
+    for (auto& x : done) {
+      // A run kept that was clipped per step and opened the valve: the same run with the exact
+      // clip, once, for the finding per-step-relief-clip (not on every doubling tried above).
+      if (s.clip == clip_method::per_step && x.tr.relief_open_time > 0) {
+        const model_analysis& m = x.model == "compensated" ? r.compensated : r.uncompensated;
+        trajectory exact;
+        simulate_exact_clip(m.lm, m.dm, x.du, x.dm, x.tr.w.size() - 1, rv, exact);
+        x.exact_clip_final_speed = exact.w.back();
+        x.exact_clip_relief_energy = exact.relief_energy;
+      }
+      r.runs.push_back(std::move(x));
+    }
   }
 
   // The worst speed overshoot of the current steps, settled runs within the model's limits only
