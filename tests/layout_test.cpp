@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <complex>
 #include <map>
+#include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -444,4 +447,57 @@ TEST_CASE("a column of whole labels sets a too-wide table smaller instead of bre
       std::find_if(broken.begin(), broken.end(), [](const auto& x) { return x.text == "uncompensated"; });
   REQUIRE(word != broken.end());
   CHECK(word->f.size_pt == s.table.size_pt);
+}
+
+TEST_CASE("a long run of a fast oscillation gets a zoom on four periods, a short one none") {
+  using hstcad::dynamics::dynamics_result;
+  using hstcad::dynamics::run_result;
+  const auto window = [](const std::optional<time_window>& w) {
+    return w ? std::pair{w->from, w->to} : std::pair{-1.0, -1.0};
+  };
+  // A 4.6 Hz pair (period 0.2174 s: four periods 0.870 s, rounded up to 1 s) and a slow real pole.
+  const double w_d = 2 * std::numbers::pi * 4.6;
+  dynamics_result r;
+  r.uncompensated.eigenvalues = {std::complex<double>{-0.2, 0}, {-3, -w_d}, {-3, w_d}};
+  r.compensated.eigenvalues = {std::complex<double>{-0.3, 0}, {-20, 0}, {-40, 0}};
+  run_result a, b;
+  a.duration = 20;
+  b.duration = 4.9;  // shorter than five windows of 1 s
+  CHECK(window(zoom_window(r, {&a})) == std::pair{0.0, 1.0});
+  CHECK_FALSE(zoom_window(r, {&b}));
+  CHECK(window(zoom_window(r, {&b, &a})) == std::pair{0.0, 1.0});  // the longest run counts
+  // A relief clip holds the oscillation back: the speed's first overshooting peak at 7.3 s. The
+  // window starts one period (0.217 s) before it, rounded down to half windows: 7.0 … 8.0 s.
+  b.speed.overshoot_pct = 12.0;
+  b.speed.peak_time = 7.3;
+  CHECK(window(zoom_window(r, {&a, &b})) == std::pair{7.0, 8.0});
+  // A monotone approach (no overshoot) peaks at its end: it does not move the window.
+  b.speed.overshoot_pct = 0.1;
+  b.speed.peak_time = 4.9;
+  CHECK(window(zoom_window(r, {&a, &b})) == std::pair{0.0, 1.0});
+  // The slower oscillation decides: a 0.5 Hz pair on the compensated model, four periods 8 s → 10 s.
+  r.compensated.eigenvalues = {
+      std::complex<double>{-0.3, 0}, {-0.5, -std::numbers::pi}, {-0.5, std::numbers::pi}};
+  a.duration = 60;
+  CHECK(window(zoom_window(r, {&a})) == std::pair{0.0, 10.0});
+  a.duration = 40;  // under five windows of 10 s
+  CHECK_FALSE(zoom_window(r, {&a}));
+  // No complex pole: nothing oscillates, no zoom.
+  r.uncompensated.eigenvalues = r.compensated.eigenvalues = {std::complex<double>{-0.1, 0}, {-2, 0}, {-9, 0}};
+  a.duration = 1000;
+  CHECK_FALSE(zoom_window(r, {&a}));
+}
+
+TEST_CASE("a zoom's series holds the samples of its window, every one of them") {
+  hstcad::dynamics::trajectory tr;
+  tr.T = 0.01;
+  for (int i = 0; i <= 100000; ++i) tr.w.push_back(std::sin(0.37 * i));  // 1000 s of samples
+  const series whole = state_series(tr, 0, 1.0, "w", 0, line_style::solid, 1);
+  const series zoom = state_series(tr, 0, 2.0, "w", 0, line_style::solid, 1, time_window{7.0, 8.0});
+  // The whole run through 2000 min/max buckets; the window's 101 samples all kept, scaled by 1/2.
+  CHECK(whole.x.size() <= 4002);
+  REQUIRE(zoom.x.size() == 101);
+  CHECK(zoom.x.front() == Approx(7.0));
+  CHECK(zoom.x.back() == Approx(8.0));
+  CHECK(zoom.y[50] == Approx(std::sin(0.37 * 750) / 2));
 }

@@ -417,6 +417,73 @@ TEST_CASE("A marker label sits right-above its marker when there is room") {
   CHECK(g.marker_labels[0].text == "peak");
 }
 
+/// Whether the segment (x0, y0)–(x1, y1) passes through the box (Liang–Barsky clipping): the
+/// test's own geometry, not the layout's occupancy grid.
+bool segment_hits(const box& b, double x0, double y0, double x1, double y1) {
+  double t0 = 0, t1 = 1;
+  const double dx = x1 - x0, dy = y1 - y0;
+  const double pq[4][2] = {{-dx, x0 - b.x}, {dx, b.x + b.w - x0}, {-dy, y0 - b.y}, {dy, b.y + b.h - y0}};
+  for (const auto& e : pq) {
+    if (e[0] == 0) {
+      if (e[1] < 0) return false;
+      continue;
+    }
+    const double t = e[1] / e[0];
+    if (e[0] < 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+/// Whether any segment of the plot's series, mapped onto the page, passes through the box.
+bool trace_hits(const plot& p, const plot_geometry& g, const box& b) {
+  for (const series& s : p.lines)
+    for (std::size_t i = 1; i < s.x.size(); ++i)
+      if (segment_hits(b, g.map.px(s.x[i - 1]), g.map.py(s.y[i - 1]), g.map.px(s.x[i]), g.map.py(s.y[i])))
+        return true;
+  return false;
+}
+
+TEST_CASE("A marker label moves off a trace that runs through its first place") {
+  plot p = square_plot();
+  // A steep line up through the marker at (5, 5): right-above of the marker lies on it (the line
+  // rises 6.9 mm a millimetre of x), and so does left-below.
+  p.lines.push_back(line("rise", {4.5, 5.5}, {0, 10}));
+  p.markers.push_back({5, 5, "peak", 0});
+  plot_text_metrics tm;
+  tm.marker_label_w = {12};
+  const plot_geometry g = lay_out_plot(p, frame160, tm);
+  REQUIRE(g.marker_labels.size() == 1);
+  const box b{g.marker_labels[0].x, g.marker_labels[0].y, 12, tm.text_h};
+  CHECK_FALSE(trace_hits(p, g, b));
+  CHECK(within(g.area, b));
+  // Still beside its marker (86.85, 36.1): within a label's width and two lines of it.
+  CHECK(std::abs(b.x + b.w / 2 - 86.85) < 12 + 1.2);
+  CHECK(std::abs(b.y + b.h / 2 - 36.1) < 2 * tm.text_h + 1.2);
+}
+
+TEST_CASE("A limit label moves along its line off a trace that lies on its first places") {
+  plot p = square_plot();
+  // The limit at y = 5 (page 36.1); a flat trace just above it, over x 6 … 10, and one just below
+  // it over x 0 … 4: the right and left ends are taken above and below, the middle is free.
+  p.lines.push_back(line("above", {6, 10}, {5.3, 5.3}));
+  p.lines.push_back(line("below", {6, 10}, {4.7, 4.7}));
+  p.lines.push_back(line("left above", {0, 2}, {5.3, 5.3}));
+  p.lines.push_back(line("left below", {0, 2}, {4.7, 4.7}));
+  p.limits.push_back({5, "rated pressure"});
+  plot_text_metrics tm;
+  tm.limit_label_w = {24};
+  const plot_geometry g = lay_out_plot(p, frame160, tm);
+  REQUIRE(g.limit_labels.size() == 1);
+  const box b{g.limit_labels[0].x, g.limit_labels[0].y, 24, tm.text_h};
+  CHECK_FALSE(trace_hits(p, g, b));
+  // Beside its own line: the box's edge within 0.5 mm of page y 36.1.
+  CHECK(std::min(std::abs(b.y + b.h - 36.1), std::abs(b.y - 36.1)) < 0.5);
+}
+
 TEST_CASE("A marker label that would cover the legend moves to the left of its marker") {
   plot p = square_plot();
   p.lines.push_back(line("flow", {0, 10}, {2, 2}));  // legend top-right: 125 … 155, 3.6 … 9.2

@@ -42,7 +42,7 @@ INDEX = {
     "pump_pressure_pa": "number", "relief_setting_pa": "number", "shaft_power_w": "number",
     "damping_ratio_uncompensated": "number", "damping_ratio_compensated": "number",
     "worst_overshoot_pct": "number", "max_relief_energy_j": "number",
-    "max_relief_energy_large_signal_j": "number", "runs_beyond_ratings": "number", "errors": "number",
+    "relief_energy_excluded_runs": "text", "max_relief_energy_large_signal_j": "number", "runs_beyond_ratings": "number", "errors": "number",
     "warnings": "number", "dossier": "text", "exit_code": "integer!",
     "message": "text",
 }
@@ -63,7 +63,7 @@ ALTERNATIVES = {
     "relief_energy_compensated_j": "number", "speed_droop_compensated_rad_per_s_per_n_m": "number",
     "ls_worst_overshoot_uncompensated_pct": "number", "ls_worst_overshoot_compensated_pct": "number",
     "ls_relief_energy_uncompensated_j": "number", "ls_relief_energy_compensated_j": "number",
-    "k_p_rad_per_pa": "number", "tightest_rule": "text", "reason": "text",
+    "k_p_rad_per_pa": "number", "tightest_rule": "text", "relief_energy_excluded_runs": "text", "reason": "text",
 }
 LAYOUTS = {"losses.csv": LOSSES, "transients.csv": TRANSIENTS, "index.csv": INDEX,
            "frequency_response.csv": FREQUENCY, "alternatives.csv": ALTERNATIVES}

@@ -174,6 +174,7 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
   num(value("/dynamics/models/uncompensated/damping_ratio"), 1, 3);
   num(value("/dynamics/models/compensated/damping_ratio"), 1, 3);
   std::optional<double> worst, energy;
+  std::string excluded;  // the linear runs beyond their limits, left out of the energy
   if (j.is_object() && j.contains("dynamics")) {
     // The worst overshoot as the dynamics stage defines it: the speed after the current steps,
     // on both models, settled runs only (dynamics_result::worst_overshoot).
@@ -181,9 +182,16 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
     // The linear runs within the model's limits only: beyond them the response, and so its relief
     // energy, is not physical (docs/results.md#indexcsv).
     double en = 0;
-    for (const auto& run : j["dynamics"]["runs"])
-      if (run["relief_energy_j"].is_number() && (!run.contains("limits") || run["limits"].empty()))
+    for (const auto& run : j["dynamics"]["runs"]) {
+      if (!run["relief_energy_j"].is_number()) continue;
+      if (!run.contains("limits") || run["limits"].empty())
         en = std::max(en, run["relief_energy_j"].get<double>());
+      else if (run.contains("name") && run["name"].is_string() && run.contains("model") &&
+               run["model"].is_string())
+        // Named, so that the reader sees which runs the figure leaves out (issue 22).
+        excluded += (excluded.empty() ? "" : "; ") + run["name"].get<std::string>() + " (" +
+                    run["model"].get<std::string>() + ")";
+    }
     energy = en;
   }
   // The large-signal runs: the largest relief energy and the number that go beyond a rating.
@@ -213,6 +221,7 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
   num(worst, 1, 1);
   rows.csv.push_back(energy ? fmt::format("{}", *energy) : "");
   rows.pdf.push_back(energy ? fmt::format("{:.4g}", *energy) : "");
+  rows.csv.push_back(excluded);
   rows.csv.push_back(energy_ls ? fmt::format("{}", *energy_ls) : "");
   rows.csv.push_back(beyond ? fmt::format("{}", *beyond) : "");
   rows.csv.push_back(errors ? fmt::format("{}", *errors) : "");
@@ -233,11 +242,13 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
 constexpr const char* index_csv_header =
     "case,status,circuit,actuator_id,pump_id,pump_pressure_pa,relief_setting_pa,shaft_power_w,"
     "damping_ratio_uncompensated,damping_ratio_compensated,worst_overshoot_pct,max_relief_energy_j,"
-    "max_relief_energy_large_signal_j,runs_beyond_ratings,errors,warnings,dossier,exit_code,message\n";
+    "relief_energy_excluded_runs,max_relief_energy_large_signal_j,runs_beyond_ratings,errors,warnings,"
+    "dossier,"
+    "exit_code,message\n";
 
 /// Which index.csv columns hold numbers (written as they are) rather than text (escaped).
 bool index_csv_numeric(std::size_t column) {
-  return (column >= 5 && column <= 15) || column == 17;
+  return (column >= 5 && column <= 11) || (column >= 13 && column <= 16) || column == 18;
 }
 
 const std::vector<report::column>& index_columns() {

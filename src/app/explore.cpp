@@ -26,12 +26,19 @@ std::string id_of(std::size_t index, std::size_t count) {
   return fmt::format("a{:0{}d}", index + 1, width);
 }
 
-/// The largest relief energy (eq. 4.40) of the current steps (Δm = 0) on `model`; none without such a run
-/// [J].
-std::optional<double> relief_energy(const dynamics::dynamics_result& r, const std::string& model) {
+/// The largest relief energy (eq. 4.40) of the current steps (Δm = 0) on `model` that stay within the
+/// linear model's limits (beyond them its response, and its relief energy, is not physical); none
+/// without such a run [J]. The steps left out are added to `excluded`, "scenario (model)".
+std::optional<double> relief_energy(const dynamics::dynamics_result& r, const std::string& model,
+                                    std::string& excluded) {
   std::optional<double> e;
-  for (const auto& run : r.runs)
-    if (run.model == model && run.dm == 0 && run.du != 0) e = std::max(e.value_or(0.0), run.tr.relief_energy);
+  for (const auto& run : r.runs) {
+    if (run.model != model || run.dm != 0 || run.du == 0) continue;
+    if (run.limits.empty())
+      e = std::max(e.value_or(0.0), run.tr.relief_energy);
+    else
+      excluded += fmt::format("{}{} ({})", excluded.empty() ? "" : "; ", run.name, run.model);
+  }
   return e;
 }
 
@@ -173,8 +180,8 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
       set("damping_compensated", r.compensated.zeta.value_or(1.0));
       set("overshoot_uncompensated", r.worst_overshoot_uncompensated);
       set("overshoot_compensated", r.worst_overshoot_compensated);
-      set("relief_energy_uncompensated", relief_energy(r, "uncompensated"));
-      set("relief_energy_compensated", relief_energy(r, "compensated"));
+      set("relief_energy_uncompensated", relief_energy(r, "uncompensated", a.relief_energy_excluded_runs));
+      set("relief_energy_compensated", relief_energy(r, "compensated", a.relief_energy_excluded_runs));
       a.K_p = r.setup.p.K_p;
       set("speed_droop_compensated", std::abs(dynamics::kp_droop(r.linear, r.setup.p.K_p)));
       for (const char* model : {"uncompensated", "compensated"}) {
@@ -209,7 +216,7 @@ std::string alternatives_csv(const report::exploration& x) {
       "id,"
       "pump_id,feasible,on_front,dominated_by,pump_displacement_m3_per_rad,motor_displacement_m3_per_rad";
   for (const auto& c : report::explore_criteria()) csv += "," + c.column;
-  csv += ",k_p_rad_per_pa,tightest_rule,reason\n";
+  csv += ",k_p_rad_per_pa,tightest_rule,relief_energy_excluded_runs,reason\n";
   std::size_t rank = 0;
   for (const std::size_t i : x.order) {
     const auto& a = x.alts[i];
@@ -231,6 +238,7 @@ std::string alternatives_csv(const report::exploration& x) {
     for (const auto& v : a.values) row.push_back(num(v));
     row.push_back(num(a.K_p));
     row.push_back(csv_text(a.tightest_rule));
+    row.push_back(csv_text(a.relief_energy_excluded_runs));
     row.push_back(csv_text(a.reason));
     for (std::size_t k = 0; k < row.size(); ++k) csv += (k ? "," : "") + row[k];
     csv += "\n";
@@ -292,6 +300,7 @@ std::string explore_json(const report::exploration& x) {
     e["motor_displacement_m3_per_rad"] = json_num(a.D_m > 0 ? std::optional(a.D_m) : std::nullopt);
     e["k_p_rad_per_pa"] = json_num(a.K_p);
     e["tightest_rule"] = a.tightest_rule;
+    e["relief_energy_excluded_runs"] = a.relief_energy_excluded_runs;
     auto& v = e["criteria"] = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < a.values.size(); ++k)
       v[report::explore_criteria()[k].column] = json_num(a.values[k]);
@@ -436,6 +445,7 @@ nlohmann::ordered_json alternative_record(const report::alternative& a) {
   e["D_p"] = real(a.D_p);
   e["D_m"] = real(a.D_m);
   e["tightest_rule"] = a.tightest_rule;
+  e["relief_energy_excluded_runs"] = a.relief_energy_excluded_runs;
   e["K_p"] = optional_real(a.K_p);
   auto& v = e["values"] = nlohmann::ordered_json::array();
   for (const auto& x : a.values) v.push_back(optional_real(x));
@@ -459,6 +469,7 @@ report::alternative alternative_of(const nlohmann::json& e) {
   a.D_p = real_of(e.at("D_p"));
   a.D_m = real_of(e.at("D_m"));
   a.tightest_rule = e.at("tightest_rule").get<std::string>();
+  a.relief_energy_excluded_runs = e.at("relief_energy_excluded_runs").get<std::string>();
   a.K_p = optional_real_of(e.at("K_p"));
   for (const auto& x : e.at("values")) a.values.push_back(optional_real_of(x));
   if (a.values.size() != report::explore_criteria().size())

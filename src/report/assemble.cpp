@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 
 #include "core/strings.hpp"
 #include "design/geometry.hpp"
@@ -817,6 +818,32 @@ void large_signal_figures(section& s, const std::vector<const dynamics::large_si
     add(pf, a.g_B, P.scale, "p_B, " + run->model, comp ? 5 : 4, style);
     add(af, a.phi, 1.0, "φ, " + run->model, comp ? 3 : 2, style);
   }
+  // Where a line's pressure is above the rated pressure, a wide band under its curve (issue 22):
+  // one series, broken (NaN) where every line is at or below it.
+  series above{"above rated pressure", {}, {}, 1, line_style::solid, 4.5};
+  for (const auto* run : big) {
+    if (!run->ran()) continue;
+    const auto& a = run->abs;
+    for (const auto* line : {&a.g_A, &a.g_B}) {
+      bool was_above = false;
+      for (const std::size_t i : decimate_minmax(*line, 2000)) {
+        const bool over = (*line)[i] > rated;
+        if (over) {
+          above.x.push_back(static_cast<double>(i) * a.T);
+          above.y.push_back((*line)[i] / P.scale);
+        } else if (was_above) {
+          above.x.push_back(std::numeric_limits<double>::quiet_NaN());
+          above.y.push_back(std::numeric_limits<double>::quiet_NaN());
+        }
+        was_above = over;
+      }
+      if (was_above) {
+        above.x.push_back(std::numeric_limits<double>::quiet_NaN());
+        above.y.push_back(std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+  }
+  if (!above.x.empty()) pf.p.lines.insert(pf.p.lines.begin(), std::move(above));
   const auto& p = ls.params;
   pf.p.limits.push_back({(p.p_charge + p.P_set) / P, "relief opens (p_c + P_set)"});
   pf.p.limits.push_back({rated / P, "rated pressure"});
@@ -836,25 +863,29 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
   const bool with_large = ls.not_run.empty();
   section s = titled_section("transients", "Transients");
   s.blocks.push_back(paragraph{
-      fmt::format("Deviations from the operating point after a step at t = 0, both models "
-                  "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
-                  "at the relief setting {} where it would exceed it (§4.3.4), {}; as a "
-                  "deviation from P_0 = {} that is the dashed line at {}. A scenario "
-                  "without a duration runs until every state of both models has settled "
-                  "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
-                  "measured against the linear steady state, or against the final value "
-                  "of a settled run in which the relief valve opened. Where a linear run "
-                  "leaves what the pump and the motor can do, its curve goes on thin and "
-                  "dotted (\"beyond its limits\"): the linear response there is not physical, "
-                  "and the other curves keep their look.",
-                  short_number(st.T), fqu(st.relief_setting, U.pressure, 1),
-                  st.clip == dynamics::clip_method::exact
-                      ? "the valve's opening and closing located inside the step and the clipped system "
-                        "integrated exactly (relief_clip = \"exact\": independent of the step size)"
-                      : "clipped after each step as the thesis does (relief_clip = \"per_step\": the clipped "
-                        "runs depend on the step size)",
-                  fqu(st.op.P_0, U.pressure, 1), fqu(st.relief_setting - st.op.P_0, U.pressure, 1),
-                  short_number(r.duration_cap)),
+      fmt::format(
+          "Deviations from the operating point after a step at t = 0, both models "
+          "overlaid (cf. thesis Fig. 5.2–5.18); step size {} s. The pressure is held "
+          "at the relief setting {} where it would exceed it (§4.3.4), {}; as a "
+          "deviation from P_0 = {} that is the dashed line at {}. A scenario "
+          "without a duration runs until every state of both models has settled "
+          "(at most {} s). Overshoot, rise (10–90 %) and settling (2 % band) are "
+          "measured against the linear steady state, or against the final value "
+          "of a settled run in which the relief valve opened. Where a linear run "
+          "leaves what the pump and the motor can do, its curve goes on thin and "
+          "dotted (\"beyond its limits\"): the linear response there is not physical, "
+          "and the other curves keep their look. Where a scenario's runs last at least five times four "
+          "periods of the slowest oscillating mode (a slow pole sets their length), its speed and "
+          "pressure are drawn again over four periods or so from the start, or from one period before "
+          "the speed's first overshooting peak where a relief clip holds the oscillation back.",
+          short_number(st.T), fqu(st.relief_setting, U.pressure, 1),
+          st.clip == dynamics::clip_method::exact
+              ? "the valve's opening and closing located inside the step and the clipped system "
+                "integrated exactly (relief_clip = \"exact\": independent of the step size)"
+              : "clipped after each step as the thesis does (relief_clip = \"per_step\": the clipped "
+                "runs depend on the step size)",
+          fqu(st.op.P_0, U.pressure, 1), fqu(st.relief_setting - st.op.P_0, U.pressure, 1),
+          short_number(r.duration_cap)),
       false, false});
   if (with_large)
     s.blocks.push_back(paragraph{
@@ -862,8 +893,8 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         "show where the models agree) start from the same operating point and are measured "
         "the same way, against their own final value; their pressure is the load pressure p_A − p_B. "
         "Below the deviations, the line pressures of the large-signal runs against the relief "
-        "valves' opening, the rated pressure and the charge circuit's floor, and the swivel angle "
-        "against its range.",
+        "valves' opening, the rated pressure and the charge circuit's floor (a line above the rated "
+        "pressure drawn over a wide vermilion band), and the swivel angle against its range.",
         false, false});
   else
     s.blocks.push_back(paragraph{"The large-signal model was not run: " + ls.not_run + ".", false, false});
@@ -886,12 +917,18 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     const state states[3] = {{"speed", "motor speed deviation", rad_s},
                              {"pressure", "inlet pressure deviation", U.pressure},
                              {"flow", "pump flow deviation", U.flow}};
-    for (int k = 0; k < 3; ++k) {
+    // The figure of state k over the whole run, or over the zoom's window.
+    const auto state_figure = [&](int k, time_window w) {
+      const bool zoomed = !w.whole();
       figure fig;
-      fig.height_mm = tpl.plot_height_mm * 0.75;
-      fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, states[k].id);
-      fig.p.title = fmt::format("{} — {}", states[k].label, name);
-      fig.p.x = {"time", "s", 0.0, std::nullopt};
+      fig.height_mm = tpl.plot_height_mm * (zoomed ? 0.55 : 0.75);
+      fig.svg_name = fmt::format("scenario-{}-{}{}", scenario_no, states[k].id, zoomed ? "-zoom" : "");
+      fig.p.title = !zoomed ? fmt::format("{} — {}", states[k].label, name)
+                    : w.from <= 0
+                        ? fmt::format("{} — {}, first {} s", states[k].label, name, short_number(w.to))
+                        : fmt::format("{} — {}, {}–{} s", states[k].label, name, short_number(w.from),
+                                      short_number(w.to));
+      fig.p.x = {"time", "s", zoomed ? w.from : 0.0, zoomed ? std::optional<double>(w.to) : std::nullopt};
       fig.p.y = {states[k].label, states[k].unit.print, std::nullopt, std::nullopt};
       for (const auto* run : runs) {
         const auto& y = state_samples(run->tr, k);
@@ -902,16 +939,18 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         // look invalid).
         add_run_series(fig.p, *run, k, states[k].unit.scale,
                        with_large ? "linear, " + run->model : run->model, comp ? 1 : 0,
-                       comp ? line_style::solid : line_style::dashed, 1.3);
+                       comp ? line_style::solid : line_style::dashed, 1.3, w);
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
         // zero, or a run with no reference. The largest sample of a monotone approach is not.
         const bool peak_stands_out = met.returns || met.reference_from == dynamics::reference_kind::none ||
                                      (met.overshoot_pct && *met.overshoot_pct >= 0.5);
         if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
-            met.peak_time < run->duration - 1.5 * run->tr.T)
+            met.peak_time < run->duration - 1.5 * run->tr.T && met.peak_time >= w.from &&
+            met.peak_time <= w.to)
           fig.p.markers.push_back(
               {met.peak_time, met.peak / states[k].unit.scale, "peak", run->model == "compensated" ? 1 : 0});
-        if (met.settled && met.settling_time && *met.settling_time > 0) {
+        if (met.settled && met.settling_time && *met.settling_time > 0 && *met.settling_time >= w.from &&
+            *met.settling_time <= w.to) {
           const std::size_t i =
               std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
           fig.p.markers.push_back(
@@ -925,7 +964,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         if (run->ran()) {
           const bool comp = run->model == "compensated";
           under.push_back(state_series(run->dev, k, states[k].unit.scale, "large-signal, " + run->model,
-                                       comp ? 3 : 2, line_style::solid, 3.2));
+                                       comp ? 3 : 2, line_style::solid, 3.2, w));
         }
       fig.p.lines.insert(fig.p.lines.begin(), std::make_move_iterator(under.begin()),
                          std::make_move_iterator(under.end()));
@@ -933,11 +972,18 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         const double margin = (st.relief_setting - st.op.P_0) / U.pressure;
         if (relief_in_view(fig.p, margin))
           fig.p.limits.push_back({margin, "relief setting"});
-        else
+        else if (!zoomed)
           fig.caption = fmt::format("The relief setting, {} above P_0, is off the scale.",
                                     fqu(st.relief_setting - st.op.P_0, U.pressure, 1));
       }
       s.blocks.push_back(std::move(fig));
+    };
+    // A run much longer than its oscillation (a slow pole sets the duration): the speed and the
+    // pressure again over the first periods, where a reviewer reads the oscillation.
+    const std::optional<time_window> zoom = zoom_window(r, runs);
+    for (int k = 0; k < 3; ++k) {
+      state_figure(k, {});
+      if (zoom && k < 2) state_figure(k, *zoom);
     }
     if (with_large) large_signal_figures(s, big, ls, in.input->p_s, tpl, U, scenario_no, name);
     data_table m;
@@ -1054,6 +1100,31 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
 }
 
 }  // namespace
+
+std::optional<time_window> zoom_window(const dynamics::dynamics_result& r,
+                                       const std::vector<const dynamics::run_result*>& runs) {
+  double period = 0;  // [s]
+  for (const auto* m : {&r.uncompensated, &r.compensated})
+    for (const auto& l : m->eigenvalues)
+      if (std::abs(l.imag()) > 1e-9 * std::abs(l))
+        period = std::max(period, 2 * std::numbers::pi / std::abs(l.imag()));
+  double longest = 0;  // [s]
+  for (const auto* run : runs) longest = std::max(longest, run->duration);
+  if (period <= 0 || !std::isfinite(period)) return std::nullopt;
+  const double width = dynamics::round_up_125(4 * period);
+  if (longest < 5 * width) return std::nullopt;
+  // The earliest speed peak that overshoots (a monotone approach peaks at its end and says nothing).
+  std::optional<double> peak;  // [s]
+  for (const auto* run : runs) {
+    const auto& m = run->speed;
+    if (!m.negligible && m.overshoot_pct && *m.overshoot_pct >= 0.5 && std::isfinite(m.peak_time))
+      peak = std::min(peak.value_or(m.peak_time), m.peak_time);
+  }
+  const double half = width / 2;
+  double from = peak && *peak > period ? std::floor((*peak - period) / half) * half : 0.0;
+  from = std::clamp(from, 0.0, std::max(0.0, longest - width));
+  return time_window{from, from + width};
+}
 
 std::vector<block> findings_blocks(const std::vector<review::finding>& findings, const unit_set& U,
                                    const std::function<std::string(const review::finding&)>& where) {
@@ -1371,23 +1442,36 @@ const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int
 }
 
 series state_series(const dynamics::trajectory& tr, int k, double scale, std::string label, int colour,
-                    line_style style, double width_pt) {
-  const auto& y = state_samples(tr, k);
+                    line_style style, double width_pt, time_window w) {
+  const auto& all = state_samples(tr, k);
   series sr{std::move(label), {}, {}, colour, style, width_pt};
+  // A zoom keeps the samples of its window, and its own 2000 buckets.
+  std::vector<double> part;
+  std::size_t first = 0;
+  const bool whole = w.whole() || all.empty() || !(tr.T > 0);
+  if (!whole) {
+    const double last = static_cast<double>(all.size() - 1);
+    const double i0 = std::clamp(std::floor(w.from / tr.T), 0.0, last);
+    const double i1 = std::clamp(std::ceil(w.to / tr.T), i0, last);
+    first = static_cast<std::size_t>(i0);
+    part.assign(all.begin() + static_cast<std::ptrdiff_t>(first),
+                all.begin() + static_cast<std::ptrdiff_t>(i1) + 1);
+  }
+  const auto& y = whole ? all : part;
   // Long runs are plotted through their min/max envelope (transients.csv keeps every sample).
   const auto keep = decimate_minmax(y, 2000);
   sr.x.reserve(keep.size());
   sr.y.reserve(keep.size());
   for (const std::size_t i : keep) {
-    sr.x.push_back(static_cast<double>(i) * tr.T);
+    sr.x.push_back(static_cast<double>(first + i) * tr.T);
     sr.y.push_back(y[i] / scale);
   }
   return sr;
 }
 
 void add_run_series(plot& p, const dynamics::run_result& run, int k, double scale, const std::string& label,
-                    int colour, line_style style, double width_pt) {
-  series line = state_series(run.tr, k, scale, label, colour, style, width_pt);
+                    int colour, line_style style, double width_pt, time_window w) {
+  series line = state_series(run.tr, k, scale, label, colour, style, width_pt, w);
   if (run.limits.empty()) {
     p.lines.push_back(std::move(line));
     return;

@@ -5,7 +5,10 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,18 +78,36 @@ std::vector<std::string> scenario_names(const dynamics::dynamics_result& r);
 const std::vector<double>& state_samples(const dynamics::trajectory& tr, int k);
 const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int k);
 
-/// State k of a trajectory as a series over time [s], each sample divided by `scale` (SI to display).
+/// A stretch of a run's time axis [s]: the whole run by default, or a zoom on some of its periods.
+struct time_window {
+  double from = 0;                                      ///< [s]
+  double to = std::numeric_limits<double>::infinity();  ///< [s]
+  bool whole() const { return from <= 0 && !std::isfinite(to); }
+};
+
+/// State k of a trajectory as a series over time [s], each sample divided by `scale` (SI to display),
+/// over the samples of `w` (from the last at or before w.from to the first at or after w.to),
+/// through its min/max envelope.
 series state_series(const dynamics::trajectory& tr, int k, double scale, std::string label, int colour,
-                    line_style style, double width_pt);
+                    line_style style, double width_pt, time_window w = {});
+
+/// Run `run`'s state k as a series of `p`, over `w`; beyond the run's first limit crossing (the
+/// linear model no longer physical) it goes on thin and dotted, as a series of its own labelled
+/// "…, beyond its limits", so that the plot's other curves keep their look.
+void add_run_series(plot& p, const dynamics::run_result& run, int k, double scale, const std::string& label,
+                    int colour, line_style style, double width_pt, time_window w = {});
+
+/// The zoom on a scenario's runs where they last much longer than their oscillation (a slow pole
+/// sets their length): a window of four periods 2π/|Im λ| of the slowest oscillating mode of the
+/// two models, rounded up to 1, 2 or 5 × 10ᵏ s. It starts at 0, or, where the speed's first
+/// overshooting peak comes later (a relief clip holds the oscillation back), one period before
+/// that peak, rounded down to half windows. None where no mode oscillates or the longest of `runs`
+/// is shorter than five windows (the whole run shows the periods).
+std::optional<time_window> zoom_window(const dynamics::dynamics_result& r,
+                                       const std::vector<const dynamics::run_result*>& runs);
 
 /// The title page's "Input fingerprints (SHA-256)": the `cases` rows (name, hash), then every
 /// catalogue and the --template of `in`.
-/// Run `run`'s state k as a series of `p`; beyond the run's first limit crossing (the linear model no
-/// longer physical) it goes on thin and dotted, as a series of its own labelled "…, beyond its
-/// limits", so that the plot's other curves keep their look.
-void add_run_series(plot& p, const dynamics::run_result& run, int k, double scale, const std::string& label,
-                    int colour, line_style style, double width_pt);
-
 kv_table fingerprints(std::vector<std::pair<std::string, std::string>> cases, const dossier_input& in);
 
 /// One transfer function's Bode view: its title, the unit of its dB reference, the SI per display

@@ -553,6 +553,23 @@ section findings_section(const dossier_input& a, const dossier_input& b, const u
         {k.label, k.unit, metric_cell(k.a, k.decimals), metric_cell(k.b, k.decimals), lower});
   }
   s.blocks.push_back(glance);
+  // The runs the relief energy leaves out, named (issue 22): beyond the linear model's limits.
+  std::string excluded;
+  for (const auto* in : {&a, &b}) {
+    if (!in->dyn) continue;
+    std::string runs;
+    for (const auto& run : in->dyn->runs)
+      if (!run.limits.empty())
+        runs += fmt::format("{}{} ({})", runs.empty() ? "" : ", ", run.name, run.model);
+    if (!runs.empty())
+      excluded += fmt::format("{}{}: {}", excluded.empty() ? "" : "; ", in == &a ? "A" : "B", runs);
+  }
+  if (!excluded.empty())
+    s.blocks.push_back(
+        paragraph{"The largest relief energy leaves out the runs beyond the linear model's limits, "
+                  "where its response is not physical: " +
+                      excluded + ".",
+                  true, false});
   for (const auto* in : {&a, &b}) {
     const std::string who = in == &a ? "A" : "B";
     s.blocks.push_back(heading{2, fmt::format("{}: {}", who, in->input->name)});

@@ -350,7 +350,25 @@ section alternatives_section(const exploration& x) {
   else {
     s.blocks.push_back(d);
     s.blocks.push_back(k1);
-    if (x.input->dynamics.present) s.blocks.push_back(k2);
+    if (x.input->dynamics.present) {
+      s.blocks.push_back(k2);
+      // The current steps the relief energies leave out, named (issue 22).
+      std::string excluded;
+      std::size_t listed = 0;
+      for (const std::size_t i : x.order) {
+        const auto& a = x.alts[i];
+        if (!a.feasible || a.relief_energy_excluded_runs.empty()) continue;
+        if (++listed > max_listed_feasible) break;
+        excluded +=
+            fmt::format("{}{}: {}", excluded.empty() ? "" : "; ", a.id, a.relief_energy_excluded_runs);
+      }
+      if (!excluded.empty())
+        s.blocks.push_back(
+            paragraph{"The relief energies leave out the current steps beyond the linear "
+                      "model's limits, where its response is not physical: " +
+                          excluded + ".",
+                      true, false});
+    }
     if (x.input->dynamics.present && x.input->dynamics.large_signal.enabled) s.blocks.push_back(k3);
   }
   const auto unlisted = [&](const char* which, std::size_t listed, std::size_t more) {

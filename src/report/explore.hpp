@@ -54,8 +54,11 @@ struct alternative {
   bool feasible = false;
   std::string reason;  ///< why not, as `hstcad design` says it
   std::string motor_id, pump_id;
-  double D_p = 0, D_m = 0;                    ///< pump and motor displacement [m3/rad]
-  std::string tightest_rule;                  ///< the rule with the smallest margin
+  double D_p = 0, D_m = 0;    ///< pump and motor displacement [m3/rad]
+  std::string tightest_rule;  ///< the rule with the smallest margin
+  /// The current steps the linear relief energies leave out, beyond the linear model's limits:
+  /// "scenario (model)", separated by "; " (issue 22: headline numbers from physical runs only).
+  std::string relief_energy_excluded_runs;
   std::optional<double> K_p;                  ///< the compensated model's K_p [rad/Pa]
   std::vector<std::optional<double>> values;  ///< SI, one per explore_criteria()
   std::optional<std::size_t> dominated_by;    ///< feasible alternatives dominating it; none when infeasible

@@ -209,41 +209,52 @@ bool finite_point(double x, double y) {
   return std::isfinite(x) && std::isfinite(y);
 }
 
+/// Walks every series of the plot on the page [mm]: `start(x, y)` at the first point of each run of
+/// finite points, `segment(x0, y0, x1, y1)` for each segment after it.
+template <class Start, class Segment>
+void walk_series(const plot& p, const mapping& m, Start&& start, Segment&& segment) {
+  for (const series& s : p.lines) {
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    bool have_prev = false;
+    double px0 = 0, py0 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double px = finite_point(s.x[i], s.y[i]) ? m.px(s.x[i]) : NAN;
+      const double py = finite_point(s.x[i], s.y[i]) ? m.py(s.y[i]) : NAN;
+      if (!finite_point(px, py)) {
+        have_prev = false;
+        continue;
+      }
+      if (have_prev)
+        segment(px0, py0, px, py);
+      else
+        start(px, py);
+      px0 = px;
+      py0 = py;
+      have_prev = true;
+    }
+  }
+}
+
 /// Calls `visit(x, y)` for every point a legend would cover [mm]: the series' points, with samples
 /// every sample_mm along long segments, samples along the limit lines, and the markers. A visitor,
 /// not a vector: a dossier lays out some hundred plots of 4000-point series, and the points were
 /// a quarter of its page faults.
 template <class Visit>
 void visit_obstacles(const plot& p, const mapping& m, Visit&& visit) {
-  for (const series& s : p.lines) {
-    const std::size_t n = std::min(s.x.size(), s.y.size());
-    bool have_prev = false;
-    double px0 = 0, py0 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!finite_point(s.x[i], s.y[i])) {
-        have_prev = false;
-        continue;
+  walk_series(p, m, visit, [&](double px0, double py0, double px, double py) {
+    // Page millimetres of finite points: no overflow for hypot to guard against, and the square
+    // root only for segments long enough to sample.
+    const double d2 = (px - px0) * (px - px0) + (py - py0) * (py - py0);
+    if (d2 > sample_mm * sample_mm && std::isfinite(d2)) {
+      const double d = std::sqrt(d2);
+      const int steps = std::min(max_segment_samples, static_cast<int>(std::ceil(d / sample_mm)));
+      for (int j = 1; j < steps; ++j) {
+        const double f = static_cast<double>(j) / steps;
+        visit(px0 + f * (px - px0), py0 + f * (py - py0));
       }
-      const double px = m.px(s.x[i]), py = m.py(s.y[i]);
-      if (have_prev) {
-        // Page millimetres of finite points: no overflow for hypot to guard against, and the
-        // square root only for segments long enough to sample.
-        const double d2 = (px - px0) * (px - px0) + (py - py0) * (py - py0);
-        if (d2 > sample_mm * sample_mm && std::isfinite(d2)) {
-          const double d = std::sqrt(d2);
-          const int steps = std::min(max_segment_samples, static_cast<int>(std::ceil(d / sample_mm)));
-          for (int j = 1; j < steps; ++j) {
-            const double f = static_cast<double>(j) / steps;
-            visit(px0 + f * (px - px0), py0 + f * (py - py0));
-          }
-        }
-      }
-      visit(px, py);
-      px0 = px;
-      py0 = py;
-      have_prev = true;
     }
-  }
+    visit(px, py);
+  });
   const box& a = m.area;
   for (const limit_line& l : p.limits) {
     if (!std::isfinite(l.y)) continue;
@@ -292,15 +303,81 @@ double label_width(const std::vector<double>& measured, std::size_t i, const std
                                                            : estimated_width(text, h);
 }
 
+/// Which cells of the plot area the traces, the limit lines and the markers pass through: every
+/// segment is walked in steps shorter than a cell, so that no line slips between two samples. The
+/// labels are placed off the traces with it (issue 22: "peak" labels sat on the curves).
+class occupancy {
+ public:
+  static constexpr double cell_mm = 0.5;
+
+  occupancy(const plot& p, const mapping& m) : a_(m.area) {
+    nx_ = std::max(1, static_cast<int>(std::ceil(a_.w / cell_mm)));
+    ny_ = std::max(1, static_cast<int>(std::ceil(a_.h / cell_mm)));
+    cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), 0);
+    walk_series(
+        p, m, [&](double x, double y) { mark(x, y); },
+        [&](double x0, double y0, double x1, double y1) { segment(x0, y0, x1, y1); });
+    for (const limit_line& l : p.limits)
+      if (std::isfinite(l.y)) segment(a_.x, m.py(l.y), a_.x + a_.w, m.py(l.y));
+    for (const marker& mk : p.markers)
+      if (finite_point(mk.x, mk.y)) mark(m.px(mk.x), m.py(mk.y));
+  }
+
+  /// How many occupied cells the box covers.
+  std::size_t count(const box& b) const {
+    const int i0 = std::max(0, col(b.x)), i1 = std::min(nx_ - 1, col(b.x + b.w));
+    const int j0 = std::max(0, row(b.y)), j1 = std::min(ny_ - 1, row(b.y + b.h));
+    std::size_t n = 0;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) n += cells_[index(i, j)];
+    return n;
+  }
+
+ private:
+  int col(double x) const { return static_cast<int>(std::floor((x - a_.x) / cell_mm)); }
+  int row(double y) const { return static_cast<int>(std::floor((y - a_.y) / cell_mm)); }
+  std::size_t index(int i, int j) const {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+  }
+  void mark(double x, double y) {
+    const int i = col(x), j = row(y);
+    if (i >= 0 && i < nx_ && j >= 0 && j < ny_) cells_[index(i, j)] = 1;
+  }
+  void segment(double x0, double y0, double x1, double y1) {
+    // Clipped to the area first, so that a line far off the scale costs nothing.
+    const double d = std::hypot(x1 - x0, y1 - y0);
+    if (!std::isfinite(d)) return;
+    const double lo_x = a_.x - cell_mm, hi_x = a_.x + a_.w + cell_mm;
+    const double lo_y = a_.y - cell_mm, hi_y = a_.y + a_.h + cell_mm;
+    if ((x0 < lo_x && x1 < lo_x) || (x0 > hi_x && x1 > hi_x) || (y0 < lo_y && y1 < lo_y) ||
+        (y0 > hi_y && y1 > hi_y)) {
+      mark(x1, y1);
+      return;
+    }
+    const int steps = std::min(20000, static_cast<int>(std::ceil(d / (0.5 * cell_mm))));
+    for (int k = 1; k <= steps; ++k) {
+      const double f = static_cast<double>(k) / steps;
+      mark(x0 + f * (x1 - x0), y0 + f * (y1 - y0));
+    }
+    mark(x0, y0);
+  }
+
+  box a_;
+  int nx_ = 1, ny_ = 1;
+  std::vector<unsigned char> cells_;
+};
+
 /// Places every annotation of the plot with one collision check: limit labels first (they name
-/// what a dashed line is), then span labels, then marker labels. Each takes the first of its
-/// candidate boxes that lies inside the area and overlaps neither the legend nor a label placed
-/// before it; one that finds none is dropped.
+/// what a dashed line is), then span labels, then marker labels. Each takes, of its candidate
+/// boxes that lie inside the area and overlap neither the legend nor a label placed before it,
+/// the first that no trace, limit line or marker passes through, else the one that covers the
+/// fewest of them; one that finds no candidate is dropped.
 void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) {
   const box& area = g.area;
   const bool has_legend = g.legend.w > 0 && g.legend.h > 0;
   const double h = tm.text_h;
   const double gap = 1.2;
+  const occupancy traces(p, g.map);
   std::vector<box> placed;
   const auto fits = [&](const box& b) {
     if (!within(area, b)) return false;
@@ -311,28 +388,42 @@ void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) 
   };
   const auto take = [&](const std::vector<box>& cands, const std::string& text,
                         std::vector<plot_geometry::label_at>& to) {
-    for (const box& b : cands)
-      if (fits(b)) {
-        placed.push_back(b);
-        to.push_back({b.x, b.y, text});
-        return;
+    const box* best = nullptr;
+    std::size_t best_n = std::numeric_limits<std::size_t>::max();
+    for (const box& b : cands) {
+      if (!fits(b)) continue;
+      const std::size_t n = traces.count(b);
+      if (n < best_n) {
+        best = &b;
+        best_n = n;
       }
+      if (n == 0) break;
+    }
+    if (!best) return;
+    placed.push_back(*best);
+    to.push_back({best->x, best->y, text});
   };
   g.marker_labels.clear();
   g.limit_labels.clear();
   g.span_labels.clear();
 
-  // Limit labels: just above the line at the right end, else below it, else at the left end.
+  // Limit labels: just above the line at the right end, else below it, else at the left end, then
+  // along the line; the first clear of the traces.
   for (std::size_t i = 0; i < p.limits.size(); ++i) {
     const limit_line& l = p.limits[i];
     if (l.label.empty() || !std::isfinite(l.y)) continue;
     const double Y = g.map.py(l.y);
     if (!std::isfinite(Y) || Y < area.y - 1e-9 || Y > area.y + area.h + 1e-9) continue;
     const double w = label_width(tm.limit_label_w, i, l.label, h);
-    const double rx = area.x + area.w - 1.0 - w, lx = area.x + 1.0;
-    take({box{rx, Y - 0.3 - h, w, h}, box{rx, Y + 0.3, w, h}, box{lx + 8, Y - 0.3 - h, w, h},
-          box{lx + 8, Y + 0.3, w, h}},
-         l.label, g.limit_labels);
+    const double rx = area.x + area.w - 1.0 - w, lx = area.x + 9.0;
+    std::vector<box> cands{box{rx, Y - 0.3 - h, w, h}, box{rx, Y + 0.3, w, h}, box{lx, Y - 0.3 - h, w, h},
+                           box{lx, Y + 0.3, w, h}};
+    for (const double f : {0.75, 0.5, 0.25}) {
+      const double x = lx + f * (rx - lx);
+      cands.push_back(box{x, Y - 0.3 - h, w, h});
+      cands.push_back(box{x, Y + 0.3, w, h});
+    }
+    take(cands, l.label, g.limit_labels);
   }
   // Span labels: at the top or the bottom of the area, just right of where the span starts.
   for (std::size_t i = 0; i < p.spans.size(); ++i) {
@@ -344,16 +435,20 @@ void place_labels(const plot& p, const plot_text_metrics& tm, plot_geometry& g) 
           box{X - 0.8 - w, area.y + 0.8, w, h}, box{X - 0.8 - w, area.y + area.h - 0.8 - h, w, h}},
          sp.label, g.span_labels);
   }
-  // Marker labels: right-above, left-above, right-below, left-below; then the same pushed into
-  // the area; then those moved clear of the legend.
+  // Marker labels: right-above, left-above, right-below, left-below, each also one line further
+  // off (a steep trace through the marker covers the near boxes); then the same pushed into the
+  // area; then those moved clear of the legend.
   for (std::size_t i = 0; i < p.markers.size(); ++i) {
     const marker& mk = p.markers[i];
     if (mk.label.empty() || !finite_point(mk.x, mk.y)) continue;
     const double w = label_width(tm.marker_label_w, i, mk.label, h);
     const double mx = g.map.px(mk.x), my = g.map.py(mk.y);
     if (!std::isfinite(mx) || !std::isfinite(my)) continue;
-    const std::array<box, 4> raw{box{mx + gap, my - gap - h, w, h}, box{mx - gap - w, my - gap - h, w, h},
-                                 box{mx + gap, my + gap, w, h}, box{mx - gap - w, my + gap, w, h}};
+    const double far = gap + h;
+    const std::array<box, 8> raw{box{mx + gap, my - gap - h, w, h}, box{mx - gap - w, my - gap - h, w, h},
+                                 box{mx + gap, my + gap, w, h},     box{mx - gap - w, my + gap, w, h},
+                                 box{mx + gap, my - far - h, w, h}, box{mx - gap - w, my - far - h, w, h},
+                                 box{mx + gap, my + far, w, h},     box{mx - gap - w, my + far, w, h}};
     std::vector<box> cands(raw.begin(), raw.end());
     for (const box& b : raw) cands.push_back(clamp_into(area, b));
     if (has_legend) {
