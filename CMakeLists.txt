@@ -34,12 +34,18 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 option(HSTCAD_WERROR "Treat warnings as errors and add -Wshadow -Wconversion" OFF)
 if(HSTCAD_WERROR)
   add_compile_options(-Werror -Wshadow -Wconversion)
+  # Clang's -Wconversion includes -Wsign-conversion, GCC's does not: the same set on both.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-Wno-sign-conversion)
+  endif()
 endif()
 if(HSTCAD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++'s <regex> under the sanitizers'
   # instrumentation; the Release build keeps the warning.
-  add_compile_options(-Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -715,7 +715,9 @@ TEST_CASE(
     process p(
         launch{{command, example("hst-design1.toml"), "--out", t.path.string()}, {hold_before_publish}});
     p.start();
-    REQUIRE(wait_until(p, [&] { return temporaries_of(dir, p.pid()) == files; }));
+    // A named copy: clang 14 cannot capture a structured binding in a lambda.
+    const std::vector<std::string>& expected = files;
+    REQUIRE(wait_until(p, [&] { return temporaries_of(dir, p.pid()) == expected; }));
     p.send(SIGINT);
     check_interrupted(p, SIGINT, t.path, before);
   }

@@ -191,7 +191,9 @@ def main(argv):
                 result[path] = parsed
         else:
             problem(path, "neither .json nor .csv")
-    json.dump(result, sys.stdout)
+    # json.dumps encodes in C in one go; json.dump streams through the pure-Python encoder, 20 times
+    # slower on a transients.csv of 700 000 rows.
+    sys.stdout.write(json.dumps(result))
     for p in problems:
         print(p, file=sys.stderr)
     return 1 if problems else 0
