@@ -101,10 +101,13 @@ add_dependencies(us_units_test hstcad)
 hstcad_add_test(large_signal_test SOURCES large_signal_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(large_signal_runs_test SOURCES large_signal_runs_test.cpp LIBS hstcad::review)
 hstcad_add_test(four_quadrant_test SOURCES four_quadrant_test.cpp LIBS hstcad::dynamics)
+hstcad_add_test(work_budget_test SOURCES work_budget_test.cpp LIBS hstcad::review)
 hstcad_add_test(explore_test SOURCES explore_test.cpp LIBS hstcad::app)
 add_dependencies(explore_test hstcad)
 hstcad_add_test(shard_test SOURCES shard_test.cpp LIBS hstcad::app)
 add_dependencies(shard_test hstcad)
+hstcad_add_test(hostile_records_test SOURCES hostile_records_test.cpp LIBS hstcad::core)
+add_dependencies(hostile_records_test hstcad)
 # A real one-node Slurm (munged, slurmctld, slurmd as root, state in a temporary folder): a 4-task
 # array of scripts/slurm-batch and its index job give the same bytes as one unsharded run. Skips
 # (77) where Slurm cannot run; label slurm, which the sanitizer stages leave out (scripts/test).

@@ -165,3 +165,39 @@ TEST_CASE("an interrupted batch leaves earlier dossiers intact and no staging di
   CHECK(read(last / "dossier.pdf") == before);
   CHECK(sh("qpdf --check " + q(last / "dossier.pdf")).code == 0);
 }
+
+TEST_CASE("a batch re-run after changing a symlinked case, catalogue and template renders that case again") {
+  // Issue 25: the inputs' hash read through O_NOFOLLOW, so a linked input hashed as empty and the
+  // case stayed "unchanged", its old dossier kept, after the link's target changed.
+  temp_dir t;
+  const auto real = t.path / "real", cases = t.path / "cases", out = t.path / "out";
+  fs::create_directories(real);
+  fs::create_directories(cases);
+  fs::copy_file(example("ex1-cylinder.toml"), real / "ex1-cylinder.toml");
+  fs::copy(HSTCAD_CATALOGUES, real / "catalogues", fs::copy_options::recursive);
+  std::ofstream(real / "template.toml") << "[plots]\nheight = \"60 mm\"\n";
+  fs::create_symlink(real / "ex1-cylinder.toml", cases / "ex1-cylinder.toml");
+  fs::create_directory_symlink(real / "catalogues", t.path / "catalogues");
+  fs::create_symlink(real / "template.toml", t.path / "template.toml");
+  const std::string cmd = "batch " + q(cases) + " --png-dpi 30 --catalogues " + q(t.path / "catalogues") +
+                          " --template " + q(t.path / "template.toml") + " --out " + q(out);
+  const auto status = [&] {
+    const auto r = run(cmd);
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    return r.out.find("ex1-cylinder: written") != std::string::npos     ? std::string("written")
+           : r.out.find("ex1-cylinder: unchanged") != std::string::npos ? std::string("unchanged")
+                                                                        : r.out;
+  };
+  CHECK(status() == "written");
+  CHECK(status() == "unchanged");
+  // Each target changed in turn: the case, a catalogue the case chooses from, the template.
+  std::ofstream(real / "ex1-cylinder.toml", std::ios::app) << "\n# the target changed\n";
+  CHECK(status() == "written");
+  CHECK(status() == "unchanged");
+  std::ofstream(real / "catalogues" / "cylinders.csv", std::ios::app) << "\n";
+  CHECK(status() == "written");
+  CHECK(status() == "unchanged");
+  std::ofstream(real / "template.toml", std::ios::trunc) << "[plots]\nheight = \"64 mm\"\n";
+  CHECK(status() == "written");
+}

@@ -210,6 +210,12 @@ TEST_CASE("bad input to compare exits with the case's code, names the file and w
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Contains("--name") && Contains("../elsewhere"));
   }
+  SECTION("a folder name no folder under --out may have, refused before the designs (issue 25)") {
+    const auto r = run("compare " + q(example("ex1-cylinder.toml")) + " " + q(example("ex1-cylinder.toml")) +
+                       " --name " + std::string(250, 'n') + " --out " + q(out));
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Contains("--name") && Contains("the name is longer than 200 bytes"));
+  }
   SECTION("one case only") {
     const auto r = run("compare " + q(example("ex1-cylinder.toml")) + " --out " + q(out));
     CHECK(r.code == 1);

@@ -319,6 +319,13 @@ TEST_CASE("a bad [explore] table is refused with file, line, field, value and ru
     CHECK_THAT(m, Catch::Contains("explore.motor_types: \"axial_pistn\": unknown word"));
     CHECK_THAT(m, Catch::Contains("did you mean \"axial_piston\""));
   }
+  SECTION("direct_drive = false without a reductor leaves no drive (it explored the direct drive)") {
+    const std::string text = read_text(example("hst-design1.toml")) +
+                             "\n[explore]\ndirect_drive = false\nsystem_pressures = [\"120 bar\"]\n";
+    const std::string m = problems_of(text);
+    CHECK_THAT(m, Catch::Contains(fmt::format("x.toml:{}:", line_of(text, "direct_drive = false"))));
+    CHECK_THAT(m, Catch::Contains("explore.direct_drive: false: leaves no drive to explore"));
+  }
   SECTION("an unknown criterion") {
     const std::string text = edit(base, "direct_drive = true", "direct_drive = true\ncriteria = [\"cost\"]");
     CHECK_THAT(problems_of(text), Catch::Contains("explore.criteria: \"cost\": unknown word"));

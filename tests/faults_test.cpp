@@ -5,6 +5,7 @@
 // another user, a FIFO that holds a write) and checks the exit code, the message, that the earlier
 // outputs keep their bytes and that no temporary file or staging folder is left (docs/reliability.md).
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <grp.h>
 #include <poll.h>
 #include <signal.h>
@@ -848,6 +849,80 @@ TEST_CASE(
   CHECK(after == before);
   REQUIRE(run(args).code == 0);
   CHECK(leftovers(t.path).size() == 3);
+}
+
+TEST_CASE("SIGTERM after the new dossier is in place, while the previous one is removed, exits 0, not 143") {
+  // Issue 25: 128+N promises the previous outputs; once the new folder is exchanged into place
+  // the run is done, and a stop while the old contents are removed finishes that removal.
+  temp_dir t;
+  const auto dir = t.path / "ex1-cylinder";
+  const std::vector<std::string> args{
+      "dossier", example("ex1-cylinder.toml"), "--png-dpi", "30", "--out", t.path.string()};
+  REQUIRE(run(args).code == 0);
+  put(dir / "marker.txt", "the previous dossier\n");
+  process p(launch{args, {"HSTCAD_TEST_PAUSE_AFTER_PUBLISH=20000"}});
+  p.start();
+  // Exchanged: the marker left the case's folder, with the previous contents at a staging name.
+  REQUIRE(wait_until(p, [&] { return !fs::exists(dir / "marker.txt") && !leftovers(t.path).empty(); }));
+  p.send(SIGTERM);
+  const auto o = p.wait();
+  INFO(o.output);
+  CHECK(o.signal == 0);
+  CHECK(o.code == 0);
+  CHECK(fs::exists(dir / "dossier.pdf"));
+  CHECK_FALSE(fs::exists(dir / "marker.txt"));
+  CHECK(leftovers(t.path).empty());
+}
+
+TEST_CASE("SIGTERM during batch, after a case is in place, still exits 143: batch publishes case by case") {
+  temp_dir t;
+  const auto cases = t.path / "cases";
+  fs::create_directories(cases);
+  fs::copy_file(example("ex1-cylinder.toml"), cases / "ex1-cylinder.toml");
+  const std::vector<std::string> args{"batch", cases.string(), "--png-dpi",
+                                      "30",    "--out",        (t.path / "out").string()};
+  REQUIRE(run(args).code == 0);
+  put(t.path / "out" / "ex1-cylinder" / "marker.txt", "old\n");
+  process p(
+      launch{{"batch", cases.string(), "--png-dpi", "30", "--force", "--out", (t.path / "out").string()},
+             {"HSTCAD_TEST_PAUSE_AFTER_PUBLISH=20000"}});
+  p.start();
+  REQUIRE(wait_until(p, [&] {
+    return !fs::exists(t.path / "out" / "ex1-cylinder" / "marker.txt") && !leftovers(t.path / "out").empty();
+  }));
+  p.send(SIGTERM);
+  const auto o = p.wait();
+  CHECK(o.code == 143);
+  CHECK(leftovers(t.path / "out").empty());
+}
+
+TEST_CASE("a case that needs more memory than the process may have exits 3, out of memory, not 4") {
+  // Issue 25: design 1 with two scenarios of 3333 s at 1 ms (1.33e7 of the 2e7 steps a case may
+  // have) under a 1.5 GB address space. Skipped where the binary cannot start in it at all (the
+  // sanitizers reserve terabytes of shadow memory).
+  temp_dir t;
+  const auto in_shell = [](const std::string& command) {
+    launch l{{"-c", "ulimit -v 1500000 && exec " + std::string(HSTCAD_BINARY) + " " + command}};
+    l.binary = "/bin/sh";
+    return l;
+  };
+  const auto probe = run(in_shell("--version"));
+  if (probe.code != 0) {
+    WARN("hstcad does not start under ulimit -v 1500000 (a sanitizer build): skipped");
+    return;
+  }
+  std::string text = slurp(example("hst-design1.toml"));
+  for (const char* name : {"long a", "long b"})
+    text += fmt::format("\n[[dynamics.scenario]]\nname = \"{}\"\ncurrent = \"10 %\"\nduration = \"3333 s\"\n",
+                        name);
+  put(t.path / "long.toml", text);
+  const auto o =
+      run(in_shell("simulate " + (t.path / "long.toml").string() + " --out " + (t.path / "out").string()));
+  INFO(o.output);
+  CHECK(o.code == 3);
+  CHECK_THAT(o.output, Catch::Matchers::Contains("out of memory"));
+  CHECK_THAT(o.output, !Catch::Matchers::Contains("internal error"));
+  CHECK_FALSE(fs::exists(t.path / "out" / "long"));
 }
 
 // --- Case file limits -----------------------------------------------------------------------------

@@ -313,7 +313,13 @@ TEST_CASE("every dissipated energy is at least zero in every quadrant, on both m
               step{"-150 % M (overrunning)", 0, -1.5 * M, false},
               step{"-400 % M (overrunning to the relief)", 0, -4 * M, false},
               step{"+300 % M reactive", 0, 3 * M, true}, step{"+200 % U_m", 2 * U_m, 0, false}}) {
-          const auto run = ls::simulate(dr.p, e, comp, st.du, st.dM, 1e-3, 4000, {}, st.reactive);
+          // A budget above the default (10 000 + 2 a sample): design 1's uncompensated step to zero
+          // current with laminar leakage and a case drain takes 954 709 steps for its 4001 samples
+          // (the other 63 runs at most 941), which the default stops as too stiff (issue 25,
+          // work_budget_test). Its energies are checked all the same.
+          ls::solver_options o;
+          o.max_steps = 2'000'000;
+          const auto run = ls::simulate(dr.p, e, comp, st.du, st.dM, 1e-3, 4000, o, st.reactive);
           check_energies(run,
                          std::string(ex) + extra + (comp ? " compensated " : " uncompensated ") + st.what);
         }

@@ -8,8 +8,10 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
+#include <tuple>
 
 #include "core/strings.hpp"
 #include "support.hpp"
@@ -395,4 +397,98 @@ TEST_CASE("the helpers: strict UTF-8, printable text, spreadsheet-safe cells and
     INFO(bad);
     CHECK_FALSE(why_not_plain_name(bad).empty());
   }
+}
+
+TEST_CASE("one rule for control characters: C1 controls, bidi overrides and NUL in every text and name") {
+  using namespace hstcad;
+  // is_control: C0, DEL, C1 (U+009B is a CSI), the separators and the bidirectional controls.
+  for (const char32_t cp : {U'\0', U'\x1b', U'\x7f', U'\u0085', U'\u009b', U'\u061c', U'\u200e', U'\u200f',
+                            U'\u2028', U'\u202a', U'\u202e', U'\u2066', U'\u2069'})
+    CHECK(is_control(cp));
+  for (const char32_t cp : {U'a', U'µ', U'\u00a0', U'\u2013', U'\u2212', U'\u00e9'})
+    CHECK_FALSE(is_control(cp));
+  CHECK(first_control("Pump test \xE2\x80\xAE"
+                      "exe.pdf") == std::optional<char32_t>(U'\u202e'));
+  CHECK(first_control("a\tb") == std::optional<char32_t>(U'\t'));
+  CHECK_FALSE(first_control("a\tb\nc", true));
+  CHECK(first_control("caf\xE9") == std::optional<char32_t>(U'\ufffd'));  // not UTF-8
+  // The terminal sees every one escaped, never raw.
+  CHECK(printable("a\xE2\x80\xAE"
+                  "b") == "a\\u202Eb");
+  CHECK(printable("x\xC2\x9B"
+                  "31m") == "x\\u009B31m");
+  CHECK(printable(std::string("n\0l", 3)) == "n\\x00l");
+  // A name with a C1 CSI or a bidi override is no plain name (it was, before issue 25).
+  CHECK_THAT(why_not_plain_name("case\xC2\x9B"), Contains("control character U+009B"));
+  CHECK_THAT(why_not_plain_name("Pump test \xE2\x80\xAE"
+                                "fdp"),
+             Contains("control character U+202E"));
+}
+
+TEST_CASE("a case title, a job or a template's title block with a bidi override or a C1 control is refused") {
+  temp_dir t;
+  const std::string text = read(example("ex1-cylinder.toml"));
+  for (const auto& [from, to, field] :
+       {std::tuple<std::string, std::string, std::string>{"job = \"", "job = \"\\u202E", "case.job"},
+        {"title = \"", "title = \"Pump test \\u202Eexe.pdf ", "case.title"},
+        {"title = \"", "title = \"\\u009B31m", "case.title"},
+        {"title = \"", "title = \"a\\u0000b", "case.title"}}) {
+    INFO(to);
+    const auto c = t.path / "ex1-cylinder.toml";
+    write(c, edit(text, from, to));
+    const auto r = run("design " + q(c) + " --out " + q(t.path / "out"));
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Contains(field + ": "));
+    CHECK_THAT(r.err, Contains("contains the control character U+"));
+    CHECK_FALSE(fs::exists(t.path / "out"));
+  }
+  // The template's [title_block]: a checker of "\u202Edevorppa" would show "approved".
+  write(t.path / "tpl.toml", "[title_block]\nchecker = \"\\u202Edevorppa\"\n");
+  const auto r = run("dossier " + q(example("ex1-cylinder.toml")) + " --template " + q(t.path / "tpl.toml") +
+                     " --out " + q(t.path / "out"));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err,
+             Contains("title_block.checker: \"\\u202Edevorppa\": contains the control character U+202E"));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("the smaller points of issue 25: a device as the template, an epoch past 9999, an empty --shard") {
+  temp_dir t;
+  // /dev/null as the template: an empty template, read at once (it waited 10 s for a FIFO's writer).
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run("design " + q(example("ex1-cylinder.toml")) + " --out " + q(t.path / "a"));
+  REQUIRE(r.code == 0);
+  const auto d = run("dossier " + q(example("ex1-cylinder.toml")) +
+                     " --template /dev/null --png-dpi 30 --out " + q(t.path / "b"));
+  INFO(d.output);
+  CHECK(d.code == 0);
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(9));
+  // SOURCE_DATE_EPOCH beyond 9999-12-31 is refused; it printed "219250468-01-00".
+  const auto undated = t.path / "undated.toml";
+  write(undated, edit(read(example("ex1-cylinder.toml")), "date = \"2026-12-14\"\n", ""));
+  const auto e = sh("SOURCE_DATE_EPOCH=9223372036854775807 " + std::string(HSTCAD_BINARY) + " dossier " +
+                    q(undated) + " --png-dpi 30 --out " + q(t.path / "c"));
+  CHECK(e.code == 1);
+  CHECK_THAT(e.err,
+             Contains("SOURCE_DATE_EPOCH: 9223372036854775807: expected a whole number of seconds since "
+                      "1970, at most 253402300799 (9999-12-31)"));
+  CHECK_FALSE(fs::exists(t.path / "c"));
+  const auto ok = sh("SOURCE_DATE_EPOCH=253402300799 " + std::string(HSTCAD_BINARY) + " dossier " +
+                     q(undated) + " --png-dpi 30 --out " + q(t.path / "c"));
+  CHECK(ok.code == 0);
+  CHECK_THAT(sh("pdftotext " + q(t.path / "c" / "undated" / "dossier.pdf") + " -").out,
+             Contains("9999-12-31"));
+  // --shard "" is refused, not a batch without shards that writes the index.
+  const auto s = run("batch " + q(example("ex1-cylinder.toml")) + " --shard '' --out " + q(t.path / "s"));
+  CHECK(s.code == 1);
+  CHECK_THAT(s.err, Contains("--shard: \"\": expected K/N"));
+  CHECK_FALSE(fs::exists(t.path / "s"));
+}
+
+TEST_CASE("init newdir/ is refused up front and creates nothing") {
+  temp_dir t;
+  const auto r = run("init hst " + q((t.path / "newdir").string() + "/"));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains("is a directory; name the case file to write, e.g. "));
+  CHECK_FALSE(fs::exists(t.path / "newdir"));
 }

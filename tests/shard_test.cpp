@@ -40,7 +40,7 @@ const std::string opts = " --png-dpi 30";
 
 TEST_CASE("a bad shard K/N is refused naming --shard, the value and the rule, exit 1") {
   temp_dir t;
-  for (const char* bad : {"4/4", "0/0", "x", "1/", "-1/4", "0/20000", "1/2/3"}) {
+  for (const char* bad : {"4/4", "0/0", "x", "1/", "-1/4", "0/20000", "1/2/3", ""}) {
     INFO(bad);
     const auto b =
         run("batch " + q(example("ex1-cylinder.toml")) + " --out " + q(t.path / "o") + " --shard " + q(bad));

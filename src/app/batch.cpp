@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
@@ -37,20 +38,24 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The bytes of a regular file of at most 64 MiB, else "". Never blocks: a FIFO, a device or a
-/// link planted in the output tree (inputs.sha256, results.json) reads as nothing, and an input
-/// that is not a regular file is refused later by its reader, with its name.
-std::string slurp(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+/// The bytes of a regular file of at most 64 MiB, else "" (and `ok` false). Never blocks: a FIFO or
+/// a device reads as nothing, and an input that is not a regular file is refused later by its
+/// reader, with its name. Without `follow` a link reads as nothing too: the files of the output
+/// tree (inputs.sha256, results.json) are read so, where a link may have been planted.
+std::string slurp(const std::string& path, bool follow = false, bool* ok = nullptr) {
+  if (ok) *ok = false;
+  const int fd = ::open(path.c_str(), O_RDONLY | (follow ? 0 : O_NOFOLLOW) | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return "";
   struct stat st {};
   std::string text;
   if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size <= (std::int64_t{64} << 20)) {
+    if (ok) *ok = true;
     char buf[65536];
     for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
       if (n < 0) {
         if (errno == EINTR) continue;
         text.clear();
+        if (ok) *ok = false;
         break;
       }
       text.append(buf, static_cast<std::size_t>(n));
@@ -102,8 +107,15 @@ std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
 
 std::string inputs_hash(const std::string& case_path, const dossier_options& o) {
   std::string all = "hstcad " HSTCAD_VERSION "\n";
+  // The content each input resolves to: the user's own links to a case, a catalogue or a
+  // template are followed (issue 25: a link hashed as empty kept an old dossier after its target
+  // changed). What cannot be read hashes as such, never as an empty file, so the case renders
+  // again and fails with the reason.
   const auto add = [&](const std::string& path) {
-    all += "== " + fs::path(path).filename().string() + "\n" + slurp(path) + "\n";
+    bool ok = false;
+    const std::string text = slurp(path, true, &ok);
+    all += "== " + fs::path(path).filename().string() + "\n" + (ok ? text : std::string("\0unreadable", 11)) +
+           "\n";
   };
   add(case_path);
   // A thesis-layout case reads only the thesis's seven families, so its hash (and inputs.sha256)
@@ -298,6 +310,11 @@ batch_entry run_one(const batch_options& o, const std::string& case_path) {
          static_cast<int>(exit_code::infeasible)};
   } catch (const output_error& x) {
     e = {e.case_path, e.name, "failed", x.what(), static_cast<int>(exit_code::output)};
+  } catch (const std::bad_alloc&) {
+    e = {e.case_path, e.name, "failed",
+         "out of memory: the case needs more memory than the process may have; a larger [dynamics] step or "
+         "shorter scenario durations need less",
+         static_cast<int>(exit_code::output)};
   } catch (const std::exception& x) {
     e = {e.case_path, e.name, "failed", std::string("internal error: ") + x.what(),
          static_cast<int>(exit_code::internal)};
@@ -381,22 +398,83 @@ std::string case_list_sha256(const std::vector<std::string>& cases) {
 
 }  // namespace
 
+std::uint64_t record_count(const nlohmann::json& j, const std::string& field, std::uint64_t lo,
+                           std::uint64_t hi, const std::string& path) {
+  const auto dot = field.rfind('.');
+  const std::string key = dot == std::string::npos ? field : field.substr(dot + 1);
+  if (!j.is_object() || !j.contains(key))
+    throw_input({path, 0, 0}, field, "", "missing: the record needs it");
+  const auto& v = j[key];
+  const std::string shown = printable(v.dump());
+  if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0))
+    throw_input({path, 0, 0}, field, shown.substr(0, 60), "must be a whole number (a JSON integer)");
+  const auto n = v.get<std::uint64_t>();
+  if (n < lo || n > hi) throw_input({path, 0, 0}, field, shown, fmt::format("must lie in [{}, {}]", lo, hi));
+  return n;
+}
+
+std::string record_text(const nlohmann::json& j, const std::string& field, const std::string& path) {
+  const auto dot = field.rfind('.');
+  const std::string key = dot == std::string::npos ? field : field.substr(dot + 1);
+  if (!j.is_object() || !j.contains(key) || !j[key].is_string())
+    throw_input({path, 0, 0}, field, "", "missing or not a string: the record needs it");
+  return j[key].get<std::string>();
+}
+
+shard_spec record_shard(const nlohmann::json& j, const std::string& path) {
+  if (const std::string tool = record_text(j, "tool", path); tool != "hstcad " HSTCAD_VERSION)
+    throw_input({path, 0, 0}, "tool", printable(tool),
+                "the record is of another hstcad than this one (hstcad " HSTCAD_VERSION
+                "): run the shards again");
+  const auto n = static_cast<unsigned>(record_count(j, "shards", 1, max_shards, path));
+  return {static_cast<unsigned>(record_count(j, "shard", 0, n - 1, path)), n};
+}
+
+std::string record_sha256(const nlohmann::json& j, const std::string& field, const std::string& path) {
+  std::string h = record_text(j, field, path);
+  if (!is_sha256_hex(h))
+    throw_input({path, 0, 0}, field, printable(h).substr(0, 80), "must be 64 lowercase hexadecimal digits");
+  return h;
+}
+
 batch_record read_batch_record(const std::string& path, const std::string& text) {
   batch_record r;
+  nlohmann::json j;
   try {
-    const auto j = nlohmann::json::parse(text);
-    r.shard = {j.at("shard").get<unsigned>(), j.at("shards").get<unsigned>()};
-    r.cases = j.at("cases").get<std::size_t>();
-    r.cases_sha256 = j.at("cases_sha256").get<std::string>();
-    for (const auto& e : j.at("entries")) {
-      batch_entry b{e.at("case_path").get<std::string>(), e.at("name").get<std::string>(),
-                    e.at("status").get<std::string>(), e.at("message").get<std::string>(),
-                    e.at("code").get<int>()};
-      r.entries.emplace_back(e.at("position").get<std::size_t>(), std::move(b));
-    }
-    if (r.shard.n < 1 || r.shard.k >= r.shard.n) throw std::runtime_error("shard K/N out of range");
+    j = nlohmann::json::parse(text);
   } catch (const std::exception& x) {
     throw_input({path, 0, 0}, "", "", fmt::format("not a batch shard's record: {}", x.what()));
+  }
+  r.shard = record_shard(j, path);
+  r.cases = static_cast<std::size_t>(record_count(j, "cases", 1, max_record_cases, path));
+  r.cases_sha256 = record_sha256(j, "cases_sha256", path);
+  if (!j.contains("entries") || !j["entries"].is_array())
+    throw_input({path, 0, 0}, "entries", "", "missing or not an array: the record needs it");
+  const auto& es = j["entries"];
+  if (es.size() > r.cases)
+    throw_input({path, 0, 0}, "entries", fmt::format("{} entries", es.size()),
+                fmt::format("a record has at most its batch's {} cases", r.cases));
+  for (std::size_t i = 0; i < es.size(); ++i) {
+    const auto& e = es[i];
+    const std::string at = fmt::format("entries[{}]", i);
+    const auto position = static_cast<std::size_t>(record_count(e, at + ".position", 0, r.cases - 1, path));
+    batch_entry b{
+        record_text(e, at + ".case_path", path), record_text(e, at + ".name", path),
+        record_text(e, at + ".status", path), record_text(e, at + ".message", path),
+        static_cast<int>(record_count(e, at + ".code", 0, static_cast<int>(exit_code::internal), path))};
+    // The name is the index's link to the case's folder (index.csv, index.pdf): a plain name, the
+    // case file's own.
+    if (const std::string why = why_not_plain_name(b.name); !why.empty())
+      throw_input({path, 0, 0}, at + ".name", printable(b.name), why);
+    if (std::filesystem::path(b.case_path).stem().string() != b.name)
+      throw_input({path, 0, 0}, at + ".name", printable(b.name),
+                  fmt::format("must be the stem of its case_path \"{}\"", printable(b.case_path)));
+    if (b.status != "written" && b.status != "unchanged" && b.status != "failed")
+      throw_input({path, 0, 0}, at + ".status", printable(b.status), "must be written, unchanged or failed");
+    if ((b.status == "failed") != (b.code != 0))
+      throw_input({path, 0, 0}, at + ".code", std::to_string(b.code),
+                  "a failed case has the exit code of its failure (1 to 4), a written or unchanged one 0");
+    r.entries.emplace_back(position, std::move(b));
   }
   return r;
 }
@@ -431,7 +509,8 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
     if (terminal) {
       const int width = 30, filled = static_cast<int>(width * n / cases.size());
       progress << fmt::format("\r[{}{}] {}/{} {:<30}", std::string(filled, '#'),
-                              std::string(width - filled, '.'), n, cases.size(), e.name.substr(0, 30))
+                              std::string(width - filled, '.'), n, cases.size(),
+                              printable(e.name.substr(0, 30)))
                << std::flush;
       if (!e.message.empty()) progress << "\n" << printable(e.case_path + ": " + e.message) << "\n";
     } else {
@@ -466,8 +545,7 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
                   {"status", entries[i].status},
                   {"code", entries[i].code},
                   {"message", entries[i].message}});
-  write_atomically((fs::path(o.dossier.out) / shard_records_dir).string(), "",
-                   {{fmt::format("batch.{}-of-{}.json", o.shard->k, o.shard->n), json_text(j)}});
+  write_shard_record(o.dossier.out, fmt::format("batch.{}-of-{}.json", o.shard->k, o.shard->n), json_text(j));
   return entries;
 }
 

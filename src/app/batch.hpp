@@ -10,12 +10,16 @@
 // then writes the index from the records, the same bytes as one run without --shard.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <iosfwd>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/output.hpp"
 
 namespace hstcad::app {
 
@@ -36,10 +40,6 @@ shard_spec parse_shard(const std::string& text);
 inline bool in_shard(std::size_t sorted_position, const shard_spec& s) {
   return sorted_position % s.n == s.k;
 }
-
-/// The folder under the output root that holds the shards' records until `hstcad index` has
-/// used them.
-inline constexpr const char* shard_records_dir = ".hstcad-shards";
 
 struct batch_options {
   std::vector<std::string> inputs;  ///< case files and directories (their *.toml, sorted)
@@ -84,6 +84,34 @@ struct batch_record {
 };
 
 /// Reads a record written by a batch shard; throws input_error naming `path` when it is not one.
+/// Records are untrusted input (issue 25: anyone who may write OUT can plant one): every field is
+/// checked against its range and the others (docs/cluster.md, "The records"), and a record that
+/// breaks a rule is an input error naming the record, the field, the value and the rule.
 batch_record read_batch_record(const std::string& path, const std::string& text);
+
+/// The most cases a batch record may count: 10⁶ (a bound, so that a forged count cannot make
+/// `index` allocate for 10¹¹ rows).
+inline constexpr std::uint64_t max_record_cases = 1'000'000;
+
+/// A whole number of a record in [lo, hi]: a JSON integer, not a float such as 1e11, nor a string.
+/// Throws input_error naming `path`, the field `field` (as "entries[3].code"), its value and the rule.
+std::uint64_t record_count(const nlohmann::json& j, const std::string& field, std::uint64_t lo,
+                           std::uint64_t hi, const std::string& path);
+/// 64 lowercase hexadecimal digits, as sha256_hex writes them.
+inline bool is_sha256_hex(const std::string& s) {
+  return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
+}
+
+/// A record's `tool` (this hstcad's, else refused: another version may write other fields) and its
+/// `shards` and `shard`, checked as record_count does.
+shard_spec record_shard(const nlohmann::json& j, const std::string& path);
+
+/// A SHA-256 field of a record: 64 lowercase hexadecimal digits, else refused.
+std::string record_sha256(const nlohmann::json& j, const std::string& field, const std::string& path);
+
+/// A string field of a record: throws input_error naming the field where it is missing or not a string.
+std::string record_text(const nlohmann::json& j, const std::string& field, const std::string& path);
 
 }  // namespace hstcad::app

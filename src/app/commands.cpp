@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -54,10 +55,12 @@ std::string dossier_date(const case_file& c, const report::dossier_template& t, 
   std::optional<std::time_t> when;
   if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e) {
     char* end = nullptr;
+    errno = 0;
     const long long v = std::strtoll(e, &end, 10);
-    if (*end != '\0' || v < 0)
-      throw_input({"environment", 0, 0}, "SOURCE_DATE_EPOCH", e,
-                  "expected a whole number of seconds since 1970");
+    // At most the last second of 9999-12-31 (253402300799 s): a four-digit year, as an ISO date has.
+    if (*end != '\0' || v < 0 || errno == ERANGE || v > 253402300799LL)
+      throw_input({"environment", 0, 0}, "SOURCE_DATE_EPOCH", printable(e),
+                  "expected a whole number of seconds since 1970, at most 253402300799 (9999-12-31)");
     when = static_cast<std::time_t>(v);
   } else if (today) {
     when = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -213,7 +216,7 @@ void write_dossier(const std::string& out_root, dossier_files d, std::ostream& o
   const std::vector<output_file> files = output_files(std::move(d.files));
   if (const std::string warning = replace_directory(out_root, d.case_name, files); !warning.empty())
     std::cerr << "hstcad: warning: " << warning << '\n';
-  out << "wrote " << dir << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "
+  out << "wrote " << printable(dir) << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "
       << files.size() - d.pages - 1 << " more files\n";
 }
 

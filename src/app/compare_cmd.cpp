@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "app/results.hpp"
+#include "core/strings.hpp"
 #include "report/compare.hpp"
 
 namespace hstcad::app {
@@ -107,9 +108,12 @@ dossier_files compute_comparison(const compare_options& o) {
 }
 
 void run_compare(const compare_options& o, std::ostream& out) {
-  if (!o.name.empty() && (o.name.find('/') != std::string::npos || o.name.front() == '.'))
-    throw_input({"command line", 0, 0}, "--name", fmt::format("\"{}\"", o.name),
-                "a folder name under --out: no \"/\" and not starting with \".\"");
+  // Checked up front, by the rule every folder under --out follows (it was found only after both
+  // designs, as an output error).
+  if (!o.name.empty())
+    if (const std::string why = why_not_plain_name(o.name); !why.empty())
+      throw_input({"command line", 0, 0}, "--name", fmt::format("\"{}\"", printable(o.name)),
+                  "a folder name under --out: " + why);
   write_dossier(o.common.out, compute_comparison(o), out);
 }
 

@@ -479,7 +479,19 @@ report::alternative alternative_of(const nlohmann::json& e) {
 }
 
 /// The options a shard ran with, which the index step runs the rest with. Paths as given.
-nlohmann::ordered_json options_record(const explore_options& o) {
+/// The SHA-256 over what the catalogues and the template an exploration reads hash to: a line a
+/// file, "<file name> <its SHA-256>", catalogues first.
+std::string inputs_sha256(const exploration_inputs& in, const dossier_options& d) {
+  std::string lines;
+  for (std::size_t i = 0; i < in.lib.files.size() && i < in.lib.file_sha256.size(); ++i)
+    lines += std::filesystem::path(in.lib.files[i]).filename().string() + " " + in.lib.file_sha256[i] + "\n";
+  const report::dossier_template tpl = template_for(in.c, d);
+  for (std::size_t i = 0; i < tpl.files.size() && i < tpl.file_sha256.size(); ++i)
+    lines += std::filesystem::path(tpl.files[i]).filename().string() + " " + tpl.file_sha256[i] + "\n";
+  return sha256_hex(lines);
+}
+
+nlohmann::ordered_json options_record(const explore_options& o, const std::string& inputs_hash) {
   const dossier_options& d = o.dossier;
   const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
   std::error_code ec;
@@ -491,7 +503,8 @@ nlohmann::ordered_json options_record(const explore_options& o) {
           {"png_dpi", d.png_dpi ? nlohmann::ordered_json(real(*d.png_dpi)) : nlohmann::ordered_json(nullptr)},
           {"date_today", d.date_today},
           {"dossiers", o.dossiers},
-          {"source_date_epoch", epoch ? nlohmann::ordered_json(epoch) : nlohmann::ordered_json(nullptr)}};
+          {"source_date_epoch", epoch ? nlohmann::ordered_json(epoch) : nlohmann::ordered_json(nullptr)},
+          {"inputs_sha256", inputs_hash}};
 }
 
 }  // namespace
@@ -526,7 +539,7 @@ explore_shard_result run_explore_shard(const explore_options& o, const shard_spe
   j["shards"] = s.n;
   j["alternatives_count"] = in.cases.size();
   j["case_sha256"] = sha256_hex(in.c.text);
-  j["options"] = options_record(o);
+  j["options"] = options_record(o, inputs_sha256(in, o.dossier));
   auto& as = j["alternatives"] = nlohmann::ordered_json::array();
   for (const std::size_t i : mine) {
     as.push_back(alternative_record(alts[i]));
@@ -534,35 +547,76 @@ explore_shard_result run_explore_shard(const explore_options& o, const shard_spe
     r.feasible += alts[i].feasible;
   }
   r.record = fmt::format("{}.{}-of-{}.json", r.folder, s.k, s.n);
-  write_atomically((std::filesystem::path(o.dossier.out) / shard_records_dir).string(), "",
-                   {{r.record, json_text(j)}});
+  write_shard_record(o.dossier.out, r.record, json_text(j));
   return r;
 }
 
 explore_record read_explore_record(const std::string& path, const std::string& text) {
   explore_record r;
+  nlohmann::json j;
   try {
-    const auto j = nlohmann::json::parse(text);
-    r.folder = j.at("folder").get<std::string>();
-    r.shard = {j.at("shard").get<unsigned>(), j.at("shards").get<unsigned>()};
-    r.count = j.at("alternatives_count").get<std::size_t>();
-    r.case_sha256 = j.at("case_sha256").get<std::string>();
-    r.options = j.at("options").dump();
-    const auto& op = j.at("options");
-    r.o.dossier.case_path = op.at("case_path").get<std::string>();
-    r.working_directory = op.at("working_directory").get<std::string>();
-    r.o.dossier.catalogues = op.at("catalogues").get<std::string>();
-    r.o.dossier.templates_dir = op.at("templates_dir").get<std::string>();
-    r.o.dossier.template_path = op.at("template_path").get<std::string>();
-    if (!op.at("png_dpi").is_null()) r.o.dossier.png_dpi = real_of(op.at("png_dpi"));
-    r.o.dossier.date_today = op.at("date_today").get<bool>();
-    r.o.dossiers = op.at("dossiers").get<unsigned>();
-    if (!op.at("source_date_epoch").is_null())
-      r.source_date_epoch = op.at("source_date_epoch").get<std::string>();
-    for (const auto& e : j.at("alternatives")) r.alts.push_back(alternative_of(e));
-    if (r.shard.n < 1 || r.shard.k >= r.shard.n) throw std::runtime_error("shard K/N out of range");
+    j = nlohmann::json::parse(text);
   } catch (const std::exception& x) {
     throw_input({path, 0, 0}, "", "", fmt::format("not an exploration shard's record: {}", x.what()));
+  }
+  // Every field against its range (issue 25: records are untrusted input; docs/cluster.md).
+  r.shard = record_shard(j, path);
+  r.folder = record_text(j, "folder", path);
+  r.count = static_cast<std::size_t>(record_count(j, "alternatives_count", 1, max_alternatives, path));
+  r.case_sha256 = record_sha256(j, "case_sha256", path);
+  if (!j.contains("options") || !j["options"].is_object())
+    throw_input({path, 0, 0}, "options", "", "missing or not an object: the record needs it");
+  const auto& op = j["options"];
+  r.options = op.dump();
+  r.o.dossier.case_path = record_text(op, "options.case_path", path);
+  // The folder is the one the case implies: a record cannot aim index at another case's folder.
+  const std::string implied = std::filesystem::path(r.o.dossier.case_path).stem().string() + "-explore";
+  if (r.folder != implied)
+    throw_input({path, 0, 0}, "folder", printable(r.folder),
+                fmt::format("must be the case's own exploration folder, \"{}\"", printable(implied)));
+  if (const std::string why = why_not_plain_name(r.folder); !why.empty())
+    throw_input({path, 0, 0}, "folder", printable(r.folder), why);
+  r.working_directory = record_text(op, "options.working_directory", path);
+  r.o.dossier.catalogues = record_text(op, "options.catalogues", path);
+  r.o.dossier.templates_dir = record_text(op, "options.templates_dir", path);
+  r.o.dossier.template_path = record_text(op, "options.template_path", path);
+  // png_dpi as the shard wrote it (real(): the number's shortest exact text), or null.
+  if (!op.contains("png_dpi") || !(op["png_dpi"].is_null() || op["png_dpi"].is_string()))
+    throw_input({path, 0, 0}, "options.png_dpi", "", "must be null or a number written as text (\"150\")");
+  if (!op["png_dpi"].is_null()) {
+    double dpi = NAN;
+    try {
+      dpi = real_of(op["png_dpi"]);
+    } catch (const std::exception&) {
+    }
+    if (!std::isfinite(dpi) || dpi < 30 || dpi > 600)
+      throw_input({path, 0, 0}, "options.png_dpi", printable(op["png_dpi"].dump()),
+                  "must lie in [30, 600], as --png-dpi");
+    r.o.dossier.png_dpi = dpi;
+  }
+  if (!op.contains("date_today") || !op["date_today"].is_boolean())
+    throw_input({path, 0, 0}, "options.date_today", "", "missing or not a boolean: the record needs it");
+  r.o.dossier.date_today = op["date_today"].get<bool>();
+  r.o.dossiers = static_cast<unsigned>(record_count(op, "options.dossiers", 0, max_explore_dossiers, path));
+  if (!op.contains("source_date_epoch") ||
+      !(op["source_date_epoch"].is_null() || op["source_date_epoch"].is_string()))
+    throw_input({path, 0, 0}, "options.source_date_epoch", "", "must be null or a string");
+  if (!op["source_date_epoch"].is_null()) r.source_date_epoch = op["source_date_epoch"].get<std::string>();
+  r.inputs_sha256 = record_sha256(op, "options.inputs_sha256", path);
+  if (!j.contains("alternatives") || !j["alternatives"].is_array())
+    throw_input({path, 0, 0}, "alternatives", "", "missing or not an array: the record needs it");
+  if (j["alternatives"].size() > r.count)
+    throw_input({path, 0, 0}, "alternatives", fmt::format("{} entries", j["alternatives"].size()),
+                fmt::format("a record has at most its exploration's {} alternatives", r.count));
+  std::size_t i = 0;
+  for (const auto& e : j["alternatives"]) {
+    try {
+      r.alts.push_back(alternative_of(e));
+    } catch (const std::exception& x) {
+      throw_input({path, 0, 0}, fmt::format("alternatives[{}]", i), "",
+                  fmt::format("not an alternative: {}", x.what()));
+    }
+    ++i;
   }
   return r;
 }
@@ -596,6 +650,12 @@ explore_files assemble_explore_shards(const std::vector<explore_record>& records
   if (sha256_hex(in.c.text) != first.case_sha256 || in.cases.size() != first.count)
     throw_input({o.dossier.case_path, 0, 0}, "", "",
                 fmt::format("the case changed after the shards ran ({}): run the shards again", where));
+  if (inputs_sha256(in, o.dossier) != first.inputs_sha256)
+    throw_input(
+        {where, 0, 0}, "options.inputs_sha256", first.inputs_sha256,
+        fmt::format("the catalogues ({}) and templates the records name are not what the shards read: "
+                    "they changed since, or the record is not a shard's; run the shards again",
+                    printable(o.dossier.catalogues)));
   std::vector<report::alternative> alts(in.cases.size());
   std::vector<bool> seen(in.cases.size(), false);
   for (const auto& r : records)
@@ -635,7 +695,7 @@ void run_explore(const explore_options& o, std::ostream& out) {
         fmt::format("  {}. {} {}{}\n", ++rank, a.id, a.description(), a.on_front() ? " (front)" : ""));
   }
   out << fmt::format(
-      "wrote {}/alternatives.csv, explore.json, dossier.pdf ({} pages){}\n", dir, f.pages,
+      "wrote {}/alternatives.csv, explore.json, dossier.pdf ({} pages){}\n", printable(dir), f.pages,
       o.dossiers ? fmt::format(" and the dossiers of the top {}", std::min<std::size_t>(o.dossiers, feasible))
                  : "");
 }

@@ -71,6 +71,10 @@ struct explore_record {
   explore_options o;    ///< the same, read back
   std::string working_directory;
   std::optional<std::string> source_date_epoch;
+  /// SHA-256 over the catalogues' and the templates' own SHA-256 as the shard read them: index
+  /// reads them again from the paths the record names and refuses other contents (issue 25: a
+  /// forged record must not make index publish files of whoever runs it).
+  std::string inputs_sha256;
   std::vector<report::alternative> alts;
 };
 

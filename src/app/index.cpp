@@ -1,10 +1,15 @@
 #include "app/index.hpp"
 
+#include <dirent.h>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -24,11 +29,86 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+/// The largest record `hstcad index` reads: 64 MiB. A shard's record holds a row of a few hundred
+/// bytes a case (its path, name, status and message) or a few kilobytes an alternative; the
+/// largest a batch of 10⁵ cases or an exploration of 10⁴ alternatives writes is well below it.
+constexpr std::size_t max_record_bytes = std::size_t{64} << 20;
+
+/// A descriptor closed at the end of its scope.
+struct descriptor {
+  int fd = -1;
+  explicit descriptor(int f) : fd(f) {}
+  descriptor(const descriptor&) = delete;
+  descriptor& operator=(const descriptor&) = delete;
+  ~descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+/// The records folder OUT/.hstcad-shards, opened without following a link (issue 25: a planted
+/// link made index read, and then remove, files outside the output root); -1 when there is none.
+int open_records(int rootfd, const fs::path& records) {
+  const int fd = ::openat(rootfd, shard_records_dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd >= 0) return fd;
+  const int e = errno;
+  struct stat st {};
+  if (e == ENOENT) return -1;
+  if (::fstatat(rootfd, shard_records_dir, &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode))
+    throw_input({records.string(), 0, 0}, "", "",
+                "the records folder is a symbolic link: hstcad index reads, and removes, records only in a "
+                "folder of its own under the output root");
+  if (e == ENOTDIR) return -1;  // a file of that name is no records folder
+  throw output_error(fmt::format("cannot open {}: {}", records.string(), std::strerror(e)));
+}
+
+/// The names of the records in the folder: everything but a folder named *.json, not hidden,
+/// sorted (read_record refuses what is not a regular file: a link, a FIFO, a device).
+std::vector<std::string> record_names(int dirfd) {
+  std::vector<std::string> names;
+  const int dup = ::dup(dirfd);
+  DIR* d = dup >= 0 ? ::fdopendir(dup) : nullptr;
+  if (!d) {
+    if (dup >= 0) ::close(dup);
+    return names;
+  }
+  while (const dirent* e = ::readdir(d)) {
+    const std::string n = e->d_name;
+    if (n.empty() || n[0] == '.' || n.size() < 6 || n.compare(n.size() - 5, 5, ".json") != 0) continue;
+    struct stat st {};
+    if (::fstatat(dirfd, n.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISDIR(st.st_mode))
+      names.push_back(n);
+  }
+  ::closedir(d);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// One record's text, read through the folder's descriptor: a regular file of at most
+/// max_record_bytes, never a link, never a FIFO or device that would block.
+std::string read_record(int dirfd, const std::string& name, const fs::path& shown) {
+  const descriptor fd(::openat(dirfd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC));
+  struct stat st {};
+  if (fd.fd < 0 || ::fstat(fd.fd, &st) != 0) {
+    const int e = errno;
+    if (e == ELOOP)
+      throw_input({shown.string(), 0, 0}, "", "",
+                  "the record is a symbolic link: a record is a file of its own");
+    throw output_error(fmt::format("cannot read {}: {}", shown.string(), std::strerror(e)));
+  }
+  if (!S_ISREG(st.st_mode)) throw_input({shown.string(), 0, 0}, "", "", "the record is not a regular file");
+  if (static_cast<std::size_t>(st.st_size) > max_record_bytes)
+    throw_input({shown.string(), 0, 0}, "", fmt::format("{} bytes", st.st_size),
+                fmt::format("a record has at most {} MiB", max_record_bytes >> 20));
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::read(fd.fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  text.resize(done);
+  return text;
 }
 
 /// Checks that the records of one run (`shards[i]`, their files `files[i]`) are every shard
@@ -63,18 +143,19 @@ index_result run_index(const index_options& o) {
     throw_input({"command line", 0, 0}, "OUT", fmt::format("\"{}\"", printable(o.out)),
                 "no such folder: name the output root the shards wrote into");
   const fs::path records = fs::path(o.out) / shard_records_dir;
+  // OUT is the user's own (named on the command line), and may be a link; below it nothing is followed.
+  const descriptor rootfd(::open(o.out.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (rootfd.fd < 0) throw output_error(fmt::format("cannot open {}: {}", o.out, std::strerror(errno)));
+  const descriptor dirfd(open_records(rootfd.fd, records));
 
   // Every record, sorted by file name, by kind.
-  std::vector<fs::path> files;
-  if (fs::is_directory(records, ec))
-    for (const auto& e : fs::directory_iterator(records, ec))
-      if (e.is_regular_file() && e.path().extension() == ".json" && e.path().filename().string()[0] != '.')
-        files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  std::vector<std::string> files;
+  if (dirfd.fd >= 0) files = record_names(dirfd.fd);
   std::vector<std::pair<std::string, batch_record>> batch;
   std::map<std::string, std::vector<std::pair<std::string, explore_record>>> explorations;
-  for (const auto& f : files) {
-    const std::string text = read_text(f);
+  for (const auto& name : files) {
+    const fs::path f = records / name;
+    const std::string text = read_record(dirfd.fd, name, f);
     std::string kind;
     try {
       kind = nlohmann::json::parse(text).at("kind").get<std::string>();
@@ -87,7 +168,8 @@ index_result run_index(const index_options& o) {
       auto r = read_explore_record(f.string(), text);
       explorations[r.folder].emplace_back(f.string(), std::move(r));
     } else {
-      throw_input({f.string(), 0, 0}, "kind", kind, "not a shard's record: expected batch or explore");
+      throw_input({f.string(), 0, 0}, "kind", printable(kind),
+                  "not a shard's record: expected batch or explore");
     }
   }
 
@@ -161,9 +243,10 @@ index_result run_index(const index_options& o) {
       res.worst = std::max(res.worst, e.code);
     }
   }
-  // The records are used: the output root is now what one run without --shard leaves.
-  for (const auto& f : files) fs::remove(f, ec);
-  if (!files.empty()) fs::remove(records, ec);  // only when empty
+  // The records are used: the output root is now what one run without --shard leaves. Removed
+  // through the folder's descriptor, so a link swapped in since cannot redirect the removal.
+  for (const auto& f : files) ::unlinkat(dirfd.fd, f.c_str(), 0);
+  if (!files.empty()) ::unlinkat(rootfd.fd, shard_records_dir, AT_REMOVEDIR);  // only when empty
   return res;
 }
 

@@ -215,15 +215,17 @@ void run_init(const init_options& o, std::ostream& out) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path path(o.file);
-  if (fs::is_directory(path, ec))
-    throw_input({o.file, 0, 0}, "", "",
-                "is a directory; name the case file to write, e.g. " + (path / "case.toml").string());
+  // A folder, or a path ending in "/" (init newdir/ created newdir, then failed with exit 3).
+  if (fs::is_directory(path, ec) || !path.has_filename())
+    throw_input(
+        {printable(o.file), 0, 0}, "", "",
+        "is a directory; name the case file to write, e.g. " + printable((path / "case.toml").string()));
   if (fs::exists(fs::symlink_status(path, ec)) && !o.force)
     throw_input({o.file, 0, 0}, "", "",
                 "the file exists; hstcad init does not overwrite it (use --force to replace it)");
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   write_atomically(dir.string(), "", {{path.filename().string(), text}});
-  out << "wrote " << o.file << " (" << o.kind << " case); next: hstcad design " << o.file << "\n";
+  out << "wrote " << printable(o.file) << " (" << o.kind << " case); next: hstcad design " << o.file << "\n";
 }
 
 }  // namespace hstcad::app

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -35,7 +36,8 @@ namespace {
 constexpr const char* exit_codes_help =
     "Exit codes: 0 ok, 1 bad input (case, catalogue or option), 2 no feasible design,\n"
     "3 output error, 4 internal error; 130 or 143 when stopped by SIGINT or SIGTERM\n"
-    "(previous outputs intact, no temporary files left).";
+    "(previous outputs intact, no temporary files left; batch and index: the cases and\n"
+    "explorations finished before it are new). A stop after the output is in place exits 0.";
 
 /// SIGINT and SIGTERM are blocked in every thread and taken by one thread with sigwait, which
 /// removes the staging directories of writes in progress and exits with 128 + the signal: an
@@ -49,8 +51,9 @@ void handle_signals() {
   std::thread([set] {
     int sig = 0;
     if (sigwait(&set, &sig) == 0) {
-      hstcad::app::remove_staging();
-      std::_Exit(128 + sig);
+      // The output already in place (its previous contents being removed): the run is done.
+      const bool done = hstcad::app::remove_staging();
+      std::_Exit(done ? 0 : 128 + sig);
     }
   }).detach();
 }
@@ -186,12 +189,14 @@ command add_batch(CLI::App& app) {
       ->check(CLI::Range(1u, 256u));
   batch->add_flag("--force", bopt->force, "render every case, also those whose inputs did not change");
   auto shard = std::make_shared<std::string>();
-  batch->add_option("--shard", *shard,
-                    "K/N: only shard K (from 0) of N, the cases at K, K+N, ... of the sorted names; no "
-                    "index (then: hstcad index OUT)");
+  CLI::Option* shard_given =
+      batch->add_option("--shard", *shard,
+                        "K/N: only shard K (from 0) of N, the cases at K, K+N, ... of the sorted names; no "
+                        "index (then: hstcad index OUT)");
   batch->footer(exit_codes_help);
-  return {batch, [bopt, shard] {
-            if (!shard->empty()) bopt->shard = hstcad::app::parse_shard(*shard);
+  return {batch, [bopt, shard, shard_given] {
+            // Given, even empty: parsed (--shard "" is refused, not a run without shards).
+            if (shard_given->count() > 0) bopt->shard = hstcad::app::parse_shard(*shard);
             const bool tty = ::isatty(STDERR_FILENO) == 1;
             const auto entries = hstcad::app::run_batch(*bopt, tty ? std::cerr : std::cout, tty);
             int worst = 0, failed = 0;
@@ -256,11 +261,12 @@ command add_explore(CLI::App& app) {
       "--date-today", eopt->dossier.date_today,
       "date the dossiers by the clock when neither the case, the template nor SOURCE_DATE_EPOCH does");
   auto shard = std::make_shared<std::string>();
-  explore->add_option("--shard", *shard,
-                      "K/N: only the alternatives a(K+1), a(K+1+N), ... of shard K (from 0) of N, "
-                      "recorded for hstcad index OUT, which ranks them and writes the outputs");
-  return {explore, [eopt, shard] {
-            if (shard->empty()) return (hstcad::app::run_explore(*eopt, std::cout), 0);
+  CLI::Option* shard_given =
+      explore->add_option("--shard", *shard,
+                          "K/N: only the alternatives a(K+1), a(K+1+N), ... of shard K (from 0) of N, "
+                          "recorded for hstcad index OUT, which ranks them and writes the outputs");
+  return {explore, [eopt, shard, shard_given] {
+            if (shard_given->count() == 0) return (hstcad::app::run_explore(*eopt, std::cout), 0);
             const auto s = hstcad::app::parse_shard(*shard);
             const auto r = hstcad::app::run_explore_shard(*eopt, s);
             std::cout << fmt::format(
@@ -287,7 +293,7 @@ command add_index(CLI::App& app) {
   return {index, [iopt] {
             const auto r = hstcad::app::run_index(*iopt);
             for (const auto& f : r.explorations)
-              std::cout << fmt::format("wrote {}/{}/ from its shards\n", iopt->out, f);
+              std::cout << hstcad::printable(fmt::format("wrote {}/{}/ from its shards\n", iopt->out, f));
             if (r.batch)
               std::cout << fmt::format(
                   "{} cases, {} failed{}; index: {}/index.csv, {}/index.pdf\n", r.cases, r.failed,
@@ -379,7 +385,12 @@ int main(int argc, char** argv) {
 
   try {
     for (const command& c : commands)
-      if (*c.cli) return c.run();
+      if (*c.cli) {
+        // batch and index publish one case or exploration after another; every other command
+        // publishes its output as its last step, and an interrupt after that exits 0.
+        if (c.cli->get_name() != "batch" && c.cli->get_name() != "index") hstcad::app::publish_is_last_step();
+        return c.run();
+      }
     return 0;
   } catch (const hstcad::input_error& e) {
     std::cerr << hstcad::printable(e.what()) << '\n';
@@ -389,6 +400,11 @@ int main(int argc, char** argv) {
     return static_cast<int>(exit_code::infeasible);
   } catch (const hstcad::output_error& e) {
     std::cerr << "hstcad: " << hstcad::printable(e.what()) << '\n';
+    return static_cast<int>(exit_code::output);
+  } catch (const std::bad_alloc&) {
+    // A resource the machine did not give, as a full disk is (exit 3), not an internal error.
+    std::cerr << "hstcad: out of memory: the run needs more memory than the process may have (ulimit -v, "
+                 "the machine); a larger [dynamics] step or shorter scenario durations need less\n";
     return static_cast<int>(exit_code::output);
   } catch (const std::exception& e) {
     std::cerr << "hstcad: internal error: " << hstcad::printable(e.what()) << '\n';

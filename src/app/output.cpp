@@ -51,6 +51,9 @@ struct pending {
 /// output or starts a new one (its thread blocks until the process exits), so the clean-up cannot
 /// race a rename that would publish a folder while it is being emptied.
 std::mutex staging_mutex;
+/// Whether the command publishes one output as its last step (publish_is_last_step), and whether
+/// it has (issue 25: 128+N means nothing new was published). Written under staging_mutex.
+bool last_step_publishes = false, published = false;
 std::map<long, pending>& in_progress() {
   static std::map<long, pending> s;
   return s;
@@ -202,6 +205,21 @@ void test_pause_before_publish() {
     std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(ms)));
 }
 
+/// The same after replace_directory has exchanged the folders, before it removes the previous
+/// contents (HSTCAD_TEST_PAUSE_AFTER_PUBLISH): where a stop exits 0, the output in place.
+void test_pause_after_publish() {
+  if (const char* ms = std::getenv("HSTCAD_TEST_PAUSE_AFTER_PUBLISH"); ms && *ms)
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(ms)));
+}
+
+namespace {
+
+/// Writes `files` into the open folder `dirfd` (shown as `dir`): each into a temporary, then all
+/// renamed into place.
+void write_files_at(int dirfd, const std::string& dir, const std::vector<output_file>& files);
+
+}  // namespace
+
 void write_atomically(const std::string& root, const std::string& name,
                       const std::vector<output_file>& files) {
   namespace fs = std::filesystem;
@@ -210,14 +228,26 @@ void write_atomically(const std::string& root, const std::string& name,
     throw output_error(fmt::format("cannot write into {}: it exists and is not a directory", root));
   const fd_holder rootfd(open_root(root));
   const std::string dir = name.empty() ? root : (fs::path(root) / name).string();
-  int dirfd = rootfd.fd;
-  fd_holder sub;
-  if (!name.empty()) {
-    check_name(name, root);
-    sub.fd = open_folder_at(rootfd.fd, name, dir);
-    dirfd = sub.fd;
-  }
+  if (name.empty()) return write_files_at(rootfd.fd, dir, files);
+  check_name(name, root);
+  const fd_holder sub(open_folder_at(rootfd.fd, name, dir));
+  write_files_at(sub.fd, dir, files);
+}
 
+void write_shard_record(const std::string& out, const std::string& file, const std::string& text) {
+  const fd_holder rootfd(open_root(out));
+  const std::string dir = (std::filesystem::path(out) / shard_records_dir).string();
+  // open_folder_at opens with O_NOFOLLOW: a link planted at the records' name is refused, so a
+  // shard never writes, nor index later removes, anything outside the output root (issue 25).
+  const fd_holder sub(open_folder_at(rootfd.fd, shard_records_dir, dir));
+  check_name(file, dir);
+  write_files_at(sub.fd, dir, {{file, text}});
+}
+
+namespace {
+
+void write_files_at(int dirfd, const std::string& dir, const std::vector<output_file>& files) {
+  namespace fs = std::filesystem;
   const std::string tag = fmt::format(".tmp-{}-", ::getpid());
   std::vector<std::pair<std::string, long>> temps;  // (name, tracking id)
   const auto remove_temps = [&](std::size_t from) {
@@ -254,25 +284,22 @@ void write_atomically(const std::string& root, const std::string& name,
     throw;
   }
   test_pause_before_publish();
+  // Every rename under one hold of the lock: an interrupt's clean-up comes before the first or
+  // after the last, never between, so the folder never holds a mix of old and new files.
+  std::unique_lock<std::mutex> lock(staging_mutex);
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string target = (fs::path(dir) / files[i].name).string();
-    int e = 0;
-    {
-      const std::lock_guard<std::mutex> lock(staging_mutex);
-      // renameat replaces a link at the target's name; it never writes through it.
-      if (::renameat(dirfd, temps[i].first.c_str(), dirfd, files[i].name.c_str()) != 0)
-        e = errno;
-      else
-        untrack_locked(temps[i].second);
-    }
-    if (e != 0) {
+    // renameat replaces a link at the target's name; it never writes through it.
+    if (::renameat(dirfd, temps[i].first.c_str(), dirfd, files[i].name.c_str()) != 0) {
+      const int e = errno;
+      lock.unlock();
       remove_temps(i);
       throw output_error(fmt::format("cannot write {}: {}", target, std::strerror(e)));
     }
+    untrack_locked(temps[i].second);
   }
+  published = true;
 }
-
-namespace {
 
 /// A new staging folder ".NAME.staging-PID-TAG" in the output root: mkdir fails if anything (a
 /// folder, a link) is already at the name, so the folder is ours alone. Returns its name.
@@ -425,11 +452,13 @@ std::string replace_directory(const std::string& root, const std::string& name,
     cleanup();
     throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
   }
+  published = true;
   if (!exchanged) {
     untrack_locked(id);  // renamed into place: no longer a write in progress
     return "";
   }
   lock.unlock();
+  test_pause_after_publish();
   // The staging name now holds the previous contents.
   const int r = remove_tree_at(rootfd.fd, staging);
   untrack(id);
@@ -439,7 +468,12 @@ std::string replace_directory(const std::string& root, const std::string& name,
   return "";
 }
 
-void remove_staging() {
+void publish_is_last_step() {
+  const std::lock_guard<std::mutex> lock(staging_mutex);
+  last_step_publishes = true;
+}
+
+bool remove_staging() {
   // Never unlocked: the process exits next (see staging_mutex).
   staging_mutex.lock();
   // No write creates a file or folder in a staging folder without the lock (write_staged,
@@ -451,6 +485,7 @@ void remove_staging() {
       remove_tree_at(p.dirfd, p.name);
   }
   in_progress().clear();
+  return last_step_publishes && published;
 }
 
 }  // namespace hstcad::app

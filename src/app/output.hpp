@@ -39,6 +39,15 @@ inline std::vector<output_file> output_files(std::vector<std::pair<std::string, 
 void write_atomically(const std::string& root, const std::string& name,
                       const std::vector<output_file>& files);
 
+/// The folder under the output root that holds the shards' records until `hstcad index` has
+/// used them.
+inline constexpr const char* shard_records_dir = ".hstcad-shards";
+
+/// Writes one shard's record `file` (a plain name) into OUT/.hstcad-shards/ (created if missing)
+/// as write_atomically does. A symbolic link at the records' folder is refused (output_error):
+/// records are never written, nor later removed by `hstcad index`, through a link.
+void write_shard_record(const std::string& out, const std::string& file, const std::string& text);
+
 /// Replaces the folder `root`/`name` as a whole by one holding exactly `files` (names may contain
 /// subdirectories, "figures/x.svg", "a01/figures/x.svg"): everything is written into a new staging folder
 /// beside it, which is then exchanged with it in one step (renameat2 RENAME_EXCHANGE) and the old
@@ -54,8 +63,16 @@ std::string replace_directory(const std::string& root, const std::string& name,
 /// the signal-handling thread of main() on SIGINT or SIGTERM, before the process exits: what was
 /// there before the interrupted run stays as it was, and no temporary is left behind. From then
 /// on every write_atomically and replace_directory blocks before it renames or starts anything,
-/// for good: call it only right before the process exits.
-void remove_staging();
+/// for good: call it only right before the process exits. Returns true when the command's output
+/// is already in place: it publishes one output as its last step (publish_is_last_step) and has
+/// published it; what was removed then is the previous contents' remainder, and the process is
+/// to exit 0, not 128+N (issue 25: 128+N promises the previous outputs).
+bool remove_staging();
+
+/// Says that the running command publishes its output (one folder, or one set of files renamed
+/// under one lock) as its last step: dossier, design, simulate, explore, compare, init, a shard's
+/// record. Not batch or index, which publish one case or exploration after another.
+void publish_is_last_step();
 
 /// Test hook: when the environment variable HSTCAD_TEST_PAUSE_BEFORE_PUBLISH is set to a number
 /// of milliseconds, every write sleeps that long after it has created its temporaries or staging

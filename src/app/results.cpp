@@ -509,6 +509,11 @@ json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::
       j["relief_energy_j"] = num(a.E_relief);
       j["relief_open_time_s"] = num(run.dev.relief_open_time);
       j["energy_balance_residual"] = num(a.energy_residual);
+      j["integrator"] = {
+          {"steps", a.steps},
+          {"steps_per_sample", num(static_cast<double>(a.steps) /
+                                   static_cast<double>(std::max<std::size_t>(1, a.omega.size() - 1)))},
+          {"shortest_step_s", num(a.shortest_step)}};
       j["energies_j"] = {{"pump", num(a.E_pump)},
                          {"charge", num(a.E_charge)},
                          {"relief", num(a.E_relief)},

@@ -313,8 +313,10 @@ void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
                         short_number(p_v / bar)));
   }
   L.line_b_volume = r.quantity("line_b_volume", dim::volume, closed(1e-6, 10, "m3"), false);
-  L.relief_override =
-      r.quantity("relief_override", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
+  // The floors below are numerical traps, not physics (issue 25, docs/case-format.md): each makes a
+  // valve's or the friction's characteristic so steep that the integrator crawls.
+  L.relief_override = r.quantity("relief_override", dim::pressure,
+                                 closed(0.1 * bar, 1000 * bar, bar.symbol, bar.scale), false);
   L.relief_rated_flow = r.quantity("relief_rated_flow", dim::volume_flow,
                                    positive_up_to(10000 * lpm, lpm.symbol, lpm.scale), false);
   L.relief_time_constant = r.quantity("relief_time_constant", dim::time, closed(0, 1, "s"), false);
@@ -323,13 +325,13 @@ void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
   L.check_cracking_pressure =
       r.quantity("check_cracking_pressure", dim::pressure, closed(0, 20 * bar, bar.symbol, bar.scale), false);
   L.check_full_flow_pressure = r.quantity("check_full_flow_pressure", dim::pressure,
-                                          positive_up_to(100 * bar, bar.symbol, bar.scale), false);
+                                          closed(0.01 * bar, 100 * bar, bar.symbol, bar.scale), false);
   L.polytropic_exponent = r.number("polytropic_exponent", closed(1, 1.4), false);
   L.friction_torque = r.quantity("friction_torque", dim::torque, closed(0, 1e7, "N*m"), false);
   L.friction_smoothing_speed = r.quantity("friction_smoothing_speed", dim::rotational_speed,
-                                          positive_up_to(1000 * rpm, rpm.symbol, rpm.scale), false);
-  L.relative_tolerance = r.number("relative_tolerance", closed(1e-12, 1e-3), false);
-  L.absolute_tolerance = r.number("absolute_tolerance", closed(1e-14, 1e-3), false);
+                                          closed(0.01 * rpm, 1000 * rpm, rpm.symbol, rpm.scale), false);
+  L.relative_tolerance = r.number("relative_tolerance", closed(1e-10, 1e-3), false);
+  L.absolute_tolerance = r.number("absolute_tolerance", closed(1e-12, 1e-3), false);
   r.finish();
 }
 

@@ -168,13 +168,26 @@ void read_pumps(reader& r, const toml::table& t, case_file& c, problem_list& p) 
 
 void read_drives(reader& r, const toml::table& t, case_file& c, problem_list& p) {
   auto& X = c.explore;
-  const auto direct = r.has("direct_drive") ? t.get("direct_drive")->value<bool>() : std::nullopt;
-  if (r.has("direct_drive") && !direct)
-    p.add(r.where("direct_drive"), "explore.direct_drive", "", "expected true or false");
+  bool direct = true, direct_false = false;  // plain flags: GCC 12 misreads an optional<bool> here
+  if (r.has("direct_drive")) {
+    if (const auto v = t.get("direct_drive")->value<bool>()) {
+      direct = *v;
+      direct_false = !*v;
+    } else {
+      p.add(r.where("direct_drive"), "explore.direct_drive", "", "expected true or false");
+    }
+  }
   const bool reductors = r.has("reductor");
   if (!r.has("direct_drive") && !reductors) return;
-  if (direct.value_or(true)) X.drives.push_back(std::nullopt);
-  if (!reductors) return;
+  if (direct) X.drives.push_back(std::nullopt);
+  if (!reductors) {
+    // direct_drive = false and no reductor leaves no drive: said, not explored as the direct drive
+    // (the drive list empty meant "as in the case").
+    if (direct_false)
+      p.add(r.where("direct_drive"), "explore.direct_drive", "false",
+            "leaves no drive to explore: give [[explore.reductor]] entries, or direct_drive = true");
+    return;
+  }
   const toml::node* n = t.get("reductor");
   const toml::array* arr = n->as_array();
   if (!arr || !arr->is_array_of_tables() || arr->empty()) {

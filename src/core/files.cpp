@@ -65,7 +65,8 @@ std::string read_input_file(const std::string& path, const std::string& what, st
     }
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n == 0) {
-      if (regular || hung_up) break;
+      // Only a FIFO's end of file can be "no writer yet"; a device's (/dev/null) is its end.
+      if (regular || hung_up || !S_ISFIFO(s.st_mode)) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));  // no writer yet
       continue;
     }

@@ -116,34 +116,55 @@ std::size_t first_invalid_utf8(std::string_view s) {
   return std::string_view::npos;
 }
 
+namespace {
+
+/// The code point of the well-formed UTF-8 sequence at s[i] (first_invalid_utf8 said so) and its length.
+std::pair<char32_t, std::size_t> code_point_at(std::string_view s, std::size_t i) {
+  const auto b = static_cast<unsigned char>(s[i]);
+  const std::size_t n = b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
+  char32_t cp = n == 1 ? b : n == 2 ? b & 0x1F : n == 3 ? b & 0x0F : b & 0x07;
+  for (std::size_t k = 1; k < n && i + k < s.size(); ++k)
+    cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+  return {cp, n};
+}
+
+}  // namespace
+
+bool is_control(char32_t cp) {
+  return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || cp == 0x061C || cp == 0x200E || cp == 0x200F ||
+         cp == 0x2028 || cp == 0x2029 || (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
+}
+
+std::optional<char32_t> first_control(std::string_view s, bool allow_tab_newline) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    if (static_cast<unsigned char>(s[i]) >= 0x80 && first_invalid_utf8(s.substr(i, 4)) == 0) return U'\uFFFD';
+    const auto [cp, n] = code_point_at(s, i);
+    if (is_control(cp) && !(allow_tab_newline && (cp == '\t' || cp == '\n'))) return cp;
+    i += n;
+  }
+  return std::nullopt;
+}
+
 std::string printable(std::string_view s) {
   std::string out;
   out.reserve(s.size());
   std::size_t i = 0;
   while (i < s.size()) {
     const auto c = static_cast<unsigned char>(s[i]);
-    if (c >= 0x80) {
-      const std::size_t bad = first_invalid_utf8(s.substr(i));
-      if (bad == 0) {
-        out += fmt::format("\\x{:02X}", c);
-        ++i;
-        continue;
-      }
-      // A well-formed sequence: keep it unless it is a C1 control (U+0080..U+009F, C2 80..C2 9F).
-      const std::size_t n = c < 0xE0 ? 2 : c < 0xF0 ? 3 : 4;
-      const auto b1 = static_cast<unsigned char>(s[i + 1]);
-      if (c == 0xC2 && b1 < 0xA0)
-        out += fmt::format("\\u{:04X}", b1);
-      else
-        out.append(s.substr(i, n));
-      i += n;
+    if (c >= 0x80 && first_invalid_utf8(s.substr(i, 4)) == 0) {
+      out += fmt::format("\\x{:02X}", c);
+      ++i;
       continue;
     }
-    if ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7F)
-      out += fmt::format("\\x{:02X}", c);
+    const auto [cp, n] = code_point_at(s, i);
+    if (cp == '\t' || cp == '\n' || !is_control(cp))
+      out.append(s.substr(i, n));
+    else if (cp < 0x80)
+      out += fmt::format("\\x{:02X}", static_cast<unsigned>(cp));
     else
-      out += static_cast<char>(c);
-    ++i;
+      out += fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
+    i += n;
   }
   return out;
 }
@@ -169,9 +190,9 @@ std::string why_not_plain_name(std::string_view name) {
   if (name.empty()) return "the name is empty";
   if (name.front() == '.') return "the name starts with \".\" (\".\", \"..\" and hidden names are refused)";
   if (name.find('/') != std::string_view::npos) return "the name contains \"/\"";
-  for (const char ch : name)
-    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F) return "the name contains a control character";
   if (first_invalid_utf8(name) != std::string_view::npos) return "the name is not valid UTF-8";
+  if (const auto cp = first_control(name))
+    return fmt::format("the name contains the control character U+{:04X}", static_cast<unsigned>(*cp));
   if (name.size() > 200) return "the name is longer than 200 bytes";
   if (name == "index.csv" || name == "index.pdf")
     return "the name is that of the batch index (index.csv, index.pdf) beside the case folders";

@@ -2,6 +2,7 @@
 // trimming, and number formatting for messages.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,9 +40,22 @@ namespace hstcad {
 /// U+10FFFF, no truncated sequence), or npos when `s` is all UTF-8.
 std::size_t first_invalid_utf8(std::string_view s);
 
-/// `s` for a terminal or a log: control characters (C0 except tab, DEL, C1) and bytes that are
-/// not UTF-8 become `\xHH`, so that text from an input file (an ESC, a BEL) cannot drive the
-/// terminal. Printable text, including UTF-8, is kept as it is.
+/// A control character in the one sense every user text is checked by (issue 25): C0 (NUL, ESC,
+/// the line breaks, tab), DEL, C1 (U+0080–U+009F: U+009B is a CSI), the line and paragraph
+/// separators U+2028/U+2029, and the bidirectional marks, embeddings, overrides and isolates
+/// (U+061C, U+200E, U+200F, U+202A–U+202E, U+2066–U+2069) that make text display in another order
+/// than it reads ("Pump test \u202Eexe.pdf").
+bool is_control(char32_t cp);
+
+/// The first control character (is_control) of the UTF-8 text `s`, tab and line feed counted when
+/// `allow_tab_newline` is false; none when there is none. A byte that is not UTF-8 counts as the
+/// control character U+FFFD.
+std::optional<char32_t> first_control(std::string_view s, bool allow_tab_newline = false);
+
+/// `s` for a terminal or a log: control characters (is_control, but tab and line feed) become
+/// `\xHH` (C0, DEL) or `\uHHHH` (the others), and bytes that are not UTF-8 `\xHH`, so that text
+/// from an input file (an ESC, a CSI, a bidi override) can neither drive the terminal nor reorder
+/// what it shows. Printable text, including UTF-8, is kept as it is.
 std::string printable(std::string_view s);
 
 /// A spreadsheet-safe cell (OWASP "CSV injection"): a cell starting with `=`, `+`, `-`, `@`,
@@ -52,7 +66,7 @@ std::string spreadsheet_safe(std::string_view cell);
 
 /// Why `name` cannot be the name of a folder hstcad writes under its output root, or "" when it
 /// can: it must be a plain file name, non-empty, not starting with "." (hstcad's own temporaries
-/// and staging folders, "." and ".."), without "/" or control characters, valid UTF-8, at most
+/// and staging folders, "." and ".."), without "/" or control characters (is_control), valid UTF-8, at most
 /// 200 bytes, and not "index.csv" or "index.pdf" (the batch index beside the case folders).
 std::string why_not_plain_name(std::string_view name);
 

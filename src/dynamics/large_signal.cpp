@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <boost/numeric/odeint.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
@@ -472,6 +473,10 @@ std::vector<double> derivative(const parameters& p, const effects& e, bool compe
   return {v.d_omega, v.d_gA, v.d_gB, v.d_phis, v.q_p};
 }
 
+std::size_t step_budget(std::size_t samples) {
+  return 10000 + 2 * samples;
+}
+
 run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,
              std::size_t steps, const solver_options& o, bool reactive) {
   namespace odeint = boost::numeric::odeint;
@@ -563,10 +568,40 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   };
   stepper.initialize(y, 0.0, std::min(T, 1e-4));
   observe(y, 0.0);
+  // The work budget (issue 25): steps, the shortest step, wall time; checked after every step.
+  const std::size_t max_steps = o.max_steps > 0 ? o.max_steps : step_budget(steps + 1);
+  const double min_step = o.min_step > 0 ? o.min_step : 1e-9 * T;
+  const auto started = std::chrono::steady_clock::now();
+  const auto stop = [&](const std::string& what, const std::string& why) {
+    const double per_sample = static_cast<double>(r.steps) / std::max(1.0, stepper.current_time() / T);
+    throw budget_exceeded(fmt::format("{} at t = {:.4g} s of {:.4g} s, after {} steps ({:.3g} a sample); {}",
+                                      what, stepper.current_time(), t_last, r.steps, per_sample, why));
+  };
+  const std::string stiff =
+      "the model is too stiff to integrate: a parameter of [dynamics.large_signal] makes a valve or the "
+      "friction "
+      "nearly a switch (check_full_flow_pressure, relief_override, friction_smoothing_speed, line_b_volume), "
+      "or the "
+      "tolerances are too tight";
+  r.shortest_step = t_last;
   for (std::size_t k = 1; k <= steps;) {
-    if (stepper.current_time() + stepper.current_time_step() > t_last)
+    const bool last = stepper.current_time() + stepper.current_time_step() > t_last;
+    if (last)
       stepper.initialize(stepper.current_state(), stepper.current_time(), t_last - stepper.current_time());
     const auto [t0, t1] = stepper.do_step(rhs);
+    ++r.steps;
+    if (!last && t1 < t_last) {
+      r.shortest_step = std::min(r.shortest_step, t1 - t0);
+      if (t1 - t0 < min_step)
+        stop(fmt::format("the integrator's step fell to {:.3g} s, below its minimum {:.3g} s", t1 - t0,
+                         min_step),
+             stiff);
+    }
+    if (r.steps >= max_steps && t1 < t_last)
+      stop(fmt::format("the integrator's step budget of {} steps ran out", max_steps), stiff);
+    if (r.steps % 16 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > o.max_seconds)
+      stop(fmt::format("the run's wall-time budget of {:.4g} s ran out", o.max_seconds), stiff);
     integrate_powers(t0, std::min(t1, t_last));
     for (; k <= steps && T * static_cast<double>(k) <= t1; ++k) {
       stepper.calc_state(T * static_cast<double>(k), x);

@@ -19,6 +19,8 @@
 // stiff systems: the valves make the pressures stiff), sampled on the linear run's grid.
 #pragma once
 
+#include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -157,6 +159,8 @@ struct run {
   double E_pump_leak = 0, E_pump_loss = 0, E_charge_relief = 0, E_check = 0, E_charge_pump = 0;
   /// (in − out − stored)/max(in, |each term|): signed, relative [-].
   double energy_residual = 0;
+  std::size_t steps = 0;     ///< the steps the integrator took [-]
+  double shortest_step = 0;  ///< the shortest of them but the last [s]
   /// The first time each effect acted, or negative when it did not [s]: the swivel angle or the
   /// current at a limit; a relief valve passing flow; the anti-cavitation check valve feeding the
   /// high-pressure line (the charge circuit's holding flow into the low line does not count);
@@ -175,9 +179,29 @@ struct run {
 /// passing through zero when it reverses is not reported as held [s].
 inline constexpr double stop_dwell = 0.1;
 
+/// The integrator's tolerances and its work budget (issue 25: every run ends in bounded time).
+/// A run that needs more steps than `max_steps`, a step shorter than `min_step`, or more wall
+/// time than `max_seconds` stops with a budget_exceeded naming which, where and why.
 struct solver_options {
   double rel_tol = 1e-7;  ///< relative tolerance of the scaled states [-]
   double abs_tol = 1e-9;  ///< absolute tolerance of the scaled states [-]
+  /// The most steps the stepper may take in one run; 0: the default, step_budget(samples) [-].
+  std::size_t max_steps = 0;
+  /// The shortest step the stepper may take, but for the last one, which ends on the last sample;
+  /// 0: the default, 1e-9 of the sample step [s].
+  double min_step = 0;
+  double max_seconds = 60;  ///< the most wall time one run may take [s]
+};
+
+/// The default step budget of a run of `samples` samples: 10 000 steps and 2 a sample. The ten
+/// runs of design 2 take 1 509 steps for their 100 010 samples (docs/dynamics.md §9.7), 0.015 a
+/// sample; a run that needs a hundred times that is a model made stiff by a parameter near a
+/// switch, not a result worth waiting for [-].
+std::size_t step_budget(std::size_t samples);
+
+/// A run stopped by its work budget: a per-run failure (the case goes on), never a hang.
+struct budget_exceeded : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 /// `reactive`: the torque step ΔM ≥ 0 opposes the motion (|ΔM|·tanh(ω/ω_s): friction, a stall,
