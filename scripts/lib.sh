@@ -7,8 +7,11 @@ HSTCAD_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # are for tests/read_outputs.py, which reads the output files as another tool would (strict
 # CSV, and results.json against docs/results.schema.json). slurm-wlm and munge are for
 # tests/slurm_test.sh, which brings up a one-node Slurm cluster (docs/cluster.md).
+# clang (with its sanitizer runtimes, libclang-rt-14-dev) compiles every build: in CI's 30
+# minutes it builds in 0.6 to 0.8 of GCC 12's time (docs/performance.md, "CI time"); g++ stays for
+# the C library's and libstdc++'s development files, which clang uses too.
 HSTCAD_PACKAGES=(
-  g++ cmake make pkg-config
+  g++ clang libclang-rt-14-dev cmake make pkg-config
   libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev catch2 libeigen3-dev
   libcairo2-dev libpango1.0-dev fonts-dejavu-core nettle-dev libboost-dev
   libbenchmark-dev qpdf poppler-utils
@@ -38,11 +41,25 @@ ensure_packages() {
   "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# build DIR [extra cmake args...]: configure (Release unless told otherwise) and build.
+# configure DIR [extra cmake args...]: configure with clang, Release unless told otherwise, 8
+# sources a compilation (CMAKE_UNITY_BUILD: their headers parsed once a batch). That each file
+# compiles on its own is checked by scripts/lint, which parses every file of src/ by itself. A tree
+# an older script configured with another compiler is removed first: CMake cannot switch in place.
+configure() {
+  local dir="$1"; shift
+  if [[ -f "$dir/CMakeCache.txt" ]] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$dir/CMakeCache.txt"; then
+    log "removing $dir (configured with another compiler)"
+    rm -rf "$dir"
+  fi
+  log "configuring $dir"
+  cmake -S "$HSTCAD_ROOT" -B "$dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON \
+    "$@" >/dev/null
+}
+
+# build DIR [extra cmake args...]: configure and build.
 build() {
   local dir="$1"; shift
-  log "configuring $dir"
-  cmake -S "$HSTCAD_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  configure "$dir" "$@"
   log "building ($(nproc) jobs)"
   cmake --build "$dir" -j "$(nproc)"
 }
