@@ -83,7 +83,8 @@ TEST_CASE("forged counts, codes and names in a batch record are refused, naming 
   refused(r, batch_record, set("cases", 1e11), {"cases: 100000000000.0: must be a whole number"});
   refused(r, batch_record, set("cases", 20000000), {"cases: 20000000: must lie in [1, 1000000]"});
   refused(r, batch_record, set("cases", "1"), {"cases: \"1\": must be a whole number"});
-  refused(r, batch_record, set("tool", "hstcad 0.0.1"), {"tool: hstcad 0.0.1: the record is of another hstcad"});
+  refused(r, batch_record, set("tool", "hstcad 0.0.1"),
+          {"tool: hstcad 0.0.1: the record is of another hstcad"});
   refused(r, batch_record, set("cases_sha256", "abc"), {"cases_sha256: abc: must be 64 lowercase"});
   const auto entry = [](const char* key, json v) { return [key, v](json& j) { j["entries"][0][key] = v; }; };
   refused(r, batch_record, entry("code", 256), {"entries[0].code: 256: must lie in [0, 4]"});
@@ -106,7 +107,8 @@ TEST_CASE("forged options in an exploration record are refused: dpi, dossiers, f
   refused(r, explore_record, opt("png_dpi", "0"), {"options.png_dpi: \"0\": must lie in [30, 600]"});
   refused(r, explore_record, opt("png_dpi", "1e5"), {"options.png_dpi: \"1e5\": must lie in [30, 600]"});
   refused(r, explore_record, opt("png_dpi", "1500"), {"options.png_dpi: \"1500\": must lie in [30, 600]"});
-  refused(r, explore_record, opt("png_dpi", 30), {"options.png_dpi", "must be null or a number written as text"});
+  refused(r, explore_record, opt("png_dpi", 30),
+          {"options.png_dpi", "must be null or a number written as text"});
   refused(r, explore_record, opt("dossiers", 50), {"options.dossiers: 50: must lie in [0, 20]"});
   refused(r, explore_record, [](json& j) { j["alternatives_count"] = 1e5; },
           {"alternatives_count: 100000.0: must be a whole number"});
@@ -175,8 +177,8 @@ TEST_CASE("a record too large or not a file, and a records folder planted as a l
     fs::create_directories(out);
     fs::create_directories(elsewhere);
     fs::create_directory_symlink(elsewhere, out / ".hstcad-shards");
-    const auto res = run("explore " + q(example("ex1-explore.toml")) + " --png-dpi 30 --out " + q(out) +
-                         " --shard 0/2");
+    const auto res =
+        run("explore " + q(example("ex1-explore.toml")) + " --png-dpi 30 --out " + q(out) + " --shard 0/2");
     INFO(res.output);
     CHECK(res.code == 3);
     CHECK_THAT(res.err, Catch::Matchers::Contains("it is a symbolic link"));

@@ -26,7 +26,8 @@ bool has_finding(const dynamics::dynamics_result& r, const std::string& code) {
 }
 
 // One current step of +50 % on both models, 1 s: 1001 samples a run.
-const std::string one_step = "\n[[dynamics.scenario]]\nname = \"u +50\"\ncurrent = \"50 %\"\nduration = \"1 s\"\n";
+const std::string one_step =
+    "\n[[dynamics.scenario]]\nname = \"u +50\"\ncurrent = \"50 %\"\nduration = \"1 s\"\n";
 
 }  // namespace
 
@@ -56,7 +57,8 @@ TEST_CASE("a run that reaches its step budget stops with a failure that says so,
   for (const auto& run : r.large_signal.runs) {
     INFO(run.failure);
     CHECK_FALSE(run.ran());
-    CHECK_THAT(run.failure, Catch::Matchers::Contains(fmt::format("step budget of {} steps ran out", needed / 2)));
+    CHECK_THAT(run.failure,
+               Catch::Matchers::Contains(fmt::format("step budget of {} steps ran out", needed / 2)));
     CHECK_THAT(run.failure, Catch::Matchers::Contains("of 1 s, after"));
     CHECK_THAT(run.failure, Catch::Matchers::Contains("too stiff"));
   }
@@ -106,21 +108,29 @@ TEST_CASE("[dynamics.large_signal] values that can only be numerical traps are r
       CHECK_THAT(m, Catch::Matchers::Contains(rule));
     }
   };
-  refused("check_full_flow_pressure = \"1e-5 bar\"", "check_full_flow_pressure", "must lie in [0.01 bar, 100 bar]");
+  refused("check_full_flow_pressure = \"1e-5 bar\"", "check_full_flow_pressure",
+          "must lie in [0.01 bar, 100 bar]");
   refused("relief_override = \"0.05 bar\"", "relief_override", "must lie in [0.1 bar, 1000 bar]");
-  refused("friction_smoothing_speed = \"0.001 rpm\"", "friction_smoothing_speed", "must lie in [0.01 rpm, 1000 rpm]");
+  refused("friction_smoothing_speed = \"0.001 rpm\"", "friction_smoothing_speed",
+          "must lie in [0.01 rpm, 1000 rpm]");
   refused("relative_tolerance = 1e-12", "relative_tolerance", "must lie in [1e-10, 0.001]");
   refused("absolute_tolerance = 1e-13", "absolute_tolerance", "must lie in [1e-12, 0.001]");
 }
 
-TEST_CASE("a fuzz of [dynamics.large_signal] within its ranges, with large steps, ends every run within its budget") {
+TEST_CASE(
+    "a fuzz of [dynamics.large_signal] within its ranges, with large steps, ends every run within its "
+    "budget") {
   // Seed and count stated (issue 25): 12 cases of design 1, each with every parameter drawn
   // log-uniformly over its documented range (the floors included) and two random large steps on
   // both models, 1 s each. Every run either completes within its step budget or stops at a
   // limit of the budget; no run takes more than its 60 s of wall time.
   std::mt19937_64 rng(20261220);
-  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
-  const auto log_uniform = [&](double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); };
+  const auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const auto log_uniform = [&](double lo, double hi) {
+    return std::exp(uniform(std::log(lo), std::log(hi)));
+  };
   const auto coin = [&] { return uniform(0, 1) < 0.5 ? "true" : "false"; };
   const std::string base = test::read_text(test::example("hst-design1.toml"));
   int completed = 0, stopped = 0;
@@ -130,16 +140,19 @@ TEST_CASE("a fuzz of [dynamics.large_signal] within its ranges, with large steps
     extra += fmt::format("check_full_flow_pressure = \"{:.6g} bar\"\n", log_uniform(0.01, 100));
     extra += fmt::format("friction_smoothing_speed = \"{:.6g} rpm\"\n", log_uniform(0.01, 1000));
     extra += fmt::format("line_b_volume = \"{:.6g} L\"\n", log_uniform(1e-3, 1e4));
-    extra += fmt::format("relief_time_constant = \"{:.6g} s\"\n", uniform(0, 1) < 0.5 ? 0.0 : log_uniform(1e-4, 1));
+    extra += fmt::format("relief_time_constant = \"{:.6g} s\"\n",
+                         uniform(0, 1) < 0.5 ? 0.0 : log_uniform(1e-4, 1));
     extra += fmt::format("charge_pressure = \"{:.6g} bar\"\n", uniform(1, 100));
     extra += fmt::format("check_cracking_pressure = \"{:.6g} bar\"\n", uniform(0, 20));
     extra += fmt::format("relative_tolerance = {:.6g}\n", log_uniform(1e-10, 1e-3));
     extra += fmt::format("absolute_tolerance = {:.6g}\n", log_uniform(1e-12, 1e-3));
-    extra += fmt::format("coulomb_friction = {}\ncavitation = {}\nservo_rate_limit = {}\n", coin(), coin(), coin());
+    extra += fmt::format("coulomb_friction = {}\ncavitation = {}\nservo_rate_limit = {}\n", coin(), coin(),
+                         coin());
     for (int s = 0; s < 2; ++s)
-      extra += fmt::format("\n[[dynamics.scenario]]\nname = \"s{}\"\ncurrent = \"{:.4g} %\"\ntorque = \"{:.4g} %\"\n"
-                           "duration = \"1 s\"\n",
-                           s, uniform(-300, 1000), uniform(-300, 300));
+      extra += fmt::format(
+          "\n[[dynamics.scenario]]\nname = \"s{}\"\ncurrent = \"{:.4g} %\"\ntorque = \"{:.4g} %\"\n"
+          "duration = \"1 s\"\n",
+          s, uniform(-300, 1000), uniform(-300, 300));
     INFO("case " << k << ":" << extra);
     const auto started = std::chrono::steady_clock::now();
     designed_drive dr(designed_drive::case_text{base + extra, "hst-design1.toml"});
