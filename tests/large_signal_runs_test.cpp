@@ -270,6 +270,17 @@ TEST_CASE("[dynamics.large_signal] is read with its units, and refused with file
           "dynamics.large_signal.charge_pressure", "must");
   refused("\n[dynamics.large_signal]\nrelief_overide = \"2 bar\"\n", "dynamics.large_signal.relief_overide",
           "did you mean \"relief_override\"");
+  // The floors that are numerical traps, not physics (issue 25, docs/case-format.md).
+  refused("\n[dynamics.large_signal]\ncheck_full_flow_pressure = \"1e-5 bar\"\n",
+          "dynamics.large_signal.check_full_flow_pressure", "must lie in [0.01 bar, 100 bar]");
+  refused("\n[dynamics.large_signal]\nrelief_override = \"0.05 bar\"\n",
+          "dynamics.large_signal.relief_override", "must lie in [0.1 bar, 1000 bar]");
+  refused("\n[dynamics.large_signal]\nfriction_smoothing_speed = \"0.001 rpm\"\n",
+          "dynamics.large_signal.friction_smoothing_speed", "must lie in [0.01 rpm, 1000 rpm]");
+  refused("\n[dynamics.large_signal]\nrelative_tolerance = 1e-12\n",
+          "dynamics.large_signal.relative_tolerance", "must lie in [1e-10, 0.001]");
+  refused("\n[dynamics.large_signal]\nabsolute_tolerance = 1e-13\n",
+          "dynamics.large_signal.absolute_tolerance", "must lie in [1e-12, 0.001]");
 }
 
 TEST_CASE("a case can switch the large-signal model off, and the dossier's results say why") {

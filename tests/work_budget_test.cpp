@@ -1,7 +1,8 @@
 // Every large-signal run ends in bounded time (issue 25): the integrator's step budget, its
 // minimum step and its wall-time budget stop a run that crawls, the run is reported as not
 // completed and the case goes on; a fuzz of [dynamics.large_signal] within its documented ranges,
-// with large random steps, finishes every run within the stated budget.
+// with large random steps, finishes every run within the stated budget. (The ranges' floors are
+// checked with the table's other refusals in large_signal_runs_test.)
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -9,7 +10,6 @@
 #include <random>
 #include <string>
 
-#include "core/error.hpp"
 #include "drive.hpp"
 #include "dynamics/large_signal.hpp"
 #include "dynamics/large_signal_runs.hpp"
@@ -91,30 +91,6 @@ TEST_CASE("a run that takes longer than its wall-time budget stops and says so")
   CHECK_FALSE(run.ran());
   CHECK_THAT(run.failure, Catch::Matchers::Contains("wall-time budget of 0 s ran out"));
   CHECK_THAT(run.failure, Catch::Matchers::Contains("after 16 steps"));
-}
-
-TEST_CASE("[dynamics.large_signal] values that can only be numerical traps are refused with their range") {
-  const std::string base = test::read_text(test::example("hst-design1.toml"));
-  const auto refused = [&](const std::string& line, const std::string& field, const std::string& rule) {
-    INFO(line);
-    try {
-      (void)parse_case(base + "\n[dynamics.large_signal]\n" + line + "\n", "hst-design1.toml");
-      FAIL("accepted");
-    } catch (const input_error& e) {
-      const std::string m = e.what();
-      INFO(m);
-      CHECK_THAT(m, Catch::Matchers::Contains("hst-design1.toml:"));
-      CHECK_THAT(m, Catch::Matchers::Contains("dynamics.large_signal." + field));
-      CHECK_THAT(m, Catch::Matchers::Contains(rule));
-    }
-  };
-  refused("check_full_flow_pressure = \"1e-5 bar\"", "check_full_flow_pressure",
-          "must lie in [0.01 bar, 100 bar]");
-  refused("relief_override = \"0.05 bar\"", "relief_override", "must lie in [0.1 bar, 1000 bar]");
-  refused("friction_smoothing_speed = \"0.001 rpm\"", "friction_smoothing_speed",
-          "must lie in [0.01 rpm, 1000 rpm]");
-  refused("relative_tolerance = 1e-12", "relative_tolerance", "must lie in [1e-10, 0.001]");
-  refused("absolute_tolerance = 1e-13", "absolute_tolerance", "must lie in [1e-12, 0.001]");
 }
 
 TEST_CASE(

@@ -34,17 +34,6 @@ namespace {
 /// largest a batch of 10⁵ cases or an exploration of 10⁴ alternatives writes is well below it.
 constexpr std::size_t max_record_bytes = std::size_t{64} << 20;
 
-/// A descriptor closed at the end of its scope.
-struct descriptor {
-  int fd = -1;
-  explicit descriptor(int f) : fd(f) {}
-  descriptor(const descriptor&) = delete;
-  descriptor& operator=(const descriptor&) = delete;
-  ~descriptor() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
 /// The records folder OUT/.hstcad-shards, opened without following a link (issue 25: a planted
 /// link made index read, and then remove, files outside the output root); -1 when there is none.
 int open_records(int rootfd, const fs::path& records) {
@@ -86,7 +75,7 @@ std::vector<std::string> record_names(int dirfd) {
 /// One record's text, read through the folder's descriptor: a regular file of at most
 /// max_record_bytes, never a link, never a FIFO or device that would block.
 std::string read_record(int dirfd, const std::string& name, const fs::path& shown) {
-  const descriptor fd(::openat(dirfd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC));
+  const fd_holder fd(::openat(dirfd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC));
   struct stat st {};
   if (fd.fd < 0 || ::fstat(fd.fd, &st) != 0) {
     const int e = errno;
@@ -144,9 +133,9 @@ index_result run_index(const index_options& o) {
                 "no such folder: name the output root the shards wrote into");
   const fs::path records = fs::path(o.out) / shard_records_dir;
   // OUT is the user's own (named on the command line), and may be a link; below it nothing is followed.
-  const descriptor rootfd(::open(o.out.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  const fd_holder rootfd(::open(o.out.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (rootfd.fd < 0) throw output_error(fmt::format("cannot open {}: {}", o.out, std::strerror(errno)));
-  const descriptor dirfd(open_records(rootfd.fd, records));
+  const fd_holder dirfd(open_records(rootfd.fd, records));
 
   // Every record, sorted by file name, by kind.
   std::vector<std::string> files;

@@ -27,17 +27,6 @@ namespace hstcad::app {
 
 namespace {
 
-/// A file descriptor closed at scope end.
-struct fd_holder {
-  int fd = -1;
-  explicit fd_holder(int f = -1) : fd(f) {}
-  fd_holder(const fd_holder&) = delete;
-  fd_holder& operator=(const fd_holder&) = delete;
-  ~fd_holder() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
 /// A temporary file or staging folder of a write in progress: its name in the folder `dirfd` (a
 /// descriptor of its own, closed when the entry is dropped) and its path for messages.
 struct pending {

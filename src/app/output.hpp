@@ -11,6 +11,8 @@
 // its folder (openat). A planted symbolic link can make a run fail, never write elsewhere.
 #pragma once
 
+#include <unistd.h>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,6 +40,17 @@ inline std::vector<output_file> output_files(std::vector<std::pair<std::string, 
 /// folder has changed.
 void write_atomically(const std::string& root, const std::string& name,
                       const std::vector<output_file>& files);
+
+/// A file descriptor closed at scope end.
+struct fd_holder {
+  int fd = -1;
+  explicit fd_holder(int f = -1) : fd(f) {}
+  fd_holder(const fd_holder&) = delete;
+  fd_holder& operator=(const fd_holder&) = delete;
+  ~fd_holder() {
+    if (fd >= 0) ::close(fd);
+  }
+};
 
 /// The folder under the output root that holds the shards' records until `hstcad index` has
 /// used them.

@@ -67,65 +67,20 @@ using units::display::um;
 /// The longest title-block text [case] accepts, in characters.
 constexpr std::size_t max_title_block_chars = 100;
 
-/// The code point of the UTF-8 sequence at `s[i]`, advancing `i` past it (toml++ hands over valid
-/// UTF-8).
-char32_t next_code_point(const std::string& s, std::size_t& i) {
-  const auto b = static_cast<unsigned char>(s[i]);
-  const int n = b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
-  char32_t cp = n == 1 ? b : n == 2 ? b & 0x1F : n == 3 ? b & 0x0F : b & 0x07;
-  for (int k = 1; k < n && i + k < s.size(); ++k)
-    cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
-  i += n;
-  return cp;
-}
-
-/// A control character: C0, DEL, C1, the line and paragraph separators, and the bidirectional
-/// embeddings, overrides and isolates that make text display in another order than it reads.
-bool is_control(char32_t cp) {
-  return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || cp == 0x2028 || cp == 0x2029 ||
-         (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
-}
-
-/// `s` for a message: control characters as \u escapes, cut after 40 characters.
-std::string shown_text(const std::string& s) {
-  std::string out = "\"";
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < s.size();) {
-    const std::size_t at = i;
-    const char32_t cp = next_code_point(s, i);
-    if (++n > 40) {
-      out += "…";
-      break;
-    }
-    out += is_control(cp) ? fmt::format("\\u{:04X}", static_cast<unsigned>(cp)) : s.substr(at, i - at);
-  }
-  return out + "\"";
-}
-
 /// A title-block text of [case] (project, designer, checker, revision): if given, a string that
 /// is not blank, of at most max_title_block_chars characters, without control characters.
 std::string title_block_text(reader& r, const std::string& key, problem_list& p) {
+  // A control character is refused by the reader itself, as in every text (core is_control).
   const auto v = r.text(key, {}, false);
   if (!v) return "";
-  std::size_t chars = 0;
-  std::optional<char32_t> control;
-  for (std::size_t i = 0; i < v->size();) {
-    const char32_t cp = next_code_point(*v, i);
-    ++chars;
-    if (!control && is_control(cp)) control = cp;
-  }
+  const std::size_t chars = code_points(*v);
   const auto bad = [&](const std::string& rule) {
-    p.add(r.where(key), r.field(key), shown_text(*v), rule);
+    p.add(r.where(key), r.field(key), quoted_for_message(*v), rule);
     return std::string();
   };
   if (trim(*v).empty()) return bad("must not be empty or blank; leave the key out to use the template's");
   if (chars > max_title_block_chars)
     return bad(fmt::format("too long: {} characters, at most {} are allowed", chars, max_title_block_chars));
-  if (control)
-    return bad(
-        fmt::format("contains the control character U+{:04X}; write it on one line, without control "
-                    "characters",
-                    static_cast<unsigned>(*control)));
   return *v;
 }
 

@@ -146,6 +146,33 @@ std::optional<char32_t> first_control(std::string_view s, bool allow_tab_newline
   return std::nullopt;
 }
 
+std::size_t code_points(std::string_view s) {
+  std::size_t n = 0, i = 0;
+  while (i < s.size()) {
+    const bool bad = static_cast<unsigned char>(s[i]) >= 0x80 && first_invalid_utf8(s.substr(i, 4)) == 0;
+    i += bad ? 1 : code_point_at(s, i).second;
+    ++n;
+  }
+  return n;
+}
+
+std::string quoted_for_message(std::string_view s, std::size_t max_chars) {
+  std::string out = "\"";
+  std::size_t chars = 0, i = 0;
+  while (i < s.size()) {
+    if (++chars > max_chars) {
+      out += "…";
+      break;
+    }
+    const bool bad = static_cast<unsigned char>(s[i]) >= 0x80 && first_invalid_utf8(s.substr(i, 4)) == 0;
+    const auto [cp, n] = bad ? std::pair<char32_t, std::size_t>{U'\uFFFD', 1} : code_point_at(s, i);
+    out += is_control(cp) || bad ? fmt::format("\\u{:04X}", static_cast<unsigned>(cp))
+                                 : std::string(s.substr(i, n));
+    i += n;
+  }
+  return out + "\"";
+}
+
 std::string printable(std::string_view s) {
   std::string out;
   out.reserve(s.size());

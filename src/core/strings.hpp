@@ -52,6 +52,13 @@ bool is_control(char32_t cp);
 /// control character U+FFFD.
 std::optional<char32_t> first_control(std::string_view s, bool allow_tab_newline = false);
 
+/// The number of code points of the UTF-8 text `s` (a byte that is not UTF-8 counts as one).
+std::size_t code_points(std::string_view s);
+
+/// `s` quoted for a message: every control character (is_control) as \uHHHH, cut after
+/// `max_chars` characters ("…").
+std::string quoted_for_message(std::string_view s, std::size_t max_chars = 40);
+
 /// `s` for a terminal or a log: control characters (is_control, but tab and line feed) become
 /// `\xHH` (C0, DEL) or `\uHHHH` (the others), and bytes that are not UTF-8 `\xHH`, so that text
 /// from an input file (an ESC, a CSI, a bidi override) can neither drive the terminal nor reorder

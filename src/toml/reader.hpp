@@ -227,7 +227,7 @@ class reader {
     // bidirectional override, which would print otherwise than it reads in the terminal, the PDF
     // and the SVGs ("Pump test \u202Eexe.pdf").
     if (const auto cp = first_control(v)) {
-      p_.add(at, field(key), escaped(v),
+      p_.add(at, field(key), quoted_for_message(v),
              fmt::format("contains the control character U+{:04X}; write it on one line, without control "
                          "characters",
                          static_cast<unsigned>(*cp)));
@@ -319,25 +319,6 @@ class reader {
     p_.add(where(), field(key), "", "missing key; expected " + what);
   }
   static std::string quote(const std::string& s) { return "\"" + s + "\""; }
-  /// `s` quoted for a message, every control character (is_control) as \uHHHH, cut after 40
-  /// characters.
-  static std::string escaped(const std::string& s) {
-    std::string out = "\"";
-    std::size_t chars = 0;
-    for (std::size_t i = 0; i < s.size();) {
-      const auto b = static_cast<unsigned char>(s[i]);
-      const std::size_t n = b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
-      if (++chars > 40) {
-        out += "…";
-        break;
-      }
-      const std::string_view one = std::string_view(s).substr(i, n);
-      const auto cp = first_control(one);
-      out += cp ? fmt::format("\\u{:04X}", static_cast<unsigned>(*cp)) : std::string(one);
-      i += n;
-    }
-    return out + "\"";
-  }
   static std::string show(const toml::node& n) {
     if (n.is_string()) return quote(n.value<std::string>().value_or(""));
     if (n.is_number()) return short_number(n.value<double>().value_or(0));
