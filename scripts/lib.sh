@@ -11,7 +11,7 @@ HSTCAD_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # minutes it builds in 0.6 to 0.8 of GCC 12's time (docs/performance.md, "CI time"); g++ stays for
 # the C library's and libstdc++'s development files, which clang uses too.
 HSTCAD_PACKAGES=(
-  g++ clang libclang-rt-14-dev cmake make pkg-config
+  g++ clang libclang-rt-14-dev cmake ninja-build pkg-config
   libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev catch2 libeigen3-dev
   libcairo2-dev libpango1.0-dev fonts-dejavu-core nettle-dev libboost-dev
   libbenchmark-dev qpdf poppler-utils
@@ -41,19 +41,23 @@ ensure_packages() {
   "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# configure DIR [extra cmake args...]: configure with clang, Release unless told otherwise, 8
-# sources a compilation (CMAKE_UNITY_BUILD: their headers parsed once a batch). That each file
-# compiles on its own is checked by scripts/lint, which parses every file of src/ by itself. A tree
-# an older script configured with another compiler is removed first: CMake cannot switch in place.
+# configure DIR [extra cmake args...]: configure with clang and Ninja, Release unless told
+# otherwise, 8 sources a compilation (CMAKE_UNITY_BUILD: their headers parsed once a batch). That
+# each file compiles on its own is checked by scripts/lint, which parses every file of src/ by
+# itself. Ninja schedules the big unity batches of every target on both cores where make's
+# recursive targets left one idle: the three CI builds took 382, 430 and 256 s with make against
+# 326, 350 and 145 s with Ninja (docs/performance.md, "CI time"). A tree an older script
+# configured with another compiler or generator is removed first: CMake cannot switch in place.
 configure() {
   local dir="$1"; shift
-  if [[ -f "$dir/CMakeCache.txt" ]] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$dir/CMakeCache.txt"; then
-    log "removing $dir (configured with another compiler)"
+  if [[ -f "$dir/CMakeCache.txt" ]] && ! { grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$dir/CMakeCache.txt" &&
+    grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$dir/CMakeCache.txt"; }; then
+    log "removing $dir (configured with another compiler or generator)"
     rm -rf "$dir"
   fi
   log "configuring $dir"
-  cmake -S "$HSTCAD_ROOT" -B "$dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON \
-    "$@" >/dev/null
+  cmake -S "$HSTCAD_ROOT" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_UNITY_BUILD=ON "$@" >/dev/null
 }
 
 # build DIR [extra cmake args...]: configure and build.
