@@ -896,33 +896,139 @@ TEST_CASE("SIGTERM during batch, after a case is in place, still exits 143: batc
   CHECK(leftovers(t.path / "out").empty());
 }
 
-TEST_CASE("a case that needs more memory than the process may have exits 3, out of memory, not 4") {
-  // Issue 25: design 1 with two scenarios of 3333 s at 1 ms (1.33e7 of the 2e7 steps a case may
-  // have) under a 1.5 GB address space. Skipped where the binary cannot start in it at all (the
-  // sanitizers reserve terabytes of shadow memory).
-  temp_dir t;
-  const auto in_shell = [](const std::string& command) {
-    launch l{{"-c", "ulimit -v 1500000 && exec " + std::string(HSTCAD_BINARY) + " " + command}};
-    l.binary = "/bin/sh";
-    return l;
-  };
-  const auto probe = run(in_shell("--version"));
-  if (probe.code != 0) {
-    WARN("hstcad does not start under ulimit -v 1500000 (a sanitizer build): skipped");
-    return;
-  }
+namespace {
+
+/// `command` (hstcad's arguments) under an address-space limit of `kb` kB, through /bin/sh.
+launch limited(long kb, const std::string& command) {
+  launch l{{"-c", fmt::format("ulimit -v {} && exec {} {}", kb, HSTCAD_BINARY, command)}};
+  l.binary = "/bin/sh";
+  return l;
+}
+
+/// Whether hstcad starts at all under `kb` kB: not a sanitizer build, which reserves terabytes
+/// of shadow memory.
+bool starts_under(long kb) {
+  return run(limited(kb, "--version")).code == 0;
+}
+
+/// Design 1 with two current steps of 3333 s at 1 ms: 2·2·3 333 001 linear samples, 1.33e7 of
+/// the 2e7 a case may have, and a transients.csv of 1.5 GB (issue 25's long case).
+fs::path long_case(const fs::path& dir) {
   std::string text = slurp(example("hst-design1.toml"));
   for (const char* name : {"long a", "long b"})
     text += fmt::format("\n[[dynamics.scenario]]\nname = \"{}\"\ncurrent = \"10 %\"\nduration = \"3333 s\"\n",
                         name);
-  put(t.path / "long.toml", text);
-  const auto o =
-      run(in_shell("simulate " + (t.path / "long.toml").string() + " --out " + (t.path / "out").string()));
+  put(dir / "long.toml", text);
+  return dir / "long.toml";
+}
+
+}  // namespace
+
+TEST_CASE("a case that needs more memory than the process may have exits 3, out of memory, not 4") {
+  // The long case's samples alone are 333 MB (25 bytes a sample): simulate cannot hold them in
+  // 300 MB of address space. Skipped where the binary cannot start in it at all.
+  if (!starts_under(300'000)) {
+    WARN("hstcad does not start under ulimit -v 300000 (a sanitizer build): skipped");
+    return;
+  }
+  temp_dir t;
+  const fs::path c = long_case(t.path);
+  const auto o = run(limited(300'000, "simulate " + c.string() + " --out " + (t.path / "out").string()));
   INFO(o.output);
   CHECK(o.code == 3);
   CHECK_THAT(o.output, Catch::Matchers::Contains("out of memory"));
   CHECK_THAT(o.output, !Catch::Matchers::Contains("internal error"));
   CHECK_FALSE(fs::exists(t.path / "out" / "long"));
+}
+
+TEST_CASE("under an address-space limit a dossier runs out of memory as exit 3, never in the renderer") {
+  // Pango starts threads through GLib, which aborts the process (SIGTRAP, 133) when one cannot be
+  // made: before issue 25 the design-2 dossier did so under ulimit -v 300000 and 340000. The
+  // renderer's address space is now kept free while the runs allocate (keep_for_rendering).
+  if (!starts_under(200'000)) {
+    WARN("hstcad does not start under ulimit -v 200000 (a sanitizer build): skipped");
+    return;
+  }
+  temp_dir t;
+  const std::string out = " --out " + (t.path / "out").string();
+  for (const long kb : {200'000L, 300'000L, 340'000L}) {
+    const auto o = run(limited(kb, "dossier " + example("hst-design2.toml") + out));
+    INFO(kb << " kB: " << o.output);
+    CHECK(o.code == 3);
+    CHECK_THAT(o.output, Catch::Matchers::Contains(fmt::format("out of memory: the address-space limit "
+                                                               "(ulimit -v {} kB) leaves less than",
+                                                               kb)));
+  }
+  // The long case's samples (333 MB) and the renderer's share do not fit in 600 MB: the samples
+  // run out, whatever the number of cores.
+  const auto o = run(limited(600'000, "dossier " + long_case(t.path).string() + out));
+  INFO(o.output);
+  CHECK(o.code == 3);
+  CHECK_THAT(o.output, Catch::Matchers::Contains("out of memory"));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("the long in-range case writes its dossier in a bounded memory, transients.csv streamed") {
+  // Issue 25: before, the 1.5 GB transients.csv was formatted in memory (1.9 GB peak, and
+  // std::bad_alloc under ulimit -v 4000000 with the large-signal runs' samples). Now the file is
+  // written as it is formatted, and the case holds its samples only: 25 bytes each, 333 MB.
+  if (!starts_under(1'500'000)) {
+    WARN("hstcad does not start under ulimit -v 1500000 (a sanitizer build): skipped");
+    return;
+  }
+  temp_dir t;
+  const auto o = run(limited(1'500'000, "dossier " + long_case(t.path).string() + " --png-dpi 30 --out " +
+                                            (t.path / "out").string()));
+  INFO(o.output);
+  REQUIRE(o.code == 0);
+  // The samples and a 384 MiB render share fit, and the resident peak stays near the samples'
+  // 333 MB (380 MB measured), far below the file's 1.5 GB.
+  CHECK(o.max_rss_kb < 600 * 1024);
+  const fs::path csv = t.path / "out" / "long" / "transients.csv";
+  std::ifstream in(csv);
+  std::size_t lines = 0;
+  std::string first, last;
+  for (std::string line; std::getline(in, line); ++lines) {
+    if (lines == 0) first = line;
+    last = line;
+  }
+  // Linear rows only (1.33e7 samples exceed the large-signal model's 2e6): two scenarios on two
+  // models, 3 333 001 samples each, after the header.
+  CHECK(lines == 1 + 4 * std::size_t{3'333'001});
+  CHECK(first.rfind("scenario,model,simulation,t_s,", 0) == 0);
+  CHECK(last.rfind("long b,compensated,linear,3333,", 0) == 0);
+  fs::remove_all(t.path / "out");
+}
+
+TEST_CASE("explore --dossiers writes each dossier as it is done and holds none") {
+  // Under the issue's 4 GB address space. Three alternatives of 2·2·1e6 samples each: each
+  // dossier's transients.csv is 460 MB. Holding the dossiers (before issue 25: 1.14 GB with two)
+  // would take more than 1.3 GB; one alternative's samples are 100 MB.
+  temp_dir t;
+  std::string text = slurp(example("hst-design1.toml"));
+  for (const char* name : {"long a", "long b"})
+    text += fmt::format("\n[[dynamics.scenario]]\nname = \"{}\"\ncurrent = \"10 %\"\nduration = \"1000 s\"\n",
+                        name);
+  text += "\n[explore]\nsystem_pressures = [\"120 bar\", \"140 bar\", \"160 bar\"]\n";
+  put(t.path / "lx.toml", text);
+  if (!starts_under(4'000'000)) {
+    WARN("hstcad does not start under ulimit -v 4000000 (a sanitizer build): skipped");
+    return;
+  }
+  const auto o =
+      run(limited(4'000'000, "explore " + (t.path / "lx.toml").string() +
+                                 " --dossiers 3 --jobs 1 --png-dpi 30 --out " + (t.path / "out").string()));
+  INFO(o.output);
+  REQUIRE(o.code == 0);
+  std::size_t dossiers = 0;
+  for (const auto& e : fs::directory_iterator(t.path / "out" / "lx-explore"))
+    if (e.is_directory() && fs::exists(e.path() / "transients.csv")) {
+      ++dossiers;
+      CHECK(fs::file_size(e.path() / "transients.csv") > 400'000'000);
+    }
+  CHECK(dossiers == 3);
+  CHECK(o.max_rss_kb < 400 * 1024);
+  fs::remove_all(t.path / "out");
 }
 
 // --- Case file limits -----------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -370,6 +371,49 @@ TEST_CASE("control characters in catalogue ids reach the terminal escaped") {
   const auto l = run("catalogue list pumps --catalogues " + q(cat));
   CHECK(l.code == 0);
   CHECK(l.output.find('\x1b') == std::string::npos);
+}
+
+TEST_CASE("a catalogue id of more than 64 characters is refused at its line, not blamed on the template") {
+  // Issue 25: a 120-character pump id made every dossier fail with "templates/default.toml: ...
+  // fall outside the page"; the id is the catalogue's, and the rule is now the catalogue's.
+  temp_dir t;
+  const std::string long_id = "PV-AX-BA-28.1" + std::string(107, 'X');
+  const auto cat = catalogues_with(t.path, "pumps",
+                                   [&](std::string s) { return edit(s, "PV-AX-BA-28.1,", long_id + ","); });
+  const auto r = run("dossier " + example("hst-design2.toml") + " --catalogues " + q(cat) + " --out " +
+                     q(t.path / "out"));
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("pumps.csv:"));
+  CHECK_THAT(r.output, Contains("an id is at most 64 characters (this one has 120)"));
+  CHECK_THAT(r.output, !Contains("default.toml"));
+  CHECK_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST_CASE("ids of 64 wide characters in every family give a dossier whose titles wrap on the page") {
+  // The longest id allowed, of the widest letter, for every row of every family: the component
+  // titles ("Motor <id>") wrap instead of running off the page, which the layout check refuses.
+  temp_dir t;
+  const fs::path c = t.path / "catalogues";
+  fs::create_directories(c);
+  for (const auto& e : fs::directory_iterator(HSTCAD_CATALOGUES)) {
+    std::istringstream in(read(e.path()));
+    std::string out, line;
+    std::size_t row = 0;
+    for (bool header = true; std::getline(in, line); header = false) {
+      if (!header && !line.empty() && line[0] != '#') {
+        const std::string id = std::to_string(++row) + "-" + line.substr(0, line.find(','));
+        line = (id + std::string(64, 'W')).substr(0, 64) + line.substr(line.find(','));
+      }
+      out += line + "\n";
+    }
+    write(c / e.path().filename(), out);
+  }
+  const auto r = run("dossier " + example("hst-design1.toml") + " --png-dpi 30 --catalogues " + q(c) +
+                     " --out " + q(t.path / "out"));
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(t.path / "out" / "hst-design1" / "dossier.pdf"));
 }
 
 TEST_CASE("the helpers: strict UTF-8, printable text, spreadsheet-safe cells and plain names") {

@@ -298,7 +298,7 @@ batch_entry run_one(const batch_options& o, const std::string& case_path) {
     if (!o.force && fs::exists(dir / "dossier.pdf", ec) && slurp((dir / hash_file).string()) == hash + "\n") {
       e.status = "unchanged";
     } else {
-      std::vector<output_file> files = output_files(compute_dossier(d).files);
+      std::vector<output_file> files = compute_dossier(d).files;
       files.push_back({hash_file, hash + "\n"});
       e.message = replace_directory(d.out, e.name, files);  // a warning, or ""
       e.status = "written";

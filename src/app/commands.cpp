@@ -21,6 +21,7 @@
 #include "app/output.hpp"
 #include "app/results.hpp"
 #include "app/summary.hpp"
+#include "core/memory.hpp"
 #include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
@@ -126,7 +127,9 @@ report::dossier_input input_of(const dossier_case& k) {
 }
 
 std::size_t render_document(const report::document& doc, const report::dossier_template& tpl,
-                            unsigned threads, std::vector<std::pair<std::string, std::string>>& files) {
+                            unsigned threads, std::vector<output_file>& files) {
+  // The address space kept for this from before the runs is given back (keep_for_rendering).
+  release_for_rendering();
   // A font fontconfig does not have is a template problem, reported as such.
   std::optional<render::pango_measurer> m_holder;
   try {
@@ -176,48 +179,52 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
       [&](const std::unique_ptr<render::pango_measurer>& wm, std::size_t k) {
         results[k] = tasks[k].second(*wm);
       });
-  for (std::size_t k = 0; k < tasks.size(); ++k) files.emplace_back(tasks[k].first, std::move(results[k]));
+  for (std::size_t k = 0; k < tasks.size(); ++k) files.push_back({tasks[k].first, std::move(results[k])});
   return lo.pages.size();
 }
 
 dossier_files compute_dossier(const dossier_options& o) {
-  return dossier_of(compute_case(o), o.render_threads);
+  return dossier_of(std::make_shared<const dossier_case>(compute_case(o)), o.render_threads);
 }
 
-dossier_files dossier_of(const dossier_case& k, unsigned render_threads) {
+dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned render_threads) {
   // The data files (results.json and the CSVs: transients.csv is tens of MB) do not depend on the
   // document: with more than one render thread they are formatted on a thread of their own while
   // this one assembles and lays out the document, which is single-threaded work. At one render
   // thread (a batch's cases, each on one core) everything runs here, one thing after another.
-  const auto data_files = [&k] {
-    std::vector<std::pair<std::string, std::string>> f;
-    f.emplace_back("results.json", json_text(results_json(k.r, k.dyn ? &*k.dyn : nullptr)));
-    f.emplace_back("losses.csv", losses_csv(k.r));
-    if (k.dyn) {
-      f.emplace_back("transients.csv", transients_csv(*k.dyn));
-      f.emplace_back("frequency_response.csv", frequency_response_csv(*k.dyn));
+  // A long case's transients.csv is streamed to its file instead (streamed_transients_bytes).
+  const bool stream = k->dyn && 200 * transients_rows(*k->dyn) > streamed_transients_bytes;
+  const auto data_files = [&k, stream] {
+    std::vector<output_file> f;
+    f.push_back({"results.json", json_text(results_json(k->r, k->dyn ? &*k->dyn : nullptr))});
+    f.push_back({"losses.csv", losses_csv(k->r)});
+    if (k->dyn) {
+      if (stream)
+        f.push_back({"transients.csv", [k](const byte_sink& sink) { transients_csv(*k->dyn, sink); }});
+      else
+        f.push_back({"transients.csv", transients_csv(*k->dyn)});
+      f.push_back({"frequency_response.csv", frequency_response_csv(*k->dyn)});
     }
     return f;
   };
-  std::future<std::vector<std::pair<std::string, std::string>>> data;
+  std::future<std::vector<output_file>> data;
   if (render_threads != 1) data = std::async(std::launch::async, data_files);
-  const report::document doc = report::assemble(input_of(k), k.tpl);
+  const report::document doc = report::assemble(input_of(*k), k->tpl);
   dossier_files out;
-  out.case_name = k.r.input.name;
-  std::vector<std::pair<std::string, std::string>> rendered;
-  out.pages = render_document(doc, k.tpl, render_threads, rendered);
+  out.case_name = k->r.input.name;
+  std::vector<output_file> rendered;
+  out.pages = render_document(doc, k->tpl, render_threads, rendered);
   out.files = data.valid() ? data.get() : data_files();
   for (auto& f : rendered) out.files.push_back(std::move(f));
   return out;
 }
 
-void write_dossier(const std::string& out_root, dossier_files d, std::ostream& out) {
+void write_dossier(const std::string& out_root, const dossier_files& d, std::ostream& out) {
   const std::string dir = (std::filesystem::path(out_root) / d.case_name).string();
-  const std::vector<output_file> files = output_files(std::move(d.files));
-  if (const std::string warning = replace_directory(out_root, d.case_name, files); !warning.empty())
+  if (const std::string warning = replace_directory(out_root, d.case_name, d.files); !warning.empty())
     std::cerr << "hstcad: warning: " << warning << '\n';
   out << "wrote " << printable(dir) << "/dossier.pdf (" << d.pages << " pages), " << d.pages << " PNG pages, "
-      << files.size() - d.pages - 1 << " more files\n";
+      << d.files.size() - d.pages - 1 << " more files\n";
 }
 
 void run_dossier(const dossier_options& o, std::ostream& out) {
@@ -293,7 +300,8 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
   write_atomically(o.out, r.design.input.name,
                    {{"results.json", json_text(results_json(r.design, &r.dyn))},
                     {"losses.csv", losses_csv(r.design)},
-                    {"transients.csv", transients_csv(r.dyn)},
+                    // streamed from the runs as it is written: never held whole (issue 25)
+                    {"transients.csv", [&r](const byte_sink& sink) { transients_csv(r.dyn, sink); }},
                     {"frequency_response.csv", frequency_response_csv(r.dyn)}});
   out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
   if (!r.design.findings.empty()) {

@@ -3,11 +3,13 @@
 #pragma once
 
 #include <iosfwd>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/output.hpp"
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
 #include "design/select.hpp"
@@ -58,7 +60,7 @@ struct dossier_options : design_options {
 /// Everything a dossier holds, rendered, ready to be written.
 struct dossier_files {
   std::string case_name;
-  std::vector<std::pair<std::string, std::string>> files;  ///< (name in the case folder, bytes)
+  std::vector<output_file> files;  ///< by their names in the case folder; transients.csv may be streamed
   std::size_t pages = 0;
 };
 
@@ -90,16 +92,24 @@ inline constexpr std::size_t max_dossier_pages = 500;
 /// Lays out and renders a document: dossier.pdf, page-NN.png and figures/*.svg appended to
 /// `files` in a fixed order, on `threads` threads (0: every core). Returns the page count.
 std::size_t render_document(const report::document& doc, const report::dossier_template& tpl,
-                            unsigned threads, std::vector<std::pair<std::string, std::string>>& files);
+                            unsigned threads, std::vector<output_file>& files);
 
 /// Design, dynamics (when the case has them), assembly, layout and rendering; nothing written.
 dossier_files compute_dossier(const dossier_options& o);
 
-/// Assembly and rendering of a computed case (on `render_threads`, 0: every core).
-dossier_files dossier_of(const dossier_case& k, unsigned render_threads);
+/// Assembly and rendering of a computed case (on `render_threads`, 0: every core). A
+/// transients.csv of more than streamed_transients_bytes is not formatted here: its file streams
+/// it from `k`'s runs as it is written, and shares `k` until then.
+dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned render_threads);
+
+/// The size (estimated at 200 bytes a row) above which a dossier's transients.csv is streamed to
+/// its file instead of formatted in memory beside the rendering: 64 MiB, a few runs of 10⁵
+/// samples. Below it the formatting overlaps the layout on a thread of its own; above it
+/// the file would cost more memory than everything else of the dossier (issue 25).
+inline constexpr std::size_t streamed_transients_bytes = std::size_t{64} << 20;
 
 /// Replaces OUT/<d.case_name>/ by the files of `d` as a whole and says so on `out`.
-void write_dossier(const std::string& out_root, dossier_files d, std::ostream& out);
+void write_dossier(const std::string& out_root, const dossier_files& d, std::ostream& out);
 
 /// `hstcad dossier`: computes and replaces out/<case>/ as a whole.
 void run_dossier(const dossier_options& o, std::ostream& out);

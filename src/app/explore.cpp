@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <stdexcept>
 
 #include "app/batch.hpp"
 #include "app/output.hpp"
@@ -354,7 +356,7 @@ void evaluate_all(const exploration_inputs& in, const std::vector<std::size_t>& 
 
 /// The ranking and every output file of an exploration whose alternatives are evaluated.
 explore_files finish_exploration(const explore_options& o, const exploration_inputs& in,
-                                 std::vector<report::alternative> alts) {
+                                 std::vector<report::alternative> alts, exploration_writer& w) {
   const dossier_options& d = o.dossier;
   const case_file& c = in.c;
   const catalogue::library& lib = in.lib;
@@ -379,27 +381,40 @@ explore_files finish_exploration(const explore_options& o, const exploration_inp
   x.date = dossier_date(c, tpl, d.date_today);
 
   // The top alternatives computed again in full (design run, dynamics), for the side-by-side
-  // table and the --dossiers: the criteria pass keeps no trajectories.
-  std::vector<dossier_case> top;
+  // table and the --dossiers: the criteria pass keeps no trajectories. Each dossier is written
+  // into the staging folder as soon as it is rendered, and the alternative's samples are freed
+  // then: the exploration holds one dossier at a time, and of the first three only what their
+  // key figures need (issue 25).
+  std::vector<std::shared_ptr<dossier_case>> top;
   const std::size_t wanted = std::max<std::size_t>(3, o.dossiers);
+  std::size_t computed = 0;
   for (const std::size_t i : x.order) {
-    if (top.size() >= wanted || !x.alts[i].feasible) break;
-    top.push_back(complete_case(design_case(cases[i], lib), d));
+    if (computed >= wanted || !x.alts[i].feasible) break;
+    const std::size_t rank = computed++;
+    auto k = std::make_shared<dossier_case>(complete_case(design_case(cases[i], lib), d));
+    if (rank < o.dossiers) {
+      const std::string& id = x.alts[i].id;
+      std::vector<output_file> files = dossier_of(k, o.jobs).files;
+      for (auto& f : files) f.name = fmt::format("{}/{}", id, f.name);
+      // The alternative's own case file: `hstcad dossier` of it gives the files above.
+      files.push_back({fmt::format("{}/{}.toml", id, k->r.input.name), k->r.input.text});
+      w.add(out.folder, files);
+    }
+    if (rank < 3) {
+      if (k->dyn) dynamics::drop_samples(*k->dyn);
+      top.push_back(std::move(k));
+    }
   }
   std::vector<report::dossier_input> inputs;
-  for (std::size_t k = 0; k < top.size() && k < 3; ++k) inputs.push_back(input_of(top[k]));
+  inputs.reserve(top.size());
+  for (const auto& k : top) inputs.push_back(input_of(*k));
   const report::document doc = report::assemble_exploration(x, inputs, tpl);
 
-  out.files.emplace_back("alternatives.csv", alternatives_csv(x));
-  out.files.emplace_back("explore.json", explore_json(x));
-  out.pages = render_document(doc, tpl, o.jobs, out.files);
-  for (std::size_t k = 0; k < top.size() && k < o.dossiers; ++k) {
-    const std::string& id = x.alts[x.order[k]].id;
-    for (auto& [name, bytes] : dossier_of(top[k], o.jobs).files)
-      out.files.emplace_back(fmt::format("{}/{}", id, name), std::move(bytes));
-    // The alternative's own case file: `hstcad dossier` of it gives the files above.
-    out.files.emplace_back(fmt::format("{}/{}.toml", id, top[k].r.input.name), top[k].r.input.text);
-  }
+  std::vector<output_file> files;
+  files.push_back({"alternatives.csv", alternatives_csv(x)});
+  files.push_back({"explore.json", explore_json(x)});
+  out.pages = render_document(doc, tpl, o.jobs, files);
+  w.add(out.folder, files);
   // x.input points at the caller's case, which may end before the result: the caller gets the
   // case through the alternatives.
   x.input = nullptr;
@@ -509,13 +524,28 @@ nlohmann::ordered_json options_record(const explore_options& o, const std::strin
 
 }  // namespace
 
-explore_files compute_exploration(const explore_options& o) {
+void exploration_writer::add(const std::string& folder, const std::vector<output_file>& files) {
+  if (!stage_) {
+    folder_ = folder;
+    stage_.emplace(out_, folder);
+  } else if (folder != folder_) {
+    throw std::logic_error("an exploration writes one folder");
+  }
+  stage_->add(files);
+}
+
+std::string exploration_writer::publish() {
+  if (!stage_) throw std::logic_error("an exploration with no files");
+  return stage_->publish();
+}
+
+explore_files compute_exploration(const explore_options& o, exploration_writer& w) {
   const exploration_inputs in = read_exploration(o.dossier);
   std::vector<report::alternative> alts(in.cases.size());
   std::vector<std::size_t> all(in.cases.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   evaluate_all(in, all, o.jobs, alts);
-  return finish_exploration(o, in, std::move(alts));
+  return finish_exploration(o, in, std::move(alts), w);
 }
 
 explore_shard_result run_explore_shard(const explore_options& o, const shard_spec& s) {
@@ -622,7 +652,7 @@ explore_record read_explore_record(const std::string& path, const std::string& t
 }
 
 explore_files assemble_explore_shards(const std::vector<explore_record>& records, const std::string& out,
-                                      unsigned jobs) {
+                                      unsigned jobs, exploration_writer& w) {
   const explore_record& first = records.front();
   explore_options o = first.o;
   o.dossier.out = out;
@@ -671,13 +701,13 @@ explore_files assemble_explore_shards(const std::vector<explore_record>& records
     if (!seen[i])
       throw_input({where, 0, 0}, "", "",
                   fmt::format("no shard has alternative {} of {}", i + 1, seen.size()));
-  return finish_exploration(o, in, std::move(alts));
+  return finish_exploration(o, in, std::move(alts), w);
 }
 
 void run_explore(const explore_options& o, std::ostream& out) {
-  explore_files f = compute_exploration(o);
-  const std::vector<output_file> files = output_files(std::move(f.files));
-  if (const std::string warning = replace_directory(o.dossier.out, f.folder, files); !warning.empty())
+  exploration_writer w(o.dossier.out);
+  const explore_files f = compute_exploration(o, w);
+  if (const std::string warning = w.publish(); !warning.empty())
     out << "hstcad: warning: " << warning << '\n';
   std::size_t feasible = 0, front = 0;
   for (const auto& a : f.x.alts) {

@@ -22,7 +22,8 @@ struct explore_options {
   unsigned dossiers = 0;    ///< full dossiers of the top N
 };
 
-/// The most --dossiers: 20. Each is a dossier of 10–20 pages rendered in memory before the write.
+/// The most --dossiers: 20. Each is a dossier of 10–20 pages, rendered and written into the
+/// exploration's staging folder before the next is computed (issue 25).
 inline constexpr unsigned max_explore_dossiers = 20;
 
 /// The cases of the alternatives, in enumeration order: motor types outermost, then drives, pumps
@@ -35,16 +36,33 @@ std::vector<case_file> alternative_cases(const case_file& c);
 report::alternative evaluate(const case_file& alt, const catalogue::library& lib, std::size_t index,
                              std::size_t count);
 
-/// The exploration, ranked, and every output file (name under OUT/<case>-explore/, bytes).
+/// Where an exploration's files go as soon as each is done: a staged_directory of
+/// OUT/<case>-explore, made when the first files come, and published (replacing that folder as a
+/// whole) only when everything is written. Dropped unpublished, it leaves OUT as it was.
+class exploration_writer {
+ public:
+  explicit exploration_writer(std::string out) : out_(std::move(out)) {}
+  /// Writes `files` (names under the folder) into the staging folder of OUT/`folder`.
+  void add(const std::string& folder, const std::vector<output_file>& files);
+  /// Replaces OUT/<folder> by what was added; returns staged_directory::publish's warning.
+  std::string publish();
+
+ private:
+  std::string out_, folder_;
+  std::optional<staged_directory> stage_;
+};
+
+/// The exploration, ranked; its files are in the writer.
 struct explore_files {
   std::string folder;  ///< "<case>-explore"
   report::exploration x;
-  std::vector<std::pair<std::string, std::string>> files;
   std::size_t pages = 0;
 };
 
-/// Everything `hstcad explore` computes; nothing written. The bytes do not depend on `jobs`.
-explore_files compute_exploration(const explore_options& o);
+/// Everything `hstcad explore` computes, its files written into `w`'s staging folder: the
+/// dossiers of the top alternatives one after another as each is rendered, then the exploration's
+/// own files. Nothing is published. The bytes do not depend on `jobs`.
+explore_files compute_exploration(const explore_options& o, exploration_writer& w);
 
 /// alternatives.csv: one row per alternative, in ranked order (docs/results.md).
 std::string alternatives_csv(const report::exploration& x);
@@ -85,7 +103,7 @@ explore_record read_explore_record(const std::string& path, const std::string& t
 /// the case and the catalogues read again as the shards named them, the ranking, the table, the
 /// dossier and the --dossiers, the same bytes as one run without --shard.
 explore_files assemble_explore_shards(const std::vector<explore_record>& records, const std::string& out,
-                                      unsigned jobs);
+                                      unsigned jobs, exploration_writer& w);
 
 /// `hstcad explore`: computes, then replaces OUT/<case>-explore/ as a whole.
 void run_explore(const explore_options& o, std::ostream& out);

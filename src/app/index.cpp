@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -206,7 +207,8 @@ index_result run_index(const index_options& o) {
   }
 
   // The explorations: each assembled from its shards' records, then replaced as a whole.
-  std::vector<std::pair<std::string, explore_files>> assembled;
+  // Each in a staging folder of its own; none is published until all are assembled.
+  std::vector<std::pair<std::string, std::unique_ptr<exploration_writer>>> assembled;
   for (const auto& [folder, group] : explorations) {
     std::vector<shard_spec> shards;
     std::vector<std::string> keys, names;
@@ -218,10 +220,12 @@ index_result run_index(const index_options& o) {
       rs.push_back(r);
     }
     check_complete(folder, shards, keys, names, records.string());
-    assembled.emplace_back(folder, assemble_explore_shards(rs, o.out, o.jobs));
+    auto w = std::make_unique<exploration_writer>(o.out);
+    assemble_explore_shards(rs, o.out, o.jobs, *w);
+    assembled.emplace_back(folder, std::move(w));
   }
-  for (auto& [folder, f] : assembled) {
-    replace_directory(o.out, folder, output_files(std::move(f.files)));
+  for (auto& [folder, w] : assembled) {
+    w->publish();
     res.explorations.push_back(folder);
   }
   if (res.batch) {

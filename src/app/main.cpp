@@ -17,6 +17,7 @@
 #include <new>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "app/init_cmd.hpp"
 #include "app/output.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/strings.hpp"
 
 namespace {
@@ -388,7 +390,13 @@ int main(int argc, char** argv) {
       if (*c.cli) {
         // batch and index publish one case or exploration after another; every other command
         // publishes its output as its last step, and an interrupt after that exits 0.
-        if (c.cli->get_name() != "batch" && c.cli->get_name() != "index") hstcad::app::publish_is_last_step();
+        const std::string name = c.cli->get_name();
+        if (name != "batch" && name != "index") hstcad::app::publish_is_last_step();
+        // Under an address-space limit, the renderer's share is kept free while the runs
+        // allocate their samples: they run out first, as a clean exit 3 (issue 25).
+        if (name == "dossier" || name == "compare" || name == "explore" || name == "batch" || name == "index")
+          hstcad::keep_for_rendering(
+              hstcad::rendering_address_space(std::clamp(std::thread::hardware_concurrency(), 1u, 8u)));
         return c.run();
       }
     return 0;
@@ -406,6 +414,16 @@ int main(int argc, char** argv) {
     std::cerr << "hstcad: out of memory: the run needs more memory than the process may have (ulimit -v, "
                  "the machine); a larger [dynamics] step or shorter scenario durations need less\n";
     return static_cast<int>(exit_code::output);
+  } catch (const std::system_error& e) {
+    // A thread the system would not start (EAGAIN: a limit on memory or on processes) is a resource
+    // it did not give, as memory is.
+    if (e.code() == std::errc::resource_unavailable_try_again) {
+      std::cerr << "hstcad: out of resources: cannot start a thread (" << hstcad::printable(e.what())
+                << "); the process's limits on memory (ulimit -v) or processes (ulimit -u) are too small\n";
+      return static_cast<int>(exit_code::output);
+    }
+    std::cerr << "hstcad: internal error: " << hstcad::printable(e.what()) << '\n';
+    return static_cast<int>(exit_code::internal);
   } catch (const std::exception& e) {
     std::cerr << "hstcad: internal error: " << hstcad::printable(e.what()) << '\n';
     return static_cast<int>(exit_code::internal);

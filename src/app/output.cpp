@@ -19,6 +19,7 @@
 #include <mutex>
 #include <random>
 #include <thread>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/strings.hpp"
@@ -166,7 +167,7 @@ void check_name(const std::string& name, const std::string& root) {
 /// the path the file is written for: a temporary is gone when the user reads it. No fsync:
 /// atomicity against an interrupted or failing run comes from the renames; surviving a power cut
 /// is left to the file system.
-void write_fd(int fd, const std::string& content, const std::string& shown) {
+void write_fd(int fd, std::string_view content, const std::string& shown) {
   const auto fail = [&](int e) {
     return output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e)));
   };
@@ -179,6 +180,12 @@ void write_fd(int fd, const std::string& content, const std::string& shown) {
     }
     done += static_cast<std::size_t>(n);
   }
+}
+
+/// Writes the bytes of `f`, its content or its stream's chunks, as write_fd does.
+void write_output(int fd, const output_file& f, const std::string& shown) {
+  if (!f.stream) return write_fd(fd, f.content, shown);
+  f.stream([&](std::string_view chunk) { write_fd(fd, chunk, shown); });
 }
 
 void close_checked(fd_holder& f, const std::string& shown) {
@@ -265,7 +272,7 @@ void write_files_at(int dirfd, const std::string& dir, const std::vector<output_
         if (out.fd >= 0) temps.emplace_back(tmp, track_locked(dirfd, tmp));
       }
       if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e)));
-      write_fd(out.fd, f.content, shown);
+      write_output(out.fd, f, shown);
       close_checked(out, shown);
     }
   } catch (...) {
@@ -315,65 +322,6 @@ std::pair<std::string, long> make_staging(int rootfd, const std::string& name, c
   return {staging, id};
 }
 
-/// The identity of a folder, to tell whether a name still points at it.
-struct folder_id {
-  ino_t ino = 0;
-  dev_t dev = 0;
-};
-
-/// Writes `files` into the staging folder (subfolders as their names ask) and opens it to the
-/// others' read as the umask allows; returns the folder's identity.
-folder_id write_staged(int rootfd, const std::string& staging, const std::filesystem::path& staging_path,
-                       const std::filesystem::path& target, const std::vector<output_file>& files) {
-  const fd_holder stage(::openat(rootfd, staging.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
-  struct stat st {};
-  if (stage.fd < 0 || ::fstat(stage.fd, &st) != 0)
-    throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(),
-                                   staging_path.string(), std::strerror(errno)));
-  std::map<std::string, int> subdirs;  // descriptors of the subfolders made in the staging folder
-  struct closer {
-    std::map<std::string, int>& m;
-    ~closer() {
-      for (const auto& [n, fd] : m) ::close(fd);
-    }
-  } close_subdirs{subdirs};
-  for (const auto& f : files) {
-    const std::string shown = (target / f.name).string();
-    // Each level of "a01/figures/x.svg" is made once, relative to the level above it.
-    int dirfd = stage.fd;
-    std::string leaf = f.name;
-    for (std::size_t slash; (slash = leaf.find('/')) != std::string::npos;) {
-      const std::string sub = f.name.substr(0, f.name.size() - leaf.size() + slash);
-      auto it = subdirs.find(sub);
-      if (it == subdirs.end()) {
-        // Under the lock, as the files below: see the next comment.
-        const std::lock_guard<std::mutex> lock(staging_mutex);
-        it =
-            subdirs.emplace(sub, open_folder_at(dirfd, leaf.substr(0, slash), (target / sub).string())).first;
-      }
-      dirfd = it->second;
-      leaf = leaf.substr(slash + 1);
-    }
-    // The staging folder is new and only its owner may write in it; O_NOFOLLOW all the same.
-    // Created under the lock: once an interrupt's clean-up (remove_staging) holds it, no file or
-    // folder appears in a staging folder while it is emptied (a writer that created files faster
-    // than the clean-up removed them left the folder behind).
-    fd_holder out;
-    int e = 0;
-    {
-      const std::lock_guard<std::mutex> lock(staging_mutex);
-      out.fd = ::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
-      e = errno;
-    }
-    if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e)));
-    write_fd(out.fd, f.content, shown);
-    close_checked(out, shown);
-  }
-  // Others read the dossier as they could read the one before it.
-  ::fchmod(stage.fd, 0777 & ~process_umask());
-  return {st.st_ino, st.st_dev};
-}
-
 /// Exchanges the staging folder with what is at `name` (the previous dossier, or a link, which
 /// is replaced, not followed), else renames it into the free name. Another run may create or
 /// remove the folder in between: then the other way is tried; the later writer wins. Returns
@@ -393,68 +341,145 @@ std::pair<int, bool> swap_into_place(int rootfd, const std::string& staging, con
 
 }  // namespace
 
-std::string replace_directory(const std::string& root, const std::string& name,
-                              const std::vector<output_file>& files) {
+staged_directory::staged_directory(const std::string& root, const std::string& name)
+    : root_(root), name_(name) {
   namespace fs = std::filesystem;
   const fs::path target = fs::path(root) / name;
   check_name(name, root);
-  const fd_holder rootfd(open_root(root));
-  {
+  rootfd_ = open_root(root);
+  try {
     struct stat st {};
-    if (::fstatat(rootfd.fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISDIR(st.st_mode) &&
+    if (::fstatat(rootfd_, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISDIR(st.st_mode) &&
         !S_ISLNK(st.st_mode))
       throw output_error(
           fmt::format("cannot write into {}: it exists and is not a directory", target.string()));
-  }
-  const auto made = make_staging(rootfd.fd, name, root, target.string());
-  const std::string staging = made.first;
-  const long id = made.second;
-  const fs::path staging_path = fs::path(root) / staging;
-  const auto cleanup = [&] {
-    remove_tree_at(rootfd.fd, staging);
-    untrack(id);
-  };
-  folder_id written;
-  try {
-    written = write_staged(rootfd.fd, staging, staging_path, target, files);
+    std::tie(staging_, id_) = make_staging(rootfd_, name, root, target.string());
   } catch (...) {
-    cleanup();
+    ::close(rootfd_);
     throw;
   }
+  stagefd_ = ::openat(rootfd_, staging_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  struct stat st {};
+  if (stagefd_ < 0 || ::fstat(stagefd_, &st) != 0) {
+    const int e = errno;
+    release();
+    throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(),
+                                   (fs::path(root) / staging_).string(), std::strerror(e)));
+  }
+  ino_ = st.st_ino;
+  dev_ = st.st_dev;
+}
+
+staged_directory::~staged_directory() {
+  release();
+}
+
+void staged_directory::release() {
+  for (const auto& [n, fd] : subdirs_) ::close(fd);
+  subdirs_.clear();
+  if (stagefd_ >= 0) ::close(stagefd_);
+  stagefd_ = -1;
+  if (!done_ && id_ >= 0) {
+    remove_tree_at(rootfd_, staging_);
+    untrack(id_);
+  }
+  done_ = true;
+  if (rootfd_ >= 0) ::close(rootfd_);
+  rootfd_ = -1;
+}
+
+void staged_directory::add(const std::vector<output_file>& files) {
+  namespace fs = std::filesystem;
+  const fs::path target = fs::path(root_) / name_;
+  for (const auto& f : files) {
+    const std::string shown = (target / f.name).string();
+    // Each level of "a01/figures/x.svg" is made once, relative to the level above it.
+    int dirfd = stagefd_;
+    std::string leaf = f.name;
+    for (std::size_t slash; (slash = leaf.find('/')) != std::string::npos;) {
+      const std::string sub = f.name.substr(0, f.name.size() - leaf.size() + slash);
+      auto it = subdirs_.find(sub);
+      if (it == subdirs_.end()) {
+        // Under the lock, as the files below: see the next comment.
+        const std::lock_guard<std::mutex> lock(staging_mutex);
+        it = subdirs_.emplace(sub, open_folder_at(dirfd, leaf.substr(0, slash), (target / sub).string()))
+                 .first;
+      }
+      dirfd = it->second;
+      leaf = leaf.substr(slash + 1);
+    }
+    // The staging folder is new and only its owner may write in it; O_NOFOLLOW all the same.
+    // Created under the lock: once an interrupt's clean-up (remove_staging) holds it, no file or
+    // folder appears in a staging folder while it is emptied (a writer that created files faster
+    // than the clean-up removed them left the folder behind).
+    fd_holder out;
+    int e = 0;
+    {
+      const std::lock_guard<std::mutex> lock(staging_mutex);
+      out.fd = ::openat(dirfd, leaf.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+      e = errno;
+    }
+    if (out.fd < 0) throw output_error(fmt::format("cannot write {}: {}", shown, std::strerror(e)));
+    write_output(out.fd, f, shown);
+    close_checked(out, shown);
+  }
+}
+
+std::string staged_directory::publish() {
+  namespace fs = std::filesystem;
+  const fs::path target = fs::path(root_) / name_;
+  const fs::path staging_path = fs::path(root_) / staging_;
+  // Others read the dossier as they could read the one before it.
+  ::fchmod(stagefd_, 0777 & ~process_umask());
   test_pause_before_publish();
   // The staging name must still be the folder written: one swapped for a link in the meantime
   // would be published as OUT/<case>.
   {
     struct stat named {};
-    if (::fstatat(rootfd.fd, staging.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(named.st_mode) ||
-        named.st_ino != written.ino || named.st_dev != written.dev) {
-      untrack(id);  // not ours any more: left as it is
+    if (::fstatat(rootfd_, staging_.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(named.st_mode) ||
+        named.st_ino != ino_ || named.st_dev != dev_) {
+      untrack(id_);  // not ours any more: left as it is
+      done_ = true;
       throw output_error(
           fmt::format("cannot write {}: the staging folder {} was replaced while the run wrote it",
                       target.string(), staging_path.string()));
     }
   }
   std::unique_lock<std::mutex> lock(staging_mutex);
-  const auto [e, exchanged] = swap_into_place(rootfd.fd, staging, name);
+  const auto [e, exchanged] = swap_into_place(rootfd_, staging_, name_);
   if (e != 0) {
     lock.unlock();
-    cleanup();
     throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
   }
   published = true;
+  done_ = true;
   if (!exchanged) {
-    untrack_locked(id);  // renamed into place: no longer a write in progress
+    untrack_locked(id_);  // renamed into place: no longer a write in progress
     return "";
   }
   lock.unlock();
   test_pause_after_publish();
   // The staging name now holds the previous contents.
-  const int r = remove_tree_at(rootfd.fd, staging);
-  untrack(id);
+  const int r = remove_tree_at(rootfd_, staging_);
+  untrack(id_);
   if (r != 0)
     return fmt::format("wrote {}, but the previous contents could not be removed and are left in {}: {}",
                        target.string(), staging_path.string(), std::strerror(r));
   return "";
+}
+
+std::string replace_directory(const std::string& root, const std::string& name,
+                              const std::vector<output_file>& files) {
+  staged_directory d(root, name);
+  d.add(files);
+  return d.publish();
+}
+
+std::string bytes_of(const output_file& f) {
+  if (!f.stream) return f.content;
+  std::string out;
+  f.stream([&out](std::string_view chunk) { out += chunk; });
+  return out;
 }
 
 void publish_is_last_step() {

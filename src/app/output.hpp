@@ -13,26 +13,34 @@
 
 #include <unistd.h>
 
+#include <functional>
+#include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace hstcad::app {
 
+/// Receives a streamed file's bytes, one chunk after another.
+using byte_sink = std::function<void(std::string_view)>;
+
 struct output_file {
+  output_file() = default;
+  output_file(std::string n, std::string bytes) : name(std::move(n)), content(std::move(bytes)) {}
+  output_file(std::string n, std::function<void(const byte_sink&)> producer)
+      : name(std::move(n)), stream(std::move(producer)) {}
+
   std::string name;     ///< file name inside the case folder, e.g. "results.json"
-  std::string content;  ///< the bytes to write
+  std::string content;  ///< the bytes to write, unless `stream` is set
+  /// When set, it produces the bytes chunk by chunk while the file is written, so they are never
+  /// held whole: a long case's transients.csv (1.5 GB for two runs of 3333 s at 1 ms). Called
+  /// once, on the writing thread; what it reads must live until the file is written.
+  std::function<void(const byte_sink&)> stream;
 };
 
-/// The (name, bytes) pairs of a computed dossier as output files, moved, not copied: a dossier's
-/// transients.csv alone is tens of MB, and a copy of it costs a page fault per 4 KiB.
-inline std::vector<output_file> output_files(std::vector<std::pair<std::string, std::string>>&& files) {
-  std::vector<output_file> out;
-  out.reserve(files.size());
-  for (auto& [name, bytes] : files) out.push_back({std::move(name), std::move(bytes)});
-  files.clear();
-  return out;
-}
+/// The bytes of `f`: its content, or everything its stream produces (tests, benchmarks).
+std::string bytes_of(const output_file& f);
 
 /// Writes `files` into `root`/`name` (both created if missing; `name` empty: into `root` itself).
 /// `name` must be a plain name (why_not_plain_name). A symbolic link at `root`/`name` is refused.
@@ -61,14 +69,43 @@ inline constexpr const char* shard_records_dir = ".hstcad-shards";
 /// records are never written, nor later removed by `hstcad index`, through a link.
 void write_shard_record(const std::string& out, const std::string& file, const std::string& text);
 
-/// Replaces the folder `root`/`name` as a whole by one holding exactly `files` (names may contain
-/// subdirectories, "figures/x.svg", "a01/figures/x.svg"): everything is written into a new staging folder
-/// beside it, which is then exchanged with it in one step (renameat2 RENAME_EXCHANGE) and the old
-/// contents removed. Whatever was at `root`/`name` (a folder, a symbolic link) is replaced, never
-/// followed; a regular file there is refused. When another run creates the folder at the same
-/// time, the later rename wins. A failure before the exchange leaves `root`/`name` as it was and
-/// no staging folder. Returns a warning ("" when none) when the old contents could not be removed
-/// after the exchange: the new folder is in place, and the warning names the folder left behind.
+/// A folder `root`/`name` that is written file by file into a new staging folder beside it and
+/// then replaces what is at `root`/`name` as a whole (publish): an exploration writes each
+/// alternative's dossier as soon as it is rendered, and holds none of them (issue 25). Whatever
+/// was at `root`/`name` (a folder, a symbolic link) is replaced, never followed; a regular file
+/// there is refused when the staging folder is made. Dropped without publish (an error on the
+/// way), the staging folder is removed and `root`/`name` stays as it was.
+class staged_directory {
+ public:
+  /// Makes the staging folder. Throws output_error naming the path and the system's reason.
+  staged_directory(const std::string& root, const std::string& name);
+  ~staged_directory();
+  staged_directory(const staged_directory&) = delete;
+  staged_directory& operator=(const staged_directory&) = delete;
+
+  /// Writes `files` into the staging folder; names may contain subdirectories ("figures/x.svg",
+  /// "a01/figures/x.svg"). A name written twice keeps the later bytes.
+  void add(const std::vector<output_file>& files);
+
+  /// Exchanges the staging folder with what is at `root`/`name` in one step (renameat2
+  /// RENAME_EXCHANGE) and removes the old contents. When another run creates the folder at the
+  /// same time, the later rename wins. Returns a warning ("" when none) when the old contents
+  /// could not be removed: the new folder is in place, and the warning names the folder left.
+  std::string publish();
+
+ private:
+  void release();  ///< closes the descriptors; unpublished, removes the staging folder
+  std::string root_, name_, staging_;
+  int rootfd_ = -1, stagefd_ = -1;
+  long id_ = -1;                          ///< its entry among the writes in progress (remove_staging)
+  unsigned long long ino_ = 0, dev_ = 0;  ///< the staging folder's identity, checked before publishing
+  std::map<std::string, int> subdirs_;    ///< descriptors of the subfolders made in it
+  bool done_ = false;                     ///< published, or no longer ours
+};
+
+/// Replaces the folder `root`/`name` as a whole by one holding exactly `files`: a
+/// staged_directory with `files` added, then published. A failure before the exchange leaves
+/// `root`/`name` as it was and no staging folder. Returns publish's warning.
 std::string replace_directory(const std::string& root, const std::string& name,
                               const std::vector<output_file>& files);
 

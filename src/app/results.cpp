@@ -639,20 +639,33 @@ json dynamics_json(const dynamics::dynamics_result& r) {
           {"large_signal", large_signal_json(r.large_signal, s.ratings)}};
 }
 
-std::string transients_csv(const dynamics::dynamics_result& r) {
+std::size_t transients_rows(const dynamics::dynamics_result& r) {
+  std::size_t rows = 0;
+  for (const auto& run : r.runs) rows += run.tr.w.size();
+  for (const auto& run : r.large_signal.runs)
+    if (run.ran()) rows += run.dev.w.size();
+  return rows;
+}
+
+void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink) {
   // One row per run and sample (long form), linear runs first, then the large-signal runs
   // (docs/results.md): each run's absolute values, then the deviations from its operating point;
   // the large-signal rows add the two lines' gauge pressures, the swivel angle, the relief and
-  // make-up flows, which the linear rows leave empty.
+  // make-up flows, which the linear rows leave empty. Formatted into a buffer of 1 MiB that goes
+  // to `sink` whenever it is full: the file is never held whole (issue 25).
+  constexpr std::size_t chunk = std::size_t{1} << 20;
   const auto& op = r.setup.op;
   std::string out =
       "scenario,model,simulation,t_s,speed_rad_s,load_pressure_pa,flow_m3_s,speed_deviation_rad_s,"
       "load_pressure_deviation_pa,flow_deviation_m3_s,relief_open,line_a_pressure_gauge_pa,line_b_pressure_"
       "gauge_pa,swivel_angle_rad,relief_flow_m3_s,makeup_flow_m3_s,charge_relief_return_m3_s\n";
-  std::size_t rows = 0;
-  for (const auto& run : r.runs) rows += run.tr.w.size();
-  for (const auto& run : r.large_signal.runs) rows += run.dev.w.size();
-  reserve_large(out, out.size() + rows * 200);  // one allocation for the whole file, in huge pages
+  out.reserve(chunk + 1024);
+  const auto flush_if_full = [&] {
+    if (out.size() >= chunk) {
+      sink(out);
+      out.clear();
+    }
+  };
   const auto time = [&out](double t) {
     char b[32];
     out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
@@ -670,6 +683,7 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
       cell(out, tr.p[k]);
       cell(out, tr.q[k]);
       out += k < tr.open.size() && tr.open[k] ? ",1,,,,,,\n" : ",0,,,,,,\n";
+      flush_if_full();
     }
   }
   for (const auto& run : r.large_signal.runs) {
@@ -698,8 +712,16 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
       cell(out, std::max(a.q_makeup[k], 0.0));
       cell(out, std::max(-a.q_makeup[k], 0.0));
       out += '\n';
+      flush_if_full();
     }
   }
+  if (!out.empty()) sink(out);
+}
+
+std::string transients_csv(const dynamics::dynamics_result& r) {
+  std::string out;
+  reserve_large(out, 512 + transients_rows(r) * 200);  // one allocation for the whole file, in huge pages
+  transients_csv(r, [&out](std::string_view chunk) { out += chunk; });
   return out;
 }
 

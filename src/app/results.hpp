@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/output.hpp"
 
 namespace hstcad::app {
 
@@ -32,6 +33,13 @@ json number_or_null(const std::optional<double>& v);
 /// three states as absolute values (operating point + deviation) and as deviations, SI, and
 /// whether the relief valve was open.
 std::string transients_csv(const dynamics::dynamics_result& r);
+
+/// The same bytes, chunk by chunk of about 1 MiB, into `sink`: what a long case writes without
+/// holding the file (a 2·3333 s case's is 1.5 GB).
+void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink);
+
+/// The data rows of transients.csv: one per sample of every linear and completed large-signal run.
+std::size_t transients_rows(const dynamics::dynamics_result& r);
 
 /// frequency_response.csv: the Bode responses of both models, long form (docs/results.md).
 std::string frequency_response_csv(const dynamics::dynamics_result& r);

@@ -229,6 +229,11 @@ std::vector<checked_row> check_table(const csv_table& t, const std::vector<colum
       switch (c.kind) {
         case column_kind::text:
           if (cell.empty()) bad("must not be empty");
+          // The dossier prints the id on one line, in headings and table cells (issue 25: a
+          // 120-character id made every dossier fail with a message about the template).
+          if (c.name == "id" && code_points(cell) > max_id_length)
+            bad(fmt::format("an id is at most {} characters (this one has {})", max_id_length,
+                            code_points(cell)));
           break;
         case column_kind::word: {
           bool known = false;

@@ -142,6 +142,11 @@ const std::vector<std::string>& family_names();
 /// How many of family_names() the thesis's layouts choose from: the first seven.
 inline constexpr std::size_t thesis_families = 7;
 
+/// The longest component id a catalogue may give: 64 characters (code points). A manufacturer's
+/// full type code is 20 to 45 ("A4VG125EP2D1/32R-NZF02F021SH" has 28); the dossier prints an id
+/// on one line in headings and table cells, where 64 still fit (issue 25).
+inline constexpr std::size_t max_id_length = 64;
+
 /// The family whose columns and record `family` shares: "tubes" and "hoses" are "pipes",
 /// "loop_relief_valves", "charge_relief_valves" and "check_valves" are "relief_valves",
 /// "charge_filters" is "filters"; any other family is its own.

@@ -464,4 +464,20 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   return r;
 }
 
+void drop_samples(dynamics_result& r) {
+  const auto free = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+  const auto free_trajectory = [&](trajectory& t) {
+    free(t.w);
+    free(t.p);
+    free(t.q);
+    free(t.open);
+  };
+  for (auto& run : r.runs) free_trajectory(run.tr);
+  for (auto& run : r.large_signal.runs) {
+    free_trajectory(run.dev);
+    auto& a = run.abs;
+    for (auto* v : {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c}) free(*v);
+  }
+}
+
 }  // namespace hstcad::dynamics

@@ -84,6 +84,11 @@ struct dynamics_result {
   large_signal_result large_signal;  ///< every run again on the large-signal model (issue 10)
 };
 
+/// Frees the samples of every run (the linear trajectories, the large-signal series) and keeps
+/// what is computed from them: metrics, energies, limits, effects. For a case whose dossier is
+/// written and whose figures are still wanted (an exploration's top alternatives, issue 25).
+void drop_samples(dynamics_result& r);
+
 /// The round-off level of each state [SI]: a state whose largest excursion stays below it has
 /// not responded (the uncompensated pump flow after a torque step).
 vec3 negligible_levels(const dynamics_setup& s);

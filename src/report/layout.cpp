@@ -435,10 +435,13 @@ void draw_head(pager& P, const data_table& t, const styles& s, const std::vector
                const table_head& hd, bool continued) {
   const auto& m = P.m();
   const double lh = m.line_height_mm(s.table);
-  if (!t.title.empty()) {
-    P.text(P.left(), P.y(), P.width(), continued ? t.title + " (continued)" : t.title, table_title_font(s));
-    P.advance(table_title_h(s, m));
-  }
+  if (!t.title.empty())
+    // Wrapped: a title can hold a catalogue id of 64 wide characters (issue 25).
+    for (const auto& l :
+         wrap(continued ? t.title + " (continued)" : t.title, table_title_font(s), P.width(), m)) {
+      P.text(P.left(), P.y(), P.width(), l, table_title_font(s));
+      P.advance(table_title_h(s, m));
+    }
   const double top = P.y();
   P.cur().items.push_back(placed_rect{P.left(), top, P.width(), hd.h, 0.88, 0});
   double x = P.left();
@@ -510,7 +513,13 @@ void lay_data_table(pager& P, const std::string& id, const data_table& t) {
   const double lh = m.line_height_mm(s.table);
   const table_head hd = wrap_head(t, s, m, w);
   const double head_h = hd.h;
-  const double title_h = t.title.empty() ? 0 : table_title_h(s, m);
+  // The taller of the title's two forms (the pages after the first add "(continued)").
+  const double title_h =
+      t.title.empty() ? 0
+                      : table_title_h(s, m) *
+                            static_cast<double>(std::max(
+                                wrap(t.title, table_title_font(s), P.width(), m).size(),
+                                wrap(t.title + " (continued)", table_title_font(s), P.width(), m).size()));
 
   // Keep the header with at least the first row.
   std::vector<std::vector<std::string>> first_cells(n);
@@ -580,16 +589,20 @@ void lay_kv_table(pager& P, const std::string& id, const kv_table& t) {
   }
   // The title's line is at least its own font's: a small heading2 font would put the rows over it.
   const font tf{s.table_header.family, s.table_header.size_pt + 0.5, true};
-  const double title_h = t.title.empty() ? 0 : std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
-  if (!t.title.empty()) P.need(m.line_height_mm(s.h2) + 2 * lh, id);
+  // Wrapped: a component's title holds its catalogue id, up to 64 wide characters (issue 25).
+  const std::vector<std::string> title_lines =
+      t.title.empty() ? std::vector<std::string>{} : wrap(t.title, tf, P.width(), m);
+  const double title_line_h = std::max(m.line_height_mm(s.h2) * 0.9, m.line_height_mm(tf));
+  const double title_h = title_line_h * static_cast<double>(title_lines.size());
+  if (!t.title.empty()) P.need(title_h + m.line_height_mm(s.h2) - title_line_h + 2 * lh, id);
   std::vector<std::size_t> breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
   if (!breaks.empty() && breaks.front() == 0) {
     if (!P.at_top()) P.new_page(id);
     breaks = plan_breaks(row_h, P.room() - title_h, P.body_h(), 0);
   }
-  if (!t.title.empty()) {
-    P.text(P.left(), P.y(), P.width(), t.title, tf);
-    P.advance(title_h);
+  for (const auto& l : title_lines) {
+    P.text(P.left(), P.y(), P.width(), l, tf);
+    P.advance(title_line_h);
   }
   std::size_t next_break = 0;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
