@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(hstcad VERSION 0.1.0 LANGUAGES CXX
+project(hstcad VERSION 0.5.0 LANGUAGES CXX
         DESCRIPTION "Design dossiers for hydrostatic transmissions")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -29,6 +29,9 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16 cairo-pdf cairo-svg
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# __FILE__ (an internal error's location) names src/…, not this machine's source tree: an
+# installed binary holds no path of the tree it was built in.
+add_compile_options("-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=")
 # Warnings are errors in the sanitizer build of scripts/test (CI), with -Wshadow and -Wconversion
 # on top. -Wsign-conversion is not on yet: 13 findings in src/ (pixel rows, Eigen's signed Index).
 option(HSTCAD_WERROR "Treat warnings as errors and add -Wshadow -Wconversion" OFF)
@@ -54,7 +57,9 @@ if(HSTCAD_TSAN)
     message(FATAL_ERROR "HSTCAD_TSAN and HSTCAD_SANITIZE cannot be combined")
   endif()
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
-  add_compile_options(-Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)  # GCC's misfire under the instrumentation, as above
+  endif()
   add_link_options(-fsanitize=thread)
 endif()
 
@@ -68,15 +73,32 @@ if(HSTCAD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The tool version and the directories a fresh checkout uses by default.
-set(HSTCAD_SOURCE_CATALOGUES "${PROJECT_SOURCE_DIR}/catalogues")
+# The data bundled with hstcad, where the binary of a build tree finds it: share/hstcad/ beside
+# it, links to the source tree's folders. Installed, the binary finds it in ../share/hstcad
+# (default_catalogues in src/app/commands.cpp); no path is compiled in.
+file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/share/hstcad")
+foreach(d catalogues templates)
+  file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${d}" "${PROJECT_BINARY_DIR}/share/hstcad/${d}" SYMBOLIC)
+endforeach()
+
+# The version: the project's, and the commit of a git checkout, written at every build into a
+# file of its own (cmake/version.cmake), so that a new commit recompiles that file only.
+set(HSTCAD_VERSION_CPP "${PROJECT_BINARY_DIR}/generated/version.cpp")
+add_custom_target(hstcad_version_file
+  COMMAND "${CMAKE_COMMAND}" -DBASE=${PROJECT_VERSION} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${HSTCAD_VERSION_CPP}
+          -P "${PROJECT_SOURCE_DIR}/cmake/version.cmake"
+  BYPRODUCTS "${HSTCAD_VERSION_CPP}"
+  COMMENT "hstcad version"
+  VERBATIM)
 
 # One library per module; dependencies point one way:
 # core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> report -> render -> app,
 # and units -> toml (the strict TOML reader) -> casefile and report (templates).
 add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp src/core/files.cpp
-                        src/core/memory.cpp)
+                        src/core/memory.cpp "${HSTCAD_VERSION_CPP}")
 add_library(hstcad::core ALIAS hstcad_core)
+add_dependencies(hstcad_core hstcad_version_file)
+set_source_files_properties("${HSTCAD_VERSION_CPP}" PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(hstcad_core PUBLIC src)
 target_link_libraries(hstcad_core PUBLIC fmt::fmt PRIVATE PkgConfig::NETTLE)
 
@@ -105,17 +127,21 @@ add_library(hstcad_losses src/losses/losses.cpp)
 add_library(hstcad::losses ALIAS hstcad_losses)
 target_link_libraries(hstcad_losses PUBLIC hstcad::design)
 
+# Odeint's stiff steppers work on uBLAS, and Boost 1.74's uBLAS calls std::allocator::construct,
+# which C++20 removed: the large-signal integrator is a target of its own compiled as C++17 (its
+# interface is plain C++17, and libstdc++ keeps one ABI across the standard modes).
+add_library(hstcad_large_signal OBJECT src/dynamics/large_signal.cpp)
+set_target_properties(hstcad_large_signal PROPERTIES CXX_STANDARD 17)
+target_include_directories(hstcad_large_signal PRIVATE src)
+target_link_libraries(hstcad_large_signal PRIVATE fmt::fmt Eigen3::Eigen Boost::headers)
+
 add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
   src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp
-  src/dynamics/large_signal.cpp src/dynamics/large_signal_setup.cpp
+  $<TARGET_OBJECTS:hstcad_large_signal> src/dynamics/large_signal_setup.cpp
   src/dynamics/large_signal_runs.cpp src/dynamics/ratings.cpp src/dynamics/reachable_speed.cpp
   src/dynamics/linearise.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen PRIVATE Boost::headers)
-# Odeint's stiff steppers work on uBLAS, and Boost 1.74's uBLAS calls std::allocator::construct,
-# which C++20 removed: this one file is compiled as C++17 (its interface is plain C++17, and
-# libstdc++ keeps one ABI across the standard modes).
-set_source_files_properties(src/dynamics/large_signal.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 
 # The review looks at everything computed before it: the design and losses, and the dynamics.
 add_library(hstcad_review src/review/review.cpp src/review/dynamics_review.cpp)
@@ -136,10 +162,6 @@ add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cp
   src/app/index.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
 target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(hstcad_app PUBLIC
-  HSTCAD_VERSION="${PROJECT_VERSION}"
-  HSTCAD_SOURCE_CATALOGUES="${HSTCAD_SOURCE_CATALOGUES}"
-  HSTCAD_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates")
 
 add_executable(hstcad src/app/main.cpp)
 target_link_libraries(hstcad PRIVATE hstcad::app CLI11::CLI11)
@@ -149,7 +171,7 @@ target_link_libraries(hstcad PRIVATE hstcad::app CLI11::CLI11)
 # rest. Parsing them was about 40 % of a file's compile time, paid once a file in each of CI's
 # three builds. The Release build still checks that each file compiles on its own: a missing
 # #include is caught by clang-tidy (scripts/lint), which parses each file without the PCH.
-# large_signal.cpp is compiled as C++17 (above) and so cannot use a C++20 PCH; hstcad_render's
+# hstcad_large_signal is compiled as C++17 (above) and so does not use the C++20 PCH; hstcad_render's
 # three files are compiled with Pango's -pthread (_REENTRANT), which GCC's PCH must match. The tests have one
 # of their own (tests/CMakeLists.txt): they are compiled with other options.
 option(HSTCAD_PCH "Precompile the common headers (faster builds)" ON)
@@ -161,7 +183,6 @@ if(HSTCAD_PCH)
   add_library(hstcad_pch OBJECT "${PROJECT_BINARY_DIR}/hstcad_pch.cpp")
   target_link_libraries(hstcad_pch PRIVATE fmt::fmt Eigen3::Eigen)
   target_precompile_headers(hstcad_pch PRIVATE ${HSTCAD_PCH_HEADERS})
-  set_source_files_properties(src/dynamics/large_signal.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
   foreach(t hstcad_core hstcad_units hstcad_catalogue hstcad_casefile hstcad_design hstcad_losses hstcad_dynamics
           hstcad_review hstcad_report hstcad_app hstcad)
     target_precompile_headers(${t} REUSE_FROM hstcad_pch)
@@ -169,6 +190,30 @@ if(HSTCAD_PCH)
     target_link_libraries(${t} PRIVATE Eigen3::Eigen)
   endforeach()
 endif()
+
+# Installation (cmake --install BUILD --prefix PREFIX): the binary in PREFIX/bin, the bundled
+# catalogues, templates and examples in PREFIX/share/hstcad, where the binary looks for them, and
+# the documentation in PREFIX/share/doc/hstcad.
+include(GNUInstallDirs)
+install(TARGETS hstcad RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(DIRECTORY catalogues templates examples DESTINATION "${CMAKE_INSTALL_DATADIR}/hstcad")
+install(DIRECTORY docs/ DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+install(FILES README.md DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+
+# A Debian package of the same (cpack -G DEB in a build tree): its shared-library dependencies
+# found by dpkg-shlibdeps, the font the templates name added by hand.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME hstcad)
+set(CPACK_PACKAGE_VENDOR "hstcad")
+set(CPACK_PACKAGE_CONTACT "hstcad developers <hstcad@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
+set(CPACK_STRIP_FILES ON)
+include(CPack)
 
 if(HSTCAD_BUILD_TESTS)
   enable_testing()

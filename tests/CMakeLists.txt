@@ -56,7 +56,7 @@ function(hstcad_add_test name)
     HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
     HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues"
     HSTCAD_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
-    HSTCAD_BINARY="$<TARGET_FILE:hstcad>")
+    HSTCAD_BUILT_BINARY="$<TARGET_FILE:hstcad>")
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
@@ -115,3 +115,9 @@ add_test(NAME slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh 
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS slurm PROCESSORS 2)
 hstcad_add_test(ratings_test SOURCES ratings_test.cpp LIBS hstcad::app)
+
+# The installed tree and the Debian package (tests/package_test.sh): label package, which the
+# sanitizer stages leave out (scripts/test).
+add_test(NAME package_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR}
+                                   ${PROJECT_SOURCE_DIR})
+set_tests_properties(package_test PROPERTIES LABELS package TIMEOUT 300)

@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "core/strings.hpp"
+#include "core/version.hpp"
 #include "support.hpp"
 
 using namespace hstcad::test;
@@ -23,7 +24,7 @@ using Catch::Matchers::Contains;
 TEST_CASE("the version flag prints the tool version and the help flag the commands and exit codes") {
   const auto v = run("--version");
   CHECK(v.code == 0);
-  CHECK_THAT(v.output, Catch::Matchers::Contains("hstcad " HSTCAD_VERSION));
+  CHECK_THAT(v.output, Catch::Matchers::Contains(std::string("hstcad ") + hstcad::version()));
   const auto h = run("--help");
   CHECK(h.code == 0);
   CHECK_THAT(h.output, Catch::Matchers::Contains("design"));

@@ -41,6 +41,7 @@
 
 #include "app/commands.hpp"
 #include "app/results.hpp"
+#include "binary.hpp"
 
 extern char** environ;
 

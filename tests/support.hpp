@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "binary.hpp"
+
 namespace hstcad::test {
 
 namespace fs = std::filesystem;

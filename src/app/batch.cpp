@@ -28,6 +28,7 @@
 #include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
+#include "core/version.hpp"
 #include "render/render.hpp"
 #include "report/layout.hpp"
 #include "units/display.hpp"
@@ -106,7 +107,7 @@ std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
 }
 
 std::string inputs_hash(const std::string& case_path, const dossier_options& o) {
-  std::string all = "hstcad " HSTCAD_VERSION "\n";
+  std::string all = std::string("hstcad ") + version() + "\n";
   // The content each input resolves to: the user's own links to a case, a catalogue or a
   // template are followed (issue 25: a link hashed as empty kept an old dossier after its target
   // changed). What cannot be read hashes as such, never as an empty file, so the case renders
@@ -361,8 +362,7 @@ void write_batch_index(const std::string& out, const std::vector<batch_entry>& e
   report::styles st;
   const render::pango_measurer m(st);
   const auto lo = report::lay_out(doc, g, st, m);
-  write_atomically(out, "",
-                   {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, HSTCAD_VERSION)}});
+  write_atomically(out, "", {{"index.csv", csv}, {"index.pdf", render::pdf(lo, doc.meta, st, version())}});
 }
 
 shard_spec parse_shard(const std::string& text) {
@@ -422,10 +422,10 @@ std::string record_text(const nlohmann::json& j, const std::string& field, const
 }
 
 shard_spec record_shard(const nlohmann::json& j, const std::string& path) {
-  if (const std::string tool = record_text(j, "tool", path); tool != "hstcad " HSTCAD_VERSION)
+  if (const std::string tool = record_text(j, "tool", path); tool != std::string("hstcad ") + version())
     throw_input({path, 0, 0}, "tool", printable(tool),
-                "the record is of another hstcad than this one (hstcad " HSTCAD_VERSION
-                "): run the shards again");
+                fmt::format("the record is of another hstcad than this one (hstcad {}): run the shards again",
+                            version()));
   const auto n = static_cast<unsigned>(record_count(j, "shards", 1, max_shards, path));
   return {static_cast<unsigned>(record_count(j, "shard", 0, n - 1, path)), n};
 }
@@ -532,7 +532,7 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
   // of each case in this run, and a failure's message and exit code).
   nlohmann::ordered_json j;
   j["kind"] = "batch";
-  j["tool"] = "hstcad " HSTCAD_VERSION;
+  j["tool"] = std::string("hstcad ") + version();
   j["shard"] = o.shard->k;
   j["shards"] = o.shard->n;
   j["cases"] = all.size();

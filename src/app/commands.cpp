@@ -25,6 +25,7 @@
 #include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
+#include "core/version.hpp"
 #include "render/render.hpp"
 #include "report/assemble.hpp"
 #include "review/dynamics_review.hpp"
@@ -32,14 +33,36 @@
 
 namespace hstcad::app {
 
+namespace {
+
+/// Where the data bundled with hstcad is: `<the executable's folder>/share/hstcad/<what>` in a
+/// build tree (CMake links it to the source tree's folder), `<the executable's
+/// folder>/../share/hstcad/<what>` once installed (cmake --install, the .deb). Canonical, so that
+/// a build tree's outputs name the source tree's files. Neither there: the installed path, which
+/// the reader then names as missing.
+std::string bundled(const char* what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path dir = ec ? fs::current_path(ec) : exe.parent_path();
+  const fs::path build_tree = dir / "share" / "hstcad" / what;
+  const fs::path installed = (dir / ".." / "share" / "hstcad" / what).lexically_normal();
+  for (const fs::path& p : {build_tree, installed})
+    if (fs::is_directory(p, ec))
+      if (const fs::path c = fs::canonical(p, ec); !ec) return c.string();
+  return installed.string();
+}
+
+}  // namespace
+
 std::string default_catalogues() {
   if (const char* env = std::getenv("HSTCAD_CATALOGUES"); env && *env) return env;
-  return HSTCAD_SOURCE_CATALOGUES;
+  return bundled("catalogues");
 }
 
 std::string default_templates() {
   if (const char* env = std::getenv("HSTCAD_TEMPLATES"); env && *env) return env;
-  return HSTCAD_SOURCE_TEMPLATES;
+  return bundled("templates");
 }
 
 std::string json_text(const nlohmann::ordered_json& j) {
@@ -118,7 +141,7 @@ report::dossier_input input_of(const dossier_case& k) {
   in.sweep = &k.r.sweep;
   in.findings = &k.r.findings;
   in.dyn = k.dyn ? &*k.dyn : nullptr;
-  in.tool_version = HSTCAD_VERSION;
+  in.tool_version = version();
   in.date = k.date;
   in.case_sha256 = k.case_sha256;
   in.catalogue_sha256 = k.catalogue_sha256;
@@ -160,7 +183,7 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
   using task = std::function<std::string(const render::pango_measurer&)>;
   std::vector<std::pair<std::string, task>> tasks;
   tasks.emplace_back("dossier.pdf", [&](const render::pango_measurer&) {
-    return render::pdf(lo, doc.meta, tpl.style, HSTCAD_VERSION);
+    return render::pdf(lo, doc.meta, tpl.style, version());
   });
   for (std::size_t i = 0; i < lo.pages.size(); ++i)
     tasks.emplace_back(fmt::format("page-{:02d}.png", i + 1), [&, i](const render::pango_measurer&) {

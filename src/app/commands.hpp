@@ -121,10 +121,12 @@ std::string dossier_date(const case_file& c, const report::dossier_template& t, 
 /// The template of `o` (--template over the default, --png-dpi) with the case's title block.
 report::dossier_template template_for(const case_file& c, const dossier_options& o);
 
-/// The default template directory: $HSTCAD_TEMPLATES, else the source tree's templates/.
+/// The default template directory: $HSTCAD_TEMPLATES, else the bundled templates/ (share/hstcad
+/// beside the executable in a build tree, ../share/hstcad once installed).
 std::string default_templates();
 
-/// The default catalogue directory: $HSTCAD_CATALOGUES, else the source tree's catalogues/.
+/// The default catalogue directory: $HSTCAD_CATALOGUES, else the bundled catalogues/, found as
+/// default_templates() finds the templates.
 std::string default_catalogues();
 
 /// Refuses (input_error at the file) a case whose name, its file name without .toml, is not a

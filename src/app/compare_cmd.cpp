@@ -7,6 +7,7 @@
 
 #include "app/results.hpp"
 #include "core/strings.hpp"
+#include "core/version.hpp"
 #include "report/compare.hpp"
 
 namespace hstcad::app {
@@ -74,7 +75,7 @@ dossier_files compute_comparison(const compare_options& o) {
   dossier_files out;
   out.case_name = o.name.empty() ? ka.r.input.name + "-vs-" + kb.r.input.name : o.name;
   json j;
-  j["tool_version"] = HSTCAD_VERSION;
+  j["tool_version"] = version();
   j["date"] = a.date;
   j["a"] = case_json(ka);
   j["b"] = case_json(kb);

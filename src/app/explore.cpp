@@ -17,6 +17,7 @@
 #include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
+#include "core/version.hpp"
 #include "dynamics/frequency.hpp"
 
 namespace hstcad::app {
@@ -252,7 +253,7 @@ namespace {
 
 std::string explore_json(const report::exploration& x) {
   nlohmann::ordered_json j;
-  j["tool"] = "hstcad " HSTCAD_VERSION;
+  j["tool"] = std::string("hstcad ") + version();
   j["case"] = x.input->name;
   j["case_file"] = x.input->path;
   j["case_sha256"] = x.case_sha256;
@@ -375,7 +376,7 @@ explore_files finish_exploration(const explore_options& o, const exploration_inp
                : dynamic                   ? default_explore_criteria()
                          : std::vector<std::string>{"shaft_power", "installed_displacement"};
   x.order = report::rank_alternatives(x.alts, x.criteria);
-  x.tool_version = HSTCAD_VERSION;
+  x.tool_version = version();
   x.case_sha256 = sha256_hex(c.text);
   const report::dossier_template tpl = template_for(c, d);
   x.date = dossier_date(c, tpl, d.date_today);
@@ -563,7 +564,7 @@ explore_shard_result run_explore_shard(const explore_options& o, const shard_spe
   r.count = in.cases.size();
   nlohmann::ordered_json j;
   j["kind"] = "explore";
-  j["tool"] = "hstcad " HSTCAD_VERSION;
+  j["tool"] = std::string("hstcad ") + version();
   j["folder"] = r.folder;
   j["shard"] = s.k;
   j["shards"] = s.n;

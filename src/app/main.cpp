@@ -32,6 +32,7 @@
 #include "core/error.hpp"
 #include "core/memory.hpp"
 #include "core/strings.hpp"
+#include "core/version.hpp"
 
 namespace {
 
@@ -368,10 +369,10 @@ command add_catalogue(CLI::App& app) {
 int main(int argc, char** argv) {
   using hstcad::exit_code;
   handle_signals();
-  CLI::App app{"hstcad " HSTCAD_VERSION
+  CLI::App app{std::string("hstcad ") + hstcad::version() +
                " — computer-aided design of hydrostatic transmissions and hydraulic circuits"};
   app.footer(exit_codes_help);
-  app.set_version_flag("--version", "hstcad " HSTCAD_VERSION);
+  app.set_version_flag("--version", std::string("hstcad ") + hstcad::version());
   app.require_subcommand(1);
   // In the order --help lists them.
   const std::vector<command> commands{add_design(app), add_dossier(app), add_simulate(app),

@@ -13,6 +13,7 @@
 
 #include "core/memory.hpp"
 #include "core/strings.hpp"
+#include "core/version.hpp"
 #include "design/geometry.hpp"
 
 namespace hstcad::app {
@@ -172,7 +173,7 @@ json results_json(const design_run& r) {
   const auto& d = r.d;
   json j;
   j["schema_version"] = results_schema_version;
-  j["tool"] = {{"name", "hstcad"}, {"version", HSTCAD_VERSION}};
+  j["tool"] = {{"name", "hstcad"}, {"version", version()}};
   j["case"] = {{"name", c.name},
                {"path", c.path},
                {"title", c.title},
