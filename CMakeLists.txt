@@ -83,10 +83,13 @@ endforeach()
 
 # The version: the project's, and the commit of a git checkout, written at every build into a
 # file of its own (cmake/version.cmake), so that a new commit recompiles that file only.
+# HSTCAD_VERSION_STRING replaces it outright: scripts/same-outputs builds two commits with one
+# string, so that their outputs can be compared byte for byte.
+set(HSTCAD_VERSION_STRING "" CACHE STRING "A version string to print instead of the project's and the commit's")
 set(HSTCAD_VERSION_CPP "${PROJECT_BINARY_DIR}/generated/version.cpp")
 add_custom_target(hstcad_version_file
   COMMAND "${CMAKE_COMMAND}" -DBASE=${PROJECT_VERSION} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${HSTCAD_VERSION_CPP}
-          -P "${PROJECT_SOURCE_DIR}/cmake/version.cmake"
+          "-DFIXED=${HSTCAD_VERSION_STRING}" -P "${PROJECT_SOURCE_DIR}/cmake/version.cmake"
   BYPRODUCTS "${HSTCAD_VERSION_CPP}"
   COMMENT "hstcad version"
   VERBATIM)

@@ -2,10 +2,13 @@
 # git checkout, the commit: "0.5.0+git.1a2b3c4d5e6f", with ".dirty" when tracked files differ
 # from it. Run at every build (cmake -P), it rewrites OUT only when the text changes, so that a
 # build of an unchanged tree recompiles nothing. Outside a checkout (a source archive): BASE.
-#   cmake -DBASE=0.5.0 -DSOURCE=<source dir> -DOUT=<file> -P version.cmake
+# FIXED, when not empty, is the string, whatever the checkout (scripts/same-outputs).
+#   cmake -DBASE=0.5.0 -DSOURCE=<source dir> -DOUT=<file> [-DFIXED=<string>] -P version.cmake
 set(version "${BASE}")
 find_program(GIT git)
-if(GIT AND EXISTS "${SOURCE}/.git")
+if(FIXED)
+  set(version "${FIXED}")
+elseif(GIT AND EXISTS "${SOURCE}/.git")
   execute_process(COMMAND "${GIT}" -C "${SOURCE}" rev-parse --short=12 HEAD
                   OUTPUT_VARIABLE commit OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc ERROR_QUIET)
   if(rc EQUAL 0 AND commit)
