@@ -94,6 +94,9 @@ add_dependencies(hostile_input_test hstcad)
 hstcad_add_test(replay_test SOURCES replay_test.cpp LIBS hstcad::core)
 target_compile_definitions(replay_test PRIVATE HSTCAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(replay_test hstcad)
+# The reference docs against the code's tables: catalogue columns, dossier sections.
+hstcad_add_test(docs_test SOURCES docs_test.cpp LIBS hstcad::report)
+target_compile_definitions(docs_test PRIVATE HSTCAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hstcad_add_test(template_extremes_test SOURCES template_extremes_test.cpp LIBS hstcad::core)
 add_dependencies(template_extremes_test hstcad)
 hstcad_add_test(us_units_test SOURCES us_units_test.cpp LIBS hstcad::report)
@@ -121,3 +124,6 @@ hstcad_add_test(ratings_test SOURCES ratings_test.cpp LIBS hstcad::app)
 add_test(NAME package_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR}
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(package_test PROPERTIES LABELS package TIMEOUT 300)
+
+# docs/architecture.md against the tree: the module folders, the include rule, who opens files.
+add_test(NAME architecture_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.py ${PROJECT_SOURCE_DIR})

@@ -180,6 +180,14 @@ TEST_CASE("explore writes alternatives.csv that another tool reads, the same byt
       CHECK(row["motor_id"] == "MA-22.7");
       CHECK(row["reductor_ratio"] == "6");
       CHECK(std::stod(row["system_pressure_pa"].get<std::string>()) == Approx(240e5));
+      // Table 5.1's design 2, by hand: the 28.1 cm3/rev pump (D_p >= 1.1·Q/n = 23.6 cm3/rev) and
+      // the 22.7 cm3/rev motor, in m3/rad, and the installed displacement D_p + D_m.
+      const double per_rad = 1e-6 / (2 * 3.141592653589793);
+      const auto si = [&](const char* column) { return std::stod(row[column].get<std::string>()); };
+      CHECK(row["pump_id"] == "PV-AX-BA-28.1");
+      CHECK(si("pump_displacement_m3_per_rad") == Approx(28.1 * per_rad).epsilon(1e-12));
+      CHECK(si("motor_displacement_m3_per_rad") == Approx(22.7 * per_rad).epsilon(1e-12));
+      CHECK(si("installed_displacement_m3_per_rad") == Approx((28.1 + 22.7) * per_rad).epsilon(1e-12));
     }
     if (row["alternative"] == "a01") {
       CHECK(row["feasible"] == "1");

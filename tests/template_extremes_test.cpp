@@ -106,40 +106,65 @@ TEST_CASE(
 
 TEST_CASE(
     "every template value at either end of its range gives a dossier with every word in place, or is "
-    "refused") {
-  temp_dir t;
-  std::vector<std::string> templates;
-  for (const char* k : {"margin_top", "margin_bottom", "margin_left", "margin_right"})
-    for (const char* v : {"5 mm", "60 mm"})
-      templates.push_back(std::string("[page]\n") + k + " = \"" + v + "\"\n");
+    "refused for the reason stated") {
+  // Each extreme with what it must give (issue 24: the test once passed with 23 of 24 refused):
+  // "" renders, with every word inside the page and off the others (pdftotext's boxes); else the
+  // refusal names the template and its first fault, which the text names here.
+  const std::string header = "(first: page 1: \"ex1-cylinde";  // the running header, above the page
+  const std::string footer = "(first: page 1: \"page 1 of";    // the footer, below it
+  const std::string overlap = "\" over \"";                    // a table's cells printed over each other
+  std::vector<std::pair<std::string, std::string>> cases;      // (template, expected refusal or "")
+  const auto page = [](const char* k, const char* v) {
+    return std::string("[page]\n") + k + " = \"" + v + "\"\n";
+  };
+  cases.emplace_back(page("margin_top", "5 mm"), header);  // no room for the header in 5 mm
+  cases.emplace_back(page("margin_top", "60 mm"), "");
+  cases.emplace_back(page("margin_bottom", "5 mm"), footer);  // nor for the footer
+  cases.emplace_back(page("margin_bottom", "60 mm"), "");
+  for (const char* k : {"margin_left", "margin_right"})
+    for (const char* v : {"5 mm", "60 mm"}) cases.emplace_back(page(k, v), "");
   for (const char* k : {"body", "small", "table", "heading1", "heading2", "title"})
-    for (const char* v : {"4", "40"}) templates.push_back(std::string("[fonts]\n") + k + " = " + v + "\n");
+    for (const char* v : {"4", "40"}) {
+      std::string why;
+      if (std::string(k) == "small" && std::string(v) == "40")
+        why = header;  // the header is in the small font
+      if (std::string(k) == "table" && std::string(v) == "40") why = overlap;  // no column holds its numbers
+      cases.emplace_back(std::string("[fonts]\n") + k + " = " + v + "\n", why);
+    }
   for (const auto& [k, lo, hi] : {std::array<const char*, 3>{"height", "20 mm", "200 mm"},
                                   std::array<const char*, 3>{"svg_width", "40 mm", "500 mm"},
                                   std::array<const char*, 3>{"svg_height", "30 mm", "500 mm"}})
-    for (const char* v : {lo, hi}) templates.push_back(std::string("[plots]\n") + k + " = \"" + v + "\"\n");
-  templates.push_back("[page]\npaper = \"Letter\"\norientation = \"landscape\"\n");
-  templates.push_back(
+    for (const char* v : {lo, hi})
+      cases.emplace_back(std::string("[plots]\n") + k + " = \"" + v + "\"\n", "");
+  cases.emplace_back("[page]\npaper = \"Letter\"\norientation = \"landscape\"\n", "");
+  // A text area of 90 mm: the loss table's unit headers overlap.
+  cases.emplace_back(
       "[page]\nmargin_top = \"60 mm\"\nmargin_bottom = \"60 mm\"\nmargin_left = \"60 mm\"\nmargin_right = "
-      "\"60 mm\"\n");
-  templates.push_back(
+      "\"60 mm\"\n",
+      overlap);
+  cases.emplace_back(
       "[page]\nmargin_top = \"5 mm\"\nmargin_bottom = \"5 mm\"\nmargin_left = \"5 mm\"\nmargin_right = \"5 "
-      "mm\"\n");
-  templates.push_back("[fonts]\nbody = 4\nsmall = 4\ntable = 4\nheading1 = 4\nheading2 = 4\ntitle = 4\n");
-  int refused = 0;
-  for (const auto& tpl : templates) {
+      "mm\"\n",
+      header);
+  cases.emplace_back("[fonts]\nbody = 4\nsmall = 4\ntable = 4\nheading1 = 4\nheading2 = 4\ntitle = 4\n", "");
+  temp_dir t;
+  std::size_t rendered = 0;
+  for (const auto& [tpl, why] : cases) {
     INFO(tpl);
     const auto o = dossier_with(t, tpl);
     INFO(o.output);
-    CHECK((o.code == 0 || o.code == 1));
-    if (o.code == 1) {
-      CHECK_THAT(o.output, Contains("with this template's fonts and margins"));
-      ++refused;
-    } else {
+    if (why.empty()) {
+      CHECK(o.code == 0);
       CHECK(o.misplaced == std::vector<std::string>{});
+      rendered += o.code == 0;
+    } else {
+      CHECK(o.code == 1);
+      CHECK_THAT(o.output,
+                 Contains((t.path / "t.toml").string() + ": with this template's fonts and margins"));
+      CHECK_THAT(o.output, Contains(why));
     }
   }
-  CHECK(refused < static_cast<int>(templates.size()));
+  CHECK(rendered == 24);
 }
 
 TEST_CASE("title_block.date is validated as the case date is") {

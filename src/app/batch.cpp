@@ -25,6 +25,7 @@
 #include "casefile/case_file.hpp"
 #include "catalogue/catalogue.hpp"
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/parallel.hpp"
 #include "core/sha256.hpp"
 #include "core/strings.hpp"
@@ -44,29 +45,30 @@ namespace {
 /// reader, with its name. Without `follow` a link reads as nothing too: the files of the output
 /// tree (inputs.sha256, results.json) are read so, where a link may have been planted.
 std::string slurp(const std::string& path, bool follow = false, bool* ok = nullptr) {
-  if (ok) *ok = false;
-  const int fd = ::open(path.c_str(), O_RDONLY | (follow ? 0 : O_NOFOLLOW) | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return "";
-  struct stat st {};
-  std::string text;
-  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size <= (std::int64_t{64} << 20)) {
-    if (ok) *ok = true;
-    char buf[65536];
-    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        text.clear();
-        if (ok) *ok = false;
-        break;
-      }
-      text.append(buf, static_cast<std::size_t>(n));
-    }
-  }
-  ::close(fd);
-  return text;
+  auto r = read_regular_file(AT_FDCWD, path, std::uintmax_t{64} << 20, follow);
+  if (ok) *ok = r.refused == read_refusal::none;
+  return std::move(r.text);
 }
 
 constexpr const char* hash_file = "inputs.sha256";
+
+/// The runs of results.json's `runs` array (/dynamics/runs, or /dynamics/large_signal/runs) as
+/// dynamics::largest_relief_energy sees them: those with a relief energy; with `limits`, a run
+/// that lists a crossed limit is beyond them (and left out, named, when it has its name and
+/// model).
+std::vector<dynamics::run_relief_energy> recorded_relief_energies(const nlohmann::json& runs, bool limits) {
+  std::vector<dynamics::run_relief_energy> out;
+  for (const auto& run : runs) {
+    if (!run.contains("relief_energy_j") || !run["relief_energy_j"].is_number()) continue;
+    const bool within = !limits || !run.contains("limits") || run["limits"].empty();
+    const bool named =
+        run.contains("name") && run["name"].is_string() && run.contains("model") && run["model"].is_string();
+    if (!within && !named) continue;
+    out.push_back({named ? run["name"].get<std::string>() : "", named ? run["model"].get<std::string>() : "",
+                   run["relief_energy_j"].get<double>(), within});
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -194,30 +196,20 @@ index_rows index_row(const batch_entry& e, const std::string& out_dir) {
     worst = value("/dynamics/worst_overshoot_pct/both");
     // The linear runs within the model's limits only: beyond them the response, and so its relief
     // energy, is not physical (docs/results.md#indexcsv).
-    double en = 0;
-    for (const auto& run : j["dynamics"]["runs"]) {
-      if (!run["relief_energy_j"].is_number()) continue;
-      if (!run.contains("limits") || run["limits"].empty())
-        en = std::max(en, run["relief_energy_j"].get<double>());
-      else if (run.contains("name") && run["name"].is_string() && run.contains("model") &&
-               run["model"].is_string())
-        // Named, so that the reader sees which runs the figure leaves out (issue 22).
-        excluded += (excluded.empty() ? "" : "; ") + run["name"].get<std::string>() + " (" +
-                    run["model"].get<std::string>() + ")";
-    }
-    energy = en;
+    // The figure as the dynamics stage defines it (dynamics::largest_relief_energy), from the runs
+    // as results.json records them; the runs left out named (issue 22). 0 when none counts.
+    energy = dynamics::largest_relief_energy(recorded_relief_energies(j["dynamics"]["runs"], true), &excluded)
+                 .value_or(0.0);
   }
   // The large-signal runs: the largest relief energy and the number that go beyond a rating.
   std::optional<double> energy_ls, beyond;
   if (j.is_object() && j.contains(nlohmann::json::json_pointer("/dynamics/large_signal/runs"))) {
-    double en = 0, n = 0;
-    for (const auto& run : j["dynamics"]["large_signal"]["runs"]) {
-      if (run.contains("relief_energy_j") && run["relief_energy_j"].is_number())
-        en = std::max(en, run["relief_energy_j"].get<double>());
+    const auto& runs = j["dynamics"]["large_signal"]["runs"];
+    double n = 0;
+    for (const auto& run : runs)
       if (run.contains("ratings") && run["ratings"].is_array() && !run["ratings"].empty()) ++n;
-    }
-    if (!j["dynamics"]["large_signal"]["runs"].empty()) {
-      energy_ls = en;
+    if (!runs.empty()) {
+      energy_ls = dynamics::largest_relief_energy(recorded_relief_energies(runs, false)).value_or(0.0);
       beyond = n;
     }
   }
@@ -292,7 +284,7 @@ batch_entry run_one(const batch_options& o, const std::string& case_path) {
   try {
     dossier_options d = o.dossier;
     d.case_path = case_path;
-    d.render_threads = 1;  // the cases are the parallel work
+    d.case_threads = 1;  // the cases are the parallel work
     const std::string hash = inputs_hash(case_path, d);
     const fs::path dir = fs::path(d.out) / e.name;
     std::error_code ec;

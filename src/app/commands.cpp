@@ -116,7 +116,7 @@ dossier_case complete_case(design_run r, const dossier_options& o) {
   k.r = std::move(r);
   const auto& c = k.r.input;
   if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
-    k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration, o.render_threads);
+    k.dyn = dynamics::run_dynamics(c, k.r.d, k.r.losses, std::nullopt, o.default_duration, o.case_threads);
     for (auto& f : review::review_dynamics(*k.dyn)) k.r.findings.push_back(std::move(f));
   }
   k.tpl = template_for(c, o);
@@ -207,10 +207,10 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
 }
 
 dossier_files compute_dossier(const dossier_options& o) {
-  return dossier_of(std::make_shared<const dossier_case>(compute_case(o)), o.render_threads);
+  return dossier_of(std::make_shared<const dossier_case>(compute_case(o)), o.case_threads);
 }
 
-dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned render_threads) {
+dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned case_threads) {
   // The data files (results.json and the CSVs: transients.csv is tens of MB) do not depend on the
   // document: with more than one render thread they are formatted on a thread of their own while
   // this one assembles and lays out the document, which is single-threaded work. At one render
@@ -231,12 +231,12 @@ dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned render_
     return f;
   };
   std::future<std::vector<output_file>> data;
-  if (render_threads != 1) data = std::async(std::launch::async, data_files);
+  if (case_threads != 1) data = std::async(std::launch::async, data_files);
   const report::document doc = report::assemble(input_of(*k), k->tpl);
   dossier_files out;
   out.case_name = k->r.input.name;
   std::vector<output_file> rendered;
-  out.pages = render_document(doc, k->tpl, render_threads, rendered);
+  out.pages = render_document(doc, k->tpl, case_threads, rendered);
   out.files = data.valid() ? data.get() : data_files();
   for (auto& f : rendered) out.files.push_back(std::move(f));
   return out;
@@ -312,7 +312,9 @@ simulate_run compute_simulation(const simulate_options& o) {
   if (d.input.actuator != actuator_kind::motor || d.input.circuit != circuit_kind::closed)
     throw_input({d.input.path, 0, 0}, "case.circuit", "",
                 "the dynamic model (ch. IV) is of a closed-circuit HST with a motor; this case has none");
-  r.dyn = dynamics::run_dynamics(d.input, d.d, d.losses, step);
+  std::optional<dynamics::step_override> override_step;
+  if (step) override_step = dynamics::step_override{*step, "--step", "command line"};
+  r.dyn = dynamics::run_dynamics(d.input, d.d, d.losses, override_step);
   for (auto& f : review::review_dynamics(r.dyn)) r.design.findings.push_back(std::move(f));
   return r;
 }

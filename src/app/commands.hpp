@@ -49,11 +49,12 @@ struct simulate_options : design_options {
 };
 
 struct dossier_options : design_options {
-  std::string template_path;               ///< --template FILE; empty: the default template only
-  std::optional<double> png_dpi;           ///< --png-dpi, overrides the template's
-  std::string templates_dir;               ///< where templates/default.toml is
-  bool date_today = false;                 ///< --date-today: date the dossier by the clock
-  unsigned render_threads = 0;             ///< threads rendering one dossier; 0: every core
+  std::string template_path;      ///< --template FILE; empty: the default template only
+  std::optional<double> png_dpi;  ///< --png-dpi, overrides the template's
+  std::string templates_dir;      ///< where templates/default.toml is
+  bool date_today = false;        ///< --date-today: date the dossier by the clock
+  unsigned case_threads =
+      0;  ///< threads one case uses: its large-signal runs, then its rendering; 0: every core
   std::optional<double> default_duration;  ///< length of runs whose scenario gives none [s]; compare sets it
 };
 
@@ -97,10 +98,10 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
 /// Design, dynamics (when the case has them), assembly, layout and rendering; nothing written.
 dossier_files compute_dossier(const dossier_options& o);
 
-/// Assembly and rendering of a computed case (on `render_threads`, 0: every core). A
+/// Assembly and rendering of a computed case (on `case_threads`, 0: every core). A
 /// transients.csv of more than streamed_transients_bytes is not formatted here: its file streams
 /// it from `k`'s runs as it is written, and shares `k` until then.
-dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned render_threads);
+dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned case_threads);
 
 /// The size (estimated at 200 bytes a row) above which a dossier's transients.csv is streamed to
 /// its file instead of formatted in memory beside the rendering: 64 MiB, a few runs of 10⁵

@@ -104,7 +104,7 @@ dossier_files compute_comparison(const compare_options& o) {
                        {"settling_time_s_b", number_or_null(m.settling_b)}});
   j["transient_metrics"] = std::move(metrics);
   out.files.emplace_back("comparison.json", j.dump(2) + "\n");
-  out.pages = render_document(doc, ka.tpl, o.common.render_threads, out.files);
+  out.pages = render_document(doc, ka.tpl, o.common.case_threads, out.files);
   return out;
 }
 

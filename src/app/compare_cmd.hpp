@@ -10,7 +10,7 @@
 namespace hstcad::app {
 
 struct compare_options {
-  dossier_options common;  ///< catalogues, out, template, png_dpi, date_today, render_threads
+  dossier_options common;  ///< catalogues, out, template, png_dpi, date_today, case_threads
   std::string case_a, case_b;
   std::string name;  ///< the folder under OUT; empty: "<a>-vs-<b>"
 };

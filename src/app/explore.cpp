@@ -29,34 +29,36 @@ std::string id_of(std::size_t index, std::size_t count) {
   return fmt::format("a{:0{}d}", index + 1, width);
 }
 
-/// The largest relief energy (eq. 4.40) of the current steps (Δm = 0) on `model` that stay within the
-/// linear model's limits (beyond them its response, and its relief energy, is not physical); none
-/// without such a run [J]. The steps left out are added to `excluded`, "scenario (model)".
+/// A current step (Δm = 0, Δu ≠ 0) on `model`: the runs an exploration's criteria measure.
+template <class Run>
+bool current_step_on(const Run& run, const std::string& model) {
+  return run.model == model && run.dm == 0 && run.du != 0;
+}
+
+/// The largest relief energy (eq. 4.40) of the current steps on `model` within the linear model's
+/// limits (dynamics::largest_relief_energy); none without such a run [J]. The steps left out are
+/// added to `excluded`, "scenario (model)".
 std::optional<double> relief_energy(const dynamics::dynamics_result& r, const std::string& model,
                                     std::string& excluded) {
-  std::optional<double> e;
-  for (const auto& run : r.runs) {
-    if (run.model != model || run.dm != 0 || run.du == 0) continue;
-    if (run.limits.empty())
-      e = std::max(e.value_or(0.0), run.tr.relief_energy);
-    else
-      excluded += fmt::format("{}{} ({})", excluded.empty() ? "" : "; ", run.name, run.model);
-  }
-  return e;
+  return dynamics::largest_relief_energy(
+      dynamics::linear_relief_energies(
+          r, [&](const dynamics::run_result& run) { return current_step_on(run, model); }),
+      &excluded);
 }
 
 /// The worst speed overshoot and the largest relief energy (∫Δp·Q_relief dt, from the flow) of
-/// the current steps (Δm = 0) on the large-signal model of `model`, over the runs that were made;
-/// the overshoot only of runs that settled [%], [J]. None without such a run.
+/// the current steps on the large-signal model of `model`, over the runs that were made; the
+/// overshoot only of runs that settled [%], [J]. None without such a run.
 std::pair<std::optional<double>, std::optional<double>> large_signal_steps(const dynamics::dynamics_result& r,
                                                                            const std::string& model) {
-  std::optional<double> overshoot, energy;
+  std::optional<double> overshoot;
   for (const auto& run : r.large_signal.runs) {
-    if (!run.ran() || run.model != model || run.dm != 0 || run.du == 0) continue;
-    energy = std::max(energy.value_or(0.0), run.dev.relief_energy);
+    if (!run.ran() || !current_step_on(run, model)) continue;
     if (run.speed.settled && run.speed.overshoot_pct)
       overshoot = std::max(overshoot.value_or(0.0), *run.speed.overshoot_pct);
   }
+  const auto energy = dynamics::largest_relief_energy(dynamics::large_signal_relief_energies(
+      r, [&](const dynamics::large_signal_run& run) { return current_step_on(run, model); }));
   return {overshoot, energy};
 }
 

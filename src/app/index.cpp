@@ -22,6 +22,7 @@
 #include "app/explore.hpp"
 #include "app/output.hpp"
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/strings.hpp"
 
 namespace hstcad::app {
@@ -76,29 +77,23 @@ std::vector<std::string> record_names(int dirfd) {
 /// One record's text, read through the folder's descriptor: a regular file of at most
 /// max_record_bytes, never a link, never a FIFO or device that would block.
 std::string read_record(int dirfd, const std::string& name, const fs::path& shown) {
-  const fd_holder fd(::openat(dirfd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC));
-  struct stat st {};
-  if (fd.fd < 0 || ::fstat(fd.fd, &st) != 0) {
-    const int e = errno;
-    if (e == ELOOP)
+  auto r = read_regular_file(dirfd, name, max_record_bytes, false);
+  switch (r.refused) {
+    case read_refusal::none:
+      return std::move(r.text);
+    case read_refusal::link:
       throw_input({shown.string(), 0, 0}, "", "",
                   "the record is a symbolic link: a record is a file of its own");
-    throw output_error(fmt::format("cannot read {}: {}", shown.string(), std::strerror(e)));
+    case read_refusal::not_regular:
+      throw_input({shown.string(), 0, 0}, "", "", "the record is not a regular file");
+    case read_refusal::too_large:
+      throw_input({shown.string(), 0, 0}, "", fmt::format("{} bytes", r.size),
+                  fmt::format("a record has at most {} MiB", max_record_bytes >> 20));
+    case read_refusal::cannot_open:
+    case read_refusal::read_error:
+      break;
   }
-  if (!S_ISREG(st.st_mode)) throw_input({shown.string(), 0, 0}, "", "", "the record is not a regular file");
-  if (static_cast<std::size_t>(st.st_size) > max_record_bytes)
-    throw_input({shown.string(), 0, 0}, "", fmt::format("{} bytes", st.st_size),
-                fmt::format("a record has at most {} MiB", max_record_bytes >> 20));
-  std::string text(static_cast<std::size_t>(st.st_size), '\0');
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::read(fd.fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    done += static_cast<std::size_t>(n);
-  }
-  text.resize(done);
-  return text;
+  throw output_error(fmt::format("cannot read {}: {}", shown.string(), std::strerror(r.error)));
 }
 
 /// Checks that the records of one run (`shards[i]`, their files `files[i]`) are every shard

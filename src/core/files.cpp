@@ -80,4 +80,51 @@ std::string read_input_file(const std::string& path, const std::string& what, st
   return text;
 }
 
+regular_file_text read_regular_file(int dirfd, const std::string& name, std::uintmax_t max_bytes,
+                                    bool follow) {
+  regular_file_text r;
+  // O_NONBLOCK: a FIFO nobody writes does not block the open; it is refused below, unread.
+  const int fd = ::openat(dirfd, name.c_str(), O_RDONLY | (follow ? 0 : O_NOFOLLOW) | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    r.error = errno;
+    r.refused = r.error == ELOOP && !follow ? read_refusal::link : read_refusal::cannot_open;
+    return r;
+  }
+  struct closer {
+    int fd;
+    ~closer() { ::close(fd); }
+  } close_at_end{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    r.error = errno;
+    r.refused = read_refusal::cannot_open;
+    return r;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    r.refused = read_refusal::not_regular;
+    return r;
+  }
+  r.size = static_cast<std::uintmax_t>(st.st_size);
+  if (r.size > max_bytes) {
+    r.refused = read_refusal::too_large;
+    return r;
+  }
+  r.text.resize(static_cast<std::size_t>(r.size));
+  std::size_t done = 0;
+  while (done < r.text.size()) {
+    const ssize_t n = ::read(fd, r.text.data() + done, r.text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      r.error = errno;
+      r.refused = read_refusal::read_error;
+      r.text.clear();
+      return r;
+    }
+    if (n == 0) break;  // the file shrank while it was read: what there is
+    done += static_cast<std::size_t>(n);
+  }
+  r.text.resize(done);
+  return r;
+}
+
 }  // namespace hstcad

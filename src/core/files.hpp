@@ -14,4 +14,29 @@ namespace hstcad {
 /// holds more than `max_bytes` bytes.
 std::string read_input_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes);
 
+/// Why read_regular_file gave no text.
+enum class read_refusal {
+  none,         ///< read whole
+  cannot_open,  ///< missing, or the system refused (`error` says why)
+  link,         ///< a symbolic link, and links were not to be followed
+  not_regular,  ///< a FIFO, a device, a folder: never read, so never blocking
+  too_large,    ///< more than the limit (`size` says how much)
+  read_error,   ///< a read failed (`error` says why)
+};
+
+struct regular_file_text {
+  std::string text;
+  read_refusal refused = read_refusal::none;
+  int error = 0;            ///< errno of cannot_open and read_error
+  std::uintmax_t size = 0;  ///< the file's size [B]
+};
+
+/// The bytes of the regular file `name` relative to the folder `dirfd` (AT_FDCWD: a path), of at
+/// most `max_bytes`, read without blocking. Without `follow`, a symbolic link is refused: what
+/// hstcad reads back from its output tree (records, inputs.sha256, results.json) is read so,
+/// where anyone with write access may have planted a link. Never throws for the file's sake;
+/// the caller words the refusal for its file.
+regular_file_text read_regular_file(int dirfd, const std::string& name, std::uintmax_t max_bytes,
+                                    bool follow);
+
 }  // namespace hstcad

@@ -258,7 +258,8 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
 }
 
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
-                             std::optional<double> step, std::optional<double> duration, unsigned threads) {
+                             const std::optional<step_override>& step, std::optional<double> duration,
+                             unsigned threads) {
   dynamics_result r;
   // The charged layout tunes K_p on the model it runs, its large-signal model's Jacobian (eq.
   // B.9/B.10 leave out the laminar leakage, which damps the pair), searched up to three times the
@@ -277,12 +278,12 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   };
   r.setup = derive(c, d, t, c.loop == loop_layout::charged ? on_jacobian : kp_tuner{});
   auto& s = r.setup;
-  if (step) s.T = *step;
+  if (step) s.T = step->T;
   for (auto& row : s.table)
     if (row.key == "step_size_s") {
       row.si = s.T;
       row.given = step || c.dynamics.step;
-      row.source = step ? "command line" : row.given ? "given" : "default 1 ms";
+      row.source = step ? step->given_in : row.given ? "given" : "default 1 ms";
     }
   // Every input lies in its range, yet their combination can still make a model that is not
   // finite (or whose exponential overflows): an input error naming the parameters, not exit 4.
@@ -349,8 +350,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     for (const auto& e : m->eigenvalues) lambda_max = std::max(lambda_max, std::abs(e));
   const double tau_min = 1 / lambda_max;
   if (!(s.T < tau_min))
-    throw_input(step ? location{"command line", 0, 0} : c.dynamics.where, step ? "--step" : "dynamics.step",
-                fmt::format("{} s", short_number(s.T)),
+    throw_input(step ? location{step->given_in, 0, 0} : c.dynamics.where,
+                step ? step->field : "dynamics.step", fmt::format("{} s", short_number(s.T)),
                 fmt::format("the step size must be below the fastest time constant of the model, {} s "
                             "(1/|λ| of the fastest pole)",
                             short_number(tau_min)));
@@ -368,7 +369,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                                  ls.params.p_charge - ls.params.charge_relief_override};
   // The step budget is checked on the first durations, before any run starts; a step size from
   // the command line is named as the cause when it is the command line's.
-  const location step_where = step ? location{"command line", 0, 0} : location{};
+  const location step_where = step ? location{step->given_in, 0, 0} : location{};
   const auto first_duration = [&](const scenario& sc) {
     std::vector<const model_analysis*> ms;
     if (sc.unc) ms.push_back(&r.uncompensated);
@@ -380,14 +381,14 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     const double d0 = first_duration(sc);
     const double n = std::round(d0 / s.T);
     if (n > static_cast<double>(max_steps))
-      throw_input(step ? step_where : sc.where, step ? "--step" : sc.field,
+      throw_input(step ? step_where : sc.where, step ? step->field : sc.field,
                   step ? fmt::format("{} s", short_number(s.T)) : fmt::format("{} s", short_number(d0)),
                   fmt::format("the run \"{}\" would take {} steps of {} s; at most {} are allowed", sc.name,
                               short_number(n), short_number(s.T), max_steps));
     total += n * ((sc.unc ? 1 : 0) + (sc.comp ? 1 : 0));
   }
   if (total > static_cast<double>(max_total_steps))
-    throw_input(step ? step_where : c.dynamics.where, step ? "--step" : "dynamics.scenario",
+    throw_input(step ? step_where : c.dynamics.where, step ? step->field : "dynamics.scenario",
                 step ? fmt::format("{} s", short_number(s.T)) : fmt::format("{} scenarios", runs.size()),
                 fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed",
                             short_number(total), short_number(s.T), max_total_steps));
@@ -462,6 +463,34 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                                   s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
   run_large_signal(r, nullptr, threads);
   return r;
+}
+
+std::optional<double> largest_relief_energy(const std::vector<run_relief_energy>& runs,
+                                            std::string* excluded) {
+  std::optional<double> largest;
+  for (const auto& run : runs) {
+    if (run.within_limits)
+      largest = std::max(largest.value_or(0.0), run.energy);
+    else if (excluded)
+      *excluded += fmt::format("{}{} ({})", excluded->empty() ? "" : "; ", run.name, run.model);
+  }
+  return largest;
+}
+
+std::vector<run_relief_energy> linear_relief_energies(const dynamics_result& r,
+                                                      const std::function<bool(const run_result&)>& keep) {
+  std::vector<run_relief_energy> out;
+  for (const auto& run : r.runs)
+    if (!keep || keep(run)) out.push_back({run.name, run.model, run.tr.relief_energy, run.limits.empty()});
+  return out;
+}
+
+std::vector<run_relief_energy> large_signal_relief_energies(
+    const dynamics_result& r, const std::function<bool(const large_signal_run&)>& keep) {
+  std::vector<run_relief_energy> out;
+  for (const auto& run : r.large_signal.runs)
+    if (run.ran() && (!keep || keep(run))) out.push_back({run.name, run.model, run.dev.relief_energy, true});
+  return out;
 }
 
 void drop_samples(dynamics_result& r) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <complex>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +85,31 @@ struct dynamics_result {
   large_signal_result large_signal;  ///< every run again on the large-signal model (issue 10)
 };
 
+/// A run as the largest-relief-energy figure sees it.
+struct run_relief_energy {
+  std::string name, model;    ///< the scenario; "uncompensated" or "compensated"
+  double energy = 0;          ///< E of eq. 4.40, or ∫Δp·Q_relief dt of a large-signal run [J]
+  bool within_limits = true;  ///< the run crossed none of the linear model's limits
+};
+
+/// The largest relief energy over `runs`, counting only those within the linear model's limits:
+/// beyond them the linear response, and so its relief energy, is not physical. None when no run
+/// counts. The runs left out are appended to `excluded` (when given) as "scenario (model)", joined
+/// by "; ". The one definition behind index.csv's max_relief_energy_j and
+/// max_relief_energy_large_signal_j, the comparison's worst_relief_energy and an exploration's
+/// relief-energy criteria (issue 24).
+std::optional<double> largest_relief_energy(const std::vector<run_relief_energy>& runs,
+                                            std::string* excluded = nullptr);
+
+/// The linear runs of `r` as that figure sees them: all, or those `keep` selects.
+std::vector<run_relief_energy> linear_relief_energies(
+    const dynamics_result& r, const std::function<bool(const run_result&)>& keep = {});
+
+/// The completed large-signal runs of `r` as that figure sees them (within limits: the
+/// large-signal model has none): all, or those `keep` selects.
+std::vector<run_relief_energy> large_signal_relief_energies(
+    const dynamics_result& r, const std::function<bool(const large_signal_run&)>& keep = {});
+
 /// Frees the samples of every run (the linear trajectories, the large-signal series) and keeps
 /// what is computed from them: metrics, energies, limits, effects. For a case whose dossier is
 /// written and whose figures are still wanted (an exploration's top alternatives, issue 25).
@@ -96,6 +122,14 @@ vec3 negligible_levels(const dynamics_setup& s);
 /// The modal analysis of a continuous model (eigenvalues of A computed on the scaled matrix).
 model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T);
 
+/// A step size T given outside the case file, with the words its messages and the parameter table
+/// use for it: the caller's ("--step", given in "command line"), not the model's (issue 24).
+struct step_override {
+  double T = 0;          ///< [s]
+  std::string field;     ///< its name in a message, "--step"
+  std::string given_in;  ///< where it was given: the message's place and the parameter table's source
+};
+
 /// Derives the parameters, builds and discretises both models and runs every scenario of the case
 /// (or the default ones). `step` overrides the case's step size; `duration` fixes the length of
 /// the runs whose scenario gives none (chosen to settle otherwise, see settle_duration). Throws
@@ -103,7 +137,7 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
 /// pump and the load can mean, a run longer than 1e7 steps or runs of more than 2e7 in all.
 /// The large-signal runs are spread over `threads` threads (0: every core; run_large_signal).
 dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
-                             std::optional<double> step = std::nullopt,
+                             const std::optional<step_override>& step = std::nullopt,
                              std::optional<double> duration = std::nullopt, unsigned threads = 1);
 
 /// The first duration tried for a run whose scenario gives none: six time constants of the

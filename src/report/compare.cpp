@@ -114,9 +114,8 @@ std::vector<figure_of> figures_of(const dossier_input& in, const unit_set& U) {
     // runs only): after a torque step the speed's final value is small or zero (conclusion iii),
     // and an overshoot relative to it says little.
     // Only runs within the limits of the linear model: beyond them its relief energy is not physical.
-    std::optional<double> worst_energy;
-    for (const auto& run : r.runs)
-      if (run.limits.empty()) worst_energy = std::max(worst_energy.value_or(0.0), run.tr.relief_energy);
+    const std::optional<double> worst_energy =
+        dynamics::largest_relief_energy(dynamics::linear_relief_energies(r));
     v.push_back({"worst_speed_overshoot",
                  "worst speed overshoot of the current steps (settled, within limits)", "%",
                  r.worst_overshoot, 1});
