@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "catalogue/catalogue.hpp"
+#include "report/explore.hpp"
 #include "report/template.hpp"
 
 namespace {
@@ -87,4 +88,22 @@ TEST_CASE("every dossier section is named in docs/dossier.md and in the default 
   for (std::sregex_iterator it(line.begin(), line.end(), word), end; it != end; ++it)
     in_default.insert((*it)[1]);
   CHECK(in_default == sections);
+}
+
+TEST_CASE(
+    "every exploration criterion has its row in docs/explore.md with its key and column, and no other") {
+  const std::string docs = read("docs/explore.md");
+  std::set<std::string> rows;
+  const std::regex row("^\\| `([a-z_]+)` \\| `([a-z0-9_]+)` \\| (smaller|larger) \\|");
+  std::istringstream in(docs);
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, row)) rows.insert(m[1].str() + " " + m[2].str() + " " + m[3].str());
+  }
+  std::set<std::string> table;
+  for (const auto& c : hstcad::report::explore_criteria())
+    table.insert(c.key + " " + c.column + " " +
+                 (c.sense == hstcad::report::better::smaller ? "smaller" : "larger"));
+  CHECK(rows == table);
+  CHECK(table.size() == hstcad::explore_criterion_count);
 }

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
+#include <tuple>
 
 #include "app/batch.hpp"
 #include "app/output.hpp"
@@ -146,8 +147,9 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
   a.p_s = c.p_s;
   const auto& defs = report::explore_criteria();
   a.values.assign(defs.size(), std::nullopt);
-  const auto set = [&](const std::string& key, std::optional<double> v) {
-    a.values[report::criterion_index(key)] = v;
+  using C = explore_criterion;
+  const auto set = [&](C criterion, std::optional<double> v) {
+    a.values[report::criterion_index(criterion)] = v;
   };
   const report::alternative base = a;
   try {
@@ -162,9 +164,9 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
     } else if (d.cyl) {
       a.motor_id = d.cyl->id;
     }
-    set("shaft_power", t.shaft_power);
-    if (t.shaft_power > 0) set("overall_efficiency", load_power(c) / t.shaft_power);
-    set("installed_displacement", a.D_p + a.D_m);
+    set(C::shaft_power, t.shaft_power);
+    if (t.shaft_power > 0) set(C::overall_efficiency, load_power(c) / t.shaft_power);
+    set(C::installed_displacement, a.D_p + a.D_m);
     // The tightest rule of the actuator and the pump, the components an exploration varies: the
     // pipes, valves and filter come in discrete sizes whose rules are often met exactly (NG6 for
     // DN15/2.5, eq. 2.21), which would make the margin 0 for every alternative.
@@ -177,22 +179,24 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
               margin = r.margin();
               a.tightest_rule = fam.role + " " + e.id + ": " + r.rule;
             }
-    set("rule_margin", margin);
+    set(C::rule_margin, margin);
     if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
       const auto r = dynamics::run_dynamics(c, d, t);
       // A model without a complex pair is not oscillatory: ζ ≥ 1, counted as 1 (pair_damping).
-      set("damping_uncompensated", r.uncompensated.zeta.value_or(1.0));
-      set("damping_compensated", r.compensated.zeta.value_or(1.0));
-      set("overshoot_uncompensated", r.worst_overshoot_uncompensated);
-      set("overshoot_compensated", r.worst_overshoot_compensated);
-      set("relief_energy_uncompensated", relief_energy(r, "uncompensated", a.relief_energy_excluded_runs));
-      set("relief_energy_compensated", relief_energy(r, "compensated", a.relief_energy_excluded_runs));
+      set(C::damping_uncompensated, r.uncompensated.zeta.value_or(1.0));
+      set(C::damping_compensated, r.compensated.zeta.value_or(1.0));
+      set(C::overshoot_uncompensated, r.worst_overshoot_uncompensated);
+      set(C::overshoot_compensated, r.worst_overshoot_compensated);
+      set(C::relief_energy_uncompensated, relief_energy(r, "uncompensated", a.relief_energy_excluded_runs));
+      set(C::relief_energy_compensated, relief_energy(r, "compensated", a.relief_energy_excluded_runs));
       a.K_p = r.setup.p.K_p;
-      set("speed_droop_compensated", std::abs(dynamics::kp_droop(r.linear, r.setup.p.K_p)));
-      for (const char* model : {"uncompensated", "compensated"}) {
+      set(C::speed_droop_compensated, std::abs(dynamics::kp_droop(r.linear, r.setup.p.K_p)));
+      for (const auto& [model, overshoot_c, energy_c] :
+           {std::tuple{"uncompensated", C::ls_overshoot_uncompensated, C::ls_relief_energy_uncompensated},
+            std::tuple{"compensated", C::ls_overshoot_compensated, C::ls_relief_energy_compensated}}) {
         const auto [overshoot, energy] = large_signal_steps(r, model);
-        set(std::string("ls_overshoot_") + model, overshoot);
-        set(std::string("ls_relief_energy_") + model, energy);
+        set(overshoot_c, overshoot);
+        set(energy_c, energy);
       }
     }
   } catch (const infeasible_error& e) {

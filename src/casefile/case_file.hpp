@@ -229,7 +229,32 @@ struct explore_request {
   std::size_t alternatives() const;
 };
 
-/// The criterion keys an [explore] table may name, in the order documented in docs/explore.md.
+/// An exploration criterion (docs/explore.md). Its key is tabled once, here (explore_criterion_key);
+/// its column in alternatives.csv, its labels, units and sense once, in report::explore_criteria(),
+/// a row an enumerator in this order (checked as that table is built; issue 24).
+enum class explore_criterion {
+  shaft_power,
+  overall_efficiency,
+  installed_displacement,
+  rule_margin,
+  damping_uncompensated,
+  damping_compensated,
+  overshoot_uncompensated,
+  overshoot_compensated,
+  relief_energy_uncompensated,
+  relief_energy_compensated,
+  speed_droop_compensated,
+  ls_overshoot_uncompensated,
+  ls_overshoot_compensated,
+  ls_relief_energy_uncompensated,
+  ls_relief_energy_compensated,
+};
+inline constexpr std::size_t explore_criterion_count = 15;
+
+/// The key of `c` in a case file and in explore.json, e.g. "shaft_power".
+const std::string& explore_criterion_key(explore_criterion c);
+
+/// The criterion keys an [explore] table may name, in the order of explore_criterion.
 std::vector<std::string> words_explore_criterion();
 
 /// The criteria ranked when [explore] names none: shaft power, installed displacement,

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -49,22 +50,32 @@ std::string alternative_text(const case_file& c, const alternative_choice& a, co
   return os.str();
 }
 
+const std::string& explore_criterion_key(explore_criterion c) {
+  static const std::array<std::string, explore_criterion_count> keys = {
+      "shaft_power",
+      "overall_efficiency",
+      "installed_displacement",
+      "rule_margin",
+      "damping_uncompensated",
+      "damping_compensated",
+      "overshoot_uncompensated",
+      "overshoot_compensated",
+      "relief_energy_uncompensated",
+      "relief_energy_compensated",
+      "speed_droop_compensated",
+      "ls_overshoot_uncompensated",
+      "ls_overshoot_compensated",
+      "ls_relief_energy_uncompensated",
+      "ls_relief_energy_compensated",
+  };
+  return keys.at(static_cast<std::size_t>(c));
+}
+
 std::vector<std::string> words_explore_criterion() {
-  return {"shaft_power",
-          "overall_efficiency",
-          "installed_displacement",
-          "rule_margin",
-          "damping_uncompensated",
-          "damping_compensated",
-          "overshoot_uncompensated",
-          "overshoot_compensated",
-          "relief_energy_uncompensated",
-          "relief_energy_compensated",
-          "speed_droop_compensated",
-          "ls_overshoot_uncompensated",
-          "ls_overshoot_compensated",
-          "ls_relief_energy_uncompensated",
-          "ls_relief_energy_compensated"};
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < explore_criterion_count; ++i)
+    out.push_back(explore_criterion_key(static_cast<explore_criterion>(i)));
+  return out;
 }
 
 std::vector<std::string> default_explore_criteria() {

@@ -20,45 +20,61 @@ using namespace cells;
 
 const std::vector<criterion_def>& explore_criteria() {
   // decimals < 0: general notation with four significant digits (values of very different sizes).
-  static const std::vector<criterion_def> c = {
-      {"shaft_power", "shaft_power_w", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "W", better::smaller,
-       "kW", kW.scale, 3},
-      {"overall_efficiency", "overall_efficiency", "overall efficiency, load power over shaft power", "-",
-       better::larger, "%", 0.01, 1},
-      {"installed_displacement", "installed_displacement_m3_per_rad", "installed size D_p + D_m", "m3/rad",
-       better::smaller, "cm³/rev", cm3_rev.scale, 1},
-      {"rule_margin", "tightest_rule_margin", "margin to the tightest rule of actuator and pump", "-",
-       better::larger, "%", 0.01, 1},
-      {"damping_uncompensated", "damping_ratio_uncompensated", "damping ratio ζ, uncompensated (eq. 4.22)",
-       "-", better::larger, "", 1, 3},
-      {"damping_compensated", "damping_ratio_compensated", "damping ratio ζ, compensated (eq. 4.27)", "-",
-       better::larger, "", 1, 3},
-      {"overshoot_uncompensated", "worst_overshoot_uncompensated_pct",
-       "worst speed overshoot of the current steps, uncompensated", "%", better::smaller, "%", 1, 1},
-      {"overshoot_compensated", "worst_overshoot_compensated_pct",
-       "worst speed overshoot of the current steps, compensated", "%", better::smaller, "%", 1, 1},
-      {"relief_energy_uncompensated", "relief_energy_uncompensated_j",
-       "largest relief energy of a current step, uncompensated (eq. 4.40)", "J", better::smaller, "J", 1, 1},
-      {"relief_energy_compensated", "relief_energy_compensated_j",
-       "largest relief energy of a current step, compensated (eq. 4.40)", "J", better::smaller, "J", 1, 1},
-      {"speed_droop_compensated", "speed_droop_compensated_rad_per_s_per_n_m",
-       "speed droop under load, compensated, |Δω_ss/Δm|", "rad/(s*N*m)", better::smaller, "rad/(s·N·m)", 1,
-       -1},
-      // The same current steps on the large-signal model (docs/dynamics.md §9): the drive at its
-      // limits, where the linear figures above can promise what the pump cannot deliver.
-      {"ls_overshoot_uncompensated", "ls_worst_overshoot_uncompensated_pct",
-       "worst speed overshoot of the current steps on the large-signal model, uncompensated", "%",
-       better::smaller, "%", 1, 1},
-      {"ls_overshoot_compensated", "ls_worst_overshoot_compensated_pct",
-       "worst speed overshoot of the current steps on the large-signal model, compensated", "%",
-       better::smaller, "%", 1, 1},
-      {"ls_relief_energy_uncompensated", "ls_relief_energy_uncompensated_j",
-       "largest relief energy ∫Δp·Q_relief dt of a current step on the large-signal model, uncompensated",
-       "J", better::smaller, "J", 1, 1},
-      {"ls_relief_energy_compensated", "ls_relief_energy_compensated_j",
-       "largest relief energy ∫Δp·Q_relief dt of a current step on the large-signal model, compensated", "J",
-       better::smaller, "J", 1, 1},
-  };
+  // The large-signal rows (ls_…) are the same current steps on the large-signal model
+  // (docs/dynamics.md §9): the drive at its limits, where the linear figures can promise what the
+  // pump cannot deliver.
+  using C = explore_criterion;
+  static const std::vector<criterion_def> c = [] {
+    std::vector<criterion_def> rows = {
+        {C::shaft_power, "", "shaft_power_w", "shaft power ΔP_p·Q_p/η_t (eq. 2.17, 2.18)", "W",
+         better::smaller, "kW", kW.scale, 3, "shaft power"},
+        {C::overall_efficiency, "", "overall_efficiency", "overall efficiency, load power over shaft power",
+         "-", better::larger, "%", 0.01, 1, "η overall"},
+        {C::installed_displacement, "", "installed_displacement_m3_per_rad", "installed size D_p + D_m",
+         "m3/rad", better::smaller, "cm³/rev", cm3_rev.scale, 1, "D_p + D_m"},
+        {C::rule_margin, "", "tightest_rule_margin", "margin to the tightest rule of actuator and pump", "-",
+         better::larger, "%", 0.01, 1, "rule margin"},
+        {C::damping_uncompensated, "", "damping_ratio_uncompensated",
+         "damping ratio ζ, uncompensated (eq. 4.22)", "-", better::larger, "", 1, 3, "ζ unc."},
+        {C::damping_compensated, "", "damping_ratio_compensated", "damping ratio ζ, compensated (eq. 4.27)",
+         "-", better::larger, "", 1, 3, "ζ comp."},
+        {C::overshoot_uncompensated, "", "worst_overshoot_uncompensated_pct",
+         "worst speed overshoot of the current steps, uncompensated", "%", better::smaller, "%", 1, 1,
+         "overshoot unc."},
+        {C::overshoot_compensated, "", "worst_overshoot_compensated_pct",
+         "worst speed overshoot of the current steps, compensated", "%", better::smaller, "%", 1, 1,
+         "overshoot comp."},
+        {C::relief_energy_uncompensated, "", "relief_energy_uncompensated_j",
+         "largest relief energy of a current step, uncompensated (eq. 4.40)", "J", better::smaller, "J", 1, 1,
+         "relief E unc."},
+        {C::relief_energy_compensated, "", "relief_energy_compensated_j",
+         "largest relief energy of a current step, compensated (eq. 4.40)", "J", better::smaller, "J", 1, 1,
+         "relief E comp."},
+        {C::speed_droop_compensated, "", "speed_droop_compensated_rad_per_s_per_n_m",
+         "speed droop under load, compensated, |Δω_ss/Δm|", "rad/(s*N*m)", better::smaller, "rad/(s·N·m)", 1,
+         -1, "droop comp."},
+        {C::ls_overshoot_uncompensated, "", "ls_worst_overshoot_uncompensated_pct",
+         "worst speed overshoot of the current steps on the large-signal model, uncompensated", "%",
+         better::smaller, "%", 1, 1, "LS overshoot unc."},
+        {C::ls_overshoot_compensated, "", "ls_worst_overshoot_compensated_pct",
+         "worst speed overshoot of the current steps on the large-signal model, compensated", "%",
+         better::smaller, "%", 1, 1, "LS overshoot comp."},
+        {C::ls_relief_energy_uncompensated, "", "ls_relief_energy_uncompensated_j",
+         "largest relief energy ∫Δp·Q_relief dt of a current step on the large-signal model, uncompensated",
+         "J", better::smaller, "J", 1, 1, "LS relief E unc."},
+        {C::ls_relief_energy_compensated, "", "ls_relief_energy_compensated_j",
+         "largest relief energy ∫Δp·Q_relief dt of a current step on the large-signal model, compensated",
+         "J", better::smaller, "J", 1, 1, "LS relief E comp."},
+    };
+    // Row k is criterion k, and its key the case file's.
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      HSTCAD_CHECK(criterion_index(rows[k].id) == k,
+                   "explore_criteria() out of the order of explore_criterion");
+      rows[k].key = explore_criterion_key(rows[k].id);
+    }
+    HSTCAD_CHECK(rows.size() == explore_criterion_count, "explore_criteria() lacks a criterion");
+    return rows;
+  }();
   return c;
 }
 
@@ -171,29 +187,13 @@ std::string value_cell(const alternative& a, std::size_t k) {
   const auto& c = explore_criteria()[k];
   const auto& x = a.values.at(k);
   if (!x || !std::isfinite(*x)) return "-";
-  const double shown = k == criterion_index("speed_droop_compensated") ? std::abs(*x) : *x;
+  const double shown = k == criterion_index(explore_criterion::speed_droop_compensated) ? std::abs(*x) : *x;
   return c.decimals < 0 ? g(shown / c.scale, 4) : f(shown / c.scale, c.decimals);
 }
 
 std::string header_of(const criterion_def& c) {
   // The column headers: short names, the full label is in the legend table.
-  static const std::map<std::string, std::string> short_names = {
-      {"shaft_power", "shaft power"},
-      {"overall_efficiency", "η overall"},
-      {"installed_displacement", "D_p + D_m"},
-      {"rule_margin", "rule margin"},
-      {"damping_uncompensated", "ζ unc."},
-      {"damping_compensated", "ζ comp."},
-      {"overshoot_uncompensated", "overshoot unc."},
-      {"overshoot_compensated", "overshoot comp."},
-      {"relief_energy_uncompensated", "relief E unc."},
-      {"relief_energy_compensated", "relief E comp."},
-      {"ls_overshoot_uncompensated", "LS overshoot unc."},
-      {"ls_overshoot_compensated", "LS overshoot comp."},
-      {"ls_relief_energy_uncompensated", "LS relief E unc."},
-      {"ls_relief_energy_compensated", "LS relief E comp."},
-      {"speed_droop_compensated", "droop comp."}};
-  return short_names.at(c.key);
+  return c.short_name;
 }
 
 std::string criteria_list(const std::vector<std::string>& keys) {
@@ -452,7 +452,8 @@ section pareto_section(const exploration& x, const dossier_template& t) {
         continue;
       }
       const auto shown = [&](std::size_t k, double v) {
-        return (k == criterion_index("speed_droop_compensated") ? std::abs(v) : v) / defs[k].scale;
+        return (k == criterion_index(explore_criterion::speed_droop_compensated) ? std::abs(v) : v) /
+               defs[k].scale;
       };
       fig.p.markers.push_back(
           {shown(kx, *vx), shown(ky, *vy), a.on_front() ? a.id : "", a.on_front() ? 1 : 0});

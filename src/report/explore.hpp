@@ -27,7 +27,8 @@ enum class better { smaller, larger };
 /// One criterion: its key in [explore] criteria, its CSV column (SI, unit in the name), what it
 /// is, and how the dossier prints it.
 struct criterion_def {
-  std::string key;     ///< e.g. "shaft_power"
+  explore_criterion id = explore_criterion::shaft_power;
+  std::string key;     ///< explore_criterion_key(id), e.g. "shaft_power"
   std::string column;  ///< alternatives.csv column, e.g. "shaft_power_w"
   std::string label;   ///< e.g. "shaft power (eq. 2.17, 2.18)"
   std::string si_unit;
@@ -35,10 +36,16 @@ struct criterion_def {
   std::string unit;  ///< display unit, e.g. "kW"
   double scale = 1;  ///< SI per display unit
   int decimals = 2;
+  std::string short_name;  ///< the dossier's column header, e.g. "ζ unc."
 };
 
-/// Every criterion, in the order of words_explore_criterion().
+/// Every criterion, one row an explore_criterion in its order: row k is criterion k.
 const std::vector<criterion_def>& explore_criteria();
+
+/// The row of `c` in explore_criteria() and in an alternative's values.
+inline std::size_t criterion_index(explore_criterion c) {
+  return static_cast<std::size_t>(c);
+}
 
 /// The criterion of `key`; an internal error for an unknown key (the case reader checked it).
 std::size_t criterion_index(const std::string& key);
