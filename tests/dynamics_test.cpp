@@ -64,7 +64,7 @@ bool given(const dynamics::dynamics_setup& s, const std::string& key) {
 const dynamics::run_result& run(const dynamics::dynamics_result& r, const std::string& name,
                                 const std::string& model) {
   for (const auto& x : r.runs)
-    if (x.name == name && x.model == model) return x;
+    if (x.name == name && to_string(x.model) == model) return x;
   FAIL("no run " << name << " / " << model);
   throw;
 }
@@ -178,8 +178,8 @@ TEST_CASE("the poles are -1/tau_p and the roots of eq. B.9/B.10, for either mode
     const sim s(example_text(ex));
     const auto& p = s.r.setup.p;
     for (const auto* m : {&s.r.uncompensated, &s.r.compensated}) {
-      INFO(m->name);
-      const double Kp = m->name == "compensated" ? p.K_p : 0.0;
+      INFO(m->model);
+      const double Kp = m->model == dynamics::model_kind::compensated ? p.K_p : 0.0;
       const double w2 = p.beta_e / (p.J * p.V) * (p.D_m * p.D_m * p.eta_m / p.eta_v + p.K_q * Kp * p.B);
       const double zw2 = p.B / p.J + p.beta_e / p.V * p.K_q * Kp;
       REQUIRE(m->oscillatory);
@@ -257,7 +257,7 @@ models = ["compensated"]
 )";
   const sim s(text);
   REQUIRE(s.r.runs.size() == 1);
-  CHECK(s.r.runs[0].model == "compensated");
+  CHECK(s.r.runs[0].model == hstcad::dynamics::model_kind::compensated);
   CHECK(s.r.runs[0].du == Approx(0.2 * 0.467));
   CHECK(s.r.runs[0].dm == Approx(-0.1 * 6.5));
   // Compensated only: the slowest pole is the pair's −9.833 1/s, 6/9.833 = 0.61 s → 1 s.
@@ -616,7 +616,7 @@ TEST_CASE(
       bool named = false;
       for (const auto& f : findings)
         named = named || (f.code == "linear-limit-crossed" &&
-                          f.subject == "scenario “" + r.name + "” (" + r.model + ")" &&
+                          f.subject == "scenario “" + r.name + "” (" + to_string(r.model) + ")" &&
                           f.text().find(dynamics::to_string(x.limit)) != std::string::npos);
       CHECK(named);
     }

@@ -120,7 +120,9 @@ TEST_CASE("the DC gains of both HST examples are the analytic steady states") {
     CHECK(f.compensated.tfs[2].dc_gain == Approx(droop).epsilon(1e-9));
     // The steady states of the step runs are the DC gains times the steps.
     for (const auto& run : r.runs) {
-      if (run.tr.relief_open_time > 0 || run.model != "uncompensated" || run.dm != 0) continue;
+      if (run.tr.relief_open_time > 0 || run.model != hstcad::dynamics::model_kind::uncompensated ||
+          run.dm != 0)
+        continue;
       CHECK(run.x_ss[0] == Approx(f.uncompensated.tfs[0].dc_gain * run.du).epsilon(1e-9));
     }
   }

@@ -61,11 +61,14 @@ std::vector<dynamics::run_relief_energy> recorded_relief_energies(const nlohmann
   for (const auto& run : runs) {
     if (!run.contains("relief_energy_j") || !run["relief_energy_j"].is_number()) continue;
     const bool within = !limits || !run.contains("limits") || run["limits"].empty();
-    const bool named =
-        run.contains("name") && run["name"].is_string() && run.contains("model") && run["model"].is_string();
+    const auto model = run.contains("model") && run["model"].is_string()
+                           ? dynamics::model_kind_of(run["model"].get<std::string>())
+                           : std::nullopt;
+    const bool named = run.contains("name") && run["name"].is_string() && model;
     if (!within && !named) continue;
-    out.push_back({named ? run["name"].get<std::string>() : "", named ? run["model"].get<std::string>() : "",
-                   run["relief_energy_j"].get<double>(), within});
+    out.push_back({named ? run["name"].get<std::string>() : "",
+                   model.value_or(dynamics::model_kind::uncompensated), run["relief_energy_j"].get<double>(),
+                   within});
   }
   return out;
 }

@@ -32,14 +32,14 @@ std::string id_of(std::size_t index, std::size_t count) {
 
 /// A current step (Δm = 0, Δu ≠ 0) on `model`: the runs an exploration's criteria measure.
 template <class Run>
-bool current_step_on(const Run& run, const std::string& model) {
+bool current_step_on(const Run& run, dynamics::model_kind model) {
   return run.model == model && run.dm == 0 && run.du != 0;
 }
 
 /// The largest relief energy (eq. 4.40) of the current steps on `model` within the linear model's
 /// limits (dynamics::largest_relief_energy); none without such a run [J]. The steps left out are
 /// added to `excluded`, "scenario (model)".
-std::optional<double> relief_energy(const dynamics::dynamics_result& r, const std::string& model,
+std::optional<double> relief_energy(const dynamics::dynamics_result& r, dynamics::model_kind model,
                                     std::string& excluded) {
   return dynamics::largest_relief_energy(
       dynamics::linear_relief_energies(
@@ -51,7 +51,7 @@ std::optional<double> relief_energy(const dynamics::dynamics_result& r, const st
 /// the current steps on the large-signal model of `model`, over the runs that were made; the
 /// overshoot only of runs that settled [%], [J]. None without such a run.
 std::pair<std::optional<double>, std::optional<double>> large_signal_steps(const dynamics::dynamics_result& r,
-                                                                           const std::string& model) {
+                                                                           dynamics::model_kind model) {
   std::optional<double> overshoot;
   for (const auto& run : r.large_signal.runs) {
     if (!run.ran() || !current_step_on(run, model)) continue;
@@ -187,13 +187,17 @@ report::alternative evaluate(const case_file& c, const catalogue::library& lib, 
       set(C::damping_compensated, r.compensated.zeta.value_or(1.0));
       set(C::overshoot_uncompensated, r.worst_overshoot_uncompensated);
       set(C::overshoot_compensated, r.worst_overshoot_compensated);
-      set(C::relief_energy_uncompensated, relief_energy(r, "uncompensated", a.relief_energy_excluded_runs));
-      set(C::relief_energy_compensated, relief_energy(r, "compensated", a.relief_energy_excluded_runs));
+      set(C::relief_energy_uncompensated,
+          relief_energy(r, dynamics::model_kind::uncompensated, a.relief_energy_excluded_runs));
+      set(C::relief_energy_compensated,
+          relief_energy(r, dynamics::model_kind::compensated, a.relief_energy_excluded_runs));
       a.K_p = r.setup.p.K_p;
       set(C::speed_droop_compensated, std::abs(dynamics::kp_droop(r.linear, r.setup.p.K_p)));
       for (const auto& [model, overshoot_c, energy_c] :
-           {std::tuple{"uncompensated", C::ls_overshoot_uncompensated, C::ls_relief_energy_uncompensated},
-            std::tuple{"compensated", C::ls_overshoot_compensated, C::ls_relief_energy_compensated}}) {
+           {std::tuple{dynamics::model_kind::uncompensated, C::ls_overshoot_uncompensated,
+                       C::ls_relief_energy_uncompensated},
+            std::tuple{dynamics::model_kind::compensated, C::ls_overshoot_compensated,
+                       C::ls_relief_energy_compensated}}) {
         const auto [overshoot, energy] = large_signal_steps(r, model);
         set(overshoot_c, overshoot);
         set(energy_c, energy);

@@ -414,7 +414,7 @@ json frequency_json(const dynamics::frequency_result& f) {
                       {"phase_at_bandwidth_deg", number_or_null(tf.phase_at_bandwidth_deg)},
                       {"resonant_peak_db", number_or_null(tf.resonant_peak_db)},
                       {"resonant_frequency_rad_s", number_or_null(tf.resonant_frequency)}};
-    fr[m->model] = tfs;
+    fr[to_string(m->model)] = tfs;
   }
   fr["compensation_loop"] = {{"gain_margin_db", number_or_null(f.loop.gain_margin_db)},
                              {"phase_crossover_rad_s", number_or_null(f.loop.phase_crossover)},
@@ -475,7 +475,7 @@ json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::
   json runs = json::array();
   for (const auto& run : ls.runs) {
     json j = {{"name", run.name},
-              {"model", run.model},
+              {"model", to_string(run.model)},
               {"step_current_a", num(run.du)},
               {"step_torque_n_m", num(run.dm)},
               {"load", run.reactive ? "reactive" : "active"},
@@ -584,7 +584,7 @@ json dynamics_json(const dynamics::dynamics_result& r) {
   json runs = json::array();
   for (const auto& run : r.runs)
     runs.push_back({{"name", run.name},
-                    {"model", run.model},
+                    {"model", to_string(run.model)},
                     {"step_current_a", num(run.du)},
                     {"step_torque_n_m", num(run.dm)},
                     {"duration_s", num(run.duration)},
@@ -627,13 +627,14 @@ json dynamics_json(const dynamics::dynamics_result& r) {
           {"duration_cap_s", num(r.duration_cap)},
           {"samples_per_period", number_or_null(r.samples_per_period)},
           {"worst_overshoot_pct",
-           {{"uncompensated", number_or_null(r.worst_overshoot_uncompensated)},
-            {"compensated", number_or_null(r.worst_overshoot_compensated)},
+           {{to_string(dynamics::model_kind::uncompensated), number_or_null(r.worst_overshoot_uncompensated)},
+            {to_string(dynamics::model_kind::compensated), number_or_null(r.worst_overshoot_compensated)},
             {"both", number_or_null(r.worst_overshoot)}}},
           {"linear_model", r.linear.thesis ? "thesis" : "jacobian"},
           {"relief_clip", dynamics::to_string(s.clip)},
           {"models",
-           {{"uncompensated", model_json(r.uncompensated)}, {"compensated", model_json(r.compensated)}}},
+           {{to_string(r.uncompensated.model), model_json(r.uncompensated)},
+            {to_string(r.compensated.model), model_json(r.compensated)}}},
           {"frequency_response", frequency_json(r.frequency)},
           {"kp_chart", kp_chart_json(r.frequency.chart)},
           {"runs", runs},
@@ -672,7 +673,7 @@ void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink) {
     out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
   };
   for (const auto& run : r.runs) {
-    const std::string prefix = csv_text(run.name) + ',' + run.model + ",linear,";
+    const std::string prefix = csv_text(run.name) + ',' + to_string(run.model) + ",linear,";
     const auto& tr = run.tr;
     for (std::size_t k = 0; k < tr.w.size(); ++k) {
       out += prefix;
@@ -689,7 +690,7 @@ void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink) {
   }
   for (const auto& run : r.large_signal.runs) {
     if (!run.ran()) continue;
-    const std::string prefix = csv_text(run.name) + ',' + run.model + ",large_signal,";
+    const std::string prefix = csv_text(run.name) + ',' + to_string(run.model) + ",large_signal,";
     const auto& a = run.abs;
     const auto& d = run.dev;
     for (std::size_t k = 0; k < d.w.size(); ++k) {
@@ -744,7 +745,7 @@ std::string frequency_response_csv(const dynamics::dynamics_result& r) {
     for (const auto& tf : m->tfs) {
       const auto shown = display(tf);
       const double scale = shown.second;  // a plain name: clang 14's lambdas cannot capture a binding
-      const std::string prefix = m->model + ',' + tf.name + ',' + csv_text(shown.first);
+      const std::string prefix = to_string(m->model) + ',' + tf.name + ',' + csv_text(shown.first);
       const auto db = [scale](dynamics::cplx z) { return 20 * std::log10(std::abs(z) / scale); };
       for (std::size_t i = 0; i < f.omega.size() && i < tf.G.size(); ++i) {
         out += prefix;

@@ -125,8 +125,8 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
   add(s, "");
   add(s, "Poles and damping");
   for (const auto* m : {&r.uncompensated, &r.compensated}) {
-    add(s, "  {:<14} poles {}, {}, {} 1/s", m->name, pole(m->eigenvalues[0]), pole(m->eigenvalues[1]),
-        pole(m->eigenvalues[2]));
+    add(s, "  {:<14} poles {}, {}, {} 1/s", to_string(m->model), pole(m->eigenvalues[0]),
+        pole(m->eigenvalues[1]), pole(m->eigenvalues[2]));
     if (m->oscillatory)
       add(s,
           "  {:<14} dominant pair: omega_n {:.4g} rad/s, zeta {:.4f}; Appendix B estimate omega_0 {:.4g} "

@@ -284,9 +284,9 @@ frequency_result analyse_frequency(const hst_parameters& p, const linear_family&
   const linear_model comp = fam.thesis ? compensated(p) : fam.at(p.K_p);
   r.omega = frequency_grid({&unc, &comp}, T);
   r.nyquist = pi / T;
-  for (auto [lm, out, name] : {std::tuple{&unc, &r.uncompensated, "uncompensated"},
-                               std::tuple{&comp, &r.compensated, "compensated"}}) {
-    out->model = name;
+  for (auto [lm, out, model] : {std::tuple{&unc, &r.uncompensated, model_kind::uncompensated},
+                                std::tuple{&comp, &r.compensated, model_kind::compensated}}) {
+    out->model = model;
     const discrete_model dm = discretize(*lm, T);
     out->tfs.push_back(
         analyse_transfer("speed_per_current", "rad/(s*A)", *lm, dm, 0, false, r.omega, r.nyquist));

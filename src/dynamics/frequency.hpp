@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "dynamics/discretize.hpp"
+#include "dynamics/model_kind.hpp"
 #include "dynamics/parameters.hpp"
 
 namespace hstcad::dynamics {
@@ -68,7 +69,7 @@ struct loop_margins {
 };
 
 struct model_frequency {
-  std::string model;  ///< "uncompensated" or "compensated"
+  model_kind model = model_kind::uncompensated;
   std::vector<transfer_function> tfs;
 };
 

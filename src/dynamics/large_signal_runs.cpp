@@ -249,7 +249,7 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   out.du = lin.du;
   out.dm = lin.dm;
   out.reactive = lin.reactive;
-  const bool comp = lin.model == "compensated";
+  const bool comp = lin.model == model_kind::compensated;
   const std::size_t steps = lin.tr.w.size() - 1;
   try {
     out.abs = large_signal::simulate(ls.params, ls.effects, comp, lin.du, lin.dm, lin.tr.T, steps, ls.solver,

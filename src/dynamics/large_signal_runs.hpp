@@ -20,6 +20,7 @@
 
 #include "dynamics/large_signal.hpp"
 #include "dynamics/metrics.hpp"
+#include "dynamics/model_kind.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/simulate.hpp"
 
@@ -53,8 +54,8 @@ struct departure {
 };
 
 struct large_signal_run {
-  std::string name;       ///< the scenario
-  std::string model;      ///< "uncompensated" or "compensated"
+  std::string name;  ///< the scenario
+  model_kind model = model_kind::uncompensated;
   double du = 0, dm = 0;  ///< the steps [A], [N*m]
   bool reactive = false;  ///< the torque step opposes the motion (scenario `load = "reactive"`)
   std::string failure;    ///< why the run could not be completed; empty when it was

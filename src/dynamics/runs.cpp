@@ -123,7 +123,7 @@ std::vector<limit_crossing> check_limits(const run_result& run, const dynamics_s
   // The current is a step at t = 0 and constant after it. Its range is known where the pump has
   // control data (U_max = I_max − I_0 of eq. B.1).
   if (s.U_max > 0) {
-    const double U = (run.model == "compensated" ? s.op.U_0c : s.op.U_0) + run.du;
+    const double U = (run.model == model_kind::compensated ? s.op.U_0c : s.op.U_0) + run.du;
     if (U > s.U_max) out.push_back({limit_kind::control_current_range, 0.0, U, s.U_max});
     if (U < 0) out.push_back({limit_kind::control_current_range, 0.0, U, 0.0});
   }
@@ -146,7 +146,7 @@ run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_s
                    const relief_valve& rv, std::size_t steps) {
   run_result run;
   run.name = sc.name;
-  run.model = m.name;
+  run.model = m.model;
   run.du = sc.du;
   run.dm = sc.dm;
   run.reactive = sc.reactive;
@@ -231,9 +231,9 @@ double settle_duration(const std::vector<const model_analysis*>& models, double 
   return std::min(cap, std::max(round_up_125(6 / sigma), round_up_125(100 * T)));
 }
 
-model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T) {
+model_analysis analyse(model_kind model, const linear_model& lm, const hst_parameters& p, double T) {
   model_analysis a;
-  a.name = std::move(name);
+  a.model = model;
   a.lm = lm;
   a.dm = discretize(lm, T);
   // Eigenvalues are invariant under the state scaling; the scaled matrix is well conditioned.
@@ -252,7 +252,7 @@ model_analysis analyse(std::string name, const linear_model& lm, const hst_param
       break;
     }
   hst_parameters q = p;
-  if (a.name == "uncompensated") q.K_p = 0;
+  if (a.model == model_kind::uncompensated) q.K_p = 0;
   a.estimate = estimate(q);
   return a;
 }
@@ -334,8 +334,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     if (!finite_model(lu) || !finite_model(lc))
       throw_input(model_at, "dynamics", "",
                   "the matrices of the dynamic model are not finite with " + inputs);
-    r.uncompensated = analyse("uncompensated", lu, P, s.T);
-    r.compensated = analyse("compensated", lc, P, s.T);
+    r.uncompensated = analyse(model_kind::uncompensated, lu, P, s.T);
+    r.compensated = analyse(model_kind::compensated, lc, P, s.T);
   } catch (const internal_error& e) {
     throw_input(
         model_at, "dynamics", "",
@@ -422,7 +422,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
     // A run that ends unsettled: how long would it need? Doubled on one trajectory, up to the cap.
     for (auto& x : done) {
       if (x.settled() || !all_finite(x.tr)) continue;
-      const model_analysis& m = x.model == "compensated" ? r.compensated : r.uncompensated;
+      const model_analysis& m = x.model == model_kind::compensated ? r.compensated : r.uncompensated;
       for (std::size_t n = 2 * steps; n <= cap_steps; n *= 2) {
         const run_result longer = run_one(sc, m, s, rv, n);
         if (longer.settled()) {
@@ -436,7 +436,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
       // A run kept that was clipped per step and opened the valve: the same run with the exact
       // clip, once, for the finding per-step-relief-clip (not on every doubling tried above).
       if (s.clip == clip_method::per_step && x.tr.relief_open_time > 0) {
-        const model_analysis& m = x.model == "compensated" ? r.compensated : r.uncompensated;
+        const model_analysis& m = x.model == model_kind::compensated ? r.compensated : r.uncompensated;
         trajectory exact;
         simulate_exact_clip(m.lm, m.dm, x.du, x.dm, x.tr.w.size() - 1, rv, exact);
         x.exact_clip_final_speed = exact.w.back();
@@ -451,7 +451,8 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   for (const auto& run : r.runs) {
     if (run.dm != 0 || run.du == 0 || !run.speed.settled || !run.speed.overshoot_pct || !run.limits.empty())
       continue;
-    auto& w = run.model == "compensated" ? r.worst_overshoot_compensated : r.worst_overshoot_uncompensated;
+    auto& w = run.model == model_kind::compensated ? r.worst_overshoot_compensated
+                                                   : r.worst_overshoot_uncompensated;
     w = std::max(w.value_or(0.0), *run.speed.overshoot_pct);
     r.worst_overshoot = std::max(r.worst_overshoot.value_or(0.0), *run.speed.overshoot_pct);
   }

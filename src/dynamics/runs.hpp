@@ -12,6 +12,7 @@
 #include "dynamics/frequency.hpp"
 #include "dynamics/large_signal_runs.hpp"
 #include "dynamics/metrics.hpp"
+#include "dynamics/model_kind.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/simulate.hpp"
 
@@ -19,7 +20,7 @@ namespace hstcad::dynamics {
 
 /// One of the two models with its modal analysis.
 struct model_analysis {
-  std::string name;  ///< "uncompensated" or "compensated"
+  model_kind model = model_kind::uncompensated;
   linear_model lm;
   discrete_model dm;
   std::array<std::complex<double>, 3> eigenvalues{};  ///< sorted by real part, slowest first [1/s]
@@ -48,8 +49,8 @@ struct limit_crossing {
 };
 
 struct run_result {
-  std::string name;             ///< scenario name
-  std::string model;            ///< "uncompensated" or "compensated"
+  std::string name;  ///< scenario name
+  model_kind model = model_kind::uncompensated;
   double du = 0;                ///< current step [A]
   double dm = 0;                ///< torque step [N*m]
   bool reactive = false;        ///< the torque step opposes the motion (the large-signal model's)
@@ -87,7 +88,8 @@ struct dynamics_result {
 
 /// A run as the largest-relief-energy figure sees it.
 struct run_relief_energy {
-  std::string name, model;    ///< the scenario; "uncompensated" or "compensated"
+  std::string name;  ///< the scenario
+  model_kind model = model_kind::uncompensated;
   double energy = 0;          ///< E of eq. 4.40, or ∫Δp·Q_relief dt of a large-signal run [J]
   bool within_limits = true;  ///< the run crossed none of the linear model's limits
 };
@@ -120,7 +122,7 @@ void drop_samples(dynamics_result& r);
 vec3 negligible_levels(const dynamics_setup& s);
 
 /// The modal analysis of a continuous model (eigenvalues of A computed on the scaled matrix).
-model_analysis analyse(std::string name, const linear_model& lm, const hst_parameters& p, double T);
+model_analysis analyse(model_kind model, const linear_model& lm, const hst_parameters& p, double T);
 
 /// A step size T given outside the case file, with the words its messages and the parameter table
 /// use for it: the caller's ("--step", given in "command line"), not the model's (issue 24).

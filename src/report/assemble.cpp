@@ -489,7 +489,7 @@ section dynamics_section(const dossier_input& in, const unit_set& U) {
                    {"ω_0 (B.9)", "rad/s", align::decimal, 0.8},
                    {"ζ (B.10)", "", align::decimal, 0.7}};
   for (const auto* m : {&r.uncompensated, &r.compensated})
-    poles.rows.push_back({m->name,
+    poles.rows.push_back({to_string(m->model),
                           pole_text(m->eigenvalues[0]) + ", " + pole_text(m->eigenvalues[1]) + ", " +
                               pole_text(m->eigenvalues[2]),
                           m->omega_n ? f(*m->omega_n, 3) : "overdamped", m->zeta ? f(*m->zeta, 4) : "-",
@@ -565,8 +565,12 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
           const int colour = comp ? src.colour_compensated : src.colour_uncompensated;
           // The speed divided by the source's speed scale (the gear ratio, to compare at the load).
           const double scale = views[k].scale * (views[k].state == 0 ? src.speed_scale : 1.0);
-          series cont{
-              src.label + m->model, {}, {}, colour, comp ? line_style::solid : line_style::dashed, 1.3};
+          series cont{src.label + to_string(m->model),
+                      {},
+                      {},
+                      colour,
+                      comp ? line_style::solid : line_style::dashed,
+                      1.3};
           const auto ph = phases(tf.G);
           for (std::size_t i = 0; i < tf.G.size(); ++i) {
             cont.x.push_back(src.f->omega[i]);
@@ -576,7 +580,8 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
           if (src.discrete) {
             // The ZOH model in a colour of its own, drawn over the continuous one: where the two
             // agree (well below π/T) its dots lie on the line, and they part towards π/T.
-            series disc{fmt::format("ZOH, {}", m->model), {}, {}, colour + 4, line_style::dotted, 1.6};
+            series disc{
+                fmt::format("ZOH, {}", to_string(m->model)), {}, {}, colour + 4, line_style::dotted, 1.6};
             const auto dph = phases(tf.G_discrete);
             for (std::size_t i = 0; i < tf.G_discrete.size(); ++i) {
               disc.x.push_back(src.f->omega[i]);
@@ -636,7 +641,7 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   for (const auto* m : {&fr.uncompensated, &fr.compensated})
     for (std::size_t k = 0; k < m->tfs.size(); ++k) {
       const auto& tf = m->tfs[k];
-      t.rows.push_back({m->model, tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].gain_unit,
+      t.rows.push_back({to_string(m->model), tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].gain_unit,
                         metric_cell(tf.bandwidth, 3), metric_cell(tf.phase_at_bandwidth_deg, 1),
                         metric_cell(tf.resonant_peak_db, 2), metric_cell(tf.resonant_frequency, 3)});
     }
@@ -801,7 +806,7 @@ void large_signal_figures(section& s, const std::vector<const dynamics::large_si
   bool over_centre = false;  // a run swivelled through zero (effect 8): its lower limit is −φ_max
   for (const auto* run : big) {
     if (!run->ran()) continue;
-    const bool comp = run->model == "compensated";
+    const bool comp = run->model == dynamics::model_kind::compensated;
     const auto& a = run->abs;
     over_centre = over_centre || std::any_of(a.phi.begin(), a.phi.end(), [](double x) { return x < 0; });
     const auto add = [&](figure& fig, const std::vector<double>& y, double scale, std::string label,
@@ -814,9 +819,9 @@ void large_signal_figures(section& s, const std::vector<const dynamics::large_si
       fig.p.lines.push_back(std::move(sr));
     };
     const line_style style = comp ? line_style::solid : line_style::dashed;
-    add(pf, a.g_A, P.scale, "p_A, " + run->model, comp ? 3 : 2, style);
-    add(pf, a.g_B, P.scale, "p_B, " + run->model, comp ? 5 : 4, style);
-    add(af, a.phi, 1.0, "φ, " + run->model, comp ? 3 : 2, style);
+    add(pf, a.g_A, P.scale, "p_A, " + to_string(run->model), comp ? 3 : 2, style);
+    add(pf, a.g_B, P.scale, "p_B, " + to_string(run->model), comp ? 5 : 4, style);
+    add(af, a.phi, 1.0, "φ, " + to_string(run->model), comp ? 3 : 2, style);
   }
   // Where a line's pressure is above the rated pressure, a wide band under its curve (issue 22):
   // one series, broken (NaN) where every line is at or below it.
@@ -933,12 +938,12 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       for (const auto* run : runs) {
         const auto& y = state_samples(run->tr, k);
         const auto& met = state_metrics(*run, k);
-        const bool comp = run->model == "compensated";
+        const bool comp = run->model == dynamics::model_kind::compensated;
         // Beyond the first limit it crosses, a run's curve is drawn thin and dotted, labelled so:
         // the other curves of the plot keep their look (issue 22: a shaded plot made valid curves
         // look invalid).
         add_run_series(fig.p, *run, k, states[k].unit.scale,
-                       with_large ? "linear, " + run->model : run->model, comp ? 1 : 0,
+                       with_large ? "linear, " + to_string(run->model) : to_string(run->model), comp ? 1 : 0,
                        comp ? line_style::solid : line_style::dashed, 1.3, w);
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
         // zero, or a run with no reference. The largest sample of a monotone approach is not.
@@ -947,14 +952,14 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
             met.peak_time < run->duration - 1.5 * run->tr.T && met.peak_time >= w.from &&
             met.peak_time <= w.to)
-          fig.p.markers.push_back(
-              {met.peak_time, met.peak / states[k].unit.scale, "peak", run->model == "compensated" ? 1 : 0});
+          fig.p.markers.push_back({met.peak_time, met.peak / states[k].unit.scale, "peak",
+                                   run->model == dynamics::model_kind::compensated ? 1 : 0});
         if (met.settled && met.settling_time && *met.settling_time > 0 && *met.settling_time >= w.from &&
             *met.settling_time <= w.to) {
           const std::size_t i =
               std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
-          fig.p.markers.push_back(
-              {*met.settling_time, y[i] / states[k].unit.scale, "t_s", run->model == "compensated" ? 1 : 0});
+          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].unit.scale, "t_s",
+                                   run->model == dynamics::model_kind::compensated ? 1 : 0});
         }
       }
       // The large-signal curves wide and solid under the linear ones: where the two models agree
@@ -962,9 +967,10 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       std::vector<series> under;
       for (const auto* run : big)
         if (run->ran()) {
-          const bool comp = run->model == "compensated";
-          under.push_back(state_series(run->dev, k, states[k].unit.scale, "large-signal, " + run->model,
-                                       comp ? 3 : 2, line_style::solid, 3.2, w));
+          const bool comp = run->model == dynamics::model_kind::compensated;
+          under.push_back(state_series(run->dev, k, states[k].unit.scale,
+                                       "large-signal, " + to_string(run->model), comp ? 3 : 2,
+                                       line_style::solid, 3.2, w));
         }
       fig.p.lines.insert(fig.p.lines.begin(), std::make_move_iterator(under.begin()),
                          std::make_move_iterator(under.end()));
@@ -1014,11 +1020,11 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     };
     for (const auto* run : runs)
       // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
-      metric_rows(run->model, run->model + (run->limits.empty() ? "" : " †"),
+      metric_rows(to_string(run->model), to_string(run->model) + (run->limits.empty() ? "" : " †"),
                   [run](int k) -> const dynamics::signal_metrics& { return state_metrics(*run, k); });
     for (const auto* run : big)
       if (run->ran())
-        metric_rows("large-signal " + run->model, "LS " + run->model,
+        metric_rows("large-signal " + to_string(run->model), "LS " + to_string(run->model),
                     [run](int k) -> const dynamics::signal_metrics& {
                       return k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
                     });
@@ -1041,7 +1047,7 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         return v;
       };
       for (const auto* run : runs)
-        a.rows.push_back({run->model, g((st.op.Omega_0 + run->tr.w.back()) / N / rpm, 4),
+        a.rows.push_back({to_string(run->model), g((st.op.Omega_0 + run->tr.w.back()) / N / rpm, 4),
                           g(peak_of(run->tr.w, st.op.Omega_0) / N / rpm, 4),
                           g((st.op.P_0 + run->tr.p.back()) / U.pressure, 4),
                           g(peak_of(run->tr.p, st.op.P_0) / U.pressure, 4), "–"});
@@ -1051,8 +1057,9 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
           std::vector<double> dp(A.g_A.size());
           for (std::size_t i = 0; i < dp.size(); ++i) dp[i] = A.g_A[i] - A.g_B[i];
           a.rows.push_back(
-              {"LS " + run->model, g(A.omega.back() / N / rpm, 4), g(peak_of(A.omega, 0) / N / rpm, 4),
-               g(dp.back() / U.pressure, 4), g(peak_of(dp, 0) / U.pressure, 4),
+              {"LS " + to_string(run->model), g(A.omega.back() / N / rpm, 4),
+               g(peak_of(A.omega, 0) / N / rpm, 4), g(dp.back() / U.pressure, 4),
+               g(peak_of(dp, 0) / U.pressure, 4),
                fmt::format("{} / {}", g(*std::max_element(A.g_A.begin(), A.g_A.end()) / U.pressure, 4),
                            g(*std::max_element(A.g_B.begin(), A.g_B.end()) / U.pressure, 4))});
         }

@@ -107,8 +107,11 @@ std::vector<figure_of> figures_of(const dossier_input& in, const unit_set& U) {
     const auto& r = *in.dyn;
     for (const auto* m : {&r.uncompensated, &r.compensated}) {
       if (m->omega_n)
-        v.push_back({"omega_n_" + m->name, "ω_n of the dominant pair, " + m->name, "rad/s", *m->omega_n, 3});
-      if (m->zeta) v.push_back({"zeta_" + m->name, "damping ratio ζ, " + m->name, "", *m->zeta, 4});
+        v.push_back({"omega_n_" + to_string(m->model), "ω_n of the dominant pair, " + to_string(m->model),
+                     "rad/s", *m->omega_n, 3});
+      if (m->zeta)
+        v.push_back(
+            {"zeta_" + to_string(m->model), "damping ratio ζ, " + to_string(m->model), "", *m->zeta, 4});
     }
     // The worst overshoot as the dynamics stage defines it (current steps, both models, settled
     // runs only): after a torque step the speed's final value is small or zero (conclusion iii),
@@ -350,7 +353,7 @@ section dynamics_section(const dossier_input& a, const dossier_input& b, const u
                    {"ζ", "", align::decimal, 0.7}};
   for (const auto* in : {&a, &b})
     for (const auto* m : {&in->dyn->uncompensated, &in->dyn->compensated})
-      poles.rows.push_back({in == &a ? "A" : "B", m->name,
+      poles.rows.push_back({in == &a ? "A" : "B", to_string(m->model),
                             pole_text(m->eigenvalues[0]) + ", " + pole_text(m->eigenvalues[1]) + ", " +
                                 pole_text(m->eigenvalues[2]),
                             m->omega_n ? f(*m->omega_n, 3) : "overdamped", m->zeta ? f(*m->zeta, 4) : "-"});
@@ -404,12 +407,12 @@ section frequency_section(const dossier_input& a, const dossier_input& b, const 
                {"phase margin A", "°", align::decimal, 0.8},
                {"phase margin B", "°", align::decimal, 0.8}};
   const auto &fa = a.dyn->frequency, &fb = b.dyn->frequency;
-  for (const auto* model : {"uncompensated", "compensated"}) {
-    const bool comp = std::string(model) == "compensated";
+  for (const auto model : dynamics::model_kinds) {
+    const bool comp = model == dynamics::model_kind::compensated;
     const auto& ma = comp ? fa.compensated : fa.uncompensated;
     const auto& mb = comp ? fb.compensated : fb.uncompensated;
     for (std::size_t k = 0; k < ma.tfs.size() && k < mb.tfs.size(); ++k)
-      t.rows.push_back({model, ma.tfs[k].name, metric_cell(ma.tfs[k].bandwidth, 3),
+      t.rows.push_back({to_string(model), ma.tfs[k].name, metric_cell(ma.tfs[k].bandwidth, 3),
                         metric_cell(mb.tfs[k].bandwidth, 3), metric_cell(ma.tfs[k].resonant_peak_db, 2),
                         metric_cell(mb.tfs[k].resonant_peak_db, 2),
                         comp && k == 0 ? metric_cell(fa.loop.phase_margin_deg, 1) : "",
@@ -475,7 +478,7 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
         const double sc = scale_of(k, *in->input, U);
         for (const auto& run : in->dyn->runs) {
           if (run.name != name) continue;
-          const bool comp = run.model == "compensated";
+          const bool comp = run.model == dynamics::model_kind::compensated;
           add_run_series(fig.p, run, k, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
                          comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1);
         }
@@ -672,11 +675,21 @@ std::vector<compared_metric> compared_metrics(const dossier_input& a, const doss
     for (const auto& run : in->dyn->runs)
       for (int k = 0; k < 3; ++k) {
         auto it = std::find_if(out.begin(), out.end(), [&](const compared_metric& x) {
-          return x.scenario == run.name && x.model == run.model && x.state == states[k].id;
+          return x.scenario == run.name && x.model == to_string(run.model) && x.state == states[k].id;
         });
         if (it == out.end()) {
-          out.push_back(
-              {run.name, run.model, states[k].id, unit_of(k, U), {}, {}, {}, {}, {}, {}, false, false});
+          out.push_back({run.name,
+                         to_string(run.model),
+                         states[k].id,
+                         unit_of(k, U),
+                         {},
+                         {},
+                         {},
+                         {},
+                         {},
+                         {},
+                         false,
+                         false});
           it = std::prev(out.end());
         }
         const auto& met = state_metrics(run, k);

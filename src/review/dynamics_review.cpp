@@ -186,8 +186,8 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
               "The design control current U_m = {}, the basis of the current steps, exceeds the pump's "
               "control range of {} (I_max − I_0): a step of 100 % U_m cannot be commanded.",
               q(quantity_kind::current, st.U_m, 3), q(quantity_kind::current, st.U_max, 3)));
-    for (const auto& [U, which] :
-         {std::pair{st.op.U_0, "uncompensated"}, std::pair{st.op.U_0c, "compensated"}})
+    for (const auto& [U, which] : {std::pair{st.op.U_0, dynamics::model_kind::uncompensated},
+                                   std::pair{st.op.U_0c, dynamics::model_kind::compensated}})
       if (U < 0 || U > st.U_max)
         add(severity::error, "operating-current-out-of-range", "pump control",
             fmt::format("The {} model holds the operating point with {}, outside the pump's control range "
