@@ -112,7 +112,7 @@ std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
 }
 
 std::string inputs_hash(const std::string& case_path, const dossier_options& o) {
-  std::string all = std::string("hstcad ") + version() + "\n";
+  std::string all = tool_and_version() + "\n";
   // The content each input resolves to: the user's own links to a case, a catalogue or a
   // template are followed (issue 25: a link hashed as empty kept an old dossier after its target
   // changed). What cannot be read hashes as such, never as an empty file, so the case renders
@@ -417,7 +417,7 @@ std::string record_text(const nlohmann::json& j, const std::string& field, const
 }
 
 shard_spec record_shard(const nlohmann::json& j, const std::string& path) {
-  if (const std::string tool = record_text(j, "tool", path); tool != std::string("hstcad ") + version())
+  if (const std::string tool = record_text(j, "tool", path); tool != tool_and_version())
     throw_input({path, 0, 0}, "tool", printable(tool),
                 fmt::format("the record is of another hstcad than this one (hstcad {}): run the shards again",
                             version()));
@@ -527,7 +527,7 @@ std::vector<batch_entry> run_batch(const batch_options& o, std::ostream& progres
   // of each case in this run, and a failure's message and exit code).
   nlohmann::ordered_json j;
   j["kind"] = "batch";
-  j["tool"] = std::string("hstcad ") + version();
+  j["tool"] = tool_and_version();
   j["shard"] = o.shard->k;
   j["shards"] = o.shard->n;
   j["cases"] = all.size();

@@ -196,7 +196,7 @@ std::size_t render_document(const report::document& doc, const report::dossier_t
           return render::svg(*fig, tpl.svg_w_mm, tpl.svg_h_mm, tpl.style, wm);
         });
   std::vector<std::string> results(tasks.size());
-  const unsigned n_threads = threads > 0 ? threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  const unsigned n_threads = render_threads(threads);
   run_parallel(
       tasks.size(), n_threads, [&] { return std::make_unique<render::pango_measurer>(tpl.style); },
       [&](const std::unique_ptr<render::pango_measurer>& wm, std::size_t k) {
@@ -216,7 +216,7 @@ dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned case_th
   // this one assembles and lays out the document, which is single-threaded work. At one render
   // thread (a batch's cases, each on one core) everything runs here, one thing after another.
   // A long case's transients.csv is streamed to its file instead (streamed_transients_bytes).
-  const bool stream = k->dyn && 200 * transients_rows(*k->dyn) > streamed_transients_bytes;
+  const bool stream = k->dyn && transients_bytes_estimate(*k->dyn) > streamed_transients_bytes;
   const auto data_files = [&k, stream] {
     std::vector<output_file> f;
     f.push_back({"results.json", json_text(results_json(k->r, k->dyn ? &*k->dyn : nullptr))});

@@ -2,11 +2,13 @@
 // stages, write the outputs. main.cpp only parses the command line and maps errors to exit codes.
 #pragma once
 
+#include <algorithm>
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/output.hpp"
@@ -90,6 +92,11 @@ report::dossier_input input_of(const dossier_case& k);
 /// pages rendered (and held in memory) for a case or catalogue no real drive has.
 inline constexpr std::size_t max_dossier_pages = 500;
 
+/// The threads a document is rendered on: `threads`, or for 0 every core, at most 8.
+inline unsigned render_threads(unsigned threads) {
+  return threads > 0 ? threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+}
+
 /// Lays out and renders a document: dossier.pdf, page-NN.png and figures/*.svg appended to
 /// `files` in a fixed order, on `threads` threads (0: every core). Returns the page count.
 std::size_t render_document(const report::document& doc, const report::dossier_template& tpl,
@@ -103,7 +110,7 @@ dossier_files compute_dossier(const dossier_options& o);
 /// it from `k`'s runs as it is written, and shares `k` until then.
 dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned case_threads);
 
-/// The size (estimated at 200 bytes a row) above which a dossier's transients.csv is streamed to
+/// The size (transients_bytes_estimate) above which a dossier's transients.csv is streamed to
 /// its file instead of formatted in memory beside the rendering: 64 MiB, a few runs of 10⁵
 /// samples. Below it the formatting overlaps the layout on a thread of its own; above it
 /// the file would cost more memory than everything else of the dossier (issue 25).

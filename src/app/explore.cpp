@@ -263,7 +263,7 @@ namespace {
 
 std::string explore_json(const report::exploration& x) {
   nlohmann::ordered_json j;
-  j["tool"] = std::string("hstcad ") + version();
+  j["tool"] = tool_and_version();
   j["case"] = x.input->name;
   j["case_file"] = x.input->path;
   j["case_sha256"] = x.case_sha256;
@@ -574,7 +574,7 @@ explore_shard_result run_explore_shard(const explore_options& o, const shard_spe
   r.count = in.cases.size();
   nlohmann::ordered_json j;
   j["kind"] = "explore";
-  j["tool"] = std::string("hstcad ") + version();
+  j["tool"] = tool_and_version();
   j["folder"] = r.folder;
   j["shard"] = s.k;
   j["shards"] = s.n;

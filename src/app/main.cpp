@@ -369,10 +369,10 @@ command add_catalogue(CLI::App& app) {
 int main(int argc, char** argv) {
   using hstcad::exit_code;
   handle_signals();
-  CLI::App app{std::string("hstcad ") + hstcad::version() +
+  CLI::App app{hstcad::tool_and_version() +
                " — computer-aided design of hydrostatic transmissions and hydraulic circuits"};
   app.footer(exit_codes_help);
-  app.set_version_flag("--version", std::string("hstcad ") + hstcad::version());
+  app.set_version_flag("--version", hstcad::tool_and_version());
   app.require_subcommand(1);
   // In the order --help lists them.
   const std::vector<command> commands{add_design(app), add_dossier(app), add_simulate(app),
@@ -396,8 +396,7 @@ int main(int argc, char** argv) {
         // Under an address-space limit, the renderer's share is kept free while the runs
         // allocate their samples: they run out first, as a clean exit 3 (issue 25).
         if (name == "dossier" || name == "compare" || name == "explore" || name == "batch" || name == "index")
-          hstcad::keep_for_rendering(
-              hstcad::rendering_address_space(std::clamp(std::thread::hardware_concurrency(), 1u, 8u)));
+          hstcad::keep_for_rendering(hstcad::rendering_address_space(hstcad::app::render_threads(0)));
         return c.run();
       }
     return 0;

@@ -346,23 +346,20 @@ staged_directory::staged_directory(const std::string& root, const std::string& n
   namespace fs = std::filesystem;
   const fs::path target = fs::path(root) / name;
   check_name(name, root);
-  rootfd_ = open_root(root);
-  try {
+  rootfd_.fd = open_root(root);
+  {
     struct stat st {};
-    if (::fstatat(rootfd_, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISDIR(st.st_mode) &&
+    if (::fstatat(rootfd_.fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISDIR(st.st_mode) &&
         !S_ISLNK(st.st_mode))
       throw output_error(
           fmt::format("cannot write into {}: it exists and is not a directory", target.string()));
-    std::tie(staging_, id_) = make_staging(rootfd_, name, root, target.string());
-  } catch (...) {
-    ::close(rootfd_);
-    throw;
   }
-  stagefd_ = ::openat(rootfd_, staging_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  std::tie(staging_, id_) = make_staging(rootfd_.fd, name, root, target.string());
+  stagefd_.fd = ::openat(rootfd_.fd, staging_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   struct stat st {};
-  if (stagefd_ < 0 || ::fstat(stagefd_, &st) != 0) {
+  if (stagefd_.fd < 0 || ::fstat(stagefd_.fd, &st) != 0) {
     const int e = errno;
-    release();
+    discard();
     throw output_error(fmt::format("cannot write {}: cannot open {}: {}", target.string(),
                                    (fs::path(root) / staging_).string(), std::strerror(e)));
   }
@@ -371,21 +368,16 @@ staged_directory::staged_directory(const std::string& root, const std::string& n
 }
 
 staged_directory::~staged_directory() {
-  release();
+  for (const auto& [n, fd] : subdirs_) ::close(fd);
+  discard();
 }
 
-void staged_directory::release() {
-  for (const auto& [n, fd] : subdirs_) ::close(fd);
-  subdirs_.clear();
-  if (stagefd_ >= 0) ::close(stagefd_);
-  stagefd_ = -1;
+void staged_directory::discard() {
   if (!done_ && id_ >= 0) {
-    remove_tree_at(rootfd_, staging_);
+    remove_tree_at(rootfd_.fd, staging_);
     untrack(id_);
   }
   done_ = true;
-  if (rootfd_ >= 0) ::close(rootfd_);
-  rootfd_ = -1;
 }
 
 void staged_directory::add(const std::vector<output_file>& files) {
@@ -394,7 +386,7 @@ void staged_directory::add(const std::vector<output_file>& files) {
   for (const auto& f : files) {
     const std::string shown = (target / f.name).string();
     // Each level of "a01/figures/x.svg" is made once, relative to the level above it.
-    int dirfd = stagefd_;
+    int dirfd = stagefd_.fd;
     std::string leaf = f.name;
     for (std::size_t slash; (slash = leaf.find('/')) != std::string::npos;) {
       const std::string sub = f.name.substr(0, f.name.size() - leaf.size() + slash);
@@ -430,14 +422,14 @@ std::string staged_directory::publish() {
   const fs::path target = fs::path(root_) / name_;
   const fs::path staging_path = fs::path(root_) / staging_;
   // Others read the dossier as they could read the one before it.
-  ::fchmod(stagefd_, 0777 & ~process_umask());
+  ::fchmod(stagefd_.fd, 0777 & ~process_umask());
   test_pause_before_publish();
   // The staging name must still be the folder written: one swapped for a link in the meantime
   // would be published as OUT/<case>.
   {
     struct stat named {};
-    if (::fstatat(rootfd_, staging_.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(named.st_mode) ||
-        named.st_ino != ino_ || named.st_dev != dev_) {
+    if (::fstatat(rootfd_.fd, staging_.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 ||
+        !S_ISDIR(named.st_mode) || named.st_ino != ino_ || named.st_dev != dev_) {
       untrack(id_);  // not ours any more: left as it is
       done_ = true;
       throw output_error(
@@ -446,7 +438,7 @@ std::string staged_directory::publish() {
     }
   }
   std::unique_lock<std::mutex> lock(staging_mutex);
-  const auto [e, exchanged] = swap_into_place(rootfd_, staging_, name_);
+  const auto [e, exchanged] = swap_into_place(rootfd_.fd, staging_, name_);
   if (e != 0) {
     lock.unlock();
     throw output_error(fmt::format("cannot replace {}: {}", target.string(), std::strerror(e)));
@@ -460,7 +452,7 @@ std::string staged_directory::publish() {
   lock.unlock();
   test_pause_after_publish();
   // The staging name now holds the previous contents.
-  const int r = remove_tree_at(rootfd_, staging_);
+  const int r = remove_tree_at(rootfd_.fd, staging_);
   untrack(id_);
   if (r != 0)
     return fmt::format("wrote {}, but the previous contents could not be removed and are left in {}: {}",

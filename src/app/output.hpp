@@ -94,9 +94,9 @@ class staged_directory {
   std::string publish();
 
  private:
-  void release();  ///< closes the descriptors; unpublished, removes the staging folder
+  void discard();  ///< unpublished: removes the staging folder
   std::string root_, name_, staging_;
-  int rootfd_ = -1, stagefd_ = -1;
+  fd_holder rootfd_, stagefd_;            ///< the output root and the staging folder
   long id_ = -1;                          ///< its entry among the writes in progress (remove_staging)
   unsigned long long ino_ = 0, dev_ = 0;  ///< the staging folder's identity, checked before publishing
   std::map<std::string, int> subdirs_;    ///< descriptors of the subfolders made in it

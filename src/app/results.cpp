@@ -641,12 +641,12 @@ json dynamics_json(const dynamics::dynamics_result& r) {
           {"large_signal", large_signal_json(r.large_signal, s.ratings)}};
 }
 
-std::size_t transients_rows(const dynamics::dynamics_result& r) {
+std::size_t transients_bytes_estimate(const dynamics::dynamics_result& r) {
   std::size_t rows = 0;
   for (const auto& run : r.runs) rows += run.tr.w.size();
   for (const auto& run : r.large_signal.runs)
     if (run.ran()) rows += run.dev.w.size();
-  return rows;
+  return 512 + 200 * rows;
 }
 
 void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink) {
@@ -722,7 +722,7 @@ void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink) {
 
 std::string transients_csv(const dynamics::dynamics_result& r) {
   std::string out;
-  reserve_large(out, 512 + transients_rows(r) * 200);  // one allocation for the whole file, in huge pages
+  reserve_large(out, transients_bytes_estimate(r));  // one allocation for the whole file, in huge pages
   transients_csv(r, [&out](std::string_view chunk) { out += chunk; });
   return out;
 }

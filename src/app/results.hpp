@@ -38,8 +38,10 @@ std::string transients_csv(const dynamics::dynamics_result& r);
 /// holding the file (a 2·3333 s case's is 1.5 GB).
 void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink);
 
-/// The data rows of transients.csv: one per sample of every linear and completed large-signal run.
-std::size_t transients_rows(const dynamics::dynamics_result& r);
+/// The size of transients.csv, estimated at 200 bytes a row (a large-signal row has 16 numbers;
+/// a linear row is about 120 bytes), a row a sample of every linear and completed large-signal
+/// run [B].
+std::size_t transients_bytes_estimate(const dynamics::dynamics_result& r);
 
 /// frequency_response.csv: the Bode responses of both models, long form (docs/results.md).
 std::string frequency_response_csv(const dynamics::dynamics_result& r);

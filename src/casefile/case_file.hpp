@@ -249,7 +249,8 @@ enum class explore_criterion {
   ls_relief_energy_uncompensated,
   ls_relief_energy_compensated,
 };
-inline constexpr std::size_t explore_criterion_count = 15;
+inline constexpr std::size_t explore_criterion_count =
+    static_cast<std::size_t>(explore_criterion::ls_relief_energy_compensated) + 1;
 
 /// The key of `c` in a case file and in explore.json, e.g. "shaft_power".
 const std::string& explore_criterion_key(explore_criterion c);

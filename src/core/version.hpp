@@ -5,9 +5,16 @@
 // recompiles that file only.
 #pragma once
 
+#include <string>
+
 namespace hstcad {
 
 /// The version string, e.g. "0.5.0+git.1a2b3c4d5e6f".
 const char* version();
+
+/// "hstcad <version>": how --version, the records and the batch's fingerprint name the tool.
+inline std::string tool_and_version() {
+  return std::string("hstcad ") + version();
+}
 
 }  // namespace hstcad
