@@ -118,7 +118,7 @@ add_library(hstcad_catalogue src/catalogue/kinds.cpp src/catalogue/csv.cpp src/c
 add_library(hstcad::catalogue ALIAS hstcad_catalogue)
 target_link_libraries(hstcad_catalogue PUBLIC hstcad::units)
 
-add_library(hstcad_casefile src/casefile/case_file.cpp src/casefile/explore.cpp)
+add_library(hstcad_casefile src/casefile/case_file.cpp src/casefile/explore.cpp src/casefile/parameters.cpp)
 add_library(hstcad::casefile ALIAS hstcad_casefile)
 target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue PRIVATE hstcad::toml)
 

@@ -492,8 +492,10 @@ TEST_CASE("a zoom's series holds the samples of its window, every one of them") 
   hstcad::dynamics::trajectory tr;
   tr.T = 0.01;
   for (int i = 0; i <= 100000; ++i) tr.w.push_back(std::sin(0.37 * i));  // 1000 s of samples
-  const series whole = state_series(tr, 0, 1.0, "w", 0, line_style::solid, 1);
-  const series zoom = state_series(tr, 0, 2.0, "w", 0, line_style::solid, 1, time_window{7.0, 8.0});
+  const series whole =
+      state_series(tr, hstcad::dynamics::model_state::speed, 1.0, "w", 0, line_style::solid, 1);
+  const series zoom = state_series(tr, hstcad::dynamics::model_state::speed, 2.0, "w", 0, line_style::solid,
+                                   1, time_window{7.0, 8.0});
   // The whole run through 2000 min/max buckets; the window's 101 samples all kept, scaled by 1/2.
   CHECK(whole.x.size() <= 4002);
   REQUIRE(zoom.x.size() == 101);

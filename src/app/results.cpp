@@ -10,7 +10,10 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 
+#include "casefile/parameters.hpp"
 #include "core/memory.hpp"
 #include "core/strings.hpp"
 #include "core/version.hpp"
@@ -29,6 +32,28 @@ json results_json(const design_run& r, const dynamics::dynamics_result* dyn) {
 }
 
 namespace {
+
+/// The value of `row` in `s`, as results.json records it: a number in SI, null for an optional
+/// value not given, a word as written, a boolean.
+template <class S>
+json parameter_json(const casefile::parameter<S>& row, const S& s) {
+  return std::visit(
+      [&](const auto& field) -> json {
+        using F = std::decay_t<decltype(field)>;
+        if constexpr (std::is_same_v<F, casefile::word_field<S>>) {
+          return field.get(s);
+        } else {
+          const auto& v = s.*field;
+          using M = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<M, double> || std::is_same_v<M, bool> ||
+                        std::is_same_v<M, std::string>)
+            return v;
+          else
+            return v ? json(*v) : json(nullptr);
+        }
+      },
+      row.field);
+}
 
 /// A number for JSON: null when not finite (JSON has no NaN).
 json num(double x) {
@@ -301,28 +326,14 @@ json results_json(const design_run& r) {
                             {"checks", checks_json(e)}});
   }
   des["candidates"] = cands;
-  const auto& R = c.rules;
-  des["rules"] = {{"suction_velocity_max_m_s", R.v_suction_max},
-                  {"delivery_velocity_max_m_s", R.v_delivery_max},
-                  {"pump_margin_hst", R.pump_margin_hst},
-                  {"relief_factor", R.relief_factor},
-                  {"filtration_max_m", R.filtration_max},
-                  {"directional_valve_size_ratio", R.dv_size_ratio},
-                  {"relief_valve_size_ratio", R.rv_size_ratio},
-                  {"t_joint_coefficient", R.K_T},
-                  {"l_joint_coefficient", R.K_L},
-                  {"contraction_coefficient", R.K_contraction},
-                  {"expansion_coefficient", R.K_expansion},
-                  {"transition_reynolds", R.Re_transition},
-                  {"ambient_pressure_pa", R.p_atm},
-                  {"gravity_m_s2", R.g}};
-  if (charged) {
-    des["rules"]["charge_flow_fraction"] = R.charge_flow_fraction;
-    des["rules"]["charge_pressure_pa"] = R.p_charge;
-    des["rules"]["flushing_flow_m3_s"] = R.Q_flushing;
-    des["rules"]["drain_flow_m3_s"] = R.Q_drain ? json(*R.Q_drain) : json(nullptr);
-    des["rules"]["loop_lines"] = R.loop_hoses ? "hoses" : "tubes";
-  }
+  // The design rules, one entry a row of casefile::rules_parameters(); those of the charged loop
+  // after the thesis's, in a charged loop only.
+  json rules = json::object();
+  for (const bool of_charged : {false, true})
+    for (const auto& row : casefile::rules_parameters())
+      if (row.charged_only == of_charged && (!of_charged || charged))
+        rules[casefile::json_key(row)] = parameter_json(row, c.rules);
+  des["rules"] = rules;
   j["design"] = des;
   j["losses"] = losses_json(r.losses, charged);
   json f = json::array();
@@ -391,6 +402,16 @@ json metrics_json(const dynamics::signal_metrics& m, const std::string& u) {
           {"settled", m.settled},
           {"settling_time_s", number_or_null(m.settling_time)},
           {"note", m.why.empty() ? json(nullptr) : json(m.why)}};
+}
+
+/// The metrics of every state of a run (linear or large-signal), by the state's key.
+template <class Run>
+json state_metrics_json(const Run& run) {
+  json out = json::object();
+  for (const auto x : dynamics::model_states)
+    out[dynamics::info(x).key] =
+        metrics_json(dynamics::metrics_of(run, x), units::json_unit(dynamics::info(x).dimension));
+  return out;
 }
 
 json limits_json(const std::vector<dynamics::limit_crossing>& v) {
@@ -501,7 +522,7 @@ json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::
                          {"duration_s", ev.effect == "stopped" ? json(num(a.stopped_for)) : json(nullptr)}});
       json dep = json::array();
       for (const auto& d : run.departures)
-        dep.push_back({{"state", d.state},
+        dep.push_back({{"state", dynamics::to_string(d.state)},
                        {"what", d.what},
                        {"linear_si", num(d.linear)},
                        {"large_signal_si", num(d.large)},
@@ -542,9 +563,7 @@ json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::
       j["ratings"] = beyond;
       j["extremes"] = x;
       j["departures"] = dep;
-      j["metrics"] = {{"speed", metrics_json(run.speed, "rad_s")},
-                      {"pressure", metrics_json(run.pressure, "pa")},
-                      {"flow", metrics_json(run.flow, "m3_s")}};
+      j["metrics"] = state_metrics_json(run);
     }
     runs.push_back(std::move(j));
   }
@@ -599,10 +618,7 @@ json dynamics_json(const dynamics::dynamics_result& r) {
                                               {"relief_energy_j", num(*run.exact_clip_relief_energy)}}
                                        : json(nullptr)},
                     {"limits", limits_json(run.limits)},
-                    {"metrics",
-                     {{"speed", metrics_json(run.speed, "rad_s")},
-                      {"pressure", metrics_json(run.pressure, "pa")},
-                      {"flow", metrics_json(run.flow, "m3_s")}}}});
+                    {"metrics", state_metrics_json(run)}});
   json bulk = {{"oil_pa", num(s.beta_o)},
                {"pipe_pa", num(s.beta_p)},
                {"air_pa", num(s.beta_a)},

@@ -172,7 +172,12 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
         run.name, run.model, run.du, run.dm, run.duration, run.duration_given ? " (given)" : "", run.tr.T);
     add(s, "  {:<8} {:>12} {:>8} {:>12} {:>12} {:>10} {:>9} {:>12}", "state", "peak", "t_peak", "final",
         "reference", "overshoot", "rise", "settling");
-    const auto line = [&](const char* name, const dynamics::signal_metrics& m, const display_unit& u) {
+    // The summary prints the speed in rad/s, the pressure in bar and the flow in L/min.
+    const auto line = [&](dynamics::model_state x, const dynamics::signal_metrics& m) {
+      const std::string name = dynamics::to_string(x);
+      const display_unit& u = x == dynamics::model_state::speed      ? rad_s
+                              : x == dynamics::model_state::pressure ? bar
+                                                                     : lpm;
       const double scale = u.scale;
       const char* unit = u.symbol;
       if (m.negligible) {
@@ -185,9 +190,7 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
           opt_num(m.overshoot_pct, "{:.1f}%"), opt_num(m.rise_time, "{:.3f}s"),
           m.settled ? fmt::format("{:.3f}s", *m.settling_time) : "not settled", unit);
     };
-    line("speed", run.speed, rad_s);
-    line("pressure", run.pressure, bar);
-    line("flow", run.flow, lpm);
+    for (const auto x : dynamics::model_states) line(x, dynamics::metrics_of(run, x));
     if (run.tr.relief_open_time > 0)
       add(s, "  relief valve open {:.3f} s, energy dissipated {:.4g} J", run.tr.relief_open_time,
           run.tr.relief_energy);
@@ -201,9 +204,7 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
       continue;
     }
     add(s, "  large-signal model:");
-    line("speed", big.speed, rad_s);
-    line("pressure", big.pressure, bar);
-    line("flow", big.flow, lpm);
+    for (const auto x : dynamics::model_states) line(x, dynamics::metrics_of(big, x));
     std::string acted;
     for (const auto& e : big.effects)
       acted += fmt::format("{}{} from {:.4g} s", acted.empty() ? "" : ", ", e.effect, e.first_time);

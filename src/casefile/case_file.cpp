@@ -154,51 +154,15 @@ void read_line(reader& layout, const std::string& key, line_id id, want wanted, 
   if (L && nT && nL) c.lines[static_cast<int>(id)] = {true, *L, *nT, *nL};
 }
 
-/// The [rules] keys of the charged loop (docs/case-format.md#the-charged-loop); in any other case
-/// each one given is an error.
-void read_charged_rules(reader& rules, const case_file& c, design_rules& d) {
-  const std::vector<std::string> keys = {"charge_flow_fraction", "charge_pressure", "flushing_flow",
-                                         "drain_flow", "loop_lines"};
-  if (c.loop != loop_layout::charged) {
-    for (const auto& k : keys)
-      rules.forbid(k, "belongs to the charged loop (case.loop = \"charged\" in a closed circuit)");
-    return;
-  }
-  if (auto v = rules.number("charge_flow_fraction", closed(0.05, 1), false)) d.charge_flow_fraction = *v;
-  if (auto v = rules.quantity("charge_pressure", dim::pressure,
-                              closed(5 * bar, 60 * bar, bar.symbol, bar.scale), false))
-    d.p_charge = *v;
-  if (auto v = rules.quantity("flushing_flow", dim::volume_flow, closed(0, 1000 * lpm, lpm.symbol, lpm.scale),
-                              false))
-    d.Q_flushing = *v;
-  d.Q_drain = rules.quantity("drain_flow", dim::volume_flow,
-                             positive_up_to(1000 * lpm, lpm.symbol, lpm.scale), false);
-  if (auto v = rules.text("loop_lines", {"tubes", "hoses"}, false)) d.loop_hoses = *v == "hoses";
-}
-
+/// [rules]: the rows of casefile::rules_parameters(). A key of the charged loop is read only in a
+/// charged loop (docs/case-format.md#the-charged-loop); in any other case each one given is an error.
 void read_rules(reader& rules, const case_file& c, design_rules& d) {
-  const auto set = [](double& into, std::optional<double> v) {
-    if (v) into = *v;
-  };
-  read_charged_rules(rules, c, d);
-  set(d.v_suction_max,
-      rules.quantity("suction_velocity_max", dim::velocity, positive_up_to(20, "m/s"), false));
-  set(d.v_delivery_max,
-      rules.quantity("delivery_velocity_max", dim::velocity, positive_up_to(30, "m/s"), false));
-  set(d.pump_margin_hst, rules.number("pump_margin_hst", closed(1, 2), false));
-  set(d.relief_factor, rules.number("relief_factor", closed(1, 2), false));
-  set(d.filtration_max,
-      rules.quantity("filtration_max", dim::length, positive_up_to(1e-3, um.symbol, um.scale), false));
-  set(d.dv_size_ratio, rules.number("directional_valve_size_ratio", positive_up_to(2), false));
-  set(d.rv_size_ratio, rules.number("relief_valve_size_ratio", positive_up_to(2), false));
-  set(d.K_T, rules.number("t_joint_coefficient", closed(0, 10), false));
-  set(d.K_L, rules.number("l_joint_coefficient", closed(0, 10), false));
-  set(d.K_contraction, rules.number("contraction_coefficient", closed(0, 10), false));
-  set(d.K_expansion, rules.number("expansion_coefficient", closed(0, 10), false));
-  set(d.Re_transition, rules.number("transition_reynolds", closed(1000, 5000), false));
-  set(d.p_atm,
-      rules.quantity("ambient_pressure", dim::pressure, closed(0.5e5, 1.1e5, bar.symbol, bar.scale), false));
-  set(d.g, rules.quantity("gravity", units::dimension{{1, 0, -2, 0, 0}}, closed(9, 10.5, "m/s2"), false));
+  for (const auto& row : casefile::rules_parameters()) {
+    if (row.charged_only && c.loop != loop_layout::charged)
+      rules.forbid(row.key, "belongs to the charged loop (case.loop = \"charged\" in a closed circuit)");
+    else
+      casefile_detail::read_parameter(rules, row, d);
+  }
   rules.finish();
 }
 
@@ -237,26 +201,7 @@ void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
   L.present = true;
   reader r(*t, "dynamics.large_signal", c, p);
   L.where = r.where();
-  L.enabled = r.boolean("enabled", false).value_or(true);
-  L.setting = r.text("setting", {"defaults", "thesis"}, false).value_or("defaults");
-  L.pump_limits = r.boolean("pump_limits", false);
-  L.both_lines = r.boolean("both_lines", false);
-  L.relief_flow = r.boolean("relief_flow", false);
-  L.charge_circuit = r.boolean("charge_circuit", false);
-  L.laminar_leakage = r.boolean("laminar_leakage", false);
-  L.coulomb_friction = r.boolean("coulomb_friction", false);
-  L.four_quadrant = r.boolean("four_quadrant", false);
-  L.over_centre = r.boolean("over_centre", false);
-  L.finite_charge = r.boolean("finite_charge", false);
-  L.cavitation = r.boolean("cavitation", false);
-  L.servo_rate_limit = r.boolean("servo_rate_limit", false);
-  L.charge_flow =
-      r.quantity("charge_flow", dim::volume_flow, positive_up_to(10000 * lpm, lpm.symbol, lpm.scale), false);
-  L.vapour_pressure =
-      r.quantity("vapour_pressure", dim::pressure, positive_up_to(0.9 * bar, bar.symbol, bar.scale), false);
-  L.gas_release_pressure = r.quantity("gas_release_pressure", dim::pressure,
-                                      positive_up_to(0.99 * bar, bar.symbol, bar.scale), false);
-  L.case_drain_share = r.number("case_drain_share", closed(0, 0.99), false);
+  for (const auto& row : casefile::large_signal_parameters()) casefile_detail::read_parameter(r, row, L);
   {
     // Both absolute; the released gas must lie between the vapour pressure and the ambient.
     const double p_v = L.vapour_pressure.value_or(0.01 * c.rules.p_atm);
@@ -267,26 +212,6 @@ void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
             fmt::format("the gas-release pressure (absolute) must lie above the vapour pressure, {} bar",
                         short_number(p_v / bar)));
   }
-  L.line_b_volume = r.quantity("line_b_volume", dim::volume, closed(1e-6, 10, "m3"), false);
-  // The floors below are numerical traps, not physics (issue 25, docs/case-format.md): each makes a
-  // valve's or the friction's characteristic so steep that the integrator crawls.
-  L.relief_override = r.quantity("relief_override", dim::pressure,
-                                 closed(0.1 * bar, 1000 * bar, bar.symbol, bar.scale), false);
-  L.relief_rated_flow = r.quantity("relief_rated_flow", dim::volume_flow,
-                                   positive_up_to(10000 * lpm, lpm.symbol, lpm.scale), false);
-  L.relief_time_constant = r.quantity("relief_time_constant", dim::time, closed(0, 1, "s"), false);
-  L.charge_pressure =
-      r.quantity("charge_pressure", dim::pressure, closed(0, 100 * bar, bar.symbol, bar.scale), false);
-  L.check_cracking_pressure =
-      r.quantity("check_cracking_pressure", dim::pressure, closed(0, 20 * bar, bar.symbol, bar.scale), false);
-  L.check_full_flow_pressure = r.quantity("check_full_flow_pressure", dim::pressure,
-                                          closed(0.01 * bar, 100 * bar, bar.symbol, bar.scale), false);
-  L.polytropic_exponent = r.number("polytropic_exponent", closed(1, 1.4), false);
-  L.friction_torque = r.quantity("friction_torque", dim::torque, closed(0, 1e7, "N*m"), false);
-  L.friction_smoothing_speed = r.quantity("friction_smoothing_speed", dim::rotational_speed,
-                                          closed(0.01 * rpm, 1000 * rpm, rpm.symbol, rpm.scale), false);
-  L.relative_tolerance = r.number("relative_tolerance", closed(1e-10, 1e-3), false);
-  L.absolute_tolerance = r.number("absolute_tolerance", closed(1e-12, 1e-3), false);
   r.finish();
 }
 
@@ -297,33 +222,7 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   D.present = true;
   reader r(*t, "dynamics", c, p);
   D.where = r.where();
-  D.operating_speed = r.quantity("operating_speed", dim::rotational_speed,
-                                 positive_up_to(20000 * rpm, rpm.symbol, rpm.scale), false);
-  D.oil_bulk_modulus = r.quantity("oil_bulk_modulus", dim::pressure, closed(1e8, 1e10, "Pa"), false);
-  D.air_fraction = r.number("air_fraction", closed(0, 0.5), false);
-  if (auto v = r.text("air_process", {"isothermal", "adiabatic"}, false))
-    D.air = *v == "isothermal" ? air_process::isothermal : air_process::adiabatic;
-  D.air_pressure =
-      r.quantity("air_pressure", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
-  D.added_volume = r.quantity("added_volume", dim::volume, closed(0, 10, "m3"), false).value_or(0);
-  D.basis_current = r.quantity("basis_current", dim::current, positive_up_to(100, "A"), false);
-  D.target_damping = r.number("target_damping", positive_up_to(2), false);
-  D.step = r.quantity("step", dim::time, closed(1e-6, 1, "s"), false);  // 1 us to 1 s
-  D.relief_clip = r.text("relief_clip", {"exact", "per_step"}, false);
-  D.J = r.quantity("inertia", dim::inertia, positive_up_to(1e6, "kg*m2"), false);
-  D.B = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"), false);
-  D.M = r.quantity("load_torque", dim::torque, closed(0, 1e7, "N*m"), false);
-  D.D_m = r.quantity("displacement", dim::displacement, positive_up_to(1e-2, "m3/rad"), false);
-  D.eta_m = r.number("mechanical_efficiency", positive_up_to(1), false);
-  D.eta_v = r.number("volumetric_efficiency", positive_up_to(1), false);
-  D.beta_e = r.quantity("bulk_modulus", dim::pressure, positive_up_to(1e11, "Pa"), false);
-  D.V = r.quantity("volume", dim::volume, closed(1e-6, 10, "m3"), false);  // 1 cm3 to 10 m3 of oil
-  D.K_q = r.quantity("kq", dim::flow_gain, positive_up_to(1, "m3/(rad*s)"), false);
-  D.K_s = r.quantity("ks", dim::angle_per_current, positive_up_to(1e3, "rad/A"), false);
-  D.tau_p = r.quantity("tau_p", dim::time, positive_up_to(100, "s"), false);
-  D.K_p = r.quantity("kp", dim::angle_per_pressure, closed(0, 1e-3, "rad/Pa"), false);
-  D.relief_setting =
-      r.quantity("relief_setting", dim::pressure, positive_up_to(1000 * bar, bar.symbol, bar.scale), false);
+  for (const auto& row : casefile::dynamics_parameters()) casefile_detail::read_parameter(r, row, D);
   if (D.target_damping && D.K_p)
     p.add(r.where("target_damping"), "dynamics.target_damping", short_number(*D.target_damping),
           "give either kp or target_damping, not both");

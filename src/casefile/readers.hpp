@@ -3,8 +3,11 @@
 #pragma once
 
 #include <optional>
+#include <type_traits>
+#include <variant>
 
 #include "casefile/case_file.hpp"
+#include "casefile/parameters.hpp"
 #include "toml/reader.hpp"
 
 namespace hstcad::casefile_detail {
@@ -15,5 +18,49 @@ std::optional<reductor> read_reductor_keys(toml_reading::reader& r);
 
 /// Reads [explore] into c.explore, if the file has one (src/casefile/explore.cpp).
 void read_explore(toml_reading::reader& top, case_file& c, problem_list& p);
+
+/// Reads the key of `row` from `r` into its field of `into`, if the key is given and good (a
+/// problem in `r`'s list if not). A field that is not optional keeps its default when the key is
+/// absent; an optional one is set to what was read (nullopt when absent or bad).
+template <class S>
+void read_parameter(toml_reading::reader& r, const casefile::parameter<S>& row, S& into) {
+  using casefile::parameter_kind;
+  // `value` is the reader's std::optional<V>; the row's field must hold a V (or an optional V).
+  const auto store = [&](const auto& value) {
+    using V = typename std::decay_t<decltype(value)>::value_type;
+    std::visit(
+        [&](const auto& field) {
+          using F = std::decay_t<decltype(field)>;
+          if constexpr (std::is_same_v<F, casefile::word_field<S>>) {
+            HSTCAD_CHECK((std::is_same_v<V, std::string>), "a word field is set from a word: " + row.key);
+            if constexpr (std::is_same_v<V, std::string>)
+              if (value) field.set(into, *value);
+          } else {
+            using M = std::decay_t<decltype(into.*field)>;
+            HSTCAD_CHECK((std::is_same_v<M, V> || std::is_same_v<M, std::optional<V>>),
+                         "the field of a parameter row holds its kind's value: " + row.key);
+            if constexpr (std::is_same_v<M, std::optional<V>>)
+              into.*field = value;  // an optional field: what was read, or nullopt
+            else if constexpr (std::is_same_v<M, V>)
+              if (value) into.*field = *value;  // a plain field keeps its default
+          }
+        },
+        row.field);
+  };
+  switch (row.kind) {
+    case parameter_kind::quantity:
+      store(r.quantity(row.key, row.dimension, row.allowed, false));
+      break;
+    case parameter_kind::number:
+      store(r.number(row.key, row.allowed, false));
+      break;
+    case parameter_kind::flag:
+      store(r.boolean(row.key, false));
+      break;
+    case parameter_kind::word:
+      store(r.text(row.key, row.words, false));
+      break;
+  }
+}
 
 }  // namespace hstcad::casefile_detail

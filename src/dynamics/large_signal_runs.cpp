@@ -53,7 +53,7 @@ std::vector<double> deviation(const std::vector<double>& y, const std::vector<do
 }
 
 /// The comparisons of the module comment, for one state.
-void compare(std::vector<departure>& out, const char* state, const signal_metrics& lin,
+void compare(std::vector<departure>& out, model_state state, const signal_metrics& lin,
              const signal_metrics& big) {
   if (lin.negligible) return;
   const double peak = std::abs(lin.peak);
@@ -291,9 +291,7 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
     if (t >= 0) out.effects.push_back({name, t});
   std::stable_sort(out.effects.begin(), out.effects.end(),
                    [](const auto& x, const auto& y) { return x.first_time < y.first_time; });
-  compare(out.departures, "speed", lin.speed, out.speed);
-  compare(out.departures, "pressure", lin.pressure, out.pressure);
-  compare(out.departures, "flow", lin.flow, out.flow);
+  for (const model_state x : model_states) compare(out.departures, x, metrics_of(lin, x), metrics_of(out, x));
   out.bulk_modulus_at_operating = large_signal::bulk_modulus(ls.params, a.g_A.front());
   return out;
 }

@@ -21,6 +21,7 @@
 #include "dynamics/large_signal.hpp"
 #include "dynamics/metrics.hpp"
 #include "dynamics/model_kind.hpp"
+#include "dynamics/model_state.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/simulate.hpp"
 
@@ -46,7 +47,7 @@ struct effect_event {
 
 /// Where the large-signal run departs from its linear partner.
 struct departure {
-  std::string state;    ///< "speed", "pressure", "flow"
+  model_state state = model_state::speed;
   std::string what;     ///< "peak" or "final"
   double linear = 0;    ///< the linear run's value (a deviation) [SI]
   double large = 0;     ///< the large-signal run's [SI]

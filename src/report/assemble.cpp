@@ -914,35 +914,34 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     const auto* r0 = runs.front();
     s.blocks.push_back(heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} {}", name, g(r0->du, 4),
                                               g(r0->dm / U.torque, 4), U.torque.print)});
-    struct state {
-      const char* id;
-      const char* label;
-      display_unit unit;
+    using dynamics::model_state;
+    // The display unit of a state: the speed in rad/s as the thesis plots it, the others in the
+    // template's units.
+    const auto unit_of = [&](model_state x) -> display_unit {
+      return x == model_state::speed ? rad_s : x == model_state::pressure ? U.pressure : U.flow;
     };
-    const state states[3] = {{"speed", "motor speed deviation", rad_s},
-                             {"pressure", "inlet pressure deviation", U.pressure},
-                             {"flow", "pump flow deviation", U.flow}};
-    // The figure of state k over the whole run, or over the zoom's window.
-    const auto state_figure = [&](int k, time_window w) {
+    // The figure of state x over the whole run, or over the zoom's window.
+    const auto state_figure = [&](model_state x, time_window w) {
       const bool zoomed = !w.whole();
       figure fig;
       fig.height_mm = tpl.plot_height_mm * (zoomed ? 0.55 : 0.75);
-      fig.svg_name = fmt::format("scenario-{}-{}{}", scenario_no, states[k].id, zoomed ? "-zoom" : "");
-      fig.p.title = !zoomed ? fmt::format("{} — {}", states[k].label, name)
-                    : w.from <= 0
-                        ? fmt::format("{} — {}, first {} s", states[k].label, name, short_number(w.to))
-                        : fmt::format("{} — {}, {}–{} s", states[k].label, name, short_number(w.from),
-                                      short_number(w.to));
+      fig.svg_name =
+          fmt::format("scenario-{}-{}{}", scenario_no, dynamics::info(x).key, zoomed ? "-zoom" : "");
+      fig.p.title = !zoomed       ? fmt::format("{} — {}", dynamics::info(x).label, name)
+                    : w.from <= 0 ? fmt::format("{} — {}, first {} s", dynamics::info(x).label, name,
+                                                short_number(w.to))
+                                  : fmt::format("{} — {}, {}–{} s", dynamics::info(x).label, name,
+                                                short_number(w.from), short_number(w.to));
       fig.p.x = {"time", "s", zoomed ? w.from : 0.0, zoomed ? std::optional<double>(w.to) : std::nullopt};
-      fig.p.y = {states[k].label, states[k].unit.print, std::nullopt, std::nullopt};
+      fig.p.y = {dynamics::info(x).label, unit_of(x).print, std::nullopt, std::nullopt};
       for (const auto* run : runs) {
-        const auto& y = state_samples(run->tr, k);
-        const auto& met = state_metrics(*run, k);
+        const auto& y = dynamics::samples(run->tr, x);
+        const auto& met = dynamics::metrics_of(*run, x);
         const bool comp = run->model == dynamics::model_kind::compensated;
         // Beyond the first limit it crosses, a run's curve is drawn thin and dotted, labelled so:
         // the other curves of the plot keep their look (issue 22: a shaded plot made valid curves
         // look invalid).
-        add_run_series(fig.p, *run, k, states[k].unit.scale,
+        add_run_series(fig.p, *run, x, unit_of(x).scale,
                        with_large ? "linear, " + to_string(run->model) : to_string(run->model), comp ? 1 : 0,
                        comp ? line_style::solid : line_style::dashed, 1.3, w);
         // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
@@ -952,13 +951,13 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
             met.peak_time < run->duration - 1.5 * run->tr.T && met.peak_time >= w.from &&
             met.peak_time <= w.to)
-          fig.p.markers.push_back({met.peak_time, met.peak / states[k].unit.scale, "peak",
+          fig.p.markers.push_back({met.peak_time, met.peak / unit_of(x).scale, "peak",
                                    run->model == dynamics::model_kind::compensated ? 1 : 0});
         if (met.settled && met.settling_time && *met.settling_time > 0 && *met.settling_time >= w.from &&
             *met.settling_time <= w.to) {
           const std::size_t i =
               std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
-          fig.p.markers.push_back({*met.settling_time, y[i] / states[k].unit.scale, "t_s",
+          fig.p.markers.push_back({*met.settling_time, y[i] / unit_of(x).scale, "t_s",
                                    run->model == dynamics::model_kind::compensated ? 1 : 0});
         }
       }
@@ -968,13 +967,13 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
       for (const auto* run : big)
         if (run->ran()) {
           const bool comp = run->model == dynamics::model_kind::compensated;
-          under.push_back(state_series(run->dev, k, states[k].unit.scale,
+          under.push_back(state_series(run->dev, x, unit_of(x).scale,
                                        "large-signal, " + to_string(run->model), comp ? 3 : 2,
                                        line_style::solid, 3.2, w));
         }
       fig.p.lines.insert(fig.p.lines.begin(), std::make_move_iterator(under.begin()),
                          std::make_move_iterator(under.end()));
-      if (k == 1) {
+      if (x == model_state::pressure) {
         const double margin = (st.relief_setting - st.op.P_0) / U.pressure;
         if (relief_in_view(fig.p, margin))
           fig.p.limits.push_back({margin, "relief setting"});
@@ -987,9 +986,9 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
     // A run much longer than its oscillation (a slow pole sets the duration): the speed and the
     // pressure again over the first periods, where a reviewer reads the oscillation.
     const std::optional<time_window> zoom = zoom_window(r, runs);
-    for (int k = 0; k < 3; ++k) {
-      state_figure(k, {});
-      if (zoom && k < 2) state_figure(k, *zoom);
+    for (const model_state x : dynamics::model_states) {
+      state_figure(x, {});
+      if (zoom && x != model_state::flow) state_figure(x, *zoom);
     }
     if (with_large) large_signal_figures(s, big, ls, in.input->p_s, tpl, U, scenario_no, name);
     data_table m;
@@ -1001,32 +1000,34 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
                  {"rise", "s", align::decimal, 0.7},     {"settling", "s", align::decimal, 0.9}};
     std::vector<std::string> notes;
     const auto metric_rows = [&](const std::string& model, const std::string& label, const auto& metrics_of) {
-      for (int k = 0; k < 3; ++k) {
-        const dynamics::signal_metrics& met = metrics_of(k);
-        const double sc = states[k].unit.scale;
+      for (const model_state x : dynamics::model_states) {
+        const dynamics::signal_metrics& met = metrics_of(x);
+        const double sc = unit_of(x).scale;
         if (met.negligible) {
           m.rows.push_back(
-              {label, states[k].id, states[k].unit.print, "–", "–", "–", "–", "–", "–", "no response"});
+              {label, dynamics::info(x).key, unit_of(x).print, "–", "–", "–", "–", "–", "–", "no response"});
           continue;
         }
-        m.rows.push_back({label, states[k].id, states[k].unit.print, g(met.peak / sc, 5), f(met.peak_time, 3),
-                          g(met.final / sc, 5), met.reference ? g(*met.reference / sc, 5) : "none",
+        m.rows.push_back({label, dynamics::info(x).key, unit_of(x).print, g(met.peak / sc, 5),
+                          f(met.peak_time, 3), g(met.final / sc, 5),
+                          met.reference ? g(*met.reference / sc, 5) : "none",
                           metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
                           met.settled ? f(*met.settling_time, 3) : "not settled"});
         if (!met.why.empty() &&
             (met.reference_from == dynamics::reference_kind::none || met.returns || !met.overshoot_pct))
-          notes.push_back(fmt::format("{} {}: {}", model, states[k].id, met.why));
+          notes.push_back(fmt::format("{} {}: {}", model, dynamics::info(x).key, met.why));
       }
     };
     for (const auto* run : runs)
       // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
-      metric_rows(to_string(run->model), to_string(run->model) + (run->limits.empty() ? "" : " †"),
-                  [run](int k) -> const dynamics::signal_metrics& { return state_metrics(*run, k); });
+      metric_rows(
+          to_string(run->model), to_string(run->model) + (run->limits.empty() ? "" : " †"),
+          [run](model_state x) -> const dynamics::signal_metrics& { return dynamics::metrics_of(*run, x); });
     for (const auto* run : big)
       if (run->ran())
         metric_rows("large-signal " + to_string(run->model), "LS " + to_string(run->model),
-                    [run](int k) -> const dynamics::signal_metrics& {
-                      return k == 0 ? run->speed : k == 1 ? run->pressure : run->flow;
+                    [run](model_state x) -> const dynamics::signal_metrics& {
+                      return dynamics::metrics_of(*run, x);
                     });
     s.blocks.push_back(m);
     {
@@ -1440,17 +1441,9 @@ std::vector<std::string> scenario_names(const dynamics::dynamics_result& r) {
   return names;
 }
 
-const std::vector<double>& state_samples(const dynamics::trajectory& tr, int k) {
-  return k == 0 ? tr.w : k == 1 ? tr.p : tr.q;
-}
-
-const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int k) {
-  return k == 0 ? r.speed : k == 1 ? r.pressure : r.flow;
-}
-
-series state_series(const dynamics::trajectory& tr, int k, double scale, std::string label, int colour,
-                    line_style style, double width_pt, time_window w) {
-  const auto& all = state_samples(tr, k);
+series state_series(const dynamics::trajectory& tr, dynamics::model_state x, double scale, std::string label,
+                    int colour, line_style style, double width_pt, time_window w) {
+  const auto& all = dynamics::samples(tr, x);
   series sr{std::move(label), {}, {}, colour, style, width_pt};
   // A zoom keeps the samples of its window, and its own 2000 buckets.
   std::vector<double> part;
@@ -1476,9 +1469,9 @@ series state_series(const dynamics::trajectory& tr, int k, double scale, std::st
   return sr;
 }
 
-void add_run_series(plot& p, const dynamics::run_result& run, int k, double scale, const std::string& label,
-                    int colour, line_style style, double width_pt, time_window w) {
-  series line = state_series(run.tr, k, scale, label, colour, style, width_pt, w);
+void add_run_series(plot& p, const dynamics::run_result& run, dynamics::model_state x, double scale,
+                    const std::string& label, int colour, line_style style, double width_pt, time_window w) {
+  series line = state_series(run.tr, x, scale, label, colour, style, width_pt, w);
   if (run.limits.empty()) {
     p.lines.push_back(std::move(line));
     return;

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "dynamics/model_state.hpp"
 #include "dynamics/runs.hpp"
 #include "report/document.hpp"
 #include "report/template.hpp"
@@ -74,10 +75,6 @@ bool relief_in_view(const plot& p, double smallest_margin);
 /// The scenario names of a dynamics result, in the order of their first run.
 std::vector<std::string> scenario_names(const dynamics::dynamics_result& r);
 
-/// State k of a trajectory, 0 ω_m [rad/s], 1 p_i [Pa], 2 q_p [m³/s]: its samples; of a run, its metrics.
-const std::vector<double>& state_samples(const dynamics::trajectory& tr, int k);
-const dynamics::signal_metrics& state_metrics(const dynamics::run_result& r, int k);
-
 /// A stretch of a run's time axis [s]: the whole run by default, or a zoom on some of its periods.
 struct time_window {
   double from = 0;                                      ///< [s]
@@ -85,17 +82,18 @@ struct time_window {
   bool whole() const { return from <= 0 && !std::isfinite(to); }
 };
 
-/// State k of a trajectory as a series over time [s], each sample divided by `scale` (SI to display),
+/// State x of a trajectory as a series over time [s], each sample divided by `scale` (SI to display),
 /// over the samples of `w` (from the last at or before w.from to the first at or after w.to),
 /// through its min/max envelope.
-series state_series(const dynamics::trajectory& tr, int k, double scale, std::string label, int colour,
-                    line_style style, double width_pt, time_window w = {});
+series state_series(const dynamics::trajectory& tr, dynamics::model_state x, double scale, std::string label,
+                    int colour, line_style style, double width_pt, time_window w = {});
 
 /// Run `run`'s state k as a series of `p`, over `w`; beyond the run's first limit crossing (the
 /// linear model no longer physical) it goes on thin and dotted, as a series of its own labelled
 /// "…, beyond its limits", so that the plot's other curves keep their look.
-void add_run_series(plot& p, const dynamics::run_result& run, int k, double scale, const std::string& label,
-                    int colour, line_style style, double width_pt, time_window w = {});
+void add_run_series(plot& p, const dynamics::run_result& run, dynamics::model_state x, double scale,
+                    const std::string& label, int colour, line_style style, double width_pt,
+                    time_window w = {});
 
 /// The zoom on a scenario's runs where they last much longer than their oscillation (a slow pole
 /// sets their length): a window of four periods 2π/|Im λ| of the slowest oscillating mode of the

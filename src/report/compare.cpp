@@ -367,18 +367,23 @@ struct state_view {
   const char* id;
   const char* label;
 };
-constexpr state_view states[3] = {{"load speed", "load speed deviation"},
-                                  {"pressure", "inlet pressure deviation"},
-                                  {"flow", "pump flow deviation"}};
-
-/// The display unit of state k in U.
-std::string unit_of(int k, const unit_set& U) {
-  return k == 0 ? "rad/s" : k == 1 ? U.pressure.print : U.flow.print;
+using dynamics::model_state;
+/// How the comparison names a state: the speed is the load's (dynamics::info for the others).
+state_view view_of(model_state x) {
+  if (x == model_state::speed) return {"load speed", "load speed deviation"};
+  return {dynamics::info(x).key, dynamics::info(x).label};
 }
 
-/// The display scale of state k for a case: divide the SI deviation by it.
-double scale_of(int k, const case_file& c, const unit_set& U) {
-  return k == 0 ? gear_ratio(c) : k == 1 ? U.pressure.scale : U.flow.scale;
+/// The display unit of state x in U.
+std::string unit_of(model_state x, const unit_set& U) {
+  return x == model_state::speed ? "rad/s" : x == model_state::pressure ? U.pressure.print : U.flow.print;
+}
+
+/// The display scale of state x for a case: divide the SI deviation by it.
+double scale_of(model_state x, const case_file& c, const unit_set& U) {
+  return x == model_state::speed      ? gear_ratio(c)
+         : x == model_state::pressure ? U.pressure.scale
+                                      : U.flow.scale;
 }
 
 section frequency_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl,
@@ -455,35 +460,35 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
     ++scenario_no;
     if (scenario_no > 1) s.blocks.push_back(page_break{});
     s.blocks.push_back(heading{2, fmt::format("Scenario “{}”", name)});
-    for (int k = 0; k < 3; ++k) {
+    for (const model_state x : dynamics::model_states) {
       figure fig;
       fig.height_mm = tpl.plot_height_mm * 0.75;
-      fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, k == 0 ? "speed" : states[k].id);
-      fig.p.title = fmt::format("{}{} — {}", states[k].label, k == 0 ? " ω_m/N" : "", name);
+      fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, dynamics::info(x).key);
+      fig.p.title = fmt::format("{}{} — {}", view_of(x).label, x == model_state::speed ? " ω_m/N" : "", name);
       fig.p.x = {"time", "s", 0.0, std::nullopt};
-      fig.p.y = {states[k].label, unit_of(k, U), std::nullopt, std::nullopt};
+      fig.p.y = {view_of(x).label, unit_of(x, U), std::nullopt, std::nullopt};
       // The large-signal runs first, as wide bands under the linear curves (sky blue for A, orange
       // for B), so that both show where the models agree; then the linear runs, each dotted beyond
       // the first limit it crosses.
       for (const auto* in : {&a, &b}) {
-        const double sc = scale_of(k, *in->input, U);
+        const double sc = scale_of(x, *in->input, U);
         for (const auto& run : in->dyn->large_signal.runs)
           if (run.name == name && run.ran())
             fig.p.lines.push_back(state_series(
-                run.dev, k, sc, fmt::format("{} large-signal, {}", in == &a ? "A" : "B", run.model),
+                run.dev, x, sc, fmt::format("{} large-signal, {}", in == &a ? "A" : "B", run.model),
                 in == &a ? 5 : 4, line_style::solid, 3.0));
       }
       for (const auto* in : {&a, &b}) {
         const int colour = in == &a ? 0 : 1;
-        const double sc = scale_of(k, *in->input, U);
+        const double sc = scale_of(x, *in->input, U);
         for (const auto& run : in->dyn->runs) {
           if (run.name != name) continue;
           const bool comp = run.model == dynamics::model_kind::compensated;
-          add_run_series(fig.p, run, k, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
+          add_run_series(fig.p, run, x, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
                          comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1);
         }
       }
-      if (k == 1) {
+      if (x == model_state::pressure) {
         const double ma = (a.dyn->setup.relief_setting - a.dyn->setup.op.P_0) / U.pressure;
         const double mb = (b.dyn->setup.relief_setting - b.dyn->setup.op.P_0) / U.pressure;
         if (relief_in_view(fig.p, std::min(ma, mb))) {
@@ -673,15 +678,15 @@ std::vector<compared_metric> compared_metrics(const dossier_input& a, const doss
     if (!in->dyn) continue;
     const bool is_a = in == &a;
     for (const auto& run : in->dyn->runs)
-      for (int k = 0; k < 3; ++k) {
-        auto it = std::find_if(out.begin(), out.end(), [&](const compared_metric& x) {
-          return x.scenario == run.name && x.model == to_string(run.model) && x.state == states[k].id;
+      for (const model_state x : dynamics::model_states) {
+        auto it = std::find_if(out.begin(), out.end(), [&](const compared_metric& m) {
+          return m.scenario == run.name && m.model == to_string(run.model) && m.state == view_of(x).id;
         });
         if (it == out.end()) {
           out.push_back({run.name,
                          to_string(run.model),
-                         states[k].id,
-                         unit_of(k, U),
+                         view_of(x).id,
+                         unit_of(x, U),
                          {},
                          {},
                          {},
@@ -692,8 +697,8 @@ std::vector<compared_metric> compared_metrics(const dossier_input& a, const doss
                          false});
           it = std::prev(out.end());
         }
-        const auto& met = state_metrics(run, k);
-        const double sc = scale_of(k, *in->input, U);
+        const auto& met = dynamics::metrics_of(run, x);
+        const double sc = scale_of(x, *in->input, U);
         (is_a ? it->in_a : it->in_b) = true;
         (is_a ? it->peak_a : it->peak_b) = met.peak / sc;
         (is_a ? it->overshoot_a : it->overshoot_b) = met.overshoot_pct;

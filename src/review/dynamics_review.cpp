@@ -143,10 +143,10 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
               lin.name, lin.model, beyond));
     }
     std::string what;
-    const std::pair<const char*, quantity_kind> states[] = {{"speed", quantity_kind::angular_velocity},
-                                                            {"pressure", quantity_kind::pressure},
-                                                            {"flow", quantity_kind::flow}};
-    for (const auto& [state, kind] : states) {
+    for (const dynamics::model_state state : dynamics::model_states) {
+      const quantity_kind kind = state == dynamics::model_state::speed      ? quantity_kind::angular_velocity
+                                 : state == dynamics::model_state::pressure ? quantity_kind::pressure
+                                                                            : quantity_kind::flow;
       // The larger departure of the state, peak or final, when above the threshold.
       const dynamics::departure* worst = nullptr;
       for (const auto& d : big.departures)
@@ -154,8 +154,9 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
             (!worst || d.relative > worst->relative))
           worst = &d;
       if (!worst) continue;
-      what += fmt::format("{}{} {} {} against {} ({:.0f} %)", what.empty() ? "" : "; ", state, worst->what,
-                          q(kind, worst->linear), q(kind, worst->large), 100 * worst->relative);
+      what += fmt::format("{}{} {} {} against {} ({:.0f} %)", what.empty() ? "" : "; ",
+                          dynamics::to_string(state), worst->what, q(kind, worst->linear),
+                          q(kind, worst->large), 100 * worst->relative);
     }
     if (what.empty()) continue;
     add(severity::note, "large-signal-departs", run_subject(lin),
@@ -251,9 +252,9 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
     }
     if (!run.settled()) {
       std::string states;
-      for (const auto& [m, name] : {std::pair{&run.speed, "speed"}, std::pair{&run.pressure, "pressure"},
-                                    std::pair{&run.flow, "flow"}})
-        if (!m->settled) states += (states.empty() ? "" : ", ") + std::string(name);
+      for (const auto x : dynamics::model_states)
+        if (!dynamics::metrics_of(run, x).settled)
+          states += (states.empty() ? "" : ", ") + dynamics::to_string(x);
       const std::string need =
           run.settles_within
               ? fmt::format("a duration of {} settles it", q(quantity_kind::time, *run.settles_within, 3))

@@ -506,6 +506,13 @@ std::string si_unit_of(const dimension& d) {
   return generic_si(d);
 }
 
+std::string json_unit(const dimension& d) {
+  std::string unit = si_unit_of(d);
+  for (char& ch : unit)
+    ch = ch == '/' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return unit;
+}
+
 std::string examples_for(const dimension& d) {
   if (const dimension_info* info = find_dimension(d)) return std::string(info->examples);
   return generic_si(d);

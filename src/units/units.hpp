@@ -55,6 +55,10 @@ inline constexpr dimension angle_per_pressure{{1, -1, 2, 0, 1}};   // rad/Pa    
 inline constexpr dimension loss_coefficient{{-7, 1, 0, 0, 0}};     // Pa*s2/m6
 }  // namespace dim
 
+/// The SI unit of `d` as results.json writes it in a key: lower case, `_` for `/` ("rad_s", "pa",
+/// "m3_s"), as in "max_pressure_pa".
+std::string json_unit(const dimension& d);
+
 /// A human name for a dimension, e.g. "pressure"; the SI unit string if it has no name.
 std::string name_of(const dimension& d);
 
