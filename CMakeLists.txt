@@ -95,7 +95,7 @@ add_custom_target(hstcad_version_file
   VERBATIM)
 
 # One library per module; dependencies point one way:
-# core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> report -> render -> app,
+# core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> explore -> report -> render -> app,
 # and units -> toml (the strict TOML reader) -> casefile and report (templates).
 add_library(hstcad_core src/core/error.cpp src/core/strings.cpp src/core/sha256.cpp src/core/files.cpp
                         src/core/memory.cpp "${HSTCAD_VERSION_CPP}")
@@ -151,10 +151,15 @@ add_library(hstcad_review src/review/review.cpp src/review/dynamics_review.cpp)
 add_library(hstcad::review ALIAS hstcad_review)
 target_link_libraries(hstcad_review PUBLIC hstcad::losses hstcad::dynamics)
 
+# An exploration: the alternatives of a case enumerated, each designed and simulated, and ranked.
+add_library(hstcad_explore src/explore/explore.cpp)
+add_library(hstcad::explore ALIAS hstcad_explore)
+target_link_libraries(hstcad_explore PUBLIC hstcad::dynamics)
+
 add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
   src/report/assemble.cpp src/report/compare.cpp src/report/explore.cpp)
 add_library(hstcad::report ALIAS hstcad_report)
-target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::dynamics PRIVATE hstcad::toml)
+target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::explore hstcad::dynamics PRIVATE hstcad::toml)
 
 add_library(hstcad_render src/render/text.cpp src/render/plot.cpp src/render/render.cpp)
 add_library(hstcad::render ALIAS hstcad_render)
@@ -187,7 +192,7 @@ if(HSTCAD_PCH)
   target_link_libraries(hstcad_pch PRIVATE fmt::fmt Eigen3::Eigen)
   target_precompile_headers(hstcad_pch PRIVATE ${HSTCAD_PCH_HEADERS})
   foreach(t hstcad_core hstcad_units hstcad_catalogue hstcad_casefile hstcad_design hstcad_losses hstcad_dynamics
-          hstcad_review hstcad_report hstcad_app hstcad)
+          hstcad_review hstcad_explore hstcad_report hstcad_app hstcad)
     target_precompile_headers(${t} REUSE_FROM hstcad_pch)
     # The PCH's text form includes Eigen; the compiled one needs no include path, the fallback does.
     target_link_libraries(${t} PRIVATE Eigen3::Eigen)

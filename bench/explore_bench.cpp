@@ -21,7 +21,7 @@ const inputs& table51() {
     inputs i;
     i.c = hstcad::read_case(std::string(HSTCAD_EXAMPLES) + "/table51-explore.toml");
     i.lib = hstcad::catalogue::load_library(HSTCAD_CATALOGUES);
-    i.cases = hstcad::app::alternative_cases(i.c);
+    i.cases = hstcad::explore::alternative_cases(i.c);
     return i;
   }();
   return in;
@@ -31,7 +31,7 @@ void BM_evaluate_alternative(benchmark::State& state) {
   const auto& in = table51();
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(hstcad::app::evaluate(in.cases[k], in.lib, k, in.cases.size()));
+    benchmark::DoNotOptimize(hstcad::explore::evaluate(in.cases[k], in.lib, k, in.cases.size()));
     k = (k + 1) % in.cases.size();
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));

@@ -302,9 +302,9 @@ TEST_CASE(
     if (std::regex_search(line, m, row)) rows.insert(m[1].str() + " " + m[2].str() + " " + m[3].str());
   }
   std::set<std::string> table;
-  for (const auto& c : hstcad::report::explore_criteria())
+  for (const auto& c : hstcad::explore::explore_criteria())
     table.insert(c.key + " " + c.column + " " +
-                 (c.sense == hstcad::report::better::smaller ? "smaller" : "larger"));
+                 (c.sense == hstcad::explore::better::smaller ? "smaller" : "larger"));
   CHECK(rows == table);
   CHECK(table.size() == hstcad::explore_criterion_count);
 }

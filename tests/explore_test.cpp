@@ -13,7 +13,7 @@
 
 using namespace hstcad;
 using namespace hstcad::test;
-using report::better;
+using explore::better;
 
 namespace {
 
@@ -36,7 +36,7 @@ TEST_CASE("the table 5.1 exploration spans 3 motors x 2 drives x 3 pumps x 2 pre
   // By hand from the file: motor types radial_piston, axial_piston, gear; drives direct and N = 6;
   // pumps axial_piston/swash_plate, axial_piston/bent_axis, radial_piston; 120 and 240 bar.
   CHECK(c.explore.alternatives() == 36);
-  const auto cases = app::alternative_cases(c);
+  const auto cases = explore::alternative_cases(c);
   REQUIRE(cases.size() == 36);
   // Enumeration order: motor types outermost, pressures innermost. a01 is design 1 of Table 5.1.
   const case_file& d1 = cases[0];
@@ -61,19 +61,19 @@ TEST_CASE("the table 5.1 exploration spans 3 motors x 2 drives x 3 pumps x 2 pre
 
 TEST_CASE("an infeasible alternative keeps the rule and the closest catalogue entry") {
   const case_file c = read_case(table51);
-  const auto cases = app::alternative_cases(c);
+  const auto cases = explore::alternative_cases(c);
   const auto lib = catalogue::load_library(HSTCAD_CATALOGUES);
   // a02: radial piston motor, direct, 240 bar. Every radial piston motor of motors.csv is rated
   // 160 bar; MR-151 to MR-629 fail that rule only (MR-108 is too small for 476 N·m at 240 bar,
   // MR-802 and larger are too slow for 210 rpm): the closest is the largest of them, MR-629.
-  const auto a = app::evaluate(cases[1], lib, 1, cases.size());
+  const auto a = explore::evaluate(cases[1], lib, 1, cases.size());
   CHECK(a.id == "a02");
   CHECK_FALSE(a.feasible);
   CHECK_THAT(a.reason, Catch::Contains("no radial piston motor in"));
   CHECK_THAT(a.reason, Catch::Contains("closest: MR-629"));
   CHECK_THAT(a.reason, Catch::Contains("pressure rating: 160 bar (needs >= 240 bar)"));
   // a05: a variable radial piston pump, of which pumps.csv has none.
-  const auto b = app::evaluate(cases[4], lib, 4, cases.size());
+  const auto b = explore::evaluate(cases[4], lib, 4, cases.size());
   CHECK_FALSE(b.feasible);
   CHECK_THAT(b.reason, Catch::Contains("no variable radial piston pump in"));
 }
@@ -85,7 +85,7 @@ TEST_CASE("a cylinder case explores its pumps and pressures, ranked on shaft pow
   const case_file c = parse_case(text, "cyl.toml");
   // 2 pump types x 3 pressures, the motor lists not allowed for a cylinder.
   CHECK(c.explore.alternatives() == 6);
-  CHECK(app::alternative_cases(c).size() == 6);
+  CHECK(explore::alternative_cases(c).size() == 6);
   CHECK_THAT(
       problems_of(text + "motor_types = [\"gear\"]\n"),
       Catch::Contains("explore.motor_types: an array: a cylinder case has no motor nor reductor to vary"));
@@ -95,29 +95,29 @@ TEST_CASE("dominance counts on a hand-made set of two criteria") {
   // Both smaller-is-better: A(1,4) B(2,2) C(3,3) D(4,1) E(4,4). C is dominated by B only; E by
   // A (equal in the second, better in the first), B, C and D. A, B and D form the front.
   const std::vector<std::vector<double>> v{{1, 4}, {2, 2}, {3, 3}, {4, 1}, {4, 4}};
-  CHECK(report::dominated_by(v, {better::smaller, better::smaller}) ==
+  CHECK(explore::dominated_by(v, {better::smaller, better::smaller}) ==
         std::vector<std::size_t>{0, 0, 1, 0, 4});
   // The second criterion larger-is-better: A(1,4) dominates all the others; B(2,2) is dominated
   // by A; C(3,3) by A; D(4,1) by A, B, C and E (equal first, better second); E(4,4) by A only
   // (equal second, better first; B, C and D are worse in the second).
-  CHECK(report::dominated_by(v, {better::smaller, better::larger}) ==
+  CHECK(explore::dominated_by(v, {better::smaller, better::larger}) ==
         std::vector<std::size_t>{0, 1, 1, 4, 1});
   // Equal points do not dominate each other.
-  CHECK(report::dominated_by({{1, 1}, {1, 1}}, {better::smaller, better::smaller}) ==
+  CHECK(explore::dominated_by({{1, 1}, {1, 1}}, {better::smaller, better::smaller}) ==
         std::vector<std::size_t>{0, 0});
 }
 
 TEST_CASE(
     "the ranking orders by dominance, then the first criterion, then index, with infeasible ones last") {
-  const auto k_power = report::criterion_index("shaft_power");
-  const auto k_zeta = report::criterion_index("damping_uncompensated");
+  const auto k_power = explore::criterion_index("shaft_power");
+  const auto k_zeta = explore::criterion_index("damping_uncompensated");
   const auto make = [&](std::size_t i, std::optional<double> P, std::optional<double> zeta,
                         bool feasible = true) {
-    report::alternative a;
+    explore::alternative a;
     a.index = i;
     a.id = "a" + std::to_string(i + 1);
     a.feasible = feasible;
-    a.values.assign(report::explore_criteria().size(), std::nullopt);
+    a.values.assign(explore::explore_criteria().size(), std::nullopt);
     a.values[k_power] = P;
     a.values[k_zeta] = zeta;
     return a;
@@ -125,10 +125,10 @@ TEST_CASE(
   // Power smaller-is-better, ζ larger-is-better. a1 (10 kW, 0.5) a2 (12 kW, 0.7) a3 (11 kW, 0.4:
   // dominated by a1) a4 infeasible, a5 (10 kW, no ζ: the worst, so dominated by a1) a6 (12 kW, 0.7:
   // equal to a2, both on the front; a2 first by index).
-  std::vector<report::alternative> alts{make(0, 10e3, 0.5),          make(1, 12e3, 0.7),
-                                        make(2, 11e3, 0.4),          make(3, 9e3, 0.9, false),
-                                        make(4, 10e3, std::nullopt), make(5, 12e3, 0.7)};
-  const auto order = report::rank_alternatives(alts, {"shaft_power", "damping_uncompensated"});
+  std::vector<explore::alternative> alts{make(0, 10e3, 0.5),          make(1, 12e3, 0.7),
+                                         make(2, 11e3, 0.4),          make(3, 9e3, 0.9, false),
+                                         make(4, 10e3, std::nullopt), make(5, 12e3, 0.7)};
+  const auto order = explore::rank_alternatives(alts, {"shaft_power", "damping_uncompensated"});
   // Front a1 (10 kW), a2 and a6 (12 kW, by index); then a5 and a3, each dominated once, a5 first
   // by its power (10 < 11 kW); the infeasible a4 last.
   CHECK(order == std::vector<std::size_t>{0, 1, 5, 4, 2, 3});

@@ -25,52 +25,6 @@ namespace hstcad::app {
 
 namespace {
 
-std::string id_of(std::size_t index, std::size_t count) {
-  const int width = std::max(2, static_cast<int>(std::to_string(count).size()));
-  return fmt::format("a{:0{}d}", index + 1, width);
-}
-
-/// A current step (Δm = 0, Δu ≠ 0) on `model`: the runs an exploration's criteria measure.
-template <class Run>
-bool current_step_on(const Run& run, dynamics::model_kind model) {
-  return run.model == model && run.dm == 0 && run.du != 0;
-}
-
-/// The largest relief energy (eq. 4.40) of the current steps on `model` within the linear model's
-/// limits (dynamics::largest_relief_energy); none without such a run [J]. The steps left out are
-/// added to `excluded`, "scenario (model)".
-std::optional<double> relief_energy(const dynamics::dynamics_result& r, dynamics::model_kind model,
-                                    std::string& excluded) {
-  return dynamics::largest_relief_energy(
-      dynamics::linear_relief_energies(
-          r, [&](const dynamics::run_result& run) { return current_step_on(run, model); }),
-      &excluded);
-}
-
-/// The worst speed overshoot and the largest relief energy (∫Δp·Q_relief dt, from the flow) of
-/// the current steps on the large-signal model of `model`, over the runs that were made; the
-/// overshoot only of runs that settled [%], [J]. None without such a run.
-std::pair<std::optional<double>, std::optional<double>> large_signal_steps(const dynamics::dynamics_result& r,
-                                                                           dynamics::model_kind model) {
-  std::optional<double> overshoot;
-  for (const auto& run : r.large_signal.runs) {
-    if (!run.ran() || !current_step_on(run, model)) continue;
-    if (run.speed.settled && run.speed.overshoot_pct)
-      overshoot = std::max(overshoot.value_or(0.0), *run.speed.overshoot_pct);
-  }
-  const auto energy = dynamics::largest_relief_energy(dynamics::large_signal_relief_energies(
-      r, [&](const dynamics::large_signal_run& run) { return current_step_on(run, model); }));
-  return {overshoot, energy};
-}
-
-/// The power the load takes at full speed: (M_l + M_fl + B_l·Ω_l)·Ω_l (eq. 2.8 on the load's
-/// side of a reductor), or for a cylinder the design force times the velocity, F·k·v [W].
-double load_power(const case_file& c) {
-  if (c.rot) return (c.rot->M_l + c.rot->M_fl + c.rot->B_l * c.rot->Omega_l) * c.rot->Omega_l;
-  if (c.cyl) return c.cyl->F * c.cyl->friction_factor * c.cyl->v;
-  return 0;
-}
-
 std::string num(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? fmt::format("{}", *v) : "";
 }
@@ -81,154 +35,12 @@ nlohmann::ordered_json json_num(const std::optional<double>& v) {
 
 }  // namespace
 
-std::vector<case_file> alternative_cases(const case_file& c) {
-  const auto& X = c.explore;
-  std::vector<std::optional<motor_type>> motors;
-  for (auto m : X.motor_types) motors.push_back(m);
-  if (motors.empty()) motors.push_back(c.rot ? std::optional(c.rot->type) : std::nullopt);
-  std::vector<std::optional<reductor>> drives = X.drives;
-  if (drives.empty()) drives.push_back(c.rot ? c.rot->red : std::nullopt);
-  std::vector<pump_option> pumps = X.pumps;
-  if (pumps.empty()) pumps.push_back({c.pump.type, c.pump.construction});
-  std::vector<double> pressures = X.system_pressures;
-  if (pressures.empty()) pressures.push_back(c.p_s);
-  const std::size_t count = motors.size() * drives.size() * pumps.size() * pressures.size();
-  std::vector<case_file> out;
-  out.reserve(count);
-  for (const auto& m : motors)
-    for (const auto& red : drives)
-      for (const auto& pu : pumps)
-        for (const double p_s : pressures) {
-          // Each alternative is a case file of its own (issue 22, item 8): the exploration's text
-          // with the choices written in, read as any case is, so that `hstcad dossier` of that
-          // file (written beside the alternative's dossier) gives the same dossier.
-          const std::string id = id_of(out.size(), count);
-          std::string what;
-          if (c.rot)
-            what = fmt::format(
-                "{} motor, {}, ", to_string(*m),
-                red ? fmt::format("reductor N = {}", short_number(red->N)) : std::string("straight drive"));
-          what += fmt::format(
-              "{} pump{}, {} bar", to_string(pu.type),
-              pu.construction == pump_construction::none ? "" : " (" + to_string(pu.construction) + ")",
-              short_number(p_s / 1e5));
-          alternative_choice ch;
-          if (c.rot) {
-            ch.motor = *m;
-            ch.drive = red;
-          }
-          ch.pump = pu;
-          ch.p_s = p_s;
-          ch.title = fmt::format("{}: alternative {} ({})", c.title.empty() ? c.name : c.title, id, what);
-          const std::string file = c.name + "-" + id + ".toml";
-          const std::string text = alternative_text(
-              c, ch,
-              fmt::format("Alternative {} of the exploration {}: {}.\nWritten by hstcad explore; `hstcad "
-                          "dossier {}` gives the dossier beside it.",
-                          id, std::filesystem::path(c.path).filename().string(), what, file));
-          case_file a = parse_case(text, file);
-          out.push_back(std::move(a));
-        }
-  return out;
-}
-
-report::alternative evaluate(const case_file& c, const catalogue::library& lib, std::size_t index,
-                             std::size_t count) {
-  report::alternative a;
-  a.index = index;
-  a.id = id_of(index, count);
-  if (c.rot) {
-    a.motor_type = to_string(c.rot->type);
-    a.direct = !c.rot->red;
-    a.N = c.rot->red ? c.rot->red->N : 1.0;
-  }
-  a.pump_type = to_string(c.pump.type);
-  if (c.pump.construction != pump_construction::none) a.pump_construction = to_string(c.pump.construction);
-  a.p_s = c.p_s;
-  const auto& defs = report::explore_criteria();
-  a.values.assign(defs.size(), std::nullopt);
-  using C = explore_criterion;
-  const auto set = [&](C criterion, std::optional<double> v) {
-    a.values[report::criterion_index(criterion)] = v;
-  };
-  const report::alternative base = a;
-  try {
-    const design::design d = design::select(c, lib);
-    const losses::loss_table t = losses::tabulate(c, d, c.oil.nu);
-    a.feasible = true;
-    a.pump_id = d.pump.id;
-    a.D_p = d.pump.D_p;
-    if (d.mot) {
-      a.motor_id = d.mot->id;
-      a.D_m = d.mot->D_m;
-    } else if (d.cyl) {
-      a.motor_id = d.cyl->id;
-    }
-    set(C::shaft_power, t.shaft_power);
-    if (t.shaft_power > 0) set(C::overall_efficiency, load_power(c) / t.shaft_power);
-    set(C::installed_displacement, a.D_p + a.D_m);
-    // The tightest rule of the actuator and the pump, the components an exploration varies: the
-    // pipes, valves and filter come in discrete sizes whose rules are often met exactly (NG6 for
-    // DN15/2.5, eq. 2.21), which would make the margin 0 for every alternative.
-    std::optional<double> margin;
-    for (const auto& fam : d.candidates)
-      for (const auto& e : fam.entries)
-        if (e.chosen && (fam.role == "motor" || fam.role == "cylinder" || fam.role == "pump"))
-          for (const auto& r : e.checks)
-            if (!margin || r.margin() < *margin) {
-              margin = r.margin();
-              a.tightest_rule = fam.role + " " + e.id + ": " + r.rule;
-            }
-    set(C::rule_margin, margin);
-    if (c.dynamics.present && c.actuator == actuator_kind::motor && c.circuit == circuit_kind::closed) {
-      const auto r = dynamics::run_dynamics(c, d, t);
-      // A model without a complex pair is not oscillatory: ζ ≥ 1, counted as 1 (pair_damping).
-      set(C::damping_uncompensated, r.uncompensated.zeta.value_or(1.0));
-      set(C::damping_compensated, r.compensated.zeta.value_or(1.0));
-      set(C::overshoot_uncompensated, r.worst_overshoot_uncompensated);
-      set(C::overshoot_compensated, r.worst_overshoot_compensated);
-      set(C::relief_energy_uncompensated,
-          relief_energy(r, dynamics::model_kind::uncompensated, a.relief_energy_excluded_runs));
-      set(C::relief_energy_compensated,
-          relief_energy(r, dynamics::model_kind::compensated, a.relief_energy_excluded_runs));
-      a.K_p = r.setup.p.K_p;
-      set(C::speed_droop_compensated, std::abs(dynamics::kp_droop(r.linear, r.setup.p.K_p)));
-      for (const auto& [model, overshoot_c, energy_c] :
-           {std::tuple{dynamics::model_kind::uncompensated, C::ls_overshoot_uncompensated,
-                       C::ls_relief_energy_uncompensated},
-            std::tuple{dynamics::model_kind::compensated, C::ls_overshoot_compensated,
-                       C::ls_relief_energy_compensated}}) {
-        const auto [overshoot, energy] = large_signal_steps(r, model);
-        set(overshoot_c, overshoot);
-        set(energy_c, energy);
-      }
-    }
-  } catch (const infeasible_error& e) {
-    a = base;
-    // The reason names the catalogue file by its name alone ("motors.csv"): the folder is the
-    // machine's (--catalogues, or the default's absolute path), and the table is read elsewhere.
-    a.reason = e.what();
-    for (const auto& file : lib.files) {
-      const std::string name = std::filesystem::path(file).filename().string();
-      if (name == file) continue;
-      for (std::size_t at; (at = a.reason.find(file)) != std::string::npos;)
-        a.reason.replace(at, file.size(), name);
-    }
-  } catch (const input_error& e) {
-    // The case's [dynamics] settings do not fit this design (a step size not below its fastest
-    // time constant): the design is kept out of the ranking, with the reason.
-    a = base;
-    a.reason = std::string("dynamic model: ") + e.what();
-  }
-  return a;
-}
-
-std::string alternatives_csv(const report::exploration& x) {
+std::string alternatives_csv(const explore::exploration& x) {
   std::string csv =
       "rank,alternative,motor_type,drive,reductor_ratio,pump_type,pump_construction,system_pressure_pa,motor_"
       "id,"
       "pump_id,feasible,on_front,dominated_by,pump_displacement_m3_per_rad,motor_displacement_m3_per_rad";
-  for (const auto& c : report::explore_criteria()) csv += "," + c.column;
+  for (const auto& c : explore::explore_criteria()) csv += "," + c.column;
   csv += ",k_p_rad_per_pa,tightest_rule,relief_energy_excluded_runs,reason\n";
   std::size_t rank = 0;
   for (const std::size_t i : x.order) {
@@ -261,7 +73,7 @@ std::string alternatives_csv(const report::exploration& x) {
 
 namespace {
 
-std::string explore_json(const report::exploration& x) {
+std::string explore_json(const explore::exploration& x) {
   nlohmann::ordered_json j;
   j["tool"] = tool_and_version();
   j["case"] = x.input->name;
@@ -283,12 +95,12 @@ std::string explore_json(const report::exploration& x) {
       "missing "
       "value counts as the worst";
   auto& cs = j["criteria"] = nlohmann::ordered_json::array();
-  for (const auto& c : report::explore_criteria())
+  for (const auto& c : explore::explore_criteria())
     cs.push_back({{"key", c.key},
                   {"column", c.column},
                   {"label", c.label},
                   {"unit", c.si_unit},
-                  {"better", c.sense == report::better::smaller ? "smaller" : "larger"}});
+                  {"better", c.sense == explore::better::smaller ? "smaller" : "larger"}});
   auto& as = j["alternatives"] = nlohmann::ordered_json::array();
   std::size_t rank = 0;
   for (const std::size_t i : x.order) {
@@ -316,7 +128,7 @@ std::string explore_json(const report::exploration& x) {
     e["relief_energy_excluded_runs"] = a.relief_energy_excluded_runs;
     auto& v = e["criteria"] = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < a.values.size(); ++k)
-      v[report::explore_criteria()[k].column] = json_num(a.values[k]);
+      v[explore::explore_criteria()[k].column] = json_num(a.values[k]);
     as.push_back(std::move(e));
   }
   return json_text(j);
@@ -350,24 +162,24 @@ exploration_inputs read_exploration(const dossier_options& d) {
                 fmt::format("the exploration's folder \"{}-explore\" under --out is not a plain name: {}",
                             printable(c.name), why));
   in.lib = catalogue::load_library(d.catalogues);
-  in.cases = alternative_cases(c);
+  in.cases = explore::alternative_cases(c);
   return in;
 }
 
 /// Evaluates the alternatives at `indices` into their slots of `alts`, on `jobs` threads.
 void evaluate_all(const exploration_inputs& in, const std::vector<std::size_t>& indices, unsigned jobs,
-                  std::vector<report::alternative>& alts) {
+                  std::vector<explore::alternative>& alts) {
   // Each alternative is designed and simulated on its own into its slot: the outputs do not
   // depend on the number of workers or their scheduling.
   run_parallel(indices.size(), jobs, [&](std::size_t k) {
     const std::size_t i = indices[k];
-    alts[i] = evaluate(in.cases[i], in.lib, i, in.cases.size());
+    alts[i] = explore::evaluate(in.cases[i], in.lib, i, in.cases.size());
   });
 }
 
 /// The ranking and every output file of an exploration whose alternatives are evaluated.
 explore_files finish_exploration(const explore_options& o, const exploration_inputs& in,
-                                 std::vector<report::alternative> alts, exploration_writer& w) {
+                                 std::vector<explore::alternative> alts, exploration_writer& w) {
   const dossier_options& d = o.dossier;
   const case_file& c = in.c;
   const catalogue::library& lib = in.lib;
@@ -385,7 +197,7 @@ explore_files finish_exploration(const explore_options& o, const exploration_inp
   x.criteria = !c.explore.criteria.empty() ? c.explore.criteria
                : dynamic                   ? default_explore_criteria()
                          : std::vector<std::string>{"shaft_power", "installed_displacement"};
-  x.order = report::rank_alternatives(x.alts, x.criteria);
+  x.order = explore::rank_alternatives(x.alts, x.criteria);
   x.tool_version = version();
   x.case_sha256 = sha256_hex(c.text);
   const report::dossier_template tpl = template_for(c, d);
@@ -454,7 +266,7 @@ std::optional<double> optional_real_of(const nlohmann::json& j) {
 }
 
 /// An evaluated alternative as a shard records it: every field, each double exactly.
-nlohmann::ordered_json alternative_record(const report::alternative& a) {
+nlohmann::ordered_json alternative_record(const explore::alternative& a) {
   nlohmann::ordered_json e;
   e["index"] = a.index;
   e["id"] = a.id;
@@ -478,8 +290,8 @@ nlohmann::ordered_json alternative_record(const report::alternative& a) {
   return e;
 }
 
-report::alternative alternative_of(const nlohmann::json& e) {
-  report::alternative a;
+explore::alternative alternative_of(const nlohmann::json& e) {
+  explore::alternative a;
   a.index = e.at("index").get<std::size_t>();
   a.id = e.at("id").get<std::string>();
   a.motor_type = e.at("motor_type").get<std::string>();
@@ -498,9 +310,9 @@ report::alternative alternative_of(const nlohmann::json& e) {
   a.relief_energy_excluded_runs = e.at("relief_energy_excluded_runs").get<std::string>();
   a.K_p = optional_real_of(e.at("K_p"));
   for (const auto& x : e.at("values")) a.values.push_back(optional_real_of(x));
-  if (a.values.size() != report::explore_criteria().size())
+  if (a.values.size() != explore::explore_criteria().size())
     throw std::runtime_error(fmt::format("{} criteria where this hstcad has {}", a.values.size(),
-                                         report::explore_criteria().size()));
+                                         explore::explore_criteria().size()));
   return a;
 }
 
@@ -552,7 +364,7 @@ std::string exploration_writer::publish() {
 
 explore_files compute_exploration(const explore_options& o, exploration_writer& w) {
   const exploration_inputs in = read_exploration(o.dossier);
-  std::vector<report::alternative> alts(in.cases.size());
+  std::vector<explore::alternative> alts(in.cases.size());
   std::vector<std::size_t> all(in.cases.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   evaluate_all(in, all, o.jobs, alts);
@@ -566,7 +378,7 @@ explore_shard_result run_explore_shard(const explore_options& o, const shard_spe
   std::vector<std::size_t> mine;
   for (std::size_t i = 0; i < in.cases.size(); ++i)
     if (in_shard(i, s)) mine.push_back(i);
-  std::vector<report::alternative> alts(in.cases.size());
+  std::vector<explore::alternative> alts(in.cases.size());
   evaluate_all(in, mine, o.jobs, alts);
 
   explore_shard_result r;
@@ -697,7 +509,7 @@ explore_files assemble_explore_shards(const std::vector<explore_record>& records
         fmt::format("the catalogues ({}) and templates the records name are not what the shards read: "
                     "they changed since, or the record is not a shard's; run the shards again",
                     printable(o.dossier.catalogues)));
-  std::vector<report::alternative> alts(in.cases.size());
+  std::vector<explore::alternative> alts(in.cases.size());
   std::vector<bool> seen(in.cases.size(), false);
   for (const auto& r : records)
     for (const auto& a : r.alts) {

@@ -1,6 +1,6 @@
 // `hstcad explore CASE`: every combination of the case's [explore] lists designed with the
-// normal selection rules, each feasible one simulated on the linear models, the criteria of each,
-// the ranking (report/explore.hpp), and the outputs in OUT/<case>-explore/: alternatives.csv,
+// normal selection rules, each feasible one simulated, the criteria of each and the ranking
+// (explore/explore.hpp), and the outputs in OUT/<case>-explore/: alternatives.csv,
 // explore.json, the exploration dossier and, with --dossiers N, the dossiers of the top N
 // (docs/explore.md).
 #pragma once
@@ -12,6 +12,7 @@
 
 #include "app/batch.hpp"
 #include "app/commands.hpp"
+#include "explore/explore.hpp"
 #include "report/explore.hpp"
 
 namespace hstcad::app {
@@ -25,16 +26,6 @@ struct explore_options {
 /// The most --dossiers: 20. Each is a dossier of 10–20 pages, rendered and written into the
 /// exploration's staging folder before the next is computed (issue 25).
 inline constexpr unsigned max_explore_dossiers = 20;
-
-/// The cases of the alternatives, in enumeration order: motor types outermost, then drives, pumps
-/// and system pressures, each in the order of its [explore] list (a list not given: the case's
-/// own choice). Each is the case with those four replaced, its `given` values updated.
-std::vector<case_file> alternative_cases(const case_file& c);
-
-/// Designs one alternative (§3.2) and, for an HST with [dynamics], runs its dynamic model; an
-/// infeasible design (or a dynamic model the case's settings refuse) is kept with the reason.
-report::alternative evaluate(const case_file& alt, const catalogue::library& lib, std::size_t index,
-                             std::size_t count);
 
 /// Where an exploration's files go as soon as each is done: a staged_directory of
 /// OUT/<case>-explore, made when the first files come, and published (replacing that folder as a
@@ -55,7 +46,7 @@ class exploration_writer {
 /// The exploration, ranked; its files are in the writer.
 struct explore_files {
   std::string folder;  ///< "<case>-explore"
-  report::exploration x;
+  explore::exploration x;
   std::size_t pages = 0;
 };
 
@@ -65,7 +56,7 @@ struct explore_files {
 explore_files compute_exploration(const explore_options& o, exploration_writer& w);
 
 /// alternatives.csv: one row per alternative, in ranked order (docs/results.md).
-std::string alternatives_csv(const report::exploration& x);
+std::string alternatives_csv(const explore::exploration& x);
 
 /// What one shard of an exploration did.
 struct explore_shard_result {
@@ -93,7 +84,7 @@ struct explore_record {
   /// reads them again from the paths the record names and refuses other contents (issue 25: a
   /// forged record must not make index publish files of whoever runs it).
   std::string inputs_sha256;
-  std::vector<report::alternative> alts;
+  std::vector<explore::alternative> alts;
 };
 
 /// Reads a record written by run_explore_shard; throws input_error naming `path` when it is not one.

@@ -230,7 +230,7 @@ struct explore_request {
 };
 
 /// An exploration criterion (docs/explore.md). Its key is tabled once, here (explore_criterion_key);
-/// its column in alternatives.csv, its labels, units and sense once, in report::explore_criteria(),
+/// its column in alternatives.csv, its labels, units and sense once, in explore::explore_criteria(),
 /// a row an enumerator in this order (checked as that table is built; issue 24).
 enum class explore_criterion {
   shaft_power,
