@@ -340,3 +340,35 @@ TEST_CASE("docs/results.md names every design rule results.json records, under i
   for (const auto& [k, v] : documented) named.insert(k);
   CHECK(named == keys);
 }
+
+TEST_CASE(
+    "docs/results.md's table of a metrics object has every field results.json writes, with its type and "
+    "unit, and no other") {
+  using namespace hstcad::dynamics;
+  const std::string docs = read("docs/results.md");
+  const auto at = docs.find("Each `metrics` object has these fields");
+  REQUIRE(at != std::string::npos);
+  std::map<std::string, std::vector<std::string>> rows;  // "/peak_<u>" -> its cells
+  std::istringstream in(docs.substr(docs.find("\n| `/", at) + 1));
+  for (std::string line; std::getline(in, line) && line.rfind("|", 0) == 0;) {
+    const auto cells = cells_of(line);
+    REQUIRE(cells.size() == 4);
+    rows[cells[0].substr(1, cells[0].size() - 2)] = cells;
+  }
+  std::set<std::string> keys;
+  for (const auto& f : metric_fields()) {
+    const std::string key = "/" + metric_key(f, "<u>");
+    INFO(key);
+    keys.insert(key);
+    REQUIRE(rows.count(key) == 1);
+    CHECK(rows.at(key)[1] == f.type);  // cells_of reads the docs' "n\|null" as n|null
+    const char* unit = f.unit == metric_unit::signal    ? "state"
+                       : f.unit == metric_unit::second  ? "s"
+                       : f.unit == metric_unit::percent ? "%"
+                                                        : "–";
+    CHECK(rows.at(key)[2] == unit);
+  }
+  std::set<std::string> documented;
+  for (const auto& [k, v] : rows) documented.insert(k);
+  CHECK(documented == keys);
+}

@@ -388,20 +388,20 @@ json model_json(const dynamics::model_analysis& m) {
 
 /// The metrics of one state; `u` is the state's SI unit as a key suffix ("rad_s", "pa", "m3_s").
 json metrics_json(const dynamics::signal_metrics& m, const std::string& u) {
-  const auto value = [&](double x) { return m.negligible ? json(nullptr) : num(x); };
-  return {{"peak_" + u, value(m.peak)},
-          {"peak_time_s", value(m.peak_time)},
-          {"final_" + u, num(m.final)},
-          {"steady_state_" + u, num(m.steady_state)},
-          {"reference_" + u, number_or_null(m.reference)},
-          {"reference_from", dynamics::to_string(m.reference_from)},
-          {"returns_to_zero", m.returns},
-          {"negligible", m.negligible},
-          {"overshoot_pct", number_or_null(m.overshoot_pct)},
-          {"rise_time_s", number_or_null(m.rise_time)},
-          {"settled", m.settled},
-          {"settling_time_s", number_or_null(m.settling_time)},
-          {"note", m.why.empty() ? json(nullptr) : json(m.why)}};
+  json out = json::object();
+  for (const auto& f : dynamics::metric_fields())
+    out[dynamics::metric_key(f, u)] = std::visit(
+        [](const auto& v) -> json {
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::monostate>)
+            return nullptr;
+          else if constexpr (std::is_same_v<V, double>)
+            return num(v);
+          else
+            return v;
+        },
+        f.value(m));
+  return out;
 }
 
 /// The metrics of every state of a run (linear or large-signal), by the state's key.

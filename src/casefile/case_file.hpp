@@ -17,6 +17,7 @@
 
 #include "catalogue/kinds.hpp"
 #include "core/error.hpp"
+#include "units/units.hpp"
 
 namespace hstcad {
 
@@ -26,10 +27,12 @@ inline constexpr std::size_t max_scenarios = 100;
 
 /// A quantity as the user wrote it and in SI, kept for the dossier's requirements page.
 struct given_value {
-  std::string field;    ///< dotted key, e.g. "load.force"
-  std::string written;  ///< as written, e.g. "60000 N" or "1.15"
-  double si = 0;        ///< value in SI
-  std::string si_unit;  ///< e.g. "N"
+  std::string field;         ///< dotted key, e.g. "load.force"
+  std::string written;       ///< as written, e.g. "60000 N" or "1.15"
+  double si = 0;             ///< value in SI
+  std::string si_unit;       ///< e.g. "N"; "-" for a plain number, "" for a text or a boolean
+  units::dimension dims{};   ///< of a quantity; dim::none otherwise
+  double written_scale = 1;  ///< SI per unit of the unit it was written in (bar: 1e5) [SI/unit]
 };
 
 /// Translational load on a differential cylinder (§2.3.1.1, §2.3.2.1).

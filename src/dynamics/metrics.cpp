@@ -123,6 +123,49 @@ signal_metrics measure_with(const std::vector<double>& y, double T, double stead
 
 }  // namespace
 
+const std::vector<metric_field>& metric_fields() {
+  using M = signal_metrics;
+  // A negligible signal has no peak: the peak and its time are none.
+  static const std::vector<metric_field> rows = {
+      {"peak", metric_unit::signal, "n|null",
+       [](const M& m) { return m.negligible ? metric_value{} : metric_value{m.peak}; }},
+      {"peak_time", metric_unit::second, "n|null",
+       [](const M& m) { return m.negligible ? metric_value{} : metric_value{m.peak_time}; }},
+      {"final", metric_unit::signal, "n", [](const M& m) { return metric_value{m.final}; }},
+      {"steady_state", metric_unit::signal, "n", [](const M& m) { return metric_value{m.steady_state}; }},
+      {"reference", metric_unit::signal, "n|null",
+       [](const M& m) { return m.reference ? metric_value{*m.reference} : metric_value{}; }},
+      {"reference_from", metric_unit::none, "s",
+       [](const M& m) { return metric_value{to_string(m.reference_from)}; }},
+      {"returns_to_zero", metric_unit::none, "b", [](const M& m) { return metric_value{m.returns}; }},
+      {"negligible", metric_unit::none, "b", [](const M& m) { return metric_value{m.negligible}; }},
+      {"overshoot", metric_unit::percent, "n|null",
+       [](const M& m) { return m.overshoot_pct ? metric_value{*m.overshoot_pct} : metric_value{}; }},
+      {"rise_time", metric_unit::second, "n|null",
+       [](const M& m) { return m.rise_time ? metric_value{*m.rise_time} : metric_value{}; }},
+      {"settled", metric_unit::none, "b", [](const M& m) { return metric_value{m.settled}; }},
+      {"settling_time", metric_unit::second, "n|null",
+       [](const M& m) { return m.settling_time ? metric_value{*m.settling_time} : metric_value{}; }},
+      {"note", metric_unit::none, "s|null",
+       [](const M& m) { return m.why.empty() ? metric_value{} : metric_value{m.why}; }},
+  };
+  return rows;
+}
+
+std::string metric_key(const metric_field& f, const std::string& unit) {
+  switch (f.unit) {
+    case metric_unit::signal:
+      return std::string(f.key) + "_" + unit;
+    case metric_unit::second:
+      return std::string(f.key) + "_s";
+    case metric_unit::percent:
+      return std::string(f.key) + "_pct";
+    case metric_unit::none:
+      break;
+  }
+  return f.key;
+}
+
 signal_metrics measure(const std::vector<double>& y, double T, double steady_state, bool relief_opened,
                        double negligible_below, const metric_options& o) {
   return measure_with(

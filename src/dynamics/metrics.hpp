@@ -24,6 +24,7 @@
 
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace hstcad::dynamics {
@@ -59,6 +60,33 @@ struct metric_options {
   double rise_from = 0.1, rise_to = 0.9;  ///< rise-time levels, shares of the reference [-]
   double settled_tail = 0.2;  ///< with a final-value reference: share of the run held in the band [-]
 };
+
+/// The unit of a metric's value: the signal's own, or a fixed one.
+enum class metric_unit {
+  signal,   ///< the state's SI unit (rad/s, Pa, m3/s)
+  second,   ///< [s]
+  percent,  ///< [%]
+  none,     ///< a flag or a word
+};
+
+/// A metric's value as a record holds it: none (null), a number, a flag or a word.
+using metric_value = std::variant<std::monostate, double, bool, std::string>;
+
+/// One field of signal_metrics as results.json records it (issue 24): its key (with the unit's
+/// suffix, metric_key), the JSON type docs/results.md gives it, and its value.
+struct metric_field {
+  const char* key;  ///< e.g. "peak"; "peak_rad_s" for the speed
+  metric_unit unit;
+  const char* type;  ///< docs/results.md's P column: "n", "n|null", "b", "s", "s|null"
+  metric_value (*value)(const signal_metrics&);
+};
+
+/// Every field, in the order results.json writes them.
+const std::vector<metric_field>& metric_fields();
+
+/// The key of `f` for a signal whose SI unit suffix is `unit` ("rad_s"): "peak_rad_s",
+/// "peak_time_s", "overshoot_pct", "settled".
+std::string metric_key(const metric_field& f, const std::string& unit);
 
 /// Metrics of y sampled at t_k = k·T [s]. `steady_state`: the linear steady state of the signal;
 /// `relief_opened`: the relief valve opened during the run; `negligible_below`: a largest

@@ -59,17 +59,9 @@ std::string us_with_si(const given_value& gv) {
   if (gv.si_unit.empty()) return "";
   if (gv.si_unit == "-") return g(gv.si, 6);  // a pure number
   constexpr const char* nbsp = "\u00a0";
-  units::dimension dims;
-  double written_scale = 1;
-  try {
-    dims = units::parse_unit(gv.si_unit).dims;
-    const auto q = units::parse_quantity(gv.written, dims);
-    if (q.value != 0) written_scale = q.si / q.value;
-  } catch (const units::parse_error&) {
-    return g(gv.si, 6) + nbsp + gv.si_unit;
-  }
-  if (dims == units::dim::none) return g(gv.si, 6);
-  const auto us = given_units(dims, written_scale);
+  // The reader kept the dimension and the unit the value was written in: nothing is parsed again.
+  if (gv.dims == units::dim::none) return g(gv.si, 6);
+  const auto us = given_units(gv.dims, gv.written_scale);
   if (!us) return g(gv.si, 6) + nbsp + gv.si_unit;
   const auto& [shown, si] = *us;
   if (same_unit(shown, si)) return g(gv.si / shown, 6) + nbsp + shown.print;

@@ -42,10 +42,18 @@ inline toml::table parse_toml(const std::string& text, const std::string& path, 
   }
 }
 
-/// Called with every value read: its dotted key ("load.force"), the value as written ("60000 N",
-/// "1.15"), the value in SI and the SI unit ("N"; "-" for a plain number).
-using value_sink =
-    std::function<void(std::string dotted_key, std::string written, double si, std::string si_unit)>;
+/// A value as read, for whoever keeps them (the dossier's requirements page).
+struct read_value {
+  std::string key;           ///< dotted, e.g. "load.force"
+  std::string written;       ///< as written, e.g. "60000 N" or "1.15"
+  double si = 0;             ///< in SI
+  std::string si_unit;       ///< e.g. "N"; "-" for a plain number, "" for a text or a boolean
+  units::dimension dims{};   ///< of a quantity; dim::none otherwise
+  double written_scale = 1;  ///< SI per unit of the unit it was written in (bar: 1e5) [SI/unit]
+};
+
+/// Called with every value read.
+using value_sink = std::function<void(read_value)>;
 
 /// Reads the keys of one TOML table, remembering which were asked for, so that the rest can
 /// be reported as unknown (with the closest known key as a hint).
@@ -62,10 +70,10 @@ class reader {
     s.given;
   }
   reader(const toml::table& t, std::string prefix, Source& s, problem_list& p)
-      : reader(t, std::move(prefix), s.path, p,
-               [&s](std::string key, std::string written, double si, std::string unit) {
-                 s.given.push_back({std::move(key), std::move(written), si, std::move(unit)});
-               }) {}
+      : reader(t, std::move(prefix), s.path, p, [&s](read_value v) {
+          s.given.push_back(
+              {std::move(v.key), std::move(v.written), v.si, std::move(v.si_unit), v.dims, v.written_scale});
+        }) {}
 
   std::string field(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   location where() const { return loc(path_, t_.source()); }
@@ -107,7 +115,7 @@ class reader {
         p_.add(at, field(key), quote(text), describe(r, q.si));
         return std::nullopt;
       }
-      remember(field(key), text, q.si, units::si_unit_of(d));
+      remember({field(key), text, q.si, units::si_unit_of(d), d, q.value != 0 ? q.si / q.value : 1});
       return q.si;
     } catch (const units::parse_error& e) {
       p_.add(at, field(key), quote(text), e.what());
@@ -138,7 +146,7 @@ class reader {
       p_.add(at, field(key), short_number(v), describe(r, v));
       return std::nullopt;
     }
-    remember(field(key), short_number(v), v, "-");
+    remember({field(key), short_number(v), v, "-"});
     return v;
   }
 
@@ -163,7 +171,7 @@ class reader {
       p_.add(at, field(key), std::to_string(v), fmt::format("must lie in [{}, {}]", lo, hi));
       return std::nullopt;
     }
-    remember(field(key), std::to_string(v), static_cast<double>(v), "-");
+    remember({field(key), std::to_string(v), static_cast<double>(v), "-"});
     return static_cast<int>(v);
   }
 
@@ -203,7 +211,7 @@ class reader {
         return std::nullopt;
       }
     }
-    remember(field(key), v, 0, "");
+    remember({field(key), v, 0, ""});
     return v;
   }
 
@@ -220,7 +228,7 @@ class reader {
       return std::nullopt;
     }
     const bool v = n->value<bool>().value_or(false);
-    remember(field(key), v ? "true" : "false", 0, "");
+    remember({field(key), v ? "true" : "false", 0, ""});
     return v;
   }
 
@@ -271,8 +279,8 @@ class reader {
   }
 
  private:
-  void remember(std::string dotted_key, std::string written, double si, std::string si_unit) {
-    if (given_) given_(std::move(dotted_key), std::move(written), si, std::move(si_unit));
+  void remember(read_value v) {
+    if (given_) given_(std::move(v));
   }
   void missing(const std::string& key, const std::string& what) {
     p_.add(where(), field(key), "", "missing key; expected " + what);
