@@ -193,6 +193,125 @@ json filter_json(const catalogue::filter& f) {
 
 }  // namespace
 
+namespace {
+
+/// The load shifted to the motor shaft (eq. 2.3–2.7).
+json shifted_load_json(const design::shifted_load& s) {
+  return {{"gear_ratio", s.N}, {"inertia_kg_m2", s.J},           {"viscous_friction_n_m_s_rad", s.B},
+          {"torque_n_m", s.M}, {"motor_speed_rad_s", s.Omega_m}, {"motor_torque_n_m", s.M_m}};
+}
+
+/// The actuator, a cylinder or a motor, as chosen.
+json actuator_json(const design::design& d, const case_file& c) {
+  json act;
+  if (d.cyl) {
+    const auto& y = *d.cyl;
+    act = {{"kind", "cylinder"},           {"id", y.id},
+           {"type", to_string(y.type)},    {"piston_diameter_m", y.D_p},
+           {"rod_diameter_m", y.D_r},      {"piston_area_m2", d.A_p},
+           {"annulus_area_m2", d.A_ann},   {"max_stroke_m", y.stroke_max},
+           {"max_pressure_pa", y.p_max},   {"design_force_n", c.cyl->F * c.cyl->friction_factor},
+           {"catalogue", origin(y.origin)}};
+  } else {
+    const auto& m = *d.mot;
+    act = {{"kind", "motor"},
+           {"id", m.id},
+           {"type", to_string(m.type)},
+           {"displacement_m3_rad", m.D_m},
+           {"max_speed_rad_s", m.n_max},
+           {"max_pressure_pa", m.p_max},
+           {"inertia_kg_m2", m.J_m},
+           {"mechanical_efficiency", m.eta_m},
+           {"volumetric_efficiency", m.eta_v},
+           {"catalogue", origin(m.origin)}};
+  }
+  return act;
+}
+
+/// The pump as chosen, at the case's speed.
+json pump_json(const design::design& d, const case_file& c) {
+  const auto& p = d.pump;
+  json pj = {{"id", p.id},
+             {"type", to_string(p.type)},
+             {"control", to_string(p.control)},
+             {"construction", to_string(p.construction)},
+             {"displacement_m3_rad", p.D_p},
+             {"max_speed_rad_s", p.n_max},
+             {"max_pressure_pa", p.p_max},
+             {"volumetric_efficiency", p.eta_v},
+             {"mechanical_efficiency", p.eta_m},
+             {"speed_rad_s", c.pump.n},
+             {"theoretical_flow_m3_s", d.Q_th},
+             {"actual_flow_m3_s", d.Q_p}};
+  if (p.ctrl)
+    pj["control_data"] = {{"max_swivel_angle_rad", p.ctrl->phi_max},
+                          {"control_current_min_a", p.ctrl->I_0},
+                          {"control_current_max_a", p.ctrl->I_max},
+                          {"min_swivel_time_s", p.ctrl->T_swivel}};
+  pj["catalogue"] = origin(p.origin);
+  return pj;
+}
+
+/// The charged loop's lines, charge pump and charge circuit, into `des`: `delivery` and `return` are
+/// lines A and B, `suction` the charge pump's.
+void charged_loop_json(json& des, const design::design& d) {
+  const auto& ch = *d.charge;
+  des["pipes"]["suction"] = pipe_json(d.suction, ch.flow);
+  des["pipes"]["line_a"] = pipe_json(*d.line_a, d.Q_p);
+  des["pipes"]["line_b"] = pipe_json(*d.line_b, d.Q_p);
+  if (ch.drain) des["pipes"]["drain"] = pipe_json(*ch.drain, ch.Q_drain);
+  des["charge_pump"] = {{"id", ch.pump.id},
+                        {"type", to_string(ch.pump.type)},
+                        {"displacement_m3_rad", ch.pump.D_p},
+                        {"max_speed_rad_s", ch.pump.n_max},
+                        {"max_pressure_pa", ch.pump.p_max},
+                        {"volumetric_efficiency", ch.pump.eta_v},
+                        {"mechanical_efficiency", ch.pump.eta_m},
+                        {"flow_m3_s", ch.flow},
+                        {"power_w", ch.power},
+                        {"catalogue", origin(ch.pump.origin)}};
+  des["charge_circuit"] = {{"charge_pressure_pa", ch.pressure},
+                           {"flow_fraction", ch.fraction},
+                           {"main_pump_max_flow_m3_s", ch.Q_max},
+                           {"leakage_m3_s", ch.Q_leak},
+                           {"flushing_flow_m3_s", ch.Q_flushing},
+                           {"required_flow_m3_s", ch.Q_required},
+                           {"drain_flow_m3_s", ch.drain ? json(ch.Q_drain) : json(nullptr)},
+                           {"loop_max_pressure_pa", d.p_loop_max},
+                           {"filter", filter_json(ch.filter)},
+                           {"relief_valve", valve_json(ch.relief)},
+                           {"check_valve", valve_json(ch.check)}};
+}
+
+/// Every candidate of every family with its rule checks.
+json candidates_json(const design::design& d) {
+  json cands = json::object();
+  for (const auto& fam : d.candidates) {
+    const std::string& key = fam.family;
+    if (!cands.contains(key)) cands[key] = json::array();
+    for (const auto& e : fam.entries)
+      cands[key].push_back({{"id", e.id},
+                            {"role", fam.role},
+                            {"chosen", e.chosen},
+                            {"feasible", e.feasible()},
+                            {"checks", checks_json(e)}});
+  }
+  return cands;
+}
+
+/// The design rules, one entry a row of casefile::rules_parameters(); those of the charged loop
+/// after the thesis's, in a charged loop only.
+json rules_json(const design_rules& R, bool charged) {
+  json rules = json::object();
+  for (const bool of_charged : {false, true})
+    for (const auto& row : casefile::rules_parameters())
+      if (row.charged_only == of_charged && (!of_charged || charged))
+        rules[casefile::json_key(row)] = parameter_json(row, R);
+  return rules;
+}
+
+}  // namespace
+
 json results_json(const design_run& r) {
   const auto& c = r.input;
   const auto& d = r.d;
@@ -216,55 +335,11 @@ json results_json(const design_run& r) {
 
   json des;
   des["rated_pressure_pa"] = d.p_s;
-  json act;
-  if (d.cyl) {
-    const auto& y = *d.cyl;
-    act = {{"kind", "cylinder"},           {"id", y.id},
-           {"type", to_string(y.type)},    {"piston_diameter_m", y.D_p},
-           {"rod_diameter_m", y.D_r},      {"piston_area_m2", d.A_p},
-           {"annulus_area_m2", d.A_ann},   {"max_stroke_m", y.stroke_max},
-           {"max_pressure_pa", y.p_max},   {"design_force_n", c.cyl->F * c.cyl->friction_factor},
-           {"catalogue", origin(y.origin)}};
-  } else {
-    const auto& m = *d.mot;
-    act = {{"kind", "motor"},
-           {"id", m.id},
-           {"type", to_string(m.type)},
-           {"displacement_m3_rad", m.D_m},
-           {"max_speed_rad_s", m.n_max},
-           {"max_pressure_pa", m.p_max},
-           {"inertia_kg_m2", m.J_m},
-           {"mechanical_efficiency", m.eta_m},
-           {"volumetric_efficiency", m.eta_v},
-           {"catalogue", origin(m.origin)}};
-    const auto& s = *d.shifted;
-    des["shifted_load"] = {
-        {"gear_ratio", s.N}, {"inertia_kg_m2", s.J},           {"viscous_friction_n_m_s_rad", s.B},
-        {"torque_n_m", s.M}, {"motor_speed_rad_s", s.Omega_m}, {"motor_torque_n_m", s.M_m}};
-  }
-  des["actuator"] = act;
+  if (!d.cyl) des["shifted_load"] = shifted_load_json(*d.shifted);
+  des["actuator"] = actuator_json(d, c);
   des["load_pressure_pa"] = d.p_load;
   des["required_flow_m3_s"] = d.Q_req;
-  const auto& p = d.pump;
-  json pj = {{"id", p.id},
-             {"type", to_string(p.type)},
-             {"control", to_string(p.control)},
-             {"construction", to_string(p.construction)},
-             {"displacement_m3_rad", p.D_p},
-             {"max_speed_rad_s", p.n_max},
-             {"max_pressure_pa", p.p_max},
-             {"volumetric_efficiency", p.eta_v},
-             {"mechanical_efficiency", p.eta_m},
-             {"speed_rad_s", c.pump.n},
-             {"theoretical_flow_m3_s", d.Q_th},
-             {"actual_flow_m3_s", d.Q_p}};
-  if (p.ctrl)
-    pj["control_data"] = {{"max_swivel_angle_rad", p.ctrl->phi_max},
-                          {"control_current_min_a", p.ctrl->I_0},
-                          {"control_current_max_a", p.ctrl->I_max},
-                          {"min_swivel_time_s", p.ctrl->T_swivel}};
-  pj["catalogue"] = origin(p.origin);
-  des["pump"] = pj;
+  des["pump"] = pump_json(d, c);
   des["return_flow_m3_s"] = d.Q_ret;
   if (d.cyl) {
     des["velocity_forward_m_s"] = d.v_forward;
@@ -275,35 +350,7 @@ json results_json(const design_run& r) {
   des["pipes"] = {{"suction", pipe_json(d.suction, d.Q_p)},
                   {"delivery", pipe_json(d.delivery, d.Q_p)},
                   {"return", pipe_json(d.ret, d.Q_p)}};
-  if (charged) {
-    // The charged loop: `delivery` and `return` are lines A and B, `suction` the charge pump's.
-    const auto& ch = *d.charge;
-    des["pipes"]["suction"] = pipe_json(d.suction, ch.flow);
-    des["pipes"]["line_a"] = pipe_json(*d.line_a, d.Q_p);
-    des["pipes"]["line_b"] = pipe_json(*d.line_b, d.Q_p);
-    if (ch.drain) des["pipes"]["drain"] = pipe_json(*ch.drain, ch.Q_drain);
-    des["charge_pump"] = {{"id", ch.pump.id},
-                          {"type", to_string(ch.pump.type)},
-                          {"displacement_m3_rad", ch.pump.D_p},
-                          {"max_speed_rad_s", ch.pump.n_max},
-                          {"max_pressure_pa", ch.pump.p_max},
-                          {"volumetric_efficiency", ch.pump.eta_v},
-                          {"mechanical_efficiency", ch.pump.eta_m},
-                          {"flow_m3_s", ch.flow},
-                          {"power_w", ch.power},
-                          {"catalogue", origin(ch.pump.origin)}};
-    des["charge_circuit"] = {{"charge_pressure_pa", ch.pressure},
-                             {"flow_fraction", ch.fraction},
-                             {"main_pump_max_flow_m3_s", ch.Q_max},
-                             {"leakage_m3_s", ch.Q_leak},
-                             {"flushing_flow_m3_s", ch.Q_flushing},
-                             {"required_flow_m3_s", ch.Q_required},
-                             {"drain_flow_m3_s", ch.drain ? json(ch.Q_drain) : json(nullptr)},
-                             {"loop_max_pressure_pa", d.p_loop_max},
-                             {"filter", filter_json(ch.filter)},
-                             {"relief_valve", valve_json(ch.relief)},
-                             {"check_valve", valve_json(ch.check)}};
-  }
+  if (charged) charged_loop_json(des, d);
   if (d.dv)
     des["directional_valve"] = {{"id", d.dv->id},
                                 {"ng", d.dv->ng},
@@ -314,26 +361,8 @@ json results_json(const design_run& r) {
     des["directional_valve"] = nullptr;
   des["relief_valve"] = valve_json(d.rv);
   des["filter"] = filter_json(d.filter);
-  json cands = json::object();
-  for (const auto& fam : d.candidates) {
-    const std::string& key = fam.family;
-    if (!cands.contains(key)) cands[key] = json::array();
-    for (const auto& e : fam.entries)
-      cands[key].push_back({{"id", e.id},
-                            {"role", fam.role},
-                            {"chosen", e.chosen},
-                            {"feasible", e.feasible()},
-                            {"checks", checks_json(e)}});
-  }
-  des["candidates"] = cands;
-  // The design rules, one entry a row of casefile::rules_parameters(); those of the charged loop
-  // after the thesis's, in a charged loop only.
-  json rules = json::object();
-  for (const bool of_charged : {false, true})
-    for (const auto& row : casefile::rules_parameters())
-      if (row.charged_only == of_charged && (!of_charged || charged))
-        rules[casefile::json_key(row)] = parameter_json(row, c.rules);
-  des["rules"] = rules;
+  des["candidates"] = candidates_json(d);
+  des["rules"] = rules_json(c.rules, charged);
   j["design"] = des;
   j["losses"] = losses_json(r.losses, charged);
   json f = json::array();

@@ -289,6 +289,137 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   r.finish();
 }
 
+/// [case]; whether its circuit word was understood (an unknown one makes the line set unknown).
+bool read_case_table(reader& top, case_file& c, problem_list& p) {
+  bool circuit_known = false;
+  if (const auto* t = top.table("case")) {
+    reader r(*t, "case", c, p);
+    c.title = r.text("title", {}, false).value_or("");
+    if (auto d = r.text("date", {}, false)) {
+      // An ISO date (YYYY-MM-DD) for the dossier's title block: documents are dated by their inputs.
+      const bool iso = is_iso_date(*d);
+      if (!iso)
+        p.add(r.where("date"), "case.date", "\"" + *d + "\"", "expected an ISO date such as \"2026-12-14\"");
+      else
+        c.date = *d;
+    }
+    c.job = r.text("job", {}, false).value_or("");
+    c.project = title_block_text(r, "project", p);
+    c.designer = title_block_text(r, "designer", p);
+    c.checker = title_block_text(r, "checker", p);
+    c.revision = title_block_text(r, "revision", p);
+    if (auto v = r.text("circuit", words_circuit_kind())) {
+      c.circuit = *parse_circuit_kind(*v);
+      circuit_known = true;
+    }
+    if (auto v =
+            r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, bar.symbol, bar.scale)))
+      c.p_s = *v;
+    if (r.has("loop")) {
+      // The loop layout belongs to a closed circuit; an open circuit has a directional valve instead.
+      if (circuit_known && c.circuit == circuit_kind::open)
+        r.forbid("loop",
+                 "a loop layout belongs to a closed circuit (circuit = \"closed\"); an open circuit "
+                 "has none");
+      else if (auto v = r.text("loop", words_loop_layout(), false))
+        c.loop = *parse_loop_layout(*v);
+    }
+    r.finish();
+  }
+
+  return circuit_known;
+}
+
+/// [actuator] and [load] (and [reductor] for a motor).
+void read_actuator_and_load(reader& top, case_file& c, problem_list& p) {
+  const toml::table* at = top.table("actuator");
+  const toml::table* lt = top.table("load");
+  if (at && lt) {
+    reader actuator(*at, "actuator", c, p);
+    reader load(*lt, "load", c, p);
+    const auto k = actuator.text("kind", words_actuator_kind());
+    if (!k) {
+      actuator.ignore_rest();
+      load.ignore_rest();
+      top.has("reductor");
+    } else {
+      c.actuator = *parse_actuator_kind(*k);
+      if (c.actuator == actuator_kind::cylinder) {
+        read_cylinder(load, actuator, c);
+        top.forbid("reductor", "a reductor drives a rotational load; this case has a cylinder");
+        if (c.circuit == circuit_kind::closed)
+          p.add(actuator.where("kind"), "actuator.kind", "\"cylinder\"",
+                "a closed HST circuit drives a motor (§2.2.4); use circuit = \"open\" for a cylinder");
+      } else {
+        read_motor(load, actuator, top, c, p);
+      }
+    }
+    actuator.finish();
+    load.finish();
+  }
+}
+
+/// [pump].
+void read_pump(reader& top, case_file& c, problem_list& p) {
+  if (const auto* t = top.table("pump")) {
+    reader r(*t, "pump", c, p);
+    const auto type = r.text("type", words_pump_type());
+    if (type) c.pump.type = *parse_pump_type(*type);
+    if (auto v = r.text("control", words_pump_control())) c.pump.control = *parse_pump_control(*v);
+    if (!type) {
+      r.has("construction");  // cannot tell whether it belongs; the type is the problem
+    } else if (c.pump.type == pump_type::axial_piston) {
+      if (auto v = r.text("construction", {"swash_plate", "bent_axis"}))
+        c.pump.construction = *parse_pump_construction(*v);
+    } else {
+      r.forbid("construction", "only an axial piston pump has a construction (swash_plate or bent_axis)");
+    }
+    if (type && c.pump.type == pump_type::gear && c.pump.control == pump_control::variable)
+      p.add(r.where("control"), "pump.control", "\"variable\"", "gear pumps are fixed-displacement (§2.3.3)");
+    if (auto v =
+            r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale)))
+      c.pump.n = *v;
+    r.finish();
+  }
+}
+
+/// [oil].
+void read_oil(reader& top, case_file& c, problem_list& p) {
+  if (const auto* t = top.table("oil")) {
+    reader r(*t, "oil", c, p);
+    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, cSt.symbol, cSt.scale)))
+      c.oil.nu = *v;
+    if (auto v = r.quantity("density", dim::density, closed(500, 2000, "kg/m3"))) c.oil.rho = *v;
+    if (auto v = r.text("viscosity_sweep", {}, false)) {
+      try {
+        c.sweep = parse_viscosity_sweep(*v, r.where("viscosity_sweep"), "oil.viscosity_sweep");
+      } catch (const input_error& e) {
+        for (const auto& q : e.problems()) p.add(q.where, q.field, q.value, q.rule);
+      }
+    }
+    r.finish();
+  }
+}
+
+/// [layout]: the tank height and the lines the circuit has.
+void read_layout(reader& top, case_file& c, problem_list& p, bool circuit_known) {
+  if (const auto* t = top.table("layout")) {
+    reader r(*t, "layout", c, p);
+    if (auto v = r.quantity("tank_height", dim::length, closed(-50, 50, "m"))) c.h_tank = *v;
+    const want ab = !circuit_known ? want::maybe : c.circuit == circuit_kind::open ? want::yes : want::no;
+    read_line(r, "suction", line_id::suction, want::yes, c, p);
+    read_line(r, "delivery", line_id::delivery, want::yes, c, p);
+    read_line(r, "line_a", line_id::line_a, ab, c, p);
+    read_line(r, "line_b", line_id::line_b, ab, c, p);
+    read_line(r, "return", line_id::ret, want::yes, c, p);
+    if (c.loop == loop_layout::charged)
+      read_line(r, "drain", line_id::drain, want::maybe, c, p);
+    else
+      r.forbid("drain", "only the charged loop has a case drain line (case.loop = \"charged\")");
+    r.finish();
+  }
+}
+
 }  // namespace
 
 namespace casefile_detail {
@@ -342,120 +473,11 @@ case_file parse_case(const std::string& text, const std::string& path) {
   const toml::table doc = parse_toml(text, path, "a TOML case file");
   problem_list p;
   reader top(doc, "", c, p);
-  bool circuit_known = false;  // an unknown circuit word makes the line set unknown too
-
-  if (const auto* t = top.table("case")) {
-    reader r(*t, "case", c, p);
-    c.title = r.text("title", {}, false).value_or("");
-    if (auto d = r.text("date", {}, false)) {
-      // An ISO date (YYYY-MM-DD) for the dossier's title block: documents are dated by their inputs.
-      const bool iso = is_iso_date(*d);
-      if (!iso)
-        p.add(r.where("date"), "case.date", "\"" + *d + "\"", "expected an ISO date such as \"2026-12-14\"");
-      else
-        c.date = *d;
-    }
-    c.job = r.text("job", {}, false).value_or("");
-    c.project = title_block_text(r, "project", p);
-    c.designer = title_block_text(r, "designer", p);
-    c.checker = title_block_text(r, "checker", p);
-    c.revision = title_block_text(r, "revision", p);
-    if (auto v = r.text("circuit", words_circuit_kind())) {
-      c.circuit = *parse_circuit_kind(*v);
-      circuit_known = true;
-    }
-    if (auto v =
-            r.quantity("system_pressure", dim::pressure, closed(1 * bar, 1000 * bar, bar.symbol, bar.scale)))
-      c.p_s = *v;
-    if (r.has("loop")) {
-      // The loop layout belongs to a closed circuit; an open circuit has a directional valve instead.
-      if (circuit_known && c.circuit == circuit_kind::open)
-        r.forbid("loop",
-                 "a loop layout belongs to a closed circuit (circuit = \"closed\"); an open circuit "
-                 "has none");
-      else if (auto v = r.text("loop", words_loop_layout(), false))
-        c.loop = *parse_loop_layout(*v);
-    }
-    r.finish();
-  }
-
-  const toml::table* at = top.table("actuator");
-  const toml::table* lt = top.table("load");
-  if (at && lt) {
-    reader actuator(*at, "actuator", c, p);
-    reader load(*lt, "load", c, p);
-    const auto k = actuator.text("kind", words_actuator_kind());
-    if (!k) {
-      actuator.ignore_rest();
-      load.ignore_rest();
-      top.has("reductor");
-    } else {
-      c.actuator = *parse_actuator_kind(*k);
-      if (c.actuator == actuator_kind::cylinder) {
-        read_cylinder(load, actuator, c);
-        top.forbid("reductor", "a reductor drives a rotational load; this case has a cylinder");
-        if (c.circuit == circuit_kind::closed)
-          p.add(actuator.where("kind"), "actuator.kind", "\"cylinder\"",
-                "a closed HST circuit drives a motor (§2.2.4); use circuit = \"open\" for a cylinder");
-      } else {
-        read_motor(load, actuator, top, c, p);
-      }
-    }
-    actuator.finish();
-    load.finish();
-  }
-
-  if (const auto* t = top.table("pump")) {
-    reader r(*t, "pump", c, p);
-    const auto type = r.text("type", words_pump_type());
-    if (type) c.pump.type = *parse_pump_type(*type);
-    if (auto v = r.text("control", words_pump_control())) c.pump.control = *parse_pump_control(*v);
-    if (!type) {
-      r.has("construction");  // cannot tell whether it belongs; the type is the problem
-    } else if (c.pump.type == pump_type::axial_piston) {
-      if (auto v = r.text("construction", {"swash_plate", "bent_axis"}))
-        c.pump.construction = *parse_pump_construction(*v);
-    } else {
-      r.forbid("construction", "only an axial piston pump has a construction (swash_plate or bent_axis)");
-    }
-    if (type && c.pump.type == pump_type::gear && c.pump.control == pump_control::variable)
-      p.add(r.where("control"), "pump.control", "\"variable\"", "gear pumps are fixed-displacement (§2.3.3)");
-    if (auto v =
-            r.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale)))
-      c.pump.n = *v;
-    r.finish();
-  }
-
-  if (const auto* t = top.table("oil")) {
-    reader r(*t, "oil", c, p);
-    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, cSt.symbol, cSt.scale)))
-      c.oil.nu = *v;
-    if (auto v = r.quantity("density", dim::density, closed(500, 2000, "kg/m3"))) c.oil.rho = *v;
-    if (auto v = r.text("viscosity_sweep", {}, false)) {
-      try {
-        c.sweep = parse_viscosity_sweep(*v, r.where("viscosity_sweep"), "oil.viscosity_sweep");
-      } catch (const input_error& e) {
-        for (const auto& q : e.problems()) p.add(q.where, q.field, q.value, q.rule);
-      }
-    }
-    r.finish();
-  }
-
-  if (const auto* t = top.table("layout")) {
-    reader r(*t, "layout", c, p);
-    if (auto v = r.quantity("tank_height", dim::length, closed(-50, 50, "m"))) c.h_tank = *v;
-    const want ab = !circuit_known ? want::maybe : c.circuit == circuit_kind::open ? want::yes : want::no;
-    read_line(r, "suction", line_id::suction, want::yes, c, p);
-    read_line(r, "delivery", line_id::delivery, want::yes, c, p);
-    read_line(r, "line_a", line_id::line_a, ab, c, p);
-    read_line(r, "line_b", line_id::line_b, ab, c, p);
-    read_line(r, "return", line_id::ret, want::yes, c, p);
-    if (c.loop == loop_layout::charged)
-      read_line(r, "drain", line_id::drain, want::maybe, c, p);
-    else
-      r.forbid("drain", "only the charged loop has a case drain line (case.loop = \"charged\")");
-    r.finish();
-  }
+  const bool circuit_known = read_case_table(top, c, p);
+  read_actuator_and_load(top, c, p);
+  read_pump(top, c, p);
+  read_oil(top, c, p);
+  read_layout(top, c, p, circuit_known);
 
   read_dynamics(top, c, p);
   if (c.dynamics.present && c.actuator == actuator_kind::cylinder)

@@ -257,10 +257,13 @@ model_analysis analyse(model_kind model, const linear_model& lm, const hst_param
   return a;
 }
 
-dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
-                             const std::optional<step_override>& step, std::optional<double> duration,
-                             unsigned threads) {
-  dynamics_result r;
+namespace {
+
+/// The models of a case: the parameters derived (ch. IV, Appendix B; K_p tuned on the model the
+/// layout runs), the step size, the large-signal setup, the linear family and both linear models
+/// analysed and discretised. Inputs that make a model that is not finite are an input error.
+void build_models(dynamics_result& r, const case_file& c, const design::design& d,
+                  const losses::loss_table& t, const std::optional<step_override>& step) {
   // The charged layout tunes K_p on the model it runs, its large-signal model's Jacobian (eq.
   // B.9/B.10 leave out the laminar leakage, which damps the pair), searched up to three times the
   // K_p that eq. B.9/B.10 give for ζ = 1.
@@ -343,8 +346,11 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                     "physical proportion to each other",
                     inputs, e.reason().empty() ? std::string(e.what()) : e.reason()));
   }
+}
 
-  // The step size must resolve the fastest mode: T below the smallest time constant 1/|λ|max.
+/// The step size must resolve the fastest mode: T below the smallest time constant 1/|λ|max.
+void check_step_size(const dynamics_result& r, const case_file& c, const std::optional<step_override>& step) {
+  const auto& s = r.setup;
   double lambda_max = 0;
   for (const auto* m : {&r.uncompensated, &r.compensated})
     for (const auto& e : m->eigenvalues) lambda_max = std::max(lambda_max, std::abs(e));
@@ -355,30 +361,25 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                 fmt::format("the step size must be below the fastest time constant of the model, {} s "
                             "(1/|λ| of the fastest pole)",
                             short_number(tau_min)));
+}
 
-  const relief_valve rv{s.relief_setting, s.op.P_0, s.p.D_m / s.p.eta_v};
-  if (s.relief_setting <= s.op.P_0)
-    throw_input(c.dynamics.where, "dynamics.relief_setting",
-                fmt::format("{} bar", short_number(s.relief_setting / units::display::bar)),
-                fmt::format("the relief setting must lie above the operating pressure P_0 = {} bar",
-                            short_number(s.op.P_0 / units::display::bar)));
-  r.duration_cap = duration_cap(s.T);
-  const auto runs = scenarios(c, s, duration);
-  if (const auto& ls = r.large_signal; ls.enabled && ls.effects.charge_circuit && ls.effects.finite_charge)
-    s.ratings.charge_pressure = {std::string("charge pump"),
-                                 ls.params.p_charge - ls.params.charge_relief_override};
-  // The step budget is checked on the first durations, before any run starts; a step size from
-  // the command line is named as the cause when it is the command line's.
+/// The first duration of a scenario: as given, or until both models' poles have settled.
+double first_duration(const scenario& sc, const dynamics_result& r) {
+  std::vector<const model_analysis*> ms;
+  if (sc.unc) ms.push_back(&r.uncompensated);
+  if (sc.comp) ms.push_back(&r.compensated);
+  return sc.duration ? *sc.duration : settle_duration(ms, r.setup.T, r.duration_cap);
+}
+
+/// The steps the runs take at their first durations; more than a run's or all runs' budget is an
+/// input error before any run starts, naming the step size when the command line gave it.
+double check_step_budget(const std::vector<scenario>& runs, const dynamics_result& r, const case_file& c,
+                         const std::optional<step_override>& step) {
+  const auto& s = r.setup;
   const location step_where = step ? location{step->given_in, 0, 0} : location{};
-  const auto first_duration = [&](const scenario& sc) {
-    std::vector<const model_analysis*> ms;
-    if (sc.unc) ms.push_back(&r.uncompensated);
-    if (sc.comp) ms.push_back(&r.compensated);
-    return sc.duration ? *sc.duration : settle_duration(ms, s.T, r.duration_cap);
-  };
   double total = 0;
   for (const auto& sc : runs) {
-    const double d0 = first_duration(sc);
+    const double d0 = first_duration(sc, r);
     const double n = std::round(d0 / s.T);
     if (n > static_cast<double>(max_steps))
       throw_input(step ? step_where : sc.where, step ? step->field : sc.field,
@@ -393,16 +394,23 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
                 fmt::format("the runs would take {} steps of {} s in all; at most {} are allowed",
                             short_number(total), short_number(s.T), max_total_steps));
 
-  // A scenario without a duration runs until every state of its runs on both models has settled:
-  // from the pole estimate, doubled while any run is unsettled, up to the cap and within the
-  // total step budget. Both models share the duration, so their curves overlay.
+  return total;
+}
+
+/// Runs every scenario on its models. A scenario without a duration runs until every state of its
+/// runs on both models has settled: from the pole estimate, doubled while any run is unsettled, up
+/// to the cap and within what `total` leaves of the step budget. Both models share the duration,
+/// so their curves overlay.
+void run_scenarios(dynamics_result& r, const std::vector<scenario>& runs, const relief_valve& rv,
+                   double total) {
+  const auto& s = r.setup;
   double budget = static_cast<double>(max_total_steps) - total;
   const std::size_t cap_steps = steps_of(r.duration_cap, s.T);
   for (const auto& sc : runs) {
     std::vector<const model_analysis*> ms;
     if (sc.unc) ms.push_back(&r.uncompensated);
     if (sc.comp) ms.push_back(&r.compensated);
-    std::size_t steps = steps_of(first_duration(sc), s.T);
+    std::size_t steps = steps_of(first_duration(sc, r), s.T);
     std::vector<run_result> done;
     for (;;) {
       done.clear();
@@ -445,7 +453,11 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
       r.runs.push_back(std::move(x));
     }
   }
+}
 
+/// The summary figures of the runs: the worst speed overshoots and the samples per period.
+void summarise_runs(dynamics_result& r) {
+  const auto& s = r.setup;
   // The worst speed overshoot of the current steps, settled runs within the model's limits only
   // (beyond a limit the response is not physical, and neither is its overshoot).
   for (const auto& run : r.runs) {
@@ -460,6 +472,31 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   for (const auto* m : {&r.uncompensated, &r.compensated})
     for (const auto& e : m->eigenvalues) omega_d = std::max(omega_d, std::abs(e.imag()));
   if (omega_d > 0) r.samples_per_period = 2 * std::numbers::pi / (omega_d * s.T);
+}
+
+}  // namespace
+
+dynamics_result run_dynamics(const case_file& c, const design::design& d, const losses::loss_table& t,
+                             const std::optional<step_override>& step, std::optional<double> duration,
+                             unsigned threads) {
+  dynamics_result r;
+  build_models(r, c, d, t, step);
+  check_step_size(r, c, step);
+  auto& s = r.setup;
+  const relief_valve rv{s.relief_setting, s.op.P_0, s.p.D_m / s.p.eta_v};
+  if (s.relief_setting <= s.op.P_0)
+    throw_input(c.dynamics.where, "dynamics.relief_setting",
+                fmt::format("{} bar", short_number(s.relief_setting / units::display::bar)),
+                fmt::format("the relief setting must lie above the operating pressure P_0 = {} bar",
+                            short_number(s.op.P_0 / units::display::bar)));
+  r.duration_cap = duration_cap(s.T);
+  const auto runs = scenarios(c, s, duration);
+  if (const auto& ls = r.large_signal; ls.enabled && ls.effects.charge_circuit && ls.effects.finite_charge)
+    s.ratings.charge_pressure = {std::string("charge pump"),
+                                 ls.params.p_charge - ls.params.charge_relief_override};
+  const double total = check_step_budget(runs, r, c, step);
+  run_scenarios(r, runs, rv, total);
+  summarise_runs(r);
   r.frequency = analyse_frequency(s.p, r.linear, s.T, s.U_m,
                                   s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
   run_large_signal(r, nullptr, threads);

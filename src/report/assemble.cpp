@@ -602,62 +602,9 @@ std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const 
 
 namespace {
 
-section frequency_section(const dossier_input& in, const dossier_template& tpl) {
-  const unit_set& U = units_of(tpl.units);
-  const auto& r = *in.dyn;
-  const auto& fr = r.frequency;
-  section s = titled_section("frequency", "Frequency response");
-  s.blocks.push_back(paragraph{
-      fmt::format(
-          "G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
-          "C ({}), on a log grid from a decade below the slowest pole to a "
-          "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
-          "the step size {} s, up to the Nyquist frequency π/T = {} rad/s; where it leaves "
-          "the continuous curve, the step is too coarse for that frequency.",
-          r.linear.thesis ? "eq. 4.22, 4.27" : "the large-signal model's Jacobian, docs/dynamics.md §9.9",
-          g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T), g(fr.nyquist, 4)),
-      false, false});
-  for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode", U))
-    s.blocks.push_back(std::move(fig));
-  const auto views = bode_views(U);
-  data_table t;
-  t.title = "Figures of the frequency response";
-  t.columns = {{"model", "", align::left, 1.1},
-               {"transfer function", "", align::left, 1.3},
-               {"DC gain", "", align::decimal, 0.9},
-               {"unit", "", align::left, 0.9},
-               {"bandwidth", "rad/s", align::decimal, 0.8},
-               {"phase at ω_b", "°", align::decimal, 0.8},
-               {"M_r", "dB", align::decimal, 0.6},
-               {"at", "rad/s", align::decimal, 0.7}};
-  for (const auto* m : {&fr.uncompensated, &fr.compensated})
-    for (std::size_t k = 0; k < m->tfs.size(); ++k) {
-      const auto& tf = m->tfs[k];
-      t.rows.push_back({to_string(m->model), tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].gain_unit,
-                        metric_cell(tf.bandwidth, 3), metric_cell(tf.phase_at_bandwidth_deg, 1),
-                        metric_cell(tf.resonant_peak_db, 2), metric_cell(tf.resonant_frequency, 3)});
-    }
-  s.blocks.push_back(t);
-  s.blocks.push_back(paragraph{
-      "DC gain −eᵀ·A⁻¹·b: the steady state of a unit step. Bandwidth: the first ω where |G| falls 3 dB "
-      "below |G(0)|. M_r = max|G|/|G(0)|, where the maximum lies above ω → 0; where G(0) = 0 (the "
-      "torque on the uncompensated speed) the last column is the frequency of the largest |G|.",
-      true, false});
-  kv_table loop;
-  loop.title = "Compensation loop: L(s) = K_p·K_q·P(s), P(s) = p_i per pump flow, uncompensated";
-  const auto& L = fr.loop;
-  loop.rows = {
-      {"phase margin (|L| = 1)",
-       L.phase_margin_deg ? fmt::format("{}° at {} rad/s", f(*L.phase_margin_deg, 1), g(*L.gain_crossover, 4))
-                          : std::string("none: |L| stays below 1")},
-      {"gain margin (∠L = −180°)",
-       L.gain_margin_db ? fmt::format("{} dB at {} rad/s", f(*L.gain_margin_db, 1), g(*L.phase_crossover, 4))
-                        : std::string("unbounded: ∠L stays above −180°")}};
-  s.blocks.push_back(loop);
-
-  // The K_p chart.
-  const auto& ch = fr.chart;
-  s.blocks.push_back(heading{2, "Choosing K_p"});
+/// The root locus of the compensated model's poles as K_p rises, the ζ ray of the target and the
+/// chosen K_p's poles.
+figure root_locus_figure(const dynamics::kp_chart& ch, const dossier_template& tpl) {
   figure locus;
   locus.height_mm = tpl.plot_height_mm;
   locus.svg_name = "kp-root-locus";
@@ -703,7 +650,16 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
         locus.p.markers.push_back({z.real(), z.imag(), label ? "chosen K_p" : "", 1});
       }
     }
-  s.blocks.push_back(std::move(locus));
+  return locus;
+}
+
+/// The K_p chart (the choice of K_p): the root locus, the damping, the droop and the peak pressure
+/// against K_p, and the band of K_p that meets the target.
+void kp_chart_blocks(section& s, const dynamics::dynamics_result& r, const dossier_template& tpl,
+                     const unit_set& U) {
+  const auto& ch = r.frequency.chart;
+  s.blocks.push_back(heading{2, "Choosing K_p"});
+  s.blocks.push_back(root_locus_figure(ch, tpl));
 
   const auto kp_plot = [&](const std::string& name, const std::string& title, axis y, auto value,
                            std::string svg) {
@@ -762,6 +718,62 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
                   "under load: the trade-off of the thesis's conclusion iii.",
                   e(ch.chosen), r.setup.K_p_tuned ? " (tuned by eq. B.9/B.10)" : " (given)", band),
       true, false});
+}
+
+section frequency_section(const dossier_input& in, const dossier_template& tpl) {
+  const unit_set& U = units_of(tpl.units);
+  const auto& r = *in.dyn;
+  const auto& fr = r.frequency;
+  section s = titled_section("frequency", "Frequency response");
+  s.blocks.push_back(paragraph{
+      fmt::format(
+          "G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
+          "C ({}), on a log grid from a decade below the slowest pole to a "
+          "decade above the fastest ({} to {} rad/s). Dotted: the discrete (ZOH) model at "
+          "the step size {} s, up to the Nyquist frequency π/T = {} rad/s; where it leaves "
+          "the continuous curve, the step is too coarse for that frequency.",
+          r.linear.thesis ? "eq. 4.22, 4.27" : "the large-signal model's Jacobian, docs/dynamics.md §9.9",
+          g(fr.omega.front(), 3), g(fr.omega.back(), 3), short_number(r.setup.T), g(fr.nyquist, 4)),
+      false, false});
+  for (auto& fig : bode_figures({{&fr, "", 0, 1, 1.0, true}}, tpl, "bode", U))
+    s.blocks.push_back(std::move(fig));
+  const auto views = bode_views(U);
+  data_table t;
+  t.title = "Figures of the frequency response";
+  t.columns = {{"model", "", align::left, 1.1},
+               {"transfer function", "", align::left, 1.3},
+               {"DC gain", "", align::decimal, 0.9},
+               {"unit", "", align::left, 0.9},
+               {"bandwidth", "rad/s", align::decimal, 0.8},
+               {"phase at ω_b", "°", align::decimal, 0.8},
+               {"M_r", "dB", align::decimal, 0.6},
+               {"at", "rad/s", align::decimal, 0.7}};
+  for (const auto* m : {&fr.uncompensated, &fr.compensated})
+    for (std::size_t k = 0; k < m->tfs.size(); ++k) {
+      const auto& tf = m->tfs[k];
+      t.rows.push_back({to_string(m->model), tf.name, g(tf.dc_gain / views[k].scale, 5), views[k].gain_unit,
+                        metric_cell(tf.bandwidth, 3), metric_cell(tf.phase_at_bandwidth_deg, 1),
+                        metric_cell(tf.resonant_peak_db, 2), metric_cell(tf.resonant_frequency, 3)});
+    }
+  s.blocks.push_back(t);
+  s.blocks.push_back(paragraph{
+      "DC gain −eᵀ·A⁻¹·b: the steady state of a unit step. Bandwidth: the first ω where |G| falls 3 dB "
+      "below |G(0)|. M_r = max|G|/|G(0)|, where the maximum lies above ω → 0; where G(0) = 0 (the "
+      "torque on the uncompensated speed) the last column is the frequency of the largest |G|.",
+      true, false});
+  kv_table loop;
+  loop.title = "Compensation loop: L(s) = K_p·K_q·P(s), P(s) = p_i per pump flow, uncompensated";
+  const auto& L = fr.loop;
+  loop.rows = {
+      {"phase margin (|L| = 1)",
+       L.phase_margin_deg ? fmt::format("{}° at {} rad/s", f(*L.phase_margin_deg, 1), g(*L.gain_crossover, 4))
+                          : std::string("none: |L| stays below 1")},
+      {"gain margin (∠L = −180°)",
+       L.gain_margin_db ? fmt::format("{} dB at {} rad/s", f(*L.gain_margin_db, 1), g(*L.phase_crossover, 4))
+                        : std::string("unbounded: ∠L stays above −180°")}};
+  s.blocks.push_back(loop);
+
+  kp_chart_blocks(s, r, tpl, U);
   return s;
 }
 
@@ -852,13 +864,28 @@ void large_signal_figures(section& s, const std::vector<const dynamics::large_si
   s.blocks.push_back(std::move(af));
 }
 
-section transients_section(const dossier_input& in, const dossier_template& tpl) {
-  const unit_set& U = units_of(tpl.units);
-  const auto& r = *in.dyn;
+/// The runs of one scenario, linear and large-signal, as the transients section shows them.
+struct scenario_runs {
+  std::string name;
+  int number = 0;  ///< from 1, in the order of the scenarios
+  std::vector<const dynamics::run_result*> runs;
+  std::vector<const dynamics::large_signal_run*> big;  ///< the large-signal partners of `runs`
+  bool with_large = false;                             ///< the large-signal model ran
+};
+
+/// The display unit of a state: the speed in rad/s as the thesis plots it, the others in the
+/// template's units.
+display_unit state_unit(dynamics::model_state x, const unit_set& U) {
+  return x == dynamics::model_state::speed      ? rad_s
+         : x == dynamics::model_state::pressure ? U.pressure
+                                                : U.flow;
+}
+
+/// The paragraphs that open the transients section: how the runs were made and measured.
+void transients_intro(section& s, const dynamics::dynamics_result& r, const unit_set& U) {
   const auto& st = r.setup;
   const auto& ls = r.large_signal;
   const bool with_large = ls.not_run.empty();
-  section s = titled_section("transients", "Transients");
   s.blocks.push_back(paragraph{
       fmt::format(
           "Deviations from the operating point after a step at t = 0, both models "
@@ -895,206 +922,233 @@ section transients_section(const dossier_input& in, const dossier_template& tpl)
         false, false});
   else
     s.blocks.push_back(paragraph{"The large-signal model was not run: " + ls.not_run + ".", false, false});
-  int scenario_no = 0;
-  for (const auto& name : scenario_names(r)) {
-    ++scenario_no;
-    std::vector<const dynamics::run_result*> runs;
-    for (const auto& run : r.runs)
-      if (run.name == name) runs.push_back(&run);
-    const auto big = large_signal_partners(r, runs);
-    if (scenario_no > 1) s.blocks.push_back(page_break{});
-    const auto* r0 = runs.front();
-    s.blocks.push_back(heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} {}", name, g(r0->du, 4),
-                                              g(r0->dm / U.torque, 4), U.torque.print)});
-    using dynamics::model_state;
-    // The display unit of a state: the speed in rad/s as the thesis plots it, the others in the
-    // template's units.
-    const auto unit_of = [&](model_state x) -> display_unit {
-      return x == model_state::speed ? rad_s : x == model_state::pressure ? U.pressure : U.flow;
-    };
-    // The figure of state x over the whole run, or over the zoom's window.
-    const auto state_figure = [&](model_state x, time_window w) {
-      const bool zoomed = !w.whole();
-      figure fig;
-      fig.height_mm = tpl.plot_height_mm * (zoomed ? 0.55 : 0.75);
-      fig.svg_name =
-          fmt::format("scenario-{}-{}{}", scenario_no, dynamics::info(x).key, zoomed ? "-zoom" : "");
-      fig.p.title = !zoomed       ? fmt::format("{} — {}", dynamics::info(x).label, name)
-                    : w.from <= 0 ? fmt::format("{} — {}, first {} s", dynamics::info(x).label, name,
-                                                short_number(w.to))
-                                  : fmt::format("{} — {}, {}–{} s", dynamics::info(x).label, name,
-                                                short_number(w.from), short_number(w.to));
-      fig.p.x = {"time", "s", zoomed ? w.from : 0.0, zoomed ? std::optional<double>(w.to) : std::nullopt};
-      fig.p.y = {dynamics::info(x).label, unit_of(x).print, std::nullopt, std::nullopt};
-      for (const auto* run : runs) {
-        const auto& y = dynamics::samples(run->tr, x);
-        const auto& met = dynamics::metrics_of(*run, x);
-        const bool comp = run->model == dynamics::model_kind::compensated;
-        // Beyond the first limit it crosses, a run's curve is drawn thin and dotted, labelled so:
-        // the other curves of the plot keep their look (issue 22: a shaded plot made valid curves
-        // look invalid).
-        add_run_series(fig.p, *run, x, unit_of(x).scale,
-                       with_large ? "linear, " + to_string(run->model) : to_string(run->model), comp ? 1 : 0,
-                       comp ? line_style::solid : line_style::dashed, 1.3, w);
-        // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
-        // zero, or a run with no reference. The largest sample of a monotone approach is not.
-        const bool peak_stands_out = met.returns || met.reference_from == dynamics::reference_kind::none ||
-                                     (met.overshoot_pct && *met.overshoot_pct >= 0.5);
-        if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
-            met.peak_time < run->duration - 1.5 * run->tr.T && met.peak_time >= w.from &&
-            met.peak_time <= w.to)
-          fig.p.markers.push_back({met.peak_time, met.peak / unit_of(x).scale, "peak",
-                                   run->model == dynamics::model_kind::compensated ? 1 : 0});
-        if (met.settled && met.settling_time && *met.settling_time > 0 && *met.settling_time >= w.from &&
-            *met.settling_time <= w.to) {
-          const std::size_t i =
-              std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
-          fig.p.markers.push_back({*met.settling_time, y[i] / unit_of(x).scale, "t_s",
-                                   run->model == dynamics::model_kind::compensated ? 1 : 0});
-        }
-      }
-      // The large-signal curves wide and solid under the linear ones: where the two models agree
-      // the linear line runs inside the wider band, and both can be seen.
-      std::vector<series> under;
-      for (const auto* run : big)
-        if (run->ran()) {
-          const bool comp = run->model == dynamics::model_kind::compensated;
-          under.push_back(state_series(run->dev, x, unit_of(x).scale,
-                                       "large-signal, " + to_string(run->model), comp ? 3 : 2,
-                                       line_style::solid, 3.2, w));
-        }
-      fig.p.lines.insert(fig.p.lines.begin(), std::make_move_iterator(under.begin()),
-                         std::make_move_iterator(under.end()));
-      if (x == model_state::pressure) {
-        const double margin = (st.relief_setting - st.op.P_0) / U.pressure;
-        if (relief_in_view(fig.p, margin))
-          fig.p.limits.push_back({margin, "relief setting"});
-        else if (!zoomed)
-          fig.caption = fmt::format("The relief setting, {} above P_0, is off the scale.",
-                                    fqu(st.relief_setting - st.op.P_0, U.pressure, 1));
-      }
-      s.blocks.push_back(std::move(fig));
-    };
-    // A run much longer than its oscillation (a slow pole sets the duration): the speed and the
-    // pressure again over the first periods, where a reviewer reads the oscillation.
-    const std::optional<time_window> zoom = zoom_window(r, runs);
+}
+
+/// The figure of state x of a scenario over the whole run, or over the zoom's window `w`.
+figure state_figure(const scenario_runs& sc, dynamics::model_state x, time_window w,
+                    const dynamics::dynamics_setup& st, const dossier_template& tpl, const unit_set& U) {
+  using dynamics::model_state;
+  const auto& runs = sc.runs;
+  const auto& big = sc.big;
+  const auto& name = sc.name;
+  const int scenario_no = sc.number;
+  const bool with_large = sc.with_large;
+  const auto unit_of = [&](model_state y) { return state_unit(y, U); };
+  const bool zoomed = !w.whole();
+  figure fig;
+  fig.height_mm = tpl.plot_height_mm * (zoomed ? 0.55 : 0.75);
+  fig.svg_name = fmt::format("scenario-{}-{}{}", scenario_no, dynamics::info(x).key, zoomed ? "-zoom" : "");
+  fig.p.title = !zoomed ? fmt::format("{} — {}", dynamics::info(x).label, name)
+                : w.from <= 0
+                    ? fmt::format("{} — {}, first {} s", dynamics::info(x).label, name, short_number(w.to))
+                    : fmt::format("{} — {}, {}–{} s", dynamics::info(x).label, name, short_number(w.from),
+                                  short_number(w.to));
+  fig.p.x = {"time", "s", zoomed ? w.from : 0.0, zoomed ? std::optional<double>(w.to) : std::nullopt};
+  fig.p.y = {dynamics::info(x).label, unit_of(x).print, std::nullopt, std::nullopt};
+  for (const auto* run : runs) {
+    const auto& y = dynamics::samples(run->tr, x);
+    const auto& met = dynamics::metrics_of(*run, x);
+    const bool comp = run->model == dynamics::model_kind::compensated;
+    // Beyond the first limit it crosses, a run's curve is drawn thin and dotted, labelled so:
+    // the other curves of the plot keep their look (issue 22: a shaded plot made valid curves
+    // look invalid).
+    add_run_series(fig.p, *run, x, unit_of(x).scale,
+                   with_large ? "linear, " + to_string(run->model) : to_string(run->model), comp ? 1 : 0,
+                   comp ? line_style::solid : line_style::dashed, 1.3, w);
+    // A peak is worth a marker where it stands out: an overshoot, a signal that returns to
+    // zero, or a run with no reference. The largest sample of a monotone approach is not.
+    const bool peak_stands_out = met.returns || met.reference_from == dynamics::reference_kind::none ||
+                                 (met.overshoot_pct && *met.overshoot_pct >= 0.5);
+    if (!met.negligible && peak_stands_out && std::abs(met.peak) > 0 &&
+        met.peak_time < run->duration - 1.5 * run->tr.T && met.peak_time >= w.from && met.peak_time <= w.to)
+      fig.p.markers.push_back({met.peak_time, met.peak / unit_of(x).scale, "peak",
+                               run->model == dynamics::model_kind::compensated ? 1 : 0});
+    if (met.settled && met.settling_time && *met.settling_time > 0 && *met.settling_time >= w.from &&
+        *met.settling_time <= w.to) {
+      const std::size_t i =
+          std::min(y.size() - 1, static_cast<std::size_t>(std::lround(*met.settling_time / run->tr.T)));
+      fig.p.markers.push_back({*met.settling_time, y[i] / unit_of(x).scale, "t_s",
+                               run->model == dynamics::model_kind::compensated ? 1 : 0});
+    }
+  }
+  // The large-signal curves wide and solid under the linear ones: where the two models agree
+  // the linear line runs inside the wider band, and both can be seen.
+  std::vector<series> under;
+  for (const auto* run : big)
+    if (run->ran()) {
+      const bool comp = run->model == dynamics::model_kind::compensated;
+      under.push_back(state_series(run->dev, x, unit_of(x).scale, "large-signal, " + to_string(run->model),
+                                   comp ? 3 : 2, line_style::solid, 3.2, w));
+    }
+  fig.p.lines.insert(fig.p.lines.begin(), std::make_move_iterator(under.begin()),
+                     std::make_move_iterator(under.end()));
+  if (x == model_state::pressure) {
+    const double margin = (st.relief_setting - st.op.P_0) / U.pressure;
+    if (relief_in_view(fig.p, margin))
+      fig.p.limits.push_back({margin, "relief setting"});
+    else if (!zoomed)
+      fig.caption = fmt::format("The relief setting, {} above P_0, is off the scale.",
+                                fqu(st.relief_setting - st.op.P_0, U.pressure, 1));
+  }
+  return fig;
+}
+
+/// The metrics table of a scenario's runs, linear and large-signal; a state's note (why a metric is
+/// none) goes to `notes`.
+data_table metrics_table(const scenario_runs& sc, const unit_set& U, std::vector<std::string>& notes) {
+  using dynamics::model_state;
+  const auto unit_of = [&](model_state y) { return state_unit(y, U); };
+  data_table m;
+  m.title = "Metrics";
+  m.columns = {{"model", "", align::left, 1.6, true},  {"state", "", align::left, 0.7},
+               {"unit", "", align::left, 0.5},         {"peak", "", align::decimal, 0.9},
+               {"t_peak", "s", align::decimal, 0.7},   {"final", "", align::decimal, 0.9},
+               {"reference", "", align::decimal, 0.9}, {"overshoot", "%", align::decimal, 0.8},
+               {"rise", "s", align::decimal, 0.7},     {"settling", "s", align::decimal, 0.9}};
+  const auto metric_rows = [&](const std::string& model, const std::string& label, const auto& metrics_of) {
     for (const model_state x : dynamics::model_states) {
-      state_figure(x, {});
-      if (zoom && x != model_state::flow) state_figure(x, *zoom);
-    }
-    if (with_large) large_signal_figures(s, big, ls, in.input->p_s, tpl, U, scenario_no, name);
-    data_table m;
-    m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.6, true},  {"state", "", align::left, 0.7},
-                 {"unit", "", align::left, 0.5},         {"peak", "", align::decimal, 0.9},
-                 {"t_peak", "s", align::decimal, 0.7},   {"final", "", align::decimal, 0.9},
-                 {"reference", "", align::decimal, 0.9}, {"overshoot", "%", align::decimal, 0.8},
-                 {"rise", "s", align::decimal, 0.7},     {"settling", "s", align::decimal, 0.9}};
-    std::vector<std::string> notes;
-    const auto metric_rows = [&](const std::string& model, const std::string& label, const auto& metrics_of) {
-      for (const model_state x : dynamics::model_states) {
-        const dynamics::signal_metrics& met = metrics_of(x);
-        const double sc = unit_of(x).scale;
-        if (met.negligible) {
-          m.rows.push_back(
-              {label, dynamics::info(x).key, unit_of(x).print, "–", "–", "–", "–", "–", "–", "no response"});
-          continue;
-        }
-        m.rows.push_back({label, dynamics::info(x).key, unit_of(x).print, g(met.peak / sc, 5),
-                          f(met.peak_time, 3), g(met.final / sc, 5),
-                          met.reference ? g(*met.reference / sc, 5) : "none",
-                          metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
-                          met.settled ? f(*met.settling_time, 3) : "not settled"});
-        if (!met.why.empty() &&
-            (met.reference_from == dynamics::reference_kind::none || met.returns || !met.overshoot_pct))
-          notes.push_back(fmt::format("{} {}: {}", model, dynamics::info(x).key, met.why));
-      }
-    };
-    for (const auto* run : runs)
-      // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
-      metric_rows(
-          to_string(run->model), to_string(run->model) + (run->limits.empty() ? "" : " †"),
-          [run](model_state x) -> const dynamics::signal_metrics& { return dynamics::metrics_of(*run, x); });
-    for (const auto* run : big)
-      if (run->ran())
-        metric_rows("large-signal " + to_string(run->model), "LS " + to_string(run->model),
-                    [run](model_state x) -> const dynamics::signal_metrics& {
-                      return dynamics::metrics_of(*run, x);
-                    });
-    s.blocks.push_back(m);
-    {
-      // The absolute values a reviewer checks against the drive's task and the ratings: the speed
-      // at the load (through the reductor), the load pressure and, large-signal, each line's.
-      const double N = in.input->rot && in.input->rot->red ? in.input->rot->red->N : 1.0;
-      data_table a;
-      a.title = "Absolute values";
-      a.columns = {{"run", "", align::left, 1.6, true},
-                   {"load speed, final", "rpm", align::decimal, 1.0},
-                   {"load speed, peak", "rpm", align::decimal, 1.0},
-                   {"load pressure, final", U.pressure.print, align::decimal, 1.0},
-                   {"load pressure, peak", U.pressure.print, align::decimal, 1.0},
-                   {"line A / B, peak", U.pressure.print, align::left, 1.2}};
-      const auto peak_of = [](const std::vector<double>& y, double base) {
-        double v = 0;
-        for (const double x : y) v = std::abs(base + x) > std::abs(v) ? base + x : v;
-        return v;
-      };
-      for (const auto* run : runs)
-        a.rows.push_back({to_string(run->model), g((st.op.Omega_0 + run->tr.w.back()) / N / rpm, 4),
-                          g(peak_of(run->tr.w, st.op.Omega_0) / N / rpm, 4),
-                          g((st.op.P_0 + run->tr.p.back()) / U.pressure, 4),
-                          g(peak_of(run->tr.p, st.op.P_0) / U.pressure, 4), "–"});
-      for (const auto* run : big)
-        if (run->ran() && !run->abs.omega.empty()) {
-          const auto& A = run->abs;
-          std::vector<double> dp(A.g_A.size());
-          for (std::size_t i = 0; i < dp.size(); ++i) dp[i] = A.g_A[i] - A.g_B[i];
-          a.rows.push_back(
-              {"LS " + to_string(run->model), g(A.omega.back() / N / rpm, 4),
-               g(peak_of(A.omega, 0) / N / rpm, 4), g(dp.back() / U.pressure, 4),
-               g(peak_of(dp, 0) / U.pressure, 4),
-               fmt::format("{} / {}", g(*std::max_element(A.g_A.begin(), A.g_A.end()) / U.pressure, 4),
-                           g(*std::max_element(A.g_B.begin(), A.g_B.end()) / U.pressure, 4))});
-        }
-      s.blocks.push_back(a);
-    }
-    std::string relief;
-    for (const auto* run : runs)
-      relief += fmt::format("{}{}: {} s{}, relief valve open {} s, energy dissipated {} J",
-                            relief.empty() ? "" : "; ", run->model, short_number(run->duration),
-                            run->duration_given ? " (given)" : "", f(run->tr.relief_open_time, 3),
-                            g(run->tr.relief_energy, 4));
-    s.blocks.push_back(paragraph{relief + " (eq. 4.39–4.40).", true, false});
-    for (const auto* run : big) {
-      if (!run->ran()) {
-        notes.push_back(
-            fmt::format("The large-signal run ({}) was not completed: {}.", run->model, run->failure));
+      const dynamics::signal_metrics& met = metrics_of(x);
+      const double scale = unit_of(x).scale;
+      if (met.negligible) {
+        m.rows.push_back(
+            {label, dynamics::info(x).key, unit_of(x).print, "–", "–", "–", "–", "–", "–", "no response"});
         continue;
       }
-      std::string acted;
-      for (const auto& e : run->effects)
-        acted += fmt::format("{}{} from {} s", acted.empty() ? "" : ", ", dynamics::describe_effect(e.effect),
-                             short_number(e.first_time));
-      std::string beyond;
-      for (const auto& x : dynamics::check_ratings(run->abs, st.ratings))
-        beyond += (beyond.empty() ? "; beyond the ratings: " : "; ") + review::render(review::describe(x), U);
-      s.blocks.push_back(paragraph{
-          fmt::format("LS {}: relief valves passed flow {} s and dissipated {} J (∫ Δp·Q_relief dt); energy "
-                      "balance residual {}; {}{}.",
-                      run->model, f(run->dev.relief_open_time, 3), g(run->abs.E_relief, 4),
-                      e(run->abs.energy_residual), acted.empty() ? "no limit acted" : acted, beyond),
-          true, false});
+      m.rows.push_back({label, dynamics::info(x).key, unit_of(x).print, g(met.peak / scale, 5),
+                        f(met.peak_time, 3), g(met.final / scale, 5),
+                        met.reference ? g(*met.reference / scale, 5) : "none",
+                        metric_cell(met.overshoot_pct, 1), metric_cell(met.rise_time, 3),
+                        met.settled ? f(*met.settling_time, 3) : "not settled"});
+      if (!met.why.empty() &&
+          (met.reference_from == dynamics::reference_kind::none || met.returns || !met.overshoot_pct))
+        notes.push_back(fmt::format("{} {}: {}", model, dynamics::info(x).key, met.why));
     }
-    for (const auto* run : runs)
-      if (!run->limits.empty()) {
-        std::string what;
-        for (const auto& x : run->limits)
-          what += fmt::format("{}{} from {} s", what.empty() ? "" : "; ",
-                              review::render(review::describe(x), U), short_number(x.first_time));
-        notes.push_back(fmt::format("† {}: {}; the linear response after {} s is not physical.", run->model,
-                                    what, short_number(run->limits.front().first_time)));
-      }
-    for (const auto& n : notes) s.blocks.push_back(paragraph{n, true, false});
+  };
+  for (const auto* run : sc.runs)
+    // A run that crossed a limit of the linear model is flagged with a dagger (notes below).
+    metric_rows(
+        to_string(run->model), to_string(run->model) + (run->limits.empty() ? "" : " †"),
+        [run](model_state x) -> const dynamics::signal_metrics& { return dynamics::metrics_of(*run, x); });
+  for (const auto* run : sc.big)
+    if (run->ran())
+      metric_rows(
+          "large-signal " + to_string(run->model), "LS " + to_string(run->model),
+          [run](model_state x) -> const dynamics::signal_metrics& { return dynamics::metrics_of(*run, x); });
+  return m;
+}
+
+/// The absolute values of a scenario's runs a reviewer checks against the drive's task and the
+/// ratings: the speed at the load (through the reductor), the load pressure and, large-signal,
+/// each line's.
+data_table absolute_values(const scenario_runs& sc, const dossier_input& in, const unit_set& U) {
+  const auto& st = in.dyn->setup;
+  const double N = in.input->rot && in.input->rot->red ? in.input->rot->red->N : 1.0;
+  data_table a;
+  a.title = "Absolute values";
+  a.columns = {{"run", "", align::left, 1.6, true},
+               {"load speed, final", "rpm", align::decimal, 1.0},
+               {"load speed, peak", "rpm", align::decimal, 1.0},
+               {"load pressure, final", U.pressure.print, align::decimal, 1.0},
+               {"load pressure, peak", U.pressure.print, align::decimal, 1.0},
+               {"line A / B, peak", U.pressure.print, align::left, 1.2}};
+  const auto peak_of = [](const std::vector<double>& y, double base) {
+    double v = 0;
+    for (const double x : y) v = std::abs(base + x) > std::abs(v) ? base + x : v;
+    return v;
+  };
+  for (const auto* run : sc.runs)
+    a.rows.push_back({to_string(run->model), g((st.op.Omega_0 + run->tr.w.back()) / N / rpm, 4),
+                      g(peak_of(run->tr.w, st.op.Omega_0) / N / rpm, 4),
+                      g((st.op.P_0 + run->tr.p.back()) / U.pressure, 4),
+                      g(peak_of(run->tr.p, st.op.P_0) / U.pressure, 4), "–"});
+  for (const auto* run : sc.big)
+    if (run->ran() && !run->abs.omega.empty()) {
+      const auto& A = run->abs;
+      std::vector<double> dp(A.g_A.size());
+      for (std::size_t i = 0; i < dp.size(); ++i) dp[i] = A.g_A[i] - A.g_B[i];
+      a.rows.push_back(
+          {"LS " + to_string(run->model), g(A.omega.back() / N / rpm, 4), g(peak_of(A.omega, 0) / N / rpm, 4),
+           g(dp.back() / U.pressure, 4), g(peak_of(dp, 0) / U.pressure, 4),
+           fmt::format("{} / {}", g(*std::max_element(A.g_A.begin(), A.g_A.end()) / U.pressure, 4),
+                       g(*std::max_element(A.g_B.begin(), A.g_B.end()) / U.pressure, 4))});
+    }
+  return a;
+}
+
+/// The paragraphs under a scenario's tables: each run's length and relief energy, each large-signal
+/// run's effects and ratings, and the notes of `notes` with those of the runs beyond their limits.
+void run_notes(section& s, const scenario_runs& sc, const dynamics::dynamics_setup& st, const unit_set& U,
+               std::vector<std::string> notes) {
+  const auto& runs = sc.runs;
+  const auto& big = sc.big;
+  std::string relief;
+  for (const auto* run : runs)
+    relief += fmt::format("{}{}: {} s{}, relief valve open {} s, energy dissipated {} J",
+                          relief.empty() ? "" : "; ", run->model, short_number(run->duration),
+                          run->duration_given ? " (given)" : "", f(run->tr.relief_open_time, 3),
+                          g(run->tr.relief_energy, 4));
+  s.blocks.push_back(paragraph{relief + " (eq. 4.39–4.40).", true, false});
+  for (const auto* run : big) {
+    if (!run->ran()) {
+      notes.push_back(
+          fmt::format("The large-signal run ({}) was not completed: {}.", run->model, run->failure));
+      continue;
+    }
+    std::string acted;
+    for (const auto& e : run->effects)
+      acted += fmt::format("{}{} from {} s", acted.empty() ? "" : ", ", dynamics::describe_effect(e.effect),
+                           short_number(e.first_time));
+    std::string beyond;
+    for (const auto& x : dynamics::check_ratings(run->abs, st.ratings))
+      beyond += (beyond.empty() ? "; beyond the ratings: " : "; ") + review::render(review::describe(x), U);
+    s.blocks.push_back(paragraph{
+        fmt::format("LS {}: relief valves passed flow {} s and dissipated {} J (∫ Δp·Q_relief dt); energy "
+                    "balance residual {}; {}{}.",
+                    run->model, f(run->dev.relief_open_time, 3), g(run->abs.E_relief, 4),
+                    e(run->abs.energy_residual), acted.empty() ? "no limit acted" : acted, beyond),
+        true, false});
+  }
+  for (const auto* run : runs)
+    if (!run->limits.empty()) {
+      std::string what;
+      for (const auto& x : run->limits)
+        what += fmt::format("{}{} from {} s", what.empty() ? "" : "; ",
+                            review::render(review::describe(x), U), short_number(x.first_time));
+      notes.push_back(fmt::format("† {}: {}; the linear response after {} s is not physical.", run->model,
+                                  what, short_number(run->limits.front().first_time)));
+    }
+  for (const auto& n : notes) s.blocks.push_back(paragraph{n, true, false});
+}
+
+section transients_section(const dossier_input& in, const dossier_template& tpl) {
+  const unit_set& U = units_of(tpl.units);
+  const auto& r = *in.dyn;
+  section s = titled_section("transients", "Transients");
+  transients_intro(s, r, U);
+  int scenario_no = 0;
+  for (const auto& name : scenario_names(r)) {
+    scenario_runs sc{name, ++scenario_no, {}, {}, r.large_signal.not_run.empty()};
+    for (const auto& run : r.runs)
+      if (run.name == name) sc.runs.push_back(&run);
+    sc.big = large_signal_partners(r, sc.runs);
+    if (scenario_no > 1) s.blocks.push_back(page_break{});
+    const auto* r0 = sc.runs.front();
+    s.blocks.push_back(heading{2, fmt::format("Scenario “{}”: Δu = {} A, Δm = {} {}", name, g(r0->du, 4),
+                                              g(r0->dm / U.torque, 4), U.torque.print)});
+    // A run much longer than its oscillation (a slow pole sets the duration): the speed and the
+    // pressure again over the first periods, where a reviewer reads the oscillation.
+    const std::optional<time_window> zoom = zoom_window(r, sc.runs);
+    for (const auto x : dynamics::model_states) {
+      s.blocks.push_back(state_figure(sc, x, {}, r.setup, tpl, U));
+      if (zoom && x != dynamics::model_state::flow)
+        s.blocks.push_back(state_figure(sc, x, *zoom, r.setup, tpl, U));
+    }
+    if (sc.with_large)
+      large_signal_figures(s, sc.big, r.large_signal, in.input->p_s, tpl, U, scenario_no, name);
+    std::vector<std::string> notes;
+    s.blocks.push_back(metrics_table(sc, U, notes));
+    s.blocks.push_back(absolute_values(sc, in, U));
+    run_notes(s, sc, r.setup, U, std::move(notes));
   }
   return s;
 }
@@ -1189,128 +1243,150 @@ std::string evidence_page(const review::finding& f, const dossier_input& in) {
 /// the unit's round trip), not a design sitting at its limit [-].
 constexpr double exact_match = 1e-9;
 
+/// One criterion of the verdict: what it asks, whether it passes, and the evidence.
+struct verdict_criterion {
+  std::string what;
+  std::optional<bool> pass;  ///< nullopt: not decided (no data)
+  std::string evidence;
+};
+
+/// The findings of `F` that are errors with one of `codes`.
+std::vector<const review::finding*> errors_of(const std::vector<review::finding>& F,
+                                              std::initializer_list<const char*> codes) {
+  std::vector<const review::finding*> out;
+  for (const auto& f : F)
+    if (f.level == review::severity::error)
+      for (const char* c : codes)
+        if (f.code == c) out.push_back(&f);
+  return out;
+}
+
+/// 1. Every design rule of the chosen components, and every rating the settings must stay under.
+verdict_criterion rules_criterion(const dossier_input& in, const unit_set& U) {
+  const auto& d = *in.d;
+  const auto& F = *in.findings;
+  const auto page_of = [&](const review::finding& f) { return evidence_page(f, in); };
+  std::size_t n = 0, failed = 0;
+  const design::rule_check* tightest = nullptr;
+  std::string tight_id;
+  for (const auto& fam : d.candidates)
+    for (const auto& e : fam.entries)
+      if (e.chosen)
+        for (const auto& r : e.checks) {
+          ++n;
+          if (r.margin() < 0) ++failed;
+          // The tightest rule with some margin: an exact match of a catalogue class (margin 0)
+          // says nothing about how close the design sits.
+          if (std::abs(r.margin()) > exact_match && (!tightest || r.margin() < tightest->margin())) {
+            tightest = &r;
+            tight_id = e.id;
+          }
+        }
+  const auto rated = errors_of(F, {"pump-pressure-over-rating", "relief-setting-over-rating",
+                                   "loop-rating-below-relief", "charge-rating-below-pressure"});
+  std::string ev = fmt::format("{} rules of the chosen components, {} failed", n, failed);
+  if (tightest)
+    ev += fmt::format("; the tightest: {} of {}, margin {:+.1f} %", tightest->rule, tight_id,
+                      100 * tightest->margin());
+  ev += fmt::format(" (p.\u00a0{})", page_ref("findings"));
+  for (const auto* f : rated) ev += ". " + f->text(U) + page_of(*f);
+  return {"Every design rule and component rating is met", failed == 0 && rated.empty(), ev};
+}
+
+/// 2. Every run within the ratings: the large-signal runs, which are what the hardware does.
+verdict_criterion ratings_criterion(const dossier_input& in) {
+  const auto* r = in.dyn;
+  const auto& F = *in.findings;
+  const auto page_of = [&](const review::finding& f) { return evidence_page(f, in); };
+  if (r->large_signal.not_run.empty()) {
+    std::size_t n = 0;
+    std::vector<std::string> beyond;
+    for (const auto& big : r->large_signal.runs) {
+      if (!big.ran()) continue;
+      ++n;
+    }
+    for (const auto* f : errors_of(F, {"large-signal-beyond-rating"}))
+      beyond.push_back(f->subject + page_of(*f));
+    std::string ev = beyond.empty()
+                         ? fmt::format(
+                               "all {} large-signal runs stay within the ratings of the "
+                               "pipes, pump, motor and relief valves",
+                               n)
+                         : fmt::format("{} of {} large-signal runs {} beyond a rating: ", beyond.size(), n,
+                                       beyond.size() == 1 ? "goes" : "go");
+    for (std::size_t i = 0; i < beyond.size(); ++i) ev += (i ? "; " : "") + beyond[i];
+    return {"Every run stays within the components' ratings", beyond.empty(), ev};
+  }
+  return {"Every run stays within the components' ratings", std::nullopt,
+          "not decided: the large-signal model did not run (" + r->large_signal.not_run + ")"};
+}
+
+/// 3. The design speed, reachable at full control current with compensation.
+verdict_criterion speed_criterion(const dynamics::dynamics_setup& st, const unit_set& U) {
+  if (st.reach.known)
+    return verdict_criterion(
+        {"The design speed is reachable with pressure compensation", st.reach.reaches_design_speed(),
+         fmt::format("Ω_m = {}; at full current U_max = {} the drive reaches {} with compensation "
+                     "and {} without (p.\u00a0{})",
+                     review::render(review::q(review::quantity_kind::speed, st.reach.design_speed), U),
+                     review::render(review::q(review::quantity_kind::current, st.reach.U_max, 3), U),
+                     review::render(review::q(review::quantity_kind::speed, st.reach.compensated), U),
+                     review::render(review::q(review::quantity_kind::speed, st.reach.uncompensated), U),
+                     page_ref("dynamics"))});
+  return {"The design speed is reachable with pressure compensation", std::nullopt,
+          "not decided: the pump has no control data (I_0, I_max)"};
+}
+
+/// 4. The design control current and the operating currents inside the pump's range; none for a
+/// pump without control data.
+std::optional<verdict_criterion> currents_criterion(const dynamics::dynamics_setup& st, const unit_set& U) {
+  if (!(st.U_max > 0)) return std::nullopt;
+  const bool in_range = st.U_m <= st.U_max && st.op.U_0 >= 0 && st.op.U_0 <= st.U_max && st.op.U_0c >= 0 &&
+                        st.op.U_0c <= st.U_max;
+  return verdict_criterion(
+      {"The control currents lie within the pump's range", in_range,
+       fmt::format("design control current U_m = {}{}; operating currents U_0 = {}, U_0c = {}; range "
+                   "0 to {} (I_max − I_0) (p.\u00a0{})",
+                   review::render(review::q(review::quantity_kind::current, st.U_m, 3), U),
+                   st.U_m > st.U_max ? ", out of range" : "",
+                   review::render(review::q(review::quantity_kind::current, st.op.U_0, 3), U),
+                   review::render(review::q(review::quantity_kind::current, st.op.U_0c, 3), U),
+                   review::render(review::q(review::quantity_kind::current, st.U_max, 3), U),
+                   page_ref("dynamics"))});
+}
+
+/// 5. The compensated damping at or above its target.
+verdict_criterion damping_criterion(const dynamics::dynamics_result& r) {
+  const auto& st = r.setup;
+  const auto zeta = r.compensated.zeta;
+  if (st.K_p_tuned) {
+    const bool ok = !zeta || *zeta >= st.target_damping * (1 - 1e-3);
+    return verdict_criterion(
+        {"The compensated damping meets its target", ok,
+         fmt::format("{} against the target ζ = {} (p.\u00a0{})",
+                     zeta ? fmt::format("ζ = {:.3f}", *zeta) : std::string("overdamped (no complex pair)"),
+                     short_number(st.target_damping), page_ref("dynamics"))});
+  }
+  return verdict_criterion(
+      {"The compensated damping meets its target", std::nullopt,
+       fmt::format("not decided: the case gives K_p, not target_damping; with compensation {}, without {} "
+                   "(p.\u00a0{})",
+                   zeta ? fmt::format("ζ = {:.3f}", *zeta) : std::string("overdamped"),
+                   r.uncompensated.zeta ? fmt::format("ζ = {:.3f}", *r.uncompensated.zeta)
+                                        : std::string("overdamped"),
+                   page_ref("dynamics"))});
+}
+
 section verdict_section(const dossier_input& in, const unit_set& U) {
   section s = titled_section("verdict", "Verdict");
-  const auto& d = *in.d;
-  struct criterion {
-    std::string what;
-    std::optional<bool> pass;  ///< nullopt: not decided (no data)
-    std::string evidence;
-  };
-  std::vector<criterion> cs;
   const auto& F = *in.findings;
-  const auto errors_of = [&](std::initializer_list<const char*> codes) {
-    std::vector<const review::finding*> out;
-    for (const auto& f : F)
-      if (f.level == review::severity::error)
-        for (const char* c : codes)
-          if (f.code == c) out.push_back(&f);
-    return out;
-  };
   const auto page_of = [&](const review::finding& f) { return evidence_page(f, in); };
-
-  // 1. Every design rule of the chosen components, and every rating the settings must stay under.
-  {
-    std::size_t n = 0, failed = 0;
-    const design::rule_check* tightest = nullptr;
-    std::string tight_id;
-    for (const auto& fam : d.candidates)
-      for (const auto& e : fam.entries)
-        if (e.chosen)
-          for (const auto& r : e.checks) {
-            ++n;
-            if (r.margin() < 0) ++failed;
-            // The tightest rule with some margin: an exact match of a catalogue class (margin 0)
-            // says nothing about how close the design sits.
-            if (std::abs(r.margin()) > exact_match && (!tightest || r.margin() < tightest->margin())) {
-              tightest = &r;
-              tight_id = e.id;
-            }
-          }
-    const auto rated = errors_of({"pump-pressure-over-rating", "relief-setting-over-rating",
-                                  "loop-rating-below-relief", "charge-rating-below-pressure"});
-    std::string ev = fmt::format("{} rules of the chosen components, {} failed", n, failed);
-    if (tightest)
-      ev += fmt::format("; the tightest: {} of {}, margin {:+.1f} %", tightest->rule, tight_id,
-                        100 * tightest->margin());
-    ev += fmt::format(" (p.\u00a0{})", page_ref("findings"));
-    for (const auto* f : rated) ev += ". " + f->text(U) + page_of(*f);
-    cs.push_back({"Every design rule and component rating is met", failed == 0 && rated.empty(), ev});
-  }
+  std::vector<verdict_criterion> cs = {rules_criterion(in, U)};
   if (const auto* r = in.dyn) {
-    const auto& st = r->setup;
-    // 2. Every run within the ratings: the large-signal runs, which are what the hardware does.
-    if (r->large_signal.not_run.empty()) {
-      std::size_t n = 0;
-      std::vector<std::string> beyond;
-      for (const auto& big : r->large_signal.runs) {
-        if (!big.ran()) continue;
-        ++n;
-      }
-      for (const auto* f : errors_of({"large-signal-beyond-rating"}))
-        beyond.push_back(f->subject + page_of(*f));
-      std::string ev = beyond.empty()
-                           ? fmt::format(
-                                 "all {} large-signal runs stay within the ratings of the "
-                                 "pipes, pump, motor and relief valves",
-                                 n)
-                           : fmt::format("{} of {} large-signal runs {} beyond a rating: ", beyond.size(), n,
-                                         beyond.size() == 1 ? "goes" : "go");
-      for (std::size_t i = 0; i < beyond.size(); ++i) ev += (i ? "; " : "") + beyond[i];
-      cs.push_back({"Every run stays within the components' ratings", beyond.empty(), ev});
-    } else {
-      cs.push_back({"Every run stays within the components' ratings", std::nullopt,
-                    "not decided: the large-signal model did not run (" + r->large_signal.not_run + ")"});
-    }
-    // 3. The design speed, reachable at full control current with compensation.
-    if (st.reach.known)
-      cs.push_back(
-          {"The design speed is reachable with pressure compensation", st.reach.reaches_design_speed(),
-           fmt::format("Ω_m = {}; at full current U_max = {} the drive reaches {} with compensation "
-                       "and {} without (p.\u00a0{})",
-                       review::render(review::q(review::quantity_kind::speed, st.reach.design_speed), U),
-                       review::render(review::q(review::quantity_kind::current, st.reach.U_max, 3), U),
-                       review::render(review::q(review::quantity_kind::speed, st.reach.compensated), U),
-                       review::render(review::q(review::quantity_kind::speed, st.reach.uncompensated), U),
-                       page_ref("dynamics"))});
-    else
-      cs.push_back({"The design speed is reachable with pressure compensation", std::nullopt,
-                    "not decided: the pump has no control data (I_0, I_max)"});
-    // 4. The design control current and the operating currents inside the pump's range.
-    if (st.U_max > 0) {
-      const bool in_range = st.U_m <= st.U_max && st.op.U_0 >= 0 && st.op.U_0 <= st.U_max &&
-                            st.op.U_0c >= 0 && st.op.U_0c <= st.U_max;
-      cs.push_back(
-          {"The control currents lie within the pump's range", in_range,
-           fmt::format("design control current U_m = {}{}; operating currents U_0 = {}, U_0c = {}; range "
-                       "0 to {} (I_max − I_0) (p.\u00a0{})",
-                       review::render(review::q(review::quantity_kind::current, st.U_m, 3), U),
-                       st.U_m > st.U_max ? ", out of range" : "",
-                       review::render(review::q(review::quantity_kind::current, st.op.U_0, 3), U),
-                       review::render(review::q(review::quantity_kind::current, st.op.U_0c, 3), U),
-                       review::render(review::q(review::quantity_kind::current, st.U_max, 3), U),
-                       page_ref("dynamics"))});
-    }
-    // 5. The compensated damping at or above its target.
-    const auto zeta = r->compensated.zeta;
-    if (st.K_p_tuned) {
-      const bool ok = !zeta || *zeta >= st.target_damping * (1 - 1e-3);
-      cs.push_back(
-          {"The compensated damping meets its target", ok,
-           fmt::format("{} against the target ζ = {} (p.\u00a0{})",
-                       zeta ? fmt::format("ζ = {:.3f}", *zeta) : std::string("overdamped (no complex pair)"),
-                       short_number(st.target_damping), page_ref("dynamics"))});
-    } else {
-      cs.push_back(
-          {"The compensated damping meets its target", std::nullopt,
-           fmt::format(
-               "not decided: the case gives K_p, not target_damping; with compensation {}, without {} "
-               "(p.\u00a0{})",
-               zeta ? fmt::format("ζ = {:.3f}", *zeta) : std::string("overdamped"),
-               r->uncompensated.zeta ? fmt::format("ζ = {:.3f}", *r->uncompensated.zeta)
-                                     : std::string("overdamped"),
-               page_ref("dynamics"))});
-    }
+    cs.push_back(ratings_criterion(in));
+    cs.push_back(speed_criterion(r->setup, U));
+    if (auto c = currents_criterion(r->setup, U)) cs.push_back(std::move(*c));
+    cs.push_back(damping_criterion(*r));
   }
   std::size_t failed = 0, open = 0;
   for (const auto& c : cs) {

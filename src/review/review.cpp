@@ -169,19 +169,22 @@ std::string title_of(const std::string& code) {
   return code;
 }
 
-std::vector<finding> review(const case_file& c, const design::design& d, const losses::loss_table& t,
-                            const review_options& o) {
-  std::vector<finding> out;
-  const auto add = [&](severity s, std::string code, std::string subject, std::string msg) {
-    out.push_back({s, std::move(code), std::move(subject), std::move(msg)});
-  };
-  const auto& R = c.rules;
+namespace {
 
+/// Appends a finding to `out`.
+void add(std::vector<finding>& out, severity s, std::string code, std::string subject, std::string msg) {
+  out.push_back({s, std::move(code), std::move(subject), std::move(msg)});
+}
+
+/// The line velocities against their limits (§2.3.4).
+void review_velocities(std::vector<finding>& out, const case_file& c, const design::design& d,
+                       const review_options& o) {
+  const auto& R = c.rules;
   // Line velocities against §2.3.4.
   const auto velocity = [&](const char* role, const catalogue::pipe& p, double limit) {
     const double v = design::bore_velocity(d.Q_p, p.ID);
     if (v > o.near_limit * limit)
-      add(severity::warning, "velocity-near-limit", fmt::format("{} pipe {}", role, p.id),
+      add(out, severity::warning, "velocity-near-limit", fmt::format("{} pipe {}", role, p.id),
           fmt::format("The {} line runs at {}, {:.0f} % of its {} limit (§2.3.4).", role,
                       q(quantity_kind::velocity, v, 3), 100 * v / limit,
                       q(quantity_kind::velocity, limit, 2)));
@@ -193,7 +196,7 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
     velocity("loop B", *d.line_b, R.v_delivery_max);
     const double v = design::bore_velocity(d.charge->flow, d.suction.ID);
     if (v > o.near_limit * R.v_suction_max)
-      add(severity::warning, "velocity-near-limit", "charge suction pipe " + d.suction.id,
+      add(out, severity::warning, "velocity-near-limit", "charge suction pipe " + d.suction.id,
           fmt::format("The charge suction line runs at {}, {:.0f} % of its {} limit (§2.3.4).",
                       q(quantity_kind::velocity, v, 3), 100 * v / R.v_suction_max,
                       q(quantity_kind::velocity, R.v_suction_max, 2)));
@@ -202,34 +205,43 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
     velocity("delivery", d.delivery, R.v_delivery_max);
     velocity("return", d.ret, R.v_suction_max);
   }
+}
 
+/// The pump's ratings at the operating point, and the pump pressure against the system pressure.
+void review_pump(std::vector<finding>& out, const case_file& c, const design::design& d,
+                 const losses::loss_table& t, const review_options& o) {
   // Pump ratings at the operating point.
   const auto& p = d.pump;
   if (c.pump.n > o.near_limit * p.n_max)
-    add(severity::warning, "pump-speed-near-rating", "pump " + p.id,
+    add(out, severity::warning, "pump-speed-near-rating", "pump " + p.id,
         fmt::format("The pump turns at {}, {:.0f} % of its {} rating.", q(quantity_kind::speed, c.pump.n),
                     100 * c.pump.n / p.n_max, q(quantity_kind::speed, p.n_max)));
   if (t.pump_pressure > p.p_max)
-    add(severity::error, "pump-pressure-over-rating", "pump " + p.id,
+    add(out, severity::error, "pump-pressure-over-rating", "pump " + p.id,
         fmt::format("The pump pressure {} exceeds the pump's {} rating.",
                     q(quantity_kind::pressure, t.pump_pressure), q(quantity_kind::pressure, p.p_max)));
   else if (t.pump_pressure > o.near_limit * p.p_max)
-    add(severity::warning, "pump-pressure-near-rating", "pump " + p.id,
+    add(out, severity::warning, "pump-pressure-near-rating", "pump " + p.id,
         fmt::format("The pump pressure {} is {:.0f} % of the pump's {} rating.",
                     q(quantity_kind::pressure, t.pump_pressure), 100 * t.pump_pressure / p.p_max,
                     q(quantity_kind::pressure, p.p_max)));
   if (t.pump_pressure > d.p_s)
-    add(severity::warning, "pump-pressure-over-system-pressure", "circuit",
+    add(out, severity::warning, "pump-pressure-over-system-pressure", "circuit",
         fmt::format("The pump pressure {} exceeds the rated system pressure {}: the load "
                     "pressure {} leaves {} for the losses, which take {}.",
                     q(quantity_kind::pressure, t.pump_pressure), q(quantity_kind::pressure, d.p_s),
                     q(quantity_kind::pressure, d.p_load), q(quantity_kind::pressure, d.p_s - d.p_load),
                     q(quantity_kind::pressure, t.pump_pressure - d.p_load)));
+}
 
+/// The relief setting against every rating on the delivery side (in a charged loop, with the charge pressure
+/// beneath it).
+void review_relief(std::vector<finding>& out, const design::design& d, const losses::loss_table& t) {
+  const auto& p = d.pump;
   // The relief setting against every rating on the delivery side.
   const auto setting_over = [&](const std::string& what, double rating) {
     if (t.relief_setting > rating)
-      add(severity::error, "relief-setting-over-rating", what,
+      add(out, severity::error, "relief-setting-over-rating", what,
           fmt::format("The relief setting {} exceeds the {} rating of the {}.",
                       q(quantity_kind::pressure, t.relief_setting), q(quantity_kind::pressure, rating),
                       what));
@@ -244,7 +256,7 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
     const double p_high = t.relief_setting + ch.pressure;
     const auto loop_over = [&](const std::string& what, double rating) {
       if (p_high > rating)
-        add(severity::error, "loop-rating-below-relief", what,
+        add(out, severity::error, "loop-rating-below-relief", what,
             fmt::format("The {} is rated {}, below the {} a loop line reaches when the "
                         "cross-port relief opens: its setting {} over the charge pressure {}.",
                         what, q(quantity_kind::pressure, rating), q(quantity_kind::pressure, p_high),
@@ -255,14 +267,14 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
     loop_over("loop line B " + d.line_b->id, d.line_b->p_max);
     loop_over("make-up check valve " + ch.check.id, ch.check.p_max);
     if (t.charge_outlet > ch.filter.p_max)
-      add(severity::error, "charge-rating-below-pressure", "charge filter " + ch.filter.id,
+      add(out, severity::error, "charge-rating-below-pressure", "charge filter " + ch.filter.id,
           fmt::format("The charge pump's outlet pressure {} exceeds the {} rating of the charge filter.",
                       q(quantity_kind::pressure, t.charge_outlet),
                       q(quantity_kind::pressure, ch.filter.p_max)));
     // Danfoss Series 90 technical information: a case pressure of at most 3 bar in continuous duty.
     for (const auto& it : t.items)
       if (it.id == "case_drain" && it.dp > 3e5)
-        add(severity::warning, "case-pressure-high", "case drain pipe " + ch.drain->id,
+        add(out, severity::warning, "case-pressure-high", "case drain pipe " + ch.drain->id,
             fmt::format("The case drain line loses {} at {}: the units' cases would run above "
                         "the {} of continuous duty (Danfoss Series 90); enlarge the drain line.",
                         q(quantity_kind::pressure, it.dp, 3), q(quantity_kind::flow, it.Q, 3),
@@ -275,16 +287,25 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
     if (d.mot) setting_over("motor " + d.mot->id, d.mot->p_max);
     if (d.circuit == circuit_kind::closed) setting_over("return pipe " + d.ret.id, d.ret.p_max);
   }
+}
 
+/// Cavitation at the inlet of the pump that draws from the tank.
+void review_inlet(std::vector<finding>& out, const design::design& d, const losses::loss_table& t,
+                  const review_options& o) {
+  const auto& p = d.pump;
   // Cavitation at the inlet of the pump that draws from the tank (the charge pump in a charged loop).
   if (t.inlet_pressure < o.p_inlet_min)
-    add(severity::warning, "inlet-pressure-low",
+    add(out, severity::warning, "inlet-pressure-low",
         (d.charge ? "charge pump " + d.charge->pump.id : "pump " + p.id),
         fmt::format("The pressure at the pump inlet is {} absolute, below {}: risk of "
                     "cavitation; raise the tank or enlarge the suction line.",
                     q(quantity_kind::pressure, t.inlet_pressure, 3),
                     q(quantity_kind::pressure, o.p_inlet_min, 2)));
+}
 
+/// The retract stroke of a differential cylinder.
+void review_retract(std::vector<finding>& out, const case_file& c, const design::design& d) {
+  const auto& R = c.rules;
   // The retract stroke of a differential cylinder returns Q_p·A_p/A_ann through the return side,
   // which the thesis's method (sized at Q_p) does not check.
   if (d.cyl) {
@@ -304,20 +325,36 @@ std::vector<finding> review(const case_file& c, const design::design& d, const l
       std::string list;
       for (std::size_t i = 0; i < over.size(); ++i)
         list += (i == 0 ? "" : (i + 1 == over.size() ? " and " : ", ")) + over[i];
-      add(severity::warning, "retract-return-flow", "cylinder " + d.cyl->id,
+      add(out, severity::warning, "retract-return-flow", "cylinder " + d.cyl->id,
           fmt::format("Retracting, the piston side returns {} (Q_p·A_p/A_ann), above {}; the "
                       "thesis sizes the return side at the pump flow only.",
                       q(quantity_kind::flow, Q_back, 3), list));
     }
   }
+}
 
+/// The turbulent lines.
+void review_turbulent(std::vector<finding>& out, const losses::loss_table& t) {
   // Turbulent lines: the loss grows with Q^1.75 there, not Q (information for the reviewer).
   for (const auto& it : t.items)
     if (it.pipe && it.flow_regime == losses::regime::turbulent)
-      add(severity::note, "turbulent-line", it.label,
+      add(out, severity::note, "turbulent-line", it.label,
           fmt::format(
               "{} is turbulent (Re {:.0f}); its loss was computed with f = 0.332·Re^-0.25 (eq. 2.25).",
               it.label, it.Re));
+}
+
+}  // namespace
+
+std::vector<finding> review(const case_file& c, const design::design& d, const losses::loss_table& t,
+                            const review_options& o) {
+  std::vector<finding> out;
+  review_velocities(out, c, d, o);
+  review_pump(out, c, d, t, o);
+  review_relief(out, d, t);
+  review_inlet(out, d, t, o);
+  review_retract(out, c, d);
+  review_turbulent(out, t);
   return out;
 }
 
