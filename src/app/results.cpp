@@ -497,29 +497,101 @@ json kp_chart_json(const dynamics::kp_chart& c) {
 namespace {
 
 /// /dynamics/large_signal (docs/results.md): what was used, and each run beside its linear partner.
-json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::component_ratings& rated) {
+/// /dynamics/large_signal/settings: the setting, the effects, the solver, the threshold.
+json large_signal_settings_json(const dynamics::large_signal_result& ls) {
   const auto& e = ls.effects;
-  json settings = {{"enabled", ls.enabled},
-                   {"setting", ls.setting},
-                   {"effects",
-                    {{"pump_limits", e.pump_limits},
-                     {"both_lines", e.both_lines},
-                     {"relief_flow", e.relief_flow},
-                     {"charge_circuit", e.charge_circuit},
-                     {"laminar_leakage", e.laminar_leakage},
-                     {"coulomb_friction", e.coulomb_friction},
-                     {"four_quadrant", e.four_quadrant},
-                     {"over_centre", e.over_centre},
-                     {"finite_charge", e.finite_charge},
-                     {"cavitation", e.cavitation},
-                     {"servo_rate_limit", e.servo_rate_limit}}},
-                   {"pump_construction", ls.params.bent_axis ? "bent_axis" : "swash_plate"},
-                   {"solver",
-                    {{"method", "rosenbrock4 (Boost.Odeint), dense output"},
-                     {"relative_tolerance", num(ls.solver.rel_tol)},
-                     {"absolute_tolerance", num(ls.solver.abs_tol)}}},
-                   {"departure_threshold", num(ls.departure_threshold)},
-                   {"not_run", ls.not_run.empty() ? json(nullptr) : json(ls.not_run)}};
+  return {{"enabled", ls.enabled},
+          {"setting", ls.setting},
+          {"effects",
+           {{"pump_limits", e.pump_limits},
+            {"both_lines", e.both_lines},
+            {"relief_flow", e.relief_flow},
+            {"charge_circuit", e.charge_circuit},
+            {"laminar_leakage", e.laminar_leakage},
+            {"coulomb_friction", e.coulomb_friction},
+            {"four_quadrant", e.four_quadrant},
+            {"over_centre", e.over_centre},
+            {"finite_charge", e.finite_charge},
+            {"cavitation", e.cavitation},
+            {"servo_rate_limit", e.servo_rate_limit}}},
+          {"pump_construction", ls.params.bent_axis ? "bent_axis" : "swash_plate"},
+          {"solver",
+           {{"method", "rosenbrock4 (Boost.Odeint), dense output"},
+            {"relative_tolerance", num(ls.solver.rel_tol)},
+            {"absolute_tolerance", num(ls.solver.abs_tol)}}},
+          {"departure_threshold", num(ls.departure_threshold)},
+          {"not_run", ls.not_run.empty() ? json(nullptr) : json(ls.not_run)}};
+}
+
+/// What a completed large-signal run adds to its entry: energies, integrator, effects, ratings,
+/// extremes, departures and metrics.
+void completed_run_json(json& j, const dynamics::large_signal_run& run,
+                        const dynamics::large_signal_result& ls, const dynamics::component_ratings& rated) {
+  const auto& a = run.abs;
+  const auto extremes = [](json& out, const std::string& key, const std::vector<double>& v) {
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    out["min_" + key] = num(*lo);
+    out["max_" + key] = num(*hi);
+  };
+  json x = json::object();
+  extremes(x, "line_a_pressure_gauge_pa", a.g_A);
+  extremes(x, "line_b_pressure_gauge_pa", a.g_B);
+  extremes(x, "swivel_angle_rad", a.phi);
+  extremes(x, "motor_speed_rad_s", a.omega);
+  extremes(x, "charge_pressure_gauge_pa", a.g_c);
+  json acted = json::array();
+  for (const auto& ev : run.effects)
+    acted.push_back({{"effect", ev.effect},
+                     {"first_time_s", num(ev.first_time)},
+                     {"duration_s", ev.effect == "stopped" ? json(num(a.stopped_for)) : json(nullptr)}});
+  json dep = json::array();
+  for (const auto& d : run.departures)
+    dep.push_back({{"state", dynamics::to_string(d.state)},
+                   {"what", d.what},
+                   {"linear_si", num(d.linear)},
+                   {"large_signal_si", num(d.large)},
+                   {"relative", num(d.relative)},
+                   {"above_threshold", d.relative > ls.departure_threshold}});
+  j["relief_energy_j"] = num(a.E_relief);
+  j["relief_open_time_s"] = num(run.dev.relief_open_time);
+  j["energy_balance_residual"] = num(a.energy_residual);
+  j["integrator"] = {
+      {"steps", a.steps},
+      {"steps_per_sample",
+       num(static_cast<double>(a.steps) / static_cast<double>(std::max<std::size_t>(1, a.omega.size() - 1)))},
+      {"shortest_step_s", num(a.shortest_step)}};
+  j["energies_j"] = {{"pump", num(a.E_pump)},
+                     {"charge", num(a.E_charge)},
+                     {"relief", num(a.E_relief)},
+                     {"leakage", num(a.E_leak)},
+                     {"motor_loss", num(a.E_motor_loss)},
+                     {"viscous", num(a.E_viscous)},
+                     {"load", num(a.E_load)},
+                     {"friction", num(a.E_friction)},
+                     {"kinetic_change", num(a.dE_kinetic)},
+                     {"oil_change", num(a.dE_oil)},
+                     {"pump_leakage", num(a.E_pump_leak)},
+                     {"pump_loss", num(a.E_pump_loss)},
+                     {"charge_pump", num(a.E_charge_pump)},
+                     {"charge_relief", num(a.E_charge_relief)},
+                     {"check_valves", num(a.E_check)}};
+  json beyond = json::array();
+  for (const auto& c : dynamics::check_ratings(a, rated))
+    beyond.push_back({{"quantity", c.quantity},
+                      {"unit", dynamics::si_unit(c)},
+                      {"value_si", num(c.value)},
+                      {"rating_si", num(c.limit)},
+                      {"component", c.component},
+                      {"first_time_s", num(c.first_time)}});
+  j["effects"] = acted;
+  j["ratings"] = beyond;
+  j["extremes"] = x;
+  j["departures"] = dep;
+  j["metrics"] = state_metrics_json(run);
+}
+
+json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::component_ratings& rated) {
+  const json settings = large_signal_settings_json(ls);
   json params = json::object();
   for (const auto& row : ls.table) params[row.key] = num(row.si);
   json runs = json::array();
@@ -531,69 +603,7 @@ json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::
               {"load", run.reactive ? "reactive" : "active"},
               {"completed", run.ran()},
               {"failure", run.ran() ? json(nullptr) : json(run.failure)}};
-    if (run.ran()) {
-      const auto& a = run.abs;
-      const auto extremes = [](json& out, const std::string& key, const std::vector<double>& v) {
-        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-        out["min_" + key] = num(*lo);
-        out["max_" + key] = num(*hi);
-      };
-      json x = json::object();
-      extremes(x, "line_a_pressure_gauge_pa", a.g_A);
-      extremes(x, "line_b_pressure_gauge_pa", a.g_B);
-      extremes(x, "swivel_angle_rad", a.phi);
-      extremes(x, "motor_speed_rad_s", a.omega);
-      extremes(x, "charge_pressure_gauge_pa", a.g_c);
-      json acted = json::array();
-      for (const auto& ev : run.effects)
-        acted.push_back({{"effect", ev.effect},
-                         {"first_time_s", num(ev.first_time)},
-                         {"duration_s", ev.effect == "stopped" ? json(num(a.stopped_for)) : json(nullptr)}});
-      json dep = json::array();
-      for (const auto& d : run.departures)
-        dep.push_back({{"state", dynamics::to_string(d.state)},
-                       {"what", d.what},
-                       {"linear_si", num(d.linear)},
-                       {"large_signal_si", num(d.large)},
-                       {"relative", num(d.relative)},
-                       {"above_threshold", d.relative > ls.departure_threshold}});
-      j["relief_energy_j"] = num(a.E_relief);
-      j["relief_open_time_s"] = num(run.dev.relief_open_time);
-      j["energy_balance_residual"] = num(a.energy_residual);
-      j["integrator"] = {
-          {"steps", a.steps},
-          {"steps_per_sample", num(static_cast<double>(a.steps) /
-                                   static_cast<double>(std::max<std::size_t>(1, a.omega.size() - 1)))},
-          {"shortest_step_s", num(a.shortest_step)}};
-      j["energies_j"] = {{"pump", num(a.E_pump)},
-                         {"charge", num(a.E_charge)},
-                         {"relief", num(a.E_relief)},
-                         {"leakage", num(a.E_leak)},
-                         {"motor_loss", num(a.E_motor_loss)},
-                         {"viscous", num(a.E_viscous)},
-                         {"load", num(a.E_load)},
-                         {"friction", num(a.E_friction)},
-                         {"kinetic_change", num(a.dE_kinetic)},
-                         {"oil_change", num(a.dE_oil)},
-                         {"pump_leakage", num(a.E_pump_leak)},
-                         {"pump_loss", num(a.E_pump_loss)},
-                         {"charge_pump", num(a.E_charge_pump)},
-                         {"charge_relief", num(a.E_charge_relief)},
-                         {"check_valves", num(a.E_check)}};
-      json beyond = json::array();
-      for (const auto& c : dynamics::check_ratings(a, rated))
-        beyond.push_back({{"quantity", c.quantity},
-                          {"unit", dynamics::si_unit(c)},
-                          {"value_si", num(c.value)},
-                          {"rating_si", num(c.limit)},
-                          {"component", c.component},
-                          {"first_time_s", num(c.first_time)}});
-      j["effects"] = acted;
-      j["ratings"] = beyond;
-      j["extremes"] = x;
-      j["departures"] = dep;
-      j["metrics"] = state_metrics_json(run);
-    }
+    if (run.ran()) completed_run_json(j, run, ls, rated);
     runs.push_back(std::move(j));
   }
   return {{"settings", settings}, {"parameters", params}, {"runs", runs}};

@@ -105,10 +105,8 @@ std::string pole(const std::complex<double>& e) {
   return fmt::format("{:.4g} {} {:.4g}j", e.real(), e.imag() < 0 ? "-" : "+", std::abs(e.imag()));
 }
 
-}  // namespace
-
-std::string dynamics_summary(const dynamics::dynamics_result& r) {
-  std::string s;
+/// The parameters of the dynamic model, the operating point and the reachable speed.
+void parameters_summary(std::string& s, const dynamics::dynamics_result& r) {
   const auto& st = r.setup;
   add(s, "Dynamic model parameters (Table 5.1 layout)");
   add(s, "  {:<7} {:<42} {:>13} {:<11} {}", "symbol", "parameter", "value", "unit", "derived / given");
@@ -123,6 +121,10 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
         "speed {:.4g} rad/s",
         R.U_max, R.uncompensated, R.compensated, R.design_speed);
   add(s, "");
+}
+
+/// The poles and the damping of both linear models.
+void poles_summary(std::string& s, const dynamics::dynamics_result& r) {
   add(s, "Poles and damping");
   for (const auto* m : {&r.uncompensated, &r.compensated}) {
     add(s, "  {:<14} poles {}, {}, {} 1/s", to_string(m->model), pole(m->eigenvalues[0]),
@@ -138,6 +140,10 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
           "", m->estimate.omega_0, m->estimate.zeta);
   }
   add(s, "");
+}
+
+/// The frequency response, the compensation loop and the K_p band.
+void frequency_summary(std::string& s, const dynamics::dynamics_result& r) {
   add(s, "Frequency response (from A, B, C; grid {:.4g} to {:.4g} rad/s, Nyquist {:.4g} rad/s)",
       r.frequency.omega.empty() ? 0.0 : r.frequency.omega.front(),
       r.frequency.omega.empty() ? 0.0 : r.frequency.omega.back(), r.frequency.nyquist);
@@ -156,6 +162,10 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
   add(s, "  K_p for zeta >= {:.3g}{}: {} to {} rad/Pa (chosen {:.4g} rad/Pa)", ch.target_damping,
       ch.target_given ? "" : " (0.7: no target given)", opt_num(ch.band_from, "{:.4g}"),
       ch.band_from && !ch.band_to ? "beyond the chart" : opt_num(ch.band_to, "{:.4g}"), ch.chosen);
+}
+
+/// The runs of both models, each with its metrics, and its large-signal partner.
+void runs_summary(std::string& s, const dynamics::dynamics_result& r) {
   const auto& ls = r.large_signal;
   add(s, "");
   if (!ls.not_run.empty())
@@ -211,6 +221,16 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
     add(s, "  relief energy {:.4g} J (from the flow), energy balance residual {:.2e}; {}", big.abs.E_relief,
         big.abs.energy_residual, acted.empty() ? "no limit acted" : acted);
   }
+}
+
+}  // namespace
+
+std::string dynamics_summary(const dynamics::dynamics_result& r) {
+  std::string s;
+  parameters_summary(s, r);
+  poles_summary(s, r);
+  frequency_summary(s, r);
+  runs_summary(s, r);
   return s;
 }
 

@@ -154,6 +154,10 @@ struct scenario_request {
 /// Air in the oil: isothermal (β_a = P) or adiabatic (β_a = γ·P, γ = 1.4), eq. 4.9.
 enum class air_process { isothermal, adiabatic };
 
+/// γ of eq. 4.9: the ratio of the specific heats of air, the adiabatic exponent, and so the largest
+/// polytropic exponent [dynamics.large_signal] accepts [-].
+inline constexpr double adiabatic_exponent_air = 1.4;
+
 /// The [dynamics.large_signal] table: the settings and parameters of the large-signal model
 /// (docs/dynamics.md §9, docs/case-format.md). Every parameter not given takes the default that
 /// docs/dynamics.md §9.2 derives from the design.

@@ -160,7 +160,7 @@ const std::vector<parameter<large_signal_request>>& large_signal_parameters() {
       quantity("check_full_flow_pressure", dim::pressure,
                closed(0.01 * bar, 100 * bar, bar.symbol, bar.scale), &L::check_full_flow_pressure,
                "dynamics.md §9.1 effect 4"),
-      number("polytropic_exponent", closed(1, 1.4), &L::polytropic_exponent, "eq. 4.9"),
+      number("polytropic_exponent", closed(1, adiabatic_exponent_air), &L::polytropic_exponent, "eq. 4.9"),
       quantity("friction_torque", dim::torque, closed(0, 1e7, "N*m"), &L::friction_torque, "eq. 2.5"),
       quantity("friction_smoothing_speed", dim::rotational_speed,
                closed(0.01 * rpm, 1000 * rpm, rpm.symbol, rpm.scale), &L::friction_smoothing_speed,

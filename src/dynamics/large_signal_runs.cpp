@@ -93,18 +93,12 @@ std::string describe(const large_signal::effects& e) {
   return out.empty() ? "none (the thesis's model)" : out;
 }
 
-large_signal_result large_signal_setup(const case_file& c, const design::design& d, const dynamics_setup& s) {
-  large_signal_result ls;
+namespace {
+
+/// M_c, the Coulomb part of M: eq. 2.5's dry-friction terms, M_fl/N + M_fr, unless the case gives
+/// it; and where it comes from. More than M is an input error.
+std::pair<double, std::string> coulomb_friction(const case_file& c, const dynamics_setup& s) {
   const auto& q = c.dynamics.large_signal;
-  ls.enabled = q.enabled;
-  ls.setting = q.setting;
-  ls.effects = effects_of(q, c.loop);
-  if (!ls.enabled) {
-    ls.not_run = "switched off in [dynamics.large_signal] (enabled = false)";
-    // The charged layout's linear model is this model's Jacobian: its parameters are still needed.
-    if (c.loop != loop_layout::charged) return ls;
-  }
-  // The Coulomb part of M: eq. 2.5's dry-friction terms, M_fl/N + M_fr, unless the case gives it.
   double M_c = 0;
   std::string M_c_source = "eq. 2.5: M_fl/N + M_fr";
   if (c.rot) {
@@ -123,35 +117,13 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
         fmt::format(
             "the Coulomb friction M_c = {} N·m cannot exceed the load torque M = {} N·m it is part of",
             short_number(M_c), short_number(s.p.M)));
-  auto& p = ls.params;
-  p = large_signal::from_design(s, d, M_c, c.rules.p_atm);
-  if (q.line_b_volume) p.V_B = *q.line_b_volume;
-  if (q.relief_override) p.relief_override = *q.relief_override;
-  if (q.relief_rated_flow) p.relief_flow = *q.relief_rated_flow;
-  if (q.relief_time_constant) p.relief_time_constant = *q.relief_time_constant;
-  if (p.relief_time_constant > 0 && !ls.effects.relief_flow)
-    throw_input(
-        q.where, "dynamics.large_signal.relief_time_constant",
-        fmt::format("{} s", short_number(p.relief_time_constant)),
-        "the relief valves' dynamics lag their pressure–flow characteristic: they need relief_flow = true");
-  if (q.charge_pressure) large_signal::set_charge_pressure(p, *q.charge_pressure);
-  if (q.charge_flow) p.charge_flow = *q.charge_flow;
-  if (q.vapour_pressure) p.vapour_pressure = *q.vapour_pressure;
-  if (q.gas_release_pressure) p.gas_release_pressure = *q.gas_release_pressure;
-  if (q.case_drain_share) p.case_drain_share = *q.case_drain_share;
-  if (p.case_drain_share > 0 && !ls.effects.laminar_leakage)
-    throw_input(q.where, "dynamics.large_signal.case_drain_share", short_number(p.case_drain_share),
-                "the case drain is a share of the laminar leakage: it needs laminar_leakage = true");
-  if (q.check_cracking_pressure) p.check_cracking = *q.check_cracking_pressure;
-  const double full_flow = q.check_full_flow_pressure.value_or(1 * bar);
-  p.check_conductance = s.Q_pump_max / full_flow;
-  if (q.polytropic_exponent)
-    p.kappa = *q.polytropic_exponent;
-  else if (c.dynamics.air == air_process::isothermal)
-    p.kappa = 1;
-  if (q.friction_smoothing_speed) p.omega_smooth = *q.friction_smoothing_speed;
-  if (q.relative_tolerance) ls.solver.rel_tol = *q.relative_tolerance;
-  if (q.absolute_tolerance) ls.solver.abs_tol = *q.absolute_tolerance;
+  return {M_c, M_c_source};
+}
+
+/// The effects the parameters cannot carry: an input error naming the key to change.
+void check_effects(const large_signal_result& ls, const case_file& c) {
+  const auto& q = c.dynamics.large_signal;
+  const auto& p = ls.params;
   if (ls.effects.pump_limits && !(p.phi_max > 0 && p.U_max > 0))
     throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.pump_limits", "true",
                 "the pump's swivel range and current range are not known (kq and ks are given outright, "
@@ -163,7 +135,13 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   if (ls.effects.coulomb_friction && !(p.omega_smooth > 0))
     throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.friction_smoothing_speed", "0",
                 "the Coulomb friction needs a smoothing speed above zero");
+}
 
+/// The large-signal parameters as the dossier and results.json list them, each given or derived.
+void parameter_rows(large_signal_result& ls, const case_file& c, const design::design& d,
+                    const dynamics_setup& s, const std::string& M_c_source) {
+  const auto& q = c.dynamics.large_signal;
+  const auto& p = ls.params;
   const auto row = [&](std::string key, std::string symbol, std::string label, double v, std::string unit,
                        bool given, std::string source) {
     ls.table.push_back(
@@ -177,9 +155,11 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
       "as the linear model (eq. 4.8)");
   row("polytropic_exponent", "κ", "polytropic exponent of the air", p.kappa, "-",
       q.polytropic_exponent.has_value(),
-      q.polytropic_exponent ? "given"
-                            : (c.dynamics.air == air_process::isothermal ? "isothermal (eq. 4.9)"
-                                                                         : "adiabatic, 1.4 (eq. 4.9)"));
+      q.polytropic_exponent
+          ? "given"
+          : (c.dynamics.air == air_process::isothermal
+                 ? "isothermal (eq. 4.9)"
+                 : fmt::format("adiabatic, {} (eq. 4.9)", short_number(adiabatic_exponent_air))));
   row("ambient_pressure_pa", "p_atm", "ambient pressure, the zero of the gauge pressures", p.p_atm, "Pa",
       false, "[rules] p_atm");
   row("relief_setting_pa", "P_set", "relief setting (load pressure)", p.P_set, "Pa", s.relief_given,
@@ -238,6 +218,53 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
       q.relative_tolerance.has_value(), q.relative_tolerance ? "given" : "default");
   row("absolute_tolerance", "atol", "integrator's absolute tolerance (scaled states)", ls.solver.abs_tol, "-",
       q.absolute_tolerance.has_value(), q.absolute_tolerance ? "given" : "default");
+}
+
+}  // namespace
+
+large_signal_result large_signal_setup(const case_file& c, const design::design& d, const dynamics_setup& s) {
+  large_signal_result ls;
+  const auto& q = c.dynamics.large_signal;
+  ls.enabled = q.enabled;
+  ls.setting = q.setting;
+  ls.effects = effects_of(q, c.loop);
+  if (!ls.enabled) {
+    ls.not_run = "switched off in [dynamics.large_signal] (enabled = false)";
+    // The charged layout's linear model is this model's Jacobian: its parameters are still needed.
+    if (c.loop != loop_layout::charged) return ls;
+  }
+  const auto [M_c, M_c_source] = coulomb_friction(c, s);
+  auto& p = ls.params;
+  p = large_signal::from_design(s, d, M_c, c.rules.p_atm);
+  if (q.line_b_volume) p.V_B = *q.line_b_volume;
+  if (q.relief_override) p.relief_override = *q.relief_override;
+  if (q.relief_rated_flow) p.relief_flow = *q.relief_rated_flow;
+  if (q.relief_time_constant) p.relief_time_constant = *q.relief_time_constant;
+  if (p.relief_time_constant > 0 && !ls.effects.relief_flow)
+    throw_input(
+        q.where, "dynamics.large_signal.relief_time_constant",
+        fmt::format("{} s", short_number(p.relief_time_constant)),
+        "the relief valves' dynamics lag their pressure–flow characteristic: they need relief_flow = true");
+  if (q.charge_pressure) large_signal::set_charge_pressure(p, *q.charge_pressure);
+  if (q.charge_flow) p.charge_flow = *q.charge_flow;
+  if (q.vapour_pressure) p.vapour_pressure = *q.vapour_pressure;
+  if (q.gas_release_pressure) p.gas_release_pressure = *q.gas_release_pressure;
+  if (q.case_drain_share) p.case_drain_share = *q.case_drain_share;
+  if (p.case_drain_share > 0 && !ls.effects.laminar_leakage)
+    throw_input(q.where, "dynamics.large_signal.case_drain_share", short_number(p.case_drain_share),
+                "the case drain is a share of the laminar leakage: it needs laminar_leakage = true");
+  if (q.check_cracking_pressure) p.check_cracking = *q.check_cracking_pressure;
+  const double full_flow = q.check_full_flow_pressure.value_or(1 * bar);
+  p.check_conductance = s.Q_pump_max / full_flow;
+  if (q.polytropic_exponent)
+    p.kappa = *q.polytropic_exponent;
+  else if (c.dynamics.air == air_process::isothermal)
+    p.kappa = 1;
+  if (q.friction_smoothing_speed) p.omega_smooth = *q.friction_smoothing_speed;
+  if (q.relative_tolerance) ls.solver.rel_tol = *q.relative_tolerance;
+  if (q.absolute_tolerance) ls.solver.abs_tol = *q.absolute_tolerance;
+  check_effects(ls, c);
+  parameter_rows(ls, c, d, s, M_c_source);
   return ls;
 }
 

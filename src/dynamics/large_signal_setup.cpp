@@ -29,14 +29,14 @@ parameters from_setup(const dynamics_setup& s, double M_c, bool bent_axis, doubl
     p.beta_p = std::numeric_limits<double>::infinity();
     p.air_fraction = 0;
   }
-  p.kappa = 1.4;  // eq. 4.9, adiabatic, as the linear model's default
+  p.kappa = adiabatic_exponent_air;  // eq. 4.9, adiabatic, as the linear model's default
   p.p_atm = p_atm;
   p.P_set = s.relief_setting;
   p.relief_override = 0.1 * s.relief_setting;
   p.relief_flow = s.Q_pump_max;
   p.Q_pump_max = s.Q_pump_max;
   using units::display::bar;
-  set_charge_pressure(p, 20 * bar);
+  set_charge_pressure(p, design_rules{}.p_charge);  // the charged loop's default charge relief setting
   p.check_cracking = 0.5 * bar;
   p.check_conductance = s.Q_pump_max / (1 * bar);
   // 1 % of Ω_0; a drive at rest (Ω_0 = 0) takes 1e-3 rad/s, the order of a creeping load.

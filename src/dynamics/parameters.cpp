@@ -11,9 +11,7 @@
 
 namespace hstcad::dynamics {
 
-namespace {
-constexpr double gamma_air = 1.4;  // eq. 4.9, adiabatic
-}  // namespace
+namespace {}  // namespace
 
 appendix_b_estimate estimate(const hst_parameters& p) {
   const double w2 =
@@ -82,8 +80,8 @@ void bulk_modulus_and_volume(const case_file& c, const design::design& d, dynami
       s.air_fraction = *R.air_fraction;
       s.beta_p = d.delivery.t() * d.delivery.E / d.delivery.ID;  // eq. 4.10
       const double P = R.air_pressure.value_or(c.p_s);
-      s.beta_a = R.air == air_process::adiabatic ? gamma_air * P : P;            // eq. 4.9
-      p.beta_e = 1 / (1 / s.beta_o + 1 / s.beta_p + s.air_fraction / s.beta_a);  // eq. 4.8
+      s.beta_a = R.air == air_process::adiabatic ? adiabatic_exponent_air * P : P;  // eq. 4.9
+      p.beta_e = 1 / (1 / s.beta_o + 1 / s.beta_p + s.air_fraction / s.beta_a);     // eq. 4.8
     }
   }
   // Oil volume of the delivery line.

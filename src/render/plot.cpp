@@ -135,13 +135,106 @@ void stroke_as(cairo_t* cr, const report::series& sr) {
   cairo_stroke(cr);
 }
 
+/// The data of a plot, clipped to its area: the spans under the data, the series, the limit lines
+/// and the markers.
+void draw_data(cairo_t* cr, const report::plot& pl, const report::plot_geometry& g) {
+  const report::plot* p = &pl;
+  const report::box& a = g.area;
+  const report::mapping& m = g.map;
+  const double right = a.x + a.w;
+  // Data, clipped to the area.
+  cairo_save(cr);
+  cairo_rectangle(cr, a.x, a.y, a.w, a.h);
+  cairo_clip(cr);
+  const report::box margin{a.x - 2, a.y - 2, a.w + 4, a.h + 4};
+  // Spans under the data: a light tint of their colour over the area's height.
+  for (const auto& sp : p->spans) {
+    const double X0 = std::clamp(m.px(sp.x0), a.x, right), X1 = std::clamp(m.px(sp.x1), a.x, right);
+    if (!finite(X0) || !finite(X1) || !(X1 > X0)) continue;
+    set_palette_colour(cr, sp.color);
+    cairo_pattern_t* src = cairo_get_source(cr);
+    double r = 0, gr = 0, b = 0, al = 0;
+    cairo_pattern_get_rgba(src, &r, &gr, &b, &al);
+    cairo_set_source_rgba(cr, r, gr, b, 0.08);
+    cairo_rectangle(cr, X0, a.y, X1 - X0, a.h);
+    cairo_fill(cr);
+  }
+  for (const auto& sr : p->lines) {
+    series_path(cr, sr, m, margin);
+    stroke_as(cr, sr);
+  }
+  cairo_set_dash(cr, nullptr, 0, 0);
+  // Limit lines: dashed dark red across the area.
+  cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
+  set_dash(cr, report::line_style::dashed);
+  cairo_set_line_width(cr, 0.8 * mm_per_pt);
+  for (const double Y : g.limit_y) {
+    cairo_move_to(cr, a.x, Y);
+    cairo_line_to(cr, right, Y);
+    cairo_stroke(cr);
+  }
+  cairo_set_dash(cr, nullptr, 0, 0);
+  // Markers.
+  for (const auto& mk : g.markers_at) {
+    if (mk.marker >= p->markers.size()) continue;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, mk.x, mk.y, marker_d_mm / 2, 0, 2 * std::numbers::pi);
+    set_palette_colour(cr, p->markers[mk.marker].color);
+    cairo_fill(cr);
+  }
+  cairo_restore(cr);
+}
+
+/// The axis titles, the plot's title, the limit and span labels, the legend and the marker labels.
+void draw_plot_labels(cairo_t* cr, text_engine& te, const report::plot& pl, const report::plot_geometry& g,
+                      const report::font& small, const report::font& title_font) {
+  const report::plot* p = &pl;
+  const auto draw_label = [&](const report::plot_geometry::label_at& l, const report::font& f) {
+    te.draw(cr, l.x, l.y, l.text, f);
+  };
+  // Axis titles: y turned a quarter anticlockwise about its anchor.
+  draw_label(g.x_title, small);
+  if (!g.y_title.text.empty()) {
+    cairo_save(cr);
+    cairo_translate(cr, g.y_title.x, g.y_title.y);
+    cairo_rotate(cr, -std::numbers::pi / 2);
+    te.draw(cr, g.y_title.along, 0, g.y_title.text, small);
+    cairo_restore(cr);
+  }
+  draw_label(g.title, title_font);
+  cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
+  for (const auto& ll : g.limit_labels) draw_label(ll, small);
+  cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+  for (const auto& sl : g.span_labels) draw_label(sl, small);
+  // Legend: its box, then each entry's swatch and label.
+  if (!g.legend_entries.empty() && g.legend.w > 0 && g.legend.h > 0) {
+    const report::box& L = g.legend;
+    cairo_rectangle(cr, L.x, L.y, L.w, L.h);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_fill_preserve(cr);
+    grey(cr, 0.6);
+    cairo_set_line_width(cr, 0.4 * mm_per_pt);
+    cairo_stroke(cr);
+    for (const auto& e : g.legend_entries) {
+      if (e.series >= p->lines.size()) continue;
+      cairo_move_to(cr, e.x0, e.y);
+      cairo_line_to(cr, e.x1, e.y);
+      stroke_as(cr, p->lines[e.series]);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_label(e.label, small);
+    }
+  }
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  for (const auto& ml : g.marker_labels) draw_label(ml, small);
+}
+
 void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report::plot_geometry& g,
                const report::styles& s) {
   const report::font& small = s.small;
   report::font title_font = s.small;
   title_font.bold = true;
   const report::box& a = g.area;
-  const report::mapping& m = g.map;
   if (!(a.w > 0) || !(a.h > 0)) return;
   const double right = a.x + a.w, bottom = a.y + a.h;
   const auto draw_label = [&](const report::plot_geometry::label_at& l, const report::font& f) {
@@ -165,49 +258,7 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
   }
   cairo_stroke(cr);
 
-  if (p) {
-    // Data, clipped to the area.
-    cairo_save(cr);
-    cairo_rectangle(cr, a.x, a.y, a.w, a.h);
-    cairo_clip(cr);
-    const report::box margin{a.x - 2, a.y - 2, a.w + 4, a.h + 4};
-    // Spans under the data: a light tint of their colour over the area's height.
-    for (const auto& sp : p->spans) {
-      const double X0 = std::clamp(m.px(sp.x0), a.x, right), X1 = std::clamp(m.px(sp.x1), a.x, right);
-      if (!finite(X0) || !finite(X1) || !(X1 > X0)) continue;
-      set_palette_colour(cr, sp.color);
-      cairo_pattern_t* src = cairo_get_source(cr);
-      double r = 0, gr = 0, b = 0, al = 0;
-      cairo_pattern_get_rgba(src, &r, &gr, &b, &al);
-      cairo_set_source_rgba(cr, r, gr, b, 0.08);
-      cairo_rectangle(cr, X0, a.y, X1 - X0, a.h);
-      cairo_fill(cr);
-    }
-    for (const auto& sr : p->lines) {
-      series_path(cr, sr, m, margin);
-      stroke_as(cr, sr);
-    }
-    cairo_set_dash(cr, nullptr, 0, 0);
-    // Limit lines: dashed dark red across the area.
-    cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
-    set_dash(cr, report::line_style::dashed);
-    cairo_set_line_width(cr, 0.8 * mm_per_pt);
-    for (const double Y : g.limit_y) {
-      cairo_move_to(cr, a.x, Y);
-      cairo_line_to(cr, right, Y);
-      cairo_stroke(cr);
-    }
-    cairo_set_dash(cr, nullptr, 0, 0);
-    // Markers.
-    for (const auto& mk : g.markers_at) {
-      if (mk.marker >= p->markers.size()) continue;
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, mk.x, mk.y, marker_d_mm / 2, 0, 2 * std::numbers::pi);
-      set_palette_colour(cr, p->markers[mk.marker].color);
-      cairo_fill(cr);
-    }
-    cairo_restore(cr);
-  }
+  if (p) draw_data(cr, *p, g);
 
   // Frame and inward tick marks.
   cairo_set_source_rgb(cr, 0, 0, 0);
@@ -229,43 +280,7 @@ void draw_plot(cairo_t* cr, text_engine& te, const report::plot* p, const report
   for (const auto& l : g.x_tick_labels) draw_label(l, small);
   for (const auto& l : g.y_tick_labels) draw_label(l, small);
 
-  if (p) {
-    // Axis titles: y turned a quarter anticlockwise about its anchor.
-    draw_label(g.x_title, small);
-    if (!g.y_title.text.empty()) {
-      cairo_save(cr);
-      cairo_translate(cr, g.y_title.x, g.y_title.y);
-      cairo_rotate(cr, -std::numbers::pi / 2);
-      te.draw(cr, g.y_title.along, 0, g.y_title.text, small);
-      cairo_restore(cr);
-    }
-    draw_label(g.title, title_font);
-    cairo_set_source_rgb(cr, 0.62, 0.06, 0.06);
-    for (const auto& ll : g.limit_labels) draw_label(ll, small);
-    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-    for (const auto& sl : g.span_labels) draw_label(sl, small);
-    // Legend: its box, then each entry's swatch and label.
-    if (!g.legend_entries.empty() && g.legend.w > 0 && g.legend.h > 0) {
-      const report::box& L = g.legend;
-      cairo_rectangle(cr, L.x, L.y, L.w, L.h);
-      cairo_set_source_rgb(cr, 1, 1, 1);
-      cairo_fill_preserve(cr);
-      grey(cr, 0.6);
-      cairo_set_line_width(cr, 0.4 * mm_per_pt);
-      cairo_stroke(cr);
-      for (const auto& e : g.legend_entries) {
-        if (e.series >= p->lines.size()) continue;
-        cairo_move_to(cr, e.x0, e.y);
-        cairo_line_to(cr, e.x1, e.y);
-        stroke_as(cr, p->lines[e.series]);
-        cairo_set_dash(cr, nullptr, 0, 0);
-        cairo_set_source_rgb(cr, 0, 0, 0);
-        draw_label(e.label, small);
-      }
-    }
-    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    for (const auto& ml : g.marker_labels) draw_label(ml, small);
-  }
+  if (p) draw_plot_labels(cr, te, *p, g, small, title_font);
   cairo_restore(cr);
 }
 

@@ -18,6 +18,11 @@ namespace hstcad::report {
 
 namespace {
 
+/// A section of the dossier's table (dossier_sections(), below), opened with its heading.
+section dossier_section(const std::string& id);
+/// The title of a section of the dossier's table.
+std::string section_title(const std::string& id);
+
 using namespace cells;
 
 /// A rule check's value against its limit in its display unit, or that unit's counterpart in `U`:
@@ -77,7 +82,7 @@ std::string rule_header(const std::string& rule) {
 
 section title_section(const dossier_input& in, const dossier_template& t) {
   const auto& c = *in.input;
-  section s{"title", "Title page", {}};
+  section s{"title", section_title("title"), {}};
   s.blocks.push_back(heading{0, "Design dossier"});
   s.blocks.push_back(heading{2, c.title.empty() ? c.name : c.title});
   kv_table tb;
@@ -100,7 +105,7 @@ section title_section(const dossier_input& in, const dossier_template& t) {
 section requirements_section(const dossier_input& in, const unit_set& U) {
   const auto& c = *in.input;
   const bool us = !same_unit(U.pressure, bar);
-  section s = titled_section("requirements", "Requirements");
+  section s = dossier_section("requirements");
   s.blocks.push_back(paragraph{
       us ? fmt::format("The case file {} as read: every value in the user's units, in US customary units "
                        "with the SI value beside it, and in SI. Circuit: {}; actuator: {}; rated system "
@@ -192,7 +197,7 @@ constexpr std::size_t max_listed_candidates = 40;
 
 section components_section(const dossier_input& in, const unit_set& U) {
   const auto& d = *in.d;
-  section s = titled_section("components", "Selected components");
+  section s = dossier_section("components");
   s.blocks.push_back(
       paragraph{"Each component is the smallest catalogue entry that satisfies every rule (§3.2 steps "
                 "1–8). Margins are relative to the rule's limit.",
@@ -300,7 +305,7 @@ section losses_section(const dossier_input& in, const dossier_template& tpl) {
   const auto& t = *in.losses;
   const auto& d = *in.d;
   const unit_set& U = units_of(tpl.units);
-  section s = titled_section("losses", "Pressure losses");
+  section s = dossier_section("losses");
   s.blocks.push_back(paragraph{
       fmt::format("Per line and component at ν = {} cSt and ρ = {} {} (§2.3.5–2.3.8, "
                   "§3.4). Pipe lines: Δp = (f·L/d + ΣK)·ρ/(2A²)·Q², f = 64/Re below Re 2500, "
@@ -420,7 +425,7 @@ void large_signal_blocks(section& s, const dynamics::large_signal_result& ls) {
 section dynamics_section(const dossier_input& in, const unit_set& U) {
   const auto& r = *in.dyn;
   const auto& st = r.setup;
-  section s = titled_section("dynamics", "Dynamic model");
+  section s = dossier_section("dynamics");
   const bool thesis_model = r.linear.thesis;
   s.blocks.push_back(paragraph{
       thesis_model
@@ -724,7 +729,7 @@ section frequency_section(const dossier_input& in, const dossier_template& tpl) 
   const unit_set& U = units_of(tpl.units);
   const auto& r = *in.dyn;
   const auto& fr = r.frequency;
-  section s = titled_section("frequency", "Frequency response");
+  section s = dossier_section("frequency");
   s.blocks.push_back(paragraph{
       fmt::format(
           "G(jω) = eᵀ·(jωI − A)⁻¹·b of both linear models, computed exactly from A, B and "
@@ -1123,7 +1128,7 @@ void run_notes(section& s, const scenario_runs& sc, const dynamics::dynamics_set
 section transients_section(const dossier_input& in, const dossier_template& tpl) {
   const unit_set& U = units_of(tpl.units);
   const auto& r = *in.dyn;
-  section s = titled_section("transients", "Transients");
+  section s = dossier_section("transients");
   transients_intro(s, r, U);
   int scenario_no = 0;
   for (const auto& name : scenario_names(r)) {
@@ -1378,7 +1383,7 @@ verdict_criterion damping_criterion(const dynamics::dynamics_result& r) {
 }
 
 section verdict_section(const dossier_input& in, const unit_set& U) {
-  section s = titled_section("verdict", "Verdict");
+  section s = dossier_section("verdict");
   const auto& F = *in.findings;
   const auto page_of = [&](const review::finding& f) { return evidence_page(f, in); };
   std::vector<verdict_criterion> cs = {rules_criterion(in, U)};
@@ -1437,7 +1442,7 @@ section verdict_section(const dossier_input& in, const unit_set& U) {
 
 section findings_section(const dossier_input& in, const unit_set& U) {
   const auto& d = *in.d;
-  section s = titled_section("findings", "Findings");
+  section s = dossier_section("findings");
   for (auto& b :
        findings_blocks(*in.findings, U, [&](const review::finding& f) { return evidence_page(f, in); }))
     s.blocks.push_back(std::move(b));
@@ -1466,7 +1471,7 @@ section findings_section(const dossier_input& in, const unit_set& U) {
 
 section appendix_section(const dossier_input& in) {
   const auto& d = *in.d;
-  section s = titled_section("appendix", "Appendix");
+  section s = dossier_section("appendix");
   data_table t;
   t.title = "Catalogue rows used";
   t.columns = {
@@ -1698,10 +1703,67 @@ std::vector<component_description> component_descriptions(const design::design& 
   return v;
 }
 
+namespace {
+
+/// The dossier's sections, one row each, in the default order (templates/default.toml's): the id
+/// a template's sections.order names, the title of its heading, whether it needs the dynamic
+/// model (a case without [dynamics] leaves it out), and the function that assembles it.
+struct section_kind {
+  const char* id;
+  const char* title;
+  bool needs_dynamics;
+  section (*make)(const dossier_input&, const dossier_template&);
+};
+
+const std::vector<section_kind>& dossier_sections() {
+  using T = const dossier_template&;
+  using I = const dossier_input&;
+  static const std::vector<section_kind> rows = {
+      {"title", "Title page", false, [](I in, T t) { return title_section(in, t); }},
+      {"verdict", "Verdict", false, [](I in, T t) { return verdict_section(in, units_of(t.units)); }},
+      {"requirements", "Requirements", false,
+       [](I in, T t) { return requirements_section(in, units_of(t.units)); }},
+      {"components", "Selected components", false,
+       [](I in, T t) { return components_section(in, units_of(t.units)); }},
+      {"losses", "Pressure losses", false, [](I in, T t) { return losses_section(in, t); }},
+      {"dynamics", "Dynamic model", true, [](I in, T t) { return dynamics_section(in, units_of(t.units)); }},
+      {"frequency", "Frequency response", true, [](I in, T t) { return frequency_section(in, t); }},
+      {"transients", "Transients", true, [](I in, T t) { return transients_section(in, t); }},
+      {"findings", "Findings", false, [](I in, T t) { return findings_section(in, units_of(t.units)); }},
+      {"appendix", "Appendix", false, [](I in, T) { return appendix_section(in); }},
+  };
+  return rows;
+}
+
+const section_kind& section_of(const std::string& id) {
+  for (const auto& k : dossier_sections())
+    if (id == k.id) return k;
+  HSTCAD_CHECK(false, "no dossier section " + id);
+  return dossier_sections().front();
+}
+
+std::string section_title(const std::string& id) {
+  return section_of(id).title;
+}
+
+section dossier_section(const std::string& id) {
+  return titled_section(id, section_title(id));
+}
+
+}  // namespace
+
+const std::vector<std::string>& known_sections() {
+  static const std::vector<std::string> ids = [] {
+    std::vector<std::string> v;
+    for (const auto& k : dossier_sections()) v.emplace_back(k.id);
+    return v;
+  }();
+  return ids;
+}
+
 document assemble(const dossier_input& in, const dossier_template& t) {
   document doc;
   const auto& c = *in.input;
-  const unit_set& U = units_of(t.units);
   doc.meta.title = "Design dossier: " + (c.title.empty() ? c.name : c.title);
   doc.meta.author = t.title.designer;
   doc.meta.subject = fmt::format("hstcad {} design of {} ({} circuit, {})", in.tool_version, c.name,
@@ -1711,26 +1773,8 @@ document assemble(const dossier_input& in, const dossier_template& t) {
   doc.meta.revision = t.title.revision;
   doc.meta.date = in.date;
   for (const auto& id : t.sections) {
-    if (id == "title")
-      doc.sections.push_back(title_section(in, t));
-    else if (id == "verdict")
-      doc.sections.push_back(verdict_section(in, U));
-    else if (id == "requirements")
-      doc.sections.push_back(requirements_section(in, U));
-    else if (id == "components")
-      doc.sections.push_back(components_section(in, U));
-    else if (id == "losses")
-      doc.sections.push_back(losses_section(in, t));
-    else if (id == "dynamics" && in.dyn)
-      doc.sections.push_back(dynamics_section(in, U));
-    else if (id == "frequency" && in.dyn)
-      doc.sections.push_back(frequency_section(in, t));
-    else if (id == "transients" && in.dyn)
-      doc.sections.push_back(transients_section(in, t));
-    else if (id == "findings")
-      doc.sections.push_back(findings_section(in, U));
-    else if (id == "appendix")
-      doc.sections.push_back(appendix_section(in));
+    const section_kind& k = section_of(id);
+    if (!k.needs_dynamics || in.dyn) doc.sections.push_back(k.make(in, t));
   }
   return doc;
 }

@@ -430,6 +430,78 @@ section frequency_section(const dossier_input& a, const dossier_input& b, const 
   return s;
 }
 
+/// The figure of state x in scenario `name` (the `scenario_no`-th both designs have), both designs
+/// and both models in the same axes.
+figure compared_state_figure(const dossier_input& a, const dossier_input& b, model_state x,
+                             const std::string& name, int scenario_no, const dossier_template& tpl,
+                             const unit_set& U) {
+  figure fig;
+  fig.height_mm = tpl.plot_height_mm * 0.75;
+  fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, dynamics::info(x).key);
+  fig.p.title = fmt::format("{}{} — {}", view_of(x).label, x == model_state::speed ? " ω_m/N" : "", name);
+  fig.p.x = {"time", "s", 0.0, std::nullopt};
+  fig.p.y = {view_of(x).label, unit_of(x, U), std::nullopt, std::nullopt};
+  // The large-signal runs first, as wide bands under the linear curves (sky blue for A, orange
+  // for B), so that both show where the models agree; then the linear runs, each dotted beyond
+  // the first limit it crosses.
+  for (const auto* in : {&a, &b}) {
+    const double sc = scale_of(x, *in->input, U);
+    for (const auto& run : in->dyn->large_signal.runs)
+      if (run.name == name && run.ran())
+        fig.p.lines.push_back(
+            state_series(run.dev, x, sc, fmt::format("{} large-signal, {}", in == &a ? "A" : "B", run.model),
+                         in == &a ? 5 : 4, line_style::solid, 3.0));
+  }
+  for (const auto* in : {&a, &b}) {
+    const int colour = in == &a ? 0 : 1;
+    const double sc = scale_of(x, *in->input, U);
+    for (const auto& run : in->dyn->runs) {
+      if (run.name != name) continue;
+      const bool comp = run.model == dynamics::model_kind::compensated;
+      add_run_series(fig.p, run, x, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
+                     comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1);
+    }
+  }
+  if (x == model_state::pressure) {
+    const double ma = (a.dyn->setup.relief_setting - a.dyn->setup.op.P_0) / U.pressure;
+    const double mb = (b.dyn->setup.relief_setting - b.dyn->setup.op.P_0) / U.pressure;
+    if (relief_in_view(fig.p, std::min(ma, mb))) {
+      fig.p.limits.push_back({ma, "relief A"});
+      fig.p.limits.push_back({mb, "relief B"});
+    } else {
+      fig.caption =
+          fmt::format("The relief settings, {} (A) and {} (B) above P_0, are off the scale.",
+                      fqu(ma * U.pressure.scale, U.pressure, 1), fqu(mb * U.pressure.scale, U.pressure, 1));
+    }
+  }
+  return fig;
+}
+
+/// The metrics of scenario `name`, design A beside design B.
+data_table compared_metrics_table(const std::vector<compared_metric>& metrics, const std::string& name) {
+  data_table m;
+  m.title = "Metrics";
+  m.columns = {{"model", "", align::left, 1.1},
+               {"state", "", align::left, 0.8},
+               {"unit", "", align::left, 0.5},
+               {"peak A", "", align::decimal, 0.8},
+               {"peak B", "", align::decimal, 0.8},
+               {"overshoot A", "%", align::decimal, 0.8},
+               {"overshoot B", "%", align::decimal, 0.8},
+               {"settling A", "s", align::decimal, 0.8},
+               {"settling B", "s", align::decimal, 0.8}};
+  for (const auto& x : metrics) {
+    if (x.scenario != name || !x.in_a || !x.in_b) continue;
+    const auto settle = [](const std::optional<double>& v) {
+      return v ? f(*v, 3) : std::string("not settled");
+    };
+    m.rows.push_back({x.model, x.state, x.unit, metric_cell(x.peak_a, 4), metric_cell(x.peak_b, 4),
+                      metric_cell(x.overshoot_a, 1), metric_cell(x.overshoot_b, 1), settle(x.settling_a),
+                      settle(x.settling_b)});
+  }
+  return m;
+}
+
 section transients_section(const dossier_input& a, const dossier_input& b, const dossier_template& tpl,
                            const unit_set& U) {
   section s = titled_section("transients", "Transients");
@@ -460,69 +532,9 @@ section transients_section(const dossier_input& a, const dossier_input& b, const
     ++scenario_no;
     if (scenario_no > 1) s.blocks.push_back(page_break{});
     s.blocks.push_back(heading{2, fmt::format("Scenario “{}”", name)});
-    for (const model_state x : dynamics::model_states) {
-      figure fig;
-      fig.height_mm = tpl.plot_height_mm * 0.75;
-      fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, dynamics::info(x).key);
-      fig.p.title = fmt::format("{}{} — {}", view_of(x).label, x == model_state::speed ? " ω_m/N" : "", name);
-      fig.p.x = {"time", "s", 0.0, std::nullopt};
-      fig.p.y = {view_of(x).label, unit_of(x, U), std::nullopt, std::nullopt};
-      // The large-signal runs first, as wide bands under the linear curves (sky blue for A, orange
-      // for B), so that both show where the models agree; then the linear runs, each dotted beyond
-      // the first limit it crosses.
-      for (const auto* in : {&a, &b}) {
-        const double sc = scale_of(x, *in->input, U);
-        for (const auto& run : in->dyn->large_signal.runs)
-          if (run.name == name && run.ran())
-            fig.p.lines.push_back(state_series(
-                run.dev, x, sc, fmt::format("{} large-signal, {}", in == &a ? "A" : "B", run.model),
-                in == &a ? 5 : 4, line_style::solid, 3.0));
-      }
-      for (const auto* in : {&a, &b}) {
-        const int colour = in == &a ? 0 : 1;
-        const double sc = scale_of(x, *in->input, U);
-        for (const auto& run : in->dyn->runs) {
-          if (run.name != name) continue;
-          const bool comp = run.model == dynamics::model_kind::compensated;
-          add_run_series(fig.p, run, x, sc, fmt::format("{} {}", colour == 0 ? "A" : "B", run.model), colour,
-                         comp ? line_style::solid : line_style::dashed, comp ? 1.3 : 1.1);
-        }
-      }
-      if (x == model_state::pressure) {
-        const double ma = (a.dyn->setup.relief_setting - a.dyn->setup.op.P_0) / U.pressure;
-        const double mb = (b.dyn->setup.relief_setting - b.dyn->setup.op.P_0) / U.pressure;
-        if (relief_in_view(fig.p, std::min(ma, mb))) {
-          fig.p.limits.push_back({ma, "relief A"});
-          fig.p.limits.push_back({mb, "relief B"});
-        } else {
-          fig.caption = fmt::format("The relief settings, {} (A) and {} (B) above P_0, are off the scale.",
-                                    fqu(ma * U.pressure.scale, U.pressure, 1),
-                                    fqu(mb * U.pressure.scale, U.pressure, 1));
-        }
-      }
-      s.blocks.push_back(std::move(fig));
-    }
-    data_table m;
-    m.title = "Metrics";
-    m.columns = {{"model", "", align::left, 1.1},
-                 {"state", "", align::left, 0.8},
-                 {"unit", "", align::left, 0.5},
-                 {"peak A", "", align::decimal, 0.8},
-                 {"peak B", "", align::decimal, 0.8},
-                 {"overshoot A", "%", align::decimal, 0.8},
-                 {"overshoot B", "%", align::decimal, 0.8},
-                 {"settling A", "s", align::decimal, 0.8},
-                 {"settling B", "s", align::decimal, 0.8}};
-    for (const auto& x : metrics) {
-      if (x.scenario != name || !x.in_a || !x.in_b) continue;
-      const auto settle = [](const std::optional<double>& v) {
-        return v ? f(*v, 3) : std::string("not settled");
-      };
-      m.rows.push_back({x.model, x.state, x.unit, metric_cell(x.peak_a, 4), metric_cell(x.peak_b, 4),
-                        metric_cell(x.overshoot_a, 1), metric_cell(x.overshoot_b, 1), settle(x.settling_a),
-                        settle(x.settling_b)});
-    }
-    s.blocks.push_back(m);
+    for (const model_state x : dynamics::model_states)
+      s.blocks.push_back(compared_state_figure(a, b, x, name, scenario_no, tpl, U));
+    s.blocks.push_back(compared_metrics_table(metrics, name));
     std::string relief;
     for (const auto* in : {&a, &b})
       for (const auto& run : in->dyn->runs)

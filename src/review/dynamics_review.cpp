@@ -172,14 +172,9 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
 
 }  // namespace
 
-std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const dynamics_review_options& o) {
-  std::vector<finding> out;
-  const auto add = [&](severity s, std::string code, std::string subject, std::string msg) {
-    out.push_back({s, std::move(code), std::move(subject), std::move(msg)});
-  };
-  const auto& st = r.setup;
-
-  // The operating point and the current basis against the pump's control range (eq. B.1).
+/// The operating point and the current basis against the pump's control range (eq. B.1).
+template <class Add>
+void review_control_range(const dynamics::dynamics_setup& st, const Add& add) {
   if (st.U_max > 0) {
     if (st.U_m > st.U_max)
       add(severity::error, "basis-current-out-of-range", "pump control",
@@ -195,7 +190,70 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
                         "[0, {}].",
                         which, q(quantity_kind::current, U, 3), q(quantity_kind::current, st.U_max, 3)));
   }
+}
 
+/// The findings of one linear run: the relief valve, the per-step clip, the limits it crossed,
+/// whether it settled.
+template <class Add>
+void review_run(const dynamics::run_result& run, const dynamics::dynamics_result& r, const Add& add) {
+  if (run.tr.relief_open_time > 0)
+    add(severity::note, "relief-valve-opened", run_subject(run),
+        fmt::format("In scenario “{}” ({} model) the relief valve opens for {} and dissipates {} "
+                    "(eq. 4.39–4.40).",
+                    run.name, run.model, q(quantity_kind::time, run.tr.relief_open_time, 3),
+                    q(quantity_kind::energy, run.tr.relief_energy, 3)));
+  if (run.exact_clip_final_speed) {
+    const double w = run.tr.w.back(), we = *run.exact_clip_final_speed;
+    add(severity::note, "per-step-relief-clip", run_subject(run),
+        fmt::format("In scenario “{}” ({} model) the relief valve is applied once a step, as the thesis does "
+                    "(relief_clip = \"per_step\"), so the run depends on the step size: it ends at a speed "
+                    "deviation of {} and {} of relief energy, where the exact clip gives {} "
+                    "({:+.2f} %) and {}.",
+                    run.name, run.model, q(quantity_kind::angular_velocity, w),
+                    q(quantity_kind::energy, run.tr.relief_energy, 3), q(quantity_kind::angular_velocity, we),
+                    we != 0 ? 100 * (w - we) / std::abs(we) : 0.0,
+                    q(quantity_kind::energy, *run.exact_clip_relief_energy, 3)));
+  }
+  if (!run.limits.empty()) {
+    std::string what;
+    for (const auto& x : run.limits)
+      what += fmt::format("{}{} ({}) from t = {}", what.empty() ? "" : "; ", describe(x),
+                          dynamics::to_string(x.limit), q(quantity_kind::time, x.first_time, 3));
+    // Where the large-signal model runs, it stands in for the linear one beyond these limits.
+    add(r.large_signal.not_run.empty() ? severity::note : severity::warning, "linear-limit-crossed",
+        run_subject(run),
+        fmt::format("In scenario “{}” ({} model) the linear model leaves what the hardware can do: {}. The "
+                    "linear response after t = {} is not physical{}.",
+                    run.name, run.model, what, q(quantity_kind::time, run.limits.front().first_time, 3),
+                    r.large_signal.not_run.empty()
+                        ? "; the large-signal run of the scenario is the one to read"
+                        : ""));
+  }
+  if (!run.settled()) {
+    std::string states;
+    for (const auto x : dynamics::model_states)
+      if (!dynamics::metrics_of(run, x).settled)
+        states += (states.empty() ? "" : ", ") + dynamics::to_string(x);
+    const std::string need = run.settles_within ? fmt::format("a duration of {} settles it",
+                                                              q(quantity_kind::time, *run.settles_within, 3))
+                                                : fmt::format("no duration up to the cap of {} settles it",
+                                                              q(quantity_kind::time, r.duration_cap, 3));
+    add(severity::warning, "run-not-settled", run_subject(run),
+        fmt::format("In scenario “{}” ({} model) the {} {} not settled within the {} of {}; {}.", run.name,
+                    run.model, states, states.find(',') == std::string::npos ? "has" : "have",
+                    run.duration_given ? "given duration" : "duration",
+                    q(quantity_kind::time, run.duration, 3), need));
+  }
+}
+
+std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const dynamics_review_options& o) {
+  std::vector<finding> out;
+  const auto add = [&](severity s, std::string code, std::string subject, std::string msg) {
+    out.push_back({s, std::move(code), std::move(subject), std::move(msg)});
+  };
+  const auto& st = r.setup;
+
+  review_control_range(st, add);
   review_reachable_speed(st, add);
 
   const auto& u = r.uncompensated;
@@ -215,58 +273,7 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
                     *r.samples_per_period, o.min_samples_per_period,
                     q(quantity_kind::time, st.T * *r.samples_per_period / o.min_samples_per_period, 2)));
 
-  for (const auto& run : r.runs) {
-    if (run.tr.relief_open_time > 0)
-      add(severity::note, "relief-valve-opened", run_subject(run),
-          fmt::format("In scenario “{}” ({} model) the relief valve opens for {} and dissipates {} "
-                      "(eq. 4.39–4.40).",
-                      run.name, run.model, q(quantity_kind::time, run.tr.relief_open_time, 3),
-                      q(quantity_kind::energy, run.tr.relief_energy, 3)));
-    if (run.exact_clip_final_speed) {
-      const double w = run.tr.w.back(), we = *run.exact_clip_final_speed;
-      add(severity::note, "per-step-relief-clip", run_subject(run),
-          fmt::format(
-              "In scenario “{}” ({} model) the relief valve is applied once a step, as the thesis does "
-              "(relief_clip = \"per_step\"), so the run depends on the step size: it ends at a speed "
-              "deviation of {} and {} of relief energy, where the exact clip gives {} "
-              "({:+.2f} %) and {}.",
-              run.name, run.model, q(quantity_kind::angular_velocity, w),
-              q(quantity_kind::energy, run.tr.relief_energy, 3), q(quantity_kind::angular_velocity, we),
-              we != 0 ? 100 * (w - we) / std::abs(we) : 0.0,
-              q(quantity_kind::energy, *run.exact_clip_relief_energy, 3)));
-    }
-    if (!run.limits.empty()) {
-      std::string what;
-      for (const auto& x : run.limits)
-        what += fmt::format("{}{} ({}) from t = {}", what.empty() ? "" : "; ", describe(x),
-                            dynamics::to_string(x.limit), q(quantity_kind::time, x.first_time, 3));
-      // Where the large-signal model runs, it stands in for the linear one beyond these limits.
-      add(r.large_signal.not_run.empty() ? severity::note : severity::warning, "linear-limit-crossed",
-          run_subject(run),
-          fmt::format("In scenario “{}” ({} model) the linear model leaves what the hardware can do: {}. The "
-                      "linear response after t = {} is not physical{}.",
-                      run.name, run.model, what, q(quantity_kind::time, run.limits.front().first_time, 3),
-                      r.large_signal.not_run.empty()
-                          ? "; the large-signal run of the scenario is the one to read"
-                          : ""));
-    }
-    if (!run.settled()) {
-      std::string states;
-      for (const auto x : dynamics::model_states)
-        if (!dynamics::metrics_of(run, x).settled)
-          states += (states.empty() ? "" : ", ") + dynamics::to_string(x);
-      const std::string need =
-          run.settles_within
-              ? fmt::format("a duration of {} settles it", q(quantity_kind::time, *run.settles_within, 3))
-              : fmt::format("no duration up to the cap of {} settles it",
-                            q(quantity_kind::time, r.duration_cap, 3));
-      add(severity::warning, "run-not-settled", run_subject(run),
-          fmt::format("In scenario “{}” ({} model) the {} {} not settled within the {} of {}; {}.", run.name,
-                      run.model, states, states.find(',') == std::string::npos ? "has" : "have",
-                      run.duration_given ? "given duration" : "duration",
-                      q(quantity_kind::time, run.duration, 3), need));
-    }
-  }
+  for (const auto& run : r.runs) review_run(run, r, add);
   review_large_signal(r, o, add);
   return out;
 }
