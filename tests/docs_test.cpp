@@ -158,9 +158,11 @@ std::vector<std::smatch> intervals(const std::string& cell) {
 }
 
 /// Checks the rows of one parameter table against their documentation under `headings`.
+/// `read_by_hand`: keys documented under the same headings that case_file.cpp reads itself.
 template <class S>
 void check_parameters(const std::vector<hstcad::casefile::parameter<S>>& rows,
-                      const std::vector<std::string>& headings) {
+                      const std::vector<std::string>& headings,
+                      const std::set<std::string>& read_by_hand = {}) {
   using hstcad::casefile::parameter_kind;
   const auto docs = key_rows(read("docs/case-format.md"), headings);
   std::set<std::string> declared;
@@ -172,6 +174,8 @@ void check_parameters(const std::vector<hstcad::casefile::parameter<S>>& rows,
     REQUIRE(it != docs.end());
     const docs_row& d = it->second;
     const std::string type = d.cells.count("type") ? d.cells.at("type") : "";
+    // A key the reader requires is documented as required where the table has the column.
+    if (row.required && d.cells.count("req.")) CHECK(d.cells.at("req.").rfind("yes", 0) == 0);
     switch (row.kind) {
       case parameter_kind::quantity: {
         // The docs name a dimension as the units module does, or in the words an engineer reads
@@ -221,7 +225,8 @@ void check_parameters(const std::vector<hstcad::casefile::parameter<S>>& rows,
       }
   }
   std::set<std::string> documented;
-  for (const auto& [key, row] : docs) documented.insert(key);
+  for (const auto& [key, row] : docs)
+    if (!read_by_hand.count(key)) documented.insert(key);
   CHECK(documented == declared);
 }
 
@@ -240,6 +245,18 @@ TEST_CASE(
   }
   SECTION("[dynamics.large_signal]") {
     check_parameters(large_signal_parameters(), {"### `[dynamics.large_signal]`"});
+  }
+  SECTION("[load] of a cylinder") {
+    check_parameters(cylinder_load_parameters(), {"### Cylinder load"});
+  }
+  SECTION("[load] of a motor") {
+    check_parameters(motor_load_parameters(), {"### Motor load"});
+  }
+  SECTION("[reductor]") {
+    check_parameters(reductor_parameters(), {"## `[reductor]`"});
+  }
+  SECTION("[oil]") {
+    check_parameters(oil_parameters(), {"## `[oil]`"}, {"viscosity_sweep"});
   }
 }
 

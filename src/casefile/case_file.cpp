@@ -87,30 +87,17 @@ std::string title_block_text(reader& r, const std::string& key, problem_list& p)
 void read_cylinder(reader& load, reader& actuator, case_file& c) {
   cylinder_load cl;
   if (auto t = actuator.text("type", words_cylinder_type())) cl.type = *parse_cylinder_type(*t);
-  auto F = load.quantity("force", dim::force, positive_up_to(1e8, "N"));
-  auto k = load.number("friction_factor", closed(1, 3));
-  auto v = load.quantity("velocity", dim::velocity, positive_up_to(10, "m/s"));
-  auto s = load.quantity("stroke", dim::length, positive_up_to(20, "m"));
+  const bool all = casefile_detail::read_parameters(load, casefile::cylinder_load_parameters(), cl);
   for (const char* key : {"torque", "speed", "inertia", "viscous_friction", "dry_friction"})
     load.forbid(key,
                 "a cylinder load has force, friction_factor, velocity and stroke; this key is for a motor");
-  if (F && k && v && s) {
-    cl.F = *F;
-    cl.friction_factor = *k;
-    cl.v = *v;
-    cl.stroke = *s;
-    c.cyl = cl;
-  }
+  if (all) c.cyl = cl;
 }
 
 void read_motor(reader& load, reader& actuator, reader& top, case_file& c, problem_list& p) {
   rotational_load rl;
   if (auto t = actuator.text("type", words_motor_type())) rl.type = *parse_motor_type(*t);
-  auto M = load.quantity("torque", dim::torque, closed(0, 1e7, "N*m"));
-  auto n = load.quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale));
-  auto J = load.quantity("inertia", dim::inertia, closed(0, 1e6, "kg*m2"));
-  auto B = load.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
-  auto Mf = load.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
+  const bool all = casefile_detail::read_parameters(load, casefile::motor_load_parameters(), rl);
   for (const char* key : {"force", "friction_factor", "velocity", "stroke"})
     load.forbid(key,
                 "a motor load has torque, speed, inertia, viscous_friction and dry_friction; this key is for "
@@ -120,12 +107,7 @@ void read_motor(reader& load, reader& actuator, reader& top, case_file& c, probl
     rl.red = casefile_detail::read_reductor_keys(r).value_or(reductor{});
     r.finish();
   }
-  if (M && n && J && B && Mf) {
-    rl.M_l = *M;
-    rl.Omega_l = *n;
-    rl.J_l = *J;
-    rl.B_l = *B;
-    rl.M_fl = *Mf;
+  if (all) {
     if (rl.M_l + rl.M_fl <= 0 && rl.B_l <= 0)
       p.add(load.where("torque"), load.field("torque"), "0 N*m",
             "the load has no torque, dry friction nor viscous friction: nothing to design for");
@@ -387,9 +369,7 @@ void read_pump(reader& top, case_file& c, problem_list& p) {
 void read_oil(reader& top, case_file& c, problem_list& p) {
   if (const auto* t = top.table("oil")) {
     reader r(*t, "oil", c, p);
-    if (auto v = r.quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, cSt.symbol, cSt.scale)))
-      c.oil.nu = *v;
-    if (auto v = r.quantity("density", dim::density, closed(500, 2000, "kg/m3"))) c.oil.rho = *v;
+    casefile_detail::read_parameters(r, casefile::oil_parameters(), c.oil);
     if (auto v = r.text("viscosity_sweep", {}, false)) {
       try {
         c.sweep = parse_viscosity_sweep(*v, r.where("viscosity_sweep"), "oil.viscosity_sweep");
@@ -425,12 +405,8 @@ void read_layout(reader& top, case_file& c, problem_list& p, bool circuit_known)
 namespace casefile_detail {
 
 std::optional<reductor> read_reductor_keys(reader& r) {
-  auto N = r.number("ratio", positive_up_to(1000));
-  auto J1 = r.quantity("inertia_load_side", dim::inertia, closed(0, 1e6, "kg*m2"));
-  auto J2 = r.quantity("inertia_motor_side", dim::inertia, closed(0, 1e6, "kg*m2"));
-  auto Br = r.quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"));
-  auto Mfr = r.quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"));
-  if (N && J1 && J2 && Br && Mfr) return reductor{*N, *J1, *J2, *Br, *Mfr};
+  reductor red;
+  if (read_parameters(r, casefile::reductor_parameters(), red)) return red;
   return std::nullopt;
 }
 

@@ -11,6 +11,7 @@ using toml_reading::closed;
 using toml_reading::positive_up_to;
 using toml_reading::range;
 using units::display::bar;
+using units::display::cSt;
 using units::display::lpm;
 using units::display::rpm;
 using units::display::um;
@@ -40,8 +41,61 @@ parameter<S> charged(parameter<S> p) {
   p.charged_only = true;
   return p;
 }
+template <class S>
+parameter<S> required(parameter<S> p) {
+  p.required = true;
+  return p;
+}
 
 }  // namespace
+
+const std::vector<parameter<cylinder_load>>& cylinder_load_parameters() {
+  using Y = cylinder_load;
+  static const std::vector<parameter<Y>> rows = {
+      required(quantity("force", dim::force, positive_up_to(1e8, "N"), &Y::F, "eq. 2.9")),
+      required(number("friction_factor", closed(1, 3), &Y::friction_factor, "§5.1")),
+      required(quantity("velocity", dim::velocity, positive_up_to(10, "m/s"), &Y::v, "eq. 2.11")),
+      required(quantity("stroke", dim::length, positive_up_to(20, "m"), &Y::stroke, "§2.3.1.1")),
+  };
+  return rows;
+}
+
+const std::vector<parameter<rotational_load>>& motor_load_parameters() {
+  using M = rotational_load;
+  static const std::vector<parameter<M>> rows = {
+      required(quantity("torque", dim::torque, closed(0, 1e7, "N*m"), &M::M_l, "eq. 2.5")),
+      required(quantity("speed", dim::rotational_speed, positive_up_to(20000 * rpm, rpm.symbol, rpm.scale),
+                        &M::Omega_l, "eq. 2.7")),
+      required(quantity("inertia", dim::inertia, closed(0, 1e6, "kg*m2"), &M::J_l, "eq. 2.3")),
+      required(quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"), &M::B_l,
+                        "eq. 2.4")),
+      required(quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"), &M::M_fl, "eq. 2.5")),
+  };
+  return rows;
+}
+
+const std::vector<parameter<reductor>>& reductor_parameters() {
+  using N = reductor;
+  static const std::vector<parameter<N>> rows = {
+      required(number("ratio", positive_up_to(1000), &N::N, "eq. 2.6")),
+      required(quantity("inertia_load_side", dim::inertia, closed(0, 1e6, "kg*m2"), &N::J_r1, "eq. 2.3")),
+      required(quantity("inertia_motor_side", dim::inertia, closed(0, 1e6, "kg*m2"), &N::J_r2, "eq. 2.3")),
+      required(quantity("viscous_friction", dim::viscous_friction, closed(0, 1e6, "N*m*s/rad"), &N::B_r,
+                        "eq. 2.4")),
+      required(quantity("dry_friction", dim::torque, closed(0, 1e7, "N*m"), &N::M_fr, "eq. 2.5")),
+  };
+  return rows;
+}
+
+const std::vector<parameter<oil>>& oil_parameters() {
+  using O = oil;
+  static const std::vector<parameter<O>> rows = {
+      required(quantity("viscosity", dim::kinematic_viscosity, closed(1e-6, 1e-2, cSt.symbol, cSt.scale),
+                        &O::nu, "eq. 2.26")),
+      required(quantity("density", dim::density, closed(500, 2000, "kg/m3"), &O::rho, "eq. 2.23")),
+  };
+  return rows;
+}
 
 const std::vector<parameter<design_rules>>& rules_parameters() {
   using R = design_rules;

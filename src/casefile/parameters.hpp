@@ -1,4 +1,4 @@
-// The plain keys of [rules], [dynamics] and [dynamics.large_signal], declared once, a row each
+// The plain keys of the case file, declared once, a row each
 // (issue 24): its key, its kind, the dimension and range of its value, the field it sets and the
 // thesis equation or section it comes from. The case reader reads these tables through the rows,
 // results.json names the design rules by them, and tests/docs_test.cpp checks docs/case-format.md
@@ -52,7 +52,17 @@ struct parameter {
   parameter_field<S> field;
   std::string source;         ///< the thesis's equation or section, or the model's effect
   bool charged_only = false;  ///< [rules]: a key of the charged loop only
+  bool required = false;      ///< the table must give it
 };
+
+/// [load] of a cylinder (§2.3.1.1, eq. 2.9–2.11), every key required.
+const std::vector<parameter<cylinder_load>>& cylinder_load_parameters();
+/// [load] of a motor (§2.3.1.2, eq. 2.1–2.8), every key required.
+const std::vector<parameter<rotational_load>>& motor_load_parameters();
+/// [reductor] and each [[explore.reductor]] (Fig. 2.6, eq. 2.3–2.6), every key required.
+const std::vector<parameter<reductor>>& reductor_parameters();
+/// [oil] without its viscosity sweep, read by hand (eq. 2.23–2.26), every key required.
+const std::vector<parameter<oil>>& oil_parameters();
 
 /// [rules]: the thesis's design constants (§2.3), the charged loop's first.
 const std::vector<parameter<design_rules>>& rules_parameters();

@@ -20,14 +20,17 @@ std::optional<reductor> read_reductor_keys(toml_reading::reader& r);
 void read_explore(toml_reading::reader& top, case_file& c, problem_list& p);
 
 /// Reads the key of `row` from `r` into its field of `into`, if the key is given and good (a
-/// problem in `r`'s list if not). A field that is not optional keeps its default when the key is
-/// absent; an optional one is set to what was read (nullopt when absent or bad).
+/// problem in `r`'s list if not, or if it is required and absent). A field that is not optional
+/// keeps its default when the key is absent; an optional one is set to what was read (nullopt
+/// when absent or bad). Returns whether a value was read.
 template <class S>
-void read_parameter(toml_reading::reader& r, const casefile::parameter<S>& row, S& into) {
+bool read_parameter(toml_reading::reader& r, const casefile::parameter<S>& row, S& into) {
+  bool read = false;
   using casefile::parameter_kind;
   // `value` is the reader's std::optional<V>; the row's field must hold a V (or an optional V).
   const auto store = [&](const auto& value) {
     using V = typename std::decay_t<decltype(value)>::value_type;
+    read = value.has_value();
     std::visit(
         [&](const auto& field) {
           using F = std::decay_t<decltype(field)>;
@@ -49,18 +52,27 @@ void read_parameter(toml_reading::reader& r, const casefile::parameter<S>& row, 
   };
   switch (row.kind) {
     case parameter_kind::quantity:
-      store(r.quantity(row.key, row.dimension, row.allowed, false));
+      store(r.quantity(row.key, row.dimension, row.allowed, row.required));
       break;
     case parameter_kind::number:
-      store(r.number(row.key, row.allowed, false));
+      store(r.number(row.key, row.allowed, row.required));
       break;
     case parameter_kind::flag:
-      store(r.boolean(row.key, false));
+      store(r.boolean(row.key, row.required));
       break;
     case parameter_kind::word:
-      store(r.text(row.key, row.words, false));
+      store(r.text(row.key, row.words, row.required));
       break;
   }
+  return read;
+}
+
+/// Reads every row of `rows` from `r` into `into`; whether each gave a value.
+template <class S>
+bool read_parameters(toml_reading::reader& r, const std::vector<casefile::parameter<S>>& rows, S& into) {
+  bool all = true;
+  for (const auto& row : rows) all = read_parameter(r, row, into) && all;
+  return all;
 }
 
 }  // namespace hstcad::casefile_detail
