@@ -499,21 +499,11 @@ namespace {
 /// /dynamics/large_signal (docs/results.md): what was used, and each run beside its linear partner.
 /// /dynamics/large_signal/settings: the setting, the effects, the solver, the threshold.
 json large_signal_settings_json(const dynamics::large_signal_result& ls) {
-  const auto& e = ls.effects;
+  json effects = json::object();
+  for (const auto& sw : dynamics::effect_switches()) effects[sw.name] = ls.effects.*sw.on;
   return {{"enabled", ls.enabled},
           {"setting", ls.setting},
-          {"effects",
-           {{"pump_limits", e.pump_limits},
-            {"both_lines", e.both_lines},
-            {"relief_flow", e.relief_flow},
-            {"charge_circuit", e.charge_circuit},
-            {"laminar_leakage", e.laminar_leakage},
-            {"coulomb_friction", e.coulomb_friction},
-            {"four_quadrant", e.four_quadrant},
-            {"over_centre", e.over_centre},
-            {"finite_charge", e.finite_charge},
-            {"cavitation", e.cavitation},
-            {"servo_rate_limit", e.servo_rate_limit}}},
+          {"effects", effects},
           {"pump_construction", ls.params.bent_axis ? "bent_axis" : "swash_plate"},
           {"solver",
            {{"method", "rosenbrock4 (Boost.Odeint), dense output"},

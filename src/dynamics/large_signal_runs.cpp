@@ -26,20 +26,8 @@ large_signal::effects effects_of(const large_signal_request& q, loop_layout loop
   // The charged loop as it is built (issue 21, item 2): its leakage is pressure-driven, calibrated
   // to the catalogue's η_v at the rated point, unless the case chooses the thesis's form.
   if (q.setting != "thesis" && loop == loop_layout::charged) e.laminar_leakage = true;
-  const auto set = [](bool& flag, const std::optional<bool>& v) {
-    if (v) flag = *v;
-  };
-  set(e.pump_limits, q.pump_limits);
-  set(e.both_lines, q.both_lines);
-  set(e.relief_flow, q.relief_flow);
-  set(e.charge_circuit, q.charge_circuit);
-  set(e.laminar_leakage, q.laminar_leakage);
-  set(e.coulomb_friction, q.coulomb_friction);
-  set(e.four_quadrant, q.four_quadrant);
-  set(e.over_centre, q.over_centre);
-  set(e.finite_charge, q.finite_charge);
-  set(e.cavitation, q.cavitation);
-  set(e.servo_rate_limit, q.servo_rate_limit);
+  for (const auto& sw : effect_switches())
+    if (const auto& v = q.*sw.chosen) e.*sw.on = *v;
   return e;
 }
 
@@ -80,16 +68,29 @@ std::string describe_effect(const std::string& effect) {
   return effect;
 }
 
+const std::vector<effect_switch>& effect_switches() {
+  using E = large_signal::effects;
+  using Q = large_signal_request;
+  static const std::vector<effect_switch> rows = {
+      {"pump_limits", &E::pump_limits, &Q::pump_limits},
+      {"both_lines", &E::both_lines, &Q::both_lines},
+      {"relief_flow", &E::relief_flow, &Q::relief_flow},
+      {"charge_circuit", &E::charge_circuit, &Q::charge_circuit},
+      {"laminar_leakage", &E::laminar_leakage, &Q::laminar_leakage},
+      {"coulomb_friction", &E::coulomb_friction, &Q::coulomb_friction},
+      {"four_quadrant", &E::four_quadrant, &Q::four_quadrant},
+      {"over_centre", &E::over_centre, &Q::over_centre},
+      {"finite_charge", &E::finite_charge, &Q::finite_charge},
+      {"cavitation", &E::cavitation, &Q::cavitation},
+      {"servo_rate_limit", &E::servo_rate_limit, &Q::servo_rate_limit},
+  };
+  return rows;
+}
+
 std::string describe(const large_signal::effects& e) {
   std::string out;
-  for (const auto& [on, name] :
-       {std::pair{e.pump_limits, "pump_limits"}, std::pair{e.both_lines, "both_lines"},
-        std::pair{e.relief_flow, "relief_flow"}, std::pair{e.charge_circuit, "charge_circuit"},
-        std::pair{e.laminar_leakage, "laminar_leakage"}, std::pair{e.coulomb_friction, "coulomb_friction"},
-        std::pair{e.four_quadrant, "four_quadrant"}, std::pair{e.over_centre, "over_centre"},
-        std::pair{e.finite_charge, "finite_charge"}, std::pair{e.cavitation, "cavitation"},
-        std::pair{e.servo_rate_limit, "servo_rate_limit"}})
-    if (on) out += (out.empty() ? "" : ", ") + std::string(name);
+  for (const auto& sw : effect_switches())
+    if (e.*sw.on) out += (out.empty() ? "" : ", ") + std::string(sw.name);
   return out.empty() ? "none (the thesis's model)" : out;
 }
 

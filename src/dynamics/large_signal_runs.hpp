@@ -93,6 +93,18 @@ inline constexpr std::size_t max_large_signal_samples = 2'000'000;
 /// An effect_event's effect in words, for the dossier and the findings.
 std::string describe_effect(const std::string& effect);
 
+/// One effect of the large-signal model (docs/dynamics.md §9.1, 1–11): its name (the key of
+/// [dynamics.large_signal] and of results.json's settings), its switch in the model, and the
+/// case's choice over the setting.
+struct effect_switch {
+  const char* name;
+  bool large_signal::effects::*on;
+  std::optional<bool> large_signal_request::*chosen;
+};
+
+/// Every effect, in the order of §9.1.
+const std::vector<effect_switch>& effect_switches();
+
 /// The effects that are on, by name ("pump_limits, both_lines, …"), or "none (the thesis's model)".
 std::string describe(const large_signal::effects& e);
 

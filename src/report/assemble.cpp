@@ -878,14 +878,6 @@ struct scenario_runs {
   bool with_large = false;                             ///< the large-signal model ran
 };
 
-/// The display unit of a state: the speed in rad/s as the thesis plots it, the others in the
-/// template's units.
-display_unit state_unit(dynamics::model_state x, const unit_set& U) {
-  return x == dynamics::model_state::speed      ? rad_s
-         : x == dynamics::model_state::pressure ? U.pressure
-                                                : U.flow;
-}
-
 /// The paragraphs that open the transients section: how the runs were made and measured.
 void transients_intro(section& s, const dynamics::dynamics_result& r, const unit_set& U) {
   const auto& st = r.setup;
@@ -1584,6 +1576,12 @@ bool relief_in_view(const plot& p, double smallest_margin) {
     for (const double y : sr.y)
       if (std::isfinite(y)) peak = std::max(peak, std::abs(y));
   return peak >= 0.25 * smallest_margin;
+}
+
+display_unit state_unit(dynamics::model_state x, const unit_set& U) {
+  return x == dynamics::model_state::speed      ? rad_s
+         : x == dynamics::model_state::pressure ? U.pressure
+                                                : U.flow;
 }
 
 section titled_section(std::string id, const std::string& title) {

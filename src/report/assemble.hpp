@@ -72,6 +72,10 @@ bool relief_in_view(const plot& p, double smallest_margin);
 
 // Pieces the comparison (compare.hpp) assembles from too.
 
+/// The display unit of a state: the speed in rad/s as the thesis plots it, the others in the
+/// template's units.
+units::display::display_unit state_unit(dynamics::model_state x, const units::display::unit_set& U);
+
 /// The scenario names of a dynamics result, in the order of their first run.
 std::vector<std::string> scenario_names(const dynamics::dynamics_result& r);
 

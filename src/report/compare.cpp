@@ -374,11 +374,6 @@ state_view view_of(model_state x) {
   return {dynamics::info(x).key, dynamics::info(x).label};
 }
 
-/// The display unit of state x in U.
-std::string unit_of(model_state x, const unit_set& U) {
-  return x == model_state::speed ? "rad/s" : x == model_state::pressure ? U.pressure.print : U.flow.print;
-}
-
 /// The display scale of state x for a case: divide the SI deviation by it.
 double scale_of(model_state x, const case_file& c, const unit_set& U) {
   return x == model_state::speed      ? gear_ratio(c)
@@ -440,7 +435,7 @@ figure compared_state_figure(const dossier_input& a, const dossier_input& b, mod
   fig.svg_name = fmt::format("scenario-{}-{}", scenario_no, dynamics::info(x).key);
   fig.p.title = fmt::format("{}{} — {}", view_of(x).label, x == model_state::speed ? " ω_m/N" : "", name);
   fig.p.x = {"time", "s", 0.0, std::nullopt};
-  fig.p.y = {view_of(x).label, unit_of(x, U), std::nullopt, std::nullopt};
+  fig.p.y = {view_of(x).label, state_unit(x, U).print, std::nullopt, std::nullopt};
   // The large-signal runs first, as wide bands under the linear curves (sky blue for A, orange
   // for B), so that both show where the models agree; then the linear runs, each dotted beyond
   // the first limit it crosses.
@@ -698,7 +693,7 @@ std::vector<compared_metric> compared_metrics(const dossier_input& a, const doss
           out.push_back({run.name,
                          to_string(run.model),
                          view_of(x).id,
-                         unit_of(x, U),
+                         state_unit(x, U).print,
                          {},
                          {},
                          {},
