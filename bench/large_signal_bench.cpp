@@ -1,6 +1,6 @@
 // The large-signal model (issues 10 and 21): the ten runs of examples/hst-design2.toml (the five default
 // scenarios on both models, 10 s at 1 ms each) on one core, after the design and the linear runs,
-// which are set up once outside the timed loop.
+// which are set up once outside the timed loop; and a 60 s duty cycle of the same design (issue 23).
 #include <benchmark/benchmark.h>
 
 #include <fstream>
@@ -16,12 +16,16 @@ using namespace hstcad;
 
 namespace {
 
-dynamics::dynamics_result design2() {
+case_file design2_case(const std::string& extra = "") {
   const std::string path = std::string(HSTCAD_EXAMPLES) + "/hst-design2.toml";
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
-  const case_file c = parse_case(text.str(), path);
+  return parse_case(text.str() + extra, path);
+}
+
+dynamics::dynamics_result design2() {
+  const case_file c = design2_case();
   const auto d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
   const auto t = losses::tabulate(c, d, c.oil.nu);
   return dynamics::run_dynamics(c, d, t);
@@ -67,5 +71,35 @@ BENCHMARK(BM_large_signal_runs_design2_without)
     ->Arg(10)
     ->Arg(11)
     ->Unit(benchmark::kMillisecond);
+
+/// Issue 23: a 60 s duty cycle of design 2 on the large-signal model, compensated, on one core:
+/// hoist at the operating point, a torque pulse, a stop, a reversal and a stop (14 points, ramps
+/// and holds), 60 001 samples at 1 ms. The issue asks for under 0.2 s.
+const char* const cycle_60s = R"(
+[[dynamics.cycle]]
+name = "60 s"
+models = ["compensated"]
+points = [["0 s", "0 %", "0 %"], ["5 s", "0 %", "0 %"], ["7 s", "30 %", "0 %"], ["15 s", "30 %", "0 %"],
+          ["15 s", "30 %", "40 %"], ["22 s", "30 %", "40 %"], ["24 s", "0 %", "0 %"], ["30 s", "0 %", "0 %"],
+          ["32 s", "-100 %", "0 %"], ["38 s", "-100 %", "0 %"], ["41 s", "-150 %", "0 %"], ["50 s", "-150 %", "0 %"],
+          ["52 s", "-100 %", "0 %"], ["60 s", "-100 %", "0 %"]]
+)";
+
+void BM_cycle_60s_design2(benchmark::State& state) {
+  const case_file c = design2_case(cycle_60s);
+  const auto d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
+  const auto t = losses::tabulate(c, d, c.oil.nu);
+  const auto r = dynamics::run_dynamics(c, d, t);  // the setup; its cycle is run again below
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    const auto runs = dynamics::run_cycles(c, r, 1);
+    if (runs.size() != 1 || !runs[0].ran()) state.SkipWithError("the cycle did not run");
+    steps = runs[0].abs.steps;
+    benchmark::DoNotOptimize(runs.data());
+  }
+  state.counters["samples"] = 60001;
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_cycle_60s_design2)->Unit(benchmark::kMillisecond);
 
 }  // namespace

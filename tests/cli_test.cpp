@@ -713,3 +713,51 @@ TEST_CASE("a long catalogue family lists the chosen and the feasible candidates 
   const auto j = nlohmann::json::parse(read(t.path / "o" / "ex1-cylinder" / "results.json"));
   CHECK(j.dump().find("WEAK-59") != std::string::npos);
 }
+
+TEST_CASE(
+    "a duty cycle's dossier shows its section, and another tool reads its results.json and cycles.csv") {
+  temp_dir t;
+  const auto r = run("dossier " + example("winch-cycle.toml") + " --out " + q(t.path) + " --png-dpi 30");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const auto dir = t.path / "winch-cycle";
+  const std::string text = sh("pdftotext " + q(dir / "dossier.pdf") + " -").out;
+  for (const char* v :
+       {"Duty cycles", "Cycle “hoist, hold, lower, hold”: 10 points over 22 s, active load",
+        "where the cycle's energy went", "energy balance residual", "given back to its shaft"})
+    CHECK_THAT(text, Contains(v));
+  const auto parsed = read_as_another_tool({dir / "results.json", dir / "cycles.csv"});
+  INFO(parsed.err);
+  REQUIRE(parsed.code == 0);
+  // results.json: both models' runs, each closing the balance that another tool sums from the file:
+  // what the prime mover gave = the load's work + every loss + the stored change.
+  const auto j = nlohmann::json::parse(read(dir / "results.json"));
+  const auto& cycles = j["dynamics"]["cycles"];
+  REQUIRE(cycles.size() == 2);
+  for (const auto& c : cycles) {
+    REQUIRE(c["completed"] == true);
+    const auto& E = c["energies_j"];
+    double sum = 0;
+    for (const char* k :
+         {"load", "pump", "motor", "relief", "charge_circuit", "friction", "viscous", "stored_change"})
+      sum += E[k].get<double>();
+    CHECK(E["prime_mover"].get<double>() == Approx(sum).epsilon(1e-6));
+    for (const char* k :
+         {"pump", "motor", "relief", "charge_circuit", "friction", "viscous", "lines_estimate"})
+      CHECK(E[k].get<double>() >= 0);
+    // Lowering: the load drives the motor, and the pump gives power back to its shaft.
+    CHECK(E["load_in"].get<double>() > 0);
+    CHECK(E["regenerated"].get<double>() > 0);
+  }
+  // cycles.csv: 22 s at 1 ms on both models, from rest: t = 0 at zero speed and zero deviation.
+  const auto files = nlohmann::json::parse(parsed.out);
+  const auto& rows = files[(dir / "cycles.csv").string()]["rows"];
+  REQUIRE(rows.size() == 2 * 22001);
+  CHECK(rows[0]["t_s"] == "0");
+  CHECK(std::stod(rows[0]["speed_rad_s"].get<std::string>()) == Approx(0).margin(1e-9));
+  CHECK(std::stod(rows[0]["current_deviation_a"].get<std::string>()) == 0);
+  // Hoisting at 5 s (the design control current above the holding one): forwards; lowering at 16 s:
+  // backwards.
+  CHECK(std::stod(rows[5000]["speed_rad_s"].get<std::string>()) > 0);
+  CHECK(std::stod(rows[16000]["speed_rad_s"].get<std::string>()) < 0);
+}

@@ -65,8 +65,14 @@ ALTERNATIVES = {
     "ls_relief_energy_uncompensated_j": "number", "ls_relief_energy_compensated_j": "number",
     "k_p_rad_per_pa": "number", "tightest_rule": "text", "relief_energy_excluded_runs": "text", "reason": "text",
 }
+CYCLES = {
+    "cycle": "text", "model": "text", "t_s": "number!", "current_deviation_a": "number!",
+    "torque_deviation_n_m": "number!", "speed_rad_s": "number", "line_a_pressure_gauge_pa": "number",
+    "line_b_pressure_gauge_pa": "number", "swivel_angle_rad": "number", "pump_flow_m3_s": "number",
+    "relief_flow_m3_s": "number", "prime_mover_power_w": "number", "load_power_w": "number",
+}
 LAYOUTS = {"losses.csv": LOSSES, "transients.csv": TRANSIENTS, "index.csv": INDEX,
-           "frequency_response.csv": FREQUENCY, "alternatives.csv": ALTERNATIVES}
+           "frequency_response.csv": FREQUENCY, "alternatives.csv": ALTERNATIVES, "cycles.csv": CYCLES}
 
 problems = []
 

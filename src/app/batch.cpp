@@ -128,11 +128,18 @@ std::string inputs_hash(const std::string& case_path, const dossier_options& o) 
   // stays what it was before the charged loop's families were added (issue 20); a case that does
   // not read is hashed with every family, and fails in the run itself.
   bool charged = true;
+  std::vector<std::string> cycle_files;  // a duty cycle's CSV is an input too (issue 23)
   try {
     const case_file c = read_case(case_path);
     charged = c.circuit == circuit_kind::closed && c.loop == loop_layout::charged;
+    for (const auto& cy : c.dynamics.cycles)
+      if (!cy.file.empty())
+        cycle_files.push_back(fs::path(cy.file).is_absolute()
+                                  ? cy.file
+                                  : (fs::path(case_path).parent_path() / cy.file).string());
   } catch (const input_error&) {
   }
+  for (const auto& f : cycle_files) add(f);
   const auto& families = catalogue::family_names();
   for (std::size_t i = 0; i < families.size() && (charged || i < catalogue::thesis_families); ++i)
     add((fs::path(o.catalogues) / (families[i] + ".csv")).string());

@@ -227,6 +227,7 @@ dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned case_th
       else
         f.push_back({"transients.csv", transients_csv(*k->dyn)});
       f.push_back({"frequency_response.csv", frequency_response_csv(*k->dyn)});
+      if (!k->dyn->cycles.empty()) f.push_back({"cycles.csv", cycles_csv(*k->dyn)});
     }
     return f;
   };
@@ -322,19 +323,23 @@ simulate_run compute_simulation(const simulate_options& o) {
 void run_simulate(const simulate_options& o, std::ostream& out) {
   const simulate_run r = compute_simulation(o);
   const std::string dir = (std::filesystem::path(o.out) / r.design.input.name).string();
-  write_atomically(o.out, r.design.input.name,
-                   {{"results.json", json_text(results_json(r.design, &r.dyn))},
-                    {"losses.csv", losses_csv(r.design)},
-                    // streamed from the runs as it is written: never held whole (issue 25)
-                    {"transients.csv", [&r](const byte_sink& sink) { transients_csv(r.dyn, sink); }},
-                    {"frequency_response.csv", frequency_response_csv(r.dyn)}});
+  std::vector<output_file> files = {
+      {"results.json", json_text(results_json(r.design, &r.dyn))},
+      {"losses.csv", losses_csv(r.design)},
+      // streamed from the runs as it is written: never held whole (issue 25)
+      {"transients.csv", [&r](const byte_sink& sink) { transients_csv(r.dyn, sink); }},
+      {"frequency_response.csv", frequency_response_csv(r.dyn)}};
+  if (!r.dyn.cycles.empty()) files.push_back({"cycles.csv", cycles_csv(r.dyn)});
+  write_atomically(o.out, r.design.input.name, files);
   out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
   if (!r.design.findings.empty()) {
     out << "\nFindings\n";
     for (const auto& f : r.design.findings)
       out << printable(fmt::format("  {:<8} {}\n", review::to_string(f.level), f.text()));
   }
-  out << "\nwrote " << dir << "/results.json, losses.csv, transients.csv and frequency_response.csv\n";
+  out << "\nwrote " << dir << "/results.json, losses.csv, transients.csv"
+      << (r.dyn.cycles.empty() ? " and frequency_response.csv\n"
+                               : ", frequency_response.csv and cycles.csv\n");
 }
 
 void run_design(const design_options& o, std::ostream& out) {

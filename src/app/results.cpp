@@ -513,6 +513,37 @@ json large_signal_settings_json(const dynamics::large_signal_result& ls) {
           {"not_run", ls.not_run.empty() ? json(nullptr) : json(ls.not_run)}};
 }
 
+/// The integrator's work over a large-signal run (issue 25: its budget).
+json integrator_json(const dynamics::large_signal::run& a) {
+  return {{"steps", a.steps},
+          {"steps_per_sample", num(static_cast<double>(a.steps) /
+                                   static_cast<double>(std::max<std::size_t>(1, a.omega.size() - 1)))},
+          {"shortest_step_s", num(a.shortest_step)}};
+}
+
+/// The effects that acted, with their first times (and how long the motor stayed at rest).
+json effects_json(const std::vector<dynamics::effect_event>& effects, const dynamics::large_signal::run& a) {
+  json acted = json::array();
+  for (const auto& ev : effects)
+    acted.push_back({{"effect", ev.effect},
+                     {"first_time_s", num(ev.first_time)},
+                     {"duration_s", ev.effect == "stopped" ? json(num(a.stopped_for)) : json(nullptr)}});
+  return acted;
+}
+
+/// Each rating of a selected component the run goes beyond.
+json ratings_json(const dynamics::large_signal::run& a, const dynamics::component_ratings& rated) {
+  json beyond = json::array();
+  for (const auto& c : dynamics::check_ratings(a, rated))
+    beyond.push_back({{"quantity", c.quantity},
+                      {"unit", dynamics::si_unit(c)},
+                      {"value_si", num(c.value)},
+                      {"rating_si", num(c.limit)},
+                      {"component", c.component},
+                      {"first_time_s", num(c.first_time)}});
+  return beyond;
+}
+
 /// What a completed large-signal run adds to its entry: energies, integrator, effects, ratings,
 /// extremes, departures and metrics.
 void completed_run_json(json& j, const dynamics::large_signal_run& run,
@@ -529,11 +560,6 @@ void completed_run_json(json& j, const dynamics::large_signal_run& run,
   extremes(x, "swivel_angle_rad", a.phi);
   extremes(x, "motor_speed_rad_s", a.omega);
   extremes(x, "charge_pressure_gauge_pa", a.g_c);
-  json acted = json::array();
-  for (const auto& ev : run.effects)
-    acted.push_back({{"effect", ev.effect},
-                     {"first_time_s", num(ev.first_time)},
-                     {"duration_s", ev.effect == "stopped" ? json(num(a.stopped_for)) : json(nullptr)}});
   json dep = json::array();
   for (const auto& d : run.departures)
     dep.push_back({{"state", dynamics::to_string(d.state)},
@@ -545,11 +571,7 @@ void completed_run_json(json& j, const dynamics::large_signal_run& run,
   j["relief_energy_j"] = num(a.E_relief);
   j["relief_open_time_s"] = num(run.dev.relief_open_time);
   j["energy_balance_residual"] = num(a.energy_residual);
-  j["integrator"] = {
-      {"steps", a.steps},
-      {"steps_per_sample",
-       num(static_cast<double>(a.steps) / static_cast<double>(std::max<std::size_t>(1, a.omega.size() - 1)))},
-      {"shortest_step_s", num(a.shortest_step)}};
+  j["integrator"] = integrator_json(a);
   j["energies_j"] = {{"pump", num(a.E_pump)},
                      {"charge", num(a.E_charge)},
                      {"relief", num(a.E_relief)},
@@ -565,19 +587,58 @@ void completed_run_json(json& j, const dynamics::large_signal_run& run,
                      {"charge_pump", num(a.E_charge_pump)},
                      {"charge_relief", num(a.E_charge_relief)},
                      {"check_valves", num(a.E_check)}};
-  json beyond = json::array();
-  for (const auto& c : dynamics::check_ratings(a, rated))
-    beyond.push_back({{"quantity", c.quantity},
-                      {"unit", dynamics::si_unit(c)},
-                      {"value_si", num(c.value)},
-                      {"rating_si", num(c.limit)},
-                      {"component", c.component},
-                      {"first_time_s", num(c.first_time)}});
-  j["effects"] = acted;
-  j["ratings"] = beyond;
+  j["effects"] = effects_json(run.effects, a);
+  j["ratings"] = ratings_json(a, rated);
   j["extremes"] = x;
   j["departures"] = dep;
   j["metrics"] = state_metrics_json(run);
+}
+
+/// The duty cycles' entries (issue 23): each run's summary, docs/results.md "/dynamics/cycles".
+json cycles_json(const std::vector<dynamics::cycle_run>& cycles, const dynamics::component_ratings& rated) {
+  json out = json::array();
+  for (const auto& run : cycles) {
+    json j = {{"name", run.name},
+              {"model", to_string(run.model)},
+              {"load", run.reactive ? "reactive" : "active"},
+              {"command", run.absolute ? "absolute" : "deviation"},
+              {"start", run.from_rest ? "rest" : "operating_point"},
+              {"points", run.profile.t.size()},
+              {"file", run.file.empty() ? json(nullptr) : json(run.file)},
+              {"duration_s", num(run.duration)},
+              {"completed", run.ran()},
+              {"failure", run.ran() ? json(nullptr) : json(run.failure)}};
+    if (run.ran()) {
+      const auto& E = run.energy;
+      const auto& a = run.abs;
+      j["energies_j"] = {{"prime_mover", num(E.prime_mover)},
+                         {"supplied", num(E.supplied)},
+                         {"regenerated", num(E.regenerated)},
+                         {"load", num(E.load)},
+                         {"load_out", num(E.load_out)},
+                         {"load_in", num(E.load_in)},
+                         {"pump", num(E.pump)},
+                         {"motor", num(E.motor)},
+                         {"relief", num(E.relief)},
+                         {"charge_circuit", num(E.charge)},
+                         {"friction", num(E.friction)},
+                         {"viscous", num(E.viscous)},
+                         {"stored_change", num(E.stored)},
+                         {"lines_estimate", num(E.lines_estimate)}};
+      j["energy_balance_residual"] = num(E.residual);
+      j["efficiency"] = number_or_null(run.efficiency);
+      j["pressure"] = {{"peak_gauge_pa", num(run.peak_pressure)},
+                       {"rms_gauge_pa", num(run.rms_pressure)},
+                       {"limit_gauge_pa", num(run.pressure_limit)},
+                       {"time_above_limit_s", num(run.time_above)}};
+      j["power"] = {{"peak_w", num(run.peak_power)}, {"peak_regeneration_w", num(run.peak_regeneration)}};
+      j["integrator"] = integrator_json(a);
+      j["effects"] = effects_json(run.effects, a);
+      j["ratings"] = ratings_json(a, rated);
+    }
+    out.push_back(std::move(j));
+  }
+  return out;
 }
 
 json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::component_ratings& rated) {
@@ -652,38 +713,42 @@ json dynamics_json(const dynamics::dynamics_result& r) {
                {"pipe_pa", num(s.beta_p)},
                {"air_pa", num(s.beta_a)},
                {"air_fraction", num(s.air_fraction)}};
-  return {{"parameters", params},
-          {"parameter_table", table},
-          {"bulk_modulus_parts", bulk},
-          {"pump_control",
-           {{"max_flow_m3_s", num(s.Q_pmax)},
-            {"max_swivel_angle_rad", num(s.phi_max)},
-            {"current_range_a", num(s.U_max)}}},
-          {"kp_tuned", s.K_p_tuned},
-          {"target_damping", s.K_p_tuned ? num(s.target_damping) : json(nullptr)},
-          {"operating_point",
-           {{"speed_rad_s", num(s.op.Omega_0)},
-            {"pressure_pa", num(s.op.P_0)},
-            {"flow_m3_s", num(s.op.Q_0)},
-            {"current_a", num(s.op.U_0)},
-            {"current_compensated_a", num(s.op.U_0c)}}},
-          {"pump_max_flow_m3_s", num(s.Q_pump_max)},
-          {"reachable_speed", reachable_speed_json(s)},
-          {"duration_cap_s", num(r.duration_cap)},
-          {"samples_per_period", number_or_null(r.samples_per_period)},
-          {"worst_overshoot_pct",
-           {{to_string(dynamics::model_kind::uncompensated), number_or_null(r.worst_overshoot_uncompensated)},
-            {to_string(dynamics::model_kind::compensated), number_or_null(r.worst_overshoot_compensated)},
-            {"both", number_or_null(r.worst_overshoot)}}},
-          {"linear_model", r.linear.thesis ? "thesis" : "jacobian"},
-          {"relief_clip", dynamics::to_string(s.clip)},
-          {"models",
-           {{to_string(r.uncompensated.model), model_json(r.uncompensated)},
-            {to_string(r.compensated.model), model_json(r.compensated)}}},
-          {"frequency_response", frequency_json(r.frequency)},
-          {"kp_chart", kp_chart_json(r.frequency.chart)},
-          {"runs", runs},
-          {"large_signal", large_signal_json(r.large_signal, s.ratings)}};
+  json j = {
+      {"parameters", params},
+      {"parameter_table", table},
+      {"bulk_modulus_parts", bulk},
+      {"pump_control",
+       {{"max_flow_m3_s", num(s.Q_pmax)},
+        {"max_swivel_angle_rad", num(s.phi_max)},
+        {"current_range_a", num(s.U_max)}}},
+      {"kp_tuned", s.K_p_tuned},
+      {"target_damping", s.K_p_tuned ? num(s.target_damping) : json(nullptr)},
+      {"operating_point",
+       {{"speed_rad_s", num(s.op.Omega_0)},
+        {"pressure_pa", num(s.op.P_0)},
+        {"flow_m3_s", num(s.op.Q_0)},
+        {"current_a", num(s.op.U_0)},
+        {"current_compensated_a", num(s.op.U_0c)}}},
+      {"pump_max_flow_m3_s", num(s.Q_pump_max)},
+      {"reachable_speed", reachable_speed_json(s)},
+      {"duration_cap_s", num(r.duration_cap)},
+      {"samples_per_period", number_or_null(r.samples_per_period)},
+      {"worst_overshoot_pct",
+       {{to_string(dynamics::model_kind::uncompensated), number_or_null(r.worst_overshoot_uncompensated)},
+        {to_string(dynamics::model_kind::compensated), number_or_null(r.worst_overshoot_compensated)},
+        {"both", number_or_null(r.worst_overshoot)}}},
+      {"linear_model", r.linear.thesis ? "thesis" : "jacobian"},
+      {"relief_clip", dynamics::to_string(s.clip)},
+      {"models",
+       {{to_string(r.uncompensated.model), model_json(r.uncompensated)},
+        {to_string(r.compensated.model), model_json(r.compensated)}}},
+      {"frequency_response", frequency_json(r.frequency)},
+      {"kp_chart", kp_chart_json(r.frequency.chart)},
+      {"runs", runs},
+      {"large_signal", large_signal_json(r.large_signal, s.ratings)}};
+  // Only where the case has duty cycles: the results of a case without them stay as they were.
+  if (!r.cycles.empty()) j["cycles"] = cycles_json(r.cycles, s.ratings);
+  return j;
 }
 
 std::size_t transients_bytes_estimate(const dynamics::dynamics_result& r) {
@@ -769,6 +834,35 @@ std::string transients_csv(const dynamics::dynamics_result& r) {
   std::string out;
   reserve_large(out, transients_bytes_estimate(r));  // one allocation for the whole file, in huge pages
   transients_csv(r, [&out](std::string_view chunk) { out += chunk; });
+  return out;
+}
+
+std::string cycles_csv(const dynamics::dynamics_result& r) {
+  // One row per cycle run and sample (long form, docs/results.md): the commands (deviations from
+  // the operating point), the large-signal model's states and flows, and the two powers.
+  std::string out =
+      "cycle,model,t_s,current_deviation_a,torque_deviation_n_m,speed_rad_s,line_a_pressure_gauge_pa,"
+      "line_b_pressure_gauge_pa,swivel_angle_rad,pump_flow_m3_s,relief_flow_m3_s,prime_mover_power_w,"
+      "load_power_w\n";
+  const auto time = [&out](double t) {
+    char b[32];
+    out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
+  };
+  for (const auto& run : r.cycles) {
+    if (!run.ran()) continue;
+    const std::string prefix = csv_text(run.name) + ',' + to_string(run.model) + ',';
+    const auto& a = run.abs;
+    for (std::size_t k = 0; k < a.omega.size(); ++k) {
+      const double t = static_cast<double>(k) * a.T;
+      const auto [du, dM] = run.profile.at(t);
+      out += prefix;
+      time(t);
+      for (const double v : {du, dM, a.omega[k], a.g_A[k], a.g_B[k], a.phi[k], a.q_p[k], a.q_relief[k],
+                             a.P_input[k], a.P_load[k]})
+        cell(out, v);
+      out += '\n';
+    }
+  }
   return out;
 }
 

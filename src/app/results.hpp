@@ -43,6 +43,10 @@ void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink);
 /// run [B].
 std::size_t transients_bytes_estimate(const dynamics::dynamics_result& r);
 
+/// cycles.csv: every duty cycle's samples on the large-signal model, long form (docs/results.md);
+/// written only for a case with [[dynamics.cycle]].
+std::string cycles_csv(const dynamics::dynamics_result& r);
+
 /// frequency_response.csv: the Bode responses of both models, long form (docs/results.md).
 std::string frequency_response_csv(const dynamics::dynamics_result& r);
 

@@ -206,7 +206,7 @@ void runs_summary(std::string& s, const dynamics::dynamics_result& r) {
           run.tr.relief_energy);
     for (const auto& x : run.limits)
       add(s, "  limit {} crossed at t = {:.4g} s: {}", dynamics::to_string(x.limit), x.first_time,
-          review::describe(x));
+          review::render(review::describe(x), units::display::si_units));
     if (i >= ls.runs.size()) continue;
     const auto& big = ls.runs[i];
     if (!big.ran()) {
@@ -223,6 +223,37 @@ void runs_summary(std::string& s, const dynamics::dynamics_result& r) {
   }
 }
 
+/// The duty cycles (issue 23): each run's energies, efficiency, pressures and power.
+void cycles_summary(std::string& s, const dynamics::dynamics_result& r) {
+  for (const auto& c : r.cycles) {
+    add(s, "");
+    add(s, "Duty cycle \"{}\" on the {} model (large-signal): {} points, {:.4g} s, {} load", c.name, c.model,
+        c.profile.t.size(), c.duration, c.reactive ? "reactive" : "active");
+    if (!c.ran()) {
+      add(s, "  not completed, {}", c.failure);
+      continue;
+    }
+    const auto& E = c.energy;
+    add(s,
+        "  prime mover {:.4g} kJ (supplied {:.4g}, given back {:.4g}); load {:.4g} kJ (work on it {:.4g}, by "
+        "it {:.4g})",
+        E.prime_mover / 1e3, E.supplied / 1e3, E.regenerated / 1e3, E.load / 1e3, E.load_out / 1e3,
+        E.load_in / 1e3);
+    add(s,
+        "  losses [kJ]: pump {:.4g}, motor {:.4g}, relief {:.4g}, charge circuit {:.4g}, friction {:.4g}, "
+        "viscous "
+        "{:.4g}; stored change {:.4g}; residual {:.2e}; lines (estimated outside the model) {:.4g}",
+        E.pump / 1e3, E.motor / 1e3, E.relief / 1e3, E.charge / 1e3, E.friction / 1e3, E.viscous / 1e3,
+        E.stored / 1e3, E.residual, E.lines_estimate / 1e3);
+    add(s,
+        "  efficiency {}; pressure peak {:.5g} bar, RMS {:.5g} bar, {:.4g} s above {:.5g} bar; power peak "
+        "{:.4g} kW, given back {:.4g} kW",
+        c.efficiency ? fmt::format("{:.1f} %", 100 * *c.efficiency) : std::string("none (nothing supplied)"),
+        c.peak_pressure / bar.scale, c.rms_pressure / bar.scale, c.time_above, c.pressure_limit / bar.scale,
+        c.peak_power / 1e3, c.peak_regeneration / 1e3);
+  }
+}
+
 }  // namespace
 
 std::string dynamics_summary(const dynamics::dynamics_result& r) {
@@ -231,6 +262,7 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
   poles_summary(s, r);
   frequency_summary(s, r);
   runs_summary(s, r);
+  cycles_summary(s, r);
   return s;
 }
 

@@ -155,25 +155,10 @@ std::optional<step_amount> read_step(reader& r, const std::string& key, const un
   const location at = r.where(key);
   const auto text = r.text(key);
   if (!text) return std::nullopt;
-  const std::string t(trim(*text));
-  if (!t.empty() && t.back() == '%') {
-    const std::string num(trim(t.substr(0, t.size() - 1)));
-    char* end = nullptr;
-    const double v = std::strtod(num.c_str(), &end);
-    if (num.empty() || *end != '\0' || !std::isfinite(v) || std::abs(v) > 1000) {
-      p.add(at, r.field(key), "\"" + t + "\"",
-            "a percentage must be a number in [-1000, 1000] followed by %");
-      return std::nullopt;
-    }
-    return step_amount{true, v};
-  }
-  try {
-    const auto q = units::parse_quantity(t, d);
-    return step_amount{false, q.si};
-  } catch (const units::parse_error& e) {
-    p.add(at, r.field(key), "\"" + t + "\"", std::string(e.what()) + "; or a percentage such as \"20 %\"");
-    return std::nullopt;
-  }
+  std::string why;
+  auto a = casefile_detail::parse_step_text(*text, d, why);
+  if (!a) p.add(at, r.field(key), "\"" + std::string(trim(*text)) + "\"", why);
+  return a;
 }
 
 void read_large_signal(reader& dyn, case_file& c, problem_list& p) {
@@ -240,25 +225,7 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
               "(an overrunning load is active: load = \"active\")");
         if (!sr.has("current") && !sr.has("torque"))
           p.add(s.where, sr.field("current"), "", "a scenario needs a step in current, torque or both");
-        if (sr.has("models")) {
-          const toml::node* m = st.get("models");
-          const toml::array* ma = m->as_array();
-          s.uncompensated = s.compensated = false;
-          bool ok = ma != nullptr && !ma->empty();
-          if (ma)
-            for (const auto& w : *ma) {
-              const auto word = w.value<std::string>();
-              if (word == "uncompensated")
-                s.uncompensated = true;
-              else if (word == "compensated")
-                s.compensated = true;
-              else
-                ok = false;
-            }
-          if (!ok)
-            p.add(loc(c.path, m->source()), sr.field("models"), "",
-                  "expected a non-empty array of \"uncompensated\" and \"compensated\"");
-        }
+        casefile_detail::read_models(sr, st, c, p, s.uncompensated, s.compensated);
         sr.finish();
         for (const auto& other : D.scenarios)
           if (other.name == s.name && !s.name.empty())
@@ -267,6 +234,8 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
       }
     }
   }
+  r.has("cycle");
+  if (const toml::node* n = t->get("cycle")) casefile_detail::read_cycles(*n, c, p);
   read_large_signal(r, c, p);
   r.finish();
 }
@@ -403,6 +372,50 @@ void read_layout(reader& top, case_file& c, problem_list& p, bool circuit_known)
 }  // namespace
 
 namespace casefile_detail {
+
+std::optional<step_amount> parse_step_text(std::string_view text, const units::dimension& d,
+                                           std::string& why) {
+  const std::string t(trim(text));
+  if (!t.empty() && t.back() == '%') {
+    const std::string num(trim(t.substr(0, t.size() - 1)));
+    char* end = nullptr;
+    const double v = std::strtod(num.c_str(), &end);
+    if (num.empty() || *end != '\0' || !std::isfinite(v) || std::abs(v) > 1000) {
+      why = "a percentage must be a number in [-1000, 1000] followed by %";
+      return std::nullopt;
+    }
+    return step_amount{true, v};
+  }
+  try {
+    const auto q = units::parse_quantity(t, d);
+    return step_amount{false, q.si};
+  } catch (const units::parse_error& e) {
+    why = std::string(e.what()) + "; or a percentage such as \"20 %\"";
+    return std::nullopt;
+  }
+}
+
+void read_models(reader& r, const toml::table& t, const case_file& c, problem_list& p, bool& uncompensated,
+                 bool& compensated) {
+  if (!r.has("models")) return;
+  const toml::node* m = t.get("models");
+  const toml::array* ma = m->as_array();
+  uncompensated = compensated = false;
+  bool ok = ma != nullptr && !ma->empty();
+  if (ma)
+    for (const auto& w : *ma) {
+      const auto word = w.value<std::string>();
+      if (word == "uncompensated")
+        uncompensated = true;
+      else if (word == "compensated")
+        compensated = true;
+      else
+        ok = false;
+    }
+  if (!ok)
+    p.add(loc(c.path, m->source()), r.field("models"), "",
+          "expected a non-empty array of \"uncompensated\" and \"compensated\"");
+}
 
 std::optional<reductor> read_reductor_keys(reader& r) {
   reductor red;

@@ -151,6 +151,43 @@ struct scenario_request {
   location where;
 };
 
+/// The most duty cycles a case may have: 20 (issue 23). Each is a large-signal run per model, its
+/// plots and a dossier page.
+inline constexpr std::size_t max_cycles = 20;
+/// The most breakpoints one duty cycle may have: 100 000 (a measured cycle of 100 s at 1 kHz).
+/// Each is a segment the integrator starts afresh.
+inline constexpr std::size_t max_cycle_points = 100000;
+/// The longest a duty cycle may last: 3600 s, as a scenario [s].
+inline constexpr double max_cycle_duration = 3600;
+
+/// One breakpoint of a duty cycle: the deviations from the operating point at a time, each as a
+/// scenario's step gives it (a share of U_m or of M, or absolute).
+struct cycle_point {
+  double t = 0;  ///< [s]
+  step_amount current, torque;
+};
+
+/// A duty cycle (issue 23): the control current and the load torque as piecewise-linear
+/// profiles in time, run on the large-signal model from the operating point.
+struct cycle_request {
+  std::string name;
+  std::vector<cycle_point> points;  ///< t from 0, never decreasing; equal times are a jump
+  std::string file;                 ///< the CSV the points were read from; empty when given inline
+  bool uncompensated = true, compensated = true;  ///< which models to run
+  bool reactive = false;                          ///< the torque column opposes the motion
+  /// `command = "absolute"`: the current column is the control current above I_0 (a share of the
+  /// pump's range U_max, or in A) and the torque column the load torque at the motor (a share of M,
+  /// or in N·m), instead of deviations from the operating point ("deviation", the default).
+  bool absolute = false;
+  /// `start = "rest"`: the cycle starts at rest, the operating point's load held with the pump at
+  /// zero stroke, instead of at the operating point ("operating_point", the default).
+  bool from_rest = false;
+  /// The pressure whose exceedance time is counted (component life); nullopt: the system pressure
+  /// p_s [Pa].
+  std::optional<double> pressure_limit;
+  location where;
+};
+
 /// Air in the oil: isothermal (β_a = P) or adiabatic (β_a = γ·P, γ = 1.4), eq. 4.9.
 enum class air_process { isothermal, adiabatic };
 
@@ -209,6 +246,7 @@ struct dynamics_request {
   // Parameters given outright (override the derivation).
   std::optional<double> J, B, M, D_m, eta_m, eta_v, beta_e, V, K_q, K_s, tau_p, K_p, relief_setting;
   std::vector<scenario_request> scenarios;  ///< empty: the default scenarios
+  std::vector<cycle_request> cycles;        ///< duty cycles (issue 23), run on the large-signal model
   large_signal_request large_signal;
 };
 

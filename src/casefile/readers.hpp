@@ -3,6 +3,8 @@
 #pragma once
 
 #include <optional>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <variant>
 
@@ -15,6 +17,20 @@ namespace hstcad::casefile_detail {
 /// The five keys of a reductor (Fig. 2.6, eq. 2.3–2.6) in `r`; nullopt (and problems) if one is
 /// missing or bad. Does not call r.finish().
 std::optional<reductor> read_reductor_keys(toml_reading::reader& r);
+
+/// A step amount as a scenario or a duty cycle writes it: "20 %" (a share of a basis, in
+/// [−1000, 1000]) or a quantity of dimension `d`. nullopt, with the rule it broke in `why`, if
+/// it is neither.
+std::optional<step_amount> parse_step_text(std::string_view text, const units::dimension& d,
+                                           std::string& why);
+
+/// `models = ["uncompensated", "compensated"]` of a scenario or a duty cycle, if given: sets the
+/// two flags (a problem if the array is empty or holds another word).
+void read_models(toml_reading::reader& r, const toml::table& t, const case_file& c, problem_list& p,
+                 bool& uncompensated, bool& compensated);
+
+/// Reads the [[dynamics.cycle]] array `n` into c.dynamics.cycles (src/casefile/cycles.cpp).
+void read_cycles(const toml::node& n, case_file& c, problem_list& p);
 
 /// Reads [explore] into c.explore, if the file has one (src/casefile/explore.cpp).
 void read_explore(toml_reading::reader& top, case_file& c, problem_list& p);

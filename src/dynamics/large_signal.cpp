@@ -314,21 +314,31 @@ struct scales {
   double omega, pressure, angle, flow;
 };
 
+/// The inputs over one segment of the profile, linear in t from t0: the control current u, the
+/// active load torque M_a and the reactive one M_r [A], [N*m] and their rates. A step run has one
+/// segment without rates, so that its inputs are the constants they always were.
+struct segment {
+  double t0 = 0, u0 = 0, du_dt = 0, Ma0 = 0, dMa_dt = 0, Mr0 = 0, dMr_dt = 0;
+  bool ramps() const { return du_dt != 0 || dMa_dt != 0 || dMr_dt != 0; }
+};
+
 struct system {
   const parameters& p;
   const effects& e;
   bool compensated;
   const operating_state& op;
   scales s;
-  double u, M_a, M_r;
+  const segment* in;  ///< the current segment, moved on by the integration loop between steps
 
-  evaluation at(const state& y) const {
+  evaluation at(const state& y, double t) const {
     const bool lag = y.size() > n_core;
+    const double dt = t - in->t0;
     return evaluate(p, e, compensated, op, y[0] * s.omega, y[1] * s.pressure, y[2] * s.pressure,
-                    y[3] * s.angle, u, M_a, M_r, lag ? y[4] * s.flow : 0.0, lag ? y[5] * s.flow : 0.0);
+                    y[3] * s.angle, in->u0 + in->du_dt * dt, in->Ma0 + in->dMa_dt * dt,
+                    in->Mr0 + in->dMr_dt * dt, lag ? y[4] * s.flow : 0.0, lag ? y[5] * s.flow : 0.0);
   }
-  void operator()(const state& y, state& dy, double /*t*/) const {
-    const evaluation v = at(y);
+  void operator()(const state& y, state& dy, double t) const {
+    const evaluation v = at(y, t);
     dy[0] = v.d_omega / s.omega;
     dy[1] = v.d_gA / s.pressure;
     dy[2] = v.d_gB / s.pressure;
@@ -354,7 +364,15 @@ struct jacobian {
       yh[c] = y[c];
       for (std::size_t r = 0; r < n; ++r) J(r, c) = (f1[r] - f0[r]) / h;
     }
-    for (std::size_t r = 0; r < n; ++r) dfdt[r] = 0;  // autonomous
+    if (sys.in->ramps()) {
+      // A ramp of the inputs: ∂f/∂t along the segment's linear inputs (which the segment extends
+      // beyond its end, so the difference never sees the next kink).
+      const double h = 1e-6 * std::max(std::abs(t), 1.0);
+      sys(y, f1, t + h);
+      for (std::size_t r = 0; r < n; ++r) dfdt[r] = (f1[r] - f0[r]) / h;
+    } else {
+      for (std::size_t r = 0; r < n; ++r) dfdt[r] = 0;  // constant inputs: autonomous
+    }
   }
 };
 
@@ -477,23 +495,87 @@ std::size_t step_budget(std::size_t samples) {
   return 10000 + 2 * samples;
 }
 
+std::pair<double, double> input_profile::at(double time) const {
+  if (t.empty()) return {0.0, 0.0};
+  // The last breakpoint at or before `time` (at a jump, the later of the two).
+  const auto it = std::upper_bound(t.begin(), t.end(), time);
+  const std::size_t i = it == t.begin() ? 0 : static_cast<std::size_t>(it - t.begin()) - 1;
+  if (i + 1 >= t.size() || t[i + 1] <= t[i]) return {du[i], dM[i]};
+  const double f = (time - t[i]) / (t[i + 1] - t[i]);
+  return {du[i] + f * (du[i + 1] - du[i]), dM[i] + f * (dM[i + 1] - dM[i])};
+}
+
 run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,
              std::size_t steps, const solver_options& o, bool reactive) {
-  namespace odeint = boost::numeric::odeint;
   if (reactive && dM < 0)
     throw std::invalid_argument(fmt::format(
         "a reactive torque step opposes the motion and is given as its size, at least zero (got {:.6g} N·m)",
         dM));
+  return simulate(p, e, compensated, input_profile::step(du, dM), T, steps, o, reactive);
+}
+
+namespace {
+
+/// The segments of a profile from the operating state: one per breakpoint interval of positive
+/// length inside the run, each with its start time; the last holds the last value.
+std::vector<std::pair<double, segment>> segments_of(const input_profile& in, const operating_state& op,
+                                                    bool reactive, double t_last) {
+  std::vector<std::pair<double, segment>> out;  // (end time, segment)
+  const std::size_t n = in.t.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t0 = in.t[i];
+    if (t0 >= t_last && !out.empty()) break;
+    const bool has_next = i + 1 < n;
+    const double t1 = has_next ? in.t[i + 1] : t_last;
+    if (has_next && t1 <= t0) continue;  // a jump: the later breakpoint starts the segment
+    const double len = has_next ? t1 - t0 : 0.0;
+    segment g;
+    g.t0 = t0;
+    g.u0 = op.u + in.du[i];
+    const double ramp_u = len > 0 ? (in.du[i + 1] - in.du[i]) / len : 0.0;
+    const double ramp_M = len > 0 ? (in.dM[i + 1] - in.dM[i]) / len : 0.0;
+    g.du_dt = ramp_u;
+    g.Ma0 = op.M_a + (reactive ? 0.0 : in.dM[i]);
+    g.dMa_dt = reactive ? 0.0 : ramp_M;
+    g.Mr0 = reactive ? in.dM[i] : 0.0;
+    g.dMr_dt = reactive ? ramp_M : 0.0;
+    out.emplace_back(std::min(t1, t_last), g);
+  }
+  return out;
+}
+
+}  // namespace
+
+run simulate(const parameters& p, const effects& e, bool compensated, const input_profile& in, double T,
+             std::size_t steps, const solver_options& o, bool reactive) {
+  namespace odeint = boost::numeric::odeint;
+  if (in.t.empty() || in.t.size() != in.du.size() || in.t.size() != in.dM.size() || in.t.front() != 0)
+    throw std::invalid_argument("an input profile needs breakpoints from t = 0, each with Δu and ΔM");
+  for (std::size_t i = 0; i < in.t.size(); ++i) {
+    if (!std::isfinite(in.t[i]) || !std::isfinite(in.du[i]) || !std::isfinite(in.dM[i]) ||
+        (i > 0 && in.t[i] < in.t[i - 1]))
+      throw std::invalid_argument(fmt::format(
+          "the input profile's breakpoint {} (t = {:.6g} s) is not finite or goes back in time", i, in.t[i]));
+    if (reactive && in.dM[i] < 0)
+      throw std::invalid_argument(fmt::format(
+          "a reactive torque opposes the motion and is given as its size, at least zero (got {:.6g} N·m at "
+          "t = {:.6g} s)",
+          in.dM[i], in.t[i]));
+  }
   const operating_state op = operating(p, e, compensated);
   // The flow scale of what counts as no flow: the pump's full flow (a flow of the drive, not of a
   // valve, so that a relief valve of another size does not change it).
   const double q_ref = std::max(
       {p.Q_pump_max > 0 ? p.Q_pump_max : p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
   const double P_ref = std::max({p.P_set, std::abs(op.g_A), std::abs(op.g_B), p.p_atm});
-  const scales s{std::max(std::abs(p.Omega_0), 1.0), P_ref, std::max(p.phi_max, 0.1), q_ref};
+  const scales s{std::max(p.speed_scale > 0 ? p.speed_scale : std::abs(p.Omega_0), 1.0), P_ref,
+                 std::max(p.phi_max, 0.1), q_ref};
   // The relief valves' dynamics add their two lagged flows to the state (both closed at rest).
   const bool lag = e.relief_flow && p.relief_time_constant > 0;
-  const system sys{p, e, compensated, op, s, op.u + du, op.M_a + (reactive ? 0.0 : dM), reactive ? dM : 0.0};
+  const double t_last = T * static_cast<double>(steps);
+  const auto segments = segments_of(in, op, reactive, t_last);
+  segment current = segments.front().second;
+  const system sys{p, e, compensated, op, s, &current};
   const jacobian jac{sys};
 
   state y(lag ? n_core + 2 : n_core, 0.0);
@@ -504,14 +586,21 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
 
   run r;
   r.T = T;
-  for (auto* v : {&r.omega, &r.g_A, &r.g_B, &r.phi, &r.q_p, &r.q_relief, &r.q_makeup, &r.g_c})
+  for (auto* v :
+       {&r.omega, &r.g_A, &r.g_B, &r.phi, &r.q_p, &r.q_relief, &r.q_makeup, &r.g_c, &r.P_input, &r.P_load})
     v->reserve(steps + 1);
+  // The prime mover's power: the pump's shaft and the charge pump (effect 9), or, without a
+  // charge pump of its own, the charge flow's power into the loop [W].
+  const auto input_power = [&e](const evaluation& v) {
+    return v.P_pump + v.P_pump_leak + v.P_pump_loss +
+           (e.finite_charge && e.charge_circuit ? v.P_charge_pump : v.P_charge);
+  };
   const double tiny_flow = 1e-9 * q_ref;
   const double w_s = p.omega_smooth, direction = p.Omega_0 > 0 ? 1.0 : p.Omega_0 < 0 ? -1.0 : 0.0;
   const double dwell = std::max(stop_dwell, 10 * T);
   double rest_since = -1;  // the start of the current rest, or negative while the motor moves
   const auto observe = [&](const state& x, double t) {
-    const evaluation v = sys.at(x);
+    const evaluation v = sys.at(x, t);
     const double w = x[0] * s.omega, gA = x[1] * s.pressure, gB = x[2] * s.pressure;
     r.omega.push_back(w);
     r.g_A.push_back(gA);
@@ -521,6 +610,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
     r.q_relief.push_back(v.q_relief);
     r.q_makeup.push_back(v.q_makeup);
     r.g_c.push_back(v.g_c);
+    r.P_input.push_back(input_power(v));
+    r.P_load.push_back(v.P_load);
     const auto first = [t](double& at, bool now) {
       if (now && at < 0) at = t;
     };
@@ -551,19 +642,24 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   // positive, so an energy whose power is ≥ 0 at every node is ≥ 0).
   auto stepper = odeint::make_dense_output(o.abs_tol, o.rel_tol, odeint::rosenbrock4<double>());
   const auto rhs = std::make_pair(sys, jac);
-  const double t_last = T * static_cast<double>(steps);
   std::array<double, n_energy> E{};
   std::array<double, n_outside> E_out{};
+  std::array<double, 4> E_split{};  // ∫max(P_input, 0), ∫min(P_input, 0), the same of P_load [J]
   state x(y.size());
   const auto integrate_powers = [&](double a, double b) {
     const double c = (a + b) / 2, h = (b - a) / 2, d = h * std::sqrt(0.6);
     for (const auto& [t, w] : {std::pair{c - d, 5.0 / 9}, std::pair{c, 8.0 / 9}, std::pair{c + d, 5.0 / 9}}) {
       stepper.calc_state(t, x);
-      const evaluation v = sys.at(x);
+      const evaluation v = sys.at(x, t);
       const auto P = powers(v);
       const auto Q = outside(v);
       for (std::size_t k = 0; k < n_energy; ++k) E[k] += w * h * P[k];
       for (std::size_t k = 0; k < n_outside; ++k) E_out[k] += w * h * Q[k];
+      const double P_in = input_power(v);
+      E_split[0] += w * h * std::max(P_in, 0.0);
+      E_split[1] += w * h * std::min(P_in, 0.0);
+      E_split[2] += w * h * std::max(v.P_load, 0.0);
+      E_split[3] += w * h * std::min(v.P_load, 0.0);
     }
   };
   stepper.initialize(y, 0.0, std::min(T, 1e-4));
@@ -584,10 +680,15 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
       "or the "
       "tolerances are too tight";
   r.shortest_step = t_last;
+  // The segment the stepper is in; each segment's last step is shortened to end on its end, and
+  // the next segment starts there with the step the stepper had reached.
+  std::size_t seg = 0;
   for (std::size_t k = 1; k <= steps;) {
-    const bool last = stepper.current_time() + stepper.current_time_step() > t_last;
+    const double t_end = segments[seg].first;
+    const bool last = stepper.current_time() + stepper.current_time_step() > t_end;
+    const double dt_reached = stepper.current_time_step();
     if (last)
-      stepper.initialize(stepper.current_state(), stepper.current_time(), t_last - stepper.current_time());
+      stepper.initialize(stepper.current_state(), stepper.current_time(), t_end - stepper.current_time());
     const auto [t0, t1] = stepper.do_step(rhs);
     ++r.steps;
     if (!last && t1 < t_last) {
@@ -607,6 +708,12 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
       stepper.calc_state(T * static_cast<double>(k), x);
       observe(x, T * static_cast<double>(k));
     }
+    if (last && seg + 1 < segments.size()) {
+      // The next segment of the inputs, from exactly its start.
+      ++seg;
+      current = segments[seg].second;
+      stepper.initialize(stepper.current_state(), t_end, std::min(dt_reached, segments[seg].first - t_end));
+    }
   }
 
   // The energy balance of the loop: what the pump and the charge circuit put in, against what the
@@ -615,6 +722,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   // beside it.
   r.E_pump = E[0], r.E_charge = E[1], r.E_relief = E[2], r.E_leak = E[3], r.E_motor_loss = E[4],
   r.E_viscous = E[5], r.E_load = E[6], r.E_friction = E[7];
+  r.E_input_positive = E_split[0], r.E_input_negative = E_split[1], r.E_load_positive = E_split[2],
+  r.E_load_negative = E_split[3];
   r.E_pump_leak = E_out[0], r.E_pump_loss = E_out[1], r.E_charge_relief = E_out[2], r.E_check = E_out[3],
   r.E_charge_pump = E_out[4];
   const double w1 = r.omega.back(), gA1 = r.g_A.back(), gB1 = r.g_B.back();
@@ -622,13 +731,13 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
   r.dE_oil = p.lin.V * (stored_energy_density(p, e, gA1) - stored_energy_density(p, e, op.g_A));
   if (e.both_lines)
     r.dE_oil += p.V_B * (stored_energy_density(p, e, gB1) - stored_energy_density(p, e, op.g_B));
-  const double in = r.E_pump + r.E_charge;
+  const double into = r.E_pump + r.E_charge;
   const double out = r.E_relief + r.E_leak + r.E_motor_loss + r.E_viscous + r.E_load + r.E_friction;
   double scale = 0;
   for (const double v : {r.E_pump, r.E_charge, r.E_relief, r.E_leak, r.E_motor_loss, r.E_viscous, r.E_load,
                          r.E_friction, r.dE_kinetic, r.dE_oil})
     scale = std::max(scale, std::abs(v));
-  r.energy_residual = scale > 0 ? (in - out - r.dE_kinetic - r.dE_oil) / scale : 0.0;
+  r.energy_residual = scale > 0 ? (into - out - r.dE_kinetic - r.dE_oil) / scale : 0.0;
   return r;
 }
 

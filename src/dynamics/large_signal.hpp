@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dynamics/model.hpp"
@@ -112,6 +113,9 @@ struct parameters {
   /// The share of the motor's laminar leakage (effect 5) that leaves the loop through the case
   /// drain: f_e·K_l·g of each line to the case, the rest K_l·(1 − f_e)·Δp across [-].
   double case_drain_share = 0;
+  /// The integrator's speed scale (what counts as a large speed error); 0: |Ω_0|. A duty cycle that
+  /// starts at rest (Ω_0 = 0) keeps the design's speed here [rad/s].
+  double speed_scale = 0;
 };
 
 /// β at gauge pressure g [Pa]: eq. 4.8 with the air term of eq. 4.9 at the line's absolute
@@ -147,6 +151,10 @@ struct run {
   std::vector<double> q_relief;  ///< relief flow, both valves, A→B positive [m3/s]
   std::vector<double> q_makeup;  ///< make-up flow into both lines [m3/s]
   std::vector<double> g_c;       ///< gauge pressure of the charge gallery (effect 9; else p_c) [Pa]
+  /// The prime mover's power: the pump's shaft (Δp·q_p with its leakage and torque loss) and the
+  /// charge pump's g_c·Q_cp; negative where the pump, driven by the load, motors its shaft [W].
+  std::vector<double> P_input;
+  std::vector<double> P_load;  ///< the power the motor delivers to the load, (M_a + M_r·s(ω))·ω [W]
   /// Energies over the run [J], integrated with the states (those outside the loop: by the
   /// trapezoidal rule on the samples). Into the loop: the pump's hydraulic energy Δp·q_p and the charge
   /// circuit's g·Q_c. Dissipated in the loop: relief, motor leakage, motor torque loss, viscous,
@@ -157,6 +165,9 @@ struct run {
   double E_pump = 0, E_charge = 0, E_relief = 0, E_leak = 0, E_motor_loss = 0, E_viscous = 0, E_load = 0,
          E_friction = 0, dE_kinetic = 0, dE_oil = 0;
   double E_pump_leak = 0, E_pump_loss = 0, E_charge_relief = 0, E_check = 0, E_charge_pump = 0;
+  /// The prime mover's energy and the load's work split by sign (issue 23): ∫max(P, 0) dt and
+  /// ∫min(P, 0) dt of P_input and P_load [J].
+  double E_input_positive = 0, E_input_negative = 0, E_load_positive = 0, E_load_negative = 0;
   /// (in − out − stored)/max(in, |each term|): signed, relative [-].
   double energy_residual = 0;
   std::size_t steps = 0;     ///< the steps the integrator took [-]
@@ -204,9 +215,28 @@ struct budget_exceeded : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Inputs that vary in time (issue 23, duty cycles): the deviations Δu [A] and ΔM [N*m] from the
+/// operating point at breakpoints t_0 = 0 ≤ t_1 ≤ … [s], linear between them and held after the
+/// last. Two breakpoints at the same time are a jump; a value at t = 0 other than zero is a step
+/// at t = 0. The integrator ends each of its steps on a breakpoint, so that no step straddles a
+/// kink of the inputs.
+struct input_profile {
+  std::vector<double> t, du, dM;
+  /// A step at t = 0: the profile of a step scenario.
+  static input_profile step(double du, double dM) { return {{0.0}, {du}, {dM}}; }
+  /// The deviations at time t (t within [t_i, t_i+1]: the segment's linear value; at a jump, the
+  /// later value) [A], [N*m].
+  std::pair<double, double> at(double t) const;
+};
+
 /// `reactive`: the torque step ΔM ≥ 0 opposes the motion (|ΔM|·tanh(ω/ω_s): friction, a stall,
 /// a cutting force) instead of keeping its sign (gravity, an overrunning load).
 run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,
+             std::size_t steps, const solver_options& o = {}, bool reactive = false);
+
+/// As simulate, with inputs that follow `in` (a duty cycle, issue 23). With `reactive` every ΔM of
+/// the profile is at least zero. A step's profile gives the step run's samples exactly.
+run simulate(const parameters& p, const effects& e, bool compensated, const input_profile& in, double T,
              std::size_t steps, const solver_options& o = {}, bool reactive = false);
 
 /// The parameters for a design's dynamics setup, with the defaults of docs/dynamics.md §9.2:

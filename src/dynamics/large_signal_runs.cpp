@@ -269,6 +269,20 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   return ls;
 }
 
+std::vector<effect_event> effect_events(const large_signal::run& a) {
+  std::vector<effect_event> out;
+  for (const auto& [name, t] :
+       {std::pair{"swivel_limit", a.first_swivel_limit}, std::pair{"relief_flow", a.first_relief},
+        std::pair{"makeup_flow", a.first_makeup}, std::pair{"stopped", a.first_stopped},
+        std::pair{"line_swap", a.first_line_swap}, std::pair{"motor_reversed", a.first_reversed},
+        std::pair{"cavitation", a.first_cavitation}, std::pair{"charge_short", a.first_charge_short},
+        std::pair{"servo_rate_limit", a.first_rate_limit}})
+    if (t >= 0) out.push_back({name, t});
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& x, const auto& y) { return x.first_time < y.first_time; });
+  return out;
+}
+
 large_signal_run run_large_signal_one(const large_signal_result& ls, const dynamics_setup& s,
                                       const run_result& lin) {
   large_signal_run out;
@@ -310,15 +324,7 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   out.speed = measure_against_final(d.w, d.T, lin.x_ss[0], tiny[0]);
   out.pressure = measure_against_final(d.p, d.T, lin.x_ss[1], tiny[1]);
   out.flow = measure_against_final(d.q, d.T, lin.x_ss[2], tiny[2]);
-  for (const auto& [name, t] :
-       {std::pair{"swivel_limit", a.first_swivel_limit}, std::pair{"relief_flow", a.first_relief},
-        std::pair{"makeup_flow", a.first_makeup}, std::pair{"stopped", a.first_stopped},
-        std::pair{"line_swap", a.first_line_swap}, std::pair{"motor_reversed", a.first_reversed},
-        std::pair{"cavitation", a.first_cavitation}, std::pair{"charge_short", a.first_charge_short},
-        std::pair{"servo_rate_limit", a.first_rate_limit}})
-    if (t >= 0) out.effects.push_back({name, t});
-  std::stable_sort(out.effects.begin(), out.effects.end(),
-                   [](const auto& x, const auto& y) { return x.first_time < y.first_time; });
+  out.effects = effect_events(a);
   for (const model_state x : model_states) compare(out.departures, x, metrics_of(lin, x), metrics_of(out, x));
   out.bulk_modulus_at_operating = large_signal::bulk_modulus(ls.params, a.g_A.front());
   return out;

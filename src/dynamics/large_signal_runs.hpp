@@ -119,6 +119,9 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
 void run_large_signal(dynamics_result& r, const large_signal::solver_options* solver = nullptr,
                       unsigned threads = 1);
 
+/// The effects that acted in a run, in order of first time.
+std::vector<effect_event> effect_events(const large_signal::run& a);
+
 /// One large-signal run with the same scenario, model and grid as `lin`, measured and compared.
 large_signal_run run_large_signal_one(const large_signal_result& ls, const dynamics_setup& s,
                                       const run_result& lin);

@@ -68,6 +68,9 @@ struct dynamics_setup {
   /// The pump's flow at full swivel, D_p·n·η_v, whatever the control data [m3/s]: the limit
   /// `pump_flow_max` of the runs (equal to Q_pmax where the pump has control data).
   double Q_pump_max = 0;
+  /// The loss table's K_t of eq. 3.1, ΔP_t = K_t·Q_p², at the case's viscosity: the lines' loss,
+  /// which the dynamic model leaves out; a duty cycle estimates its energy from it [Pa*s2/m6].
+  double K_t = 0;
   std::vector<parameter_row> table;
   /// The speed the drive reaches at full control current, beside the design speed (eq. 4.16–4.24
   /// at rest); not known for a pump without control data.

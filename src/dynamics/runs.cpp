@@ -281,6 +281,7 @@ void build_models(dynamics_result& r, const case_file& c, const design::design& 
   };
   r.setup = derive(c, d, t, c.loop == loop_layout::charged ? on_jacobian : kp_tuner{});
   auto& s = r.setup;
+  s.K_t = t.total_coefficient;
   if (step) s.T = step->T;
   for (auto& row : s.table)
     if (row.key == "step_size_s") {
@@ -500,6 +501,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   r.frequency = analyse_frequency(s.p, r.linear, s.T, s.U_m,
                                   s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
   run_large_signal(r, nullptr, threads);
+  r.cycles = run_cycles(c, r, threads);
   return r;
 }
 
@@ -543,7 +545,15 @@ void drop_samples(dynamics_result& r) {
   for (auto& run : r.large_signal.runs) {
     free_trajectory(run.dev);
     auto& a = run.abs;
-    for (auto* v : {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c}) free(*v);
+    for (auto* v :
+         {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c, &a.P_input, &a.P_load})
+      free(*v);
+  }
+  for (auto& run : r.cycles) {
+    auto& a = run.abs;
+    for (auto* v :
+         {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c, &a.P_input, &a.P_load})
+      free(*v);
   }
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/cycles.hpp"
 #include "dynamics/frequency.hpp"
 #include "dynamics/large_signal_runs.hpp"
 #include "dynamics/metrics.hpp"
@@ -84,6 +85,7 @@ struct dynamics_result {
   linear_family linear;
   frequency_result frequency;        ///< Bode responses, the compensation loop and the K_p chart
   large_signal_result large_signal;  ///< every run again on the large-signal model (issue 10)
+  std::vector<cycle_run> cycles;     ///< the case's duty cycles on the large-signal model (issue 23)
 };
 
 /// A run as the largest-relief-energy figure sees it.

@@ -12,14 +12,12 @@
 #include "design/geometry.hpp"
 #include "report/cells.hpp"
 #include "report/plot_layout.hpp"
+#include "report/sections.hpp"
 #include "review/dynamics_review.hpp"
 
 namespace hstcad::report {
 
 namespace {
-
-/// A section of the dossier's table (dossier_sections(), below), opened with its heading.
-section dossier_section(const std::string& id);
 /// The title of a section of the dossier's table.
 std::string section_title(const std::string& id);
 
@@ -1229,6 +1227,13 @@ std::string evidence_page(const review::finding& f, const dossier_input& in) {
         return fmt::format(" (p.\u00a0{})", page_ref(fmt::format("scenario-{}-{}", i + 1,
                                                                  lines ? "line-pressures" : "speed")));
       }
+    // A duty cycle's finding: its line pressures, where its ratings, pressures and relief show.
+    std::vector<std::string> cycles;
+    for (const auto& c : in.dyn->cycles)
+      if (std::find(cycles.begin(), cycles.end(), c.name) == cycles.end()) cycles.push_back(c.name);
+    for (std::size_t i = 0; i < cycles.size(); ++i)
+      if (f.subject.rfind("cycle “" + cycles[i] + "”", 0) == 0)
+        return fmt::format(" (p.\u00a0{})", page_ref(fmt::format("cycle-{}-pressures", i + 1)));
     if (f.subject == "pump control" || f.subject == "step size" ||
         f.subject.find("model") != std::string::npos)
       return fmt::format(" (p.\u00a0{})", page_ref("dynamics"));
@@ -1298,11 +1303,9 @@ verdict_criterion ratings_criterion(const dossier_input& in) {
   if (r->large_signal.not_run.empty()) {
     std::size_t n = 0;
     std::vector<std::string> beyond;
-    for (const auto& big : r->large_signal.runs) {
-      if (!big.ran()) continue;
-      ++n;
-    }
-    for (const auto* f : errors_of(F, {"large-signal-beyond-rating"}))
+    for (const auto& big : r->large_signal.runs) n += big.ran() ? 1 : 0;
+    for (const auto& c : r->cycles) n += c.ran() ? 1 : 0;  // the duty cycles' runs count too
+    for (const auto* f : errors_of(F, {"large-signal-beyond-rating", "cycle-beyond-rating"}))
       beyond.push_back(f->subject + page_of(*f));
     std::string ev = beyond.empty()
                          ? fmt::format(
@@ -1727,6 +1730,7 @@ const std::vector<section_kind>& dossier_sections() {
       {"dynamics", "Dynamic model", true, [](I in, T t) { return dynamics_section(in, units_of(t.units)); }},
       {"frequency", "Frequency response", true, [](I in, T t) { return frequency_section(in, t); }},
       {"transients", "Transients", true, [](I in, T t) { return transients_section(in, t); }},
+      {"cycles", "Duty cycles", true, [](I in, T t) { return cycles_section(in, t); }},
       {"findings", "Findings", false, [](I in, T t) { return findings_section(in, units_of(t.units)); }},
       {"appendix", "Appendix", false, [](I in, T) { return appendix_section(in); }},
   };
@@ -1744,11 +1748,11 @@ std::string section_title(const std::string& id) {
   return section_of(id).title;
 }
 
+}  // namespace
+
 section dossier_section(const std::string& id) {
   return titled_section(id, section_title(id));
 }
-
-}  // namespace
 
 const std::vector<std::string>& known_sections() {
   static const std::vector<std::string> ids = [] {
@@ -1772,7 +1776,10 @@ document assemble(const dossier_input& in, const dossier_template& t) {
   doc.meta.date = in.date;
   for (const auto& id : t.sections) {
     const section_kind& k = section_of(id);
-    if (!k.needs_dynamics || in.dyn) doc.sections.push_back(k.make(in, t));
+    if (k.needs_dynamics && !in.dyn) continue;
+    // A case without duty cycles has no "Duty cycles" section (its dossier stays as it was).
+    if (std::string_view(k.id) == "cycles" && in.dyn->cycles.empty()) continue;
+    doc.sections.push_back(k.make(in, t));
   }
   return doc;
 }

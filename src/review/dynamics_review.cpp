@@ -170,6 +170,43 @@ void review_large_signal(const dynamics::dynamics_result& r, const dynamics_revi
   }
 }
 
+/// The duty cycles' findings (issue 23): a cycle not run, one beyond the components' ratings, the
+/// time above its pressure limit and the relief valves' energy over it.
+template <class Add>
+void review_cycles(const dynamics::dynamics_result& r, Add& add) {
+  for (const auto& c : r.cycles) {
+    const std::string subject = fmt::format("cycle “{}” ({})", c.name, c.model);
+    if (!c.ran()) {
+      add(severity::warning, "cycle-not-run", subject,
+          fmt::format("Duty cycle “{}” ({} model) was not run: {}.", c.name, c.model, c.failure));
+      continue;
+    }
+    const auto crossings = dynamics::check_ratings(c.abs, r.setup.ratings);
+    if (!crossings.empty()) {
+      std::string beyond;
+      for (const auto& x : crossings) beyond += (beyond.empty() ? "" : "; ") + describe(x);
+      add(severity::error, "cycle-beyond-rating", subject,
+          fmt::format("In duty cycle “{}” ({} model) the drive goes beyond the ratings of the selected "
+                      "components: {}.",
+                      c.name, c.model, beyond));
+    }
+    if (c.time_above > 0)
+      add(severity::note, "cycle-above-pressure-limit", subject,
+          fmt::format("In duty cycle “{}” ({} model) the higher line spends {} of the cycle's {} above {} "
+                      "(its pressure_limit), peaking at {}: count it against the components' life.",
+                      c.name, c.model, q(quantity_kind::time, c.time_above, 3),
+                      q(quantity_kind::time, c.duration, 3), q(quantity_kind::pressure, c.pressure_limit),
+                      q(quantity_kind::pressure, c.peak_pressure)));
+    if (c.energy.relief > 0)
+      add(severity::note, "cycle-relief-energy", subject,
+          fmt::format(
+              "In duty cycle “{}” ({} model) the relief valves dissipate {} of the {} the prime mover "
+              "supplies: heat in the oil, where the cycle asks for more pressure than the relief setting.",
+              c.name, c.model, q(quantity_kind::energy, c.energy.relief, 3),
+              q(quantity_kind::energy, c.energy.supplied, 3)));
+  }
+}
+
 }  // namespace
 
 /// The operating point and the current basis against the pump's control range (eq. B.1).
@@ -275,6 +312,7 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
 
   for (const auto& run : r.runs) review_run(run, r, add);
   review_large_signal(r, o, add);
+  review_cycles(r, add);
   return out;
 }
 

@@ -163,6 +163,10 @@ std::string title_of(const std::string& code) {
       {"large-signal-energy-balance", "Large-signal energy balance not closed"},
       {"large-signal-beyond-rating", "Run beyond a component's rating"},
       {"large-signal-departs", "Linear and large-signal models differ"},
+      {"cycle-not-run", "Duty cycle not run"},
+      {"cycle-beyond-rating", "Duty cycle beyond a component's rating"},
+      {"cycle-above-pressure-limit", "Duty cycle above its pressure limit"},
+      {"cycle-relief-energy", "Relief valve opened in a duty cycle"},
   };
   for (const auto& [c, t] : titles)
     if (code == c) return t;
