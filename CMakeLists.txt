@@ -143,7 +143,7 @@ add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp s
   src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp
   $<TARGET_OBJECTS:hstcad_large_signal> src/dynamics/large_signal_setup.cpp
   src/dynamics/large_signal_runs.cpp src/dynamics/ratings.cpp src/dynamics/reachable_speed.cpp
-  src/dynamics/linearise.cpp src/dynamics/cycles.cpp)
+  src/dynamics/linearise.cpp src/dynamics/cycles.cpp src/dynamics/speed_control.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen PRIVATE Boost::headers)
 
@@ -158,7 +158,8 @@ add_library(hstcad::explore ALIAS hstcad_explore)
 target_link_libraries(hstcad_explore PUBLIC hstcad::dynamics)
 
 add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
-  src/report/assemble.cpp src/report/compare.cpp src/report/explore.cpp src/report/cycles.cpp)
+  src/report/assemble.cpp src/report/compare.cpp src/report/explore.cpp src/report/cycles.cpp
+  src/report/speed_control.cpp)
 add_library(hstcad::report ALIAS hstcad_report)
 target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::explore hstcad::dynamics PRIVATE hstcad::toml)
 

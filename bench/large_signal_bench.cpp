@@ -102,4 +102,21 @@ void BM_cycle_60s_design2(benchmark::State& state) {
 }
 BENCHMARK(BM_cycle_60s_design2)->Unit(benchmark::kMillisecond);
 
+/// Issue 23: the speed loop of design 2's compensated model (ω_c = 3 rad/s, 60°) on the
+/// large-signal model: a load step without and with the PI, a speed step with it, 10 s each at 1 ms,
+/// every sample a restart of the stepper, on one core.
+void BM_speed_loop_design2(benchmark::State& state) {
+  const case_file c = design2_case("\n[dynamics.speed_control]\ncrossover = \"3 rad/s\"\n");
+  const auto d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
+  const auto t = losses::tabulate(c, d, c.oil.nu);
+  auto r = dynamics::run_dynamics(c, d, t);
+  for (auto _ : state) {
+    dynamics::run_speed_control(r, 1);
+    if (r.speed_control.runs.size() != 3) state.SkipWithError("the speed loop's runs were not made");
+    benchmark::DoNotOptimize(r.speed_control.runs.data());
+  }
+  state.counters["runs"] = static_cast<double>(r.speed_control.runs.size());
+}
+BENCHMARK(BM_speed_loop_design2)->Unit(benchmark::kMillisecond);
+
 }  // namespace

@@ -726,7 +726,8 @@ TEST_CASE(
        {"Duty cycles", "Cycle “hoist, hold, lower, hold”: 10 points over 22 s, active load",
         "where the cycle's energy went", "energy balance residual", "given back to its shaft"})
     CHECK_THAT(text, Contains(v));
-  const auto parsed = read_as_another_tool({dir / "results.json", dir / "cycles.csv"});
+  const auto parsed =
+      read_as_another_tool({dir / "results.json", dir / "cycles.csv", dir / "frequency_response.csv"});
   INFO(parsed.err);
   REQUIRE(parsed.code == 0);
   // results.json: both models' runs, each closing the balance that another tool sums from the file:
@@ -748,6 +749,30 @@ TEST_CASE(
     // Lowering: the load drives the motor, and the pump gives power back to its shaft.
     CHECK(E["load_in"].get<double>() > 0);
     CHECK(E["regenerated"].get<double>() > 0);
+  }
+  // The speed loop: both models tuned and stable, the PI removing the load step's droop.
+  const auto& sc = j["dynamics"]["speed_control"];
+  REQUIRE(sc["loops"].size() == 2);
+  for (const auto& l : sc["loops"]) {
+    CHECK(l["tuned"] == true);
+    CHECK(l["stable"] == true);
+    CHECK(l["phase_margin_deg"].get<double>() == Approx(60).epsilon(1e-4));
+  }
+  // The speed step is reached exactly. The load step of 20 % of M asks the winch for more than its
+  // relief valves hold: the loop drives the current to U_max and the load still wins, so the loop's
+  // error is the open loop's, with the current saturated.
+  std::map<std::string, double> final_error, saturated;
+  for (const auto& run : sc["runs"]) {
+    REQUIRE(run["completed"] == true);
+    const std::string key = run["model"].get<std::string>() + ": " + run["name"].get<std::string>();
+    final_error[key] = run["final_speed_error_rad_s"].get<double>();
+    saturated[key] = run["saturated_time_s"].get<double>();
+  }
+  for (const char* m : {"uncompensated", "compensated"}) {
+    const std::string M(m);
+    CHECK(std::abs(final_error[M + ": speed step, PI"]) < 1e-6);
+    CHECK(final_error[M + ": load step, PI"] <= final_error[M + ": load step, open loop"] + 1e-9);
+    if (std::abs(final_error[M + ": load step, PI"]) > 1e-6) CHECK(saturated[M + ": load step, PI"] > 0);
   }
   // cycles.csv: 22 s at 1 ms on both models, from rest: t = 0 at zero speed and zero deviation.
   const auto files = nlohmann::json::parse(parsed.out);

@@ -20,6 +20,7 @@
 #include "review/dynamics_review.hpp"
 #include "review/review.hpp"
 #include "support.hpp"
+#include "thesis_linear.hpp"
 
 using namespace hstcad;
 namespace ls = hstcad::dynamics::large_signal;
@@ -35,31 +36,6 @@ struct drive : test::designed_drive {
   }
 };
 
-/// The thesis's linear model (eq. 4.19–4.21, and 4.24 for the compensated pump) in the states
-/// [ω, Δp, φ_s], written out from its twelve parameters, and its input vector for u.
-struct thesis_linear {
-  Eigen::Matrix3d A;
-  Eigen::Vector3d b;
-  thesis_linear(const dynamics::hst_parameters& L, bool compensated) {
-    const double beta_V = L.beta_e / L.V;
-    const double Kp = compensated ? L.K_p : 0.0;
-    // J·ω̇ = D_m·η_m·Δp − B·ω − M;  V/β·Δṗ = K_q·(φ_s − K_p·Δp) − D_m·ω/η_v;  τ_p·φ̇_s = K_s·u − φ_s
-    A << -L.B / L.J, L.D_m * L.eta_m / L.J, 0,                            //
-        -beta_V * L.D_m / L.eta_v, -beta_V * L.K_q * Kp, beta_V * L.K_q,  //
-        0, 0, -1 / L.tau_p;
-    b << 0, 0, L.K_s / L.tau_p;
-  }
-  /// G(0) and G'(0) of ω/u: −c·A⁻¹·b and −c·A⁻²·b with c = [1 0 0].
-  double gain() const { return -(A.inverse() * b)(0); }
-  double gain_slope() const { return -(A.inverse() * A.inverse() * b)(0); }
-  double slowest_rate() const {
-    const Eigen::EigenSolver<Eigen::Matrix3d> es(A);
-    double r = 1e300;
-    for (int k = 0; k < 3; ++k) r = std::min(r, -es.eigenvalues()(k).real());
-    return r;
-  }
-};
-
 }  // namespace
 
 TEST_CASE("a slow ramp of the control current is followed with the lag G'(0)·a of the thesis's equations") {
@@ -67,7 +43,7 @@ TEST_CASE("a slow ramp of the control current is followed with the lag G'(0)·a 
     const drive dr(ex);
     for (const bool comp : {false, true}) {
       INFO(ex << (comp ? " compensated" : " uncompensated"));
-      const thesis_linear lin(dr.p.lin, comp);
+      const test::thesis_linear lin(dr.p.lin, comp);
       // Long enough for every transient to decay to e^-12, a ramp of 5 % of U_m over it.
       const double t_end = std::ceil(12 / lin.slowest_rate());
       const double a = 0.05 * dr.r.setup.U_m / t_end;  // [A/s]
@@ -147,7 +123,7 @@ TEST_CASE(
     for (const bool comp : {false, true}) {
       INFO(ex << (comp ? " compensated" : " uncompensated"));
       // The pulse and the rest after it each long enough for the transients to decay to e^-12.
-      const double len = std::ceil(12 / thesis_linear(L, comp).slowest_rate());
+      const double len = std::ceil(12 / test::thesis_linear(L, comp).slowest_rate());
       const double T = 1e-3;
       dynamics::cycle_run c;
       c.profile = {{0.0, 1.0, 1.0, 1 + len, 1 + len, 1 + 2 * len}, {0, 0, 0, 0, 0, 0}, {0, 0, dM, dM, 0, 0}};

@@ -246,6 +246,9 @@ TEST_CASE(
   SECTION("[dynamics.large_signal]") {
     check_parameters(large_signal_parameters(), {"### `[dynamics.large_signal]`"});
   }
+  SECTION("[dynamics.speed_control]") {
+    check_parameters(speed_control_parameters(), {"### `[dynamics.speed_control]`"});
+  }
   SECTION("[load] of a cylinder") {
     check_parameters(cylinder_load_parameters(), {"### Cylinder load"});
   }

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <type_traits>
 #include <variant>
 
@@ -594,6 +595,57 @@ void completed_run_json(json& j, const dynamics::large_signal_run& run,
   j["metrics"] = state_metrics_json(run);
 }
 
+/// The speed loops of [dynamics.speed_control] (issue 23): docs/results.md "/dynamics/speed_control".
+json speed_control_json(const dynamics::speed_control_result& sc) {
+  constexpr double deg = 180 / std::numbers::pi;
+  json loops = json::array();
+  for (const auto& l : sc.loops) {
+    json j = {{"model", to_string(l.model)},
+              {"crossover_target_rad_s", num(l.crossover_target)},
+              {"phase_margin_target_deg", num(l.phase_margin_target * deg)},
+              {"tuned", l.tuned()},
+              {"failure", l.tuned() ? json(nullptr) : json(l.failure)}};
+    if (l.tuned()) {
+      json poles = json::array();
+      for (const auto& z : l.closed_loop_poles) poles.push_back({num(z.real()), num(z.imag())});
+      j["kp_a_s_rad"] = num(l.pi.K_P);
+      j["ti_s"] = num(l.pi.T_i);
+      j["ki_a_rad"] = num(l.pi.K_P / l.pi.T_i);
+      j["plant_gain_at_crossover_rad_s_a"] = num(l.plant_gain_at_crossover);
+      j["plant_phase_at_crossover_deg"] = num(l.plant_phase_at_crossover * deg);
+      j["gain_crossover_rad_s"] = number_or_null(l.margins.gain_crossover);
+      j["phase_margin_deg"] = number_or_null(l.margins.phase_margin_deg);
+      j["phase_crossover_rad_s"] = number_or_null(l.margins.phase_crossover);
+      j["gain_margin_db"] = number_or_null(l.margins.gain_margin_db);
+      j["sensitivity_peak"] = num(l.sensitivity_peak);
+      j["sensitivity_peak_rad_s"] = num(l.sensitivity_peak_frequency);
+      j["closed_loop_bandwidth_rad_s"] = number_or_null(l.closed_loop_bandwidth);
+      j["stable"] = l.stable;
+      j["closed_loop_poles_z"] = poles;
+    }
+    loops.push_back(std::move(j));
+  }
+  json runs = json::array();
+  for (const auto& run : sc.runs) {
+    json j = {{"name", run.name},
+              {"model", to_string(run.model)},
+              {"controlled", run.controlled},
+              {"step_torque_n_m", num(run.d_torque)},
+              {"step_reference_rad_s", num(run.d_reference)},
+              {"completed", run.ran()},
+              {"failure", run.ran() ? json(nullptr) : json(run.failure)}};
+    if (run.ran()) {
+      j["final_speed_error_rad_s"] = num(run.final_error);
+      j["peak_speed_error_rad_s"] = num(run.peak_error);
+      j["saturated_time_s"] = num(run.saturated_time);
+      j["energy_balance_residual"] = num(run.abs.energy_residual);
+      j["integrator"] = integrator_json(run.abs);
+    }
+    runs.push_back(std::move(j));
+  }
+  return {{"loops", loops}, {"duration_s", num(sc.duration)}, {"runs", runs}};
+}
+
 /// The duty cycles' entries (issue 23): each run's summary, docs/results.md "/dynamics/cycles".
 json cycles_json(const std::vector<dynamics::cycle_run>& cycles, const dynamics::component_ratings& rated) {
   json out = json::array();
@@ -746,8 +798,10 @@ json dynamics_json(const dynamics::dynamics_result& r) {
       {"kp_chart", kp_chart_json(r.frequency.chart)},
       {"runs", runs},
       {"large_signal", large_signal_json(r.large_signal, s.ratings)}};
-  // Only where the case has duty cycles: the results of a case without them stay as they were.
+  // Only where the case has duty cycles or a speed controller: the results of a case without them
+  // stay as they were.
   if (!r.cycles.empty()) j["cycles"] = cycles_json(r.cycles, s.ratings);
+  if (r.speed_control.requested) j["speed_control"] = speed_control_json(r.speed_control);
   return j;
 }
 
@@ -900,6 +954,22 @@ std::string frequency_response_csv(const dynamics::dynamics_result& r) {
         out += '\n';
       }
     }
+  // The speed loops of [dynamics.speed_control] (issue 23): the return ratio L and the closed loop
+  // T = L/(1 + L), per model, continuous only (their hold is in L as e^{-sT/2}).
+  for (const auto& loop : r.speed_control.loops) {
+    if (!loop.tuned()) continue;
+    for (const auto& [name, unit, values] : {std::tuple{"speed_loop_return_ratio", "1", &loop.margins.L},
+                                             std::tuple{"speed_loop_closed", "1", &loop.closed_loop}}) {
+      const std::string prefix = to_string(loop.model) + ',' + name + ',' + unit;
+      for (std::size_t i = 0; i < f.omega.size() && i < values->size(); ++i) {
+        out += prefix;
+        cell(out, f.omega[i]);
+        cell(out, 20 * std::log10(std::abs((*values)[i])));
+        cell(out, deg((*values)[i]));
+        out += ",,\n";
+      }
+    }
+  }
   return out;
 }
 

@@ -236,6 +236,14 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
   }
   r.has("cycle");
   if (const toml::node* n = t->get("cycle")) casefile_detail::read_cycles(*n, c, p);
+  if (const toml::table* sc = r.table("speed_control", false)) {
+    auto& S = D.speed_control;
+    S.present = true;
+    reader sr(*sc, "dynamics.speed_control", c, p);
+    S.where = sr.where();
+    casefile_detail::read_parameters(sr, casefile::speed_control_parameters(), S);
+    sr.finish();
+  }
   read_large_signal(r, c, p);
   r.finish();
 }

@@ -227,6 +227,16 @@ struct large_signal_request {
 
 /// The [dynamics] table: the inputs of the dynamic model (thesis ch. IV, Appendix B). Every
 /// model parameter may be given outright; those not given are derived from the design.
+/// [dynamics.speed_control] (issue 23, item 2): a discrete PI speed controller on the pump's control
+/// current, tuned on the linear model for a crossover and a phase margin (docs/dynamics.md §11).
+struct speed_control_request {
+  bool present = false;
+  location where;
+  bool enabled = true;                                      ///< tune and analyse the loop
+  std::optional<double> crossover;                          ///< ω_c of the loop [rad/s]; required
+  double phase_margin = 60 * 3.14159265358979323846 / 180;  ///< φ_m [rad]; default 60°
+};
+
 struct dynamics_request {
   bool present = false;
   location where;
@@ -248,6 +258,7 @@ struct dynamics_request {
   std::vector<scenario_request> scenarios;  ///< empty: the default scenarios
   std::vector<cycle_request> cycles;        ///< duty cycles (issue 23), run on the large-signal model
   large_signal_request large_signal;
+  speed_control_request speed_control;
 };
 
 /// A pump an exploration tries: a type and, for an axial piston pump, its construction.

@@ -176,6 +176,19 @@ const std::vector<parameter<dynamics_request>>& dynamics_parameters() {
   return rows;
 }
 
+const std::vector<parameter<speed_control_request>>& speed_control_parameters() {
+  using C = speed_control_request;
+  constexpr double deg = 3.14159265358979323846 / 180;
+  static const std::vector<parameter<C>> rows = {
+      flag("enabled", &C::enabled, "dynamics.md §11"),
+      required(quantity("crossover", dim::rotational_speed, positive_up_to(1e4, "rad/s"), &C::crossover,
+                        "dynamics.md §11")),
+      quantity("phase_margin", dim::angle, closed(10 * deg, 89 * deg, "deg", deg), &C::phase_margin,
+               "dynamics.md §11"),
+  };
+  return rows;
+}
+
 const std::vector<parameter<large_signal_request>>& large_signal_parameters() {
   using L = large_signal_request;
   // The floors of the valves' and the friction's keys are numerical traps, not physics (issue 25,

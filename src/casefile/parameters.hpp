@@ -71,6 +71,8 @@ const std::vector<parameter<design_rules>>& rules_parameters();
 const std::vector<parameter<dynamics_request>>& dynamics_parameters();
 /// [dynamics.large_signal]: the settings, the effects and the parameters of the large-signal model.
 const std::vector<parameter<large_signal_request>>& large_signal_parameters();
+/// [dynamics.speed_control]: the PI speed controller's target (issue 23).
+const std::vector<parameter<speed_control_request>>& speed_control_parameters();
 
 /// The key under which results.json records a value of `p`: the key, and for a quantity its SI
 /// unit in lower case with `_` for `/` ("suction_velocity_max_m_s", "ambient_pressure_pa").

@@ -193,21 +193,13 @@ std::vector<cycle_run> run_cycles(const case_file& c, const dynamics_result& r, 
       p.Omega_0 = 0;
     }
     const bool comp = run.model == model_kind::compensated;
-    try {
+    run.failure = completed_run(run.abs, steps, [&] {
       run.start = large_signal::operating(p, ls.effects, comp);
       // Absolute commands: the run takes their deviations from this model's starting state.
       if (run.absolute) run.profile = deviations_from(run.profile, run.start, p.lin.M, run.reactive);
-      run.abs = large_signal::simulate(p, ls.effects, comp, run.profile, s.T, steps, ls.solver, run.reactive);
-    } catch (const std::exception& e) {
-      // The operating point beyond the pump's range, or the integrator giving up: said, not fatal.
-      run.failure = e.what();
-      return;
-    }
-    if (run.abs.omega.size() != steps + 1) {
-      run.failure =
-          fmt::format("the integrator stopped after {} of {} samples", run.abs.omega.size(), steps + 1);
-      return;
-    }
+      return large_signal::simulate(p, ls.effects, comp, run.profile, s.T, steps, ls.solver, run.reactive);
+    });
+    if (!run.ran()) return;
     summarise(run, limits[k], ls.effects.charge_circuit && ls.effects.finite_charge, s.K_t);
   });
   return out;

@@ -276,6 +276,10 @@ std::vector<double> frequency_grid(const std::vector<const linear_model*>& model
   return w;
 }
 
+loop_margins margins_of(const std::function<cplx(double)>& loop, const std::vector<double>& omega) {
+  return analyse_loop(1.0, loop, omega);
+}
+
 frequency_result analyse_frequency(const hst_parameters& p, const linear_family& fam, double T, double U_m,
                                    std::optional<double> target_zeta) {
   HSTCAD_CHECK(T > 0 && std::isfinite(T), "analyse_frequency needs a positive step size");

@@ -31,6 +31,7 @@
 
 #include <array>
 #include <complex>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -103,6 +104,10 @@ struct frequency_result {
 transfer_function analyse_transfer(std::string name, std::string unit, const linear_model& lm,
                                    const discrete_model& dm, int k, bool torque,
                                    const std::vector<double>& omega, double nyquist);
+
+/// The gain and phase margins of a return ratio L(jω) on the grid `omega` [rad/s]: where |L| = 1
+/// (refined by bisection) and where its phase, unwrapped along the grid, crosses −180°.
+loop_margins margins_of(const std::function<cplx(double)>& loop, const std::vector<double>& omega);
 
 /// The log grid: 400 points from a decade below the slowest pole's |λ| to a decade above the
 /// fastest's, and never past π/T.

@@ -547,8 +547,11 @@ std::vector<std::pair<double, segment>> segments_of(const input_profile& in, con
 }  // namespace
 
 run simulate(const parameters& p, const effects& e, bool compensated, const input_profile& in, double T,
-             std::size_t steps, const solver_options& o, bool reactive) {
+             std::size_t steps, const solver_options& o, bool reactive, const speed_controller* pi) {
   namespace odeint = boost::numeric::odeint;
+  if (pi && !(pi->K_P >= 0 && pi->T_i > 0 && std::isfinite(pi->K_P) && std::isfinite(pi->T_i) &&
+              !pi->reference.t.empty() && pi->reference.t.front() == 0))
+    throw std::invalid_argument("a speed controller needs K_P ≥ 0, T_i > 0 and a reference from t = 0");
   if (in.t.empty() || in.t.size() != in.du.size() || in.t.size() != in.dM.size() || in.t.front() != 0)
     throw std::invalid_argument("an input profile needs breakpoints from t = 0, each with Δu and ΔM");
   for (std::size_t i = 0; i < in.t.size(); ++i) {
@@ -575,6 +578,28 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
   const double t_last = T * static_cast<double>(steps);
   const auto segments = segments_of(in, op, reactive, t_last);
   segment current = segments.front().second;
+  // The speed controller (issue 23): the current it sets for the step from t_k, held over it.
+  const double u_lo = e.pump_limits ? (e.over_centre ? -p.U_max : 0.0) : -1e300;
+  const double u_hi = e.pump_limits ? p.U_max : 1e300;
+  double integral = 0;  // I_k [A]
+  const auto control = [&](double t, double omega, const segment& from) {
+    segment g = from;
+    const double err = p.Omega_0 + pi->reference.at(t).first - omega;
+    const double raw = op.u + pi->K_P * err + integral;
+    const double held = std::clamp(raw, u_lo, u_hi);
+    // Anti-windup: no integration while the clamp holds u and the error pushes it further out.
+    const bool winding = (raw > u_hi && err > 0) || (raw < u_lo && err < 0);
+    if (!pi->anti_windup || !winding) integral += pi->K_P * T / pi->T_i * err;
+    // The segment restarts at t: the torques carried to t on their ramps, the current held.
+    g.Ma0 = from.Ma0 + from.dMa_dt * (t - from.t0);
+    g.Mr0 = from.Mr0 + from.dMr_dt * (t - from.t0);
+    g.t0 = t;
+    g.u0 = held;
+    g.du_dt = 0;
+    return g;
+  };
+  segment profile_now = current;  // the profile's own segment, which the controller's output overrides
+  if (pi) current = control(0.0, op.omega, profile_now);
   const system sys{p, e, compensated, op, s, &current};
   const jacobian jac{sys};
 
@@ -586,8 +611,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
 
   run r;
   r.T = T;
-  for (auto* v :
-       {&r.omega, &r.g_A, &r.g_B, &r.phi, &r.q_p, &r.q_relief, &r.q_makeup, &r.g_c, &r.P_input, &r.P_load})
+  for (auto* v : {&r.omega, &r.g_A, &r.g_B, &r.phi, &r.q_p, &r.q_relief, &r.q_makeup, &r.g_c, &r.P_input,
+                  &r.P_load, &r.u})
     v->reserve(steps + 1);
   // The prime mover's power: the pump's shaft and the charge pump (effect 9), or, without a
   // charge pump of its own, the charge flow's power into the loop [W].
@@ -612,6 +637,7 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
     r.g_c.push_back(v.g_c);
     r.P_input.push_back(input_power(v));
     r.P_load.push_back(v.P_load);
+    r.u.push_back(current.u0 + current.du_dt * (t - current.t0));
     const auto first = [t](double& at, bool now) {
       if (now && at < 0) at = t;
     };
@@ -665,7 +691,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
   stepper.initialize(y, 0.0, std::min(T, 1e-4));
   observe(y, 0.0);
   // The work budget (issue 25): steps, the shortest step, wall time; checked after every step.
-  const std::size_t max_steps = o.max_steps > 0 ? o.max_steps : step_budget(steps + 1);
+  // (Each segment of a duty cycle's profile restarts the stepper: one step more each.)
+  const std::size_t max_steps = o.max_steps > 0 ? o.max_steps : step_budget(steps + 1) + segments.size() - 1;
   const double min_step = o.min_step > 0 ? o.min_step : 1e-9 * T;
   const auto started = std::chrono::steady_clock::now();
   const auto stop = [&](const std::string& what, const std::string& why) {
@@ -682,9 +709,13 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
   r.shortest_step = t_last;
   // The segment the stepper is in; each segment's last step is shortened to end on its end, and
   // the next segment starts there with the step the stepper had reached.
-  std::size_t seg = 0;
+  std::size_t seg = 0, k_control = 0;
   for (std::size_t k = 1; k <= steps;) {
-    const double t_end = segments[seg].first;
+    // With a controller every sample ends a step: the current changes there.
+    const double t_sample = T * static_cast<double>(k_control + 1);
+    // (A sample within a billionth of a step of the profile's breakpoint is that breakpoint.)
+    const bool at_sample = pi && t_sample < segments[seg].first - 1e-9 * T;
+    const double t_end = at_sample ? t_sample : segments[seg].first;
     const bool last = stepper.current_time() + stepper.current_time_step() > t_end;
     const double dt_reached = stepper.current_time_step();
     if (last)
@@ -708,11 +739,22 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
       stepper.calc_state(T * static_cast<double>(k), x);
       observe(x, T * static_cast<double>(k));
     }
-    if (last && seg + 1 < segments.size()) {
-      // The next segment of the inputs, from exactly its start.
-      ++seg;
-      current = segments[seg].second;
-      stepper.initialize(stepper.current_state(), t_end, std::min(dt_reached, segments[seg].first - t_end));
+    // A step may end on the breakpoint without being shortened to it: that ends the segment too.
+    const bool on_break = last || t1 >= t_end - 1e-9 * T;
+    if (on_break && (at_sample || seg + 1 < segments.size())) {
+      // The next segment of the inputs, from exactly its start; with a controller, its output for
+      // the step from this sample.
+      const bool profile_end = !at_sample;
+      if (profile_end) {
+        ++seg;
+        profile_now = segments[seg].second;
+      }
+      if (pi && (at_sample || std::abs(t_end - T * static_cast<double>(k_control + 1)) <= 1e-9 * T))
+        ++k_control;
+      current = pi ? control(t_end, stepper.current_state()[0] * s.omega, profile_now) : profile_now;
+      const double next_end =
+          pi ? std::min(segments[seg].first, T * static_cast<double>(k_control + 1)) : segments[seg].first;
+      stepper.initialize(stepper.current_state(), t_end, std::min(dt_reached, next_end - t_end));
     }
   }
 

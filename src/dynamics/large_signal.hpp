@@ -155,6 +155,9 @@ struct run {
   /// charge pump's g_c·Q_cp; negative where the pump, driven by the load, motors its shaft [W].
   std::vector<double> P_input;
   std::vector<double> P_load;  ///< the power the motor delivers to the load, (M_a + M_r·s(ω))·ω [W]
+  /// The control current above I_0 the pump is given: the profile's, or the speed controller's
+  /// output after its clamp, u[k] the one held over the step that ends at t_k (u[0] = u_0) [A].
+  std::vector<double> u;
   /// Energies over the run [J], integrated with the states (those outside the loop: by the
   /// trapezoidal rule on the samples). Into the loop: the pump's hydraulic energy Δp·q_p and the charge
   /// circuit's g·Q_c. Dissipated in the loop: relief, motor leakage, motor torque loss, viscous,
@@ -229,6 +232,20 @@ struct input_profile {
   std::pair<double, double> at(double t) const;
 };
 
+/// A discrete PI controller on the motor speed (issue 23, docs/dynamics.md §11): at each sample
+/// t_k = k·T it sets the control current for the step that follows (zero-order hold),
+///   e_k = Ω_0 + Δω_ref(t_k) − ω_k,  u_k = u_0 + K_P·e_k + I_k,  I_k+1 = I_k + K_P·T/T_i·e_k,
+/// with u_k clamped to the pump's range (effect 1: [0, U_max], or [−U_max, U_max] with effect 8)
+/// and the integral held while the clamp holds u and e drives it further (anti-windup by
+/// conditional integration). With a controller the profile's current column is not used.
+struct speed_controller {
+  double K_P = 0;  ///< [A*s/rad]
+  double T_i = 0;  ///< [s]
+  /// Δω_ref(t) [rad/s] in the profile's `du` column (its `dM` unused): breakpoints from t = 0.
+  input_profile reference = input_profile::step(0, 0);
+  bool anti_windup = true;  ///< off: the integral runs on whatever the clamp does (to show windup)
+};
+
 /// `reactive`: the torque step ΔM ≥ 0 opposes the motion (|ΔM|·tanh(ω/ω_s): friction, a stall,
 /// a cutting force) instead of keeping its sign (gravity, an overrunning load).
 run simulate(const parameters& p, const effects& e, bool compensated, double du, double dM, double T,
@@ -237,7 +254,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, double du,
 /// As simulate, with inputs that follow `in` (a duty cycle, issue 23). With `reactive` every ΔM of
 /// the profile is at least zero. A step's profile gives the step run's samples exactly.
 run simulate(const parameters& p, const effects& e, bool compensated, const input_profile& in, double T,
-             std::size_t steps, const solver_options& o = {}, bool reactive = false);
+             std::size_t steps, const solver_options& o = {}, bool reactive = false,
+             const speed_controller* pi = nullptr);
 
 /// The parameters for a design's dynamics setup, with the defaults of docs/dynamics.md §9.2:
 /// line B as large as line A, the relief valve passing the pump's full flow Q_p,max at 10 %

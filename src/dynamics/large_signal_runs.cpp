@@ -293,19 +293,12 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   out.reactive = lin.reactive;
   const bool comp = lin.model == model_kind::compensated;
   const std::size_t steps = lin.tr.w.size() - 1;
-  try {
-    out.abs = large_signal::simulate(ls.params, ls.effects, comp, lin.du, lin.dm, lin.tr.T, steps, ls.solver,
-                                     lin.reactive);
-  } catch (const std::exception& e) {
-    // The operating point beyond the pump's range, or the integrator giving up: said, not fatal.
-    out.failure = e.what();
-    return out;
-  }
+  out.failure = completed_run(out.abs, steps, [&] {
+    return large_signal::simulate(ls.params, ls.effects, comp, lin.du, lin.dm, lin.tr.T, steps, ls.solver,
+                                  lin.reactive);
+  });
+  if (!out.ran()) return out;
   const auto& a = out.abs;
-  if (a.omega.size() != steps + 1) {
-    out.failure = fmt::format("the integrator stopped after {} of {} samples", a.omega.size(), steps + 1);
-    return out;
-  }
   auto& d = out.dev;
   d.T = lin.tr.T;
   d.w = deviation(a.omega);

@@ -119,6 +119,22 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
 void run_large_signal(dynamics_result& r, const large_signal::solver_options* solver = nullptr,
                       unsigned threads = 1);
 
+/// Makes a run with `simulate` (a call of large_signal::simulate) into `out`: the reason it was not
+/// completed (the operating point beyond the pump's range, the integrator giving up, fewer
+/// samples than `steps` + 1), said and not fatal; empty when it was.
+template <class Simulate>
+std::string completed_run(large_signal::run& out, std::size_t steps, const Simulate& simulate) {
+  try {
+    out = simulate();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  if (out.omega.size() != steps + 1)
+    return "the integrator stopped after " + std::to_string(out.omega.size()) + " of " +
+           std::to_string(steps + 1) + " samples";
+  return "";
+}
+
 /// The effects that acted in a run, in order of first time.
 std::vector<effect_event> effect_events(const large_signal::run& a);
 

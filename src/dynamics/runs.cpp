@@ -500,7 +500,9 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   summarise_runs(r);
   r.frequency = analyse_frequency(s.p, r.linear, s.T, s.U_m,
                                   s.K_p_tuned ? std::optional<double>(s.target_damping) : std::nullopt);
+  r.speed_control = analyse_speed_control(c.dynamics.speed_control, r);
   run_large_signal(r, nullptr, threads);
+  run_speed_control(r, threads);
   r.cycles = run_cycles(c, r, threads);
   return r;
 }
@@ -545,14 +547,20 @@ void drop_samples(dynamics_result& r) {
   for (auto& run : r.large_signal.runs) {
     free_trajectory(run.dev);
     auto& a = run.abs;
-    for (auto* v :
-         {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c, &a.P_input, &a.P_load})
+    for (auto* v : {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c, &a.P_input,
+                    &a.P_load, &a.u})
+      free(*v);
+  }
+  for (auto& run : r.speed_control.runs) {
+    auto& a = run.abs;
+    for (auto* v : {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c, &a.P_input,
+                    &a.P_load, &a.u})
       free(*v);
   }
   for (auto& run : r.cycles) {
     auto& a = run.abs;
-    for (auto* v :
-         {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c, &a.P_input, &a.P_load})
+    for (auto* v : {&a.omega, &a.g_A, &a.g_B, &a.phi, &a.q_p, &a.q_relief, &a.q_makeup, &a.g_c, &a.P_input,
+                    &a.P_load, &a.u})
       free(*v);
   }
 }

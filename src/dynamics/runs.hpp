@@ -16,6 +16,7 @@
 #include "dynamics/model_kind.hpp"
 #include "dynamics/parameters.hpp"
 #include "dynamics/simulate.hpp"
+#include "dynamics/speed_control.hpp"
 
 namespace hstcad::dynamics {
 
@@ -83,9 +84,10 @@ struct dynamics_result {
   std::optional<double> samples_per_period;
   /// The linear model at any K_p: eq. 4.22 / 4.27, or the charged layout's Jacobian.
   linear_family linear;
-  frequency_result frequency;        ///< Bode responses, the compensation loop and the K_p chart
-  large_signal_result large_signal;  ///< every run again on the large-signal model (issue 10)
-  std::vector<cycle_run> cycles;     ///< the case's duty cycles on the large-signal model (issue 23)
+  frequency_result frequency;          ///< Bode responses, the compensation loop and the K_p chart
+  large_signal_result large_signal;    ///< every run again on the large-signal model (issue 10)
+  std::vector<cycle_run> cycles;       ///< the case's duty cycles on the large-signal model (issue 23)
+  speed_control_result speed_control;  ///< the PI speed loops of [dynamics.speed_control] (issue 23)
 };
 
 /// A run as the largest-relief-energy figure sees it.

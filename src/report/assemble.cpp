@@ -1234,6 +1234,7 @@ std::string evidence_page(const review::finding& f, const dossier_input& in) {
     for (std::size_t i = 0; i < cycles.size(); ++i)
       if (f.subject.rfind("cycle “" + cycles[i] + "”", 0) == 0)
         return fmt::format(" (p.\u00a0{})", page_ref(fmt::format("cycle-{}-pressures", i + 1)));
+    if (f.subject.rfind("speed loop", 0) == 0) return fmt::format(" (p.\u00a0{})", page_ref("speed_control"));
     if (f.subject == "pump control" || f.subject == "step size" ||
         f.subject.find("model") != std::string::npos)
       return fmt::format(" (p.\u00a0{})", page_ref("dynamics"));
@@ -1730,6 +1731,7 @@ const std::vector<section_kind>& dossier_sections() {
       {"dynamics", "Dynamic model", true, [](I in, T t) { return dynamics_section(in, units_of(t.units)); }},
       {"frequency", "Frequency response", true, [](I in, T t) { return frequency_section(in, t); }},
       {"transients", "Transients", true, [](I in, T t) { return transients_section(in, t); }},
+      {"speed_control", "Speed control", true, [](I in, T t) { return speed_control_section(in, t); }},
       {"cycles", "Duty cycles", true, [](I in, T t) { return cycles_section(in, t); }},
       {"findings", "Findings", false, [](I in, T t) { return findings_section(in, units_of(t.units)); }},
       {"appendix", "Appendix", false, [](I in, T) { return appendix_section(in); }},
@@ -1779,6 +1781,7 @@ document assemble(const dossier_input& in, const dossier_template& t) {
     if (k.needs_dynamics && !in.dyn) continue;
     // A case without duty cycles has no "Duty cycles" section (its dossier stays as it was).
     if (std::string_view(k.id) == "cycles" && in.dyn->cycles.empty()) continue;
+    if (std::string_view(k.id) == "speed_control" && !in.dyn->speed_control.requested) continue;
     doc.sections.push_back(k.make(in, t));
   }
   return doc;

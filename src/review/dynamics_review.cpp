@@ -207,6 +207,31 @@ void review_cycles(const dynamics::dynamics_result& r, Add& add) {
   }
 }
 
+/// The speed loops' findings (issue 23): a loop not tuned, an unstable one, a low robustness.
+template <class Add>
+void review_speed_control(const dynamics::dynamics_result& r, Add& add) {
+  for (const auto& l : r.speed_control.loops) {
+    const std::string subject = fmt::format("speed loop ({})", l.model);
+    if (!l.tuned()) {
+      add(severity::warning, "speed-loop-not-tuned", subject,
+          fmt::format("The {} model's PI speed loop is not tuned: {}.", l.model, l.failure));
+    } else if (!l.stable) {
+      add(severity::error, "speed-loop-unstable", subject,
+          fmt::format(
+              "The {} model's sampled speed loop is unstable with K_P = {:.4g} A·s/rad and T_i = {:.4g} s, "
+              "although its phase margin at the crossover {} is as asked: the response crosses |L| = 1 "
+              "elsewhere. A lower crossover, or the compensated model, keeps it stable.",
+              l.model, l.pi.K_P, l.pi.T_i, q(quantity_kind::plain, l.crossover_target, 4) + " rad/s"));
+    } else if (l.sensitivity_peak > 2) {
+      add(severity::note, "speed-loop-sensitivity", subject,
+          fmt::format(
+              "The {} model's speed loop has a sensitivity peak M_s = {:.3g} (above 2) at {:.4g} rad/s: a "
+              "disturbance there is amplified, and the loop is close to instability.",
+              l.model, l.sensitivity_peak, l.sensitivity_peak_frequency));
+    }
+  }
+}
+
 }  // namespace
 
 /// The operating point and the current basis against the pump's control range (eq. B.1).
@@ -313,6 +338,7 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
   for (const auto& run : r.runs) review_run(run, r, add);
   review_large_signal(r, o, add);
   review_cycles(r, add);
+  review_speed_control(r, add);
   return out;
 }
 

@@ -167,6 +167,9 @@ std::string title_of(const std::string& code) {
       {"cycle-beyond-rating", "Duty cycle beyond a component's rating"},
       {"cycle-above-pressure-limit", "Duty cycle above its pressure limit"},
       {"cycle-relief-energy", "Relief valve opened in a duty cycle"},
+      {"speed-loop-not-tuned", "Speed loop not tuned"},
+      {"speed-loop-unstable", "Speed loop unstable"},
+      {"speed-loop-sensitivity", "Speed loop sensitive"},
   };
   for (const auto& [c, t] : titles)
     if (code == c) return t;

@@ -1,0 +1,176 @@
+#include "dynamics/speed_control.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <tuple>
+
+#include "casefile/case_file.hpp"
+#include "core/parallel.hpp"
+#include "dynamics/discretize.hpp"
+#include "dynamics/runs.hpp"
+
+namespace hstcad::dynamics {
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+/// ∠P(jω) continued along ω from ∠P(0) (0 or ±π, by the sign of the DC gain), unwrapped on a log
+/// grid of 400 points from ω/1000 [rad].
+double continued_phase(const linear_model& lm, double T, double omega) {
+  double phase = std::arg(speed_plant(lm, T, omega * 1e-3));
+  for (int i = 1; i <= 400; ++i) {
+    const double w = omega * std::pow(10.0, -3.0 + 3.0 * i / 400);
+    const double next = std::arg(speed_plant(lm, T, w));
+    double step = next - std::remainder(phase, 2 * pi);
+    step = std::remainder(step, 2 * pi);  // the smallest turn from the last point
+    phase += step;
+  }
+  return phase;
+}
+
+}  // namespace
+
+cplx speed_plant(const linear_model& lm, double T, double omega) {
+  return frequency_response(lm, 0, lm.B, omega) * std::exp(cplx(0, -omega * T / 2));
+}
+
+pi_gains tune_pi(const linear_model& lm, double T, double crossover, double phase_margin) {
+  if (!(crossover > 0) || !std::isfinite(crossover))
+    throw std::invalid_argument(fmt::format("a crossover of {:.4g} rad/s is not above zero", crossover));
+  const cplx P = speed_plant(lm, T, crossover);
+  const double phase = continued_phase(lm, T, crossover);
+  const double phi_C = -pi + phase_margin - phase;  // the controller's phase at ω_c
+  if (!(phi_C > -pi / 2 && phi_C < 0))
+    throw std::invalid_argument(fmt::format(
+        "at the crossover {:.4g} rad/s the drive's speed response lags {:.1f}°, so that a phase margin of "
+        "{:.1f}° needs the controller's phase at {:.1f}°, which a PI controller gives only between −90° and "
+        "0° "
+        "(a lag of less than 90°, never a lead); a {} crossover or a {} phase margin can be met",
+        crossover, -phase * 180 / pi, phase_margin * 180 / pi, phi_C * 180 / pi,
+        phi_C <= -pi / 2 ? "higher" : "lower", phi_C <= -pi / 2 ? "larger" : "smaller"));
+  pi_gains g;
+  g.T_i = 1 / (crossover * std::tan(-phi_C));
+  g.K_P = std::cos(phi_C) / std::abs(P);
+  return g;
+}
+
+speed_loop analyse_speed_loop(model_kind model, const linear_model& lm, double T, const pi_gains& g,
+                              const std::vector<double>& omega) {
+  speed_loop s;
+  s.model = model;
+  s.pi = g;
+  const auto L = [&](double w) {
+    const cplx C = g.K_P * (1.0 + 1.0 / (cplx(0, w) * g.T_i));
+    return C * speed_plant(lm, T, w);
+  };
+  s.margins = margins_of(L, omega);
+  // The sampled closed loop, exactly as it runs: states [x (the model's, scaled), I].
+  const discrete_model dm = discretize(lm, T);
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  const Eigen::RowVector3d c = Eigen::RowVector3d(1, 0, 0);  // ω, the first state, unscaled (scale 1)
+  M.topLeftCorner<3, 3>() = dm.G - g.K_P * dm.H * c;
+  M.topRightCorner<3, 1>() = dm.H;
+  M.bottomLeftCorner<1, 3>() = -g.K_P * T / g.T_i * c;
+  M(3, 3) = 1;
+  const Eigen::EigenSolver<Eigen::Matrix4d> es(M);
+  s.stable = es.info() == Eigen::Success;
+  for (int k = 0; k < 4; ++k) {
+    s.closed_loop_poles.push_back(es.eigenvalues()(k));
+    s.stable = s.stable && std::abs(es.eigenvalues()(k)) < 1;
+  }
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    const cplx l = s.margins.L[i];
+    const double S = 1 / std::abs(1.0 + l);
+    if (S > s.sensitivity_peak) {
+      s.sensitivity_peak = S;
+      s.sensitivity_peak_frequency = omega[i];
+    }
+    s.closed_loop.push_back(l / (1.0 + l));
+    if (!s.closed_loop_bandwidth && std::abs(s.closed_loop.back()) < std::pow(10.0, -3.0 / 20))
+      s.closed_loop_bandwidth = omega[i];
+  }
+  return s;
+}
+
+speed_control_result analyse_speed_control(const speed_control_request& q, const dynamics_result& r) {
+  speed_control_result out;
+  out.requested = q.present && q.enabled && q.crossover;
+  if (!out.requested) return out;
+  const double crossover = *q.crossover;
+  for (const auto* m : {&r.uncompensated, &r.compensated}) {
+    speed_loop loop;
+    try {
+      const pi_gains g = tune_pi(m->lm, r.setup.T, crossover, q.phase_margin);
+      loop = analyse_speed_loop(m->model, m->lm, r.setup.T, g, r.frequency.omega);
+      const cplx P = speed_plant(m->lm, r.setup.T, crossover);
+      loop.plant_gain_at_crossover = std::abs(P);
+      loop.plant_phase_at_crossover = continued_phase(m->lm, r.setup.T, crossover);
+    } catch (const std::invalid_argument& e) {
+      loop.model = m->model;
+      loop.failure = e.what();
+    }
+    loop.crossover_target = crossover;
+    loop.phase_margin_target = q.phase_margin;
+    out.loops.push_back(std::move(loop));
+  }
+  return out;
+}
+
+void run_speed_control(dynamics_result& r, unsigned threads, double load_share, double speed_share) {
+  auto& sc = r.speed_control;
+  const auto& ls = r.large_signal;
+  if (!sc.requested || !ls.enabled) return;
+  const auto& p = ls.params;
+  std::vector<speed_control_run> runs;
+  std::vector<pi_gains> gains;
+  double crossover = 0;
+  for (const auto& loop : sc.loops) {
+    if (!loop.tuned() || !loop.stable) continue;
+    crossover = loop.crossover_target;
+    for (const auto& [name, controlled, dM, dw] :
+         {std::tuple{"load step, open loop", false, load_share * p.lin.M, 0.0},
+          std::tuple{"load step, PI", true, load_share * p.lin.M, 0.0},
+          std::tuple{"speed step, PI", true, 0.0, speed_share * p.Omega_0}}) {
+      speed_control_run run;
+      run.name = name;
+      run.model = loop.model;
+      run.controlled = controlled;
+      run.d_torque = dM;
+      run.d_reference = dw;
+      runs.push_back(std::move(run));
+      gains.push_back(loop.pi);
+    }
+  }
+  if (runs.empty()) return;
+  sc.duration = std::max(1.0, round_up_125(20 / crossover));
+  const auto steps = static_cast<std::size_t>(std::llround(sc.duration / r.setup.T));
+  run_parallel(runs.size(), threads, [&](std::size_t k) {
+    auto& run = runs[k];
+    const large_signal::speed_controller controller{
+        gains[k].K_P, gains[k].T_i, large_signal::input_profile::step(run.d_reference, 0), true};
+    run.failure = completed_run(run.abs, steps, [&] {
+      return large_signal::simulate(p, ls.effects, run.model == model_kind::compensated,
+                                    large_signal::input_profile::step(0, run.d_torque), r.setup.T, steps,
+                                    ls.solver, false, run.controlled ? &controller : nullptr);
+    });
+    if (!run.ran()) return;
+    const double ref = p.Omega_0 + run.d_reference;
+    run.final_error = ref - run.abs.omega.back();
+    for (std::size_t i = 1; i < run.abs.omega.size(); ++i) {
+      run.peak_error = std::max(run.peak_error, std::abs(ref - run.abs.omega[i]));
+      const double u = run.abs.u[i];
+      const bool at_limit = p.U_max > 0 && (u >= p.U_max * (1 - 1e-12) || u <= -p.U_max * (1 - 1e-12) ||
+                                            (!ls.effects.over_centre && u <= 0));
+      run.saturated_time += at_limit ? r.setup.T : 0.0;
+    }
+  });
+  sc.runs = std::move(runs);
+}
+
+}  // namespace hstcad::dynamics
