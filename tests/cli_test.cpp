@@ -715,7 +715,7 @@ TEST_CASE("a long catalogue family lists the chosen and the feasible candidates 
 }
 
 TEST_CASE(
-    "a duty cycle's dossier shows its section, and another tool reads its results.json and cycles.csv") {
+    "a duty cycle's dossier shows its sections, and another tool reads its results.json and cycles.csv") {
   temp_dir t;
   const auto r = run("dossier " + example("winch-cycle.toml") + " --out " + q(t.path) + " --png-dpi 30");
   INFO(r.output);
@@ -734,7 +734,7 @@ TEST_CASE(
   // what the prime mover gave = the load's work + every loss + the stored change.
   const auto j = nlohmann::json::parse(read(dir / "results.json"));
   const auto& cycles = j["dynamics"]["cycles"];
-  REQUIRE(cycles.size() == 2);
+  REQUIRE(cycles.size() == 4);  // two cycles (the current's and the speed's) on two models
   for (const auto& c : cycles) {
     REQUIRE(c["completed"] == true);
     const auto& E = c["energies_j"];
@@ -777,7 +777,7 @@ TEST_CASE(
   // cycles.csv: 22 s at 1 ms on both models, from rest: t = 0 at zero speed and zero deviation.
   const auto files = nlohmann::json::parse(parsed.out);
   const auto& rows = files[(dir / "cycles.csv").string()]["rows"];
-  REQUIRE(rows.size() == 2 * 22001);
+  REQUIRE(rows.size() == 4 * 22001);
   CHECK(rows[0]["t_s"] == "0");
   CHECK(std::stod(rows[0]["speed_rad_s"].get<std::string>()) == Approx(0).margin(1e-9));
   CHECK(std::stod(rows[0]["current_deviation_a"].get<std::string>()) == 0);
@@ -785,4 +785,11 @@ TEST_CASE(
   // backwards.
   CHECK(std::stod(rows[5000]["speed_rad_s"].get<std::string>()) > 0);
   CHECK(std::stod(rows[16000]["speed_rad_s"].get<std::string>()) < 0);
+  // The speed-commanded cycle (rows from 2 × 22001, uncompensated): its command in its column, and
+  // the speed at the command while it hoists; the current cycle leaves the column empty.
+  const auto& hoist = rows[2 * 22001 + 5000];
+  CHECK(hoist["cycle"] == "hoist, hold, lower, hold at a commanded speed");
+  CHECK(std::stod(hoist["speed_command_rad_s"].get<std::string>()) == Approx(36));
+  CHECK(std::stod(hoist["speed_rad_s"].get<std::string>()) == Approx(36).epsilon(1e-3));
+  CHECK(rows[5000]["speed_command_rad_s"] == "");
 }

@@ -333,3 +333,30 @@ points = [["0 s", "0 %", "0 %"], ["1 s", "0 %", "0 %"], ["1 s", "50 %", "0 %"], 
        {"cycle-not-run", "cycle-beyond-rating", "cycle-above-pressure-limit", "cycle-relief-energy"})
     CHECK(review::title_of(code) != code);
 }
+
+TEST_CASE("a speed-commanded cycle follows its command through the PI loop, and needs one") {
+  const std::string cycle = R"(
+[[dynamics.cycle]]
+name = "speed"
+command = "speed"
+models = ["compensated"]
+points = [["0 s", "100 %", "0 %"], ["1 s", "100 %", "0 %"], ["2 s", "50 %", "0 %"], ["4 s", "50 %", "20 %"],
+          ["14 s", "50 %", "20 %"]]
+)";
+  const drive dr("hst-design2.toml", cycle + "\n[dynamics.speed_control]\ncrossover = \"3 rad/s\"\n");
+  REQUIRE(dr.r.cycles.size() == 1);
+  const auto& c = dr.r.cycles[0];
+  REQUIRE(c.ran());
+  const double W = dr.r.large_signal.params.Omega_0;
+  // From the operating point at 100 % down to half the speed, then the load rising by 20 % of M:
+  // the integral holds the speed at the command, 10 s after the load's ramp, to 1e-4. (During the
+  // ramp it trails by a constant error: a ramp of the load is to the PI loop what a step is to a
+  // proportional one.)
+  CHECK(c.abs.omega.back() == Approx(0.5 * W).epsilon(1e-4));
+  CHECK(c.abs.omega.front() == Approx(W));
+  CHECK(std::abs(c.energy.residual) < 1e-6);
+  // Without a loop to follow it, the cycle says why it did not run.
+  const drive none("hst-design2.toml", cycle);
+  REQUIRE(none.r.cycles.size() == 1);
+  CHECK_THAT(none.r.cycles[0].failure, Catch::Contains("needs [dynamics.speed_control]"));
+}

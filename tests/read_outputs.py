@@ -67,7 +67,7 @@ ALTERNATIVES = {
 }
 CYCLES = {
     "cycle": "text", "model": "text", "t_s": "number!", "current_deviation_a": "number!",
-    "torque_deviation_n_m": "number!", "speed_rad_s": "number", "line_a_pressure_gauge_pa": "number",
+    "torque_deviation_n_m": "number!", "speed_command_rad_s": "number", "speed_rad_s": "number", "line_a_pressure_gauge_pa": "number",
     "line_b_pressure_gauge_pa": "number", "swivel_angle_rad": "number", "pump_flow_m3_s": "number",
     "relief_flow_m3_s": "number", "prime_mover_power_w": "number", "load_power_w": "number",
 }

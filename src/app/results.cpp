@@ -895,9 +895,9 @@ std::string cycles_csv(const dynamics::dynamics_result& r) {
   // One row per cycle run and sample (long form, docs/results.md): the commands (deviations from
   // the operating point), the large-signal model's states and flows, and the two powers.
   std::string out =
-      "cycle,model,t_s,current_deviation_a,torque_deviation_n_m,speed_rad_s,line_a_pressure_gauge_pa,"
-      "line_b_pressure_gauge_pa,swivel_angle_rad,pump_flow_m3_s,relief_flow_m3_s,prime_mover_power_w,"
-      "load_power_w\n";
+      "cycle,model,t_s,current_deviation_a,torque_deviation_n_m,speed_command_rad_s,speed_rad_s,"
+      "line_a_pressure_gauge_pa,line_b_pressure_gauge_pa,swivel_angle_rad,pump_flow_m3_s,relief_flow_m3_s,"
+      "prime_mover_power_w,load_power_w\n";
   const auto time = [&out](double t) {
     char b[32];
     out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
@@ -908,11 +908,18 @@ std::string cycles_csv(const dynamics::dynamics_result& r) {
     const auto& a = run.abs;
     for (std::size_t k = 0; k < a.omega.size(); ++k) {
       const double t = static_cast<double>(k) * a.T;
-      const auto [du, dM] = run.profile.at(t);
+      const auto [command, dM] = run.profile.at(t);
       out += prefix;
       time(t);
-      for (const double v : {du, dM, a.omega[k], a.g_A[k], a.g_B[k], a.phi[k], a.q_p[k], a.q_relief[k],
-                             a.P_input[k], a.P_load[k]})
+      // The current the pump was given (the profile's, or the speed loop's), from the start's.
+      cell(out, a.u[k] - run.start.u);
+      cell(out, dM);
+      if (run.speed)
+        cell(out, command);
+      else
+        out += ',';
+      for (const double v :
+           {a.omega[k], a.g_A[k], a.g_B[k], a.phi[k], a.q_p[k], a.q_relief[k], a.P_input[k], a.P_load[k]})
         cell(out, v);
       out += '\n';
     }

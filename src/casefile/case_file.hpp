@@ -163,8 +163,8 @@ inline constexpr double max_cycle_duration = 3600;
 /// One breakpoint of a duty cycle: the deviations from the operating point at a time, each as a
 /// scenario's step gives it (a share of U_m or of M, or absolute).
 struct cycle_point {
-  double t = 0;  ///< [s]
-  step_amount current, torque;
+  double t = 0;                 ///< [s]
+  step_amount current, torque;  ///< `current` is the speed command with `command = "speed"`
 };
 
 /// A duty cycle (issue 23): the control current and the load torque as piecewise-linear
@@ -179,6 +179,9 @@ struct cycle_request {
   /// pump's range U_max, or in A) and the torque column the load torque at the motor (a share of M,
   /// or in N·m), instead of deviations from the operating point ("deviation", the default).
   bool absolute = false;
+  /// `command = "speed"`: the second column is the motor speed command (a share of Ω_0, or a
+  /// rotational speed), which the PI speed loop of [dynamics.speed_control] follows.
+  bool speed = false;
   /// `start = "rest"`: the cycle starts at rest, the operating point's load held with the pump at
   /// zero stroke, instead of at the operating point ("operating_point", the default).
   bool from_rest = false;

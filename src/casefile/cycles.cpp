@@ -156,7 +156,8 @@ void read_inline_points(const toml::node& n, reader& r, cycle_request& cy, std::
       continue;
     }
     const auto t = point_time(*row->get(0), loc(c.path, row->get(0)->source()), f + "[0]", p);
-    const auto u = point_amount(*row->get(1), dim::current, loc(c.path, row->get(1)->source()), f + "[1]", p);
+    const auto u = point_amount(*row->get(1), cy.speed ? dim::rotational_speed : dim::current,
+                                loc(c.path, row->get(1)->source()), f + "[1]", p);
     const auto m = point_amount(*row->get(2), dim::torque, loc(c.path, row->get(2)->source()), f + "[2]", p);
     if (t && u && m) {
       cy.points.push_back({*t, *u, *m});
@@ -232,7 +233,9 @@ void read_csv_points(const std::string& file, reader& r, cycle_request& cy, std:
     if (header) {
       header = false;
       units_of[0] = column_unit(cells[0], "time", dim::time, where, "duty cycle file", p);
-      units_of[1] = column_unit(cells[1], "current", dim::current, where, "duty cycle file", p);
+      units_of[1] = cy.speed
+                        ? column_unit(cells[1], "speed", dim::rotational_speed, where, "duty cycle file", p)
+                        : column_unit(cells[1], "current", dim::current, where, "duty cycle file", p);
       units_of[2] = column_unit(cells[2], "torque", dim::torque, where, "duty cycle file", p);
       if (!units_of[0] || !units_of[1] || !units_of[2]) return;
       continue;
@@ -301,7 +304,10 @@ void read_cycles(const toml::node& n, case_file& c, problem_list& p) {
     cy.where = r.where();
     cy.name = r.text("name").value_or("");
     cy.reactive = r.text("load", {"active", "reactive"}, false).value_or("active") == "reactive";
-    cy.absolute = r.text("command", {"deviation", "absolute"}, false).value_or("deviation") == "absolute";
+    const std::string command =
+        r.text("command", {"deviation", "absolute", "speed"}, false).value_or("deviation");
+    cy.absolute = command == "absolute";
+    cy.speed = command == "speed";
     cy.from_rest = r.text("start", {"operating_point", "rest"}, false).value_or("operating_point") == "rest";
     cy.pressure_limit = r.quantity("pressure_limit", dim::pressure,
                                    closed(1 * units::display::bar, 1000 * units::display::bar,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "casefile/case_file.hpp"
 #include "core/error.hpp"
@@ -31,7 +32,8 @@ large_signal::input_profile profile_of(const cycle_request& q, std::size_t index
   large_signal::input_profile in;
   // A share of the current is of U_m for a deviation (as a scenario's step) and of the pump's
   // range U_max for an absolute current (100 % is full stroke).
-  const double current_basis = q.absolute && s.U_max > 0 ? s.U_max : s.U_m;
+  // A speed command is a share of the operating speed Ω_0 (the motor's), or a rotational speed.
+  const double current_basis = q.speed ? s.op.Omega_0 : q.absolute && s.U_max > 0 ? s.U_max : s.U_m;
   for (std::size_t i = 0; i < q.points.size(); ++i) {
     const auto& pt = q.points[i];
     in.t.push_back(pt.t);
@@ -54,7 +56,10 @@ large_signal::input_profile profile_of(const cycle_request& q, std::size_t index
                    fmt::format("{} %", short_number(pt.current.value)),
                    "an absolute current as a share of the pump's range needs the pump's control data (I_0, "
                    "I_max); give it in A");
-    check(pt.current, current_basis, "A", "current", q.absolute && s.U_max > 0 ? "U_max" : "U_m", 1);
+    if (q.speed)
+      check(pt.current, current_basis, "rad/s", "speed command", "Ω_0", 1);
+    else
+      check(pt.current, current_basis, "A", "current", q.absolute && s.U_max > 0 ? "U_max" : "U_m", 1);
     check(pt.torque, torque_basis, "N*m", "torque", "the larger of M and D_m·η_m·p_s", 2);
   }
   return in;
@@ -160,6 +165,7 @@ std::vector<cycle_run> run_cycles(const case_file& c, const dynamics_result& r, 
       run.model = m;
       run.reactive = q.reactive;
       run.absolute = q.absolute;
+      run.speed = q.speed;
       run.from_rest = q.from_rest;
       run.file = q.file;
       run.profile = profile;
@@ -193,11 +199,30 @@ std::vector<cycle_run> run_cycles(const case_file& c, const dynamics_result& r, 
       p.Omega_0 = 0;
     }
     const bool comp = run.model == model_kind::compensated;
+    // A speed command: the model's PI loop of [dynamics.speed_control] follows it, Δω_ref = ω − Ω_0
+    // of this run (Ω_0 = 0 from rest).
+    std::optional<large_signal::speed_controller> pi;
+    if (run.speed) {
+      const speed_loop* loop = nullptr;
+      for (const auto& l : r.speed_control.loops)
+        if (l.model == run.model && l.tuned() && l.stable) loop = &l;
+      if (!loop) {
+        run.failure = fmt::format(
+            "a speed-commanded cycle needs [dynamics.speed_control] with a tuned, stable loop of the {} "
+            "model",
+            run.model);
+        return;
+      }
+      large_signal::input_profile ref = run.profile;
+      for (auto& w : ref.du) w -= p.Omega_0;
+      pi = large_signal::speed_controller{loop->pi.K_P, loop->pi.T_i, ref, true};
+    }
     run.failure = completed_run(run.abs, steps, [&] {
       run.start = large_signal::operating(p, ls.effects, comp);
       // Absolute commands: the run takes their deviations from this model's starting state.
       if (run.absolute) run.profile = deviations_from(run.profile, run.start, p.lin.M, run.reactive);
-      return large_signal::simulate(p, ls.effects, comp, run.profile, s.T, steps, ls.solver, run.reactive);
+      return large_signal::simulate(p, ls.effects, comp, run.profile, s.T, steps, ls.solver, run.reactive,
+                                    pi ? &*pi : nullptr);
     });
     if (!run.ran()) return;
     summarise(run, limits[k], ls.effects.charge_circuit && ls.effects.finite_charge, s.K_t);

@@ -52,12 +52,14 @@ struct cycle_run {
   model_kind model = model_kind::uncompensated;
   bool reactive = false;
   bool absolute = false;   ///< the case gave absolute commands (`command = "absolute"`)
+  bool speed = false;      ///< the second column is the motor speed command (`command = "speed"`)
   bool from_rest = false;  ///< the cycle starts at rest (`start = "rest"`)
   /// The state the run starts from: the operating state at Ω_0, or at rest (filled when it ran).
   large_signal::operating_state start;
   std::string file;  ///< the CSV the points came from, or empty
   /// The deviations Δu [A], ΔM [N*m] at each breakpoint (absolute commands turned into deviations
-  /// from the model's operating state).
+  /// from the model's operating state); with a speed command, `du` is the motor speed command
+  /// itself [rad/s].
   large_signal::input_profile profile;
   double duration = 0;    ///< [s]
   std::string failure;    ///< why the run could not be made; empty when it was

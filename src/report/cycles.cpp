@@ -167,8 +167,10 @@ void cycle_blocks(section& s, const std::vector<const dynamics::cycle_run*>& run
     const std::string m = to_string(run->model);
     // Each model's control current from its own starting state (deviations from two operating
     // points differ; absolute commands coincide); the torque once, the same for both.
-    cf.p.lines.push_back(sampled("u, " + m, dynamics::command_samples(*run, true), a.T, run->start.u, 1.0,
-                                 comp ? 3 : 2, style));
+    cf.p.lines.push_back(sampled("u, " + m, a.u, a.T, 0.0, 1.0, comp ? 3 : 2, style));
+    if (run->speed && wf.p.lines.empty())
+      wf.p.lines.push_back(sampled("speed command", dynamics::command_samples(*run, true), a.T, 0.0,
+                                   U.angular_velocity.scale, 0, line_style::dotted));
     if (tf.p.lines.empty())
       tf.p.lines.push_back(sampled("M", dynamics::command_samples(*run, false), a.T, ls.params.lin.M,
                                    U.torque.scale, 0, line_style::solid));
@@ -189,9 +191,11 @@ void cycle_blocks(section& s, const std::vector<const dynamics::cycle_run*>& run
           "The profile{} gives {}, linear between its points. The large-signal model runs it from its "
           "steady state {}, on the {} s grid; the current plotted is each model's own, above I_0.",
           first->file.empty() ? "" : " (read from " + first->file + ")",
-          first->absolute ? "the control current above I_0 and the load torque at the motor themselves"
-                          : "the control current and the load torque as deviations from the state the "
-                            "cycle starts in",
+          first->speed      ? "the motor speed command, which each model's PI speed loop follows (the Speed "
+                              "control section), and the load torque as a deviation"
+          : first->absolute ? "the control current above I_0 and the load torque at the motor themselves"
+                            : "the control current and the load torque as deviations from the state the "
+                              "cycle starts in",
           start, g(r.setup.T, 3)),
       false, false});
   for (const auto* run : runs)
