@@ -329,10 +329,14 @@ struct system {
   const operating_state& op;
   scales s;
   const segment* in;  ///< the current segment, moved on by the integration loop between steps
+  bool lag = false;   ///< the relief valves' lagged flows are states 4 and 5
+  /// Time is the last state, τ̇ = 1: a run whose inputs ramp is made autonomous, so that the
+  /// Rosenbrock stepper's Jacobian (by differences, τ's column included) sees the ramps and needs
+  /// no ∂f/∂t, and its dense output carries them. A run of constant inputs has no such state.
+  bool timed = false;
 
   evaluation at(const state& y, double t) const {
-    const bool lag = y.size() > n_core;
-    const double dt = t - in->t0;
+    const double dt = (timed ? y[y.size() - 1] : t) - in->t0;
     return evaluate(p, e, compensated, op, y[0] * s.omega, y[1] * s.pressure, y[2] * s.pressure,
                     y[3] * s.angle, in->u0 + in->du_dt * dt, in->Ma0 + in->dMa_dt * dt,
                     in->Mr0 + in->dMr_dt * dt, lag ? y[4] * s.flow : 0.0, lag ? y[5] * s.flow : 0.0);
@@ -343,14 +347,15 @@ struct system {
     dy[1] = v.d_gA / s.pressure;
     dy[2] = v.d_gB / s.pressure;
     dy[3] = v.d_phis / s.angle;
-    if (y.size() > n_core) {
+    if (lag) {
       dy[4] = v.d_yAB / s.flow;
       dy[5] = v.d_yBA / s.flow;
     }
+    if (timed) dy[y.size() - 1] = 1;
   }
 };
 
-/// The Jacobian by forward differences.
+/// The Jacobian by forward differences; the system is autonomous (see system::timed).
 struct jacobian {
   const system& sys;
   void operator()(const state& y, matrix& J, double t, state& dfdt) const {
@@ -364,15 +369,7 @@ struct jacobian {
       yh[c] = y[c];
       for (std::size_t r = 0; r < n; ++r) J(r, c) = (f1[r] - f0[r]) / h;
     }
-    if (sys.in->ramps()) {
-      // A ramp of the inputs: ∂f/∂t along the segment's linear inputs (which the segment extends
-      // beyond its end, so the difference never sees the next kink).
-      const double h = 1e-6 * std::max(std::abs(t), 1.0);
-      sys(y, f1, t + h);
-      for (std::size_t r = 0; r < n; ++r) dfdt[r] = (f1[r] - f0[r]) / h;
-    } else {
-      for (std::size_t r = 0; r < n; ++r) dfdt[r] = 0;  // constant inputs: autonomous
-    }
+    for (std::size_t r = 0; r < n; ++r) dfdt[r] = 0;
   }
 };
 
@@ -600,10 +597,12 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
   };
   segment profile_now = current;  // the profile's own segment, which the controller's output overrides
   if (pi) current = control(0.0, op.omega, profile_now);
-  const system sys{p, e, compensated, op, s, &current};
+  bool ramps = false;
+  for (const auto& [end, g] : segments) ramps = ramps || g.ramps();
+  const system sys{p, e, compensated, op, s, &current, lag, ramps};
   const jacobian jac{sys};
 
-  state y(lag ? n_core + 2 : n_core, 0.0);
+  state y((lag ? n_core + 2 : n_core) + (ramps ? 1 : 0), 0.0);  // τ = 0 last, when timed
   y[0] = op.omega / s.omega;
   y[1] = op.g_A / s.pressure;
   y[2] = op.g_B / s.pressure;
@@ -754,7 +753,9 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
       current = pi ? control(t_end, stepper.current_state()[0] * s.omega, profile_now) : profile_now;
       const double next_end =
           pi ? std::min(segments[seg].first, T * static_cast<double>(k_control + 1)) : segments[seg].first;
-      stepper.initialize(stepper.current_state(), t_end, std::min(dt_reached, next_end - t_end));
+      state from = stepper.current_state();
+      if (ramps) from[from.size() - 1] = t_end;  // τ exactly at the breakpoint
+      stepper.initialize(from, t_end, std::min(dt_reached, next_end - t_end));
     }
   }
 
