@@ -360,3 +360,25 @@ points = [["0 s", "100 %", "0 %"], ["1 s", "100 %", "0 %"], ["2 s", "50 %", "0 %
   REQUIRE(none.r.cycles.size() == 1);
   CHECK_THAT(none.r.cycles[0].failure, Catch::Contains("needs [dynamics.speed_control]"));
 }
+
+TEST_CASE("a ramp of the load torque into an overrunning load closes its energy balance to 1e-6") {
+  // The torque ramps from the design load to −300 % of M over 1 s: the load drives the motor
+  // backwards. (Integrated with a differenced ∂f/∂t this closed only to 8.6e-6.)
+  const std::string cycle = R"(
+[[dynamics.cycle]]
+name = "ramp"
+points = [["0 s", "0 %", "0 %"], ["0.5 s", "0 %", "0 %"], ["1.5 s", "0 %", "-300 %"], ["5 s", "0 %", "-300 %"]]
+)";
+  for (const char* ex : {"hst-design1.toml", "hst-design2-charged.toml"}) {
+    const drive dr(ex, cycle);
+    for (const auto& c : dr.r.cycles) {
+      INFO(ex << " " << to_string(c.model));
+      REQUIRE(c.ran());
+      CHECK(std::abs(c.energy.residual) < 1e-6);
+      CHECK(c.energy.load_in > 0);
+      for (const double loss : {c.energy.pump, c.energy.motor, c.energy.relief, c.energy.charge,
+                                c.energy.friction, c.energy.viscous})
+        CHECK(loss >= 0);
+    }
+  }
+}
