@@ -63,6 +63,12 @@ json num(double x) {
 
 /// Appends ",x" to a CSV row: 9 significant digits, or an empty cell when x is not finite, so that
 /// no "nan" or "inf" reaches a spreadsheet or a parser.
+/// A sample's time, 12 significant digits, appended to `row` (the first cell of a row).
+void time_cell(std::string& row, double t) {
+  char b[32];
+  row.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
+}
+
 void cell(std::string& row, double x) {
   row += ',';
   if (!std::isfinite(x)) return;
@@ -832,10 +838,7 @@ void transients_csv(const dynamics::dynamics_result& r, const byte_sink& sink) {
       out.clear();
     }
   };
-  const auto time = [&out](double t) {
-    char b[32];
-    out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
-  };
+  const auto time = [&out](double t) { time_cell(out, t); };
   for (const auto& run : r.runs) {
     const std::string prefix = csv_text(run.name) + ',' + to_string(run.model) + ",linear,";
     const auto& tr = run.tr;
@@ -898,10 +901,7 @@ std::string cycles_csv(const dynamics::dynamics_result& r) {
       "cycle,model,t_s,current_deviation_a,torque_deviation_n_m,speed_command_rad_s,speed_rad_s,"
       "line_a_pressure_gauge_pa,line_b_pressure_gauge_pa,swivel_angle_rad,pump_flow_m3_s,relief_flow_m3_s,"
       "prime_mover_power_w,load_power_w\n";
-  const auto time = [&out](double t) {
-    char b[32];
-    out.append(b, std::to_chars(b, b + sizeof b, t, std::chars_format::general, 12).ptr);
-  };
+  const auto time = [&out](double t) { time_cell(out, t); };
   for (const auto& run : r.cycles) {
     if (!run.ran()) continue;
     const std::string prefix = csv_text(run.name) + ',' + to_string(run.model) + ',';

@@ -138,6 +138,15 @@ struct step_amount {
   double value = 0;  ///< [A] or [N*m] when absolute; the percentage when percent
 };
 
+/// The amount in SI: a percentage's share of `basis`, or the absolute value as it is.
+inline double si_amount(const step_amount& a, double basis) {
+  return a.percent ? a.value / 100 * basis : a.value;
+}
+
+/// An absolute step (a scenario's, a duty cycle's point) may be at most this multiple of its basis:
+/// what the percentage form's ±1000 % allows [-].
+inline constexpr double max_step_share = 10;
+
 /// One step scenario of the simulation (§4.3.1): steps in u and m at t = 0, alone or together.
 struct scenario_request {
   std::string name;

@@ -5,13 +5,13 @@
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "casefile/readers.hpp"
+#include "catalogue/csv.hpp"
 #include "core/files.hpp"
 #include "core/strings.hpp"
 #include "units/display.hpp"
@@ -23,27 +23,6 @@ namespace {
 
 using namespace toml_reading;
 namespace dim = units::dim;
-
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells(1);
-  for (const char ch : line) {
-    if (ch == ',')
-      cells.emplace_back();
-    else
-      cells.back() += ch;
-  }
-  return cells;
-}
-
-/// A whole cell as a number, or nullopt.
-std::optional<double> parse_number(std::string_view cell) {
-  const std::string s(cell);
-  if (s.empty()) return std::nullopt;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (*end != '\0') return std::nullopt;
-  return v;
-}
 
 /// The most bytes a cycle's CSV file may have: 8 MB, about 100 000 rows of three numbers.
 constexpr std::uintmax_t max_cycle_file_bytes = 8u << 20;
@@ -193,7 +172,7 @@ std::optional<std::pair<bool, double>> column_unit(const std::string& cell, cons
 
 /// A CSV file of the cycle: a header "time [s], current [%], torque [N*m]" (units of the
 /// columns' dimensions, or % of U_m and M) and one row of three numbers per point; blank lines
-/// and lines starting with # are skipped.
+/// and rows whose first cell starts with # are skipped.
 void read_csv_points(const std::string& file, reader& r, cycle_request& cy, std::vector<location>& at,
                      const case_file& c, problem_list& p) {
   namespace fs = std::filesystem;
@@ -206,27 +185,27 @@ void read_csv_points(const std::string& file, reader& r, cycle_request& cy, std:
     for (const auto& q : e.problems()) p.add(r.where("file"), field, "\"" + file + "\"", q.message());
     return;
   }
-  const std::string name = path.string();
-  std::size_t line_no = 0, start = 0;
+  // The catalogues' strict CSV reader (RFC 4180, CRLF, a byte-order mark, UTF-8 checked, blank
+  // lines skipped); a row whose first cell starts with # is a comment.
+  catalogue::csv_table table;
+  try {
+    table = catalogue::parse_csv(text, path.string());
+  } catch (const input_error& e) {
+    for (const auto& q : e.problems()) p.add(q.where, "duty cycle file", q.value, q.rule);
+    return;
+  }
+  std::vector<const catalogue::csv_row*> rows{&table.header};
+  for (const auto& row : table.rows) rows.push_back(&row);
   std::optional<std::pair<bool, double>> units_of[3];
   bool header = true;
-  while (start <= text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string_view trimmed = trim(line);
-    if (trimmed.empty() || trimmed.front() == '#') {
-      if (end == text.size()) break;
-      continue;
-    }
-    const auto cells = split_cells(line);
-    const location where{name, static_cast<int>(line_no), 1};
+  for (const auto* row : rows) {
+    const auto& cells = row->cells;
+    if (cells.empty() || (cells.size() == 1 && cells[0].empty()) || cells[0].rfind('#', 0) == 0) continue;
+    const location where{path.string(), row->line, 1};
     if (cells.size() != 3) {
-      p.add(where, "duty cycle file", std::string(trimmed),
-            fmt::format("expected 3 cells, found {}", cells.size()));
+      std::string joined;
+      for (const auto& cell : cells) joined += (joined.empty() ? "" : ", ") + cell;
+      p.add(where, "duty cycle file", joined, fmt::format("expected 3 cells, found {}", cells.size()));
       if (header) return;  // without its header the rows cannot be read
       continue;
     }
@@ -242,11 +221,10 @@ void read_csv_points(const std::string& file, reader& r, cycle_request& cy, std:
     }
     double v[3] = {0, 0, 0};
     bool ok = true;
-    for (int k = 0; k < 3; ++k) {
-      const auto num = parse_number(trim(cells[static_cast<std::size_t>(k)]));
-      if (!num || !std::isfinite(*num)) {
-        p.add(where, fmt::format("duty cycle file, column {}", k + 1),
-              std::string(trim(cells[static_cast<std::size_t>(k)])), "expected a number");
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto num = catalogue::parse_number(cells[k]);
+      if (!num) {
+        p.add(where, fmt::format("duty cycle file, column {}", k + 1), cells[k], "expected a number");
         ok = false;
       } else {
         v[k] = *num;
@@ -264,20 +242,17 @@ void read_csv_points(const std::string& file, reader& r, cycle_request& cy, std:
       p.add(where, "duty cycle file, column 1", short_number(v[0]), "a time of a duty cycle is at least 0 s");
       ok = false;
     }
-    if (ok) {
-      if (cy.points.size() >= max_cycle_points) {
-        p.add(where, "duty cycle file", fmt::format("row {}", line_no),
-              fmt::format("a duty cycle has at most {} points", max_cycle_points));
-        return;
-      }
-      const auto amount = [](const std::pair<bool, double>& u, double x) {
-        return step_amount{u.first, u.first ? x : x * u.second};
-      };
-      cy.points.push_back(
-          {v[0] * units_of[0]->second, amount(*units_of[1], v[1]), amount(*units_of[2], v[2])});
-      at.push_back(where);
+    if (!ok) continue;
+    if (cy.points.size() >= max_cycle_points) {
+      p.add(where, "duty cycle file", fmt::format("row {}", row->line),
+            fmt::format("a duty cycle has at most {} points", max_cycle_points));
+      return;
     }
-    if (end == text.size()) break;
+    const auto amount = [](const std::pair<bool, double>& u, double x) {
+      return step_amount{u.first, u.first ? x : x * u.second};
+    };
+    cy.points.push_back({v[0] * units_of[0]->second, amount(*units_of[1], v[1]), amount(*units_of[2], v[2])});
+    at.push_back(where);
   }
   if (header)
     p.add(r.where("file"), field, "\"" + file + "\"", "the duty cycle file has no header and no rows");

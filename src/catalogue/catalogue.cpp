@@ -165,16 +165,6 @@ struct checked_row {
   std::optional<double> maybe(const std::string& c) const { return si.at(c); }
 };
 
-std::optional<double> parse_number(const std::string& s) {
-  double v = 0;
-  const auto* first = s.data();
-  const auto* last = s.data() + s.size();
-  if (first != last && *first == '+') ++first;
-  auto [p, ec] = std::from_chars(first, last, v);
-  if (ec != std::errc() || p != last || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
 std::vector<checked_row> check_table(const csv_table& t, const std::vector<column_spec>& schema,
                                      problem_list& problems) {
   std::vector<std::string> names;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -101,6 +103,16 @@ csv_table read_csv(const std::string& path) {
   csv_table table = parse_csv(text, path);
   table.sha256 = sha256_hex(text);
   return table;
+}
+
+std::optional<double> parse_number(const std::string& cell) {
+  double v = 0;
+  const auto* first = cell.data();
+  const auto* last = cell.data() + cell.size();
+  if (first != last && *first == '+') ++first;
+  auto [p, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc() || p != last || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
 
 }  // namespace hstcad::catalogue

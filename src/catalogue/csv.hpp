@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct csv_table {
 /// Parses CSV text. Throws input_error (naming path and line) for an unterminated quote or
 /// bytes that are not UTF-8.
 csv_table parse_csv(const std::string& text, const std::string& path);
+
+/// A cell as a number: the whole cell, locale-independent (from_chars), an optional leading +,
+/// finite; nullopt otherwise.
+std::optional<double> parse_number(const std::string& cell);
 
 /// The largest catalogue file read: 32 MiB, some 200 000 rows, far beyond a manufacturer's range
 /// (loading them takes seconds) [bytes].

@@ -16,14 +16,6 @@ namespace hstcad::dynamics {
 
 namespace {
 
-/// An absolute amount may be at most this multiple of its basis, as a scenario's step (the
-/// percentage form's ±1000 %).
-constexpr double max_amount_share = 10;
-
-double amount(const step_amount& a, double basis) {
-  return a.percent ? a.value / 100 * basis : a.value;
-}
-
 /// The cycle's points in SI: the amounts as written, and problems for an absolute amount beyond its
 /// basis. With `command = "absolute"` they are the current above I_0 and the load torque at the
 /// motor; deviations_from turns them into the deviations from a model's operating state.
@@ -37,17 +29,17 @@ large_signal::input_profile profile_of(const cycle_request& q, std::size_t index
   for (std::size_t i = 0; i < q.points.size(); ++i) {
     const auto& pt = q.points[i];
     in.t.push_back(pt.t);
-    in.du.push_back(amount(pt.current, current_basis));
-    in.dM.push_back(amount(pt.torque, s.p.M));
+    in.du.push_back(si_amount(pt.current, current_basis));
+    in.dM.push_back(si_amount(pt.torque, s.p.M));
     const auto check = [&](const step_amount& a, double basis, const char* unit, const char* what,
                            const char* basis_name, int col) {
-      if (a.percent || std::abs(a.value) <= max_amount_share * basis) return;
+      if (a.percent || std::abs(a.value) <= max_step_share * basis) return;
       const std::string field =
           q.file.empty() ? fmt::format("dynamics.cycle[{}].points[{}][{}]", index, i, col)
                          : fmt::format("dynamics.cycle[{}].file, point {}, column {}", index, i, col + 1);
       problems.add(q.where, field, fmt::format("{} {}", short_number(a.value), unit),
                    fmt::format("a duty cycle's {} may be at most {} times {} = {} {} in size", what,
-                               short_number(max_amount_share), basis_name, short_number(basis), unit));
+                               short_number(max_step_share), basis_name, short_number(basis), unit));
     };
     if (q.absolute && pt.current.percent && !(s.U_max > 0))
       problems.add(q.where,

@@ -24,9 +24,9 @@ constexpr std::size_t max_steps = 10'000'000;
 /// a dossier should hold in memory (and twice for a comparison).
 constexpr std::size_t max_total_steps = 20'000'000;
 /// A step of less than this share of its basis (U_m, or the motor's torque) is lost in round-off
-/// against the metrics' thresholds; more than this multiple means nothing the pump or the load
-/// can do (the percentage form's ±1000 %).
-constexpr double min_step_share = 1e-6, max_step_share = 10;
+/// against the metrics' thresholds; more than max_step_share (case_file.hpp) means nothing the
+/// pump or the load can do.
+constexpr double min_step_share = 1e-6;
 /// A steady pressure deviation below this share of P_0 has no overshoot worth a number [-].
 constexpr double small_pressure_share = 0.05;
 
@@ -41,8 +41,7 @@ struct scenario {
 };
 
 double amount(const std::optional<step_amount>& a, double basis) {
-  if (!a) return 0;
-  return a->percent ? a->value / 100 * basis : a->value;
+  return a ? si_amount(*a, basis) : 0.0;
 }
 
 /// Checks an absolute step against what its basis can mean [A] or [N*m].

@@ -513,21 +513,7 @@ std::array<bode_view, 3> bode_views(const unit_set& U) {
 std::vector<figure> bode_figures(const std::vector<bode_source>& sources, const dossier_template& tpl,
                                  const std::string& svg_prefix, const unit_set& U) {
   const auto db = [](dynamics::cplx z, double scale) { return 20 * std::log10(std::abs(z) / scale); };
-  // The phase continued along the grid from its first point.
-  const auto phases = [](const std::vector<dynamics::cplx>& G) {
-    std::vector<double> out;
-    double prev = 0;
-    for (std::size_t i = 0; i < G.size(); ++i) {
-      double v = std::arg(G[i]) * 180 / std::numbers::pi;
-      if (i > 0) {
-        while (v - prev > 180) v -= 360;
-        while (v - prev < -180) v += 360;
-      }
-      out.push_back(v);
-      prev = v;
-    }
-    return out;
-  };
+  const auto phases = [](const std::vector<dynamics::cplx>& G) { return continued_phase_deg(G); };
   std::vector<figure> figs;
   const auto views = bode_views(U);
   for (std::size_t k = 0; k < views.size(); ++k)
@@ -1751,6 +1737,21 @@ std::string section_title(const std::string& id) {
 }
 
 }  // namespace
+
+std::vector<double> continued_phase_deg(const std::vector<dynamics::cplx>& G) {
+  std::vector<double> out;
+  double prev = 0;
+  for (std::size_t i = 0; i < G.size(); ++i) {
+    double v = std::arg(G[i]) * 180 / std::numbers::pi;
+    if (i > 0) {
+      while (v - prev > 180) v -= 360;
+      while (v - prev < -180) v += 360;
+    }
+    out.push_back(v);
+    prev = v;
+  }
+  return out;
+}
 
 section dossier_section(const std::string& id) {
   return titled_section(id, section_title(id));

@@ -23,17 +23,6 @@ using namespace cells;
 /// seconds, and kJ is what an engineer compares with a cooler's or an engine's figures.
 constexpr double kJ = 1e3;
 
-/// A series of samples with a time step, decimated for the page.
-series sampled(std::string label, const std::vector<double>& y, double T, double offset, double scale,
-               int colour, line_style style) {
-  series sr{std::move(label), {}, {}, colour, style, 1.2};
-  for (const std::size_t i : decimate_minmax(y, 2000)) {
-    sr.x.push_back(static_cast<double>(i) * T);
-    sr.y.push_back((offset + y[i]) / scale);
-  }
-  return sr;
-}
-
 figure time_figure(const std::string& title, const std::string& label, const std::string& unit, double height,
                    std::string svg, double duration) {
   figure f;
@@ -223,6 +212,16 @@ void cycle_blocks(section& s, const std::vector<const dynamics::cycle_run*>& run
 }
 
 }  // namespace
+
+series sampled(std::string label, const std::vector<double>& y, double T, double offset, double scale,
+               int colour, line_style style) {
+  series sr{std::move(label), {}, {}, colour, style, 1.2};
+  for (const std::size_t i : decimate_minmax(y, 2000)) {
+    sr.x.push_back(static_cast<double>(i) * T);
+    sr.y.push_back((offset + y[i]) / scale);
+  }
+  return sr;
+}
 
 section cycles_section(const dossier_input& in, const dossier_template& tpl) {
   section s = dossier_section("cycles");

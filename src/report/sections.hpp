@@ -3,10 +3,19 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "report/assemble.hpp"
 
 namespace hstcad::report {
+
+/// The phase of G along a grid in degrees, continued from its first point (no jump of 360°).
+std::vector<double> continued_phase_deg(const std::vector<dynamics::cplx>& G);
+
+/// A series of samples y_k at t_k = k·T, shown as (offset + y)/scale, decimated for the page
+/// (its min/max envelope over 2000 buckets).
+series sampled(std::string label, const std::vector<double>& y, double T, double offset, double scale,
+               int colour, line_style style);
 
 /// A section of the dossier's table (dossier_sections() in assemble.cpp), opened with its heading.
 section dossier_section(const std::string& id);

@@ -70,20 +70,14 @@ std::vector<figure> bode(const dynamics::speed_control_result& sc, const std::ve
     const std::string m = to_string(l.model);
     series sl{"|L|, " + m, {}, {}, comp ? 3 : 2, style, 1.2},
         st{"|T|, " + m, {}, {}, comp ? 5 : 4, style, 1.2}, sp{"∠L, " + m, {}, {}, comp ? 3 : 2, style, 1.2};
-    double prev = 0;
+    const std::vector<double> phase = continued_phase_deg(l.margins.L);
     for (std::size_t i = 0; i < omega.size() && i < l.margins.L.size(); ++i) {
       sl.x.push_back(omega[i]);
       sl.y.push_back(20 * std::log10(std::abs(l.margins.L[i])));
       st.x.push_back(omega[i]);
       st.y.push_back(20 * std::log10(std::abs(l.closed_loop[i])));
-      double v = std::arg(l.margins.L[i]) * deg;  // continued along ω
-      if (i > 0) {
-        while (v - prev > 180) v -= 360;
-        while (v - prev < -180) v += 360;
-      }
-      prev = v;
       sp.x.push_back(omega[i]);
-      sp.y.push_back(v);
+      sp.y.push_back(phase[i]);
     }
     mag.p.lines.push_back(std::move(sl));
     mag.p.lines.push_back(std::move(st));
@@ -150,17 +144,10 @@ section speed_control_section(const dossier_input& in, const dossier_template& t
     std::string droop;
     for (const auto* run : runs) {
       const line_style style = run->controlled ? line_style::solid : line_style::dashed;
-      series w{run->name, {}, {}, colour, style, 1.2}, u{run->name, {}, {}, colour, style, 1.2};
-      for (const std::size_t i : decimate_minmax(run->abs.omega, 2000)) {
-        w.x.push_back(static_cast<double>(i) * run->abs.T);
-        w.y.push_back((run->abs.omega[i] - W) / U.angular_velocity.scale);
-      }
-      for (const std::size_t i : decimate_minmax(run->abs.u, 2000)) {
-        u.x.push_back(static_cast<double>(i) * run->abs.T);
-        u.y.push_back(run->abs.u[i]);
-      }
-      (run->d_reference != 0 ? wf : lf).p.lines.push_back(std::move(w));
-      uf.p.lines.push_back(std::move(u));
+      (run->d_reference != 0 ? wf : lf)
+          .p.lines.push_back(
+              sampled(run->name, run->abs.omega, run->abs.T, -W, U.angular_velocity.scale, colour, style));
+      uf.p.lines.push_back(sampled(run->name, run->abs.u, run->abs.T, 0.0, 1.0, colour, style));
       ++colour;
       droop += fmt::format("{}{}: final speed error {} rad/s, peak {} rad/s{}", droop.empty() ? "" : "; ",
                            run->name, g(run->final_error, 3), g(run->peak_error, 3),
