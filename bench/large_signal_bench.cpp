@@ -102,6 +102,34 @@ void BM_cycle_60s_design2(benchmark::State& state) {
 }
 BENCHMARK(BM_cycle_60s_design2)->Unit(benchmark::kMillisecond);
 
+/// Issue 23, item 3: the same 60 s cycle with an induction motor driving the pump, its speed a
+/// fifth state of the model (docs/dynamics.md §12).
+void BM_cycle_60s_design2_electric(benchmark::State& state) {
+  const case_file c = design2_case(std::string(cycle_60s) + R"(
+[prime_mover]
+kind = "electric"
+inertia = "0.05 kg*m2"
+synchronous_speed = "1500 rpm"
+rated_speed = "1460 rpm"
+rated_torque = "72 N*m"
+breakdown_torque = "180 N*m"
+)");
+  const auto d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
+  const auto t = losses::tabulate(c, d, c.oil.nu);
+  const auto r = dynamics::run_dynamics(c, d, t);
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    const auto runs = dynamics::run_cycles(c, r, 1);
+    if (runs.size() != 1 || !runs[0].ran() || runs[0].abs.omega_e.empty())
+      state.SkipWithError("the cycle did not run with its prime mover");
+    steps = runs[0].abs.steps;
+    benchmark::DoNotOptimize(runs.data());
+  }
+  state.counters["samples"] = 60001;
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_cycle_60s_design2_electric)->Unit(benchmark::kMillisecond);
+
 /// Issue 23: the speed loop of design 2's compensated model (ω_c = 3 rad/s, 60°) on the
 /// large-signal model: a load step without and with the PI, a speed step with it, 10 s each at 1 ms,
 /// every sample a restart of the stepper, on one core.

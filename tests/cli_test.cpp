@@ -724,17 +724,19 @@ TEST_CASE(
   const std::string text = sh("pdftotext " + q(dir / "dossier.pdf") + " -").out;
   for (const char* v :
        {"Duty cycles", "Cycle “hoist, hold, lower, hold”: 10 points over 22 s, active load",
-        "where the cycle's energy went", "energy balance residual", "given back to its shaft"})
+        "where the cycle's energy went", "energy balance residual", "given back to its shaft", "Prime mover",
+        "torque against speed, with the duty cycles' paths", "The prime mover in each run"})
     CHECK_THAT(text, Contains(v));
-  const auto parsed =
-      read_as_another_tool({dir / "results.json", dir / "cycles.csv", dir / "frequency_response.csv"});
+  const auto parsed = read_as_another_tool(
+      {dir / "results.json", dir / "cycles.csv", dir / "frequency_response.csv", dir / "prime_mover.csv"});
   INFO(parsed.err);
   REQUIRE(parsed.code == 0);
   // results.json: both models' runs, each closing the balance that another tool sums from the file:
   // what the prime mover gave = the load's work + every loss + the stored change.
   const auto j = nlohmann::json::parse(read(dir / "results.json"));
   const auto& cycles = j["dynamics"]["cycles"];
-  REQUIRE(cycles.size() == 4);  // two cycles (the current's and the speed's) on two models
+  // three cycles (the current's, the speed's and the snag's) on two models
+  REQUIRE(cycles.size() == 6);
   for (const auto& c : cycles) {
     REQUIRE(c["completed"] == true);
     const auto& E = c["energies_j"];
@@ -747,8 +749,22 @@ TEST_CASE(
          {"pump", "motor", "relief", "charge_circuit", "friction", "viscous", "lines_estimate"})
       CHECK(E[k].get<double>() >= 0);
     // Lowering: the load drives the motor, and the pump gives power back to its shaft.
+    if (c["name"] == "hoist into a snag") continue;
     CHECK(E["load_in"].get<double>() > 0);
     CHECK(E["regenerated"].get<double>() > 0);
+  }
+  // The diesel: the snag pulls it below its anti-stall speed on the uncompensated model only (the
+  // compensated pump de-strokes with the pressure itself), and it never stalls.
+  const auto& pm = j["dynamics"]["prime_mover"];
+  CHECK(pm["kind"] == "diesel");
+  REQUIRE(pm["runs"].size() == 4 + 6);
+  for (const auto& run : pm["runs"]) {
+    CHECK(run["stall_time_s"].is_null());
+    CHECK(std::abs(run["energy_balance_residual"].get<double>()) < 1e-6);
+    const bool snag = run["name"] == "hoist into a snag";
+    CHECK((run["time_anti_stall_s"].get<double>() > 0) == (snag && run["model"] == "uncompensated"));
+    CHECK(run["min_speed_rad_s"].get<double>() >
+          pm["anti_stall_speed_rad_s"].get<double>() - pm["anti_stall_band_rad_s"].get<double>());
   }
   // The speed loop: both models tuned and stable, the PI removing the load step's droop.
   const auto& sc = j["dynamics"]["speed_control"];
@@ -777,7 +793,9 @@ TEST_CASE(
   // cycles.csv: 22 s at 1 ms on both models, from rest: t = 0 at zero speed and zero deviation.
   const auto files = nlohmann::json::parse(parsed.out);
   const auto& rows = files[(dir / "cycles.csv").string()]["rows"];
-  REQUIRE(rows.size() == 4 * 22001);
+  REQUIRE(rows.size() == 4 * 22001 + 2 * 13001);
+  const auto& engine_rows = files[(dir / "prime_mover.csv").string()]["rows"];
+  REQUIRE(engine_rows.size() == 4 * 3001 + 4 * 22001 + 2 * 13001);  // the four scenario runs, then the cycles
   CHECK(rows[0]["t_s"] == "0");
   CHECK(std::stod(rows[0]["speed_rad_s"].get<std::string>()) == Approx(0).margin(1e-9));
   CHECK(std::stod(rows[0]["current_deviation_a"].get<std::string>()) == 0);

@@ -246,6 +246,9 @@ TEST_CASE(
   SECTION("[dynamics.large_signal]") {
     check_parameters(large_signal_parameters(), {"### `[dynamics.large_signal]`"});
   }
+  SECTION("[prime_mover]") {
+    check_parameters(prime_mover_parameters(), {"## `[prime_mover]`"}, {"torque_curve"});
+  }
   SECTION("[dynamics.speed_control]") {
     check_parameters(speed_control_parameters(), {"### `[dynamics.speed_control]`"});
   }

@@ -71,8 +71,13 @@ CYCLES = {
     "line_b_pressure_gauge_pa": "number", "swivel_angle_rad": "number", "pump_flow_m3_s": "number",
     "relief_flow_m3_s": "number", "prime_mover_power_w": "number", "load_power_w": "number",
 }
+PRIME_MOVER = {
+    "source": "text!", "name": "text", "model": "text!", "t_s": "number!", "prime_mover_speed_rad_s": "number!",
+    "prime_mover_torque_n_m": "number!", "anti_stall_factor": "number!",
+}
 LAYOUTS = {"losses.csv": LOSSES, "transients.csv": TRANSIENTS, "index.csv": INDEX,
-           "frequency_response.csv": FREQUENCY, "alternatives.csv": ALTERNATIVES, "cycles.csv": CYCLES}
+           "frequency_response.csv": FREQUENCY, "alternatives.csv": ALTERNATIVES, "cycles.csv": CYCLES,
+           "prime_mover.csv": PRIME_MOVER}
 
 problems = []
 

@@ -228,6 +228,8 @@ dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned case_th
         f.push_back({"transients.csv", transients_csv(*k->dyn)});
       f.push_back({"frequency_response.csv", frequency_response_csv(*k->dyn)});
       if (!k->dyn->cycles.empty()) f.push_back({"cycles.csv", cycles_csv(*k->dyn)});
+      if (k->dyn->large_signal.params.prime_mover.active())
+        f.push_back({"prime_mover.csv", prime_mover_csv(*k->dyn)});
     }
     return f;
   };
@@ -330,6 +332,8 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
       {"transients.csv", [&r](const byte_sink& sink) { transients_csv(r.dyn, sink); }},
       {"frequency_response.csv", frequency_response_csv(r.dyn)}};
   if (!r.dyn.cycles.empty()) files.push_back({"cycles.csv", cycles_csv(r.dyn)});
+  if (r.dyn.large_signal.params.prime_mover.active())
+    files.push_back({"prime_mover.csv", prime_mover_csv(r.dyn)});
   write_atomically(o.out, r.design.input.name, files);
   out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
   if (!r.design.findings.empty()) {

@@ -652,6 +652,69 @@ json speed_control_json(const dynamics::speed_control_result& sc) {
   return {{"loops", loops}, {"duration_s", num(sc.duration)}, {"runs", runs}};
 }
 
+json prime_mover_run_json(const dynamics::prime_mover_summary& e) {
+  return {{"operating_speed_rad_s", num(e.omega_0)},
+          {"operating_torque_n_m", num(e.torque_0)},
+          {"min_speed_rad_s", num(e.omega_min)},
+          {"max_speed_rad_s", num(e.omega_max)},
+          {"peak_torque_n_m", num(e.torque_peak)},
+          {"rms_torque_n_m", num(e.torque_rms)},
+          {"final_torque_n_m", num(e.torque_final)},
+          {"peak_power_w", num(e.power_peak)},
+          {"time_over_rating_s", num(e.time_over_rating)},
+          {"time_anti_stall_s", num(e.time_anti_stall)},
+          {"stall_time_s", e.first_stall >= 0 ? json(num(e.first_stall)) : json(nullptr)},
+          {"speed_droop", num(e.droop)},
+          {"overloaded", e.overloaded},
+          {"droop_beyond_limit", e.droop_exceeded},
+          {"energy_j",
+           {{"given", num(e.E_engine)}, {"to_pumps", num(e.E_pumps)}, {"stored_change", num(e.dE_kinetic)}}},
+          {"energy_balance_residual", num(e.residual)}};
+}
+
+/// The prime mover of [prime_mover] (issue 23): docs/results.md "/dynamics/prime_mover".
+json prime_mover_json(const dynamics::dynamics_result& r) {
+  const auto& ls = r.large_signal;
+  const auto& m = ls.params.prime_mover;
+  json j = {
+      {"kind", dynamics::kind_name(m)},
+      {"inertia_kg_m2", num(m.J)},
+      {"ratio", num(m.ratio)},
+      {"design_pump_speed_rad_s", num(m.pump_speed)},
+      {"rated_torque_n_m", num(m.rated_torque)},
+      {"stall_speed_rad_s", num(dynamics::large_signal::stall_speed(m))},
+      {"anti_stall_speed_rad_s", m.anti_stall_speed > 0 ? json(num(m.anti_stall_speed)) : json(nullptr)},
+      {"anti_stall_band_rad_s", m.anti_stall_speed > 0 ? json(num(m.anti_stall_band)) : json(nullptr)},
+      {"speed_droop_limit", number_or_null(ls.speed_droop_limit)}};
+  if (m.type == dynamics::large_signal::prime_mover::kind::electric) {
+    j["synchronous_speed_rad_s"] = num(m.synchronous_speed);
+    j["breakdown_torque_n_m"] = num(m.breakdown_torque);
+    j["breakdown_slip"] = num(m.breakdown_slip);
+  } else {
+    json curve = json::array();
+    for (std::size_t i = 0; i < m.curve_speed.size(); ++i)
+      curve.push_back({{"speed_rad_s", num(m.curve_speed[i])}, {"torque_n_m", num(m.curve_torque[i])}});
+    j["torque_curve"] = curve;
+    j["rated_speed_rad_s"] = num(m.rated_speed);
+    j["high_idle_rad_s"] = num(m.high_idle);
+    j["motoring_torque_n_m"] = num(m.motoring_torque);
+  }
+  json runs = json::array();
+  const auto add = [&](const char* source, const std::string& name, dynamics::model_kind model,
+                       const std::optional<dynamics::prime_mover_summary>& e) {
+    if (!e) return;
+    json k = prime_mover_run_json(*e);
+    k["source"] = source;
+    k["name"] = name;
+    k["model"] = to_string(model);
+    runs.push_back(std::move(k));
+  };
+  for (const auto& run : ls.runs) add("scenario", run.name, run.model, run.engine);
+  for (const auto& run : r.cycles) add("cycle", run.name, run.model, run.engine);
+  j["runs"] = runs;
+  return j;
+}
+
 /// The duty cycles' entries (issue 23): each run's summary, docs/results.md "/dynamics/cycles".
 json cycles_json(const std::vector<dynamics::cycle_run>& cycles, const dynamics::component_ratings& rated) {
   json out = json::array();
@@ -808,6 +871,7 @@ json dynamics_json(const dynamics::dynamics_result& r) {
   // stay as they were.
   if (!r.cycles.empty()) j["cycles"] = cycles_json(r.cycles, s.ratings);
   if (r.speed_control.requested) j["speed_control"] = speed_control_json(r.speed_control);
+  if (r.large_signal.params.prime_mover.active()) j["prime_mover"] = prime_mover_json(r);
   return j;
 }
 
@@ -924,6 +988,28 @@ std::string cycles_csv(const dynamics::dynamics_result& r) {
       out += '\n';
     }
   }
+  return out;
+}
+
+std::string prime_mover_csv(const dynamics::dynamics_result& r) {
+  // One row per run with a prime mover and sample (long form): its speed and torque, the anti-stall
+  // limiter's factor, for every large-signal scenario run and every duty cycle.
+  std::string out =
+      "source,name,model,t_s,prime_mover_speed_rad_s,prime_mover_torque_n_m,anti_stall_factor\n";
+  const auto rows = [&out](const char* source, const std::string& name, dynamics::model_kind model,
+                           const dynamics::large_signal::run& a) {
+    const std::string prefix = std::string(source) + ',' + csv_text(name) + ',' + to_string(model) + ',';
+    for (std::size_t k = 0; k < a.omega_e.size(); ++k) {
+      out += prefix;
+      time_cell(out, static_cast<double>(k) * a.T);
+      for (const double v : {a.omega_e[k], a.T_e[k], a.anti_stall[k]}) cell(out, v);
+      out += '\n';
+    }
+  };
+  for (const auto& run : r.large_signal.runs)
+    if (run.ran()) rows("scenario", run.name, run.model, run.abs);
+  for (const auto& run : r.cycles)
+    if (run.ran()) rows("cycle", run.name, run.model, run.abs);
   return out;
 }
 

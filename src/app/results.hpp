@@ -46,6 +46,9 @@ std::size_t transients_bytes_estimate(const dynamics::dynamics_result& r);
 /// cycles.csv: every duty cycle's samples on the large-signal model, long form (docs/results.md);
 /// written only for a case with [[dynamics.cycle]].
 std::string cycles_csv(const dynamics::dynamics_result& r);
+/// prime_mover.csv (issue 23): the prime mover's speed, torque and anti-stall factor of every run,
+/// for a case with [prime_mover] only (docs/results.md).
+std::string prime_mover_csv(const dynamics::dynamics_result& r);
 
 /// frequency_response.csv: the Bode responses of both models, long form (docs/results.md).
 std::string frequency_response_csv(const dynamics::dynamics_result& r);

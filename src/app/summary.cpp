@@ -251,6 +251,14 @@ void cycles_summary(std::string& s, const dynamics::dynamics_result& r) {
         c.efficiency ? fmt::format("{:.1f} %", 100 * *c.efficiency) : std::string("none (nothing supplied)"),
         c.peak_pressure / bar.scale, c.rms_pressure / bar.scale, c.time_above, c.pressure_limit / bar.scale,
         c.peak_power / 1e3, c.peak_regeneration / 1e3);
+    if (c.engine)
+      add(s,
+          "  prime mover: {:.5g} rpm at the start, lowest {:.5g} rpm (droop {:.2f} %), peak torque {:.4g} "
+          "N·m, RMS "
+          "{:.4g} N·m, anti-stall {:.4g} s{}",
+          c.engine->omega_0 / rpm.scale, c.engine->omega_min / rpm.scale, 100 * c.engine->droop,
+          c.engine->torque_peak, c.engine->torque_rms, c.engine->time_anti_stall,
+          c.engine->first_stall >= 0 ? fmt::format(", stalled at {:.4g} s", c.engine->first_stall) : "");
   }
 }
 

@@ -477,6 +477,7 @@ case_file parse_case(const std::string& text, const std::string& path) {
   read_layout(top, c, p, circuit_known);
 
   read_dynamics(top, c, p);
+  casefile_detail::read_prime_mover(top, c, p);
   if (c.dynamics.present && c.actuator == actuator_kind::cylinder)
     p.add(c.dynamics.where, "dynamics", "",
           "the dynamic model is of an HST with a motor (ch. IV); a cylinder case has none");

@@ -330,6 +330,28 @@ std::vector<std::string> words_explore_criterion();
 /// uncompensated damping ratio and worst compensated overshoot (issue 12).
 std::vector<std::string> default_explore_criteria();
 
+/// [prime_mover] (issue 23, item 3; docs/case-format.md): what drives the pump. Absent, the
+/// thesis's prime mover of constant speed ([pump] speed). Read by src/casefile/prime_mover.cpp.
+struct prime_mover_request {
+  bool present = false;
+  location where;
+  std::string kind;                         ///< "electric" or "diesel"
+  std::optional<double> inertia;            ///< on the prime mover's shaft, the pump referred to it [kg*m2]
+  double ratio = 1;                         ///< the pump's speed over the prime mover's [-]
+  std::optional<double> synchronous_speed;  ///< electric [rad/s]
+  std::optional<double>
+      rated_speed;  ///< electric: at the rated torque; diesel: the full-load governed speed [rad/s]
+  std::optional<double> rated_torque;             ///< electric: the continuous rating [N*m]
+  std::optional<double> breakdown_torque;         ///< electric: the pull-out torque [N*m]
+  std::optional<double> droop;                    ///< diesel: the governor's droop (ω_hi − ω_r)/ω_r [-]
+  std::optional<double> motoring_torque;          ///< diesel: its friction torque without fuel [N*m]
+  std::vector<double> curve_speed, curve_torque;  ///< diesel: the full-load torque curve [rad/s], [N*m]
+  std::optional<double> anti_stall_speed;         ///< the limiter de-strokes the pump below it [rad/s]
+  std::optional<double> anti_stall_band;          ///< ... fully at anti_stall_speed − band [rad/s]
+  std::optional<double>
+      speed_droop_limit;  ///< a finding when the speed falls further below its operating speed [-]
+};
+
 struct case_file {
   std::string path;   ///< the file as given on the command line
   std::string name;   ///< case name: the file stem, e.g. "ex1-cylinder"
@@ -352,9 +374,10 @@ struct case_file {
   design_rules rules;
   std::optional<viscosity_sweep> sweep;
   dynamics_request dynamics;
-  explore_request explore;         ///< [explore]; present only in a case for `hstcad explore`
-  std::vector<given_value> given;  ///< every value read, in file order
-  std::string text;                ///< the file as read, for the dossier's appendix
+  prime_mover_request prime_mover;  ///< [prime_mover]; absent: the thesis's constant speed
+  explore_request explore;          ///< [explore]; present only in a case for `hstcad explore`
+  std::vector<given_value> given;   ///< every value read, in file order
+  std::string text;                 ///< the file as read, for the dossier's appendix
 };
 
 /// What an exploration's alternative changes in its case (docs/explore.md).

@@ -189,6 +189,32 @@ const std::vector<parameter<speed_control_request>>& speed_control_parameters() 
   return rows;
 }
 
+const std::vector<parameter<prime_mover_request>>& prime_mover_parameters() {
+  using P = prime_mover_request;
+  const auto rpm_range = positive_up_to(1e5 * rpm.scale, rpm.symbol, rpm.scale);
+  static const std::vector<parameter<P>> rows = {
+      required(word("kind", {"electric", "diesel"}, &P::kind, "dynamics.md §12")),
+      required(
+          quantity("inertia", dim::inertia, positive_up_to(1e4, "kg*m2"), &P::inertia, "dynamics.md §12")),
+      number("ratio", closed(0.05, 20), &P::ratio, "dynamics.md §12"),
+      quantity("synchronous_speed", dim::rotational_speed, rpm_range, &P::synchronous_speed,
+               "dynamics.md §12.1"),
+      quantity("rated_speed", dim::rotational_speed, rpm_range, &P::rated_speed, "dynamics.md §12.1, §12.2"),
+      quantity("rated_torque", dim::torque, positive_up_to(1e6, "N*m"), &P::rated_torque,
+               "dynamics.md §12.1"),
+      quantity("breakdown_torque", dim::torque, positive_up_to(1e6, "N*m"), &P::breakdown_torque,
+               "dynamics.md §12.1"),
+      number("droop", closed(0.005, 0.5), &P::droop, "dynamics.md §12.2"),
+      quantity("motoring_torque", dim::torque, closed(0, 1e6, "N*m"), &P::motoring_torque,
+               "dynamics.md §12.2"),
+      quantity("anti_stall_speed", dim::rotational_speed, rpm_range, &P::anti_stall_speed,
+               "dynamics.md §12.3"),
+      quantity("anti_stall_band", dim::rotational_speed, rpm_range, &P::anti_stall_band, "dynamics.md §12.3"),
+      number("speed_droop_limit", closed(0.001, 0.9), &P::speed_droop_limit, "dynamics.md §12.4"),
+  };
+  return rows;
+}
+
 const std::vector<parameter<large_signal_request>>& large_signal_parameters() {
   using L = large_signal_request;
   // The floors of the valves' and the friction's keys are numerical traps, not physics (issue 25,

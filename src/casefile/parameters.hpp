@@ -74,6 +74,9 @@ const std::vector<parameter<large_signal_request>>& large_signal_parameters();
 /// [dynamics.speed_control]: the PI speed controller's target (issue 23).
 const std::vector<parameter<speed_control_request>>& speed_control_parameters();
 
+/// [prime_mover]: its kind, inertia and rating (issue 23); the diesel's torque curve is read by hand.
+const std::vector<parameter<prime_mover_request>>& prime_mover_parameters();
+
 /// The key under which results.json records a value of `p`: the key, and for a quantity its SI
 /// unit in lower case with `_` for `/` ("suction_velocity_max_m_s", "ambient_pressure_pa").
 template <class S>

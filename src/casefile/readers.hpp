@@ -32,6 +32,9 @@ void read_models(toml_reading::reader& r, const toml::table& t, const case_file&
 /// Reads the [[dynamics.cycle]] array `n` into c.dynamics.cycles (src/casefile/cycles.cpp).
 void read_cycles(const toml::node& n, case_file& c, problem_list& p);
 
+/// Reads [prime_mover] into c.prime_mover, if the file has one (src/casefile/prime_mover.cpp).
+void read_prime_mover(toml_reading::reader& top, case_file& c, problem_list& p);
+
 /// Reads [explore] into c.explore, if the file has one (src/casefile/explore.cpp).
 void read_explore(toml_reading::reader& top, case_file& c, problem_list& p);
 

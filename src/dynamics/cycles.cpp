@@ -218,6 +218,8 @@ std::vector<cycle_run> run_cycles(const case_file& c, const dynamics_result& r, 
     });
     if (!run.ran()) return;
     summarise(run, limits[k], ls.effects.charge_circuit && ls.effects.finite_charge, s.K_t);
+    if (p.prime_mover.active())
+      run.engine = summarise_prime_mover(p.prime_mover, run.abs, true, ls.speed_droop_limit);
   });
   return out;
 }

@@ -76,6 +76,7 @@ struct cycle_run {
   double peak_power = 0;         ///< the highest prime-mover power [W]
   double peak_regeneration = 0;  ///< the highest power the pump gave back to its shaft (≥ 0) [W]
   std::vector<effect_event> effects;
+  std::optional<prime_mover_summary> engine;  ///< with a [prime_mover]: its run
   bool ran() const { return failure.empty(); }
 };
 

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 
 namespace hstcad::dynamics::large_signal {
@@ -47,6 +48,9 @@ struct evaluation {
   double P_pump = 0, P_charge = 0, P_relief = 0, P_leak = 0, P_motor_loss = 0, P_viscous = 0, P_load = 0,
          P_friction = 0, P_pump_leak = 0, P_pump_loss = 0, P_charge_relief = 0, P_check = 0,
          P_charge_pump = 0;
+  // The prime mover (with one): ω̇_e [rad/s2], its torque T_e and the pumps' i·(T_p + T_cp) on its
+  // shaft [N*m], the anti-stall factor a [-], and their powers [W].
+  double d_omega_e = 0, T_e = 0, T_shaft = 0, anti_stall = 1, P_engine = 0, P_engine_load = 0;
 };
 
 /// φ_max/g(φ_max): the swivel angle per unit of the thesis's tan φ (or sin φ) [rad].
@@ -108,15 +112,16 @@ struct charge_flows {
   double g_c = 0, q_relief = 0, q_hold = 0, q_makeup = 0;  // [Pa], [m3/s]
 };
 
-charge_flows solve_charge(const parameters& p, double g_low, double g_high) {
+/// `Q_cp` is the charge pump's flow at its present speed [m3/s].
+charge_flows solve_charge(const parameters& p, double g_low, double g_high, double Q_cp) {
   const double d = p.charge_relief_override, w_r = 0.05 * d, p_cc = p.p_charge - d;
-  const double K_r = p.charge_flow / (d - w_r / 2), K_c = p.check_conductance;
+  const double K_r = Q_cp / (d - w_r / 2), K_c = p.check_conductance;
   const double w = 0.05 * std::max(p.check_cracking, 1e4);
   const auto slope = [](double x, double band) { return x <= 0 ? 0.0 : (x < band ? x / band : 1.0); };
-  double g = std::max(p.p_charge, g_low + p.charge_flow / K_c);
+  double g = std::max(p.p_charge, g_low + Q_cp / K_c);
   for (int k = 0; k < 60; ++k) {
     const double f = K_r * opening(g - p_cc, w_r) + K_c * (g - g_low) +
-                     K_c * opening(g - p.check_cracking - g_high, w) - p.charge_flow;
+                     K_c * opening(g - p.check_cracking - g_high, w) - Q_cp;
     const double df = K_r * slope(g - p_cc, w_r) + K_c + K_c * slope(g - p.check_cracking - g_high, w);
     const double step = f / df;
     g -= step;
@@ -130,11 +135,23 @@ charge_flows solve_charge(const parameters& p, double g_low, double g_high) {
   return c;
 }
 
+/// The pumps' speed over the design's, ω_p/ω_p,0 = i·ω_e/ω_p,0: 1 at constant speed [-].
+double speed_ratio(const parameters& p, double omega_e) {
+  const auto& m = p.prime_mover;
+  return m.active() ? m.ratio * omega_e / m.pump_speed : 1.0;
+}
+
 evaluation evaluate(const parameters& p, const effects& e, bool compensated, const operating_state& op,
                     double omega, double gA, double gB, double phi_s, double u, double M_a, double M_r,
-                    double y_AB = 0, double y_BA = 0) {
+                    double y_AB = 0, double y_BA = 0, double omega_e = 0) {
   const auto& L = p.lin;
   evaluation v;
+  const auto& pm = p.prime_mover;
+  const double r = speed_ratio(p, omega_e);  // the pumps' flows scale with their speed
+  if (pm.active()) {
+    v.anti_stall = anti_stall_factor(pm, omega_e);
+    u *= v.anti_stall;  // the limiter de-strokes the pump's command
+  }
   const double dp = gA - gB;
   const bool fq = e.four_quadrant;
   // The sign of the leakages (effect 7), computed once: both machines' leak from the higher line.
@@ -150,7 +167,8 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   // Pump and control (effect 1): eq. 4.17 and 4.24. The thesis's K_s and K_p act on g(φ) = tan φ
   // or sin φ (eq. B.5/B.7: K_s = g(φ_max)/U_max, the secant over the range); on the swivel angle
   // itself they become K_s·a and K_p·a with a = φ_max/g(φ_max), so that u = U_max gives φ_max.
-  double g_phi = 0;  // g(φ): the share of the full displacement [-]
+  double g_phi = 0;        // g(φ): the share of the full displacement [-]
+  double shaft_per_r = 0;  // the pump's shaft power at the design's speed, Δp·q_th plus its torque loss [W]
   if (e.pump_limits) {
     const double lo = e.over_centre ? -1.0 : 0.0;  // effect 8: a double-direction pump
     const double u_c = std::clamp(u, lo * p.U_max, p.U_max);
@@ -175,13 +193,15 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
     // turns oil (K_q is net of η_vp at full swivel, eq. B.2): laminar K_lp·Δp, or the thesis's
     // form, a share (1 − η_vp) of the displaced flow. Its torque loss is pressure-proportional
     // friction, (1 − η_mp)·|Δp|·|q_th| of power, whichever way the power flows.
-    const double q_th = L.K_q / p.eta_vp * g_phi;
+    const double q_th = L.K_q / p.eta_vp * g_phi * r;
+    shaft_per_r = dp * L.K_q / p.eta_vp * g_phi * (1 + (1 - p.eta_mp) * (dp * g_phi >= 0 ? 1.0 : -1.0));
     const double q_lp = e.laminar_leakage ? op.K_lp * dp : (1 - p.eta_vp) * std::abs(q_th) * s_p;
     v.q_p = q_th - q_lp;
     v.P_pump_leak = dp * q_lp;
     v.P_pump_loss = (1 - p.eta_mp) * std::abs(q_th) * std::abs(dp);
   } else {
-    v.q_p = L.K_q * g_phi;
+    v.q_p = L.K_q * g_phi * r;
+    shaft_per_r = dp * L.K_q * g_phi;
   }
 
   // Motor flow and leakage (effect 5): laminar K_l·Δp, or the thesis's D_m·ω/η_v (eq. 4.11),
@@ -226,12 +246,12 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
     const double g_low = A_low ? gA : gB, g_high = A_low ? gB : gA;
     double hold = 0, makeup = 0;
     if (e.finite_charge) {
-      const charge_flows c = solve_charge(p, g_low, g_high);
+      const charge_flows c = solve_charge(p, g_low, g_high, p.charge_flow * r);
       v.g_c = c.g_c;
       hold = c.q_hold;
       makeup = c.q_makeup;
       v.charge_short = c.g_c < p.p_charge - p.charge_relief_override;
-      v.P_charge_pump = c.g_c * p.charge_flow;
+      v.P_charge_pump = c.g_c * p.charge_flow * r;
       v.P_charge_relief = c.g_c * c.q_relief;
       v.P_check = (c.g_c - g_low) * hold + (c.g_c - g_high) * makeup;
     } else {
@@ -287,6 +307,17 @@ evaluation evaluate(const parameters& p, const effects& e, bool compensated, con
   v.P_viscous = L.B * omega * omega;
   v.P_load = (M_a + reactive) * omega;
   v.P_friction = friction * omega;
+  if (pm.active()) {
+    // The pumps' torques per unit of their speed, so that they hold at ω_e = 0: the shaft's power
+    // (Δp·q_th and the torque loss, or the thesis's Δp·q_p) and the charge pump's g_c·Q_cp, each
+    // proportional to r, over ω_p = r·ω_p,0; on the prime mover's shaft times i.
+    const double per_r = shaft_per_r + (e.charge_circuit && e.finite_charge ? v.g_c * p.charge_flow : 0.0);
+    v.T_shaft = pm.ratio * per_r / pm.pump_speed;
+    v.T_e = prime_mover_torque(pm, omega_e);
+    v.d_omega_e = (v.T_e - v.T_shaft) / pm.J;
+    v.P_engine = v.T_e * omega_e;
+    v.P_engine_load = v.T_shaft * omega_e;
+  }
   return v;
 }
 
@@ -311,7 +342,7 @@ std::array<double, n_outside> outside(const evaluation& v) {
 }
 
 struct scales {
-  double omega, pressure, angle, flow;
+  double omega, pressure, angle, flow, omega_e;
 };
 
 /// The inputs over one segment of the profile, linear in t from t0: the control current u, the
@@ -329,17 +360,23 @@ struct system {
   const operating_state& op;
   scales s;
   const segment* in;  ///< the current segment, moved on by the integration loop between steps
-  bool lag = false;   ///< the relief valves' lagged flows are states 4 and 5
+  /// The prime mover's speed is state 4 (with a prime mover), the relief valves' lagged flows
+  /// the next two (with their dynamics), τ the last.
+  bool engine = false;
+  bool lag = false;
   /// Time is the last state, τ̇ = 1: a run whose inputs ramp is made autonomous, so that the
   /// Rosenbrock stepper's Jacobian (by differences, τ's column included) sees the ramps and needs
   /// no ∂f/∂t, and its dense output carries them. A run of constant inputs has no such state.
   bool timed = false;
 
+  std::size_t i_lag() const { return n_core + (engine ? 1 : 0); }
   evaluation at(const state& y, double t) const {
     const double dt = (timed ? y[y.size() - 1] : t) - in->t0;
+    const std::size_t l = i_lag();
     return evaluate(p, e, compensated, op, y[0] * s.omega, y[1] * s.pressure, y[2] * s.pressure,
                     y[3] * s.angle, in->u0 + in->du_dt * dt, in->Ma0 + in->dMa_dt * dt,
-                    in->Mr0 + in->dMr_dt * dt, lag ? y[4] * s.flow : 0.0, lag ? y[5] * s.flow : 0.0);
+                    in->Mr0 + in->dMr_dt * dt, lag ? y[l] * s.flow : 0.0, lag ? y[l + 1] * s.flow : 0.0,
+                    engine ? y[n_core] * s.omega_e : op.omega_e);
   }
   void operator()(const state& y, state& dy, double t) const {
     const evaluation v = at(y, t);
@@ -347,9 +384,10 @@ struct system {
     dy[1] = v.d_gA / s.pressure;
     dy[2] = v.d_gB / s.pressure;
     dy[3] = v.d_phis / s.angle;
+    if (engine) dy[n_core] = v.d_omega_e / s.omega_e;
     if (lag) {
-      dy[4] = v.d_yAB / s.flow;
-      dy[5] = v.d_yBA / s.flow;
+      dy[i_lag()] = v.d_yAB / s.flow;
+      dy[i_lag() + 1] = v.d_yBA / s.flow;
     }
     if (timed) dy[y.size() - 1] = 1;
   }
@@ -375,11 +413,55 @@ struct jacobian {
 
 }  // namespace
 
+double prime_mover_torque(const prime_mover& m, double omega) {
+  switch (m.type) {
+    case prime_mover::kind::constant_speed:
+      return 0;
+    case prime_mover::kind::electric: {
+      // Kloss's equation, motoring below ω_sync and generating above it.
+      const double s = 1 - omega / m.synchronous_speed, sb = m.breakdown_slip;
+      return 2 * m.breakdown_torque * s * sb / (s * s + sb * sb);
+    }
+    case prime_mover::kind::diesel: {
+      const auto& w = m.curve_speed;
+      const auto& T = m.curve_torque;
+      double full = 0;  // the full-load torque at ω: the table, linear between its points
+      if (omega <= w.front()) {
+        full = omega > 0 ? T.front() * omega / w.front() : 0.0;  // stalling: down to nothing at rest
+      } else if (omega >= w.back()) {
+        full = T.back();
+      } else {
+        const auto it = std::upper_bound(w.begin(), w.end(), omega);
+        const auto i = static_cast<std::size_t>(it - w.begin());
+        full = T[i - 1] + (T[i] - T[i - 1]) * (omega - w[i - 1]) / (w[i] - w[i - 1]);
+      }
+      const double fuel = std::clamp((m.high_idle - omega) / (m.high_idle - m.rated_speed), 0.0, 1.0);
+      return fuel * (full + m.motoring_torque) - m.motoring_torque;
+    }
+  }
+  return 0;
+}
+
+double stall_speed(const prime_mover& m) {
+  if (m.type == prime_mover::kind::electric) return m.synchronous_speed * (1 - m.breakdown_slip);
+  if (m.type == prime_mover::kind::diesel) return m.curve_speed.front();
+  return 0;
+}
+
+double anti_stall_factor(const prime_mover& m, double omega) {
+  if (!(m.anti_stall_speed > 0)) return 1;
+  return std::clamp((omega - m.anti_stall_speed + m.anti_stall_band) / m.anti_stall_band, 0.0, 1.0);
+}
+
 double bulk_modulus(const parameters& p, double g) {
   return 1 / (1 / p.beta_o + 1 / p.beta_p + p.air_fraction / (p.kappa * absolute(p, g)));
 }
 
-operating_state operating(const parameters& p, const effects& e, bool compensated) {
+namespace {
+
+/// The operating state with the pumps at r times the design's speed (the prime mover's speed
+/// ratio, 1 at constant speed).
+operating_state operating_at(const parameters& p, const effects& e, bool compensated, double r) {
   const auto& L = p.lin;
   operating_state op;
   op.omega = p.Omega_0;
@@ -417,7 +499,7 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
   double low = e.charge_circuit ? p.p_charge : 0.0;
   if (e.charge_circuit && K_e > 0) {
     const auto surplus = [&](double g) {
-      const double supply = e.finite_charge ? solve_charge(p, g, g + std::abs(dp)).q_hold
+      const double supply = e.finite_charge ? solve_charge(p, g, g + std::abs(dp), p.charge_flow * r).q_hold
                                             : p.check_conductance * (p.p_charge - g);
       return supply - K_e * (2 * g + std::abs(dp));
     };
@@ -435,7 +517,9 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
   }
   op.g_B = dp >= 0 || !e.charge_circuit ? low : low - dp;
   op.g_A = op.g_B + dp;
-  op.g_c = e.charge_circuit && e.finite_charge ? solve_charge(p, low, low + std::abs(dp)).g_c : p.p_charge;
+  op.g_c = e.charge_circuit && e.finite_charge
+               ? solve_charge(p, low, low + std::abs(dp), p.charge_flow * r).g_c
+               : p.p_charge;
   // The flow the motor takes at Ω_0 (eq. 4.20 at rest) with the high line's case drain, and the
   // pump's displaced flow that delivers it net of the pump's own leakage (effect 7).
   const double k_v = 1 / L.eta_v - 1;
@@ -453,7 +537,7 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
       q_th = q / (1 - (1 - p.eta_vp) * smooth_sign(dp, p.pressure_smoothing) * (q >= 0 ? 1 : -1));
     q_th *= p.eta_vp;  // in units of K_q, which is net of η_vp at full swivel
   }
-  const double g = q_th / L.K_q;
+  const double g = q_th / (L.K_q * r);
   if (e.pump_limits) {
     if (p.bent_axis && std::abs(g) > 1)
       throw std::invalid_argument("the operating flow is beyond the pump's full swivel");
@@ -478,13 +562,99 @@ operating_state operating(const parameters& p, const effects& e, bool compensate
         fmt::format("the operating point needs a control current of {:.4g} A above I_0, beyond "
                     "the pump's range of {}{:.4g} A",
                     op.u, e.over_centre ? "±" : "0 to ", p.U_max));
+  const auto& m = p.prime_mover;
+  op.omega_e = m.active() ? r * m.pump_speed / m.ratio : 0.0;
+  return op;
+}
+
+/// The speed of the prime mover's largest torque, the lower end of its stable branch: the
+/// electric motor's pull-out speed, the diesel's peak of the full-load curve at or below ω_r [rad/s].
+double peak_torque_speed(const prime_mover& m) {
+  if (m.type != prime_mover::kind::diesel) return stall_speed(m);
+  double best = m.curve_speed.front();
+  for (std::size_t i = 0; i < m.curve_speed.size() && m.curve_speed[i] <= m.rated_speed; ++i)
+    if (m.curve_torque[i] > prime_mover_torque(m, best)) best = m.curve_speed[i];
+  return best;
+}
+
+}  // namespace
+
+operating_state operating(const parameters& p, const effects& e, bool compensated) {
+  const auto& m = p.prime_mover;
+  if (!m.active()) return operating_at(p, e, compensated, 1.0);
+  // The prime mover's steady speed: T_e(ω_e) = i·(T_p + T_cp) with the pumps at the operating
+  // flows (a slower pump swivels further), on the stable branch from the peak torque up to where
+  // the engine can no longer hold an overrunning pump: bisection on the torque surplus. The
+  // anti-stall limiter is left out: at rest it must not act (checked below).
+  parameters free = p;
+  free.prime_mover.anti_stall_speed = 0;
+  double needed = 0;  // the pumps' torque at the last speed tried [N*m]
+  const auto surplus = [&](double w) {
+    operating_state op;
+    try {
+      op = operating_at(free, e, compensated, speed_ratio(free, w));
+    } catch (const std::invalid_argument&) {
+      needed = std::numeric_limits<double>::infinity();
+      return 1.0;  // the pump cannot deliver the flow this slowly: the speed lies higher
+    }
+    const evaluation v = evaluate(free, e, compensated, op, op.omega, op.g_A, op.g_B, op.phi_s, op.u, op.M_a,
+                                  0.0, 0.0, 0.0, w);
+    needed = v.T_shaft;
+    return v.T_e - v.T_shaft;
+  };
+  const double lo = peak_torque_speed(m);
+  const double hi =
+      m.type == prime_mover::kind::electric ? m.synchronous_speed * (1 + m.breakdown_slip) : 2 * m.high_idle;
+  (void)operating_at(p, e, compensated, speed_ratio(p, hi));  // what no speed mends is thrown as it is
+  const auto rpm = [](double w) { return w * 30 / 3.14159265358979323846; };
+  if (surplus(hi) >= 0)
+    throw std::invalid_argument(fmt::format(
+        "the load drives the prime mover beyond {:.4g} rpm at the operating point: it cannot brake "
+        "the pumps",
+        rpm(hi)));
+  // The highest speed of a grid down the stable branch where the prime mover carries the pumps
+  // (the pumps' torque grows as the speed falls: a slower pump swivels further for the same flow).
+  constexpr int n_grid = 400;
+  double a = lo, b = hi, worst = -std::numeric_limits<double>::infinity(), at = lo, need_at = 0;
+  bool found = false;
+  for (int k = n_grid - 1; k >= 0 && !found; --k) {
+    const double w = lo + (hi - lo) * k / n_grid, f = surplus(w);
+    if (f > 0) {
+      a = w;
+      b = lo + (hi - lo) * (k + 1) / n_grid;
+      found = true;
+    } else if (f > worst) {
+      worst = f;
+      at = w;
+      need_at = needed;
+    }
+  }
+  if (!found)
+    throw std::invalid_argument(fmt::format(
+        "the prime mover cannot carry the operating point at any speed from {:.4g} to {:.4g} rpm: nearest at "
+        "{:.4g} rpm, where it gives {:.4g} N·m and the pumps need {:.4g} N·m",
+        rpm(lo), rpm(hi), rpm(at), prime_mover_torque(m, at), need_at));
+  for (int k = 0; k < 200 && b - a > 1e-12 * hi; ++k) {
+    const double mid = (a + b) / 2;
+    (surplus(mid) > 0 ? a : b) = mid;
+  }
+  const double w = (a + b) / 2;
+  operating_state op = operating_at(p, e, compensated, speed_ratio(p, w));
+  op.omega_e = w;
+  if (anti_stall_factor(m, w) < 1)
+    throw std::invalid_argument(
+        fmt::format("the anti-stall limiter would de-stroke the pump at the operating point: the prime mover "
+                    "runs at {:.4g} rpm there, below the limiter's {:.4g} rpm",
+                    rpm(w), rpm(m.anti_stall_speed)));
   return op;
 }
 
 std::vector<double> derivative(const parameters& p, const effects& e, bool compensated,
                                const operating_state& op, const std::vector<double>& x, double u,
                                double M_a) {
-  const evaluation v = evaluate(p, e, compensated, op, x.at(0), x.at(1), x.at(2), x.at(3), u, M_a, 0.0);
+  // The prime mover (if any) held at its operating speed: the linear model's pump runs at a constant speed.
+  const evaluation v =
+      evaluate(p, e, compensated, op, x.at(0), x.at(1), x.at(2), x.at(3), u, M_a, 0.0, 0.0, 0.0, op.omega_e);
   return {v.d_omega, v.d_gA, v.d_gB, v.d_phis, v.q_p};
 }
 
@@ -568,8 +738,9 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
   const double q_ref = std::max(
       {p.Q_pump_max > 0 ? p.Q_pump_max : p.relief_flow, p.lin.D_m * std::abs(p.Omega_0) / p.lin.eta_v, 1e-9});
   const double P_ref = std::max({p.P_set, std::abs(op.g_A), std::abs(op.g_B), p.p_atm});
+  const bool engine = p.prime_mover.active();
   const scales s{std::max(p.speed_scale > 0 ? p.speed_scale : std::abs(p.Omega_0), 1.0), P_ref,
-                 std::max(p.phi_max, 0.1), q_ref};
+                 std::max(p.phi_max, 0.1), q_ref, std::max(op.omega_e, 1.0)};
   // The relief valves' dynamics add their two lagged flows to the state (both closed at rest).
   const bool lag = e.relief_flow && p.relief_time_constant > 0;
   const double t_last = T * static_cast<double>(steps);
@@ -599,20 +770,24 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
   if (pi) current = control(0.0, op.omega, profile_now);
   bool ramps = false;
   for (const auto& [end, g] : segments) ramps = ramps || g.ramps();
-  const system sys{p, e, compensated, op, s, &current, lag, ramps};
+  const system sys{p, e, compensated, op, s, &current, engine, lag, ramps};
   const jacobian jac{sys};
 
-  state y((lag ? n_core + 2 : n_core) + (ramps ? 1 : 0), 0.0);  // τ = 0 last, when timed
+  state y(n_core + (engine ? 1 : 0) + (lag ? 2 : 0) + (ramps ? 1 : 0), 0.0);  // τ = 0 last, when timed
   y[0] = op.omega / s.omega;
   y[1] = op.g_A / s.pressure;
   y[2] = op.g_B / s.pressure;
   y[3] = op.phi_s / s.angle;
+  if (engine) y[n_core] = op.omega_e / s.omega_e;
 
   run r;
   r.T = T;
   for (auto* v : {&r.omega, &r.g_A, &r.g_B, &r.phi, &r.q_p, &r.q_relief, &r.q_makeup, &r.g_c, &r.P_input,
                   &r.P_load, &r.u})
     v->reserve(steps + 1);
+  if (engine)
+    for (auto* v : {&r.omega_e, &r.T_e, &r.anti_stall}) v->reserve(steps + 1);
+  const double w_stall = stall_speed(p.prime_mover);
   // The prime mover's power: the pump's shaft and the charge pump (effect 9), or, without a
   // charge pump of its own, the charge flow's power into the loop [W].
   const auto input_power = [&e](const evaluation& v) {
@@ -640,6 +815,14 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
     const auto first = [t](double& at, bool now) {
       if (now && at < 0) at = t;
     };
+    if (engine) {
+      const double w_e = x[n_core] * s.omega_e;
+      r.omega_e.push_back(w_e);
+      r.T_e.push_back(v.T_e);
+      r.anti_stall.push_back(v.anti_stall);
+      first(r.first_stall, w_e < w_stall);
+      first(r.first_anti_stall, v.anti_stall < 1);
+    }
     first(r.first_swivel_limit, v.at_swivel_limit);
     first(r.first_relief, std::abs(v.q_relief) > tiny_flow);
     first(r.first_makeup, v.q_anticavitation > tiny_flow);
@@ -669,7 +852,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
   const auto rhs = std::make_pair(sys, jac);
   std::array<double, n_energy> E{};
   std::array<double, n_outside> E_out{};
-  std::array<double, 4> E_split{};  // ∫max(P_input, 0), ∫min(P_input, 0), the same of P_load [J]
+  std::array<double, 4> E_split{};   // ∫max(P_input, 0), ∫min(P_input, 0), the same of P_load [J]
+  std::array<double, 2> E_engine{};  // ∫T_e·ω_e, ∫i·(T_p + T_cp)·ω_e [J]
   state x(y.size());
   const auto integrate_powers = [&](double a, double b) {
     const double c = (a + b) / 2, h = (b - a) / 2, d = h * std::sqrt(0.6);
@@ -685,6 +869,8 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
       E_split[1] += w * h * std::min(P_in, 0.0);
       E_split[2] += w * h * std::max(v.P_load, 0.0);
       E_split[3] += w * h * std::min(v.P_load, 0.0);
+      E_engine[0] += w * h * v.P_engine;
+      E_engine[1] += w * h * v.P_engine_load;
     }
   };
   stepper.initialize(y, 0.0, std::min(T, 1e-4));
@@ -781,6 +967,16 @@ run simulate(const parameters& p, const effects& e, bool compensated, const inpu
                          r.E_friction, r.dE_kinetic, r.dE_oil})
     scale = std::max(scale, std::abs(v));
   r.energy_residual = scale > 0 ? (into - out - r.dE_kinetic - r.dE_oil) / scale : 0.0;
+  if (engine) {
+    // The prime mover's shaft: what it gave against what the pumps took and its rotor stored.
+    const double w1e = r.omega_e.back();
+    r.E_engine = E_engine[0];
+    r.E_engine_load = E_engine[1];
+    r.dE_engine_kinetic = p.prime_mover.J * (w1e * w1e - op.omega_e * op.omega_e) / 2;
+    const double big =
+        std::max({std::abs(r.E_engine), std::abs(r.E_engine_load), std::abs(r.dE_engine_kinetic)});
+    r.engine_residual = big > 0 ? (r.E_engine - r.E_engine_load - r.dE_engine_kinetic) / big : 0.0;
+  }
   return r;
 }
 

@@ -68,6 +68,44 @@ inline effects defaults() {
   return e;
 }
 
+/// The prime mover that drives the pump (issue 23, item 3; docs/dynamics.md §12; thesis §VI names
+/// it as the model's extension). The thesis's is a constant speed, the default; an electric motor
+/// or a diesel engine makes the pump's speed a state of the model,
+///   J_e·ω̇_e = T_e(ω_e) − i·(T_p + T_cp),  ω_p = i·ω_e,
+/// with the pump's and the charge pump's shaft torques T_p, T_cp (their flows in proportion to
+/// ω_p/ω_p,0, the design's pump speed at which K_q holds, eq. B.2).
+struct prime_mover {
+  enum class kind { constant_speed, electric, diesel };
+  kind type = kind::constant_speed;
+  double J = 0;           ///< inertia on the prime mover's shaft, the pump's rotor referred to it [kg*m2]
+  double ratio = 1;       ///< i: the pump's speed over the prime mover's [-]
+  double pump_speed = 0;  ///< ω_p,0: the pump speed of the design, at which K_q and Q_cp hold [rad/s]
+  // An induction motor (Kloss): T_e = 2·T_b·s·s_b/(s² + s_b²), s = 1 − ω_e/ω_sync.
+  double synchronous_speed = 0;  ///< ω_sync [rad/s]
+  double breakdown_torque = 0;   ///< T_b, the pull-out torque [N*m]
+  double breakdown_slip = 0;     ///< s_b, from the rated point: s_r·(k + √(k² − 1)), k = T_b/T_r [-]
+  double rated_torque = 0;       ///< T_r, the continuous rating (electric and diesel) [N*m]
+  // A diesel engine with a droop governor: fuel f = clamp((ω_hi − ω_e)/(ω_hi − ω_r), 0, 1) and
+  // T_e = f·(T_full(ω_e) + T_f) − T_f; below the curve's lowest speed T_full falls linearly to 0.
+  std::vector<double> curve_speed, curve_torque;  ///< the full-load torque curve [rad/s], [N*m]
+  double rated_speed = 0;      ///< ω_r: full fuel from here down (the governor's full-load speed) [rad/s]
+  double high_idle = 0;        ///< ω_hi = ω_r·(1 + δ): no fuel from here up [rad/s]
+  double motoring_torque = 0;  ///< T_f: the engine's friction with no fuel (engine braking) [N*m]
+  /// The anti-stall limiter: the pump's command times a = clamp((ω_e − ω_as + Δω_as)/Δω_as, 0, 1),
+  /// de-stroking it as the prime mover's speed falls below ω_as; ω_as = 0: none [rad/s].
+  double anti_stall_speed = 0;
+  double anti_stall_band = 0;  ///< Δω_as: the pump fully de-stroked at ω_as − Δω_as [rad/s]
+  bool active() const { return type != kind::constant_speed; }
+};
+
+/// The prime mover's torque at its speed ω_e [N*m] (zero for the constant speed).
+double prime_mover_torque(const prime_mover& m, double omega);
+/// The speed below which the prime mover has stalled: the electric motor's pull-out speed
+/// ω_sync·(1 − s_b), the diesel's lowest speed of its torque curve [rad/s].
+double stall_speed(const prime_mover& m);
+/// The anti-stall limiter's factor a(ω_e) on the pump's command, in [0, 1] [-].
+double anti_stall_factor(const prime_mover& m, double omega);
+
 /// Everything the model needs, SI. `lin` holds the twelve parameters of the linear model; the
 /// rest are the large-signal model's own (docs/dynamics.md §9.2 gives each default's source).
 struct parameters {
@@ -116,6 +154,7 @@ struct parameters {
   /// The integrator's speed scale (what counts as a large speed error); 0: |Ω_0|. A duty cycle that
   /// starts at rest (Ω_0 = 0) keeps the design's speed here [rad/s].
   double speed_scale = 0;
+  struct prime_mover prime_mover;  ///< the pump's drive; constant speed by default
 };
 
 /// β at gauge pressure g [Pa]: eq. 4.8 with the air term of eq. 4.9 at the line's absolute
@@ -134,6 +173,9 @@ struct operating_state {
   double K_l = 0;    ///< the motor's laminar leakage coefficient (effect 5) [m3/(s*Pa)]
   double K_lp = 0;   ///< the pump's laminar leakage coefficient (effects 5 and 7) [m3/(s*Pa)]
   double g_c = 0;    ///< gauge pressure of the charge gallery (effect 9) [Pa]
+  /// The prime mover's speed where its torque carries the pump's (with a prime mover; else the
+  /// design's, ω_p,0/i) [rad/s].
+  double omega_e = 0;
 };
 
 /// Throws std::invalid_argument (a message for the caller to place) when the operating point
@@ -158,6 +200,12 @@ struct run {
   /// The control current above I_0 the pump is given: the profile's, or the speed controller's
   /// output after its clamp, u[k] the one held over the step that ends at t_k (u[0] = u_0) [A].
   std::vector<double> u;
+  /// With a prime mover only (else empty): its speed ω_e and torque T_e [rad/s], [N*m], and the
+  /// anti-stall limiter's factor a [-].
+  std::vector<double> omega_e, T_e, anti_stall;
+  /// With a prime mover: ∫T_e·ω_e dt, what it gave its shaft; ∫i·(T_p + T_cp)·ω_e dt, what the
+  /// pumps took; the change of its kinetic energy; and (given − taken − stored)/max(|each|) [J], [-].
+  double E_engine = 0, E_engine_load = 0, dE_engine_kinetic = 0, engine_residual = 0;
   /// Energies over the run [J], integrated with the states (those outside the loop: by the
   /// trapezoidal rule on the samples). Into the loop: the pump's hydraulic energy Δp·q_p and the charge
   /// circuit's g·Q_c. Dissipated in the loop: relief, motor leakage, motor torque loss, viscous,
@@ -184,6 +232,8 @@ struct run {
   /// (charge flow short); the servo at its rate limit.
   double first_swivel_limit = -1, first_relief = -1, first_makeup = -1, first_line_swap = -1,
          first_reversed = -1, first_cavitation = -1, first_charge_short = -1, first_rate_limit = -1;
+  /// With a prime mover: its speed below stall_speed, and the anti-stall limiter acting (a < 1) [s].
+  double first_stall = -1, first_anti_stall = -1;
   /// The motor at rest (|ω| < ω_s) for at least `stop_dwell`: when the first such rest began and
   /// how long it lasted [s]; negative when it never rested that long.
   double first_stopped = -1, stopped_for = -1;

@@ -65,6 +65,8 @@ std::string describe_effect(const std::string& effect) {
   if (effect == "charge_short")
     return "the charge flow short (the charge relief closed, the charge pressure falling)";
   if (effect == "servo_rate_limit") return "the pump's servo at its rate limit";
+  if (effect == "prime_mover_stall") return "the prime mover stalled (below its pull-out or lowest speed)";
+  if (effect == "anti_stall") return "the anti-stall limiter de-stroking the pump";
   return effect;
 }
 
@@ -136,6 +138,38 @@ void check_effects(const large_signal_result& ls, const case_file& c) {
   if (ls.effects.coulomb_friction && !(p.omega_smooth > 0))
     throw_input(q.present ? q.where : c.dynamics.where, "dynamics.large_signal.friction_smoothing_speed", "0",
                 "the Coulomb friction needs a smoothing speed above zero");
+}
+
+/// The prime mover of [prime_mover] (docs/dynamics.md §12), or the constant speed without one.
+large_signal::prime_mover prime_mover_of(const case_file& c) {
+  large_signal::prime_mover m;
+  const auto& q = c.prime_mover;
+  if (!q.present) return m;
+  m.J = q.inertia.value_or(0);
+  m.ratio = q.ratio;
+  m.pump_speed = c.pump.n;
+  if (q.kind == "electric") {
+    m.type = large_signal::prime_mover::kind::electric;
+    m.synchronous_speed = q.synchronous_speed.value_or(0);
+    m.rated_torque = q.rated_torque.value_or(0);
+    m.breakdown_torque = q.breakdown_torque.value_or(0);
+    // Kloss's equation through the rated point: T_r/T_b = 2/(s_r/s_b + s_b/s_r), the root on the
+    // stable side, s_b = s_r·(k + √(k² − 1)) with k = T_b/T_r.
+    const double s_r = 1 - q.rated_speed.value_or(0) / m.synchronous_speed,
+                 k = m.breakdown_torque / m.rated_torque;
+    m.breakdown_slip = s_r * (k + std::sqrt(k * k - 1));
+  } else {
+    m.type = large_signal::prime_mover::kind::diesel;
+    m.curve_speed = q.curve_speed;
+    m.curve_torque = q.curve_torque;
+    m.rated_speed = q.rated_speed.value_or(0);
+    m.high_idle = m.rated_speed * (1 + q.droop.value_or(0));
+    m.motoring_torque = q.motoring_torque.value_or(0);
+    m.rated_torque = large_signal::prime_mover_torque(m, m.rated_speed);  // the curve at ω_r
+  }
+  m.anti_stall_speed = q.anti_stall_speed.value_or(0);
+  m.anti_stall_band = q.anti_stall_band.value_or(0);
+  return m;
 }
 
 /// The large-signal parameters as the dossier and results.json list them, each given or derived.
@@ -262,6 +296,8 @@ large_signal_result large_signal_setup(const case_file& c, const design::design&
   else if (c.dynamics.air == air_process::isothermal)
     p.kappa = 1;
   if (q.friction_smoothing_speed) p.omega_smooth = *q.friction_smoothing_speed;
+  p.prime_mover = prime_mover_of(c);
+  ls.speed_droop_limit = c.prime_mover.speed_droop_limit;
   if (q.relative_tolerance) ls.solver.rel_tol = *q.relative_tolerance;
   if (q.absolute_tolerance) ls.solver.abs_tol = *q.absolute_tolerance;
   check_effects(ls, c);
@@ -276,7 +312,8 @@ std::vector<effect_event> effect_events(const large_signal::run& a) {
         std::pair{"makeup_flow", a.first_makeup}, std::pair{"stopped", a.first_stopped},
         std::pair{"line_swap", a.first_line_swap}, std::pair{"motor_reversed", a.first_reversed},
         std::pair{"cavitation", a.first_cavitation}, std::pair{"charge_short", a.first_charge_short},
-        std::pair{"servo_rate_limit", a.first_rate_limit}})
+        std::pair{"servo_rate_limit", a.first_rate_limit}, std::pair{"prime_mover_stall", a.first_stall},
+        std::pair{"anti_stall", a.first_anti_stall}})
     if (t >= 0) out.push_back({name, t});
   std::stable_sort(out.begin(), out.end(),
                    [](const auto& x, const auto& y) { return x.first_time < y.first_time; });
@@ -320,6 +357,8 @@ large_signal_run run_large_signal_one(const large_signal_result& ls, const dynam
   out.effects = effect_events(a);
   for (const model_state x : model_states) compare(out.departures, x, metrics_of(lin, x), metrics_of(out, x));
   out.bulk_modulus_at_operating = large_signal::bulk_modulus(ls.params, a.g_A.front());
+  if (ls.params.prime_mover.active())
+    out.engine = summarise_prime_mover(ls.params.prime_mover, a, false, ls.speed_droop_limit);
   return out;
 }
 

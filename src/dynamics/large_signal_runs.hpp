@@ -23,6 +23,7 @@
 #include "dynamics/model_kind.hpp"
 #include "dynamics/model_state.hpp"
 #include "dynamics/parameters.hpp"
+#include "dynamics/prime_mover.hpp"
 #include "dynamics/simulate.hpp"
 
 namespace hstcad {
@@ -66,9 +67,10 @@ struct large_signal_run {
   /// `relief_open_time` the time it passed flow.
   trajectory dev;
   signal_metrics speed, pressure, flow;
-  std::vector<effect_event> effects;     ///< in order of first time
-  std::vector<departure> departures;     ///< every comparison, above the threshold or not
-  double bulk_modulus_at_operating = 0;  ///< β of line A at its operating pressure [Pa]
+  std::vector<effect_event> effects;          ///< in order of first time
+  std::vector<departure> departures;          ///< every comparison, above the threshold or not
+  double bulk_modulus_at_operating = 0;       ///< β of line A at its operating pressure [Pa]
+  std::optional<prime_mover_summary> engine;  ///< with a [prime_mover]: its run
   bool ran() const { return failure.empty(); }
 };
 
@@ -79,9 +81,10 @@ struct large_signal_result {
   large_signal::effects effects;
   large_signal::parameters params;
   large_signal::solver_options solver;
-  std::vector<parameter_row> table;    ///< the model's own parameters, as the linear table
-  std::vector<large_signal_run> runs;  ///< one per linear run, in the same order
-  double departure_threshold = 0.1;    ///< a departure above this is a finding [-]
+  std::vector<parameter_row> table;         ///< the model's own parameters, as the linear table
+  std::vector<large_signal_run> runs;       ///< one per linear run, in the same order
+  double departure_threshold = 0.1;         ///< a departure above this is a finding [-]
+  std::optional<double> speed_droop_limit;  ///< [prime_mover] speed_droop_limit [-]
 };
 
 /// The most samples the large-signal runs of a case take in all: 2e6, ten runs of 200 s at 1 ms.

@@ -1719,6 +1719,7 @@ const std::vector<section_kind>& dossier_sections() {
       {"transients", "Transients", true, [](I in, T t) { return transients_section(in, t); }},
       {"speed_control", "Speed control", true, [](I in, T t) { return speed_control_section(in, t); }},
       {"cycles", "Duty cycles", true, [](I in, T t) { return cycles_section(in, t); }},
+      {"prime_mover", "Prime mover", true, [](I in, T t) { return prime_mover_section(in, t); }},
       {"findings", "Findings", false, [](I in, T t) { return findings_section(in, units_of(t.units)); }},
       {"appendix", "Appendix", false, [](I in, T) { return appendix_section(in); }},
   };
@@ -1783,6 +1784,8 @@ document assemble(const dossier_input& in, const dossier_template& t) {
     // A case without duty cycles has no "Duty cycles" section (its dossier stays as it was).
     if (std::string_view(k.id) == "cycles" && in.dyn->cycles.empty()) continue;
     if (std::string_view(k.id) == "speed_control" && !in.dyn->speed_control.requested) continue;
+    if (std::string_view(k.id) == "prime_mover" && !in.dyn->large_signal.params.prime_mover.active())
+      continue;
     doc.sections.push_back(k.make(in, t));
   }
   return doc;

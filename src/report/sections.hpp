@@ -26,4 +26,7 @@ section speed_control_section(const dossier_input& in, const dossier_template& t
 /// "Duty cycles" (report/cycles.cpp): every [[dynamics.cycle]] of the case (issue 23).
 section cycles_section(const dossier_input& in, const dossier_template& t);
 
+/// "Prime mover" (report/prime_mover.cpp): the [prime_mover] that drives the pump (issue 23).
+section prime_mover_section(const dossier_input& in, const dossier_template& t);
+
 }  // namespace hstcad::report

@@ -232,6 +232,59 @@ void review_speed_control(const dynamics::dynamics_result& r, Add& add) {
   }
 }
 
+/// The prime mover's findings (issue 23, item 3): a run in which it stalled, one that overloads it
+/// (a cycle's RMS torque, a step's final torque above its rating), and a droop beyond the case's
+/// speed_droop_limit.
+template <class Add>
+void review_prime_mover(const dynamics::dynamics_result& r, Add& add) {
+  const auto& m = r.large_signal.params.prime_mover;
+  if (!m.active()) return;
+  const bool electric = m.type == dynamics::large_signal::prime_mover::kind::electric;
+  const auto one = [&](const std::string& what, const std::string& subject,
+                       const std::optional<dynamics::prime_mover_summary>& e) {
+    if (!e) return;
+    if (e->first_stall >= 0)
+      add(severity::error, "prime-mover-stall", subject,
+          fmt::format(
+              "In {} the prime mover stalls at t = {}: its speed falls below {} ({}), the pumps asking "
+              "more torque than it gives. An anti-stall limiter ([prime_mover] anti_stall_speed), a "
+              "larger prime mover or a lower relief setting prevents it.",
+              what, q(quantity_kind::time, e->first_stall, 3),
+              q(quantity_kind::speed, dynamics::large_signal::stall_speed(m)),
+              electric ? "its pull-out speed" : "the lowest speed of its torque curve"));
+    else if (e->overloaded)
+      add(severity::warning, "prime-mover-overload", subject,
+          fmt::format(
+              "In {} the prime mover is overloaded: {} {} lies above its rating of {}{}.", what,
+              subject.rfind("cycle", 0) == 0 ? "the RMS torque" : "the final torque",
+              q(quantity_kind::torque, subject.rfind("cycle", 0) == 0 ? e->torque_rms : e->torque_final),
+              q(quantity_kind::torque, m.rated_torque),
+              electric ? "" : " (its full-load curve at the governed speed)"));
+    if (!electric && e->omega_max > m.high_idle)
+      add(severity::warning, "prime-mover-overspeed", subject,
+          fmt::format(
+              "In {} the load drives the engine to {}, beyond its high idle of {}: with the fuel cut, "
+              "its friction torque of {} cannot brake what the pumps give back. A brake valve or a "
+              "retarder on the load side takes it.",
+              what, q(quantity_kind::speed, e->omega_max), q(quantity_kind::speed, m.high_idle),
+              q(quantity_kind::torque, m.motoring_torque)));
+    if (e->droop_exceeded)
+      add(severity::warning, "prime-mover-speed-droop", subject,
+          fmt::format(
+              "In {} the prime mover's speed droops {} below its operating {} (to {}), beyond the case's "
+              "speed_droop_limit of {}.",
+              what, q(quantity_kind::plain, 100 * e->droop, 3) + " %", q(quantity_kind::speed, e->omega_0),
+              q(quantity_kind::speed, e->omega_min),
+              q(quantity_kind::plain, 100 * r.large_signal.speed_droop_limit.value_or(0), 3) + " %"));
+  };
+  for (const auto& run : r.large_signal.runs)
+    one(fmt::format("scenario “{}” ({} model, large-signal)", run.name, run.model),
+        fmt::format("scenario “{}” ({})", run.name, run.model), run.engine);
+  for (const auto& c : r.cycles)
+    one(fmt::format("duty cycle “{}” ({} model)", c.name, c.model),
+        fmt::format("cycle “{}” ({})", c.name, c.model), c.engine);
+}
+
 }  // namespace
 
 /// The operating point and the current basis against the pump's control range (eq. B.1).
@@ -339,6 +392,7 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
   review_large_signal(r, o, add);
   review_cycles(r, add);
   review_speed_control(r, add);
+  review_prime_mover(r, add);
   return out;
 }
 
