@@ -226,3 +226,67 @@ TEST_CASE(
   CHECK(settle(a.omega) < settle(b.omega));  // the wound-up integral holds the current up longer
   CHECK(settle(a.omega) < 5.0);
 }
+
+TEST_CASE(
+    "a closed-loop bandwidth target gives the hand-derived closed loop that bandwidth at the phase margin") {
+  const test::designed_drive dr("hst-design2.toml", "\n[dynamics.speed_control]\nbandwidth = \"4 rad/s\"\n");
+  const double T = dr.r.setup.T;
+  const auto& sc = dr.r.speed_control;
+  REQUIRE(sc.loops.size() == 2);
+  const auto& loop = sc.loops[1];  // the compensated model's
+  REQUIRE(loop.tuned());
+  REQUIRE(loop.bandwidth_target);
+  const test::thesis_linear G(dr.r.setup.p, true);
+  const auto L = [&](double w) {
+    return loop.pi.K_P * (1.0 + 1.0 / (cplx(0, w) * loop.pi.T_i)) * G.at(w) * std::exp(cplx(0, -w * T / 2));
+  };
+  const auto closed = [&](double w) { return std::abs(L(w) / (1.0 + L(w))); };
+  // The hand loop at the crossover found: |L| = 1 with the margin asked for.
+  const double wc = loop.crossover_target;
+  CHECK(std::abs(L(wc)) == Approx(1).epsilon(1e-6));
+  CHECK(std::numbers::pi - std::abs(std::arg(L(wc))) == Approx(60 * deg).epsilon(1e-6));
+  // |T| is 1/√2 at the bandwidth asked for, and above it everywhere below (the first crossing).
+  CHECK(closed(4.0) == Approx(1 / std::sqrt(2.0)).epsilon(1e-6));
+  for (int i = 0; i < 200; ++i)
+    CHECK(closed(4.0 * std::pow(10.0, -3.0 + 3.0 * i / 200.0)) > 1 / std::sqrt(2.0));
+  // The dossier's figure on the grid agrees with it to the grid's spacing.
+  REQUIRE(loop.closed_loop_bandwidth);
+  CHECK(*loop.closed_loop_bandwidth == Approx(4.0).epsilon(0.05));
+  // A target of both kinds, or a bandwidth no PI reaches, is refused.
+  CHECK_THROWS_WITH(test::designed_drive("hst-design2.toml",
+                                         "\n[dynamics.speed_control]\ncrossover = \"3 rad/s\"\n"
+                                         "bandwidth = \"4 rad/s\"\n"),
+                    Catch::Contains("dynamics.speed_control.bandwidth") && Catch::Contains("not both"));
+  const test::designed_drive far("hst-design2.toml",
+                                 "\n[dynamics.speed_control]\nbandwidth = \"5000 rad/s\"\n");
+  for (const auto& l : far.r.speed_control.loops)
+    CHECK_THAT(l.failure, Catch::Contains("bandwidth of 5000 rad/s"));
+}
+
+TEST_CASE("on the linear model the PI loop's droop is zero and the open loop's is the hand steady state") {
+  const test::designed_drive dr("hst-design2.toml", "\n[dynamics.speed_control]\ncrossover = \"3 rad/s\"\n");
+  const auto& sc = dr.r.speed_control;
+  const test::thesis_linear G(dr.r.setup.p, true);
+  const auto& L = dr.r.setup.p;
+  std::size_t seen = 0;
+  for (const auto& run : sc.runs) {
+    if (run.model != dynamics::model_kind::compensated) continue;
+    INFO(run.name);
+    REQUIRE(run.linear_speed.size() == run.abs.omega.size());
+    if (run.d_torque == 0) {
+      CHECK(std::abs(run.linear_final_error) < 1e-6 * run.d_reference);  // the speed step reached
+      ++seen;
+      continue;
+    }
+    // The open loop at rest under ΔM: δx = −A⁻¹·[−ΔM/J, 0, 0] (eq. 4.19–4.21 with 4.24).
+    const Eigen::Vector3d m(-run.d_torque / L.J, 0, 0);
+    const double droop = (G.A.inverse() * m)(0);  // −δω_ss: a positive droop
+    REQUIRE(droop > 0);
+    if (!run.controlled)
+      CHECK(run.linear_final_error == Approx(droop).epsilon(1e-4));
+    else
+      CHECK(std::abs(run.linear_final_error) < 1e-6 * droop);
+    ++seen;
+  }
+  CHECK(seen == 3);
+}

@@ -608,6 +608,7 @@ json speed_control_json(const dynamics::speed_control_result& sc) {
   for (const auto& l : sc.loops) {
     json j = {{"model", to_string(l.model)},
               {"crossover_target_rad_s", num(l.crossover_target)},
+              {"bandwidth_target_rad_s", number_or_null(l.bandwidth_target)},
               {"phase_margin_target_deg", num(l.phase_margin_target * deg)},
               {"tuned", l.tuned()},
               {"failure", l.tuned() ? json(nullptr) : json(l.failure)}};
@@ -644,6 +645,8 @@ json speed_control_json(const dynamics::speed_control_result& sc) {
       j["final_speed_error_rad_s"] = num(run.final_error);
       j["peak_speed_error_rad_s"] = num(run.peak_error);
       j["saturated_time_s"] = num(run.saturated_time);
+      j["linear"] = {{"final_speed_error_rad_s", num(run.linear_final_error)},
+                     {"peak_speed_error_rad_s", num(run.linear_peak_error)}};
       j["energy_balance_residual"] = num(run.abs.energy_residual);
       j["integrator"] = integrator_json(run.abs);
     }

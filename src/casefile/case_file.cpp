@@ -242,6 +242,13 @@ void read_dynamics(reader& top, case_file& c, problem_list& p) {
     reader sr(*sc, "dynamics.speed_control", c, p);
     S.where = sr.where();
     casefile_detail::read_parameters(sr, casefile::speed_control_parameters(), S);
+    // The target: a crossover or a closed-loop bandwidth, one of the two.
+    if (sr.has("crossover") == sr.has("bandwidth"))
+      p.add(S.where, sr.field(sr.has("crossover") ? "bandwidth" : "crossover"), "",
+            sr.has("crossover")
+                ? "the loop's target is its crossover or its closed-loop bandwidth, not both"
+                : "the loop needs its target: a crossover (e.g. \"3 rad/s\") or a closed-loop "
+                  "bandwidth");
     sr.finish();
   }
   read_large_signal(r, c, p);

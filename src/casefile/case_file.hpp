@@ -244,8 +244,9 @@ struct large_signal_request {
 struct speed_control_request {
   bool present = false;
   location where;
-  bool enabled = true;                                      ///< tune and analyse the loop
-  std::optional<double> crossover;                          ///< ω_c of the loop [rad/s]; required
+  bool enabled = true;              ///< tune and analyse the loop
+  std::optional<double> crossover;  ///< ω_c of the loop [rad/s]; this or the bandwidth
+  std::optional<double> bandwidth;  ///< the closed loop's −3 dB bandwidth ω_b [rad/s]; this or the crossover
   double phase_margin = 60 * 3.14159265358979323846 / 180;  ///< φ_m [rad]; default 60°
 };
 

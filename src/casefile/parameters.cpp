@@ -181,8 +181,10 @@ const std::vector<parameter<speed_control_request>>& speed_control_parameters() 
   constexpr double deg = 3.14159265358979323846 / 180;
   static const std::vector<parameter<C>> rows = {
       flag("enabled", &C::enabled, "dynamics.md §11"),
-      required(quantity("crossover", dim::rotational_speed, positive_up_to(1e4, "rad/s"), &C::crossover,
-                        "dynamics.md §11")),
+      quantity("crossover", dim::rotational_speed, positive_up_to(1e4, "rad/s"), &C::crossover,
+               "dynamics.md §11"),
+      quantity("bandwidth", dim::rotational_speed, positive_up_to(1e4, "rad/s"), &C::bandwidth,
+               "dynamics.md §11.2"),
       quantity("phase_margin", dim::angle, closed(10 * deg, 89 * deg, "deg", deg), &C::phase_margin,
                "dynamics.md §11"),
   };

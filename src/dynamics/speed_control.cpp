@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <tuple>
@@ -60,6 +61,74 @@ pi_gains tune_pi(const linear_model& lm, double T, double crossover, double phas
   return g;
 }
 
+std::optional<double> closed_loop_bandwidth(const linear_model& lm, double T, const pi_gains& g,
+                                            double omega_hint) {
+  const double level = 1 / std::sqrt(2.0);
+  const auto closed = [&](double w) {
+    const cplx l = g.K_P * (1.0 + 1.0 / (cplx(0, w) * g.T_i)) * speed_plant(lm, T, w);
+    return std::abs(l / (1.0 + l));
+  };
+  double below = omega_hint * 1e-3;
+  for (int i = 1; i <= 1200; ++i) {
+    const double w = omega_hint * std::pow(10.0, -3.0 + 6.0 * i / 1200);
+    if (closed(w) < level) {
+      double a = below, b = w;
+      for (int k = 0; k < 200 && b - a > 1e-10 * b; ++k) {
+        const double m = std::sqrt(a * b);
+        (closed(m) < level ? b : a) = m;
+      }
+      return std::sqrt(a * b);
+    }
+    below = w;
+  }
+  return std::nullopt;
+}
+
+double crossover_for_bandwidth(const linear_model& lm, double T, double bandwidth, double phase_margin) {
+  // The bandwidth a crossover gives, or none where no PI meets the margin there.
+  const auto reached = [&](double wc) -> std::optional<double> {
+    try {
+      return closed_loop_bandwidth(lm, T, tune_pi(lm, T, wc, phase_margin), wc);
+    } catch (const std::invalid_argument&) {
+      return std::nullopt;
+    }
+  };
+  double lo_bw = std::numeric_limits<double>::infinity(), hi_bw = 0, below = 0;
+  for (int i = 0; i <= 240; ++i) {
+    const double wc = bandwidth / 30 * std::pow(90.0, i / 240.0);
+    const auto bw = reached(wc);
+    if (!bw) {
+      below = 0;  // a gap: the bracket restarts beyond it
+      continue;
+    }
+    lo_bw = std::min(lo_bw, *bw);
+    hi_bw = std::max(hi_bw, *bw);
+    if (*bw >= bandwidth && below > 0) {
+      double a = below, b = wc;
+      for (int k = 0; k < 200 && b - a > 1e-12 * b; ++k) {
+        const double m = std::sqrt(a * b);
+        const auto at = reached(m);
+        (at && *at >= bandwidth ? b : a) = m;
+      }
+      return b;
+    }
+    if (*bw < bandwidth) below = wc;
+  }
+  throw std::invalid_argument(
+      hi_bw > 0
+          ? fmt::format("no crossover from {:.4g} to {:.4g} rad/s gives a closed-loop bandwidth of {:.4g} "
+                        "rad/s with a phase margin of {:.1f}°: the PI loops that meet the margin there "
+                        "reach {:.4g} to {:.4g} rad/s{}",
+                        bandwidth / 30, 3 * bandwidth, bandwidth, phase_margin * 180 / pi, lo_bw, hi_bw,
+                        lo_bw < bandwidth && bandwidth < hi_bw
+                            ? ", but pass this one only where the bandwidth jumps (a lightly damped "
+                              "resonance lifts the closed loop) or across crossovers no PI tunes"
+                            : "")
+          : fmt::format("no crossover from {:.4g} to {:.4g} rad/s meets a phase margin of {:.1f}° with a PI "
+                        "controller, so no bandwidth of {:.4g} rad/s is reached",
+                        bandwidth / 30, 3 * bandwidth, phase_margin * 180 / pi, bandwidth));
+}
+
 speed_loop analyse_speed_loop(model_kind model, const linear_model& lm, double T, const pi_gains& g,
                               const std::vector<double>& omega) {
   speed_loop s;
@@ -100,12 +169,13 @@ speed_loop analyse_speed_loop(model_kind model, const linear_model& lm, double T
 
 speed_control_result analyse_speed_control(const speed_control_request& q, const dynamics_result& r) {
   speed_control_result out;
-  out.requested = q.present && q.enabled && q.crossover;
+  out.requested = q.present && q.enabled && (q.crossover || q.bandwidth);
   if (!out.requested) return out;
-  const double crossover = *q.crossover;
   for (const auto* m : {&r.uncompensated, &r.compensated}) {
     speed_loop loop;
+    double crossover = q.crossover.value_or(0);
     try {
+      if (q.bandwidth) crossover = crossover_for_bandwidth(m->lm, r.setup.T, *q.bandwidth, q.phase_margin);
       const pi_gains g = tune_pi(m->lm, r.setup.T, crossover, q.phase_margin);
       loop = analyse_speed_loop(m->model, m->lm, r.setup.T, g, r.frequency.omega);
       const cplx P = speed_plant(m->lm, r.setup.T, crossover);
@@ -116,11 +186,38 @@ speed_control_result analyse_speed_control(const speed_control_request& q, const
       loop.failure = e.what();
     }
     loop.crossover_target = crossover;
+    loop.bandwidth_target = q.bandwidth;
     loop.phase_margin_target = q.phase_margin;
     out.loops.push_back(std::move(loop));
   }
   return out;
 }
+
+namespace {
+
+/// The run on the linear model: x_k+1 = G·x_k + H·Δu_k + Q·ΔM (eq. 4.36) in deviations from the
+/// operating point, with the PI's Δu_k = K_P·e_k + I_k, e_k = Δω_ref − x_k[0] (no clamp: the linear
+/// model has no range), or Δu = 0 open loop.
+void linear_speed_run(speed_control_run& run, const linear_model& lm, double T, std::size_t steps,
+                      const pi_gains& g) {
+  const discrete_model dm = discretize(lm, T);
+  vec3 x = vec3::Zero();
+  double integral = 0;
+  run.linear_speed.assign(1, 0.0);
+  run.linear_speed.reserve(steps + 1);
+  run.linear_peak_error = 0;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const double e = run.d_reference - x(0);
+    const double du = run.controlled ? g.K_P * e + integral : 0.0;
+    if (run.controlled) integral += g.K_P * T / g.T_i * e;
+    x = dm.G * x + dm.H * du + dm.Q * run.d_torque;
+    run.linear_speed.push_back(x(0));
+    run.linear_peak_error = std::max(run.linear_peak_error, std::abs(run.d_reference - x(0)));
+  }
+  run.linear_final_error = run.d_reference - x(0);
+}
+
+}  // namespace
 
 void run_speed_control(dynamics_result& r, unsigned threads, double load_share, double speed_share) {
   auto& sc = r.speed_control;
@@ -129,10 +226,10 @@ void run_speed_control(dynamics_result& r, unsigned threads, double load_share, 
   const auto& p = ls.params;
   std::vector<speed_control_run> runs;
   std::vector<pi_gains> gains;
-  double crossover = 0;
+  double crossover = std::numeric_limits<double>::infinity();  // the slowest loop sets the runs' length
   for (const auto& loop : sc.loops) {
     if (!loop.tuned() || !loop.stable) continue;
-    crossover = loop.crossover_target;
+    crossover = std::min(crossover, loop.crossover_target);
     for (const auto& [name, controlled, dM, dw] :
          {std::tuple{"load step, open loop", false, load_share * p.lin.M, 0.0},
           std::tuple{"load step, PI", true, load_share * p.lin.M, 0.0},
@@ -159,6 +256,8 @@ void run_speed_control(dynamics_result& r, unsigned threads, double load_share, 
                                     large_signal::input_profile::step(0, run.d_torque), r.setup.T, steps,
                                     ls.solver, false, run.controlled ? &controller : nullptr);
     });
+    linear_speed_run(run, run.model == model_kind::compensated ? r.compensated.lm : r.uncompensated.lm,
+                     r.setup.T, steps, gains[k]);
     if (!run.ran()) return;
     const double ref = p.Omega_0 + run.d_reference;
     run.final_error = ref - run.abs.omega.back();

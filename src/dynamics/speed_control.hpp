@@ -38,9 +38,10 @@ struct pi_gains {
 /// The speed loop of one model, tuned and analysed.
 struct speed_loop {
   model_kind model = model_kind::uncompensated;
-  double crossover_target = 0;     ///< ω_c asked for [rad/s]
-  double phase_margin_target = 0;  ///< φ_m asked for [rad]
-  std::string failure;             ///< why no PI meets the target; empty when one does
+  double crossover_target = 0;             ///< ω_c asked for, or found for the bandwidth asked for [rad/s]
+  std::optional<double> bandwidth_target;  ///< ω_b asked for, when the case gives a bandwidth [rad/s]
+  double phase_margin_target = 0;          ///< φ_m asked for [rad]
+  std::string failure;                     ///< why no PI meets the target; empty when one does
   pi_gains pi;
   /// The plant at ω_c: |G·e^{−sT/2}| [rad/(s*A)] and its phase [rad], from which the gains follow.
   double plant_gain_at_crossover = 0, plant_phase_at_crossover = 0;
@@ -65,6 +66,17 @@ struct speed_loop {
 /// when φ_C lies outside that range (the plant lags too much at ω_c for the margin, or leads).
 pi_gains tune_pi(const linear_model& lm, double T, double crossover, double phase_margin);
 
+/// The −3 dB bandwidth of the closed loop L/(1 + L) of `lm` with the PI `g` at step T: the first ω
+/// from ω_hint/1000 up at which |T(jω)| falls to 1/√2, refined by bisection to 1e-10 of itself; none
+/// below 1000·ω_hint [rad/s].
+std::optional<double> closed_loop_bandwidth(const linear_model& lm, double T, const pi_gains& g,
+                                            double omega_hint);
+
+/// The crossover ω_c whose tuned PI (tune_pi, phase margin φ_m) gives the closed loop the bandwidth
+/// ω_b: the lowest ω_c of a log grid from ω_b/30 to 3·ω_b at which the bandwidth reaches ω_b, refined
+/// by bisection. Throws std::invalid_argument, with the bandwidths a PI reaches, when none does.
+double crossover_for_bandwidth(const linear_model& lm, double T, double bandwidth, double phase_margin);
+
 /// The loop of `lm` with the PI `g` at step T on the grid `omega` [rad/s]: its margins, the
 /// sensitivity peak and the closed loop's response and bandwidth.
 speed_loop analyse_speed_loop(model_kind model, const linear_model& lm, double T, const pi_gains& g,
@@ -83,6 +95,10 @@ struct speed_control_run {
   double final_error = 0;     ///< ω_ref − ω at the end: the steady droop [rad/s]
   double peak_error = 0;      ///< the largest |ω_ref − ω| after the step [rad/s]
   double saturated_time = 0;  ///< the time the current spent at a limit of the pump's range [s]
+  /// The same run on the linear model (eq. 4.36 with the PI, no clamp): its speed deviation ω − Ω_0
+  /// at each sample [rad/s], and its final and peak speed error as above.
+  std::vector<double> linear_speed;
+  double linear_final_error = 0, linear_peak_error = 0;
   bool ran() const { return failure.empty(); }
 };
 

@@ -36,7 +36,11 @@ data_table tuning_table(const dynamics::speed_control_result& sc) {
     t.rows.push_back(std::move(cells));
   };
   using L = dynamics::speed_loop;
-  row("target crossover ω_c [rad/s]", [](const L& l) { return g(l.crossover_target, 4); });
+  if (!sc.loops.empty() && sc.loops.front().bandwidth_target)
+    row("target closed-loop bandwidth [rad/s]", [](const L& l) { return g(*l.bandwidth_target, 4); });
+  row(sc.loops.empty() || !sc.loops.front().bandwidth_target ? "target crossover ω_c [rad/s]"
+                                                             : "crossover ω_c for it [rad/s]",
+      [](const L& l) { return g(l.crossover_target, 4); });
   row("target phase margin [°]", [](const L& l) { return g(l.phase_margin_target * deg, 3); });
   row("plant |G| at ω_c [rad/(s·A)]", [](const L& l) { return g(l.plant_gain_at_crossover, 4); });
   row("plant phase at ω_c [°]", [](const L& l) { return g(l.plant_phase_at_crossover * deg, 4); });
@@ -134,8 +138,8 @@ section speed_control_section(const dossier_input& in, const dossier_template& t
     lf.svg_name = "speed-loop-" + m + "-load-step";
     wf.svg_name = "speed-loop-" + m + "-speed-step";
     uf.svg_name = "speed-loop-" + m + "-current";
-    lf.p.title = "load step: speed deviation ω − Ω_0, large-signal model, " + m;
-    wf.p.title = "speed step: speed deviation ω − Ω_0, large-signal model, " + m;
+    lf.p.title = "load step: speed deviation ω − Ω_0, " + m;
+    wf.p.title = "speed step: speed deviation ω − Ω_0, " + m;
     uf.p.title = "control current above I_0, large-signal model, " + m;
     lf.p.x = wf.p.x = uf.p.x = {"time", "s", 0.0, sc.duration};
     lf.p.y = wf.p.y = {"Δω", U.angular_velocity.print, std::nullopt, std::nullopt};
@@ -144,16 +148,20 @@ section speed_control_section(const dossier_input& in, const dossier_template& t
     std::string droop;
     for (const auto* run : runs) {
       const line_style style = run->controlled ? line_style::solid : line_style::dashed;
-      (run->d_reference != 0 ? wf : lf)
-          .p.lines.push_back(
-              sampled(run->name, run->abs.omega, run->abs.T, -W, U.angular_velocity.scale, colour, style));
+      auto& speed_plot = run->d_reference != 0 ? wf : lf;
+      speed_plot.p.lines.push_back(
+          sampled(run->name, run->abs.omega, run->abs.T, -W, U.angular_velocity.scale, colour, style));
+      speed_plot.p.lines.push_back(sampled(run->name + ", linear", run->linear_speed, run->abs.T, 0.0,
+                                           U.angular_velocity.scale, colour, line_style::dotted));
       uf.p.lines.push_back(sampled(run->name, run->abs.u, run->abs.T, 0.0, 1.0, colour, style));
       ++colour;
-      droop += fmt::format("{}{}: final speed error {} rad/s, peak {} rad/s{}", droop.empty() ? "" : "; ",
-                           run->name, g(run->final_error, 3), g(run->peak_error, 3),
-                           run->saturated_time > 0
-                               ? fmt::format(", the current at a limit for {} s", g(run->saturated_time, 3))
-                               : std::string());
+      droop +=
+          fmt::format("{}{}: final speed error {} rad/s, peak {} rad/s{} (linear model: {} and {} rad/s)",
+                      droop.empty() ? "" : "; ", run->name, g(run->final_error, 3), g(run->peak_error, 3),
+                      run->saturated_time > 0
+                          ? fmt::format(", the current at a limit for {} s", g(run->saturated_time, 3))
+                          : std::string(),
+                      g(run->linear_final_error, 3), g(run->linear_peak_error, 3));
     }
     lf.p.limits.push_back({0.0, "Ω_0"});
     wf.p.limits.push_back({runs.back()->d_reference / U.angular_velocity.scale, "reference"});
@@ -163,7 +171,8 @@ section speed_control_section(const dossier_input& in, const dossier_template& t
     for (auto* fig : {&lf, &wf, &uf}) s.blocks.push_back(std::move(*fig));
     s.blocks.push_back(paragraph{
         fmt::format("A load step of {} N·m and a speed step of {} rad/s at t = 0 from the operating point "
-                    "(Ω_0 = {} rad/s). {}.",
+                    "(Ω_0 = {} rad/s), on the large-signal model (solid with the PI, dashed without) and on "
+                    "the linear model with the same PI, unclamped (dotted). {}.",
                     g(runs.front()->d_torque > 0 ? runs.front()->d_torque : 0.0, 3),
                     g(runs.back()->d_reference, 3), g(r.large_signal.params.Omega_0, 4), droop),
         true, false});
