@@ -119,7 +119,7 @@ add_library(hstcad::catalogue ALIAS hstcad_catalogue)
 target_link_libraries(hstcad_catalogue PUBLIC hstcad::units)
 
 add_library(hstcad_casefile src/casefile/case_file.cpp src/casefile/explore.cpp src/casefile/parameters.cpp
-  src/casefile/cycles.cpp)
+  src/casefile/cycles.cpp src/casefile/thermal.cpp)
 add_library(hstcad::casefile ALIAS hstcad_casefile)
 target_link_libraries(hstcad_casefile PUBLIC hstcad::catalogue PRIVATE hstcad::toml)
 
@@ -143,7 +143,8 @@ add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp s
   src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp
   $<TARGET_OBJECTS:hstcad_large_signal> src/dynamics/large_signal_setup.cpp
   src/dynamics/large_signal_runs.cpp src/dynamics/ratings.cpp src/dynamics/reachable_speed.cpp
-  src/dynamics/linearise.cpp src/dynamics/cycles.cpp src/dynamics/speed_control.cpp)
+  src/dynamics/linearise.cpp src/dynamics/cycles.cpp src/dynamics/speed_control.cpp
+  src/dynamics/thermal.cpp)
 add_library(hstcad::dynamics ALIAS hstcad_dynamics)
 target_link_libraries(hstcad_dynamics PUBLIC hstcad::losses Eigen3::Eigen PRIVATE Boost::headers)
 
@@ -159,7 +160,7 @@ target_link_libraries(hstcad_explore PUBLIC hstcad::dynamics)
 
 add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
   src/report/assemble.cpp src/report/compare.cpp src/report/explore.cpp src/report/cycles.cpp
-  src/report/speed_control.cpp)
+  src/report/speed_control.cpp src/report/thermal.cpp)
 add_library(hstcad::report ALIAS hstcad_report)
 target_link_libraries(hstcad_report PUBLIC hstcad::review hstcad::explore hstcad::dynamics PRIVATE hstcad::toml)
 

@@ -26,3 +26,9 @@ target_link_libraries(explore_bench PRIVATE hstcad::app benchmark::benchmark ben
 target_compile_definitions(explore_bench PRIVATE
   HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
   HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues")
+
+add_executable(thermal_bench thermal_bench.cpp)
+target_link_libraries(thermal_bench PRIVATE hstcad::dynamics benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(thermal_bench PRIVATE
+  HSTCAD_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  HSTCAD_CATALOGUES="${PROJECT_SOURCE_DIR}/catalogues")

@@ -106,6 +106,7 @@ hstcad_add_test(large_signal_runs_test SOURCES large_signal_runs_test.cpp LIBS h
 hstcad_add_test(four_quadrant_test SOURCES four_quadrant_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(cycles_test SOURCES cycles_test.cpp LIBS hstcad::app)
 hstcad_add_test(speed_control_test SOURCES speed_control_test.cpp LIBS hstcad::dynamics)
+hstcad_add_test(thermal_test SOURCES thermal_test.cpp LIBS hstcad::app)
 hstcad_add_test(work_budget_test SOURCES work_budget_test.cpp LIBS hstcad::review)
 hstcad_add_test(explore_test SOURCES explore_test.cpp LIBS hstcad::app)
 add_dependencies(explore_test hstcad)

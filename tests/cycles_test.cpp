@@ -196,14 +196,7 @@ points = [["0 s", "0 %", "0 %"], ["0.5 s", "0 %", "0 %"], ["1.5 s", "0 %", "150 
 namespace {
 
 std::string case_error(const std::string& extra) {
-  try {
-    (void)parse_case(test::read_text(test::example("hst-design2.toml")) + extra, "cyc.toml");
-  } catch (const input_error& e) {
-    std::string all;
-    for (const auto& p : e.problems()) all += p.message() + "\n";
-    return all;
-  }
-  return "";
+  return test::case_problems(test::read_text(test::example("hst-design2.toml")) + extra, "cyc.toml");
 }
 
 }  // namespace

@@ -216,8 +216,9 @@ void check_parameters(const std::vector<hstcad::casefile::parameter<S>>& rows,
     CHECK((m[4] == ")") == r.hi_open);
     CHECK(bound_si(m[2], m[3], row.dimension) == Approx(r.lo).margin(1e-300));
     CHECK(bound_si(m[3], m[2], row.dimension) == Approx(r.hi));
-    // A default the docs print as a value is the field's default (the struct's initialiser).
-    if (d.cells.count("default"))
+    // A default the docs print as a value is the field's default (the struct's initialiser). A
+    // required key has none (its cell is empty).
+    if (d.cells.count("default") && !row.required)
       if (const auto* field = std::get_if<double S::*>(&row.field)) {
         const std::string text = d.cells.at("default");
         INFO("docs default: " << text);
@@ -259,7 +260,10 @@ TEST_CASE(
     check_parameters(reductor_parameters(), {"## `[reductor]`"});
   }
   SECTION("[oil]") {
-    check_parameters(oil_parameters(), {"## `[oil]`"}, {"viscosity_sweep"});
+    check_parameters(oil_parameters(), {"## `[oil]`"}, {"viscosity_sweep", "viscosity_points"});
+  }
+  SECTION("[thermal]") {
+    check_parameters(thermal_parameters(), {"## `[thermal]`"});
   }
 }
 

@@ -33,4 +33,17 @@ struct designed_drive {
   }
 };
 
+/// The problems parse_case finds in a case's text named `name`, one message a line; empty when it
+/// reads.
+inline std::string case_problems(const std::string& text, const std::string& name) {
+  try {
+    (void)parse_case(text, name);
+  } catch (const input_error& e) {
+    std::string all;
+    for (const auto& p : e.problems()) all += p.message() + "\n";
+    return all;
+  }
+  return "";
+}
+
 }  // namespace hstcad::test

@@ -233,8 +233,8 @@ TEST_CASE("a user template changes only what it names") {
 TEST_CASE("the default template reads without problems") {
   const auto t = read_template(std::string(HSTCAD_TEMPLATES) + "/default.toml");
   CHECK(t.page.width_mm == Approx(210));
-  // title, verdict … dynamics, frequency, transients, speed_control, cycles, findings, appendix
-  CHECK(t.sections.size() == 12);
+  // title, verdict … dynamics, frequency, transients, speed_control, cycles, thermal, findings, appendix
+  CHECK(t.sections.size() == 13);
   CHECK(t.png_dpi == 150);
   CHECK(t.style.body.family == "DejaVu Sans");
 }

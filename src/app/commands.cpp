@@ -228,6 +228,7 @@ dossier_files dossier_of(std::shared_ptr<const dossier_case> k, unsigned case_th
         f.push_back({"transients.csv", transients_csv(*k->dyn)});
       f.push_back({"frequency_response.csv", frequency_response_csv(*k->dyn)});
       if (!k->dyn->cycles.empty()) f.push_back({"cycles.csv", cycles_csv(*k->dyn)});
+      if (k->dyn->thermal.made()) f.push_back({"thermal.csv", thermal_csv(*k->dyn)});
     }
     return f;
   };
@@ -330,6 +331,7 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
       {"transients.csv", [&r](const byte_sink& sink) { transients_csv(r.dyn, sink); }},
       {"frequency_response.csv", frequency_response_csv(r.dyn)}};
   if (!r.dyn.cycles.empty()) files.push_back({"cycles.csv", cycles_csv(r.dyn)});
+  if (r.dyn.thermal.made()) files.push_back({"thermal.csv", thermal_csv(r.dyn)});
   write_atomically(o.out, r.design.input.name, files);
   out << printable(dynamics_summary(r.dyn));  // catalogue ids and titles may hold ESC, BEL
   if (!r.design.findings.empty()) {
@@ -337,9 +339,9 @@ void run_simulate(const simulate_options& o, std::ostream& out) {
     for (const auto& f : r.design.findings)
       out << printable(fmt::format("  {:<8} {}\n", review::to_string(f.level), f.text()));
   }
-  out << "\nwrote " << dir << "/results.json, losses.csv, transients.csv"
-      << (r.dyn.cycles.empty() ? " and frequency_response.csv\n"
-                               : ", frequency_response.csv and cycles.csv\n");
+  std::string written = "results.json, losses.csv, transients.csv";
+  for (std::size_t i = 4; i < files.size(); ++i) written += ", " + files[i - 1].name;
+  out << "\nwrote " << dir << "/" << written << " and " << files.back().name << "\n";
 }
 
 void run_design(const design_options& o, std::ostream& out) {

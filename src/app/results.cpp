@@ -29,6 +29,8 @@ json number_or_null(const std::optional<double>& v) {
 json results_json(const design_run& r, const dynamics::dynamics_result* dyn) {
   json j = results_json(r);
   if (dyn) j["dynamics"] = dynamics_json(*dyn);
+  // Only where the case has [thermal] (issue 23): the results of a case without it stay as they were.
+  if (dyn && dyn->thermal.requested) j["thermal"] = thermal_json(dyn->thermal, r.d.charge.has_value());
   return j;
 }
 
@@ -699,6 +701,82 @@ json cycles_json(const std::vector<dynamics::cycle_run>& cycles, const dynamics:
   return out;
 }
 
+/// The heat balance's inputs, as the case gives them with the defaults filled in (issue 23, item 4).
+json thermal_inputs_json(const thermal_request& in) {
+  return {{"ambient_temperature_k", num(in.T_ambient)},
+          {"max_oil_temperature_k", num(in.T_max)},
+          {"reservoir_volume_m3", num(in.V_reservoir)},
+          {"reservoir_surface_m2", num(in.A_reservoir)},
+          {"convection_coefficient_w_m2_k", num(in.h)},
+          {"specific_heat_j_kg_k", num(in.c_oil)},
+          {"start_temperature_k", number_or_null(in.T_start)},
+          {"reservoir_mass_kg", num(in.m_steel)},
+          {"steel_specific_heat_j_kg_k", num(dynamics::steel_specific_heat)}};
+}
+
+/// Each run's mean heat powers into the oil [W].
+json heat_sources_json(const std::vector<dynamics::heat_source>& sources) {
+  json out = json::array();
+  for (const auto& h : sources)
+    out.push_back({{"name", h.name},
+                   {"model", to_string(h.model)},
+                   {"steady", h.steady},
+                   {"duration_s", num(h.duration)},
+                   {"pump_w", num(h.pump)},
+                   {"motor_w", num(h.motor)},
+                   {"relief_w", num(h.relief)},
+                   {"charge_circuit_w", num(h.charge)},
+                   {"lines_w", num(h.lines)},
+                   {"lines_nominal_w", num(h.lines_nominal)},
+                   {"total_w", num(h.total)},
+                   {"ripple_bound_k", num(h.ripple_bound)}});
+  return out;
+}
+
+}  // namespace
+
+json thermal_json(const dynamics::thermal_result& h, bool charged) {
+  json j = {{"made", h.made()}, {"failure", h.made() ? json(nullptr) : json(h.failure)}};
+  j["inputs"] = thermal_inputs_json(h.in);
+  json lines = json::array();
+  for (const auto& l : h.lines)
+    lines.push_back({{"id", l.id},
+                     {"length_m", num(l.L)},
+                     {"outer_diameter_m", num(l.OD)},
+                     {"inner_diameter_m", num(l.ID)},
+                     {"surface_m2", num(l.surface())},
+                     {"volume_m3", num(l.volume())}});
+  j["lines"] = lines;
+  j["lumped_model"] = {{"lines_volume_m3", num(h.V_lines)},
+                       {"lines_surface_m2", num(h.A_lines)},
+                       {"oil_mass_kg", num(h.m_oil)},
+                       {"heat_capacity_j_k", num(h.C)},
+                       {"conductance_w_k", num(h.G)}};
+  j["sources"] = heat_sources_json(h.sources);
+  if (!h.made()) return j;
+  j["hottest"] = h.hottest;
+  j["heat_w"] = num(h.P);
+  j["steady_temperature_k"] = num(h.T_steady);
+  j["cooler"] = {{"needed", h.cooler_needed},
+                 {"etd_k", num(h.ETD)},
+                 {"heat_rejection_w", num(h.Q_cooler)},
+                 {"rating_w_k", num(h.G_cooler)},
+                 {"margin_k", num(h.margin)}};
+  j["working_temperature_k"] = num(h.T_work);
+  j["time_constant_s"] = num(h.tau);
+  j["warm_up_s"] = num(h.warm_up);
+  j["viscosity"] = {{"walther_a", h.walther ? num(h.walther->A) : json(nullptr)},
+                    {"walther_b", h.walther ? num(h.walther->B) : json(nullptr)},
+                    {"nominal_temperature_k", number_or_null(h.T_nominal)},
+                    {"working_m2_s", num(h.nu_work)},
+                    {"start_m2_s", num(h.nu_start)},
+                    {"iterations", h.iterations}};
+  j["losses_at_working_temperature"] = losses_json(h.table, charged);
+  return j;
+}
+
+namespace {
+
 json large_signal_json(const dynamics::large_signal_result& ls, const dynamics::component_ratings& rated) {
   const json settings = large_signal_settings_json(ls);
   json params = json::object();
@@ -923,6 +1001,24 @@ std::string cycles_csv(const dynamics::dynamics_result& r) {
         cell(out, v);
       out += '\n';
     }
+  }
+  return out;
+}
+
+std::string thermal_csv(const dynamics::dynamics_result& r) {
+  // The oil's temperature from the start (docs/results.md): with the cooler the drive needs (or
+  // without, when it needs none), and without a cooler where one is needed; empty otherwise.
+  std::string out = "t_s,oil_temperature_k,oil_temperature_uncooled_k\n";
+  const auto& h = r.thermal;
+  const auto time = [&out](double t) { time_cell(out, t); };
+  for (std::size_t k = 0; k < h.curve.t.size(); ++k) {
+    time(h.curve.t[k]);
+    cell(out, h.curve.T[k]);
+    if (k < h.uncooled.T.size())
+      cell(out, h.uncooled.T[k]);
+    else
+      out += ',';
+    out += '\n';
   }
   return out;
 }

@@ -23,7 +23,11 @@ json results_json(const design_run& r);
 /// The /dynamics part of results.json.
 json dynamics_json(const dynamics::dynamics_result& r);
 
-/// The whole results.json: the design's parts, and /dynamics when `dyn` is not null.
+/// The /thermal part of results.json (issue 23, item 4); `charged`: the loss table's charged-loop keys.
+json thermal_json(const dynamics::thermal_result& h, bool charged);
+
+/// The whole results.json: the design's parts, /dynamics when `dyn` is not null, and /thermal
+/// when the case has [thermal].
 json results_json(const design_run& r, const dynamics::dynamics_result* dyn);
 
 /// A number for JSON, or null when it is absent or not finite (JSON has no NaN).
@@ -46,6 +50,10 @@ std::size_t transients_bytes_estimate(const dynamics::dynamics_result& r);
 /// cycles.csv: every duty cycle's samples on the large-signal model, long form (docs/results.md);
 /// written only for a case with [[dynamics.cycle]].
 std::string cycles_csv(const dynamics::dynamics_result& r);
+
+/// thermal.csv: the oil's temperature over time (docs/results.md); written only for a case with
+/// [thermal] whose heat balance was made.
+std::string thermal_csv(const dynamics::dynamics_result& r);
 
 /// frequency_response.csv: the Bode responses of both models, long form (docs/results.md).
 std::string frequency_response_csv(const dynamics::dynamics_result& r);

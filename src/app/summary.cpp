@@ -254,6 +254,37 @@ void cycles_summary(std::string& s, const dynamics::dynamics_result& r) {
   }
 }
 
+/// The heat balance (issue 23, item 4): the hottest run's heat, the steady temperature, the cooler
+/// and the viscosity at the working temperature.
+void thermal_summary(std::string& s, const dynamics::thermal_result& h) {
+  if (!h.requested) return;
+  using units::display::degC;
+  add(s, "");
+  if (!h.made()) {
+    add(s, "Heat balance: not made, {}", h.failure);
+    return;
+  }
+  const auto& src = h.sources[h.hottest];
+  add(s,
+      "Heat balance on \"{}\" ({} model): {:.4g} kW into the oil (pump {:.4g}, motor {:.4g}, relief {:.4g}, "
+      "charge circuit {:.4g}, lines {:.4g})",
+      src.name, src.model, h.P / 1e3, src.pump / 1e3, src.motor / 1e3, src.relief / 1e3, src.charge / 1e3,
+      src.lines / 1e3);
+  add(s,
+      "  natural convection {:.4g} W/K, heat capacity {:.4g} kJ/K; steady oil {:.1f} degC at {:.1f} degC "
+      "ambient (allowed {:.1f} degC)",
+      h.G, h.C / 1e3, h.T_steady / degC, h.in.T_ambient / degC, h.in.T_max / degC);
+  if (h.cooler_needed)
+    add(s, "  cooler needed: {:.4g} kW at an ETD of {:.1f} K, a rating of {:.4g} kW/K", h.Q_cooler / 1e3,
+        h.ETD, h.G_cooler / 1e3);
+  else
+    add(s, "  no cooler needed: {:.1f} K below the maximum", h.margin);
+  add(s,
+      "  working {:.1f} degC, viscosity {:.4g} cSt (at the start, {:.1f} degC: {:.4g} cSt); time constant "
+      "{:.4g} min, within 1 K after {:.4g} min",
+      h.T_work / degC, h.nu_work / 1e-6, *h.in.T_start / degC, h.nu_start / 1e-6, h.tau / 60, h.warm_up / 60);
+}
+
 }  // namespace
 
 std::string dynamics_summary(const dynamics::dynamics_result& r) {
@@ -263,6 +294,7 @@ std::string dynamics_summary(const dynamics::dynamics_result& r) {
   frequency_summary(s, r);
   runs_summary(s, r);
   cycles_summary(s, r);
+  thermal_summary(s, r.thermal);
   return s;
 }
 

@@ -354,6 +354,7 @@ void read_oil(reader& top, case_file& c, problem_list& p) {
         for (const auto& q : e.problems()) p.add(q.where, q.field, q.value, q.rule);
       }
     }
+    casefile_detail::read_viscosity_points(r, *t, c, p);
     r.finish();
   }
 }
@@ -480,6 +481,7 @@ case_file parse_case(const std::string& text, const std::string& path) {
   if (c.dynamics.present && c.actuator == actuator_kind::cylinder)
     p.add(c.dynamics.where, "dynamics", "",
           "the dynamic model is of an HST with a motor (ch. IV); a cylinder case has none");
+  casefile_detail::read_thermal(top, c, p);
 
   casefile_detail::read_explore(top, c, p);
 

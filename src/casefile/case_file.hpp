@@ -71,6 +71,13 @@ struct pump_request {
   double n = 0;  ///< prime mover speed [rad/s]
 };
 
+/// One of the oil's two viscosity points (issue 23, the heat balance): its kinematic viscosity at a
+/// temperature, e.g. an ISO VG grade's at 40 and 100 °C, for Walther's equation (ASTM D341).
+struct viscosity_point {
+  double T = 0;   ///< temperature [K]
+  double nu = 0;  ///< kinematic viscosity [m2/s]
+};
+
 struct oil {
   double nu = 0;   ///< kinematic viscosity [m2/s]
   double rho = 0;  ///< density [kg/m3]
@@ -273,6 +280,22 @@ struct dynamics_request {
   speed_control_request speed_control;
 };
 
+/// [thermal] (issue 23, item 4): the heat balance of the drive over its duty cycles, the cooler it
+/// needs to stay at or below a maximum oil temperature at the hottest ambient, and the viscosity
+/// at that temperature (docs/dynamics.md §12). Every key is a row of thermal_parameters().
+struct thermal_request {
+  bool present = false;
+  location where;
+  double T_ambient = 0;           ///< the hottest ambient the drive works in [K]; required
+  double T_max = 0;               ///< the highest oil temperature allowed [K]; required
+  double V_reservoir = 0;         ///< the oil in the reservoir [m3]; required
+  double A_reservoir = 0;         ///< the reservoir's surface that exchanges heat with the air [m2]; required
+  double h = 12;                  ///< natural convection and radiation to still air [W/(m2*K)]
+  double c_oil = 1880;            ///< the oil's specific heat [J/(kg*K)]
+  std::optional<double> T_start;  ///< the oil's temperature at the start; nullopt: the ambient [K]
+  double m_steel = 0;             ///< the reservoir's (steel) mass that warms with the oil [kg]
+};
+
 /// A pump an exploration tries: a type and, for an axial piston pump, its construction.
 struct pump_option {
   pump_type type = pump_type::axial_piston;
@@ -345,6 +368,9 @@ struct case_file {
   std::optional<rotational_load> rot;
   pump_request pump;
   struct oil oil;
+  /// [oil] `viscosity_points`: two points of the oil's viscosity–temperature line, the colder
+  /// first; empty when the case gives none (issue 23, the heat balance).
+  std::vector<viscosity_point> viscosity_points;
   /// The loop layout of a closed circuit; "thesis" when [case] has no `loop` key.
   loop_layout loop = loop_layout::thesis;
   std::array<line_layout, 6> lines{};
@@ -352,6 +378,7 @@ struct case_file {
   design_rules rules;
   std::optional<viscosity_sweep> sweep;
   dynamics_request dynamics;
+  thermal_request thermal;         ///< [thermal] (issue 23): the heat balance and the cooler
   explore_request explore;         ///< [explore]; present only in a case for `hstcad explore`
   std::vector<given_value> given;  ///< every value read, in file order
   std::string text;                ///< the file as read, for the dossier's appendix

@@ -46,6 +46,12 @@ parameter<S> required(parameter<S> p) {
   p.required = true;
   return p;
 }
+/// An absolute temperature's range, printed in °C: [lo, hi] in degC.
+range celsius(double lo, double hi) {
+  range r = closed(lo * units::display::degC, hi * units::display::degC, units::display::degC.symbol, 1);
+  r.offset = units::display::degC.offset;
+  return r;
+}
 
 }  // namespace
 
@@ -185,6 +191,27 @@ const std::vector<parameter<speed_control_request>>& speed_control_parameters() 
                         "dynamics.md §11")),
       quantity("phase_margin", dim::angle, closed(10 * deg, 89 * deg, "deg", deg), &C::phase_margin,
                "dynamics.md §11"),
+  };
+  return rows;
+}
+
+const std::vector<parameter<thermal_request>>& thermal_parameters() {
+  using T = thermal_request;
+  static const std::vector<parameter<T>> rows = {
+      required(quantity("ambient_temperature", dim::temperature, celsius(-50, 70), &T::T_ambient,
+                        "dynamics.md §12.3")),
+      required(
+          quantity("max_oil_temperature", dim::temperature, celsius(0, 150), &T::T_max, "dynamics.md §12.4")),
+      required(quantity("reservoir_volume", dim::volume, positive_up_to(10, "m3"), &T::V_reservoir,
+                        "dynamics.md §12.3")),
+      required(quantity("reservoir_surface", dim::area, positive_up_to(100, "m2"), &T::A_reservoir,
+                        "dynamics.md §12.3")),
+      quantity("convection_coefficient", dim::heat_transfer_coefficient, closed(1, 100, "W/(m2*K)"), &T::h,
+               "dynamics.md §12.3"),
+      quantity("specific_heat", dim::specific_heat, closed(1000, 3000, "J/(kg*K)"), &T::c_oil,
+               "dynamics.md §12.3"),
+      quantity("start_temperature", dim::temperature, celsius(-50, 150), &T::T_start, "dynamics.md §12.5"),
+      quantity("reservoir_mass", dim::mass, closed(0, 1e5, "kg"), &T::m_steel, "dynamics.md §12.3"),
   };
   return rows;
 }

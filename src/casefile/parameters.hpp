@@ -74,6 +74,9 @@ const std::vector<parameter<large_signal_request>>& large_signal_parameters();
 /// [dynamics.speed_control]: the PI speed controller's target (issue 23).
 const std::vector<parameter<speed_control_request>>& speed_control_parameters();
 
+/// [thermal]: the heat balance's inputs (issue 23, item 4; docs/dynamics.md §12).
+const std::vector<parameter<thermal_request>>& thermal_parameters();
+
 /// The key under which results.json records a value of `p`: the key, and for a quantity its SI
 /// unit in lower case with `_` for `/` ("suction_velocity_max_m_s", "ambient_pressure_pa").
 template <class S>

@@ -32,6 +32,12 @@ void read_models(toml_reading::reader& r, const toml::table& t, const case_file&
 /// Reads the [[dynamics.cycle]] array `n` into c.dynamics.cycles (src/casefile/cycles.cpp).
 void read_cycles(const toml::node& n, case_file& c, problem_list& p);
 
+/// Reads [oil] viscosity_points of table `t` into c.viscosity_points (src/casefile/thermal.cpp).
+void read_viscosity_points(toml_reading::reader& oil, const toml::table& t, case_file& c, problem_list& p);
+
+/// Reads [thermal] into c.thermal, if the file has one (src/casefile/thermal.cpp); after [dynamics].
+void read_thermal(toml_reading::reader& top, case_file& c, problem_list& p);
+
 /// Reads [explore] into c.explore, if the file has one (src/casefile/explore.cpp).
 void read_explore(toml_reading::reader& top, case_file& c, problem_list& p);
 

@@ -136,7 +136,11 @@ void summarise(cycle_run& c, double p_limit, bool charge_pump, double K_t) {
 }
 
 std::vector<cycle_run> run_cycles(const case_file& c, const dynamics_result& r, unsigned threads) {
-  const auto& requests = c.dynamics.cycles;
+  return run_cycles(c, c.dynamics.cycles, r, threads);
+}
+
+std::vector<cycle_run> run_cycles(const case_file& c, const std::vector<cycle_request>& requests,
+                                  const dynamics_result& r, unsigned threads) {
   std::vector<cycle_run> out;
   if (requests.empty()) return out;
   const auto& s = r.setup;

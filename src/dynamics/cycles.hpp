@@ -17,7 +17,8 @@
 
 namespace hstcad {
 struct case_file;
-}
+struct cycle_request;
+}  // namespace hstcad
 
 namespace hstcad::dynamics {
 
@@ -88,6 +89,11 @@ std::vector<double> command_samples(const cycle_run& c, bool current);
 /// the integrator's budget) carries its failure. Throws input_error for a cycle whose absolute
 /// amounts the pump and the load cannot mean, or whose samples exceed max_large_signal_samples.
 std::vector<cycle_run> run_cycles(const case_file& c, const dynamics_result& r, unsigned threads = 1);
+
+/// As run_cycles, for the cycles `requests` instead of the case's: the heat balance's steady run at
+/// the operating state (thermal.cpp).
+std::vector<cycle_run> run_cycles(const case_file& c, const std::vector<cycle_request>& requests,
+                                  const dynamics_result& r, unsigned threads);
 
 /// The summary of one completed run (energies, efficiency, pressures, power) from its samples and
 /// integrals; `p_limit` [Pa] is the pressure whose exceedance is timed, `charge_pump` whether the

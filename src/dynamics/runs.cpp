@@ -503,6 +503,7 @@ dynamics_result run_dynamics(const case_file& c, const design::design& d, const 
   run_large_signal(r, nullptr, threads);
   run_speed_control(r, threads);
   r.cycles = run_cycles(c, r, threads);
+  r.thermal = heat_balance(c, d, r, threads);
   return r;
 }
 

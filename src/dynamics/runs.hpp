@@ -17,6 +17,7 @@
 #include "dynamics/parameters.hpp"
 #include "dynamics/simulate.hpp"
 #include "dynamics/speed_control.hpp"
+#include "dynamics/thermal.hpp"
 
 namespace hstcad::dynamics {
 
@@ -88,6 +89,7 @@ struct dynamics_result {
   large_signal_result large_signal;    ///< every run again on the large-signal model (issue 10)
   std::vector<cycle_run> cycles;       ///< the case's duty cycles on the large-signal model (issue 23)
   speed_control_result speed_control;  ///< the PI speed loops of [dynamics.speed_control] (issue 23)
+  thermal_result thermal;              ///< the heat balance of [thermal] (issue 23, item 4)
 };
 
 /// A run as the largest-relief-energy figure sees it.

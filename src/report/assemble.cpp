@@ -1221,6 +1221,8 @@ std::string evidence_page(const review::finding& f, const dossier_input& in) {
       if (f.subject.rfind("cycle “" + cycles[i] + "”", 0) == 0)
         return fmt::format(" (p.\u00a0{})", page_ref(fmt::format("cycle-{}-pressures", i + 1)));
     if (f.subject.rfind("speed loop", 0) == 0) return fmt::format(" (p.\u00a0{})", page_ref("speed_control"));
+    if (f.subject == "heat balance" || f.code.rfind("oil-viscosity-at-", 0) == 0)
+      return fmt::format(" (p.\u00a0{})", page_ref("thermal"));
     if (f.subject == "pump control" || f.subject == "step size" ||
         f.subject.find("model") != std::string::npos)
       return fmt::format(" (p.\u00a0{})", page_ref("dynamics"));
@@ -1719,6 +1721,7 @@ const std::vector<section_kind>& dossier_sections() {
       {"transients", "Transients", true, [](I in, T t) { return transients_section(in, t); }},
       {"speed_control", "Speed control", true, [](I in, T t) { return speed_control_section(in, t); }},
       {"cycles", "Duty cycles", true, [](I in, T t) { return cycles_section(in, t); }},
+      {"thermal", "Heat balance", true, [](I in, T t) { return thermal_section(in, t); }},
       {"findings", "Findings", false, [](I in, T t) { return findings_section(in, units_of(t.units)); }},
       {"appendix", "Appendix", false, [](I in, T) { return appendix_section(in); }},
   };
@@ -1783,6 +1786,7 @@ document assemble(const dossier_input& in, const dossier_template& t) {
     // A case without duty cycles has no "Duty cycles" section (its dossier stays as it was).
     if (std::string_view(k.id) == "cycles" && in.dyn->cycles.empty()) continue;
     if (std::string_view(k.id) == "speed_control" && !in.dyn->speed_control.requested) continue;
+    if (std::string_view(k.id) == "thermal" && !in.dyn->thermal.requested) continue;
     doc.sections.push_back(k.make(in, t));
   }
   return doc;

@@ -26,4 +26,7 @@ section speed_control_section(const dossier_input& in, const dossier_template& t
 /// "Duty cycles" (report/cycles.cpp): every [[dynamics.cycle]] of the case (issue 23).
 section cycles_section(const dossier_input& in, const dossier_template& t);
 
+/// "Heat balance" (report/thermal.cpp): the heat balance and the cooler of [thermal] (issue 23).
+section thermal_section(const dossier_input& in, const dossier_template& t);
+
 }  // namespace hstcad::report

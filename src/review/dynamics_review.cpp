@@ -232,6 +232,50 @@ void review_speed_control(const dynamics::dynamics_result& r, Add& add) {
   }
 }
 
+/// The heat balance's findings (issue 23, item 4; docs/dynamics.md §12.7): not made, the cooler the
+/// drive needs, no viscosity line, the oil too thin at its working temperature or too thick at the
+/// start.
+template <class Add>
+void review_thermal(const dynamics::thermal_result& h, const dynamics_review_options& o, Add& add) {
+  if (!h.requested) return;
+  if (!h.made()) {
+    add(severity::warning, "thermal-not-made", "heat balance",
+        fmt::format("The heat balance could not be made: {}.", h.failure));
+    return;
+  }
+  const auto& src = h.sources[h.hottest];
+  const std::string cycle =
+      src.steady ? "the steady operating point" : fmt::format("duty cycle “{}”", src.name);
+  if (h.cooler_needed)
+    add(severity::warning, "cooler-required", "heat balance",
+        fmt::format(
+            "The drive needs an oil cooler: {} ({} model) puts {} into the oil, natural convection "
+            "alone holds it at {}, above the {} allowed at an ambient of {}. A cooler rejecting {} at "
+            "an entering temperature difference of {} (a rating of {}) holds it there.",
+            cycle, src.model, q(quantity_kind::power, h.P, 3), q(quantity_kind::temperature, h.T_steady, 3),
+            q(quantity_kind::temperature, h.in.T_max, 3), q(quantity_kind::temperature, h.in.T_ambient, 3),
+            q(quantity_kind::power, h.Q_cooler, 3), q(quantity_kind::temperature_step, h.ETD, 3),
+            q(quantity_kind::conductance, h.G_cooler, 3)));
+  if (!h.walther)
+    add(severity::note, "thermal-no-viscosity-points", "heat balance",
+        "The case's [oil] gives no viscosity_points: the heat balance keeps the oil's viscosity at its "
+        "nominal value, and the loss table is not recomputed at the working temperature.");
+  if (h.nu_work < o.viscosity_min)
+    add(severity::warning, "oil-viscosity-at-working-temperature", "oil",
+        fmt::format("At its working temperature of {} the oil's viscosity is {}, below the {} that piston "
+                    "pumps and motors need to keep their lubricating films: a heavier oil grade or a lower "
+                    "temperature.",
+                    q(quantity_kind::temperature, h.T_work, 3), q(quantity_kind::viscosity, h.nu_work, 3),
+                    q(quantity_kind::viscosity, o.viscosity_min, 3)));
+  if (h.walther && h.nu_start > o.cold_start_viscosity_max)
+    add(severity::note, "oil-viscosity-at-cold-start", "oil",
+        fmt::format("At the start temperature of {} the oil's viscosity is {}, above the {} piston units "
+                    "accept for a cold start: run it in at low speed and pressure until it warms.",
+                    q(quantity_kind::temperature, *h.in.T_start, 3),
+                    q(quantity_kind::viscosity, h.nu_start, 3),
+                    q(quantity_kind::viscosity, o.cold_start_viscosity_max, 4)));
+}
+
 }  // namespace
 
 /// The operating point and the current basis against the pump's control range (eq. B.1).
@@ -339,6 +383,7 @@ std::vector<finding> review_dynamics(const dynamics::dynamics_result& r, const d
   review_large_signal(r, o, add);
   review_cycles(r, add);
   review_speed_control(r, add);
+  review_thermal(r.thermal, o, add);
   return out;
 }
 

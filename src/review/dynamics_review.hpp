@@ -24,6 +24,11 @@
 //   large-signal-not-run          (info) the case switched the model off
 //   large-signal-run-failed       a large-signal run could not be completed, with the reason
 //   large-signal-energy-balance   a large-signal run's energy balance is off by more than 0.5 %
+//   thermal-not-made              the heat balance of [thermal] could not be made, with the reason
+//   cooler-required               the oil would pass its maximum temperature: the cooler's rating
+//   thermal-no-viscosity-points   (note) no [oil] viscosity_points: no viscosity feedback
+//   oil-viscosity-at-working-temperature  ν at the working temperature below 10 cSt
+//   oil-viscosity-at-cold-start   (note) ν at the start temperature above 1000 cSt
 // Every message about a run names its scenario and model.
 #pragma once
 
@@ -38,6 +43,13 @@ struct dynamics_review_options {
   double oscillatory_below = 0.3;        ///< ζ of the uncompensated pair below this is a warning [-]
   double min_samples_per_period = 20;    ///< of the fastest oscillation [-]
   double energy_residual_above = 0.005;  ///< a large-signal run's energy balance off by more is a warning [-]
+  /// The least viscosity at the working temperature: 10 cSt, the minimum that makers of axial piston
+  /// units commonly state for continuous duty (their data sheets give about 7 to 10 cSt; the higher
+  /// end is taken) [m2/s].
+  double viscosity_min = 10e-6;
+  /// The most viscosity at a cold start: 1000 cSt, the largest the same data sheets allow for a
+  /// short start-up at low speed [m2/s].
+  double cold_start_viscosity_max = 1000e-6;
 };
 
 std::vector<finding> review_dynamics(const dynamics::dynamics_result& r,

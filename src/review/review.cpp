@@ -128,6 +128,18 @@ std::string render(const std::string& message, const unit_set& U) {
       case quantity_kind::plain:
         out += significant(x, digits);
         break;
+      case quantity_kind::temperature:
+        out += in(U.temperature);
+        break;
+      case quantity_kind::temperature_step:
+        out += in(U.temperature_step);
+        break;
+      case quantity_kind::conductance:
+        out += in(U.conductance);
+        break;
+      case quantity_kind::viscosity:
+        out += in(U.viscosity);
+        break;
     }
     i = close + 1;
   }
@@ -170,6 +182,11 @@ std::string title_of(const std::string& code) {
       {"speed-loop-not-tuned", "Speed loop not tuned"},
       {"speed-loop-unstable", "Speed loop unstable"},
       {"speed-loop-sensitivity", "Speed loop sensitive"},
+      {"thermal-not-made", "Heat balance not made"},
+      {"cooler-required", "Oil cooler required"},
+      {"thermal-no-viscosity-points", "Heat balance without the viscosity's temperature line"},
+      {"oil-viscosity-at-working-temperature", "Oil too thin at its working temperature"},
+      {"oil-viscosity-at-cold-start", "Oil too thick at a cold start"},
   };
   for (const auto& [c, t] : titles)
     if (code == c) return t;

@@ -30,6 +30,10 @@ enum class quantity_kind {
   size,              ///< mm | in
   filtration,        ///< µm
   plain,             ///< a pure number
+  temperature,       ///< °C | °F (issue 23, the heat balance)
+  temperature_step,  ///< K | °F, a difference
+  conductance,       ///< kW/K | hp/°F
+  viscosity,         ///< cSt
 };
 
 /// A quantity of `kind`, x in SI, as a token inside a message, printed with `digits` significant

@@ -17,8 +17,9 @@ namespace hstcad::toml_reading {
 struct range {
   double lo = -INFINITY, hi = INFINITY;
   bool lo_open = false, hi_open = false;
-  std::string unit;  ///< unit in which the bounds are printed ("" for SI)
-  double scale = 1;  ///< SI per printed unit
+  std::string unit;   ///< unit in which the bounds are printed ("" for SI)
+  double scale = 1;   ///< SI per printed unit
+  double offset = 0;  ///< SI value of the printed unit's zero: 273.15 for a temperature in degC [SI]
 };
 
 inline range positive_up_to(double hi, std::string unit = "", double scale = 1) {
@@ -39,7 +40,9 @@ inline double smallest(const range& r) {
 
 /// The rule `x` broke. A positive value below smallest() is named as such.
 inline std::string describe(const range& r, double x = NAN) {
-  const auto b = [&](double v) { return short_number(v / r.scale) + (r.unit.empty() ? "" : " " + r.unit); };
+  const auto b = [&](double v) {
+    return short_number((v - r.offset) / r.scale) + (r.unit.empty() ? "" : " " + r.unit);
+  };
   if (x > 0 && x < smallest(r) && x > r.lo)
     return fmt::format("must lie in {}{}, {}{} and be at least {} (a smaller value is not physical)",
                        r.lo_open ? "(" : "[", b(r.lo), b(r.hi), r.hi_open ? ")" : "]", b(smallest(r)));

@@ -320,6 +320,7 @@ class reader {
     if (d == dim::density) return "858.2 kg/m3";
     if (d == dim::inertia) return "7.9 kg*m2";
     if (d == dim::viscous_friction) return "20 N*m*s/rad";
+    if (d == dim::temperature) return "40 degC";
     return "1 " + units::si_unit_of(d);
   }
 

@@ -22,15 +22,18 @@ struct display_unit {
   const char* print;   ///< as the dossier prints it: "cm³/rev"
   double scale;        ///< SI per display unit, e.g. 1e5 Pa per bar
   dimension dims;      ///< what it measures; its SI unit is si_unit_of(dims)
+  /// The SI value of the unit's zero: 273.15 K for an absolute temperature in °C; 0 for every
+  /// other unit (a temperature difference in K or °F too) [SI].
+  double offset = 0;
 };
 
 /// The number to print: an SI value in display unit `u`.
 constexpr double operator/(double si, const display_unit& u) {
-  return si / u.scale;
+  return (si - u.offset) / u.scale;
 }
 /// The SI value of `value` given in display unit `u`.
 constexpr double operator*(double value, const display_unit& u) {
-  return value * u.scale;
+  return value * u.scale + u.offset;
 }
 
 inline constexpr display_unit bar{"bar", "bar", 1e5, dim::pressure};                                // [Pa]
@@ -58,6 +61,11 @@ inline constexpr display_unit N_m_s_rad{"N*m*s/rad", "N·m·s/rad", 1, dim::visc
 inline constexpr display_unit litre{"L", "L", 1e-3, dim::volume};                             // [m3]
 inline constexpr display_unit m_s2{"m/s2", "m/s²", 1, dimension{{1, 0, -2, 0, 0}}};           // [m/s2]
 inline constexpr display_unit rad_bar{"rad/bar", "rad/bar", 1e-5, dim::angle_per_pressure};   // [rad/Pa]
+// The heat balance (issue 23): an oil temperature in °C (0 °C = 273.15 K), a temperature
+// difference in K, a thermal conductance (a cooler's rating) in kW/K.
+inline constexpr display_unit degC{"degC", "°C", 1, dim::temperature, 273.15};      // [K]
+inline constexpr display_unit kelvin{"K", "K", 1, dim::temperature};                // [K]
+inline constexpr display_unit kW_K{"kW/K", "kW/K", 1e3, dim::thermal_conductance};  // [W/K]
 
 // US customary units, for a dossier whose template chooses them ([units] system = "us"). The
 // factors are exact, from the definitions that NIST SP 811 (2008), Appendix B.8, rounds to seven
@@ -112,6 +120,13 @@ inline constexpr display_unit rad_psi{"rad/psi", "rad/psi", 1 / psi.scale,
 /// The loss coefficient K of eq. 2.26 and 3.1 in psi per gpm²: ΔP [psi] = K·Q² with Q in gpm.
 inline constexpr display_unit coef_psi{"psi/gpm2", "psi/gpm²", psi.scale / (gpm.scale * gpm.scale),
                                        dim::loss_coefficient};  // [Pa*s2/m6]
+/// Degree Fahrenheit, absolute: t/°F = T/K × 1.8 − 459.67 (SP 811, §B.9) [K].
+inline constexpr display_unit degF{"degF", "°F", 5.0 / 9.0, dim::temperature, 459.67 * 5.0 / 9.0};  // [K]
+/// A temperature difference in degrees Fahrenheit: 1 °F = 5/9 K (SP 811, §B.9) [K].
+inline constexpr display_unit delta_degF{"degF", "°F", 5.0 / 9.0, dim::temperature};  // [K]
+/// A thermal conductance (a cooler's rating) in horsepower per degree Fahrenheit, as US cooler
+/// catalogues quote a heat rejection per °F of entering temperature difference [W/K].
+inline constexpr display_unit hp_degF{"hp/degF", "hp/°F", hp.scale / (5.0 / 9.0), dim::thermal_conductance};
 
 /// The unit systems a dossier prints in. The results files are SI in both.
 enum class unit_system { si, us };
@@ -136,6 +151,9 @@ struct unit_set {
   display_unit loss_coefficient;  // bar/(m³/s)² | psi/gpm²         [Pa*s2/m6]
   display_unit per_pressure;      // rad/bar | rad/psi              [rad/Pa]
   display_unit acceleration;      // m/s² | ft/s²                   [m/s2]
+  display_unit temperature;       // °C | °F, absolute               [K]
+  display_unit temperature_step;  // K | °F, a difference            [K]
+  display_unit conductance;       // kW/K | hp/°F                    [W/K]
   // The same in both systems: speeds in rpm and rad/s, viscosity in cSt (US practice; SUS is
   // not used), filtration ratings in µm (the filter makers' unit in both systems).
   display_unit speed;             // rpm                            [rad/s]
@@ -144,34 +162,46 @@ struct unit_set {
   display_unit filtration;        // µm                             [m]
 };
 
-inline constexpr unit_set si_units{bar,     lpm,    cm3_rev, mm,    metre,     m_s,   kW,
-                                   N_m,     newton, kg_m2,   kg_m3, N_m_s_rad, litre, coef_bar,
-                                   rad_bar, m_s2,   rpm,     rad_s, cSt,       um};
-inline constexpr unit_set us_units{psi,     gpm,   in3_rev, inch,   foot,         ft_s, hp,
-                                   lbf_ft,  lbf,   lb_ft2,  lb_ft3, lbf_ft_s_rad, in3,  coef_psi,
-                                   rad_psi, ft_s2, rpm,     rad_s,  cSt,          um};
+inline constexpr unit_set si_units{bar,    lpm,    cm3_rev, mm,        metre, m_s,      kW,      N_m,
+                                   newton, kg_m2,  kg_m3,   N_m_s_rad, litre, coef_bar, rad_bar, m_s2,
+                                   degC,   kelvin, kW_K,    rpm,       rad_s, cSt,      um};
+inline constexpr unit_set us_units{psi,  gpm,        in3_rev, inch,         foot,  ft_s,     hp,      lbf_ft,
+                                   lbf,  lb_ft2,     lb_ft3,  lbf_ft_s_rad, in3,   coef_psi, rad_psi, ft_s2,
+                                   degF, delta_degF, hp_degF, rpm,          rad_s, cSt,      um};
 
 constexpr const unit_set& units_of(unit_system s) {
   return s == unit_system::us ? us_units : si_units;
 }
 
-/// Whether two display units are the same unit (same dimension and size).
+/// Whether two display units are the same unit (same dimension, size and zero).
 constexpr bool same_unit(const display_unit& a, const display_unit& b) {
-  return a.dims == b.dims && a.scale == b.scale;
+  return a.dims == b.dims && a.scale == b.scale && a.offset == b.offset;
 }
 
 /// Every kind of quantity of a unit_set.
-inline constexpr display_unit unit_set::*const unit_slots[] = {
-    &unit_set::pressure,     &unit_set::flow,
-    &unit_set::displacement, &unit_set::size,
-    &unit_set::length,       &unit_set::velocity,
-    &unit_set::power,        &unit_set::torque,
-    &unit_set::force,        &unit_set::inertia,
-    &unit_set::density,      &unit_set::viscous_friction,
-    &unit_set::volume,       &unit_set::loss_coefficient,
-    &unit_set::per_pressure, &unit_set::acceleration,
-    &unit_set::speed,        &unit_set::angular_velocity,
-    &unit_set::viscosity,    &unit_set::filtration};
+inline constexpr display_unit unit_set::*const unit_slots[] = {&unit_set::pressure,
+                                                               &unit_set::flow,
+                                                               &unit_set::displacement,
+                                                               &unit_set::size,
+                                                               &unit_set::length,
+                                                               &unit_set::velocity,
+                                                               &unit_set::power,
+                                                               &unit_set::torque,
+                                                               &unit_set::force,
+                                                               &unit_set::inertia,
+                                                               &unit_set::density,
+                                                               &unit_set::viscous_friction,
+                                                               &unit_set::volume,
+                                                               &unit_set::loss_coefficient,
+                                                               &unit_set::per_pressure,
+                                                               &unit_set::acceleration,
+                                                               &unit_set::temperature,
+                                                               &unit_set::temperature_step,
+                                                               &unit_set::conductance,
+                                                               &unit_set::speed,
+                                                               &unit_set::angular_velocity,
+                                                               &unit_set::viscosity,
+                                                               &unit_set::filtration};
 
 /// The unit `to` prints what SI display unit `from` prints: bar → psi for the US system, mm → in.
 /// A rule check carries its SI display unit; this is what the dossier prints it in. A unit without

@@ -107,6 +107,13 @@ const std::vector<symbol_entry>& symbol_table() {
       // kinematic viscosity
       {"cSt", 1e-6, dim::kinematic_viscosity},
       {"St", 1e-4, dim::kinematic_viscosity},
+      // temperature: the kelvin; a degree Celsius or Fahrenheit is its size here (a difference),
+      // its zero is added by affine_offset when it is the whole unit.
+      {"K", 1.0, dim::temperature},
+      {"degC", 1.0, dim::temperature},
+      {"\u00b0C", 1.0, dim::temperature},
+      {"degF", 5.0 / 9.0, dim::temperature},
+      {"\u00b0F", 5.0 / 9.0, dim::temperature},
   };
   return table;
 }
@@ -181,6 +188,14 @@ std::optional<std::string_view> closest_symbol(std::string_view typed) {
     }
   }
   return best;
+}
+
+/// The zero of an affine temperature unit written alone ("40 degC" is 313.15 K): 0 °C is
+/// 273.15 K and 0 °F is 459.67·5/9 K (NIST SP 811, Appendix B.8 and §B.9) [K]; 0 for any other.
+double affine_offset(std::string_view unit_text) {
+  if (unit_text == "degC" || unit_text == "\u00b0C") return 273.15;
+  if (unit_text == "degF" || unit_text == "\u00b0F") return 459.67 * 5.0 / 9.0;
+  return 0.0;
 }
 
 const symbol_entry* find_symbol(std::string_view s) {
@@ -416,6 +431,10 @@ const std::vector<dimension_info>& dimension_table() {
       {dim::angle_per_current, "angle per current", "rad/A", "rad/A, rad/mA, deg/mA"},
       {dim::angle_per_pressure, "angle per pressure", "rad/Pa", "rad/Pa, rad/bar, deg/bar"},
       {dim::loss_coefficient, "loss coefficient", "Pa*s2/m6", "Pa*s2/m6, bar/(m3/s)2, bar/(L/min)2"},
+      {dim::temperature, "temperature", "K", "degC, K, degF"},
+      {dim::thermal_conductance, "thermal conductance", "W/K", "W/K, kW/K"},
+      {dim::heat_transfer_coefficient, "heat transfer coefficient", "W/(m2*K)", "W/(m2*K)"},
+      {dim::specific_heat, "specific heat", "J/(kg*K)", "J/(kg*K), kJ/(kg*K)"},
   };
   return table;
 }
@@ -430,7 +449,7 @@ const dimension_info* find_dimension(const dimension& d) {
 /// The generic SI expression for a dimension without a name, e.g. "kg/(m*s2)" or "m/s2":
 /// written in the grammar parse_unit reads, so a user can copy it into a case file.
 std::string generic_si(const dimension& d) {
-  static constexpr std::array<std::string_view, 5> base = {"m", "kg", "s", "A", "rad"};
+  static constexpr std::array<std::string_view, 6> base = {"m", "kg", "s", "A", "rad", "K"};
   std::string num, den;
   int n_den = 0;
   for (std::size_t i = 0; i < base.size(); ++i) {
@@ -519,7 +538,9 @@ std::string examples_for(const dimension& d) {
 }
 
 unit parse_unit(std::string_view text) {
-  return unit_parser(text).parse();
+  unit u = unit_parser(text).parse();
+  u.offset = affine_offset(trim(text));
+  return u;
 }
 
 quantity parse_quantity(std::string_view text, const dimension& expected) {
@@ -568,8 +589,12 @@ quantity parse_quantity(std::string_view text, const dimension& expected) {
 
   const unit u = parse_unit(unit_text);
   check_dimension(u, unit_text, expected);
-  q.si = value * u.scale;
+  q.si = value * u.scale + u.offset;
   if (!std::isfinite(q.si)) throw parse_error("value " + std::string(trimmed) + " is out of range");
+  // A temperature is absolute: none lies below 0 K.
+  if (u.dims == dim::temperature && q.si < 0)
+    throw parse_error("temperature " + std::string(trimmed) +
+                      " is below absolute zero (0 K = -273.15 degC = -459.67 degF)");
   q.dims = u.dims;
   return q;
 }
@@ -577,13 +602,13 @@ quantity parse_quantity(std::string_view text, const dimension& expected) {
 double to_si(double value, std::string_view unit_text, const dimension& expected) {
   const unit u = parse_unit(unit_text);
   check_dimension(u, trim(unit_text), expected);
-  return value * u.scale;
+  return value * u.scale + u.offset;
 }
 
 double from_si(double value_si, std::string_view unit_text, const dimension& expected) {
   const unit u = parse_unit(unit_text);
   check_dimension(u, trim(unit_text), expected);
-  return value_si / u.scale;
+  return (value_si - u.offset) / u.scale;
 }
 
 }  // namespace hstcad::units

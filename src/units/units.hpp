@@ -11,6 +11,11 @@
 // radian, which is kept as a dimension of its own so that a rotational speed
 // (rad/s) is not a velocity (m/s) and a displacement per radian (m3/rad) is not a
 // volume (m3). "rev" is 2π rad, "rpm" is rev/min.
+//
+// Temperature (issue 23, the heat balance) is a sixth base, the kelvin. "K" is absolute and a
+// difference alike; "degC" (or "°C") and "degF" (or "°F") are affine when they stand alone, the
+// whole unit of a quantity ("40 degC" is 313.15 K), and differences inside a compound unit
+// ("W/(m2*degC)" is W/(m2*K)). A temperature below absolute zero is refused.
 #pragma once
 
 #include <array>
@@ -20,9 +25,9 @@
 
 namespace hstcad::units {
 
-/// Exponents of m, kg, s, A, rad.
+/// Exponents of m, kg, s, A, rad, K.
 struct dimension {
-  std::array<int, 5> e{};  // m, kg, s, A, rad
+  std::array<int, 6> e{};  // m, kg, s, A, rad, K
   friend bool operator==(const dimension&, const dimension&) = default;
 };
 
@@ -53,6 +58,11 @@ inline constexpr dimension flow_gain{{3, 0, -1, 0, -1}};           // m3/(rad*s)
 inline constexpr dimension angle_per_current{{0, 0, 0, -1, 1}};    // rad/A       (K_s)
 inline constexpr dimension angle_per_pressure{{1, -1, 2, 0, 1}};   // rad/Pa      (K_p)
 inline constexpr dimension loss_coefficient{{-7, 1, 0, 0, 0}};     // Pa*s2/m6
+// The heat balance (issue 23).
+inline constexpr dimension temperature{{0, 0, 0, 0, 0, 1}};                  // K
+inline constexpr dimension thermal_conductance{{2, 1, -3, 0, 0, -1}};        // W/K
+inline constexpr dimension heat_transfer_coefficient{{0, 1, -3, 0, 0, -1}};  // W/(m2*K)
+inline constexpr dimension specific_heat{{2, 0, -2, 0, 0, -1}};              // J/(kg*K)
 }  // namespace dim
 
 /// The SI unit of `d` as results.json writes it in a key: lower case, `_` for `/` ("rad_s", "pa",
@@ -71,10 +81,12 @@ struct parse_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// A parsed unit: SI value = scale * number + offset (offset is 0 for every unit we accept).
+/// A parsed unit: SI value = scale * number + offset. The offset is 0 but for an absolute
+/// temperature written as "degC", "°C", "degF" or "°F" alone (273.15 K, 459.67·5/9 K).
 struct unit {
   double scale = 1.0;
   dimension dims{};
+  double offset = 0.0;  ///< [SI]
 };
 
 /// Parses a unit expression ("bar", "L/min", "N*m*s/rad", "cm3/rev"). Throws parse_error
@@ -93,7 +105,8 @@ struct quantity {
 /// parse_error for: no number, a non-finite number (nan, inf), no unit ("a bare number
 /// needs a unit of pressure, e.g. "100 bar" (accepted: ...)"), an unknown unit, or a
 /// unit whose dimension is not `expected` ("unit "N" is a force, expected a pressure
-/// (accepted: bar, MPa, Pa, psi)"). A bare number is accepted when `expected` is dim::none.
+/// (accepted: bar, MPa, Pa, psi)"), or a temperature below absolute zero. A bare number is
+/// accepted when `expected` is dim::none.
 quantity parse_quantity(std::string_view text, const dimension& expected);
 
 /// A few accepted units for a dimension, for messages: "bar, MPa, Pa, psi".
