@@ -33,7 +33,7 @@ constexpr double operator/(double si, const display_unit& u) {
 }
 /// The SI value of `value` given in display unit `u`.
 constexpr double operator*(double value, const display_unit& u) {
-  return value * u.scale + u.offset;
+  return u.offset != 0 ? value * u.scale + u.offset : value * u.scale;  // no −0 + 0 = +0
 }
 
 inline constexpr display_unit bar{"bar", "bar", 1e5, dim::pressure};                                // [Pa]

@@ -589,7 +589,8 @@ quantity parse_quantity(std::string_view text, const dimension& expected) {
 
   const unit u = parse_unit(unit_text);
   check_dimension(u, unit_text, expected);
-  q.si = value * u.scale + u.offset;
+  // The offset only where there is one: −0 + 0 would be +0, and every other unit stays as it was.
+  q.si = u.offset != 0 ? value * u.scale + u.offset : value * u.scale;
   if (!std::isfinite(q.si)) throw parse_error("value " + std::string(trimmed) + " is out of range");
   // A temperature is absolute: none lies below 0 K.
   if (u.dims == dim::temperature && q.si < 0)
@@ -602,7 +603,7 @@ quantity parse_quantity(std::string_view text, const dimension& expected) {
 double to_si(double value, std::string_view unit_text, const dimension& expected) {
   const unit u = parse_unit(unit_text);
   check_dimension(u, trim(unit_text), expected);
-  return value * u.scale + u.offset;
+  return u.offset != 0 ? value * u.scale + u.offset : value * u.scale;
 }
 
 double from_si(double value_si, std::string_view unit_text, const dimension& expected) {
