@@ -71,6 +71,13 @@ struct pump_request {
   double n = 0;  ///< prime mover speed [rad/s]
 };
 
+/// One of the oil's two viscosity points (issue 23, the heat balance): its kinematic viscosity at a
+/// temperature, e.g. an ISO VG grade's at 40 and 100 °C, for Walther's equation (ASTM D341).
+struct viscosity_point {
+  double T = 0;   ///< temperature [K]
+  double nu = 0;  ///< kinematic viscosity [m2/s]
+};
+
 struct oil {
   double nu = 0;   ///< kinematic viscosity [m2/s]
   double rho = 0;  ///< density [kg/m3]
@@ -194,6 +201,9 @@ struct cycle_request {
   /// `start = "rest"`: the cycle starts at rest, the operating point's load held with the pump at
   /// zero stroke, instead of at the operating point ("operating_point", the default).
   bool from_rest = false;
+  /// The cycle counts in the heat balance of [thermal] (a duty repeated back to back); false for an
+  /// event such as a snag, run for its transient and left out of the cooler's sizing.
+  bool heat_balance = true;
   /// The pressure whose exceedance time is counted (component life); nullopt: the system pressure
   /// p_s [Pa].
   std::optional<double> pressure_limit;
@@ -272,6 +282,22 @@ struct dynamics_request {
   std::vector<cycle_request> cycles;        ///< duty cycles (issue 23), run on the large-signal model
   large_signal_request large_signal;
   speed_control_request speed_control;
+};
+
+/// [thermal] (issue 23, item 4): the heat balance of the drive over its duty cycles, the cooler it
+/// needs to stay at or below a maximum oil temperature at the hottest ambient, and the viscosity
+/// at that temperature (docs/dynamics.md §13). Every key is a row of thermal_parameters().
+struct thermal_request {
+  bool present = false;
+  location where;
+  double T_ambient = 0;           ///< the hottest ambient the drive works in [K]; required
+  double T_max = 0;               ///< the highest oil temperature allowed [K]; required
+  double V_reservoir = 0;         ///< the oil in the reservoir [m3]; required
+  double A_reservoir = 0;         ///< the reservoir's surface that exchanges heat with the air [m2]; required
+  double h = 12;                  ///< natural convection and radiation to still air [W/(m2*K)]
+  double c_oil = 1880;            ///< the oil's specific heat [J/(kg*K)]
+  std::optional<double> T_start;  ///< the oil's temperature at the start; nullopt: the ambient [K]
+  double m_steel = 0;             ///< the reservoir's (steel) mass that warms with the oil [kg]
 };
 
 /// A pump an exploration tries: a type and, for an axial piston pump, its construction.
@@ -368,6 +394,9 @@ struct case_file {
   std::optional<rotational_load> rot;
   pump_request pump;
   struct oil oil;
+  /// [oil] `viscosity_points`: two points of the oil's viscosity–temperature line, the colder
+  /// first; empty when the case gives none (issue 23, the heat balance).
+  std::vector<viscosity_point> viscosity_points;
   /// The loop layout of a closed circuit; "thesis" when [case] has no `loop` key.
   loop_layout loop = loop_layout::thesis;
   std::array<line_layout, 6> lines{};
@@ -376,6 +405,7 @@ struct case_file {
   std::optional<viscosity_sweep> sweep;
   dynamics_request dynamics;
   prime_mover_request prime_mover;  ///< [prime_mover]; absent: the thesis's constant speed
+  thermal_request thermal;          ///< [thermal] (issue 23): the heat balance and the cooler
   explore_request explore;          ///< [explore]; present only in a case for `hstcad explore`
   std::vector<given_value> given;   ///< every value read, in file order
   std::string text;                 ///< the file as read, for the dossier's appendix

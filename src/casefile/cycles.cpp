@@ -284,6 +284,7 @@ void read_cycles(const toml::node& n, case_file& c, problem_list& p) {
     cy.absolute = command == "absolute";
     cy.speed = command == "speed";
     cy.from_rest = r.text("start", {"operating_point", "rest"}, false).value_or("operating_point") == "rest";
+    cy.heat_balance = r.boolean("heat_balance", false).value_or(true);
     cy.pressure_limit = r.quantity("pressure_limit", dim::pressure,
                                    closed(1 * units::display::bar, 1000 * units::display::bar,
                                           units::display::bar.symbol, units::display::bar.scale),

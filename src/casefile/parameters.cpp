@@ -46,6 +46,12 @@ parameter<S> required(parameter<S> p) {
   p.required = true;
   return p;
 }
+/// An absolute temperature's range, printed in °C: [lo, hi] in degC.
+range celsius(double lo, double hi) {
+  range r = closed(lo * units::display::degC, hi * units::display::degC, units::display::degC.symbol, 1);
+  r.offset = units::display::degC.offset;
+  return r;
+}
 
 }  // namespace
 
@@ -201,18 +207,39 @@ const std::vector<parameter<prime_mover_request>>& prime_mover_parameters() {
       number("ratio", closed(0.05, 20), &P::ratio, "dynamics.md §12"),
       quantity("synchronous_speed", dim::rotational_speed, rpm_range, &P::synchronous_speed,
                "dynamics.md §12.1"),
-      quantity("rated_speed", dim::rotational_speed, rpm_range, &P::rated_speed, "dynamics.md §12.1, §12.2"),
+      quantity("rated_speed", dim::rotational_speed, rpm_range, &P::rated_speed, "dynamics.md §12.1"),
       quantity("rated_torque", dim::torque, positive_up_to(1e6, "N*m"), &P::rated_torque,
                "dynamics.md §12.1"),
       quantity("breakdown_torque", dim::torque, positive_up_to(1e6, "N*m"), &P::breakdown_torque,
                "dynamics.md §12.1"),
-      number("droop", closed(0.005, 0.5), &P::droop, "dynamics.md §12.2"),
+      number("droop", closed(0.005, 0.5), &P::droop, "dynamics.md §12.1"),
       quantity("motoring_torque", dim::torque, closed(0, 1e6, "N*m"), &P::motoring_torque,
-               "dynamics.md §12.2"),
+               "dynamics.md §12.1"),
       quantity("anti_stall_speed", dim::rotational_speed, rpm_range, &P::anti_stall_speed,
-               "dynamics.md §12.3"),
-      quantity("anti_stall_band", dim::rotational_speed, rpm_range, &P::anti_stall_band, "dynamics.md §12.3"),
-      number("speed_droop_limit", closed(0.001, 0.9), &P::speed_droop_limit, "dynamics.md §12.4"),
+               "dynamics.md §12.1"),
+      quantity("anti_stall_band", dim::rotational_speed, rpm_range, &P::anti_stall_band, "dynamics.md §12.1"),
+      number("speed_droop_limit", closed(0.001, 0.9), &P::speed_droop_limit, "dynamics.md §12.3"),
+  };
+  return rows;
+}
+
+const std::vector<parameter<thermal_request>>& thermal_parameters() {
+  using T = thermal_request;
+  static const std::vector<parameter<T>> rows = {
+      required(quantity("ambient_temperature", dim::temperature, celsius(-50, 70), &T::T_ambient,
+                        "dynamics.md §13.3")),
+      required(
+          quantity("max_oil_temperature", dim::temperature, celsius(0, 150), &T::T_max, "dynamics.md §13.4")),
+      required(quantity("reservoir_volume", dim::volume, positive_up_to(10, "m3"), &T::V_reservoir,
+                        "dynamics.md §13.3")),
+      required(quantity("reservoir_surface", dim::area, positive_up_to(100, "m2"), &T::A_reservoir,
+                        "dynamics.md §13.3")),
+      quantity("convection_coefficient", dim::heat_transfer_coefficient, closed(1, 100, "W/(m2*K)"), &T::h,
+               "dynamics.md §13.3"),
+      quantity("specific_heat", dim::specific_heat, closed(1000, 3000, "J/(kg*K)"), &T::c_oil,
+               "dynamics.md §13.3"),
+      quantity("start_temperature", dim::temperature, celsius(-50, 150), &T::T_start, "dynamics.md §13.5"),
+      quantity("reservoir_mass", dim::mass, closed(0, 1e5, "kg"), &T::m_steel, "dynamics.md §13.3"),
   };
   return rows;
 }

@@ -76,6 +76,8 @@ const std::vector<parameter<speed_control_request>>& speed_control_parameters();
 
 /// [prime_mover]: its kind, inertia and rating (issue 23); the diesel's torque curve is read by hand.
 const std::vector<parameter<prime_mover_request>>& prime_mover_parameters();
+/// [thermal]: the heat balance's inputs (issue 23, item 4; docs/dynamics.md §13).
+const std::vector<parameter<thermal_request>>& thermal_parameters();
 
 /// The key under which results.json records a value of `p`: the key, and for a quantity its SI
 /// unit in lower case with `_` for `/` ("suction_velocity_max_m_s", "ambient_pressure_pa").

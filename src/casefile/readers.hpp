@@ -34,6 +34,11 @@ void read_cycles(const toml::node& n, case_file& c, problem_list& p);
 
 /// Reads [prime_mover] into c.prime_mover, if the file has one (src/casefile/prime_mover.cpp).
 void read_prime_mover(toml_reading::reader& top, case_file& c, problem_list& p);
+/// Reads [oil] viscosity_points of table `t` into c.viscosity_points (src/casefile/thermal.cpp).
+void read_viscosity_points(toml_reading::reader& oil, const toml::table& t, case_file& c, problem_list& p);
+
+/// Reads [thermal] into c.thermal, if the file has one (src/casefile/thermal.cpp); after [dynamics].
+void read_thermal(toml_reading::reader& top, case_file& c, problem_list& p);
 
 /// Reads [explore] into c.explore, if the file has one (src/casefile/explore.cpp).
 void read_explore(toml_reading::reader& top, case_file& c, problem_list& p);

@@ -1206,6 +1206,8 @@ namespace {
 /// dynamics section for the pump control, the components for the rest.
 std::string evidence_page(const review::finding& f, const dossier_input& in) {
   if (in.dyn) {
+    // The prime mover's findings, of a scenario or a cycle: its section, where each run's row is.
+    if (f.code.rfind("prime-mover-", 0) == 0) return fmt::format(" (p.\u00a0{})", page_ref("prime_mover"));
     const auto names = scenario_names(*in.dyn);
     for (std::size_t i = 0; i < names.size(); ++i)
       if (f.subject.rfind("scenario “" + names[i] + "”", 0) == 0) {
@@ -1221,6 +1223,8 @@ std::string evidence_page(const review::finding& f, const dossier_input& in) {
       if (f.subject.rfind("cycle “" + cycles[i] + "”", 0) == 0)
         return fmt::format(" (p.\u00a0{})", page_ref(fmt::format("cycle-{}-pressures", i + 1)));
     if (f.subject.rfind("speed loop", 0) == 0) return fmt::format(" (p.\u00a0{})", page_ref("speed_control"));
+    if (f.subject == "heat balance" || f.code.rfind("oil-viscosity-at-", 0) == 0)
+      return fmt::format(" (p.\u00a0{})", page_ref("thermal"));
     if (f.subject == "pump control" || f.subject == "step size" ||
         f.subject.find("model") != std::string::npos)
       return fmt::format(" (p.\u00a0{})", page_ref("dynamics"));
@@ -1720,6 +1724,7 @@ const std::vector<section_kind>& dossier_sections() {
       {"speed_control", "Speed control", true, [](I in, T t) { return speed_control_section(in, t); }},
       {"cycles", "Duty cycles", true, [](I in, T t) { return cycles_section(in, t); }},
       {"prime_mover", "Prime mover", true, [](I in, T t) { return prime_mover_section(in, t); }},
+      {"thermal", "Heat balance", true, [](I in, T t) { return thermal_section(in, t); }},
       {"findings", "Findings", false, [](I in, T t) { return findings_section(in, units_of(t.units)); }},
       {"appendix", "Appendix", false, [](I in, T) { return appendix_section(in); }},
   };
@@ -1786,6 +1791,7 @@ document assemble(const dossier_input& in, const dossier_template& t) {
     if (std::string_view(k.id) == "speed_control" && !in.dyn->speed_control.requested) continue;
     if (std::string_view(k.id) == "prime_mover" && !in.dyn->large_signal.params.prime_mover.active())
       continue;
+    if (std::string_view(k.id) == "thermal" && !in.dyn->thermal.requested) continue;
     doc.sections.push_back(k.make(in, t));
   }
   return doc;

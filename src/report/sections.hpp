@@ -28,5 +28,7 @@ section cycles_section(const dossier_input& in, const dossier_template& t);
 
 /// "Prime mover" (report/prime_mover.cpp): the [prime_mover] that drives the pump (issue 23).
 section prime_mover_section(const dossier_input& in, const dossier_template& t);
+/// "Heat balance" (report/thermal.cpp): the heat balance and the cooler of [thermal] (issue 23).
+section thermal_section(const dossier_input& in, const dossier_template& t);
 
 }  // namespace hstcad::report
