@@ -375,3 +375,65 @@ points = [["0 s", "0 %", "0 %"], ["0.5 s", "0 %", "0 %"], ["1.5 s", "0 %", "-300
     }
   }
 }
+
+TEST_CASE(
+    "a cycle from the operating point runs on the linear model too: the thesis's model's own response, its "
+    "limits found") {
+  // With the thesis's setting the large-signal model is eq. 4.19–4.21 itself: the linear run of a
+  // cycle within the relief setting is the same response, to the integrator's tolerance and the
+  // midpoint inputs' O(T²).
+  const std::string cycle = R"(
+[dynamics.large_signal]
+setting = "thesis"
+
+[[dynamics.cycle]]
+name = "ramps"
+points = [["0 s", "0 %", "0 %"], ["1 s", "10 %", "0 %"], ["3 s", "10 %", "0 %"], ["3 s", "10 %", "20 %"],
+          ["5 s", "0 %", "0 %"], ["6 s", "0 %", "0 %"]]
+
+[[dynamics.cycle]]
+name = "beyond the range"
+models = ["uncompensated"]
+points = [["0 s", "0 %", "0 %"], ["4 s", "400 %", "0 %"]]
+
+[[dynamics.cycle]]
+name = "from rest"
+start = "rest"
+models = ["uncompensated"]
+points = [["0 s", "0 %", "0 %"], ["1 s", "0 %", "0 %"]]
+)";
+  const drive dr("hst-design2.toml", cycle);
+  const auto& s = dr.r.setup;
+  for (const auto& c : dr.r.cycles) {
+    INFO(c.name << " " << to_string(c.model));
+    REQUIRE(c.ran());
+    if (c.name == "from rest") {
+      CHECK(!c.linear.ran());
+      CHECK_THAT(c.linear.not_run, Catch::Contains("at rest"));
+      continue;
+    }
+    REQUIRE(c.linear.ran());
+    REQUIRE(c.linear.tr.w.size() == c.abs.omega.size());
+    if (c.name == "ramps") {
+      double range = 0;
+      for (const double w : c.abs.omega) range = std::max(range, std::abs(w - c.abs.omega.front()));
+      CHECK(c.linear.peak_speed_difference < 1e-4 * range);
+      CHECK(c.linear.limits.empty());
+      continue;
+    }
+    // 400 % of U_m over 4 s from U_0: the current leaves the pump's range where U_0 + Δu = U_max,
+    // at t = 4 s·(U_max − U_0)/(4·U_m) by hand (to the sample).
+    bool found = false;
+    for (const auto& x : c.linear.limits)
+      if (x.limit == dynamics::limit_kind::control_current_range) {
+        found = true;
+        CHECK(x.first_time == Approx(4 * (s.U_max - s.op.U_0) / (4 * s.U_m)).margin(s.T));
+        CHECK(x.bound == s.U_max);
+      }
+    CHECK(found);
+    const auto findings = review::review_dynamics(dr.r);
+    CHECK(std::any_of(findings.begin(), findings.end(), [](const review::finding& f) {
+      return f.code == "cycle-linear-limit-crossed" && f.subject.rfind("cycle “beyond the range”", 0) == 0;
+    }));
+  }
+}

@@ -762,6 +762,14 @@ json cycles_json(const std::vector<dynamics::cycle_run>& cycles, const dynamics:
       j["integrator"] = integrator_json(a);
       j["effects"] = effects_json(run.effects, a);
       j["ratings"] = ratings_json(a, rated);
+      const auto& L = run.linear;
+      j["linear"] = {{"applies", L.ran()},
+                     {"not_applied_because", L.ran() ? json(nullptr) : json(L.not_run)},
+                     {"limits", limits_json(L.limits)},
+                     {"relief_open_time_s", num(L.tr.relief_open_time)},
+                     {"final_speed_deviation_rad_s", L.ran() ? json(num(L.tr.w.back())) : json(nullptr)},
+                     {"peak_speed_difference_rad_s", num(L.peak_speed_difference)},
+                     {"final_speed_difference_rad_s", num(L.final_speed_difference)}};
     }
     out.push_back(std::move(j));
   }

@@ -135,6 +135,60 @@ void summarise(cycle_run& c, double p_limit, bool charge_pump, double K_t) {
   c.effects = effect_events(a);
 }
 
+namespace {
+
+/// The cycle on the linear model (linear_cycle): x_k+1 = G·x_k + H·Δu + Q·ΔM (eq. 4.36), the
+/// inputs at the step's midpoint (exact for a ramp's mean over the step), the pressure clipped at
+/// the relief setting after each step (§4.3.4); against the large-signal run's speed.
+linear_cycle linear_cycle_of(const cycle_run& run, const dynamics_result& r) {
+  linear_cycle out;
+  if (run.from_rest) {
+    out.not_run = "it starts at rest, not at the operating point the linear model is taken at";
+    return out;
+  }
+  if (run.speed) {
+    out.not_run = "its profile is a speed command for the PI loop, not the pump's current";
+    return out;
+  }
+  const auto& s = r.setup;
+  const auto& dm = (run.model == model_kind::compensated ? r.compensated : r.uncompensated).dm;
+  const std::size_t n = run.abs.omega.size();
+  auto& tr = out.tr;
+  tr.T = s.T;
+  for (auto* v : {&tr.w, &tr.p, &tr.q}) v->reserve(n);
+  tr.open.reserve(n);
+  std::vector<double> du;
+  du.reserve(n);
+  const double p_max = s.relief_setting - s.op.P_0;  // the clip, as a deviation [Pa]
+  vec3 x = vec3::Zero();
+  std::size_t open = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * s.T;
+    tr.w.push_back(x(0));
+    tr.p.push_back(x(1));
+    tr.q.push_back(x(2));
+    du.push_back(run.profile.at(t).first);
+    const double dw = x(0) - (run.abs.omega[k] - run.abs.omega.front());
+    out.peak_speed_difference = std::max(out.peak_speed_difference, std::abs(dw));
+    out.final_speed_difference = dw;
+    if (k + 1 == n) break;
+    const auto [u, m] = run.profile.at(t + s.T / 2);
+    x = dm.G * x + dm.H * u + dm.Q * m;
+    const bool clipped = x(1) > p_max;
+    if (clipped) {
+      x(1) = p_max;
+      ++open;
+    }
+    tr.open.push_back(clipped ? 1 : 0);
+  }
+  tr.open.push_back(0);  // (the last sample starts no step)
+  tr.relief_open_time = static_cast<double>(open) * s.T;
+  out.limits = check_limits(tr, run.model, s, du);
+  return out;
+}
+
+}  // namespace
+
 std::vector<cycle_run> run_cycles(const case_file& c, const dynamics_result& r, unsigned threads) {
   return run_cycles(c, c.dynamics.cycles, r, threads);
 }
@@ -223,6 +277,7 @@ std::vector<cycle_run> run_cycles(const case_file& c, const std::vector<cycle_re
     });
     if (!run.ran()) return;
     summarise(run, limits[k], ls.effects.charge_circuit && ls.effects.finite_charge, s.K_t);
+    run.linear = linear_cycle_of(run, r);
     if (p.prime_mover.active())
       run.engine = summarise_prime_mover(p.prime_mover, run.abs, true, ls.speed_droop_limit);
   });

@@ -13,6 +13,7 @@
 
 #include "dynamics/large_signal.hpp"
 #include "dynamics/large_signal_runs.hpp"
+#include "dynamics/limits.hpp"
 #include "dynamics/model_kind.hpp"
 
 namespace hstcad {
@@ -48,6 +49,19 @@ struct cycle_energies {
   double lines_estimate = 0;
 };
 
+/// The cycle on the linear model (docs/dynamics.md §10.5), where it applies: a cycle from the
+/// operating point whose profile gives the current (not a speed command). The recurrence of eq.
+/// 4.36 with the profile's Δu and ΔM at each step's midpoint, the relief valve clipped after each
+/// step (§4.3.4), checked against the hardware's limits as a step run is.
+struct linear_cycle {
+  std::string not_run;                 ///< why the linear model does not apply; empty when it ran
+  trajectory tr;                       ///< deviations from the operating point: ω_m, p_i, q_p
+  std::vector<limit_crossing> limits;  ///< in order of first crossing
+  /// The largest |Δω_linear − Δω_large-signal| over the cycle, and at its end [rad/s].
+  double peak_speed_difference = 0, final_speed_difference = 0;
+  bool ran() const { return not_run.empty(); }
+};
+
 struct cycle_run {
   std::string name;  ///< the cycle
   model_kind model = model_kind::uncompensated;
@@ -79,6 +93,7 @@ struct cycle_run {
   double peak_regeneration = 0;  ///< the highest power the pump gave back to its shaft (≥ 0) [W]
   std::vector<effect_event> effects;
   std::optional<prime_mover_summary> engine;  ///< with a [prime_mover]: its run
+  linear_cycle linear;                        ///< the same cycle on the linear model
   bool ran() const { return failure.empty(); }
 };
 

@@ -88,8 +88,10 @@ std::vector<scenario> scenarios(const case_file& c, const dynamics_setup& s, std
   return out;
 }
 
-/// The absolute series of a run against the hardware's limits (run_result::limits).
-std::vector<limit_crossing> check_limits(const run_result& run, const dynamics_setup& s) {
+}  // namespace
+
+std::vector<limit_crossing> check_limits(const trajectory& tr_in, model_kind model, const dynamics_setup& s,
+                                         const std::vector<double>& du) {
   struct tracker {
     limit_kind kind;
     double bound;
@@ -110,28 +112,33 @@ std::vector<limit_crossing> check_limits(const run_result& run, const dynamics_s
                              {limit_kind::pump_flow_reversed, 0.0, false, {}},
                              {limit_kind::inlet_pressure_below_zero, 0.0, false, {}},
                              {limit_kind::motor_speed_reversed, 0.0, false, {}}};
-  const double T = run.tr.T;
-  for (std::size_t k = 0; k < run.tr.w.size(); ++k) {
+  const double T = tr_in.T;
+  // The current's range is known where the pump has control data (U_max = I_max − I_0 of eq. B.1).
+  const double U_0 = model == model_kind::compensated ? s.op.U_0c : s.op.U_0;
+  tracker high{limit_kind::control_current_range, s.U_max, true, {}},
+      low{limit_kind::control_current_range, 0.0, false, {}};
+  for (std::size_t k = 0; k < tr_in.w.size(); ++k) {
     const double t = static_cast<double>(k) * T;
-    tr[0].see(s.op.Q_0 + run.tr.q[k], t);
-    tr[1].see(s.op.Q_0 + run.tr.q[k], t);
-    tr[2].see(s.op.P_0 + run.tr.p[k], t);
-    tr[3].see(s.op.Omega_0 + run.tr.w[k], t);
+    tr[0].see(s.op.Q_0 + tr_in.q[k], t);
+    tr[1].see(s.op.Q_0 + tr_in.q[k], t);
+    tr[2].see(s.op.P_0 + tr_in.p[k], t);
+    tr[3].see(s.op.Omega_0 + tr_in.w[k], t);
+    if (s.U_max > 0 && k < du.size()) {
+      high.see(U_0 + du[k], t);
+      low.see(U_0 + du[k], t);
+    }
   }
   std::vector<limit_crossing> out;
-  // The current is a step at t = 0 and constant after it. Its range is known where the pump has
-  // control data (U_max = I_max − I_0 of eq. B.1).
-  if (s.U_max > 0) {
-    const double U = (run.model == model_kind::compensated ? s.op.U_0c : s.op.U_0) + run.du;
-    if (U > s.U_max) out.push_back({limit_kind::control_current_range, 0.0, U, s.U_max});
-    if (U < 0) out.push_back({limit_kind::control_current_range, 0.0, U, 0.0});
-  }
+  for (const auto* x : {&high, &low})
+    if (x->first) out.push_back({x->kind, *x->first, x->extreme, x->bound});
   for (const auto& x : tr)
     if (x.first) out.push_back({x.kind, *x.first, x.extreme, x.bound});
   std::stable_sort(out.begin(), out.end(),
                    [](const auto& a, const auto& b) { return a.first_time < b.first_time; });
   return out;
 }
+
+namespace {
 
 bool all_finite(const trajectory& tr) {
   for (const auto* v : {&tr.w, &tr.p, &tr.q})
@@ -174,7 +181,7 @@ run_result run_one(const scenario& sc, const model_analysis& m, const dynamics_s
                                     run.pressure.why.empty() ? "" : "; ", 100 * small_pressure_share);
   }
   run.flow = measure(run.tr.q, s.T, run.x_ss[2], opened, tiny[2]);
-  run.limits = check_limits(run, s);
+  run.limits = check_limits(run.tr, run.model, s, std::vector<double>(run.tr.w.size(), run.du));
   return run;
 }
 

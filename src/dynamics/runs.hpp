@@ -12,6 +12,7 @@
 #include "dynamics/cycles.hpp"
 #include "dynamics/frequency.hpp"
 #include "dynamics/large_signal_runs.hpp"
+#include "dynamics/limits.hpp"
 #include "dynamics/metrics.hpp"
 #include "dynamics/model_kind.hpp"
 #include "dynamics/parameters.hpp"
@@ -33,23 +34,10 @@ struct model_analysis {
   appendix_b_estimate estimate;                       ///< eq. B.9/B.10 (τ_p neglected)
 };
 
-/// The hardware limits a linear run is checked against, in absolute values (operating point +
-/// deviation). Beyond the first crossing the linear response is not physical.
-enum class limit_kind {
-  pump_flow_max,              ///< Q_0 + Δq_p > Q_p,max = D_p·n·η_v (the pump at full swivel)
-  pump_flow_reversed,         ///< Q_0 + Δq_p < 0 (the swivel angle would pass through zero)
-  control_current_range,      ///< U_0 + Δu outside [0, I_max − I_0] (U counts from I_0, eq. B.1)
-  inlet_pressure_below_zero,  ///< P_0 + Δp_i < 0 gauge: the load drives the motor
-  motor_speed_reversed,       ///< Ω_0 + Δω_m < 0
-};
-std::string to_string(limit_kind k);
-
-struct limit_crossing {
-  limit_kind limit = limit_kind::pump_flow_max;
-  double first_time = 0;  ///< first sample beyond the limit [s]
-  double extreme = 0;     ///< the absolute value furthest beyond it during the run [SI]
-  double bound = 0;       ///< the limit [SI]
-};
+/// The absolute series of a linear trajectory against the hardware's limits, the control current
+/// being u_0 + du(t) of the model's operating point (a step's constant, a cycle's profile).
+std::vector<limit_crossing> check_limits(const trajectory& tr, model_kind model, const dynamics_setup& s,
+                                         const std::vector<double>& du);
 
 struct run_result {
   std::string name;  ///< scenario name

@@ -165,6 +165,9 @@ void cycle_blocks(section& s, const std::vector<const dynamics::cycle_run*>& run
                                    U.torque.scale, 0, line_style::solid));
     wf.p.lines.push_back(
         sampled("ω, " + m, a.omega, a.T, 0.0, U.angular_velocity.scale, comp ? 3 : 2, style));
+    if (run->linear.ran())  // the linear model's run of the cycle, from the same operating speed
+      wf.p.lines.push_back(sampled("ω linear, " + m, run->linear.tr.w, a.T, a.omega.front(),
+                                   U.angular_velocity.scale, comp ? 3 : 2, line_style::dotted));
     pf.p.lines.push_back(sampled("p_A, " + m, a.g_A, a.T, 0.0, U.pressure.scale, comp ? 3 : 2, style));
     pf.p.lines.push_back(sampled("p_B, " + m, a.g_B, a.T, 0.0, U.pressure.scale, comp ? 5 : 4, style));
     ef.p.lines.push_back(
@@ -178,14 +181,19 @@ void cycle_blocks(section& s, const std::vector<const dynamics::cycle_run*>& run
   s.blocks.push_back(paragraph{
       fmt::format(
           "The profile{} gives {}, linear between its points. The large-signal model runs it from its "
-          "steady state {}, on the {} s grid; the current plotted is each model's own, above I_0.",
+          "steady state {}, on the {} s grid; the current plotted is each model's own, above I_0.{}",
           first->file.empty() ? "" : " (read from " + first->file + ")",
           first->speed      ? "the motor speed command, which each model's PI speed loop follows (the Speed "
                               "control section), and the load torque as a deviation"
           : first->absolute ? "the control current above I_0 and the load torque at the motor themselves"
                             : "the control current and the load torque as deviations from the state the "
                               "cycle starts in",
-          start, g(r.setup.T, 3)),
+          start, g(r.setup.T, 3),
+          first->linear.ran()
+              ? " The linear model runs the cycle too (the speed dotted, eq. 4.36 with the "
+                "relief clipped after each step); where it parts from the large-signal run, the "
+                "drive has left the operating point's neighbourhood."
+              : ""),
       false, false});
   for (const auto* run : runs)
     if (!run->ran())

@@ -197,6 +197,19 @@ void review_cycles(const dynamics::dynamics_result& r, Add& add) {
                       c.name, c.model, q(quantity_kind::time, c.time_above, 3),
                       q(quantity_kind::time, c.duration, 3), q(quantity_kind::pressure, c.pressure_limit),
                       q(quantity_kind::pressure, c.peak_pressure)));
+    if (c.linear.ran() && !c.linear.limits.empty()) {
+      std::string what;
+      for (const auto& x : c.linear.limits)
+        what += fmt::format("{}{} ({}) from t = {}", what.empty() ? "" : "; ", describe(x),
+                            dynamics::to_string(x.limit), q(quantity_kind::time, x.first_time, 3));
+      add(severity::note, "cycle-linear-limit-crossed", subject,
+          fmt::format(
+              "In duty cycle “{}” ({} model) the linear model leaves what the hardware can do: {}. Its "
+              "run after t = {} is not physical; the large-signal run is the one to read (they part by "
+              "up to {} in speed).",
+              c.name, c.model, what, q(quantity_kind::time, c.linear.limits.front().first_time, 3),
+              q(quantity_kind::angular_velocity, c.linear.peak_speed_difference)));
+    }
     if (c.energy.relief > 0)
       add(severity::note, "cycle-relief-energy", subject,
           fmt::format(
