@@ -437,3 +437,28 @@ points = [["0 s", "0 %", "0 %"], ["1 s", "0 %", "0 %"]]
     }));
   }
 }
+
+TEST_CASE("a speed-commanded cycle from the operating point runs on the linear model with the same PI loop") {
+  const std::string cycle = R"(
+[dynamics.speed_control]
+crossover = "3 rad/s"
+
+[[dynamics.cycle]]
+name = "speed ramp"
+command = "speed"
+models = ["compensated"]        # design 2's uncompensated loop is not tuned at 3 rad/s
+points = [["0 s", "100 %", "0 %"], ["1 s", "110 %", "0 %"], ["6 s", "110 %", "0 %"]]
+)";
+  const drive dr("hst-design2.toml", cycle);
+  const double W = dr.r.setup.op.Omega_0;
+  REQUIRE(dr.r.cycles.size() == 1);
+  for (const auto& c : dr.r.cycles) {
+    INFO(to_string(c.model));
+    REQUIRE(c.ran());
+    REQUIRE(c.linear.ran());
+    // The integral action: both follow the command to +10 % of Ω_0, the linear loop exactly.
+    CHECK(c.linear.tr.w.back() == Approx(0.1 * W).epsilon(1e-6));
+    CHECK(c.abs.omega.back() - c.abs.omega.front() == Approx(0.1 * W).epsilon(1e-4));
+    CHECK(std::abs(c.linear.peak_speed_difference) < 0.02 * 0.1 * W);
+  }
+}

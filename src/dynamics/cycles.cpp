@@ -146,11 +146,19 @@ linear_cycle linear_cycle_of(const cycle_run& run, const dynamics_result& r) {
     out.not_run = "it starts at rest, not at the operating point the linear model is taken at";
     return out;
   }
+  // A speed command: the model's tuned PI loop (§11) closes the linear loop too, unclamped.
+  const speed_loop* loop = nullptr;
   if (run.speed) {
-    out.not_run = "its profile is a speed command for the PI loop, not the pump's current";
-    return out;
+    for (const auto& l : r.speed_control.loops)
+      if (l.model == run.model && l.tuned() && l.stable) loop = &l;
+    if (!loop) {
+      out.not_run = "its speed command needs the model's tuned, stable PI loop";
+      return out;
+    }
   }
   const auto& s = r.setup;
+  const double W_0 = run.abs.omega.front();  // the speed command's zero: the run's starting speed
+  double integral = 0;                       // the PI's I_k [A]
   const auto& dm = (run.model == model_kind::compensated ? r.compensated : r.uncompensated).dm;
   const std::size_t n = run.abs.omega.size();
   auto& tr = out.tr;
@@ -167,12 +175,20 @@ linear_cycle linear_cycle_of(const cycle_run& run, const dynamics_result& r) {
     tr.w.push_back(x(0));
     tr.p.push_back(x(1));
     tr.q.push_back(x(2));
-    du.push_back(run.profile.at(t).first);
-    const double dw = x(0) - (run.abs.omega[k] - run.abs.omega.front());
+    // The current of the step from t_k: the profile's (at the step's midpoint), or the PI's on the
+    // speed error at t_k, held over the step (the controller of §11.1 without its clamp).
+    double u = run.profile.at(t + s.T / 2).first;
+    if (loop) {
+      const double e = run.profile.at(t).first - W_0 - x(0);
+      u = loop->pi.K_P * e + integral;
+      integral += loop->pi.K_P * s.T / loop->pi.T_i * e;
+    }
+    du.push_back(loop ? u : run.profile.at(t).first);
+    const double dw = x(0) - (run.abs.omega[k] - W_0);
     out.peak_speed_difference = std::max(out.peak_speed_difference, std::abs(dw));
     out.final_speed_difference = dw;
     if (k + 1 == n) break;
-    const auto [u, m] = run.profile.at(t + s.T / 2);
+    const double m = run.profile.at(t + s.T / 2).second;
     x = dm.G * x + dm.H * u + dm.Q * m;
     const bool clipped = x(1) > p_max;
     if (clipped) {

@@ -50,7 +50,7 @@ struct cycle_energies {
 };
 
 /// The cycle on the linear model (docs/dynamics.md §10.5), where it applies: a cycle from the
-/// operating point whose profile gives the current (not a speed command). The recurrence of eq.
+/// operating point (a speed command with the model's tuned PI loop, unclamped). The recurrence of eq.
 /// 4.36 with the profile's Δu and ΔM at each step's midpoint, the relief valve clipped after each
 /// step (§4.3.4), checked against the hardware's limits as a step run is.
 struct linear_cycle {
