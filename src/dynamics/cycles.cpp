@@ -177,18 +177,19 @@ linear_cycle linear_cycle_of(const cycle_run& run, const dynamics_result& r) {
     tr.q.push_back(x(2));
     // The current of the step from t_k: the profile's (at the step's midpoint), or the PI's on the
     // speed error at t_k, held over the step (the controller of §11.1 without its clamp).
-    double u = run.profile.at(t + s.T / 2).first;
+    const double at_t = run.profile.at(t).first;
+    const auto [u_mid, m] = run.profile.at(t + s.T / 2);
+    double u = u_mid;
     if (loop) {
-      const double e = run.profile.at(t).first - W_0 - x(0);
+      const double e = at_t - W_0 - x(0);
       u = loop->pi.K_P * e + integral;
       integral += loop->pi.K_P * s.T / loop->pi.T_i * e;
     }
-    du.push_back(loop ? u : run.profile.at(t).first);
+    du.push_back(loop ? u : at_t);
     const double dw = x(0) - (run.abs.omega[k] - W_0);
     out.peak_speed_difference = std::max(out.peak_speed_difference, std::abs(dw));
     out.final_speed_difference = dw;
     if (k + 1 == n) break;
-    const double m = run.profile.at(t + s.T / 2).second;
     x = dm.G * x + dm.H * u + dm.Q * m;
     const bool clipped = x(1) > p_max;
     if (clipped) {
