@@ -85,27 +85,33 @@ points = [["0 s", "0 %", "0 %"], ["5 s", "0 %", "0 %"], ["7 s", "30 %", "0 %"], 
           ["52 s", "-100 %", "0 %"], ["60 s", "-100 %", "0 %"]]
 )";
 
-void BM_cycle_60s_design2(benchmark::State& state) {
-  const case_file c = design2_case(cycle_60s);
+/// The case's one duty cycle run again and again (its setup made once), with its step count; with
+/// `engine` the run must have carried its prime mover's speed.
+void run_cycle_bench(benchmark::State& state, const case_file& c, bool engine) {
   const auto d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
   const auto t = losses::tabulate(c, d, c.oil.nu);
   const auto r = dynamics::run_dynamics(c, d, t);  // the setup; its cycle is run again below
   std::size_t steps = 0;
   for (auto _ : state) {
     const auto runs = dynamics::run_cycles(c, r, 1);
-    if (runs.size() != 1 || !runs[0].ran()) state.SkipWithError("the cycle did not run");
+    if (runs.size() != 1 || !runs[0].ran() || (engine && runs[0].abs.omega_e.empty()))
+      state.SkipWithError("the cycle did not run");
     steps = runs[0].abs.steps;
     benchmark::DoNotOptimize(runs.data());
   }
   state.counters["samples"] = 60001;
   state.counters["steps"] = static_cast<double>(steps);
 }
+
+void BM_cycle_60s_design2(benchmark::State& state) {
+  run_cycle_bench(state, design2_case(cycle_60s), false);
+}
 BENCHMARK(BM_cycle_60s_design2)->Unit(benchmark::kMillisecond);
 
 /// Issue 23, item 3: the same 60 s cycle with an induction motor driving the pump, its speed a
 /// fifth state of the model (docs/dynamics.md §12).
 void BM_cycle_60s_design2_electric(benchmark::State& state) {
-  const case_file c = design2_case(std::string(cycle_60s) + R"(
+  run_cycle_bench(state, design2_case(std::string(cycle_60s) + R"(
 [prime_mover]
 kind = "electric"
 inertia = "0.05 kg*m2"
@@ -113,20 +119,8 @@ synchronous_speed = "1500 rpm"
 rated_speed = "1460 rpm"
 rated_torque = "72 N*m"
 breakdown_torque = "180 N*m"
-)");
-  const auto d = design::select(c, catalogue::load_library(HSTCAD_CATALOGUES));
-  const auto t = losses::tabulate(c, d, c.oil.nu);
-  const auto r = dynamics::run_dynamics(c, d, t);
-  std::size_t steps = 0;
-  for (auto _ : state) {
-    const auto runs = dynamics::run_cycles(c, r, 1);
-    if (runs.size() != 1 || !runs[0].ran() || runs[0].abs.omega_e.empty())
-      state.SkipWithError("the cycle did not run with its prime mover");
-    steps = runs[0].abs.steps;
-    benchmark::DoNotOptimize(runs.data());
-  }
-  state.counters["samples"] = 60001;
-  state.counters["steps"] = static_cast<double>(steps);
+)"),
+                  true);
 }
 BENCHMARK(BM_cycle_60s_design2_electric)->Unit(benchmark::kMillisecond);
 

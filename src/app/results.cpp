@@ -705,17 +705,13 @@ json prime_mover_json(const dynamics::dynamics_result& r) {
     j["motoring_torque_n_m"] = num(m.motoring_torque);
   }
   json runs = json::array();
-  const auto add = [&](const char* source, const std::string& name, dynamics::model_kind model,
-                       const std::optional<dynamics::prime_mover_summary>& e) {
-    if (!e) return;
-    json k = prime_mover_run_json(*e);
-    k["source"] = source;
-    k["name"] = name;
-    k["model"] = to_string(model);
+  for (const auto& run : dynamics::prime_mover_runs(r)) {
+    json k = prime_mover_run_json(*run.summary);
+    k["source"] = run.cycle ? "cycle" : "scenario";
+    k["name"] = *run.name;
+    k["model"] = to_string(run.model);
     runs.push_back(std::move(k));
-  };
-  for (const auto& run : ls.runs) add("scenario", run.name, run.model, run.engine);
-  for (const auto& run : r.cycles) add("cycle", run.name, run.model, run.engine);
+  }
   j["runs"] = runs;
   return j;
 }
@@ -1086,20 +1082,17 @@ std::string prime_mover_csv(const dynamics::dynamics_result& r) {
   // limiter's factor, for every large-signal scenario run and every duty cycle.
   std::string out =
       "source,name,model,t_s,prime_mover_speed_rad_s,prime_mover_torque_n_m,anti_stall_factor\n";
-  const auto rows = [&out](const char* source, const std::string& name, dynamics::model_kind model,
-                           const dynamics::large_signal::run& a) {
-    const std::string prefix = std::string(source) + ',' + csv_text(name) + ',' + to_string(model) + ',';
+  for (const auto& run : dynamics::prime_mover_runs(r)) {
+    const auto& a = *run.abs;
+    const std::string prefix = std::string(run.cycle ? "cycle" : "scenario") + ',' + csv_text(*run.name) +
+                               ',' + to_string(run.model) + ',';
     for (std::size_t k = 0; k < a.omega_e.size(); ++k) {
       out += prefix;
       time_cell(out, static_cast<double>(k) * a.T);
       for (const double v : {a.omega_e[k], a.T_e[k], a.anti_stall[k]}) cell(out, v);
       out += '\n';
     }
-  };
-  for (const auto& run : r.large_signal.runs)
-    if (run.ran()) rows("scenario", run.name, run.model, run.abs);
-  for (const auto& run : r.cycles)
-    if (run.ran()) rows("cycle", run.name, run.model, run.abs);
+  }
   return out;
 }
 

@@ -389,6 +389,22 @@ void read_layout(reader& top, case_file& c, problem_list& p, bool circuit_known)
 
 namespace casefile_detail {
 
+std::optional<cell_quantity> quantity_cell(const toml::node& n, const units::dimension& d, const location& at,
+                                           const std::string& field, const std::string& expected,
+                                           problem_list& p) {
+  const auto text = n.value<std::string>();
+  if (!text) {
+    p.add(at, field, "", expected);
+    return std::nullopt;
+  }
+  try {
+    return cell_quantity{units::parse_quantity(*text, d).si, *text};
+  } catch (const units::parse_error& e) {
+    p.add(at, field, "\"" + *text + "\"", e.what());
+    return std::nullopt;
+  }
+}
+
 std::optional<step_amount> parse_step_text(std::string_view text, const units::dimension& d,
                                            std::string& why) {
   const std::string t(trim(text));

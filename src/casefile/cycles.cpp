@@ -76,22 +76,13 @@ void check_points(const cycle_request& cy, const std::vector<location>& at, cons
 /// One cell of an inline point: a time, or a step amount.
 std::optional<double> point_time(const toml::node& n, const location& at, const std::string& field,
                                  problem_list& p) {
-  const auto text = n.value<std::string>();
-  if (!text) {
-    p.add(at, field, "", "expected a time as a string such as \"2.5 s\"");
+  const auto q = quantity_cell(n, dim::time, at, field, "expected a time as a string such as \"2.5 s\"", p);
+  if (!q) return std::nullopt;
+  if (!std::isfinite(q->si) || q->si < 0) {
+    p.add(at, field, "\"" + q->text + "\"", "a time of a duty cycle is at least 0 s");
     return std::nullopt;
   }
-  try {
-    const auto q = units::parse_quantity(*text, dim::time);
-    if (!std::isfinite(q.si) || q.si < 0) {
-      p.add(at, field, "\"" + *text + "\"", "a time of a duty cycle is at least 0 s");
-      return std::nullopt;
-    }
-    return q.si;
-  } catch (const units::parse_error& e) {
-    p.add(at, field, "\"" + *text + "\"", e.what());
-    return std::nullopt;
-  }
+  return q->si;
 }
 
 std::optional<step_amount> point_amount(const toml::node& n, const units::dimension& d, const location& at,
@@ -124,25 +115,19 @@ void read_inline_points(const toml::node& n, reader& r, cycle_request& cy, std::
           fmt::format("a duty cycle has at most {} points", max_cycle_points));
     return;
   }
-  std::size_t i = 0;
-  for (const auto& e : *arr) {
-    const std::string f = fmt::format("{}[{}]", field, i++);
-    const location where = loc(c.path, e.source());
-    const toml::array* row = e.as_array();
-    if (!row || row->size() != 3) {
-      p.add(where, f, "",
-            "expected a point [time, current, torque] of three strings, e.g. [\"2 s\", \"50 %\", \"0 %\"]");
-      continue;
-    }
-    const auto t = point_time(*row->get(0), loc(c.path, row->get(0)->source()), f + "[0]", p);
-    const auto u = point_amount(*row->get(1), cy.speed ? dim::rotational_speed : dim::current,
-                                loc(c.path, row->get(1)->source()), f + "[1]", p);
-    const auto m = point_amount(*row->get(2), dim::torque, loc(c.path, row->get(2)->source()), f + "[2]", p);
-    if (t && u && m) {
-      cy.points.push_back({*t, *u, *m});
-      at.push_back(where);
-    }
-  }
+  for_each_row(*arr, 3, field,
+               "expected a point [time, current, torque] of three strings, e.g. [\"2 s\", \"50 %\", \"0 %\"]",
+               c.path, p, [&](const toml::array& row, const std::string& f, const location& where) {
+                 const auto t = point_time(*row.get(0), loc(c.path, row.get(0)->source()), f + "[0]", p);
+                 const auto u = point_amount(*row.get(1), cy.speed ? dim::rotational_speed : dim::current,
+                                             loc(c.path, row.get(1)->source()), f + "[1]", p);
+                 const auto m =
+                     point_amount(*row.get(2), dim::torque, loc(c.path, row.get(2)->source()), f + "[2]", p);
+                 if (t && u && m) {
+                   cy.points.push_back({*t, *u, *m});
+                   at.push_back(where);
+                 }
+               });
 }
 
 /// The unit of a CSV column from its header cell "name [unit]": a share ("%") or a unit of `d`;

@@ -24,25 +24,17 @@ std::string rpm_text(double w) {
   return fmt::format("{} rpm", short_number(w / rpm.scale));
 }
 
-/// One cell of a torque-curve point, a quantity of `d` as a string; nullopt and a problem if not.
+/// One cell of a torque-curve point, a quantity of `d` above zero; nullopt and a problem if not.
 std::optional<double> curve_cell(const toml::node& n, const units::dimension& d, const location& at,
                                  const std::string& field, problem_list& p) {
-  const auto text = n.value<std::string>();
-  if (!text) {
-    p.add(at, field, "", fmt::format("expected a {} as a string", units::name_of(d)));
+  const auto q =
+      quantity_cell(n, d, at, field, fmt::format("expected a {} as a string", units::name_of(d)), p);
+  if (!q) return std::nullopt;
+  if (!(std::isfinite(q->si) && q->si > 0)) {
+    p.add(at, field, "\"" + q->text + "\"", "a point of a torque curve has a speed and a torque above zero");
     return std::nullopt;
   }
-  try {
-    const double v = units::parse_quantity(*text, d).si;
-    if (!(std::isfinite(v) && v > 0)) {
-      p.add(at, field, "\"" + *text + "\"", "a point of a torque curve has a speed and a torque above zero");
-      return std::nullopt;
-    }
-    return v;
-  } catch (const units::parse_error& e) {
-    p.add(at, field, "\"" + *text + "\"", e.what());
-    return std::nullopt;
-  }
+  return q->si;
 }
 
 /// `torque_curve = [["1000 rpm", "400 N*m"], …]`: the diesel's full-load torque, speeds rising.
@@ -53,30 +45,23 @@ void read_torque_curve(const toml::node& n, const reader& r, prime_mover_request
   if (!arr || arr->size() < 2 || arr->size() > 1000) {
     p.add(loc(c.path, n.source()), field, "",
           "expected 2 to 1000 points [speed, torque] of the full-load curve, e.g. [[\"1000 rpm\", \"400 "
-          "N*m\"], "
-          "[\"2200 rpm\", \"350 N*m\"]]");
+          "N*m\"], [\"2200 rpm\", \"350 N*m\"]]");
     return;
   }
-  std::size_t i = 0;
-  for (const auto& e : *arr) {
-    const std::string f = fmt::format("{}[{}]", field, i++);
-    const location where = loc(c.path, e.source());
-    const toml::array* row = e.as_array();
-    if (!row || row->size() != 2) {
-      p.add(where, f, "",
-            "expected a point [speed, torque] of two strings, e.g. [\"1500 rpm\", \"420 N*m\"]");
-      continue;
-    }
-    const auto w = curve_cell(*row->get(0), dim::rotational_speed, where, f + "[0]", p);
-    const auto T = curve_cell(*row->get(1), dim::torque, where, f + "[1]", p);
-    if (!w || !T) continue;
-    if (!m.curve_speed.empty() && !(*w > m.curve_speed.back()))
-      p.add(where, f + "[0]", rpm_text(*w),
-            fmt::format("the speeds of a torque curve rise from point to point (the point before is at {})",
-                        rpm_text(m.curve_speed.back())));
-    m.curve_speed.push_back(*w);
-    m.curve_torque.push_back(*T);
-  }
+  for_each_row(
+      *arr, 2, field, "expected a point [speed, torque] of two strings, e.g. [\"1500 rpm\", \"420 N*m\"]",
+      c.path, p, [&](const toml::array& row, const std::string& f, const location& where) {
+        const auto w = curve_cell(*row.get(0), dim::rotational_speed, where, f + "[0]", p);
+        const auto T = curve_cell(*row.get(1), dim::torque, where, f + "[1]", p);
+        if (!w || !T) return;
+        if (!m.curve_speed.empty() && !(*w > m.curve_speed.back()))
+          p.add(where, f + "[0]", rpm_text(*w),
+                fmt::format("the speeds of a torque curve rise from point to point (the point before "
+                            "is at {})",
+                            rpm_text(m.curve_speed.back())));
+        m.curve_speed.push_back(*w);
+        m.curve_torque.push_back(*T);
+      });
 }
 
 /// A key of the other kind of prime mover: refused, naming the kind it belongs to.

@@ -1,5 +1,6 @@
 // The table readers of the case file that more than one part of it uses: the reductor's keys (in
-// [reductor] and in each [[explore.reductor]]) and the [explore] table. Private to casefile/.
+// [reductor] and in each [[explore.reductor]]), the [explore] table, and the arrays of points of
+// quantities (a duty cycle's, a torque curve's). Private to casefile/.
 #pragma once
 
 #include <optional>
@@ -28,6 +29,35 @@ std::optional<step_amount> parse_step_text(std::string_view text, const units::d
 /// two flags (a problem if the array is empty or holds another word).
 void read_models(toml_reading::reader& r, const toml::table& t, const case_file& c, problem_list& p,
                  bool& uncompensated, bool& compensated);
+
+/// A quantity of dimension `d` written as a string in a cell of an array of points: its SI value
+/// and its text; nullopt with a problem at `at` when the cell is not a string (`expected` says what
+/// it should be) or not a quantity of `d`.
+struct cell_quantity {
+  double si = 0;
+  std::string text;
+};
+std::optional<cell_quantity> quantity_cell(const toml::node& n, const units::dimension& d, const location& at,
+                                           const std::string& field, const std::string& expected,
+                                           problem_list& p);
+
+/// Calls each(row, field_k, location_k) for every element k of `arr` that is an array of `width`
+/// cells, field_k being "field[k]"; a problem `expected` at each other element.
+template <class Each>
+void for_each_row(const toml::array& arr, std::size_t width, const std::string& field,
+                  const std::string& expected, const std::string& path, problem_list& p, Each&& each) {
+  std::size_t k = 0;
+  for (const auto& e : arr) {
+    const std::string f = field + "[" + std::to_string(k++) + "]";
+    const location where = toml_reading::loc(path, e.source());
+    const toml::array* row = e.as_array();
+    if (!row || row->size() != width) {
+      p.add(where, f, "", expected);
+      continue;
+    }
+    each(*row, f, where);
+  }
+}
 
 /// Reads the [[dynamics.cycle]] array `n` into c.dynamics.cycles (src/casefile/cycles.cpp).
 void read_cycles(const toml::node& n, case_file& c, problem_list& p);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "dynamics/runs.hpp"
+
 namespace hstcad::dynamics {
 
 std::string kind_name(const large_signal::prime_mover& m) {
@@ -17,6 +19,15 @@ std::string kind_name(const large_signal::prime_mover& m) {
       break;
   }
   return "constant_speed";
+}
+
+std::vector<prime_mover_run> prime_mover_runs(const dynamics_result& r) {
+  std::vector<prime_mover_run> out;
+  for (const auto& run : r.large_signal.runs)
+    if (run.ran() && run.engine) out.push_back({false, &run.name, run.model, &run.abs, &*run.engine});
+  for (const auto& c : r.cycles)
+    if (c.ran() && c.engine) out.push_back({true, &c.name, c.model, &c.abs, &*c.engine});
+  return out;
 }
 
 prime_mover_summary summarise_prime_mover(const large_signal::prime_mover& m, const large_signal::run& a,

@@ -8,8 +8,11 @@
 #include <vector>
 
 #include "dynamics/large_signal.hpp"
+#include "dynamics/model_kind.hpp"
 
 namespace hstcad::dynamics {
+
+struct dynamics_result;
 
 /// One run of the prime mover, from its samples.
 struct prime_mover_summary {
@@ -39,6 +42,20 @@ struct prime_mover_summary {
 /// (none: no such check).
 prime_mover_summary summarise_prime_mover(const large_signal::prime_mover& m, const large_signal::run& a,
                                           bool cycle, std::optional<double> droop_limit);
+
+/// A completed large-signal run with its prime mover: a scenario's or a duty cycle's.
+struct prime_mover_run {
+  bool cycle = false;       ///< a duty cycle's run (else a scenario's)
+  const std::string* name;  ///< the scenario or the cycle
+  model_kind model = model_kind::uncompensated;
+  const large_signal::run* abs;
+  const prime_mover_summary* summary;
+};
+
+/// Every completed run of `r` that carries its prime mover: the large-signal scenario runs in their
+/// order, then the duty cycles in theirs. Empty without a [prime_mover]. The order results.json,
+/// prime_mover.csv and the dossier list them in.
+std::vector<prime_mover_run> prime_mover_runs(const dynamics_result& r);
 
 /// The prime mover's kind as the case names it: "electric", "diesel", or "constant_speed".
 std::string kind_name(const large_signal::prime_mover& m);

@@ -41,6 +41,11 @@ cplx speed_plant(const linear_model& lm, double T, double omega) {
   return frequency_response(lm, 0, lm.B, omega) * std::exp(cplx(0, -omega * T / 2));
 }
 
+cplx loop_gain(const linear_model& lm, double T, const pi_gains& g, double omega) {
+  const cplx C = g.K_P * (1.0 + 1.0 / (cplx(0, omega) * g.T_i));
+  return C * speed_plant(lm, T, omega);
+}
+
 pi_gains tune_pi(const linear_model& lm, double T, double crossover, double phase_margin) {
   if (!(crossover > 0) || !std::isfinite(crossover))
     throw std::invalid_argument(fmt::format("a crossover of {:.4g} rad/s is not above zero", crossover));
@@ -65,7 +70,7 @@ std::optional<double> closed_loop_bandwidth(const linear_model& lm, double T, co
                                             double omega_hint) {
   const double level = 1 / std::sqrt(2.0);
   const auto closed = [&](double w) {
-    const cplx l = g.K_P * (1.0 + 1.0 / (cplx(0, w) * g.T_i)) * speed_plant(lm, T, w);
+    const cplx l = loop_gain(lm, T, g, w);
     return std::abs(l / (1.0 + l));
   };
   double below = omega_hint * 1e-3;
@@ -134,10 +139,7 @@ speed_loop analyse_speed_loop(model_kind model, const linear_model& lm, double T
   speed_loop s;
   s.model = model;
   s.pi = g;
-  const auto L = [&](double w) {
-    const cplx C = g.K_P * (1.0 + 1.0 / (cplx(0, w) * g.T_i));
-    return C * speed_plant(lm, T, w);
-  };
+  const auto L = [&](double w) { return loop_gain(lm, T, g, w); };
   s.margins = margins_of(L, omega);
   // The sampled closed loop, exactly as it runs: states [x (the model's, scaled), I].
   const discrete_model dm = discretize(lm, T);

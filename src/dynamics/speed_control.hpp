@@ -124,4 +124,7 @@ speed_control_result analyse_speed_control(const speed_control_request& q, const
 /// G(jω) = ω_m/u of the linear model times the hold's e^{−jωT/2} [rad/(s*A)].
 cplx speed_plant(const linear_model& lm, double T, double omega);
 
+/// L(jω) = K_P·(1 + 1/(jω·T_i))·G(jω)·e^{−jωT/2}, the loop of `lm` with the PI `g` [-].
+cplx loop_gain(const linear_model& lm, double T, const pi_gains& g, double omega);
+
 }  // namespace hstcad::dynamics

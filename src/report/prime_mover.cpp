@@ -31,18 +31,16 @@ struct engine_run {
 };
 
 std::vector<engine_run> runs_of(const dynamics::dynamics_result& r) {
-  std::vector<engine_run> out;
-  for (const auto& run : r.large_signal.runs)
-    if (run.ran() && run.engine)
-      out.push_back({fmt::format("scenario “{}” ({})", run.name, to_string(run.model)), "", &run.abs,
-                     &*run.engine, false});
   std::vector<std::string> names;  // the cycles in order, numbered as the Duty cycles section does
-  for (const auto& c : r.cycles) {
+  for (const auto& c : r.cycles)
     if (std::find(names.begin(), names.end(), c.name) == names.end()) names.push_back(c.name);
-    if (!c.ran() || !c.engine) continue;
-    const auto number = std::find(names.begin(), names.end(), c.name) - names.begin() + 1;
-    out.push_back({fmt::format("cycle “{}” ({})", c.name, to_string(c.model)),
-                   fmt::format("cycle {}, {}", number, to_string(c.model)), &c.abs, &*c.engine, true});
+  std::vector<engine_run> out;
+  for (const auto& run : dynamics::prime_mover_runs(r)) {
+    const std::string m = to_string(run.model);
+    const auto number = std::find(names.begin(), names.end(), *run.name) - names.begin() + 1;
+    out.push_back({fmt::format("{} “{}” ({})", run.cycle ? "cycle" : "scenario", *run.name, m),
+                   run.cycle ? fmt::format("cycle {}, {}", number, m) : std::string(), run.abs, run.summary,
+                   run.cycle});
   }
   return out;
 }

@@ -254,7 +254,7 @@ void review_prime_mover(const dynamics::dynamics_result& r, Add& add) {
   if (!m.active()) return;
   const bool electric = m.type == dynamics::large_signal::prime_mover::kind::electric;
   const auto one = [&](const std::string& what, const std::string& subject,
-                       const std::optional<dynamics::prime_mover_summary>& e) {
+                       const std::optional<dynamics::prime_mover_summary>& e, bool cycle) {
     if (!e) return;
     if (e->first_stall >= 0)
       add(severity::error, "prime-mover-stall", subject,
@@ -267,12 +267,11 @@ void review_prime_mover(const dynamics::dynamics_result& r, Add& add) {
               electric ? "its pull-out speed" : "the lowest speed of its torque curve"));
     else if (e->overloaded)
       add(severity::warning, "prime-mover-overload", subject,
-          fmt::format(
-              "In {} the prime mover is overloaded: {} {} lies above its rating of {}{}.", what,
-              subject.rfind("cycle", 0) == 0 ? "the RMS torque" : "the final torque",
-              q(quantity_kind::torque, subject.rfind("cycle", 0) == 0 ? e->torque_rms : e->torque_final),
-              q(quantity_kind::torque, m.rated_torque),
-              electric ? "" : " (its full-load curve at the governed speed)"));
+          fmt::format("In {} the prime mover is overloaded: {} {} lies above its rating of {}{}.", what,
+                      cycle ? "the RMS torque" : "the final torque",
+                      q(quantity_kind::torque, cycle ? e->torque_rms : e->torque_final),
+                      q(quantity_kind::torque, m.rated_torque),
+                      electric ? "" : " (its full-load curve at the governed speed)"));
     if (!electric && e->omega_max > m.high_idle)
       add(severity::warning, "prime-mover-overspeed", subject,
           fmt::format(
@@ -292,10 +291,10 @@ void review_prime_mover(const dynamics::dynamics_result& r, Add& add) {
   };
   for (const auto& run : r.large_signal.runs)
     one(fmt::format("scenario “{}” ({} model, large-signal)", run.name, run.model),
-        fmt::format("scenario “{}” ({})", run.name, run.model), run.engine);
+        fmt::format("scenario “{}” ({})", run.name, run.model), run.engine, false);
   for (const auto& c : r.cycles)
     one(fmt::format("duty cycle “{}” ({} model)", c.name, c.model),
-        fmt::format("cycle “{}” ({})", c.name, c.model), c.engine);
+        fmt::format("cycle “{}” ({})", c.name, c.model), c.engine, true);
 }
 
 /// The heat balance's findings (issue 23, item 4; docs/dynamics.md §13.7): not made, the cooler the
