@@ -225,6 +225,9 @@ TEST_CASE("the case file's [prime_mover] rules are refused with the key, the val
   fast.replace(fast.find("1460 rpm"), 8, "1500 rpm");
   refused(fast, "prime_mover.rated_speed", "below its synchronous speed");
   refused(electric + "droop = 0.05\n", "prime_mover.droop", "a key of the diesel engine");
+  std::string slow = electric;  // a slip of 1/3 with T_b/T_r = 2.5: s_b = (2.5 + √5.25)/3 = 1.597
+  slow.replace(slow.find("1460 rpm"), 8, "1000 rpm");
+  refused(slow, "prime_mover.rated_speed", "breakdown slip is 1.597");
   std::string falling = diesel();
   falling.replace(falling.find("1500 rpm"), 8, "900 rpm");
   refused(falling, "prime_mover.torque_curve[1][0]", "rise from point to point");

@@ -85,11 +85,25 @@ void check_electric(reader& r, const prime_mover_request& m, problem_list& p) {
     p.add(r.where("rated_speed"), r.field("rated_speed"), rpm_text(*m.rated_speed),
           fmt::format("an induction motor's rated speed lies below its synchronous speed ({}): its slip",
                       rpm_text(*m.synchronous_speed)));
-  if (m.rated_torque && m.breakdown_torque && !(*m.breakdown_torque > *m.rated_torque))
+  if (m.rated_torque && m.breakdown_torque && !(*m.breakdown_torque > *m.rated_torque)) {
     p.add(r.where("breakdown_torque"), r.field("breakdown_torque"),
           fmt::format("{} N*m", short_number(*m.breakdown_torque)),
           fmt::format("the breakdown torque lies above the rated torque ({} N·m)",
                       short_number(*m.rated_torque)));
+  } else if (m.rated_torque && m.breakdown_torque && m.synchronous_speed && m.rated_speed &&
+             *m.rated_speed < *m.synchronous_speed) {
+    // Kloss's breakdown slip through the rated point (docs/dynamics.md §12.1) must lie below 1: the
+    // pull-out speed above standstill.
+    const double s_r = 1 - *m.rated_speed / *m.synchronous_speed, k = *m.breakdown_torque / *m.rated_torque;
+    const double s_b = s_r * (k + std::sqrt(k * k - 1));
+    if (!(s_b < 1))
+      p.add(
+          r.where("rated_speed"), r.field("rated_speed"), rpm_text(*m.rated_speed),
+          fmt::format("with a slip of {} at the rated point and T_b/T_r = {}, Kloss's breakdown slip is {} "
+                      "(the pull-out speed at or below standstill): an induction motor's rated slip is a few "
+                      "per cent",
+                      short_number(s_r), short_number(k), short_number(s_b)));
+  }
 }
 
 void check_diesel(reader& r, const toml::table& t, prime_mover_request& m, const case_file& c,
