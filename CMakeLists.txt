@@ -138,6 +138,14 @@ add_library(hstcad_large_signal OBJECT src/dynamics/large_signal.cpp)
 set_target_properties(hstcad_large_signal PROPERTIES CXX_STANDARD 17)
 target_include_directories(hstcad_large_signal PRIVATE src)
 target_link_libraries(hstcad_large_signal PRIVATE fmt::fmt Eigen3::Eigen Boost::headers)
+# uBLAS's own debug checks are off in every build (BOOST_UBLAS_NDEBUG; NDEBUG implies it in
+# Release): without them, in the sanitizer builds, each matrix operation of the stiff stepper's LU
+# solve was computed a second time into a temporary and compared (BOOST_UBLAS_TYPE_CHECK), and each
+# element access checked its index through an exception's std::string: half of every large-signal
+# run's time under ASan (the winch example's dossier 5.6 s against 0.64 s in Release). What they
+# check is uBLAS's indexing inside Odeint, which our code does not do; ASan and UBSan still check
+# every access the integrator makes.
+target_compile_definitions(hstcad_large_signal PRIVATE BOOST_UBLAS_NDEBUG)
 
 add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
   src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp

@@ -50,10 +50,10 @@ TEST_CASE("batch writes every dossier and an index, reports a broken case, and s
   const auto parsed = read_as_another_tool({out / "index.csv"});
   INFO(parsed.err);
   REQUIRE(parsed.code == 0);
-  const auto rows = nlohmann::json::parse(parsed.out)[(out / "index.csv").string()]["rows"];
+  const auto rows = other_tool_tables(parsed.out).at((out / "index.csv").string());
   REQUIRE(rows.size() == 5);
-  std::map<std::string, nlohmann::json> by_case;
-  for (const auto& row : rows) by_case[row["case"]] = row;
+  std::map<std::string, csv_table::row> by_case;
+  for (const auto row : rows) by_case[row.text("case")] = row;
   // A failed case: its status, exit code and every problem, as `hstcad design` reports them; no dossier.
   const auto& broken = by_case.at("broken");
   CHECK(broken["status"] == "failed");
@@ -62,7 +62,7 @@ TEST_CASE("batch writes every dossier and an index, reports a broken case, and s
   CHECK(broken["pump_pressure_pa"] == "");
   const auto alone = run("design " + q(cases / "broken.toml") + " --out " + q(t.path / "alone"));
   REQUIRE(alone.code == 1);
-  CHECK(broken["message"].get<std::string>() + "\n" == alone.err);
+  CHECK(broken.text("message") + "\n" == alone.err);
   CHECK(std::count(alone.err.begin(), alone.err.end(), '\n') == 7);  // five missing tables, two bad keys
   CHECK(by_case.at("'=1+1")["status"] == "failed");
   // A written case: its numbers in SI and at full precision, the same doubles as its results.json.
@@ -79,13 +79,12 @@ TEST_CASE("batch writes every dossier and an index, reports a broken case, and s
            {"damping_ratio_uncompensated", "/dynamics/models/uncompensated/damping_ratio"},
            {"damping_ratio_compensated", "/dynamics/models/compensated/damping_ratio"}}) {
     INFO(column);
-    CHECK(std::stod(d2[column].get<std::string>()) ==
-          results[nlohmann::json::json_pointer(pointer)].get<double>());
+    CHECK(d2.number(column) == results[nlohmann::json::json_pointer(pointer)].get<double>());
   }
   // docs/validation.md: design 2's pump pressure 239.47126 bar on hstcad's line layout, and its
   // compensated pair's ζ 0.9897.
-  CHECK(std::stod(d2["pump_pressure_pa"].get<std::string>()) == Approx(239.47126e5).epsilon(1e-7));
-  CHECK(std::stod(d2["damping_ratio_compensated"].get<std::string>()) == Approx(0.9897).epsilon(1e-4));
+  CHECK(d2.number("pump_pressure_pa") == Approx(239.47126e5).epsilon(1e-7));
+  CHECK(d2.number("damping_ratio_compensated") == Approx(0.9897).epsilon(1e-4));
   CHECK(by_case.at("ex1-cylinder")["damping_ratio_compensated"] == "");
   CHECK(sh("qpdf --check " + q(out / "index.pdf")).code == 0);
 

@@ -232,10 +232,8 @@ TEST_CASE(
                             d1 / "transients.csv", d1 / "frequency_response.csv"});
   INFO(r.err);
   REQUIRE(r.code == 0);
-  const auto parsed = nlohmann::json::parse(r.out);
-  const auto num = [](const nlohmann::json& row, const char* column) {
-    return std::stod(row[column].get<std::string>());
-  };
+  const auto parsed = other_tool_tables(r.out);
+  const auto num = [](const csv_table::row& row, const char* column) { return row.number(column); };
 
   // results.json: the layout version and the case's date (examples/*.toml give 2026-12-14).
   const auto j = nlohmann::json::parse(read(d1 / "results.json"));
@@ -245,7 +243,7 @@ TEST_CASE(
 
   // losses.csv of EX1: the thesis's valve loss P→A, 5.76551 bar at Q_p = 63 cm3/rev × 1450 rpm × 0.85,
   // under an ASCII label.
-  const auto& losses = parsed[(ex1 / "losses.csv").string()]["rows"];
+  const auto& losses = parsed.at((ex1 / "losses.csv").string());
   REQUIRE(losses.size() == 8);
   CHECK(losses[2]["id"] == "valve_p_a");
   CHECK(losses[2]["label"] == "directional valve P->A");
@@ -259,7 +257,7 @@ TEST_CASE(
   const double D_m = 298e-6 / (2 * 3.141592653589793), Omega_0 = 16, P_0 = (36 + 20 * 16) / (D_m * 0.93),
                Q_0 = D_m * 16 / 0.90, P_set = 120e5;
   CHECK(P_0 == Approx(80.708e5).epsilon(1e-4));
-  const auto& rows = parsed[(d1 / "transients.csv").string()]["rows"];
+  const auto& rows = parsed.at((d1 / "transients.csv").string());
   // Each run has round(duration/T) + 1 rows, its duration as results.json gives it.
   // Linear and large-signal runs alike.
   std::map<std::tuple<std::string, std::string, std::string>, int> expected;
@@ -280,8 +278,8 @@ TEST_CASE(
   std::map<std::tuple<std::string, std::string, std::string>, int> samples;
   int open = 0, open_large = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& row = rows[i];
-    const int k = samples[{row["scenario"], row["model"], row["simulation"]}]++;
+    const auto row = rows[i];
+    const int k = samples[{row.text("scenario"), row.text("model"), row.text("simulation")}]++;
     INFO("row " << i + 2 << ": " << row.dump());
     REQUIRE(num(row, "t_s") == Approx(k * 1e-3).margin(1e-12));
     CHECK(num(row, "speed_rad_s") == Approx(Omega_0 + num(row, "speed_deviation_rad_s")).epsilon(1e-8));
@@ -322,7 +320,7 @@ TEST_CASE(
   // frequency_response.csv: 2 models × 3 transfer functions × 400 frequencies. At the lowest one,
   // a decade below the slowest pole, |ω_m/u| of the uncompensated model is its DC gain
   // K_s·K_q·η_v/D_m = 0.66987 × 4.6954e-3 × 0.9/D_m (Table 5.1) to 0.1 dB.
-  const auto& fr = parsed[(d1 / "frequency_response.csv").string()]["rows"];
+  const auto& fr = parsed.at((d1 / "frequency_response.csv").string());
   REQUIRE(fr.size() == 2 * 3 * 400);
   CHECK(fr[0]["model"] == "uncompensated");
   CHECK(fr[0]["transfer_function"] == "speed_per_current");
@@ -382,8 +380,7 @@ TEST_CASE(
   const auto parsed = read_as_another_tool({t.path / "formula" / "transients.csv"});
   INFO(parsed.err);
   REQUIRE(parsed.code == 0);
-  const auto rows =
-      nlohmann::json::parse(parsed.out)[(t.path / "formula" / "transients.csv").string()]["rows"];
+  const auto rows = other_tool_tables(parsed.out).at((t.path / "formula" / "transients.csv").string());
   REQUIRE(rows.size() == 2 * 11);  // 0.01 s at 1 ms, both ends, linear and large-signal
   CHECK(rows[0]["scenario"] == "'=HYPERLINK(\"http://x\", \"y\")");
 }
@@ -791,23 +788,23 @@ TEST_CASE(
     if (std::abs(final_error[M + ": load step, PI"]) > 1e-6) CHECK(saturated[M + ": load step, PI"] > 0);
   }
   // cycles.csv: 22 s at 1 ms on both models, from rest: t = 0 at zero speed and zero deviation.
-  const auto files = nlohmann::json::parse(parsed.out);
-  const auto& rows = files[(dir / "cycles.csv").string()]["rows"];
+  const auto files = other_tool_tables(parsed.out);
+  const auto& rows = files.at((dir / "cycles.csv").string());
   REQUIRE(rows.size() == 4 * 22001 + 2 * 13001);
-  const auto& engine_rows = files[(dir / "prime_mover.csv").string()]["rows"];
+  const auto& engine_rows = files.at((dir / "prime_mover.csv").string());
   REQUIRE(engine_rows.size() == 4 * 3001 + 4 * 22001 + 2 * 13001);  // the four scenario runs, then the cycles
   CHECK(rows[0]["t_s"] == "0");
-  CHECK(std::stod(rows[0]["speed_rad_s"].get<std::string>()) == Approx(0).margin(1e-9));
-  CHECK(std::stod(rows[0]["current_deviation_a"].get<std::string>()) == 0);
+  CHECK(rows[0].number("speed_rad_s") == Approx(0).margin(1e-9));
+  CHECK(rows[0].number("current_deviation_a") == 0);
   // Hoisting at 5 s (the design control current above the holding one): forwards; lowering at 16 s:
   // backwards.
-  CHECK(std::stod(rows[5000]["speed_rad_s"].get<std::string>()) > 0);
-  CHECK(std::stod(rows[16000]["speed_rad_s"].get<std::string>()) < 0);
+  CHECK(rows[5000].number("speed_rad_s") > 0);
+  CHECK(rows[16000].number("speed_rad_s") < 0);
   // The speed-commanded cycle (rows from 2 × 22001, uncompensated): its command in its column, and
   // the speed at the command while it hoists; the current cycle leaves the column empty.
-  const auto& hoist = rows[2 * 22001 + 5000];
+  const auto hoist = rows[2 * 22001 + 5000];
   CHECK(hoist["cycle"] == "hoist, hold, lower, hold at a commanded speed");
-  CHECK(std::stod(hoist["speed_command_rad_s"].get<std::string>()) == Approx(36));
-  CHECK(std::stod(hoist["speed_rad_s"].get<std::string>()) == Approx(36).epsilon(1e-3));
+  CHECK(hoist.number("speed_command_rad_s") == Approx(36));
+  CHECK(hoist.number("speed_rad_s") == Approx(36).epsilon(1e-3));
   CHECK(rows[5000]["speed_command_rad_s"] == "");
 }

@@ -165,25 +165,25 @@ TEST_CASE("explore writes alternatives.csv that another tool reads, the same byt
   const auto parsed = read_as_another_tool({d1 / "alternatives.csv"});
   INFO(parsed.err);
   REQUIRE(parsed.code == 0);
-  const auto j = nlohmann::json::parse(parsed.out);
-  const auto& rows = j.begin().value()["rows"];
+  const auto tables = other_tool_tables(parsed.out);
+  const auto& rows = tables.begin()->second;
   REQUIRE(rows.size() == 36);
   int feasible = 0;
-  for (const auto& row : rows) {
+  for (const auto row : rows) {
     feasible += row["feasible"] == "1";
-    if (row["feasible"] == "0") CHECK(row["reason"].get<std::string>().rfind("no ", 0) == 0);
+    if (row["feasible"] == "0") CHECK(row["reason"].rfind("no ", 0) == 0);
   }
   // The two thesis designs are among the feasible ones, with their catalogue ids.
-  for (const auto& row : rows) {
+  for (const auto row : rows) {
     if (row["alternative"] == "a22") {
       CHECK(row["feasible"] == "1");
       CHECK(row["motor_id"] == "MA-22.7");
       CHECK(row["reductor_ratio"] == "6");
-      CHECK(std::stod(row["system_pressure_pa"].get<std::string>()) == Approx(240e5));
+      CHECK(row.number("system_pressure_pa") == Approx(240e5));
       // Table 5.1's design 2, by hand: the 28.1 cm3/rev pump (D_p >= 1.1·Q/n = 23.6 cm3/rev) and
       // the 22.7 cm3/rev motor, in m3/rad, and the installed displacement D_p + D_m.
       const double per_rad = 1e-6 / (2 * 3.141592653589793);
-      const auto si = [&](const char* column) { return std::stod(row[column].get<std::string>()); };
+      const auto si = [&](const char* column) { return row.number(column); };
       CHECK(row["pump_id"] == "PV-AX-BA-28.1");
       CHECK(si("pump_displacement_m3_per_rad") == Approx(28.1 * per_rad).epsilon(1e-12));
       CHECK(si("motor_displacement_m3_per_rad") == Approx(22.7 * per_rad).epsilon(1e-12));
@@ -219,11 +219,12 @@ TEST_CASE("explore --dossiers 1 writes the top alternative's dossier into its fo
   // relief energy of the current steps, per model.
   const auto parsed = read_as_another_tool({dir / "alternatives.csv"});
   REQUIRE(parsed.code == 0);
-  const auto rows = nlohmann::json::parse(parsed.out).begin().value()["rows"];
-  nlohmann::json row;
-  for (const auto& x : rows)
+  const auto tables = other_tool_tables(parsed.out);
+  const auto& rows = tables.begin()->second;
+  csv_table::row row;
+  for (const auto x : rows)
     if (x["alternative"] == first) row = x;
-  REQUIRE(row.is_object());
+  REQUIRE(row.valid());
   const auto results = nlohmann::json::parse(read(dir / first / "results.json"));
   int steps = 0;
   for (const char* model : {"uncompensated", "compensated"}) {
@@ -240,7 +241,7 @@ TEST_CASE("explore --dossiers 1 writes the top alternative's dossier into its fo
         overshoot = std::max(overshoot.value_or(0.0), speed["overshoot_pct"].get<double>());
     }
     const auto cell = [&](const std::string& column) -> std::optional<double> {
-      const std::string v = row[column].get<std::string>();
+      const std::string v = row.text(column);
       if (v.empty()) return std::nullopt;
       return std::stod(v);
     };
@@ -295,9 +296,9 @@ TEST_CASE("an exploration without the large-signal model leaves its criteria emp
   const fs::path dir = t.path / "nols-explore";
   const auto parsed = read_as_another_tool({dir / "alternatives.csv"});
   REQUIRE(parsed.code == 0);
-  const auto j = nlohmann::json::parse(parsed.out);  // kept: the loop below runs over a part of it
+  const auto tables = other_tool_tables(parsed.out);
   int feasible = 0;
-  for (const auto& row : j.begin().value()["rows"]) {
+  for (const auto row : tables.begin()->second) {
     if (row["feasible"] != "1") continue;
     ++feasible;
     CHECK(row["worst_overshoot_uncompensated_pct"] != "");  // the linear criteria are there

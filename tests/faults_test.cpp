@@ -33,7 +33,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -405,12 +404,30 @@ std::string pdf_text(const fs::path& pdf) {
   return shell("pdftotext -layout '" + pdf.string() + "' -");
 }
 
-/// The words "nan", "inf" and "infinity" (any case, any sign) standing alone in a text.
+/// The words "nan", "inf" and "infinity" (any case, any sign) standing alone in a text: a run of
+/// ASCII letters with no letter on either side, with the sign before it when a non-letter (or the
+/// start) comes before the sign. A scan, not std::regex, which took 10 s over design 1's
+/// transients.csv at the tests' -O0.
 std::vector<std::string> non_finite_words(const std::string& text) {
-  static const std::regex word(R"((^|[^A-Za-z])([-+]?(nan|inf|infinity))(?=[^A-Za-z]|$))", std::regex::icase);
+  const auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); };
   std::vector<std::string> found;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), word); it != std::sregex_iterator(); ++it)
-    found.push_back((*it)[2]);
+  for (std::size_t k = 0; k < text.size();) {
+    if (!letter(text[k])) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    std::string word;
+    for (; e < text.size() && letter(text[e]); ++e)
+      word += static_cast<char>(text[e] | 0x20);  // ASCII lower case
+    if (word == "nan" || word == "inf" || word == "infinity") {
+      const bool sign =
+          k > 0 && (text[k - 1] == '-' || text[k - 1] == '+') && (k == 1 || !letter(text[k - 2]));
+      const std::size_t from = sign ? k - 1 : k;
+      found.push_back(text.substr(from, e - from));
+    }
+    k = e;
+  }
   return found;
 }
 

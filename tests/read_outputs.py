@@ -11,8 +11,9 @@ usage: read_outputs.py [--schema SCHEMA.json] FILE...
   number column a finite number or, where the documentation allows it, empty; no text cell that a
   spreadsheet would run as a formula.
 
-It prints one JSON object to stdout, {file: {"header": [...], "rows": [{column: cell}, ...]}} for
-each CSV file, for the caller to check values in. Problems go to stderr; the exit code is 1 if
+It prints one JSON object to stdout, {file: {"header": [...], "rows": [[cell, ...], ...]}} for
+each CSV file, for the caller to check values in (tests/other_tool.hpp reads it): rows as arrays, which
+is half the text of objects with the column names in every row. Problems go to stderr; the exit code is 1 if
 there are any.
 """
 import csv
@@ -150,7 +151,7 @@ def check_csv(path):
                     continue
                 if not math.isfinite(x):
                     problem(where, f"{column}: {cell!r} is not finite")
-        out.append(dict(zip(header, row)))
+        out.append(row)
     return {"header": header, "rows": out}
 
 

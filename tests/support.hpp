@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "binary.hpp"
+#include "other_tool.hpp"
 
 namespace hstcad::test {
 
@@ -126,7 +127,8 @@ inline command_result run(const std::string& args) {
 
 /// tests/read_outputs.py on `files`: reads them as another tool would, with Python's csv module
 /// (strict RFC 4180) and json module, and checks results.json against docs/results.schema.json.
-/// Its stdout is a JSON object of the parsed CSV rows, its stderr the problems (exit 1).
+/// Its stdout is a JSON object of the parsed CSV rows (other_tool_tables reads it), its stderr the
+/// problems (exit 1).
 inline command_result read_as_another_tool(const std::vector<fs::path>& files) {
   const fs::path root = fs::path(HSTCAD_EXAMPLES).parent_path();
   std::string cmd = "python3 " + q(root / "tests" / "read_outputs.py") + " --schema " +
