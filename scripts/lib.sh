@@ -46,7 +46,10 @@ ensure_packages() {
 }
 
 # configure DIR [extra cmake args...]: configure with clang and Ninja, Release unless told
-# otherwise, 8 sources a compilation (CMAKE_UNITY_BUILD: their headers parsed once a batch). That
+# otherwise, each library of src/ in one compilation (CMAKE_UNITY_BUILD, batches of up to 32
+# sources: their headers parsed and their common templates instantiated once a library; on two
+# cores the Release build took 110 s in batches of 8, 103 s in 16 and 98 s in 32, the ASan build's
+# hstcad 107, 95 and 93 s; docs/performance.md, "CI time"). That
 # each file compiles on its own is checked by scripts/lint, which parses every file of src/ by
 # itself. Ninja schedules the big unity batches of every target on both cores where make's
 # recursive targets left one idle: the three CI builds took 382, 430 and 256 s with make against
@@ -62,7 +65,7 @@ configure() {
   fi
   log "configuring $dir"
   cmake -S "$HSTCAD_ROOT" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_UNITY_BUILD=ON -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld "$@" >/dev/null
+    -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=32 -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld "$@" >/dev/null
 }
 
 # build DIR [extra cmake args...]: configure and build.

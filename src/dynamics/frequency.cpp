@@ -15,7 +15,6 @@ namespace hstcad::dynamics {
 
 namespace {
 
-using std::numbers::pi;
 using cmat3 = Eigen::Matrix3cd;
 using cvec3 = Eigen::Vector3cd;
 
@@ -52,7 +51,7 @@ double bisect_log(F f, double a, double b) {
 }
 
 double phase_deg(cplx z) {
-  return std::arg(z) * 180 / pi;
+  return std::arg(z) * 180 / std::numbers::pi;
 }
 
 }  // namespace
@@ -269,7 +268,7 @@ std::vector<double> frequency_grid(const std::vector<const linear_model*>& model
       if (a > 0) lo = std::min(lo, a), hi = std::max(hi, a);
     }
   if (!std::isfinite(lo) || !(hi > 0)) lo = 0.1, hi = 10;
-  const double w0 = lo / 10, w1 = std::min(hi * 10, pi / T);
+  const double w0 = lo / 10, w1 = std::min(hi * 10, std::numbers::pi / T);
   const int n = 400;
   std::vector<double> w(n);
   for (int i = 0; i < n; ++i) w[i] = w0 * std::pow(w1 / w0, static_cast<double>(i) / (n - 1));
@@ -287,7 +286,7 @@ frequency_result analyse_frequency(const hst_parameters& p, const linear_family&
   const linear_model unc = fam.thesis ? uncompensated(p) : fam.at(0.0);
   const linear_model comp = fam.thesis ? compensated(p) : fam.at(p.K_p);
   r.omega = frequency_grid({&unc, &comp}, T);
-  r.nyquist = pi / T;
+  r.nyquist = std::numbers::pi / T;
   for (auto [lm, out, model] : {std::tuple{&unc, &r.uncompensated, model_kind::uncompensated},
                                 std::tuple{&comp, &r.compensated, model_kind::compensated}}) {
     out->model = model;
