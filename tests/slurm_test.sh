@@ -135,14 +135,16 @@ done
   { tail -n 20 "$work/log/slurmctld.log" "$work/log/slurmd.log" >&2; skip "the node did not come up idle in 30 s"; }
 echo "slurm_test: a one-node cluster is up ($node, $(nproc) CPUs, ports $ctld_port and $d_port)"
 
-# The cases: the examples and 20 variants of them (other line lengths), and an exploration.
+# The cases: the examples and 9 variants of them (other line lengths), 16 cases over 4 shards of
+# 4 (round robin puts each example's variants in different shards), and an exploration. It was
+# 20 variants, 27 cases, which took 34 s of CI's Release suite for no other path through the code.
 cd "$work/run"
 mkdir cases
 cp "$src"/examples/*.toml cases/
 i=0
 for ex in "$src"/examples/hst-design1.toml "$src"/examples/hst-design2.toml "$src"/examples/ex1-cylinder.toml; do
-  for k in $(seq 1 7); do
-    ((i < 20)) || break
+  for k in $(seq 1 3); do
+    ((i < 9)) || break
     sed -e "s/^length = \"\([0-9.]*\) m\"/length = \"\1$k m\"/" "$ex" >"cases/$(basename "$ex" .toml)-v$k.toml"
     i=$((i + 1))
   done
