@@ -82,9 +82,9 @@ TEST_CASE(
         M.topRightCorner<3, 1>() = Gam;
         M.bottomLeftCorner<1, 3>() = -g.K_P * T / g.T_i * c;
         M(3, 3) = 1;
+        const Eigen::EigenSolver<Eigen::Matrix4d> es(M);
         double largest = 0;
-        for (int k = 0; k < 4; ++k)
-          largest = std::max(largest, std::abs(Eigen::EigenSolver<Eigen::Matrix4d>(M).eigenvalues()(k)));
+        for (int k = 0; k < 4; ++k) largest = std::max(largest, std::abs(es.eigenvalues()(k)));
         double reported = 0;
         for (const auto& z : loop.closed_loop_poles) reported = std::max(reported, std::abs(z));
         CHECK(reported == Approx(largest).epsilon(1e-6));
