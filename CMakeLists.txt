@@ -94,6 +94,16 @@ add_custom_target(hstcad_version_file
   COMMENT "hstcad version"
   VERBATIM)
 
+# Ninja (1.11) starts the compilations that are ready in the order build.ninja lists them, which is
+# the order the targets are created here. Each library is one unity compilation, and the three
+# longest (in the ASan build hstcad_dynamics 47 s, hstcad_app 39 s, hstcad_report 27 s; the rest
+# 1-7 s each) are created first, so that they start first and the short ones fill the other core.
+# Created in module order, hstcad_app started last, at 55 s, and compiled alone for its last 33 s.
+# Their sources are added below, in their modules' places.
+add_library(hstcad_dynamics)
+add_library(hstcad_app)
+add_library(hstcad_report)
+
 # One library per module; dependencies point one way:
 # core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> explore -> report -> render -> app,
 # and units -> toml (the strict TOML reader) -> casefile and report (templates).
@@ -147,7 +157,7 @@ target_link_libraries(hstcad_large_signal PRIVATE fmt::fmt Eigen3::Eigen Boost::
 # every access the integrator makes.
 target_compile_definitions(hstcad_large_signal PRIVATE BOOST_UBLAS_NDEBUG)
 
-add_library(hstcad_dynamics src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
+target_sources(hstcad_dynamics PRIVATE src/dynamics/model.cpp src/dynamics/discretize.cpp src/dynamics/simulate.cpp
   src/dynamics/metrics.cpp src/dynamics/parameters.cpp src/dynamics/runs.cpp src/dynamics/frequency.cpp
   $<TARGET_OBJECTS:hstcad_large_signal> src/dynamics/large_signal_setup.cpp
   src/dynamics/large_signal_runs.cpp src/dynamics/ratings.cpp src/dynamics/reachable_speed.cpp
@@ -166,7 +176,7 @@ add_library(hstcad_explore src/explore/explore.cpp)
 add_library(hstcad::explore ALIAS hstcad_explore)
 target_link_libraries(hstcad_explore PUBLIC hstcad::dynamics)
 
-add_library(hstcad_report src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
+target_sources(hstcad_report PRIVATE src/report/plot_layout.cpp src/report/layout.cpp src/report/template.cpp
   src/report/assemble.cpp src/report/compare.cpp src/report/explore.cpp src/report/cycles.cpp
   src/report/speed_control.cpp src/report/prime_mover.cpp src/report/thermal.cpp)
 add_library(hstcad::report ALIAS hstcad_report)
@@ -176,7 +186,7 @@ add_library(hstcad_render src/render/text.cpp src/render/plot.cpp src/render/ren
 add_library(hstcad::render ALIAS hstcad_render)
 target_link_libraries(hstcad_render PUBLIC hstcad::report PRIVATE PkgConfig::CAIRO)
 
-add_library(hstcad_app src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp
+target_sources(hstcad_app PRIVATE src/app/results.cpp src/app/summary.cpp src/app/output.cpp src/app/commands.cpp
   src/app/catalogue_cmd.cpp src/app/batch.cpp src/app/compare_cmd.cpp src/app/init_cmd.cpp src/app/explore.cpp
   src/app/index.cpp)
 add_library(hstcad::app ALIAS hstcad_app)
