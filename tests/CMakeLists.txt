@@ -36,6 +36,18 @@ if(HSTCAD_TEST_OBJECTS_FROM)
   endif()
   include("${hstcad_test_objects_file}")
 else()
+  if(HSTCAD_PCH)
+    # Catch2's single header is most of a test file's parse; every test reuses this one PCH, owned
+    # by a target of its own (main.cpp defines CATCH_CONFIG_MAIN before it includes Catch2, so it
+    # cannot take the PCH). It is created first, so that Ninja, which starts the compilations that
+    # are ready in build.ninja's order, compiles it before the other test objects, which wait for it.
+    file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/hstcad_test_pch.cpp" "// The owner of the tests' precompiled header.\n")
+    add_library(hstcad_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/hstcad_test_pch.cpp")
+    target_link_libraries(hstcad_test_pch PRIVATE Catch2::Catch2 fmt::fmt Eigen3::Eigen nlohmann_json::nlohmann_json)
+    target_compile_options(hstcad_test_pch PRIVATE ${hstcad_test_compile_options})
+    target_precompile_headers(hstcad_test_pch PRIVATE <catch2/catch.hpp> ${HSTCAD_PCH_HEADERS} <sstream>
+                              <fstream> <nlohmann/json.hpp>)
+  endif()
   add_library(hstcad_test_main OBJECT main.cpp)
   target_link_libraries(hstcad_test_main PUBLIC Catch2::Catch2)
   target_compile_options(hstcad_test_main PRIVATE ${hstcad_test_compile_options})
@@ -46,17 +58,6 @@ else()
   target_compile_options(hstcad_test_support PRIVATE -O2 -g0 -UNDEBUG)
   add_custom_target(hstcad_test_objects DEPENDS hstcad_test_main hstcad_test_support)
   set(hstcad_test_objects_list "set(hstcad_test_objects_common \"$<TARGET_OBJECTS:hstcad_test_main>;$<TARGET_OBJECTS:hstcad_test_support>\")\n")
-  if(HSTCAD_PCH)
-    # Catch2's single header is most of a test file's parse; every test reuses this one PCH, owned
-    # by a target of its own (main.cpp defines CATCH_CONFIG_MAIN before it includes Catch2, so it
-    # cannot take the PCH).
-    file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/hstcad_test_pch.cpp" "// The owner of the tests' precompiled header.\n")
-    add_library(hstcad_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/hstcad_test_pch.cpp")
-    target_link_libraries(hstcad_test_pch PRIVATE Catch2::Catch2 fmt::fmt Eigen3::Eigen nlohmann_json::nlohmann_json)
-    target_compile_options(hstcad_test_pch PRIVATE ${hstcad_test_compile_options})
-    target_precompile_headers(hstcad_test_pch PRIVATE <catch2/catch.hpp> ${HSTCAD_PCH_HEADERS} <sstream>
-                              <fstream> <nlohmann/json.hpp>)
-  endif()
 endif()
 
 # hstcad_add_test(NAME SOURCES... LIBS ...): one executable per module, discovered by ctest. Its
@@ -99,6 +100,11 @@ function(hstcad_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
+# The three longest compilations first (10, 6 and 6 s in Release; the others 1-3 s): Ninja starts
+# the ready ones in build.ninja's order, and created in module order they came last and alone.
+hstcad_add_test(speed_control_test SOURCES speed_control_test.cpp LIBS hstcad::dynamics)
+hstcad_add_test(cycles_test SOURCES cycles_test.cpp LIBS hstcad::app)
+hstcad_add_test(dynamics_test SOURCES dynamics_test.cpp LIBS hstcad::app)
 hstcad_add_test(units_test SOURCES units_test.cpp LIBS hstcad::units)
 hstcad_add_test(casefile_test SOURCES casefile_test.cpp LIBS hstcad::casefile)
 hstcad_add_test(catalogue_test SOURCES catalogue_test.cpp LIBS hstcad::catalogue)
@@ -108,7 +114,6 @@ hstcad_add_test(review_test SOURCES review_test.cpp LIBS hstcad::review)
 hstcad_add_test(dynamics_numerics_test SOURCES dynamics_numerics_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(metrics_test SOURCES metrics_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(frequency_test SOURCES frequency_test.cpp LIBS hstcad::dynamics)
-hstcad_add_test(dynamics_test SOURCES dynamics_test.cpp LIBS hstcad::app)
 hstcad_add_test(plot_layout_test SOURCES plot_layout_test.cpp LIBS hstcad::report)
 hstcad_add_test(layout_test SOURCES layout_test.cpp LIBS hstcad::report)
 hstcad_add_test(render_test SOURCES render_test.cpp LIBS hstcad::render)
@@ -141,9 +146,7 @@ add_dependencies(us_units_test hstcad)
 hstcad_add_test(large_signal_test SOURCES large_signal_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(large_signal_runs_test SOURCES large_signal_runs_test.cpp LIBS hstcad::review)
 hstcad_add_test(four_quadrant_test SOURCES four_quadrant_test.cpp LIBS hstcad::dynamics)
-hstcad_add_test(cycles_test SOURCES cycles_test.cpp LIBS hstcad::app)
 hstcad_add_test(prime_mover_test SOURCES prime_mover_test.cpp LIBS hstcad::app)
-hstcad_add_test(speed_control_test SOURCES speed_control_test.cpp LIBS hstcad::dynamics)
 hstcad_add_test(thermal_test SOURCES thermal_test.cpp LIBS hstcad::app)
 hstcad_add_test(work_budget_test SOURCES work_budget_test.cpp LIBS hstcad::review)
 hstcad_add_test(explore_test SOURCES explore_test.cpp LIBS hstcad::app)
