@@ -195,17 +195,6 @@ target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_j
 add_executable(hstcad src/app/main.cpp)
 target_link_libraries(hstcad PRIVATE hstcad::app CLI11::CLI11)
 
-# Targets compiled without optimisation (-O0) whatever the build type: scripts/test names the
-# sanitizer builds' glue here (reading case files, selecting, writing the outputs), whose run time
-# under the sanitizers is small beside its compile time at -O1.
-set(HSTCAD_UNOPTIMIZED "" CACHE STRING "targets of src/ compiled at -O0 (a ;-list, e.g. hstcad_app)")
-foreach(t IN LISTS HSTCAD_UNOPTIMIZED)
-  if(NOT TARGET ${t})
-    message(FATAL_ERROR "HSTCAD_UNOPTIMIZED: ${t} is not a target of src/")
-  endif()
-  target_compile_options(${t} PRIVATE -O0)
-endforeach()
-
 # One precompiled header for every library of src/ and the executable: the standard and fmt
 # headers nearly every file includes, and Eigen, which the dynamics headers bring into most of the
 # rest. Parsing them was about 40 % of a file's compile time, paid once a file in each of CI's
@@ -223,20 +212,9 @@ if(HSTCAD_PCH)
   add_library(hstcad_pch OBJECT "${PROJECT_BINARY_DIR}/hstcad_pch.cpp")
   target_link_libraries(hstcad_pch PRIVATE fmt::fmt Eigen3::Eigen)
   target_precompile_headers(hstcad_pch PRIVATE ${HSTCAD_PCH_HEADERS})
-  # The targets of HSTCAD_UNOPTIMIZED (below) share a second one, compiled as they are.
-  if(HSTCAD_UNOPTIMIZED)
-    add_library(hstcad_pch_O0 OBJECT "${PROJECT_BINARY_DIR}/hstcad_pch.cpp")
-    target_link_libraries(hstcad_pch_O0 PRIVATE fmt::fmt Eigen3::Eigen)
-    target_compile_options(hstcad_pch_O0 PRIVATE -O0)
-    target_precompile_headers(hstcad_pch_O0 PRIVATE ${HSTCAD_PCH_HEADERS})
-  endif()
   foreach(t hstcad_core hstcad_units hstcad_catalogue hstcad_casefile hstcad_design hstcad_losses hstcad_dynamics
           hstcad_review hstcad_explore hstcad_report hstcad_app hstcad)
-    if(t IN_LIST HSTCAD_UNOPTIMIZED)
-      target_precompile_headers(${t} REUSE_FROM hstcad_pch_O0)
-    else()
-      target_precompile_headers(${t} REUSE_FROM hstcad_pch)
-    endif()
+    target_precompile_headers(${t} REUSE_FROM hstcad_pch)
     # The PCH's text form includes Eigen; the compiled one needs no include path, the fallback does.
     target_link_libraries(${t} PRIVATE Eigen3::Eigen)
   endforeach()

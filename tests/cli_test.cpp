@@ -711,8 +711,7 @@ TEST_CASE("a long catalogue family lists the chosen and the feasible candidates 
   CHECK(j.dump().find("WEAK-59") != std::string::npos);
 }
 
-TEST_CASE(
-    "a duty cycle's dossier shows its sections, and another tool reads its results.json and cycles.csv") {
+TEST_CASE("a duty cycle's dossier shows its sections, and its results.json closes each run's balance") {
   temp_dir t;
   const auto r = run("dossier " + example("winch-cycle.toml") + " --out " + q(t.path) + " --png-dpi 30");
   INFO(r.output);
@@ -724,10 +723,6 @@ TEST_CASE(
         "where the cycle's energy went", "energy balance residual", "given back to its shaft", "Prime mover",
         "torque against speed, with the duty cycles' paths", "The prime mover in each run"})
     CHECK_THAT(text, Contains(v));
-  const auto parsed = read_as_another_tool(
-      {dir / "results.json", dir / "cycles.csv", dir / "frequency_response.csv", dir / "prime_mover.csv"});
-  INFO(parsed.err);
-  REQUIRE(parsed.code == 0);
   // results.json: both models' runs, each closing the balance that another tool sums from the file:
   // what the prime mover gave = the load's work + every loss + the stored change.
   const auto j = nlohmann::json::parse(read(dir / "results.json"));
@@ -787,6 +782,22 @@ TEST_CASE(
     CHECK(final_error[M + ": load step, PI"] <= final_error[M + ": load step, open loop"] + 1e-9);
     if (std::abs(final_error[M + ": load step, PI"]) > 1e-6) CHECK(saturated[M + ": load step, PI"] > 0);
   }
+}
+
+// Its own case, so that the sanitizer stage can leave it to the Release stage as it leaves "another
+// tool reads results.json, …": Python reading 28 MB of CSV, and the test parsing what it prints.
+TEST_CASE(
+    "another tool reads a duty cycle's results.json, cycles.csv, frequency_response.csv and "
+    "prime_mover.csv") {
+  temp_dir t;
+  const auto r = run("simulate " + example("winch-cycle.toml") + " --out " + q(t.path));
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const auto dir = t.path / "winch-cycle";
+  const auto parsed = read_as_another_tool(
+      {dir / "results.json", dir / "cycles.csv", dir / "frequency_response.csv", dir / "prime_mover.csv"});
+  INFO(parsed.err);
+  REQUIRE(parsed.code == 0);
   // cycles.csv: 22 s at 1 ms on both models, from rest: t = 0 at zero speed and zero deviation.
   const auto files = other_tool_tables(parsed.out);
   const auto& rows = files.at((dir / "cycles.csv").string());
