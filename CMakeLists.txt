@@ -95,14 +95,15 @@ add_custom_target(hstcad_version_file
   VERBATIM)
 
 # Ninja (1.11) starts the compilations that are ready in the order build.ninja lists them, which is
-# the order the targets are created here. Each library is one unity compilation, and the three
-# longest (in the ASan build hstcad_dynamics 47 s, hstcad_app 39 s, hstcad_report 27 s; the rest
-# 1-7 s each) are created first, so that they start first and the short ones fill the other core.
-# Created in module order, hstcad_app started last, at 55 s, and compiled alone for its last 33 s.
-# Their sources are added below, in their modules' places.
+# the order the targets are created here. Each library is one unity compilation, and the four
+# longest (in the ASan build hstcad_dynamics 47 s, hstcad_app 39 s, hstcad_report 27 s, the
+# executable's main.cpp 13 s; the rest 1-7 s each) are created first, so that they start first and
+# the short ones fill the other core. Created in module order, hstcad_app started last, at 55 s,
+# and compiled alone for its last 33 s. Their sources are added below, in their modules' places.
 add_library(hstcad_dynamics)
 add_library(hstcad_app)
 add_library(hstcad_report)
+add_executable(hstcad)
 
 # One library per module; dependencies point one way:
 # core -> units -> catalogue -> casefile -> design -> losses -> dynamics -> review -> explore -> report -> render -> app,
@@ -192,7 +193,7 @@ target_sources(hstcad_app PRIVATE src/app/results.cpp src/app/summary.cpp src/ap
 add_library(hstcad::app ALIAS hstcad_app)
 target_link_libraries(hstcad_app PUBLIC hstcad::render nlohmann_json::nlohmann_json Threads::Threads)
 
-add_executable(hstcad src/app/main.cpp)
+target_sources(hstcad PRIVATE src/app/main.cpp)
 target_link_libraries(hstcad PRIVATE hstcad::app CLI11::CLI11)
 
 # One precompiled header for every library of src/ and the executable: the standard and fmt

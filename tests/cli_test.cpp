@@ -554,8 +554,7 @@ std::map<std::string, std::string> all_files(const fs::path& dir) {
 }
 }  // namespace
 
-TEST_CASE(
-    "dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG figures, the same bytes twice") {
+TEST_CASE("dossier writes a PDF that qpdf and pdfinfo accept, PNG pages and SVG figures") {
   temp_dir out;
   const auto r = run("dossier " + example("hst-design2.toml") + " --out " + q(out.path));
   INFO(r.output);
@@ -619,7 +618,14 @@ TEST_CASE(
     std::snprintf(buf, sizeof buf, "%.5g rad/s", j["dynamics"]["reachable_speed"][key].get<double>());
     CHECK_THAT(text, Catch::Matchers::Contains(buf));
   }
-  // Reproducible: a second run gives the same bytes in every file.
+}
+
+// Its own case, so that the sanitizer stages can leave it to the Release stage with the other
+// byte-equality tests: what it checks is determinism, and the dossier's code runs under them above.
+TEST_CASE("a second dossier run gives the same bytes in every file") {
+  temp_dir out;
+  REQUIRE(run("dossier " + example("hst-design2.toml") + " --out " + q(out.path)).code == 0);
+  const auto dir = out.path / "hst-design2";
   const auto first = all_files(dir);
   REQUIRE(run("dossier " + example("hst-design2.toml") + " --out " + q(out.path)).code == 0);
   CHECK(all_files(dir) == first);
